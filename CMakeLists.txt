@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.20)
+project(assistopt VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the model is small, so the cost that matters is overhead.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ASSISTOPT_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ASSISTOPT_BUILD_BENCHMARKS "Build the Google Benchmark binary assistopt_bench" ON)
+option(ASSISTOPT_NATIVE "Compile for this machine's CPU (-march=native)" ON)
+option(ASSISTOPT_WITH_TOY2D "Build the Box2D toy game" ON)
+option(ASSISTOPT_WITH_ROBOT "Build the PR2 washing task (MuJoCo, Ceres, OpenCV)" ON)
+
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(AssistoptCompileOptions)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.2 REQUIRED)
+
+add_subdirectory(core)
+add_subdirectory(solvers)
+if(ASSISTOPT_WITH_TOY2D)
+  add_subdirectory(toy2d)
+endif()
+if(ASSISTOPT_WITH_ROBOT)
+  add_subdirectory(robot)
+endif()
+add_subdirectory(experiments)
+
+if(ASSISTOPT_BUILD_TESTS)
+  enable_testing()
+  include(AssistoptTesting)
+  add_subdirectory(tests)
+endif()
+
+include(AssistoptInstall)

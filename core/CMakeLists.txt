@@ -1,0 +1,15 @@
+add_library(assistopt_core
+  episode.cc
+  layout.cc
+  optimizer.cc
+)
+add_library(assistopt::core ALIAS assistopt_core)
+set_target_properties(assistopt_core PROPERTIES EXPORT_NAME core OUTPUT_NAME assistopt_core)
+assistopt_target_defaults(assistopt_core)
+target_include_directories(assistopt_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(assistopt_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE nlohmann_json::nlohmann_json)
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION include/core FILES_MATCHING PATTERN "*.h")

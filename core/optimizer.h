@@ -1,0 +1,108 @@
+// The seam between an objective of the control input and whatever minimises it.
+//
+// A solver sees a DifferentiableFunction f(u) (value, gradient and, optionally,
+// inequality constraints c(u) <= 0 with their Jacobian), a box u_min <= u <= u_max
+// and a Budget. It returns a Summary and leaves in `u` the best feasible point it
+// has seen: never NaN, never outside the box. Adding a solver: see solvers/README.md.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+
+namespace assistopt::core {
+
+// An objective of n parameters. Implementations may keep mutable caches, so one
+// instance must not be evaluated from two threads at once.
+class DifferentiableFunction {
+ public:
+  virtual ~DifferentiableFunction() = default;
+
+  virtual int NumParameters() const = 0;
+
+  // Computes f(u) into *cost and, when `gradient` is non-null, df/du into it
+  // (n values). Returns false when the value cannot be computed (a rollout went
+  // to NaN, say): solvers then back off or stop instead of throwing.
+  virtual bool Evaluate(const double* u, double* cost, double* gradient) const = 0;
+
+  // Number m of inequality constraints c_i(u) <= 0. Unconstrained by default.
+  virtual int NumConstraints() const { return 0; }
+
+  // Computes c(u) into `values` (m values) and, when `jacobian` is non-null,
+  // dc/du row-major into it (m x n values). Returns false on failure.
+  virtual bool EvaluateConstraints(const double* /*u*/, double* /*values*/,
+                                   double* /*jacobian*/) const {
+    return NumConstraints() == 0;
+  }
+};
+
+// The box every commanded control must respect (paper: u_min^threshold, u_max^threshold).
+struct Box {
+  Eigen::VectorXd lower;
+  Eigen::VectorXd upper;
+
+  int size() const { return static_cast<int>(lower.size()); }
+  // True when both ends have `n` entries, no NaN, and lower <= upper everywhere.
+  bool IsValid(int n, std::string* error) const;
+  // Clamps u into the box in place (NaN entries become the box centre).
+  void Project(Eigen::Ref<Eigen::VectorXd> u) const;
+  bool Contains(const Eigen::Ref<const Eigen::VectorXd>& u, double tolerance = 0.0) const;
+};
+
+// How much work a solve may do. A non-positive limit means "no limit", but at
+// least one of the three must be positive.
+struct Budget {
+  int max_iterations = 5;        // paper: C_iter^test = 5
+  int max_evaluations = 0;       // function evaluations (value or value+gradient)
+  double max_seconds = 0.0;      // wall time
+
+  bool IsValid(std::string* error) const;
+};
+
+enum class Termination {
+  kConverged,          // the solver's own convergence test passed
+  kIterationLimit,     // Budget::max_iterations reached
+  kEvaluationLimit,    // Budget::max_evaluations reached
+  kTimeLimit,          // Budget::max_seconds reached
+  kNumericalFailure,   // the objective returned false or non-finite values
+  kInfeasible,         // constraints could not be satisfied
+  kBackendFailure,     // the backend reported an error (message says which)
+};
+
+const char* ToString(Termination termination);
+
+// What every solve reports (backend return codes are mapped into it).
+struct Summary {
+  std::string solver;                  // registry name, e.g. "nlopt:lbfgs"
+  Termination termination = Termination::kBackendFailure;
+  std::string message;                 // human-readable reason, backend's words included
+  double initial_cost = 0.0;           // f(u0) after projecting u0 into the box
+  double final_cost = 0.0;             // f at the returned u
+  int iterations = 0;
+  int evaluations = 0;                 // objective evaluations
+  double seconds = 0.0;                // wall time of the solve
+  double max_constraint_violation = 0.0;  // max(0, max_i c_i(u)) at the returned u
+
+  // True for terminations that leave a usable point (every one does; this says
+  // whether the solver itself considers the run a success).
+  bool Succeeded() const {
+    return termination == Termination::kConverged || termination == Termination::kIterationLimit ||
+           termination == Termination::kEvaluationLimit || termination == Termination::kTimeLimit;
+  }
+};
+
+class Optimizer {
+ public:
+  virtual ~Optimizer() = default;
+
+  // The registry name this solver was built under.
+  virtual std::string Name() const = 0;
+
+  // Minimises f inside `box` from the start *u (projected into the box first:
+  // u0 may lie outside it). On return *u holds the best feasible point seen,
+  // always inside the box and finite, whatever happened.
+  virtual Summary Minimize(const DifferentiableFunction& f, const Box& box, const Budget& budget,
+                           Eigen::VectorXd* u) = 0;
+};
+
+}  // namespace assistopt::core

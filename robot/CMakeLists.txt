@@ -1,0 +1,1 @@
+# robot (issue 5) lands here.

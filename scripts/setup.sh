@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Installs every Debian package assistopt needs, idempotently: packages already
+# present are skipped and `apt-get update` runs only when something is missing.
+# Usage: scripts/setup.sh [--with-ros]   (ROS 1 is optional; see robot/README.md)
+set -euo pipefail
+
+packages=(
+  # toolchain (a bare Debian lacks some of these)
+  build-essential g++ cmake ninja-build git pkg-config gfortran ca-certificates
+  # core, solvers
+  libeigen3-dev libnlopt-cxx-dev coinor-libipopt-dev libceres-dev
+  # planning (OMPL's CMake config hard-codes three Boost libraries it does not depend on)
+  libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
+  # toy game, figures, robot simulator, vision
+  libbox2d-dev libcairo2-dev libmujoco-dev libopencv-core-dev libopencv-imgproc-dev
+  # tests, benchmarks, CLI, configs, files
+  libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev libyaml-cpp-dev
+)
+if [[ ${1:-} == --with-ros ]]; then
+  packages+=(ros-core-dev libroscpp-dev libsensor-msgs-dev libtrajectory-msgs-dev
+             libactionlib-dev libactionlib-msgs-dev ros-message-generation python3-genmsg)
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q '^install ok installed$' || missing+=("$p")
+done
+if ((${#missing[@]} == 0)); then
+  echo "setup: all ${#packages[@]} packages present"
+  exit 0
+fi
+echo "setup: installing ${#missing[@]} missing packages: ${missing[*]}"
+sudo=""
+[[ $(id -u) -ne 0 ]] && sudo="sudo"
+$sudo apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,8 @@
+add_subdirectory(core)
+add_subdirectory(solvers)
+if(ASSISTOPT_WITH_TOY2D)
+  add_subdirectory(toy2d)
+endif()
+if(ASSISTOPT_WITH_ROBOT)
+  add_subdirectory(robot)
+endif()

@@ -1,0 +1,1 @@
+# Tests of robot are registered here.

@@ -1,0 +1,1 @@
+# Tests of toy2d are registered here.

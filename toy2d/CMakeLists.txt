@@ -1,0 +1,1 @@
+# toy2d (issue 4) lands here.
