@@ -1,0 +1,61 @@
+// The toy game's table (paper Table I: Reach Goal?, Avoid Obstacle?, Average
+// Step) with 95% intervals: Wilson score intervals for the rates and a Student t
+// interval for the mean number of steps over the episodes that reached the goal.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace assistopt::toy2d {
+
+struct EpisodeResult;
+
+struct Interval {
+  double low = 0.0;
+  double high = 0.0;
+};
+
+// Wilson score interval for `successes` out of `n` at the given two-sided
+// confidence (0.95 -> z = 1.959964). n = 0 gives [0, 1].
+Interval WilsonInterval(int successes, int n, double confidence = 0.95);
+
+// Two-sided Student t interval for the mean of `values`; fewer than two values
+// give [mean, mean] (NaN for none).
+Interval MeanTInterval(const std::vector<double>& values, double confidence = 0.95);
+
+// Quantile of Student's t with `dof` degrees of freedom (dof >= 1), e.g.
+// StudentTQuantile(0.975, 4) = 2.776445. Throws std::invalid_argument outside (0, 1).
+double StudentTQuantile(double probability, double dof);
+// Quantile of the standard normal.
+double NormalQuantile(double probability);
+
+// What one evaluated episode contributes to the table.
+struct EpisodeOutcome {
+  bool reached = false;
+  bool touched = false;
+  int steps = 0;
+};
+EpisodeOutcome OutcomeOf(const EpisodeResult& result);
+
+struct Metrics {
+  int episodes = 0;
+  int reached = 0;             // reached the goal
+  int avoided = 0;             // never touched the obstacle ("Avoid Obstacle?")
+  int reached_and_avoided = 0; // both
+  double reach_rate = 0.0, avoid_rate = 0.0, reach_and_avoid_rate = 0.0;
+  Interval reach_ci, avoid_ci, reach_and_avoid_ci;
+  // Steps over the episodes that reached the goal ("Average Step"); NaN if none.
+  double mean_steps = 0.0;
+  double std_steps = 0.0;      // sample standard deviation
+  Interval mean_steps_ci;
+  // Steps over all episodes (timeouts count max_steps), for reference.
+  double mean_steps_all = 0.0;
+
+  // One line: "reach 98.0% [93.0, 99.4] avoid ... steps 74.0 [70.1, 77.9] (n=50)".
+  std::string Describe() const;
+};
+
+Metrics ComputeMetrics(const std::vector<EpisodeOutcome>& outcomes, double confidence = 0.95);
+Metrics ComputeMetrics(const std::vector<EpisodeResult>& results, double confidence = 0.95);
+
+}  // namespace assistopt::toy2d
