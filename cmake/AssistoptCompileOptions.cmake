@@ -8,5 +8,10 @@ function(assistopt_target_defaults target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
   if(ASSISTOPT_NATIVE AND ASSISTOPT_HAS_MARCH_NATIVE)
     target_compile_options(${target} PRIVATE -march=native)
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      # GCC 12 reports a false -Wmaybe-uninitialized inside its own
+      # avx512fintrin.h when Eigen vectorises with AVX-512 (GCC PR 105593).
+      target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+    endif()
   endif()
 endfunction()

@@ -1,7 +1,17 @@
 add_library(assistopt_core
+  atomic_file.cc
+  control_objective.cc
+  controller.cc
+  dataset_io.cc
   episode.cc
   layout.cc
+  lstm.cc
+  model.cc
+  model_io.cc
+  normalizer.cc
   optimizer.cc
+  trainer.cc
+  training_loss.cc
 )
 add_library(assistopt::core ALIAS assistopt_core)
 set_target_properties(assistopt_core PROPERTIES EXPORT_NAME core OUTPUT_NAME assistopt_core)
@@ -12,4 +22,5 @@ target_include_directories(assistopt_core PUBLIC
 target_link_libraries(assistopt_core
   PUBLIC Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json)
-install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION include/core FILES_MATCHING PATTERN "*.h")
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION include/core FILES_MATCHING PATTERN "*.h"
+  PATTERN internal EXCLUDE)

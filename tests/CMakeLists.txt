@@ -1,5 +1,7 @@
 add_subdirectory(core)
-add_subdirectory(solvers)
+if(ASSISTOPT_WITH_SOLVERS)
+  add_subdirectory(solvers)
+endif()
 if(ASSISTOPT_WITH_TOY2D)
   add_subdirectory(toy2d)
 endif()

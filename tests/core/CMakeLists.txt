@@ -1,1 +1,3 @@
-assistopt_add_test(core_layout_test LABEL core SOURCES layout_test.cc LIBS assistopt::core)
+foreach(unit layout lstm trainer control_objective controller model_io dataset_io)
+  assistopt_add_test(core_${unit}_test LABEL core SOURCES ${unit}_test.cc LIBS assistopt::core)
+endforeach()

@@ -1,0 +1,162 @@
+#include "core/lstm.h"
+
+#include <cmath>
+
+#include "core/random.h"
+
+namespace assistopt::core {
+
+Eigen::Index LstmShape::NumWeights() const {
+  const Eigen::Index h4 = 4 * hidden;
+  return h4 * input + h4 * hidden + h4 + static_cast<Eigen::Index>(output) * hidden + output;
+}
+
+LstmWeights::LstmWeights(const LstmShape& shape)
+    : shape_(shape), flat_(Eigen::VectorXd::Zero(shape.NumWeights())) {
+  const Eigen::Index h4 = 4 * shape.hidden;
+  w_ = 0;
+  u_ = w_ + h4 * shape.input;
+  b_ = u_ + h4 * shape.hidden;
+  v_ = b_ + h4;
+  d_ = v_ + static_cast<Eigen::Index>(shape.output) * shape.hidden;
+}
+
+void LstmWeights::InitializeUniform(Rng& rng) {
+  const double k = 1.0 / std::sqrt(static_cast<double>(shape_.hidden));
+  for (Eigen::Index i = 0; i < flat_.size(); ++i) flat_[i] = rng.Uniform(-k, k);
+}
+
+void LstmBatchWorkspace::Resize(const LstmShape& shape, int t, int b) {
+  const Eigen::Index tb = static_cast<Eigen::Index>(t) * b;
+  steps = t;
+  batch = b;
+  const int h = shape.hidden;
+  if (gates.rows() != 4 * h || gates.cols() != tb) {
+    gates.resize(4 * h, tb);
+    cell.resize(h, tb);
+    tanh_cell.resize(h, tb);
+    hidden.resize(h, tb);
+    output.resize(shape.output, tb);
+    d_hidden.resize(h, tb);
+    d_gates.resize(4 * h, tb);
+  }
+  if (d_h_next.rows() != h || d_h_next.cols() != b) {
+    d_h_next.resize(h, b);
+    d_c_next.resize(h, b);
+    d_c.resize(h, b);
+  }
+}
+
+namespace {
+
+// Applies the gate nonlinearities in place: pre-activations in, activations out.
+template <typename Block>
+void ActivateGates(int h, Block&& a) {
+  a.topRows(2 * h) = (1.0 + (-a.topRows(2 * h).array()).exp()).inverse().matrix();  // i, f
+  a.middleRows(2 * h, h) = a.middleRows(2 * h, h).array().tanh().matrix();           // g
+  a.bottomRows(h) = (1.0 + (-a.bottomRows(h).array()).exp()).inverse().matrix();     // o
+}
+
+}  // namespace
+
+void LstmForward(const LstmWeights& weights, const Eigen::MatrixXd& inputs, int steps, int batch,
+                 LstmBatchWorkspace* ws) {
+  const LstmShape& s = weights.shape();
+  ws->Resize(s, steps, batch);
+  const int h = s.hidden;
+  // The input projection of every step at once: one large product.
+  ws->gates.noalias() = weights.W() * inputs;
+  ws->gates.colwise() += weights.b();
+  const auto U = weights.U();
+  for (int t = 0; t < steps; ++t) {
+    const Eigen::Index col = static_cast<Eigen::Index>(t) * batch;
+    auto a = ws->gates.middleCols(col, batch);
+    if (t > 0) a.noalias() += U * ws->hidden.middleCols(col - batch, batch);
+    ActivateGates(h, a);
+    auto c = ws->cell.middleCols(col, batch);
+    if (t > 0) {
+      c.array() = a.middleRows(h, h).array() * ws->cell.middleCols(col - batch, batch).array() +
+                  a.topRows(h).array() * a.middleRows(2 * h, h).array();
+    } else {
+      c.array() = a.topRows(h).array() * a.middleRows(2 * h, h).array();
+    }
+    ws->tanh_cell.middleCols(col, batch).array() = c.array().tanh();
+    ws->hidden.middleCols(col, batch).array() =
+        a.bottomRows(h).array() * ws->tanh_cell.middleCols(col, batch).array();
+  }
+  ws->output.noalias() = weights.V() * ws->hidden;
+  ws->output.colwise() += weights.d();
+}
+
+void LstmBackward(const LstmWeights& weights, const Eigen::MatrixXd& inputs,
+                  const Eigen::MatrixXd& d_output, LstmBatchWorkspace* ws,
+                  Eigen::VectorXd* d_weights, Eigen::MatrixXd* d_inputs) {
+  const LstmShape& s = weights.shape();
+  const int h = s.hidden;
+  const int steps = ws->steps, batch = ws->batch;
+  const Eigen::Index tb = static_cast<Eigen::Index>(steps) * batch;
+
+  // Head: y = V h + d.
+  weights.V(*d_weights).noalias() += d_output * ws->hidden.transpose();
+  weights.d(*d_weights) += d_output.rowwise().sum();
+  ws->d_hidden.noalias() = weights.V().transpose() * d_output;
+
+  ws->d_h_next.setZero();
+  ws->d_c_next.setZero();
+  const auto U = weights.U();
+  for (int t = steps - 1; t >= 0; --t) {
+    const Eigen::Index col = static_cast<Eigen::Index>(t) * batch;
+    const auto a = ws->gates.middleCols(col, batch);
+    const auto i = a.topRows(h).array();
+    const auto f = a.middleRows(h, h).array();
+    const auto g = a.middleRows(2 * h, h).array();
+    const auto o = a.bottomRows(h).array();
+    const auto tc = ws->tanh_cell.middleCols(col, batch).array();
+    auto da = ws->d_gates.middleCols(col, batch);
+
+    const Eigen::ArrayXXd dh = ws->d_hidden.middleCols(col, batch).array() + ws->d_h_next.array();
+    ws->d_c.array() = dh * o * (1.0 - tc.square()) + ws->d_c_next.array();
+    da.bottomRows(h).array() = dh * tc * o * (1.0 - o);
+    da.topRows(h).array() = ws->d_c.array() * g * i * (1.0 - i);
+    da.middleRows(2 * h, h).array() = ws->d_c.array() * i * (1.0 - g.square());
+    if (t > 0) {
+      const auto c_prev = ws->cell.middleCols(col - batch, batch).array();
+      da.middleRows(h, h).array() = ws->d_c.array() * c_prev * f * (1.0 - f);
+      ws->d_c_next.array() = ws->d_c.array() * f;
+      ws->d_h_next.noalias() = U.transpose() * da;
+    } else {
+      da.middleRows(h, h).setZero();  // c_0 = 0: the forget gate has no effect at t = 0
+    }
+  }
+  weights.W(*d_weights).noalias() += ws->d_gates * inputs.transpose();
+  if (steps > 1) {
+    weights.U(*d_weights).noalias() +=
+        ws->d_gates.rightCols(tb - batch) * ws->hidden.leftCols(tb - batch).transpose();
+  }
+  weights.b(*d_weights) += ws->d_gates.rowwise().sum();
+  if (d_inputs) d_inputs->noalias() = weights.W().transpose() * ws->d_gates;
+}
+
+void LstmStep(const LstmWeights& weights, const Eigen::VectorXd& x, const LstmState& in,
+              LstmState* out, Eigen::VectorXd* y) {
+  const int h = weights.shape().hidden;
+  Eigen::VectorXd a = weights.b();
+  a.noalias() += weights.W() * x;
+  a.noalias() += weights.U() * in.h;
+  out->c.resize(h);
+  out->h.resize(h);
+  for (int k = 0; k < h; ++k) {
+    const double i = Sigmoid(a[k]);
+    const double f = Sigmoid(a[h + k]);
+    const double g = std::tanh(a[2 * h + k]);
+    const double o = Sigmoid(a[3 * h + k]);
+    out->c[k] = f * in.c[k] + i * g;
+    out->h[k] = o * std::tanh(out->c[k]);
+  }
+  if (y) {
+    *y = weights.d();
+    y->noalias() += weights.V() * out->h;
+  }
+}
+
+}  // namespace assistopt::core

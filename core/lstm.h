@@ -1,0 +1,119 @@
+// A one-layer LSTM with a linear output head (paper section 2.4, Hochreiter 1997):
+//
+//   a_t = W x_t + U h_{t-1} + b                       (4H gates, order i, f, g, o)
+//   i = sigma(a_i), f = sigma(a_f), g = tanh(a_g), o = sigma(a_o)
+//   c_t = f * c_{t-1} + i * g,   h_t = o * tanh(c_t)
+//   y_t = V h_t + d                                   (the prediction of x_{t+1})
+//
+// The weights live in one flat vector (for Adam, files and checksums); a
+// workspace holds activations and backprop caches and is reused across calls so
+// that the hot loop does not allocate. Gradients are analytic (BPTT), for the
+// weights and for the inputs.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <vector>
+
+namespace assistopt::core {
+
+class Rng;
+
+struct LstmShape {
+  int input = 0;
+  int hidden = 0;
+  int output = 0;
+
+  bool operator==(const LstmShape&) const = default;
+  // Number of scalars in the flat weight vector.
+  Eigen::Index NumWeights() const;
+};
+
+// Views into the flat weight vector (column-major blocks, in this order).
+class LstmWeights {
+ public:
+  using Matrix = Eigen::Map<Eigen::MatrixXd>;
+  using ConstMatrix = Eigen::Map<const Eigen::MatrixXd>;
+  using Vector = Eigen::Map<Eigen::VectorXd>;
+  using ConstVector = Eigen::Map<const Eigen::VectorXd>;
+
+  LstmWeights() = default;
+  explicit LstmWeights(const LstmShape& shape);
+
+  // PyTorch's default initialisation: every weight and bias uniform in
+  // [-1/sqrt(H), 1/sqrt(H)] (the head likewise with its fan-in H).
+  void InitializeUniform(Rng& rng);
+
+  const LstmShape& shape() const { return shape_; }
+  Eigen::VectorXd& flat() { return flat_; }
+  const Eigen::VectorXd& flat() const { return flat_; }
+
+  ConstMatrix W() const { return {flat_.data() + w_, 4 * shape_.hidden, shape_.input}; }
+  ConstMatrix U() const { return {flat_.data() + u_, 4 * shape_.hidden, shape_.hidden}; }
+  ConstVector b() const { return {flat_.data() + b_, 4 * shape_.hidden}; }
+  ConstMatrix V() const { return {flat_.data() + v_, shape_.output, shape_.hidden}; }
+  ConstVector d() const { return {flat_.data() + d_, shape_.output}; }
+
+  // The same blocks inside any flat vector of this shape (e.g. a gradient).
+  Matrix W(Eigen::VectorXd& f) const { return {f.data() + w_, 4 * shape_.hidden, shape_.input}; }
+  Matrix U(Eigen::VectorXd& f) const { return {f.data() + u_, 4 * shape_.hidden, shape_.hidden}; }
+  Vector b(Eigen::VectorXd& f) const { return {f.data() + b_, 4 * shape_.hidden}; }
+  Matrix V(Eigen::VectorXd& f) const { return {f.data() + v_, shape_.output, shape_.hidden}; }
+  Vector d(Eigen::VectorXd& f) const { return {f.data() + d_, shape_.output}; }
+
+ private:
+  LstmShape shape_;
+  Eigen::VectorXd flat_;
+  Eigen::Index w_ = 0, u_ = 0, b_ = 0, v_ = 0, d_ = 0;
+};
+
+struct LstmState {
+  Eigen::VectorXd h;
+  Eigen::VectorXd c;
+
+  static LstmState Zero(int hidden) {
+    return {Eigen::VectorXd::Zero(hidden), Eigen::VectorXd::Zero(hidden)};
+  }
+};
+
+// Activations of a batch of B sequences over T steps. Column t*B + b of every
+// matrix is sequence b at step t. Sized on first use, reused afterwards.
+struct LstmBatchWorkspace {
+  int steps = 0;
+  int batch = 0;
+  Eigen::MatrixXd gates;    // 4H x TB, after the nonlinearities
+  Eigen::MatrixXd cell;     // H x TB
+  Eigen::MatrixXd tanh_cell;  // H x TB
+  Eigen::MatrixXd hidden;   // H x TB
+  Eigen::MatrixXd output;   // O x TB (y_t)
+  // Backward caches.
+  Eigen::MatrixXd d_hidden;   // H x TB
+  Eigen::MatrixXd d_gates;    // 4H x TB, w.r.t. the pre-activations
+  Eigen::MatrixXd d_h_next;   // H x B
+  Eigen::MatrixXd d_c_next;   // H x B
+  Eigen::MatrixXd d_c;        // H x B
+
+  void Resize(const LstmShape& shape, int steps, int batch);
+};
+
+// Forward over a batch: `inputs` is input x TB (column t*B + b), states start
+// at zero. Results are left in `ws` (ws.output is the prediction).
+void LstmForward(const LstmWeights& weights, const Eigen::MatrixXd& inputs, int steps, int batch,
+                 LstmBatchWorkspace* ws);
+
+// Backward of a loss whose gradient w.r.t. ws->output is `d_output` (O x TB),
+// after LstmForward on the same inputs. Accumulates into *d_weights (flat, same
+// shape as weights.flat(); zero it first) and, when non-null, writes the
+// gradient w.r.t. the inputs into *d_inputs (input x TB).
+void LstmBackward(const LstmWeights& weights, const Eigen::MatrixXd& inputs,
+                  const Eigen::MatrixXd& d_output, LstmBatchWorkspace* ws,
+                  Eigen::VectorXd* d_weights, Eigen::MatrixXd* d_inputs);
+
+// One step from a stored state: state_out = cell(state_in, x), y = head(h_out).
+// Allocation-free when the outputs already have the right sizes.
+void LstmStep(const LstmWeights& weights, const Eigen::VectorXd& x, const LstmState& state_in,
+              LstmState* state_out, Eigen::VectorXd* y);
+
+inline double Sigmoid(double z) { return 1.0 / (1.0 + std::exp(-z)); }
+
+}  // namespace assistopt::core

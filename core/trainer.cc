@@ -1,0 +1,232 @@
+#include "core/trainer.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <stdexcept>
+
+#include "core/random.h"
+
+namespace assistopt::core {
+
+bool TrainerOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& why) {
+    if (error) *error = "trainer options: " + why;
+    return false;
+  };
+  if (hidden <= 0) return fail("hidden must be > 0, got " + std::to_string(hidden));
+  if (epochs < 0) return fail("epochs must be >= 0, got " + std::to_string(epochs));
+  if (batch_size <= 0) return fail("batch_size must be > 0, got " + std::to_string(batch_size));
+  if (!(adam.learning_rate > 0.0)) return fail("adam.learning_rate must be > 0");
+  if (!(adam.beta1 >= 0.0 && adam.beta1 < 1.0 && adam.beta2 >= 0.0 && adam.beta2 < 1.0)) {
+    return fail("adam betas must be in [0, 1)");
+  }
+  if (!(adam.epsilon > 0.0)) return fail("adam.epsilon must be > 0");
+  if (!(validation_fraction >= 0.0 && validation_fraction < 1.0)) {
+    return fail("validation_fraction must be in [0, 1), got " + std::to_string(validation_fraction));
+  }
+  if (patience < 0) return fail("patience must be >= 0");
+  if (!(u_noise_std >= 0.0)) return fail("u_noise_std must be >= 0");
+  if (!(gradient_clip_norm >= 0.0)) return fail("gradient_clip_norm must be >= 0");
+  if (checkpoint_every <= 0) return fail("checkpoint_every must be > 0");
+  if (progress_every < 0) return fail("progress_every must be >= 0");
+  std::string why;
+  if (!loss.IsValid(&why)) return fail(why);
+  return true;
+}
+
+BatchTrainer::BatchTrainer(AutoregressiveModel* model, const TrainerOptions& options)
+    : model_(model), options_(options) {
+  const Eigen::Index n = model->weights().flat().size();
+  gradient_ = Eigen::VectorXd::Zero(n);
+  m_ = Eigen::VectorXd::Zero(n);
+  v_ = Eigen::VectorXd::Zero(n);
+}
+
+int BatchTrainer::Assemble(const std::vector<const StepMatrix*>& batch, Rng* noise_rng) {
+  const int b = static_cast<int>(batch.size());
+  const int dim = model_->dim();
+  int steps = 0;
+  for (const StepMatrix* e : batch) steps = std::max<int>(steps, static_cast<int>(e->rows()) - 1);
+  const Eigen::Index tb = static_cast<Eigen::Index>(steps) * b;
+  inputs_.setZero(dim, tb);
+  targets_.setZero(dim, tb);
+  mask_.setZero(tb);
+  const Range u = model_->layout().u();
+  for (int k = 0; k < b; ++k) {
+    const StepMatrix& x = *batch[k];
+    for (Eigen::Index t = 0; t + 1 < x.rows(); ++t) {
+      const Eigen::Index col = t * b + k;
+      inputs_.col(col) = x.row(t).transpose();
+      targets_.col(col) = x.row(t + 1).transpose();
+      mask_[col] = 1.0;
+      if (noise_rng && options_.u_noise_std > 0.0) {
+        for (int j = u.begin; j < u.end(); ++j) inputs_(j, col) += options_.u_noise_std * noise_rng->Normal();
+      }
+    }
+  }
+  return steps;
+}
+
+LossTerms BatchTrainer::Gradient(const std::vector<const StepMatrix*>& batch, Eigen::VectorXd* gradient) {
+  const int steps = Assemble(batch, nullptr);
+  gradient->setZero(model_->weights().flat().size());
+  if (steps == 0) return {};
+  LstmForward(model_->weights(), inputs_, steps, static_cast<int>(batch.size()), &ws_);
+  const LossTerms terms =
+      TrainingLoss(model_->layout(), options_.loss, ws_.output, targets_, mask_, &d_outputs_);
+  LstmBackward(model_->weights(), inputs_, d_outputs_, &ws_, gradient, nullptr);
+  return terms;
+}
+
+LossTerms BatchTrainer::Evaluate(const std::vector<const StepMatrix*>& batch) {
+  const int steps = Assemble(batch, nullptr);
+  if (steps == 0) return {};
+  LstmForward(model_->weights(), inputs_, steps, static_cast<int>(batch.size()), &ws_);
+  return TrainingLoss(model_->layout(), options_.loss, ws_.output, targets_, mask_, nullptr);
+}
+
+LossTerms BatchTrainer::Step(const std::vector<const StepMatrix*>& batch, Rng* noise_rng) {
+  const int steps = Assemble(batch, noise_rng);
+  if (steps == 0) return {};
+  LstmForward(model_->weights(), inputs_, steps, static_cast<int>(batch.size()), &ws_);
+  const LossTerms terms =
+      TrainingLoss(model_->layout(), options_.loss, ws_.output, targets_, mask_, &d_outputs_);
+  gradient_.setZero();
+  LstmBackward(model_->weights(), inputs_, d_outputs_, &ws_, &gradient_, nullptr);
+  if (options_.gradient_clip_norm > 0.0) {
+    const double norm = gradient_.norm();
+    if (norm > options_.gradient_clip_norm) gradient_ *= options_.gradient_clip_norm / norm;
+  }
+  // Adam with bias correction.
+  const AdamOptions& a = options_.adam;
+  ++adam_steps_;
+  m_ = a.beta1 * m_ + (1.0 - a.beta1) * gradient_;
+  v_ = a.beta2 * v_ + (1.0 - a.beta2) * gradient_.cwiseAbs2();
+  const double c1 = 1.0 - std::pow(a.beta1, static_cast<double>(adam_steps_));
+  const double c2 = 1.0 - std::pow(a.beta2, static_cast<double>(adam_steps_));
+  model_->mutable_weights().flat().array() -=
+      a.learning_rate * (m_.array() / c1) / ((v_.array() / c2).sqrt() + a.epsilon);
+  return terms;
+}
+
+Trainer::Trainer(TrainerOptions options) : options_(std::move(options)) {
+  std::string why;
+  if (!options_.IsValid(&why)) throw std::invalid_argument(why);
+}
+
+TrainingResult Trainer::Train(const Dataset& data) const {
+  if (data.episodes.empty()) throw std::invalid_argument("trainer: the dataset has no episodes");
+  data.Validate();
+  AutoregressiveModel model(data.layout, Normalizer::Fit(data), options_.hidden, options_.seed);
+  return Train(std::move(model), data);
+}
+
+namespace {
+
+LossTerms Accumulate(const LossTerms& a, const LossTerms& b, double wb) {
+  return {a.s + wb * b.s, a.u + wb * b.u, a.p + wb * b.p, a.total + wb * b.total};
+}
+
+}  // namespace
+
+TrainingResult Trainer::Train(AutoregressiveModel model, const Dataset& data) const {
+  if (data.episodes.empty()) throw std::invalid_argument("trainer: the dataset has no episodes");
+  if (data.layout != model.layout()) {
+    throw std::invalid_argument("trainer: dataset layout " + data.layout.Describe() +
+                                " differs from the model's " + model.layout().Describe());
+  }
+  data.Validate();
+  const auto start = std::chrono::steady_clock::now();
+  Rng rng(options_.seed ^ 0x9e3779b97f4a7c15ULL);
+
+  // Normalise once; split by episode.
+  std::vector<StepMatrix> normalized;
+  normalized.reserve(data.episodes.size());
+  for (const auto& e : data.episodes) normalized.push_back(model.normalizer().Normalize(e.x));
+  std::vector<int> order(normalized.size());
+  std::iota(order.begin(), order.end(), 0);
+  Shuffle(order, rng);
+  int n_val = 0;
+  if (options_.validation_fraction > 0.0 && order.size() >= 2) {
+    n_val = std::max(1, static_cast<int>(std::lround(options_.validation_fraction * order.size())));
+    n_val = std::min<int>(n_val, static_cast<int>(order.size()) - 1);
+  }
+  std::vector<int> val_idx(order.end() - n_val, order.end());
+  std::vector<int> train_idx(order.begin(), order.end() - n_val);
+
+  TrainingResult result{model, {}, 0, 0.0, false, static_cast<int>(train_idx.size()), n_val};
+  BatchTrainer step(&model, options_);
+  double best = std::numeric_limits<double>::infinity();
+  int since_best = 0;
+  std::vector<const StepMatrix*> batch;
+  auto evaluate = [&](const std::vector<int>& idx) {
+    LossTerms sum;
+    double total_steps = 0;
+    for (size_t i = 0; i < idx.size(); i += options_.batch_size) {
+      batch.clear();
+      double steps = 0;
+      for (size_t k = i; k < std::min(idx.size(), i + options_.batch_size); ++k) {
+        batch.push_back(&normalized[idx[k]]);
+        steps += std::max<Eigen::Index>(0, normalized[idx[k]].rows() - 1);
+      }
+      sum = Accumulate(sum, step.Evaluate(batch), steps);
+      total_steps += steps;
+    }
+    return total_steps > 0 ? Accumulate(LossTerms{}, sum, 1.0 / total_steps) : sum;
+  };
+
+  for (int epoch = 1; epoch <= options_.epochs; ++epoch) {
+    Shuffle(train_idx, rng);
+    LossTerms train_sum;
+    int batches = 0;
+    for (size_t i = 0; i < train_idx.size(); i += options_.batch_size) {
+      batch.clear();
+      for (size_t k = i; k < std::min(train_idx.size(), i + options_.batch_size); ++k) {
+        batch.push_back(&normalized[train_idx[k]]);
+      }
+      train_sum = Accumulate(train_sum, step.Step(batch, &rng), 1.0);
+      ++batches;
+    }
+    EpochRecord record;
+    record.epoch = epoch;
+    record.train = Accumulate(LossTerms{}, train_sum, batches ? 1.0 / batches : 0.0);
+    record.validation = n_val > 0 ? evaluate(val_idx) : LossTerms{};
+    record.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result.history.push_back(record);
+    const double score = n_val > 0 ? record.validation.total : record.train.total;
+    if (!std::isfinite(score)) {
+      std::fprintf(stderr, "trainer: loss became %f at epoch %d; keeping the best weights\n", score, epoch);
+      break;
+    }
+    if (score < best) {
+      best = score;
+      since_best = 0;
+      result.best_epoch = epoch;
+      result.model.mutable_weights().flat() = model.weights().flat();
+    } else {
+      ++since_best;
+    }
+    if (!options_.checkpoint_path.empty() && epoch % options_.checkpoint_every == 0) {
+      SaveModel(result.model, options_.checkpoint_path);
+    }
+    if (options_.progress_every > 0 && (epoch % options_.progress_every == 0 || epoch == options_.epochs)) {
+      std::fprintf(stderr, "\rtrain: epoch %d/%d  loss %.5f (s %.4f u %.4f p %.4f)  val %.5f  best@%d  %.1fs   ",
+                   epoch, options_.epochs, record.train.total, record.train.s, record.train.u, record.train.p,
+                   record.validation.total, result.best_epoch, record.seconds);
+      if (epoch == options_.epochs) std::fprintf(stderr, "\n");
+    }
+    if (options_.patience > 0 && since_best >= options_.patience) {
+      result.stopped_early = true;
+      if (options_.progress_every > 0) std::fprintf(stderr, "\ntrain: early stop at epoch %d\n", epoch);
+      break;
+    }
+  }
+  if (result.best_epoch == 0) result.model.mutable_weights().flat() = model.weights().flat();
+  result.best_validation_loss = best;
+  if (!options_.checkpoint_path.empty()) SaveModel(result.model, options_.checkpoint_path);
+  return result;
+}
+
+}  // namespace assistopt::core

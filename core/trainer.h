@@ -1,0 +1,103 @@
+// Trains the autoregressive model on recorded episodes (paper section 2.2):
+// predictions x_2..x_T from x_1..x_{T-1}, loss eq. 7, Adam (Kingma & Ba 2015),
+// mini-batches of whole episodes of varying length (padded and masked).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/episode.h"
+#include "core/lstm.h"
+#include "core/model.h"
+#include "core/training_loss.h"
+
+namespace assistopt::core {
+
+struct AdamOptions {
+  double learning_rate = 1e-3;  // PyTorch's default (the paper does not give one)
+  double beta1 = 0.9;
+  double beta2 = 0.999;
+  double epsilon = 1e-8;
+};
+
+struct TrainerOptions {
+  int hidden = 39;               // LSTM hidden size (paper: 39)
+  int epochs = 200;              // paper C_epoch^train = 100000; see experiments for the value used
+  int batch_size = 4;            // paper C_batch^train = 4
+  AdamOptions adam;
+  LossWeights loss;              // alpha_s, alpha_u, alpha_p
+  double validation_fraction = 0.1;  // share of episodes held out (at least one when > 0)
+  int patience = 0;              // stop after this many epochs without a better validation loss; 0 = never
+  double u_noise_std = 0.0;      // Gaussian noise on the input u, normalised units (paper 4.2 augmentation)
+  double gradient_clip_norm = 0.0;  // clip the global gradient norm; 0 = off
+  uint64_t seed = 1;             // weights, shuffling, split and noise
+  std::string checkpoint_path;   // when set, the best model so far is saved here (atomically)
+  int checkpoint_every = 10;     // epochs between checkpoint writes
+  int progress_every = 0;        // print a progress line to stderr every N epochs; 0 = quiet
+
+  bool IsValid(std::string* error) const;
+};
+
+struct EpochRecord {
+  int epoch = 0;
+  LossTerms train;
+  LossTerms validation;  // zero when there is no validation set
+  double seconds = 0.0;  // wall time since training started
+};
+
+struct TrainingResult {
+  AutoregressiveModel model;   // the weights with the best validation loss (or the last ones)
+  std::vector<EpochRecord> history;
+  int best_epoch = 0;
+  double best_validation_loss = 0.0;
+  bool stopped_early = false;
+  int train_episodes = 0;
+  int validation_episodes = 0;
+};
+
+// One optimisation step on a batch, reusable across batches (the benchmark and
+// the Trainer both use it). Episodes passed in are already normalised.
+class BatchTrainer {
+ public:
+  BatchTrainer(AutoregressiveModel* model, const TrainerOptions& options);
+
+  // Forward, loss, backward, Adam. Returns the batch loss before the update.
+  LossTerms Step(const std::vector<const StepMatrix*>& batch, Rng* noise_rng);
+  // Loss without updating (validation).
+  LossTerms Evaluate(const std::vector<const StepMatrix*>& batch);
+  // Gradient of the loss w.r.t. the flat weights (for tests).
+  LossTerms Gradient(const std::vector<const StepMatrix*>& batch, Eigen::VectorXd* gradient);
+
+ private:
+  int Assemble(const std::vector<const StepMatrix*>& batch, Rng* noise_rng);
+
+  AutoregressiveModel* model_;
+  TrainerOptions options_;
+  LstmBatchWorkspace ws_;
+  Eigen::MatrixXd inputs_, targets_, d_outputs_;
+  Eigen::VectorXd mask_, gradient_, m_, v_;
+  long long adam_steps_ = 0;
+};
+
+class Trainer {
+ public:
+  // Throws std::invalid_argument when the options are invalid.
+  explicit Trainer(TrainerOptions options);
+
+  // Fits the normaliser on the training episodes, initialises a model from the
+  // seed and trains it. Throws std::invalid_argument on an empty or invalid dataset.
+  TrainingResult Train(const Dataset& data) const;
+
+  // Continues training from an existing model (its normaliser is kept).
+  TrainingResult Train(AutoregressiveModel model, const Dataset& data) const;
+
+  const TrainerOptions& options() const { return options_; }
+
+ private:
+  TrainerOptions options_;
+};
+
+}  // namespace assistopt::core

@@ -1,0 +1,104 @@
+#include "core/dataset_io.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/atomic_file.h"
+#include "tests/core/test_util.h"
+
+namespace assistopt::core {
+namespace {
+
+std::string TempDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / "assistopt_dataset_io_test" / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+std::string LoadError(const std::string& dir) {
+  try {
+    LoadDataset(dir);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(DatasetFiles, RoundTripKeepsValuesAndMetadataExactly) {
+  Dataset data = testing::SyntheticDataset(3, 7, 1);
+  data.episodes[1].object = "round_plate";
+  data.episodes[1].outcome = "success";
+  data.episodes[1].extra["note"] = "hand-made";
+  data.episodes[0].x(2, 0) = 1.0 / 3.0;  // needs all 17 digits
+  const std::string dir = TempDir("roundtrip");
+  SaveDataset(data, dir);
+  const Dataset loaded = LoadDataset(dir);
+  ASSERT_EQ(loaded.episodes.size(), 3u);
+  EXPECT_EQ(loaded.layout, data.layout);
+  for (size_t i = 0; i < 3; ++i) EXPECT_EQ(loaded.episodes[i].x, data.episodes[i].x);
+  EXPECT_EQ(loaded.episodes[1].object, "round_plate");
+  EXPECT_EQ(loaded.episodes[1].extra.at("note"), "hand-made");
+  EXPECT_EQ(loaded.episodes[2].seed, 2);
+}
+
+class BadDataset : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = TempDir(::testing::UnitTest::GetInstance()->current_test_info()->name());
+    SaveDataset(testing::SyntheticDataset(2, 4, 1), dir_);
+  }
+  void WriteCsv(const std::string& text) { WriteFileAtomically(dir_ + "/episode_0001.csv", text); }
+  std::string dir_;
+};
+
+TEST_F(BadDataset, ANonNumberIsNamedByFileLineAndColumn) {
+  WriteCsv("x,y,ux,uy,p\n1,2,3,4,0\n1,2,abc,4,0\n");
+  const std::string error = LoadError(dir_);
+  EXPECT_NE(error.find("episode_0001.csv:3: column 3 ('ux'): 'abc' is not a finite number"), std::string::npos)
+      << error;
+}
+
+TEST_F(BadDataset, AMissingColumnIsNamed) {
+  WriteCsv("x,y,ux,p\n1,2,3,0\n");
+  const std::string error = LoadError(dir_);
+  EXPECT_NE(error.find("episode_0001.csv:1: missing column 'uy'"), std::string::npos) << error;
+}
+
+TEST_F(BadDataset, AssistanceOutsideZeroOneIsRejected) {
+  WriteCsv("x,y,ux,uy,p\n1,2,3,4,2\n");
+  EXPECT_NE(LoadError(dir_).find("outside [0, 1]"), std::string::npos);
+}
+
+TEST_F(BadDataset, ARaggedRowIsRejected) {
+  WriteCsv("x,y,ux,uy,p\n1,2,3,4\n");
+  EXPECT_NE(LoadError(dir_).find(":2: has 4 cells, the header has 5"), std::string::npos);
+}
+
+TEST_F(BadDataset, ColumnsMayComeInAnyOrderWithExtras) {
+  WriteCsv("time,p,uy,ux,y,x\n0.0,1,4,3,2,1\n");
+  const Dataset d = LoadDataset(dir_);
+  ASSERT_EQ(d.episodes[1].length(), 1);
+  EXPECT_EQ(d.episodes[1].x(0, 0), 1.0);
+  EXPECT_EQ(d.episodes[1].x(0, 3), 4.0);
+  EXPECT_EQ(d.episodes[1].x(0, 4), 1.0);
+}
+
+TEST_F(BadDataset, AWrongManifestVersionAndBrokenJsonAreNamed) {
+  WriteFileAtomically(dir_ + "/manifest.json", "{\"format\": \"assistopt-dataset\", \"version\": 3}");
+  EXPECT_NE(LoadError(dir_).find("field 'version' is 3"), std::string::npos);
+  WriteFileAtomically(dir_ + "/manifest.json", "{not json");
+  EXPECT_NE(LoadError(dir_).find("manifest.json: not valid JSON"), std::string::npos);
+}
+
+TEST_F(BadDataset, AFilePathEscapingTheDirectoryIsRejected) {
+  WriteFileAtomically(dir_ + "/manifest.json",
+                      R"({"format": "assistopt-dataset", "version": 1,
+                          "layout": {"s_robot": ["x", "y"], "s_obj": [], "u": ["ux", "uy"], "p": "p"},
+                          "episodes": [{"file": "../etc/passwd"}]})");
+  EXPECT_NE(LoadError(dir_).find("plain relative name"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace assistopt::core

@@ -1,0 +1,166 @@
+#include "core/trainer.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "core/training_loss.h"
+#include "tests/core/test_util.h"
+
+namespace assistopt::core {
+namespace {
+
+using testing::RelativeError;
+
+TEST(TrainingLoss, GradientMatchesFiniteDifferences) {
+  const Layout layout = testing::MakeLayout(2, 1, 2);
+  Rng rng(3);
+  const int n = 9;
+  Eigen::MatrixXd y(layout.dim(), n), target(layout.dim(), n);
+  Eigen::VectorXd mask(n);
+  for (int c = 0; c < n; ++c) {
+    for (int k = 0; k < layout.dim(); ++k) {
+      y(k, c) = rng.Normal();
+      target(k, c) = rng.Normal();
+    }
+    target(layout.p_index(), c) = rng.Uniform() < 0.5 ? 0.0 : 1.0;
+    mask[c] = c % 4 == 3 ? 0.0 : 1.0;
+  }
+  const LossWeights w{0.7, 1.3, 2.1};
+  Eigen::MatrixXd dy;
+  TrainingLoss(layout, w, y, target, mask, &dy);
+  for (Eigen::Index i = 0; i < y.size(); ++i) {
+    Eigen::MatrixXd yp = y, ym = y;
+    yp.data()[i] += 1e-6;
+    ym.data()[i] -= 1e-6;
+    const double fd = (TrainingLoss(layout, w, yp, target, mask, nullptr).total -
+                       TrainingLoss(layout, w, ym, target, mask, nullptr).total) / 2e-6;
+    EXPECT_LE(RelativeError(fd, dy.data()[i]), 1e-6) << "entry " << i;
+  }
+  // Padded columns contribute nothing.
+  EXPECT_EQ(dy.col(3).cwiseAbs().sum(), 0.0);
+}
+
+TEST(TrainingLoss, TermsAreThePapersMseAndBce) {
+  const Layout layout = testing::MakeLayout(1, 0, 1);
+  Eigen::MatrixXd y(3, 2), t(3, 2);
+  y << 1.0, 2.0,   // s
+       0.0, 0.0,   // u
+       0.0, 0.0;   // p logit 0 -> p = 0.5
+  t << 0.0, 0.0,
+       1.0, 1.0,
+       1.0, 0.0;
+  const LossTerms terms = TrainingLoss(layout, LossWeights{1, 2, 3}, y, t, Eigen::VectorXd::Ones(2), nullptr);
+  EXPECT_DOUBLE_EQ(terms.s, (1.0 + 4.0) / 2.0);
+  EXPECT_DOUBLE_EQ(terms.u, 1.0);
+  EXPECT_NEAR(terms.p, std::log(2.0), 1e-15);
+  EXPECT_NEAR(terms.total, 2.5 + 2.0 + 3.0 * std::log(2.0), 1e-14);
+}
+
+TEST(BatchTrainer, BatchGradientOverVariableLengthsMatchesFiniteDifferences) {
+  const Layout layout = testing::MakeLayout(2, 1, 2);
+  AutoregressiveModel model = testing::RandomModel(layout, 5, 11);
+  Rng rng(12);
+  std::vector<StepMatrix> episodes;
+  for (int len : {6, 3, 8}) {
+    StepMatrix x(len, layout.dim());
+    for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = rng.Normal();
+    for (int t = 0; t < len; ++t) x(t, layout.p_index()) = rng.Uniform() < 0.3 ? 1.0 : 0.0;
+    episodes.push_back(x);
+  }
+  std::vector<const StepMatrix*> batch = {&episodes[0], &episodes[1], &episodes[2]};
+  TrainerOptions options;
+  options.loss = {1.0, 0.5, 2.0};
+  BatchTrainer trainer(&model, options);
+  Eigen::VectorXd grad;
+  trainer.Gradient(batch, &grad);
+  Eigen::VectorXd& w = model.mutable_weights().flat();
+  double worst = 0.0;
+  for (Eigen::Index i = 0; i < w.size(); ++i) {
+    const double w0 = w[i];
+    w[i] = w0 + 1e-6;
+    const double fp = trainer.Evaluate(batch).total;
+    w[i] = w0 - 1e-6;
+    const double fm = trainer.Evaluate(batch).total;
+    w[i] = w0;
+    worst = std::max(worst, RelativeError((fp - fm) / 2e-6, grad[i]));
+  }
+  EXPECT_LE(worst, 1e-6);
+}
+
+TEST(Trainer, LearnsASyntheticSystemWithAKnownAssistanceRule) {
+  const Dataset data = testing::SyntheticDataset(80, 25, 1);
+  TrainerOptions options;
+  options.hidden = 16;
+  options.epochs = 120;
+  options.adam.learning_rate = 5e-3;
+  options.validation_fraction = 0.2;
+  options.seed = 4;
+  const TrainingResult result = Trainer(options).Train(data);
+  ASSERT_FALSE(result.history.empty());
+  const EpochRecord& first = result.history.front();
+  const EpochRecord& best = result.history[result.best_epoch - 1];
+  std::printf("best epoch %d: validation s %.5f u %.5f p %.5f total %.5f (first %.5f)\n", result.best_epoch,
+              best.validation.s, best.validation.u, best.validation.p, best.validation.total, first.validation.total);
+  // Measured (seed 4): s 0.0026, u 0.0023, p 0.015; the bounds leave a margin of about 3x.
+  EXPECT_LT(best.validation.s, 0.01);
+  EXPECT_LT(best.validation.u, 0.01);
+  EXPECT_LT(best.validation.p, 0.05);
+  EXPECT_LT(best.validation.total, 0.2 * first.validation.total);
+  EXPECT_EQ(result.validation_episodes, 16);
+
+  // The assistance rule is learned: p is predicted high where x > 1.
+  const Dataset test = testing::SyntheticDataset(30, 25, 99);
+  int correct = 0, total = 0;
+  for (const Episode& e : test.episodes) {
+    const StepMatrix pred = result.model.PredictSequence(e.x);
+    for (int t = 0; t + 1 < e.length(); ++t) {
+      const bool label = e.x(t + 1, 4) > 0.5;
+      correct += (pred(t, 4) > 0.5) == label;
+      ++total;
+    }
+  }
+  EXPECT_GT(static_cast<double>(correct) / total, 0.95);
+}
+
+TEST(Trainer, SameSeedGivesIdenticalWeights) {
+  const Dataset data = testing::SyntheticDataset(12, 10, 2);
+  TrainerOptions options;
+  options.hidden = 6;
+  options.epochs = 5;
+  options.u_noise_std = 0.1;
+  options.seed = 9;
+  const TrainingResult a = Trainer(options).Train(data);
+  const TrainingResult b = Trainer(options).Train(data);
+  EXPECT_EQ(a.model.weights().flat(), b.model.weights().flat());
+  options.seed = 10;
+  const TrainingResult c = Trainer(options).Train(data);
+  EXPECT_NE(a.model.weights().flat(), c.model.weights().flat());
+}
+
+TEST(Trainer, EarlyStoppingStopsAndKeepsTheBestWeights) {
+  const Dataset data = testing::SyntheticDataset(10, 10, 3);
+  TrainerOptions options;
+  options.hidden = 4;
+  options.epochs = 400;
+  options.adam.learning_rate = 0.05;  // large: validation loss soon stops improving
+  options.patience = 5;
+  options.validation_fraction = 0.3;
+  const TrainingResult r = Trainer(options).Train(data);
+  EXPECT_TRUE(r.stopped_early);
+  EXPECT_LT(static_cast<int>(r.history.size()), 400);
+  EXPECT_EQ(static_cast<int>(r.history.size()), r.best_epoch + 5);
+  double best = 1e300;
+  for (const auto& h : r.history) best = std::min(best, h.validation.total);
+  EXPECT_DOUBLE_EQ(best, r.best_validation_loss);
+}
+
+TEST(Trainer, RejectsInvalidOptionsAndEmptyData) {
+  TrainerOptions options;
+  options.batch_size = 0;
+  EXPECT_THROW(Trainer{options}, std::invalid_argument);
+  EXPECT_THROW(Trainer(TrainerOptions{}).Train(Dataset{testing::MakeLayout(1, 0, 1), {}}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace assistopt::core
