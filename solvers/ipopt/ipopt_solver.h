@@ -1,0 +1,35 @@
+// ipopt: a thin TNLP adapter over Ipopt 3.11 (interior point, limited-memory
+// Hessian). It honours the box and every inequality constraint c(u) <= 0 the
+// objective declares, e.g. the assistance rate as a hard constraint
+// p_pred(u) - p_max <= 0 instead of the BCE penalty (a formulation the paper
+// does not have). Quiet (no banner, print_level 0).
+//
+// Warm start: with warm_start = true, a solve whose dimensions match the
+// previous solve's starts from that solve's multipliers (bound and constraint),
+// which is what consecutive control steps want. The solver object then holds
+// state: use one per control loop.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "core/optimizer.h"
+
+namespace assistopt::solvers {
+
+struct IpoptOptions {
+  double tolerance = 1e-8;               // Ipopt `tol`: scaled NLP error
+  double constraint_tolerance = 1e-8;    // Ipopt `constr_viol_tol` (absolute)
+  double acceptable_tolerance = 1e-6;    // Ipopt `acceptable_tol`
+  int lbfgs_memory = 6;                  // `limited_memory_max_history`
+  std::string mu_strategy = "adaptive";  // `mu_strategy`: "monotone" or "adaptive"
+  bool warm_start = false;               // reuse the previous solve's multipliers
+  double warm_start_mu = 1e-4;           // `mu_init` on a warm start
+  int print_level = 0;                   // Ipopt's `print_level`, 0..12
+
+  bool IsValid(std::string* error) const;
+};
+
+std::unique_ptr<core::Optimizer> MakeIpopt(const IpoptOptions& options = {});
+
+}  // namespace assistopt::solvers
