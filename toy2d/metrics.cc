@@ -168,12 +168,12 @@ std::string Metrics::Describe() const {
   os.setf(std::ios::fixed);
   os.precision(1);
   auto rate = [&](const char* name, double r, const Interval& ci) {
-    os << name << ' ' << 100.0 * r << "% [" << 100.0 * ci.low << ", " << 100.0 * ci.high << "] ";
+    os << name << ' ' << 100.0 * r << "% [" << 100.0 * ci.lower << ", " << 100.0 * ci.upper << "] ";
   };
   rate("reach", reach_rate, reach_ci);
   rate("avoid", avoid_rate, avoid_ci);
   rate("reach&avoid", reach_and_avoid_rate, reach_and_avoid_ci);
-  os << "steps " << mean_steps << " [" << mean_steps_ci.low << ", " << mean_steps_ci.high
+  os << "steps " << mean_steps << " [" << mean_steps_ci.lower << ", " << mean_steps_ci.upper
      << "] (n=" << episodes << ")";
   return os.str();
 }

@@ -11,8 +11,8 @@ namespace assistopt::toy2d {
 struct EpisodeResult;
 
 struct Interval {
-  double low = 0.0;
-  double high = 0.0;
+  double lower = 0.0;
+  double upper = 0.0;
 };
 
 // Wilson score interval for `successes` out of `n` at the given two-sided

@@ -9,17 +9,17 @@ namespace {
 
 TEST(WilsonInterval, MatchesKnownValues) {
   const Interval a = WilsonInterval(8, 10);  // 0.4902, 0.9433
-  EXPECT_NEAR(a.low, 0.49016, 1e-4);
-  EXPECT_NEAR(a.high, 0.94331, 1e-4);
+  EXPECT_NEAR(a.lower, 0.49016, 1e-4);
+  EXPECT_NEAR(a.upper, 0.94331, 1e-4);
   const Interval b = WilsonInterval(0, 10);  // 0, 0.2775
-  EXPECT_NEAR(b.low, 0.0, 1e-12);
-  EXPECT_NEAR(b.high, 0.27753, 1e-4);
+  EXPECT_NEAR(b.lower, 0.0, 1e-12);
+  EXPECT_NEAR(b.upper, 0.27753, 1e-4);
   const Interval c = WilsonInterval(50, 100);  // 0.4038, 0.5962
-  EXPECT_NEAR(c.low, 0.40383, 1e-4);
-  EXPECT_NEAR(c.high, 0.59617, 1e-4);
+  EXPECT_NEAR(c.lower, 0.40383, 1e-4);
+  EXPECT_NEAR(c.upper, 0.59617, 1e-4);
   const Interval empty = WilsonInterval(0, 0);
-  EXPECT_EQ(empty.low, 0.0);
-  EXPECT_EQ(empty.high, 1.0);
+  EXPECT_EQ(empty.lower, 0.0);
+  EXPECT_EQ(empty.upper, 1.0);
   EXPECT_THROW(WilsonInterval(11, 10), std::invalid_argument);
 }
 
@@ -35,12 +35,12 @@ TEST(Quantiles, MatchTables) {
 TEST(MeanTInterval, MatchesAHandComputedExample) {
   // mean 3, sd sqrt(2.5), se 0.7071, t_{0.975,4} = 2.776445 -> 3 -+ 1.963243
   const Interval ci = MeanTInterval({1, 2, 3, 4, 5});
-  EXPECT_NEAR(ci.low, 1.036757, 1e-5);
-  EXPECT_NEAR(ci.high, 4.963243, 1e-5);
+  EXPECT_NEAR(ci.lower, 1.036757, 1e-5);
+  EXPECT_NEAR(ci.upper, 4.963243, 1e-5);
   const Interval one = MeanTInterval({7});
-  EXPECT_EQ(one.low, 7.0);
-  EXPECT_EQ(one.high, 7.0);
-  EXPECT_TRUE(std::isnan(MeanTInterval({}).low));
+  EXPECT_EQ(one.lower, 7.0);
+  EXPECT_EQ(one.upper, 7.0);
+  EXPECT_TRUE(std::isnan(MeanTInterval({}).lower));
 }
 
 TEST(ComputeMetrics, CountsRatesAndStepsOnHandMadeEpisodes) {
@@ -57,14 +57,14 @@ TEST(ComputeMetrics, CountsRatesAndStepsOnHandMadeEpisodes) {
   EXPECT_DOUBLE_EQ(m.reach_rate, 0.8);
   EXPECT_DOUBLE_EQ(m.avoid_rate, 0.7);
   EXPECT_DOUBLE_EQ(m.reach_and_avoid_rate, 0.6);
-  EXPECT_NEAR(m.reach_ci.low, 0.49016, 1e-4);
-  EXPECT_NEAR(m.reach_ci.high, 0.94331, 1e-4);
+  EXPECT_NEAR(m.reach_ci.lower, 0.49016, 1e-4);
+  EXPECT_NEAR(m.reach_ci.upper, 0.94331, 1e-4);
   EXPECT_DOUBLE_EQ(m.mean_steps, 50.0);  // over the 8 reached episodes
   // sd of {40,50,60,40,50,60,45,55} = sqrt(450/7); t_{0.975,7} = 2.364624
   EXPECT_NEAR(m.std_steps, std::sqrt(450.0 / 7.0), 1e-9);
   const double half = 2.364624 * std::sqrt(450.0 / 7.0) / std::sqrt(8.0);
-  EXPECT_NEAR(m.mean_steps_ci.low, 50.0 - half, 1e-4);
-  EXPECT_NEAR(m.mean_steps_ci.high, 50.0 + half, 1e-4);
+  EXPECT_NEAR(m.mean_steps_ci.lower, 50.0 - half, 1e-4);
+  EXPECT_NEAR(m.mean_steps_ci.upper, 50.0 + half, 1e-4);
   EXPECT_DOUBLE_EQ(m.mean_steps_all, 800.0 / 10.0);
   EXPECT_NE(m.Describe().find("reach 80.0%"), std::string::npos);
 }
