@@ -6,6 +6,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# Module libraries are shared so that their backends (NLopt, Ipopt, Ceres,
+# Box2D, MuJoCo, ...) stay private: an installed consumer needs only Eigen.
+option(BUILD_SHARED_LIBS "Build the assistopt:: libraries as shared libraries" ON)
 option(ASSISTOPT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ASSISTOPT_BUILD_BENCHMARKS "Build the Google Benchmark binary assistopt_bench" ON)
 option(ASSISTOPT_NATIVE "Compile for this machine's CPU (-march=native)" ON)
@@ -15,6 +18,7 @@ option(ASSISTOPT_WITH_ROBOT "Build the PR2 washing task (MuJoCo, Ceres, OpenCV)"
 
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../lib")
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(AssistoptCompileOptions)
 

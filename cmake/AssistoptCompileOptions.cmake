@@ -7,11 +7,9 @@ function(assistopt_target_defaults target)
   set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
   if(ASSISTOPT_NATIVE AND ASSISTOPT_HAS_MARCH_NATIVE)
-    target_compile_options(${target} PRIVATE -march=native)
-    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-      # GCC 12 reports a false -Wmaybe-uninitialized inside its own
-      # avx512fintrin.h when Eigen vectorises with AVX-512 (GCC PR 105593).
-      target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
-    endif()
+    # AVX-512 is left out: Eigen 3.4's AVX-512 kernels trigger false
+    # -Wmaybe-uninitialized / -Warray-bounds in GCC 12 (PR 105593), and at our
+    # sizes (vectors of 7 to 156 entries) the wider registers were not measured.
+    target_compile_options(${target} PRIVATE -march=native -mno-avx512f)
   endif()
 endfunction()

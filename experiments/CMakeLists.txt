@@ -1,14 +1,15 @@
 # The `assistopt` CLI (one *_cli.cc per module, registered at start-up) and the
 # Google Benchmark binary `assistopt_bench` (one *_bench.cc per module).
 find_package(CLI11 2.0 CONFIG REQUIRED)
+find_package(yaml-cpp 0.6 REQUIRED)
 
-set(cli_sources main.cc demo_cli.cc)
+set(cli_sources main.cc run_record.cc)
 set(bench_sources bench/core_bench.cc)
 list(APPEND cli_sources solvers_cli.cc)
 list(APPEND bench_sources bench/solvers_bench.cc)
 set(cli_libs assistopt::core assistopt::solvers)
 if(ASSISTOPT_WITH_TOY2D)
-  list(APPEND cli_sources toy2d_cli.cc)
+  list(APPEND cli_sources toy2d_cli.cc toy2d_config.cc toy2d_experiment.cc)
   list(APPEND cli_libs assistopt::toy2d)
 endif()
 if(ASSISTOPT_WITH_ROBOT)
@@ -40,7 +41,7 @@ endforeach()
 add_executable(assistopt ${existing_cli_sources})
 assistopt_target_defaults(assistopt)
 target_include_directories(assistopt PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(assistopt PRIVATE ${existing_cli_libs} CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(assistopt PRIVATE ${existing_cli_libs} CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp)
 install(TARGETS assistopt RUNTIME DESTINATION bin)
 
 if(ASSISTOPT_BUILD_BENCHMARKS AND existing_bench_sources)

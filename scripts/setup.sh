@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian package assistopt needs, idempotently: packages already
 # present are skipped and `apt-get update` runs only when something is missing.
-# Usage: scripts/setup.sh [--with-ros]   (ROS 1 is optional; see robot/README.md)
+# Usage: scripts/setup.sh
 set -euo pipefail
 
 packages=(
@@ -16,10 +16,6 @@ packages=(
   # tests, benchmarks, CLI, configs, files
   libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev libyaml-cpp-dev
 )
-if [[ ${1:-} == --with-ros ]]; then
-  packages+=(ros-core-dev libroscpp-dev libsensor-msgs-dev libtrajectory-msgs-dev
-             libactionlib-dev libactionlib-msgs-dev ros-message-generation python3-genmsg)
-fi
 
 missing=()
 for p in "${packages[@]}"; do

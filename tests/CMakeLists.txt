@@ -8,3 +8,10 @@ endif()
 if(ASSISTOPT_WITH_ROBOT)
   add_subdirectory(robot)
 endif()
+
+# The installed package config works for a consumer (find_package(assistopt)).
+add_test(NAME install.ConsumerBuildsAgainstTheInstalledPackage
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer -DGENERATOR=${CMAKE_GENERATOR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer_test.cmake)
+set_tests_properties(install.ConsumerBuildsAgainstTheInstalledPackage PROPERTIES LABELS install TIMEOUT 300)

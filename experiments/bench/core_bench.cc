@@ -1,0 +1,85 @@
+// Micro-benchmarks of the core hot paths (Google Benchmark; not tests).
+//   assistopt_bench --benchmark_filter='Model|Training|Control'
+#include <benchmark/benchmark.h>
+
+#include "core/controller.h"
+#include "core/lstm.h"
+#include "core/model.h"
+#include "core/random.h"
+#include "core/trainer.h"
+#include "solvers/registry.h"
+
+namespace assistopt {
+namespace {
+
+core::Layout LayoutForDim(int dim) { return dim == 39 ? core::Layout::Washing() : core::Layout::Toy2d(); }
+
+core::AutoregressiveModel MakeModel(int dim, int hidden = 39) {
+  const core::Layout layout = LayoutForDim(dim);
+  return core::AutoregressiveModel(layout, core::Normalizer(layout.dim()), hidden, 1);
+}
+
+// One LSTM step with its head from a stored state (x dim 39 = washing, 7 = toy; hidden 39).
+void BM_ModelStep(benchmark::State& state) {
+  const core::AutoregressiveModel model = MakeModel(static_cast<int>(state.range(0)));
+  core::Rng rng(2);
+  Eigen::VectorXd x(model.dim()), y(model.dim());
+  for (int i = 0; i < model.dim(); ++i) x[i] = rng.Normal();
+  core::LstmState a = model.InitialState(), b = model.InitialState();
+  for (auto _ : state) {
+    core::LstmStep(model.weights(), x, a, &b, &y);
+    std::swap(a, b);
+    benchmark::DoNotOptimize(y.data());
+  }
+}
+BENCHMARK(BM_ModelStep)->Arg(39)->Arg(7);
+
+// Forward + backward + Adam on a batch of 4 episodes of T = 150 steps, 39 dims.
+void BM_TrainingStep(benchmark::State& state) {
+  core::AutoregressiveModel model = MakeModel(39);
+  core::Rng rng(3);
+  std::vector<core::StepMatrix> episodes(4, core::StepMatrix(150, 39));
+  for (auto& e : episodes) {
+    for (Eigen::Index i = 0; i < e.size(); ++i) e.data()[i] = rng.Normal();
+    for (int t = 0; t < 150; ++t) e(t, 38) = rng.Uniform() < 0.2;
+  }
+  std::vector<const core::StepMatrix*> batch = {&episodes[0], &episodes[1], &episodes[2], &episodes[3]};
+  core::BatchTrainer trainer(&model, core::TrainerOptions{});
+  for (auto _ : state) benchmark::DoNotOptimize(trainer.Step(batch, nullptr).total);
+}
+BENCHMARK(BM_TrainingStep)->Unit(benchmark::kMicrosecond);
+
+// One control step (Algorithm 2: 5 normalised-gradient iterations plus the
+// prediction at the chosen u) after a history of range(0) committed steps.
+void BM_ControlStep(benchmark::State& state) {
+  const core::AutoregressiveModel model = MakeModel(39);
+  const core::Layout& layout = model.layout();
+  auto nsgd = solvers::MakeOptimizer("nsgd");
+  core::ControllerOptions options;
+  options.budget.max_iterations = 5;
+  options.objective.horizon = static_cast<int>(state.range(1));
+  core::Box box{Eigen::VectorXd::Constant(14, -2.0), Eigen::VectorXd::Constant(14, 2.0)};
+  core::Controller controller(model, box, options, nsgd.get());
+  controller.Reset(Eigen::VectorXd::Zero(14));
+  core::Rng rng(4);
+  Eigen::VectorXd s(layout.s_dim());
+  for (int t = 0; t < state.range(0); ++t) {
+    for (int i = 0; i < s.size(); ++i) s[i] = rng.Normal();
+    controller.Commit(s, Eigen::VectorXd::Zero(14));
+  }
+  core::ControlReferences refs = core::ControlReferences::None(layout);
+  refs.u.setConstant(0.5);
+  refs.u_mask.setConstant(true);
+  refs.s_mask.tail(10).setConstant(true);
+  for (auto _ : state) benchmark::DoNotOptimize(controller.Decide(s, refs).p_pred);
+}
+BENCHMARK(BM_ControlStep)
+    ->ArgNames({"history", "H"})
+    ->Args({1, 1})
+    ->Args({50, 1})
+    ->Args({150, 1})
+    ->Args({200, 1})
+    ->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace assistopt

@@ -1,0 +1,107 @@
+// `assistopt toy2d ...`: the path-planning experiment (paper section 3).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "core/atomic_file.h"
+#include "core/dataset_io.h"
+#include "core/model.h"
+#include "experiments/cli.h"
+#include "experiments/toy2d_experiment.h"
+
+namespace assistopt::experiments {
+namespace {
+
+struct Toy2dArgs {
+  std::string config = "experiments/toy2d/paper.yaml";
+  std::string out = "results/toy2d";
+  std::string data;
+  std::string model;
+  std::string condition = "bp_up";
+  bool quick = false;
+  long long seed = 1;
+};
+
+Toy2dExperimentConfig LoadWithArgs(const Toy2dArgs& a) {
+  Toy2dExperimentConfig c = std::filesystem::exists(a.config) || a.config != "experiments/toy2d/paper.yaml"
+                                ? LoadToy2dConfig(a.config)
+                                : Toy2dExperimentConfig{};
+  if (a.quick) MakeQuick(&c);
+  // The seed picks the training seeds (as many as the config lists); collection
+  // and evaluation seeds stay those of the config, so evaluation stays held out.
+  for (size_t i = 0; i < c.training_seeds.size(); ++i) c.training_seeds[i] = a.seed + static_cast<long long>(i);
+  return c;
+}
+
+void AddToy2dCommands(CLI::App& app) {
+  auto args = std::make_shared<Toy2dArgs>();
+  CLI::App* toy = app.add_subcommand("toy2d", "the Box2D path-planning game (paper section 3)");
+  toy->require_subcommand(1);
+
+  CLI::App* reproduce = toy->add_subcommand("reproduce", "collect, train, evaluate; write the path-planning table");
+  reproduce->add_option("--config", args->config, "YAML config")->capture_default_str();
+  reproduce->add_option("--out", args->out, "output folder")->capture_default_str();
+  reproduce->add_flag("--quick", args->quick, "a small smoke run (CI)");
+  reproduce->add_option("--seed", args->seed, "first training seed")->capture_default_str();
+  reproduce->callback([args] {
+    const Toy2dExperimentConfig c = LoadWithArgs(*args);
+    const nlohmann::json j = Reproduce(c, args->out, args->seed, args->config);
+    std::cout << core::ReadFile(args->out + "/path_planning.md");
+    std::fprintf(stderr, "toy2d: wrote %s/path_planning.{md,json} and figures in %.0f s\n", args->out.c_str(),
+                 j["seconds"].get<double>());
+  });
+
+  CLI::App* collect = toy->add_subcommand("collect", "play games with the scripted human; save the successful ones");
+  collect->add_option("--config", args->config, "YAML config")->capture_default_str();
+  collect->add_option("--out", args->out, "dataset folder")->required();
+  collect->add_flag("--quick", args->quick, "a small run");
+  collect->callback([args] {
+    const Toy2dExperimentConfig c = LoadWithArgs(*args);
+    toy2d::CollectionReport report;
+    const core::Dataset data = toy2d::Collect(c.game, c.collection, &report);
+    core::SaveDataset(data, args->out);
+    std::printf("collected %d successful games of %d played (%d touched, %d timed out) into %s\n", report.kept,
+                report.attempts, report.discarded_touch, report.discarded_timeout, args->out.c_str());
+  });
+
+  CLI::App* train = toy->add_subcommand("train", "train the autoregressive model on a dataset folder");
+  train->add_option("--config", args->config, "YAML config")->capture_default_str();
+  train->add_option("--data", args->data, "dataset folder")->required();
+  train->add_option("--out", args->out, "model file")->required();
+  train->add_flag("--quick", args->quick, "a short training");
+  train->add_option("--seed", args->seed, "training seed")->capture_default_str();
+  train->callback([args] {
+    Toy2dExperimentConfig c = LoadWithArgs(*args);
+    core::TrainerOptions options = c.training;
+    options.seed = static_cast<uint64_t>(args->seed);
+    if (options.progress_every == 0) options.progress_every = std::max(1, options.epochs / 20);
+    core::TrainingResult r = core::Trainer(options).Train(core::LoadDataset(args->data));
+    r.model.metadata()["training_seed"] = std::to_string(args->seed);
+    core::SaveModel(r.model, args->out);
+    std::printf("trained %zu epochs (best %d, validation loss %.5f) -> %s\n", r.history.size(), r.best_epoch,
+                r.best_validation_loss, args->out.c_str());
+  });
+
+  CLI::App* evaluate = toy->add_subcommand("evaluate", "evaluate a model file under one condition");
+  evaluate->add_option("--config", args->config, "YAML config")->capture_default_str();
+  evaluate->add_option("--model", args->model, "model file")->required();
+  evaluate->add_option("--condition", args->condition, "no_bp | bp_u | bp_p | bp_up")->capture_default_str();
+  evaluate->add_flag("--quick", args->quick, "few episodes");
+  evaluate->callback([args] {
+    const Toy2dExperimentConfig c = LoadWithArgs(*args);
+    const core::AutoregressiveModel model = core::LoadModel(args->model, core::Layout::Toy2d());
+    for (const Condition& cond : c.PaperConditions()) {
+      if (cond.name != args->condition) continue;
+      const ConditionResult r = Evaluate(model, c, cond, c.episodes);
+      std::printf("%s: %s\n", cond.name.c_str(), r.metrics.Describe().c_str());
+      return;
+    }
+    throw std::invalid_argument("unknown condition '" + args->condition + "' (no_bp, bp_u, bp_p, bp_up)");
+  });
+}
+
+const bool kRegistered = RegisterCommands("toy2d", &AddToy2dCommands);
+
+}  // namespace
+}  // namespace assistopt::experiments

@@ -1,0 +1,221 @@
+// YAML <-> Toy2dExperimentConfig. Every key is optional (the struct defaults
+// apply); an unknown key or a value of the wrong type is an error naming the
+// file and the dotted key, so a typo never silently falls back to a default.
+#include <yaml-cpp/yaml.h>
+
+#include <set>
+#include <stdexcept>
+
+#include "experiments/toy2d_experiment.h"
+
+namespace assistopt::experiments {
+
+namespace {
+
+class Section {
+ public:
+  Section(const YAML::Node& node, std::string file, std::string prefix)
+      : node_(node), file_(std::move(file)), prefix_(std::move(prefix)) {
+    if (node_ && !node_.IsNull() && !node_.IsMap()) Fail(prefix_.empty() ? "(top level)" : prefix_, "must be a map");
+  }
+
+  [[noreturn]] void Fail(const std::string& key, const std::string& why) const {
+    throw std::runtime_error(file_ + ": " + key + ": " + why);
+  }
+  std::string Key(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+
+  template <typename T>
+  void Get(const std::string& key, T* out) {
+    seen_.insert(key);
+    if (!node_ || !node_[key]) return;
+    try {
+      *out = node_[key].as<T>();
+    } catch (const YAML::Exception& e) {
+      Fail(Key(key), std::string("bad value: ") + e.what());
+    }
+  }
+
+  Section Child(const std::string& key) {
+    seen_.insert(key);
+    return Section(node_ ? node_[key] : YAML::Node(), file_, Key(key));
+  }
+
+  YAML::Node Raw(const std::string& key) {
+    seen_.insert(key);
+    return node_ ? node_[key] : YAML::Node();
+  }
+
+  // Throws on any key that was not asked for.
+  void Finish() const {
+    if (!node_ || !node_.IsMap()) return;
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.as<std::string>();
+      if (!seen_.count(key)) {
+        std::string known;
+        for (const auto& k : seen_) known += (known.empty() ? "" : ", ") + k;
+        Fail(Key(key), "unknown key (known here: " + known + ")");
+      }
+    }
+  }
+
+ private:
+  YAML::Node node_;
+  std::string file_, prefix_;
+  std::set<std::string> seen_;
+};
+
+void ReadGame(Section s, toy2d::GameConfig* g) {
+  s.Get("arena_size", &g->arena_size);
+  s.Get("start_x", &g->start_x);
+  s.Get("start_y", &g->start_y);
+  s.Get("goal_x", &g->goal_x);
+  s.Get("goal_y", &g->goal_y);
+  s.Get("goal_radius", &g->goal_radius);
+  s.Get("dt", &g->dt);
+  s.Get("agent_radius", &g->agent_radius);
+  s.Get("obstacle_radius", &g->obstacle_radius);
+  s.Get("u_max", &g->u_max);
+  s.Get("nominal_speed", &g->nominal_speed);
+  s.Get("obstacle_start_x", &g->obstacle_start_x);
+  s.Get("obstacle_start_y", &g->obstacle_start_y);
+  s.Get("obstacle_start_spread", &g->obstacle_start_spread);
+  s.Get("obstacle_max_speed", &g->obstacle_max_speed);
+  s.Get("obstacle_turn_std", &g->obstacle_turn_std);
+  s.Get("obstacle_speed_std", &g->obstacle_speed_std);
+  s.Get("max_steps", &g->max_steps);
+  s.Get("end_on_touch", &g->end_on_touch);
+  s.Get("clamp_agent_to_arena", &g->clamp_agent_to_arena);
+  s.Finish();
+}
+
+void ReadHuman(Section s, toy2d::HumanConfig* h) {
+  s.Get("lookahead_steps", &h->lookahead_steps);
+  s.Get("margin_min", &h->margin_min);
+  s.Get("margin_max", &h->margin_max);
+  s.Get("reaction_delay_min", &h->reaction_delay_min);
+  s.Get("reaction_delay_max", &h->reaction_delay_max);
+  s.Get("steer_extra", &h->steer_extra);
+  s.Get("release_extra", &h->release_extra);
+  s.Get("release_steps", &h->release_steps);
+  s.Get("speed", &h->speed);
+  s.Get("heading_step_deg", &h->heading_step_deg);
+  s.Get("max_deviation_deg", &h->max_deviation_deg);
+  s.Get("heading_noise_deg", &h->heading_noise_deg);
+  s.Finish();
+}
+
+}  // namespace
+
+Toy2dExperimentConfig LoadToy2dConfig(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw std::runtime_error(path + ": cannot open the config file");
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path + ": not valid YAML: " + e.what());
+  }
+  Toy2dExperimentConfig c;
+  Section top(root, path, "");
+  ReadGame(top.Child("game"), &c.game);
+
+  Section col = top.Child("collection");
+  col.Get("num_episodes", &c.collection.num_episodes);
+  col.Get("first_seed", &c.collection.first_seed);
+  col.Get("max_attempts", &c.collection.max_attempts);
+  col.Get("stop_on_touch", &c.collection.stop_on_touch);
+  Section init = col.Child("initial");
+  init.Get("speed", &c.collection.initial.speed);
+  init.Get("exploration_std", &c.collection.initial.exploration_std);
+  init.Get("exploration_correlation", &c.collection.initial.exploration_correlation);
+  init.Finish();
+  ReadHuman(col.Child("human"), &c.collection.human);
+  col.Finish();
+
+  Section tr = top.Child("training");
+  tr.Get("hidden", &c.training.hidden);
+  tr.Get("epochs", &c.training.epochs);
+  tr.Get("batch_size", &c.training.batch_size);
+  tr.Get("learning_rate", &c.training.adam.learning_rate);
+  tr.Get("alpha_s", &c.training.loss.alpha_s);
+  tr.Get("alpha_u", &c.training.loss.alpha_u);
+  tr.Get("alpha_p", &c.training.loss.alpha_p);
+  tr.Get("validation_fraction", &c.training.validation_fraction);
+  tr.Get("patience", &c.training.patience);
+  tr.Get("u_noise_std", &c.training.u_noise_std);
+  tr.Get("gradient_clip_norm", &c.training.gradient_clip_norm);
+  tr.Get("progress_every", &c.training.progress_every);
+  tr.Get("seeds", &c.training_seeds);
+  tr.Finish();
+
+  Section ev = top.Child("evaluation");
+  ev.Get("episodes", &c.episodes);
+  ev.Get("first_seed", &c.first_eval_seed);
+  ev.Get("solver", &c.solver);
+  ev.Get("solver_options", &c.solver_options);
+  ev.Get("iterations", &c.budget.max_iterations);
+  ev.Get("beta_u", &c.beta_u);
+  ev.Get("beta_p", &c.beta_p);
+  std::string start = c.start == core::StartPoint::kPredicted ? "predicted" : "previous";
+  ev.Get("start", &start);
+  if (start == "predicted") {
+    c.start = core::StartPoint::kPredicted;
+  } else if (start == "previous") {
+    c.start = core::StartPoint::kPrevious;
+  } else {
+    ev.Fail("evaluation.start", "must be 'predicted' or 'previous', got '" + start + "'");
+  }
+  ev.Get("delta_window", &c.delta_window);
+  ev.Get("threads", &c.threads);
+  ev.Get("figure_seed_index", &c.figure_seed_index);
+  ev.Finish();
+
+  Section st = top.Child("solver_table");
+  st.Get("solvers", &c.table_solvers);
+  st.Get("episodes", &c.table_episodes);
+  st.Get("horizon", &c.table_horizon);
+  st.Get("p_max", &c.table_p_max);
+  st.Finish();
+  top.Finish();
+
+  std::string why;
+  if (!c.IsValid(&why)) throw std::runtime_error(path + ": " + why);
+  return c;
+}
+
+nlohmann::json ToJson(const Toy2dExperimentConfig& c) {
+  const toy2d::GameConfig& g = c.game;
+  const toy2d::HumanConfig& h = c.collection.human;
+  return {
+      {"game",
+       {{"arena_size", g.arena_size}, {"goal_radius", g.goal_radius}, {"dt", g.dt},
+        {"agent_radius", g.agent_radius}, {"obstacle_radius", g.obstacle_radius}, {"u_max", g.u_max},
+        {"nominal_speed", g.nominal_speed}, {"obstacle_start_spread", g.obstacle_start_spread},
+        {"obstacle_max_speed", g.obstacle_max_speed}, {"obstacle_turn_std", g.obstacle_turn_std},
+        {"obstacle_speed_std", g.obstacle_speed_std}, {"max_steps", g.max_steps}, {"end_on_touch", g.end_on_touch}}},
+      {"collection",
+       {{"num_episodes", c.collection.num_episodes}, {"first_seed", c.collection.first_seed},
+        {"exploration_std", c.collection.initial.exploration_std},
+        {"exploration_correlation", c.collection.initial.exploration_correlation},
+        {"human",
+         {{"lookahead_steps", h.lookahead_steps}, {"margin_min", h.margin_min}, {"margin_max", h.margin_max},
+          {"reaction_delay_min", h.reaction_delay_min}, {"reaction_delay_max", h.reaction_delay_max},
+          {"heading_noise_deg", h.heading_noise_deg}}}}},
+      {"training",
+       {{"hidden", c.training.hidden}, {"epochs", c.training.epochs}, {"batch_size", c.training.batch_size},
+        {"learning_rate", c.training.adam.learning_rate}, {"alpha_s", c.training.loss.alpha_s},
+        {"alpha_u", c.training.loss.alpha_u}, {"alpha_p", c.training.loss.alpha_p},
+        {"validation_fraction", c.training.validation_fraction}, {"patience", c.training.patience},
+        {"u_noise_std", c.training.u_noise_std}, {"seeds", c.training_seeds}}},
+      {"evaluation",
+       {{"episodes", c.episodes}, {"first_seed", c.first_eval_seed}, {"solver", c.solver},
+        {"solver_options", c.solver_options}, {"iterations", c.budget.max_iterations}, {"beta_u", c.beta_u},
+        {"beta_p", c.beta_p}, {"start", c.start == core::StartPoint::kPredicted ? "predicted" : "previous"},
+        {"delta_window", c.delta_window}}},
+      {"solver_table",
+       {{"solvers", c.table_solvers}, {"episodes", c.table_episodes}, {"horizon", c.table_horizon},
+        {"p_max", c.table_p_max}}},
+  };
+}
+
+}  // namespace assistopt::experiments

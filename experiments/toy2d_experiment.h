@@ -1,0 +1,90 @@
+// The path-planning experiment of the paper's section 3 on the Box2D game:
+// collect demonstrations with the scripted human, train the autoregressive
+// model, evaluate No BP / BP u / BP p / BP u and p, and the solver table.
+#pragma once
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/controller.h"
+#include "core/model.h"
+#include "core/trainer.h"
+#include "toy2d/collect.h"
+#include "toy2d/game.h"
+#include "toy2d/metrics.h"
+#include "toy2d/runner.h"
+
+namespace assistopt::experiments {
+
+// One evaluated method: which terms are back-propagated and by which solver.
+struct Condition {
+  std::string name;            // "no_bp", "bp_u", "bp_p", "bp_up", or a solver-table row
+  bool optimize = true;        // false: No BP
+  double beta_u = 1.0;         // 0 disables the u term
+  double beta_p = 1.0;         // 0 disables the p term
+  std::string solver = "nsgd";
+  std::map<std::string, std::string> solver_options;
+  int horizon = 1;
+  bool p_constraint = false;   // Ipopt's hard p_pred <= p_max instead of the BCE term
+  double p_max = 0.5;
+};
+
+struct Toy2dExperimentConfig {
+  toy2d::GameConfig game;                // evaluation games (collection uses the same arena)
+  toy2d::CollectionConfig collection;    // demonstrations (paper C_dataset = 150)
+  core::TrainerOptions training;         // the model and Adam
+  std::vector<long long> training_seeds = {1, 2, 3};
+  // Evaluation (paper: C_epoch^test = 200 steps, C_iter^test = 5).
+  int episodes = 200;                    // per condition and training seed
+  long long first_eval_seed = 1000000;   // disjoint from collection seeds
+  std::string solver = "nsgd";           // the four paper conditions use this solver
+  std::map<std::string, std::string> solver_options = {{"epsilon", "4.0"}};
+  core::Budget budget;                   // iterations per control step (paper: 5)
+  double beta_u = 1.0;                   // weight of L_u in BP u and BP u and p
+  double beta_p = 1.0;                   // weight of L_p in BP p and BP u and p
+  core::StartPoint start = core::StartPoint::kPredicted;
+  bool delta_window = true;
+  // The solver table: BP u and p with each solver at the same budget, plus the
+  // formulations the paper does not have.
+  std::vector<std::string> table_solvers = {"nsgd", "nlopt:lbfgs", "nlopt:mma", "nlopt:slsqp", "nlopt:bobyqa",
+                                            "ipopt", "ceres:lbfgs", "cem"};
+  int table_episodes = 100;
+  int table_horizon = 5;                 // the receding-horizon row
+  double table_p_max = 0.5;              // the hard-constraint row (Ipopt)
+  int threads = 2;                       // evaluation workers (results do not depend on it)
+  int figure_seed_index = 0;             // which evaluation episode the figure shows
+
+  bool IsValid(std::string* error) const;
+  // The four paper conditions with this config's solver and betas.
+  std::vector<Condition> PaperConditions() const;
+  std::vector<Condition> SolverConditions() const;
+};
+
+// Reads a YAML config. Unknown keys and bad values throw std::runtime_error
+// naming the file and the key (e.g. "paper.yaml: training.epochs: ...").
+Toy2dExperimentConfig LoadToy2dConfig(const std::string& path);
+nlohmann::json ToJson(const Toy2dExperimentConfig& config);
+// --quick: a CI smoke run (tiny data, short training, few episodes).
+void MakeQuick(Toy2dExperimentConfig* config);
+
+struct ConditionResult {
+  Condition condition;
+  std::vector<toy2d::EpisodeResult> episodes;
+  toy2d::Metrics metrics;
+  double mean_p_pred = 0.0;              // over all evaluated steps
+  double share_p_pred_high = 0.0;        // steps with p_pred >= 0.5
+  double control_ms_per_step = 0.0;
+  int aborts = 0;                        // steps with p_pred >= 0.8 (not acted on in the toy)
+};
+
+// Plays `config.episodes` evaluation games with the model under `condition`.
+ConditionResult Evaluate(const core::AutoregressiveModel& model, const Toy2dExperimentConfig& config,
+                         const Condition& condition, int episodes);
+
+// The whole reproduction; writes into `out` and returns the path_planning.json content.
+nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string& out, long long seed,
+                         const std::string& config_path);
+
+}  // namespace assistopt::experiments

@@ -1,0 +1,10 @@
+# A tiny project that uses an installed assistopt the way a user would.
+cmake_minimum_required(VERSION 3.20)
+project(assistopt_consumer LANGUAGES CXX)
+find_package(assistopt CONFIG REQUIRED)
+add_executable(consumer main.cc)
+target_link_libraries(consumer PRIVATE assistopt::core)
+if(TARGET assistopt::solvers)
+  target_link_libraries(consumer PRIVATE assistopt::solvers)
+  target_compile_definitions(consumer PRIVATE HAVE_SOLVERS=1)
+endif()
