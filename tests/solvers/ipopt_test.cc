@@ -1,1 +1,79 @@
+#include "solvers/ipopt/ipopt_solver.h"
+
 #include <gtest/gtest.h>
+
+#include "solvers/testing/problems.h"
+#include "tests/solvers/contract_checks.h"
+#include "tests/solvers/trained_model_problem.h"
+
+namespace assistopt::solvers {
+namespace {
+
+TEST(IpoptSolver, HonoursTheAssistanceRateAsAHardConstraint) {
+  const testing::Problem p = testing::AssistanceConstraintProblem();
+  Eigen::VectorXd u = p.start;
+  const core::Budget budget{.max_iterations = 100};
+  const core::Summary s = MakeIpopt()->Minimize(*p.function, p.box, budget, &u);
+  testing::ExpectContract("ipopt", *p.function, p.box, budget, s, u);
+  EXPECT_EQ(s.termination, core::Termination::kConverged) << s.message;
+  EXPECT_LE(s.max_constraint_violation, 1e-6);
+  EXPECT_LT((u - p.optimum).norm(), 1e-5);
+}
+
+TEST(IpoptSolver, HonoursTheControlObjectivesPConstraint) {
+  // The trained model's p prediction as a hard constraint with a tight p_max.
+  const auto unconstrained = testing::MakeTrainedModelObjective(false);
+  const core::Box box = testing::MakeBox(2, -1, 1);
+  Eigen::VectorXd u0 = Eigen::VectorXd::Zero(2), u = u0;
+  MakeIpopt()->Minimize(*unconstrained.objective, box, {.max_iterations = 100}, &u);
+  double free_cost = 0.0;
+  unconstrained.objective->Evaluate(u.data(), &free_cost, nullptr);
+  const double p_free = unconstrained.objective->LastAssistance()[0];
+  const auto constrained = testing::MakeTrainedModelObjective(true, 0.8 * p_free);
+  u = u0;
+  const core::Summary s = MakeIpopt()->Minimize(*constrained.objective, box, {.max_iterations = 200}, &u);
+  double cost = 0.0;
+  constrained.objective->Evaluate(u.data(), &cost, nullptr);
+  EXPECT_LE(constrained.objective->LastAssistance()[0], 0.8 * p_free + 1e-6) << s.message;
+  EXPECT_LE(s.max_constraint_violation, 1e-6);
+}
+
+TEST(IpoptSolver, WarmStartReusesThePreviousMultipliers) {
+  const testing::Problem p = testing::AssistanceConstraintProblem();
+  IpoptOptions options;
+  options.warm_start = true;
+  auto warm = MakeIpopt(options);
+  auto cold = MakeIpopt();
+  Eigen::VectorXd u = p.start;
+  warm->Minimize(*p.function, p.box, {.max_iterations = 100}, &u);
+  // The next control step starts near the last solution.
+  Eigen::VectorXd u_warm = p.optimum + Eigen::VectorXd::Constant(4, 1e-3), u_cold = u_warm;
+  const core::Summary w = warm->Minimize(*p.function, p.box, {.max_iterations = 100}, &u_warm);
+  const core::Summary c = cold->Minimize(*p.function, p.box, {.max_iterations = 100}, &u_cold);
+  EXPECT_EQ(w.termination, core::Termination::kConverged) << w.message;
+  EXPECT_LT((u_warm - p.optimum).norm(), 1e-5);
+  EXPECT_LT(w.iterations, c.iterations) << "warm " << w.iterations << " vs cold " << c.iterations;
+}
+
+TEST(IpoptSolver, IsQuiet) {
+  const testing::Problem p = testing::RosenbrockProblem(2);
+  Eigen::VectorXd u = p.start;
+  ::testing::internal::CaptureStdout();
+  MakeIpopt()->Minimize(*p.function, p.box, {.max_iterations = 50}, &u);
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  EXPECT_EQ(out, "");
+}
+
+TEST(IpoptSolver, RejectsInvalidOptions) {
+  IpoptOptions o;
+  o.mu_strategy = "probing";
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_THROW(MakeIpopt(o), std::invalid_argument);
+  o = IpoptOptions{};
+  o.lbfgs_memory = 0;
+  EXPECT_FALSE(o.IsValid(&error));
+}
+
+}  // namespace
+}  // namespace assistopt::solvers
