@@ -152,19 +152,13 @@ void ControlObjective::Forward(const double* u) const {
     }
     a.noalias() += w_u_ * u_n_;
     const Eigen::VectorXd& c_prev = k == 0 ? state_.c : cell_[k - 1];
-    for (int j = 0; j < h_; ++j) {
-      const double ig = Sigmoid(a[j]);
-      const double fg = Sigmoid(a[h_ + j]);
-      const double gg = std::tanh(a[2 * h_ + j]);
-      const double og = Sigmoid(a[3 * h_ + j]);
-      a[j] = ig;
-      a[h_ + j] = fg;
-      a[2 * h_ + j] = gg;
-      a[3 * h_ + j] = og;
-      cell_[k][j] = fg * c_prev[j] + ig * gg;
-      tanh_cell_[k][j] = std::tanh(cell_[k][j]);
-      hidden_[k][j] = og * tanh_cell_[k][j];
-    }
+    // Vectorised nonlinearities: the transcendental functions dominate a step.
+    a.head(2 * h_).array() = (1.0 + (-a.head(2 * h_).array()).exp()).inverse();  // i, f
+    a.segment(2 * h_, h_).array() = a.segment(2 * h_, h_).array().tanh();         // g
+    a.tail(h_).array() = (1.0 + (-a.tail(h_).array()).exp()).inverse();          // o
+    cell_[k].array() = a.segment(h_, h_).array() * c_prev.array() + a.head(h_).array() * a.segment(2 * h_, h_).array();
+    tanh_cell_[k].array() = cell_[k].array().tanh();
+    hidden_[k].array() = a.tail(h_).array() * tanh_cell_[k].array();
     y_[k] = d;
     y_[k].noalias() += V * hidden_[k];
   }

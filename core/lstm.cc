@@ -140,19 +140,16 @@ void LstmBackward(const LstmWeights& weights, const Eigen::MatrixXd& inputs,
 void LstmStep(const LstmWeights& weights, const Eigen::VectorXd& x, const LstmState& in,
               LstmState* out, Eigen::VectorXd* y) {
   const int h = weights.shape().hidden;
-  Eigen::VectorXd a = weights.b();
+  // Per-thread scratch: no allocation once warm.
+  thread_local Eigen::VectorXd a;
+  a = weights.b();
   a.noalias() += weights.W() * x;
   a.noalias() += weights.U() * in.h;
+  ActivateGates(h, a);
   out->c.resize(h);
   out->h.resize(h);
-  for (int k = 0; k < h; ++k) {
-    const double i = Sigmoid(a[k]);
-    const double f = Sigmoid(a[h + k]);
-    const double g = std::tanh(a[2 * h + k]);
-    const double o = Sigmoid(a[3 * h + k]);
-    out->c[k] = f * in.c[k] + i * g;
-    out->h[k] = o * std::tanh(out->c[k]);
-  }
+  out->c.array() = a.segment(h, h).array() * in.c.array() + a.head(h).array() * a.segment(2 * h, h).array();
+  out->h.array() = a.tail(h).array() * out->c.array().tanh();
   if (y) {
     *y = weights.d();
     y->noalias() += weights.V() * out->h;
