@@ -9,6 +9,7 @@ add_library(assistopt_toy2d
   game.cc
   human.cc
   metrics.cc
+  oracle.cc
   plot.cc
   runner.cc
   world.cc
