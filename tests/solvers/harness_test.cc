@@ -28,6 +28,7 @@ const std::vector<std::function<Problem()>>& Problems() {
       AssistanceConstraintProblem,
       ModelTrackingProblem,
       TrainedModelProblem,
+      TrainedModelConstrainedProblem,
   };
   return problems;
 }
@@ -45,25 +46,25 @@ constexpr Expect Opt(double tol) { return {Expect::kOptimum, tol}; }
 constexpr Expect Imp() { return {Expect::kImproves, 0.0}; }
 
 // Columns: bounded_quadratic, rosenbrock2, rosenbrock14, assistance_constraint, model_tracking,
-// trained_model.
+// trained_model, trained_model_p_max.
 // The constraint column is checked only for solvers that honour constraints
 // (their u must be feasible and optimal); the others' violation is printed.
 const std::map<std::string, std::vector<Expect>>& Expectations() {
   static const std::map<std::string, std::vector<Expect>> table = {
-      {"nsgd", {Opt(2e-2), Imp(), Imp(), Imp(), Imp(), Opt(1e-4)}},
-      {"nlopt:lbfgs", {Opt(1e-6), Opt(1e-4), Opt(1e-4), Imp(), Opt(1e-8), Opt(1e-6)}},
-      {"nlopt:mma", {Opt(1e-6), Opt(1e-3), Opt(1e-3), Opt(1e-4), Opt(1e-6), Opt(1e-6)}},
-      {"nlopt:slsqp", {Opt(1e-6), Opt(1e-4), Opt(1e-4), Opt(1e-5), Opt(1e-8), Opt(1e-6)}},
-      {"nlopt:bobyqa", {Opt(1e-5), Opt(1e-4), Opt(1e-3), Imp(), Opt(1e-6), Opt(1e-6)}},
-      {"nlopt:cobyla", {Opt(1e-4), Imp(), Imp(), Opt(1e-3), Imp(), Opt(1e-6)}},
-      {"ipopt", {Opt(1e-6), Opt(1e-4), Opt(1e-4), Opt(1e-5), Opt(1e-8), Opt(1e-6)}},
-      {"ceres:lbfgs", {Opt(1e-5), Opt(1e-4), Opt(1e-4), Imp(), Opt(1e-8), Opt(1e-6)}},
-      {"cem", {Opt(1e-2), Imp(), Imp(), Imp(), Imp(), Opt(1e-6)}},
+      {"nsgd", {Opt(2e-2), Imp(), Imp(), Imp(), Imp(), Opt(1e-4), Imp()}},
+      {"nlopt:lbfgs", {Opt(1e-6), Opt(1e-4), Opt(1e-4), Imp(), Opt(1e-8), Opt(1e-6), Imp()}},
+      {"nlopt:mma", {Opt(1e-6), Opt(1e-3), Opt(1e-3), Opt(1e-4), Opt(1e-6), Opt(1e-6), Opt(1e-5)}},
+      {"nlopt:slsqp", {Opt(1e-6), Opt(1e-4), Opt(1e-4), Opt(1e-5), Opt(1e-8), Opt(1e-6), Opt(1e-5)}},
+      {"nlopt:bobyqa", {Opt(1e-5), Opt(1e-4), Opt(1e-3), Imp(), Opt(1e-6), Opt(1e-6), Imp()}},
+      {"nlopt:cobyla", {Opt(1e-4), Imp(), Imp(), Opt(1e-3), Imp(), Opt(1e-6), Opt(1e-5)}},
+      {"ipopt", {Opt(1e-6), Opt(1e-4), Opt(1e-4), Opt(1e-5), Opt(1e-8), Opt(1e-6), Opt(1e-5)}},
+      {"ceres:lbfgs", {Opt(1e-5), Opt(1e-4), Opt(1e-4), Imp(), Opt(1e-8), Opt(1e-6), Imp()}},
+      {"cem", {Opt(1e-2), Imp(), Imp(), Imp(), Imp(), Opt(1e-6), Imp()}},
   };
   return table;
 }
 
-constexpr int kEvaluationBudget[] = {2000, 5000, 20000, 3000, 5000, 2000};
+constexpr int kEvaluationBudget[] = {2000, 5000, 20000, 3000, 5000, 2000, 2000};
 
 TEST(SolverHarness, HarnessCoversEverySolver) {
   for (const auto& name : RegisteredSolverNames()) {
@@ -129,7 +130,7 @@ std::string CaseName(const ::testing::TestParamInfo<SolverHarness::ParamType>& i
 
 INSTANTIATE_TEST_SUITE_P(AllSolversAllProblems, SolverHarness,
                          ::testing::Combine(::testing::ValuesIn(RegisteredSolverNames()),
-                                            ::testing::Range(0, 6)),
+                                            ::testing::Range(0, 7)),
                          CaseName);
 
 }  // namespace

@@ -84,9 +84,11 @@ inline TrainedModelObjective MakeTrainedModelObjective(bool p_constraint = false
   return out;
 }
 
-// min f over the box by a 201 x 201 grid, then a 101 x 101 grid over the best cell's neighbours.
+// min f over the box (and c(u) <= 0 where f has constraints) by a 201 x 201
+// grid, then a 101 x 101 grid over the best cell's neighbours.
 inline double GridMinimum(const core::DifferentiableFunction& f, const core::Box& box,
                           Eigen::VectorXd* argmin) {
+  Eigen::VectorXd c(f.NumConstraints());
   double best = HUGE_VAL;
   Eigen::VectorXd u(2), lo = box.lower, hi = box.upper;
   for (int pass = 0; pass < 2; ++pass) {
@@ -94,9 +96,13 @@ inline double GridMinimum(const core::DifferentiableFunction& f, const core::Box
     for (int i = 0; i < m; ++i) {
       for (int j = 0; j < m; ++j) {
         u << lo[0] + (hi[0] - lo[0]) * i / (m - 1), lo[1] + (hi[1] - lo[1]) * j / (m - 1);
-        double c = 0.0;
-        if (f.Evaluate(u.data(), &c, nullptr) && c < best) {
-          best = c;
+        double cost = 0.0;
+        if (f.NumConstraints() > 0 &&
+            (!f.EvaluateConstraints(u.data(), c.data(), nullptr) || c.maxCoeff() > 0.0)) {
+          continue;
+        }
+        if (f.Evaluate(u.data(), &cost, nullptr) && cost < best) {
+          best = cost;
           *argmin = u;
         }
       }
@@ -115,6 +121,27 @@ inline Problem TrainedModelProblem() {
   static Eigen::VectorXd argmin;
   static const double f_star = GridMinimum(*model.objective, p.box, &argmin);
   p.optimum = Eigen::VectorXd();  // compared by cost: the grid locates u* only to 1e-4
+  p.optimal_cost = f_star;
+  return p;
+}
+
+// The same objective with the assistance rate as a hard constraint,
+// p_pred(u) <= p_max, p_max = 0.8 x the p at the unconstrained optimum: active.
+inline Problem TrainedModelConstrainedProblem() {
+  static const double p_max = [] {
+    const Problem free = TrainedModelProblem();
+    Eigen::VectorXd argmin;
+    GridMinimum(*free.function, free.box, &argmin);
+    const auto& objective = static_cast<const core::ControlObjective&>(*free.function);
+    double cost = 0.0;
+    objective.Evaluate(argmin.data(), &cost, nullptr);
+    return 0.8 * objective.LastAssistance()[0];
+  }();
+  static const TrainedModelObjective model = MakeTrainedModelObjective(true, p_max);
+  Problem p{"trained_model_p_max", model.objective, MakeBox(2, -1.0, 1.0), Constant(2, 0.0),
+            Eigen::VectorXd(), 0.0};
+  static Eigen::VectorXd argmin;
+  static const double f_star = GridMinimum(*model.objective, p.box, &argmin);
   p.optimal_cost = f_star;
   return p;
 }
