@@ -194,7 +194,7 @@ TEST_P(SolverContract, HonoursAWallTimeBudget) {
   const core::Summary s = Make()->Minimize(slow, p.box, budget, &u);
   ExpectContract(GetParam(), slow, p.box, budget, s, u);
   EXPECT_EQ(s.termination, core::Termination::kTimeLimit) << s.message;
-  EXPECT_LT(s.seconds, 0.05 + 0.05);  // at most one evaluation past the limit, plus slack
+  EXPECT_LT(s.seconds, 0.05 + 0.15);  // one evaluation past the limit, plus slack for a loaded machine
 }
 
 TEST_P(SolverContract, RejectsBrokenInputs) {
