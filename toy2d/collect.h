@@ -55,12 +55,12 @@ core::Dataset Collect(const GameConfig& game, const CollectionConfig& config,
 // conditions play full games (no stop on touch).
 struct TeacherEffect {
   int seeds = 0;
-  int straight_touched = 0;       // initial trajectory, no human
-  int human_touched = 0;          // initial trajectory + human
-  int prevented = 0;              // straight touched, with human not
-  int human_reached = 0;          // with human: reached the goal
-  int human_success = 0;          // with human: reached without touch (kept by Collect)
-  int human_intervened = 0;       // with human: at least one p = 1 step
+  int straight_touched = 0;  // initial trajectory, no human
+  int human_touched = 0;     // initial trajectory + human
+  int prevented = 0;         // straight touched, with human not
+  int human_reached = 0;     // with human: reached the goal
+  int human_success = 0;     // with human: reached without touch (kept by Collect)
+  int human_intervened = 0;  // with human: at least one p = 1 step
   double straight_touch_rate() const { return seeds ? double(straight_touched) / seeds : 0.0; }
   // Share of the straight line's touches that the human prevents.
   double prevented_rate() const {

@@ -92,8 +92,8 @@ std::vector<Eigen::Vector2d> ObstaclePath(const GameConfig& config, long long se
   path.push_back(p);
   for (int t = 0; t < steps; ++t) {
     heading += config.obstacle_turn_std * normal(rng);
-    speed = std::clamp(speed + config.obstacle_speed_std * normal(rng), 0.0,
-                       config.obstacle_max_speed);
+    speed =
+        std::clamp(speed + config.obstacle_speed_std * normal(rng), 0.0, config.obstacle_max_speed);
     Eigen::Vector2d v(speed * std::cos(heading), speed * std::sin(heading));
     Eigen::Vector2d q = p + config.dt * v;
     // Reflect off the walls (one step is shorter than the free width).

@@ -66,9 +66,9 @@ double ScriptedHuman::PredictClearance(const Observation& s, const Eigen::Vector
 
 ScriptedHuman::Decision ScriptedHuman::Decide(const Observation& s,
                                               const Eigen::Vector2d& proposed_u, int /*t*/) {
-  const Eigen::Vector2d v_o =
-      has_previous_ ? Eigen::Vector2d((s.obstacle - previous_obstacle_) / game_.dt)
-                    : Eigen::Vector2d::Zero();
+  const Eigen::Vector2d v_o = has_previous_
+                                  ? Eigen::Vector2d((s.obstacle - previous_obstacle_) / game_.dt)
+                                  : Eigen::Vector2d::Zero();
   previous_obstacle_ = s.obstacle;
   has_previous_ = true;
 
@@ -96,7 +96,8 @@ ScriptedHuman::Decision ScriptedHuman::Decide(const Observation& s,
   const Eigen::Vector2d to_goal = game_.goal() - s.agent;
   const double goal_heading = std::atan2(to_goal.y(), to_goal.x());
   const double step = config_.heading_step_deg * std::numbers::pi / 180.0;
-  const int k_max = static_cast<int>(std::floor(config_.max_deviation_deg / config_.heading_step_deg));
+  const int k_max =
+      static_cast<int>(std::floor(config_.max_deviation_deg / config_.heading_step_deg));
   auto heading_u = [&](double heading) {
     return Eigen::Vector2d(speed * std::cos(heading), speed * std::sin(heading));
   };
@@ -138,7 +139,8 @@ ScriptedHuman::Decision ScriptedHuman::Decide(const Observation& s,
   }
   if (side_ == 0 && chosen_side != 0) side_ = chosen_side;
   if (config_.heading_noise_deg > 0.0) {
-    std::normal_distribution<double> noise(0.0, config_.heading_noise_deg * std::numbers::pi / 180.0);
+    std::normal_distribution<double> noise(0.0,
+                                           config_.heading_noise_deg * std::numbers::pi / 180.0);
     chosen += noise(rng_);
   }
   decision.override = true;

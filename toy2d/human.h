@@ -59,9 +59,9 @@ class ScriptedHuman {
   void Reset(long long seed);
 
   struct Decision {
-    bool override = false;                          // the human's u is executed, p = 1
-    Eigen::Vector2d u = Eigen::Vector2d::Zero();    // the human's u when override
-    double clearance = 0.0;                         // c(u_proposed), diagnostics
+    bool override = false;                        // the human's u is executed, p = 1
+    Eigen::Vector2d u = Eigen::Vector2d::Zero();  // the human's u when override
+    double clearance = 0.0;                       // c(u_proposed), diagnostics
   };
   // Watches s_t and the agent's proposed u_t (already inside the control box).
   Decision Decide(const Observation& s, const Eigen::Vector2d& proposed_u, int t);

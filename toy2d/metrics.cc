@@ -44,8 +44,8 @@ double BetaContinuedFraction(double a, double b, double x) {
 double RegularizedIncompleteBeta(double a, double b, double x) {
   if (x <= 0.0) return 0.0;
   if (x >= 1.0) return 1.0;
-  const double log_front = std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) +
-                           a * std::log(x) + b * std::log1p(-x);
+  const double log_front =
+      std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) + b * std::log1p(-x);
   if (x < (a + 1.0) / (a + b + 2.0)) {
     return std::exp(log_front) * BetaContinuedFraction(a, b, x) / a;
   }
@@ -146,8 +146,8 @@ Metrics ComputeMetrics(const std::vector<EpisodeOutcome>& outcomes, double confi
   if (reached_steps.empty()) {
     m.mean_steps = m.std_steps = nan;
   } else {
-    m.mean_steps = std::accumulate(reached_steps.begin(), reached_steps.end(), 0.0) /
-                   reached_steps.size();
+    m.mean_steps =
+        std::accumulate(reached_steps.begin(), reached_steps.end(), 0.0) / reached_steps.size();
     double ss = 0.0;
     for (double v : reached_steps) ss += (v - m.mean_steps) * (v - m.mean_steps);
     m.std_steps = reached_steps.size() > 1 ? std::sqrt(ss / (reached_steps.size() - 1)) : 0.0;

@@ -39,14 +39,14 @@ EpisodeOutcome OutcomeOf(const EpisodeResult& result);
 
 struct Metrics {
   int episodes = 0;
-  int reached = 0;             // reached the goal
-  int avoided = 0;             // never touched the obstacle ("Avoid Obstacle?")
-  int reached_and_avoided = 0; // both
+  int reached = 0;              // reached the goal
+  int avoided = 0;              // never touched the obstacle ("Avoid Obstacle?")
+  int reached_and_avoided = 0;  // both
   double reach_rate = 0.0, avoid_rate = 0.0, reach_and_avoid_rate = 0.0;
   Interval reach_ci, avoid_ci, reach_and_avoid_ci;
   // Steps over the episodes that reached the goal ("Average Step"); NaN if none.
   double mean_steps = 0.0;
-  double std_steps = 0.0;      // sample standard deviation
+  double std_steps = 0.0;  // sample standard deviation
   Interval mean_steps_ci;
   // Steps over all episodes (timeouts count max_steps), for reference.
   double mean_steps_all = 0.0;

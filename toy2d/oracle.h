@@ -22,18 +22,18 @@ struct OracleConfig {
   // Planning speed, units/s; <= 0 means GameConfig::nominal_speed (the same speed
   // as the straight line, so steps compare like for like). Capped by the box.
   double speed = 0.0;
-  int headings = 32;           // directions 2 pi k / headings
-  bool allow_wait = true;      // also u = 0
-  double resolution = 1.0;     // state merging grid, arena units
-  double safety = 0.5;         // extra clearance, arena units (float rounding in Box2D)
+  int headings = 32;        // directions 2 pi k / headings
+  bool allow_wait = true;   // also u = 0
+  double resolution = 1.0;  // state merging grid, arena units
+  double safety = 0.5;      // extra clearance, arena units (float rounding in Box2D)
   int max_expansions = 2000000;
 
   bool IsValid(std::string* error) const;
 };
 
 struct OracleResult {
-  bool found = false;          // a touch-free plan to the goal within max_steps
-  EpisodeResult episode;       // the replayed plan (or the best-effort one)
+  bool found = false;     // a touch-free plan to the goal within max_steps
+  EpisodeResult episode;  // the replayed plan (or the best-effort one)
   long long expansions = 0;
   double seconds = 0.0;
 };

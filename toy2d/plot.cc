@@ -41,8 +41,8 @@ void SetColor(cairo_t* cr, const Rgb& c, double alpha = 1.0) {
   cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha);
 }
 
-void Text(cairo_t* cr, double x, double y, const std::string& text, double size,
-          double align = 0.0, bool bold = false) {
+void Text(cairo_t* cr, double x, double y, const std::string& text, double size, double align = 0.0,
+          bool bold = false) {
   cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
                          bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_font_size(cr, size);
@@ -130,8 +130,10 @@ void DrawLinePanel(cairo_t* cr, const LinePanel& panel, double x0, double y0, do
         pen = false;
         continue;
       }
-      if (pen) cairo_line_to(cr, px(x), py(y));
-      else cairo_move_to(cr, px(x), py(y));
+      if (pen)
+        cairo_line_to(cr, px(x), py(y));
+      else
+        cairo_move_to(cr, px(x), py(y));
       pen = true;
     }
     if (s.y.size() == 1 && pen) cairo_line_to(cr, px(s.x.empty() ? 0 : s.x[0]) + 1, py(ty(s.y[0])));
@@ -192,8 +194,10 @@ void DrawTrajectoryPanel(cairo_t* cr, const GameConfig& config, const Trajectory
     SetColor(cr, color, 0.8);
     cairo_set_line_width(cr, 1.5);
     for (size_t i = 0; i < points.size(); ++i) {
-      if (i == 0) cairo_move_to(cr, px(points[i]), py(points[i]));
-      else cairo_line_to(cr, px(points[i]), py(points[i]));
+      if (i == 0)
+        cairo_move_to(cr, px(points[i]), py(points[i]));
+      else
+        cairo_line_to(cr, px(points[i]), py(points[i]));
     }
     cairo_stroke(cr);
   };
@@ -262,8 +266,8 @@ void WriteFileAtomic(const std::string& path, const std::string& contents) {
   }
 }
 
-void WriteLinePlots(const std::string& path, const std::vector<LinePanel>& panels,
-                    int panel_width, int panel_height) {
+void WriteLinePlots(const std::string& path, const std::vector<LinePanel>& panels, int panel_width,
+                    int panel_height) {
   const int n = std::max<int>(1, panels.size());
   cairo_t* cr = nullptr;
   cairo_surface_t* surface = NewSurface(n * panel_width, panel_height, &cr);
@@ -308,8 +312,7 @@ void WriteAssistanceFigure(const std::string& path, const std::vector<Trajectory
 
 void WriteLearningCurve(const std::string& path, const std::vector<double>& train_loss,
                         const std::vector<double>& validation_loss,
-                        const std::vector<double>& epochs, const std::string& title,
-                        bool log_y) {
+                        const std::vector<double>& epochs, const std::string& title, bool log_y) {
   std::vector<double> x = epochs;
   if (x.empty()) {
     const size_t n = std::max(train_loss.size(), validation_loss.size());

@@ -23,13 +23,13 @@ namespace assistopt::toy2d {
 
 struct EpisodeResult {
   long long seed = 0;
-  bool reached = false;        // reached the goal within max_steps
-  bool touched = false;        // touched the obstacle at least once
-  int steps = 0;               // steps executed (T)
-  int touch_steps = 0;         // steps that ended touching
-  int first_touch_step = -1;   // index of the first touching step, -1 if none
-  int human_steps = 0;         // steps with p = 1
-  int human_interventions = 0; // number of take-overs (runs of p = 1)
+  bool reached = false;         // reached the goal within max_steps
+  bool touched = false;         // touched the obstacle at least once
+  int steps = 0;                // steps executed (T)
+  int touch_steps = 0;          // steps that ended touching
+  int first_touch_step = -1;    // index of the first touching step, -1 if none
+  int human_steps = 0;          // steps with p = 1
+  int human_interventions = 0;  // number of take-overs (runs of p = 1)
   // T + 1 positions s_0 .. s_T.
   std::vector<Eigen::Vector2d> agent;
   std::vector<Eigen::Vector2d> obstacle;

@@ -19,11 +19,11 @@ double Since(Clock::time_point t0) {
 
 TEST(Measurements, StraightLineTouchRateAndHumanPreventionOverFiveHundredSeeds) {
   const TeacherEffect e = MeasureTeacher(GameConfig{}, {}, HumanConfig{}, 1, 500);
-  std::printf("straight line touches %d/500 (%.1f%%); human prevents %d/%d (%.1f%%); "
-              "human games touched %d, succeeded %d, steered %d\n",
-              e.straight_touched, 100.0 * e.straight_touch_rate(), e.prevented,
-              e.straight_touched, 100.0 * e.prevented_rate(), e.human_touched, e.human_success,
-              e.human_intervened);
+  std::printf(
+      "straight line touches %d/500 (%.1f%%); human prevents %d/%d (%.1f%%); "
+      "human games touched %d, succeeded %d, steered %d\n",
+      e.straight_touched, 100.0 * e.straight_touch_rate(), e.prevented, e.straight_touched,
+      100.0 * e.prevented_rate(), e.human_touched, e.human_success, e.human_intervened);
   // README: 215/500 (43.0%), 215/215 prevented.
   EXPECT_NEAR(e.straight_touch_rate(), 0.43, 0.08);
   EXPECT_GE(e.prevented_rate(), 0.97);
@@ -56,12 +56,14 @@ TEST(Measurements, GameStepsPerSecond) {
 TEST(Measurements, PaperCollectionAndOracle) {
   CollectionReport r;
   Collect(GameConfig{}, CollectionConfig{}, &r);
-  std::printf("collection: %d attempts for %d games, %lld steps, p = 1 on %lld (%.1f%%), "
-              "%d games with a take-over\n",
-              r.attempts, r.kept, r.kept_steps, r.kept_human_steps,
-              100.0 * r.kept_human_steps / r.kept_steps, r.kept_with_intervention);
+  std::printf(
+      "collection: %d attempts for %d games, %lld steps, p = 1 on %lld (%.1f%%), "
+      "%d games with a take-over\n",
+      r.attempts, r.kept, r.kept_steps, r.kept_human_steps,
+      100.0 * r.kept_human_steps / r.kept_steps, r.kept_with_intervention);
   std::vector<EpisodeResult> oracle;
-  for (long long seed = 1; seed <= 100; ++seed) oracle.push_back(PlanOracle(GameConfig{}, seed).episode);
+  for (long long seed = 1; seed <= 100; ++seed)
+    oracle.push_back(PlanOracle(GameConfig{}, seed).episode);
   const Metrics m = ComputeMetrics(oracle);
   std::printf("oracle, seeds 1-100: %s\n", m.Describe().c_str());
   EXPECT_EQ(m.reached_and_avoided, 100);

@@ -45,10 +45,10 @@ TEST(MeanTInterval, MatchesAHandComputedExample) {
 
 TEST(ComputeMetrics, CountsRatesAndStepsOnHandMadeEpisodes) {
   // 10 episodes: 8 reached (2 of them touched), 2 timeouts (1 touched).
-  std::vector<EpisodeOutcome> outcomes = {
-      {true, false, 40}, {true, false, 50}, {true, false, 60}, {true, false, 40},
-      {true, false, 50}, {true, false, 60}, {true, true, 45},  {true, true, 55},
-      {false, false, 200}, {false, true, 200}};
+  std::vector<EpisodeOutcome> outcomes = {{true, false, 40}, {true, false, 50}, {true, false, 60},
+                                          {true, false, 40}, {true, false, 50}, {true, false, 60},
+                                          {true, true, 45},  {true, true, 55},  {false, false, 200},
+                                          {false, true, 200}};
   const Metrics m = ComputeMetrics(outcomes);
   EXPECT_EQ(m.episodes, 10);
   EXPECT_EQ(m.reached, 8);

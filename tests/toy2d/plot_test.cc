@@ -32,7 +32,8 @@ class PlotTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("toy2d_plot_test_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("toy2d_plot_test_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
