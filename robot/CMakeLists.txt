@@ -27,8 +27,8 @@ set(robot_optional_sources
   sim/person.cc
   sim/sim_pr2.cc
   washing/trajectories.cc
-  washing/episode_io.cc
   washing/figures.cc
+  washing/demo.cc
 )
 foreach(f ${robot_optional_sources})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${f})

@@ -1,0 +1,627 @@
+#include "robot/sim/sim_pr2.h"
+
+#include <mujoco/mujoco.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <deque>
+#include <stdexcept>
+
+#include "core/random.h"
+#include "robot/ik.h"
+#include "robot/sim/camera.h"
+
+namespace assistopt::robot::sim {
+namespace {
+
+Eigen::Vector3d RotVec(const Eigen::Matrix3d& r) {
+  const Eigen::AngleAxisd aa(r);
+  return aa.angle() * aa.axis();
+}
+
+Eigen::Matrix3d ExpRot(const Eigen::Vector3d& w) {
+  const double a = w.norm();
+  if (a < 1e-12) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(a, w / a).toRotationMatrix();
+}
+
+std::string Num(double v) { return std::to_string(v); }
+
+}  // namespace
+
+bool GraspOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = "grasp." + m;
+    return false;
+  };
+  if (!(grip_depth > 0 && grip_depth < 0.05)) return fail("grip_depth = " + Num(grip_depth) + " m is outside (0, 0.05)");
+  if (!(frequency > 0 && rot_frequency > 0)) return fail("frequency must be > 0");
+  if (!(damping_ratio >= 0)) return fail("damping_ratio = " + Num(damping_ratio) + " must be >= 0");
+  if (!(max_force > 0 && max_torque > 0)) return fail("max_force and max_torque must be > 0");
+  if (!(drop_slip > 0 && drop_rotation > 0)) return fail("drop_slip and drop_rotation must be > 0");
+  return true;
+}
+
+bool WaterOptions::IsValid(std::string* error) const {
+  if (rays < 1 || rays > 10000) {
+    if (error) *error = "water.rays = " + std::to_string(rays) + " is outside [1, 10000]";
+    return false;
+  }
+  if (!(period > 0 && stream_radius >= 0 && exit_speed >= 0)) {
+    if (error) *error = "water.period must be > 0, stream_radius and exit_speed >= 0";
+    return false;
+  }
+  return true;
+}
+
+bool SimOptions::IsValid(std::string* error) const {
+  try {
+    FindDish(object);
+  } catch (const std::invalid_argument& e) {
+    if (error) *error = e.what();
+    return false;
+  }
+  SceneOptions s = scene;
+  s.dish = object;
+  std::string sub;
+  if (!s.IsValid(&sub)) {
+    if (error) *error = "scene: " + sub;
+    return false;
+  }
+  if (!((counterbalance.array() >= 0).all() && (counterbalance.array() <= 1.2).all())) {
+    if (error) *error = "counterbalance fractions must be in [0, 1.2]";
+    return false;
+  }
+  if (!(effort_noise >= 0)) {
+    if (error) *error = "effort_noise = " + Num(effort_noise) + " must be >= 0";
+    return false;
+  }
+  if (!(state_period >= scene.timestep && state_period <= 0.1)) {
+    if (error) *error = "state_period = " + Num(state_period) + " s must be in [timestep, 0.1]";
+    return false;
+  }
+  if (!(box_noise_position >= 0 && box_noise_angle >= 0 && settle_time >= 0)) {
+    if (error) *error = "box noise and settle_time must be >= 0";
+    return false;
+  }
+  if (!grasp.IsValid(error) || !water.IsValid(error)) return false;
+  if (!surface.IsValid(&sub)) {
+    if (error) *error = "surface: " + sub;
+    return false;
+  }
+  if (!person.IsValid(&sub)) {
+    if (error) *error = "person: " + sub;
+    return false;
+  }
+  return driver.IsValid(error);
+}
+
+struct SimPr2::Impl {
+  const Pr2Model& model;
+  SimOptions o;
+  DishSpec dish;
+  mjModel* m = nullptr;
+  mjData* d = nullptr;
+  core::Rng rng;
+  DishSurface surface;
+  SimulatedPerson person;
+  WashPhase phase = WashPhase::kIdle;
+
+  int qadr[2][kArmDof], vadr[2][kArmDof];
+  int hand_body[2], tool_site[2];
+  int dish_body = -1, dish_qadr = -1, dish_vadr = -1, dish_geom0 = 0, dish_geomn = 0, sponge_geom = -1;
+  double mass = 0;
+
+  // Controller state per arm.
+  struct Segment {
+    ArmVector from = ArmVector::Zero(), to = ArmVector::Zero();
+    double t0 = 0, duration = 1;
+  } seg[2];
+  ArmVector integral[2] = {ArmVector::Zero(), ArmVector::Zero()};
+  ArmVector tau[2] = {ArmVector::Zero(), ArmVector::Zero()};
+  Eigen::Vector3d external[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+
+  // Grasp.
+  bool held = false;
+  Eigen::Isometry3d grasp = Eigen::Isometry3d::Identity(), grasp0 = Eigen::Isometry3d::Identity();
+  double slip = 0, slip_rot = 0;
+
+  // Water.
+  bool faucet = false;
+  double faucet_on_since = 0;
+  double next_water = 0;
+  std::deque<std::pair<int, int>> recent;  // (hits, splashed) of the last casts
+  // Sponge.
+  double sponge_force = 0, max_sponge_force = 0, sponge_gap = 1;
+  // State publishing.
+  JointState published;
+  double next_publish = 0;
+  double next_person = 0;
+  long long steps = 0;
+  double wall = 0;
+
+  Impl(const Pr2Model& mdl, const SimOptions& opts)
+      : model(mdl), o(opts), dish(FindDish(opts.object)), rng(opts.seed),
+        surface(dish, opts.surface, opts.seed * 7919 + 17), person(opts.person) {}
+  ~Impl() {
+    if (d) mj_deleteData(d);
+    if (m) mj_deleteModel(m);
+  }
+
+  double dt() const { return m->opt.timestep; }
+
+  Eigen::Isometry3d SitePose(int site) const {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    for (int r = 0; r < 3; ++r) {
+      t.translation()[r] = d->site_xpos[3 * site + r];
+      for (int c = 0; c < 3; ++c) t.linear()(r, c) = d->site_xmat[9 * site + 3 * r + c];
+    }
+    return t;
+  }
+  Eigen::Isometry3d BodyPose(int body) const {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    for (int r = 0; r < 3; ++r) {
+      t.translation()[r] = d->xpos[3 * body + r];
+      for (int c = 0; c < 3; ++c) t.linear()(r, c) = d->xmat[9 * body + 3 * r + c];
+    }
+    return t;
+  }
+  // Velocity (linear, angular; world) of a point rigidly attached to a body.
+  void PointVelocity(int body, const Eigen::Vector3d& p, Eigen::Vector3d* v, Eigen::Vector3d* w) const {
+    mjtNum res[6];
+    mj_objectVelocity(m, d, mjOBJ_BODY, body, res, 0);  // (rot, lin) at xipos, world axes
+    const Eigen::Vector3d ang(res[0], res[1], res[2]), lin(res[3], res[4], res[5]);
+    const Eigen::Vector3d com(d->xipos[3 * body], d->xipos[3 * body + 1], d->xipos[3 * body + 2]);
+    *w = ang;
+    *v = lin + ang.cross(p - com);
+  }
+  ArmVector ArmQ(int a) const {
+    ArmVector q;
+    for (int j = 0; j < kArmDof; ++j) q[j] = d->qpos[qadr[a][j]];
+    return q;
+  }
+  ArmVector ArmQd(int a) const {
+    ArmVector q;
+    for (int j = 0; j < kArmDof; ++j) q[j] = d->qvel[vadr[a][j]];
+    return q;
+  }
+
+  void Desired(int a, double t, ArmVector* q, ArmVector* qd) const {
+    const Segment& s = seg[a];
+    const double tau_n = std::clamp((t - s.t0) / s.duration, 0.0, 1.0);
+    const double h = 3 * tau_n * tau_n - 2 * tau_n * tau_n * tau_n;
+    const double dh = (t - s.t0) < s.duration ? (6 * tau_n - 6 * tau_n * tau_n) / s.duration : 0.0;
+    *q = s.from + (s.to - s.from) * h;
+    *qd = (s.to - s.from) * dh;
+  }
+
+  void PlaceDish() {
+    const Eigen::Isometry3d tool = SitePose(tool_site[0]);
+    const Eigen::Isometry3d pose = tool * grasp;
+    const Eigen::Quaterniond q(pose.linear());
+    for (int r = 0; r < 3; ++r) d->qpos[dish_qadr + r] = pose.translation()[r];
+    d->qpos[dish_qadr + 3] = q.w();
+    d->qpos[dish_qadr + 4] = q.x();
+    d->qpos[dish_qadr + 5] = q.y();
+    d->qpos[dish_qadr + 6] = q.z();
+    for (int r = 0; r < 6; ++r) d->qvel[dish_vadr + r] = 0;
+  }
+
+  void ApplyGrasp() {
+    if (!held) return;
+    const Eigen::Isometry3d tool = SitePose(tool_site[0]);
+    const Eigen::Isometry3d target = tool * grasp;
+    const Eigen::Isometry3d pose = BodyPose(dish_body);
+    Eigen::Vector3d vt, wt, vd, wd;
+    PointVelocity(hand_body[0], target.translation(), &vt, &wt);
+    PointVelocity(dish_body, pose.translation(), &vd, &wd);
+    const double w = o.grasp.frequency, wr = o.grasp.rot_frequency, z = o.grasp.damping_ratio;
+    // Rotational spring through the dish's inertia tensor (world axes), so every axis has
+    // the natural frequency wr, thin cutlery included.
+    Eigen::Matrix3d xi;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) xi(r, c) = d->ximat[9 * dish_body + 3 * r + c];
+    }
+    const Eigen::Vector3d principal(m->body_inertia[3 * dish_body], m->body_inertia[3 * dish_body + 1],
+                                    m->body_inertia[3 * dish_body + 2]);
+    const Eigen::Matrix3d inertia = xi * principal.asDiagonal() * xi.transpose();
+    const Eigen::Vector3d dp = target.translation() - pose.translation();
+    const Eigen::Vector3d dr = RotVec(target.linear() * pose.linear().transpose());
+    Eigen::Vector3d f = mass * w * w * dp + 2 * z * mass * w * (vt - vd);
+    Eigen::Vector3d t = inertia * (wr * wr * dr + 2 * z * wr * (wt - wd));
+    // Friction limit at the fingers (the tool point).
+    const Eigen::Vector3d fingers = tool.translation();
+    const Eigen::Vector3d tf = t + (pose.translation() - fingers).cross(f);
+    const double lambda = std::hypot(f.norm() / o.grasp.max_force, tf.norm() / o.grasp.max_torque);
+    if (lambda > 1.0) {
+      f /= lambda;
+      t /= lambda;
+      // The anchor slides so that the spring carries only the limit.
+      const Eigen::Vector3d p_new = pose.translation() + dp / lambda;
+      const Eigen::Matrix3d r_new = ExpRot(dr / lambda) * pose.linear();
+      Eigen::Isometry3d target_new = Eigen::Isometry3d::Identity();
+      target_new.translation() = p_new;
+      target_new.linear() = r_new;
+      const Eigen::Isometry3d grasp_new = tool.inverse() * target_new;
+      // Slip of the gripped edge point (the fingers, in the dish frame).
+      const Eigen::Vector3d edge = grasp.inverse().translation();
+      slip += (grasp * edge - grasp_new * edge).norm();
+      slip_rot += RotVec(grasp_new.linear() * grasp.linear().transpose()).norm();
+      grasp = grasp_new;
+      if (slip > o.grasp.drop_slip || slip_rot > o.grasp.drop_rotation) held = false;
+    }
+    mjtNum ff[3], tt[3], pt[3];
+    for (int r = 0; r < 3; ++r) {
+      ff[r] = f[r];
+      tt[r] = t[r];
+      pt[r] = pose.translation()[r];
+    }
+    mj_applyFT(m, d, ff, tt, pt, dish_body, d->qfrc_applied);
+    for (int r = 0; r < 3; ++r) {
+      ff[r] = -f[r];
+      tt[r] = -t[r];
+    }
+    mj_applyFT(m, d, ff, tt, pt, hand_body[0], d->qfrc_applied);
+  }
+
+  void Control() {
+    const PidGains g = Pr2Model::Gains();
+    const double t = d->time;
+    for (int a = 0; a < 2; ++a) {
+      const Arm arm = static_cast<Arm>(a);
+      const JointLimits& lim = model.limits(arm);
+      ArmVector qdes, qddes;
+      Desired(a, t, &qdes, &qddes);
+      const ArmVector q = ArmQ(a), qd = ArmQd(a);
+      ArmVector e = qdes - q;
+      for (int j = 0; j < kArmDof; ++j) {
+        if (lim.continuous[j]) e[j] = std::remainder(e[j], 2 * M_PI);
+      }
+      integral[a] += e * dt();
+      for (int j = 0; j < kArmDof; ++j) {
+        const double imax = g.i_clamp[j] / g.i[j];
+        integral[a][j] = std::clamp(integral[a][j], -imax, imax);
+      }
+      ArmVector u = g.p.cwiseProduct(e) + g.d.cwiseProduct(qddes - qd) + g.i.cwiseProduct(integral[a]);
+      u = u.cwiseMax(-lim.effort).cwiseMin(lim.effort);
+      tau[a] = u;
+      const ArmVector cb = o.counterbalance.cwiseProduct(model.GravityTorques(arm, q));
+      for (int j = 0; j < kArmDof; ++j) d->qfrc_applied[vadr[a][j]] = u[j] + cb[j];
+      // External pushes (person, tests) at the tool point.
+      const Eigen::Vector3d push = person.Force(arm, t) + external[a];
+      if (push.squaredNorm() > 0) {
+        const Eigen::Isometry3d tool = SitePose(tool_site[a]);
+        mjtNum ff[3] = {push.x(), push.y(), push.z()}, tt[3] = {0, 0, 0};
+        mjtNum pt[3] = {tool.translation().x(), tool.translation().y(), tool.translation().z()};
+        mj_applyFT(m, d, ff, tt, pt, hand_body[a], d->qfrc_applied);
+      }
+    }
+  }
+
+  void Sponge() {
+    double fsum = 0;
+    Eigen::Vector3d psum = Eigen::Vector3d::Zero();
+    for (int i = 0; i < d->ncon; ++i) {
+      const mjContact& c = d->contact[i];
+      const bool s1 = c.geom1 == sponge_geom, s2 = c.geom2 == sponge_geom;
+      const int other = s1 ? c.geom2 : (s2 ? c.geom1 : -1);
+      if (other < dish_geom0 || other >= dish_geom0 + dish_geomn) continue;
+      mjtNum f6[6];
+      mj_contactForce(m, d, i, f6);
+      fsum += f6[0];
+      psum += f6[0] * Eigen::Vector3d(c.pos[0], c.pos[1], c.pos[2]);
+    }
+    sponge_force = fsum;
+    max_sponge_force = std::max(max_sponge_force, fsum);
+    const Eigen::Isometry3d dish_pose = BodyPose(dish_body);
+    const Eigen::Vector3d n = dish_pose.linear().col(2);
+    const Eigen::Isometry3d tool = SitePose(tool_site[1]);
+    const Eigen::Vector3d face = tool * Eigen::Vector3d(o.scene.sponge.face(), 0, 0);
+    const Eigen::Vector3d face_local = dish_pose.inverse() * face;
+    sponge_gap = dish.Inside(face_local.x(), face_local.y()) ? face_local.z() - dish.surface_z() : 1.0;
+    if (fsum <= 1e-6) return;
+    const Eigen::Vector3d p = psum / fsum;
+    const double tilt = std::acos(std::clamp(-tool.linear().col(0).dot(n), -1.0, 1.0));
+    Eigen::Vector3d vs, ws, vdp, wdp;
+    PointVelocity(hand_body[1], p, &vs, &ws);
+    PointVelocity(dish_body, p, &vdp, &wdp);
+    Eigen::Vector3d rel = vs - vdp;
+    rel -= rel.dot(n) * n;
+    const Eigen::Vector3d local = dish_pose.inverse() * p;
+    surface.Scrub(local.head<2>(), fsum, tilt, rel.norm(), dt());
+  }
+
+  void Water() {
+    if (!faucet || d->time < next_water) return;
+    next_water = d->time + o.water.period;
+    const SinkLayout& k = o.scene.sink;
+    const mjtByte groups[6] = {0, 1, 1, 0, 0, 0};
+    const Eigen::Isometry3d pose = BodyPose(dish_body);
+    const Eigen::Vector3d n_up = pose.linear().col(2);
+    const double g = 9.81;
+    int hits = 0, splashed = 0;
+    for (int r = 0; r < o.water.rays; ++r) {
+      const double rad = o.water.stream_radius * std::sqrt(rng.Uniform()), ang = rng.Uniform(0, 2 * M_PI);
+      const mjtNum pnt[3] = {k.spout.x() + rad * std::cos(ang), k.spout.y() + rad * std::sin(ang), k.spout.z()};
+      const mjtNum vec[3] = {0, 0, -1};
+      int geom = -1;
+      const mjtNum dist = mj_ray(m, d, pnt, vec, groups, 1, -1, &geom);
+      const bool on_dish = dist >= 0 && geom >= dish_geom0 && geom < dish_geom0 + dish_geomn;
+      if (!on_dish) {
+        surface.CountRay(false, false);
+        continue;
+      }
+      const Eigen::Vector3d p(pnt[0], pnt[1], pnt[2] - dist);
+      const double speed = std::sqrt(o.water.exit_speed * o.water.exit_speed + 2 * g * dist);
+      Eigen::Vector3d vdp, wdp;
+      PointVelocity(dish_body, p, &vdp, &wdp);
+      const Eigen::Vector3d n = n_up.z() >= 0 ? n_up : Eigen::Vector3d(-n_up);  // surface facing the stream
+      const Eigen::Vector3d rel = Eigen::Vector3d(0, 0, -speed) - vdp;
+      const Eigen::Vector3d vn = rel.dot(n) * n, vt = rel - vn;
+      const double spray = 0.25 * vt.norm();
+      const Eigen::Vector3d vout = vdp + 0.8 * vt - 0.3 * vn +
+                                   spray * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal());
+      bool out = false;
+      if (p.z() > k.rim_z) {
+        const double tf = (vout.z() + std::sqrt(vout.z() * vout.z() + 2 * g * (p.z() - k.rim_z))) / g;
+        const Eigen::Vector2d land = p.head<2>() + vout.head<2>() * tf;
+        const Eigen::Vector2d rel_land = land - k.basin_center;
+        out = std::abs(rel_land.x()) > k.basin_half.x() || std::abs(rel_land.y()) > k.basin_half.y();
+      }
+      ++hits;
+      splashed += out;
+      surface.CountRay(true, out);
+      if (n_up.z() >= 0) {  // the upper surface faces the stream
+        const Eigen::Vector3d local = pose.inverse() * p;
+        const Eigen::Vector3d g_local = pose.linear().transpose() * Eigen::Vector3d(0, 0, -1);
+        surface.Wet(local.head<2>(), g_local.head<2>());
+      }
+    }
+    recent.emplace_back(hits, splashed);
+    const size_t keep = static_cast<size_t>(std::max(1.0, 0.5 / o.water.period));
+    while (recent.size() > keep) recent.pop_front();
+  }
+
+  double RecentSplash() const {
+    int h = 0, s = 0;
+    for (const auto& [hh, ss] : recent) {
+      h += hh;
+      s += ss;
+    }
+    return h >= 5 ? static_cast<double>(s) / h : 0.0;
+  }
+
+  void Person() {
+    if (d->time < next_person) return;
+    next_person = d->time + 0.1;
+    PersonView v;
+    v.time = d->time;
+    v.phase = phase;
+    v.faucet_on = faucet;
+    v.water_time = faucet ? d->time - faucet_on_since : 0;
+    v.recent_splash = RecentSplash();
+    v.quadrant_coverage = surface.QuadrantCoverage();
+    const Eigen::Isometry3d pose = BodyPose(dish_body);
+    v.dish_rotation = pose.linear();
+    v.dish_center = pose.translation();
+    v.dish_half << dish.depth / 2, dish.width / 2;
+    v.spout = o.scene.sink.spout;
+    Eigen::Vector3d w;
+    PointVelocity(hand_body[0], SitePose(tool_site[0]).translation(), &v.right_tool_velocity, &w);
+    v.sponge_force = sponge_force;
+    v.sponge_gap = sponge_gap;
+    v.grasp_slip_fraction = std::max(slip / o.grasp.drop_slip, slip_rot / o.grasp.drop_rotation);
+    v.dropped = !held;
+    person.Update(v);
+  }
+
+  void Publish() {
+    if (d->time + 1e-9 < next_publish) return;
+    next_publish = d->time + o.state_period;
+    for (int a = 0; a < 2; ++a) {
+      const ArmVector q = model.Wrap(static_cast<Arm>(a), ArmQ(a));
+      published.position.segment<kArmDof>(7 * a) = q;
+      published.velocity.segment<kArmDof>(7 * a) = ArmQd(a);
+      for (int j = 0; j < kArmDof; ++j) {
+        published.effort[7 * a + j] = tau[a][j] + (o.effort_noise > 0 ? rng.Normal(0, o.effort_noise) : 0.0);
+      }
+    }
+    published.stamp = d->time;
+  }
+
+  void StepOnce() {
+    const auto t0 = std::chrono::steady_clock::now();
+    mju_zero(d->qfrc_applied, m->nv);
+    Control();
+    ApplyGrasp();
+    mj_step(m, d);
+    ++steps;
+    Sponge();
+    Water();
+    Person();
+    Publish();
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+};
+
+SimPr2::SimPr2(const Pr2Model& model, const SimOptions& options) : Pr2Driver(model, options.driver) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument("SimOptions: " + error);
+  impl_ = std::make_unique<Impl>(model, options);
+  Impl& s = *impl_;
+  s.o.scene.dish = options.object;
+  const std::string xml = BuildSceneXml(model, s.o.scene);
+  auto vfs = std::make_unique<mjVFS>();  // large (file name table): keep it off the stack
+  mj_defaultVFS(vfs.get());
+  if (mj_makeEmptyFileVFS(vfs.get(), "scene.xml", static_cast<int>(xml.size())) != 0) {
+    throw std::runtime_error("SimPr2: cannot allocate the MuJoCo VFS");
+  }
+  const int file = mj_findFileVFS(vfs.get(), "scene.xml");
+  std::memcpy(vfs->filedata[file], xml.data(), xml.size());
+  char err[1000] = "";
+  s.m = mj_loadXML("scene.xml", vfs.get(), err, sizeof(err));
+  mj_deleteVFS(vfs.get());
+  if (!s.m) throw std::runtime_error(std::string("SimPr2: MuJoCo rejected the scene: ") + err);
+  s.d = mj_makeData(s.m);
+  for (int a = 0; a < 2; ++a) {
+    const Arm arm = static_cast<Arm>(a);
+    for (int j = 0; j < kArmDof; ++j) {
+      const int id = mj_name2id(s.m, mjOBJ_JOINT, JointName(arm, j).c_str());
+      if (id < 0) throw std::runtime_error("SimPr2: joint " + JointName(arm, j) + " missing from the scene");
+      s.qadr[a][j] = s.m->jnt_qposadr[id];
+      s.vadr[a][j] = s.m->jnt_dofadr[id];
+    }
+    const std::string p(1, ArmPrefix(arm));
+    s.hand_body[a] = mj_name2id(s.m, mjOBJ_BODY, (p + "_wrist_roll_link").c_str());
+    s.tool_site[a] = mj_name2id(s.m, mjOBJ_SITE, (p + "_gripper_tool_frame").c_str());
+  }
+  s.dish_body = mj_name2id(s.m, mjOBJ_BODY, "dish");
+  const int free = mj_name2id(s.m, mjOBJ_JOINT, "dish_free");
+  s.dish_qadr = s.m->jnt_qposadr[free];
+  s.dish_vadr = s.m->jnt_dofadr[free];
+  s.dish_geom0 = s.m->body_geomadr[s.dish_body];
+  s.dish_geomn = s.m->body_geomnum[s.dish_body];
+  s.sponge_geom = mj_name2id(s.m, mjOBJ_GEOM, "sponge");
+  s.mass = s.m->body_mass[s.dish_body];
+  Reset(DefaultStart(model, Arm::kRight), DefaultStart(model, Arm::kLeft));
+}
+
+SimPr2::~SimPr2() = default;
+
+ArmVector SimPr2::DefaultStart(const Pr2Model& model, Arm arm) {
+  // Right: tool over the basin, gripper level (dish in front of it); left: at rest beside.
+  Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
+  ArmVector warm;
+  if (arm == Arm::kRight) {
+    // Gripper yawed 45 deg to the left, so the held dish reaches in front of the robot.
+    target.translation() << 0.48, -0.17, 0.86;
+    target.linear() = Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    warm << -0.5, 0.3, -1.2, -1.4, 1.2, -0.8, 0.0;
+  } else {
+    target.translation() << 0.55, 0.35, 0.95;
+    warm << 0.3, 0.3, 1.2, -1.4, -1.2, -0.8, 0.0;
+  }
+  const IkResult r = SolveIk(model, arm, target, warm, {.seed = 5});
+  if (!r.ok()) throw std::runtime_error("SimPr2::DefaultStart: " + r.message);
+  return r.q;
+}
+
+void SimPr2::Reset(const ArmVector& right, const ArmVector& left) {
+  Impl& s = *impl_;
+  const ArmVector qs[2] = {model().ClampPosition(Arm::kRight, right), model().ClampPosition(Arm::kLeft, left)};
+  for (int a = 0; a < 2; ++a) {
+    for (int j = 0; j < kArmDof; ++j) {
+      s.d->qpos[s.qadr[a][j]] = qs[a][j];
+      s.d->qvel[s.vadr[a][j]] = 0;
+    }
+    s.seg[a] = {qs[a], qs[a], s.d->time, 1.0};
+    s.integral[a].setZero();
+  }
+  mj_forward(s.m, s.d);
+  const Eigen::Vector3d offset(s.dish.depth / 2 - s.o.grasp.grip_depth, 0,
+                               s.dish.height / 2 - s.dish.thickness() / 2);
+  s.grasp = Eigen::Isometry3d::Identity();
+  s.grasp.translation() = offset;
+  s.grasp0 = s.grasp;
+  s.slip = s.slip_rot = 0;
+  s.held = true;
+  s.PlaceDish();
+  mj_forward(s.m, s.d);
+  const double end = s.d->time + s.o.settle_time;
+  while (s.d->time < end) s.StepOnce();
+  s.grasp0 = s.grasp;  // settled grasp is the reference for displacement
+  s.slip = s.slip_rot = 0;
+  s.Publish();
+}
+
+bool SimPr2::GetObjectBox(ObjectBox* box, std::string*) {
+  Impl& s = *impl_;
+  const Eigen::Isometry3d pose = s.BodyPose(s.dish_body);
+  box->position = pose.translation() + s.o.box_noise_position *
+                                           Eigen::Vector3d(s.rng.Normal(), s.rng.Normal(), s.rng.Normal());
+  const Eigen::Vector3d dw = s.o.box_noise_angle * Eigen::Vector3d(s.rng.Normal(), s.rng.Normal(), s.rng.Normal());
+  box->orientation = Eigen::Quaterniond(ExpRot(dw) * pose.linear()).normalized();
+  if (box->orientation.w() < 0) box->orientation.coeffs() *= -1;
+  box->size << s.dish.depth, s.dish.width, s.dish.height;
+  box->stamp = s.d->time;
+  return true;
+}
+
+bool SimPr2::GetCameraImage(RgbImage* image, std::string*) {
+  *image = RenderTopView(impl_->surface);
+  return true;
+}
+
+bool SimPr2::SetFaucet(bool on) {
+  Impl& s = *impl_;
+  const Eigen::Vector3d tool = s.SitePose(s.tool_site[1]).translation();
+  if ((tool - s.o.scene.sink.handle).norm() > s.o.scene.sink.handle_reach) return false;
+  if (on && !s.faucet) s.faucet_on_since = s.d->time;
+  s.faucet = on;
+  return true;
+}
+
+bool SimPr2::SetGripper(Arm arm, bool open) {
+  if (arm == Arm::kRight && open) impl_->held = false;
+  return true;
+}
+
+double SimPr2::Now() const { return impl_->d->time; }
+
+void SimPr2::Wait(double seconds) {
+  const long n = std::lround(seconds / impl_->dt());
+  for (long i = 0; i < n; ++i) impl_->StepOnce();
+}
+
+void SimPr2::Step() { impl_->StepOnce(); }
+
+JointState SimPr2::LatestJointState() { return impl_->published; }
+
+void SimPr2::SendArmCommand(Arm arm, const ArmVector& target, double duration) {
+  Impl& s = *impl_;
+  const int a = static_cast<int>(arm);
+  ArmVector q, qd;
+  s.Desired(a, s.d->time, &q, &qd);
+  s.seg[a] = {q, model().UnwrapNear(arm, target, q), s.d->time, duration};
+}
+
+void SimPr2::SetPhase(WashPhase phase) { impl_->phase = phase; }
+void SimPr2::AddPush(const AssistEvent& e) {
+  // Pushes added by tests go through the same force path as the person's.
+  const_cast<std::vector<AssistEvent>&>(impl_->person.events()).push_back(e);
+}
+const std::vector<AssistEvent>& SimPr2::assistance() const { return impl_->person.events(); }
+bool SimPr2::AssistedBetween(double t0, double t1) const { return impl_->person.Active(t0, t1); }
+const DishSurface& SimPr2::surface() const { return impl_->surface; }
+const SinkLayout& SimPr2::sink() const { return impl_->o.scene.sink; }
+const DishSpec& SimPr2::dish() const { return impl_->dish; }
+double SimPr2::dish_mass() const { return impl_->mass; }
+double SimPr2::SpongeForce() const { return impl_->sponge_force; }
+bool SimPr2::faucet_on() const { return impl_->faucet; }
+bool SimPr2::holding() const { return impl_->held; }
+void SimPr2::SetExternalForce(Arm arm, const Eigen::Vector3d& f) { impl_->external[static_cast<int>(arm)] = f; }
+Eigen::Isometry3d SimPr2::ToolPose(Arm arm) const { return impl_->SitePose(impl_->tool_site[static_cast<int>(arm)]); }
+Eigen::Isometry3d SimPr2::DishPose() const { return impl_->BodyPose(impl_->dish_body); }
+
+SimMetrics SimPr2::Metrics() const {
+  const Impl& s = *impl_;
+  SimMetrics r;
+  r.splash = s.surface.SplashShare();
+  r.rays_hit = s.surface.rays_hit();
+  r.rays_splashed = s.surface.rays_splashed();
+  r.coverage = s.surface.Coverage();
+  r.dirt_left = s.surface.DirtLeft();
+  r.dish_displacement = (s.grasp.translation() - s.grasp0.translation()).norm();
+  r.dish_rotation = RotVec(s.grasp.linear() * s.grasp0.linear().transpose()).norm();
+  r.dropped = !s.held;
+  r.max_sponge_force = s.max_sponge_force;
+  r.steps = s.steps;
+  r.sim_time = s.d->time;
+  r.wall_time = s.wall;
+  return r;
+}
+
+}  // namespace assistopt::robot::sim

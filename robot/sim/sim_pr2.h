@@ -1,0 +1,132 @@
+// The simulated PR2 behind Pr2Driver: MuJoCo 2.2.2 on the scene of scene.h.
+//
+// Per physics step (timestep dt):
+//  - each arm tracks its latest command like the JointTrajectoryActionController: a
+//    cubic from the desired position at command time to the target over the duration
+//    (a new command replaces the rest), PID with the PR2 gains and i_clamp,
+//    tau_pid = Kp e + Kd (qd_des - qd) + clamp(Ki int e), clamped to the effort limits;
+//  - applied joint torque = tau_pid + CB(q), CB = counterbalance .* G_arm(q) (a passive
+//    spring carrying that fraction of the bare arm's gravity; notes 1.6);
+//  - the dish is held by a friction grasp: a 6-D spring-damper from the gripper tool
+//    frame (times the grasp offset) to the dish, whose wrench at the fingers is limited
+//    by the ellipse (|F|/F_max)^2 + (|T|/T_max)^2 <= 1; beyond it the grasp offset
+//    slides (the dish slips in the hand) and past drop_slip the dish falls;
+//  - the simulated person's push is an external force on the hand;
+//  - water rays, sponge contacts, dirt and coverage update (dish_surface.h).
+// Published /joint_states at 1/state_period Hz: qpos, qvel, effort = tau_pid + noise,
+// i.e. the actuator torque minus what the counterbalance carries, as on the robot.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "robot/pr2_driver.h"
+#include "robot/sim/dish_surface.h"
+#include "robot/sim/person.h"
+#include "robot/sim/scene.h"
+
+namespace assistopt::robot::sim {
+
+struct GraspOptions {
+  double grip_depth = 0.015;      // m: fingers reach this far over the dish edge
+  double frequency = 40.0;        // rad/s: natural frequency of the grasp spring (translation);
+                                  // explicit, so keep frequency * timestep below ~0.15
+  double rot_frequency = 60.0;    // rad/s: rotation
+  double damping_ratio = 0.7;
+  double max_force = 40.0;        // N: mu * grip force at the fingers (mu 0.5, ~80 N grip)
+  double max_torque = 4.0;        // N*m at the fingers (friction moment of the finger pads)
+  double drop_slip = 0.04;        // m of accumulated slip before the dish falls
+  double drop_rotation = 0.6;     // rad of accumulated slip rotation before it falls
+  bool IsValid(std::string* error) const;
+};
+
+struct WaterOptions {
+  int rays = 24;                  // rays per cast
+  double period = 0.02;           // s between casts
+  double stream_radius = 0.008;   // m
+  double exit_speed = 1.0;        // m/s at the spout
+  bool IsValid(std::string* error) const;
+};
+
+struct SimOptions {
+  unsigned long long seed = 1;    // dirt layout, noise, recognition noise
+  std::string object = "round_plate";  // DishTable() name
+  SceneOptions scene;             // time step, sink layout, sponge (scene.dish is set from object)
+  ArmVector counterbalance = (ArmVector() << 0, 0.95, 0.95, 0, 0, 0, 0).finished();  // fraction of G
+  double effort_noise = 0.1;      // N*m, std of the published effort
+  double state_period = 0.01;     // s (100 Hz /joint_states)
+  double box_noise_position = 0.002;  // m, std of the recognised box centre
+  double box_noise_angle = 0.01;      // rad
+  double settle_time = 1.0;       // s of holding still after Reset
+  GraspOptions grasp;
+  WaterOptions water;
+  SurfaceOptions surface;
+  PersonOptions person;
+  DriverOptions driver;
+  bool IsValid(std::string* error) const;
+};
+
+struct SimMetrics {
+  double splash = 0;              // share of dish-hitting water rays thrown out of the basin
+  long long rays_hit = 0, rays_splashed = 0;
+  double coverage = 0;            // share of the dish surface wetted
+  double dirt_left = 0;           // dirt now / dirt at the start
+  double dish_displacement = 0;   // m, grasp offset moved (slip) since the start
+  double dish_rotation = 0;       // rad, grasp rotation slip since the start
+  bool dropped = false;
+  double max_sponge_force = 0;    // N
+  long long steps = 0;            // physics steps so far
+  double sim_time = 0;            // s
+  double wall_time = 0;           // s spent in mj_step and the scene updates
+};
+
+class SimPr2 final : public Pr2Driver {
+ public:
+  // Throws std::invalid_argument on bad options (naming the value) and
+  // std::runtime_error when MuJoCo rejects the generated scene.
+  SimPr2(const Pr2Model& model, const SimOptions& options);
+  ~SimPr2() override;
+
+  bool GetObjectBox(ObjectBox* box, std::string* error = nullptr) override;
+  bool GetCameraImage(RgbImage* image, std::string* error = nullptr) override;
+  bool SetFaucet(bool on) override;
+  bool SetGripper(Arm arm, bool open) override;
+  double Now() const override;
+  void Wait(double seconds) override;
+
+  // ---- Simulator-only API (set-up and ground truth; not part of Pr2Driver). ----
+  // Puts the arms at q (velocities 0, commands = q), the dish in the right hand at the
+  // nominal grasp, and lets it settle for settle_time.
+  void Reset(const ArmVector& right, const ArmVector& left);
+  // Default start: right hand holding the dish over the basin, left hand at rest.
+  static ArmVector DefaultStart(const Pr2Model& model, Arm arm);
+  void SetPhase(WashPhase phase);
+  // Adds a push to the person's record (for tests: a push at a chosen time).
+  void AddPush(const AssistEvent& event);
+  const std::vector<AssistEvent>& assistance() const;
+  bool AssistedBetween(double t0, double t1) const;
+  const DishSurface& surface() const;
+  const SinkLayout& sink() const;
+  const DishSpec& dish() const;
+  double dish_mass() const;
+  SimMetrics Metrics() const;
+  Eigen::Isometry3d ToolPose(Arm arm) const;   // from MuJoCo (the actual arm)
+  Eigen::Isometry3d DishPose() const;
+  double SpongeForce() const;                  // N, latest normal force sponge-dish
+  bool faucet_on() const;
+  bool holding() const;
+  // A fixed external force on a hand (world frame, N), added to the person's pushes.
+  void SetExternalForce(Arm arm, const Eigen::Vector3d& force);
+  void Step();                                 // one physics step
+
+ protected:
+  JointState LatestJointState() override;
+  void SendArmCommand(Arm arm, const ArmVector& target, double duration) override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace assistopt::robot::sim

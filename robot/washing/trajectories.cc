@@ -1,0 +1,253 @@
+#include "robot/washing/trajectories.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "core/random.h"
+
+namespace assistopt::robot::washing {
+namespace {
+
+std::string Num(double v) { return std::to_string(v); }
+
+Eigen::Isometry3d Pose(const Eigen::Vector3d& p, const Eigen::Matrix3d& r) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = p;
+  t.linear() = r;
+  return t;
+}
+
+// Shared 2 Hz loop state: IK per arm, recording.
+class Recorder {
+ public:
+  Recorder(Pr2Driver& driver, const WashingHooks& hooks, int steps, int frames, const std::string& task,
+           const std::string& object, unsigned long long seed)
+      : driver_(driver), hooks_(hooks), layout_(core::Layout::Washing()), frames_(frames), steps_(steps) {
+    std::string error;
+    if (!driver_.ReadJointState(&state_, &error)) throw std::runtime_error("washing: " + error);
+    if (!driver_.GetObjectBox(&box_, &error)) throw std::runtime_error("washing: " + error);
+    last_[0] = state_.arm_position(Arm::kRight);
+    last_[1] = state_.arm_position(Arm::kLeft);
+    record_.episode.x.resize(steps, layout_.dim());
+    record_.episode.task = task;
+    record_.episode.object = object;
+    record_.episode.seed = static_cast<long long>(seed);
+    t_prev_ = driver_.Now();
+  }
+
+  const JointState& state() const { return state_; }
+  const ObjectBox& box() const { return box_; }
+  const ArmVector& last(Arm arm) const { return last_[static_cast<int>(arm)]; }
+
+  // IK for a tool target (warm start at the last solution) and command it.
+  void Command(Arm arm, const Eigen::Isometry3d& target, double period, unsigned long long seed) {
+    const int a = static_cast<int>(arm);
+    const IkResult r = SolveIk(driver_.model(), arm, target, last_[a], {.max_restarts = 2, .seed = seed});
+    record_.ik_seconds += r.seconds;
+    if (r.ok()) {
+      last_[a] = r.q;
+    } else {
+      ++record_.ik_failures;
+    }
+    CommandJoints(arm, last_[a], period);
+  }
+  void CommandJoints(Arm arm, const ArmVector& q, double period) {
+    const CommandReport rep = driver_.CommandArm(arm, q, period);
+    if (rep.position_clamped || rep.velocity_clamped) ++record_.clamped_commands;
+  }
+
+  // Waits one period and records row k.
+  void Record(int k, double period) {
+    driver_.Wait(period);
+    std::string error;
+    if (!driver_.ReadJointState(&state_, &error)) throw std::runtime_error("washing: step " + std::to_string(k) + ": " + error);
+    if (!driver_.GetObjectBox(&box_, &error)) throw std::runtime_error("washing: step " + std::to_string(k) + ": " + error);
+    const double now = driver_.Now();
+    auto row = record_.episode.x.row(k);
+    row.segment(layout_.s_robot().begin, 14) = state_.effort.transpose();
+    const auto b = box_.ToArray();
+    for (int i = 0; i < 10; ++i) row[layout_.s_obj().begin + i] = b[i];
+    row.segment(layout_.u().begin, 14) = state_.position.transpose();
+    row[layout_.p_index()] = hooks_.assistance ? std::clamp(hooks_.assistance(t_prev_, now), 0.0, 1.0) : 0.0;
+    record_.times.push_back(now);
+    t_prev_ = now;
+    const int every = std::max(1, steps_ / std::max(1, frames_ - 1));
+    if (frames_ > 0 && (k % every == 0 || k == steps_ - 1)) {
+      RgbImage img;
+      if (driver_.GetCameraImage(&img, nullptr)) {
+        record_.frames.push_back(std::move(img));
+        record_.frame_steps.push_back(k);
+      }
+    }
+  }
+
+  EpisodeRecord& record() { return record_; }
+
+ private:
+  Pr2Driver& driver_;
+  const WashingHooks& hooks_;
+  core::Layout layout_;
+  int frames_, steps_;
+  JointState state_;
+  ObjectBox box_;
+  ArmVector last_[2];
+  EpisodeRecord record_;
+  double t_prev_ = 0;
+};
+
+}  // namespace
+
+Eigen::Isometry3d BoxPose(const ObjectBox& box) { return Pose(box.position, box.orientation.normalized().toRotationMatrix()); }
+
+bool RinseOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (steps < 12) return fail("steps = " + std::to_string(steps) + " must be >= 12 (faucet on and off)");
+  if (!(period > 0)) return fail("period = " + Num(period) + " s must be > 0");
+  if (!(roll_min >= 0 && roll_max >= roll_min && roll_max < 1.5)) return fail("roll range must satisfy 0 <= min <= max < 1.5");
+  if (!(pitch_min >= 0 && pitch_max >= pitch_min && pitch_max < 1.5)) return fail("pitch range must satisfy 0 <= min <= max < 1.5");
+  if (!(freq_min > 0 && freq_max >= freq_min)) return fail("frequency range must satisfy 0 < min <= max");
+  if (!(noise >= 0 && sway_xy >= 0 && sway_fraction >= 0 && sway_fraction <= 1 && below_spout > 0)) {
+    return fail("noise, sway_xy >= 0, sway_fraction in [0, 1] and below_spout > 0");
+  }
+  if (approach_steps < 1) return fail("approach_steps must be >= 1");
+  return true;
+}
+
+bool ScrubOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (steps < 2) return fail("steps = " + std::to_string(steps) + " must be >= 2");
+  if (approach_steps < 0 || approach_height < 0) return fail("approach_steps and approach_height must be >= 0");
+  if (!(period > 0)) return fail("period = " + Num(period) + " s must be > 0");
+  if (steps_per_point < 3) return fail("steps_per_point = " + std::to_string(steps_per_point) + " must be >= 3");
+  if (!(press_min >= -0.02 && press_max >= press_min && press_max <= 0.05)) {
+    return fail("press range [" + Num(press_min) + ", " + Num(press_max) + "] m is outside [-0.02, 0.05]");
+  }
+  if (!(region > 0 && region <= 1)) return fail("region = " + Num(region) + " is outside (0, 1]");
+  if (!(hover >= 0 && slide_radius >= 0 && sponge_face > 0)) return fail("hover, slide_radius >= 0, sponge_face > 0");
+  return true;
+}
+
+EpisodeRecord RunRinse(Pr2Driver& driver, const SinkGeometry& sink, const RinseOptions& o, const WashingHooks& hooks) {
+  std::string error;
+  if (!o.IsValid(&error)) throw std::invalid_argument("RinseOptions: " + error);
+  core::Rng rng(o.seed);
+  Recorder rec(driver, hooks, o.steps, o.frames, "rinse", o.object, o.seed);
+  const Pr2Model& model = driver.model();
+  if (hooks.on_phase) hooks.on_phase("rinse");
+
+  const Eigen::Isometry3d tool0 = model.ForwardKinematics(Arm::kRight, rec.last(Arm::kRight));
+  const Eigen::Isometry3d box0 = BoxPose(rec.box());
+  const Eigen::Isometry3d tool_to_box = tool0.inverse() * box0;
+  const Eigen::Vector3d bx = box0.linear().col(0);
+  const double sway = o.sway_xy + o.sway_fraction * 0.5 * std::max(rec.box().size.x(), rec.box().size.y());
+  const double yaw0 = std::atan2(bx.y(), bx.x());
+  const double ar = rng.Uniform(o.roll_min, o.roll_max), ap = rng.Uniform(o.pitch_min, o.pitch_max);
+  const double fr = rng.Uniform(o.freq_min, o.freq_max), fp = rng.Uniform(o.freq_min, o.freq_max);
+  const double fx = rng.Uniform(o.freq_min, o.freq_max), fy = rng.Uniform(o.freq_min, o.freq_max);
+  const double phr = rng.Uniform(0, 2 * M_PI), php = rng.Uniform(0, 2 * M_PI);
+  const double phx = rng.Uniform(0, 2 * M_PI), phy = rng.Uniform(0, 2 * M_PI);
+
+  const Eigen::Isometry3d left_rest = model.ForwardKinematics(Arm::kLeft, rec.last(Arm::kLeft));
+  const Eigen::Matrix3d left_r = Eigen::Matrix3d::Identity();
+  const Eigen::Isometry3d at_handle = Pose(sink.handle, left_r);
+  const Eigen::Isometry3d near_handle = Pose(sink.handle + Eigen::Vector3d(-0.06, 0, 0.02), left_r);
+  const int n = o.steps;
+  bool faucet_on = false;
+  for (int k = 0; k < n; ++k) {
+    const double t = k * o.period;
+    // Right hand: approach, then sway under the stream.
+    const double blend = std::min(1.0, (k + 1.0) / o.approach_steps);
+    const double roll = blend * (ar * std::sin(2 * M_PI * fr * t + phr) + rng.Normal(0, o.noise));
+    const double pitch = blend * (ap * std::sin(2 * M_PI * fp * t + php) + rng.Normal(0, o.noise));
+    const Eigen::Vector3d under = sink.spout - Eigen::Vector3d(0, 0, o.below_spout) +
+                                  sway * Eigen::Vector3d(std::sin(2 * M_PI * fx * t + phx),
+                                                              std::sin(2 * M_PI * fy * t + phy), 0);
+    const Eigen::Vector3d center = (1 - blend) * box0.translation() + blend * under;
+    const Eigen::Matrix3d r = (Eigen::AngleAxisd(yaw0, Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()) *
+                               Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY())).toRotationMatrix();
+    rec.Command(Arm::kRight, Pose(center, r) * tool_to_box.inverse(), o.period, o.seed * 1000 + k);
+    // Left hand: fixed trajectory relative to the faucet handle.
+    const int off_start = n - 6;
+    Eigen::Isometry3d left = left_rest;
+    if (k == 0 || k == 3 || k == off_start || k == n - 3) left = near_handle;
+    if (k == 1 || k == 2 || k == off_start + 1 || k == off_start + 2) left = at_handle;
+    rec.Command(Arm::kLeft, left, o.period, o.seed * 1000 + 500 + k);
+    rec.Record(k, o.period);
+    if ((k == 2 || (k == 3 && !faucet_on)) && !faucet_on) {
+      faucet_on = driver.SetFaucet(true);
+      if (!faucet_on) ++rec.record().faucet_failures;
+    }
+    if ((k == off_start + 2 || k == off_start + 3) && faucet_on) {
+      faucet_on = !driver.SetFaucet(false);
+      if (faucet_on) ++rec.record().faucet_failures;
+    }
+  }
+  if (hooks.on_phase) hooks.on_phase("idle");
+  EpisodeRecord out = std::move(rec.record());
+  out.episode.outcome = "completed";
+  out.episode.extra["period"] = Num(o.period);
+  out.episode.extra["roll_amplitude"] = Num(ar);
+  out.episode.extra["pitch_amplitude"] = Num(ap);
+  out.episode.extra["ik_failures"] = std::to_string(out.ik_failures);
+  out.episode.extra["faucet_failures"] = std::to_string(out.faucet_failures);
+  return out;
+}
+
+EpisodeRecord RunScrub(Pr2Driver& driver, const ScrubOptions& o, const WashingHooks& hooks) {
+  std::string error;
+  if (!o.IsValid(&error)) throw std::invalid_argument("ScrubOptions: " + error);
+  core::Rng rng(o.seed);
+  Recorder rec(driver, hooks, o.steps, o.frames, "scrub", o.object, o.seed);
+  if (hooks.on_phase) hooks.on_phase("scrub");
+  const ArmVector right_hold = rec.last(Arm::kRight);
+  const ObjectBox b0 = rec.box();
+  const Eigen::Isometry3d box_start = BoxPose(b0);
+  const double d = b0.size.x(), w = b0.size.y(), h = b0.size.z();
+  const double zs = std::min(h / 2, -h / 2 + o.floor_thickness);
+  const Eigen::Matrix3d sponge_down = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+
+  Eigen::Vector2d point(0, 0);
+  double press = 0;
+  for (int k = 0; k < o.steps; ++k) {
+    // First approach_steps: above the first point at approach_height, so the sponge
+    // does not sweep through the dish on the way from the rest pose.
+    const bool approach = k < o.approach_steps;
+    const int phase = approach ? 0 : (k - o.approach_steps) % o.steps_per_point;
+    if (k == 0 || (!approach && phase == 0)) {
+      // "randomly selected points on the opposite side of the upper surface"
+      point << rng.Uniform(0.0, o.region * d / 2), rng.Uniform(-o.region * w / 2, o.region * w / 2);
+      press = rng.Uniform(o.press_min, o.press_max);
+    }
+    // Relative to the box recognised at the start: the right hand holds still, and
+    // following the live box would ratchet (the press moves the dish, the next target
+    // follows it down and presses harder).
+    const Eigen::Isometry3d& box = box_start;
+    Eigen::Vector3d local(point.x(), point.y(), zs);
+    double offset = o.sponge_face + (approach ? o.approach_height : o.hover);
+    if (!approach && phase > 0 && phase < o.steps_per_point - 1) {
+      const double a = 2 * M_PI * (phase - 1) / std::max(1, o.steps_per_point - 2);
+      local.x() += o.slide_radius * std::cos(a);
+      local.y() += o.slide_radius * std::sin(a);
+      offset = o.sponge_face - press;
+    }
+    const Eigen::Vector3d p = box * local + box.linear().col(2) * offset;
+    rec.CommandJoints(Arm::kRight, right_hold, o.period);
+    rec.Command(Arm::kLeft, Pose(p, box.linear() * sponge_down), o.period, o.seed * 1000 + k);
+    rec.Record(k, o.period);
+  }
+  if (hooks.on_phase) hooks.on_phase("idle");
+  EpisodeRecord out = std::move(rec.record());
+  out.episode.outcome = "completed";
+  out.episode.extra["period"] = Num(o.period);
+  out.episode.extra["ik_failures"] = std::to_string(out.ik_failures);
+  return out;
+}
+
+}  // namespace assistopt::robot::washing

@@ -1,0 +1,259 @@
+#include "robot/sim/sim_pr2.h"
+
+#include <gtest/gtest.h>
+
+#include "robot/ik.h"
+#include "robot/sim/camera.h"
+
+namespace assistopt::robot::sim {
+namespace {
+
+SimOptions Quiet(const std::string& object = "round_plate") {
+  SimOptions o;
+  o.object = object;
+  o.person.enabled = false;
+  o.effort_noise = 0.0;
+  return o;
+}
+
+// Mean effort over `seconds`, sampled at every published state.
+JointVector MeanEffort(SimPr2& sim, double seconds) {
+  JointVector sum = JointVector::Zero();
+  int n = 0;
+  const int steps = static_cast<int>(seconds / 0.01);
+  for (int i = 0; i < steps; ++i) {
+    sim.Wait(0.01);
+    JointState s;
+    EXPECT_TRUE(sim.ReadJointState(&s));
+    sum += s.effort;
+    ++n;
+  }
+  return sum / n;
+}
+
+TEST(SimPr2, ToolFramesMatchTheModel) {
+  Pr2Model model({.torso_lift = 0.2});
+  SimPr2 sim(model, Quiet());
+  JointState s;
+  ASSERT_TRUE(sim.ReadJointState(&s));
+  for (Arm arm : {Arm::kRight, Arm::kLeft}) {
+    const Eigen::Isometry3d fk = model.ForwardKinematics(arm, s.arm_position(arm));
+    // The state is published at 100 Hz and the pose is the current step's: within 0.05 mm.
+    EXPECT_LT((fk.translation() - sim.ToolPose(arm).translation()).norm(), 5e-5);
+    EXPECT_TRUE(fk.linear().isApprox(sim.ToolPose(arm).linear(), 1e-4));
+  }
+}
+
+TEST(SimPr2, EffortIsGravityMinusCounterbalanceWhenHoldingStill) {
+  Pr2Model model({.torso_lift = 0.2});
+  SimPr2 sim(model, Quiet());  // counterbalance 0.95 on shoulder_lift and upper_arm_roll
+  const JointVector tau = MeanEffort(sim, 0.5);
+  JointState s;
+  ASSERT_TRUE(sim.ReadJointState(&s));
+  const ArmVector cb = SimOptions().counterbalance;
+  // Left arm holds nothing: effort = G - CB (within 0.3 N*m: PID residual, damping).
+  const ArmVector q_left = s.arm_position(Arm::kLeft);
+  const ArmVector g_left = model.GravityTorques(Arm::kLeft, q_left);
+  const ArmVector expect_left = g_left - cb.cwiseProduct(g_left);
+  EXPECT_LT((tau.segment<7>(7) - expect_left).cwiseAbs().maxCoeff(), 0.3)
+      << tau.segment<7>(7).transpose() << "\n" << expect_left.transpose();
+  // Right arm: plus the dish as a payload at its centre of mass (the spring carries
+  // only the bare arm); within 0.5 N*m.
+  const ArmVector q_right = s.arm_position(Arm::kRight);
+  const Eigen::Vector3d com_tool = sim.ToolPose(Arm::kRight).inverse() * sim.DishPose().translation();
+  const ArmVector expect_right = model.GravityTorques(Arm::kRight, q_right, {.mass = sim.dish_mass(), .com = com_tool}) -
+                                 cb.cwiseProduct(model.GravityTorques(Arm::kRight, q_right));
+  EXPECT_LT((tau.head<7>() - expect_right).cwiseAbs().maxCoeff(), 0.5)
+      << tau.head<7>().transpose() << "\n" << expect_right.transpose();
+
+  // A weaker spring (0.5) leaves 0.45 more of the lift's gravity to the motor. (Without
+  // any counterbalance the lift would need 30+ N*m and saturate, as on the real PR2.)
+  SimOptions weak = Quiet();
+  weak.counterbalance[1] = 0.5;
+  SimPr2 sim_weak(model, weak);
+  const JointVector tau_weak = MeanEffort(sim_weak, 0.5);
+  EXPECT_NEAR(tau_weak[7 + 1] - tau[7 + 1], 0.45 * g_left[1], 0.3);
+}
+
+TEST(SimPr2, CommandsAreClampedToTheJointLimits) {
+  Pr2Model model({.torso_lift = 0.2});
+  SimPr2 sim(model, Quiet());
+  JointState s;
+  ASSERT_TRUE(sim.ReadJointState(&s));
+  ArmVector target = s.arm_position(Arm::kLeft);
+  target[3] = 1.0;   // elbow_flex upper limit is 0
+  target[1] = -2.0;  // shoulder_lift lower limit is -0.5236
+  const CommandReport r = sim.CommandArm(Arm::kLeft, target, 5.0);
+  EXPECT_TRUE(r.position_clamped);
+  sim.Wait(5.5);
+  ASSERT_TRUE(sim.ReadJointState(&s));
+  EXPECT_TRUE(model.WithinLimits(Arm::kLeft, s.arm_position(Arm::kLeft), 0.02)) << s.arm_position(Arm::kLeft).transpose();
+}
+
+TEST(SimPr2, SpongePressChangesEffortsAsJacobianTransposePredicts) {
+  Pr2Model model({.torso_lift = 0.2});
+  SimPr2 sim(model, Quiet());
+  JointState s;
+  ASSERT_TRUE(sim.ReadJointState(&s));
+  const Eigen::Isometry3d dish = sim.DishPose();
+  const Eigen::Vector3d n = dish.linear().col(2);
+  // Sponge face over a point 4 cm beyond the dish centre (away from the gripper).
+  const Eigen::Vector3d point = dish * Eigen::Vector3d(0.04, 0.0, sim.dish().surface_z());
+  Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
+  target.linear() = dish.linear() * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const double face = SpongeGeometry{}.face();
+  auto go = [&](double gap) {
+    target.translation() = point + n * (face + gap);
+    IkResult r = SolveIk(model, Arm::kLeft, target, s.arm_position(Arm::kLeft));
+    ASSERT_TRUE(r.ok()) << r.message;
+    sim.CommandArm(Arm::kLeft, r.q, 1.5);
+    sim.Wait(1.5);
+    ASSERT_TRUE(sim.ReadJointState(&s));
+  };
+  go(0.10);
+  go(0.01);  // 1 cm above: no contact
+  ASSERT_LT(sim.SpongeForce(), 1e-6);
+  const JointVector free = MeanEffort(sim, 0.5);
+  const ArmVector q_free = s.arm_position(Arm::kLeft);
+  go(-0.006);  // press 6 mm into the dish
+  const JointVector pressed = MeanEffort(sim, 0.5);
+  const double force = sim.SpongeForce();
+  ASSERT_GT(force, 2.0);
+  ASSERT_TRUE(sim.ReadJointState(&s));
+  // The dish pushes the sponge back along its normal: predicted change -J^T (F n), plus
+  // the small gravity change from the 1.6 cm move.
+  const ArmVector q_pressed = s.arm_position(Arm::kLeft);
+  const ArmVector predicted = model.WrenchTorques(Arm::kLeft, q_pressed, force * n) +
+                              model.GravityTorques(Arm::kLeft, q_pressed) * 0.05 -
+                              model.GravityTorques(Arm::kLeft, q_free) * 0.05;
+  const ArmVector measured = pressed.segment<7>(7) - free.segment<7>(7);
+  const double cosine = measured.dot(predicted) / (measured.norm() * predicted.norm());
+  EXPECT_GT(cosine, 0.9) << "measured " << measured.transpose() << "\npredicted " << predicted.transpose();
+  EXPECT_NEAR(measured.norm() / predicted.norm(), 1.0, 0.35);
+  // And the dish side: the right arm feels the push down.
+  EXPECT_GT((pressed.head<7>() - free.head<7>()).norm(), 0.5);
+}
+
+TEST(SimPr2, DishHandledGentlyStaysButShakenHardSlips) {
+  Pr2Model model({.torso_lift = 0.2});
+  {
+    SimPr2 sim(model, Quiet());
+    JointState s;
+    ASSERT_TRUE(sim.ReadJointState(&s));
+    const ArmVector q0 = s.arm_position(Arm::kRight);
+    for (int k = 0; k < 12; ++k) {  // slow wrist sway, 0.15 rad at 2 Hz commands
+      ArmVector q = q0;
+      q[5] += (k % 2 ? 0.15 : -0.15);
+      sim.CommandArm(Arm::kRight, q, 0.5);
+      sim.Wait(0.5);
+    }
+    EXPECT_TRUE(sim.holding());
+    EXPECT_LT(sim.Metrics().dish_displacement, 0.005);
+  }
+  {
+    SimPr2 sim(model, Quiet());
+    JointState s;
+    ASSERT_TRUE(sim.ReadJointState(&s));
+    const ArmVector q0 = s.arm_position(Arm::kRight);
+    for (int k = 0; k < 30; ++k) {  // hard shake: wrist flex and roll, reversing every 0.1 s
+      ArmVector q = q0;
+      q[5] += (k % 2 ? 0.5 : -0.5);
+      q[6] += (k % 2 ? 0.5 : -0.5);
+      q[4] += (k % 2 ? 0.5 : -0.5);
+      sim.CommandArm(Arm::kRight, q, 0.1);
+      sim.Wait(0.1);
+    }
+    const SimMetrics m = sim.Metrics();
+    EXPECT_TRUE(!sim.holding() || m.dish_displacement > 0.01 || m.dish_rotation > 0.1)
+        << m.dish_displacement << " m, " << m.dish_rotation << " rad";
+  }
+}
+
+TEST(SimPr2, PersonPushChangesEffortsBeyondThresholdAndQuietSegmentsStayBelow) {
+  Pr2Model model({.torso_lift = 0.2});
+  SimOptions o = Quiet();
+  o.effort_noise = 0.1;  // realistic noise
+  SimPr2 sim(model, o);
+  const double t0 = sim.Now();
+  AssistEvent push;
+  push.begin = t0 + 2.0;
+  push.end = t0 + 3.0;
+  push.arm = Arm::kRight;
+  push.reason = "test";
+  push.direction = Eigen::Vector3d(0, 0, 1);
+  sim.AddPush(push);
+  JointState prev, s;
+  ASSERT_TRUE(sim.ReadJointState(&prev));
+  const double threshold = 3.0;  // N*m, norm of the 2 Hz change of the 14 efforts
+  double max_quiet = 0, max_push = 0;
+  for (int k = 0; k < 10; ++k) {
+    sim.Wait(0.5);
+    ASSERT_TRUE(sim.ReadJointState(&s));
+    const double change = (s.effort - prev.effort).norm();
+    const bool pushed = sim.AssistedBetween(s.stamp - 0.5, s.stamp + 1e-9);
+    (pushed ? max_push : max_quiet) = std::max(pushed ? max_push : max_quiet, change);
+    prev = s;
+  }
+  EXPECT_GT(max_push, threshold);
+  EXPECT_LT(max_quiet, threshold);
+  EXPECT_EQ(sim.assistance().size(), 1u);
+}
+
+TEST(SimPr2, CameraShowsTheDirtAndItsLoss) {
+  Pr2Model model({.torso_lift = 0.2});
+  SimPr2 sim(model, Quiet());
+  RgbImage img;
+  ASSERT_TRUE(sim.GetCameraImage(&img));
+  ASSERT_EQ(img.rgb.size(), static_cast<size_t>(img.width * img.height * 3));
+  int brown = 0;
+  for (size_t i = 0; i < img.rgb.size(); i += 3) {
+    const int r = img.rgb[i], g = img.rgb[i + 1], b = img.rgb[i + 2];
+    brown += (r > b + 40 && g > b + 10 && r < 200);
+  }
+  EXPECT_GT(brown, 30);
+  // A fully clean surface has none.
+  SurfaceOptions clean;
+  clean.dirt_patches = 0;
+  DishSurface surface(FindDish("round_plate"), clean, 1);
+  const RgbImage img2 = RenderTopView(surface);
+  int brown2 = 0;
+  for (size_t i = 0; i < img2.rgb.size(); i += 3) {
+    brown2 += (img2.rgb[i] > img2.rgb[i + 2] + 40 && img2.rgb[i + 1] > img2.rgb[i + 2] + 10 && img2.rgb[i] < 200);
+  }
+  EXPECT_EQ(brown2, 0);
+}
+
+TEST(SimPr2, BadOptionsAreErrorsNamingTheValue) {
+  Pr2Model model;
+  SimOptions o;
+  o.object = "teapot";
+  EXPECT_THROW(SimPr2(model, o), std::invalid_argument);
+  o = SimOptions();
+  o.effort_noise = -1;
+  try {
+    SimPr2 sim(model, o);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("effort_noise = -1"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SimPr2, FaucetTurnsOnOnlyWithTheLeftHandAtTheHandle) {
+  Pr2Model model({.torso_lift = 0.2});
+  SimPr2 sim(model, Quiet());
+  EXPECT_FALSE(sim.SetFaucet(true));
+  EXPECT_FALSE(sim.faucet_on());
+  JointState s;
+  ASSERT_TRUE(sim.ReadJointState(&s));
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = sim.sink().handle;
+  const IkResult r = SolveIk(model, Arm::kLeft, t, s.arm_position(Arm::kLeft));
+  ASSERT_TRUE(r.ok()) << r.message;
+  sim.CommandArm(Arm::kLeft, r.q, 2.0);
+  sim.Wait(2.5);
+  EXPECT_TRUE(sim.SetFaucet(true));
+  EXPECT_TRUE(sim.faucet_on());
+}
+
+}  // namespace
+}  // namespace assistopt::robot::sim

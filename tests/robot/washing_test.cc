@@ -1,0 +1,162 @@
+#include "robot/washing/trajectories.h"
+
+#include <gtest/gtest.h>
+
+#include "robot/fake_driver.h"
+#include "robot/sim/sim_pr2.h"
+
+namespace assistopt::robot::washing {
+namespace {
+
+// A fake robot that reaches every command at once, holding a box in the right hand.
+struct FakeRobot {
+  Pr2Model model{Pr2ModelOptions{.torso_lift = 0.2}};
+  FakeDriver driver{model};
+  FakeRobot() {
+    JointState s;
+    s.position.head<7>() = sim::SimPr2::DefaultStart(model, Arm::kRight);
+    s.position.tail<7>() = sim::SimPr2::DefaultStart(model, Arm::kLeft);
+    s.stamp = 0;
+    driver.SetJointState(s);
+    driver.set_track_commands(true);
+    ObjectBox b;
+    const Eigen::Isometry3d tool = model.ForwardKinematics(Arm::kRight, s.arm_position(Arm::kRight));
+    b.position = tool * Eigen::Vector3d(0.11, 0, 0.01);
+    b.orientation = Eigen::Quaterniond(tool.linear());
+    b.size << 0.245, 0.245, 0.022;
+    b.stamp = 0;
+    driver.SetObjectBox(b);
+  }
+};
+
+TEST(RunRinse, RecordsTheWashingLayoutAndTogglesTheFaucet) {
+  FakeRobot robot;
+  RinseOptions o;
+  o.steps = 20;
+  o.object = "round_plate";
+  const EpisodeRecord r = RunRinse(robot.driver, SinkGeometry{}, o);
+  const core::Layout layout = core::Layout::Washing();
+  ASSERT_EQ(r.episode.length(), 20);
+  ASSERT_EQ(r.episode.x.cols(), layout.dim());
+  EXPECT_EQ(r.episode.task, "rinse");
+  EXPECT_EQ(r.ik_failures, 0);
+  EXPECT_EQ(r.faucet_failures, 0);
+  EXPECT_FALSE(robot.driver.faucet_on());  // turned on, then off again
+  for (int t = 0; t < r.episode.length(); ++t) EXPECT_EQ(r.episode.x(t, layout.p_index()), 0.0);
+  // Two commands per step (both arms), every one inside the limits, at 2 Hz.
+  ASSERT_EQ(robot.driver.commands().size(), 40u);
+  for (const auto& c : robot.driver.commands()) {
+    EXPECT_TRUE(robot.model.WithinLimits(c.arm, c.target, 1e-9));
+    EXPECT_DOUBLE_EQ(c.duration, 0.5);
+  }
+  // u is the measured angles: the fake reached the last commands.
+  EXPECT_NEAR(r.episode.x(19, layout.u().begin + 3), robot.driver.commands()[38].target[3], 1e-12);
+}
+
+TEST(RunRinse, RefusesAStaleStateAtTheStart) {
+  FakeRobot robot;
+  robot.driver.Wait(5.0);  // the last state is 5 s old
+  RinseOptions o;
+  o.steps = 20;
+  EXPECT_THROW(RunRinse(robot.driver, SinkGeometry{}, o), std::runtime_error);
+}
+
+TEST(RunScrub, HoldsTheRightHandStill) {
+  FakeRobot robot;
+  ScrubOptions o;
+  o.steps = 15;
+  const ArmVector right0 = robot.driver.commands().empty() ? ArmVector::Zero() : ArmVector::Zero();
+  (void)right0;
+  const EpisodeRecord r = RunScrub(robot.driver, o);
+  ASSERT_EQ(r.episode.length(), 15);
+  EXPECT_EQ(r.ik_failures, 0);
+  const ArmVector first = robot.driver.commands()[0].target;
+  for (const auto& c : robot.driver.commands()) {
+    if (c.arm == Arm::kRight) EXPECT_LT((c.target - first).norm(), 1e-12);
+  }
+}
+
+TEST(RinseOptions, BadValuesAreErrorsNamingThem) {
+  FakeRobot robot;
+  RinseOptions o;
+  o.steps = 3;
+  try {
+    RunRinse(robot.driver, SinkGeometry{}, o);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("steps = 3"), std::string::npos) << e.what();
+  }
+}
+
+// ---- On the simulated PR2. ----
+
+struct SimRun {
+  Pr2Model model{Pr2ModelOptions{.torso_lift = 0.2}};
+  std::unique_ptr<sim::SimPr2> robot;
+  WashingHooks hooks;
+  explicit SimRun(unsigned long long seed, bool person = true) {
+    sim::SimOptions o;
+    o.seed = seed;
+    o.person.enabled = person;
+    robot = std::make_unique<sim::SimPr2>(model, o);
+    hooks.on_phase = [this](const std::string& p) {
+      robot->SetPhase(p == "rinse" ? sim::WashPhase::kRinse : p == "scrub" ? sim::WashPhase::kScrub : sim::WashPhase::kIdle);
+    };
+    hooks.assistance = [this](double a, double b) { return robot->AssistedBetween(a, b) ? 1.0 : 0.0; };
+  }
+  SinkGeometry sink() const { return {robot->sink().spout, robot->sink().handle}; }
+};
+
+TEST(SimWashing, CoverageGrowsWhileRinsing) {
+  SimRun run(3);
+  RinseOptions o;
+  o.steps = 16;
+  std::vector<double> coverage;
+  WashingHooks hooks = run.hooks;
+  auto p = hooks.assistance;
+  hooks.assistance = [&](double a, double b) {
+    coverage.push_back(run.robot->surface().Coverage());
+    return p(a, b);
+  };
+  const EpisodeRecord r = RunRinse(*run.robot, run.sink(), o, hooks);
+  EXPECT_EQ(r.faucet_failures, 0);
+  ASSERT_EQ(coverage.size(), 16u);
+  EXPECT_EQ(coverage[1], 0.0);  // water not yet on
+  for (size_t i = 1; i < coverage.size(); ++i) EXPECT_GE(coverage[i], coverage[i - 1]);
+  EXPECT_GT(coverage.back(), 0.2);
+  const sim::SimMetrics m = run.robot->Metrics();
+  EXPECT_GT(m.rays_hit, 100);
+  EXPECT_GE(m.splash, 0.0);
+  EXPECT_LE(m.splash, 1.0);
+  EXPECT_FALSE(run.robot->faucet_on());
+}
+
+TEST(SimWashing, DirtShrinksWhileScrubbing) {
+  SimRun run(2);
+  ScrubOptions o;
+  o.steps = 30;
+  o.sponge_face = sim::SpongeGeometry{}.face();
+  const double before = run.robot->surface().DirtLeft();
+  RunScrub(*run.robot, o, run.hooks);
+  const sim::SimMetrics m = run.robot->Metrics();
+  EXPECT_EQ(before, 1.0);
+  EXPECT_LT(m.dirt_left, 0.95);
+  EXPECT_GT(m.max_sponge_force, 1.0);
+  EXPECT_TRUE(run.robot->holding());
+}
+
+TEST(SimWashing, SameSeedGivesTheSameEpisode) {
+  auto episode = [](unsigned long long seed) {
+    SimRun run(seed);
+    RinseOptions o;
+    o.steps = 14;
+    o.seed = seed;
+    return RunRinse(*run.robot, run.sink(), o, run.hooks).episode.x;
+  };
+  const core::StepMatrix a = episode(9), b = episode(9), c = episode(10);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+}
+
+}  // namespace
+}  // namespace assistopt::robot::washing
