@@ -163,6 +163,28 @@ Metrics ComputeMetrics(const std::vector<EpisodeResult>& results, double confide
   return ComputeMetrics(outcomes, confidence);
 }
 
+DirectionDiagnostic AwayFromObstacle(const std::vector<EpisodeResult>& results, double agent_radius,
+                                     double obstacle_radius, double near_clearance,
+                                     const std::string& dx_key, const std::string& dy_key,
+                                     double confidence) {
+  DirectionDiagnostic d;
+  for (const EpisodeResult& r : results) {
+    const auto ix = r.extras.find(dx_key), iy = r.extras.find(dy_key);
+    if (ix == r.extras.end() || iy == r.extras.end()) continue;
+    for (int t = 0; t < r.steps; ++t) {
+      const Eigen::Vector2d away = r.agent[t] - r.obstacle[t];
+      if (away.norm() - agent_radius - obstacle_radius >= near_clearance) continue;
+      const Eigen::Vector2d dir(ix->second[t], iy->second[t]);
+      if (!dir.allFinite() || dir.squaredNorm() == 0.0) continue;
+      ++d.steps;
+      d.away += dir.dot(away) > 0.0;
+    }
+  }
+  d.share = d.steps ? double(d.away) / d.steps : 0.0;
+  d.ci = WilsonInterval(d.away, d.steps, confidence);
+  return d;
+}
+
 std::string Metrics::Describe() const {
   std::ostringstream os;
   os.setf(std::ios::fixed);

@@ -58,4 +58,20 @@ struct Metrics {
 Metrics ComputeMetrics(const std::vector<EpisodeOutcome>& outcomes, double confidence = 0.95);
 Metrics ComputeMetrics(const std::vector<EpisodeResult>& results, double confidence = 0.95);
 
+// The toy2d.md diagnostic: on steps near the obstacle (clearance |a - o| -
+// (r_a + r_o) below near_clearance, at s_t), how often a direction the source
+// reported per step (extras dx_key, dy_key; e.g. -grad_u p_pred) points away
+// from the obstacle, d . (a - o) > 0. Chance is 0.5. Steps with a missing or
+// zero direction are skipped.
+struct DirectionDiagnostic {
+  int steps = 0;  // near steps with a direction
+  int away = 0;   // of them, pointing away
+  double share = 0.0;
+  Interval ci;  // Wilson
+};
+DirectionDiagnostic AwayFromObstacle(const std::vector<EpisodeResult>& results, double agent_radius,
+                                     double obstacle_radius, double near_clearance,
+                                     const std::string& dx_key, const std::string& dy_key,
+                                     double confidence = 0.95);
+
 }  // namespace assistopt::toy2d

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "toy2d/runner.h"
+
 namespace assistopt::toy2d {
 namespace {
 
@@ -73,6 +75,30 @@ TEST(ComputeMetrics, HandlesNoEpisodesReached) {
   const Metrics m = ComputeMetrics(std::vector<EpisodeOutcome>{{false, true, 200}});
   EXPECT_EQ(m.reached, 0);
   EXPECT_TRUE(std::isnan(m.mean_steps));
+}
+
+}  // namespace
+}  // namespace assistopt::toy2d
+
+namespace assistopt::toy2d {
+namespace {
+
+TEST(AwayFromObstacle, CountsNearStepsWhoseDirectionPointsAway) {
+  EpisodeResult r;
+  r.steps = 4;
+  // Obstacle at (50, 50); agent 10, 14, 30 and 12 units to its left (radii 4 + 8).
+  for (double x : {40.0, 36.0, 20.0, 38.0, 38.0}) {
+    r.agent.push_back({x, 50.0});
+    r.obstacle.push_back({50.0, 50.0});
+  }
+  const double nan = std::nan("");
+  r.extras["dx"] = {-1.0, 1.0, -1.0, nan};  // away, towards, (far), missing
+  r.extras["dy"] = {0.0, 0.0, 0.0, 0.0};
+  const DirectionDiagnostic d = AwayFromObstacle({r}, 4.0, 8.0, 5.0, "dx", "dy");
+  EXPECT_EQ(d.steps, 2);  // step 2 is far (clearance 18), step 3 has no direction
+  EXPECT_EQ(d.away, 1);
+  EXPECT_DOUBLE_EQ(d.share, 0.5);
+  EXPECT_EQ(AwayFromObstacle({r}, 4.0, 8.0, 5.0, "nope", "dy").steps, 0);
 }
 
 }  // namespace
