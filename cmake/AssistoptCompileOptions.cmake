@@ -10,6 +10,9 @@ function(assistopt_target_defaults target)
     # AVX-512 is left out: Eigen 3.4's AVX-512 kernels trigger false
     # -Wmaybe-uninitialized / -Warray-bounds in GCC 12 (PR 105593), and at our
     # sizes (vectors of 7 to 156 entries) the wider registers were not measured.
-    target_compile_options(${target} PRIVATE -march=native -mno-avx512f)
+    # PUBLIC: Eigen's alignment (and so the layout of objects that cross the
+    # library boundary) depends on the ISA, so every consumer must use the same
+    # flags; an installed consumer built without them crashes.
+    target_compile_options(${target} PUBLIC -march=native -mno-avx512f)
   endif()
 endfunction()

@@ -15,3 +15,6 @@ add_test(NAME install.ConsumerBuildsAgainstTheInstalledPackage
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer -DGENERATOR=${CMAKE_GENERATOR}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer_test.cmake)
 set_tests_properties(install.ConsumerBuildsAgainstTheInstalledPackage PROPERTIES LABELS install TIMEOUT 300)
+if(ASSISTOPT_WITH_SOLVERS)
+  add_subdirectory(experiments)
+endif()

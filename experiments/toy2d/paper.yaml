@@ -47,3 +47,31 @@ collection:
     heading_step_deg: 10.0
     max_deviation_deg: 150.0
     heading_noise_deg: 5.0
+
+training:
+  hidden: 39             # paper: 39 (given for the washing model; used here too)
+  epochs: 300            # paper: 100000; here validation loss stops improving after ~40, so
+  patience: 60           #   early stopping (60 epochs without improvement) ends each run
+  batch_size: 4          # paper: C_batch^train = 4
+  learning_rate: 0.001   # open: Adam's default
+  alpha_s: 1.0           # open: equal weights
+  alpha_u: 1.0
+  alpha_p: 1.0
+  validation_fraction: 0.1
+  seeds: [1, 2, 3]       # three training seeds, reported each and pooled
+evaluation:
+  episodes: 200          # per condition and training seed
+  first_seed: 1000000    # disjoint from the collection seeds
+  solver: nsgd           # paper Algorithm 2
+  solver_options:
+    epsilon: 4.0         # open: one normalised step moves u by 4 units/s (a tenth of u_max)
+  iterations: 5          # paper: C_iter^test = 5
+  beta_u: 1.0            # open: equal weights
+  beta_p: 1.0
+  start: predicted       # Algorithm 2 starts from the model's prediction of u
+  delta_window: true     # paper eq. 9-11
+solver_table:
+  solvers: [nsgd, "nlopt:lbfgs", "nlopt:mma", "nlopt:slsqp", "nlopt:bobyqa", ipopt, "ceres:lbfgs", cem]
+  episodes: 100
+  horizon: 5
+  p_max: 0.5

@@ -1,0 +1,6 @@
+# End-to-end tests of the experiment programs.
+if(TARGET assistopt_experiments AND ASSISTOPT_WITH_TOY2D)
+  assistopt_add_test(experiments_toy2d_reproduce_test LABEL toy2d SOURCES toy2d_reproduce_test.cc
+                     LIBS assistopt_experiments TIMEOUT 600)
+  target_compile_definitions(experiments_toy2d_reproduce_test PRIVATE ASSISTOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
