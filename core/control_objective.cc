@@ -154,10 +154,10 @@ void ControlObjective::Forward(const double* u) const {
     const Eigen::VectorXd& c_prev = k == 0 ? state_.c : cell_[k - 1];
     // Vectorised nonlinearities: the transcendental functions dominate a step.
     a.head(2 * h_).array() = (1.0 + (-a.head(2 * h_).array()).exp()).inverse();  // i, f
-    a.segment(2 * h_, h_).array() = a.segment(2 * h_, h_).array().tanh();         // g
+    a.segment(2 * h_, h_).array() = FastTanh(a.segment(2 * h_, h_).array());        // g
     a.tail(h_).array() = (1.0 + (-a.tail(h_).array()).exp()).inverse();          // o
     cell_[k].array() = a.segment(h_, h_).array() * c_prev.array() + a.head(h_).array() * a.segment(2 * h_, h_).array();
-    tanh_cell_[k].array() = cell_[k].array().tanh();
+    tanh_cell_[k].array() = FastTanh(cell_[k].array());
     hidden_[k].array() = a.tail(h_).array() * tanh_cell_[k].array();
     y_[k] = d;
     y_[k].noalias() += V * hidden_[k];

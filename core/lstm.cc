@@ -44,6 +44,7 @@ void LstmBatchWorkspace::Resize(const LstmShape& shape, int t, int b) {
     d_h_next.resize(h, b);
     d_c_next.resize(h, b);
     d_c.resize(h, b);
+    d_h.resize(h, b);
   }
 }
 
@@ -53,7 +54,7 @@ namespace {
 template <typename Block>
 void ActivateGates(int h, Block&& a) {
   a.topRows(2 * h) = (1.0 + (-a.topRows(2 * h).array()).exp()).inverse().matrix();  // i, f
-  a.middleRows(2 * h, h) = a.middleRows(2 * h, h).array().tanh().matrix();           // g
+  a.middleRows(2 * h, h) = FastTanh(a.middleRows(2 * h, h).array()).matrix();        // g
   a.bottomRows(h) = (1.0 + (-a.bottomRows(h).array()).exp()).inverse().matrix();     // o
 }
 
@@ -80,7 +81,7 @@ void LstmForward(const LstmWeights& weights, const Eigen::MatrixXd& inputs, int 
     } else {
       c.array() = a.topRows(h).array() * a.middleRows(2 * h, h).array();
     }
-    ws->tanh_cell.middleCols(col, batch).array() = c.array().tanh();
+    ws->tanh_cell.middleCols(col, batch).array() = FastTanh(c.array());
     ws->hidden.middleCols(col, batch).array() =
         a.bottomRows(h).array() * ws->tanh_cell.middleCols(col, batch).array();
   }
@@ -114,7 +115,8 @@ void LstmBackward(const LstmWeights& weights, const Eigen::MatrixXd& inputs,
     const auto tc = ws->tanh_cell.middleCols(col, batch).array();
     auto da = ws->d_gates.middleCols(col, batch);
 
-    const Eigen::ArrayXXd dh = ws->d_hidden.middleCols(col, batch).array() + ws->d_h_next.array();
+    ws->d_h.array() = ws->d_hidden.middleCols(col, batch).array() + ws->d_h_next.array();
+    const auto dh = ws->d_h.array();
     ws->d_c.array() = dh * o * (1.0 - tc.square()) + ws->d_c_next.array();
     da.bottomRows(h).array() = dh * tc * o * (1.0 - o);
     da.topRows(h).array() = ws->d_c.array() * g * i * (1.0 - i);
@@ -149,7 +151,7 @@ void LstmStep(const LstmWeights& weights, const Eigen::VectorXd& x, const LstmSt
   out->c.resize(h);
   out->h.resize(h);
   out->c.array() = a.segment(h, h).array() * in.c.array() + a.head(h).array() * a.segment(2 * h, h).array();
-  out->h.array() = a.tail(h).array() * out->c.array().tanh();
+  out->h.array() = a.tail(h).array() * FastTanh(out->c.array());
   if (y) {
     *y = weights.d();
     y->noalias() += weights.V() * out->h;

@@ -15,6 +15,7 @@
 #include "experiments/run_record.h"
 #include "solvers/registry.h"
 #include "toy2d/control.h"
+#include "toy2d/oracle.h"
 #include "toy2d/plot.h"
 
 namespace assistopt::experiments {
@@ -32,7 +33,9 @@ class LearnedSource final : public toy2d::ControlSource {
       : game_(game),
         optimizer_(std::move(optimizer)),
         controller_(model, game.ControlBox(), options, optimizer_.get()),
-        refs_(core::ControlReferences::None(model.layout())) {
+        refs_(core::ControlReferences::None(model.layout())),
+        none_(core::ControlReferences::None(model.layout())),
+        assistance_(model, AssistanceOnly()) {
     refs_.u_mask.setConstant(true);  // u_ref: the goal direction; s_ref is not set (paper 3.2)
   }
 
@@ -44,7 +47,18 @@ class LearnedSource final : public toy2d::ControlSource {
     direction = distance > 1e-9 ? (direction / distance).eval() : Eigen::VectorXd::Zero(2);
     if (t == 0) controller_.Reset(direction * game_.nominal_speed);  // Algorithm 1 line 1: u_0
     refs_.u = direction * game_.nominal_speed;
+    if (t == 0) p_prev_ = 0.0;
     const core::ControlDecision d = controller_.Decide(s_, refs_);
+    // The diagnostic: grad_u BCE(p_pred, 0) = p_pred * grad_u logit, a positive
+    // multiple of grad_u p_pred, at the control that is executed.
+    assistance_.Reset(controller_.state(), s_, p_prev_, none_);
+    double bce = 0.0;
+    Eigen::Vector2d grad = Eigen::Vector2d::Zero();
+    if (d.u.size() == 2 && assistance_.Evaluate(d.u.data(), &bce, grad.data()) && grad.allFinite()) {
+      (*extras)["neg_grad_p_x"] = -grad.x();
+      (*extras)["neg_grad_p_y"] = -grad.y();
+    }
+    p_prev_ = d.p_pred;  // what Commit feeds with x_{t+1} when the decision runs unchanged
     (*extras)["p_pred"] = d.p_pred;
     (*extras)["control_ms"] = 1e3 * d.seconds;
     (*extras)["abort"] = d.abort ? 1.0 : 0.0;
@@ -57,11 +71,22 @@ class LearnedSource final : public toy2d::ControlSource {
   }
 
  private:
+  static core::ControlObjectiveOptions AssistanceOnly() {
+    core::ControlObjectiveOptions o;
+    o.beta_s = 0.0;
+    o.beta_u = 0.0;
+    o.beta_p = 1.0;
+    o.delta_window = false;
+    return o;
+  }
+
   toy2d::GameConfig game_;
   std::unique_ptr<core::Optimizer> optimizer_;
   core::Controller controller_;
-  core::ControlReferences refs_;
+  core::ControlReferences refs_, none_;
+  core::ControlObjective assistance_;  // L_p alone, for the landscape diagnostic
   Eigen::VectorXd s_;
+  double p_prev_ = 0.0;
 };
 
 core::ControllerOptions ControllerOptionsFor(const Toy2dExperimentConfig& config, const Condition& c) {
@@ -107,6 +132,9 @@ bool Toy2dExperimentConfig::IsValid(std::string* error) const {
   if (!(beta_u >= 0 && beta_p >= 0)) return fail("evaluation.beta_u and beta_p must be >= 0");
   if (threads <= 0) return fail("threads must be > 0");
   if (table_horizon < 1) return fail("solver_table.horizon must be >= 1");
+  if (horizon < 1) return fail("evaluation.horizon must be >= 1");
+  if (!(p_max > 0 && p_max < 1)) return fail("evaluation.p_max must be in (0, 1)");
+  if (!(diagnostic_clearance > 0)) return fail("evaluation.diagnostic_clearance must be > 0");
   if (!(table_p_max > 0 && table_p_max < 1)) return fail("solver_table.p_max must be in (0, 1)");
   const long long collection_end = collection.first_seed + collection.max_attempts;
   if (first_eval_seed < collection_end && first_eval_seed + episodes > collection.first_seed) {
@@ -125,6 +153,9 @@ std::vector<Condition> Toy2dExperimentConfig::PaperConditions() const {
   Condition base;
   base.solver = solver;
   base.solver_options = solver_options;
+  base.horizon = horizon;
+  base.p_constraint = p_constraint;
+  base.p_max = p_max;
   Condition no_bp = base, bp_u = base, bp_p = base, bp_up = base;
   no_bp.name = "no_bp";
   no_bp.optimize = false;
@@ -181,6 +212,44 @@ void MakeQuick(Toy2dExperimentConfig* c) {
 
 ConditionResult Evaluate(const core::AutoregressiveModel& model, const Toy2dExperimentConfig& config,
                          const Condition& condition, int episodes) {
+  return Evaluate(model, config, condition, episodes, config.first_eval_seed);
+}
+
+GradientDiagnostic ComputeGradientDiagnostic(const std::vector<toy2d::EpisodeResult>& episodes,
+                                             const toy2d::GameConfig& game, double near_clearance) {
+  GradientDiagnostic d;
+  const toy2d::DirectionDiagnostic share = toy2d::AwayFromObstacle(
+      episodes, game.agent_radius, game.obstacle_radius, near_clearance, "neg_grad_p_x", "neg_grad_p_y");
+  double sum_cos = 0.0;
+  int n = 0;
+  for (const toy2d::EpisodeResult& r : episodes) {
+    const auto ix = r.extras.find("neg_grad_p_x"), iy = r.extras.find("neg_grad_p_y");
+    if (ix == r.extras.end() || iy == r.extras.end()) continue;
+    for (int t = 0; t < r.steps; ++t) {
+      const Eigen::Vector2d away = r.agent[t] - r.obstacle[t];
+      if (away.norm() - game.agent_radius - game.obstacle_radius >= near_clearance) continue;
+      const Eigen::Vector2d dir(ix->second[t], iy->second[t]);
+      if (!dir.allFinite() || dir.squaredNorm() == 0.0 || away.squaredNorm() == 0.0) continue;
+      sum_cos += dir.dot(away) / (dir.norm() * away.norm());
+      ++n;
+    }
+  }
+  d.near_steps = share.steps;
+  d.mean_cosine = n ? sum_cos / n : 0.0;
+  d.share_away = share.share;
+  d.share_ci = share.ci;
+  return d;
+}
+
+nlohmann::json ToJson(const GradientDiagnostic& d) {
+  return {{"near_steps", d.near_steps},
+          {"mean_cosine", d.mean_cosine},
+          {"share_away", d.share_away},
+          {"share_away_ci95", {d.share_ci.lower, d.share_ci.upper}}};
+}
+
+ConditionResult Evaluate(const core::AutoregressiveModel& model, const Toy2dExperimentConfig& config,
+                         const Condition& condition, int episodes, long long first_seed) {
   ConditionResult result;
   result.condition = condition;
   result.episodes.resize(episodes);
@@ -201,7 +270,7 @@ ConditionResult Evaluate(const core::AutoregressiveModel& model, const Toy2dExpe
         std::unique_ptr<core::Optimizer> optimizer;
         if (condition.optimize) optimizer = solvers::MakeOptimizer(condition.solver, condition.solver_options);
         LearnedSource source(model, config.game, options, std::move(optimizer));
-        result.episodes[i] = toy2d::RunEpisode(game, source, config.first_eval_seed + i);
+        result.episodes[i] = toy2d::RunEpisode(game, source, first_seed + i);
       }
     } catch (...) {
       errors[w] = std::current_exception();
@@ -231,12 +300,15 @@ ConditionResult Evaluate(const core::AutoregressiveModel& model, const Toy2dExpe
   result.mean_p_pred = n_p ? sum_p / n_p : 0.0;
   result.share_p_pred_high = n_p ? high / n_p : 0.0;
   result.control_ms_per_step = n_ms ? sum_ms / n_ms : 0.0;
+  result.gradient = ComputeGradientDiagnostic(result.episodes, config.game, config.diagnostic_clearance);
   return result;
 }
 
 namespace {
 
 nlohmann::json IntervalJson(const toy2d::Interval& i) { return {i.lower, i.upper}; }
+
+}  // namespace
 
 nlohmann::json MetricsJson(const ConditionResult& r) {
   const toy2d::Metrics& m = r.metrics;
@@ -251,8 +323,12 @@ nlohmann::json MetricsJson(const ConditionResult& r) {
           {"episodes", m.episodes},
           {"mean_p_pred", r.mean_p_pred},
           {"share_steps_p_pred_ge_0.5", r.share_p_pred_high},
-          {"control_ms_per_step", r.control_ms_per_step}};
+          {"control_ms_per_step", r.control_ms_per_step},
+          {"aborts", r.aborts},
+          {"grad_p_away", ToJson(r.gradient)}};
 }
+
+namespace {
 
 std::string Pct(double r) {
   char b[16];
@@ -271,6 +347,8 @@ std::string Steps(const toy2d::Metrics& m) {
   return b;
 }
 
+}  // namespace
+
 ConditionResult Pool(const std::vector<ConditionResult>& parts) {
   ConditionResult pooled;
   pooled.condition = parts.front().condition;
@@ -288,8 +366,21 @@ ConditionResult Pool(const std::vector<ConditionResult>& parts) {
   pooled.share_p_pred_high /= n;
   pooled.control_ms_per_step /= n;
   pooled.metrics = toy2d::ComputeMetrics(pooled.episodes);
+  // The diagnostic pooled over the near steps of every part.
+  double cos = 0, away = 0;
+  for (const auto& p : parts) {
+    cos += p.gradient.mean_cosine * p.gradient.near_steps;
+    away += p.gradient.share_away * p.gradient.near_steps;
+    pooled.gradient.near_steps += p.gradient.near_steps;
+  }
+  const int near = pooled.gradient.near_steps;
+  pooled.gradient.mean_cosine = near ? cos / near : 0.0;
+  pooled.gradient.share_away = near ? away / near : 0.0;
+  pooled.gradient.share_ci = toy2d::WilsonInterval(static_cast<int>(std::lround(away)), near);
   return pooled;
 }
+
+namespace {
 
 const std::map<std::string, std::array<double, 3>> kPaper = {
     {"no_bp", {0.88, 0.55, 54}}, {"bp_u", {1.00, 0.62, 48}}, {"bp_p", {0.76, 0.50, 147}}, {"bp_up", {0.98, 0.90, 74}}};
@@ -394,6 +485,19 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
       solver_rows.push_back(Evaluate(models[0], config, c, config.table_episodes));
       solvers_json[c.name] = MetricsJson(solver_rows.back());
     }
+  }
+  // The ceiling: a planner that knows the obstacle's future, on the same seeds.
+  if (config.table_episodes > 0) {
+    std::fprintf(stderr, "toy2d: oracle (knows the obstacle's future): %d episodes ...\n", config.table_episodes);
+    ConditionResult oracle;
+    oracle.condition.name = "oracle";
+    oracle.condition.optimize = false;
+    for (int i = 0; i < config.table_episodes; ++i) {
+      oracle.episodes.push_back(toy2d::PlanOracle(config.game, config.first_eval_seed + i).episode);
+    }
+    oracle.metrics = toy2d::ComputeMetrics(oracle.episodes);
+    solvers_json["oracle"] = MetricsJson(oracle);
+    solver_rows.push_back(oracle);
   }
   json["solvers"] = solvers_json;
   json["seconds"] = Since(t0);

@@ -164,3 +164,23 @@ TEST(Trainer, RejectsInvalidOptionsAndEmptyData) {
 
 }  // namespace
 }  // namespace assistopt::core
+
+namespace assistopt::core {
+namespace {
+
+TEST(Trainer, WritesALoadableCheckpointOfTheBestWeights) {
+  const std::string path = ::testing::TempDir() + "/assistopt_trainer_checkpoint.model";
+  std::remove(path.c_str());
+  const Dataset data = testing::SyntheticDataset(10, 10, 5);
+  TrainerOptions options;
+  options.hidden = 5;
+  options.epochs = 12;
+  options.checkpoint_path = path;
+  options.checkpoint_every = 4;
+  const TrainingResult r = Trainer(options).Train(data);
+  const AutoregressiveModel loaded = LoadModel(path, data.layout);
+  EXPECT_EQ(loaded.weights().flat(), r.model.weights().flat());
+}
+
+}  // namespace
+}  // namespace assistopt::core

@@ -43,8 +43,9 @@ TEST(Toy2dReproduce, SmokeRunWritesTheTableJsonAndFigures) {
       EXPECT_GE(m[std::string(k) + "_ci95"][1].get<double>(), r);
     }
   }
-  // The solver table: the two solvers plus the constrained and horizon rows.
-  EXPECT_EQ(j["solvers"].size(), 4u);
+  // The solver table: the two solvers, the constrained and horizon rows, the oracle.
+  EXPECT_EQ(j["solvers"].size(), 5u);
+  EXPECT_TRUE(j["solvers"].contains("oracle"));
   EXPECT_TRUE(j["solvers"].contains("ipopt+p<=0.50"));
   EXPECT_EQ(j["collection"]["kept"].get<int>(), 12);
   EXPECT_FALSE(j["git"].get<std::string>().empty());
