@@ -222,7 +222,10 @@ EpisodeRecord RunScrub(Pr2Driver& driver, const ScrubOptions& o, const WashingHo
     const int phase = approach ? 0 : (k - o.approach_steps) % o.steps_per_point;
     if (k == 0 || (!approach && phase == 0)) {
       // "randomly selected points on the opposite side of the upper surface"
-      point << rng.Uniform(0.0, o.region * d / 2), rng.Uniform(-o.region * w / 2, o.region * w / 2);
+      // Keep the sponge's footprint inside the rectangle (bowl walls).
+      const double hx = std::max(0.0, o.region * d / 2 - o.sponge_half_extent);
+      const double hy = std::max(0.0, o.region * w / 2 - o.sponge_half_extent);
+      point << rng.Uniform(0.0, hx), rng.Uniform(-hy, hy);
       press = rng.Uniform(o.press_min, o.press_max);
     }
     // Relative to the box recognised at the start: the right hand holds still, and

@@ -68,6 +68,7 @@ struct ScrubOptions {
   double region = 0.7;             // share of the box's depth/width the points are drawn from
   double floor_thickness = 0.004;  // m: upper surface = box bottom + this
   double sponge_face = 0.04;       // m: sponge face at left tool + x * this
+  double sponge_half_extent = 0.03; // m: points stay this far inside the region
   unsigned long long seed = 1;
   std::string object;
   int frames = 4;

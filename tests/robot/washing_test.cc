@@ -65,14 +65,14 @@ TEST(RunScrub, HoldsTheRightHandStill) {
   FakeRobot robot;
   ScrubOptions o;
   o.steps = 15;
-  const ArmVector right0 = robot.driver.commands().empty() ? ArmVector::Zero() : ArmVector::Zero();
-  (void)right0;
   const EpisodeRecord r = RunScrub(robot.driver, o);
   ASSERT_EQ(r.episode.length(), 15);
   EXPECT_EQ(r.ik_failures, 0);
   const ArmVector first = robot.driver.commands()[0].target;
   for (const auto& c : robot.driver.commands()) {
-    if (c.arm == Arm::kRight) EXPECT_LT((c.target - first).norm(), 1e-12);
+    if (c.arm == Arm::kRight) {
+      EXPECT_LT((c.target - first).norm(), 1e-12);
+    }
   }
 }
 
