@@ -199,6 +199,35 @@ TEST(SimPr2, PersonPushChangesEffortsBeyondThresholdAndQuietSegmentsStayBelow) {
   EXPECT_EQ(sim.assistance().size(), 1u);
 }
 
+TEST(SimPr2, SplashGrowsWhenTheDishIsTiltedUnderTheStream) {
+  Pr2Model model({.torso_lift = 0.2});
+  SimPr2 sim(model, Quiet());
+  JointState s;
+  ASSERT_TRUE(sim.ReadJointState(&s));
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = sim.sink().handle;
+  const IkResult r = SolveIk(model, Arm::kLeft, t, s.arm_position(Arm::kLeft));
+  ASSERT_TRUE(r.ok()) << r.message;
+  sim.CommandArm(Arm::kLeft, r.q, 2.0);
+  sim.Wait(2.5);
+  ASSERT_TRUE(sim.SetFaucet(true));
+  sim.Wait(2.0);  // flat and still
+  const SimMetrics flat = sim.Metrics();
+  ASSERT_GT(flat.rays_hit, 500);
+  const double flat_share = static_cast<double>(flat.rays_splashed) / flat.rays_hit;
+  ASSERT_TRUE(sim.ReadJointState(&s));
+  ArmVector q = s.arm_position(Arm::kRight);
+  q[6] += 0.7;  // roll the dish 0.7 rad about the gripper axis
+  sim.CommandArm(Arm::kRight, q, 1.0);
+  sim.Wait(3.0);
+  const SimMetrics tilted = sim.Metrics();
+  const double tilted_share = static_cast<double>(tilted.rays_splashed - flat.rays_splashed) /
+                              std::max<long long>(1, tilted.rays_hit - flat.rays_hit);
+  EXPECT_LT(flat_share, 0.01);
+  EXPECT_GT(tilted_share, flat_share + 0.02) << "flat " << flat_share << " tilted " << tilted_share;
+  EXPECT_GE(tilted.coverage, flat.coverage);
+}
+
 TEST(SimPr2, CameraShowsTheDirtAndItsLoss) {
   Pr2Model model({.torso_lift = 0.2});
   SimPr2 sim(model, Quiet());
