@@ -11,8 +11,9 @@ Eigen::Index LstmShape::NumWeights() const {
   return h4 * input + h4 * hidden + h4 + static_cast<Eigen::Index>(output) * hidden + output;
 }
 
-LstmWeights::LstmWeights(const LstmShape& shape)
-    : shape_(shape), flat_(Eigen::VectorXd::Zero(shape.NumWeights())) {
+template <typename Scalar>
+BasicLstmWeights<Scalar>::BasicLstmWeights(const LstmShape& shape)
+    : shape_(shape), flat_(FlatVector::Zero(shape.NumWeights())) {
   const Eigen::Index h4 = 4 * shape.hidden;
   w_ = 0;
   u_ = w_ + h4 * shape.input;
@@ -21,12 +22,14 @@ LstmWeights::LstmWeights(const LstmShape& shape)
   d_ = v_ + static_cast<Eigen::Index>(shape.output) * shape.hidden;
 }
 
-void LstmWeights::InitializeUniform(Rng& rng) {
+template <typename Scalar>
+void BasicLstmWeights<Scalar>::InitializeUniform(Rng& rng) {
   const double k = 1.0 / std::sqrt(static_cast<double>(shape_.hidden));
-  for (Eigen::Index i = 0; i < flat_.size(); ++i) flat_[i] = rng.Uniform(-k, k);
+  for (Eigen::Index i = 0; i < flat_.size(); ++i) flat_[i] = static_cast<Scalar>(rng.Uniform(-k, k));
 }
 
-void LstmBatchWorkspace::Resize(const LstmShape& shape, int t, int b) {
+template <typename Scalar>
+void BasicLstmBatchWorkspace<Scalar>::Resize(const LstmShape& shape, int t, int b) {
   const Eigen::Index tb = static_cast<Eigen::Index>(t) * b;
   steps = t;
   batch = b;
@@ -53,15 +56,18 @@ namespace {
 // Applies the gate nonlinearities in place: pre-activations in, activations out.
 template <typename Block>
 void ActivateGates(int h, Block&& a) {
-  a.topRows(2 * h) = (1.0 + (-a.topRows(2 * h).array()).exp()).inverse().matrix();  // i, f
+  using S = typename std::decay_t<Block>::Scalar;
+  a.topRows(2 * h) = (S(1) + (-a.topRows(2 * h).array()).exp()).inverse().matrix();  // i, f
   a.middleRows(2 * h, h) = FastTanh(a.middleRows(2 * h, h).array()).matrix();        // g
-  a.bottomRows(h) = (1.0 + (-a.bottomRows(h).array()).exp()).inverse().matrix();     // o
+  a.bottomRows(h) = (S(1) + (-a.bottomRows(h).array()).exp()).inverse().matrix();     // o
 }
 
 }  // namespace
 
-void LstmForward(const LstmWeights& weights, const Eigen::MatrixXd& inputs, int steps, int batch,
-                 LstmBatchWorkspace* ws) {
+template <typename Scalar>
+void LstmForward(const BasicLstmWeights<Scalar>& weights,
+                 const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& inputs, int steps, int batch,
+                 BasicLstmBatchWorkspace<Scalar>* ws) {
   const LstmShape& s = weights.shape();
   ws->Resize(s, steps, batch);
   const int h = s.hidden;
@@ -89,13 +95,18 @@ void LstmForward(const LstmWeights& weights, const Eigen::MatrixXd& inputs, int 
   ws->output.colwise() += weights.d();
 }
 
-void LstmBackward(const LstmWeights& weights, const Eigen::MatrixXd& inputs,
-                  const Eigen::MatrixXd& d_output, LstmBatchWorkspace* ws,
-                  Eigen::VectorXd* d_weights, Eigen::MatrixXd* d_inputs) {
+template <typename Scalar>
+void LstmBackward(const BasicLstmWeights<Scalar>& weights,
+                  const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& inputs,
+                  const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& d_output,
+                  BasicLstmBatchWorkspace<Scalar>* ws,
+                  std::type_identity_t<Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>* d_weights,
+                  std::type_identity_t<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>>* d_inputs) {
   const LstmShape& s = weights.shape();
   const int h = s.hidden;
   const int steps = ws->steps, batch = ws->batch;
   const Eigen::Index tb = static_cast<Eigen::Index>(steps) * batch;
+  const Scalar one(1);
 
   // Head: y = V h + d.
   weights.V(*d_weights).noalias() += d_output * ws->hidden.transpose();
@@ -117,13 +128,13 @@ void LstmBackward(const LstmWeights& weights, const Eigen::MatrixXd& inputs,
 
     ws->d_h.array() = ws->d_hidden.middleCols(col, batch).array() + ws->d_h_next.array();
     const auto dh = ws->d_h.array();
-    ws->d_c.array() = dh * o * (1.0 - tc.square()) + ws->d_c_next.array();
-    da.bottomRows(h).array() = dh * tc * o * (1.0 - o);
-    da.topRows(h).array() = ws->d_c.array() * g * i * (1.0 - i);
-    da.middleRows(2 * h, h).array() = ws->d_c.array() * i * (1.0 - g.square());
+    ws->d_c.array() = dh * o * (one - tc.square()) + ws->d_c_next.array();
+    da.bottomRows(h).array() = dh * tc * o * (one - o);
+    da.topRows(h).array() = ws->d_c.array() * g * i * (one - i);
+    da.middleRows(2 * h, h).array() = ws->d_c.array() * i * (one - g.square());
     if (t > 0) {
       const auto c_prev = ws->cell.middleCols(col - batch, batch).array();
-      da.middleRows(h, h).array() = ws->d_c.array() * c_prev * f * (1.0 - f);
+      da.middleRows(h, h).array() = ws->d_c.array() * c_prev * f * (one - f);
       ws->d_c_next.array() = ws->d_c.array() * f;
       ws->d_h_next.noalias() = U.transpose() * da;
     } else {
@@ -157,5 +168,19 @@ void LstmStep(const LstmWeights& weights, const Eigen::VectorXd& x, const LstmSt
     y->noalias() += weights.V() * out->h;
   }
 }
+
+// The two precisions the project uses.
+template class BasicLstmWeights<double>;
+template class BasicLstmWeights<float>;
+template struct BasicLstmBatchWorkspace<double>;
+template struct BasicLstmBatchWorkspace<float>;
+template void LstmForward<double>(const BasicLstmWeights<double>&, const Eigen::MatrixXd&, int, int,
+                                  BasicLstmBatchWorkspace<double>*);
+template void LstmForward<float>(const BasicLstmWeights<float>&, const Eigen::MatrixXf&, int, int,
+                                 BasicLstmBatchWorkspace<float>*);
+template void LstmBackward<double>(const BasicLstmWeights<double>&, const Eigen::MatrixXd&, const Eigen::MatrixXd&,
+                                   BasicLstmBatchWorkspace<double>*, Eigen::VectorXd*, Eigen::MatrixXd*);
+template void LstmBackward<float>(const BasicLstmWeights<float>&, const Eigen::MatrixXf&, const Eigen::MatrixXf&,
+                                  BasicLstmBatchWorkspace<float>*, Eigen::VectorXf*, Eigen::MatrixXf*);
 
 }  // namespace assistopt::core

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 namespace assistopt::core {
@@ -30,23 +31,26 @@ struct LstmShape {
 };
 
 // Views into the flat weight vector (column-major blocks, in this order).
-class LstmWeights {
+// Scalar is double everywhere except inside the trainer, which may run in float.
+template <typename Scalar>
+class BasicLstmWeights {
  public:
-  using Matrix = Eigen::Map<Eigen::MatrixXd>;
-  using ConstMatrix = Eigen::Map<const Eigen::MatrixXd>;
-  using Vector = Eigen::Map<Eigen::VectorXd>;
-  using ConstVector = Eigen::Map<const Eigen::VectorXd>;
+  using FlatVector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using Matrix = Eigen::Map<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>>;
+  using ConstMatrix = Eigen::Map<const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>>;
+  using Vector = Eigen::Map<FlatVector>;
+  using ConstVector = Eigen::Map<const FlatVector>;
 
-  LstmWeights() = default;
-  explicit LstmWeights(const LstmShape& shape);
+  BasicLstmWeights() = default;
+  explicit BasicLstmWeights(const LstmShape& shape);
 
   // PyTorch's default initialisation: every weight and bias uniform in
   // [-1/sqrt(H), 1/sqrt(H)] (the head likewise with its fan-in H).
   void InitializeUniform(Rng& rng);
 
   const LstmShape& shape() const { return shape_; }
-  Eigen::VectorXd& flat() { return flat_; }
-  const Eigen::VectorXd& flat() const { return flat_; }
+  FlatVector& flat() { return flat_; }
+  const FlatVector& flat() const { return flat_; }
 
   ConstMatrix W() const { return {flat_.data() + w_, 4 * shape_.hidden, shape_.input}; }
   ConstMatrix U() const { return {flat_.data() + u_, 4 * shape_.hidden, shape_.hidden}; }
@@ -55,17 +59,19 @@ class LstmWeights {
   ConstVector d() const { return {flat_.data() + d_, shape_.output}; }
 
   // The same blocks inside any flat vector of this shape (e.g. a gradient).
-  Matrix W(Eigen::VectorXd& f) const { return {f.data() + w_, 4 * shape_.hidden, shape_.input}; }
-  Matrix U(Eigen::VectorXd& f) const { return {f.data() + u_, 4 * shape_.hidden, shape_.hidden}; }
-  Vector b(Eigen::VectorXd& f) const { return {f.data() + b_, 4 * shape_.hidden}; }
-  Matrix V(Eigen::VectorXd& f) const { return {f.data() + v_, shape_.output, shape_.hidden}; }
-  Vector d(Eigen::VectorXd& f) const { return {f.data() + d_, shape_.output}; }
+  Matrix W(FlatVector& f) const { return {f.data() + w_, 4 * shape_.hidden, shape_.input}; }
+  Matrix U(FlatVector& f) const { return {f.data() + u_, 4 * shape_.hidden, shape_.hidden}; }
+  Vector b(FlatVector& f) const { return {f.data() + b_, 4 * shape_.hidden}; }
+  Matrix V(FlatVector& f) const { return {f.data() + v_, shape_.output, shape_.hidden}; }
+  Vector d(FlatVector& f) const { return {f.data() + d_, shape_.output}; }
 
  private:
   LstmShape shape_;
-  Eigen::VectorXd flat_;
+  FlatVector flat_;
   Eigen::Index w_ = 0, u_ = 0, b_ = 0, v_ = 0, d_ = 0;
 };
+
+using LstmWeights = BasicLstmWeights<double>;
 
 struct LstmState {
   Eigen::VectorXd h;
@@ -78,37 +84,47 @@ struct LstmState {
 
 // Activations of a batch of B sequences over T steps. Column t*B + b of every
 // matrix is sequence b at step t. Sized on first use, reused afterwards.
-struct LstmBatchWorkspace {
+template <typename Scalar>
+struct BasicLstmBatchWorkspace {
+  using Mat = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
   int steps = 0;
   int batch = 0;
-  Eigen::MatrixXd gates;    // 4H x TB, after the nonlinearities
-  Eigen::MatrixXd cell;     // H x TB
-  Eigen::MatrixXd tanh_cell;  // H x TB
-  Eigen::MatrixXd hidden;   // H x TB
-  Eigen::MatrixXd output;   // O x TB (y_t)
+  Mat gates;      // 4H x TB, after the nonlinearities
+  Mat cell;       // H x TB
+  Mat tanh_cell;  // H x TB
+  Mat hidden;     // H x TB
+  Mat output;     // O x TB (y_t)
   // Backward caches.
-  Eigen::MatrixXd d_hidden;   // H x TB
-  Eigen::MatrixXd d_gates;    // 4H x TB, w.r.t. the pre-activations
-  Eigen::MatrixXd d_h_next;   // H x B
-  Eigen::MatrixXd d_c_next;   // H x B
-  Eigen::MatrixXd d_c;        // H x B
-  Eigen::MatrixXd d_h;        // H x B
+  Mat d_hidden;   // H x TB
+  Mat d_gates;    // 4H x TB, w.r.t. the pre-activations
+  Mat d_h_next;   // H x B
+  Mat d_c_next;   // H x B
+  Mat d_c;        // H x B
+  Mat d_h;        // H x B
 
   void Resize(const LstmShape& shape, int steps, int batch);
 };
 
+using LstmBatchWorkspace = BasicLstmBatchWorkspace<double>;
+
 // Forward over a batch: `inputs` is input x TB (column t*B + b), states start
 // at zero. Results are left in `ws` (ws.output is the prediction).
-void LstmForward(const LstmWeights& weights, const Eigen::MatrixXd& inputs, int steps, int batch,
-                 LstmBatchWorkspace* ws);
+template <typename Scalar>
+void LstmForward(const BasicLstmWeights<Scalar>& weights,
+                 const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& inputs, int steps, int batch,
+                 BasicLstmBatchWorkspace<Scalar>* ws);
 
 // Backward of a loss whose gradient w.r.t. ws->output is `d_output` (O x TB),
 // after LstmForward on the same inputs. Accumulates into *d_weights (flat, same
 // shape as weights.flat(); zero it first) and, when non-null, writes the
 // gradient w.r.t. the inputs into *d_inputs (input x TB).
-void LstmBackward(const LstmWeights& weights, const Eigen::MatrixXd& inputs,
-                  const Eigen::MatrixXd& d_output, LstmBatchWorkspace* ws,
-                  Eigen::VectorXd* d_weights, Eigen::MatrixXd* d_inputs);
+template <typename Scalar>
+void LstmBackward(const BasicLstmWeights<Scalar>& weights,
+                  const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& inputs,
+                  const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& d_output,
+                  BasicLstmBatchWorkspace<Scalar>* ws,
+                  std::type_identity_t<Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>* d_weights,
+                  std::type_identity_t<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>>* d_inputs);
 
 // One step from a stored state: state_out = cell(state_in, x), y = head(h_out).
 // Allocation-free when the outputs already have the right sizes.
@@ -122,7 +138,8 @@ inline double Sigmoid(double z) { return 1.0 / (1.0 + std::exp(-z)); }
 // for 156 values) and agrees with std::tanh to 4e-16.
 template <typename Derived>
 auto FastTanh(const Eigen::ArrayBase<Derived>& x) {
-  return 1.0 - 2.0 / ((2.0 * x).exp() + 1.0);
+  using S = typename Derived::Scalar;
+  return S(1) - S(2) / ((S(2) * x).exp() + S(1));
 }
 
 }  // namespace assistopt::core

@@ -36,79 +36,144 @@ bool TrainerOptions::IsValid(std::string* error) const {
   return true;
 }
 
-BatchTrainer::BatchTrainer(AutoregressiveModel* model, const TrainerOptions& options)
-    : model_(model), options_(options) {
-  const Eigen::Index n = model->weights().flat().size();
-  gradient_ = Eigen::VectorXd::Zero(n);
-  m_ = Eigen::VectorXd::Zero(n);
-  v_ = Eigen::VectorXd::Zero(n);
-}
+// The training passes in one precision S. The loss itself is computed in double
+// on the (small) output matrix so that both precisions share TrainingLoss.
+struct BatchTrainer::Engine {
+  virtual ~Engine() = default;
+  virtual LossTerms Step(const std::vector<const StepMatrix*>& batch, Rng* noise_rng) = 0;
+  virtual LossTerms Evaluate(const std::vector<const StepMatrix*>& batch) = 0;
+  virtual LossTerms Gradient(const std::vector<const StepMatrix*>& batch, Eigen::VectorXd* gradient) = 0;
+};
 
-int BatchTrainer::Assemble(const std::vector<const StepMatrix*>& batch, Rng* noise_rng) {
-  const int b = static_cast<int>(batch.size());
-  const int dim = model_->dim();
-  int steps = 0;
-  for (const StepMatrix* e : batch) steps = std::max<int>(steps, static_cast<int>(e->rows()) - 1);
-  const Eigen::Index tb = static_cast<Eigen::Index>(steps) * b;
-  inputs_.setZero(dim, tb);
-  targets_.setZero(dim, tb);
-  mask_.setZero(tb);
-  const Range u = model_->layout().u();
-  for (int k = 0; k < b; ++k) {
-    const StepMatrix& x = *batch[k];
-    for (Eigen::Index t = 0; t + 1 < x.rows(); ++t) {
-      const Eigen::Index col = t * b + k;
-      inputs_.col(col) = x.row(t).transpose();
-      targets_.col(col) = x.row(t + 1).transpose();
-      mask_[col] = 1.0;
-      if (noise_rng && options_.u_noise_std > 0.0) {
-        for (int j = u.begin; j < u.end(); ++j) inputs_(j, col) += options_.u_noise_std * noise_rng->Normal();
+namespace {
+
+template <typename S>
+class TypedEngine final : public BatchTrainer::Engine {
+ public:
+  using Mat = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+  using Vec = Eigen::Matrix<S, Eigen::Dynamic, 1>;
+
+  TypedEngine(AutoregressiveModel* model, const TrainerOptions& options)
+      : model_(model), options_(options), weights_(model->weights().shape()) {
+    LoadWeights();
+    const Eigen::Index n = weights_.flat().size();
+    gradient_ = Vec::Zero(n);
+    m_ = Vec::Zero(n);
+    v_ = Vec::Zero(n);
+  }
+
+  LossTerms Step(const std::vector<const StepMatrix*>& batch, Rng* noise_rng) override {
+    const int steps = Assemble(batch, noise_rng);
+    if (steps == 0) return {};
+    gradient_.setZero();
+    const LossTerms terms = ForwardBackward(steps, static_cast<int>(batch.size()), &gradient_);
+    if (options_.gradient_clip_norm > 0.0) {
+      const double norm = static_cast<double>(gradient_.norm());
+      if (norm > options_.gradient_clip_norm) gradient_ *= static_cast<S>(options_.gradient_clip_norm / norm);
+    }
+    // Adam with bias correction.
+    const AdamOptions& a = options_.adam;
+    ++adam_steps_;
+    const S b1 = static_cast<S>(a.beta1), b2 = static_cast<S>(a.beta2);
+    m_ = b1 * m_ + (S(1) - b1) * gradient_;
+    v_ = b2 * v_ + (S(1) - b2) * gradient_.cwiseAbs2();
+    const S c1 = static_cast<S>(1.0 - std::pow(a.beta1, static_cast<double>(adam_steps_)));
+    const S c2 = static_cast<S>(1.0 - std::pow(a.beta2, static_cast<double>(adam_steps_)));
+    weights_.flat().array() -= static_cast<S>(a.learning_rate) * (m_.array() / c1) /
+                               ((v_.array() / c2).sqrt() + static_cast<S>(a.epsilon));
+    model_->mutable_weights().flat() = weights_.flat().template cast<double>();
+    return terms;
+  }
+
+  LossTerms Evaluate(const std::vector<const StepMatrix*>& batch) override {
+    LoadWeights();
+    const int steps = Assemble(batch, nullptr);
+    if (steps == 0) return {};
+    LstmForward(weights_, inputs_, steps, static_cast<int>(batch.size()), &ws_);
+    outputs_ = ws_.output.template cast<double>();
+    return TrainingLoss(model_->layout(), options_.loss, outputs_, targets_, mask_, nullptr);
+  }
+
+  LossTerms Gradient(const std::vector<const StepMatrix*>& batch, Eigen::VectorXd* gradient) override {
+    LoadWeights();
+    const int steps = Assemble(batch, nullptr);
+    gradient->setZero(weights_.flat().size());
+    if (steps == 0) return {};
+    gradient_.setZero();
+    const LossTerms terms = ForwardBackward(steps, static_cast<int>(batch.size()), &gradient_);
+    *gradient = gradient_.template cast<double>();
+    return terms;
+  }
+
+ private:
+  void LoadWeights() { weights_.flat() = model_->weights().flat().template cast<S>(); }
+
+  LossTerms ForwardBackward(int steps, int batch, Vec* gradient) {
+    LstmForward(weights_, inputs_, steps, batch, &ws_);
+    outputs_ = ws_.output.template cast<double>();
+    const LossTerms terms = TrainingLoss(model_->layout(), options_.loss, outputs_, targets_, mask_, &d_outputs_);
+    d_outputs_s_ = d_outputs_.template cast<S>();
+    LstmBackward(weights_, inputs_, d_outputs_s_, &ws_, gradient, nullptr);
+    return terms;
+  }
+
+  // Inputs x_1..x_{T-1} and targets x_2..x_T of every episode, column t*B + b.
+  int Assemble(const std::vector<const StepMatrix*>& batch, Rng* noise_rng) {
+    const int b = static_cast<int>(batch.size());
+    const int dim = model_->dim();
+    int steps = 0;
+    for (const StepMatrix* e : batch) steps = std::max<int>(steps, static_cast<int>(e->rows()) - 1);
+    const Eigen::Index tb = static_cast<Eigen::Index>(steps) * b;
+    inputs_.setZero(dim, tb);
+    targets_.setZero(dim, tb);
+    mask_.setZero(tb);
+    const Range u = model_->layout().u();
+    for (int k = 0; k < b; ++k) {
+      const StepMatrix& x = *batch[k];
+      for (Eigen::Index t = 0; t + 1 < x.rows(); ++t) {
+        const Eigen::Index col = t * b + k;
+        inputs_.col(col) = x.row(t).transpose().template cast<S>();
+        targets_.col(col) = x.row(t + 1).transpose();
+        mask_[col] = 1.0;
+        if (noise_rng && options_.u_noise_std > 0.0) {
+          for (int j = u.begin; j < u.end(); ++j) {
+            inputs_(j, col) += static_cast<S>(options_.u_noise_std * noise_rng->Normal());
+          }
+        }
       }
     }
+    return steps;
   }
-  return steps;
+
+  AutoregressiveModel* model_;
+  TrainerOptions options_;
+  BasicLstmWeights<S> weights_;
+  BasicLstmBatchWorkspace<S> ws_;
+  Mat inputs_, d_outputs_s_;
+  Eigen::MatrixXd targets_, outputs_, d_outputs_;
+  Eigen::VectorXd mask_;
+  Vec gradient_, m_, v_;
+  long long adam_steps_ = 0;
+};
+
+}  // namespace
+
+BatchTrainer::BatchTrainer(AutoregressiveModel* model, const TrainerOptions& options) {
+  if (options.precision == Precision::kFloat) {
+    engine_ = std::make_unique<TypedEngine<float>>(model, options);
+  } else {
+    engine_ = std::make_unique<TypedEngine<double>>(model, options);
+  }
 }
 
-LossTerms BatchTrainer::Gradient(const std::vector<const StepMatrix*>& batch, Eigen::VectorXd* gradient) {
-  const int steps = Assemble(batch, nullptr);
-  gradient->setZero(model_->weights().flat().size());
-  if (steps == 0) return {};
-  LstmForward(model_->weights(), inputs_, steps, static_cast<int>(batch.size()), &ws_);
-  const LossTerms terms =
-      TrainingLoss(model_->layout(), options_.loss, ws_.output, targets_, mask_, &d_outputs_);
-  LstmBackward(model_->weights(), inputs_, d_outputs_, &ws_, gradient, nullptr);
-  return terms;
-}
-
-LossTerms BatchTrainer::Evaluate(const std::vector<const StepMatrix*>& batch) {
-  const int steps = Assemble(batch, nullptr);
-  if (steps == 0) return {};
-  LstmForward(model_->weights(), inputs_, steps, static_cast<int>(batch.size()), &ws_);
-  return TrainingLoss(model_->layout(), options_.loss, ws_.output, targets_, mask_, nullptr);
-}
+BatchTrainer::~BatchTrainer() = default;
 
 LossTerms BatchTrainer::Step(const std::vector<const StepMatrix*>& batch, Rng* noise_rng) {
-  const int steps = Assemble(batch, noise_rng);
-  if (steps == 0) return {};
-  LstmForward(model_->weights(), inputs_, steps, static_cast<int>(batch.size()), &ws_);
-  const LossTerms terms =
-      TrainingLoss(model_->layout(), options_.loss, ws_.output, targets_, mask_, &d_outputs_);
-  gradient_.setZero();
-  LstmBackward(model_->weights(), inputs_, d_outputs_, &ws_, &gradient_, nullptr);
-  if (options_.gradient_clip_norm > 0.0) {
-    const double norm = gradient_.norm();
-    if (norm > options_.gradient_clip_norm) gradient_ *= options_.gradient_clip_norm / norm;
-  }
-  // Adam with bias correction.
-  const AdamOptions& a = options_.adam;
-  ++adam_steps_;
-  m_ = a.beta1 * m_ + (1.0 - a.beta1) * gradient_;
-  v_ = a.beta2 * v_ + (1.0 - a.beta2) * gradient_.cwiseAbs2();
-  const double c1 = 1.0 - std::pow(a.beta1, static_cast<double>(adam_steps_));
-  const double c2 = 1.0 - std::pow(a.beta2, static_cast<double>(adam_steps_));
-  model_->mutable_weights().flat().array() -=
-      a.learning_rate * (m_.array() / c1) / ((v_.array() / c2).sqrt() + a.epsilon);
-  return terms;
+  return engine_->Step(batch, noise_rng);
+}
+LossTerms BatchTrainer::Evaluate(const std::vector<const StepMatrix*>& batch) { return engine_->Evaluate(batch); }
+LossTerms BatchTrainer::Gradient(const std::vector<const StepMatrix*>& batch, Eigen::VectorXd* gradient) {
+  return engine_->Gradient(batch, gradient);
 }
 
 Trainer::Trainer(TrainerOptions options) : options_(std::move(options)) {

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,6 +24,10 @@ struct AdamOptions {
   double epsilon = 1e-8;
 };
 
+// Arithmetic of the training passes. Float halves the cost of the large
+// products (PyTorch trains in float too); double is for derivative checks.
+enum class Precision { kFloat, kDouble };
+
 struct TrainerOptions {
   int hidden = 39;               // LSTM hidden size (paper: 39)
   int epochs = 200;              // paper C_epoch^train = 100000; see experiments for the value used
@@ -37,6 +42,7 @@ struct TrainerOptions {
   std::string checkpoint_path;   // when set, the best model so far is saved here (atomically)
   int checkpoint_every = 10;     // epochs between checkpoint writes
   int progress_every = 0;        // print a progress line to stderr every N epochs; 0 = quiet
+  Precision precision = Precision::kFloat;  // of forward, backward and Adam; the model stays double
 
   bool IsValid(std::string* error) const;
 };
@@ -59,10 +65,16 @@ struct TrainingResult {
 };
 
 // One optimisation step on a batch, reusable across batches (the benchmark and
-// the Trainer both use it). Episodes passed in are already normalised.
+// the Trainer both use it). Episodes passed in are already normalised. Step
+// keeps the master weights (and Adam's moments) in the chosen precision and
+// writes them back into the model after every step; Evaluate and Gradient read
+// the model's current weights.
 class BatchTrainer {
  public:
   BatchTrainer(AutoregressiveModel* model, const TrainerOptions& options);
+  ~BatchTrainer();
+  BatchTrainer(const BatchTrainer&) = delete;
+  BatchTrainer& operator=(const BatchTrainer&) = delete;
 
   // Forward, loss, backward, Adam. Returns the batch loss before the update.
   LossTerms Step(const std::vector<const StepMatrix*>& batch, Rng* noise_rng);
@@ -71,15 +83,10 @@ class BatchTrainer {
   // Gradient of the loss w.r.t. the flat weights (for tests).
   LossTerms Gradient(const std::vector<const StepMatrix*>& batch, Eigen::VectorXd* gradient);
 
- private:
-  int Assemble(const std::vector<const StepMatrix*>& batch, Rng* noise_rng);
+  struct Engine;  // the passes in one precision (trainer.cc)
 
-  AutoregressiveModel* model_;
-  TrainerOptions options_;
-  LstmBatchWorkspace ws_;
-  Eigen::MatrixXd inputs_, targets_, d_outputs_;
-  Eigen::VectorXd mask_, gradient_, m_, v_;
-  long long adam_steps_ = 0;
+ private:
+  std::unique_ptr<Engine> engine_;
 };
 
 class Trainer {

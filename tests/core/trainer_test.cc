@@ -71,6 +71,7 @@ TEST(BatchTrainer, BatchGradientOverVariableLengthsMatchesFiniteDifferences) {
   std::vector<const StepMatrix*> batch = {&episodes[0], &episodes[1], &episodes[2]};
   TrainerOptions options;
   options.loss = {1.0, 0.5, 2.0};
+  options.precision = Precision::kDouble;  // the check needs double arithmetic
   BatchTrainer trainer(&model, options);
   Eigen::VectorXd grad;
   trainer.Gradient(batch, &grad);
@@ -100,7 +101,7 @@ TEST(Trainer, LearnsASyntheticSystemWithAKnownAssistanceRule) {
   ASSERT_FALSE(result.history.empty());
   const EpochRecord& first = result.history.front();
   const EpochRecord& best = result.history[result.best_epoch - 1];
-  std::printf("best epoch %d: validation s %.5f u %.5f p %.5f total %.5f (first %.5f)\n", result.best_epoch,
+  std::printf("best epoch %d: validation s %.9f u %.9f p %.9f total %.9f (first %.5f)\n", result.best_epoch,
               best.validation.s, best.validation.u, best.validation.p, best.validation.total, first.validation.total);
   // Measured (seed 4): s 0.0026, u 0.0023, p 0.015; the bounds leave a margin of about 3x.
   EXPECT_LT(best.validation.s, 0.01);
@@ -121,6 +122,30 @@ TEST(Trainer, LearnsASyntheticSystemWithAKnownAssistanceRule) {
     }
   }
   EXPECT_GT(static_cast<double>(correct) / total, 0.95);
+}
+
+TEST(BatchTrainer, FloatGradientAgreesWithDoubleToFloatPrecision) {
+  const Layout layout = testing::MakeLayout(2, 1, 2);
+  AutoregressiveModel model = testing::RandomModel(layout, 6, 13);
+  const Dataset data = testing::SyntheticDataset(3, 9, 4);
+  Dataset shaped{layout, {}};
+  Rng rng(14);
+  std::vector<StepMatrix> episodes;
+  for (int len : {9, 5, 7}) {
+    StepMatrix x(len, layout.dim());
+    for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = rng.Normal();
+    for (int t = 0; t < len; ++t) x(t, layout.p_index()) = t % 3 == 0;
+    episodes.push_back(x);
+  }
+  std::vector<const StepMatrix*> batch = {&episodes[0], &episodes[1], &episodes[2]};
+  TrainerOptions d_options, f_options;
+  d_options.precision = Precision::kDouble;
+  f_options.precision = Precision::kFloat;
+  Eigen::VectorXd gd, gf;
+  const LossTerms ld = BatchTrainer(&model, d_options).Gradient(batch, &gd);
+  const LossTerms lf = BatchTrainer(&model, f_options).Gradient(batch, &gf);
+  EXPECT_NEAR(ld.total, lf.total, 1e-5 * std::abs(ld.total));
+  EXPECT_LE((gd - gf).norm(), 1e-5 * gd.norm());
 }
 
 TEST(Trainer, SameSeedGivesIdenticalWeights) {
