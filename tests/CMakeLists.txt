@@ -7,6 +7,9 @@ if(ASSISTOPT_WITH_TOY2D)
 endif()
 if(ASSISTOPT_WITH_ROBOT)
   add_subdirectory(robot)
+  if(TARGET assistopt_robot_ros AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/robot_ros/CMakeLists.txt)
+    add_subdirectory(robot_ros)
+  endif()
 endif()
 
 # The installed package config works for a consumer (find_package(assistopt)).
