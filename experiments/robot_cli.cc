@@ -11,14 +11,17 @@ namespace assistopt::experiments {
 namespace {
 
 void AddRobotCommands(CLI::App& app) {
-  CLI::App* robot = app.add_subcommand("robot", "the PR2 washing task on the simulated PR2 (paper section 4)");
+  CLI::App* robot =
+      app.add_subcommand("robot", "the PR2 washing task on the simulated PR2 (paper section 4)");
   robot->require_subcommand(1);
   auto options = std::make_shared<robot::washing::DemoOptions>();
   auto out = std::make_shared<std::string>();
-  CLI::App* demo = robot->add_subcommand(
-      "demo", "run the initial trajectory of one phase with the simulated person; write episode, metrics, figures");
+  CLI::App* demo = robot->add_subcommand("demo",
+                                         "run the initial trajectory of one phase with the "
+                                         "simulated person; write episode, metrics, figures");
   demo->add_option("--phase", options->phase, "rinse or scrub")->required();
-  demo->add_option("--object", options->object, "object from the paper's table (e.g. round_plate, test_fork)")
+  demo->add_option("--object", options->object,
+                   "object from the paper's table (e.g. round_plate, test_fork)")
       ->required();
   demo->add_option("--out", *out, "output folder (default results/robot/demo_<phase>_<object>)");
   demo->add_option("--seed", options->seed, "seed (dirt, sway, noise)");
@@ -27,16 +30,22 @@ void AddRobotCommands(CLI::App& app) {
   demo->add_flag("!--no-person", options->person, "run without the simulated person");
   demo->callback([options, out] {
     const robot::washing::DemoResult r = robot::washing::RunDemo(*options);
-    const std::string dir = out->empty() ? "results/robot/demo_" + options->phase + "_" + options->object : *out;
-    nlohmann::json config = {{"phase", options->phase}, {"object", options->object}, {"steps", options->steps},
-                             {"person", options->person}, {"torso_lift", options->torso_lift}};
-    robot::washing::WriteDemo(r, dir, RunRecord(static_cast<long long>(options->seed), config).dump());
+    const std::string dir =
+        out->empty() ? "results/robot/demo_" + options->phase + "_" + options->object : *out;
+    nlohmann::json config = {{"phase", options->phase},
+                             {"object", options->object},
+                             {"steps", options->steps},
+                             {"person", options->person},
+                             {"torso_lift", options->torso_lift}};
+    robot::washing::WriteDemo(r, dir,
+                              RunRecord(static_cast<long long>(options->seed), config).dump());
     const auto& m = r.metrics;
     std::cout << options->phase << " " << options->object << " seed " << options->seed << ": "
-              << r.record.episode.length() << " steps, splash " << m.splash << ", coverage " << m.coverage
-              << ", dirt left " << m.dirt_left << ", dish displacement " << m.dish_displacement << " m / "
-              << m.dish_rotation << " rad" << (m.dropped ? " (dropped)" : "") << ", assistance share "
-              << r.assistance_share << " (" << r.events.size() << " pushes), " << r.sim_steps_per_second
+              << r.record.episode.length() << " steps, splash " << m.splash << ", coverage "
+              << m.coverage << ", dirt left " << m.dirt_left << ", dish displacement "
+              << m.dish_displacement << " m / " << m.dish_rotation << " rad"
+              << (m.dropped ? " (dropped)" : "") << ", assistance share " << r.assistance_share
+              << " (" << r.events.size() << " pushes), " << r.sim_steps_per_second
               << " sim steps/s, wall " << r.wall_seconds << " s\n"
               << "wrote " << dir << "\n";
   });

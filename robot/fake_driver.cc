@@ -2,7 +2,8 @@
 
 namespace assistopt::robot {
 
-FakeDriver::FakeDriver(const Pr2Model& model, const DriverOptions& options) : Pr2Driver(model, options) {}
+FakeDriver::FakeDriver(const Pr2Model& model, const DriverOptions& options)
+    : Pr2Driver(model, options) {}
 
 bool FakeDriver::GetObjectBox(ObjectBox* box, std::string* error) {
   if (box_.stamp < 0) {

@@ -21,9 +21,14 @@ Eigen::Vector3d RotationError(const Eigen::Matrix3d& r, const Eigen::Matrix3d& t
 class ToolPoseCost final : public ceres::SizedCostFunction<6, kArmDof> {
  public:
   ToolPoseCost(const Pr2Model& model, Arm arm, const Eigen::Isometry3d& target, const IkOptions& o)
-      : model_(model), arm_(arm), target_(target), wp_(o.position_weight), wo_(o.orientation_weight) {}
+      : model_(model),
+        arm_(arm),
+        target_(target),
+        wp_(o.position_weight),
+        wo_(o.orientation_weight) {}
 
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
     const ArmVector q = Eigen::Map<const ArmVector>(parameters[0]);
     if (!q.allFinite()) return false;
     const Eigen::Isometry3d t = model_.ForwardKinematics(arm_, q);
@@ -57,12 +62,19 @@ bool IkOptions::IsValid(std::string* error) const {
     if (error) *error = m;
     return false;
   };
-  if (!(position_weight > 0)) return fail("position_weight = " + std::to_string(position_weight) + " must be > 0");
-  if (!(orientation_weight >= 0)) return fail("orientation_weight = " + std::to_string(orientation_weight) + " must be >= 0");
-  if (!(position_tolerance > 0)) return fail("position_tolerance = " + std::to_string(position_tolerance) + " must be > 0");
-  if (!(orientation_tolerance > 0)) return fail("orientation_tolerance = " + std::to_string(orientation_tolerance) + " must be > 0");
-  if (max_iterations < 1) return fail("max_iterations = " + std::to_string(max_iterations) + " must be >= 1");
-  if (max_restarts < 0) return fail("max_restarts = " + std::to_string(max_restarts) + " must be >= 0");
+  if (!(position_weight > 0))
+    return fail("position_weight = " + std::to_string(position_weight) + " must be > 0");
+  if (!(orientation_weight >= 0))
+    return fail("orientation_weight = " + std::to_string(orientation_weight) + " must be >= 0");
+  if (!(position_tolerance > 0))
+    return fail("position_tolerance = " + std::to_string(position_tolerance) + " must be > 0");
+  if (!(orientation_tolerance > 0))
+    return fail("orientation_tolerance = " + std::to_string(orientation_tolerance) +
+                " must be > 0");
+  if (max_iterations < 1)
+    return fail("max_iterations = " + std::to_string(max_iterations) + " must be >= 1");
+  if (max_restarts < 0)
+    return fail("max_restarts = " + std::to_string(max_restarts) + " must be >= 0");
   return true;
 }
 
@@ -70,7 +82,8 @@ IkResult SolveIk(const Pr2Model& model, Arm arm, const Eigen::Isometry3d& target
                  const ArmVector& warm_start, const IkOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("IkOptions: " + error);
-  if (!target.matrix().allFinite()) throw std::invalid_argument("SolveIk: target pose is not finite");
+  if (!target.matrix().allFinite())
+    throw std::invalid_argument("SolveIk: target pose is not finite");
   if (!warm_start.allFinite()) throw std::invalid_argument("SolveIk: warm start is not finite");
   const auto t0 = std::chrono::steady_clock::now();
   const JointLimits& lim = model.limits(arm);
@@ -82,7 +95,8 @@ IkResult SolveIk(const Pr2Model& model, Arm arm, const Eigen::Isometry3d& target
   for (int attempt = 0; attempt <= options.max_restarts; ++attempt) {
     if (attempt > 0) {
       for (int i = 0; i < kArmDof; ++i) {
-        start[i] = lim.continuous[i] ? rng.Uniform(-M_PI, M_PI) : rng.Uniform(lim.lower[i], lim.upper[i]);
+        start[i] =
+            lim.continuous[i] ? rng.Uniform(-M_PI, M_PI) : rng.Uniform(lim.lower[i], lim.upper[i]);
       }
     }
     double q[kArmDof];
@@ -113,8 +127,9 @@ IkResult SolveIk(const Pr2Model& model, Arm arm, const Eigen::Isometry3d& target
     const Eigen::Isometry3d t = model.ForwardKinematics(arm, sol);
     const double pe = (t.translation() - target.translation()).norm();
     const double oe = RotationError(t.linear(), target.linear()).norm();
-    const double score = pe / options.position_tolerance +
-                         (options.orientation_weight > 0 ? oe / options.orientation_tolerance : 0.0);
+    const double score =
+        pe / options.position_tolerance +
+        (options.orientation_weight > 0 ? oe / options.orientation_tolerance : 0.0);
     best.iterations += static_cast<int>(summary.iterations.size());
     best.starts = attempt + 1;
     if (score < best_score) {

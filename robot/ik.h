@@ -15,13 +15,13 @@
 namespace assistopt::robot {
 
 struct IkOptions {
-  double position_weight = 1.0;        // w_p, 1/m
-  double orientation_weight = 0.3;     // w_o, 1/rad (0: position only)
-  double position_tolerance = 1e-3;    // m: success if |p - p*| below this
-  double orientation_tolerance = 1e-2; // rad: success if |log(R R*^T)| below this
-  int max_iterations = 100;            // Ceres iterations per start
-  int max_restarts = 8;                // random starts after the warm start fails
-  unsigned long long seed = 1;         // seed of the restarts
+  double position_weight = 1.0;         // w_p, 1/m
+  double orientation_weight = 0.3;      // w_o, 1/rad (0: position only)
+  double position_tolerance = 1e-3;     // m: success if |p - p*| below this
+  double orientation_tolerance = 1e-2;  // rad: success if |log(R R*^T)| below this
+  int max_iterations = 100;             // Ceres iterations per start
+  int max_restarts = 8;                 // random starts after the warm start fails
+  unsigned long long seed = 1;          // seed of the restarts
   bool IsValid(std::string* error) const;
 };
 
@@ -30,11 +30,11 @@ const char* ToString(IkStatus status);
 
 struct IkResult {
   IkStatus status = IkStatus::kUnreachable;
-  ArmVector q = ArmVector::Zero();   // best solution found (within the joint limits)
-  double position_error = 0;         // m
-  double orientation_error = 0;      // rad
-  int starts = 0;                    // 1 + restarts used
-  int iterations = 0;                // Ceres iterations over all starts
+  ArmVector q = ArmVector::Zero();  // best solution found (within the joint limits)
+  double position_error = 0;        // m
+  double orientation_error = 0;     // rad
+  int starts = 0;                   // 1 + restarts used
+  int iterations = 0;               // Ceres iterations over all starts
   double seconds = 0;
   std::string message;
   bool ok() const { return status == IkStatus::kSuccess; }

@@ -7,8 +7,8 @@ namespace assistopt::robot {
 
 std::array<double, 10> ObjectBox::ToArray() const {
   const Eigen::Quaterniond q = orientation.normalized();
-  return {position.x(), position.y(), position.z(), q.w(), q.x(), q.y(), q.z(),
-          size.x(),     size.y(),     size.z()};
+  return {position.x(), position.y(), position.z(), q.w(),    q.x(),
+          q.y(),        q.z(),        size.x(),     size.y(), size.z()};
 }
 
 bool DriverOptions::IsValid(std::string* error) const {
@@ -64,7 +64,9 @@ CommandReport ClampArmCommand(const Pr2Model& model, Arm arm, const ArmVector& c
 }
 
 CommandReport Pr2Driver::CommandArm(Arm arm, const ArmVector& target, double duration) {
-  if (!target.allFinite()) throw std::invalid_argument(std::string("CommandArm(") + ArmName(arm) + "): target is not finite");
+  if (!target.allFinite())
+    throw std::invalid_argument(std::string("CommandArm(") + ArmName(arm) +
+                                "): target is not finite");
   if (!(duration >= options_.min_duration) || !std::isfinite(duration)) {
     throw std::invalid_argument(std::string("CommandArm(") + ArmName(arm) + "): duration " +
                                 std::to_string(duration) + " s is below min_duration " +

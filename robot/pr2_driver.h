@@ -26,7 +26,9 @@ struct JointState {
   JointVector velocity = JointVector::Zero();  // rad/s
   JointVector effort = JointVector::Zero();    // N*m, estimated joint torque (measured_effort_)
   double stamp = -1.0;                         // s, driver clock; < 0: never received
-  ArmVector arm_position(Arm arm) const { return position.segment<kArmDof>(7 * static_cast<int>(arm)); }
+  ArmVector arm_position(Arm arm) const {
+    return position.segment<kArmDof>(7 * static_cast<int>(arm));
+  }
   ArmVector arm_effort(Arm arm) const { return effort.segment<kArmDof>(7 * static_cast<int>(arm)); }
 };
 
@@ -49,8 +51,8 @@ struct RgbImage {
 };
 
 struct DriverOptions {
-  double state_timeout = 0.5;   // s: ReadJointState refuses older states
-  double min_duration = 0.05;   // s: shortest accepted command duration
+  double state_timeout = 0.5;  // s: ReadJointState refuses older states
+  double min_duration = 0.05;  // s: shortest accepted command duration
   bool IsValid(std::string* error) const;
 };
 

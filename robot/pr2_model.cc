@@ -29,12 +29,12 @@ std::vector<Pr2Model::LinkMass> MakeLinks(Arm arm) {
       {1, 2.74988, V(0.02195, -0.02664, -0.03127)},       // shoulder_lift_link
       {2, 0.1, V::Zero()},                                // upper_arm_roll_link (dummy)
       {2, 6.01769, right ? V(0.21398, -0.01621, -0.00020) : V(0.21405, 0.01658, -0.00057)},
-      {3, 1.90327, V(0.01014, 0.00032, -0.01211)},        // elbow_flex_link
-      {4, 0.1, V::Zero()},                                // forearm_roll_link (dummy)
-      {4, 2.57968, V(0.18791, -0.00017, -0.00912)},       // forearm_link
-      {5, 0.61402, V(-0.00157, 0.0, -0.00075)},           // wrist_flex_link
-      {6, 0.1, V::Zero()},                                // wrist_roll_link (dummy)
-      {6, 0.58007, V(0.06623, 0.00053, -0.00119)},        // gripper_palm_link
+      {3, 1.90327, V(0.01014, 0.00032, -0.01211)},   // elbow_flex_link
+      {4, 0.1, V::Zero()},                           // forearm_roll_link (dummy)
+      {4, 2.57968, V(0.18791, -0.00017, -0.00912)},  // forearm_link
+      {5, 0.61402, V(-0.00157, 0.0, -0.00075)},      // wrist_flex_link
+      {6, 0.1, V::Zero()},                           // wrist_roll_link (dummy)
+      {6, 0.58007, V(0.06623, 0.00053, -0.00119)},   // gripper_palm_link
       // Fingers, finger tips, motor slider/screw, accelerometer (0.45453 kg) lumped at
       // palm x = 0.0903 (fingers start at palm_to_finger_x = 0.07691); this lump reproduces
       // the verified q = 0 gravity torques of notes 1.6 to 0.01 N*m.
@@ -90,21 +90,29 @@ PidGains Pr2Model::Gains() {
 
 Eigen::Vector3d Pr2Model::JointOrigin(Arm arm, int joint) {
   switch (joint) {
-    case 0: return {0.0, arm == Arm::kRight ? -0.188 : 0.188, 0.0};
-    case 1: return {0.1, 0.0, 0.0};
-    case 3: return {0.4, 0.0, 0.0};
-    case 5: return {0.321, 0.0, 0.0};
-    default: return Eigen::Vector3d::Zero();
+    case 0:
+      return {0.0, arm == Arm::kRight ? -0.188 : 0.188, 0.0};
+    case 1:
+      return {0.1, 0.0, 0.0};
+    case 3:
+      return {0.4, 0.0, 0.0};
+    case 5:
+      return {0.321, 0.0, 0.0};
+    default:
+      return Eigen::Vector3d::Zero();
   }
 }
 
 Eigen::Vector3d Pr2Model::JointAxis(int joint) {
   switch (joint) {
-    case 0: return Eigen::Vector3d::UnitZ();
+    case 0:
+      return Eigen::Vector3d::UnitZ();
     case 1:
     case 3:
-    case 5: return Eigen::Vector3d::UnitY();
-    default: return Eigen::Vector3d::UnitX();
+    case 5:
+      return Eigen::Vector3d::UnitY();
+    default:
+      return Eigen::Vector3d::UnitX();
   }
 }
 
@@ -155,7 +163,8 @@ ArmVector Pr2Model::GravityTorques(Arm arm, const ArmVector& q, const Payload& p
       tau[i] -= a.cross(com_world - frames[i].translation()).dot(f);
     }
   };
-  for (const LinkMass& l : links_[static_cast<int>(arm)]) add_mass(l.joint, l.mass, frames[l.joint] * l.com);
+  for (const LinkMass& l : links_[static_cast<int>(arm)])
+    add_mass(l.joint, l.mass, frames[l.joint] * l.com);
   if (payload.mass > 0) add_mass(kArmDof - 1, payload.mass, frames.back() * payload.com);
   return tau;
 }
@@ -178,7 +187,8 @@ ArmVector Pr2Model::Wrap(Arm arm, const ArmVector& q) const {
 ArmVector Pr2Model::UnwrapNear(Arm arm, const ArmVector& q, const ArmVector& reference) const {
   ArmVector out = q;
   for (int i = 0; i < kArmDof; ++i) {
-    if (limits(arm).continuous[i]) out[i] = reference[i] + std::remainder(q[i] - reference[i], 2 * kPi);
+    if (limits(arm).continuous[i])
+      out[i] = reference[i] + std::remainder(q[i] - reference[i], 2 * kPi);
   }
   return out;
 }
@@ -190,7 +200,8 @@ ArmVector Pr2Model::ClampPosition(Arm arm, const ArmVector& q) const {
 bool Pr2Model::WithinLimits(Arm arm, const ArmVector& q, double tolerance) const {
   for (int i = 0; i < kArmDof; ++i) {
     if (!std::isfinite(q[i])) return false;
-    if (q[i] < limits(arm).lower[i] - tolerance || q[i] > limits(arm).upper[i] + tolerance) return false;
+    if (q[i] < limits(arm).lower[i] - tolerance || q[i] > limits(arm).upper[i] + tolerance)
+      return false;
   }
   return true;
 }

@@ -3,11 +3,11 @@
 // base_footprint, the geometric Jacobian, gravity torques, limits and
 // continuous-joint wrapping. The torso height is fixed per model.
 //
-// FK: T_tool(q) = T_base->shoulder(torso) * prod_i [Trans(o_i) * Rot(a_i, q_i)] * Trans(0.18, 0, 0),
-// with joint origins o_i and axes a_i from pr2.urdf.xacro (all rpy = 0).
-// Jacobian: column i = [a_i x (p_tool - p_i); a_i] in base_footprint (linear; angular).
-// Gravity: tau_g(q) = -sum_links J_com,link(q)^T m_link g, g = (0, 0, -9.81): the torque
-// the joints must supply to hold the arm still (MuJoCo's qfrc_bias convention).
+// FK: T_tool(q) = T_base->shoulder(torso) * prod_i [Trans(o_i) * Rot(a_i, q_i)] * Trans(0.18, 0,
+// 0), with joint origins o_i and axes a_i from pr2.urdf.xacro (all rpy = 0). Jacobian: column i =
+// [a_i x (p_tool - p_i); a_i] in base_footprint (linear; angular). Gravity: tau_g(q) = -sum_links
+// J_com,link(q)^T m_link g, g = (0, 0, -9.81): the torque the joints must supply to hold the arm
+// still (MuJoCo's qfrc_bias convention).
 #pragma once
 
 #include <Eigen/Core>
@@ -33,10 +33,10 @@ const std::array<const char*, kArmDof>& JointBaseNames();
 std::string JointName(Arm arm, int joint);
 
 struct JointLimits {
-  ArmVector lower;         // rad; -inf for continuous joints
-  ArmVector upper;         // rad; +inf for continuous joints
-  ArmVector velocity;      // rad/s (0.6 * hardware limit, VELOCITY_LIMIT_SCALE)
-  ArmVector effort;        // N*m
+  ArmVector lower;                         // rad; -inf for continuous joints
+  ArmVector upper;                         // rad; +inf for continuous joints
+  ArmVector velocity;                      // rad/s (0.6 * hardware limit, VELOCITY_LIMIT_SCALE)
+  ArmVector effort;                        // N*m
   std::array<bool, kArmDof> continuous{};  // forearm_roll, wrist_roll
 };
 
@@ -47,13 +47,13 @@ struct PidGains {
 
 // A point mass rigidly attached to the tool frame (e.g. a held dish).
 struct Payload {
-  double mass = 0.0;                                 // kg
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();     // in the tool frame, m
+  double mass = 0.0;                              // kg
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();  // in the tool frame, m
 };
 
 struct Pr2ModelOptions {
-  double torso_lift = 0.0;   // m, torso_lift_joint, in [0, 0.33]
-  double gravity = 9.81;     // m/s^2
+  double torso_lift = 0.0;  // m, torso_lift_joint, in [0, 0.33]
+  double gravity = 9.81;    // m/s^2
   bool IsValid(std::string* error) const;
 };
 
@@ -90,9 +90,9 @@ class Pr2Model {
 
   // Link masses and centres of mass in each joint's child frame (used by the MJCF scene).
   struct LinkMass {
-    int joint;                 // the link moves with this joint (0..6)
-    double mass;               // kg
-    Eigen::Vector3d com;       // in the joint frame, m
+    int joint;            // the link moves with this joint (0..6)
+    double mass;          // kg
+    Eigen::Vector3d com;  // in the joint frame, m
   };
   const std::vector<LinkMass>& link_masses(Arm arm) const { return links_[static_cast<int>(arm)]; }
   // Origin of joint i relative to joint i-1's frame (i = 0: relative to torso_lift_link).

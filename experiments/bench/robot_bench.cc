@@ -39,7 +39,8 @@ void BM_RobotIk(benchmark::State& state) {
   for (int i = 0; i < 64; ++i) {
     ArmVector q, q0;
     for (int j = 0; j < 7; ++j) {
-      const double lo = l.continuous[j] ? -M_PI : l.lower[j], hi = l.continuous[j] ? M_PI : l.upper[j];
+      const double lo = l.continuous[j] ? -M_PI : l.lower[j],
+                   hi = l.continuous[j] ? M_PI : l.upper[j];
       q[j] = rng.Uniform(lo, hi);
       q0[j] = state.range(0) ? std::clamp(q[j] + rng.Uniform(-0.3, 0.3), lo, hi) : 0.0;
     }

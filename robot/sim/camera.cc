@@ -24,8 +24,9 @@ RgbImage RenderTopView(const DishSurface& surface, int size) {
       if (surface.Wet(i, j)) rgb = 0.8 * rgb + 0.2 * water_rgb;
       const double d = surface.InOutline(i, j) ? surface.Dirt(i, j) : 0.0;
       rgb = (1 - 0.9 * d) * rgb + 0.9 * d * dirt_rgb;
-      img.at<cv::Vec3b>(r, c) = cv::Vec3b(static_cast<uchar>(255 * rgb.x()), static_cast<uchar>(255 * rgb.y()),
-                                          static_cast<uchar>(255 * rgb.z()));
+      img.at<cv::Vec3b>(r, c) =
+          cv::Vec3b(static_cast<uchar>(255 * rgb.x()), static_cast<uchar>(255 * rgb.y()),
+                    static_cast<uchar>(255 * rgb.z()));
     }
   }
   std::vector<cv::Point> outline;

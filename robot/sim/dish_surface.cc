@@ -12,14 +12,19 @@ bool SurfaceOptions::IsValid(std::string* error) const {
     if (error) *error = m;
     return false;
   };
-  if (grid < 8 || grid > 512) return fail("grid = " + std::to_string(grid) + " is outside [8, 512]");
+  if (grid < 8 || grid > 512)
+    return fail("grid = " + std::to_string(grid) + " is outside [8, 512]");
   if (!(wet_radius > 0)) return fail("wet_radius = " + std::to_string(wet_radius) + " must be > 0");
-  if (dirt_patches < 0) return fail("dirt_patches = " + std::to_string(dirt_patches) + " must be >= 0");
-  if (!(dirt_radius_min > 0 && dirt_radius_max >= dirt_radius_min)) return fail("dirt radii must satisfy 0 < min <= max");
+  if (dirt_patches < 0)
+    return fail("dirt_patches = " + std::to_string(dirt_patches) + " must be >= 0");
+  if (!(dirt_radius_min > 0 && dirt_radius_max >= dirt_radius_min))
+    return fail("dirt radii must satisfy 0 < min <= max");
   if (!(force_low >= 0 && force_high > force_low)) {
-    return fail("force band [" + std::to_string(force_low) + ", " + std::to_string(force_high) + "] N is empty");
+    return fail("force band [" + std::to_string(force_low) + ", " + std::to_string(force_high) +
+                "] N is empty");
   }
-  if (!(clean_rate > 0 && slide_speed > 0 && sponge_radius > 0)) return fail("clean_rate, slide_speed, sponge_radius must be > 0");
+  if (!(clean_rate > 0 && slide_speed > 0 && sponge_radius > 0))
+    return fail("clean_rate, slide_speed, sponge_radius must be > 0");
   return true;
 }
 
@@ -45,7 +50,8 @@ DishSurface::DishSurface(const DishSpec& dish, const SurfaceOptions& options, ui
     // Patch centre: rejection-sample a cell inside the outline.
     Eigen::Vector2d c;
     for (int tries = 0; tries < 200; ++tries) {
-      c << rng.Uniform(-dish_.depth / 2, dish_.depth / 2), rng.Uniform(-dish_.width / 2, dish_.width / 2);
+      c << rng.Uniform(-dish_.depth / 2, dish_.depth / 2),
+          rng.Uniform(-dish_.width / 2, dish_.width / 2);
       if (dish_.Inside(c.x(), c.y())) break;
     }
     const double r = rng.Uniform(options_.dirt_radius_min, options_.dirt_radius_max);
@@ -64,7 +70,8 @@ DishSurface::DishSurface(const DishSpec& dish, const SurfaceOptions& options, ui
 
 Eigen::Vector2d DishSurface::CellCenter(int i, int j) const {
   const int n = options_.grid;
-  return {(i + 0.5) / n * dish_.depth - dish_.depth / 2, (j + 0.5) / n * dish_.width - dish_.width / 2};
+  return {(i + 0.5) / n * dish_.depth - dish_.depth / 2,
+          (j + 0.5) / n * dish_.width - dish_.width / 2};
 }
 
 void DishSurface::Disc(const Eigen::Vector2d& p, double r, std::vector<int>* cells) const {
@@ -77,14 +84,16 @@ void DishSurface::Disc(const Eigen::Vector2d& p, double r, std::vector<int>* cel
   const int j1 = std::min(n - 1, static_cast<int>(std::floor((p.y() + r + dish_.width / 2) / cy)));
   for (int i = i0; i <= i1; ++i) {
     for (int j = j0; j <= j1; ++j) {
-      if (mask_[Index(i, j)] && (CellCenter(i, j) - p).squaredNorm() <= r * r) cells->push_back(Index(i, j));
+      if (mask_[Index(i, j)] && (CellCenter(i, j) - p).squaredNorm() <= r * r)
+        cells->push_back(Index(i, j));
     }
   }
 }
 
 void DishSurface::Wet(const Eigen::Vector2d& p, const Eigen::Vector2d& downhill) {
   const double len = options_.flow_length * std::min(1.0, downhill.norm());
-  const Eigen::Vector2d dir = downhill.norm() > 1e-9 ? Eigen::Vector2d(downhill.normalized()) : Eigen::Vector2d::Zero();
+  const Eigen::Vector2d dir =
+      downhill.norm() > 1e-9 ? Eigen::Vector2d(downhill.normalized()) : Eigen::Vector2d::Zero();
   const int steps = 1 + static_cast<int>(len / (0.5 * options_.wet_radius));
   for (int s = 0; s < steps; ++s) {
     const Eigen::Vector2d q = p + dir * (len * s / std::max(1, steps - 1));
@@ -99,8 +108,10 @@ void DishSurface::CountRay(bool hit_dish, bool splashed) {
   if (splashed) ++rays_splashed_;
 }
 
-bool DishSurface::Scrub(const Eigen::Vector2d& p, double force, double tilt, double speed, double dt) {
-  if (force < options_.force_low || force > options_.force_high || tilt > options_.max_tilt) return false;
+bool DishSurface::Scrub(const Eigen::Vector2d& p, double force, double tilt, double speed,
+                        double dt) {
+  if (force < options_.force_low || force > options_.force_high || tilt > options_.max_tilt)
+    return false;
   const double amount = options_.clean_rate * dt * std::min(1.0, speed / options_.slide_speed);
   Disc(p, options_.sponge_radius, &scratch_);
   for (int c : scratch_) dirt_[c] = std::max(0.0, dirt_[c] - amount);
@@ -119,7 +130,9 @@ double DishSurface::DirtTotal() const {
   return s;
 }
 
-double DishSurface::DirtLeft() const { return dirt_initial_ > 0 ? DirtTotal() / dirt_initial_ : 0.0; }
+double DishSurface::DirtLeft() const {
+  return dirt_initial_ > 0 ? DirtTotal() / dirt_initial_ : 0.0;
+}
 
 std::array<double, 4> DishSurface::QuadrantCoverage() const {
   std::array<int, 4> wet{}, all{};

@@ -27,17 +27,17 @@
 namespace assistopt::robot::sim {
 
 struct SurfaceOptions {
-  int grid = 48;                 // cells per side over the bounding rectangle
-  double wet_radius = 0.012;     // m
-  double flow_length = 0.25;     // m, streak length on a vertical surface (water runs off the edge)
-  int dirt_patches = 4;          // Gaussian patches per dish
+  int grid = 48;              // cells per side over the bounding rectangle
+  double wet_radius = 0.012;  // m
+  double flow_length = 0.25;  // m, streak length on a vertical surface (water runs off the edge)
+  int dirt_patches = 4;       // Gaussian patches per dish
   double dirt_radius_min = 0.01, dirt_radius_max = 0.025;  // m
-  double force_low = 2.0;        // N, lower end of the cleaning force band
-  double force_high = 15.0;      // N, upper end
-  double max_tilt = 0.45;        // rad, sponge face vs surface
-  double clean_rate = 1.5;       // 1/s at full sliding speed
-  double slide_speed = 0.03;     // m/s
-  double sponge_radius = 0.03;   // m
+  double force_low = 2.0;       // N, lower end of the cleaning force band
+  double force_high = 15.0;     // N, upper end
+  double max_tilt = 0.45;       // rad, sponge face vs surface
+  double clean_rate = 1.5;      // 1/s at full sliding speed
+  double slide_speed = 0.03;    // m/s
+  double sponge_radius = 0.03;  // m
   bool IsValid(std::string* error) const;
 };
 
@@ -62,15 +62,17 @@ class DishSurface {
   // Returns whether it cleaned (force inside the band and tilt below max_tilt).
   bool Scrub(const Eigen::Vector2d& p, double force, double tilt, double speed, double dt);
 
-  double Coverage() const;                 // in [0, 1]
-  double DirtLeft() const;                 // sum of dirt / initial sum, in [0, 1]
-  double DirtTotal() const;                // sum of dirt levels (cells)
+  double Coverage() const;   // in [0, 1]
+  double DirtLeft() const;   // sum of dirt / initial sum, in [0, 1]
+  double DirtTotal() const;  // sum of dirt levels (cells)
   // Coverage of the four quadrants (x<0/y<0, x>=0/y<0, x<0/y>=0, x>=0/y>=0).
   std::array<double, 4> QuadrantCoverage() const;
   long long rays_hit() const { return rays_hit_; }
   long long rays_splashed() const { return rays_splashed_; }
   long long rays_total() const { return rays_total_; }
-  double SplashShare() const { return rays_hit_ ? static_cast<double>(rays_splashed_) / rays_hit_ : 0.0; }
+  double SplashShare() const {
+    return rays_hit_ ? static_cast<double>(rays_splashed_) / rays_hit_ : 0.0;
+  }
   // Centroid (dish frame) of the dirtiest region (cells with dirt > 0.3); false if none.
   bool DirtCentroid(Eigen::Vector2d* centroid) const;
 

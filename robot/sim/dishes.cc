@@ -29,7 +29,7 @@ DishSpec Make(std::string name, std::string label, bool training, DishShape shap
 double StarRadius(double theta) {
   const double sector = 2 * kPi / 5;
   double a = std::fmod(theta + 10 * kPi, sector) / sector;  // 0 at a tip, 0.5 between tips
-  a = std::abs(a - std::round(a));                           // 0 at a tip .. 0.5
+  a = std::abs(a - std::round(a));                          // 0 at a tip .. 0.5
   return 1.0 - (1.0 - 0.5) * (a / 0.5);
 }
 }  // namespace

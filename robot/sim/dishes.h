@@ -13,13 +13,13 @@ namespace assistopt::robot::sim {
 enum class DishShape { kRound, kPolygon, kStar, kEllipse, kRectangle, kFork, kSpoon };
 
 struct DishSpec {
-  std::string name;        // e.g. "round_plate", "test_round_plate"
-  std::string label;       // the paper's name, e.g. "Round plate"
-  bool training = true;    // training (9) or test (7) set
+  std::string name;      // e.g. "round_plate", "test_round_plate"
+  std::string label;     // the paper's name, e.g. "Round plate"
+  bool training = true;  // training (9) or test (7) set
   DishShape shape = DishShape::kRound;
   double depth = 0, width = 0, height = 0;  // m (the table's mm / 1000)
-  double density = 2400;   // kg/m^3: ceramic 2400, stainless cutlery 7800
-  bool walls = false;      // bowls and deep dishes get a ring of wall boxes
+  double density = 2400;                    // kg/m^3: ceramic 2400, stainless cutlery 7800
+  bool walls = false;                       // bowls and deep dishes get a ring of wall boxes
   Eigen::Vector3d color{0.92, 0.92, 0.9};   // RGB in [0, 1] for the camera
   // Slab (floor) thickness, m: the scrubbed surface is z = -height/2 + thickness().
   double thickness() const;

@@ -7,9 +7,12 @@ namespace assistopt::robot::sim {
 
 const char* ToString(WashPhase phase) {
   switch (phase) {
-    case WashPhase::kRinse: return "rinse";
-    case WashPhase::kScrub: return "scrub";
-    default: return "idle";
+    case WashPhase::kRinse:
+      return "rinse";
+    case WashPhase::kScrub:
+      return "scrub";
+    default:
+      return "idle";
   }
 }
 
@@ -18,12 +21,16 @@ bool PersonOptions::IsValid(std::string* error) const {
     if (error) *error = m;
     return false;
   };
-  if (!(push_force >= 0 && push_force <= 200)) return fail("push_force = " + std::to_string(push_force) + " N is outside [0, 200]");
-  if (!(push_duration > 2 * ramp && ramp > 0)) return fail("push_duration must exceed 2 * ramp > 0");
+  if (!(push_force >= 0 && push_force <= 200))
+    return fail("push_force = " + std::to_string(push_force) + " N is outside [0, 200]");
+  if (!(push_duration > 2 * ramp && ramp > 0))
+    return fail("push_duration must exceed 2 * ramp > 0");
   if (!(cooldown >= 0)) return fail("cooldown must be >= 0");
-  if (!(splash_threshold > 0 && splash_threshold <= 1)) return fail("splash_threshold = " + std::to_string(splash_threshold) + " is outside (0, 1]");
+  if (!(splash_threshold > 0 && splash_threshold <= 1))
+    return fail("splash_threshold = " + std::to_string(splash_threshold) + " is outside (0, 1]");
   if (!(force_high > force_low && force_low >= 0)) return fail("force band is empty");
-  if (!(drop_fraction > 0 && drop_fraction <= 1)) return fail("drop_fraction = " + std::to_string(drop_fraction) + " is outside (0, 1]");
+  if (!(drop_fraction > 0 && drop_fraction <= 1))
+    return fail("drop_fraction = " + std::to_string(drop_fraction) + " is outside (0, 1]");
   return true;
 }
 
@@ -32,7 +39,8 @@ SimulatedPerson::SimulatedPerson(const PersonOptions& options) : options_(option
   if (!options.IsValid(&error)) throw std::invalid_argument("PersonOptions: " + error);
 }
 
-void SimulatedPerson::Start(double t, Arm arm, const std::string& reason, const Eigen::Vector3d& dir) {
+void SimulatedPerson::Start(double t, Arm arm, const std::string& reason,
+                            const Eigen::Vector3d& dir) {
   events_.push_back({t, t + options_.push_duration, arm, reason, dir.normalized()});
 }
 
@@ -54,11 +62,15 @@ void SimulatedPerson::Update(const PersonView& v) {
     if (v.recent_splash > options_.splash_threshold) {
       Eigen::Vector3d dir = -v.right_tool_velocity;
       dir.z() = 0;
-      if (dir.norm() < 0.02) dir = up; else dir = dir.normalized() + 0.5 * up;
+      if (dir.norm() < 0.02)
+        dir = up;
+      else
+        dir = dir.normalized() + 0.5 * up;
       Start(t, Arm::kRight, "splash", dir);
       return;
     }
-    if (v.water_time > options_.unrinsed_after && t - last_unrinsed_check_ > options_.unrinsed_interval) {
+    if (v.water_time > options_.unrinsed_after &&
+        t - last_unrinsed_check_ > options_.unrinsed_interval) {
       last_unrinsed_check_ = t;
       int worst = 0;
       for (int q = 1; q < 4; ++q) {

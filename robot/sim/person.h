@@ -50,24 +50,24 @@ struct PersonView {
   double time = 0;
   WashPhase phase = WashPhase::kIdle;
   bool faucet_on = false;
-  double water_time = 0;                       // s since the faucet opened
-  double recent_splash = 0;                    // splash share over the last 0.5 s
-  std::array<double, 4> quadrant_coverage{};   // DishSurface quadrants
+  double water_time = 0;                                        // s since the faucet opened
+  double recent_splash = 0;                                     // splash share over the last 0.5 s
+  std::array<double, 4> quadrant_coverage{};                    // DishSurface quadrants
   Eigen::Matrix3d dish_rotation = Eigen::Matrix3d::Identity();  // dish frame in world
   Eigen::Vector3d dish_center = Eigen::Vector3d::Zero();
-  Eigen::Vector2d dish_half{0.1, 0.1};         // half depth, half width
+  Eigen::Vector2d dish_half{0.1, 0.1};  // half depth, half width
   Eigen::Vector3d spout = Eigen::Vector3d::Zero();
   Eigen::Vector3d right_tool_velocity = Eigen::Vector3d::Zero();
-  double sponge_force = 0;                     // N, normal force sponge-dish
-  double sponge_gap = 1;                       // m, sponge face above the dish surface
-  double grasp_slip_fraction = 0;              // slip / drop slip
+  double sponge_force = 0;         // N, normal force sponge-dish
+  double sponge_gap = 1;           // m, sponge face above the dish surface
+  double grasp_slip_fraction = 0;  // slip / drop slip
   bool dropped = false;
 };
 
 struct AssistEvent {
-  double begin = 0, end = 0;    // s
+  double begin = 0, end = 0;  // s
   Arm arm = Arm::kRight;
-  std::string reason;           // "splash", "unrinsed", "too_hard", "too_light", "drop"
+  std::string reason;  // "splash", "unrinsed", "too_hard", "too_light", "drop"
   Eigen::Vector3d direction = Eigen::Vector3d::Zero();  // unit, world
 };
 

@@ -38,23 +38,30 @@ std::string Inertial(const Pr2Model& model, Arm arm, int joint) {
   }
   std::ostringstream os;
   os.precision(9);
-  os << "<inertial pos=\"" << V(c) << "\" mass=\"" << mass << "\" fullinertia=\"" << inertia(0, 0) << " "
-     << inertia(1, 1) << " " << inertia(2, 2) << " " << inertia(0, 1) << " " << inertia(0, 2) << " "
-     << inertia(1, 2) << "\"/>";
+  os << "<inertial pos=\"" << V(c) << "\" mass=\"" << mass << "\" fullinertia=\"" << inertia(0, 0)
+     << " " << inertia(1, 1) << " " << inertia(2, 2) << " " << inertia(0, 1) << " " << inertia(0, 2)
+     << " " << inertia(1, 2) << "\"/>";
   return os.str();
 }
 
 // Visual geoms per link (no collisions: contype = conaffinity = 0 by default).
 std::string LinkGeoms(int joint) {
   switch (joint) {
-    case 0: return "<geom type=\"box\" size=\"0.1 0.1 0.15\" pos=\"0 0 -0.1\" rgba=\".6 .6 .65 1\"/>";
-    case 2: return "<geom type=\"capsule\" fromto=\"0 0 0 0.4 0 0\" size=\"0.06\" rgba=\".7 .7 .75 1\"/>";
-    case 4: return "<geom type=\"capsule\" fromto=\"0 0 0 0.321 0 0\" size=\"0.045\" rgba=\".7 .7 .75 1\"/>";
+    case 0:
+      return "<geom type=\"box\" size=\"0.1 0.1 0.15\" pos=\"0 0 -0.1\" rgba=\".6 .6 .65 1\"/>";
+    case 2:
+      return "<geom type=\"capsule\" fromto=\"0 0 0 0.4 0 0\" size=\"0.06\" rgba=\".7 .7 .75 1\"/>";
+    case 4:
+      return "<geom type=\"capsule\" fromto=\"0 0 0 0.321 0 0\" size=\"0.045\" rgba=\".7 .7 .75 "
+             "1\"/>";
     case 6:
       return "<geom type=\"box\" size=\"0.05 0.04 0.03\" pos=\"0.06 0 0\" rgba=\".3 .3 .35 1\"/>"
-             "<geom type=\"box\" size=\"0.035 0.008 0.012\" pos=\"0.15 0.025 0\" rgba=\".2 .2 .2 1\"/>"
-             "<geom type=\"box\" size=\"0.035 0.008 0.012\" pos=\"0.15 -0.025 0\" rgba=\".2 .2 .2 1\"/>";
-    default: return "";
+             "<geom type=\"box\" size=\"0.035 0.008 0.012\" pos=\"0.15 0.025 0\" rgba=\".2 .2 .2 "
+             "1\"/>"
+             "<geom type=\"box\" size=\"0.035 0.008 0.012\" pos=\"0.15 -0.025 0\" rgba=\".2 .2 .2 "
+             "1\"/>";
+    default:
+      return "";
   }
 }
 
@@ -63,30 +70,32 @@ std::string DishGeoms(const DishSpec& d) {
   os.precision(9);
   const double t = d.thickness(), zb = -d.height / 2 + t / 2;
   const double a = d.depth / 2, b = d.width / 2;
-  const std::string common = "contype=\"1\" conaffinity=\"6\" group=\"1\" friction=\"0.6 0.01 0.001\" density=\"" +
-                             std::to_string(d.density) + "\" rgba=\"" + std::to_string(d.color.x()) + " " +
-                             std::to_string(d.color.y()) + " " + std::to_string(d.color.z()) + " 1\"";
+  const std::string common =
+      "contype=\"1\" conaffinity=\"6\" group=\"1\" friction=\"0.6 0.01 0.001\" density=\"" +
+      std::to_string(d.density) + "\" rgba=\"" + std::to_string(d.color.x()) + " " +
+      std::to_string(d.color.y()) + " " + std::to_string(d.color.z()) + " 1\"";
   int n = 0;
   auto box = [&](double x, double y, double z, double hx, double hy, double hz, double yaw) {
-    os << "<geom name=\"dish_" << n++ << "\" type=\"box\" pos=\"" << x << " " << y << " " << z << "\" size=\""
-       << hx << " " << hy << " " << hz << "\" euler=\"0 0 " << yaw << "\" " << common << "/>";
+    os << "<geom name=\"dish_" << n++ << "\" type=\"box\" pos=\"" << x << " " << y << " " << z
+       << "\" size=\"" << hx << " " << hy << " " << hz << "\" euler=\"0 0 " << yaw << "\" "
+       << common << "/>";
   };
   switch (d.shape) {
     case DishShape::kRound:
     case DishShape::kPolygon:
       if (std::abs(a - b) < 1e-9) {
-        os << "<geom name=\"dish_" << n++ << "\" type=\"cylinder\" pos=\"0 0 " << zb << "\" size=\"" << a << " "
-           << t / 2 << "\" " << common << "/>";
+        os << "<geom name=\"dish_" << n++ << "\" type=\"cylinder\" pos=\"0 0 " << zb << "\" size=\""
+           << a << " " << t / 2 << "\" " << common << "/>";
         break;
       }
       [[fallthrough]];
     case DishShape::kEllipse:
-      os << "<geom name=\"dish_" << n++ << "\" type=\"ellipsoid\" pos=\"0 0 " << zb << "\" size=\"" << a << " "
-         << b << " " << t / 2 << "\" " << common << "/>";
+      os << "<geom name=\"dish_" << n++ << "\" type=\"ellipsoid\" pos=\"0 0 " << zb << "\" size=\""
+         << a << " " << b << " " << t / 2 << "\" " << common << "/>";
       break;
     case DishShape::kStar:
-      os << "<geom name=\"dish_" << n++ << "\" type=\"ellipsoid\" pos=\"0 0 " << zb << "\" size=\"" << 0.55 * a
-         << " " << 0.55 * b << " " << t / 2 << "\" " << common << "/>";
+      os << "<geom name=\"dish_" << n++ << "\" type=\"ellipsoid\" pos=\"0 0 " << zb << "\" size=\""
+         << 0.55 * a << " " << 0.55 * b << " " << t / 2 << "\" " << common << "/>";
       for (int k = 0; k < 5; ++k) {
         const double th = 2 * M_PI * k / 5;
         const double rx = 0.5 * a * std::cos(th), ry = 0.5 * b * std::sin(th);
@@ -111,8 +120,8 @@ std::string DishGeoms(const DishSpec& d) {
       const double bc = a - 0.2 * d.depth;
       const double hw = std::max(0.2 * d.width, 0.008) / 2;
       box((-a + bc) / 2, 0, zb, (bc + a) / 2, hw, t / 2, 0);
-      os << "<geom name=\"dish_" << n++ << "\" type=\"ellipsoid\" pos=\"" << bc << " 0 " << zb << "\" size=\""
-         << 0.2 * d.depth << " " << b << " " << t / 2 << "\" " << common << "/>";
+      os << "<geom name=\"dish_" << n++ << "\" type=\"ellipsoid\" pos=\"" << bc << " 0 " << zb
+         << "\" size=\"" << 0.2 * d.depth << " " << b << " " << t / 2 << "\" " << common << "/>";
       break;
     }
   }
@@ -158,32 +167,36 @@ std::string BuildSceneXml(const Pr2Model& model, const SceneOptions& o) {
   x.precision(9);
   x << "<mujoco model=\"pr2_washing\">\n<compiler angle=\"radian\" autolimits=\"true\"/>\n"
     << "<option timestep=\"" << o.timestep << "\" gravity=\"0 0 -9.81\" integrator=\"Euler\"/>\n"
-    << "<default><geom contype=\"0\" conaffinity=\"0\" condim=\"3\" solref=\"0.004 1\"/></default>\n"
+    << "<default><geom contype=\"0\" conaffinity=\"0\" condim=\"3\" solref=\"0.004 "
+       "1\"/></default>\n"
     << "<worldbody>\n";
   // Base and torso (visual only).
   x << "<geom type=\"box\" size=\"0.33 0.33 0.13\" pos=\"0 0 0.18\" rgba=\".4 .4 .45 1\"/>";
-  x << "<geom type=\"box\" size=\"0.1 0.15 0.35\" pos=\"" << V(model.TorsoOrigin() + Eigen::Vector3d(-0.1, 0, -0.2))
-    << "\" rgba=\".5 .5 .55 1\"/>\n";
+  x << "<geom type=\"box\" size=\"0.1 0.15 0.35\" pos=\""
+    << V(model.TorsoOrigin() + Eigen::Vector3d(-0.1, 0, -0.2)) << "\" rgba=\".5 .5 .55 1\"/>\n";
   for (Arm arm : {Arm::kRight, Arm::kLeft}) {
     const char p = ArmPrefix(arm);
     for (int j = 0; j < kArmDof; ++j) {
       Eigen::Vector3d origin = Pr2Model::JointOrigin(arm, j);
       if (j == 0) origin += model.TorsoOrigin();
       const Eigen::Vector3d axis = Pr2Model::JointAxis(j);
-      x << "<body name=\"" << p << "_" << JointBaseNames()[j] << "_link\" pos=\"" << V(origin) << "\">";
+      x << "<body name=\"" << p << "_" << JointBaseNames()[j] << "_link\" pos=\"" << V(origin)
+        << "\">";
       x << "<joint name=\"" << JointName(arm, j) << "\" type=\"hinge\" axis=\"" << V(axis) << "\"";
       if (!lims[static_cast<int>(arm)]->continuous[j]) {
-        x << " range=\"" << lims[static_cast<int>(arm)]->lower[j] << " " << lims[static_cast<int>(arm)]->upper[j]
-          << "\"";
+        x << " range=\"" << lims[static_cast<int>(arm)]->lower[j] << " "
+          << lims[static_cast<int>(arm)]->upper[j] << "\"";
       }
       x << " damping=\"" << damping[j] << "\" armature=\"" << o.armature[j] << "\"/>";
       x << Inertial(model, arm, j) << LinkGeoms(j) << "\n";
     }
-    x << "<site name=\"" << p << "_gripper_tool_frame\" pos=\"" << Pr2Model::kToolOffset << " 0 0\" size=\"0.01\"/>";
+    x << "<site name=\"" << p << "_gripper_tool_frame\" pos=\"" << Pr2Model::kToolOffset
+      << " 0 0\" size=\"0.01\"/>";
     if (arm == Arm::kLeft) {
       const SpongeGeometry& s = o.sponge;
-      x << "<geom name=\"sponge\" type=\"box\" pos=\"" << Pr2Model::kToolOffset + s.center_x << " 0 0\" size=\""
-        << s.half_thickness << " " << s.half_length << " " << s.half_width << "\" mass=\"" << s.mass
+      x << "<geom name=\"sponge\" type=\"box\" pos=\"" << Pr2Model::kToolOffset + s.center_x
+        << " 0 0\" size=\"" << s.half_thickness << " " << s.half_length << " " << s.half_width
+        << "\" mass=\"" << s.mass
         << "\" contype=\"2\" conaffinity=\"0\" friction=\"0.8 0.01 0.001\" solref=\"0.02 1\" "
            "solimp=\"0.8 0.95 0.01\" rgba=\".95 .85 .2 1\"/>";
     }
@@ -195,24 +208,29 @@ std::string BuildSceneXml(const Pr2Model& model, const SceneOptions& o) {
   const std::string sink = "contype=\"4\" conaffinity=\"1\" group=\"2\" rgba=\".55 .57 .6 1\"";
   const double wall = 0.02, h = (k.rim_z - k.floor_z) / 2, zc = (k.rim_z + k.floor_z) / 2;
   const Eigen::Vector2d c = k.basin_center, hh = k.basin_half;
-  x << "<geom name=\"basin_floor\" type=\"box\" pos=\"" << c.x() << " " << c.y() << " " << k.floor_z - wall
-    << "\" size=\"" << hh.x() + 2 * wall << " " << hh.y() + 2 * wall << " " << wall << "\" " << sink << "/>";
-  x << "<geom name=\"basin_front\" type=\"box\" pos=\"" << c.x() - hh.x() - wall << " " << c.y() << " " << zc
-    << "\" size=\"" << wall << " " << hh.y() + 2 * wall << " " << h << "\" " << sink << "/>";
-  x << "<geom name=\"basin_back\" type=\"box\" pos=\"" << c.x() + hh.x() + wall << " " << c.y() << " " << zc
-    << "\" size=\"" << wall << " " << hh.y() + 2 * wall << " " << h << "\" " << sink << "/>";
-  x << "<geom name=\"basin_right\" type=\"box\" pos=\"" << c.x() << " " << c.y() - hh.y() - wall << " " << zc
-    << "\" size=\"" << hh.x() << " " << wall << " " << h << "\" " << sink << "/>";
-  x << "<geom name=\"basin_left\" type=\"box\" pos=\"" << c.x() << " " << c.y() + hh.y() + wall << " " << zc
-    << "\" size=\"" << hh.x() << " " << wall << " " << h << "\" " << sink << "/>\n";
+  x << "<geom name=\"basin_floor\" type=\"box\" pos=\"" << c.x() << " " << c.y() << " "
+    << k.floor_z - wall << "\" size=\"" << hh.x() + 2 * wall << " " << hh.y() + 2 * wall << " "
+    << wall << "\" " << sink << "/>";
+  x << "<geom name=\"basin_front\" type=\"box\" pos=\"" << c.x() - hh.x() - wall << " " << c.y()
+    << " " << zc << "\" size=\"" << wall << " " << hh.y() + 2 * wall << " " << h << "\" " << sink
+    << "/>";
+  x << "<geom name=\"basin_back\" type=\"box\" pos=\"" << c.x() + hh.x() + wall << " " << c.y()
+    << " " << zc << "\" size=\"" << wall << " " << hh.y() + 2 * wall << " " << h << "\" " << sink
+    << "/>";
+  x << "<geom name=\"basin_right\" type=\"box\" pos=\"" << c.x() << " " << c.y() - hh.y() - wall
+    << " " << zc << "\" size=\"" << hh.x() << " " << wall << " " << h << "\" " << sink << "/>";
+  x << "<geom name=\"basin_left\" type=\"box\" pos=\"" << c.x() << " " << c.y() + hh.y() + wall
+    << " " << zc << "\" size=\"" << hh.x() << " " << wall << " " << h << "\" " << sink << "/>\n";
   const Eigen::Vector3d post(c.x() + hh.x() + 0.05, k.spout.y(), 0);
-  x << "<geom name=\"faucet_post\" type=\"capsule\" fromto=\"" << post.x() << " " << post.y() << " " << k.rim_z << " "
-    << post.x() << " " << post.y() << " " << k.spout.z() + 0.03 << "\" size=\"0.015\" " << sink << "/>";
-  x << "<geom name=\"faucet_spout\" type=\"capsule\" fromto=\"" << post.x() << " " << post.y() << " "
-    << k.spout.z() + 0.03 << " " << k.spout.x() << " " << k.spout.y() << " " << k.spout.z() + 0.015
-    << "\" size=\"0.012\" " << sink << "/>";
-  x << "<geom name=\"faucet_handle\" type=\"capsule\" fromto=\"" << post.x() << " " << post.y() << " "
-    << k.spout.z() + 0.03 << " " << V(k.handle) << "\" size=\"0.008\" contype=\"0\" conaffinity=\"0\" "
+  x << "<geom name=\"faucet_post\" type=\"capsule\" fromto=\"" << post.x() << " " << post.y() << " "
+    << k.rim_z << " " << post.x() << " " << post.y() << " " << k.spout.z() + 0.03
+    << "\" size=\"0.015\" " << sink << "/>";
+  x << "<geom name=\"faucet_spout\" type=\"capsule\" fromto=\"" << post.x() << " " << post.y()
+    << " " << k.spout.z() + 0.03 << " " << k.spout.x() << " " << k.spout.y() << " "
+    << k.spout.z() + 0.015 << "\" size=\"0.012\" " << sink << "/>";
+  x << "<geom name=\"faucet_handle\" type=\"capsule\" fromto=\"" << post.x() << " " << post.y()
+    << " " << k.spout.z() + 0.03 << " " << V(k.handle)
+    << "\" size=\"0.008\" contype=\"0\" conaffinity=\"0\" "
     << "rgba=\".8 .2 .2 1\"/>\n";
   // The dish: a free body; its pose is set by the simulator at the grasp.
   x << "<body name=\"dish\" pos=\"0.5 -0.1 0.9\"><freejoint name=\"dish_free\"/>" << DishGeoms(dish)

@@ -15,28 +15,28 @@ namespace assistopt::robot::sim {
 
 // Fixed geometry of the sink, in base_footprint (m).
 struct SinkLayout {
-  Eigen::Vector2d basin_center{0.62, -0.06};   // inner centre, xy
-  Eigen::Vector2d basin_half{0.20, 0.22};      // inner half extents, xy (a 40 x 44 cm basin)
-  double rim_z = 0.74;                         // top of the basin walls
-  double floor_z = 0.52;                       // basin floor
-  Eigen::Vector3d spout{0.62, -0.08, 1.06};    // where the water leaves the faucet
-  Eigen::Vector3d handle{0.70, 0.10, 1.08};    // faucet handle; the left hand toggles it here
-  double handle_reach = 0.06;                  // left tool frame within this of the handle
+  Eigen::Vector2d basin_center{0.62, -0.06};  // inner centre, xy
+  Eigen::Vector2d basin_half{0.20, 0.22};     // inner half extents, xy (a 40 x 44 cm basin)
+  double rim_z = 0.74;                        // top of the basin walls
+  double floor_z = 0.52;                      // basin floor
+  Eigen::Vector3d spout{0.62, -0.08, 1.06};   // where the water leaves the faucet
+  Eigen::Vector3d handle{0.70, 0.10, 1.08};   // faucet handle; the left hand toggles it here
+  double handle_reach = 0.06;                 // left tool frame within this of the handle
 };
 
 // Sponge held by the left gripper: a box, pressing face at tool + x * kSpongeFace.
 struct SpongeGeometry {
-  double half_thickness = 0.02;   // along the left tool x, m
-  double half_length = 0.045;     // along tool y
-  double half_width = 0.03;       // along tool z
-  double center_x = 0.02;         // centre at tool + (center_x, 0, 0)
-  double mass = 0.03;             // kg
+  double half_thickness = 0.02;  // along the left tool x, m
+  double half_length = 0.045;    // along tool y
+  double half_width = 0.03;      // along tool z
+  double center_x = 0.02;        // centre at tool + (center_x, 0, 0)
+  double mass = 0.03;            // kg
   double face() const { return center_x + half_thickness; }
 };
 
 struct SceneOptions {
-  double timestep = 0.002;                   // s, physics step
-  std::string dish = "round_plate";          // DishTable() name
+  double timestep = 0.002;           // s, physics step
+  std::string dish = "round_plate";  // DishTable() name
   SinkLayout sink;
   SpongeGeometry sponge;
   // Reflected motor/gear inertia per joint (kg m^2): not published; chosen so the PR2 PD

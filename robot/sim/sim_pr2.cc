@@ -37,7 +37,8 @@ bool GraspOptions::IsValid(std::string* error) const {
     if (error) *error = "grasp." + m;
     return false;
   };
-  if (!(grip_depth > 0 && grip_depth < 0.05)) return fail("grip_depth = " + Num(grip_depth) + " m is outside (0, 0.05)");
+  if (!(grip_depth > 0 && grip_depth < 0.05))
+    return fail("grip_depth = " + Num(grip_depth) + " m is outside (0, 0.05)");
   if (!(frequency > 0 && rot_frequency > 0)) return fail("frequency must be > 0");
   if (!(damping_ratio >= 0)) return fail("damping_ratio = " + Num(damping_ratio) + " must be >= 0");
   if (!(max_force > 0 && max_torque > 0)) return fail("max_force and max_torque must be > 0");
@@ -112,7 +113,8 @@ struct SimPr2::Impl {
 
   int qadr[2][kArmDof], vadr[2][kArmDof];
   int hand_body[2], tool_site[2];
-  int dish_body = -1, dish_qadr = -1, dish_vadr = -1, dish_geom0 = 0, dish_geomn = 0, sponge_geom = -1;
+  int dish_body = -1, dish_qadr = -1, dish_vadr = -1, dish_geom0 = 0, dish_geomn = 0,
+      sponge_geom = -1;
   double mass = 0;
 
   // Controller state per arm.
@@ -144,8 +146,12 @@ struct SimPr2::Impl {
   double wall = 0;
 
   Impl(const Pr2Model& mdl, const SimOptions& opts)
-      : model(mdl), o(opts), dish(FindDish(opts.object)), rng(opts.seed),
-        surface(dish, opts.surface, opts.seed * 7919 + 17), person(opts.person) {}
+      : model(mdl),
+        o(opts),
+        dish(FindDish(opts.object)),
+        rng(opts.seed),
+        surface(dish, opts.surface, opts.seed * 7919 + 17),
+        person(opts.person) {}
   ~Impl() {
     if (d) mj_deleteData(d);
     if (m) mj_deleteModel(m);
@@ -170,7 +176,8 @@ struct SimPr2::Impl {
     return t;
   }
   // Velocity (linear, angular; world) of a point rigidly attached to a body.
-  void PointVelocity(int body, const Eigen::Vector3d& p, Eigen::Vector3d* v, Eigen::Vector3d* w) const {
+  void PointVelocity(int body, const Eigen::Vector3d& p, Eigen::Vector3d* v,
+                     Eigen::Vector3d* w) const {
     mjtNum res[6];
     mj_objectVelocity(m, d, mjOBJ_BODY, body, res, 0);  // (rot, lin) at xipos, world axes
     const Eigen::Vector3d ang(res[0], res[1], res[2]), lin(res[3], res[4], res[5]);
@@ -225,7 +232,8 @@ struct SimPr2::Impl {
     for (int r = 0; r < 3; ++r) {
       for (int c = 0; c < 3; ++c) xi(r, c) = d->ximat[9 * dish_body + 3 * r + c];
     }
-    const Eigen::Vector3d principal(m->body_inertia[3 * dish_body], m->body_inertia[3 * dish_body + 1],
+    const Eigen::Vector3d principal(m->body_inertia[3 * dish_body],
+                                    m->body_inertia[3 * dish_body + 1],
                                     m->body_inertia[3 * dish_body + 2]);
     const Eigen::Matrix3d inertia = xi * principal.asDiagonal() * xi.transpose();
     const Eigen::Vector3d dp = target.translation() - pose.translation();
@@ -285,7 +293,8 @@ struct SimPr2::Impl {
         const double imax = g.i_clamp[j] / g.i[j];
         integral[a][j] = std::clamp(integral[a][j], -imax, imax);
       }
-      ArmVector u = g.p.cwiseProduct(e) + g.d.cwiseProduct(qddes - qd) + g.i.cwiseProduct(integral[a]);
+      ArmVector u =
+          g.p.cwiseProduct(e) + g.d.cwiseProduct(qddes - qd) + g.i.cwiseProduct(integral[a]);
       u = u.cwiseMax(-lim.effort).cwiseMin(lim.effort);
       tau[a] = u;
       const ArmVector cb = o.counterbalance.cwiseProduct(model.GravityTorques(arm, q));
@@ -321,7 +330,8 @@ struct SimPr2::Impl {
     const Eigen::Isometry3d tool = SitePose(tool_site[1]);
     const Eigen::Vector3d face = tool * Eigen::Vector3d(o.scene.sponge.face(), 0, 0);
     const Eigen::Vector3d face_local = dish_pose.inverse() * face;
-    sponge_gap = dish.Inside(face_local.x(), face_local.y()) ? face_local.z() - dish.surface_z() : 1.0;
+    sponge_gap =
+        dish.Inside(face_local.x(), face_local.y()) ? face_local.z() - dish.surface_z() : 1.0;
     if (fsum <= 1e-6) return;
     const Eigen::Vector3d p = psum / fsum;
     const double tilt = std::acos(std::clamp(-tool.linear().col(0).dot(n), -1.0, 1.0));
@@ -344,8 +354,10 @@ struct SimPr2::Impl {
     const double g = 9.81;
     int hits = 0, splashed = 0;
     for (int r = 0; r < o.water.rays; ++r) {
-      const double rad = o.water.stream_radius * std::sqrt(rng.Uniform()), ang = rng.Uniform(0, 2 * M_PI);
-      const mjtNum pnt[3] = {k.spout.x() + rad * std::cos(ang), k.spout.y() + rad * std::sin(ang), k.spout.z()};
+      const double rad = o.water.stream_radius * std::sqrt(rng.Uniform()),
+                   ang = rng.Uniform(0, 2 * M_PI);
+      const mjtNum pnt[3] = {k.spout.x() + rad * std::cos(ang), k.spout.y() + rad * std::sin(ang),
+                             k.spout.z()};
       const mjtNum vec[3] = {0, 0, -1};
       int geom = -1;
       const mjtNum dist = mj_ray(m, d, pnt, vec, groups, 1, -1, &geom);
@@ -358,18 +370,22 @@ struct SimPr2::Impl {
       const double speed = std::sqrt(o.water.exit_speed * o.water.exit_speed + 2 * g * dist);
       Eigen::Vector3d vdp, wdp;
       PointVelocity(dish_body, p, &vdp, &wdp);
-      const Eigen::Vector3d n = n_up.z() >= 0 ? n_up : Eigen::Vector3d(-n_up);  // surface facing the stream
+      const Eigen::Vector3d n =
+          n_up.z() >= 0 ? n_up : Eigen::Vector3d(-n_up);  // surface facing the stream
       const Eigen::Vector3d rel = Eigen::Vector3d(0, 0, -speed) - vdp;
       const Eigen::Vector3d vn = rel.dot(n) * n, vt = rel - vn;
       const double spray = 0.25 * vt.norm();
-      const Eigen::Vector3d vout = vdp + 0.8 * vt - 0.3 * vn +
-                                   spray * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal());
+      const Eigen::Vector3d vout =
+          vdp + 0.8 * vt - 0.3 * vn +
+          spray * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal());
       bool out = false;
       if (p.z() > k.rim_z) {
-        const double tf = (vout.z() + std::sqrt(vout.z() * vout.z() + 2 * g * (p.z() - k.rim_z))) / g;
+        const double tf =
+            (vout.z() + std::sqrt(vout.z() * vout.z() + 2 * g * (p.z() - k.rim_z))) / g;
         const Eigen::Vector2d land = p.head<2>() + vout.head<2>() * tf;
         const Eigen::Vector2d rel_land = land - k.basin_center;
-        out = std::abs(rel_land.x()) > k.basin_half.x() || std::abs(rel_land.y()) > k.basin_half.y();
+        out =
+            std::abs(rel_land.x()) > k.basin_half.x() || std::abs(rel_land.y()) > k.basin_half.y();
       }
       ++hits;
       splashed += out;
@@ -426,7 +442,8 @@ struct SimPr2::Impl {
       published.position.segment<kArmDof>(7 * a) = q;
       published.velocity.segment<kArmDof>(7 * a) = ArmQd(a);
       for (int j = 0; j < kArmDof; ++j) {
-        published.effort[7 * a + j] = tau[a][j] + (o.effort_noise > 0 ? rng.Normal(0, o.effort_noise) : 0.0);
+        published.effort[7 * a + j] =
+            tau[a][j] + (o.effort_noise > 0 ? rng.Normal(0, o.effort_noise) : 0.0);
       }
     }
     published.stamp = d->time;
@@ -447,7 +464,8 @@ struct SimPr2::Impl {
   }
 };
 
-SimPr2::SimPr2(const Pr2Model& model, const SimOptions& options) : Pr2Driver(model, options.driver) {
+SimPr2::SimPr2(const Pr2Model& model, const SimOptions& options)
+    : Pr2Driver(model, options.driver) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("SimOptions: " + error);
   impl_ = std::make_unique<Impl>(model, options);
@@ -470,7 +488,8 @@ SimPr2::SimPr2(const Pr2Model& model, const SimOptions& options) : Pr2Driver(mod
     const Arm arm = static_cast<Arm>(a);
     for (int j = 0; j < kArmDof; ++j) {
       const int id = mj_name2id(s.m, mjOBJ_JOINT, JointName(arm, j).c_str());
-      if (id < 0) throw std::runtime_error("SimPr2: joint " + JointName(arm, j) + " missing from the scene");
+      if (id < 0)
+        throw std::runtime_error("SimPr2: joint " + JointName(arm, j) + " missing from the scene");
       s.qadr[a][j] = s.m->jnt_qposadr[id];
       s.vadr[a][j] = s.m->jnt_dofadr[id];
     }
@@ -511,7 +530,8 @@ ArmVector SimPr2::DefaultStart(const Pr2Model& model, Arm arm) {
 
 void SimPr2::Reset(const ArmVector& right, const ArmVector& left) {
   Impl& s = *impl_;
-  const ArmVector qs[2] = {model().ClampPosition(Arm::kRight, right), model().ClampPosition(Arm::kLeft, left)};
+  const ArmVector qs[2] = {model().ClampPosition(Arm::kRight, right),
+                           model().ClampPosition(Arm::kLeft, left)};
   for (int a = 0; a < 2; ++a) {
     for (int j = 0; j < kArmDof; ++j) {
       s.d->qpos[s.qadr[a][j]] = qs[a][j];
@@ -540,9 +560,11 @@ void SimPr2::Reset(const ArmVector& right, const ArmVector& left) {
 bool SimPr2::GetObjectBox(ObjectBox* box, std::string*) {
   Impl& s = *impl_;
   const Eigen::Isometry3d pose = s.BodyPose(s.dish_body);
-  box->position = pose.translation() + s.o.box_noise_position *
-                                           Eigen::Vector3d(s.rng.Normal(), s.rng.Normal(), s.rng.Normal());
-  const Eigen::Vector3d dw = s.o.box_noise_angle * Eigen::Vector3d(s.rng.Normal(), s.rng.Normal(), s.rng.Normal());
+  box->position =
+      pose.translation() +
+      s.o.box_noise_position * Eigen::Vector3d(s.rng.Normal(), s.rng.Normal(), s.rng.Normal());
+  const Eigen::Vector3d dw =
+      s.o.box_noise_angle * Eigen::Vector3d(s.rng.Normal(), s.rng.Normal(), s.rng.Normal());
   box->orientation = Eigen::Quaterniond(ExpRot(dw) * pose.linear()).normalized();
   if (box->orientation.w() < 0) box->orientation.coeffs() *= -1;
   box->size << s.dish.depth, s.dish.width, s.dish.height;
@@ -602,8 +624,12 @@ double SimPr2::dish_mass() const { return impl_->mass; }
 double SimPr2::SpongeForce() const { return impl_->sponge_force; }
 bool SimPr2::faucet_on() const { return impl_->faucet; }
 bool SimPr2::holding() const { return impl_->held; }
-void SimPr2::SetExternalForce(Arm arm, const Eigen::Vector3d& f) { impl_->external[static_cast<int>(arm)] = f; }
-Eigen::Isometry3d SimPr2::ToolPose(Arm arm) const { return impl_->SitePose(impl_->tool_site[static_cast<int>(arm)]); }
+void SimPr2::SetExternalForce(Arm arm, const Eigen::Vector3d& f) {
+  impl_->external[static_cast<int>(arm)] = f;
+}
+Eigen::Isometry3d SimPr2::ToolPose(Arm arm) const {
+  return impl_->SitePose(impl_->tool_site[static_cast<int>(arm)]);
+}
 Eigen::Isometry3d SimPr2::DishPose() const { return impl_->BodyPose(impl_->dish_body); }
 
 SimMetrics SimPr2::Metrics() const {

@@ -29,36 +29,37 @@
 namespace assistopt::robot::sim {
 
 struct GraspOptions {
-  double grip_depth = 0.015;      // m: fingers reach this far over the dish edge
-  double frequency = 40.0;        // rad/s: natural frequency of the grasp spring (translation);
-                                  // explicit, so keep frequency * timestep below ~0.15
-  double rot_frequency = 60.0;    // rad/s: rotation
+  double grip_depth = 0.015;    // m: fingers reach this far over the dish edge
+  double frequency = 40.0;      // rad/s: natural frequency of the grasp spring (translation);
+                                // explicit, so keep frequency * timestep below ~0.15
+  double rot_frequency = 60.0;  // rad/s: rotation
   double damping_ratio = 0.7;
-  double max_force = 40.0;        // N: mu * grip force at the fingers (mu 0.5, ~80 N grip)
-  double max_torque = 4.0;        // N*m at the fingers (friction moment of the finger pads)
-  double drop_slip = 0.04;        // m of accumulated slip before the dish falls
-  double drop_rotation = 0.6;     // rad of accumulated slip rotation before it falls
+  double max_force = 40.0;     // N: mu * grip force at the fingers (mu 0.5, ~80 N grip)
+  double max_torque = 4.0;     // N*m at the fingers (friction moment of the finger pads)
+  double drop_slip = 0.04;     // m of accumulated slip before the dish falls
+  double drop_rotation = 0.6;  // rad of accumulated slip rotation before it falls
   bool IsValid(std::string* error) const;
 };
 
 struct WaterOptions {
-  int rays = 24;                  // rays per cast
-  double period = 0.02;           // s between casts
-  double stream_radius = 0.008;   // m
-  double exit_speed = 1.0;        // m/s at the spout
+  int rays = 24;                 // rays per cast
+  double period = 0.02;          // s between casts
+  double stream_radius = 0.008;  // m
+  double exit_speed = 1.0;       // m/s at the spout
   bool IsValid(std::string* error) const;
 };
 
 struct SimOptions {
-  unsigned long long seed = 1;    // dirt layout, noise, recognition noise
+  unsigned long long seed = 1;         // dirt layout, noise, recognition noise
   std::string object = "round_plate";  // DishTable() name
-  SceneOptions scene;             // time step, sink layout, sponge (scene.dish is set from object)
-  ArmVector counterbalance = (ArmVector() << 0, 0.95, 0.95, 0, 0, 0, 0).finished();  // fraction of G
-  double effort_noise = 0.1;      // N*m, std of the published effort
-  double state_period = 0.01;     // s (100 Hz /joint_states)
-  double box_noise_position = 0.002;  // m, std of the recognised box centre
-  double box_noise_angle = 0.01;      // rad
-  double settle_time = 1.0;       // s of holding still after Reset
+  SceneOptions scene;  // time step, sink layout, sponge (scene.dish is set from object)
+  ArmVector counterbalance =
+      (ArmVector() << 0, 0.95, 0.95, 0, 0, 0, 0).finished();  // fraction of G
+  double effort_noise = 0.1;                                  // N*m, std of the published effort
+  double state_period = 0.01;                                 // s (100 Hz /joint_states)
+  double box_noise_position = 0.002;                          // m, std of the recognised box centre
+  double box_noise_angle = 0.01;                              // rad
+  double settle_time = 1.0;                                   // s of holding still after Reset
   GraspOptions grasp;
   WaterOptions water;
   SurfaceOptions surface;
@@ -68,17 +69,17 @@ struct SimOptions {
 };
 
 struct SimMetrics {
-  double splash = 0;              // share of dish-hitting water rays thrown out of the basin
+  double splash = 0;  // share of dish-hitting water rays thrown out of the basin
   long long rays_hit = 0, rays_splashed = 0;
-  double coverage = 0;            // share of the dish surface wetted
-  double dirt_left = 0;           // dirt now / dirt at the start
-  double dish_displacement = 0;   // m, grasp offset moved (slip) since the start
-  double dish_rotation = 0;       // rad, grasp rotation slip since the start
+  double coverage = 0;           // share of the dish surface wetted
+  double dirt_left = 0;          // dirt now / dirt at the start
+  double dish_displacement = 0;  // m, grasp offset moved (slip) since the start
+  double dish_rotation = 0;      // rad, grasp rotation slip since the start
   bool dropped = false;
-  double max_sponge_force = 0;    // N
-  long long steps = 0;            // physics steps so far
-  double sim_time = 0;            // s
-  double wall_time = 0;           // s spent in mj_step and the scene updates
+  double max_sponge_force = 0;  // N
+  long long steps = 0;          // physics steps so far
+  double sim_time = 0;          // s
+  double wall_time = 0;         // s spent in mj_step and the scene updates
 };
 
 class SimPr2 final : public Pr2Driver {
@@ -111,14 +112,14 @@ class SimPr2 final : public Pr2Driver {
   const DishSpec& dish() const;
   double dish_mass() const;
   SimMetrics Metrics() const;
-  Eigen::Isometry3d ToolPose(Arm arm) const;   // from MuJoCo (the actual arm)
+  Eigen::Isometry3d ToolPose(Arm arm) const;  // from MuJoCo (the actual arm)
   Eigen::Isometry3d DishPose() const;
-  double SpongeForce() const;                  // N, latest normal force sponge-dish
+  double SpongeForce() const;  // N, latest normal force sponge-dish
   bool faucet_on() const;
   bool holding() const;
   // A fixed external force on a hand (world frame, N), added to the person's pushes.
   void SetExternalForce(Arm arm, const Eigen::Vector3d& force);
-  void Step();                                 // one physics step
+  void Step();  // one physics step
 
  protected:
   JointState LatestJointState() override;

@@ -50,7 +50,9 @@ DemoResult RunDemo(const DemoOptions& o) {
   sim::SimPr2 robot(model, so);
   WashingHooks hooks;
   hooks.on_phase = [&](const std::string& p) {
-    robot.SetPhase(p == "rinse" ? sim::WashPhase::kRinse : p == "scrub" ? sim::WashPhase::kScrub : sim::WashPhase::kIdle);
+    robot.SetPhase(p == "rinse"   ? sim::WashPhase::kRinse
+                   : p == "scrub" ? sim::WashPhase::kScrub
+                                  : sim::WashPhase::kIdle);
   };
   hooks.assistance = [&](double a, double b) { return robot.AssistedBetween(a, b) ? 1.0 : 0.0; };
   DemoResult r;
@@ -123,13 +125,15 @@ void WriteDemo(const DemoResult& r, const std::string& dir, const std::string& r
   std::ostringstream csv;
   csv << "begin_s,end_s,arm,reason,dir_x,dir_y,dir_z\n";
   for (const sim::AssistEvent& e : r.events) {
-    csv << e.begin << "," << e.end << "," << ArmName(e.arm) << "," << e.reason << "," << e.direction.x() << ","
-        << e.direction.y() << "," << e.direction.z() << "\n";
+    csv << e.begin << "," << e.end << "," << ArmName(e.arm) << "," << e.reason << ","
+        << e.direction.x() << "," << e.direction.y() << "," << e.direction.z() << "\n";
   }
   core::WriteFileAtomically(dir + "/assistance.csv", csv.str());
-  if (!r.record.frames.empty()) WriteFramesPng(r.record.frames, r.record.frame_steps, dir + "/frames.png");
+  if (!r.record.frames.empty())
+    WriteFramesPng(r.record.frames, r.record.frame_steps, dir + "/frames.png");
   WriteEffortsPng(r.record.episode, 0.5,
-                  r.options.phase + " / " + r.options.object + " / seed " + std::to_string(r.options.seed) +
+                  r.options.phase + " / " + r.options.object + " / seed " +
+                      std::to_string(r.options.seed) +
                       "  (shaded: p = 1, the simulated person pushes)",
                   dir + "/efforts.png");
 }

@@ -11,12 +11,12 @@
 namespace assistopt::robot::washing {
 
 struct DemoOptions {
-  std::string phase = "rinse";        // "rinse" or "scrub"
-  std::string object = "round_plate"; // sim::DishTable() name
+  std::string phase = "rinse";         // "rinse" or "scrub"
+  std::string object = "round_plate";  // sim::DishTable() name
   unsigned long long seed = 1;
-  int steps = 0;                      // 0: the paper's 80 (rinse) / 150 (scrub)
-  bool person = true;                 // the simulated person assists
-  double torso_lift = 0.2;            // m
+  int steps = 0;            // 0: the paper's 80 (rinse) / 150 (scrub)
+  bool person = true;       // the simulated person assists
+  double torso_lift = 0.2;  // m
   bool IsValid(std::string* error) const;
 };
 
@@ -25,9 +25,9 @@ struct DemoResult {
   EpisodeRecord record;
   sim::SimMetrics metrics;
   std::vector<sim::AssistEvent> events;
-  double assistance_share = 0;        // share of steps with p = 1
+  double assistance_share = 0;  // share of steps with p = 1
   double wall_seconds = 0;
-  double sim_steps_per_second = 0;    // physics steps per wall second (scene updates included)
+  double sim_steps_per_second = 0;  // physics steps per wall second (scene updates included)
 };
 
 // Throws std::invalid_argument naming a bad value (unknown phase or object, ...).
@@ -36,6 +36,7 @@ DemoResult RunDemo(const DemoOptions& options);
 // Writes DIR/dataset/ (core dataset format: manifest.json + episode CSV),
 // DIR/metrics.json (metrics, options, `run_record_json` under "run"),
 // DIR/assistance.csv (the person's pushes: ground truth), DIR/frames.png, DIR/efforts.png.
-void WriteDemo(const DemoResult& result, const std::string& directory, const std::string& run_record_json = "{}");
+void WriteDemo(const DemoResult& result, const std::string& directory,
+               const std::string& run_record_json = "{}");
 
 }  // namespace assistopt::robot::washing

@@ -45,11 +45,13 @@ void WriteRgbPng(const RgbImage& image, const std::string& path) {
   Finish(s, path);
 }
 
-void WriteFramesPng(const std::vector<RgbImage>& frames, const std::vector<int>& steps, const std::string& path) {
+void WriteFramesPng(const std::vector<RgbImage>& frames, const std::vector<int>& steps,
+                    const std::string& path) {
   if (frames.empty()) throw std::invalid_argument("WriteFramesPng: no frames for '" + path + "'");
   const int fw = frames[0].width, fh = frames[0].height, pad = 6, label = 18;
   const int n = static_cast<int>(frames.size());
-  cairo_surface_t* s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, n * (fw + pad) + pad, fh + 2 * pad + label);
+  cairo_surface_t* s =
+      cairo_image_surface_create(CAIRO_FORMAT_RGB24, n * (fw + pad) + pad, fh + 2 * pad + label);
   cairo_t* cr = cairo_create(s);
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
@@ -59,7 +61,8 @@ void WriteFramesPng(const std::vector<RgbImage>& frames, const std::vector<int>&
   cairo_set_source_rgb(cr, 0, 0, 0);
   cairo_set_font_size(cr, 12);
   for (int i = 0; i < n; ++i) {
-    const std::string t = "step " + std::to_string(i < static_cast<int>(steps.size()) ? steps[i] : i);
+    const std::string t =
+        "step " + std::to_string(i < static_cast<int>(steps.size()) ? steps[i] : i);
     cairo_move_to(cr, pad + i * (fw + pad) + 4, fh + pad + 14);
     cairo_show_text(cr, t.c_str());
   }
@@ -67,7 +70,8 @@ void WriteFramesPng(const std::vector<RgbImage>& frames, const std::vector<int>&
   Finish(s, path);
 }
 
-void WriteEffortsPng(const core::Episode& ep, double period, const std::string& title, const std::string& path) {
+void WriteEffortsPng(const core::Episode& ep, double period, const std::string& title,
+                     const std::string& path) {
   const core::Layout layout = core::Layout::Washing();
   const int W = 900, H = 620, left = 60, right = 150, top = 40, gap = 40;
   const int ph = (H - top - gap - 40) / 2, pw = W - left - right;
@@ -77,8 +81,9 @@ void WriteEffortsPng(const core::Episode& ep, double period, const std::string& 
   cairo_paint(cr);
   const int T = ep.length();
   const double tmax = std::max(1, T) * period;
-  static const double colors[7][3] = {{0.12, 0.47, 0.71}, {1.0, 0.5, 0.05}, {0.17, 0.63, 0.17}, {0.84, 0.15, 0.16},
-                                      {0.58, 0.4, 0.74},  {0.55, 0.34, 0.29}, {0.89, 0.47, 0.76}};
+  static const double colors[7][3] = {{0.12, 0.47, 0.71}, {1.0, 0.5, 0.05},  {0.17, 0.63, 0.17},
+                                      {0.84, 0.15, 0.16}, {0.58, 0.4, 0.74}, {0.55, 0.34, 0.29},
+                                      {0.89, 0.47, 0.76}};
   cairo_set_font_size(cr, 13);
   cairo_set_source_rgb(cr, 0, 0, 0);
   cairo_move_to(cr, left, 22);
@@ -133,7 +138,10 @@ void WriteEffortsPng(const core::Episode& ep, double period, const std::string& 
       cairo_set_line_width(cr, 1.4);
       for (int t = 0; t < T; ++t) {
         const double v = ep.x(t, layout.s_robot().begin + 7 * arm + j);
-        if (t == 0) cairo_move_to(cr, X((t + 1) * period), Y(v)); else cairo_line_to(cr, X((t + 1) * period), Y(v));
+        if (t == 0)
+          cairo_move_to(cr, X((t + 1) * period), Y(v));
+        else
+          cairo_line_to(cr, X((t + 1) * period), Y(v));
       }
       cairo_stroke(cr);
       cairo_move_to(cr, left + pw + 10, y0 + 14 + 16 * j);

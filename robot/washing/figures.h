@@ -13,7 +13,9 @@ namespace assistopt::robot::washing {
 
 // Throws std::runtime_error naming the path when cairo cannot write it.
 void WriteRgbPng(const RgbImage& image, const std::string& path);
-void WriteFramesPng(const std::vector<RgbImage>& frames, const std::vector<int>& steps, const std::string& path);
-void WriteEffortsPng(const core::Episode& episode, double period, const std::string& title, const std::string& path);
+void WriteFramesPng(const std::vector<RgbImage>& frames, const std::vector<int>& steps,
+                    const std::string& path);
+void WriteEffortsPng(const core::Episode& episode, double period, const std::string& title,
+                     const std::string& path);
 
 }  // namespace assistopt::robot::washing

@@ -20,9 +20,13 @@ Eigen::Isometry3d Pose(const Eigen::Vector3d& p, const Eigen::Matrix3d& r) {
 // Shared 2 Hz loop state: IK per arm, recording.
 class Recorder {
  public:
-  Recorder(Pr2Driver& driver, const WashingHooks& hooks, int steps, int frames, const std::string& task,
-           const std::string& object, unsigned long long seed)
-      : driver_(driver), hooks_(hooks), layout_(core::Layout::Washing()), frames_(frames), steps_(steps) {
+  Recorder(Pr2Driver& driver, const WashingHooks& hooks, int steps, int frames,
+           const std::string& task, const std::string& object, unsigned long long seed)
+      : driver_(driver),
+        hooks_(hooks),
+        layout_(core::Layout::Washing()),
+        frames_(frames),
+        steps_(steps) {
     std::string error;
     if (!driver_.ReadJointState(&state_, &error)) throw std::runtime_error("washing: " + error);
     if (!driver_.GetObjectBox(&box_, &error)) throw std::runtime_error("washing: " + error);
@@ -42,7 +46,8 @@ class Recorder {
   // IK for a tool target (warm start at the last solution) and command it.
   void Command(Arm arm, const Eigen::Isometry3d& target, double period, unsigned long long seed) {
     const int a = static_cast<int>(arm);
-    const IkResult r = SolveIk(driver_.model(), arm, target, last_[a], {.max_restarts = 2, .seed = seed});
+    const IkResult r =
+        SolveIk(driver_.model(), arm, target, last_[a], {.max_restarts = 2, .seed = seed});
     record_.ik_seconds += r.seconds;
     if (r.ok()) {
       last_[a] = r.q;
@@ -60,15 +65,18 @@ class Recorder {
   void Record(int k, double period) {
     driver_.Wait(period);
     std::string error;
-    if (!driver_.ReadJointState(&state_, &error)) throw std::runtime_error("washing: step " + std::to_string(k) + ": " + error);
-    if (!driver_.GetObjectBox(&box_, &error)) throw std::runtime_error("washing: step " + std::to_string(k) + ": " + error);
+    if (!driver_.ReadJointState(&state_, &error))
+      throw std::runtime_error("washing: step " + std::to_string(k) + ": " + error);
+    if (!driver_.GetObjectBox(&box_, &error))
+      throw std::runtime_error("washing: step " + std::to_string(k) + ": " + error);
     const double now = driver_.Now();
     auto row = record_.episode.x.row(k);
     row.segment(layout_.s_robot().begin, 14) = state_.effort.transpose();
     const auto b = box_.ToArray();
     for (int i = 0; i < 10; ++i) row[layout_.s_obj().begin + i] = b[i];
     row.segment(layout_.u().begin, 14) = state_.position.transpose();
-    row[layout_.p_index()] = hooks_.assistance ? std::clamp(hooks_.assistance(t_prev_, now), 0.0, 1.0) : 0.0;
+    row[layout_.p_index()] =
+        hooks_.assistance ? std::clamp(hooks_.assistance(t_prev_, now), 0.0, 1.0) : 0.0;
     record_.times.push_back(now);
     t_prev_ = now;
     const int every = std::max(1, steps_ / std::max(1, frames_ - 1));
@@ -97,19 +105,26 @@ class Recorder {
 
 }  // namespace
 
-Eigen::Isometry3d BoxPose(const ObjectBox& box) { return Pose(box.position, box.orientation.normalized().toRotationMatrix()); }
+Eigen::Isometry3d BoxPose(const ObjectBox& box) {
+  return Pose(box.position, box.orientation.normalized().toRotationMatrix());
+}
 
 bool RinseOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& m) {
     if (error) *error = m;
     return false;
   };
-  if (steps < 12) return fail("steps = " + std::to_string(steps) + " must be >= 12 (faucet on and off)");
+  if (steps < 12)
+    return fail("steps = " + std::to_string(steps) + " must be >= 12 (faucet on and off)");
   if (!(period > 0)) return fail("period = " + Num(period) + " s must be > 0");
-  if (!(roll_min >= 0 && roll_max >= roll_min && roll_max < 1.5)) return fail("roll range must satisfy 0 <= min <= max < 1.5");
-  if (!(pitch_min >= 0 && pitch_max >= pitch_min && pitch_max < 1.5)) return fail("pitch range must satisfy 0 <= min <= max < 1.5");
-  if (!(freq_min > 0 && freq_max >= freq_min)) return fail("frequency range must satisfy 0 < min <= max");
-  if (!(noise >= 0 && sway_xy >= 0 && sway_fraction >= 0 && sway_fraction <= 1 && below_spout > 0)) {
+  if (!(roll_min >= 0 && roll_max >= roll_min && roll_max < 1.5))
+    return fail("roll range must satisfy 0 <= min <= max < 1.5");
+  if (!(pitch_min >= 0 && pitch_max >= pitch_min && pitch_max < 1.5))
+    return fail("pitch range must satisfy 0 <= min <= max < 1.5");
+  if (!(freq_min > 0 && freq_max >= freq_min))
+    return fail("frequency range must satisfy 0 < min <= max");
+  if (!(noise >= 0 && sway_xy >= 0 && sway_fraction >= 0 && sway_fraction <= 1 &&
+        below_spout > 0)) {
     return fail("noise, sway_xy >= 0, sway_fraction in [0, 1] and below_spout > 0");
   }
   if (approach_steps < 1) return fail("approach_steps must be >= 1");
@@ -122,18 +137,23 @@ bool ScrubOptions::IsValid(std::string* error) const {
     return false;
   };
   if (steps < 2) return fail("steps = " + std::to_string(steps) + " must be >= 2");
-  if (approach_steps < 0 || approach_height < 0) return fail("approach_steps and approach_height must be >= 0");
+  if (approach_steps < 0 || approach_height < 0)
+    return fail("approach_steps and approach_height must be >= 0");
   if (!(period > 0)) return fail("period = " + Num(period) + " s must be > 0");
-  if (steps_per_point < 3) return fail("steps_per_point = " + std::to_string(steps_per_point) + " must be >= 3");
+  if (steps_per_point < 3)
+    return fail("steps_per_point = " + std::to_string(steps_per_point) + " must be >= 3");
   if (!(press_min >= -0.02 && press_max >= press_min && press_max <= 0.05)) {
-    return fail("press range [" + Num(press_min) + ", " + Num(press_max) + "] m is outside [-0.02, 0.05]");
+    return fail("press range [" + Num(press_min) + ", " + Num(press_max) +
+                "] m is outside [-0.02, 0.05]");
   }
   if (!(region > 0 && region <= 1)) return fail("region = " + Num(region) + " is outside (0, 1]");
-  if (!(hover >= 0 && slide_radius >= 0 && sponge_face > 0)) return fail("hover, slide_radius >= 0, sponge_face > 0");
+  if (!(hover >= 0 && slide_radius >= 0 && sponge_face > 0))
+    return fail("hover, slide_radius >= 0, sponge_face > 0");
   return true;
 }
 
-EpisodeRecord RunRinse(Pr2Driver& driver, const SinkGeometry& sink, const RinseOptions& o, const WashingHooks& hooks) {
+EpisodeRecord RunRinse(Pr2Driver& driver, const SinkGeometry& sink, const RinseOptions& o,
+                       const WashingHooks& hooks) {
   std::string error;
   if (!o.IsValid(&error)) throw std::invalid_argument("RinseOptions: " + error);
   core::Rng rng(o.seed);
@@ -145,7 +165,8 @@ EpisodeRecord RunRinse(Pr2Driver& driver, const SinkGeometry& sink, const RinseO
   const Eigen::Isometry3d box0 = BoxPose(rec.box());
   const Eigen::Isometry3d tool_to_box = tool0.inverse() * box0;
   const Eigen::Vector3d bx = box0.linear().col(0);
-  const double sway = o.sway_xy + o.sway_fraction * 0.5 * std::max(rec.box().size.x(), rec.box().size.y());
+  const double sway =
+      o.sway_xy + o.sway_fraction * 0.5 * std::max(rec.box().size.x(), rec.box().size.y());
   const double yaw0 = std::atan2(bx.y(), bx.x());
   const double ar = rng.Uniform(o.roll_min, o.roll_max), ap = rng.Uniform(o.pitch_min, o.pitch_max);
   const double fr = rng.Uniform(o.freq_min, o.freq_max), fp = rng.Uniform(o.freq_min, o.freq_max);
@@ -167,11 +188,12 @@ EpisodeRecord RunRinse(Pr2Driver& driver, const SinkGeometry& sink, const RinseO
     const double pitch = blend * (ap * std::sin(2 * M_PI * fp * t + php) + rng.Normal(0, o.noise));
     const Eigen::Vector3d under = sink.spout - Eigen::Vector3d(0, 0, o.below_spout) +
                                   sway * Eigen::Vector3d(std::sin(2 * M_PI * fx * t + phx),
-                                                              std::sin(2 * M_PI * fy * t + phy), 0);
+                                                         std::sin(2 * M_PI * fy * t + phy), 0);
     const Eigen::Vector3d center = (1 - blend) * box0.translation() + blend * under;
     const Eigen::Matrix3d r = (Eigen::AngleAxisd(yaw0, Eigen::Vector3d::UnitZ()) *
                                Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()) *
-                               Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY())).toRotationMatrix();
+                               Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()))
+                                  .toRotationMatrix();
     rec.Command(Arm::kRight, Pose(center, r) * tool_to_box.inverse(), o.period, o.seed * 1000 + k);
     // Left hand: fixed trajectory relative to the faucet handle.
     const int off_start = n - 6;
@@ -211,7 +233,8 @@ EpisodeRecord RunScrub(Pr2Driver& driver, const ScrubOptions& o, const WashingHo
   const Eigen::Isometry3d box_start = BoxPose(b0);
   const double d = b0.size.x(), w = b0.size.y(), h = b0.size.z();
   const double zs = std::min(h / 2, -h / 2 + o.floor_thickness);
-  const Eigen::Matrix3d sponge_down = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d sponge_down =
+      Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
 
   Eigen::Vector2d point(0, 0);
   double press = 0;

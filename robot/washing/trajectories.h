@@ -35,40 +35,40 @@ struct SinkGeometry {
 
 // Only a simulator provides these; on the robot they stay empty.
 struct WashingHooks {
-  std::function<void(const std::string& phase)> on_phase;     // "rinse", "scrub", "idle"
-  std::function<double(double t0, double t1)> assistance;      // ground-truth p over (t0, t1]
+  std::function<void(const std::string& phase)> on_phase;  // "rinse", "scrub", "idle"
+  std::function<double(double t0, double t1)> assistance;  // ground-truth p over (t0, t1]
 };
 
 struct RinseOptions {
-  int steps = 80;                  // paper: 80 steps for rinsing
-  double period = 0.5;             // s (2 Hz)
-  double below_spout = 0.17;       // m, dish centre under the spout
-  double roll_min = 0.15, roll_max = 0.5;     // rad, sway amplitude A_r ~ U(min, max)
-  double pitch_min = 0.1, pitch_max = 0.35;   // rad, A_p
-  double freq_min = 0.08, freq_max = 0.2;     // Hz
-  double sway_xy = 0.01;           // m, horizontal sway amplitude, plus
-  double sway_fraction = 0.5;      // of the box's half size (brings each part under the stream)
-  double noise = 0.04;             // rad, std of the added normal noise
-  int approach_steps = 4;          // steps to bring the dish under the spout
+  int steps = 80;                            // paper: 80 steps for rinsing
+  double period = 0.5;                       // s (2 Hz)
+  double below_spout = 0.17;                 // m, dish centre under the spout
+  double roll_min = 0.15, roll_max = 0.5;    // rad, sway amplitude A_r ~ U(min, max)
+  double pitch_min = 0.1, pitch_max = 0.35;  // rad, A_p
+  double freq_min = 0.08, freq_max = 0.2;    // Hz
+  double sway_xy = 0.01;                     // m, horizontal sway amplitude, plus
+  double sway_fraction = 0.5;  // of the box's half size (brings each part under the stream)
+  double noise = 0.04;         // rad, std of the added normal noise
+  int approach_steps = 4;      // steps to bring the dish under the spout
   unsigned long long seed = 1;
-  std::string object;              // recorded in the episode
-  int frames = 4;                  // camera frames kept (evenly spaced)
+  std::string object;  // recorded in the episode
+  int frames = 4;      // camera frames kept (evenly spaced)
   bool IsValid(std::string* error) const;
 };
 
 struct ScrubOptions {
-  int steps = 150;                 // paper: 150 steps for scrubbing
-  double period = 0.5;             // s
-  int steps_per_point = 6;         // hover, 4 x press/slide, lift
-  int approach_steps = 3;          // first steps: above the first point at approach_height
-  double approach_height = 0.12;   // m
-  double hover = 0.03;             // m above the surface
+  int steps = 150;                // paper: 150 steps for scrubbing
+  double period = 0.5;            // s
+  int steps_per_point = 6;        // hover, 4 x press/slide, lift
+  int approach_steps = 3;         // first steps: above the first point at approach_height
+  double approach_height = 0.12;  // m
+  double hover = 0.03;            // m above the surface
   double press_min = 0.0, press_max = 0.008;  // m, press depth ~ U(min, max)
-  double slide_radius = 0.015;     // m
-  double region = 0.7;             // share of the box's depth/width the points are drawn from
-  double floor_thickness = 0.004;  // m: upper surface = box bottom + this
-  double sponge_face = 0.04;       // m: sponge face at left tool + x * this
-  double sponge_half_extent = 0.03; // m: points stay this far inside the region
+  double slide_radius = 0.015;                // m
+  double region = 0.7;               // share of the box's depth/width the points are drawn from
+  double floor_thickness = 0.004;    // m: upper surface = box bottom + this
+  double sponge_face = 0.04;         // m: sponge face at left tool + x * this
+  double sponge_half_extent = 0.03;  // m: points stay this far inside the region
   unsigned long long seed = 1;
   std::string object;
   int frames = 4;
@@ -79,18 +79,19 @@ struct EpisodeRecord {
   core::Episode episode;
   std::vector<RgbImage> frames;
   std::vector<int> frame_steps;
-  std::vector<double> times;       // s, driver clock of each row
+  std::vector<double> times;  // s, driver clock of each row
   int ik_failures = 0;
   int clamped_commands = 0;
   int faucet_failures = 0;
-  double ik_seconds = 0;           // total IK time
+  double ik_seconds = 0;  // total IK time
 };
 
 // Throws std::invalid_argument on bad options and std::runtime_error when the driver
 // refuses the state or the box at the start.
 EpisodeRecord RunRinse(Pr2Driver& driver, const SinkGeometry& sink, const RinseOptions& options,
                        const WashingHooks& hooks = {});
-EpisodeRecord RunScrub(Pr2Driver& driver, const ScrubOptions& options, const WashingHooks& hooks = {});
+EpisodeRecord RunScrub(Pr2Driver& driver, const ScrubOptions& options,
+                       const WashingHooks& hooks = {});
 
 // Box pose as an isometry (position, orientation) and back.
 Eigen::Isometry3d BoxPose(const ObjectBox& box);

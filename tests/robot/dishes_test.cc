@@ -34,7 +34,9 @@ TEST(DishTable, UnknownNameIsAnErrorNamingItAndTheChoices) {
 
 TEST(DishTable, OutlinesStayInsideTheBoundingBox) {
   for (const DishSpec& d : DishTable()) {
-    EXPECT_TRUE(d.Inside(0.3 * d.depth, 0.0) || d.shape == DishShape::kFork || d.shape == DishShape::kSpoon) << d.name;
+    EXPECT_TRUE(d.Inside(0.3 * d.depth, 0.0) || d.shape == DishShape::kFork ||
+                d.shape == DishShape::kSpoon)
+        << d.name;
     EXPECT_FALSE(d.Inside(0.51 * d.depth, 0.0)) << d.name;
     EXPECT_FALSE(d.Inside(0.0, 0.51 * d.width)) << d.name;
     for (const Eigen::Vector2d& p : d.Outline(32)) {

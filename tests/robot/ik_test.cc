@@ -16,13 +16,15 @@ TEST(SolveIk, RoundTripsRandomReachablePoses) {
     for (int trial = 0; trial < 100; ++trial) {
       ArmVector q_true, q_start;
       for (int i = 0; i < kArmDof; ++i) {
-        const double lo = l.continuous[i] ? -M_PI : l.lower[i], hi = l.continuous[i] ? M_PI : l.upper[i];
+        const double lo = l.continuous[i] ? -M_PI : l.lower[i],
+                     hi = l.continuous[i] ? M_PI : l.upper[i];
         q_true[i] = rng.Uniform(lo, hi);
         // Warm start: the current angles, somewhere near (as in a 2 Hz stream, up to ~0.3 rad).
         q_start[i] = std::clamp(q_true[i] + rng.Uniform(-0.3, 0.3), lo, hi);
       }
       const Eigen::Isometry3d target = m.ForwardKinematics(arm, q_true);
-      const IkResult r = SolveIk(m, arm, target, q_start, {.seed = static_cast<unsigned long long>(trial)});
+      const IkResult r =
+          SolveIk(m, arm, target, q_start, {.seed = static_cast<unsigned long long>(trial)});
       ++total;
       if (!r.ok()) continue;
       ++ok;
@@ -51,7 +53,8 @@ TEST(SolveIk, ReportsAnUnreachableTarget) {
 TEST(SolveIk, RejectsBadOptionsWithTheValue) {
   Pr2Model m;
   try {
-    SolveIk(m, Arm::kRight, Eigen::Isometry3d::Identity(), ArmVector::Zero(), {.position_tolerance = -1});
+    SolveIk(m, Arm::kRight, Eigen::Isometry3d::Identity(), ArmVector::Zero(),
+            {.position_tolerance = -1});
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("position_tolerance = -1"), std::string::npos) << e.what();
@@ -62,7 +65,8 @@ TEST(SolveIk, WarmStartNearTheSolutionNeedsOneStart) {
   Pr2Model m;
   ArmVector q;
   q << -0.3, 0.4, -1.0, -1.2, 0.5, -0.8, 0.2;
-  const IkResult r = SolveIk(m, Arm::kRight, m.ForwardKinematics(Arm::kRight, q), q + ArmVector::Constant(0.05));
+  const IkResult r =
+      SolveIk(m, Arm::kRight, m.ForwardKinematics(Arm::kRight, q), q + ArmVector::Constant(0.05));
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r.starts, 1);
 }

@@ -14,8 +14,8 @@ TEST(Pr2Driver, ClampsCommandsToJointLimits) {
   s.stamp = 0;
   d.SetJointState(s);
   ArmVector target = ArmVector::Zero();
-  target[1] = 3.0;   // lift upper 1.3963
-  target[3] = 0.5;   // elbow upper 0
+  target[1] = 3.0;  // lift upper 1.3963
+  target[3] = 0.5;  // elbow upper 0
   // Long duration so that only the position limits bite.
   const CommandReport r = d.CommandArm(Arm::kRight, target, 10.0);
   EXPECT_TRUE(r.position_clamped);

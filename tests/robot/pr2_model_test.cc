@@ -74,7 +74,8 @@ TEST(Pr2Model, JacobianMatchesFiniteDifferences) {
         ArmVector qp = q, qm = q;
         qp[i] += h;
         qm[i] -= h;
-        const Eigen::Isometry3d tp = m.ForwardKinematics(arm, qp), tm = m.ForwardKinematics(arm, qm);
+        const Eigen::Isometry3d tp = m.ForwardKinematics(arm, qp),
+                                tm = m.ForwardKinematics(arm, qm);
         const Eigen::Vector3d dp = (tp.translation() - tm.translation()) / (2 * h);
         const Eigen::AngleAxisd aa(tp.linear() * tm.linear().transpose());
         const Eigen::Vector3d dw = aa.angle() * aa.axis() / (2 * h);
@@ -92,7 +93,8 @@ TEST(Pr2Model, GravityIsMinusJacobianTransposeOfWeight) {
   Pr2Model m;
   core::Rng rng(3);
   const ArmVector q = RandomWithinLimits(m, Arm::kLeft, rng);
-  const ArmVector with = m.GravityTorques(Arm::kLeft, q, {.mass = 0.5, .com = Eigen::Vector3d::Zero()});
+  const ArmVector with =
+      m.GravityTorques(Arm::kLeft, q, {.mass = 0.5, .com = Eigen::Vector3d::Zero()});
   const ArmVector without = m.GravityTorques(Arm::kLeft, q);
   const ArmVector expected = m.WrenchTorques(Arm::kLeft, q, Eigen::Vector3d(0, 0, -0.5 * 9.81));
   EXPECT_LT((with - without - expected).norm(), 1e-9);
@@ -122,7 +124,10 @@ TEST(Pr2Model, ContinuousJointsWrapAndUnwrap) {
   ArmVector ref = ArmVector::Zero();
   ref[4] = 6.0;
   EXPECT_NEAR(m.UnwrapNear(Arm::kRight, w, ref)[4], M_PI + 0.1, 1e-12);
-  EXPECT_LT((m.ForwardKinematics(Arm::kRight, w).matrix() - m.ForwardKinematics(Arm::kRight, q).matrix()).norm(), 1e-9);
+  EXPECT_LT(
+      (m.ForwardKinematics(Arm::kRight, w).matrix() - m.ForwardKinematics(Arm::kRight, q).matrix())
+          .norm(),
+      1e-9);
 }
 
 }  // namespace

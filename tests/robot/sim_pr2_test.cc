@@ -56,15 +56,19 @@ TEST(SimPr2, EffortIsGravityMinusCounterbalanceWhenHoldingStill) {
   const ArmVector g_left = model.GravityTorques(Arm::kLeft, q_left);
   const ArmVector expect_left = g_left - cb.cwiseProduct(g_left);
   EXPECT_LT((tau.segment<7>(7) - expect_left).cwiseAbs().maxCoeff(), 0.3)
-      << tau.segment<7>(7).transpose() << "\n" << expect_left.transpose();
+      << tau.segment<7>(7).transpose() << "\n"
+      << expect_left.transpose();
   // Right arm: plus the dish as a payload at its centre of mass (the spring carries
   // only the bare arm); within 0.5 N*m.
   const ArmVector q_right = s.arm_position(Arm::kRight);
-  const Eigen::Vector3d com_tool = sim.ToolPose(Arm::kRight).inverse() * sim.DishPose().translation();
-  const ArmVector expect_right = model.GravityTorques(Arm::kRight, q_right, {.mass = sim.dish_mass(), .com = com_tool}) -
-                                 cb.cwiseProduct(model.GravityTorques(Arm::kRight, q_right));
+  const Eigen::Vector3d com_tool =
+      sim.ToolPose(Arm::kRight).inverse() * sim.DishPose().translation();
+  const ArmVector expect_right =
+      model.GravityTorques(Arm::kRight, q_right, {.mass = sim.dish_mass(), .com = com_tool}) -
+      cb.cwiseProduct(model.GravityTorques(Arm::kRight, q_right));
   EXPECT_LT((tau.head<7>() - expect_right).cwiseAbs().maxCoeff(), 0.5)
-      << tau.head<7>().transpose() << "\n" << expect_right.transpose();
+      << tau.head<7>().transpose() << "\n"
+      << expect_right.transpose();
 
   // A weaker spring (0.5) leaves 0.45 more of the lift's gravity to the motor. (Without
   // any counterbalance the lift would need 30+ N*m and saturate, as on the real PR2.)
@@ -87,7 +91,8 @@ TEST(SimPr2, CommandsAreClampedToTheJointLimits) {
   EXPECT_TRUE(r.position_clamped);
   sim.Wait(5.5);
   ASSERT_TRUE(sim.ReadJointState(&s));
-  EXPECT_TRUE(model.WithinLimits(Arm::kLeft, s.arm_position(Arm::kLeft), 0.02)) << s.arm_position(Arm::kLeft).transpose();
+  EXPECT_TRUE(model.WithinLimits(Arm::kLeft, s.arm_position(Arm::kLeft), 0.02))
+      << s.arm_position(Arm::kLeft).transpose();
 }
 
 TEST(SimPr2, SpongePressChangesEffortsAsJacobianTransposePredicts) {
@@ -100,7 +105,8 @@ TEST(SimPr2, SpongePressChangesEffortsAsJacobianTransposePredicts) {
   // Sponge face over a point 4 cm beyond the dish centre (away from the gripper).
   const Eigen::Vector3d point = dish * Eigen::Vector3d(0.04, 0.0, sim.dish().surface_z());
   Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
-  target.linear() = dish.linear() * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  target.linear() =
+      dish.linear() * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
   const double face = SpongeGeometry{}.face();
   auto go = [&](double gap) {
     target.translation() = point + n * (face + gap);
@@ -128,7 +134,8 @@ TEST(SimPr2, SpongePressChangesEffortsAsJacobianTransposePredicts) {
                               model.GravityTorques(Arm::kLeft, q_free) * 0.05;
   const ArmVector measured = pressed.segment<7>(7) - free.segment<7>(7);
   const double cosine = measured.dot(predicted) / (measured.norm() * predicted.norm());
-  EXPECT_GT(cosine, 0.9) << "measured " << measured.transpose() << "\npredicted " << predicted.transpose();
+  EXPECT_GT(cosine, 0.9) << "measured " << measured.transpose() << "\npredicted "
+                         << predicted.transpose();
   EXPECT_NEAR(measured.norm() / predicted.norm(), 1.0, 0.35);
   // And the dish side: the right arm feels the push down.
   EXPECT_GT((pressed.head<7>() - free.head<7>()).norm(), 0.5);
@@ -247,7 +254,8 @@ TEST(SimPr2, CameraShowsTheDirtAndItsLoss) {
   const RgbImage img2 = RenderTopView(surface);
   int brown2 = 0;
   for (size_t i = 0; i < img2.rgb.size(); i += 3) {
-    brown2 += (img2.rgb[i] > img2.rgb[i + 2] + 40 && img2.rgb[i + 1] > img2.rgb[i + 2] + 10 && img2.rgb[i] < 200);
+    brown2 += (img2.rgb[i] > img2.rgb[i + 2] + 40 && img2.rgb[i + 1] > img2.rgb[i + 2] + 10 &&
+               img2.rgb[i] < 200);
   }
   EXPECT_EQ(brown2, 0);
 }

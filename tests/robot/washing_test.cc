@@ -1,13 +1,12 @@
-#include "robot/washing/trajectories.h"
-
 #include <gtest/gtest.h>
 
-#include "robot/fake_driver.h"
+#include <filesystem>
+
 #include "core/dataset_io.h"
+#include "robot/fake_driver.h"
 #include "robot/sim/sim_pr2.h"
 #include "robot/washing/demo.h"
-
-#include <filesystem>
+#include "robot/washing/trajectories.h"
 
 namespace assistopt::robot::washing {
 namespace {
@@ -24,7 +23,8 @@ struct FakeRobot {
     driver.SetJointState(s);
     driver.set_track_commands(true);
     ObjectBox b;
-    const Eigen::Isometry3d tool = model.ForwardKinematics(Arm::kRight, s.arm_position(Arm::kRight));
+    const Eigen::Isometry3d tool =
+        model.ForwardKinematics(Arm::kRight, s.arm_position(Arm::kRight));
     b.position = tool * Eigen::Vector3d(0.11, 0, 0.01);
     b.orientation = Eigen::Quaterniond(tool.linear());
     b.size << 0.245, 0.245, 0.022;
@@ -104,9 +104,13 @@ struct SimRun {
     o.person.enabled = person;
     robot = std::make_unique<sim::SimPr2>(model, o);
     hooks.on_phase = [this](const std::string& p) {
-      robot->SetPhase(p == "rinse" ? sim::WashPhase::kRinse : p == "scrub" ? sim::WashPhase::kScrub : sim::WashPhase::kIdle);
+      robot->SetPhase(p == "rinse"   ? sim::WashPhase::kRinse
+                      : p == "scrub" ? sim::WashPhase::kScrub
+                                     : sim::WashPhase::kIdle);
     };
-    hooks.assistance = [this](double a, double b) { return robot->AssistedBetween(a, b) ? 1.0 : 0.0; };
+    hooks.assistance = [this](double a, double b) {
+      return robot->AssistedBetween(a, b) ? 1.0 : 0.0;
+    };
   }
   SinkGeometry sink() const { return {robot->sink().spout, robot->sink().handle}; }
 };
