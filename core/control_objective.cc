@@ -86,6 +86,7 @@ ControlObjective::ControlObjective(const AutoregressiveModel& model, ControlObje
   dh_next_.setZero(h_);
   dc_next_.setZero(h_);
   u_n_.setZero(u_dim_);
+  forward_u_.setZero(options_.horizon * u_dim_);
   state_ = model.InitialState();
   a_fixed_.setZero(4 * h_);
 }
@@ -120,6 +121,7 @@ void ControlObjective::Reset(const LstmState& state, const Eigen::VectorXd& s, d
     if (refs.u_mask[i]) u_idx_.push_back(i);
   }
   p_ref_ = refs.p;
+  forward_valid_ = false;
 
   past_s_ = past_u_ = past_p_ = 0.0;
   n_past_ = options_.delta_window ? std::min<int>(options_.max_delta, static_cast<int>(window.size())) : 0;
@@ -136,6 +138,12 @@ void ControlObjective::Reset(const LstmState& state, const Eigen::VectorXd& s, d
 
 void ControlObjective::Forward(const double* u) const {
   const int H = options_.horizon;
+  // Solvers often ask for the value and then the constraints at one point:
+  // the rollout at the last point is kept.
+  const Eigen::Map<const Eigen::VectorXd> u_map(u, NumParameters());
+  if (forward_valid_ && forward_u_ == u_map) return;
+  forward_u_ = u_map;
+  forward_valid_ = true;
   const auto U = model_.weights().U();
   const auto V = model_.weights().V();
   const auto d = model_.weights().d();

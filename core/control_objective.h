@@ -116,6 +116,8 @@ class ControlObjective final : public DifferentiableFunction {
   // Per horizon step caches.
   mutable std::vector<Eigen::VectorXd> gates_, cell_, tanh_cell_, hidden_, y_, dy_;
   mutable Eigen::VectorXd da_, dh_, dc_, dh_next_, dc_next_, u_n_;
+  mutable Eigen::VectorXd forward_u_;  // the point the caches above belong to
+  mutable bool forward_valid_ = false;
 };
 
 }  // namespace assistopt::core

@@ -145,6 +145,20 @@ TEST(ControlObjective, ValueIsThePapersWeightedSumOverTheDeltaWindow) {
   EXPECT_NEAR(cost, expected, 1e-10);
 }
 
+TEST(ControlObjective, ANewResetIsNotAnsweredFromTheCachedRollout) {
+  Scene scene;
+  ControlObjective f(scene.model, ControlObjectiveOptions{});
+  const Eigen::VectorXd u = Eigen::VectorXd::Constant(3, 0.1);
+  double c1, c2;
+  f.Reset(scene.state, scene.s, 0.0, scene.refs, scene.window);
+  ASSERT_TRUE(f.Evaluate(u.data(), &c1, nullptr));
+  const Eigen::VectorXd p1 = f.LastPrediction();
+  f.Reset(scene.state, scene.s * 2.0, 0.0, scene.refs, scene.window);
+  ASSERT_TRUE(f.Evaluate(u.data(), &c2, nullptr));
+  EXPECT_NE(c1, c2);
+  EXPECT_GT((f.LastPrediction() - p1).norm(), 1e-6);
+}
+
 TEST(ControlObjective, RejectsReferencesOfTheWrongSize) {
   Scene setup;
   ControlObjective f(setup.model, ControlObjectiveOptions{});
