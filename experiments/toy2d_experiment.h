@@ -46,6 +46,12 @@ struct Toy2dExperimentConfig {
   double beta_p = 1.0;                   // weight of L_p in BP p and BP u and p
   core::StartPoint start = core::StartPoint::kPredicted;
   bool delta_window = true;
+  int horizon = 1;                       // H of the four conditions (paper: 1)
+  bool p_constraint = false;             // hard p_pred <= p_max (constrained solvers; set beta_p = 0 with it)
+  double p_max = 0.5;
+  // The assistance-landscape diagnostic: steps whose clearance to the obstacle
+  // is below this (arena units) count as "near".
+  double diagnostic_clearance = 8.0;
   // The solver table: BP u and p with each solver at the same budget, plus the
   // formulations the paper does not have.
   std::vector<std::string> table_solvers = {"nsgd", "nlopt:lbfgs", "nlopt:mma", "nlopt:slsqp", "nlopt:bobyqa",
@@ -65,9 +71,24 @@ struct Toy2dExperimentConfig {
 // Reads a YAML config. Unknown keys and bad values throw std::runtime_error
 // naming the file and the key (e.g. "paper.yaml: training.epochs: ...").
 Toy2dExperimentConfig LoadToy2dConfig(const std::string& path);
+// The same from YAML text; `name` stands for the file in error messages.
+Toy2dExperimentConfig ParseToy2dConfig(const std::string& yaml, const std::string& name);
 nlohmann::json ToJson(const Toy2dExperimentConfig& config);
 // --quick: a CI smoke run (tiny data, short training, few episodes).
 void MakeQuick(Toy2dExperimentConfig* config);
+
+// See ConditionResult::gradient.
+struct GradientDiagnostic {
+  int near_steps = 0;         // near steps with a non-zero gradient
+  double mean_cosine = 0.0;   // mean cos(-grad_u p_pred, a - o)
+  double share_away = 0.0;    // share with cosine > 0
+  toy2d::Interval share_ci;   // Wilson 95%
+};
+
+// Computes the diagnostic from the "neg_grad_p_x/y" extras the learned source reports.
+GradientDiagnostic ComputeGradientDiagnostic(const std::vector<toy2d::EpisodeResult>& episodes,
+                                             const toy2d::GameConfig& game, double near_clearance);
+nlohmann::json ToJson(const GradientDiagnostic& d);
 
 struct ConditionResult {
   Condition condition;
@@ -77,11 +98,24 @@ struct ConditionResult {
   double share_p_pred_high = 0.0;        // steps with p_pred >= 0.5
   double control_ms_per_step = 0.0;
   int aborts = 0;                        // steps with p_pred >= 0.8 (not acted on in the toy)
+  // The learned assistance landscape (toy2d.md): on near-obstacle steps, the
+  // direction -grad_u p_pred at the executed u against the direction away from
+  // the obstacle (a - o). Chance: mean cosine 0, share 0.5.
+  GradientDiagnostic gradient;
 };
 
 // Plays `config.episodes` evaluation games with the model under `condition`.
 ConditionResult Evaluate(const core::AutoregressiveModel& model, const Toy2dExperimentConfig& config,
                          const Condition& condition, int episodes);
+
+// Evaluates on seeds first_seed .. first_seed + episodes - 1 instead of the config's.
+ConditionResult Evaluate(const core::AutoregressiveModel& model, const Toy2dExperimentConfig& config,
+                         const Condition& condition, int episodes, long long first_seed);
+
+// Pools per-model results (episodes concatenated, per-step averages weighted by episodes).
+ConditionResult Pool(const std::vector<ConditionResult>& parts);
+// reach/avoid/reach-and-avoid with intervals, steps, p_pred, ms per step, the diagnostic.
+nlohmann::json MetricsJson(const ConditionResult& r);
 
 // The whole reproduction; writes into `out` and returns the path_planning.json content.
 nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string& out, long long seed,

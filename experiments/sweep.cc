@@ -1,0 +1,880 @@
+#include "experiments/sweep.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "core/atomic_file.h"
+#include "core/model.h"
+#include "core/trainer.h"
+#include "experiments/run_record.h"
+#include "toy2d/collect.h"
+#include "toy2d/plot.h"
+
+namespace assistopt::experiments {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+const std::set<std::string> kConditions = {"no_bp", "bp_u", "bp_p", "bp_up"};
+// Keys the sweep owns: the seed ranges and the training seeds.
+const std::set<std::string> kReservedKeys = {"collection.first_seed", "collection.max_attempts",
+                                             "evaluation.first_seed", "evaluation.episodes", "training.seeds",
+                                             "evaluation.threads"};
+
+std::string Hash(const std::string& text) {
+  uint64_t h = 1469598103934665603ull;  // FNV-1a 64
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char b[17];
+  std::snprintf(b, sizeof(b), "%016llx", static_cast<unsigned long long>(h));
+  return b;
+}
+
+// YAML -> JSON with every scalar as its text: objects are sorted, so the dump is canonical.
+nlohmann::json YamlToJson(const YAML::Node& n) {
+  if (!n || n.IsNull()) return nullptr;
+  if (n.IsScalar()) return n.Scalar();
+  if (n.IsSequence()) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& e : n) a.push_back(YamlToJson(e));
+    return a;
+  }
+  nlohmann::json o = nlohmann::json::object();
+  for (const auto& kv : n) o[kv.first.as<std::string>()] = YamlToJson(kv.second);
+  return o;
+}
+
+std::vector<std::string> SplitKey(const std::string& key) {
+  std::vector<std::string> parts;
+  std::stringstream ss(key);
+  std::string p;
+  while (std::getline(ss, p, '.')) parts.push_back(p);
+  return parts;
+}
+
+void SetPath(YAML::Node node, const std::vector<std::string>& parts, size_t i, const YAML::Node& value) {
+  if (i + 1 == parts.size()) {
+    node[parts[i]] = value;
+    return;
+  }
+  if (!node[parts[i]] || !node[parts[i]].IsMap()) node[parts[i]] = YAML::Node(YAML::NodeType::Map);
+  SetPath(node[parts[i]], parts, i + 1, value);
+}
+
+void Override(YAML::Node root, const std::string& key, const std::string& value) {
+  const auto parts = SplitKey(key);
+  if (parts.empty() || std::any_of(parts.begin(), parts.end(), [](const std::string& p) { return p.empty(); })) {
+    throw std::runtime_error("bad config key '" + key + "'");
+  }
+  SetPath(root, parts, 0, YAML::Load(value));
+}
+
+std::string Emit(const YAML::Node& n) {
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  return e.c_str();
+}
+
+[[noreturn]] void Fail(const std::string& file, const std::string& key, const std::string& why) {
+  throw std::runtime_error(file + ": " + key + ": " + why);
+}
+
+void CheckKeys(const YAML::Node& n, const std::string& file, const std::string& where,
+               const std::set<std::string>& known) {
+  if (!n) return;
+  if (!n.IsMap()) Fail(file, where, "must be a map");
+  for (const auto& kv : n) {
+    const std::string k = kv.first.as<std::string>();
+    if (!known.count(k)) {
+      std::string list;
+      for (const auto& s : known) list += (list.empty() ? "" : ", ") + s;
+      Fail(file, where.empty() ? k : where + "." + k, "unknown key (known here: " + list + ")");
+    }
+  }
+}
+
+std::vector<std::pair<std::string, std::string>> ReadOverrides(const YAML::Node& n, const std::string& file,
+                                                               const std::string& where) {
+  std::vector<std::pair<std::string, std::string>> out;
+  if (!n) return out;
+  if (!n.IsMap()) Fail(file, where, "must be a map of dotted config keys to values");
+  for (const auto& kv : n) out.emplace_back(kv.first.as<std::string>(), Emit(kv.second));
+  return out;
+}
+
+SeedRange ReadRange(const YAML::Node& n, const std::string& file, const std::string& where, const char* count_key,
+                    SeedRange fallback) {
+  if (!n) return fallback;
+  CheckKeys(n, file, where, {"first", count_key});
+  SeedRange r = fallback;
+  try {
+    if (n["first"]) r.first = n["first"].as<long long>();
+    if (n[count_key]) r.count = n[count_key].as<long long>();
+  } catch (const YAML::Exception& e) {
+    Fail(file, where, std::string("bad value: ") + e.what());
+  }
+  return r;
+}
+
+bool Overlap(const SeedRange& a, const SeedRange& b) { return a.first < b.end() && b.first < a.end(); }
+
+std::string RangeText(const SeedRange& r) {
+  return "[" + std::to_string(r.first) + ", " + std::to_string(r.end()) + ")";
+}
+
+// Runs fn(0..n-1) on `jobs` threads; rethrows the first error.
+void ParallelFor(int n, int jobs, const std::function<void(int)>& fn) {
+  std::atomic<int> next{0};
+  std::vector<std::exception_ptr> errors(std::max(1, jobs));
+  auto work = [&](int w) {
+    try {
+      for (int i = next++; i < n; i = next++) fn(i);
+    } catch (...) {
+      errors[w] = std::current_exception();
+      next = n;  // stop handing out work
+    }
+  };
+  std::vector<std::thread> pool;
+  const int workers = std::max(1, std::min(jobs, n));
+  for (int w = 1; w < workers; ++w) pool.emplace_back(work, w);
+  work(0);
+  for (auto& t : pool) t.join();
+  for (auto& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+}
+
+bool IsIpopt(const SweepPoint& p) { return p.condition.optimize && p.condition.solver == "ipopt"; }
+
+// Worker 0 takes the Ipopt points first, in order; every worker then takes the others.
+void RunScheduled(const std::vector<const SweepPoint*>& todo, int jobs,
+                  const std::function<void(const SweepPoint&)>& fn) {
+  std::vector<const SweepPoint*> serial, rest;
+  for (const SweepPoint* p : todo) (IsIpopt(*p) ? serial : rest).push_back(p);
+  std::atomic<size_t> next{0};
+  const int workers = std::max(1, std::min<int>(jobs, static_cast<int>(rest.size()) + (serial.empty() ? 0 : 1)));
+  ParallelFor(workers, workers, [&](int w) {
+    if (w == 0) {
+      for (const SweepPoint* p : serial) fn(*p);
+    }
+    for (size_t i = next++; i < rest.size(); i = next++) fn(*rest[i]);
+  });
+}
+
+}  // namespace
+
+bool SweepConfig::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (collection.count <= 0 || validation.count <= 0 || test.count <= 0) {
+    return fail("seeds: every range needs a positive count/episodes");
+  }
+  const std::array<std::pair<const char*, const SeedRange*>, 3> ranges = {
+      {{"collection", &collection}, {"validation", &validation}, {"test", &test}}};
+  for (size_t i = 0; i < ranges.size(); ++i) {
+    for (size_t j = i + 1; j < ranges.size(); ++j) {
+      if (Overlap(*ranges[i].second, *ranges[j].second)) {
+        return fail(std::string("seeds: the ") + ranges[i].first + " seeds " + RangeText(*ranges[i].second) +
+                    " overlap the " + ranges[j].first + " seeds " + RangeText(*ranges[j].second));
+      }
+    }
+  }
+  if (training_seeds.empty()) return fail("training_seeds must not be empty");
+  if (jobs < 1) return fail("jobs must be >= 1");
+  if (methods.empty()) return fail("methods must not be empty");
+  std::set<std::string> names;
+  for (const SweepMethod& m : methods) {
+    if (m.name.empty()) return fail("every method needs a name");
+    if (!names.insert(m.name).second) return fail("method name '" + m.name + "' is used twice");
+    if (m.validation_episodes < 0 || m.test_episodes < 0) return fail("method " + m.name + ": episodes must be >= 0");
+    if (!kConditions.count(m.condition)) {
+      return fail("method " + m.name + ": condition must be no_bp, bp_u, bp_p or bp_up, got '" + m.condition + "'");
+    }
+    auto reserved = [&](const std::string& k) { return kReservedKeys.count(k) > 0; };
+    for (const auto& [k, v] : m.set) {
+      if (reserved(k)) return fail("method " + m.name + ": '" + k + "' is set by the sweep's seeds");
+    }
+    for (const auto& [k, values] : m.grid) {
+      if (reserved(k)) return fail("method " + m.name + ": '" + k + "' is set by the sweep's seeds");
+      if (values.empty()) return fail("method " + m.name + ": grid axis '" + k + "' has no values");
+    }
+  }
+  return true;
+}
+
+SweepConfig LoadSweepConfig(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw std::runtime_error(path + ": cannot open the sweep file");
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path + ": not valid YAML: " + e.what());
+  }
+  CheckKeys(root, path, "", {"base", "seeds", "training_seeds", "jobs", "methods"});
+  SweepConfig c;
+  c.file = path;
+  if (root["base"]) {
+    const std::filesystem::path base = std::filesystem::path(path).parent_path() / root["base"].as<std::string>();
+    c.base_file = base.lexically_normal().string();
+    c.base_yaml = core::ReadFile(c.base_file);
+  }
+  const YAML::Node seeds = root["seeds"];
+  CheckKeys(seeds, path, "seeds", {"collection", "validation", "test"});
+  if (seeds) {
+    c.collection = ReadRange(seeds["collection"], path, "seeds.collection", "count", c.collection);
+    c.validation = ReadRange(seeds["validation"], path, "seeds.validation", "episodes", c.validation);
+    c.test = ReadRange(seeds["test"], path, "seeds.test", "episodes", c.test);
+  }
+  try {
+    if (root["training_seeds"]) c.training_seeds = root["training_seeds"].as<std::vector<long long>>();
+    if (root["jobs"]) c.jobs = root["jobs"].as<int>();
+  } catch (const YAML::Exception& e) {
+    Fail(path, "training_seeds/jobs", std::string("bad value: ") + e.what());
+  }
+  const YAML::Node methods = root["methods"];
+  if (methods && !methods.IsSequence()) Fail(path, "methods", "must be a list");
+  for (size_t i = 0; methods && i < methods.size(); ++i) {
+    const YAML::Node m = methods[i];
+    const std::string where = "methods[" + std::to_string(i) + "]";
+    CheckKeys(m, path, where, {"name", "label", "condition", "set", "grid", "episodes"});
+    SweepMethod sm;
+    sm.name = m["name"] ? m["name"].as<std::string>() : "";
+    sm.label = m["label"] ? m["label"].as<std::string>() : sm.name;
+    sm.condition = m["condition"] ? m["condition"].as<std::string>() : "";
+    sm.set = ReadOverrides(m["set"], path, where + ".set");
+    if (m["episodes"]) {
+      CheckKeys(m["episodes"], path, where + ".episodes", {"validation", "test"});
+      try {
+        if (m["episodes"]["validation"]) sm.validation_episodes = m["episodes"]["validation"].as<long long>();
+        if (m["episodes"]["test"]) sm.test_episodes = m["episodes"]["test"].as<long long>();
+      } catch (const YAML::Exception& e) {
+        Fail(path, where + ".episodes", std::string("bad value: ") + e.what());
+      }
+    }
+    if (m["grid"]) {
+      if (!m["grid"].IsMap()) Fail(path, where + ".grid", "must be a map of dotted keys to lists");
+      for (const auto& kv : m["grid"]) {
+        const std::string key = kv.first.as<std::string>();
+        if (!kv.second.IsSequence()) Fail(path, where + ".grid." + key, "must be a list of values");
+        std::vector<std::string> values;
+        for (const auto& v : kv.second) values.push_back(Emit(v));
+        sm.grid.emplace_back(key, values);
+      }
+    }
+    c.methods.push_back(sm);
+  }
+  std::string why;
+  if (!c.IsValid(&why)) throw std::runtime_error(path + ": " + why);
+  return c;
+}
+
+void MakeQuick(SweepConfig* c) {
+  c->global_set = {{"collection.num_episodes", "12"}, {"training.epochs", "15"}, {"training.hidden", "16"},
+                   {"training.patience", "15"}};
+  c->training_seeds = {c->training_seeds.front()};
+  c->validation.count = std::min<long long>(c->validation.count, 6);
+  c->test.count = std::min<long long>(c->test.count, 6);
+  for (SweepMethod& m : c->methods) {
+    const bool slow = m.validation_episodes > 0 || m.test_episodes > 0;
+    for (auto& [k, values] : m.grid) {
+      if (slow) {
+        values = {values.front()};
+      } else if (values.size() > 2) {
+        values = {values.front(), values.back()};
+      }
+    }
+    if (slow) m.validation_episodes = m.test_episodes = 1;
+  }
+}
+
+std::vector<SweepPoint> ExpandGrid(const SweepConfig& config) {
+  std::string why;
+  if (!config.IsValid(&why)) throw std::invalid_argument(config.file + ": " + why);
+  const YAML::Node base = config.base_yaml.empty() ? YAML::Node(YAML::NodeType::Map) : YAML::Load(config.base_yaml);
+  std::vector<SweepPoint> points;
+  for (const SweepMethod& m : config.methods) {
+    size_t total = 1;
+    for (const auto& axis : m.grid) total *= axis.second.size();
+    for (size_t flat = 0; flat < total; ++flat) {
+      SweepPoint p;
+      p.method = m.name;
+      p.index = static_cast<int>(flat);
+      size_t rest = flat;
+      for (size_t a = m.grid.size(); a-- > 0;) {  // last axis fastest
+        const auto& axis = m.grid[a];
+        p.overrides.insert(p.overrides.begin(), {axis.first, axis.second[rest % axis.second.size()]});
+        rest /= axis.second.size();
+      }
+      YAML::Node root = YAML::Clone(base);
+      const std::string where = config.file + ": method " + m.name;
+      try {
+        for (const auto& [k, v] : m.set) Override(root, k, v);
+        for (const auto& [k, v] : config.global_set) Override(root, k, v);
+        for (const auto& [k, v] : p.overrides) Override(root, k, v);
+        Override(root, "collection.first_seed", std::to_string(config.collection.first));
+        Override(root, "collection.max_attempts", std::to_string(config.collection.count));
+        Override(root, "evaluation.first_seed", std::to_string(config.validation.first));
+        Override(root, "evaluation.episodes", std::to_string(config.validation.count));
+        Override(root, "evaluation.threads", "1");
+        std::string seeds = "[";
+        for (size_t i = 0; i < config.training_seeds.size(); ++i) {
+          seeds += (i ? ", " : "") + std::to_string(config.training_seeds[i]);
+        }
+        Override(root, "training.seeds", seeds + "]");
+      } catch (const YAML::Exception& e) {
+        throw std::runtime_error(where + ": bad override value: " + e.what());
+      }
+      std::ostringstream yaml;
+      yaml << root;
+      p.config = ParseToy2dConfig(yaml.str(), where + " point " + std::to_string(flat));
+      p.resolved = YamlToJson(root);
+      for (const Condition& c : p.config.PaperConditions()) {
+        if (c.name == m.condition) p.condition = c;
+      }
+      p.condition.name = m.name;
+      // Hashes of the parsed settings, so a key set to its default equals a key left out.
+      const nlohmann::json settings = ToJson(p.config);
+      nlohmann::json model_part = {
+          {"game", settings["game"]}, {"collection", settings["collection"]}, {"training", settings["training"]}};
+      model_part["training"].erase("seeds");
+      p.model_key = Hash(model_part.dump());
+      p.id = Hash(m.name + "|" + m.condition + "|" + settings.dump());
+      p.resolved = {{"settings", settings}, {"yaml", p.resolved}};
+      points.push_back(std::move(p));
+    }
+  }
+  return points;
+}
+
+namespace {
+
+double Num(const nlohmann::json& j, const char* key, double fallback) {
+  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : fallback;
+}
+
+// Larger is better.
+std::array<double, 5> SelectionKey(const nlohmann::json& record) {
+  const nlohmann::json& m = record["metrics"];
+  const double steps = Num(m, "avg_steps", std::numeric_limits<double>::infinity());
+  return {Num(m, "reach_and_avoid", 0), Num(m, "avoid_obstacle", 0), Num(m, "reach_goal", 0),
+          std::isfinite(steps) ? -steps : -1e300, -record.value("point_index", 0.0)};
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> SelectOnValidation(const std::vector<SweepPoint>& points,
+                                                                    const std::vector<nlohmann::json>& records) {
+  std::set<std::string> ids;
+  std::vector<std::string> methods;
+  for (const SweepPoint& p : points) {
+    ids.insert(p.id);
+    if (std::find(methods.begin(), methods.end(), p.method) == methods.end()) methods.push_back(p.method);
+  }
+  std::vector<std::pair<std::string, std::string>> selected;
+  for (const std::string& method : methods) {
+    const nlohmann::json* best = nullptr;
+    for (const nlohmann::json& r : records) {
+      if (r.value("split", "") != "validation" || r.value("method", "") != method) continue;
+      if (!ids.count(r.value("id", ""))) continue;  // a point no longer in the grid
+      if (!best || SelectionKey(r) > SelectionKey(*best)) best = &r;
+    }
+    if (best) selected.emplace_back(method, (*best)["id"].get<std::string>());
+  }
+  return selected;
+}
+
+std::vector<nlohmann::json> ReadRecords(const std::string& path) {
+  std::vector<nlohmann::json> records;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    try {
+      records.push_back(nlohmann::json::parse(line));
+    } catch (const nlohmann::json::exception&) {
+      // A line cut short by an interrupted run: that point runs again.
+    }
+  }
+  return records;
+}
+
+namespace {
+
+struct ModelJob {
+  std::string key;
+  long long seed = 0;
+  const SweepPoint* point = nullptr;  // any point with this key (its config trains the model)
+  std::string path() const { return "models/" + key + "_seed" + std::to_string(seed) + ".model"; }
+};
+
+nlohmann::json TrainModel(const ModelJob& job, const std::string& out) {
+  const Toy2dExperimentConfig& c = job.point->config;
+  const auto t0 = Clock::now();
+  toy2d::CollectionReport report;
+  const core::Dataset data = toy2d::Collect(c.game, c.collection, &report);
+  core::TrainerOptions options = c.training;
+  options.seed = static_cast<uint64_t>(job.seed);
+  options.progress_every = 0;
+  core::TrainingResult r = core::Trainer(options).Train(data);
+  r.model.metadata()["training_seed"] = std::to_string(job.seed);
+  r.model.metadata()["model_key"] = job.key;
+  core::SaveModel(r.model, out + "/" + job.path());
+  nlohmann::json info = {{"model_key", job.key},
+                         {"training_seed", job.seed},
+                         {"file", job.path()},
+                         {"collection",
+                          {{"attempts", report.attempts},
+                           {"kept", report.kept},
+                           {"kept_steps", report.kept_steps},
+                           {"kept_human_steps", report.kept_human_steps}}},
+                         {"epochs_run", r.history.size()},
+                         {"best_epoch", r.best_epoch},
+                         {"best_validation_loss", r.best_validation_loss},
+                         {"seconds", Since(t0)}};
+  core::WriteFileAtomically(out + "/" + job.path() + ".json", info.dump(2) + "\n");
+  return info;
+}
+
+const std::map<std::string, std::array<double, 3>> kPaper = {
+    {"no_bp", {0.88, 0.55, 54}}, {"bp_u", {1.00, 0.62, 48}}, {"bp_p", {0.76, 0.50, 147}}, {"bp_up", {0.98, 0.90, 74}}};
+
+std::string Pct(const nlohmann::json& m, const std::string& key) {
+  char b[48];
+  const auto& ci = m[key + "_ci95"];
+  std::snprintf(b, sizeof(b), "%.0f%% [%.0f, %.0f]", 100 * m[key].get<double>(), 100 * ci[0].get<double>(),
+                100 * ci[1].get<double>());
+  return b;
+}
+std::string Steps(const nlohmann::json& m) {
+  if (!m["avg_steps"].is_number() || !std::isfinite(m["avg_steps"].get<double>())) return "–";
+  char b[48];
+  std::snprintf(b, sizeof(b), "%.1f [%.1f, %.1f]", m["avg_steps"].get<double>(), m["avg_steps_ci95"][0].get<double>(),
+                m["avg_steps_ci95"][1].get<double>());
+  return b;
+}
+std::string Fmt(const char* f, double v) {
+  char b[48];
+  std::snprintf(b, sizeof(b), f, v);
+  return b;
+}
+std::string OverridesText(const nlohmann::json& overrides) {
+  std::string s;
+  for (const auto& [k, v] : overrides.items()) {
+    std::string key = k;
+    for (const char* prefix : {"evaluation.solver_options.", "evaluation.", "collection.initial.", "collection."}) {
+      if (key.rfind(prefix, 0) == 0) {
+        key = key.substr(std::string(prefix).size());
+        break;
+      }
+    }
+    s += (s.empty() ? "" : ", ") + key + "=" + v.get<std::string>();
+  }
+  return s.empty() ? "(base)" : s;
+}
+
+toy2d::Rgb Palette(size_t i) {
+  static const std::vector<toy2d::Rgb> colors = {
+      {0.12, 0.47, 0.71}, {1.00, 0.50, 0.05}, {0.17, 0.63, 0.17}, {0.84, 0.15, 0.16}, {0.58, 0.40, 0.74},
+      {0.55, 0.34, 0.29}, {0.89, 0.47, 0.76}, {0.50, 0.50, 0.50}, {0.74, 0.74, 0.13}, {0.09, 0.75, 0.81},
+      {0.00, 0.00, 0.50}, {0.50, 0.00, 0.00}, {0.00, 0.40, 0.20}, {0.90, 0.75, 0.00}};
+  return colors[i % colors.size()];
+}
+
+// A marker as short segments: '+' (cross), 'x' (diagonal cross), 'd' (diamond).
+void AddMarker(std::vector<toy2d::Series>* out, double x, double y, char shape, double r, toy2d::Rgb color,
+               double width, const std::string& label) {
+  auto seg = [&](double x0, double y0, double x1, double y1, const std::string& l) {
+    toy2d::Series s;
+    s.x = {x0, x1};
+    s.y = {y0, y1};
+    s.color = color;
+    s.width = width;
+    s.label = l;
+    out->push_back(s);
+  };
+  if (shape == 'd') {
+    toy2d::Series s;
+    s.x = {x - r, x, x + r, x, x - r};
+    s.y = {y, y + r, y, y - r, y};
+    s.color = color;
+    s.width = width;
+    s.label = label;
+    out->push_back(s);
+  } else if (shape == 'x') {
+    seg(x - r, y - r, x + r, y + r, label);
+    seg(x - r, y + r, x + r, y - r, "");
+  } else {
+    seg(x - r, y, x + r, y, label);
+    seg(x, y - r, x, y + r, "");
+  }
+}
+
+void WriteParetoFigure(const std::string& path, const nlohmann::json& methods) {
+  toy2d::LinePanel pareto, ra;
+  pareto.title = "avoid vs reach: sweep on validation (+), selected on test (diamond)";
+  pareto.x_label = "reach goal";
+  pareto.y_label = "avoid obstacle";
+  pareto.y_min = 0.0;
+  pareto.y_max = 1.02;
+  ra.title = "reach and avoid per grid point (validation), selected on test (diamond)";
+  ra.x_label = "grid point (file order)";
+  ra.y_label = "reach and avoid";
+  ra.y_min = 0.0;
+  ra.y_max = 1.02;
+  // Iso-lines of the bound reach + avoid - 1 <= reach-and-avoid (exact where reach = 1).
+  for (double c : {0.5, 0.7, 0.9}) {
+    toy2d::Series s;
+    s.x = {c, 1.0};
+    s.y = {1.0, c};
+    s.color = {0.7, 0.7, 0.7};
+    s.dashed = true;
+    s.width = 1.0;
+    s.label = c == 0.9 ? "reach+avoid-1 = 0.5/0.7/0.9 (reach-and-avoid >= it)" : "";
+    pareto.series.push_back(s);
+  }
+  size_t max_points = 1;
+  for (const auto& m : methods) max_points = std::max(max_points, m["points"].size());
+  toy2d::Series goal;
+  goal.x = {0.0, static_cast<double>(max_points - 1)};
+  goal.y = {0.9, 0.9};
+  goal.color = {0.3, 0.3, 0.3};
+  goal.dashed = true;
+  goal.label = "goal 0.9";
+  ra.series.push_back(goal);
+  size_t i = 0;
+  for (const auto& m : methods) {
+    const toy2d::Rgb color = Palette(i++);
+    toy2d::Series line, line2;
+    line.color = line2.color = color;
+    line.width = line2.width = 0.8;
+    int k = 0;
+    bool first = true;
+    for (const auto& p : m["points"]) {
+      const auto& v = p["validation"];
+      if (!v.is_object()) continue;
+      const double x = v["reach_goal"].get<double>(), y = v["avoid_obstacle"].get<double>();
+      line.x.push_back(x);
+      line.y.push_back(y);
+      AddMarker(&pareto.series, x, y, '+', 0.006, color, 1.2, first ? m["label"].get<std::string>() : "");
+      line2.x.push_back(p["index"].get<double>());
+      line2.y.push_back(v["reach_and_avoid"].get<double>());
+      AddMarker(&ra.series, p["index"].get<double>(), v["reach_and_avoid"].get<double>(), '+', 0.15, color, 1.2,
+                first ? m["label"].get<std::string>() : "");
+      first = false;
+      ++k;
+    }
+    if (m["grid_axes"].get<int>() == 1 && line.x.size() > 1) pareto.series.push_back(line);
+    if (line2.x.size() > 1) ra.series.push_back(line2);
+    if (m.contains("selected") && m["selected"].contains("test")) {
+      const auto& t = m["selected"]["test"];
+      AddMarker(&pareto.series, t["reach_goal"].get<double>(), t["avoid_obstacle"].get<double>(), 'd', 0.012, color,
+                2.5, "");
+      AddMarker(&ra.series, m["selected"]["index"].get<double>(), t["reach_and_avoid"].get<double>(), 'd', 0.3, color,
+                2.5, "");
+    }
+  }
+  const std::map<std::string, std::string> names = {
+      {"no_bp", "paper No BP"}, {"bp_u", "paper BP u"}, {"bp_p", "paper BP p"}, {"bp_up", "paper BP u+p"}};
+  const std::map<std::string, double> grey = {{"no_bp", 0.0}, {"bp_u", 0.25}, {"bp_p", 0.45}, {"bp_up", 0.0}};
+  for (const auto& [c, v] : kPaper) {
+    const double g = grey.at(c);
+    AddMarker(&pareto.series, v[0], v[1], c == "bp_up" ? 'd' : 'x', 0.01, {g, g, g}, 2.0, names.at(c));
+  }
+  toy2d::WriteLinePlots(path, {pareto, ra}, 760, 620);
+}
+
+}  // namespace
+
+nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) {
+  const auto t0 = Clock::now();
+  const std::string& out = options.out;
+  std::filesystem::create_directories(out + "/models");
+  const std::vector<SweepPoint> points = ExpandGrid(config);
+  const std::string records_path = out + "/records.jsonl";
+  std::vector<nlohmann::json> records = ReadRecords(records_path);
+  if (std::filesystem::exists(records_path) && std::filesystem::file_size(records_path) > 0) {
+    const std::string text = core::ReadFile(records_path);
+    if (text.back() != '\n') std::ofstream(records_path, std::ios::app) << "\n";  // after a torn line
+  }
+  std::set<std::string> done;
+  for (const auto& r : records) done.insert(r.value("id", "") + "/" + r.value("split", ""));
+  std::map<std::string, const SweepPoint*> by_id;
+  for (const SweepPoint& p : points) by_id[p.id] = &p;
+  std::fprintf(stderr, "sweep: %zu points in %zu methods, %zu records already in %s\n", points.size(),
+               config.methods.size(), records.size(), records_path.c_str());
+
+  // 1. Models: one per distinct data/training setting and training seed.
+  std::vector<ModelJob> jobs;
+  std::set<std::string> seen;
+  for (const SweepPoint& p : points) {
+    for (long long s : config.training_seeds) {
+      ModelJob j{p.model_key, s, &p};
+      if (seen.insert(j.path()).second) jobs.push_back(j);
+    }
+  }
+  std::map<std::string, nlohmann::json> model_info;
+  std::map<std::string, core::AutoregressiveModel> models;
+  std::mutex mutex;
+  int trained = 0;
+  const auto t_models = Clock::now();
+  ParallelFor(static_cast<int>(jobs.size()), config.jobs, [&](int i) {
+    const ModelJob& j = jobs[i];
+    nlohmann::json info;
+    const std::string file = out + "/" + j.path();
+    if (std::filesystem::exists(file) && std::filesystem::exists(file + ".json")) {
+      info = nlohmann::json::parse(core::ReadFile(file + ".json"));
+    } else {
+      std::fprintf(stderr, "sweep: training model %s seed %lld ...\n", j.key.c_str(), j.seed);
+      info = TrainModel(j, out);
+      std::lock_guard<std::mutex> lock(mutex);
+      ++trained;
+    }
+    core::AutoregressiveModel m = core::LoadModel(file, core::Layout::Toy2d());
+    std::lock_guard<std::mutex> lock(mutex);
+    model_info[j.path()] = info;
+    models.emplace(j.path(), std::move(m));
+  });
+  const double model_seconds = Since(t_models);
+  std::fprintf(stderr, "sweep: %zu models (%d trained) in %.0f s\n", jobs.size(), trained, model_seconds);
+
+  const nlohmann::json run = RunRecord(options.seed, nlohmann::json::object());
+  std::mutex ipopt_mutex;  // MUMPS inside Ipopt is not re-entrant: one Ipopt point at a time
+  auto evaluate = [&](const SweepPoint& p, const std::string& split) {
+    const SweepMethod& method =
+        *std::find_if(config.methods.begin(), config.methods.end(), [&](const SweepMethod& m) { return m.name == p.method; });
+    SeedRange range = split == "test" ? config.test : config.validation;
+    const long long cap = split == "test" ? method.test_episodes : method.validation_episodes;
+    if (cap > 0) range.count = std::min(range.count, cap);
+    const auto t_point = Clock::now();
+    std::unique_lock<std::mutex> ipopt_lock(ipopt_mutex, std::defer_lock);
+    if (p.condition.optimize && p.condition.solver == "ipopt") ipopt_lock.lock();
+    std::vector<ConditionResult> parts;
+    nlohmann::json per_seed = nlohmann::json::array(), used = nlohmann::json::array();
+    for (long long s : config.training_seeds) {
+      const std::string key = ModelJob{p.model_key, s, &p}.path();
+      parts.push_back(Evaluate(models.at(key), p.config, p.condition, static_cast<int>(range.count), range.first));
+      nlohmann::json m = MetricsJson(parts.back());
+      m["training_seed"] = s;
+      per_seed.push_back(m);
+      used.push_back(model_info.at(key));
+    }
+    if (ipopt_lock.owns_lock()) ipopt_lock.unlock();
+    const ConditionResult pooled = Pool(parts);
+    nlohmann::json overrides = nlohmann::json::object();
+    for (const auto& [k, v] : p.overrides) overrides[k] = v;
+    nlohmann::json set = nlohmann::json::object();
+    for (const auto& [k, v] : method.set) set[k] = v;
+    for (const auto& [k, v] : config.global_set) set[k] = v;
+    nlohmann::json record = {{"id", p.id},
+                             {"split", split},
+                             {"method", p.method},
+                             {"label", method.label},
+                             {"condition", method.condition},
+                             {"point_index", p.index},
+                             {"overrides", overrides},
+                             {"set", set},
+                             {"seeds", {{"first", range.first}, {"episodes", range.count}}},
+                             {"training_seeds", config.training_seeds},
+                             {"model_key", p.model_key},
+                             {"models", used},
+                             {"metrics", MetricsJson(pooled)},
+                             {"per_training_seed", per_seed},
+                             {"seconds", Since(t_point)},
+                             {"sweep_file", config.file},
+                             {"base_file", config.base_file},
+                             {"git", run["git"]},
+                             {"host", run["host"]},
+                             {"cpu", run["cpu"]},
+                             {"compiler", run["compiler"]},
+                             {"finished_utc", RunRecord(0, nullptr)["started_utc"]},
+                             {"resolved_config", p.resolved}};
+    std::lock_guard<std::mutex> lock(mutex);
+    std::ofstream f(records_path, std::ios::app);
+    f << record.dump() << "\n";
+    f.flush();
+    if (!f) throw std::runtime_error(records_path + ": cannot append a record");
+    records.push_back(record);
+    done.insert(p.id + "/" + split);
+    const auto& m = record["metrics"];
+    std::fprintf(stderr, "sweep: %-7s %s #%d %s: reach %.2f avoid %.2f r&a %.2f (%.1f s)\n", split.c_str(),
+                 p.method.c_str(), p.index, OverridesText(overrides).c_str(), m["reach_goal"].get<double>(),
+                 m["avoid_obstacle"].get<double>(), m["reach_and_avoid"].get<double>(), record["seconds"].get<double>());
+  };
+
+  // 2. Every point on the validation seeds. Ipopt points run one at a time on
+  // one worker (MUMPS is not re-entrant) while the others take the rest.
+  std::vector<const SweepPoint*> todo;
+  for (const SweepPoint& p : points) {
+    if (!done.count(p.id + "/validation")) todo.push_back(&p);
+  }
+  const auto t_validation = Clock::now();
+  const size_t skipped = points.size() - todo.size();
+  RunScheduled(todo, config.jobs, [&](const SweepPoint& p) { evaluate(p, "validation"); });
+  const double validation_seconds = Since(t_validation);
+
+  // 3. Selection on validation only, then the selected points on the test seeds.
+  const auto selected = SelectOnValidation(points, records);
+  std::vector<const SweepPoint*> test_todo;
+  for (const auto& [method, id] : selected) {
+    if (!done.count(id + "/test")) test_todo.push_back(by_id.at(id));
+  }
+  const auto t_test = Clock::now();
+  RunScheduled(test_todo, config.jobs, [&](const SweepPoint& p) { evaluate(p, "test"); });
+  const double test_seconds = Since(t_test);
+
+  // 4. The report.
+  std::map<std::string, const nlohmann::json*> latest;  // id/split -> record
+  for (const auto& r : records) latest[r.value("id", "") + "/" + r.value("split", "")] = &r;
+  std::map<std::string, std::string> selected_id(selected.begin(), selected.end());
+  nlohmann::json methods_json = nlohmann::json::array();
+  for (const SweepMethod& m : config.methods) {
+    nlohmann::json mj = {{"name", m.name}, {"label", m.label}, {"condition", m.condition},
+                         {"grid_axes", static_cast<int>(m.grid.size())}};
+    nlohmann::json set = nlohmann::json::object();
+    for (const auto& [k, v] : m.set) set[k] = v;
+    mj["set"] = set;
+    mj["episodes_per_model"] = {
+        {"validation", m.validation_episodes > 0 ? std::min(m.validation_episodes, config.validation.count)
+                                                 : config.validation.count},
+        {"test", m.test_episodes > 0 ? std::min(m.test_episodes, config.test.count) : config.test.count}};
+    nlohmann::json grid = nlohmann::json::object();
+    for (const auto& [k, v] : m.grid) grid[k] = v;
+    mj["grid"] = grid;
+    mj["points"] = nlohmann::json::array();
+    for (const SweepPoint& p : points) {
+      if (p.method != m.name) continue;
+      nlohmann::json pj = {{"id", p.id}, {"index", p.index}, {"model_key", p.model_key}};
+      nlohmann::json o = nlohmann::json::object();
+      for (const auto& [k, v] : p.overrides) o[k] = v;
+      pj["overrides"] = o;
+      auto it = latest.find(p.id + "/validation");
+      pj["validation"] = it != latest.end() ? (*it->second)["metrics"] : nlohmann::json();
+      mj["points"].push_back(pj);
+      if (selected_id.count(m.name) && selected_id[m.name] == p.id) {
+        nlohmann::json sj = pj;
+        auto t = latest.find(p.id + "/test");
+        sj["test"] = t != latest.end() ? (*t->second)["metrics"] : nlohmann::json();
+        mj["selected"] = sj;
+      }
+    }
+    methods_json.push_back(mj);
+  }
+  nlohmann::json json = run;
+  json.erase("config");
+  json["sweep_file"] = config.file;
+  json["base_file"] = config.base_file;
+  json["seeds"] = {{"collection", {{"first", config.collection.first}, {"count", config.collection.count}}},
+                   {"validation", {{"first", config.validation.first}, {"episodes", config.validation.count}}},
+                   {"test", {{"first", config.test.first}, {"episodes", config.test.count}}}};
+  json["training_seeds"] = config.training_seeds;
+  json["global_set"] = nlohmann::json::object();
+  for (const auto& [k, v] : config.global_set) json["global_set"][k] = v;
+  json["paper"] = nlohmann::json::object();
+  for (const auto& [c, v] : kPaper) json["paper"][c] = {{"reach_goal", v[0]}, {"avoid_obstacle", v[1]}, {"avg_steps", v[2]}};
+  json["selection"] = "per method, the point with the highest reach-and-avoid on the validation seeds "
+                      "(ties: avoid, reach, fewer steps, earlier point); test seeds only report it";
+  json["methods"] = methods_json;
+  json["run"] = {{"points", points.size()},
+                 {"validation_evaluated", todo.size()},
+                 {"validation_skipped", skipped},
+                 {"test_evaluated", test_todo.size()},
+                 {"models", jobs.size()},
+                 {"models_trained", trained},
+                 {"model_seconds", model_seconds},
+                 {"validation_seconds", validation_seconds},
+                 {"test_seconds", test_seconds},
+                 {"seconds", Since(t0)},
+                 {"jobs", config.jobs}};
+  if (!options.write_report) return json;
+
+  std::ostringstream md;
+  md << "# The reach/avoid trade-off on the toy game (issue 7)\n\n"
+     << "Generated by `assistopt sweep --config " << config.file << "` (git " << run["git"].get<std::string>() << ", "
+     << run["cpu"].get<std::string>() << ", " << config.jobs << " jobs). This invocation: " << points.size()
+     << " points, " << todo.size() << " evaluated on validation (" << skipped << " already recorded), "
+     << test_todo.size() << " on test, " << trained << " of " << jobs.size() << " models trained, "
+     << static_cast<int>(Since(t0)) << " s.\n\n"
+     << "Seeds: collection " << RangeText(config.collection) << ", validation " << RangeText(config.validation)
+     << ", test " << RangeText(config.test) << " (disjoint; checked). Each point is pooled over "
+     << config.training_seeds.size() << " training seed(s) (one model each); " << config.validation.count
+     << " validation and " << config.test.count
+     << " test episodes per model. Each method's point is selected on validation (highest reach-and-avoid; ties: "
+        "avoid, reach, fewer steps) and reported on test. 95% Wilson intervals; steps: mean over episodes that "
+        "reached the goal, 95% t-interval. `grad cos` / `grad away`: on steps with clearance < "
+     << Fmt("%.0f", points.front().config.diagnostic_clearance)
+     << " to the obstacle, the mean cosine between -grad_u p_pred (at the executed u) and the direction away from "
+        "the obstacle, and the share of those steps with cosine > 0 (chance: 0 and 50%).\n\n";
+  if (!config.global_set.empty()) md << "Overrides on every point (--quick): `" << json["global_set"].dump() << "`.\n\n";
+  md << "## Headline: each method's selected point on the test seeds\n\n"
+     << "| method | selected point (validation) | val. reach and avoid | reach | avoid | reach and avoid | steps | "
+        "ms / step | grad cos | grad away |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& mj : methods_json) {
+    if (!mj.contains("selected") || !mj["selected"]["test"].is_object()) continue;
+    const auto& s = mj["selected"];
+    const auto& t = s["test"];
+    md << "| " << mj["label"].get<std::string>() << " | " << OverridesText(s["overrides"]) << " | "
+       << Fmt("%.0f%%", 100 * s["validation"]["reach_and_avoid"].get<double>()) << " | " << Pct(t, "reach_goal")
+       << " | " << Pct(t, "avoid_obstacle") << " | **" << Pct(t, "reach_and_avoid") << "** | " << Steps(t) << " | "
+       << Fmt("%.4f", t["control_ms_per_step"].get<double>()) << " | "
+       << Fmt("%.2f", t["grad_p_away"]["mean_cosine"].get<double>()) << " | "
+       << Fmt("%.0f%%", 100 * t["grad_p_away"]["share_away"].get<double>()) << " |\n";
+  }
+  md << "\nPaper (Table 1, one operating point each): No BP 88% / 55%, BP u 100% / 62%, BP p 76% / 50%, "
+        "BP u and p 98% / 90% (reach / avoid; reach-and-avoid >= 88% for BP u and p).\n";
+  md << "\n## Every point on the validation seeds\n";
+  for (const auto& mj : methods_json) {
+    md << "\n### " << mj["label"].get<std::string>() << " (`" << mj["name"].get<std::string>() << "`, condition "
+       << mj["condition"].get<std::string>();
+    if (!mj["set"].empty()) md << ", set " << OverridesText(mj["set"]);
+    md << "; " << mj["episodes_per_model"]["validation"].get<long long>() << " validation / "
+       << mj["episodes_per_model"]["test"].get<long long>() << " test episodes per model";
+    md << ")\n\n| # | point | reach | avoid | reach and avoid | steps | mean p_pred | ms / step | grad cos | grad away |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& p : mj["points"]) {
+      const auto& v = p["validation"];
+      if (!v.is_object()) continue;
+      const bool sel = mj.contains("selected") && mj["selected"]["id"] == p["id"];
+      md << "| " << p["index"].get<int>() << (sel ? " *" : "") << " | " << OverridesText(p["overrides"]) << " | "
+         << Pct(v, "reach_goal") << " | " << Pct(v, "avoid_obstacle") << " | " << Pct(v, "reach_and_avoid") << " | "
+         << Steps(v) << " | " << Fmt("%.3f", v["mean_p_pred"].get<double>()) << " | "
+         << Fmt("%.4f", v["control_ms_per_step"].get<double>()) << " | "
+         << Fmt("%.2f", v["grad_p_away"]["mean_cosine"].get<double>()) << " | "
+         << Fmt("%.0f%%", 100 * v["grad_p_away"]["share_away"].get<double>()) << " |\n";
+    }
+  }
+  md << "\n(* = selected.) Figure: `tradeoff.png` (left: avoid against reach for every sweep point on validation, "
+        "the selected points on test as diamonds, the paper's four points in grey/black, dashed iso-lines of "
+        "reach + avoid - 1, a lower bound of reach-and-avoid that is exact at reach = 1; right: reach-and-avoid "
+        "per grid point). Every evaluation is one line of `records.jsonl` (config, seeds, models, metrics, git, "
+        "host).\n";
+  json["seconds"] = Since(t0);
+  WriteParetoFigure(out + "/tradeoff.png", methods_json);
+  core::WriteFileAtomically(out + "/tradeoff.md", md.str());
+  core::WriteFileAtomically(out + "/tradeoff.json", json.dump(2) + "\n");
+  return json;
+}
+
+}  // namespace assistopt::experiments

@@ -1,0 +1,120 @@
+// The reach/avoid trade-off (issue 7): a sweep runner over any option of the
+// toy2d experiment config (objective, solver, game, collection, training).
+//
+// A sweep file names a base toy2d config, three disjoint seed ranges
+// (collection, validation, test), the training seeds and a list of methods;
+// each method is one of the paper's conditions with fixed overrides ("set")
+// and a grid (dotted config key -> list of values) whose cartesian product
+// gives its points:
+//
+//   base: ../paper.yaml
+//   seeds:
+//     collection: {first: 1, count: 10000}
+//     validation: {first: 2000000, episodes: 100}
+//     test: {first: 1000000, episodes: 200}
+//   training_seeds: [1, 2, 3]
+//   methods:
+//     - name: bp_up
+//       condition: bp_up          # no_bp | bp_u | bp_p | bp_up
+//       set: {evaluation.solver: nsgd}
+//       grid: {evaluation.beta_p: [0.1, 1, 10]}
+//
+// Every point is evaluated on the validation seeds with one model per training
+// seed (pooled); each method's best point on validation (reach-and-avoid, then
+// avoid, then reach) is then evaluated on the test seeds. Test results never
+// enter the selection. Points that change the data or the model (game,
+// collection or training keys) train their own models, cached under
+// out/models by a hash of those settings, so evaluation-only points reuse
+// them. Every evaluation appends one self-describing JSON line to
+// out/records.jsonl; a rerun skips the (point, split) pairs already there.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "experiments/toy2d_experiment.h"
+
+namespace assistopt::experiments {
+
+struct SeedRange {
+  long long first = 0;
+  long long count = 0;  // collection: attempts; validation/test: episodes
+  long long end() const { return first + count; }
+};
+
+struct SweepMethod {
+  std::string name;       // unique; e.g. "bp_up_nsgd"
+  std::string label;      // for tables and the figure; default: name
+  std::string condition;  // no_bp | bp_u | bp_p | bp_up
+  std::vector<std::pair<std::string, std::string>> set;  // fixed overrides (key, YAML value)
+  // Grid axes in file order: key -> values (YAML scalars as written).
+  std::vector<std::pair<std::string, std::vector<std::string>>> grid;
+  // Fewer episodes per model for slow solvers (0: the sweep's); the first seeds
+  // of each range, so the seeds stay held out (wider intervals, same seeds).
+  long long validation_episodes = 0;
+  long long test_episodes = 0;
+};
+
+struct SweepConfig {
+  std::string file;       // the sweep file (for records)
+  std::string base_yaml;  // the base toy2d config text
+  std::string base_file;
+  SeedRange collection{1, 10000};
+  SeedRange validation{2000000, 100};
+  SeedRange test{1000000, 200};
+  std::vector<long long> training_seeds = {1, 2, 3};
+  int jobs = 2;  // points (or trainings) run at once, each on one thread
+  std::vector<SweepMethod> methods;
+  // Applied to every point after the method's overrides (e.g. by --quick).
+  std::vector<std::pair<std::string, std::string>> global_set;
+
+  // Seed ranges disjoint and non-empty, methods named uniquely, conditions known,
+  // no grid or set key that moves the seed ranges.
+  bool IsValid(std::string* error) const;
+};
+
+// Reads a sweep file; the base path is relative to the sweep file. Throws
+// std::runtime_error naming the file and key on unknown keys or bad values.
+SweepConfig LoadSweepConfig(const std::string& path);
+// --quick: tiny data and training, few episodes, at most 3 values per axis.
+void MakeQuick(SweepConfig* config);
+
+// One grid point of one method.
+struct SweepPoint {
+  std::string method;
+  int index = 0;                                               // in the method's grid order
+  std::vector<std::pair<std::string, std::string>> overrides;  // the grid values of this point
+  nlohmann::json resolved;      // the whole toy2d config of this point (canonical)
+  Toy2dExperimentConfig config;  // parsed (and validated) from `resolved`
+  Condition condition;
+  std::string id;         // hash of method, condition and resolved config
+  std::string model_key;  // hash of the game, collection and training sections
+};
+
+// Expands every method's grid (cartesian product, last axis fastest). Each
+// point's config is the base with set, global_set and grid overrides applied
+// and the seed ranges imposed, parsed by the strict toy2d loader.
+std::vector<SweepPoint> ExpandGrid(const SweepConfig& config);
+
+// Per method, the point with the best validation record (reach-and-avoid, then
+// avoid, then reach, then fewer steps, then the earlier point). Records of
+// other splits and of points not in `points` are ignored. Returns (method,
+// point id) in method order; methods without validation records are left out.
+std::vector<std::pair<std::string, std::string>> SelectOnValidation(const std::vector<SweepPoint>& points,
+                                                                    const std::vector<nlohmann::json>& records);
+
+struct SweepOptions {
+  std::string out;          // records.jsonl, models/, tradeoff.{md,json,png}
+  bool write_report = true;
+  long long seed = 1;       // recorded
+};
+
+// Runs (or resumes) the sweep and writes the report; returns tradeoff.json's content.
+nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options);
+
+// The records in out/records.jsonl (empty when there is none).
+std::vector<nlohmann::json> ReadRecords(const std::string& path);
+
+}  // namespace assistopt::experiments

@@ -1,0 +1,158 @@
+// The sweep runner (issue 7): grid expansion, seed ranges, resumability,
+// self-describing records, selection on validation seeds only.
+#include "experiments/sweep.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/atomic_file.h"
+
+namespace assistopt::experiments {
+namespace {
+
+std::string TempDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / "assistopt_sweep_test" / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+std::string Write(const std::string& dir, const std::string& name, const std::string& text) {
+  core::WriteFileAtomically(dir + "/" + name, text);
+  return dir + "/" + name;
+}
+
+// A tiny base (12 games, 15 epochs, hidden 8) and a two-method grid.
+const char* kBase =
+    "collection:\n  num_episodes: 8\ntraining:\n  hidden: 8\n  epochs: 6\n  patience: 6\n"
+    "evaluation:\n  solver: nsgd\n  solver_options: {epsilon: 4.0}\n";
+const char* kSweep =
+    "base: base.yaml\n"
+    "seeds:\n  collection: {first: 1, count: 1000}\n  validation: {first: 500000, episodes: 4}\n"
+    "  test: {first: 900000, episodes: 3}\n"
+    "training_seeds: [1]\njobs: 2\n"
+    "methods:\n"
+    "  - name: no_bp\n    condition: no_bp\n"
+    "  - name: bp_up\n    label: BP u and p\n    condition: bp_up\n"
+    "    grid:\n      evaluation.beta_p: [0.1, 10]\n      evaluation.solver_options.epsilon: [1.0, 4.0, 8.0]\n"
+    "  - name: explore\n    condition: bp_up\n    grid:\n      collection.initial.exploration_std: [0.0, 10.0]\n";
+
+SweepConfig Tiny(const std::string& dir) {
+  Write(dir, "base.yaml", kBase);
+  return LoadSweepConfig(Write(dir, "sweep.yaml", kSweep));
+}
+
+TEST(Sweep, ExpandsTheCartesianProductOfEachMethodsGrid) {
+  const std::vector<SweepPoint> points = ExpandGrid(Tiny(TempDir("expand")));
+  ASSERT_EQ(points.size(), 1u + 6u + 2u);
+  EXPECT_EQ(points[0].method, "no_bp");
+  EXPECT_FALSE(points[0].condition.optimize);
+  // Last axis fastest, values applied to the parsed config.
+  EXPECT_EQ(points[1].overrides[0], (std::pair<std::string, std::string>{"evaluation.beta_p", "0.1"}));
+  EXPECT_EQ(points[2].overrides[1].second, "4.0");
+  EXPECT_DOUBLE_EQ(points[4].condition.beta_p, 10.0);
+  EXPECT_EQ(points[6].condition.solver_options.at("epsilon"), "8.0");
+  // The sweep imposes its seed ranges on every point.
+  EXPECT_EQ(points[3].config.collection.first_seed, 1);
+  EXPECT_EQ(points[3].config.collection.max_attempts, 1000);
+  // Evaluation-only points share one model; a collection key changes it.
+  for (int i = 1; i <= 6; ++i) EXPECT_EQ(points[i].model_key, points[0].model_key);
+  EXPECT_EQ(points[7].model_key, points[0].model_key);  // exploration_std 0.0 is the base ...
+  EXPECT_NE(points[8].model_key, points[0].model_key);  // ... 10.0 is a new dataset
+  std::set<std::string> ids;
+  for (const auto& p : points) ids.insert(p.id);
+  EXPECT_EQ(ids.size(), points.size());
+}
+
+TEST(Sweep, RejectsOverlappingSeedRangesAndUnknownKeys) {
+  const std::string dir = TempDir("invalid");
+  Write(dir, "base.yaml", kBase);
+  std::string bad = kSweep;
+  bad.replace(bad.find("first: 900000"), 13, "first: 500002");
+  try {
+    LoadSweepConfig(Write(dir, "overlap.yaml", bad));
+    FAIL() << "overlap accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("validation seeds [500000, 500004) overlap the test seeds"), std::string::npos)
+        << e.what();
+  }
+  std::string typo = std::string(kSweep) + "  - name: t\n    condition: bp_u\n    grid: {evaluation.bta_u: [1]}\n";
+  EXPECT_THROW(ExpandGrid(LoadSweepConfig(Write(dir, "typo.yaml", typo))), std::runtime_error);
+  std::string seeds = std::string(kSweep) + "  - name: s\n    condition: bp_u\n    grid: {evaluation.first_seed: [1]}\n";
+  EXPECT_THROW(LoadSweepConfig(Write(dir, "seeds.yaml", seeds)), std::runtime_error);
+}
+
+nlohmann::json Record(const std::string& id, const std::string& split, double ra, int index = 0) {
+  return {{"id", id}, {"split", split}, {"method", "bp_up"}, {"point_index", index},
+          {"metrics", {{"reach_and_avoid", ra}, {"avoid_obstacle", ra}, {"reach_goal", 1.0}, {"avg_steps", 45.0}}}};
+}
+
+TEST(Sweep, SelectionUsesValidationRecordsOnly) {
+  const std::vector<SweepPoint> points = ExpandGrid(Tiny(TempDir("select")));
+  const std::string a = points[1].id, b = points[2].id;
+  // b is far better on test, a on validation: a is chosen.
+  const std::vector<nlohmann::json> records = {Record(a, "validation", 0.7, 0), Record(b, "validation", 0.6, 1),
+                                               Record(b, "test", 1.0, 1), Record(a, "test", 0.1, 0),
+                                               Record("gone", "validation", 0.99, 9)};
+  const auto selected = SelectOnValidation(points, records);
+  ASSERT_EQ(selected.size(), 1u);
+  EXPECT_EQ(selected[0], (std::pair<std::string, std::string>{"bp_up", a}));
+}
+
+TEST(Sweep, RunsSelectsReportsAndSkipsFinishedPointsOnRerun) {
+  const std::string dir = TempDir("run");
+  const SweepConfig c = Tiny(dir);
+  SweepOptions o;
+  o.out = dir + "/out";
+  const nlohmann::json first = RunSweep(c, o);
+  EXPECT_EQ(first["run"]["validation_evaluated"].get<int>(), 9);
+  EXPECT_EQ(first["run"]["test_evaluated"].get<int>(), 3);
+  EXPECT_EQ(first["run"]["models_trained"].get<int>(), 2);
+  for (const char* f : {"tradeoff.md", "tradeoff.json", "tradeoff.png", "records.jsonl"}) {
+    EXPECT_TRUE(std::filesystem::exists(o.out + "/" + f)) << f;
+  }
+  // Records describe themselves.
+  const auto records = ReadRecords(o.out + "/records.jsonl");
+  ASSERT_EQ(records.size(), 12u);
+  for (const auto& r : records) {
+    for (const char* k : {"id", "split", "method", "overrides", "seeds", "models", "metrics", "git", "host",
+                          "resolved_config", "training_seeds"}) {
+      EXPECT_TRUE(r.contains(k)) << k;
+    }
+    const long long first_seed = r["seeds"]["first"].get<long long>();
+    EXPECT_EQ(first_seed, r["split"] == "test" ? 900000 : 500000);
+    EXPECT_EQ(r["metrics"]["episodes"].get<int>(), r["split"] == "test" ? 3 : 4);
+    EXPECT_TRUE(r["metrics"].contains("reach_and_avoid"));
+    EXPECT_TRUE(r["metrics"]["grad_p_away"].contains("mean_cosine"));
+  }
+  // The selected point of each method is its best validation point.
+  for (const auto& m : first["methods"]) {
+    double best = -1;
+    for (const auto& p : m["points"]) best = std::max(best, p["validation"]["reach_and_avoid"].get<double>());
+    EXPECT_DOUBLE_EQ(m["selected"]["validation"]["reach_and_avoid"].get<double>(), best);
+    EXPECT_TRUE(m["selected"]["test"].is_object());
+  }
+  // A rerun evaluates nothing, trains nothing, and appends nothing.
+  const nlohmann::json second = RunSweep(c, o);
+  EXPECT_EQ(second["run"]["validation_evaluated"].get<int>(), 0);
+  EXPECT_EQ(second["run"]["validation_skipped"].get<int>(), 9);
+  EXPECT_EQ(second["run"]["test_evaluated"].get<int>(), 0);
+  EXPECT_EQ(second["run"]["models_trained"].get<int>(), 0);
+  EXPECT_EQ(ReadRecords(o.out + "/records.jsonl").size(), 12u);
+  // Removing one record reruns exactly that point; a torn last line is ignored.
+  std::vector<std::string> lines;
+  {
+    std::ifstream in(o.out + "/records.jsonl");
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+  }
+  std::string kept;
+  for (size_t i = 1; i < lines.size(); ++i) kept += lines[i] + "\n";
+  core::WriteFileAtomically(o.out + "/records.jsonl", kept + "{\"id\": \"torn");
+  const nlohmann::json third = RunSweep(c, o);
+  EXPECT_EQ(third["run"]["validation_evaluated"].get<int>() + third["run"]["test_evaluated"].get<int>(), 1);
+}
+
+}  // namespace
+}  // namespace assistopt::experiments
