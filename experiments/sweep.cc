@@ -505,7 +505,8 @@ toy2d::Rgb Palette(size_t i) {
 
 // A marker as short segments: '+' (cross), 'x' (diagonal cross), 'd' (diamond).
 void AddMarker(std::vector<toy2d::Series>* out, double x, double y, char shape, double r, toy2d::Rgb color,
-               double width, const std::string& label) {
+               double width, const std::string& label, double ry = -1) {
+  if (ry < 0) ry = r;
   auto seg = [&](double x0, double y0, double x1, double y1, const std::string& l) {
     toy2d::Series s;
     s.x = {x0, x1};
@@ -518,17 +519,17 @@ void AddMarker(std::vector<toy2d::Series>* out, double x, double y, char shape, 
   if (shape == 'd') {
     toy2d::Series s;
     s.x = {x - r, x, x + r, x, x - r};
-    s.y = {y, y + r, y, y - r, y};
+    s.y = {y, y + ry, y, y - ry, y};
     s.color = color;
     s.width = width;
     s.label = label;
     out->push_back(s);
   } else if (shape == 'x') {
-    seg(x - r, y - r, x + r, y + r, label);
-    seg(x - r, y + r, x + r, y - r, "");
+    seg(x - r, y - ry, x + r, y + ry, label);
+    seg(x - r, y + ry, x + r, y - ry, "");
   } else {
     seg(x - r, y, x + r, y, label);
-    seg(x, y - r, x, y + r, "");
+    seg(x, y - ry, x, y + ry, "");
   }
 }
 
@@ -581,8 +582,8 @@ void WriteParetoFigure(const std::string& path, const nlohmann::json& methods) {
       AddMarker(&pareto.series, x, y, '+', 0.006, color, 1.2, first ? m["label"].get<std::string>() : "");
       line2.x.push_back(p["index"].get<double>());
       line2.y.push_back(v["reach_and_avoid"].get<double>());
-      AddMarker(&ra.series, p["index"].get<double>(), v["reach_and_avoid"].get<double>(), '+', 0.15, color, 1.2,
-                first ? m["label"].get<std::string>() : "");
+      AddMarker(&ra.series, p["index"].get<double>(), v["reach_and_avoid"].get<double>(), '+', 0.2, color, 1.2,
+                first ? m["label"].get<std::string>() : "", 0.008);
       first = false;
       ++k;
     }
@@ -592,8 +593,8 @@ void WriteParetoFigure(const std::string& path, const nlohmann::json& methods) {
       const auto& t = m["selected"]["test"];
       AddMarker(&pareto.series, t["reach_goal"].get<double>(), t["avoid_obstacle"].get<double>(), 'd', 0.012, color,
                 2.5, "");
-      AddMarker(&ra.series, m["selected"]["index"].get<double>(), t["reach_and_avoid"].get<double>(), 'd', 0.3, color,
-                2.5, "");
+      AddMarker(&ra.series, m["selected"]["index"].get<double>(), t["reach_and_avoid"].get<double>(), 'd', 0.4, color,
+                2.5, "", 0.015);
     }
   }
   const std::map<std::string, std::string> names = {
