@@ -15,6 +15,14 @@ packages=(
   libbox2d-dev libcairo2-dev libmujoco-dev libopencv-core-dev libopencv-imgproc-dev
   # tests, benchmarks, CLI, configs, files
   libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev libyaml-cpp-dev
+  # ROS 1 driver backend (robot/ros): roscpp, the standard messages, a master for the
+  # loopback tests, rostopic for debugging (../shared/notes/pr2.md sec. 2.2; the ros-*
+  # .msg sources are for generating the project's own control_msgs)
+  libroscpp-dev libsensor-msgs-dev libtrajectory-msgs-dev libactionlib-dev libactionlib-msgs-dev
+  libstd-msgs-dev libgeometry-msgs-dev
+  python3-rosmaster python3-roslaunch python3-rostopic
+  ros-std-msgs ros-geometry-msgs ros-sensor-msgs ros-trajectory-msgs ros-actionlib-msgs
+  python3-sensor-msgs python3-trajectory-msgs python3-genmsg python3-gencpp
 )
 
 missing=()

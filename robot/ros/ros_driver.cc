@@ -1,0 +1,297 @@
+#include "robot/ros/ros_driver.h"
+
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/Vector3Stamped.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/JointState.h>
+#include <std_msgs/Bool.h>
+#include <trajectory_msgs/JointTrajectory.h>
+
+#include <condition_variable>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include "robot/ros/ros_init.h"
+
+namespace assistopt::robot::ros {
+
+struct RosPr2Driver::Impl {
+  explicit Impl(const RosConfig& c) : config(c), picker(c.joint_names) {}
+
+  RosConfig config;
+  std::unique_ptr<::ros::NodeHandle> nh;
+  ::ros::CallbackQueue queue;
+  std::unique_ptr<::ros::AsyncSpinner> spinner;
+  ::ros::Subscriber joint_sub, pose_sub, size_sub, image_sub, faucet_sub;
+  ::ros::Publisher arm_pub[2], faucet_pub, gripper_pub[2];
+
+  mutable std::mutex mutex;
+  std::condition_variable changed;
+  JointStatePicker picker;
+  JointState state;
+  RosDriverStats stats;
+  ObjectBox box;  // stamp: receipt of the pose
+  bool have_size = false;
+  RgbImage image;
+  double image_stamp = -1;
+  long long faucet_replies = 0;
+  bool faucet_state = false;
+  bool stopped = false;
+  std::string stop_reason;
+
+  void OnJointState(const sensor_msgs::JointState::ConstPtr& m) {
+    const double now = SteadySeconds();
+    std::lock_guard<std::mutex> lock(mutex);
+    std::string error;
+    JointState s = state;
+    if (picker.Pick(m->name, m->position, m->velocity, m->effort, &s, &error)) {
+      s.stamp = now;
+      state = s;
+      ++stats.states_received;
+    } else {
+      ++stats.states_rejected;
+      stats.last_state_error = error;
+    }
+    changed.notify_all();
+  }
+  void OnPose(const geometry_msgs::PoseStamped::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    const auto& p = m->pose;
+    box.position = {p.position.x, p.position.y, p.position.z};
+    box.orientation =
+        Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z);
+    box.stamp = SteadySeconds();
+  }
+  void OnSize(const geometry_msgs::Vector3Stamped::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    box.size = {m->vector.x, m->vector.y, m->vector.z};
+    have_size = true;
+  }
+  void OnImage(const sensor_msgs::Image::ConstPtr& m) {
+    const bool rgb = m->encoding == "rgb8", bgr = m->encoding == "bgr8";
+    if ((!rgb && !bgr) || m->step < m->width * 3 || m->data.size() < size_t(m->step) * m->height)
+      return;
+    RgbImage img;
+    img.width = static_cast<int>(m->width);
+    img.height = static_cast<int>(m->height);
+    img.rgb.resize(size_t(img.width) * img.height * 3);
+    for (int y = 0; y < img.height; ++y) {
+      const uint8_t* src = m->data.data() + size_t(y) * m->step;
+      uint8_t* dst = img.rgb.data() + size_t(y) * img.width * 3;
+      for (int x = 0; x < img.width; ++x) {
+        dst[3 * x + 0] = src[3 * x + (bgr ? 2 : 0)];
+        dst[3 * x + 1] = src[3 * x + 1];
+        dst[3 * x + 2] = src[3 * x + (bgr ? 0 : 2)];
+      }
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    image = std::move(img);
+    image_stamp = SteadySeconds();
+  }
+  void OnFaucet(const std_msgs::Bool::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    faucet_state = m->data;
+    ++faucet_replies;
+    changed.notify_all();
+  }
+
+  // Caller holds the mutex.
+  void Stop(const std::string& reason) {
+    if (!stopped) {
+      stopped = true;
+      stop_reason = reason;
+      ROS_ERROR("assistopt ROS driver: safe stop: %s", reason.c_str());
+    }
+  }
+};
+
+RosPr2Driver::RosPr2Driver(const Pr2Model& model, const RosConfig& config)
+    : Pr2Driver(model, config.driver_options()), impl_(std::make_unique<Impl>(config)) {}
+
+RosPr2Driver::~RosPr2Driver() {
+  if (impl_->spinner) impl_->spinner->stop();
+  impl_->queue.disable();
+  impl_->queue.clear();
+}
+
+std::unique_ptr<RosPr2Driver> RosPr2Driver::Connect(const Pr2Model& model, const RosConfig& config,
+                                                    std::string* error) {
+  std::string why;
+  if (!config.IsValid(&why)) throw std::invalid_argument("RosConfig: " + why);
+  if (!InitRos(config.node_name, config.master_uri, config.ip, config.master_timeout, error))
+    return nullptr;
+  std::unique_ptr<RosPr2Driver> d(new RosPr2Driver(model, config));
+  Impl& s = *d->impl_;
+  const RosTopics& t = config.topics;
+  s.nh = std::make_unique<::ros::NodeHandle>();
+  s.nh->setCallbackQueue(&s.queue);
+  Impl* p = &s;
+  auto nodelay = ::ros::TransportHints().tcpNoDelay();
+  s.joint_sub = s.nh->subscribe<sensor_msgs::JointState>(
+      t.joint_states, 10, [p](const sensor_msgs::JointState::ConstPtr& m) { p->OnJointState(m); },
+      ::ros::VoidConstPtr(), nodelay);
+  s.pose_sub = s.nh->subscribe<geometry_msgs::PoseStamped>(
+      t.object_pose, 2, [p](const geometry_msgs::PoseStamped::ConstPtr& m) { p->OnPose(m); },
+      ::ros::VoidConstPtr(), nodelay);
+  s.size_sub = s.nh->subscribe<geometry_msgs::Vector3Stamped>(
+      t.object_size, 2, [p](const geometry_msgs::Vector3Stamped::ConstPtr& m) { p->OnSize(m); });
+  s.image_sub = s.nh->subscribe<sensor_msgs::Image>(
+      t.camera_image, 1, [p](const sensor_msgs::Image::ConstPtr& m) { p->OnImage(m); });
+  s.faucet_sub = s.nh->subscribe<std_msgs::Bool>(
+      t.faucet_state, 4, [p](const std_msgs::Bool::ConstPtr& m) { p->OnFaucet(m); },
+      ::ros::VoidConstPtr(), nodelay);
+  for (int a = 0; a < 2; ++a) {
+    s.arm_pub[a] = s.nh->advertise<trajectory_msgs::JointTrajectory>(t.arm_command[a], 4);
+    s.gripper_pub[a] = s.nh->advertise<std_msgs::Bool>(t.gripper_command[a], 2);
+  }
+  s.faucet_pub = s.nh->advertise<std_msgs::Bool>(t.faucet_command, 2);
+  s.spinner = std::make_unique<::ros::AsyncSpinner>(1, &s.queue);
+  s.spinner->start();
+
+  const double t0 = SteadySeconds();
+  {
+    std::unique_lock<std::mutex> lock(s.mutex);
+    s.changed.wait_for(lock, std::chrono::duration<double>(config.first_state_timeout),
+                       [&] { return s.state.stamp >= 0; });
+    if (s.state.stamp < 0) {
+      if (error) {
+        *error = "no usable " + t.joint_states + " within " +
+                 std::to_string(config.first_state_timeout) + " s";
+        if (!s.stats.last_state_error.empty()) *error += " (" + s.stats.last_state_error + ")";
+      }
+      return nullptr;
+    }
+  }
+  for (int a = 0; a < 2; ++a) {
+    while (s.arm_pub[a].getNumSubscribers() == 0 &&
+           SteadySeconds() - t0 < config.subscriber_timeout)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    if (s.arm_pub[a].getNumSubscribers() == 0) {
+      if (error)
+        *error = "no subscriber on " + t.arm_command[a] + " within " +
+                 std::to_string(config.subscriber_timeout) + " s";
+      return nullptr;
+    }
+  }
+  // The faucet and gripper topics are optional on a robot: wait briefly only.
+  while (s.faucet_pub.getNumSubscribers() == 0 && SteadySeconds() - t0 < 0.5)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  return d;
+}
+
+JointState RosPr2Driver::LatestJointState() {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->state;
+}
+
+void RosPr2Driver::SendArmCommand(Arm arm, const ArmVector& target, double duration) {
+  Impl& s = *impl_;
+  const int a = static_cast<int>(arm);
+  {
+    std::lock_guard<std::mutex> lock(s.mutex);
+    const double age = Now() - s.state.stamp;
+    if (!s.stopped && s.state.stamp < 0) s.Stop("no joint state received");
+    if (!s.stopped && age > s.config.state_timeout)
+      s.Stop(s.config.topics.joint_states + " is stale (" + std::to_string(age) +
+             " s old, timeout " + std::to_string(s.config.state_timeout) + " s)");
+    if (!s.stopped && s.arm_pub[a].getNumSubscribers() == 0)
+      s.Stop("no subscriber on " + s.config.topics.arm_command[a]);
+    if (s.stopped) {
+      ++s.stats.commands_refused;
+      return;
+    }
+    ++s.stats.commands_sent;
+  }
+  trajectory_msgs::JointTrajectory m;
+  m.header.stamp = ::ros::Time(0);  // start now (JTAC, header.stamp == 0)
+  m.joint_names.assign(s.config.joint_names.begin() + 7 * a,
+                       s.config.joint_names.begin() + 7 * a + 7);
+  m.points.resize(1);
+  m.points[0].positions.assign(target.data(), target.data() + kArmDof);
+  m.points[0].time_from_start = ::ros::Duration(duration);
+  s.arm_pub[a].publish(m);
+}
+
+bool RosPr2Driver::GetObjectBox(ObjectBox* box, std::string* error) {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  const Impl& s = *impl_;
+  if (s.box.stamp < 0 || !s.have_size) {
+    if (error)
+      *error = "no object box yet (" + s.config.topics.object_pose + ", " +
+               s.config.topics.object_size + ")";
+    return false;
+  }
+  const double age = Now() - s.box.stamp;
+  if (age > s.config.object_timeout) {
+    if (error)
+      *error = s.config.topics.object_pose + " is " + std::to_string(age) + " s old (timeout " +
+               std::to_string(s.config.object_timeout) + " s)";
+    return false;
+  }
+  *box = s.box;
+  return true;
+}
+
+bool RosPr2Driver::GetCameraImage(RgbImage* image, std::string* error) {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  const Impl& s = *impl_;
+  if (s.image_stamp < 0 || Now() - s.image_stamp > s.config.camera_timeout) {
+    if (error) *error = "no recent image on " + s.config.topics.camera_image;
+    return false;
+  }
+  *image = s.image;
+  return true;
+}
+
+bool RosPr2Driver::SetFaucet(bool on) {
+  Impl& s = *impl_;
+  if (s.faucet_pub.getNumSubscribers() == 0) return false;
+  std::unique_lock<std::mutex> lock(s.mutex);
+  const long long before = s.faucet_replies;
+  std_msgs::Bool m;
+  m.data = on;
+  s.faucet_pub.publish(m);
+  s.changed.wait_for(lock, std::chrono::duration<double>(s.config.faucet_timeout),
+                     [&] { return s.faucet_replies > before; });
+  return s.faucet_replies > before && s.faucet_state == on;
+}
+
+bool RosPr2Driver::SetGripper(Arm arm, bool open) {
+  Impl& s = *impl_;
+  const int a = static_cast<int>(arm);
+  if (s.gripper_pub[a].getNumSubscribers() == 0) return false;
+  std_msgs::Bool m;
+  m.data = open;
+  s.gripper_pub[a].publish(m);
+  return true;
+}
+
+double RosPr2Driver::Now() const { return SteadySeconds(); }
+
+void RosPr2Driver::Wait(double seconds) {
+  if (seconds > 0) std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+}
+
+const RosConfig& RosPr2Driver::config() const { return impl_->config; }
+bool RosPr2Driver::stopped() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->stopped;
+}
+std::string RosPr2Driver::stop_reason() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->stop_reason;
+}
+void RosPr2Driver::ClearStop() {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  impl_->stopped = false;
+  impl_->stop_reason.clear();
+}
+RosDriverStats RosPr2Driver::stats() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->stats;
+}
+
+}  // namespace assistopt::robot::ros

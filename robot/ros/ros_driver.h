@@ -1,0 +1,74 @@
+// Pr2Driver over ROS 1 (roscpp): the robot's own topics, so the same washing task runs
+// against the real PR2 or against the simulator node (assistopt_pr2_sim).
+//
+//  - state: /joint_states (sensor_msgs/JointState), the 14 arm joints picked by name
+//    (JointStatePicker); effort = the robot's measured_effort_ (estimated torque, N m);
+//    stamped on receipt with the driver clock, so a silent publisher goes stale;
+//  - commands: /{r,l}_arm_controller/command (trajectory_msgs/JointTrajectory), header
+//    stamp 0 ("start now"), the 7 joint names, one point with positions and
+//    time_from_start = duration, after Pr2Driver::CommandArm clamped it;
+//  - object box, camera image, faucet, gripper: the topics and types of RosTopics.
+//
+// Safe stop: a command is sent only while the joint state is fresh (state_timeout) and
+// the arm's command topic has a subscriber. Otherwise the driver latches a stop with
+// the reason (stop_reason()), sends nothing more (the PR2's controller holds the last
+// trajectory's end point) and refuses further commands until ClearStop(). ReadJointState
+// reports a stale state as usual (false and a message).
+//
+// One roscpp node per process: the first Connect() calls ros::init with the config's
+// master and ip; later ones reuse it (a different master_uri then is an error).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "robot/pr2_driver.h"
+#include "robot/ros/ros_config.h"
+
+namespace assistopt::robot::ros {
+
+struct RosDriverStats {
+  long long states_received = 0;  // /joint_states messages taken
+  long long states_rejected = 0;  // messages lacking an arm joint or inconsistent
+  long long commands_sent = 0;
+  long long commands_refused = 0;  // not sent: stopped, stale state or no subscriber
+  std::string last_state_error;    // why the last message was rejected
+};
+
+class RosPr2Driver final : public Pr2Driver {
+ public:
+  // Contacts the master (bounded by master_timeout), subscribes and advertises, then
+  // waits for the first /joint_states (first_state_timeout) and for a subscriber on both
+  // arm command topics (subscriber_timeout; the first messages would be dropped
+  // otherwise). Returns null and the reason when any of it fails. Throws
+  // std::invalid_argument on an invalid config.
+  static std::unique_ptr<RosPr2Driver> Connect(const Pr2Model& model, const RosConfig& config,
+                                               std::string* error);
+  ~RosPr2Driver() override;
+
+  bool GetObjectBox(ObjectBox* box, std::string* error = nullptr) override;
+  bool GetCameraImage(RgbImage* image, std::string* error = nullptr) override;
+  // Publishes the request and waits (faucet_timeout) for the faucet state sent after it.
+  bool SetFaucet(bool on) override;
+  bool SetGripper(Arm arm, bool open) override;
+  // Seconds on the steady clock since the process's first driver (not ROS time).
+  double Now() const override;
+  void Wait(double seconds) override;  // sleeps
+
+  const RosConfig& config() const;
+  bool stopped() const;
+  std::string stop_reason() const;
+  void ClearStop();
+  RosDriverStats stats() const;
+
+ protected:
+  JointState LatestJointState() override;
+  void SendArmCommand(Arm arm, const ArmVector& target, double duration) override;
+
+ private:
+  struct Impl;
+  RosPr2Driver(const Pr2Model& model, const RosConfig& config);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace assistopt::robot::ros
