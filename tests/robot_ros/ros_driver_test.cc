@@ -97,9 +97,12 @@ class EchoListener {
 TEST(RosDriver, FollowsACommandedTrajectory) {
   RosTestEnv env;
   ASSERT_TRUE(env.master_ready()) << env.MasterLog();
+  const double t_start = Seconds();
   Process& sim = env.StartSim({"--no-person"});
   auto d = ConnectOrFail(sim, TestConfig(env));
   ASSERT_TRUE(d);
+  std::cout << "rosmaster ready after " << env.master_seconds() << " s; node started and driver "
+            << "connected after " << Seconds() - t_start << " s\n";
   JointState s0;
   std::string error;
   ASSERT_TRUE(d->ReadJointState(&s0, &error)) << error;
@@ -318,6 +321,40 @@ TEST(RosDriver, SimNodeKilledMidRunEndsInASafeReportedStop) {
   const double t0 = Seconds();
   d.reset();  // shutting down the driver does not hang
   EXPECT_LT(Seconds() - t0, 3.0);
+}
+
+TEST(RosDriver, SimNodeKilledDuringAnEpisodeStopsTheEpisodeWithTheReason) {
+  RosTestEnv env;
+  ASSERT_TRUE(env.master_ready()) << env.MasterLog();
+  Process& sim = env.StartSim({"--no-person"});
+  auto d = ConnectOrFail(sim, TestConfig(env));
+  ASSERT_TRUE(d);
+  d->Wait(0.3);
+  std::atomic<bool> done{false};
+  std::thread killer([&] {
+    const double t0 = Seconds();
+    while (!done && Seconds() - t0 < 2.0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    sim.Kill();
+  });
+  washing::RinseOptions ro;
+  ro.steps = 20;  // 10 s: the node dies after 2 s
+  ro.frames = 0;
+  std::string what;
+  const double t0 = Seconds();
+  try {
+    washing::RunRinse(*d, washing::SinkGeometry{}, ro);
+  } catch (const std::runtime_error& e) {
+    what = e.what();
+  }
+  const double ran = Seconds() - t0;
+  done = true;
+  killer.join();
+  std::cout << "episode stopped after " << ran << " s: " << what << "; driver: " << d->stop_reason()
+            << "\n";
+  EXPECT_NE(what.find("old"), std::string::npos) << what;  // the stale state ended it
+  EXPECT_LT(ran, 2.0 + 0.5 + d->config().state_timeout + 0.5);
+  EXPECT_TRUE(d->stopped());
+  EXPECT_GE(d->stats().commands_refused, 1);
 }
 
 TEST(RosDriver, ReportsAMissingMasterAtStart) {
