@@ -183,8 +183,14 @@ std::unique_ptr<RosPr2Driver> RosPr2Driver::Connect(const Pr2Model& model, const
 }
 
 JointState RosPr2Driver::LatestJointState() {
-  std::lock_guard<std::mutex> lock(impl_->mutex);
-  return impl_->state;
+  Impl& s = *impl_;
+  std::lock_guard<std::mutex> lock(s.mutex);
+  // Seeing a stale state (ReadJointState, CommandArm) latches the stop at once.
+  const double age = Now() - s.state.stamp;
+  if (!s.stopped && s.state.stamp >= 0 && age > s.config.state_timeout)
+    s.Stop(s.config.topics.joint_states + " is stale (" + std::to_string(age) + " s old, timeout " +
+           std::to_string(s.config.state_timeout) + " s)");
+  return s.state;
 }
 
 void RosPr2Driver::SendArmCommand(Arm arm, const ArmVector& target, double duration) {

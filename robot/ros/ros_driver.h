@@ -10,7 +10,8 @@
 //  - object box, camera image, faucet, gripper: the topics and types of RosTopics.
 //
 // Safe stop: a command is sent only while the joint state is fresh (state_timeout) and
-// the arm's command topic has a subscriber. Otherwise the driver latches a stop with
+// the arm's command topic has a subscriber. Otherwise (or as soon as ReadJointState
+// finds the state stale) the driver latches a stop with
 // the reason (stop_reason()), sends nothing more (the PR2's controller holds the last
 // trajectory's end point) and refuses further commands until ClearStop(). ReadJointState
 // reports a stale state as usual (false and a message).

@@ -353,7 +353,10 @@ TEST(RosDriver, SimNodeKilledDuringAnEpisodeStopsTheEpisodeWithTheReason) {
             << "\n";
   EXPECT_NE(what.find("old"), std::string::npos) << what;  // the stale state ended it
   EXPECT_LT(ran, 2.0 + 0.5 + d->config().state_timeout + 0.5);
-  EXPECT_TRUE(d->stopped());
+  EXPECT_TRUE(d->stopped());  // latched by the stale read or by a refused command
+  EXPECT_FALSE(d->stop_reason().empty());
+  // Whatever the episode does next is refused.
+  d->CommandArm(Arm::kRight, d->model().ClampPosition(Arm::kRight, ArmVector::Zero()), 0.5);
   EXPECT_GE(d->stats().commands_refused, 1);
 }
 
