@@ -32,10 +32,14 @@ bool RosConfig::IsValid(std::string* error) const {
     if (!(v > 0) || !std::isfinite(v))
       return fail(std::string(name) + " = " + std::to_string(v) + " s must be > 0");
   if (node_name.empty()) return fail("node_name is empty");
+  if (command_interface != "topic" && command_interface != "action")
+    return fail("command_interface = '" + command_interface + "' must be 'topic' or 'action'");
   const std::pair<const char*, const std::string*> topics[] = {
       {"joint_states", &this->topics.joint_states},
       {"arm_command.right", &this->topics.arm_command[0]},
       {"arm_command.left", &this->topics.arm_command[1]},
+      {"follow_joint_trajectory.right", &this->topics.follow_joint_trajectory[0]},
+      {"follow_joint_trajectory.left", &this->topics.follow_joint_trajectory[1]},
       {"object_pose", &this->topics.object_pose},
       {"object_size", &this->topics.object_size},
       {"camera_image", &this->topics.camera_image},
@@ -63,10 +67,13 @@ json ToJson(const RosConfig& c) {
   j["node_name"] = c.node_name;
   j["master_uri"] = c.master_uri;
   j["ip"] = c.ip;
+  j["command_interface"] = c.command_interface;
   const RosTopics& t = c.topics;
   j["topics"] = {
       {"joint_states", t.joint_states},
       {"arm_command", {{"right", t.arm_command[0]}, {"left", t.arm_command[1]}}},
+      {"follow_joint_trajectory",
+       {{"right", t.follow_joint_trajectory[0]}, {"left", t.follow_joint_trajectory[1]}}},
       {"object_pose", t.object_pose},
       {"object_size", t.object_size},
       {"camera_image", t.camera_image},
@@ -138,17 +145,21 @@ RosConfig LoadRosConfig(const std::string& path) {
   Reader r(path);
   RosConfig c;
   r.Object(j, "",
-           {"node_name", "master_uri", "ip", "topics", "joints", "timeouts", "min_duration"});
+           {"node_name", "master_uri", "ip", "command_interface", "topics", "joints", "timeouts",
+            "min_duration"});
+  r.String(j, "command_interface", "command_interface", &c.command_interface);
   r.String(j, "node_name", "node_name", &c.node_name);
   r.String(j, "master_uri", "master_uri", &c.master_uri);
   r.String(j, "ip", "ip", &c.ip);
   if (j.contains("topics")) {
     const json& t = j["topics"];
     r.Object(t, "topics",
-             {"joint_states", "arm_command", "object_pose", "object_size", "camera_image",
-              "faucet_command", "faucet_state", "gripper_command"});
+             {"joint_states", "arm_command", "follow_joint_trajectory", "object_pose",
+              "object_size", "camera_image", "faucet_command", "faucet_state", "gripper_command"});
     r.String(t, "joint_states", "topics.joint_states", &c.topics.joint_states);
     r.Pair(t, "arm_command", "topics.arm_command", &c.topics.arm_command);
+    r.Pair(t, "follow_joint_trajectory", "topics.follow_joint_trajectory",
+           &c.topics.follow_joint_trajectory);
     r.String(t, "object_pose", "topics.object_pose", &c.topics.object_pose);
     r.String(t, "object_size", "topics.object_size", &c.topics.object_size);
     r.String(t, "camera_image", "topics.camera_image", &c.topics.camera_image);

@@ -21,6 +21,10 @@ struct RosTopics {
   // trajectory_msgs/JointTrajectory to the JointTrajectoryActionController, right then left.
   std::array<std::string, 2> arm_command = {"/r_arm_controller/command",
                                             "/l_arm_controller/command"};
+  // control_msgs/FollowJointTrajectoryAction namespaces (used when command_interface is
+  // "action"; what jsk_pr2eus drives the PR2 with).
+  std::array<std::string, 2> follow_joint_trajectory = {
+      "/r_arm_controller/follow_joint_trajectory", "/l_arm_controller/follow_joint_trajectory"};
   // geometry_msgs/PoseStamped: box centre and orientation in base_footprint.
   std::string object_pose = "/assistopt/object/pose";
   // geometry_msgs/Vector3Stamped: box size (depth x, width y, height z), m; latched.
@@ -41,6 +45,9 @@ struct RosConfig {
   std::string master_uri;  // e.g. http://127.0.0.1:11311; empty: $ROS_MASTER_URI
   std::string ip;          // this host's address for peers; empty: $ROS_IP / $ROS_HOSTNAME
   RosTopics topics;
+  // "topic": JointTrajectory on arm_command (default, Debian packages it); "action":
+  // goals to follow_joint_trajectory (the project's own control_msgs, same MD5 sums).
+  std::string command_interface = "topic";
   // The 14 arm joints as named in /joint_states and the commands, right 0..6, left 7..13
   // (controller order, pr2_arm_controllers.yaml).
   std::array<std::string, kNumArmJoints> joint_names = DefaultJointNames();

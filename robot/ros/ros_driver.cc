@@ -16,6 +16,11 @@
 
 #include "robot/ros/ros_init.h"
 
+#ifdef ASSISTOPT_ROS_ACTION
+#include <actionlib/client/simple_action_client.h>
+#include <control_msgs/FollowJointTrajectoryAction.h>
+#endif
+
 namespace assistopt::robot::ros {
 
 struct RosPr2Driver::Impl {
@@ -27,6 +32,23 @@ struct RosPr2Driver::Impl {
   std::unique_ptr<::ros::AsyncSpinner> spinner;
   ::ros::Subscriber joint_sub, pose_sub, size_sub, image_sub, faucet_sub;
   ::ros::Publisher arm_pub[2], faucet_pub, gripper_pub[2];
+  bool use_action = false;
+#ifdef ASSISTOPT_ROS_ACTION
+  using Client = actionlib::SimpleActionClient<control_msgs::FollowJointTrajectoryAction>;
+  std::unique_ptr<Client> action[2];
+#endif
+  bool goal_sent[2] = {false, false};
+
+  // Whether the arm's command reaches a controller (topic subscriber / action server).
+  bool ArmConnected(int a) const {
+#ifdef ASSISTOPT_ROS_ACTION
+    if (use_action) return action[a] && action[a]->isServerConnected();
+#endif
+    return arm_pub[a].getNumSubscribers() > 0;
+  }
+  std::string ArmName(int a) const {
+    return use_action ? config.topics.follow_joint_trajectory[a] : config.topics.arm_command[a];
+  }
 
   mutable std::mutex mutex;
   std::condition_variable changed;
@@ -111,8 +133,19 @@ struct RosPr2Driver::Impl {
 RosPr2Driver::RosPr2Driver(const Pr2Model& model, const RosConfig& config)
     : Pr2Driver(model, config.driver_options()), impl_(std::make_unique<Impl>(config)) {}
 
+bool RosPr2Driver::HasActionInterface() {
+#ifdef ASSISTOPT_ROS_ACTION
+  return true;
+#else
+  return false;
+#endif
+}
+
 RosPr2Driver::~RosPr2Driver() {
   if (impl_->spinner) impl_->spinner->stop();
+#ifdef ASSISTOPT_ROS_ACTION
+  for (auto& c : impl_->action) c.reset();
+#endif
   impl_->queue.disable();
   impl_->queue.clear();
 }
@@ -121,6 +154,10 @@ std::unique_ptr<RosPr2Driver> RosPr2Driver::Connect(const Pr2Model& model, const
                                                     std::string* error) {
   std::string why;
   if (!config.IsValid(&why)) throw std::invalid_argument("RosConfig: " + why);
+  if (config.command_interface == "action" && !HasActionInterface()) {
+    if (error) *error = "command_interface 'action': this build has no control_msgs/actionlib";
+    return nullptr;
+  }
   if (!InitRos(config.node_name, config.master_uri, config.ip, config.master_timeout, error))
     return nullptr;
   std::unique_ptr<RosPr2Driver> d(new RosPr2Driver(model, config));
@@ -143,8 +180,14 @@ std::unique_ptr<RosPr2Driver> RosPr2Driver::Connect(const Pr2Model& model, const
   s.faucet_sub = s.nh->subscribe<std_msgs::Bool>(
       t.faucet_state, 4, [p](const std_msgs::Bool::ConstPtr& m) { p->OnFaucet(m); },
       ::ros::VoidConstPtr(), nodelay);
+  s.use_action = config.command_interface == "action";
   for (int a = 0; a < 2; ++a) {
-    s.arm_pub[a] = s.nh->advertise<trajectory_msgs::JointTrajectory>(t.arm_command[a], 4);
+#ifdef ASSISTOPT_ROS_ACTION
+    if (s.use_action)
+      s.action[a] = std::make_unique<Impl::Client>(*s.nh, t.follow_joint_trajectory[a], false);
+#endif
+    if (!s.use_action)
+      s.arm_pub[a] = s.nh->advertise<trajectory_msgs::JointTrajectory>(t.arm_command[a], 4);
     s.gripper_pub[a] = s.nh->advertise<std_msgs::Bool>(t.gripper_command[a], 2);
   }
   s.faucet_pub = s.nh->advertise<std_msgs::Bool>(t.faucet_command, 2);
@@ -166,13 +209,12 @@ std::unique_ptr<RosPr2Driver> RosPr2Driver::Connect(const Pr2Model& model, const
     }
   }
   for (int a = 0; a < 2; ++a) {
-    while (s.arm_pub[a].getNumSubscribers() == 0 &&
-           SteadySeconds() - t0 < config.subscriber_timeout)
+    while (!s.ArmConnected(a) && SteadySeconds() - t0 < config.subscriber_timeout)
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    if (s.arm_pub[a].getNumSubscribers() == 0) {
+    if (!s.ArmConnected(a)) {
       if (error)
-        *error = "no subscriber on " + t.arm_command[a] + " within " +
-                 std::to_string(config.subscriber_timeout) + " s";
+        *error = std::string(s.use_action ? "no action server at " : "no subscriber on ") +
+                 s.ArmName(a) + " within " + std::to_string(config.subscriber_timeout) + " s";
       return nullptr;
     }
   }
@@ -203,8 +245,9 @@ void RosPr2Driver::SendArmCommand(Arm arm, const ArmVector& target, double durat
     if (!s.stopped && age > s.config.state_timeout)
       s.Stop(s.config.topics.joint_states + " is stale (" + std::to_string(age) +
              " s old, timeout " + std::to_string(s.config.state_timeout) + " s)");
-    if (!s.stopped && s.arm_pub[a].getNumSubscribers() == 0)
-      s.Stop("no subscriber on " + s.config.topics.arm_command[a]);
+    if (!s.stopped && !s.ArmConnected(a))
+      s.Stop(std::string(s.use_action ? "no action server at " : "no subscriber on ") +
+             s.ArmName(a));
     if (s.stopped) {
       ++s.stats.commands_refused;
       return;
@@ -218,7 +261,47 @@ void RosPr2Driver::SendArmCommand(Arm arm, const ArmVector& target, double durat
   m.points.resize(1);
   m.points[0].positions.assign(target.data(), target.data() + kArmDof);
   m.points[0].time_from_start = ::ros::Duration(duration);
+#ifdef ASSISTOPT_ROS_ACTION
+  if (s.use_action) {
+    control_msgs::FollowJointTrajectoryGoal goal;
+    goal.trajectory = m;  // tolerances empty: the controller's defaults
+    s.action[a]->sendGoal(goal);
+    s.goal_sent[a] = true;
+    return;
+  }
+#endif
   s.arm_pub[a].publish(m);
+}
+
+GoalOutcome RosPr2Driver::LastGoal(Arm arm) const {
+  GoalOutcome o;
+  const int a = static_cast<int>(arm);
+  o.sent = impl_->goal_sent[a];
+#ifdef ASSISTOPT_ROS_ACTION
+  if (!o.sent || !impl_->action[a]) return o;
+  const actionlib::SimpleClientGoalState st = impl_->action[a]->getState();
+  o.state = st.toString();
+  o.done = st.isDone();
+  if (o.done) {
+    const auto r = impl_->action[a]->getResult();
+    if (r) {
+      o.error_code = r->error_code;
+      o.error_string = r->error_string;
+    }
+  }
+#endif
+  return o;
+}
+
+bool RosPr2Driver::WaitForGoal(Arm arm, double timeout, GoalOutcome* outcome) {
+  const double t0 = Now();
+  GoalOutcome o = LastGoal(arm);
+  while (o.sent && !o.done && Now() - t0 < timeout) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    o = LastGoal(arm);
+  }
+  if (outcome) *outcome = o;
+  return o.sent && o.done;
 }
 
 bool RosPr2Driver::GetObjectBox(ObjectBox* box, std::string* error) {

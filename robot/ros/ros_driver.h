@@ -6,7 +6,9 @@
 //    stamped on receipt with the driver clock, so a silent publisher goes stale;
 //  - commands: /{r,l}_arm_controller/command (trajectory_msgs/JointTrajectory), header
 //    stamp 0 ("start now"), the 7 joint names, one point with positions and
-//    time_from_start = duration, after Pr2Driver::CommandArm clamped it;
+//    time_from_start = duration, after Pr2Driver::CommandArm clamped it; or, with
+//    command_interface "action", the same trajectory as a control_msgs
+//    FollowJointTrajectory goal (a new goal preempts the last; LastGoal() reports it);
 //  - object box, camera image, faucet, gripper: the topics and types of RosTopics.
 //
 // Safe stop: a command is sent only while the joint state is fresh (state_timeout) and
@@ -36,6 +38,15 @@ struct RosDriverStats {
   std::string last_state_error;    // why the last message was rejected
 };
 
+// The last follow_joint_trajectory goal of an arm (command_interface "action").
+struct GoalOutcome {
+  bool sent = false;   // a goal was sent
+  bool done = false;   // the server finished it (succeeded, aborted, preempted, rejected)
+  std::string state;   // actionlib: PENDING, ACTIVE, SUCCEEDED, ABORTED, PREEMPTED, ...
+  int error_code = 0;  // control_msgs result: 0 SUCCESSFUL, -2 INVALID_JOINTS, -5 GOAL_TOL...
+  std::string error_string;
+};
+
 class RosPr2Driver final : public Pr2Driver {
  public:
   // Contacts the master (bounded by master_timeout), subscribes and advertises, then
@@ -61,6 +72,11 @@ class RosPr2Driver final : public Pr2Driver {
   std::string stop_reason() const;
   void ClearStop();
   RosDriverStats stats() const;
+  // Whether this build has follow_joint_trajectory (control_msgs generated, actionlib).
+  static bool HasActionInterface();
+  GoalOutcome LastGoal(Arm arm) const;
+  // Waits up to `timeout` s for the last goal to finish; false on timeout or none sent.
+  bool WaitForGoal(Arm arm, double timeout, GoalOutcome* outcome = nullptr);
 
  protected:
   JointState LatestJointState() override;

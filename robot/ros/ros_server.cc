@@ -17,6 +17,11 @@
 
 #include "robot/ros/ros_init.h"
 
+#ifdef ASSISTOPT_ROS_ACTION
+#include <actionlib/server/simple_action_server.h>
+#include <control_msgs/FollowJointTrajectoryAction.h>
+#endif
+
 namespace assistopt::robot::ros {
 
 const std::vector<std::string>& OtherPr2JointNames() {
@@ -69,29 +74,67 @@ struct Pr2RosServer::Impl {
   std::vector<std::string> names;  // published order (before shuffling)
   std::vector<int> arm_slot;       // names index -> arm joint 0..13 or -1
 
+#ifdef ASSISTOPT_ROS_ACTION
+  using Server = actionlib::SimpleActionServer<control_msgs::FollowJointTrajectoryAction>;
+  std::unique_ptr<Server> action[2];
+#endif
+  struct Goal {
+    bool active = false;
+    ArmVector target = ArmVector::Zero();
+    ArmVector tolerance = ArmVector::Zero();
+    double end = 0, time_tolerance = 0, next_feedback = 0;
+  } goal[2];
+
+  // Target and duration of a trajectory's last point, joints matched by name (like the
+  // JTAC). False with the reason (`code`: control_msgs error code).
+  bool Target(int a, const trajectory_msgs::JointTrajectory& m, ArmVector* target, double* duration,
+              std::string* why, int* code) {
+    const auto& want = options.config.joint_names;
+    *code = -1;  // INVALID_GOAL
+    if (m.points.empty()) return *why = "no points", false;
+    const auto& pt = m.points.back();
+    if (pt.positions.size() != m.joint_names.size())
+      return *why = "positions and joint_names differ in size", false;
+    for (int j = 0; j < kArmDof; ++j) {
+      const auto it = std::find(m.joint_names.begin(), m.joint_names.end(), want[7 * a + j]);
+      if (it == m.joint_names.end()) {
+        *code = -2;  // INVALID_JOINTS
+        return *why = "INVALID_JOINTS: missing " + want[7 * a + j], false;
+      }
+      (*target)[j] = pt.positions[it - m.joint_names.begin()];
+    }
+    *duration = std::max(pt.time_from_start.toSec(), backend.driver_options().min_duration);
+    if (!target->allFinite() || !std::isfinite(*duration)) return *why = "non-finite values", false;
+    return true;
+  }
+
+  void PreemptGoal(int a) {
+#ifdef ASSISTOPT_ROS_ACTION
+    if (goal[a].active && action[a] && action[a]->isActive()) action[a]->setPreempted();
+#endif
+    goal[a].active = false;
+  }
+
   void OnCommand(int a, const trajectory_msgs::JointTrajectory::ConstPtr& m) {
     const ::ros::Time received = ::ros::Time::now();
-    const Arm arm = static_cast<Arm>(a);
-    const auto& want = options.config.joint_names;
-    auto reject = [&](const std::string& why) {
+    ArmVector target;
+    double duration;
+    std::string why;
+    int code;
+    if (!Target(a, *m, &target, &duration, &why, &code)) {
       ++stats.commands_rejected;
       ROS_WARN("%s: command rejected: %s", options.config.topics.arm_command[a].c_str(),
                why.c_str());
-    };
-    if (m->points.empty()) return reject("no points");
-    const auto& pt = m->points.back();
-    if (pt.positions.size() != m->joint_names.size())
-      return reject("positions and joint_names differ in size");
-    ArmVector target;
-    for (int j = 0; j < kArmDof; ++j) {
-      const auto it = std::find(m->joint_names.begin(), m->joint_names.end(), want[7 * a + j]);
-      if (it == m->joint_names.end()) return reject("INVALID_JOINTS: missing " + want[7 * a + j]);
-      target[j] = pt.positions[it - m->joint_names.begin()];
+      return;
     }
-    const double duration =
-        std::max(pt.time_from_start.toSec(), backend.driver_options().min_duration);
-    if (!target.allFinite() || !std::isfinite(duration)) return reject("non-finite values");
-    const CommandReport r = backend.CommandArm(arm, target, duration);
+    PreemptGoal(a);  // a topic command replaces an action goal, as on the JTAC
+    Execute(a, target, duration, received);
+  }
+
+  CommandReport Execute(int a, const ArmVector& target, double duration,
+                        const ::ros::Time& received) {
+    const auto& want = options.config.joint_names;
+    const CommandReport r = backend.CommandArm(static_cast<Arm>(a), target, duration);
     ++stats.commands_accepted;
     if (r.position_clamped || r.velocity_clamped) ++stats.commands_clamped;
     trajectory_msgs::JointTrajectory echo;
@@ -103,6 +146,85 @@ struct Pr2RosServer::Impl {
     // effort[0..1]: 1 where the position / velocity limit clamped the target.
     echo.points[0].effort = {r.position_clamped ? 1.0 : 0.0, r.velocity_clamped ? 1.0 : 0.0};
     echo_pub[a].publish(echo);
+    return r;
+  }
+
+#ifdef ASSISTOPT_ROS_ACTION
+  void OnGoal(int a) {
+    const ::ros::Time received = ::ros::Time::now();
+    const auto g = action[a]->acceptNewGoal();  // the previous goal is preempted
+    goal[a].active = false;
+    control_msgs::FollowJointTrajectoryResult result;
+    ArmVector target;
+    double duration;
+    std::string why;
+    if (!Target(a, g->trajectory, &target, &duration, &why, &result.error_code)) {
+      ++stats.commands_rejected;
+      result.error_string = why;
+      action[a]->setAborted(result, why);
+      return;
+    }
+    const CommandReport r = Execute(a, target, duration, received);
+    Goal& o = goal[a];
+    o.active = true;
+    o.target = r.sent;
+    o.end = backend.Now() + duration;
+    o.time_tolerance = g->goal_time_tolerance.toSec() > 0 ? g->goal_time_tolerance.toSec()
+                                                          : options.goal_time_tolerance;
+    o.tolerance.setConstant(options.goal_tolerance);
+    for (const auto& t : g->goal_tolerance)
+      for (int j = 0; j < kArmDof; ++j)
+        if (t.name == options.config.joint_names[7 * a + j] && t.position > 0)
+          o.tolerance[j] = t.position;
+    o.next_feedback = backend.Now();
+  }
+#endif
+
+  // Finishes action goals: succeeded once every joint is within its goal tolerance after
+  // the trajectory's end, aborted (GOAL_TOLERANCE_VIOLATED) past end + goal_time_tolerance.
+  void CheckGoals() {
+#ifdef ASSISTOPT_ROS_ACTION
+    for (int a = 0; a < 2; ++a) {
+      Goal& o = goal[a];
+      if (!o.active || !action[a]) continue;
+      if (!action[a]->isActive()) {
+        o.active = false;
+        continue;
+      }
+      JointState s;
+      if (!backend.ReadJointState(&s)) continue;
+      const Arm arm = static_cast<Arm>(a);
+      const double now = backend.Now();
+      const ArmVector q = backend.model().UnwrapNear(arm, s.arm_position(arm), o.target);
+      const ArmVector err = o.target - q;
+      if (now >= o.next_feedback) {
+        control_msgs::FollowJointTrajectoryFeedback f;
+        f.header.stamp = ::ros::Time::now();
+        const auto& want = options.config.joint_names;
+        f.joint_names.assign(want.begin() + 7 * a, want.begin() + 7 * a + 7);
+        f.desired.positions.assign(o.target.data(), o.target.data() + kArmDof);
+        f.actual.positions.assign(q.data(), q.data() + kArmDof);
+        f.error.positions.assign(err.data(), err.data() + kArmDof);
+        action[a]->publishFeedback(f);
+        o.next_feedback = now + 0.05;
+      }
+      if (now < o.end) continue;
+      control_msgs::FollowJointTrajectoryResult result;
+      if ((err.cwiseAbs().array() <= o.tolerance.array()).all()) {
+        result.error_code = 0;
+        action[a]->setSucceeded(result);
+        o.active = false;
+      } else if (now > o.end + o.time_tolerance) {
+        result.error_code = -5;  // GOAL_TOLERANCE_VIOLATED
+        Eigen::Index j;
+        const double e = err.cwiseAbs().maxCoeff(&j);
+        result.error_string = options.config.joint_names[7 * a + j] + " is " + std::to_string(e) +
+                              " rad from the goal";
+        action[a]->setAborted(result, result.error_string);
+        o.active = false;
+      }
+    }
+#endif
   }
 
   void OnFaucet(const std_msgs::Bool::ConstPtr& m) {
@@ -230,6 +352,14 @@ bool Pr2RosServer::Run(const std::atomic<bool>& stop, std::string* error) {
           p->backend.SetGripper(static_cast<Arm>(a), m->data);
         });
   }
+#ifdef ASSISTOPT_ROS_ACTION
+  for (int a = 0; a < 2; ++a) {
+    s.action[a] = std::make_unique<Impl::Server>(*s.nh, t.follow_joint_trajectory[a], false);
+    s.action[a]->registerGoalCallback([p, a] { p->OnGoal(a); });
+    s.action[a]->registerPreemptCallback([p, a] { p->PreemptGoal(a); });
+    s.action[a]->start();
+  }
+#endif
   s.faucet_sub = s.nh->subscribe<std_msgs::Bool>(
       t.faucet_command, 4, [p](const std_msgs::Bool::ConstPtr& m) { p->OnFaucet(m); },
       ::ros::VoidConstPtr(), nodelay);
@@ -260,6 +390,7 @@ bool Pr2RosServer::Run(const std::atomic<bool>& stop, std::string* error) {
         while (next_state <= now + 1e-9) next_state += state_period;
       }
     }
+    s.CheckGoals();
     const double now = s.backend.Now();
     if (now >= next_box) {
       s.PublishBox();

@@ -10,6 +10,10 @@
 // header.stamp is ignored (treated as 0, "start now"). Each command accepted is
 // republished after clamping on "<command topic>/echo" (a simulator-only diagnostic,
 // stamped on receipt) so tests can see what the robot side did and when.
+//
+// When built with control_msgs (ASSISTOPT_ROS_ACTION), /{r,l}_arm_controller/
+// follow_joint_trajectory is served too: a goal is executed like a command (a new goal or
+// a topic command preempts it) and finishes as in ServerOptions::goal_tolerance.
 #pragma once
 
 #include <atomic>
@@ -31,6 +35,11 @@ struct ServerOptions {
   bool extra_joints = true;       // also list the PR2's other joints (zeros), as the robot does
   bool shuffle_joints = false;    // a new random joint order in every /joint_states message
   unsigned long long seed = 1;    // for the shuffle
+  // follow_joint_trajectory defaults (pr2_arm_controllers.yaml): a goal succeeds when every
+  // joint is within goal_tolerance of the end point, and aborts with
+  // GOAL_TOLERANCE_VIOLATED when it is not by goal_time_tolerance after the end.
+  double goal_tolerance = 0.02;      // rad (goal's own position tolerances win if > 0)
+  double goal_time_tolerance = 0.6;  // s (the goal's own wins if > 0)
   // Testing faults: stop publishing /joint_states after this many wall seconds (< 0: never).
   double stop_states_after = -1.0;
   bool IsValid(std::string* error) const;

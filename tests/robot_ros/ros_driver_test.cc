@@ -14,6 +14,11 @@
 #include <mutex>
 #include <set>
 
+#ifdef ASSISTOPT_ROS_ACTION
+#include <actionlib/client/simple_action_client.h>
+#include <control_msgs/FollowJointTrajectoryAction.h>
+#endif
+
 #include "robot/sim/sim_pr2.h"
 #include "robot/washing/trajectories.h"
 #include "tests/robot_ros/ros_test_util.h"
@@ -359,6 +364,68 @@ TEST(RosDriver, SimNodeKilledDuringAnEpisodeStopsTheEpisodeWithTheReason) {
   d->CommandArm(Arm::kRight, d->model().ClampPosition(Arm::kRight, ArmVector::Zero()), 0.5);
   EXPECT_GE(d->stats().commands_refused, 1);
 }
+
+#ifdef ASSISTOPT_ROS_ACTION
+TEST(RosDriver, FollowsAGoalOnFollowJointTrajectory) {
+  RosTestEnv env;
+  ASSERT_TRUE(env.master_ready()) << env.MasterLog();
+  Process& sim = env.StartSim({"--no-person"});
+  RosConfig c = TestConfig(env);
+  c.command_interface = "action";
+  auto d = ConnectOrFail(sim, c);
+  ASSERT_TRUE(d);
+  JointState s0;
+  std::string error;
+  ASSERT_TRUE(d->ReadJointState(&s0, &error)) << error;
+  ArmVector target = s0.arm_position(Arm::kLeft);
+  target[0] -= 0.2;
+  target[3] += 0.15;
+  target = Model().ClampPosition(Arm::kLeft, target);
+  const double t0 = Seconds();
+  d->CommandArm(Arm::kLeft, target, 0.8);
+  GoalOutcome o;
+  ASSERT_TRUE(d->WaitForGoal(Arm::kLeft, 3.0, &o)) << o.state;
+  const double took = Seconds() - t0;
+  EXPECT_EQ(o.state, "SUCCEEDED") << o.error_string;
+  EXPECT_EQ(o.error_code, 0);
+  EXPECT_GE(took, 0.8);
+  EXPECT_LT(took, 0.8 + 0.6 + 0.3);  // within goal_time_tolerance of the end
+  std::cout << "follow_joint_trajectory goal (0.8 s) succeeded after " << took << " s\n";
+  JointState s;
+  ASSERT_TRUE(d->ReadJointState(&s, &error)) << error;
+  EXPECT_LT((s.arm_position(Arm::kLeft) - target).cwiseAbs().maxCoeff(), 0.02);
+  // A new goal preempts a running one.
+  d->CommandArm(Arm::kLeft, s0.arm_position(Arm::kLeft), 2.0);
+  d->Wait(0.2);
+  d->CommandArm(Arm::kLeft, target, 1.0);
+  ASSERT_TRUE(d->WaitForGoal(Arm::kLeft, 3.0, &o)) << o.state;
+  EXPECT_EQ(o.state, "SUCCEEDED");
+}
+
+TEST(RosDriver, AGoalWithAMissingJointIsAbortedWithInvalidJoints) {
+  RosTestEnv env;
+  ASSERT_TRUE(env.master_ready()) << env.MasterLog();
+  Process& sim = env.StartSim({"--no-person"});
+  RosConfig c = TestConfig(env);
+  c.command_interface = "action";
+  auto d = ConnectOrFail(sim, c);  // also sets up roscpp for the raw client below
+  ASSERT_TRUE(d);
+  actionlib::SimpleActionClient<control_msgs::FollowJointTrajectoryAction> client(
+      "/r_arm_controller/follow_joint_trajectory", true);
+  ASSERT_TRUE(client.waitForServer(::ros::Duration(3.0)));
+  control_msgs::FollowJointTrajectoryGoal g;
+  for (int j = 0; j < 6; ++j) g.trajectory.joint_names.push_back(JointName(Arm::kRight, j));
+  g.trajectory.points.resize(1);
+  g.trajectory.points[0].positions.assign(6, 0.0);
+  g.trajectory.points[0].time_from_start = ::ros::Duration(0.5);
+  client.sendGoal(g);
+  ASSERT_TRUE(client.waitForResult(::ros::Duration(3.0)));
+  EXPECT_EQ(client.getState().toString(), "ABORTED");
+  EXPECT_EQ(client.getResult()->error_code,
+            control_msgs::FollowJointTrajectoryResult::INVALID_JOINTS);
+  EXPECT_NE(client.getResult()->error_string.find("r_wrist_roll_joint"), std::string::npos);
+}
+#endif
 
 TEST(RosDriver, ReportsAMissingMasterAtStart) {
   RosTestEnv env(/*start_master=*/false);
