@@ -547,13 +547,20 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
     }
     md << " |\n";
   }
-  md << "\nDiagnostics (pooled): mean predicted p, share of steps with p_pred >= 0.5, control time per step.\n\n"
-     << "| condition | mean p_pred | steps p_pred >= 0.5 | ms / step |\n|---|---|---|---|\n";
+  md << "\nDiagnostics (pooled): mean predicted p, share of steps with p_pred >= 0.5, control time per step, and "
+        "the learned assistance landscape on steps where the obstacle is close: the mean cosine between "
+        "-grad_u p_pred and the direction away from the obstacle, and the share of those steps where it is "
+        "positive (chance: 0 and 50%).\n\n"
+     << "| condition | mean p_pred | steps p_pred >= 0.5 | ms / step | mean cos(-grad p, away) | share away [95%] |\n"
+     << "|---|---|---|---|---|---|\n";
   for (const char* c : {"no_bp", "bp_u", "bp_p", "bp_up"}) {
     const ConditionResult pooled = Pool(by_condition[c]);
-    char b[96];
-    std::snprintf(b, sizeof(b), "| %s | %.3f | %.1f%% | %.4f |\n", kLabel.at(c).c_str(), pooled.mean_p_pred,
-                  100 * pooled.share_p_pred_high, pooled.control_ms_per_step);
+    const GradientDiagnostic& g = pooled.gradient;
+    char b[192];
+    std::snprintf(b, sizeof(b), "| %s | %.3f | %.1f%% | %.4f | %.3f | %.0f%% [%.0f, %.0f] (%d steps) |\n",
+                  kLabel.at(c).c_str(), pooled.mean_p_pred, 100 * pooled.share_p_pred_high,
+                  pooled.control_ms_per_step, g.mean_cosine, 100 * g.share_away, 100 * g.share_ci.lower,
+                  100 * g.share_ci.upper, g.near_steps);
     md << b;
   }
   if (!solver_rows.empty()) {
@@ -563,7 +570,11 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
        << "|---|---|---|---|---|---|---|\n";
     for (const auto& r : solver_rows) {
       char b[64];
-      std::snprintf(b, sizeof(b), " | %.3f | %.4f |\n", r.mean_p_pred, r.control_ms_per_step);
+      if (r.condition.name == "oracle") {
+        std::snprintf(b, sizeof(b), " | – | – |\n");  // a planner: no model, no per-step control time
+      } else {
+        std::snprintf(b, sizeof(b), " | %.3f | %.4f |\n", r.mean_p_pred, r.control_ms_per_step);
+      }
       md << "| " << r.condition.name << " | " << PctCi(r.metrics.reach_rate, r.metrics.reach_ci) << " | "
          << PctCi(r.metrics.avoid_rate, r.metrics.avoid_ci) << " | "
          << PctCi(r.metrics.reach_and_avoid_rate, r.metrics.reach_and_avoid_ci) << " | " << Steps(r.metrics) << b;
