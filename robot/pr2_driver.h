@@ -1,5 +1,5 @@
 // The seam between the washing task and a PR2: the simulator (sim/sim_pr2.h) and
-// ROS 1 (next issue) implement the same interface, so the task runs unchanged.
+// ROS 1 (robot/ros/) implement the same interface, so the task runs unchanged.
 //
 // Public calls are non-virtual and enforce the contract for every backend:
 //  - CommandArm clamps the target to the joint position limits (continuous joints
