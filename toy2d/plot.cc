@@ -1,8 +1,6 @@
 #include "toy2d/plot.h"
 
 #include <cairo.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -11,6 +9,8 @@
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
+
+#include "core/atomic_file.h"
 
 namespace assistopt::toy2d {
 
@@ -34,7 +34,7 @@ void SavePng(cairo_surface_t* surface, const std::string& path) {
     throw std::runtime_error("toy2d plot: cairo could not encode " + path + ": " +
                              cairo_status_to_string(status));
   }
-  WriteFileAtomic(path, png);
+  core::WriteFileAtomically(path, png);
 }
 
 void SetColor(cairo_t* cr, const Rgb& c, double alpha = 1.0) {
@@ -234,37 +234,6 @@ void DrawTrajectoryPanel(cairo_t* cr, const GameConfig& config, const Trajectory
 
 }  // namespace
 
-void WriteFileAtomic(const std::string& path, const std::string& contents) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  std::error_code ec;
-  if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
-  std::string name = ".";
-  name.append(target.filename().string()).append(".tmp.XXXXXX");
-  std::string tmp = (target.parent_path() / name).string();
-  const int fd = mkstemp(tmp.data());
-  if (fd < 0) throw std::runtime_error("toy2d: cannot create a temporary file for " + path);
-  ::fchmod(fd, 0644);  // mkstemp makes 0600; results are meant to be read by others
-  size_t written = 0;
-  while (written < contents.size()) {
-    const ssize_t n = ::write(fd, contents.data() + written, contents.size() - written);
-    if (n <= 0) {
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw std::runtime_error("toy2d: cannot write " + path);
-    }
-    written += static_cast<size_t>(n);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    ::unlink(tmp.c_str());
-    throw std::runtime_error("toy2d: cannot flush " + path);
-  }
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    ::unlink(tmp.c_str());
-    throw std::runtime_error("toy2d: cannot rename onto " + path + ": " + ec.message());
-  }
-}
 
 void WriteLinePlots(const std::string& path, const std::vector<LinePanel>& panels, int panel_width,
                     int panel_height) {

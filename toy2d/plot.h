@@ -66,7 +66,5 @@ void WriteLearningCurve(const std::string& path, const std::vector<double>& trai
                         const std::vector<double>& epochs = {},
                         const std::string& title = "learning curve", bool log_y = true);
 
-// Writes `contents` to `path` atomically (exposed for tests and small reports).
-void WriteFileAtomic(const std::string& path, const std::string& contents);
 
 }  // namespace assistopt::toy2d

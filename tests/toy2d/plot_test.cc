@@ -65,16 +65,6 @@ TEST_F(PlotTest, WritesALearningCurveAndLeavesNoTemporaryFile) {
   EXPECT_TRUE(OnlyFile(dir_, "curve.png"));
 }
 
-TEST_F(PlotTest, AtomicWriteReplacesContents) {
-  const fs::path path = dir_ / "sub" / "a.txt";
-  WriteFileAtomic(path.string(), "first");
-  WriteFileAtomic(path.string(), "second");
-  std::ifstream in(path);
-  std::string text((std::istreambuf_iterator<char>(in)), {});
-  EXPECT_EQ(text, "second");
-  EXPECT_TRUE(OnlyFile(dir_ / "sub", "a.txt"));
-  EXPECT_THROW(WriteFileAtomic("/proc/definitely/not/here.txt", "x"), std::runtime_error);
-}
 
 }  // namespace
 }  // namespace assistopt::toy2d
