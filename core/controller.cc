@@ -86,6 +86,17 @@ ControlDecision Controller::Decide(const Eigen::VectorXd& s, const ControlRefere
 
 void Controller::Commit(const Eigen::VectorXd& s, const Eigen::VectorXd& u_executed, std::optional<double> p_observed) {
   const Layout& layout = model_.layout();
+  if (s.size() != layout.s_dim() || u_executed.size() != layout.u_dim()) {
+    throw std::invalid_argument("controller: Commit got a state of " + std::to_string(s.size()) +
+                                " and a control of " + std::to_string(u_executed.size()) + " entries, expected " +
+                                std::to_string(layout.s_dim()) + " and " + std::to_string(layout.u_dim()));
+  }
+  if (!s.allFinite() || !u_executed.allFinite()) {
+    throw std::invalid_argument("controller: Commit got a non-finite state or control");
+  }
+  if (p_observed && !(*p_observed >= 0.0 && *p_observed <= 1.0)) {
+    throw std::invalid_argument("controller: observed p must be in [0, 1], got " + std::to_string(*p_observed));
+  }
   Eigen::VectorXd x(layout.dim());
   x.head(layout.s_dim()) = s;
   x.segment(layout.u().begin, layout.u_dim()) = u_executed;

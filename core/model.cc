@@ -40,12 +40,21 @@ Eigen::VectorXd AutoregressiveModel::FromOutput(const Eigen::VectorXd& y) const 
 
 void AutoregressiveModel::Step(const LstmState& in, const Eigen::VectorXd& x, LstmState* out,
                                Eigen::VectorXd* x_next) const {
+  if (x.size() != dim() || in.h.size() != hidden() || in.c.size() != hidden()) {
+    throw std::invalid_argument("model: Step got x of " + std::to_string(x.size()) + " entries and a state of " +
+                                std::to_string(in.h.size()) + ", expected " + std::to_string(dim()) + " and " +
+                                std::to_string(hidden()));
+  }
   Eigen::VectorXd y;
   LstmStep(weights_, ToInput(x), in, out, &y);
   if (x_next) *x_next = FromOutput(y);
 }
 
 StepMatrix AutoregressiveModel::PredictSequence(const StepMatrix& x) const {
+  if (x.cols() != dim()) {
+    throw std::invalid_argument("model: sequence has " + std::to_string(x.cols()) + " columns, layout has " +
+                                std::to_string(dim()) + " (" + layout_.Describe() + ")");
+  }
   StepMatrix out(x.rows(), x.cols());
   LstmState state = InitialState(), next;
   Eigen::VectorXd pred;

@@ -137,6 +137,20 @@ TEST(Controller, AbortsWhenPredictedAssistanceReachesTheThreshold) {
   EXPECT_LE(abort_step, 6);
 }
 
+TEST(Controller, CommitRejectsWrongSizesNonFiniteValuesAndABadLabel) {
+  const Layout layout = testing::MakeLayout(2, 0, 2);
+  const AutoregressiveModel model = testing::RandomModel(layout, 3, 7);
+  ControllerOptions options;
+  options.optimize = false;
+  Controller c(model, UnitBox(2), options, nullptr);
+  EXPECT_THROW(c.Commit(Eigen::VectorXd::Zero(3), Eigen::VectorXd::Zero(2)), std::invalid_argument);
+  EXPECT_THROW(c.Commit(Eigen::VectorXd::Zero(2), Eigen::VectorXd::Zero(1)), std::invalid_argument);
+  EXPECT_THROW(c.Commit(Eigen::VectorXd::Zero(2), Eigen::VectorXd::Constant(2, NAN)), std::invalid_argument);
+  EXPECT_THROW(c.Commit(Eigen::VectorXd::Zero(2), Eigen::VectorXd::Zero(2), 1.5), std::invalid_argument);
+  EXPECT_THROW(c.Decide(Eigen::VectorXd::Zero(5), ControlReferences::None(layout)), std::invalid_argument);
+  EXPECT_EQ(c.steps(), 0);
+}
+
 TEST(Controller, RejectsABoxOfTheWrongSizeAndAMissingOptimizer) {
   const Layout layout = testing::MakeLayout(2, 0, 2);
   const AutoregressiveModel model = testing::RandomModel(layout, 3, 6);

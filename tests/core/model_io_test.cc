@@ -92,6 +92,15 @@ TEST_F(CorruptModelFile, ALayoutMismatchNamesBothLayouts) {
   }
 }
 
+TEST(Model, RejectsInputsOfTheWrongSize) {
+  const AutoregressiveModel model = testing::RandomModel(Layout::Toy2d(), 4, 8);
+  LstmState next;
+  Eigen::VectorXd pred;
+  EXPECT_THROW(model.Step(model.InitialState(), Eigen::VectorXd::Zero(6), &next, &pred), std::invalid_argument);
+  EXPECT_THROW(model.Step(LstmState::Zero(5), Eigen::VectorXd::Zero(7), &next, &pred), std::invalid_argument);
+  EXPECT_THROW(model.PredictSequence(StepMatrix::Zero(3, 8)), std::invalid_argument);
+}
+
 TEST(ModelFile, AMissingFileIsNamed) {
   const std::string error = LoadError("/nonexistent/dir/x.model");
   EXPECT_NE(error.find("/nonexistent/dir/x.model"), std::string::npos) << error;
