@@ -88,3 +88,11 @@ methods:
     grid:
       evaluation.horizon: [1, 3, 5, 10]
       evaluation.beta_p: [1.0, 10.0]
+  # The first sweep's best point sat at the edge of its grid (exploration 20, beta_p 100):
+  # extend both axes.
+  - name: bp_up_edge
+    label: "BP u+p, exploration x beta_p (grid edge)"
+    condition: bp_up
+    grid:
+      collection.initial.exploration_std: [20.0, 30.0, 40.0, 60.0]
+      evaluation.beta_p: [10.0, 30.0, 100.0, 300.0, 1000.0]
