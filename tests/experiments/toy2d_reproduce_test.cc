@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "core/atomic_file.h"
+#include "experiments/sweep.h"
 #include "experiments/toy2d_experiment.h"
 
 namespace assistopt::experiments {
@@ -106,6 +107,16 @@ TEST(Toy2dConfig, ThePaperConfigLoadsAndKeepsThePapersValues) {
   EXPECT_EQ(c.training.patience, 60);
   EXPECT_EQ(c.solver_options.at("epsilon"), "4.0");
   EXPECT_EQ(c.collection.initial.exploration_std, 0.0);
+}
+
+TEST(ShippedConfigs, TheSweepAndTheFreshSeedCheckLoad) {
+  const std::string root = ASSISTOPT_SOURCE_DIR;
+  const SweepConfig sweep = LoadSweepConfig(root + "/experiments/toy2d/sweeps/tradeoff.yaml");
+  EXPECT_EQ(ExpandGrid(sweep).size(), 132u);
+  const Toy2dExperimentConfig fresh = LoadToy2dConfig(root + "/experiments/toy2d/checks/fresh_seeds.yaml");
+  EXPECT_EQ(fresh.collection.initial.exploration_std, 40.0);
+  EXPECT_EQ(fresh.beta_p, 30.0);
+  EXPECT_EQ(fresh.first_eval_seed, 3000000);
 }
 
 }  // namespace
