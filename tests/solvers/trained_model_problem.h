@@ -7,12 +7,12 @@
 
 #include <cmath>
 #include <memory>
-#include <random>
 
 #include "core/control_objective.h"
 #include "core/model.h"
 #include "core/trainer.h"
 #include "solvers/testing/problems.h"
+#include "tests/core/test_util.h"  // the synthetic system the core tests learn too
 
 namespace assistopt::solvers::testing {
 
@@ -20,29 +20,6 @@ struct TrainedModelObjective {
   std::unique_ptr<core::AutoregressiveModel> model;
   std::shared_ptr<core::ControlObjective> objective;
 };
-
-inline core::Dataset PlanarDataset(int episodes, int steps, unsigned seed) {
-  core::Dataset data{core::Layout({"x", "y"}, {}, {"ux", "uy"}), {}};
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  for (int e = 0; e < episodes; ++e) {
-    core::Episode ep;
-    ep.task = "planar";
-    ep.seed = e;
-    ep.x.resize(steps, 5);
-    double x = unit(rng), y = unit(rng), th = 3.14159 * unit(rng);
-    const double rate = 0.2 + 0.1 * unit(rng);
-    for (int t = 0; t < steps; ++t) {
-      const double ux = std::cos(th), uy = std::sin(th);
-      ep.x.row(t) << x, y, ux, uy, x > 1.0 ? 1.0 : 0.0;
-      x += 0.2 * ux;
-      y += 0.2 * uy;
-      th += rate;
-    }
-    data.episodes.push_back(ep);
-  }
-  return data;
-}
 
 // Trains once per process (about a second) and returns the objective at a
 // state after a short history, with references s_ref = (1.4, 0.2), u_ref = 0.
@@ -54,7 +31,7 @@ inline TrainedModelObjective MakeTrainedModelObjective(bool p_constraint = false
     options.adam.learning_rate = 1e-2;
     options.validation_fraction = 0.0;
     options.seed = 3;
-    return core::Trainer(options).Train(PlanarDataset(24, 30, 5)).model;
+    return core::Trainer(options).Train(core::testing::SyntheticDataset(24, 30, 5)).model;
   }();
   TrainedModelObjective out;
   out.model = std::make_unique<core::AutoregressiveModel>(trained);
