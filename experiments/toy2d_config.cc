@@ -108,6 +108,11 @@ void ReadHuman(Section s, toy2d::HumanConfig* h) {
 
 namespace {
 Toy2dExperimentConfig FromYaml(const YAML::Node& root, const std::string& path);
+// The config's spelling of a start point (evaluation.start).
+const char* StartPointName(core::StartPoint start) {
+  return start == core::StartPoint::kPredicted ? "predicted" : "previous";
+}
+
 }  // namespace
 
 Toy2dExperimentConfig LoadToy2dConfig(const std::string& path) {
@@ -175,7 +180,7 @@ Toy2dExperimentConfig FromYaml(const YAML::Node& root, const std::string& path) 
   ev.Get("iterations", &c.budget.max_iterations);
   ev.Get("beta_u", &c.beta_u);
   ev.Get("beta_p", &c.beta_p);
-  std::string start = c.start == core::StartPoint::kPredicted ? "predicted" : "previous";
+  std::string start = StartPointName(c.start);
   ev.Get("start", &start);
   if (start == "predicted") {
     c.start = core::StartPoint::kPredicted;
@@ -243,7 +248,7 @@ nlohmann::json ToJson(const Toy2dExperimentConfig& c) {
       {"evaluation",
        {{"episodes", c.episodes}, {"first_seed", c.first_eval_seed}, {"solver", c.solver},
         {"solver_options", c.solver_options}, {"iterations", c.budget.max_iterations}, {"beta_u", c.beta_u},
-        {"beta_p", c.beta_p}, {"start", c.start == core::StartPoint::kPredicted ? "predicted" : "previous"},
+        {"beta_p", c.beta_p}, {"start", StartPointName(c.start)},
         {"delta_window", c.delta_window}, {"horizon", c.horizon}, {"p_constraint", c.p_constraint},
         {"p_max", c.p_max}, {"diagnostic_clearance", c.diagnostic_clearance}}},
       {"solver_table",
