@@ -14,9 +14,10 @@ if(ASSISTOPT_WITH_TOY2D)
   list(APPEND module_libs assistopt::toy2d)
 endif()
 if(ASSISTOPT_WITH_ROBOT)
+  list(APPEND experiment_sources robot_demo.cc)
   list(APPEND cli_sources robot_cli.cc)
   list(APPEND bench_sources bench/robot_bench.cc)
-  list(APPEND module_libs assistopt::robot)
+  list(APPEND module_libs assistopt::robot assistopt::robot_sim assistopt::washing)
 endif()
 
 # Sources that do not exist yet are skipped, so modules can land one at a time.

@@ -5,7 +5,7 @@
 
 #include "experiments/cli.h"
 #include "experiments/run_record.h"
-#include "robot/washing/demo.h"
+#include "experiments/robot_demo.h"
 
 namespace assistopt::experiments {
 namespace {
@@ -14,7 +14,7 @@ void AddRobotCommands(CLI::App& app) {
   CLI::App* robot =
       app.add_subcommand("robot", "the PR2 washing task on the simulated PR2 (paper section 4)");
   robot->require_subcommand(1);
-  auto options = std::make_shared<robot::washing::DemoOptions>();
+  auto options = std::make_shared<DemoOptions>();
   auto out = std::make_shared<std::string>();
   CLI::App* demo = robot->add_subcommand("demo",
                                          "run the initial trajectory of one phase with the "
@@ -29,7 +29,7 @@ void AddRobotCommands(CLI::App& app) {
   demo->add_option("--torso", options->torso_lift, "torso lift [m]");
   demo->add_flag("!--no-person", options->person, "run without the simulated person");
   demo->callback([options, out] {
-    const robot::washing::DemoResult r = robot::washing::RunDemo(*options);
+    const DemoResult r = RunDemo(*options);
     const std::string dir =
         out->empty() ? "results/robot/demo_" + options->phase + "_" + options->object : *out;
     nlohmann::json config = {{"phase", options->phase},
@@ -37,7 +37,7 @@ void AddRobotCommands(CLI::App& app) {
                              {"steps", options->steps},
                              {"person", options->person},
                              {"torso_lift", options->torso_lift}};
-    robot::washing::WriteDemo(r, dir,
+    WriteDemo(r, dir,
                               RunRecord(static_cast<long long>(options->seed), config).dump());
     const auto& m = r.metrics;
     std::cout << options->phase << " " << options->object << " seed " << options->seed << ": "

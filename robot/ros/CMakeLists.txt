@@ -81,7 +81,7 @@ target_link_libraries(assistopt_robot_ros
 find_package(CLI11 2.0 CONFIG REQUIRED)
 add_executable(assistopt_pr2_sim sim_node_main.cc)
 assistopt_target_defaults(assistopt_pr2_sim)
-target_link_libraries(assistopt_pr2_sim PRIVATE assistopt_robot_ros assistopt::robot CLI11::CLI11)
+target_link_libraries(assistopt_pr2_sim PRIVATE assistopt_robot_ros assistopt::robot_sim CLI11::CLI11)
 install(TARGETS assistopt_robot_ros assistopt_pr2_sim
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

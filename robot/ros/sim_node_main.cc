@@ -61,9 +61,7 @@ int main(int argc, char** argv) {
     sim_options.object = object;
     sim_options.person.enabled = !no_person;
     sim::SimPr2 robot(model, sim_options);
-    robot.SetPhase(phase == "rinse"   ? sim::WashPhase::kRinse
-                   : phase == "scrub" ? sim::WashPhase::kScrub
-                                      : sim::WashPhase::kIdle);
+    robot.SetPhase(ParseWashPhase(phase));
     so.backend_step = sim_options.scene.timestep;
     std::signal(SIGINT, OnSignal);
     std::signal(SIGTERM, OnSignal);

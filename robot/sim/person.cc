@@ -5,17 +5,6 @@
 
 namespace assistopt::robot::sim {
 
-const char* ToString(WashPhase phase) {
-  switch (phase) {
-    case WashPhase::kRinse:
-      return "rinse";
-    case WashPhase::kScrub:
-      return "scrub";
-    default:
-      return "idle";
-  }
-}
-
 bool PersonOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& m) {
     if (error) *error = m;

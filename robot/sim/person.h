@@ -20,11 +20,10 @@
 #include <vector>
 
 #include "robot/pr2_model.h"
+#include "robot/wash_phase.h"
 
 namespace assistopt::robot::sim {
 
-enum class WashPhase { kIdle, kRinse, kScrub };
-const char* ToString(WashPhase phase);
 
 struct PersonOptions {
   bool enabled = true;

@@ -159,7 +159,7 @@ EpisodeRecord RunRinse(Pr2Driver& driver, const SinkGeometry& sink, const RinseO
   core::Rng rng(o.seed);
   Recorder rec(driver, hooks, o.steps, o.frames, "rinse", o.object, o.seed);
   const Pr2Model& model = driver.model();
-  if (hooks.on_phase) hooks.on_phase("rinse");
+  if (hooks.on_phase) hooks.on_phase(WashPhase::kRinse);
 
   const Eigen::Isometry3d tool0 = model.ForwardKinematics(Arm::kRight, rec.last(Arm::kRight));
   const Eigen::Isometry3d box0 = BoxPose(rec.box());
@@ -211,7 +211,7 @@ EpisodeRecord RunRinse(Pr2Driver& driver, const SinkGeometry& sink, const RinseO
       if (faucet_on) ++rec.record().faucet_failures;
     }
   }
-  if (hooks.on_phase) hooks.on_phase("idle");
+  if (hooks.on_phase) hooks.on_phase(WashPhase::kIdle);
   EpisodeRecord out = std::move(rec.record());
   out.episode.outcome = "completed";
   out.episode.extra["period"] = Num(o.period);
@@ -227,7 +227,7 @@ EpisodeRecord RunScrub(Pr2Driver& driver, const ScrubOptions& o, const WashingHo
   if (!o.IsValid(&error)) throw std::invalid_argument("ScrubOptions: " + error);
   core::Rng rng(o.seed);
   Recorder rec(driver, hooks, o.steps, o.frames, "scrub", o.object, o.seed);
-  if (hooks.on_phase) hooks.on_phase("scrub");
+  if (hooks.on_phase) hooks.on_phase(WashPhase::kScrub);
   const ArmVector right_hold = rec.last(Arm::kRight);
   const ObjectBox b0 = rec.box();
   const Eigen::Isometry3d box_start = BoxPose(b0);
@@ -268,7 +268,7 @@ EpisodeRecord RunScrub(Pr2Driver& driver, const ScrubOptions& o, const WashingHo
     rec.Command(Arm::kLeft, Pose(p, box.linear() * sponge_down), o.period, o.seed * 1000 + k);
     rec.Record(k, o.period);
   }
-  if (hooks.on_phase) hooks.on_phase("idle");
+  if (hooks.on_phase) hooks.on_phase(WashPhase::kIdle);
   EpisodeRecord out = std::move(rec.record());
   out.episode.outcome = "completed";
   out.episode.extra["period"] = Num(o.period);

@@ -24,6 +24,7 @@
 #include "core/layout.h"
 #include "robot/ik.h"
 #include "robot/pr2_driver.h"
+#include "robot/wash_phase.h"
 
 namespace assistopt::robot::washing {
 
@@ -35,7 +36,7 @@ struct SinkGeometry {
 
 // Only a simulator provides these; on the robot they stay empty.
 struct WashingHooks {
-  std::function<void(const std::string& phase)> on_phase;  // "rinse", "scrub", "idle"
+  std::function<void(WashPhase phase)> on_phase;
   std::function<double(double t0, double t1)> assistance;  // ground-truth p over (t0, t1]
 };
 

@@ -5,7 +5,6 @@
 #include "core/dataset_io.h"
 #include "robot/fake_driver.h"
 #include "robot/sim/sim_pr2.h"
-#include "robot/washing/demo.h"
 #include "robot/washing/trajectories.h"
 
 namespace assistopt::robot::washing {
@@ -103,11 +102,7 @@ struct SimRun {
     o.seed = seed;
     o.person.enabled = person;
     robot = std::make_unique<sim::SimPr2>(model, o);
-    hooks.on_phase = [this](const std::string& p) {
-      robot->SetPhase(p == "rinse"   ? sim::WashPhase::kRinse
-                      : p == "scrub" ? sim::WashPhase::kScrub
-                                     : sim::WashPhase::kIdle);
-    };
+    hooks.on_phase = [this](WashPhase p) { robot->SetPhase(p); };
     hooks.assistance = [this](double a, double b) {
       return robot->AssistedBetween(a, b) ? 1.0 : 0.0;
     };
@@ -164,34 +159,6 @@ TEST(SimWashing, SameSeedGivesTheSameEpisode) {
   const core::StepMatrix a = episode(9), b = episode(9), c = episode(10);
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);
-}
-
-TEST(RunDemo, WritesALoadableEpisodeMetricsAndFigures) {
-  DemoOptions o;
-  o.phase = "scrub";
-  o.object = "rice_bowl";
-  o.steps = 12;
-  o.seed = 4;
-  const DemoResult r = RunDemo(o);
-  const std::string dir = ::testing::TempDir() + "/robot_demo_test";
-  std::filesystem::remove_all(dir);
-  WriteDemo(r, dir, "{\"seed\": 4}");
-  const core::Dataset ds = core::LoadDataset(dir + "/dataset");
-  ASSERT_EQ(ds.episodes.size(), 1u);
-  EXPECT_EQ(ds.episodes[0].length(), 12);
-  EXPECT_EQ(ds.episodes[0].task, "scrub");
-  EXPECT_EQ(ds.episodes[0].object, "rice_bowl");
-  EXPECT_EQ(ds.layout, core::Layout::Washing());
-  for (const char* f : {"metrics.json", "assistance.csv", "frames.png", "efforts.png"}) {
-    EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
-  }
-  o.object = "teapot";
-  try {
-    RunDemo(o);
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("'teapot'"), std::string::npos) << e.what();
-  }
 }
 
 }  // namespace

@@ -16,7 +16,7 @@ endif()
 
 if(ASSISTOPT_ROSMASTER)
   assistopt_add_test(robot_ros_driver_test LABEL ros TIMEOUT 90
-    SOURCES ros_driver_test.cc LIBS assistopt::robot_ros assistopt::robot PkgConfig::ROS)
+    SOURCES ros_driver_test.cc LIBS assistopt::robot_ros assistopt::robot_sim assistopt::washing PkgConfig::ROS)
   target_compile_definitions(robot_ros_driver_test PRIVATE
     ASSISTOPT_ROSMASTER="${ASSISTOPT_ROSMASTER}"
     ASSISTOPT_PR2_SIM="$<TARGET_FILE:assistopt_pr2_sim>")

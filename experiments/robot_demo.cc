@@ -1,4 +1,4 @@
-#include "robot/washing/demo.h"
+#include "experiments/robot_demo.h"
 
 #include <chrono>
 #include <filesystem>
@@ -10,7 +10,10 @@
 #include "core/dataset_io.h"
 #include "robot/washing/figures.h"
 
-namespace assistopt::robot::washing {
+namespace assistopt::experiments {
+
+using namespace robot;
+using namespace robot::washing;
 
 bool DemoOptions::IsValid(std::string* error) const {
   if (phase != "rinse" && phase != "scrub") {
@@ -49,11 +52,7 @@ DemoResult RunDemo(const DemoOptions& o) {
   so.person.enabled = o.person;
   sim::SimPr2 robot(model, so);
   WashingHooks hooks;
-  hooks.on_phase = [&](const std::string& p) {
-    robot.SetPhase(p == "rinse"   ? sim::WashPhase::kRinse
-                   : p == "scrub" ? sim::WashPhase::kScrub
-                                  : sim::WashPhase::kIdle);
-  };
+  hooks.on_phase = [&](WashPhase p) { robot.SetPhase(p); };
   hooks.assistance = [&](double a, double b) { return robot.AssistedBetween(a, b) ? 1.0 : 0.0; };
   DemoResult r;
   r.options = o;
@@ -138,4 +137,4 @@ void WriteDemo(const DemoResult& r, const std::string& dir, const std::string& r
                   dir + "/efforts.png");
 }
 
-}  // namespace assistopt::robot::washing
+}  // namespace assistopt::experiments

@@ -8,7 +8,10 @@
 #include "robot/sim/sim_pr2.h"
 #include "robot/washing/trajectories.h"
 
-namespace assistopt::robot::washing {
+namespace assistopt::experiments {
+
+namespace sim = robot::sim;
+using robot::washing::EpisodeRecord;
 
 struct DemoOptions {
   std::string phase = "rinse";         // "rinse" or "scrub"
@@ -39,4 +42,4 @@ DemoResult RunDemo(const DemoOptions& options);
 void WriteDemo(const DemoResult& result, const std::string& directory,
                const std::string& run_record_json = "{}");
 
-}  // namespace assistopt::robot::washing
+}  // namespace assistopt::experiments

@@ -1,0 +1,23 @@
+# assistopt::robot_sim: the simulated PR2 washing scene behind Pr2Driver (MuJoCo 2.2.2).
+# ${ASSISTOPT_MUJOCO_LIB} from libmujoco-dev 2.2.2 lists a missing /usr/include/libqhull_r/ in its
+# include dirs (CMake refuses it), so the header and library are found directly.
+find_path(ASSISTOPT_MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+find_library(ASSISTOPT_MUJOCO_LIB mujoco REQUIRED)
+
+add_library(assistopt_robot_sim
+  dishes.cc
+  scene.cc
+  dish_surface.cc
+  camera.cc
+  person.cc
+  sim_pr2.cc
+)
+add_library(assistopt::robot_sim ALIAS assistopt_robot_sim)
+set_target_properties(assistopt_robot_sim PROPERTIES EXPORT_NAME robot_sim OUTPUT_NAME assistopt_robot_sim)
+assistopt_target_defaults(assistopt_robot_sim)
+target_link_libraries(assistopt_robot_sim
+  PUBLIC assistopt::robot
+  PRIVATE Ceres::ceres ${ASSISTOPT_MUJOCO_LIB} ${ASSISTOPT_OPENCV_IMGPROC_LIB} ${ASSISTOPT_OPENCV_CORE_LIB})
+target_include_directories(assistopt_robot_sim SYSTEM PRIVATE ${ASSISTOPT_OPENCV_INCLUDE_DIR} ${ASSISTOPT_MUJOCO_INCLUDE_DIR})
+set_property(GLOBAL APPEND PROPERTY ASSISTOPT_EXPORT_TARGETS assistopt_robot_sim)
+install(FILES dishes.h scene.h dish_surface.h camera.h person.h sim_pr2.h DESTINATION include/robot/sim)

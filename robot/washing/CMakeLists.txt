@@ -1,0 +1,20 @@
+# assistopt::washing: the paper's section 4 (initial trajectories, collection, labelling,
+# preprocessing, dirt detection, the washing loop) on any Pr2Driver. It includes no
+# simulator header: what wires the simulator (or ROS) in lives with the CLI (experiments/).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo>=1.16)
+
+add_library(assistopt_washing
+  trajectories.cc
+  figures.cc
+)
+add_library(assistopt::washing ALIAS assistopt_washing)
+set_target_properties(assistopt_washing PROPERTIES EXPORT_NAME washing OUTPUT_NAME assistopt_washing)
+assistopt_target_defaults(assistopt_washing)
+target_link_libraries(assistopt_washing
+  PUBLIC assistopt::robot
+  PRIVATE Ceres::ceres ${ASSISTOPT_OPENCV_IMGPROC_LIB} ${ASSISTOPT_OPENCV_CORE_LIB} PkgConfig::CAIRO
+          nlohmann_json::nlohmann_json)
+target_include_directories(assistopt_washing SYSTEM PRIVATE ${ASSISTOPT_OPENCV_INCLUDE_DIR})
+set_property(GLOBAL APPEND PROPERTY ASSISTOPT_EXPORT_TARGETS assistopt_washing)
+install(FILES trajectories.h figures.h DESTINATION include/robot/washing)
