@@ -10,6 +10,7 @@ add_library(assistopt_robot
   pr2_driver.cc
   fake_driver.cc
   wash_phase.cc
+  camera_model.cc
 )
 add_library(assistopt::robot ALIAS assistopt_robot)
 set_target_properties(assistopt_robot PROPERTIES EXPORT_NAME robot OUTPUT_NAME assistopt_robot)
@@ -19,7 +20,7 @@ target_include_directories(assistopt_robot PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(assistopt_robot PUBLIC assistopt::core PRIVATE Ceres::ceres)
 set_property(GLOBAL APPEND PROPERTY ASSISTOPT_EXPORT_TARGETS assistopt_robot)
-install(FILES pr2_model.h ik.h pr2_driver.h fake_driver.h wash_phase.h DESTINATION include/robot)
+install(FILES pr2_model.h ik.h pr2_driver.h fake_driver.h wash_phase.h camera_model.h DESTINATION include/robot)
 
 # Lean OpenCV (libopencv-core-dev + libopencv-imgproc-dev) ships no OpenCVConfig.cmake.
 find_path(ASSISTOPT_OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "robot/camera_model.h"
 #include "robot/pr2_model.h"
 
 namespace assistopt::robot {
@@ -43,11 +44,14 @@ struct ObjectBox {
   std::array<double, 10> ToArray() const;
 };
 
-// 8-bit RGB, row-major, top-left first.
+// 8-bit RGB, row-major, top-left first, with the camera that took it (camera_info +
+// the optical frame's tf in base_footprint at capture time), so a pixel can become a ray.
 struct RgbImage {
   int width = 0;
   int height = 0;
   std::vector<uint8_t> rgb;  // width * height * 3
+  CameraModel camera;        // intrinsics.width/height == width/height when known
+  double stamp = -1.0;       // s, driver clock at capture; < 0: unknown
 };
 
 struct DriverOptions {

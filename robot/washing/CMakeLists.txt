@@ -7,6 +7,10 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo>=1.16)
 add_library(assistopt_washing
   trajectories.cc
   figures.cc
+  labeller.cc
+  preprocess.cc
+  dirt_detector.cc
+  collect.cc
 )
 add_library(assistopt::washing ALIAS assistopt_washing)
 set_target_properties(assistopt_washing PROPERTIES EXPORT_NAME washing OUTPUT_NAME assistopt_washing)
@@ -17,4 +21,4 @@ target_link_libraries(assistopt_washing
           nlohmann_json::nlohmann_json)
 target_include_directories(assistopt_washing SYSTEM PRIVATE ${ASSISTOPT_OPENCV_INCLUDE_DIR})
 set_property(GLOBAL APPEND PROPERTY ASSISTOPT_EXPORT_TARGETS assistopt_washing)
-install(FILES trajectories.h figures.h DESTINATION include/robot/washing)
+install(FILES trajectories.h figures.h labeller.h preprocess.h dirt_detector.h collect.h DESTINATION include/robot/washing)

@@ -1,0 +1,2 @@
+// Tests of robot/washing/collect (issue 10).
+#include "robot/washing/collect.h"

@@ -1,0 +1,2 @@
+// Tests of the simulated person (robot/sim/person.h).
+#include "robot/sim/person.h"

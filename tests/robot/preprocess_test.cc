@@ -1,0 +1,2 @@
+// Tests of robot/washing/preprocess (issue 10).
+#include "robot/washing/preprocess.h"

@@ -1,0 +1,2 @@
+// Tests of the head camera (robot/sim/camera.h).
+#include "robot/sim/camera.h"
