@@ -1,1 +1,328 @@
 #include "robot/washing/collect.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/atomic_file.h"
+#include "core/layout.h"
+
+namespace assistopt::robot::washing {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kCsvColumns = 1 + kArmJoints + kBoxNumbers + kArmJoints + kArmJoints;  // + p_true
+constexpr uintmax_t kMaxTrialFileBytes = 64ull << 20;
+
+std::string Format(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.17g", v);
+  return buf;
+}
+
+std::vector<std::string> Header(bool with_truth) {
+  std::vector<std::string> h{"time"};
+  for (int j = 0; j < kArmJoints; ++j) h.push_back("effort_" + std::to_string(j));
+  for (int j = 0; j < kBoxNumbers; ++j) h.push_back("box_" + std::to_string(j));
+  for (int j = 0; j < kArmJoints; ++j) h.push_back("position_" + std::to_string(j));
+  for (int j = 0; j < kArmJoints; ++j) h.push_back("command_" + std::to_string(j));
+  if (with_truth) h.push_back("p_true");
+  return h;
+}
+
+std::string ReadSmallFile(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw std::runtime_error(path + ": not a regular file");
+  if (fs::file_size(path, ec) > kMaxTrialFileBytes)
+    throw std::runtime_error(path + ": larger than 64 MiB, not a trial file");
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (!in.good() && !in.eof()) throw std::runtime_error(path + ": cannot be read");
+  return s.str();
+}
+
+double ParseCell(const std::string& cell, const std::string& where) {
+  if (cell.empty()) throw std::runtime_error(where + ": empty cell");
+  char* end = nullptr;
+  const double v = std::strtod(cell.c_str(), &end);
+  if (end != cell.c_str() + cell.size() || !std::isfinite(v) ||
+      cell.find_first_of("xXnN") != std::string::npos) {  // hex floats, nan, inf
+    throw std::runtime_error(where + ": '" + cell.substr(0, 40) + "' is not a finite number");
+  }
+  return v;
+}
+
+}  // namespace
+
+void TrialRecord::Validate() const {
+  const int T = length();
+  auto check = [&](const Eigen::MatrixXd& m, int cols, const char* name) {
+    if (m.rows() != T || m.cols() != cols) {
+      throw std::invalid_argument("trial " + object + " #" + std::to_string(trial) + ": " + name +
+                                  " is " + std::to_string(m.rows()) + " x " +
+                                  std::to_string(m.cols()) + ", expected " + std::to_string(T) +
+                                  " x " + std::to_string(cols));
+    }
+    if (!m.allFinite())
+      throw std::invalid_argument("trial " + object + ": " + name + " has a non-finite value");
+  };
+  check(effort, kArmJoints, "effort");
+  check(box, kBoxNumbers, "box");
+  check(position, kArmJoints, "position");
+  check(command, kArmJoints, "command");
+  if (!p_true.empty() && static_cast<int>(p_true.size()) != T)
+    throw std::invalid_argument("trial " + object + ": p_true has " +
+                                std::to_string(p_true.size()) + " values, expected " +
+                                std::to_string(T));
+  for (double p : p_true)
+    if (!(p >= 0 && p <= 1)) throw std::invalid_argument("trial " + object + ": p_true outside [0, 1]");
+  for (double t : time)
+    if (!std::isfinite(t)) throw std::invalid_argument("trial " + object + ": non-finite time");
+  if (object.empty() || object.find_first_of("/\\ ") != std::string::npos)
+    throw std::invalid_argument("trial object name '" + object + "' is empty or not a plain name");
+  if (trial < 0 || trial > 999)
+    throw std::invalid_argument("trial index " + std::to_string(trial) + " is outside [0, 999]");
+}
+
+std::string TrialFolder(const std::string& object, int trial) {
+  char buf[16];
+  std::snprintf(buf, sizeof(buf), "_t%03d", trial);
+  return object + buf;
+}
+
+void SaveTrial(const TrialRecord& r, const std::string& dir) {
+  r.Validate();
+  fs::create_directories(dir);
+  const bool truth = !r.p_true.empty();
+  std::string csv;
+  const auto header = Header(truth);
+  for (size_t j = 0; j < header.size(); ++j) csv.append(j ? "," : "").append(header[j]);
+  csv += "\n";
+  for (int t = 0; t < r.length(); ++t) {
+    csv += Format(r.time[t]);
+    for (const Eigen::MatrixXd* m : {&r.effort, &r.box, &r.position, &r.command})
+      for (Eigen::Index j = 0; j < m->cols(); ++j) csv.append(",").append(Format((*m)(t, j)));
+    if (truth) csv.append(",").append(Format(r.p_true[t]));
+    csv += "\n";
+  }
+  core::WriteFileAtomically(dir + "/trial.csv", csv);
+  nlohmann::json j = {{"format", "assistopt-washing-trial"},
+                      {"version", 1},
+                      {"phase", ToString(r.phase)},
+                      {"object", r.object},
+                      {"trial", r.trial},
+                      {"seed", r.seed},
+                      {"person", r.person},
+                      {"steps", r.length()},
+                      {"outcome", r.outcome},
+                      {"metrics", r.metrics}};
+  core::WriteFileAtomically(dir + "/trial.json", j.dump(2) + "\n");
+}
+
+bool TrialDone(const std::string& dir) {
+  std::error_code ec;
+  return fs::is_regular_file(dir + "/trial.json", ec);
+}
+
+TrialRecord LoadTrial(const std::string& dir) {
+  const std::string json_path = dir + "/trial.json", csv_path = dir + "/trial.csv";
+  TrialRecord r;
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(ReadSmallFile(json_path));
+    if (j.at("format").get<std::string>() != "assistopt-washing-trial")
+      throw std::runtime_error("format is not assistopt-washing-trial");
+    if (j.at("version").get<int>() != 1) throw std::runtime_error("version is not 1");
+    r.phase = ParseWashPhase(j.at("phase").get<std::string>());
+    r.object = j.at("object").get<std::string>();
+    r.trial = j.at("trial").get<int>();
+    r.seed = j.at("seed").get<unsigned long long>();
+    r.person = j.at("person").get<bool>();
+    r.outcome = j.at("outcome").get<std::string>();
+    r.metrics = j.at("metrics").get<std::map<std::string, double>>();
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(json_path + ": " + e.what());
+  } catch (const std::exception& e) {  // nlohmann's parse, type and out-of-range errors
+    throw std::runtime_error(json_path + ": " + e.what());
+  }
+  const std::string text = ReadSmallFile(csv_path);
+  std::istringstream in(text);
+  std::string line;
+  if (!std::getline(in, line)) throw std::runtime_error(csv_path + ": empty file");
+  std::vector<std::string> cols;
+  {
+    std::stringstream ls(line);
+    std::string c;
+    while (std::getline(ls, c, ',')) cols.push_back(c);
+  }
+  const bool truth = cols == Header(true);
+  if (!truth && cols != Header(false))
+    throw std::runtime_error(csv_path + ": header is not the trial header (time, effort_0.., box_0.., "
+                             "position_0.., command_0.. [, p_true])");
+  std::vector<std::vector<double>> rows;
+  int line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty()) continue;
+    std::vector<double> row;
+    std::stringstream ls(line);
+    std::string c;
+    while (std::getline(ls, c, ',')) {
+      row.push_back(ParseCell(c, csv_path + ":" + std::to_string(line_no) + ":" +
+                                     std::to_string(row.size() + 1)));
+    }
+    if (row.size() != cols.size())
+      throw std::runtime_error(csv_path + ":" + std::to_string(line_no) + ": " +
+                               std::to_string(row.size()) + " cells, header has " +
+                               std::to_string(cols.size()));
+    rows.push_back(std::move(row));
+  }
+  const int T = static_cast<int>(rows.size());
+  if (j.at("steps").get<int>() != T)
+    throw std::runtime_error(csv_path + ": " + std::to_string(T) + " rows, trial.json says " +
+                             std::to_string(j.at("steps").get<int>()));
+  r.time.resize(T);
+  r.effort.resize(T, kArmJoints);
+  r.box.resize(T, kBoxNumbers);
+  r.position.resize(T, kArmJoints);
+  r.command.resize(T, kArmJoints);
+  if (truth) r.p_true.resize(T);
+  for (int t = 0; t < T; ++t) {
+    int c = 0;
+    r.time[t] = rows[t][c++];
+    for (Eigen::MatrixXd* m : {&r.effort, &r.box, &r.position, &r.command})
+      for (Eigen::Index k = 0; k < m->cols(); ++k) (*m)(t, k) = rows[t][c++];
+    if (truth) r.p_true[t] = rows[t][c];
+  }
+  try {
+    r.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(dir + ": " + e.what());
+  }
+  return r;
+}
+
+core::Episode ToEpisode(const TrialRecord& r, const std::vector<double>& p) {
+  r.Validate();
+  const int T = r.length();
+  if (static_cast<int>(p.size()) != T)
+    throw std::invalid_argument("ToEpisode: " + std::to_string(p.size()) + " labels for " +
+                                std::to_string(T) + " steps of " + r.object);
+  const core::Layout layout = core::Layout::Washing();
+  core::Episode e;
+  e.x.resize(T, layout.dim());
+  for (int t = 0; t < T; ++t) {
+    if (!(p[t] >= 0 && p[t] <= 1))
+      throw std::invalid_argument("ToEpisode: label " + Format(p[t]) + " at step " +
+                                  std::to_string(t) + " is outside [0, 1]");
+    auto row = e.x.row(t);
+    row.segment(layout.s_robot().begin, kArmJoints) = r.effort.row(t);
+    row.segment(layout.s_obj().begin, kBoxNumbers) = r.box.row(t);
+    row.segment(layout.u().begin, kArmJoints) = r.position.row(t);
+    row[layout.p_index()] = p[t];
+  }
+  e.task = ToString(r.phase);
+  e.object = r.object;
+  e.seed = static_cast<long long>(r.seed);
+  e.outcome = r.outcome;
+  e.extra["trial"] = std::to_string(r.trial);
+  e.extra["person"] = r.person ? "on" : "off";
+  return e;
+}
+
+bool CollectOptions::IsValid(std::string* error) const {
+  std::string m;
+  if (phase == WashPhase::kIdle) m = "phase must be rinse or scrub";
+  else if (objects.empty()) m = "objects is empty";
+  else if (trials < 1 || trials > 999) m = "trials = " + std::to_string(trials) + " is outside [1, 999]";
+  else if (first_seed > (1ull << 53)) m = "first_seed = " + std::to_string(first_seed) + " is above 2^53";
+  for (const std::string& o : objects)
+    if (m.empty() && (o.empty() || o.find_first_of("/\\ ,") != std::string::npos))
+      m = "object name '" + o + "' is empty or not a plain name";
+  if (m.empty()) return true;
+  if (error) *error = m;
+  return false;
+}
+
+unsigned long long TrialSeed(unsigned long long first_seed, int trial) {
+  return first_seed + static_cast<unsigned long long>(trial);
+}
+
+CollectSummary Collect(const TrialRunner& runner, const CollectOptions& o,
+                       const std::string& dir, std::ostream* progress) {
+  std::string error;
+  if (!o.IsValid(&error)) throw std::invalid_argument("collect: " + error);
+  if (dir.empty()) throw std::invalid_argument("collect: the output folder is empty");
+  fs::create_directories(dir);
+  const auto t0 = std::chrono::steady_clock::now();
+  CollectSummary s;
+  const int total = static_cast<int>(o.objects.size()) * o.trials;
+  int n = 0;
+  for (const std::string& object : o.objects) {
+    for (int k = 0; k < o.trials; ++k) {
+      ++n;
+      const std::string trial_dir = dir + "/" + TrialFolder(object, k);
+      if (TrialDone(trial_dir)) {
+        const TrialRecord done = LoadTrial(trial_dir);  // a corrupt one is an error, not redone
+        if (done.phase != o.phase || done.person != o.person || done.object != object ||
+            done.seed != TrialSeed(o.first_seed, k)) {
+          throw std::runtime_error(trial_dir + ": holds a trial of another collection (phase " +
+                                   ToString(done.phase) + ", seed " + std::to_string(done.seed) +
+                                   "); use a new folder");
+        }
+        ++s.trials_resumed;
+        if (done.outcome == "dropped") ++s.trials_dropped;
+        continue;
+      }
+      const auto t1 = std::chrono::steady_clock::now();
+      TrialRecord r = runner(o.phase, object, k, TrialSeed(o.first_seed, k), o.person);
+      r.phase = o.phase;
+      r.object = object;
+      r.trial = k;
+      r.seed = TrialSeed(o.first_seed, k);
+      r.person = o.person;
+      SaveTrial(r, trial_dir);
+      ++s.trials_run;
+      if (r.outcome == "dropped") ++s.trials_dropped;
+      if (progress) {
+        double share = 0;
+        for (double p : r.p_true) share += p;
+        *progress << "collect " << ToString(o.phase) << (o.person ? "" : " (person off)") << " ["
+                  << n << "/" << total << "] " << object << " trial " << k << " seed " << r.seed
+                  << ": " << r.outcome;
+        if (!r.p_true.empty()) *progress << ", assisted " << share / r.length();
+        *progress << ", "
+                  << std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count()
+                  << " s\n"
+                  << std::flush;
+      }
+    }
+  }
+  s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
+
+std::vector<TrialRecord> LoadTrials(const std::string& dir) {
+  std::vector<std::string> folders;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw std::runtime_error(dir + ": not a folder of trials");
+  for (const auto& entry : fs::directory_iterator(dir))
+    if (entry.is_directory() && TrialDone(entry.path().string())) folders.push_back(entry.path().string());
+  std::sort(folders.begin(), folders.end());
+  std::vector<TrialRecord> out;
+  for (const std::string& f : folders) out.push_back(LoadTrial(f));
+  return out;
+}
+
+bool KeepForTraining(const TrialRecord& trial) { return trial.outcome != "dropped"; }
+
+}  // namespace assistopt::robot::washing

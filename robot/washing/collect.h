@@ -1,2 +1,100 @@
-// Placeholder: filled in by the washing-data work (issue 10).
+// Data collection for the washing task (paper 4.1): for each object and trial, the
+// phase's initial trajectory runs on a Pr2Driver while the person (simulated or real)
+// corrects it, and everything the robot measured is kept as a raw trial record. The
+// assistance label p is made afterwards by the torque-change labeller (labeller.h),
+// never taken from a simulator; a simulator's ground truth travels beside the record
+// for grading only (TrialRecord::p_true).
+//
+// On disk, one folder per trial, written so an interrupted collection resumes:
+//   DIR/<object>_t<trial>/trial.csv    time, 14 efforts, 10 box numbers, 14 angles,
+//                                      14 commanded targets [, p_true] per 2 Hz step
+//   DIR/<object>_t<trial>/trial.json   phase, object, trial, seed, person, outcome,
+//                                      metrics; written last: its presence = trial done
 #pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <map>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "core/episode.h"
+#include "robot/wash_phase.h"
+
+namespace assistopt::robot::washing {
+
+inline constexpr int kArmJoints = 14;  // right 0..6, left 7..13
+inline constexpr int kBoxNumbers = 10;
+
+struct TrialRecord {
+  WashPhase phase = WashPhase::kRinse;
+  std::string object;
+  int trial = 0;
+  unsigned long long seed = 0;  // the trial's trajectory seed (see TrialSeed)
+  bool person = true;           // whether the person was there to correct
+  std::vector<double> time;     // s, driver clock of each step
+  Eigen::MatrixXd effort;       // T x 14, N m (measured /joint_states effort)
+  Eigen::MatrixXd box;          // T x 10, object box (ObjectBox::ToArray order)
+  Eigen::MatrixXd position;     // T x 14, rad (measured angles = u)
+  Eigen::MatrixXd command;      // T x 14, rad (target sent at this step)
+  std::vector<double> p_true;   // T ground-truth assistance (simulator only; else empty)
+  std::string outcome;          // "ok", "failed", "dropped", ... (the runner's judgement)
+  std::map<std::string, double> metrics;  // task metrics (splash, coverage, dirt_left, ...)
+
+  int length() const { return static_cast<int>(time.size()); }
+  // Throws std::invalid_argument naming the field when sizes disagree or a value is
+  // not finite (p_true outside [0, 1] included).
+  void Validate() const;
+};
+
+// Folder name of a trial: "<object>_t<trial, 3 digits>".
+std::string TrialFolder(const std::string& object, int trial);
+// Writes trial.csv then trial.json, each atomically (trial.json last).
+void SaveTrial(const TrialRecord& trial, const std::string& directory);
+// Throws std::runtime_error naming the file and the problem.
+TrialRecord LoadTrial(const std::string& directory);
+bool TrialDone(const std::string& directory);
+
+// The episode the model is trained on: x_t = (effort, box, angles, p_t) in
+// core::Layout::Washing() order, with the given labels (size T, values in [0, 1]).
+core::Episode ToEpisode(const TrialRecord& trial, const std::vector<double>& p);
+
+// Runs one trial on a robot: a simulator, or a real PR2 with its operator.
+using TrialRunner = std::function<TrialRecord(WashPhase phase, const std::string& object,
+                                              int trial, unsigned long long seed, bool person)>;
+
+struct CollectOptions {
+  WashPhase phase = WashPhase::kRinse;
+  std::vector<std::string> objects;   // paper: the 9 training objects
+  int trials = 10;                    // per object (paper C_obj^train = 10)
+  unsigned long long first_seed = 1;  // trial k uses TrialSeed(first_seed, k)
+  bool person = true;
+  bool IsValid(std::string* error) const;
+};
+
+// The trajectory seed of trial k. The same for every object, so "which object" and
+// "which seed" are separate axes: trial k of two objects sways the same way.
+unsigned long long TrialSeed(unsigned long long first_seed, int trial);
+
+struct CollectSummary {
+  int trials_run = 0;       // run now
+  int trials_resumed = 0;   // found done on disk and not redone
+  int trials_dropped = 0;   // outcome "dropped" (kept on disk, see KeepForTraining)
+  double wall_seconds = 0;
+};
+
+// Runs every (object, trial) not yet done in `directory`, in object-major order,
+// printing one progress line per trial to `progress` (may be null).
+CollectSummary Collect(const TrialRunner& runner, const CollectOptions& options,
+                       const std::string& directory, std::ostream* progress = nullptr);
+
+// Every done trial in `directory` (sorted by object, then trial).
+std::vector<TrialRecord> LoadTrials(const std::string& directory);
+
+// The documented rule for dropped dishes: a trial whose dish dropped is kept on disk
+// (it counts in data.md) but not trained on, since after the drop the recorded steps
+// show no washing, only an empty hand.
+bool KeepForTraining(const TrialRecord& trial);
+
+}  // namespace assistopt::robot::washing

@@ -32,6 +32,7 @@ class Recorder {
     if (!driver_.GetObjectBox(&box_, &error)) throw std::runtime_error("washing: " + error);
     last_[0] = state_.arm_position(Arm::kRight);
     last_[1] = state_.arm_position(Arm::kLeft);
+    sent_ = state_.position;
     record_.episode.x.resize(steps, layout_.dim());
     record_.episode.task = task;
     record_.episode.object = object;
@@ -58,6 +59,7 @@ class Recorder {
   }
   void CommandJoints(Arm arm, const ArmVector& q, double period) {
     const CommandReport rep = driver_.CommandArm(arm, q, period);
+    sent_.segment<kArmDof>(7 * static_cast<int>(arm)) = rep.sent;
     if (rep.position_clamped || rep.velocity_clamped) ++record_.clamped_commands;
   }
 
@@ -78,6 +80,7 @@ class Recorder {
     row[layout_.p_index()] =
         hooks_.assistance ? std::clamp(hooks_.assistance(t_prev_, now), 0.0, 1.0) : 0.0;
     record_.times.push_back(now);
+    record_.commands.push_back(sent_);
     t_prev_ = now;
     const int every = std::max(1, steps_ / std::max(1, frames_ - 1));
     if (frames_ > 0 && (k % every == 0 || k == steps_ - 1)) {
@@ -99,6 +102,7 @@ class Recorder {
   JointState state_;
   ObjectBox box_;
   ArmVector last_[2];
+  JointVector sent_;  // latest target sent to each arm (what the labeller may explain)
   EpisodeRecord record_;
   double t_prev_ = 0;
 };

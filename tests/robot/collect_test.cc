@@ -1,2 +1,200 @@
-// Tests of robot/washing/collect (issue 10).
 #include "robot/washing/collect.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/layout.h"
+#include "core/random.h"
+
+namespace assistopt::robot::washing {
+namespace {
+
+namespace fs = std::filesystem;
+
+TrialRecord Synthetic(const std::string& object, int trial, unsigned long long seed, int T = 6) {
+  core::Rng rng(seed);
+  TrialRecord r;
+  r.object = object;
+  r.trial = trial;
+  r.seed = seed;
+  r.outcome = "ok";
+  r.effort.resize(T, kArmJoints);
+  r.box.resize(T, kBoxNumbers);
+  r.position.resize(T, kArmJoints);
+  r.command.resize(T, kArmJoints);
+  for (int t = 0; t < T; ++t) {
+    r.time.push_back(0.5 * t);
+    for (int j = 0; j < kArmJoints; ++j) {
+      r.effort(t, j) = rng.Normal(0, 5);
+      r.position(t, j) = rng.Uniform(-1, 1);
+      r.command(t, j) = r.position(t, j) + rng.Normal(0, 0.01);
+    }
+    for (int j = 0; j < kBoxNumbers; ++j) r.box(t, j) = rng.Uniform(-1, 1);
+    r.p_true.push_back(t % 3 == 0 ? 1.0 : 0.0);
+  }
+  r.metrics["splash"] = rng.Uniform();
+  return r;
+}
+
+std::string TempDir(const std::string& name) {
+  const std::string d = ::testing::TempDir() + "/collect_test_" + name;
+  fs::remove_all(d);
+  return d;
+}
+
+TEST(TrialRecord, RoundTripsBitForBit) {
+  const std::string dir = TempDir("roundtrip");
+  TrialRecord r = Synthetic("round_plate", 3, 42);
+  r.phase = WashPhase::kScrub;
+  r.effort(2, 5) = 1.0 / 3.0;
+  SaveTrial(r, dir);
+  const TrialRecord back = LoadTrial(dir);
+  EXPECT_EQ(back.phase, WashPhase::kScrub);
+  EXPECT_EQ(back.object, "round_plate");
+  EXPECT_EQ(back.trial, 3);
+  EXPECT_EQ(back.seed, 42u);
+  EXPECT_EQ(back.effort, r.effort);
+  EXPECT_EQ(back.box, r.box);
+  EXPECT_EQ(back.position, r.position);
+  EXPECT_EQ(back.command, r.command);
+  EXPECT_EQ(back.p_true, r.p_true);
+  EXPECT_EQ(back.time, r.time);
+  EXPECT_EQ(back.metrics, r.metrics);
+}
+
+TEST(TrialRecord, ACorruptCellIsAnErrorNamingFileLineAndColumn) {
+  const std::string dir = TempDir("corrupt");
+  SaveTrial(Synthetic("cup", 0, 1), dir);
+  std::ifstream in(dir + "/trial.csv");
+  std::string header, row;
+  std::getline(in, header);
+  std::getline(in, row);
+  in.close();
+  row.replace(row.find(','), 1, ",nan,");  // row now has one cell too many and a nan
+  std::ofstream(dir + "/trial.csv") << header << "\n" << row << "\n";
+  try {
+    LoadTrial(dir);
+    FAIL() << "loaded a corrupt trial";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("trial.csv:2:2"), std::string::npos) << m;
+    EXPECT_NE(m.find("not a finite number"), std::string::npos) << m;
+  }
+}
+
+TEST(TrialRecord, AMismatchedStepCountIsRejectedNamingTheFile) {
+  const std::string dir = TempDir("steps");
+  SaveTrial(Synthetic("cup", 0, 1, 5), dir);
+  std::ifstream in(dir + "/trial.csv");
+  std::string all, line;
+  std::getline(in, line);
+  all = line + "\n";
+  std::getline(in, line);
+  all += line + "\n";  // keep only the first row
+  in.close();
+  std::ofstream(dir + "/trial.csv") << all;
+  try {
+    LoadTrial(dir);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("1 rows, trial.json says 5"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Collect, ResumesWithoutRedoingFinishedTrials) {
+  const std::string dir = TempDir("resume");
+  CollectOptions o;
+  o.objects = {"cup", "fork"};
+  o.trials = 3;
+  o.first_seed = 10;
+  int calls = 0;
+  TrialRunner runner = [&](WashPhase, const std::string& object, int trial,
+                           unsigned long long seed, bool) {
+    ++calls;
+    return Synthetic(object, trial, seed);
+  };
+  const CollectSummary first = Collect(runner, o, dir);
+  EXPECT_EQ(first.trials_run, 6);
+  EXPECT_EQ(calls, 6);
+  fs::remove(dir + "/" + TrialFolder("fork", 1) + "/trial.json");  // as if killed mid-trial
+  const CollectSummary second = Collect(runner, o, dir);
+  EXPECT_EQ(second.trials_run, 1);
+  EXPECT_EQ(second.trials_resumed, 5);
+  EXPECT_EQ(calls, 7);
+  const std::vector<TrialRecord> all = LoadTrials(dir);
+  ASSERT_EQ(all.size(), 6u);
+  EXPECT_EQ(all[0].object, "cup");
+  EXPECT_EQ(all[5].object, "fork");
+  EXPECT_EQ(all[5].seed, TrialSeed(10, 2));
+}
+
+TEST(Collect, RefusesAFolderHoldingAnotherCollection) {
+  const std::string dir = TempDir("other");
+  CollectOptions o;
+  o.objects = {"cup"};
+  o.trials = 1;
+  TrialRunner runner = [&](WashPhase, const std::string& object, int trial,
+                           unsigned long long seed, bool) { return Synthetic(object, trial, seed); };
+  Collect(runner, o, dir);
+  o.person = false;
+  EXPECT_THROW(Collect(runner, o, dir), std::runtime_error);
+}
+
+TEST(Collect, SameObjectIndexGetsTheSameTrajectorySeedOnEveryObject) {
+  EXPECT_EQ(TrialSeed(5, 2), 7u);
+  CollectOptions o;
+  o.objects = {"a", "b"};
+  o.trials = 2;
+  std::vector<std::pair<std::string, unsigned long long>> seen;
+  TrialRunner runner = [&](WashPhase, const std::string& object, int trial,
+                           unsigned long long seed, bool) {
+    seen.emplace_back(object, seed);
+    return Synthetic(object, trial, seed);
+  };
+  Collect(runner, o, TempDir("seeds"));
+  ASSERT_EQ(seen.size(), 4u);
+  EXPECT_EQ(seen[0].second, seen[2].second);
+  EXPECT_EQ(seen[1].second, seen[3].second);
+  EXPECT_NE(seen[0].second, seen[1].second);
+}
+
+TEST(Collect, BadOptionsAreErrorsNamingThem) {
+  CollectOptions o;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("objects"), std::string::npos);
+  o.objects = {"cup"};
+  o.trials = 0;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("trials = 0"), std::string::npos) << error;
+  o.trials = 1;
+  o.objects = {"../etc"};
+  EXPECT_FALSE(o.IsValid(&error));
+}
+
+TEST(ToEpisode, PutsEffortsBoxAnglesAndLabelsInTheWashingLayout) {
+  const TrialRecord r = Synthetic("cup", 1, 3, 4);
+  const core::Episode e = ToEpisode(r, {0, 1, 1, 0});
+  const core::Layout l = core::Layout::Washing();
+  ASSERT_EQ(e.x.cols(), l.dim());
+  EXPECT_EQ(e.x(2, l.s_robot().begin + 3), r.effort(2, 3));
+  EXPECT_EQ(e.x(1, l.s_obj().begin + 9), r.box(1, 9));
+  EXPECT_EQ(e.x(3, l.u().begin + 13), r.position(3, 13));
+  EXPECT_EQ(e.x(1, l.p_index()), 1.0);
+  EXPECT_EQ(e.x(3, l.p_index()), 0.0);
+  EXPECT_THROW(ToEpisode(r, {0, 1}), std::invalid_argument);
+  EXPECT_THROW(ToEpisode(r, {0, 2, 0, 0}), std::invalid_argument);
+}
+
+TEST(KeepForTraining, DiscardsDroppedTrials) {
+  TrialRecord r = Synthetic("cup", 0, 1);
+  EXPECT_TRUE(KeepForTraining(r));
+  r.outcome = "dropped";
+  EXPECT_FALSE(KeepForTraining(r));
+}
+
+}  // namespace
+}  // namespace assistopt::robot::washing
