@@ -5,6 +5,7 @@
 
 #include "experiments/cli.h"
 #include "experiments/run_record.h"
+#include "experiments/robot_collect.h"
 #include "experiments/robot_demo.h"
 
 namespace assistopt::experiments {
@@ -48,6 +49,43 @@ void AddRobotCommands(CLI::App& app) {
               << " (" << r.events.size() << " pushes), " << r.sim_steps_per_second
               << " sim steps/s, wall " << r.wall_seconds << " s\n"
               << "wrote " << dir << "\n";
+  });
+  struct CollectArgs {
+    std::string phase, objects = "training", out, person = "on";
+    int trials = 10;
+    int steps = 0;
+    unsigned long long first_seed = 1;
+  };
+  auto c = std::make_shared<CollectArgs>();
+  CLI::App* collect = robot->add_subcommand(
+      "collect", "collect taught trials (paper 4.1): the initial trajectory with the person "
+                 "correcting it, one raw trial record per object and trial; resumable");
+  collect->add_option("--phase", c->phase, "rinse or scrub")->required();
+  collect->add_option("--objects", c->objects, "training, test, all or NAME[,NAME...]");
+  collect->add_option("--trials", c->trials, "trials per object (paper: 10)");
+  collect->add_option("--out", c->out, "output folder (one sub-folder per trial)")->required();
+  collect->add_option("--first-seed", c->first_seed, "trial k uses seed first_seed + k");
+  collect->add_option("--person", c->person, "on (taught) or off (uncorrected; calibration)");
+  collect->add_option("--steps", c->steps, "2 Hz steps (0: the paper's 80 rinse / 150 scrub)");
+  collect->callback([c] {
+    if (c->out.empty()) throw std::invalid_argument("robot collect: --out is empty");
+    if (c->person != "on" && c->person != "off")
+      throw std::invalid_argument("robot collect: --person '" + c->person + "' is not on or off");
+    robot::washing::CollectOptions o;
+    o.phase = robot::ParseWashPhase(c->phase);
+    o.objects = ResolveObjects(c->objects);
+    o.trials = c->trials;
+    o.first_seed = c->first_seed;
+    o.person = c->person == "on";
+    std::string error;
+    if (!o.IsValid(&error)) throw std::invalid_argument("robot collect: " + error);
+    SimCollectOptions so;
+    so.steps = c->steps;
+    const robot::washing::CollectSummary s =
+        robot::washing::Collect(MakeSimTrialRunner(so), o, c->out, &std::cout);
+    std::cout << "collected " << s.trials_run << " trials (" << s.trials_resumed
+              << " already done, " << s.trials_dropped << " dropped) in " << s.wall_seconds
+              << " s into " << c->out << "\n";
   });
 }
 

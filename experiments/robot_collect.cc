@@ -1,0 +1,111 @@
+#include "experiments/robot_collect.h"
+
+#include <sstream>
+#include <stdexcept>
+
+#include "robot/sim/dishes.h"
+#include "robot/washing/trajectories.h"
+
+namespace assistopt::experiments {
+
+using robot::WashPhase;
+
+bool SimCollectOptions::IsValid(std::string* error) const {
+  if (!(torso_lift >= 0 && torso_lift <= 0.33)) {
+    if (error) *error = "torso_lift = " + std::to_string(torso_lift) + " m is outside [0, 0.33]";
+    return false;
+  }
+  if (steps < 0 || steps > 100000) {
+    if (error) *error = "steps = " + std::to_string(steps) + " is outside [0, 100000]";
+    return false;
+  }
+  return sim.IsValid(error);
+}
+
+std::string JudgeOutcome(WashPhase phase, const robot::sim::SimMetrics& m, const OutcomeRule& r) {
+  if (m.dropped) return "dropped";
+  if (phase == WashPhase::kRinse && (m.splash > r.max_splash || m.coverage < r.min_coverage))
+    return "failed";
+  if (phase == WashPhase::kScrub && 1.0 - m.dirt_left < r.min_dirt_removed) return "failed";
+  return "ok";
+}
+
+robot::washing::TrialRunner MakeSimTrialRunner(const SimCollectOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument("collect (simulator): " + error);
+  return [options](WashPhase phase, const std::string& object, int /*trial*/,
+                   unsigned long long seed, bool person) {
+    using namespace robot;
+    Pr2Model model({.torso_lift = options.torso_lift});
+    sim::SimOptions so = options.sim;
+    so.seed = seed + options.scene_seed_offset;
+    so.object = object;
+    so.person.enabled = person;
+    sim::SimPr2 robot(model, so);
+    washing::WashingHooks hooks;
+    hooks.on_phase = [&](WashPhase p) { robot.SetPhase(p); };
+    hooks.assistance = [&](double a, double b) { return robot.AssistedBetween(a, b) ? 1.0 : 0.0; };
+    washing::EpisodeRecord rec;
+    if (phase == WashPhase::kRinse) {
+      washing::RinseOptions ro;
+      ro.seed = seed;
+      ro.object = object;
+      ro.frames = 0;
+      if (options.steps > 0) ro.steps = options.steps;
+      rec = washing::RunRinse(robot, {robot.sink().spout, robot.sink().handle}, ro, hooks);
+    } else {
+      washing::ScrubOptions sc;
+      sc.seed = seed;
+      sc.object = object;
+      sc.frames = 0;
+      if (options.steps > 0) sc.steps = options.steps;
+      sc.sponge_face = sim::SpongeGeometry{}.face();
+      rec = washing::RunScrub(robot, sc, hooks);
+    }
+    const core::Layout layout = core::Layout::Washing();
+    const core::StepMatrix& x = rec.episode.x;
+    const int T = static_cast<int>(x.rows());
+    washing::TrialRecord r;
+    r.time = rec.times;
+    r.effort = x.middleCols(layout.s_robot().begin, 14);
+    r.box = x.middleCols(layout.s_obj().begin, 10);
+    r.position = x.middleCols(layout.u().begin, 14);
+    r.command.resize(T, 14);
+    for (int t = 0; t < T; ++t) r.command.row(t) = rec.commands[t].transpose();
+    r.p_true.resize(T);
+    for (int t = 0; t < T; ++t) r.p_true[t] = x(t, layout.p_index());
+    const sim::SimMetrics m = robot.Metrics();
+    r.outcome = JudgeOutcome(phase, m);
+    r.metrics = {{"splash", m.splash},
+                 {"coverage", m.coverage},
+                 {"dirt_left", m.dirt_left},
+                 {"dish_displacement_m", m.dish_displacement},
+                 {"dish_rotation_rad", m.dish_rotation},
+                 {"max_sponge_force_n", m.max_sponge_force},
+                 {"pushes", static_cast<double>(robot.assistance().size())},
+                 {"ik_failures", static_cast<double>(rec.ik_failures)},
+                 {"clamped_commands", static_cast<double>(rec.clamped_commands)},
+                 {"faucet_failures", static_cast<double>(rec.faucet_failures)}};
+    std::map<std::string, int> reasons;
+    for (const sim::AssistEvent& e : robot.assistance()) ++reasons[e.reason];
+    for (const auto& [reason, n] : reasons) r.metrics["pushes_" + reason] = n;
+    return r;
+  };
+}
+
+std::vector<std::string> ResolveObjects(const std::string& spec) {
+  if (spec == "training") return robot::sim::DishNames(true, false);
+  if (spec == "test") return robot::sim::DishNames(false, true);
+  if (spec == "all") return robot::sim::DishNames(true, true);
+  std::vector<std::string> out;
+  std::stringstream in(spec);
+  std::string name;
+  while (std::getline(in, name, ',')) {
+    robot::sim::FindDish(name);  // throws naming the unknown name and the known ones
+    out.push_back(name);
+  }
+  if (out.empty()) throw std::invalid_argument("objects: '" + spec + "' names no object");
+  return out;
+}
+
+}  // namespace assistopt::experiments

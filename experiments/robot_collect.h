@@ -1,0 +1,41 @@
+// What wires the simulated PR2 into the washing task's collection: a TrialRunner that
+// builds a SimPr2 per trial (object, seeds, person on or off), runs the phase's initial
+// trajectory through the Pr2Driver interface and fills the raw trial record; the
+// simulator's ground truth (p_true, metrics, outcome) is attached for grading only.
+// A real PR2 would supply its own runner (RosPr2Driver + an operator's button for resets).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "robot/sim/sim_pr2.h"
+#include "robot/washing/collect.h"
+
+namespace assistopt::experiments {
+
+struct SimCollectOptions {
+  double torso_lift = 0.2;               // m
+  int steps = 0;                         // 0: the paper's 80 (rinse) / 150 (scrub)
+  robot::sim::SimOptions sim;            // person, noise, grasp, ... (object and seed set per trial)
+  unsigned long long scene_seed_offset = 1000;  // scene seed = trajectory seed + offset
+  bool IsValid(std::string* error) const;
+};
+
+// The task outcome judged from the simulator's metrics (ground truth): "dropped",
+// "failed" (rinse: splash > max_splash or coverage < min_coverage; scrub: dirt removed
+// < min_dirt_removed) or "ok".
+struct OutcomeRule {
+  double max_splash = 0.1;
+  double min_coverage = 0.8;
+  double min_dirt_removed = 0.7;
+};
+std::string JudgeOutcome(robot::WashPhase phase, const robot::sim::SimMetrics& metrics,
+                         const OutcomeRule& rule = {});
+
+robot::washing::TrialRunner MakeSimTrialRunner(const SimCollectOptions& options);
+
+// "training" / "test" / "all" or a comma-separated list of names (checked against the
+// paper's object table; throws std::invalid_argument naming an unknown one).
+std::vector<std::string> ResolveObjects(const std::string& spec);
+
+}  // namespace assistopt::experiments
