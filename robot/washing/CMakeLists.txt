@@ -11,6 +11,7 @@ add_library(assistopt_washing
   preprocess.cc
   dirt_detector.cc
   collect.cc
+  assist_metrics.cc
 )
 add_library(assistopt::washing ALIAS assistopt_washing)
 set_target_properties(assistopt_washing PROPERTIES EXPORT_NAME washing OUTPUT_NAME assistopt_washing)
@@ -21,4 +22,4 @@ target_link_libraries(assistopt_washing
           nlohmann_json::nlohmann_json)
 target_include_directories(assistopt_washing SYSTEM PRIVATE ${ASSISTOPT_OPENCV_INCLUDE_DIR})
 set_property(GLOBAL APPEND PROPERTY ASSISTOPT_EXPORT_TARGETS assistopt_washing)
-install(FILES trajectories.h figures.h labeller.h preprocess.h dirt_detector.h collect.h DESTINATION include/robot/washing)
+install(FILES trajectories.h figures.h labeller.h preprocess.h dirt_detector.h collect.h assist_metrics.h DESTINATION include/robot/washing)

@@ -17,3 +17,4 @@ target_include_directories(washing_dirt_detector_test SYSTEM PRIVATE ${ASSISTOPT
 target_link_libraries(washing_dirt_detector_test PRIVATE ${ASSISTOPT_OPENCV_IMGPROC_LIB} ${ASSISTOPT_OPENCV_CORE_LIB})
 assistopt_add_test(washing_collect_test LABEL robot SOURCES collect_test.cc
                    LIBS assistopt::washing assistopt::robot_sim)
+assistopt_add_test(washing_assist_metrics_test LABEL robot SOURCES assist_metrics_test.cc LIBS assistopt::washing)

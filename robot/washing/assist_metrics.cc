@@ -1,0 +1,61 @@
+#include "robot/washing/assist_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+namespace assistopt::robot::washing {
+
+double RocAuc(const std::vector<double>& score, const std::vector<int>& label) {
+  if (score.size() != label.size())
+    throw std::invalid_argument("RocAuc: " + std::to_string(score.size()) + " scores for " +
+                                std::to_string(label.size()) + " labels");
+  std::vector<size_t> order(score.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return score[a] < score[b]; });
+  // Mann-Whitney U with mid-ranks for ties.
+  double rank_sum = 0;
+  long long positives = 0;
+  for (size_t i = 0; i < order.size();) {
+    size_t j = i;
+    while (j < order.size() && score[order[j]] == score[order[i]]) ++j;
+    const double mid_rank = 0.5 * (i + 1 + j);  // ranks i+1..j
+    for (size_t k = i; k < j; ++k) {
+      const int l = label[order[k]];
+      if (l != 0 && l != 1) throw std::invalid_argument("RocAuc: a label is not 0 or 1");
+      if (l == 1) {
+        rank_sum += mid_rank;
+        ++positives;
+      }
+    }
+    i = j;
+  }
+  const long long negatives = static_cast<long long>(score.size()) - positives;
+  if (positives == 0 || negatives == 0) return std::nan("");
+  return (rank_sum - 0.5 * positives * (positives + 1)) / (static_cast<double>(positives) * negatives);
+}
+
+Anticipation AnticipatedPushes(const std::vector<double>& p_pred, const std::vector<int>& label,
+                               int window_steps, double threshold) {
+  if (p_pred.size() != label.size())
+    throw std::invalid_argument("AnticipatedPushes: " + std::to_string(p_pred.size()) +
+                                " predictions for " + std::to_string(label.size()) + " labels");
+  if (window_steps < 0) throw std::invalid_argument("AnticipatedPushes: window_steps < 0");
+  Anticipation a;
+  const int T = static_cast<int>(label.size());
+  for (int t = 0; t < T; ++t) {
+    if (label[t] != 1 || (t > 0 && label[t - 1] == 1)) continue;
+    ++a.pushes;
+    for (int k = std::max(0, t - window_steps); k <= t; ++k) {
+      if (p_pred[k] >= threshold) {
+        ++a.anticipated;
+        break;
+      }
+    }
+  }
+  return a;
+}
+
+}  // namespace assistopt::robot::washing

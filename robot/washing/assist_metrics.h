@@ -1,0 +1,27 @@
+// How well a model's predicted assistance rate p_pred foretells the labelled p
+// (issue: "whether p is learnable from x"): per-step ROC AUC, and the share of pushes
+// that the model saw coming.
+#pragma once
+
+#include <vector>
+
+namespace assistopt::robot::washing {
+
+// Area under the ROC curve of `score` for the 0/1 `label` (ties count one half), i.e.
+// the probability that a random positive step scores above a random negative one.
+// Returns NaN when either class is empty. Throws std::invalid_argument on a size
+// mismatch or a label that is not 0/1.
+double RocAuc(const std::vector<double>& score, const std::vector<int>& label);
+
+struct Anticipation {
+  int pushes = 0;        // maximal runs of label = 1
+  int anticipated = 0;   // with p_pred >= threshold at some step in [start - window, start]
+  double share() const { return pushes ? static_cast<double>(anticipated) / pushes : 0.0; }
+};
+
+// p_pred[t] is the model's prediction of p_t made from x_1..x_{t-1}; a push starting
+// at step s is anticipated when max p_pred over [s - window_steps, s] >= threshold.
+Anticipation AnticipatedPushes(const std::vector<double>& p_pred, const std::vector<int>& label,
+                               int window_steps, double threshold = 0.5);
+
+}  // namespace assistopt::robot::washing
