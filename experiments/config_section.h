@@ -1,0 +1,66 @@
+// A strict reader of one YAML map: every key is optional (the struct defaults apply);
+// an unknown key or a value of the wrong type is an error naming the file and the dotted
+// key, so a typo never silently falls back to a default. Shared by the config loaders.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <set>
+#include <stdexcept>
+#include <string>
+
+namespace assistopt::experiments {
+
+class Section {
+ public:
+  Section(const YAML::Node& node, std::string file, std::string prefix)
+      : node_(node), file_(std::move(file)), prefix_(std::move(prefix)) {
+    if (node_ && !node_.IsNull() && !node_.IsMap()) Fail(prefix_.empty() ? "(top level)" : prefix_, "must be a map");
+  }
+
+  [[noreturn]] void Fail(const std::string& key, const std::string& why) const {
+    throw std::runtime_error(file_ + ": " + key + ": " + why);
+  }
+  std::string Key(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+
+  template <typename T>
+  void Get(const std::string& key, T* out) {
+    seen_.insert(key);
+    if (!node_ || !node_[key]) return;
+    try {
+      *out = node_[key].as<T>();
+    } catch (const YAML::Exception& e) {
+      Fail(Key(key), std::string("bad value: ") + e.what());
+    }
+  }
+
+  Section Child(const std::string& key) {
+    seen_.insert(key);
+    return Section(node_ ? node_[key] : YAML::Node(), file_, Key(key));
+  }
+
+  YAML::Node Raw(const std::string& key) {
+    seen_.insert(key);
+    return node_ ? node_[key] : YAML::Node();
+  }
+
+  // Throws on any key that was not asked for.
+  void Finish() const {
+    if (!node_ || !node_.IsMap()) return;
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.as<std::string>();
+      if (!seen_.count(key)) {
+        std::string known;
+        for (const auto& k : seen_) known += (known.empty() ? "" : ", ") + k;
+        Fail(Key(key), "unknown key (known here: " + known + ")");
+      }
+    }
+  }
+
+ private:
+  YAML::Node node_;
+  std::string file_, prefix_;
+  std::set<std::string> seen_;
+};
+
+}  // namespace assistopt::experiments

@@ -1,0 +1,54 @@
+// `assistopt robot prepare`: the paper's washing data and models (section 4.1-4.2), per
+// phase: collect uncorrected trials (person off: the baseline, and the labeller's
+// calibration) and taught trials (person on) -> calibrate the robust labeller -> label
+// p (literal and robust, graded against the simulator's ground truth, also on trials of
+// a differently configured person) -> preprocess -> train one model per training seed
+// -> p prediction on held-out trials. Plan, compute and report are separate functions.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/trainer.h"
+#include "experiments/robot_collect.h"
+#include "robot/washing/labeller.h"
+#include "robot/washing/preprocess.h"
+
+namespace assistopt::experiments {
+
+struct PrepareConfig {
+  std::vector<robot::WashPhase> phases{robot::WashPhase::kRinse, robot::WashPhase::kScrub};
+  std::string objects = "training";  // paper: the 9 training objects
+  int trials = 10;                   // per object (paper: 10)
+  unsigned long long first_seed = 1;
+  int heldout_trials = 2;  // the last trials of each object: not trained on, p prediction
+  SimCollectOptions sim;   // steps, torso, simulator options
+  int other_person_trials = 2;  // per object, by the differently configured person
+  robot::sim::PersonOptions other_person;  // (set in DefaultOtherPerson())
+  robot::washing::LiteralLabellerOptions literal;
+  robot::washing::RobustLabellerOptions robust;
+  robot::washing::PreprocessConfig preprocessing;
+  core::TrainerOptions training;
+  std::vector<unsigned long long> training_seeds{1, 2, 3};
+  bool IsValid(std::string* error) const;
+};
+
+// A person unlike the default one: other forces, thresholds and reaction times.
+robot::sim::PersonOptions DefaultOtherPerson();
+
+// Strict YAML (unknown keys are errors naming file and key); missing keys keep defaults.
+PrepareConfig LoadPrepareConfig(const std::string& path);
+nlohmann::json PrepareConfigJson(const PrepareConfig& config);
+// --quick: a few trials on 3 objects, short training (for CI and smoke runs).
+void MakeQuick(PrepareConfig* config);
+
+// Runs everything for every phase and writes into `out`:
+//   <phase>/uncorrected/, <phase>/taught/, <phase>/other_person/   raw trials
+//   <phase>/labeller.json, <phase>/dataset/, <phase>/models/model_seed<k>.model,
+//   <phase>/learning_curves.csv, labelling.{md,json}, data.{md,json}
+// Returns the summary JSON (also in data.json).
+nlohmann::json RunPrepare(const PrepareConfig& config, const std::string& out,
+                          const nlohmann::json& run_record);
+
+}  // namespace assistopt::experiments
