@@ -1,1 +1,580 @@
 #include "robot/washing/labeller.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace assistopt::robot::washing {
+namespace {
+
+using nlohmann::json;
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+void CheckMatrix(const Eigen::MatrixXd& m, const std::string& name, int rows) {
+  if (m.rows() != rows)
+    throw std::invalid_argument(name + " has " + std::to_string(m.rows()) + " rows, time has " +
+                                std::to_string(rows));
+  if (m.cols() != kNumArmJoints)
+    throw std::invalid_argument(name + " has " + std::to_string(m.cols()) +
+                                " columns, expected 14 joints");
+  for (int t = 0; t < m.rows(); ++t)
+    for (int j = 0; j < m.cols(); ++j)
+      if (!std::isfinite(m(t, j)))
+        throw std::invalid_argument(name + "(" + std::to_string(t) + ", " + std::to_string(j) +
+                                    ") is not finite");
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  const size_t n = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + n, v.end());
+  double m = v[n];
+  if (v.size() % 2 == 0) m = 0.5 * (m + *std::max_element(v.begin(), v.begin() + n));
+  return m;
+}
+
+// Linear interpolation between order statistics at q * (n - 1).
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(pos));
+  const size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
+}
+
+// The robot-side signals every joint's features draw on, T x 14 each.
+struct Signals {
+  Eigen::MatrixXd gravity;  // G(q_t), bare arms
+  Eigen::MatrixXd dc;       // c_t - c_{t-1}, row 0 = 0
+  Eigen::MatrixXd error;    // c_t - q_t
+};
+
+Signals ComputeSignals(const EffortTrace& trace, const Pr2Model& model, bool gravity) {
+  const int n = trace.steps();
+  Signals s;
+  s.gravity = Eigen::MatrixXd::Zero(n, kNumArmJoints);
+  s.dc = Eigen::MatrixXd::Zero(n, kNumArmJoints);
+  s.error = trace.command - trace.position;
+  for (int t = 0; t < n; ++t) {
+    if (gravity) {
+      for (int a = 0; a < 2; ++a) {
+        const ArmVector q = trace.position.row(t).segment<kArmDof>(7 * a).transpose();
+        s.gravity.row(t).segment<kArmDof>(7 * a) =
+            model.GravityTorques(static_cast<Arm>(a), q).transpose();
+      }
+    }
+    if (t > 0) s.dc.row(t) = trace.command.row(t) - trace.command.row(t - 1);
+  }
+  return s;
+}
+
+// T x FeatureCount rows for joint j (the header's f_t,j, in its order).
+Eigen::MatrixXd JointFeatures(const Signals& s, const ResidualFeatureOptions& o, int j) {
+  const int n = static_cast<int>(s.dc.rows());
+  Eigen::MatrixXd f(n, FeatureCount(o));
+  const int first = o.arm_coupling ? 7 * (j / 7) : j;
+  const int count = o.arm_coupling ? kArmDof : 1;
+  for (int t = 0; t < n; ++t) {
+    int k = 0;
+    f(t, k++) = 1.0;
+    if (o.gravity) f(t, k++) = s.gravity(t, j);
+    for (int l = 0; l < o.command_lags; ++l)
+      for (int i = first; i < first + count; ++i) f(t, k++) = t - l >= 0 ? s.dc(t - l, i) : 0.0;
+    if (o.tracking_error)
+      for (int i = first; i < first + count; ++i) f(t, k++) = s.error(t, i);
+  }
+  return f;
+}
+
+// r = tau - w f (- per-trace median), T x 14.
+Eigen::MatrixXd Residuals(const EffortTrace& trace, const Signals& s,
+                          const ResidualFeatureOptions& o, const Eigen::MatrixXd& weights,
+                          bool subtract_median) {
+  Eigen::MatrixXd r(trace.steps(), kNumArmJoints);
+  for (int j = 0; j < kNumArmJoints; ++j) {
+    r.col(j) = trace.effort.col(j) - JointFeatures(s, o, j) * weights.row(j).transpose();
+    if (subtract_median) {
+      std::vector<double> v(r.col(j).data(), r.col(j).data() + r.rows());
+      r.col(j).array() -= Median(std::move(v));
+    }
+  }
+  return r;
+}
+
+Eigen::VectorXd Scores(const Eigen::MatrixXd& residual, const Eigen::VectorXd& sigma) {
+  Eigen::VectorXd z(residual.rows());
+  for (int t = 0; t < residual.rows(); ++t)
+    z[t] = (residual.row(t).transpose().cwiseAbs().array() / sigma.array()).maxCoeff();
+  return z;
+}
+
+// Ridge least squares on unit-RMS columns; the bias (column 0) is not penalised.
+Eigen::VectorXd RidgeFit(const Eigen::MatrixXd& a, const Eigen::VectorXd& y, double ridge) {
+  Eigen::VectorXd scale(a.cols());
+  for (int c = 0; c < a.cols(); ++c) {
+    const double rms = std::sqrt(a.col(c).squaredNorm() / a.rows());
+    scale[c] = rms > 1e-12 ? rms : 1.0;
+  }
+  const Eigen::MatrixXd as = a * scale.cwiseInverse().asDiagonal();
+  Eigen::MatrixXd normal = as.transpose() * as;
+  for (int c = 1; c < a.cols(); ++c) normal(c, c) += ridge * a.rows();
+  normal(0, 0) += 1e-12 * a.rows();
+  const Eigen::VectorXd ws = normal.ldlt().solve(as.transpose() * y);
+  return ws.cwiseQuotient(scale);
+}
+
+}  // namespace
+
+void ValidateTrace(const EffortTrace& trace, const std::string& what) {
+  const int n = static_cast<int>(trace.time.size());
+  CheckMatrix(trace.effort, what + ".effort", n);
+  CheckMatrix(trace.position, what + ".position", n);
+  CheckMatrix(trace.command, what + ".command", n);
+  for (int t = 0; t < n; ++t) {
+    if (!std::isfinite(trace.time[t]))
+      throw std::invalid_argument(what + ".time[" + std::to_string(t) + "] is not finite");
+    if (t > 0 && !(trace.time[t] > trace.time[t - 1]))
+      throw std::invalid_argument(what + ".time[" + std::to_string(t) +
+                                  "] = " + Num(trace.time[t]) + " does not increase");
+  }
+}
+
+EffortTrace TraceFromEpisode(const core::Episode& episode, const core::Layout& layout,
+                             const Eigen::MatrixXd& command, const std::vector<double>& time) {
+  if (layout.s_robot().size != kNumArmJoints || layout.u_dim() != kNumArmJoints)
+    throw std::invalid_argument("TraceFromEpisode: layout " + layout.Describe() +
+                                " has not 14 torques and 14 angles");
+  if (episode.x.cols() != layout.dim())
+    throw std::invalid_argument("TraceFromEpisode: episode has " +
+                                std::to_string(episode.x.cols()) + " columns, layout " +
+                                std::to_string(layout.dim()));
+  EffortTrace trace;
+  trace.time = time;
+  trace.effort = episode.x.middleCols(layout.s_robot().begin, kNumArmJoints);
+  trace.position = episode.x.middleCols(layout.u().begin, kNumArmJoints);
+  trace.command = command;
+  ValidateTrace(trace, "TraceFromEpisode");
+  return trace;
+}
+
+std::vector<int> LabelsFromEpisode(const core::Episode& episode, const core::Layout& layout) {
+  std::vector<int> p(episode.length());
+  for (int t = 0; t < episode.length(); ++t) p[t] = episode.x(t, layout.p_index()) >= 0.5;
+  return p;
+}
+
+bool LiteralLabellerOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (!(threshold > 0) || !std::isfinite(threshold))
+    return fail("threshold = " + Num(threshold) + " must be > 0");
+  if (scale.size() != 0 && scale.size() != kNumArmJoints)
+    return fail("scale has " + std::to_string(scale.size()) + " entries, expected 0 or 14");
+  for (int j = 0; j < scale.size(); ++j)
+    if (!(scale[j] > 0) || !std::isfinite(scale[j]))
+      return fail("scale[" + std::to_string(j) + "] = " + Num(scale[j]) + " must be > 0");
+  return true;
+}
+
+Eigen::VectorXd TorqueChangeScore(const EffortTrace& trace, const LiteralLabellerOptions& o) {
+  std::string error;
+  if (!o.IsValid(&error)) throw std::invalid_argument("LiteralLabellerOptions: " + error);
+  ValidateTrace(trace);
+  const int n = trace.steps();
+  const Eigen::VectorXd scale =
+      o.scale.size() ? o.scale : Eigen::VectorXd::Ones(kNumArmJoints).eval();
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(n);
+  for (int t = 1; t < n; ++t) {
+    const Eigen::VectorXd change = (trace.effort.row(t) - trace.effort.row(t - 1)).transpose();
+    d[t] = o.norm == ChangeNorm::kL2 ? change.norm()
+                                     : (change.cwiseAbs().array() / scale.array()).maxCoeff();
+  }
+  return d;
+}
+
+std::vector<int> LabelLiteral(const EffortTrace& trace, const LiteralLabellerOptions& o) {
+  const Eigen::VectorXd d = TorqueChangeScore(trace, o);
+  std::vector<int> p(d.size());
+  for (int t = 0; t < d.size(); ++t) p[t] = d[t] > o.threshold;
+  return p;
+}
+
+bool ResidualFeatureOptions::IsValid(std::string* error) const {
+  if (command_lags < 0 || command_lags > 4) {
+    if (error) *error = "command_lags = " + std::to_string(command_lags) + " is outside [0, 4]";
+    return false;
+  }
+  return true;
+}
+
+int FeatureCount(const ResidualFeatureOptions& o) {
+  const int per = o.arm_coupling ? kArmDof : 1;
+  return 1 + (o.gravity ? 1 : 0) + o.command_lags * per + (o.tracking_error ? per : 0);
+}
+
+bool RobustLabellerOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  std::string sub;
+  if (!features.IsValid(&sub)) return fail("features." + sub);
+  const std::pair<const char*, double> positive[] = {
+      {"min_sigma", min_sigma}, {"margin", margin}, {"min_on_threshold", min_on_threshold}};
+  for (const auto& [name, v] : positive)
+    if (!(v > 0) || !std::isfinite(v))
+      return fail(std::string(name) + " = " + Num(v) + " must be > 0");
+  if (!(ridge >= 0) || !std::isfinite(ridge))
+    return fail("ridge = " + Num(ridge) + " must be >= 0");
+  if (!(quantile > 0 && quantile <= 1))
+    return fail("quantile = " + Num(quantile) + " is outside (0, 1]");
+  if (!(off_ratio > 0 && off_ratio <= 1))
+    return fail("off_ratio = " + Num(off_ratio) + " is outside (0, 1]");
+  if (min_steps < 1) return fail("min_steps = " + std::to_string(min_steps) + " must be >= 1");
+  if (max_gap < 0) return fail("max_gap = " + std::to_string(max_gap) + " must be >= 0");
+  if (release_steps < 0)
+    return fail("release_steps = " + std::to_string(release_steps) + " must be >= 0");
+  return true;
+}
+
+bool RobustLabellerModel::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  std::string sub;
+  if (!features.IsValid(&sub)) return fail("features." + sub);
+  if (weights.rows() != kNumArmJoints || weights.cols() != FeatureCount(features))
+    return fail("weights is " + std::to_string(weights.rows()) + " x " +
+                std::to_string(weights.cols()) + ", expected 14 x " +
+                std::to_string(FeatureCount(features)));
+  if (!weights.allFinite()) return fail("weights has a non-finite entry");
+  if (sigma.size() != kNumArmJoints)
+    return fail("sigma has " + std::to_string(sigma.size()) + " entries, expected 14");
+  for (int j = 0; j < sigma.size(); ++j)
+    if (!(sigma[j] > 0) || !std::isfinite(sigma[j]))
+      return fail("sigma[" + std::to_string(j) + "] = " + Num(sigma[j]) + " must be > 0");
+  if (!(on_threshold > 0) || !std::isfinite(on_threshold))
+    return fail("on_threshold = " + Num(on_threshold) + " must be > 0");
+  if (!(off_threshold > 0 && off_threshold <= on_threshold))
+    return fail("off_threshold = " + Num(off_threshold) + " must be in (0, on_threshold]");
+  if (min_steps < 1 || max_gap < 0 || release_steps < 0)
+    return fail("min_steps >= 1, max_gap >= 0 and release_steps >= 0 required");
+  if (!std::isfinite(torso_lift)) return fail("torso_lift is not finite");
+  return true;
+}
+
+RobustLabellerModel CalibrateRobustLabeller(const std::vector<EffortTrace>& person_off,
+                                            const Pr2Model& model, const RobustLabellerOptions& o) {
+  std::string error;
+  if (!o.IsValid(&error)) throw std::invalid_argument("RobustLabellerOptions: " + error);
+  if (person_off.empty())
+    throw std::invalid_argument("CalibrateRobustLabeller: no person-off traces");
+  std::vector<Signals> signals;
+  long long rows = 0;
+  for (size_t i = 0; i < person_off.size(); ++i) {
+    ValidateTrace(person_off[i], "person_off[" + std::to_string(i) + "]");
+    signals.push_back(ComputeSignals(person_off[i], model, o.features.gravity));
+    rows += person_off[i].steps();
+  }
+  const int nf = FeatureCount(o.features);
+  if (rows < 2 * nf)
+    throw std::invalid_argument("CalibrateRobustLabeller: " + std::to_string(rows) +
+                                " person-off steps for " + std::to_string(nf) +
+                                " features per joint; need >= " + std::to_string(2 * nf));
+  RobustLabellerModel m;
+  m.features = o.features;
+  m.torso_lift = model.options().torso_lift;
+  m.subtract_trace_median = o.subtract_trace_median;
+  m.weights.resize(kNumArmJoints, nf);
+  for (int j = 0; j < kNumArmJoints; ++j) {
+    Eigen::MatrixXd a(rows, nf);
+    Eigen::VectorXd y(rows);
+    long long r = 0;
+    for (size_t i = 0; i < person_off.size(); ++i) {
+      const int n = person_off[i].steps();
+      a.middleRows(r, n) = JointFeatures(signals[i], o.features, j);
+      y.segment(r, n) = person_off[i].effort.col(j);
+      r += n;
+    }
+    m.weights.row(j) = RidgeFit(a, y, o.ridge).transpose();
+  }
+  // Noise per joint from the pooled residuals, then the score distribution.
+  std::vector<Eigen::MatrixXd> residuals;
+  std::vector<std::vector<double>> per_joint(kNumArmJoints);
+  for (size_t i = 0; i < person_off.size(); ++i) {
+    residuals.push_back(
+        Residuals(person_off[i], signals[i], o.features, m.weights, o.subtract_trace_median));
+    for (int t = 0; t < residuals.back().rows(); ++t)
+      for (int j = 0; j < kNumArmJoints; ++j) per_joint[j].push_back(residuals.back()(t, j));
+  }
+  m.sigma.resize(kNumArmJoints);
+  for (int j = 0; j < kNumArmJoints; ++j) {
+    const double med = Median(per_joint[j]);
+    for (double& v : per_joint[j]) v = std::abs(v - med);
+    m.sigma[j] = std::max(o.min_sigma, 1.4826 * Median(per_joint[j]));
+  }
+  std::vector<double> z;
+  for (const auto& r : residuals) {
+    const Eigen::VectorXd s = Scores(r, m.sigma);
+    z.insert(z.end(), s.data(), s.data() + s.size());
+  }
+  m.calibration_traces = static_cast<int>(person_off.size());
+  m.calibration_steps = rows;
+  m.calibration_quantile = o.quantile;
+  m.calibration_score_quantile = Quantile(z, o.quantile);
+  m.on_threshold = std::max(o.min_on_threshold, o.margin * m.calibration_score_quantile);
+  m.off_threshold = o.off_ratio * m.on_threshold;
+  m.min_steps = o.min_steps;
+  m.max_gap = o.max_gap;
+  m.release_steps = o.release_steps;
+  return m;
+}
+
+std::vector<int> HysteresisLabels(const Eigen::VectorXd& score, double on, double off,
+                                  int min_steps, int max_gap, int release_steps) {
+  const int n = static_cast<int>(score.size());
+  std::vector<int> p(n, 0);
+  bool state = false;
+  for (int t = 0; t < n; ++t) {
+    state = state ? score[t] >= off : score[t] >= on;
+    p[t] = state;
+  }
+  // Runs as [begin, end) pairs.
+  auto runs = [&]() {
+    std::vector<std::pair<int, int>> r;
+    for (int t = 0; t < n; ++t) {
+      if (!p[t]) continue;
+      int e = t;
+      while (e < n && p[e]) ++e;
+      r.push_back({t, e});
+      t = e;
+    }
+    return r;
+  };
+  std::vector<std::pair<int, int>> r = runs();
+  for (size_t k = 1; k < r.size(); ++k)
+    if (r[k].first - r[k - 1].second <= max_gap)
+      std::fill(p.begin() + r[k - 1].second, p.begin() + r[k].first, 1);
+  r = runs();
+  for (const auto& [b, e] : r)
+    if (e - b < min_steps) std::fill(p.begin() + b, p.begin() + e, 0);
+  r = runs();
+  for (const auto& [b, e] : r)
+    std::fill(p.begin() + e, p.begin() + std::min(n, e + release_steps), 1);
+  return p;
+}
+
+RobustLabels LabelRobust(const EffortTrace& trace, const RobustLabellerModel& labeller,
+                         const Pr2Model& model) {
+  std::string error;
+  if (!labeller.IsValid(&error)) throw std::invalid_argument("RobustLabellerModel: " + error);
+  ValidateTrace(trace);
+  if (labeller.features.gravity &&
+      std::abs(model.options().torso_lift - labeller.torso_lift) > 1e-9)
+    throw std::invalid_argument(
+        "LabelRobust: the labeller was calibrated at torso_lift = " + Num(labeller.torso_lift) +
+        " m, the model has " + Num(model.options().torso_lift) + " m");
+  const Signals s = ComputeSignals(trace, model, labeller.features.gravity);
+  RobustLabels out;
+  out.residual =
+      Residuals(trace, s, labeller.features, labeller.weights, labeller.subtract_trace_median);
+  out.score = Scores(out.residual, labeller.sigma);
+  out.p = HysteresisLabels(out.score, labeller.on_threshold, labeller.off_threshold,
+                           labeller.min_steps, labeller.max_gap, labeller.release_steps);
+  return out;
+}
+
+// ---------------------------------------------------------------- JSON
+namespace {
+
+[[noreturn]] void JsonFail(const std::string& field, const std::string& what) {
+  throw std::runtime_error("robust labeller JSON: field '" + field + "': " + what);
+}
+
+void CheckKeys(const json& j, const std::string& where, const std::set<std::string>& allowed) {
+  if (!j.is_object()) JsonFail(where.empty() ? "(top)" : where, "must be an object");
+  for (const auto& [k, v] : j.items())
+    if (!allowed.count(k)) JsonFail(where.empty() ? k : where + "." + k, "unknown key");
+  for (const auto& k : allowed)
+    if (!j.contains(k)) JsonFail(where.empty() ? k : where + "." + k, "missing");
+}
+
+double GetNumber(const json& j, const std::string& key, const std::string& where) {
+  const json& v = j.at(key);
+  if (!v.is_number()) JsonFail(where + key, "must be a number");
+  return v.get<double>();
+}
+long long GetInt(const json& j, const std::string& key, const std::string& where) {
+  const json& v = j.at(key);
+  if (!v.is_number_integer()) JsonFail(where + key, "must be an integer");
+  return v.get<long long>();
+}
+bool GetBool(const json& j, const std::string& key, const std::string& where) {
+  const json& v = j.at(key);
+  if (!v.is_boolean()) JsonFail(where + key, "must be true or false");
+  return v.get<bool>();
+}
+Eigen::VectorXd GetVector(const json& v, const std::string& field, int size) {
+  if (!v.is_array() || static_cast<int>(v.size()) != size)
+    JsonFail(field, "must be an array of " + std::to_string(size) + " numbers");
+  Eigen::VectorXd out(size);
+  for (int i = 0; i < size; ++i) {
+    if (!v[i].is_number()) JsonFail(field + "[" + std::to_string(i) + "]", "must be a number");
+    out[i] = v[i].get<double>();
+  }
+  return out;
+}
+
+constexpr const char* kFormat = "assistopt.washing.robust_labeller";
+
+}  // namespace
+
+std::string RobustLabellerToJson(const RobustLabellerModel& m) {
+  json j;
+  j["format"] = kFormat;
+  j["version"] = 1;
+  j["features"] = {{"gravity", m.features.gravity},
+                   {"command_lags", m.features.command_lags},
+                   {"arm_coupling", m.features.arm_coupling},
+                   {"tracking_error", m.features.tracking_error}};
+  j["torso_lift"] = m.torso_lift;
+  j["subtract_trace_median"] = m.subtract_trace_median;
+  json w = json::array();
+  for (int r = 0; r < m.weights.rows(); ++r) {
+    json row = json::array();
+    for (int c = 0; c < m.weights.cols(); ++c) row.push_back(m.weights(r, c));
+    w.push_back(row);
+  }
+  j["weights"] = w;
+  j["sigma"] = std::vector<double>(m.sigma.data(), m.sigma.data() + m.sigma.size());
+  j["on_threshold"] = m.on_threshold;
+  j["off_threshold"] = m.off_threshold;
+  j["min_steps"] = m.min_steps;
+  j["max_gap"] = m.max_gap;
+  j["release_steps"] = m.release_steps;
+  j["calibration"] = {{"traces", m.calibration_traces},
+                      {"steps", m.calibration_steps},
+                      {"quantile", m.calibration_quantile},
+                      {"score_quantile", m.calibration_score_quantile}};
+  return j.dump(2);
+}
+
+RobustLabellerModel RobustLabellerFromJson(const std::string& text) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::exception& e) {
+    throw std::runtime_error(std::string("robust labeller JSON: parse error: ") + e.what());
+  }
+  CheckKeys(
+      j, "",
+      {"format", "version", "features", "torso_lift", "subtract_trace_median", "weights", "sigma",
+       "on_threshold", "off_threshold", "min_steps", "max_gap", "release_steps", "calibration"});
+  if (!j["format"].is_string() || j["format"] != kFormat)
+    JsonFail("format", std::string("must be \"") + kFormat + "\"");
+  if (GetInt(j, "version", "") != 1) JsonFail("version", "must be 1");
+  RobustLabellerModel m;
+  const json& f = j["features"];
+  CheckKeys(f, "features", {"gravity", "command_lags", "arm_coupling", "tracking_error"});
+  m.features.gravity = GetBool(f, "gravity", "features.");
+  m.features.command_lags = static_cast<int>(GetInt(f, "command_lags", "features."));
+  m.features.arm_coupling = GetBool(f, "arm_coupling", "features.");
+  m.features.tracking_error = GetBool(f, "tracking_error", "features.");
+  std::string error;
+  if (!m.features.IsValid(&error)) JsonFail("features", error);
+  m.torso_lift = GetNumber(j, "torso_lift", "");
+  m.subtract_trace_median = GetBool(j, "subtract_trace_median", "");
+  const json& w = j["weights"];
+  if (!w.is_array() || w.size() != kNumArmJoints)
+    JsonFail("weights", "must be an array of 14 rows");
+  const int nf = FeatureCount(m.features);
+  m.weights.resize(kNumArmJoints, nf);
+  for (int r = 0; r < kNumArmJoints; ++r)
+    m.weights.row(r) = GetVector(w[r], "weights[" + std::to_string(r) + "]", nf).transpose();
+  m.sigma = GetVector(j["sigma"], "sigma", kNumArmJoints);
+  m.on_threshold = GetNumber(j, "on_threshold", "");
+  m.off_threshold = GetNumber(j, "off_threshold", "");
+  m.min_steps = static_cast<int>(GetInt(j, "min_steps", ""));
+  m.max_gap = static_cast<int>(GetInt(j, "max_gap", ""));
+  m.release_steps = static_cast<int>(GetInt(j, "release_steps", ""));
+  const json& c = j["calibration"];
+  CheckKeys(c, "calibration", {"traces", "steps", "quantile", "score_quantile"});
+  m.calibration_traces = static_cast<int>(GetInt(c, "traces", "calibration."));
+  m.calibration_steps = GetInt(c, "steps", "calibration.");
+  m.calibration_quantile = GetNumber(c, "quantile", "calibration.");
+  m.calibration_score_quantile = GetNumber(c, "score_quantile", "calibration.");
+  if (!m.IsValid(&error)) throw std::runtime_error("robust labeller JSON: " + error);
+  return m;
+}
+
+// ---------------------------------------------------------------- grading
+LabelScores GradeLabels(const std::vector<std::vector<int>>& predicted,
+                        const std::vector<std::vector<int>>& truth) {
+  if (predicted.size() != truth.size())
+    throw std::invalid_argument("GradeLabels: " + std::to_string(predicted.size()) +
+                                " predicted episodes, " + std::to_string(truth.size()) + " truth");
+  LabelScores s;
+  for (size_t e = 0; e < truth.size(); ++e) {
+    const std::vector<int>& p = predicted[e];
+    const std::vector<int>& y = truth[e];
+    const std::string where = "GradeLabels: episode " + std::to_string(e);
+    if (p.size() != y.size())
+      throw std::invalid_argument(where + ": " + std::to_string(p.size()) + " predicted steps, " +
+                                  std::to_string(y.size()) + " truth");
+    const int n = static_cast<int>(y.size());
+    for (int t = 0; t < n; ++t) {
+      if ((p[t] != 0 && p[t] != 1) || (y[t] != 0 && y[t] != 1))
+        throw std::invalid_argument(where + ", step " + std::to_string(t) +
+                                    ": labels must be 0 or 1");
+      s.tp += p[t] && y[t];
+      s.fp += p[t] && !y[t];
+      s.fn += !p[t] && y[t];
+      s.tn += !p[t] && !y[t];
+    }
+    s.steps += n;
+    // Runs of `a`; counts those overlapping a 1 of `b`.
+    auto runs = [n](const std::vector<int>& a, const std::vector<int>& b, int* total, int* hit) {
+      for (int t = 0; t < n; ++t) {
+        if (!a[t]) continue;
+        bool overlap = false;
+        int end = t;
+        for (; end < n && a[end]; ++end) overlap = overlap || b[end];
+        ++*total;
+        *hit += overlap;
+        t = end;
+      }
+    };
+    int runs_before = s.predicted_runs, predicted_hits = 0;
+    runs(y, p, &s.pushes, &s.pushes_detected);
+    runs(p, y, &s.predicted_runs, &predicted_hits);
+    s.false_alarm_runs += (s.predicted_runs - runs_before) - predicted_hits;
+  }
+  const auto ratio = [](long long num, long long den) {
+    return den == 0 ? 1.0 : static_cast<double>(num) / den;
+  };
+  s.precision = ratio(s.tp, s.tp + s.fp);
+  s.recall = ratio(s.tp, s.tp + s.fn);
+  s.f1 = s.precision + s.recall > 0 ? 2 * s.precision * s.recall / (s.precision + s.recall) : 0;
+  s.push_detection_rate = ratio(s.pushes_detected, s.pushes);
+  return s;
+}
+
+LabelScores GradeLabels(const std::vector<int>& predicted, const std::vector<int>& truth) {
+  return GradeLabels(std::vector<std::vector<int>>{predicted},
+                     std::vector<std::vector<int>>{truth});
+}
+
+}  // namespace assistopt::robot::washing

@@ -1,2 +1,183 @@
-// Placeholder: filled in by the washing-data work (issue 10).
+// Labelling the assistance p from the robot's own joint torques (paper section 4.1.3:
+// "the changes in the estimated joint torques of both arms at time t - 1 and time t are
+// automatically labeled with a threshold value"), and grading labels against ground truth.
+//
+// Input: an EffortTrace, one row per 2 Hz step, only what the robot itself knows (never
+// simulator ground truth). Row t is the state read at the end of step t, after the command
+// of step t was sent and tracked for one period (robot/washing/trajectories.cc: Command,
+// Wait(period), ReadJointState). Columns are the 14 arm joints, right 0..6 then left 7..13.
+//
+// Literal labeller (the paper):
+//   d_t = || tau_t - tau_{t-1} ||      (d_0 = 0, so p_0 = 0)
+//   p_t = 1  iff  d_t > threshold,
+// with the norm either the 2-norm over the 14 joints (N m) or max_j |dtau_j| / scale_j.
+// It flags the robot's own fast moves (the left hand's faucet moves jump 20-30 N m) and,
+// because a push shows as a change only where it starts and ends, misses its middle steps.
+//
+// Robust labeller (ours): a residual against what the robot's own commands explain.
+//   Per joint j (arm a = arm of j), features f_t,j (all robot-side):
+//     1 (bias); G_j(q_t) (gravity torque of the bare arm at the measured angles, Pr2Model);
+//     dc_{t-l,i} = c_{t-l,i} - c_{t-l-1,i} for lags l = 0..command_lags-1 and joints i of arm
+//       a (or only i = j without arm_coupling) (the commanded motion: a fast command step
+//       makes an inertial/tracking transient through the PID); c_{-1} = c_0 (before the
+//       trace the arm held still);
+//     optionally e_t,i = c_t,i - q_t,i (tracking error; OFF by default: the PID effort is
+//       ~ Kp e, so a push, which makes the arm yield, is itself "explained" by e).
+//   Model: tau_t,j ~ w_j . f_t,j, w_j by ridge least squares on person-off calibration
+//   traces (columns scaled to unit RMS, penalty ridge * rows on all but the bias).
+//   Residual r_t,j = tau_t,j - w_j . f_t,j - b_j, with b_j the median of the trace's own
+//   residuals of joint j when subtract_trace_median (absorbs a payload or offset the
+//   calibration did not see; assumes pushes cover under half the trace), else 0.
+//   Score z_t = max_j |r_t,j| / sigma_j, sigma_j = 1.4826 * MAD of the calibration
+//   residuals of joint j (>= min_sigma).
+//   Labels, in this order:
+//     1. hysteresis: switch on at z_t >= on_threshold, stay on while z_t >= off_threshold;
+//     2. gaps: an off run of <= max_gap steps between two on runs is set on (a push's middle
+//        step may dip);
+//     3. minimum duration: on runs shorter than min_steps are dropped (noise spikes);
+//     4. release: each run is extended by release_steps steps, because p_t covers the
+//        interval (t-1, t] and the step whose sample first shows the released arm is the one
+//        in which the person let go.
+//   Calibration thresholds: on_threshold = max(min_on_threshold, margin * Q_quantile(z)) over
+//   every calibration step, off_threshold = off_ratio * on_threshold.
 #pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "core/episode.h"
+#include "core/layout.h"
+#include "robot/pr2_model.h"
+
+namespace assistopt::robot::washing {
+
+// One episode as the robot recorded it: T rows, 14 joint columns.
+struct EffortTrace {
+  std::vector<double> time;  // s, driver clock of each row, strictly increasing
+  Eigen::MatrixXd effort;    // N m, measured efforts (JointState::effort)
+  Eigen::MatrixXd position;  // rad, measured angles (JointState::position)
+  Eigen::MatrixXd command;   // rad, the joint target sent for step t (tracked during (t-1, t])
+  int steps() const { return static_cast<int>(effort.rows()); }
+};
+
+// Throws std::invalid_argument naming the field ("EffortTrace.command has 13 columns ...",
+// "EffortTrace.effort(4, 2) is not finite") when sizes differ, there are not 14 columns,
+// a value is NaN/inf or time does not increase. `what` prefixes the message.
+void ValidateTrace(const EffortTrace& trace, const std::string& what = "EffortTrace");
+
+// A trace from a recorded episode (efforts = s_robot, positions = u of `layout`) and the
+// commands the recorder sent (T x 14), with the episode's times.
+EffortTrace TraceFromEpisode(const core::Episode& episode, const core::Layout& layout,
+                             const Eigen::MatrixXd& command, const std::vector<double>& time);
+
+// The p column of an episode as 0/1 labels (p >= 0.5).
+std::vector<int> LabelsFromEpisode(const core::Episode& episode, const core::Layout& layout);
+
+// ---------------------------------------------------------------- literal labeller
+enum class ChangeNorm { kL2, kMaxScaled };
+
+struct LiteralLabellerOptions {
+  ChangeNorm norm = ChangeNorm::kL2;
+  // N m for kL2 (pushes: median 12-17 N m of change, otherwise 2-5; robot/README.md), a
+  // pure number for kMaxScaled.
+  double threshold = 8.0;
+  Eigen::VectorXd scale;  // kMaxScaled: 14 per-joint scales (N m); empty = all 1
+  bool IsValid(std::string* error) const;
+};
+
+// d_t of the header (d_0 = 0).
+Eigen::VectorXd TorqueChangeScore(const EffortTrace& trace, const LiteralLabellerOptions& options);
+// p_t = [d_t > threshold].
+std::vector<int> LabelLiteral(const EffortTrace& trace, const LiteralLabellerOptions& options);
+
+// ---------------------------------------------------------------- robust labeller
+struct ResidualFeatureOptions {
+  bool gravity = true;          // G_j(q_t) from Pr2Model
+  int command_lags = 2;         // dc_t, dc_{t-1}, ... (0..4)
+  bool arm_coupling = true;     // dc of all 7 joints of the arm, not only the joint's own
+  bool tracking_error = false;  // c_t - q_t (see the header: absorbs pushes)
+  bool IsValid(std::string* error) const;
+};
+
+// Features of one joint's model, per step.
+int FeatureCount(const ResidualFeatureOptions& options);
+
+struct RobustLabellerOptions {
+  ResidualFeatureOptions features;
+  double ridge = 1e-4;  // penalty per row on the unit-RMS columns
+  bool subtract_trace_median = true;
+  double min_sigma = 0.05;        // N m, floor of the per-joint noise estimate
+  double quantile = 0.999;        // of the calibration scores
+  double margin = 1.25;           // on_threshold = margin * quantile (>= min_on_threshold)
+  double min_on_threshold = 4.0;  // in sigmas
+  double off_ratio = 0.5;         // off_threshold = off_ratio * on_threshold
+  int min_steps = 2;              // a 1 s push shows in >= 2 samples at 2 Hz
+  int max_gap = 1;
+  int release_steps = 1;
+  bool IsValid(std::string* error) const;
+};
+
+// What calibration produces; everything needed to label a trace (JSON-storable).
+struct RobustLabellerModel {
+  ResidualFeatureOptions features;
+  double torso_lift = 0;  // m, of the Pr2Model the gravity features came from
+  bool subtract_trace_median = true;
+  Eigen::MatrixXd weights;  // 14 x FeatureCount(features), physical units
+  Eigen::VectorXd sigma;    // 14, N m
+  double on_threshold = 0, off_threshold = 0;
+  int min_steps = 2, max_gap = 1, release_steps = 1;
+  // Provenance: calibration size and its score quantile.
+  int calibration_traces = 0;
+  long long calibration_steps = 0;
+  double calibration_quantile = 0;        // the quantile level used
+  double calibration_score_quantile = 0;  // Q_quantile(z) over the calibration steps
+  bool IsValid(std::string* error) const;
+};
+
+// Fits the model on traces with nobody touching the robot. Throws std::invalid_argument on
+// bad options, an empty set, a bad trace (naming "person_off[i]") or too few steps.
+RobustLabellerModel CalibrateRobustLabeller(const std::vector<EffortTrace>& person_off,
+                                            const Pr2Model& model,
+                                            const RobustLabellerOptions& options = {});
+
+struct RobustLabels {
+  std::vector<int> p;        // 0/1 per step
+  Eigen::VectorXd score;     // z_t
+  Eigen::MatrixXd residual;  // T x 14, r_t,j in N m (after the median)
+};
+
+// Throws std::invalid_argument on a bad trace or when `model`'s torso differs from the
+// labeller's (the gravity features would differ).
+RobustLabels LabelRobust(const EffortTrace& trace, const RobustLabellerModel& labeller,
+                         const Pr2Model& model);
+
+// Steps 1-4 of the header's label rule on a score sequence (exposed for tests).
+std::vector<int> HysteresisLabels(const Eigen::VectorXd& score, double on_threshold,
+                                  double off_threshold, int min_steps, int max_gap,
+                                  int release_steps);
+
+// JSON text; parsing is strict (unknown keys, wrong types, wrong sizes) and throws
+// std::runtime_error naming the field, e.g. "robust labeller JSON: field 'sigma': ...".
+std::string RobustLabellerToJson(const RobustLabellerModel& model);
+RobustLabellerModel RobustLabellerFromJson(const std::string& text);
+
+// ---------------------------------------------------------------- grading
+// Per step: tp, fp, fn, tn; precision = tp / (tp + fp) (1 when nothing was predicted),
+// recall = tp / (tp + fn) (1 when there was nothing to find), f1 = 2PR / (P + R) (0 if
+// P + R = 0). A push is a maximal run of truth = 1; it is detected when a predicted 1
+// overlaps it. A predicted run overlapping no push is a false alarm. Pooled over episodes.
+struct LabelScores {
+  long long steps = 0, tp = 0, fp = 0, fn = 0, tn = 0;
+  double precision = 1, recall = 1, f1 = 0;
+  int pushes = 0, pushes_detected = 0;
+  double push_detection_rate = 1;  // 1 when there are no pushes
+  int predicted_runs = 0, false_alarm_runs = 0;
+};
+
+// Throws std::invalid_argument naming the episode when sizes differ or a value is not 0/1.
+LabelScores GradeLabels(const std::vector<std::vector<int>>& predicted,
+                        const std::vector<std::vector<int>>& truth);
+LabelScores GradeLabels(const std::vector<int>& predicted, const std::vector<int>& truth);
+
+}  // namespace assistopt::robot::washing
