@@ -15,6 +15,8 @@ packages=(
   libbox2d-dev libcairo2-dev libmujoco-dev libopencv-core-dev libopencv-imgproc-dev
   # tests, benchmarks, CLI, configs, files
   libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev libyaml-cpp-dev
+  # figures drawn from the written CSV/JSON (plots/)
+  python3-matplotlib
   # ROS 1 driver backend (robot/ros): roscpp, the standard messages, a master for the
   # loopback tests, rostopic for debugging (../shared/notes/pr2.md sec. 2.2; the ros-*
   # .msg sources are for generating the project's own control_msgs)

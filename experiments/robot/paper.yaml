@@ -1,0 +1,26 @@
+# `assistopt robot prepare --config experiments/robot/paper.yaml --out results/robot`
+# The paper's washing data (section 4.1-4.2): 10 trials x 9 training objects per phase
+# with the person teaching, the same trials uncorrected (person off: the baseline and
+# the labeller's calibration), two 39-dim models (one per phase) x 3 training seeds.
+# Values the paper gives are marked (paper); the rest are our choices (docs/method.md).
+phases: [rinse, scrub]
+objects: training          # the 9 training objects (paper table)
+trials: 10                 # per object (paper: C_obj^train = 10)
+first_seed: 1              # trial k sways with seed first_seed + k on every object
+heldout_trials: 2          # the last 2 trials of each object: p prediction, not trained on
+other_person_trials: 2     # per object, by a differently configured person (labeller check)
+sim:
+  torso_lift: 0.2          # m
+  steps: 0                 # 0: 80 rinse / 150 scrub steps at 2 Hz (paper)
+  scene_seed_offset: 1000  # scene (dirt, dish) seed = trajectory seed + this
+training:
+  hidden: 39               # paper: 39-dim in / out / hidden
+  epochs: 300
+  batch_size: 4            # paper
+  learning_rate: 0.001
+  alpha_s: 1.0
+  alpha_u: 1.0
+  alpha_p: 1.0
+  validation_fraction: 0.1
+  patience: 60
+  seeds: [1, 2, 3]
