@@ -18,3 +18,8 @@ target_link_libraries(washing_dirt_detector_test PRIVATE ${ASSISTOPT_OPENCV_IMGP
 assistopt_add_test(washing_collect_test LABEL robot SOURCES collect_test.cc
                    LIBS assistopt::washing assistopt::robot_sim)
 assistopt_add_test(washing_assist_metrics_test LABEL robot SOURCES assist_metrics_test.cc LIBS assistopt::washing)
+assistopt_add_test(washing_references_test LABEL robot SOURCES references_test.cc LIBS assistopt::washing)
+assistopt_add_test(washing_wash_controller_test LABEL robot SOURCES wash_controller_test.cc
+                   LIBS assistopt::washing assistopt::solvers)
+assistopt_add_test(washing_recovery_test LABEL robot SOURCES recovery_test.cc
+                   LIBS assistopt::washing assistopt::robot_sim)

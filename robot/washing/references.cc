@@ -1,0 +1,1 @@
+#include "robot/washing/references.h"

@@ -1,0 +1,1 @@
+#include "robot/washing/wash_controller.h"
