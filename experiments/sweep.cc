@@ -164,20 +164,15 @@ void ParallelFor(int n, int jobs, const std::function<void(int)>& fn) {
   }
 }
 
-bool IsIpopt(const SweepPoint& p) { return p.condition.optimize && p.condition.solver == "ipopt"; }
-
-// Worker 0 takes the Ipopt points first, in order; every worker then takes the others.
+// Every worker takes the next point; solvers that are not re-entrant (Ipopt) serialise
+// themselves inside their adapter.
 void RunScheduled(const std::vector<const SweepPoint*>& todo, int jobs,
                   const std::function<void(const SweepPoint&)>& fn) {
-  std::vector<const SweepPoint*> serial, rest;
-  for (const SweepPoint* p : todo) (IsIpopt(*p) ? serial : rest).push_back(p);
   std::atomic<size_t> next{0};
-  const int workers = std::max(1, std::min<int>(jobs, static_cast<int>(rest.size()) + (serial.empty() ? 0 : 1)));
+  const int workers = std::max(1, std::min<int>(jobs, static_cast<int>(todo.size())));
   ParallelFor(workers, workers, [&](int w) {
-    if (w == 0) {
-      for (const SweepPoint* p : serial) fn(*p);
-    }
-    for (size_t i = next++; i < rest.size(); i = next++) fn(*rest[i]);
+    (void)w;
+    for (size_t i = next++; i < todo.size(); i = next++) fn(*todo[i]);
   });
 }
 
@@ -662,7 +657,6 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
   std::fprintf(stderr, "sweep: %zu models (%d trained) in %.0f s\n", jobs.size(), trained, model_seconds);
 
   const nlohmann::json run = RunRecord(options.seed, nlohmann::json::object());
-  std::mutex ipopt_mutex;  // MUMPS inside Ipopt is not re-entrant: one Ipopt point at a time
   auto evaluate = [&](const SweepPoint& p, const std::string& split) {
     const SweepMethod& method =
         *std::find_if(config.methods.begin(), config.methods.end(), [&](const SweepMethod& m) { return m.name == p.method; });
@@ -670,8 +664,6 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
     const long long cap = split == "test" ? method.test_episodes : method.validation_episodes;
     if (cap > 0) range.count = std::min(range.count, cap);
     const auto t_point = Clock::now();
-    std::unique_lock<std::mutex> ipopt_lock(ipopt_mutex, std::defer_lock);
-    if (p.condition.optimize && p.condition.solver == "ipopt") ipopt_lock.lock();
     std::vector<ConditionResult> parts;
     nlohmann::json per_seed = nlohmann::json::array(), used = nlohmann::json::array();
     for (long long s : config.training_seeds) {
@@ -682,7 +674,6 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
       per_seed.push_back(m);
       used.push_back(model_info.at(key));
     }
-    if (ipopt_lock.owns_lock()) ipopt_lock.unlock();
     const ConditionResult pooled = Pool(parts);
     nlohmann::json overrides = nlohmann::json::object();
     for (const auto& [k, v] : p.overrides) overrides[k] = v;

@@ -256,10 +256,7 @@ ConditionResult Evaluate(const core::AutoregressiveModel& model, const Toy2dExpe
   const core::ControllerOptions options = ControllerOptionsFor(config, condition);
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument("condition " + condition.name + ": " + why);
-  // Ipopt's linear solver (MUMPS) keeps global Fortran state and crashes when two
-  // solves run at once ("PB allocation in DMUMPS_LOAD_INIT"): one worker for it.
-  const int max_workers = condition.optimize && condition.solver == "ipopt" ? 1 : config.threads;
-  const int workers = std::max(1, std::min(max_workers, episodes));
+  const int workers = std::max(1, std::min(config.threads, episodes));
   std::vector<std::exception_ptr> errors(workers);
   auto work = [&](int w) {
     try {

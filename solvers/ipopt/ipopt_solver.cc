@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <stdexcept>
 #include <vector>
 
@@ -181,11 +182,21 @@ core::Termination Map(Ipopt::ApplicationReturnStatus status, std::string* messag
   }
 }
 
+// Ipopt's linear solver MUMPS keeps global Fortran state: two solves at once crash
+// ("PB allocation in DMUMPS_LOAD_INIT"). The adapter serialises every call into Ipopt
+// through this one process-wide lock, so callers may use Ipopt from any number of
+// threads (each with its own IpoptSolver) without knowing the quirk.
+std::mutex& IpoptLock() {
+  static std::mutex lock;
+  return lock;
+}
+
 class IpoptSolver final : public core::Optimizer {
  public:
   explicit IpoptSolver(const IpoptOptions& options) : options_(options) {
     std::string error;
     if (!options_.IsValid(&error)) throw std::invalid_argument("ipopt: " + error);
+    const std::lock_guard<std::mutex> hold(IpoptLock());
     app_ = IpoptApplicationFactory();
     auto o = app_->Options();
     o->SetStringValue("sb", "yes");
@@ -201,6 +212,11 @@ class IpoptSolver final : public core::Optimizer {
     o->SetStringValue("mu_strategy", options_.mu_strategy);
     o->SetNumericValue("nlp_lower_bound_inf", -0.5 * kInfinity);
     o->SetNumericValue("nlp_upper_bound_inf", 0.5 * kInfinity);
+  }
+
+  ~IpoptSolver() override {
+    const std::lock_guard<std::mutex> hold(IpoptLock());  // frees MUMPS' state too
+    app_ = nullptr;
   }
 
   std::string Name() const override { return "ipopt"; }
@@ -222,6 +238,7 @@ class IpoptSolver final : public core::Optimizer {
     Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
     std::string message;
     try {
+      const std::lock_guard<std::mutex> hold(IpoptLock());
       status = app_->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(nlp)));
     } catch (const std::exception& e) {
       message = std::string("Ipopt threw: ") + e.what();

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <thread>
+#include <vector>
+
 #include "solvers/testing/problems.h"
 #include "tests/solvers/contract_checks.h"
 #include "tests/solvers/trained_model_problem.h"
@@ -53,6 +56,27 @@ TEST(IpoptSolver, WarmStartReusesThePreviousMultipliers) {
   EXPECT_EQ(w.termination, core::Termination::kConverged) << w.message;
   EXPECT_LT((u_warm - p.optimum).norm(), 1e-5);
   EXPECT_LT(w.iterations, c.iterations) << "warm " << w.iterations << " vs cold " << c.iterations;
+}
+
+TEST(IpoptSolver, TwoThreadsSolvingAtOnceGetTheSingleThreadedAnswers) {
+  // MUMPS inside Ipopt is not re-entrant; the adapter serialises itself, so solves from
+  // several threads neither crash nor disturb each other.
+  const testing::Problem p = testing::AssistanceConstraintProblem();
+  const core::Budget budget{.max_iterations = 100};
+  Eigen::VectorXd reference = p.start;
+  MakeIpopt()->Minimize(*p.function, p.box, budget, &reference);
+  std::vector<Eigen::VectorXd> results(2 * 8, p.start);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 2; ++t) {
+    threads.emplace_back([&, t] {
+      for (int k = 0; k < 8; ++k) {
+        const std::unique_ptr<core::Optimizer> solver = MakeIpopt();
+        solver->Minimize(*p.function, p.box, budget, &results[8 * t + k]);
+      }
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  for (const Eigen::VectorXd& u : results) EXPECT_EQ(u, reference);
 }
 
 TEST(IpoptSolver, IsQuiet) {
