@@ -52,6 +52,9 @@ double Quantile(std::vector<double> v, double q) {
   return v[lo] + (pos - lo) * (v[hi] - v[lo]);
 }
 
+// rad per step below which a joint counts as held (no Coulomb friction sign).
+constexpr double kFrictionDeadband = 1e-3;
+
 // The robot-side signals every joint's features draw on, T x 14 each.
 struct Signals {
   Eigen::MatrixXd gravity;  // G(q_t), bare arms
@@ -88,6 +91,10 @@ Eigen::MatrixXd JointFeatures(const Signals& s, const ResidualFeatureOptions& o,
     int k = 0;
     f(t, k++) = 1.0;
     if (o.gravity) f(t, k++) = s.gravity(t, j);
+    if (o.friction) {
+      const double d = s.dc(t, j);
+      f(t, k++) = d > kFrictionDeadband ? 1.0 : (d < -kFrictionDeadband ? -1.0 : 0.0);
+    }
     for (int l = 0; l < o.command_lags; ++l)
       for (int i = first; i < first + count; ++i) f(t, k++) = t - l >= 0 ? s.dc(t - l, i) : 0.0;
     if (o.tracking_error)
@@ -221,7 +228,8 @@ bool ResidualFeatureOptions::IsValid(std::string* error) const {
 
 int FeatureCount(const ResidualFeatureOptions& o) {
   const int per = o.arm_coupling ? kArmDof : 1;
-  return 1 + (o.gravity ? 1 : 0) + o.command_lags * per + (o.tracking_error ? per : 0);
+  return 1 + (o.gravity ? 1 : 0) + (o.friction ? 1 : 0) + o.command_lags * per +
+         (o.tracking_error ? per : 0);
 }
 
 bool RobustLabellerOptions::IsValid(std::string* error) const {
@@ -240,6 +248,8 @@ bool RobustLabellerOptions::IsValid(std::string* error) const {
     return fail("ridge = " + Num(ridge) + " must be >= 0");
   if (!(quantile > 0 && quantile <= 1))
     return fail("quantile = " + Num(quantile) + " is outside (0, 1]");
+  if (!(off_quantile > 0 && off_quantile <= 1))
+    return fail("off_quantile = " + Num(off_quantile) + " is outside (0, 1]");
   if (!(off_ratio > 0 && off_ratio <= 1))
     return fail("off_ratio = " + Num(off_ratio) + " is outside (0, 1]");
   if (min_steps < 1) return fail("min_steps = " + std::to_string(min_steps) + " must be >= 1");
@@ -336,7 +346,9 @@ RobustLabellerModel CalibrateRobustLabeller(const std::vector<EffortTrace>& pers
   m.calibration_quantile = o.quantile;
   m.calibration_score_quantile = Quantile(z, o.quantile);
   m.on_threshold = std::max(o.min_on_threshold, o.margin * m.calibration_score_quantile);
-  m.off_threshold = o.off_ratio * m.on_threshold;
+  // Off never inside the band person-off steps reach, so a run ends with the push.
+  m.off_threshold =
+      std::min(m.on_threshold, std::max(o.off_ratio * m.on_threshold, Quantile(z, o.off_quantile)));
   m.min_steps = o.min_steps;
   m.max_gap = o.max_gap;
   m.release_steps = o.release_steps;
@@ -447,6 +459,7 @@ std::string RobustLabellerToJson(const RobustLabellerModel& m) {
   j["format"] = kFormat;
   j["version"] = 1;
   j["features"] = {{"gravity", m.features.gravity},
+                   {"friction", m.features.friction},
                    {"command_lags", m.features.command_lags},
                    {"arm_coupling", m.features.arm_coupling},
                    {"tracking_error", m.features.tracking_error}};
@@ -488,8 +501,10 @@ RobustLabellerModel RobustLabellerFromJson(const std::string& text) {
   if (GetInt(j, "version", "") != 1) JsonFail("version", "must be 1");
   RobustLabellerModel m;
   const json& f = j["features"];
-  CheckKeys(f, "features", {"gravity", "command_lags", "arm_coupling", "tracking_error"});
+  CheckKeys(f, "features",
+            {"gravity", "friction", "command_lags", "arm_coupling", "tracking_error"});
   m.features.gravity = GetBool(f, "gravity", "features.");
+  m.features.friction = GetBool(f, "friction", "features.");
   m.features.command_lags = static_cast<int>(GetInt(f, "command_lags", "features."));
   m.features.arm_coupling = GetBool(f, "arm_coupling", "features.");
   m.features.tracking_error = GetBool(f, "tracking_error", "features.");

@@ -17,6 +17,7 @@
 // Robust labeller (ours): a residual against what the robot's own commands explain.
 //   Per joint j (arm a = arm of j), features f_t,j (all robot-side):
 //     1 (bias); G_j(q_t) (gravity torque of the bare arm at the measured angles, Pr2Model);
+//     sign(dc_t,j), 0 when |dc_t,j| < 1e-3 rad (Coulomb friction of the joint's own motion);
 //     dc_{t-l,i} = c_{t-l,i} - c_{t-l-1,i} for lags l = 0..command_lags-1 and joints i of arm
 //       a (or only i = j without arm_coupling) (the commanded motion: a fast command step
 //       makes an inertial/tracking transient through the PID); c_{-1} = c_0 (before the
@@ -39,7 +40,8 @@
 //        interval (t-1, t] and the step whose sample first shows the released arm is the one
 //        in which the person let go.
 //   Calibration thresholds: on_threshold = max(min_on_threshold, margin * Q_quantile(z)) over
-//   every calibration step, off_threshold = off_ratio * on_threshold.
+//   every calibration step, off_threshold = min(on_threshold, max(off_ratio * on_threshold,
+//   Q_off_quantile(z))): the run ends once the score is back in the band person-off steps reach.
 #pragma once
 
 #include <Eigen/Core>
@@ -94,6 +96,7 @@ std::vector<int> LabelLiteral(const EffortTrace& trace, const LiteralLabellerOpt
 // ---------------------------------------------------------------- robust labeller
 struct ResidualFeatureOptions {
   bool gravity = true;          // G_j(q_t) from Pr2Model
+  bool friction = true;         // sign(dc_t,j) (0 within 1e-3 rad): Coulomb friction
   int command_lags = 2;         // dc_t, dc_{t-1}, ... (0..4)
   bool arm_coupling = true;     // dc of all 7 joints of the arm, not only the joint's own
   bool tracking_error = false;  // c_t - q_t (see the header: absorbs pushes)
@@ -111,7 +114,8 @@ struct RobustLabellerOptions {
   double quantile = 0.999;        // of the calibration scores
   double margin = 1.25;           // on_threshold = margin * quantile (>= min_on_threshold)
   double min_on_threshold = 4.0;  // in sigmas
-  double off_ratio = 0.5;         // off_threshold = off_ratio * on_threshold
+  double off_ratio = 0.75;        // off_threshold = max(off_ratio * on, Q_off_quantile(z))
+  double off_quantile = 0.99;     //   (capped at on_threshold)
   int min_steps = 2;              // a 1 s push shows in >= 2 samples at 2 Hz
   int max_gap = 1;
   int release_steps = 1;

@@ -1,2 +1,412 @@
-// Tests of robot/washing/labeller (issue 10).
+// Tests of robot/washing/labeller on hand-made effort traces with known pushes.
 #include "robot/washing/labeller.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "core/random.h"
+
+namespace assistopt::robot::washing {
+namespace {
+
+// A push: a sustained torque offset on the joints over samples [begin, begin + length).
+// It starts and ends between samples, so the truth p (which covers (t-1, t]) is 1 on
+// [begin, begin + length], the last step being the one in which the person let go.
+struct Push {
+  int begin = 0;
+  int length = 0;
+  Eigen::VectorXd torque;  // 14, N m
+};
+// A scripted fast move of the robot itself: the command jumps by `delta` at `step`,
+// stays for `hold` steps and jumps back (the left hand to the faucet and back).
+struct Move {
+  int step = 0;
+  int hold = 2;
+  Eigen::VectorXd delta;  // 14, rad
+};
+struct Synth {
+  int steps = 120;
+  uint64_t seed = 1;
+  std::vector<Push> pushes;
+  std::vector<Move> moves;
+  Eigen::VectorXd offset = Eigen::VectorXd::Zero(14);  // N m, e.g. an unseen payload
+};
+
+// The simulated arm's fixed dynamics (the same "robot" for every trace): per-arm coupling
+// of the command steps into the torque (now and one step later, the overshoot), the lag
+// of the arm behind its command and a Coulomb friction the labeller's features miss.
+struct ArmDynamics {
+  Eigen::MatrixXd a1 = Eigen::MatrixXd::Zero(14, 14), a2 = Eigen::MatrixXd::Zero(14, 14);
+  Eigen::VectorXd bias = Eigen::VectorXd::Zero(14);
+  Eigen::VectorXd gravity_share = Eigen::VectorXd::Ones(14);  // 1 - counterbalance
+  ArmDynamics() {
+    core::Rng rng(12345);
+    for (int a = 0; a < 2; ++a)
+      for (int j = 0; j < 7; ++j)
+        for (int i = 0; i < 7; ++i) {
+          const double v = i == j ? rng.Uniform(25, 35) : rng.Uniform(-5, 5);
+          a1(7 * a + j, 7 * a + i) = v;
+          a2(7 * a + j, 7 * a + i) = -0.3 * v;
+        }
+    for (int j = 0; j < 14; ++j) bias[j] = rng.Uniform(-2, 2);
+    for (int j : {1, 2, 8, 9}) gravity_share[j] = 0.05;
+  }
+};
+
+Eigen::VectorXd StartPose() {
+  Eigen::VectorXd q(14);
+  q << -0.3, 0.4, -0.5, -1.2, 0.3, -0.8, 0.2, 0.5, 0.3, 0.6, -1.4, -0.2, -0.6, 0.0;
+  return q;
+}
+
+// Effort = gravity share * G(q) + bias + A1 dc_t + A2 dc_{t-1} + friction + push + noise.
+EffortTrace MakeTrace(const Synth& s, const Pr2Model& model) {
+  static const ArmDynamics dyn;
+  core::Rng rng(s.seed);
+  const int n = s.steps;
+  Eigen::VectorXd amp(14), freq(14), phase(14);
+  for (int j = 0; j < 14; ++j) {
+    amp[j] = rng.Uniform(0.05, 0.2);
+    freq[j] = rng.Uniform(0.05, 0.15);
+    phase[j] = rng.Uniform(0, 2 * M_PI);
+  }
+  EffortTrace tr;
+  tr.command.resize(n, 14);
+  tr.position.resize(n, 14);
+  tr.effort.resize(n, 14);
+  const Eigen::VectorXd q0 = StartPose();
+  for (int t = 0; t < n; ++t) {
+    tr.time.push_back(0.5 * (t + 1));
+    Eigen::VectorXd c =
+        q0 + (amp.array() * (2 * M_PI * freq.array() * 0.5 * t + phase.array()).sin()).matrix();
+    for (const Move& m : s.moves)
+      if (t >= m.step && t < m.step + m.hold) c += m.delta;
+    tr.command.row(t) = c.transpose();
+  }
+  const PidGains gains = Pr2Model::Gains();
+  for (int t = 0; t < n; ++t) {
+    const Eigen::VectorXd dc = t > 0
+                                   ? (tr.command.row(t) - tr.command.row(t - 1)).transpose().eval()
+                                   : Eigen::VectorXd::Zero(14).eval();
+    const Eigen::VectorXd dc1 =
+        t > 1 ? (tr.command.row(t - 1) - tr.command.row(t - 2)).transpose().eval()
+              : Eigen::VectorXd::Zero(14).eval();
+    Eigen::VectorXd push = Eigen::VectorXd::Zero(14);
+    for (const Push& p : s.pushes)
+      if (t >= p.begin && t < p.begin + p.length) push += p.torque;
+    Eigen::VectorXd q = tr.command.row(t).transpose() - 0.05 * dc;
+    for (int j = 0; j < 14; ++j) {
+      q[j] += push[j] / gains.p[j % 7] + rng.Normal(0, 0.001);  // the arm yields to the push
+    }
+    tr.position.row(t) = q.transpose();
+    Eigen::VectorXd g(14);
+    g.head<7>() = model.GravityTorques(Arm::kRight, q.head<7>());
+    g.tail<7>() = model.GravityTorques(Arm::kLeft, q.tail<7>());
+    Eigen::VectorXd tau =
+        dyn.gravity_share.cwiseProduct(g) + dyn.bias + dyn.a1 * dc + dyn.a2 * dc1 + push + s.offset;
+    for (int j = 0; j < 14; ++j) {
+      tau[j] += 0.3 * std::tanh(dc[j] / 0.01) + rng.Normal(0, 0.1);
+    }
+    tr.effort.row(t) = tau.transpose();
+  }
+  return tr;
+}
+
+std::vector<int> Truth(const Synth& s) {
+  std::vector<int> p(s.steps, 0);
+  for (const Push& push : s.pushes)
+    for (int t = push.begin; t <= push.begin + push.length && t < s.steps; ++t) p[t] = 1;
+  return p;
+}
+
+// A person pushing the right hand: ~15 N m of change in 2-norm over four joints.
+Eigen::VectorXd RightPush(double scale = 1.0) {
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(14);
+  v.head<4>() << 6, -9, 5, 8;
+  return scale * v;
+}
+Eigen::VectorXd LeftPush() {
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(14);
+  v.segment<4>(7) << -7, 8, 6, -6;
+  return v;
+}
+// The left hand's faucet move: 0.5-0.6 rad on four joints within one step.
+Move FaucetMove(int step) {
+  Move m;
+  m.step = step;
+  m.hold = 3;
+  m.delta = Eigen::VectorXd::Zero(14);
+  m.delta.segment<4>(7) << 0.6, -0.5, 0.5, 0.55;
+  return m;
+}
+
+std::vector<EffortTrace> PersonOff(const Pr2Model& model, uint64_t first_seed, int count) {
+  std::vector<EffortTrace> out;
+  for (int i = 0; i < count; ++i) {
+    Synth s;
+    s.seed = first_seed + i;
+    s.moves = {FaucetMove(5 + i % 7), FaucetMove(90 - i % 5)};
+    out.push_back(MakeTrace(s, model));
+  }
+  return out;
+}
+
+int Sum(const std::vector<int>& p) {
+  int n = 0;
+  for (int v : p) n += v;
+  return n;
+}
+
+class LabellerTest : public ::testing::Test {
+ protected:
+  Pr2Model model_;
+  RobustLabellerModel Calibrated() const {
+    return CalibrateRobustLabeller(PersonOff(model_, 100, 10), model_);
+  }
+};
+
+Synth WithPushes() {
+  Synth s;
+  s.seed = 7;
+  s.pushes = {
+      {10, 2, RightPush()}, {30, 4, RightPush(1.2)}, {60, 6, LeftPush()}, {95, 3, RightPush(0.9)}};
+  return s;
+}
+
+TEST_F(LabellerTest, LiteralFindsEveryPushButOnlyItsEdges) {
+  const Synth s = WithPushes();
+  const EffortTrace tr = MakeTrace(s, model_);
+  const std::vector<int> p = LabelLiteral(tr, {});
+  const LabelScores sc = GradeLabels(p, Truth(s));
+  EXPECT_EQ(sc.pushes, 4);
+  EXPECT_EQ(sc.pushes_detected, 4);
+  EXPECT_EQ(sc.fp, 0);
+  // Onset and release steps only: 2 of the (length + 1) truth steps of each push.
+  EXPECT_EQ(sc.tp, 8);
+  EXPECT_EQ(sc.fn, (3 + 5 + 7 + 4) - 8);
+  // The max-over-joints norm with a 5 N m scale finds the same edges.
+  LiteralLabellerOptions o;
+  o.norm = ChangeNorm::kMaxScaled;
+  o.threshold = 1.0;
+  o.scale = Eigen::VectorXd::Constant(14, 5.0);
+  EXPECT_EQ(GradeLabels(LabelLiteral(tr, o), Truth(s)).tp, 8);
+}
+
+TEST_F(LabellerTest, LiteralFlagsTheRobotsOwnFastMove) {
+  Synth s;
+  s.seed = 8;
+  s.moves = {FaucetMove(20)};
+  const EffortTrace tr = MakeTrace(s, model_);
+  const Eigen::VectorXd d = TorqueChangeScore(tr, {});
+  EXPECT_GT(d[20], 20.0);  // as on the PR2: 20-30 N m without anybody touching it
+  EXPECT_GE(Sum(LabelLiteral(tr, {})), 2);
+}
+
+TEST_F(LabellerTest, RobustFindsPushesWithTheirMiddleSteps) {
+  const RobustLabellerModel lab = Calibrated();
+  const Synth s = WithPushes();
+  const RobustLabels r = LabelRobust(MakeTrace(s, model_), lab, model_);
+  const LabelScores sc = GradeLabels(r.p, Truth(s));
+  EXPECT_EQ(sc.pushes_detected, 4);
+  EXPECT_EQ(sc.fp, 0);
+  EXPECT_EQ(sc.fn, 0);
+  EXPECT_DOUBLE_EQ(sc.f1, 1.0);
+}
+
+TEST_F(LabellerTest, RobustIgnoresAFastMoveAndCatchesAPushDuringOne) {
+  const RobustLabellerModel lab = Calibrated();
+  Synth quiet;
+  quiet.seed = 21;
+  quiet.moves = {FaucetMove(20), FaucetMove(70)};
+  const EffortTrace tr = MakeTrace(quiet, model_);
+  ASSERT_GE(Sum(LabelLiteral(tr, {})), 2);  // the literal labeller is fooled here
+  const RobustLabels r = LabelRobust(tr, lab, model_);
+  EXPECT_EQ(Sum(r.p), 0) << "max score " << r.score.maxCoeff();
+
+  Synth busy = quiet;
+  busy.pushes = {{70, 3, LeftPush()}};  // on the moving arm, starting with the move
+  const RobustLabels rb = LabelRobust(MakeTrace(busy, model_), lab, model_);
+  const LabelScores sc = GradeLabels(rb.p, Truth(busy));
+  EXPECT_EQ(sc.pushes_detected, 1);
+  EXPECT_EQ(sc.fp, 0);
+  EXPECT_EQ(sc.fn, 0);
+}
+
+TEST_F(LabellerTest, CalibrationGivesNoFalsePositivesOnFreshPersonOffTraces) {
+  const RobustLabellerModel lab = Calibrated();
+  EXPECT_EQ(lab.calibration_traces, 10);
+  EXPECT_EQ(lab.calibration_steps, 1200);
+  EXPECT_GE(lab.on_threshold, 4.0);
+  EXPECT_LT(lab.on_threshold, 12.0);
+  EXPECT_GE(lab.off_threshold, 0.75 * lab.on_threshold);
+  EXPECT_LE(lab.off_threshold, lab.on_threshold);
+  std::vector<std::vector<int>> pred, truth;
+  double max_score = 0;
+  for (const EffortTrace& tr : PersonOff(model_, 500, 20)) {
+    const RobustLabels r = LabelRobust(tr, lab, model_);
+    pred.push_back(r.p);
+    truth.push_back(std::vector<int>(tr.steps(), 0));
+    max_score = std::max(max_score, r.score.maxCoeff());
+  }
+  const LabelScores sc = GradeLabels(pred, truth);
+  EXPECT_LE(sc.fp, 2) << "of " << sc.steps << " steps; on " << lab.on_threshold << " max "
+                      << max_score;
+  std::cout << "calibration: on " << lab.on_threshold << " off " << lab.off_threshold
+            << " score q99.9 " << lab.calibration_score_quantile << "; fresh person-off: fp "
+            << sc.fp << " / " << sc.steps << ", max score " << max_score << "\n";
+}
+
+TEST_F(LabellerTest, TraceMedianAbsorbsAnUnseenPayloadOffset) {
+  RobustLabellerModel lab = Calibrated();
+  Synth s = WithPushes();
+  s.offset[1] = 3.0;  // N m on the right shoulder lift: a heavier dish
+  const EffortTrace tr = MakeTrace(s, model_);
+  EXPECT_DOUBLE_EQ(GradeLabels(LabelRobust(tr, lab, model_).p, Truth(s)).f1, 1.0);
+  lab.subtract_trace_median = false;
+  EXPECT_GT(GradeLabels(LabelRobust(tr, lab, model_).p, Truth(s)).fp, 50);
+}
+
+TEST(HysteresisTest, OnOffGapMinimumAndRelease) {
+  Eigen::VectorXd z(12);
+  z << 0, 6, 3, 3, 1, 0, 6, 0, 0, 5, 2.6, 0;
+  // Plain hysteresis (on 5, off 2.5): 1-3 stay on through 3 >= 2.5; 6 alone; 9-10.
+  EXPECT_EQ(HysteresisLabels(z, 5, 2.5, 1, 0, 0),
+            (std::vector<int>{0, 1, 1, 1, 0, 0, 1, 0, 0, 1, 1, 0}));
+  // Without hysteresis (off = on) the 3s drop out.
+  EXPECT_EQ(HysteresisLabels(z, 5, 5, 1, 0, 0),
+            (std::vector<int>{0, 1, 0, 0, 0, 0, 1, 0, 0, 1, 0, 0}));
+  // Minimum duration 2 drops the lone spike at 6.
+  EXPECT_EQ(HysteresisLabels(z, 5, 2.5, 2, 0, 0),
+            (std::vector<int>{0, 1, 1, 1, 0, 0, 0, 0, 0, 1, 1, 0}));
+  // Gaps of <= 1 step join nothing here; gaps of 2 join all three runs (before the minimum
+  // duration, so the lone spike survives as part of one run) ...
+  EXPECT_EQ(HysteresisLabels(z, 5, 2.5, 2, 1, 0), HysteresisLabels(z, 5, 2.5, 2, 0, 0));
+  EXPECT_EQ(HysteresisLabels(z, 5, 2.5, 2, 2, 0),
+            (std::vector<int>{0, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 0}));
+  // ... and the release step follows each run.
+  EXPECT_EQ(HysteresisLabels(z, 5, 2.5, 2, 0, 1),
+            (std::vector<int>{0, 1, 1, 1, 1, 0, 0, 0, 0, 1, 1, 1}));
+}
+
+TEST(GradeLabelsTest, ExactNumbers) {
+  const std::vector<int> pred = {0, 1, 1, 0, 0, 1, 0, 0, 1, 1};
+  const std::vector<int> truth = {0, 1, 1, 1, 0, 0, 0, 1, 1, 0};
+  const LabelScores a = GradeLabels(pred, truth);
+  EXPECT_EQ(a.tp, 3);
+  EXPECT_EQ(a.fp, 2);
+  EXPECT_EQ(a.fn, 2);
+  EXPECT_EQ(a.tn, 3);
+  EXPECT_DOUBLE_EQ(a.precision, 0.6);
+  EXPECT_DOUBLE_EQ(a.recall, 0.6);
+  EXPECT_DOUBLE_EQ(a.f1, 0.6);
+  EXPECT_EQ(a.pushes, 2);
+  EXPECT_EQ(a.pushes_detected, 2);
+  EXPECT_EQ(a.predicted_runs, 3);
+  EXPECT_EQ(a.false_alarm_runs, 1);
+  // Pooled with an episode whose push is missed.
+  const LabelScores b = GradeLabels({pred, {0, 0, 0, 0}}, {truth, {0, 1, 1, 0}});
+  EXPECT_EQ(b.steps, 14);
+  EXPECT_EQ(b.fn, 4);
+  EXPECT_EQ(b.tn, 5);
+  EXPECT_DOUBLE_EQ(b.recall, 3.0 / 7.0);
+  EXPECT_DOUBLE_EQ(b.f1, 0.5);
+  EXPECT_EQ(b.pushes, 3);
+  EXPECT_DOUBLE_EQ(b.push_detection_rate, 2.0 / 3.0);
+  // Nothing to find and nothing claimed.
+  const LabelScores c = GradeLabels(std::vector<int>{0, 0}, std::vector<int>{0, 0});
+  EXPECT_DOUBLE_EQ(c.precision, 1.0);
+  EXPECT_DOUBLE_EQ(c.recall, 1.0);
+  EXPECT_DOUBLE_EQ(c.push_detection_rate, 1.0);
+}
+
+template <typename F>
+std::string ErrorOf(F f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST_F(LabellerTest, BadInputNamesTheField) {
+  Synth s;
+  s.steps = 20;
+  EffortTrace tr = MakeTrace(s, model_);
+  EffortTrace short_cmd = tr;
+  short_cmd.command.conservativeResize(19, 14);
+  EXPECT_NE(ErrorOf([&] { LabelLiteral(short_cmd, {}); }).find("EffortTrace.command has 19 rows"),
+            std::string::npos);
+  EffortTrace nan = tr;
+  nan.effort(3, 5) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(ErrorOf([&] { LabelLiteral(nan, {}); }).find("EffortTrace.effort(3, 5) is not finite"),
+            std::string::npos);
+  EffortTrace narrow = tr;
+  narrow.position.conservativeResize(20, 13);
+  EXPECT_NE(ErrorOf([&] { LabelLiteral(narrow, {}); }).find("EffortTrace.position has 13 columns"),
+            std::string::npos);
+  EffortTrace back = tr;
+  back.time[4] = back.time[3];
+  EXPECT_NE(ErrorOf([&] { LabelLiteral(back, {}); }).find("time[4]"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] {
+              CalibrateRobustLabeller({tr, nan}, model_);
+            }).find("person_off[1].effort"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { CalibrateRobustLabeller({tr}, model_); }).find("person-off steps"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] {
+              GradeLabels(std::vector<int>{0, 1}, std::vector<int>{0});
+            }).find("episode 0"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] {
+              GradeLabels(std::vector<int>{0, 2}, std::vector<int>{0, 1});
+            }).find("step 1"),
+            std::string::npos);
+  RobustLabellerOptions o;
+  o.off_ratio = 1.5;
+  EXPECT_NE(ErrorOf([&] { CalibrateRobustLabeller({tr}, model_, o); }).find("off_ratio"),
+            std::string::npos);
+}
+
+TEST_F(LabellerTest, JsonRoundTripAndStrictParsing) {
+  const RobustLabellerModel lab = Calibrated();
+  const std::string text = RobustLabellerToJson(lab);
+  const RobustLabellerModel back = RobustLabellerFromJson(text);
+  EXPECT_EQ(back.weights, lab.weights);
+  EXPECT_EQ(back.sigma, lab.sigma);
+  EXPECT_EQ(back.on_threshold, lab.on_threshold);
+  const EffortTrace tr = MakeTrace(WithPushes(), model_);
+  EXPECT_EQ(LabelRobust(tr, back, model_).p, LabelRobust(tr, lab, model_).p);
+
+  auto edit = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    const size_t at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return t.replace(at, from.size(), to);
+  };
+  EXPECT_NE(ErrorOf([&] {
+              RobustLabellerFromJson(edit("\"max_gap\"", "\"bogus\": 1, \"max_gap\""));
+            }).find("'bogus': unknown key"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] {
+              RobustLabellerFromJson(edit("\"min_steps\": 2", "\"min_steps\": \"2\""));
+            }).find("'min_steps': must be an integer"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] {
+              RobustLabellerFromJson(edit("\"command_lags\": 2", "\"command_lags\": 9"));
+            }).find("features"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] {
+              RobustLabellerFromJson(edit("\"sigma\": [", "\"sigma\": [1.0,"));
+            }).find("'sigma'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { RobustLabellerFromJson("{"); }).find("parse error"), std::string::npos);
+  // A different torso changes the gravity features: refused.
+  const Pr2Model raised(Pr2ModelOptions{.torso_lift = 0.2});
+  EXPECT_NE(ErrorOf([&] { LabelRobust(tr, lab, raised); }).find("torso_lift"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace assistopt::robot::washing
