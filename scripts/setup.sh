@@ -11,8 +11,8 @@ packages=(
   libeigen3-dev libnlopt-cxx-dev coinor-libipopt-dev libceres-dev
   # planning (OMPL's CMake config hard-codes three Boost libraries it does not depend on)
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
-  # toy game, figures, robot simulator, vision
-  libbox2d-dev libcairo2-dev libmujoco-dev libopencv-core-dev libopencv-imgproc-dev
+  # toy game, figures, robot simulator (+ its headless head camera: OSMesa, GL), vision
+  libbox2d-dev libcairo2-dev libmujoco-dev libosmesa6-dev libgl-dev libopencv-core-dev libopencv-imgproc-dev
   # tests, benchmarks, CLI, configs, files
   libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev libyaml-cpp-dev
   # ROS 1 driver backend (robot/ros): roscpp, the standard messages, a master for the

@@ -137,6 +137,35 @@ std::string DishGeoms(const DishSpec& d) {
   return os.str();
 }
 
+// Offscreen buffer at least the image size (MuJoCo refuses larger viewports), the
+// headlight (on the camera) dimmer than MuJoCo's default so the sink light shapes the view.
+std::string Visual(const CameraOptions& c) {
+  std::ostringstream os;
+  os << "<visual><global offwidth=\"" << c.width << "\" offheight=\"" << c.height << "\"/>"
+     << "<quality shadowsize=\"" << c.shadow_size << "\" offsamples=\"" << c.multisamples << "\"/>"
+     << "<headlight ambient=\".25 .25 .25\" diffuse=\".45 .45 .45\" specular=\".1 .1 .1\"/>"
+     << "</visual>\n";
+  return os.str();
+}
+
+// The head camera (MuJoCo camera axes: x right, y up, looking along -z, so its xyaxes
+// are the optical frame's x and -y), a floor and a lamp above the basin.
+std::string CameraAndLights(const Pr2Model& model, const SceneOptions& o) {
+  const Eigen::Isometry3d optical = HeadCameraPose(model, o.camera);
+  const Eigen::Vector3d x = optical.linear().col(0), y = -optical.linear().col(1);
+  const SinkLayout& k = o.sink;
+  std::ostringstream os;
+  os.precision(12);
+  os << "<camera name=\"head_camera\" mode=\"fixed\" pos=\"" << V(optical.translation())
+     << "\" xyaxes=\"" << V(x) << " " << V(y) << "\" fovy=\"" << o.camera.fovy * 180.0 / M_PI
+     << "\"/>\n";
+  os << "<geom name=\"floor\" type=\"plane\" size=\"3 3 0.1\" rgba=\".42 .4 .37 1\"/>\n";
+  os << "<light name=\"sink_light\" pos=\"" << k.basin_center.x() - 0.1 << " " << k.basin_center.y()
+     << " 2.2\" dir=\"0.05 0 -1\" directional=\"false\" castshadow=\"true\" "
+     << "diffuse=\".55 .55 .55\" specular=\".2 .2 .2\" attenuation=\"1 0 0\" cutoff=\"60\"/>\n";
+  return os.str();
+}
+
 }  // namespace
 
 bool SceneOptions::IsValid(std::string* error) const {
@@ -154,7 +183,7 @@ bool SceneOptions::IsValid(std::string* error) const {
     if (error) *error = "armature must be > 0 for every joint";
     return false;
   }
-  return true;
+  return camera.IsValid(error);
 }
 
 std::string BuildSceneXml(const Pr2Model& model, const SceneOptions& o) {
@@ -169,7 +198,8 @@ std::string BuildSceneXml(const Pr2Model& model, const SceneOptions& o) {
     << "<option timestep=\"" << o.timestep << "\" gravity=\"0 0 -9.81\" integrator=\"Euler\"/>\n"
     << "<default><geom contype=\"0\" conaffinity=\"0\" condim=\"3\" solref=\"0.004 "
        "1\"/></default>\n"
-    << "<worldbody>\n";
+    << Visual(o.camera) << "<worldbody>\n"
+    << CameraAndLights(model, o);
   // Base and torso (visual only).
   x << "<geom type=\"box\" size=\"0.33 0.33 0.13\" pos=\"0 0 0.18\" rgba=\".4 .4 .45 1\"/>";
   x << "<geom type=\"box\" size=\"0.1 0.15 0.35\" pos=\""

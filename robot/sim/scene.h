@@ -9,6 +9,7 @@
 #include <string>
 
 #include "robot/pr2_model.h"
+#include "robot/sim/camera.h"
 #include "robot/sim/dishes.h"
 
 namespace assistopt::robot::sim {
@@ -42,12 +43,15 @@ struct SceneOptions {
   // Reflected motor/gear inertia per joint (kg m^2): not published; chosen so the PR2 PD
   // gains are stable at the time step.
   ArmVector armature = (ArmVector() << 0.1, 0.1, 0.05, 0.05, 0.03, 0.02, 0.02).finished();
+  CameraOptions camera;  // the head camera "head_camera" and the offscreen buffer size
   bool IsValid(std::string* error) const;
 };
 
 // MJCF text of the scene. Body names: {r,l}_<link>; joints: the PR2 joint names;
 // the dish body "dish" (free joint "dish_free", geoms "dish_*", group 1), the sponge
-// geom "sponge" on l_wrist_roll_link, sites "{r,l}_gripper_tool_frame".
+// geom "sponge" on l_wrist_roll_link, sites "{r,l}_gripper_tool_frame", the fixed camera
+// "head_camera" (HeadCameraPose), a floor, the light "sink_light" above the basin and a
+// headlight (visual only: none of them collides or is hit by the water rays).
 std::string BuildSceneXml(const Pr2Model& model, const SceneOptions& options);
 
 }  // namespace assistopt::robot::sim

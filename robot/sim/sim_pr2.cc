@@ -2,6 +2,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -88,6 +89,14 @@ bool SimOptions::IsValid(std::string* error) const {
     if (error) *error = "box noise and settle_time must be >= 0";
     return false;
   }
+  if (!(box_noise_size >= 0 && box_noise_size < 0.1)) {
+    if (error) *error = "box_noise_size = " + Num(box_noise_size) + " m is outside [0, 0.1)";
+    return false;
+  }
+  if (!(box_latency >= 0 && box_latency <= 2)) {
+    if (error) *error = "box_latency = " + Num(box_latency) + " s is outside [0, 2]";
+    return false;
+  }
   if (!grasp.IsValid(error) || !water.IsValid(error)) return false;
   if (!surface.IsValid(&sub)) {
     if (error) *error = "surface: " + sub;
@@ -110,6 +119,22 @@ struct SimPr2::Impl {
   DishSurface surface;
   SimulatedPerson person;
   WashPhase phase = WashPhase::kIdle;
+  // Perception streams, apart from the scene's `rng` so that taking images or boxes never
+  // changes the physics: seed * 0x9E3779B97F4A7C15 (2^64 / golden ratio) + 3 (image
+  // noise) and + 4 (box recognition noise).
+  core::Rng camera_rng, box_rng;
+  std::unique_ptr<HeadCamera> camera;  // made on the first GetCameraImage
+  std::vector<CameraMarker> markers;
+  double render_seconds = 0;
+  // Dish pose history for the box latency, one sample per kBoxSamplePeriod.
+  struct PoseSample {
+    double t;
+    Eigen::Vector3d p;
+    Eigen::Quaterniond q;
+  };
+  static constexpr double kBoxSamplePeriod = 0.01;
+  std::deque<PoseSample> box_history;
+  double next_box_sample = 0;
 
   int qadr[2][kArmDof], vadr[2][kArmDof];
   int hand_body[2], tool_site[2];
@@ -151,8 +176,11 @@ struct SimPr2::Impl {
         dish(FindDish(opts.object)),
         rng(opts.seed),
         surface(dish, opts.surface, opts.seed * 7919 + 17),
-        person(opts.person) {}
+        person(opts.person),
+        camera_rng(opts.seed * 0x9E3779B97F4A7C15ULL + 3),
+        box_rng(opts.seed * 0x9E3779B97F4A7C15ULL + 4) {}
   ~Impl() {
+    camera.reset();  // its GL scene refers to m
     if (d) mj_deleteData(d);
     if (m) mj_deleteModel(m);
   }
@@ -449,6 +477,44 @@ struct SimPr2::Impl {
     published.stamp = d->time;
   }
 
+  void RecordDishPose() {
+    if (d->time + 1e-9 < next_box_sample) return;
+    next_box_sample = d->time + kBoxSamplePeriod;
+    const Eigen::Isometry3d pose = BodyPose(dish_body);
+    box_history.push_back({d->time, pose.translation(), Eigen::Quaterniond(pose.linear())});
+    while (box_history.size() > 2 && box_history[1].t < d->time - o.box_latency - 0.05) {
+      box_history.pop_front();
+    }
+  }
+
+  // Dish pose at time t, interpolated in the history (the live pose after its last
+  // sample); before the oldest sample it is that sample. *at: the time it belongs to.
+  Eigen::Isometry3d PastDishPose(double t, double* at) const {
+    const Eigen::Isometry3d now = BodyPose(dish_body);
+    if (box_history.empty() || t >= d->time) {
+      *at = d->time;
+      return now;
+    }
+    const auto later = std::upper_bound(box_history.begin(), box_history.end(), t,
+                                        [](double v, const PoseSample& p) { return v < p.t; });
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    if (later == box_history.begin()) {
+      *at = later->t;
+      pose.translation() = later->p;
+      pose.linear() = later->q.toRotationMatrix();
+      return pose;
+    }
+    const PoseSample& a = *(later - 1);
+    const PoseSample b = later != box_history.end() ? *later
+                                                    : PoseSample{d->time, now.translation(),
+                                                                 Eigen::Quaterniond(now.linear())};
+    const double w = b.t > a.t ? (t - a.t) / (b.t - a.t) : 0.0;
+    *at = t;
+    pose.translation() = (1 - w) * a.p + w * b.p;
+    pose.linear() = a.q.slerp(w, b.q).toRotationMatrix();
+    return pose;
+  }
+
   void StepOnce() {
     const auto t0 = std::chrono::steady_clock::now();
     mju_zero(d->qfrc_applied, m->nv);
@@ -460,6 +526,7 @@ struct SimPr2::Impl {
     Water();
     Person();
     Publish();
+    RecordDishPose();
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 };
@@ -550,6 +617,9 @@ void SimPr2::Reset(const ArmVector& right, const ArmVector& left) {
   s.held = true;
   s.PlaceDish();
   mj_forward(s.m, s.d);
+  s.box_history.clear();  // the dish was teleported: older poses are not its past
+  s.next_box_sample = s.d->time;
+  s.RecordDishPose();
   const double end = s.d->time + s.o.settle_time;
   while (s.d->time < end) s.StepOnce();
   s.grasp0 = s.grasp;  // settled grasp is the reference for displacement
@@ -559,23 +629,52 @@ void SimPr2::Reset(const ArmVector& right, const ArmVector& left) {
 
 bool SimPr2::GetObjectBox(ObjectBox* box, std::string*) {
   Impl& s = *impl_;
-  const Eigen::Isometry3d pose = s.BodyPose(s.dish_body);
-  box->position =
-      pose.translation() +
-      s.o.box_noise_position * Eigen::Vector3d(s.rng.Normal(), s.rng.Normal(), s.rng.Normal());
+  double at = 0;
+  const Eigen::Isometry3d pose = s.PastDishPose(s.d->time - s.o.box_latency, &at);
+  core::Rng& r = s.box_rng;
+  box->position = pose.translation() +
+                  s.o.box_noise_position * Eigen::Vector3d(r.Normal(), r.Normal(), r.Normal());
   const Eigen::Vector3d dw =
-      s.o.box_noise_angle * Eigen::Vector3d(s.rng.Normal(), s.rng.Normal(), s.rng.Normal());
+      s.o.box_noise_angle * Eigen::Vector3d(r.Normal(), r.Normal(), r.Normal());
   box->orientation = Eigen::Quaterniond(ExpRot(dw) * pose.linear()).normalized();
   if (box->orientation.w() < 0) box->orientation.coeffs() *= -1;
-  box->size << s.dish.depth, s.dish.width, s.dish.height;
-  box->stamp = s.d->time;
+  const Eigen::Vector3d size(s.dish.depth, s.dish.width, s.dish.height);
+  const Eigen::Vector3d dsize =
+      s.o.box_noise_size * Eigen::Vector3d(r.Normal(), r.Normal(), r.Normal());
+  box->size = (size + dsize).cwiseMax(0.001);
+  box->stamp = at;
   return true;
 }
 
-bool SimPr2::GetCameraImage(RgbImage* image, std::string*) {
-  *image = RenderTopView(impl_->surface);
+bool SimPr2::GetCameraImage(RgbImage* image, std::string* error) {
+  Impl& s = *impl_;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    if (!s.camera) s.camera = std::make_unique<HeadCamera>(s.m, s.o.scene.camera);
+    s.camera->Render(s.d, s.surface, s.BodyPose(s.dish_body), s.markers, image);
+  } catch (const std::runtime_error& e) {
+    if (error) *error = e.what();
+    return false;
+  }
+  AddSensorNoise(s.o.scene.camera.noise_std, &s.camera_rng, image);
+  image->stamp = s.d->time;
+  s.render_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return true;
 }
+
+void SimPr2::SetCameraMarkers(const std::vector<CameraMarker>& markers) {
+  impl_->markers = markers;
+}
+
+CameraModel SimPr2::HeadCameraModel() const {
+  const CameraOptions& c = impl_->o.scene.camera;
+  CameraModel cam;
+  cam.intrinsics = CameraIntrinsics::FromFovy(c.width, c.height, c.fovy);
+  cam.pose = HeadCameraPose(model(), c);
+  return cam;
+}
+
+double SimPr2::camera_render_seconds() const { return impl_->render_seconds; }
 
 bool SimPr2::SetFaucet(bool on) {
   Impl& s = *impl_;

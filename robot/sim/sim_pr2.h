@@ -50,16 +50,26 @@ struct WaterOptions {
 };
 
 struct SimOptions {
-  unsigned long long seed = 1;         // dirt layout, noise, recognition noise
+  // Dirt layout, effort noise, water; perception has its own streams derived from it
+  // (see SimPr2::GetCameraImage / GetObjectBox), so images and boxes never change physics.
+  unsigned long long seed = 1;
   std::string object = "round_plate";  // DishTable() name
-  SceneOptions scene;  // time step, sink layout, sponge (scene.dish is set from object)
+  SceneOptions scene;  // time step, sink layout, sponge, head camera (scene.camera);
+                       // scene.dish is set from object
   ArmVector counterbalance =
       (ArmVector() << 0, 0.95, 0.95, 0, 0, 0, 0).finished();  // fraction of G
   double effort_noise = 0.1;                                  // N*m, std of the published effort
   double state_period = 0.01;                                 // s (100 Hz /joint_states)
   double box_noise_position = 0.002;                          // m, std of the recognised box centre
   double box_noise_angle = 0.01;                              // rad
-  double settle_time = 1.0;                                   // s of holding still after Reset
+  // m, std of the recognised box's depth/width/height (a point-cloud fit misjudges the
+  // extent by a few mm, more than the centre); sizes are kept >= 1 mm.
+  double box_noise_size = 0.003;
+  // s: the box reported at time t is the dish pose at t - box_latency (image capture +
+  // recognition), and its stamp is that capture time. The pose history is sampled every
+  // 10 ms and interpolated.
+  double box_latency = 0.1;
+  double settle_time = 1.0;  // s of holding still after Reset
   GraspOptions grasp;
   WaterOptions water;
   SurfaceOptions surface;
@@ -89,7 +99,11 @@ class SimPr2 final : public Pr2Driver {
   SimPr2(const Pr2Model& model, const SimOptions& options);
   ~SimPr2() override;
 
+  // The dish's box as recognised from the head camera: the pose at Now() - box_latency
+  // with position/angle/size noise; stamp = that capture time.
   bool GetObjectBox(ObjectBox* box, std::string* error = nullptr) override;
+  // One MuJoCo render of the head camera (camera.h) + sensor noise; camera = intrinsics and
+  // optical-frame pose, stamp = Now(). False (and a message) when the GL context fails.
   bool GetCameraImage(RgbImage* image, std::string* error = nullptr) override;
   bool SetFaucet(bool on) override;
   bool SetGripper(Arm arm, bool open) override;
@@ -120,6 +134,11 @@ class SimPr2 final : public Pr2Driver {
   // A fixed external force on a hand (world frame, N), added to the person's pushes.
   void SetExternalForce(Arm arm, const Eigen::Vector3d& force);
   void Step();  // one physics step
+  // Visual-only spheres drawn into every following camera image (tests, debugging).
+  void SetCameraMarkers(const std::vector<CameraMarker>& markers);
+  // The head camera's model (intrinsics + optical pose) without rendering.
+  CameraModel HeadCameraModel() const;
+  double camera_render_seconds() const;  // wall time of the last GetCameraImage render
 
  protected:
   JointState LatestJointState() override;

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include "robot/ik.h"
-#include "robot/sim/camera.h"
 
 namespace assistopt::robot::sim {
 namespace {
@@ -235,29 +234,31 @@ TEST(SimPr2, SplashGrowsWhenTheDishIsTiltedUnderTheStream) {
   EXPECT_GE(tilted.coverage, flat.coverage);
 }
 
-TEST(SimPr2, CameraShowsTheDirtAndItsLoss) {
-  Pr2Model model({.torso_lift = 0.2});
-  SimPr2 sim(model, Quiet());
+// Brownish pixels of a noiseless head-camera image (the detailed camera tests are in
+// sim_camera_test.cc).
+int BrownPixels(SimPr2& sim) {
   RgbImage img;
-  ASSERT_TRUE(sim.GetCameraImage(&img));
-  ASSERT_EQ(img.rgb.size(), static_cast<size_t>(img.width * img.height * 3));
+  std::string error;
+  EXPECT_TRUE(sim.GetCameraImage(&img, &error)) << error;
+  EXPECT_EQ(img.rgb.size(), static_cast<size_t>(img.width * img.height * 3));
   int brown = 0;
-  for (size_t i = 0; i < img.rgb.size(); i += 3) {
+  for (size_t i = 0; i + 2 < img.rgb.size(); i += 3) {
     const int r = img.rgb[i], g = img.rgb[i + 1], b = img.rgb[i + 2];
     brown += (r > b + 40 && g > b + 10 && r < 200);
   }
-  EXPECT_GT(brown, 30);
-  // A fully clean surface has none.
-  SurfaceOptions clean;
-  clean.dirt_patches = 0;
-  DishSurface surface(FindDish("round_plate"), clean, 1);
-  const RgbImage img2 = RenderTopView(surface);
-  int brown2 = 0;
-  for (size_t i = 0; i < img2.rgb.size(); i += 3) {
-    brown2 += (img2.rgb[i] > img2.rgb[i + 2] + 40 && img2.rgb[i + 1] > img2.rgb[i + 2] + 10 &&
-               img2.rgb[i] < 200);
-  }
-  EXPECT_EQ(brown2, 0);
+  return brown;
+}
+
+TEST(SimPr2, CameraShowsTheDirt) {
+  Pr2Model model({.torso_lift = 0.2});
+  SimOptions o = Quiet();
+  o.scene.camera.noise_std = 0;
+  SimPr2 dirty(model, o);
+  o.surface.dirt_patches = 0;  // a fully clean surface
+  SimPr2 clean(model, o);
+  const int brown = BrownPixels(dirty), brown_clean = BrownPixels(clean);
+  EXPECT_GT(brown, brown_clean + 100) << brown << " vs " << brown_clean;
+  EXPECT_LT(brown_clean, 20);  // nothing else in the view is brown
 }
 
 TEST(SimPr2, BadOptionsAreErrorsNamingTheValue) {
