@@ -53,6 +53,7 @@ TEST(DishTable, EveryObjectLoadsInTheSceneAndIsHeld) {
     o.object = d.name;
     o.person.enabled = false;
     o.settle_time = 0.5;
+    o.box_noise_size = 0;  // the recognised size is exact only without recognition noise
     SimPr2 sim(model, o);
     EXPECT_TRUE(sim.holding()) << d.name;
     EXPECT_GT(sim.dish_mass(), 0.02) << d.name;

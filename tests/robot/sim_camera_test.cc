@@ -5,7 +5,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <ctime>
 
+#include "robot/ik.h"
 #include "robot/sim/camera.h"
 #include "robot/sim/sim_pr2.h"
 
@@ -46,7 +49,11 @@ bool InImage(const RgbImage& img, const Eigen::Vector2d& uv, double margin = 0) 
          uv.y() < img.height - margin;
 }
 
-bool Brownish(const Eigen::Vector3i& p) { return p.x() > p.z() + 40 && p.x() > p.y() + 10; }
+// Dirt (0.45, 0.28, 0.10) mixed into the dish colour: red > green > blue (the red faucet
+// handle has green ~ blue, the floor's channels are within ~15 levels).
+bool Brownish(const Eigen::Vector3i& p) {
+  return p.x() > p.z() + 40 && p.x() > p.y() + 10 && p.y() > p.z() + 10;
+}
 // The dish's (0.92, 0.92, 0.90) lit by white lights: bright and not bluish (the steel
 // sink, (0.55, 0.57, 0.60), has blue above red by ~10 levels even where it is bright).
 bool DishWhite(const Eigen::Vector3i& p) {
@@ -71,6 +78,17 @@ bool ColourCentroid(const RgbImage& img, const Eigen::Vector3i& rgb, int tol,
   if (n == 0) return false;
   *centroid = sum / n;
   return true;
+}
+
+// With ASSISTOPT_CAMERA_TEST_DUMP=<dir>, tests write their images there as PPM (to look at).
+void MaybeDump(const RgbImage& img, const std::string& name) {
+  const char* dir = std::getenv("ASSISTOPT_CAMERA_TEST_DUMP");
+  if (!dir) return;
+  FILE* f = std::fopen((std::string(dir) + "/" + name + ".ppm").c_str(), "wb");
+  if (!f) return;
+  std::fprintf(f, "P6 %d %d 255\n", img.width, img.height);
+  std::fwrite(img.rgb.data(), 1, img.rgb.size(), f);
+  std::fclose(f);
 }
 
 // Base_footprint point of the dish's upper surface at dish-frame (x, y).
@@ -175,6 +193,7 @@ TEST(SimCamera, MarkersAppearAtThePixelsTheCameraModelPredicts) {
   RgbImage img;
   std::string error;
   ASSERT_TRUE(sim.GetCameraImage(&img, &error)) << error;
+  MaybeDump(img, "markers");
   double worst = 0;
   for (size_t k = 0; k < points.size(); ++k) {
     Eigen::Vector2d predicted, seen;
@@ -253,6 +272,8 @@ TEST(SimCamera, TiltingTheDishChangesTheImageAndTheDirtMovesWithIt) {
   ASSERT_TRUE(sim.holding());
   RgbImage tilted;
   ASSERT_TRUE(sim.GetCameraImage(&tilted));
+  MaybeDump(flat, "flat");
+  MaybeDump(tilted, "tilted");
   // Same camera, different picture.
   EXPECT_LT((tilted.camera.pose.matrix() - flat.camera.pose.matrix()).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_GT(MeanAbsDiff(flat, tilted), 3.0);
@@ -263,6 +284,91 @@ TEST(SimCamera, TiltingTheDishChangesTheImageAndTheDirtMovesWithIt) {
   const DirtCheck c = CheckDirt(sim, tilted);
   ASSERT_GT(c.dirty, 10);
   EXPECT_GT(c.dirty_brown, 0.85 * c.dirty) << c.dirty_brown << " of " << c.dirty;
+}
+
+TEST(SimCamera, WettedCellsLookBluerThanDryOnes) {
+  Pr2Model model({.torso_lift = 0.2});
+  SimOptions o = Noiseless();
+  o.surface.dirt_patches = 0;
+  SimPr2 sim(model, o);
+  // The left hand turns the faucet on, then the stream runs on the plate for 2 s.
+  JointState s;
+  ASSERT_TRUE(sim.ReadJointState(&s));
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = sim.sink().handle;
+  const IkResult r = SolveIk(model, Arm::kLeft, t, s.arm_position(Arm::kLeft));
+  ASSERT_TRUE(r.ok()) << r.message;
+  sim.CommandArm(Arm::kLeft, r.q, 2.0);
+  sim.Wait(2.5);
+  ASSERT_TRUE(sim.SetFaucet(true));
+  sim.Wait(2.0);
+  const DishSurface& surf = sim.surface();
+  ASSERT_GT(surf.Coverage(), 0.01);  // the stream wets a ~2 cm radius disc in 2 s
+  RgbImage img;
+  ASSERT_TRUE(sim.GetCameraImage(&img));
+  MaybeDump(img, "wet");
+  // Blue minus red, averaged over visible wet and dry cells away from the rim.
+  double wet = 0, dry = 0;
+  int n_wet = 0, n_dry = 0;
+  for (int i = 0; i < surf.grid(); ++i) {
+    for (int j = 0; j < surf.grid(); ++j) {
+      const Eigen::Vector2d c = surf.CellCenter(i, j);
+      if (!surf.InOutline(i, j) || !sim.dish().Inside(1.15 * c.x(), 1.15 * c.y())) continue;
+      Eigen::Vector2d uv;
+      if (!img.camera.Project(SurfacePoint(sim, c), &uv) || !InImage(img, uv, 1)) continue;
+      const Eigen::Vector3i p = PixelAt(img, uv);
+      if (p.minCoeff() < 120) continue;  // under the arm or in its shadow
+      (surf.Wet(i, j) ? wet : dry) += p.z() - p.x();
+      ++(surf.Wet(i, j) ? n_wet : n_dry);
+    }
+  }
+  ASSERT_GT(n_wet, 10);
+  ASSERT_GT(n_dry, 10);
+  EXPECT_GT(wet / n_wet, dry / n_dry + 10) << "wet " << wet / n_wet << " dry " << dry / n_dry;
+}
+
+int CountBrown(const RgbImage& img) {
+  int n = 0;
+  for (size_t i = 0; i + 2 < img.rgb.size(); i += 3) {
+    n += Brownish({img.rgb[i], img.rgb[i + 1], img.rgb[i + 2]});
+  }
+  return n;
+}
+
+TEST(SimCamera, TheDishHidesWhatIsBelowItAndItsDirtWhenTurnedOver) {
+  Pr2Model model({.torso_lift = 0.2});
+  SimPr2 sim(model, Noiseless());
+  // Markers 2 cm above and 2 cm below the plate's centre, on the same camera ray side.
+  const Eigen::Isometry3d dish = sim.DishPose();
+  const Eigen::Vector3d up = dish.linear().col(2);
+  sim.SetCameraMarkers(
+      {{dish.translation() + 0.02 * up + 0.03 * dish.linear().col(0), 0.004, {1, 0, 0}},
+       {dish.translation() - 0.02 * up + 0.03 * dish.linear().col(0), 0.004, {0, 0, 1}}});
+  RgbImage img;
+  ASSERT_TRUE(sim.GetCameraImage(&img));
+  Eigen::Vector2d c;
+  int above = 0, below = 0;
+  ColourCentroid(img, {255, 0, 0}, 40, &c, &above);
+  ColourCentroid(img, {0, 0, 255}, 40, &c, &below);
+  EXPECT_GT(above, 4);
+  EXPECT_EQ(below, 0);
+  sim.SetCameraMarkers({});
+  // Rolled upside down (slowly, about the dish's own x axis) the dirty side faces the basin.
+  ASSERT_TRUE(sim.GetCameraImage(&img));
+  const int brown_up = CountBrown(img);
+  JointState s;
+  ASSERT_TRUE(sim.ReadJointState(&s));
+  ArmVector q = s.arm_position(Arm::kRight);
+  q[6] += M_PI;
+  sim.CommandArm(Arm::kRight, q, 3.0);
+  sim.Wait(3.5);
+  ASSERT_TRUE(sim.holding());
+  ASSERT_LT(sim.DishPose().linear().col(2).z(), -0.5);
+  ASSERT_TRUE(sim.GetCameraImage(&img));
+  MaybeDump(img, "flipped");
+  const int brown_down = CountBrown(img);
+  EXPECT_GT(brown_up, 200);
+  EXPECT_LT(brown_down, 0.05 * brown_up) << brown_down << " vs " << brown_up;
 }
 
 TEST(SimCamera, TheSameSeedGivesTheSameImage) {
@@ -311,16 +417,19 @@ TEST(SimCamera, OneFrameRendersInTensOfMilliseconds) {
   SimPr2 sim(model, Quiet());
   RgbImage img;
   ASSERT_TRUE(sim.GetCameraImage(&img));  // the first frame also makes the GL context
-  double sum = 0;
+  double sum = 0, cpu = 0;
   const int n = 5;
   for (int k = 0; k < n; ++k) {
     sim.Wait(0.1);
+    const std::clock_t c0 = std::clock();  // process CPU time: llvmpipe renders in threads
     ASSERT_TRUE(sim.GetCameraImage(&img));
+    cpu += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     sum += sim.camera_render_seconds();
   }
   const double ms = 1e3 * sum / n;
   RecordProperty("ms_per_frame", std::to_string(ms));
-  std::printf("head camera: %.1f ms per 320x240 frame (render + read + noise)\n", ms);
+  std::printf("head camera: %.1f ms wall, %.1f ms CPU per 320x240 frame (render + read + noise)\n",
+              ms, 1e3 * cpu / n);
   EXPECT_LT(ms, 500.0);  // loose: a shared 2-core VM; ~25 ms measured
 }
 
@@ -333,6 +442,7 @@ TEST(SimCamera, BowlDirtIsDrawnOnTheInnerFloor) {
   SimPr2 sim(model, o);
   RgbImage img;
   ASSERT_TRUE(sim.GetCameraImage(&img));
+  MaybeDump(img, "bowl");
   const DirtCheck c = CheckDirt(sim, img);
   ASSERT_GT(c.dirty, 5) << bowl.name;
   // The near wall hides part of the floor from the head camera.
