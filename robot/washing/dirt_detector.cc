@@ -194,7 +194,26 @@ cv::Mat StainSupport(const cv::Mat& lab, const cv::Mat& dish, const Region& r,
                      const DirtDetectorOptions& o) {
   std::vector<cv::Mat> ch;
   cv::split(lab, ch);
-  const double a0 = MaskedMedian(ch[1], dish), b0 = MaskedMedian(ch[2], dish);
+  // The clean dish's colour. Water tint only lowers b* and dirt raises a* (and b*), so: a*
+  // from the median, b* from the upper part (stain_reference_quantile) of the pixels whose
+  // a* is near that median, i.e. the dry clean dish even when most of it is wet.
+  const double a0 = MaskedMedian(ch[1], dish);
+  std::vector<float> bs;
+  for (int y = 0; y < dish.rows; ++y) {
+    const uint8_t* m = dish.ptr<uint8_t>(y);
+    const float* pa = ch[1].ptr<float>(y);
+    const float* pb = ch[2].ptr<float>(y);
+    for (int x = 0; x < dish.cols; ++x) {
+      if (m[x] && std::abs(pa[x] - a0) < 0.5 * o.stain_delta_ab) bs.push_back(pb[x]);
+    }
+  }
+  double b0 = MaskedMedian(ch[2], dish);
+  if (!bs.empty()) {
+    const size_t k = std::min(bs.size() - 1, static_cast<size_t>(o.stain_reference_quantile *
+                                                                 static_cast<double>(bs.size())));
+    std::nth_element(bs.begin(), bs.begin() + k, bs.end());
+    b0 = bs[k];
+  }
   cv::Mat da = ch[1] - a0, db = ch[2] - b0;
   if (o.ignore_bluish) db = cv::max(db, 0.0);
   cv::Mat score;
@@ -260,6 +279,10 @@ void FillDebug(const RgbImage& image, const Region& r, const cv::Mat& dish, cons
   d->labels.assign(n, 0);
   d->largest_label = c.best;
   d->work_scale = 0.5 * (r.sx + r.sy);
+  d->roi_x = r.crop.x;
+  d->roi_y = r.crop.y;
+  d->roi_width = r.crop.width;
+  d->roi_height = r.crop.height;
   // Dish mask: nearest work pixel of each input pixel.
   for (int v = r.crop.y; v < r.crop.y + r.crop.height; ++v) {
     for (int u = r.crop.x; u < r.crop.x + r.crop.width; ++u) {
@@ -311,6 +334,9 @@ bool DirtDetectorOptions::IsValid(std::string* error) const {
     return fail("rim_margin", rim_margin, "is outside [0, 0.1] m");
   if (!(finite(stain_delta_ab) && stain_delta_ab >= 0))
     return fail("stain_delta_ab", stain_delta_ab, "must be >= 0");
+  if (!(finite(stain_reference_quantile) && stain_reference_quantile >= 0 &&
+        stain_reference_quantile <= 1))
+    return fail("stain_reference_quantile", stain_reference_quantile, "is outside [0, 1]");
   if (!(finite(support_radius) && support_radius >= 0 && support_radius <= 0.05))
     return fail("support_radius", support_radius, "is outside [0, 0.05] m");
   if (!(finite(cluster_gap) && cluster_gap >= 0 && cluster_gap <= 0.05))
@@ -442,8 +468,15 @@ void WriteDirtFigure(const RgbImage& image, const DirtDetection& detection, cons
       c[0] = c[1] = c[2] = 35;
     }
   }
-  const double zoom = w < 320 ? 2.0 : 1.0;
-  const int pad = 8, label = 20, pw = static_cast<int>(w * zoom), ph = static_cast<int>(h * zoom);
+  // Panels show the crop the detector worked on (the whole image when it had none),
+  // scaled to about 280 pixels high.
+  cv::Rect roi(debug.roi_x, debug.roi_y, debug.roi_width, debug.roi_height);
+  roi &= cv::Rect(0, 0, w, h);
+  if (roi.area() == 0) roi = cv::Rect(0, 0, w, h);
+  const double zoom = std::clamp(280.0 / roi.height, 0.25, 8.0);
+  const int pad = 8, label = 20;
+  const int pw = static_cast<int>(std::ceil(roi.width * zoom));
+  const int ph = static_cast<int>(std::ceil(roi.height * zoom));
   cairo_surface_t* fig =
       cairo_image_surface_create(CAIRO_FORMAT_RGB24, 4 * pw + 5 * pad, ph + 2 * pad + label);
   cairo_t* cr = cairo_create(fig);
@@ -454,9 +487,11 @@ void WriteDirtFigure(const RgbImage& image, const DirtDetection& detection, cons
   for (int k = 0; k < 4; ++k) {
     cairo_surface_t* p = PanelSurface(w, h, *panels[k]);
     cairo_save(cr);
+    cairo_rectangle(cr, pad + k * (pw + pad), pad, pw, ph);
+    cairo_clip(cr);
     cairo_translate(cr, pad + k * (pw + pad), pad);
     cairo_scale(cr, zoom, zoom);
-    cairo_set_source_surface(cr, p, 0, 0);
+    cairo_set_source_surface(cr, p, -roi.x, -roi.y);
     cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
     cairo_paint(cr);
     cairo_restore(cr);
@@ -467,8 +502,10 @@ void WriteDirtFigure(const RgbImage& image, const DirtDetection& detection, cons
     cairo_show_text(cr, titles[k]);
   }
   const double x0 = pad + 3 * (pw + pad), y0 = pad;
+  cairo_new_path(cr);
   if (detection.found) {
-    const double u = x0 + zoom * detection.pixel.x(), v = y0 + zoom * detection.pixel.y();
+    const double u = x0 + zoom * (detection.pixel.x() - roi.x);
+    const double v = y0 + zoom * (detection.pixel.y() - roi.y);
     cairo_set_source_rgb(cr, 1, 0.1, 0.1);
     cairo_set_line_width(cr, 2);
     cairo_arc(cr, u, v, 8, 0, 2 * M_PI);
@@ -481,7 +518,7 @@ void WriteDirtFigure(const RgbImage& image, const DirtDetection& detection, cons
     cairo_set_source_rgb(cr, 1, 1, 0.2);
     cairo_set_font_size(cr, 12);
     cairo_move_to(cr, x0 + 4, y0 + 16);
-    cairo_show_text(cr, "no dirt");
+    cairo_show_text(cr, ("no dirt: " + detection.reason).c_str());
   }
   cairo_destroy(cr);
   std::string png;

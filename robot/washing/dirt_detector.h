@@ -51,8 +51,12 @@ struct DirtDetectorOptions {
   double background_gap = 0.005;  // m, gap between the box outline and that ring
   double rim_margin = 0.008;      // m, the dish mask is eroded by this
   // Colour support.
-  double stain_delta_ab = 8;      // Lab a*b* distance from the dish's median colour
-  bool ignore_bluish = true;      // a shift towards blue (b* < dish b*) is not a stain
+  double stain_delta_ab = 8;  // Lab a*b* distance from the dish's median colour
+  bool ignore_bluish = true;  // a shift towards blue (b* < dish b*) is not a stain
+  // The dish's reference b*: this quantile of the b* of dish pixels whose a* is within
+  // stain_delta_ab / 2 of the median a* (0.5: the median; higher: the dry dish when water
+  // tints much of it blue).
+  double stain_reference_quantile = 0.85;
   double support_radius = 0.004;  // m, a stain pixel must lie this close to an edge point
   // Clustering.
   double cluster_gap = 0.005;   // m, edge points closer than about 2x this join a cluster
@@ -72,6 +76,7 @@ struct DirtDebug {
   std::vector<int> labels;         // 0 none, else the kept edge point's cluster (1..clusters)
   int largest_label = 0;           // label of the chosen cluster, 0 when none
   double work_scale = 0;           // work pixels per input pixel
+  int roi_x = 0, roi_y = 0, roi_width = 0, roi_height = 0;  // the crop worked on, input pixels
 };
 
 struct DirtDetection {
