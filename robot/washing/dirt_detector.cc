@@ -27,6 +27,7 @@ struct Region {
   double sx = 1, sy = 1;  // work pixels per input pixel
   cv::Mat hull;           // CV_8U work-size mask of the projected box
   double px_per_m = 0;    // work pixels per metre (options.work_px_per_m)
+  double rim_margin = 0;  // m, options.rim_margin, at most a fifth of a narrow object's width
   Eigen::Vector3d plane_point, plane_normal;
 };
 
@@ -111,6 +112,7 @@ bool MakeRegion(const RgbImage& image, const ObjectBox& box, const DirtDetectorO
   r->sx = static_cast<double>(work.width) / r->crop.width;
   r->sy = static_cast<double>(work.height) / r->crop.height;
   r->px_per_m = px_per_m;
+  r->rim_margin = std::min(o.rim_margin, 0.2 * std::min(box.size.x(), box.size.y()));
 
   // Hull in work pixel-index coordinates, 4 fractional bits for fillConvexPoly.
   std::vector<cv::Point2f> hull_f;
@@ -184,7 +186,7 @@ cv::Mat DishMask(const cv::Mat& lab, const Region& r, const DirtDetectorOptions&
   cv::findContours(labels == best, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
   cv::drawContours(dish, contours, -1, cv::Scalar(255), cv::FILLED);
   dish &= r.hull;
-  cv::erode(dish, dish, Disk(o.rim_margin * r.px_per_m));
+  cv::erode(dish, dish, Disk(r.rim_margin * r.px_per_m));
   return dish;
 }
 

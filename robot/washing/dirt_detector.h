@@ -49,7 +49,7 @@ struct DirtDetectorOptions {
   double background_delta_e = 8;  // CIE76 Delta E from the sink's median colour
   double background_ring = 0.02;  // m, width of the ring outside the box sampled as sink
   double background_gap = 0.005;  // m, gap between the box outline and that ring
-  double rim_margin = 0.008;      // m, the dish mask is eroded by this
+  double rim_margin = 0.008;  // m, the dish mask is eroded by this (at most 1/5 of the box width)
   // Colour support.
   double stain_delta_ab = 8;  // Lab a*b* distance from the dish's median colour
   bool ignore_bluish = true;  // a shift towards blue (b* < dish b*) is not a stain

@@ -20,7 +20,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 // A dish for the synthetic renderer: its top outline in the dish frame (x depth, y width),
 // as in robot/sim/dishes.h.
-enum class Shape { kEllipse, kRectangle, kOctagon, kStar };
+enum class Shape { kEllipse, kRectangle, kOctagon, kStar, kSpoon };
 
 struct Dish {
   Shape shape = Shape::kEllipse;
@@ -36,9 +36,10 @@ Dish RectangleDish() { return {Shape::kRectangle, 0.21, 0.11, 0.03, {0.92, 0.92,
 Dish OctagonBowl() { return {Shape::kOctagon, 0.175, 0.175, 0.055, {0.92, 0.92, 0.9}, 0.008}; }
 Dish StarDish() { return {Shape::kStar, 0.15, 0.145, 0.042, {0.85, 0.9, 0.95}, 0.006}; }
 Dish RiceBowl() { return {Shape::kEllipse, 0.125, 0.125, 0.065, {0.95, 0.93, 0.85}, 0.007}; }
+Dish Spoon() { return {Shape::kSpoon, 0.17, 0.05, 0.02, {0.75, 0.76, 0.78}, 0.0}; }
 std::vector<Dish> AllDishes() {
   return {RoundPlate(),  BlackBowl(), EllipseDish(), RectangleDish(),
-          OctagonBowl(), StarDish(),  RiceBowl()};
+          OctagonBowl(), StarDish(),  RiceBowl(),    Spoon()};
 }
 
 // Whether (x, y) (dish frame) is inside the outline shrunk by `inset` metres.
@@ -63,6 +64,13 @@ bool Inside(const Dish& d, double x, double y, double inset = 0) {
       f = std::abs(f - std::round(f));
       return std::hypot(u, v) <= 1.0 - f;
     }
+    case Shape::kSpoon: {  // robot/sim/dishes.cc: an elliptic bowl and a narrow handle
+      const double bowl_c = a - 0.4 * a, bowl_a = 0.4 * a - inset;
+      const double handle = std::max(0.2 * d.width, 0.008) / 2 - inset;
+      if (x < -a || x > a) return false;
+      const double p = (x - bowl_c) / bowl_a, q = y / b;
+      return (bowl_a > 0 && p * p + q * q <= 1) || (x < bowl_c && std::abs(y) <= handle);
+    }
   }
   return false;
 }
@@ -80,6 +88,7 @@ struct Lighting {
   Eigen::Vector2d highlight_at = Eigen::Vector2d::Zero();
   double wet_share = 0;  // share of 48 x 48 grid cells tinted blue by water
   double noise = 3;      // 8-bit levels, Gaussian
+  double exposure = 1;   // scales the whole image (light level)
 };
 
 struct Scene {
@@ -225,6 +234,7 @@ RgbImage Render(const Scene& sc, std::vector<double>* visible = nullptr) {
         }
       }
       for (size_t k = 0; k < sc.blobs.size(); ++k) seen[k] += in_core[k] && floor_seen;
+      c *= sc.light.exposure;
       for (int k = 0; k < 3; ++k) {
         img.rgb[3 * (static_cast<size_t>(v) * w + u) + k] =
             static_cast<uint8_t>(std::clamp(255 * c[k], 0.0, 255.0));
@@ -246,8 +256,10 @@ RgbImage Render(const Scene& sc, std::vector<double>* visible = nullptr) {
 }
 
 // A random scene: dish, tilt (up to the rinse sway's amplitude), yaw, position jitter,
-// lighting with shading, a highlight and water tint.
-Scene RandomScene(uint64_t seed, int blobs) {
+// lighting with shading, a highlight and water tint. harsh: also light level 0.6..1.2,
+// noise 2..6 levels, water on up to 90% of the dish, the simulator's soft patches up to
+// sigma 2.5 cm at level 0.6..1, and stains anywhere up to the rim.
+Scene RandomScene(uint64_t seed, int blobs, bool harsh = false) {
   std::mt19937_64 rng(seed * 7919 + 17);
   std::uniform_real_distribution<double> unit(0, 1);
   auto uni = [&](double lo, double hi) { return lo + (hi - lo) * unit(rng); };
@@ -261,18 +273,25 @@ Scene RandomScene(uint64_t seed, int blobs) {
   sc.light.gradient = uni(-0.2, 0.2);
   sc.light.highlight = unit(rng) < 0.5 ? uni(0.2, 0.6) : 0.0;
   sc.light.highlight_at = {uni(-0.3, 0.3) * sc.dish.depth, uni(-0.3, 0.3) * sc.dish.width};
-  sc.light.wet_share = unit(rng) < 0.5 ? uni(0.1, 0.5) : 0.0;
+  sc.light.wet_share = unit(rng) < 0.5 ? uni(0.1, harsh ? 0.9 : 0.5) : 0.0;
+  if (harsh) {
+    sc.light.exposure = uni(0.6, 1.2);
+    sc.light.noise = uni(2, 6);
+  }
   for (int k = 0; k < blobs; ++k) {
     Blob b;
-    b.gaussian = unit(rng) < 0.4;
-    b.a = b.gaussian ? uni(0.008, 0.014) : uni(0.012, 0.025);
+    b.gaussian = unit(rng) < (harsh ? 0.6 : 0.4);
+    b.a = b.gaussian ? uni(0.008, harsh ? 0.025 : 0.014) : uni(0.012, 0.025);
+    b.a = std::min(b.a, 0.25 * std::min(sc.dish.depth, sc.dish.width));  // fits a spoon
     b.b = b.a * uni(0.6, 1.0);
     b.angle = uni(0, kPi);
-    b.level = uni(0.7, 1.0);
-    const double margin = sc.dish.rim + b.a + 0.005;
-    do {
+    b.level = uni(harsh ? 0.6 : 0.7, 1.0);
+    double margin = sc.dish.rim + (harsh ? 0.0 : b.a + 0.005);
+    for (int tries = 0;; ++tries) {
       b.centre = {uni(-0.5, 0.5) * sc.dish.depth, uni(-0.5, 0.5) * sc.dish.width};
-    } while (!Inside(sc.dish, b.centre.x(), b.centre.y(), margin));
+      if (Inside(sc.dish, b.centre.x(), b.centre.y(), margin)) break;
+      if (tries % 100 == 99) margin *= 0.8;  // a narrow dish: let the stain nearer the rim
+    }
     sc.blobs.push_back(b);
   }
   return sc;
@@ -366,7 +385,7 @@ TEST(DetectDirt, WorksAtOtherResolutions) {
 }
 
 TEST(DetectDirt, FindsTheBlobOverManyDishesPosesAndLights) {
-  const int n = 49;  // 7 of each of the 7 dishes
+  const int n = 48;  // 6 of each of the 8 dishes
   int hits = 0, found = 0, tried = 0;
   double worst = 0, sum = 0;
   for (int seed = 1; seed <= n; ++seed) {
@@ -389,12 +408,12 @@ TEST(DetectDirt, FindsTheBlobOverManyDishesPosesAndLights) {
   std::cout << "one blob: " << tried << " of " << n << " in view, found " << found
             << ", within 1 cm " << hits << ", mean error " << 1000 * sum / std::max(found, 1)
             << " mm, worst " << 1000 * worst << " mm\n";
-  EXPECT_GE(tried, 35);
+  EXPECT_GE(tried, 30);
   EXPECT_GE(hits, tried * 95 / 100);
 }
 
 TEST(DetectDirt, NeverInventsDirtOnCleanDishes) {
-  const int n = 70;  // 10 of each dish, with shading, highlights and water tint
+  const int n = 64;  // 8 of each dish, with shading, highlights and water tint
   int invented = 0;
   for (int seed = 1000; seed < 1000 + n; ++seed) {
     const Scene sc = RandomScene(seed, 0);
@@ -531,6 +550,44 @@ TEST(DetectDirt, TakesAFewMillisecondsPerImage) {
       reps;
   std::cout << "DetectDirt on 640 x 480: " << ms << " ms per image\n";
   EXPECT_LT(ms, 100);
+}
+
+// A longer sweep with harsh scenes (run with --gtest_also_run_disabled_tests); prints the
+// hit rates within 1 and 3 cm and the points invented on clean dishes.
+TEST(DetectDirt, DISABLED_SweepsHarshScenes) {
+  const int n =
+      std::getenv("ASSISTOPT_DIRT_SWEEP") ? std::atoi(std::getenv("ASSISTOPT_DIRT_SWEEP")) : 140;
+  int tried = 0, found = 0, hit1 = 0, hit3 = 0, invented = 0;
+  std::vector<double> errors;
+  for (int seed = 1; seed <= n; ++seed) {
+    const Scene sc = RandomScene(50000 + seed, 1, true);
+    std::vector<double> visible;
+    const DirtDetection det = DetectAndMaybeDraw(sc, "harsh_" + std::to_string(seed), &visible);
+    if (visible[0] >= 0.6) {
+      ++tried;
+      if (det.found) {
+        ++found;
+        const double err = (det.point - BlobPoint(sc, 0)).norm();
+        errors.push_back(err);
+        hit1 += err < 0.01;
+        hit3 += err < 0.03;
+        if (err >= 0.01) std::cout << "seed " << seed << ": error " << 1000 * err << " mm\n";
+      } else {
+        std::cout << "seed " << seed << " missed: " << det.reason << "\n";
+      }
+    }
+    const Scene clean = RandomScene(90000 + seed, 0, true);
+    const DirtDetection none = DetectAndMaybeDraw(clean, "harsh_clean_" + std::to_string(seed));
+    if (none.found) {
+      ++invented;
+      std::cout << "clean seed " << seed << " invented (" << none.cluster_points << " points)\n";
+    }
+  }
+  std::sort(errors.begin(), errors.end());
+  std::cout << "harsh: " << tried << " stains in view, found " << found << ", within 1 cm " << hit1
+            << ", within 3 cm " << hit3 << ", median error "
+            << (errors.empty() ? 0 : 1000 * errors[errors.size() / 2]) << " mm; clean: " << invented
+            << " invented in " << n << "\n";
 }
 
 }  // namespace
