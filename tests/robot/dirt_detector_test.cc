@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -124,21 +125,22 @@ Eigen::Vector3d ToBase(const ObjectBox& box, const Eigen::Vector2d& xy, double z
   return box.position + box.orientation * Eigen::Vector3d(xy.x(), xy.y(), z);
 }
 
+double BlobWeight(const Blob& b, double x, double y) {
+  const double c = std::cos(b.angle), s = std::sin(b.angle);
+  const double dx = x - b.centre.x(), dy = y - b.centre.y();
+  const double p = (c * dx + s * dy) / b.a, q = (-s * dx + c * dy) / b.b;
+  const double r2 = p * p + q * q;
+  if (b.gaussian) {
+    const double v = b.level * std::exp(-r2 / 2);
+    return v > 0.05 ? v : 0.0;  // the simulator's cut-off
+  }
+  // 1.5 mm soft edge (anti-aliasing of a printed stain).
+  return b.level * std::clamp((1 - std::sqrt(r2)) * std::min(b.a, b.b) / 0.0015, 0.0, 1.0);
+}
+
 double DirtWeight(const std::vector<Blob>& blobs, double x, double y) {
   double w = 0;
-  for (const Blob& b : blobs) {
-    const double c = std::cos(b.angle), s = std::sin(b.angle);
-    const double dx = x - b.centre.x(), dy = y - b.centre.y();
-    const double p = (c * dx + s * dy) / b.a, q = (-s * dx + c * dy) / b.b;
-    const double r2 = p * p + q * q;
-    if (b.gaussian) {
-      const double v = b.level * std::exp(-r2 / 2);
-      if (v > 0.05) w += v;
-    } else {
-      // 1.5 mm soft edge (anti-aliasing of a printed stain).
-      w += b.level * std::clamp((1 - std::sqrt(r2)) * std::min(b.a, b.b) / 0.0015, 0.0, 1.0);
-    }
-  }
+  for (const Blob& b : blobs) w += BlobWeight(b, x, y);
   return std::min(w, 1.0);
 }
 
@@ -148,6 +150,7 @@ double DirtWeight(const std::vector<Blob>& blobs, double x, double y) {
 // visible (optional): per blob, the share of its core (> half its level) that the walls
 // and rim leave in view.
 RgbImage Render(const Scene& sc, std::vector<double>* visible = nullptr) {
+  if (sc.blobs.size() > 8) throw std::invalid_argument("Render: at most 8 blobs");
   const CameraModel& cam = sc.camera;
   const int w = cam.intrinsics.width, h = cam.intrinsics.height;
   RgbImage img;
@@ -196,11 +199,11 @@ RgbImage Render(const Scene& sc, std::vector<double>* visible = nullptr) {
       // Sink: brushed steel, darker towards the bottom of the image.
       Eigen::Vector3d c = Eigen::Vector3d(60, 64, 70) / 255 * (1.1 - 0.3 * v / h);
       Eigen::Vector3d a, b, f;
-      std::vector<bool> in_core(sc.blobs.size(), false);
+      std::array<bool, 8> in_core{};
       if (u >= u0 && u <= u1 && v >= v0 && v <= v1 && cam.IntersectPlane(px, floor, n, &f)) {
         for (size_t k = 0; k < sc.blobs.size(); ++k) {
           const Eigen::Vector2d q = local(f);
-          in_core[k] = DirtWeight({sc.blobs[k]}, q.x(), q.y()) > 0.5 * sc.blobs[k].level;
+          in_core[k] = BlobWeight(sc.blobs[k], q.x(), q.y()) > 0.5 * sc.blobs[k].level;
           core[k] += in_core[k];
         }
       }
@@ -298,11 +301,21 @@ Scene RandomScene(uint64_t seed, int blobs, bool harsh = false) {
 }
 
 // With ASSISTOPT_DIRT_FIGURES=<dir>, the many-scene tests write each scene's figure there.
+// box_noise: the detector gets a box off by N(0, box_noise) m per axis and N(0, 3 box_noise)
+// rad per axis of rotation, as from a perception estimate.
 DirtDetection DetectAndMaybeDraw(const Scene& sc, const std::string& name,
-                                 std::vector<double>* visible = nullptr) {
+                                 std::vector<double>* visible = nullptr, double box_noise = 0) {
   const RgbImage img = Render(sc, visible);
   DirtDebug debug;
-  const DirtDetection det = DetectDirt(img, sc.box, {}, &debug);
+  ObjectBox box = sc.box;
+  if (box_noise > 0) {
+    std::mt19937_64 rng(sc.seed + 99);
+    std::normal_distribution<double> g(0, box_noise);
+    box.position += Eigen::Vector3d(g(rng), g(rng), g(rng));
+    box.orientation = box.orientation * Eigen::AngleAxisd(3 * g(rng), Eigen::Vector3d::UnitX()) *
+                      Eigen::AngleAxisd(3 * g(rng), Eigen::Vector3d::UnitY());
+  }
+  const DirtDetection det = DetectDirt(img, box, {}, &debug);
   if (const char* dir = std::getenv("ASSISTOPT_DIRT_FIGURES")) {
     WriteDirtFigure(img, det, debug, std::string(dir) + "/" + name + ".png");
   }
@@ -588,6 +601,42 @@ TEST(DetectDirt, DISABLED_SweepsHarshScenes) {
             << ", within 3 cm " << hit3 << ", median error "
             << (errors.empty() ? 0 : 1000 * errors[errors.size() / 2]) << " mm; clean: " << invented
             << " invented in " << n << "\n";
+}
+
+// The simulator's dirt (robot/sim/dish_surface.h): 4 soft patches, sigma 1..2.5 cm, level
+// 0.6..1, overlapping freely, and a box estimate off by a few mm. Prints how far the point
+// lands from the nearest patch centre (the largest cluster may be one patch or a merger).
+TEST(DetectDirt, DISABLED_SweepsSimulatorLikeDirt) {
+  const int n =
+      std::getenv("ASSISTOPT_DIRT_SWEEP") ? std::atoi(std::getenv("ASSISTOPT_DIRT_SWEEP")) : 140;
+  int found = 0, hit3 = 0;
+  std::vector<double> errors;
+  for (int seed = 1; seed <= n; ++seed) {
+    Scene sc = RandomScene(70000 + seed, 4, true);
+    for (Blob& b : sc.blobs) {
+      b.gaussian = true;
+      b.a = b.b = std::min(0.25 * std::min(sc.dish.depth, sc.dish.width),
+                           0.01 + 0.015 * std::fmod(b.angle, 1.0));
+    }
+    std::vector<double> visible;
+    const DirtDetection det =
+        DetectAndMaybeDraw(sc, "sim_" + std::to_string(seed), &visible, 0.003);
+    if (!det.found) {
+      std::cout << "seed " << seed << " missed: " << det.reason << "\n";
+      continue;
+    }
+    ++found;
+    double err = 1e9;
+    for (size_t k = 0; k < sc.blobs.size(); ++k) {
+      err = std::min(err, (det.point - BlobPoint(sc, k)).norm());
+    }
+    errors.push_back(err);
+    hit3 += err < 0.03;
+    if (err >= 0.03) std::cout << "seed " << seed << ": " << 1000 * err << " mm\n";
+  }
+  std::sort(errors.begin(), errors.end());
+  std::cout << "simulator-like: found " << found << "/" << n << ", within 3 cm of a patch " << hit3
+            << ", median " << (errors.empty() ? 0 : 1000 * errors[errors.size() / 2]) << " mm\n";
 }
 
 }  // namespace
