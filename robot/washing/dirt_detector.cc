@@ -220,7 +220,14 @@ cv::Mat StainSupport(const cv::Mat& lab, const cv::Mat& dish, const Region& r,
   if (o.ignore_bluish) db = cv::max(db, 0.0);
   cv::Mat score;
   cv::magnitude(da, db, score);
-  cv::Mat stain = (score > o.stain_delta_ab) & dish;
+  // Sensor noise makes the chroma of dark dishes flicker: the threshold rises to
+  // stain_noise_factor robust sigmas (1.4826 MAD) of the dish's a*, and specks smaller than
+  // stain_min_size are opened away (a stain to scrub is centimetres across).
+  cv::Mat dev = cv::abs(ch[1] - a0);
+  const double sigma = 1.4826 * MaskedMedian(dev, dish);
+  const double threshold = std::max(o.stain_delta_ab, o.stain_noise_factor * sigma);
+  cv::Mat stain = (score > threshold) & dish;
+  cv::morphologyEx(stain, stain, cv::MORPH_OPEN, Disk(0.5 * o.stain_min_size * r.px_per_m));
   cv::dilate(stain, stain, Disk(o.support_radius * r.px_per_m));
   return stain;
 }
@@ -339,6 +346,10 @@ bool DirtDetectorOptions::IsValid(std::string* error) const {
   if (!(finite(stain_reference_quantile) && stain_reference_quantile >= 0 &&
         stain_reference_quantile <= 1))
     return fail("stain_reference_quantile", stain_reference_quantile, "is outside [0, 1]");
+  if (!(finite(stain_noise_factor) && stain_noise_factor >= 0))
+    return fail("stain_noise_factor", stain_noise_factor, "must be >= 0");
+  if (!(finite(stain_min_size) && stain_min_size >= 0 && stain_min_size <= 0.05))
+    return fail("stain_min_size", stain_min_size, "is outside [0, 0.05] m");
   if (!(finite(support_radius) && support_radius >= 0 && support_radius <= 0.05))
     return fail("support_radius", support_radius, "is outside [0, 0.05] m");
   if (!(finite(cluster_gap) && cluster_gap >= 0 && cluster_gap <= 0.05))
@@ -361,8 +372,10 @@ DirtDetection DetectDirt(const RgbImage& image, const ObjectBox& box,
   cv::Mat work, blurred, lab;
   cv::resize(full(region.crop), work, region.hull.size(), 0, 0,
              region.sx < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
+  // Noise lives on input pixels: when the crop is enlarged, blur at least 0.7 of one.
+  const double sigma = std::max(options.blur_sigma, 0.7 * std::max(region.sx, region.sy));
   if (options.blur_sigma > 0) {
-    cv::GaussianBlur(work, blurred, cv::Size(0, 0), options.blur_sigma);
+    cv::GaussianBlur(work, blurred, cv::Size(0, 0), sigma);
   } else {
     blurred = work;
   }
@@ -520,7 +533,11 @@ void WriteDirtFigure(const RgbImage& image, const DirtDetection& detection, cons
     cairo_set_source_rgb(cr, 1, 1, 0.2);
     cairo_set_font_size(cr, 12);
     cairo_move_to(cr, x0 + 4, y0 + 16);
-    cairo_show_text(cr, ("no dirt: " + detection.reason).c_str());
+    cairo_show_text(cr, "no dirt");
+    cairo_set_font_size(cr, 9);  // the reason, in the label row under the panel
+    cairo_set_source_rgb(cr, 0.6, 0, 0);
+    cairo_move_to(cr, x0 + 80, ph + pad + 15);
+    cairo_show_text(cr, detection.reason.c_str());
   }
   cairo_destroy(cr);
   std::string png;

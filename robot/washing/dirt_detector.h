@@ -40,7 +40,8 @@ struct DirtDetectorOptions {
   // Image scale the detector works at, pixels per metre on the dish (at the box centre's
   // depth); 800 px/m = 1.25 mm per pixel, a 25 cm plate spans 200 px.
   double work_px_per_m = 800;
-  double blur_sigma = 1.0;  // work pixels, Gaussian blur before Canny (noise)
+  // work pixels, Gaussian blur before Canny (noise); at least 0.7 input pixels.
+  double blur_sigma = 1.0;
   // cv::Canny hysteresis thresholds on each 8-bit channel (3x3 Sobel, L2 gradient). Low
   // because the colour-support test (below) rejects the weak edges that are not dirt.
   double canny_low = 12;
@@ -57,6 +58,9 @@ struct DirtDetectorOptions {
   // stain_delta_ab / 2 of the median a* (0.5: the median; higher: the dry dish when water
   // tints much of it blue).
   double stain_reference_quantile = 0.85;
+  // The threshold is at least this many robust sigmas of the dish's a* (noise on dark dishes).
+  double stain_noise_factor = 4;
+  double stain_min_size = 0.003;  // m, stain-coloured specks narrower than this are noise
   double support_radius = 0.004;  // m, a stain pixel must lie this close to an edge point
   // Clustering.
   double cluster_gap = 0.005;   // m, edge points closer than about 2x this join a cluster

@@ -565,6 +565,13 @@ TEST(DetectDirt, TakesAFewMillisecondsPerImage) {
   EXPECT_LT(ms, 100);
 }
 
+// The sweeps' camera: 640 x 480, or ASSISTOPT_DIRT_WIDTH x 3/4 of it.
+CameraModel SweepCamera() {
+  const char* w = std::getenv("ASSISTOPT_DIRT_WIDTH");
+  const int width = w ? std::atoi(w) : 640;
+  return HeadCamera(width, width * 3 / 4);
+}
+
 // A longer sweep with harsh scenes (run with --gtest_also_run_disabled_tests); prints the
 // hit rates within 1 and 3 cm and the points invented on clean dishes.
 TEST(DetectDirt, DISABLED_SweepsHarshScenes) {
@@ -573,7 +580,8 @@ TEST(DetectDirt, DISABLED_SweepsHarshScenes) {
   int tried = 0, found = 0, hit1 = 0, hit3 = 0, invented = 0;
   std::vector<double> errors;
   for (int seed = 1; seed <= n; ++seed) {
-    const Scene sc = RandomScene(50000 + seed, 1, true);
+    Scene sc = RandomScene(50000 + seed, 1, true);
+    sc.camera = SweepCamera();
     std::vector<double> visible;
     const DirtDetection det = DetectAndMaybeDraw(sc, "harsh_" + std::to_string(seed), &visible);
     if (visible[0] >= 0.6) {
@@ -589,7 +597,8 @@ TEST(DetectDirt, DISABLED_SweepsHarshScenes) {
         std::cout << "seed " << seed << " missed: " << det.reason << "\n";
       }
     }
-    const Scene clean = RandomScene(90000 + seed, 0, true);
+    Scene clean = RandomScene(90000 + seed, 0, true);
+    clean.camera = SweepCamera();
     const DirtDetection none = DetectAndMaybeDraw(clean, "harsh_clean_" + std::to_string(seed));
     if (none.found) {
       ++invented;
@@ -613,6 +622,7 @@ TEST(DetectDirt, DISABLED_SweepsSimulatorLikeDirt) {
   std::vector<double> errors;
   for (int seed = 1; seed <= n; ++seed) {
     Scene sc = RandomScene(70000 + seed, 4, true);
+    sc.camera = SweepCamera();
     for (Blob& b : sc.blobs) {
       b.gaussian = true;
       b.a = b.b = std::min(0.25 * std::min(sc.dish.depth, sc.dish.width),
