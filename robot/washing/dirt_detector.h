@@ -15,9 +15,11 @@
 //     dish mask.
 //  4. Colour support (our addition, the paper is silent): an edge point is kept only when a
 //     pixel within support_radius of it is "stain-coloured": its Lab chroma moved away from
-//     the dish's median colour by > stain_delta_ab, where a move towards blue (b* down:
-//     water tint, sky/steel reflections) does not count and lightness (shading, specular
-//     highlights on a neutral dish, the rim and the bowl walls) is ignored altogether.
+//     the clean dish's colour by > stain_delta_ab (raised to stain_noise_factor robust
+//     sigmas of the dish's a* on noisy, dark dishes; specks < stain_min_size opened away),
+//     where a move towards blue (b* down: water tint, sky/steel reflections) does not count
+//     and lightness (shading, shadows, specular highlights on a neutral dish, the rim and
+//     the bowl walls) is ignored altogether.
 //  5. Clusters: the kept edge points are dilated by cluster_gap and labelled with
 //     cv::connectedComponentsWithStats; a cluster is the edge points under one component.
 //  6. The largest cluster (most edge points) with >= min_cluster_points points gives the
@@ -44,8 +46,8 @@ struct DirtDetectorOptions {
   double blur_sigma = 1.0;
   // cv::Canny hysteresis thresholds on each 8-bit channel (3x3 Sobel, L2 gradient). Low
   // because the colour-support test (below) rejects the weak edges that are not dirt.
-  double canny_low = 12;
-  double canny_high = 30;
+  double canny_low = 8;
+  double canny_high = 20;
   // Dish mask.
   double background_delta_e = 8;  // CIE76 Delta E from the sink's median colour
   double background_ring = 0.02;  // m, width of the ring outside the box sampled as sink

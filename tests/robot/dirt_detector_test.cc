@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/core.hpp>
@@ -315,7 +316,12 @@ DirtDetection DetectAndMaybeDraw(const Scene& sc, const std::string& name,
     box.orientation = box.orientation * Eigen::AngleAxisd(3 * g(rng), Eigen::Vector3d::UnitX()) *
                       Eigen::AngleAxisd(3 * g(rng), Eigen::Vector3d::UnitY());
   }
-  const DirtDetection det = DetectDirt(img, box, {}, &debug);
+  DirtDetectorOptions options;
+  if (const char* c = std::getenv("ASSISTOPT_DIRT_CANNY")) {  // "low,high", for sweeps
+    options.canny_low = std::atof(c);
+    options.canny_high = std::atof(std::strchr(c, ',') + 1);
+  }
+  const DirtDetection det = DetectDirt(img, box, options, &debug);
   if (const char* dir = std::getenv("ASSISTOPT_DIRT_FIGURES")) {
     WriteDirtFigure(img, det, debug, std::string(dir) + "/" + name + ".png");
   }
