@@ -1,1 +1,369 @@
 #include "robot/washing/wash_controller.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace assistopt::robot::washing {
+namespace {
+
+// The static box handed to core::Controller: the joint limits, with continuous joints
+// bounded by a large finite number (Box::Project puts NaN at the box centre, so it must be
+// finite). The real bound of every step is B_t.
+constexpr double kContinuousBound = 1e6;
+
+int Offset(Arm arm) { return 7 * static_cast<int>(arm); }
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+core::Box JointLimitBox(const Pr2Model& model) {
+  core::Box b{Eigen::VectorXd(kNumArmJoints), Eigen::VectorXd(kNumArmJoints)};
+  for (Arm arm : {Arm::kRight, Arm::kLeft}) {
+    const JointLimits& lim = model.limits(arm);
+    for (int j = 0; j < kArmDof; ++j) {
+      b.lower[Offset(arm) + j] = std::max(lim.lower[j], -kContinuousBound);
+      b.upper[Offset(arm) + j] = std::min(lim.upper[j], kContinuousBound);
+    }
+  }
+  return b;
+}
+
+}  // namespace
+
+const char* ToString(Condition condition) {
+  switch (condition) {
+    case Condition::kNoBp: return "no_bp";
+    case Condition::kBpWithoutP: return "bp_without_p";
+    case Condition::kBpWithoutU: return "bp_without_u";
+    case Condition::kBpWithoutS: return "bp_without_s";
+    case Condition::kFullBp: return "full_bp";
+  }
+  return "unknown";
+}
+
+Condition ParseCondition(const std::string& text) {
+  for (Condition c : {Condition::kNoBp, Condition::kBpWithoutP, Condition::kBpWithoutU,
+                      Condition::kBpWithoutS, Condition::kFullBp}) {
+    if (text == ToString(c)) return c;
+  }
+  throw std::invalid_argument("unknown condition '" + text +
+                              "' (no_bp, bp_without_p, bp_without_u, bp_without_s, full_bp)");
+}
+
+const char* ToString(PhaseStatus status) {
+  switch (status) {
+    case PhaseStatus::kCompleted: return "completed";
+    case PhaseStatus::kAborted: return "aborted";
+    case PhaseStatus::kStateRefused: return "state_refused";
+  }
+  return "unknown";
+}
+
+ConditionTerms TermsOf(Condition condition) {
+  switch (condition) {
+    case Condition::kNoBp: return {.optimize = false, .s = false, .u = false, .p = false};
+    case Condition::kBpWithoutP: return {.optimize = true, .s = true, .u = true, .p = false};
+    case Condition::kBpWithoutU: return {.optimize = true, .s = true, .u = false, .p = true};
+    case Condition::kBpWithoutS: return {.optimize = true, .s = false, .u = true, .p = true};
+    case Condition::kFullBp: return {.optimize = true, .s = true, .u = true, .p = true};
+  }
+  throw std::invalid_argument("unknown condition");
+}
+
+core::ControllerOptions ApplyCondition(Condition condition, core::ControllerOptions base) {
+  const ConditionTerms t = TermsOf(condition);
+  base.optimize = t.optimize;
+  if (!t.optimize) base.start = core::StartPoint::kPredicted;
+  if (!t.s) base.objective.beta_s = 0.0;
+  if (!t.u) base.objective.beta_u = 0.0;
+  if (!t.p) base.objective.beta_p = 0.0;
+  return base;
+}
+
+void ApplyCondition(Condition condition, core::ControlReferences* refs) {
+  const ConditionTerms t = TermsOf(condition);
+  if (!t.s) refs->s_mask.setConstant(false);
+  if (!t.u) refs->u_mask.setConstant(false);
+}
+
+bool WashControllerOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = "WashControllerOptions: " + m;
+    return false;
+  };
+  if (!(abort_threshold > 0.0 && abort_threshold <= 1.0))
+    return fail("abort_threshold must be in (0, 1]");
+  if (!(period > 0.0 && std::isfinite(period))) return fail("period must be > 0");
+  if (rinse_steps < 1 || scrub_steps < 1) return fail("rinse_steps and scrub_steps must be >= 1");
+  if (!(velocity_scale > 0.0 && velocity_scale <= 1.0))
+    return fail("velocity_scale must be in (0, 1]");
+  if (max_consecutive_refusals < 1) return fail("max_consecutive_refusals must be >= 1");
+  if (max_retries < 0) return fail("max_retries must be >= 0");
+  core::ControllerOptions c = ApplyCondition(condition, controller);
+  c.abort_threshold = abort_threshold;
+  return c.IsValid(error);
+}
+
+// Hands the solver the controller's box intersected with B_t, and makes whatever comes back
+// (NaN, out of bounds, an exception) a point inside it.
+class WashController::BoundedOptimizer final : public core::Optimizer {
+ public:
+  explicit BoundedOptimizer(core::Optimizer* inner) : inner_(inner) {}
+  void set_step_box(const core::Box& box) { step_ = box; }
+  bool failed() const { return failed_; }
+  std::string Name() const override { return inner_ ? inner_->Name() : "none"; }
+
+  core::Summary Minimize(const core::DifferentiableFunction& f, const core::Box& box,
+                         const core::Budget& budget, Eigen::VectorXd* u) override {
+    failed_ = false;
+    const int n = box.size(), m = step_.size();
+    box_.lower.resize(n);
+    box_.upper.resize(n);
+    for (int i = 0; i < n; ++i) {  // a horizon H > 1 repeats B_t for every control
+      const int j = i % m;
+      box_.lower[i] = std::max(box.lower[i], step_.lower[j]);
+      box_.upper[i] = std::min(box.upper[i], step_.upper[j]);
+      if (box_.lower[i] > box_.upper[i]) box_.lower[i] = box_.upper[i] = step_.lower[j];
+    }
+    if (u->size() != n) u->setConstant(n, std::numeric_limits<double>::quiet_NaN());
+    box_.Project(*u);
+    start_ = *u;
+    core::Summary s;
+    try {
+      s = inner_->Minimize(f, box_, budget, u);
+    } catch (const std::exception& e) {
+      failed_ = true;
+      s.solver = Name();
+      s.termination = core::Termination::kBackendFailure;
+      s.message = std::string("solver threw: ") + e.what();
+      *u = start_;
+    }
+    if (u->size() != n) {
+      failed_ = true;
+      *u = start_;
+    }
+    if (!u->allFinite() || !box_.Contains(*u)) failed_ = true;
+    box_.Project(*u);
+    return s;
+  }
+
+ private:
+  core::Optimizer* inner_;
+  core::Box step_, box_;
+  Eigen::VectorXd start_;
+  bool failed_ = false;
+};
+
+WashController::WashController(const core::AutoregressiveModel& model,
+                               WashControllerOptions options, OptimizerFactory make_optimizer,
+                               StateTransform* transform)
+    : model_(model), options_(options), transform_(transform ? transform : &identity_) {
+  std::string error;
+  if (!options_.IsValid(&error)) throw std::invalid_argument(error);
+  if (model.layout() != core::Layout::Washing())
+    throw std::invalid_argument("WashController: the model's layout is not Layout::Washing()");
+  core::ControllerOptions c = ApplyCondition(options_.condition, options_.controller);
+  c.abort_threshold = options_.abort_threshold;
+  if (c.optimize) {
+    if (!make_optimizer) throw std::invalid_argument("WashController: an optimizer factory is required");
+    inner_ = make_optimizer();
+    if (!inner_) throw std::invalid_argument("WashController: the optimizer factory returned null");
+  }
+  bounded_ = std::make_unique<BoundedOptimizer>(inner_.get());
+  // The joint limits of the default model: every Pr2Model has the same (pr2_description).
+  controller_ = std::make_unique<core::Controller>(model, JointLimitBox(Pr2Model()), c,
+                                                   c.optimize ? bounded_.get() : nullptr);
+  const core::Layout& layout = model.layout();
+  refs_ = core::ControlReferences::None(layout);
+  raw_s_.setZero(layout.s_dim());
+  s_.setZero(layout.s_dim());
+  x_.setZero(layout.dim());
+  x_next_.setZero(layout.dim());
+  scratch_ = model.InitialState();
+}
+
+WashController::~WashController() = default;
+
+core::Box WashController::StepBox(const Pr2Model& model, const JointVector& measured,
+                                  Arm fixed_arm, const ArmVector& fixed_target, double period,
+                                  double velocity_scale) {
+  core::Box b{Eigen::VectorXd(kNumArmJoints), Eigen::VectorXd(kNumArmJoints)};
+  for (Arm arm : {Arm::kRight, Arm::kLeft}) {
+    const JointLimits& lim = model.limits(arm);
+    const ArmVector c = model.ClampPosition(arm, measured.segment<kArmDof>(Offset(arm)));
+    const ArmVector target = model.UnwrapNear(arm, fixed_target, c);
+    for (int j = 0; j < kArmDof; ++j) {
+      const double w = lim.velocity[j] * period * velocity_scale;
+      double lo = std::max(lim.lower[j], c[j] - w), hi = std::min(lim.upper[j], c[j] + w);
+      if (arm == fixed_arm) {
+        const double t = std::isfinite(target[j]) ? std::clamp(target[j], lo, hi) : c[j];
+        lo = hi = t;
+      }
+      b.lower[Offset(arm) + j] = lo;
+      b.upper[Offset(arm) + j] = hi;
+    }
+  }
+  return b;
+}
+
+PhaseResult WashController::RunPhase(Pr2Driver& driver, PhaseReferences& refs) {
+  PhaseResult result;
+  result.phase = refs.phase();
+  result.steps.reserve(refs.steps());
+  JointState start;
+  // Algorithm 1 line 1: u_0 = the angles right after grasp and lift, p_0 = 0.
+  if (driver.ReadJointState(&start, nullptr) && start.position.allFinite()) {
+    controller_->Reset(start.position);
+  } else {
+    controller_->Reset(0.5 * (controller_->box().lower + controller_->box().upper));
+  }
+  transform_->Reset();
+  p_input_ = 0.0;
+  faucet_on_ = false;
+  consecutive_refusals_ = 0;
+  phase_start_ = driver.Now();
+  for (int k = 0; k < refs.steps(); ++k) {
+    if (!RunStep(driver, refs, k, &result)) break;
+  }
+  if (faucet_on_ && driver.SetFaucet(false)) faucet_on_ = false;  // never leave the water on
+  return result;
+}
+
+bool WashController::RunStep(Pr2Driver& driver, PhaseReferences& refs, int k,
+                             PhaseResult* result) {
+  const auto t0 = std::chrono::steady_clock::now();
+  StepRecord& rec = result->steps.emplace_back();
+  rec.step = k;
+  rec.time = driver.Now();
+  rec.s_obj_ref = refs.s_obj_ref();
+  auto wait_for_tick = [&] {
+    rec.step_seconds = Seconds(t0);
+    const double dt = phase_start_ + (k + 1) * options_.period - driver.Now();
+    if (dt > 0) driver.Wait(dt);
+  };
+  // 1-2. Read and preprocess; anything refused or non-finite ends the step with nothing sent.
+  JointState js;
+  ObjectBox box;
+  bool ok = driver.ReadJointState(&js, &rec.error) && driver.GetObjectBox(&box, &rec.error);
+  if (ok) {
+    raw_s_.head<kNumArmJoints>() = js.effort;
+    const auto b = box.ToArray();
+    for (int i = 0; i < 10; ++i) raw_s_[kNumArmJoints + i] = b[i];
+    ok = raw_s_.allFinite() && js.position.allFinite();
+    if (!ok) rec.error = "non-finite joint state or object box";
+  }
+  if (ok) {
+    s_ = transform_->Apply(raw_s_, p_input_);
+    ok = s_.size() == model_.layout().s_dim() && s_.allFinite();
+    if (!ok) rec.error = "the state transform gave a non-finite or wrongly sized state";
+  }
+  core::ControlDecision d;
+  core::Box step;
+  if (ok) {
+    // 3-5. References, B_t, Decide.
+    refs_ = refs.Update(k);
+    ApplyCondition(options_.condition, &refs_);
+    rec.u_ref = refs_.u;
+    step = StepBox(driver.model(), js.position, refs.fixed_arm(), refs.FixedTarget(k),
+                   options_.period, options_.velocity_scale);
+    rec.lower = step.lower;
+    rec.upper = step.upper;
+    bounded_->set_step_box(step);
+    try {
+      d = controller_->Decide(s_, refs_);
+    } catch (const std::exception& e) {
+      ok = false;
+      rec.optimizer_failed = true;
+      ++result->optimizer_failures;
+      rec.error = std::string("decide: ") + e.what();
+    }
+  }
+  if (!ok) {
+    rec.refused = true;
+    ++result->refusals;
+    rec.step_seconds = Seconds(t0);
+    if (++consecutive_refusals_ >= options_.max_consecutive_refusals) {
+      result->status = PhaseStatus::kStateRefused;
+      return false;
+    }
+    wait_for_tick();
+    return true;
+  }
+  consecutive_refusals_ = 0;
+  rec.summary = d.summary;
+  rec.decide_seconds = d.seconds;
+  rec.p_pred = d.p_pred;
+  if (inner_ && bounded_->failed()) {
+    rec.optimizer_failed = true;
+    ++result->optimizer_failures;
+  }
+  // Whatever was decided, what is sent lies in B_t (NaN -> the box centre).
+  JointVector u = JointVector::Constant(std::numeric_limits<double>::quiet_NaN());
+  if (d.u.size() == kNumArmJoints) u = d.u;
+  rec.u_decided = u;
+  const bool finite = u.allFinite();
+  step.Project(u);
+  rec.projected = !finite || (u - rec.u_decided).cwiseAbs().maxCoeff() > 1e-12;
+  if (rec.projected) ++result->projections;
+  if (std::isfinite(d.p_pred)) result->max_p_pred = std::max(result->max_p_pred, d.p_pred);
+  // 6. Abort: nothing is sent.
+  if (!(d.p_pred < options_.abort_threshold)) {
+    rec.aborted = true;
+    result->status = PhaseStatus::kAborted;
+    result->abort_step = k;
+    rec.step_seconds = Seconds(t0);
+    return false;
+  }
+  // 7. Send, commit, faucet, wait.
+  for (Arm arm : {Arm::kRight, Arm::kLeft}) {
+    const CommandReport rep = driver.CommandArm(arm, u.segment<kArmDof>(Offset(arm)), options_.period);
+    rec.u_sent.segment<kArmDof>(Offset(arm)) = rep.sent;
+    rec.position_clamped = rec.position_clamped || rep.position_clamped;
+    rec.velocity_clamped = rec.velocity_clamped || rep.velocity_clamped;
+  }
+  if (rec.position_clamped || rec.velocity_clamped) ++result->driver_clamps;
+  const core::Layout& layout = model_.layout();
+  x_.head(layout.s_dim()) = s_;
+  x_.segment(layout.u().begin, layout.u_dim()) = rec.u_sent;
+  x_[layout.p_index()] = p_input_;
+  rec.x = x_;
+  model_.Step(controller_->state(), x_, &scratch_, &x_next_);  // p_{t+1}, as Commit computes it
+  controller_->Commit(s_, rec.u_sent);
+  const double p_next = x_next_[layout.p_index()];
+  p_input_ = std::isfinite(p_next) ? p_next : 1.0;
+  if (const std::optional<bool> f = refs.FaucetAt(k); f && *f != faucet_on_) {
+    if (driver.SetFaucet(*f)) {
+      faucet_on_ = *f;
+    } else {
+      ++result->faucet_failures;
+    }
+  }
+  wait_for_tick();
+  return true;
+}
+
+WashRunResult WashController::RunWithRetries(
+    Pr2Driver& driver, const std::function<PhaseReferences(Pr2Driver&)>& make_refs,
+    const RecoveryFn& recover) {
+  WashRunResult r;
+  for (int attempt = 0;; ++attempt) {
+    PhaseReferences refs = make_refs(driver);
+    r.attempts.push_back(RunPhase(driver, refs));
+    r.status = r.attempts.back().status;
+    if (r.status != PhaseStatus::kAborted) break;
+    ++r.aborts;
+    if (attempt >= options_.max_retries) break;
+    if (!recover || !recover(driver)) {
+      ++r.failed_recoveries;
+      break;
+    }
+    ++r.recoveries;
+  }
+  return r;
+}
+
+}  // namespace assistopt::robot::washing
