@@ -59,7 +59,8 @@ PhaseReferences PhaseReferences::Rinse(const Pr2Model& model, const JointState& 
   PhaseReferences r(model, WashPhase::kRinse, start, box, steps, options);
   // Right hand: the dish centre under the spout, level, yawed as at the start.
   const ArmVector right0 = start.arm_position(Arm::kRight);
-  const Eigen::Isometry3d tool_to_box = model.ForwardKinematics(Arm::kRight, right0).inverse() * r.box0_;
+  const Eigen::Isometry3d tool_to_box =
+      model.ForwardKinematics(Arm::kRight, right0).inverse() * r.box0_;
   const Eigen::Vector3d bx = r.box0_.linear().col(0);
   const double yaw0 = std::atan2(bx.y(), bx.x());
   const Eigen::Isometry3d box_target =
@@ -102,8 +103,8 @@ PhaseReferences PhaseReferences::Scrub(const Pr2Model& model, const JointState& 
 }
 
 PhaseReferences PhaseReferences::Scrub(const Pr2Model& model, const JointState& start,
-                                       const ObjectBox& box, const Eigen::Vector3d& dirt,
-                                       int steps, const ReferenceOptions& options) {
+                                       const ObjectBox& box, const Eigen::Vector3d& dirt, int steps,
+                                       const ReferenceOptions& options) {
   ReferenceOptions o = options;
   o.redetect_every = 0;
   return Scrub(
@@ -138,7 +139,10 @@ void PhaseReferences::Detect() {
 const core::ControlReferences& PhaseReferences::Update(int k) {
   if (phase_ == WashPhase::kScrub) {
     const bool due = k == 0 || (options_.redetect_every > 0 && k % options_.redetect_every == 0);
-    if (due) Detect();
+    if (due && k != last_detection_step_) {  // once per step, however often Update is called
+      last_detection_step_ = k;
+      Detect();
+    }
   }
   // u_ref is indexed within u: 14 joints, right 0..6, left 7..13.
   const int opt = Offset(optimized_arm()), fix = Offset(fixed_arm());

@@ -61,18 +61,18 @@ class PhaseReferences {
  public:
   // `start` and `box` are the state right after grasp and lift. Throws std::invalid_argument
   // on invalid options, steps < 1 or a non-finite start.
-  static PhaseReferences Rinse(const Pr2Model& model, const JointState& start,
-                               const ObjectBox& box, const SinkGeometry& sink, int steps,
+  static PhaseReferences Rinse(const Pr2Model& model, const JointState& start, const ObjectBox& box,
+                               const SinkGeometry& sink, int steps,
                                const ReferenceOptions& options = {});
-  static PhaseReferences Scrub(const Pr2Model& model, const JointState& start,
-                               const ObjectBox& box, DirtSource dirt, int steps,
-                               const ReferenceOptions& options = {});
+  static PhaseReferences Scrub(const Pr2Model& model, const JointState& start, const ObjectBox& box,
+                               DirtSource dirt, int steps, const ReferenceOptions& options = {});
   // A fixed dirty point (never re-detected).
-  static PhaseReferences Scrub(const Pr2Model& model, const JointState& start,
-                               const ObjectBox& box, const Eigen::Vector3d& dirt, int steps,
+  static PhaseReferences Scrub(const Pr2Model& model, const JointState& start, const ObjectBox& box,
+                               const Eigen::Vector3d& dirt, int steps,
                                const ReferenceOptions& options = {});
 
-  // The references for step k (0-based): re-detects the dirt when due and refreshes u_ref.
+  // The references for step k (0-based): re-detects the dirt when due (at most once per k)
+  // and refreshes u_ref. The factories have already called Update(0).
   const core::ControlReferences& Update(int k);
   const core::ControlReferences& current() const { return refs_; }
 
@@ -118,6 +118,7 @@ class PhaseReferences {
   IkResult last_ik_;
   core::ControlReferences refs_;
   int detections_ = 0, missed_detections_ = 0, ik_failures_ = 0;
+  int last_detection_step_ = -1;
 };
 
 }  // namespace assistopt::robot::washing

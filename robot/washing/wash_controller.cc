@@ -36,11 +36,16 @@ core::Box JointLimitBox(const Pr2Model& model) {
 
 const char* ToString(Condition condition) {
   switch (condition) {
-    case Condition::kNoBp: return "no_bp";
-    case Condition::kBpWithoutP: return "bp_without_p";
-    case Condition::kBpWithoutU: return "bp_without_u";
-    case Condition::kBpWithoutS: return "bp_without_s";
-    case Condition::kFullBp: return "full_bp";
+    case Condition::kNoBp:
+      return "no_bp";
+    case Condition::kBpWithoutP:
+      return "bp_without_p";
+    case Condition::kBpWithoutU:
+      return "bp_without_u";
+    case Condition::kBpWithoutS:
+      return "bp_without_s";
+    case Condition::kFullBp:
+      return "full_bp";
   }
   return "unknown";
 }
@@ -56,20 +61,28 @@ Condition ParseCondition(const std::string& text) {
 
 const char* ToString(PhaseStatus status) {
   switch (status) {
-    case PhaseStatus::kCompleted: return "completed";
-    case PhaseStatus::kAborted: return "aborted";
-    case PhaseStatus::kStateRefused: return "state_refused";
+    case PhaseStatus::kCompleted:
+      return "completed";
+    case PhaseStatus::kAborted:
+      return "aborted";
+    case PhaseStatus::kStateRefused:
+      return "state_refused";
   }
   return "unknown";
 }
 
 ConditionTerms TermsOf(Condition condition) {
   switch (condition) {
-    case Condition::kNoBp: return {.optimize = false, .s = false, .u = false, .p = false};
-    case Condition::kBpWithoutP: return {.optimize = true, .s = true, .u = true, .p = false};
-    case Condition::kBpWithoutU: return {.optimize = true, .s = true, .u = false, .p = true};
-    case Condition::kBpWithoutS: return {.optimize = true, .s = false, .u = true, .p = true};
-    case Condition::kFullBp: return {.optimize = true, .s = true, .u = true, .p = true};
+    case Condition::kNoBp:
+      return {.optimize = false, .s = false, .u = false, .p = false};
+    case Condition::kBpWithoutP:
+      return {.optimize = true, .s = true, .u = true, .p = false};
+    case Condition::kBpWithoutU:
+      return {.optimize = true, .s = true, .u = false, .p = true};
+    case Condition::kBpWithoutS:
+      return {.optimize = true, .s = false, .u = true, .p = true};
+    case Condition::kFullBp:
+      return {.optimize = true, .s = true, .u = true, .p = true};
   }
   throw std::invalid_argument("unknown condition");
 }
@@ -169,7 +182,8 @@ WashController::WashController(const core::AutoregressiveModel& model,
   core::ControllerOptions c = ApplyCondition(options_.condition, options_.controller);
   c.abort_threshold = options_.abort_threshold;
   if (c.optimize) {
-    if (!make_optimizer) throw std::invalid_argument("WashController: an optimizer factory is required");
+    if (!make_optimizer)
+      throw std::invalid_argument("WashController: an optimizer factory is required");
     inner_ = make_optimizer();
     if (!inner_) throw std::invalid_argument("WashController: the optimizer factory returned null");
   }
@@ -188,8 +202,8 @@ WashController::WashController(const core::AutoregressiveModel& model,
 
 WashController::~WashController() = default;
 
-core::Box WashController::StepBox(const Pr2Model& model, const JointVector& measured,
-                                  Arm fixed_arm, const ArmVector& fixed_target, double period,
+core::Box WashController::StepBox(const Pr2Model& model, const JointVector& measured, Arm fixed_arm,
+                                  const ArmVector& fixed_target, double period,
                                   double velocity_scale) {
   core::Box b{Eigen::VectorXd(kNumArmJoints), Eigen::VectorXd(kNumArmJoints)};
   for (Arm arm : {Arm::kRight, Arm::kLeft}) {
@@ -233,8 +247,7 @@ PhaseResult WashController::RunPhase(Pr2Driver& driver, PhaseReferences& refs) {
   return result;
 }
 
-bool WashController::RunStep(Pr2Driver& driver, PhaseReferences& refs, int k,
-                             PhaseResult* result) {
+bool WashController::RunStep(Pr2Driver& driver, PhaseReferences& refs, int k, PhaseResult* result) {
   const auto t0 = std::chrono::steady_clock::now();
   StepRecord& rec = result->steps.emplace_back();
   rec.step = k;
@@ -320,7 +333,8 @@ bool WashController::RunStep(Pr2Driver& driver, PhaseReferences& refs, int k,
   }
   // 7. Send, commit, faucet, wait.
   for (Arm arm : {Arm::kRight, Arm::kLeft}) {
-    const CommandReport rep = driver.CommandArm(arm, u.segment<kArmDof>(Offset(arm)), options_.period);
+    const CommandReport rep =
+        driver.CommandArm(arm, u.segment<kArmDof>(Offset(arm)), options_.period);
     rec.u_sent.segment<kArmDof>(Offset(arm)) = rep.sent;
     rec.position_clamped = rec.position_clamped || rep.position_clamped;
     rec.velocity_clamped = rec.velocity_clamped || rep.velocity_clamped;

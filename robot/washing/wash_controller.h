@@ -102,13 +102,13 @@ struct WashControllerOptions {
   // Betas (1 each, normalised units; the paper gives none), budget (5 iterations, the paper's
   // C_iter^test), horizon (1). Its abort_threshold is replaced by the one below.
   core::ControllerOptions controller;
-  double abort_threshold = 0.8;  // paper: abort when p_pred >= 0.8
-  double period = 0.5;           // s, 2 Hz
-  int rinse_steps = 80;          // paper C_epoch^test for rinsing
-  int scrub_steps = 150;         // paper C_epoch^test for scrubbing
-  double velocity_scale = 1.0;   // share of the model's velocity limits used by B_t, (0, 1]
+  double abort_threshold = 0.8;      // paper: abort when p_pred >= 0.8
+  double period = 0.5;               // s, 2 Hz
+  int rinse_steps = 80;              // paper C_epoch^test for rinsing
+  int scrub_steps = 150;             // paper C_epoch^test for scrubbing
+  double velocity_scale = 1.0;       // share of the model's velocity limits used by B_t, (0, 1]
   int max_consecutive_refusals = 4;  // refused / non-finite reads in a row that stop a phase
-  int max_retries = 2;           // RunWithRetries: retries after aborts
+  int max_retries = 2;               // RunWithRetries: retries after aborts
   bool IsValid(std::string* error) const;
 };
 
@@ -117,29 +117,29 @@ const char* ToString(PhaseStatus status);  // "completed", "aborted", "state_ref
 
 struct StepRecord {
   int step = 0;
-  double time = 0.0;            // s, driver clock at the start of the step
-  Eigen::VectorXd x;            // x_t = (s_t model input, u sent, p_t); empty when refused
+  double time = 0.0;  // s, driver clock at the start of the step
+  Eigen::VectorXd x;  // x_t = (s_t model input, u sent, p_t); empty when refused
   JointVector u_decided = JointVector::Zero();  // the controller's u_t (before projection)
   JointVector u_sent = JointVector::Zero();     // after projection into B_t and the driver
   JointVector u_ref = JointVector::Zero();
   JointVector lower = JointVector::Zero(), upper = JointVector::Zero();  // B_t
   std::array<double, 10> s_obj_ref{};
-  double p_pred = 0.0;          // predicted p_{t+1} at u_t
-  core::Summary summary;        // the solver's report (empty solver name for No BP)
-  bool refused = false;         // state read refused or non-finite: nothing sent
-  bool aborted = false;         // p_pred >= threshold: nothing sent
-  bool projected = false;       // the decision was outside B_t (or NaN) and was projected
+  double p_pred = 0.0;            // predicted p_{t+1} at u_t
+  core::Summary summary;          // the solver's report (empty solver name for No BP)
+  bool refused = false;           // state read refused or non-finite: nothing sent
+  bool aborted = false;           // p_pred >= threshold: nothing sent
+  bool projected = false;         // the decision was outside B_t (or NaN) and was projected
   bool optimizer_failed = false;  // the solver threw or returned a non-finite point
   bool position_clamped = false, velocity_clamped = false;  // by the driver
-  std::string error;            // why a read was refused
-  double decide_seconds = 0.0;  // wall time of Decide
-  double step_seconds = 0.0;    // wall time of the step without the wait
+  std::string error;                                        // why a read was refused
+  double decide_seconds = 0.0;                              // wall time of Decide
+  double step_seconds = 0.0;  // wall time of the step without the wait
 };
 
 struct PhaseResult {
   WashPhase phase = WashPhase::kIdle;
   PhaseStatus status = PhaseStatus::kCompleted;
-  int abort_step = -1;          // step of the abort, -1 if none
+  int abort_step = -1;  // step of the abort, -1 if none
   std::vector<StepRecord> steps;
   int refusals = 0, projections = 0, driver_clamps = 0, optimizer_failures = 0;
   int faucet_failures = 0;

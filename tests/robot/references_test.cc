@@ -146,7 +146,8 @@ TEST(ScrubReferences, TheDirtIsReDetectedEveryNStepsAndAMissKeepsThePoint) {
 TEST(ScrubReferences, WithoutADirtyPointTheOptimisedArmsUrefIsMaskedOff) {
   Start s;
   PhaseReferences r = PhaseReferences::Scrub(
-      s.model, s.state, s.box, []() -> std::optional<Eigen::Vector3d> { return std::nullopt; }, 150);
+      s.model, s.state, s.box, []() -> std::optional<Eigen::Vector3d> { return std::nullopt; },
+      150);
   EXPECT_FALSE(r.has_target());
   for (int i = 0; i < 7; ++i) EXPECT_TRUE(r.current().u_mask[i]);
   for (int i = 7; i < 14; ++i) EXPECT_FALSE(r.current().u_mask[i]);

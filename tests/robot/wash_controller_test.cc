@@ -53,7 +53,8 @@ const Start& TheStart() {
 // A fake robot reaching every command at once (state stamped at the command).
 struct Robot {
   FakeDriver driver;
-  explicit Robot(double timeout = 1.0) : driver(TheStart().model, DriverOptions{.state_timeout = timeout}) {
+  explicit Robot(double timeout = 1.0)
+      : driver(TheStart().model, DriverOptions{.state_timeout = timeout}) {
     driver.SetJointState(TheStart().state);
     driver.SetObjectBox(TheStart().box);
     driver.set_track_commands(true);
@@ -145,7 +146,9 @@ TEST(WashController, RunsTheRinsePhaseAtTwoHertzRecordingEveryStepInsideTheLimit
     // The left hand runs the faucet's fixed trajectory; u_ref of the right hand is the IK.
     EXPECT_EQ(s.lower.tail<7>(), s.upper.tail<7>());
     EXPECT_EQ(s.u_sent.tail<7>(), s.lower.tail<7>());
-    if (k >= 10 && k < 70) EXPECT_EQ(ArmVector(s.u_sent.tail<7>()), refs.FixedTarget(k)) << k;
+    if (k >= 10 && k < 70) {
+      EXPECT_EQ(ArmVector(s.u_sent.tail<7>()), refs.FixedTarget(k)) << k;
+    }
     EXPECT_EQ(ArmVector(s.u_ref.head<7>()), refs.optimized_ref());
     for (int i = 0; i < 10; ++i) EXPECT_EQ(s.s_obj_ref[i], TheStart().box.ToArray()[i]);
     EXPECT_GE(s.p_pred, 0.0);
@@ -173,13 +176,16 @@ TEST(WashController, ScrubsForAHundredAndFiftyStepsHoldingTheRightHandStill) {
   ASSERT_EQ(r.steps.size(), 150u);
   ASSERT_EQ(robot.driver.commands().size(), 300u);
   for (const auto& cmd : robot.driver.commands()) {
-    if (cmd.arm == Arm::kRight) EXPECT_EQ(cmd.target, TheStart().state.arm_position(Arm::kRight));
+    if (cmd.arm == Arm::kRight) {
+      EXPECT_EQ(cmd.target, TheStart().state.arm_position(Arm::kRight));
+    }
   }
   // The optimised left hand moves towards its u_ref (IK to the dirty point).
   const JointVector& first = r.steps.front().u_sent;
   const JointVector& last = r.steps.back().u_sent;
   const ArmVector ref = refs.optimized_ref();
-  EXPECT_LT((ArmVector(last.tail<7>()) - ref).norm(), (ArmVector(first.tail<7>()) - ref).norm() + 1e-9);
+  EXPECT_LT((ArmVector(last.tail<7>()) - ref).norm(),
+            (ArmVector(first.tail<7>()) - ref).norm() + 1e-9);
 }
 
 TEST(WashController, AStaleStateIsRefusedAndNothingIsSent) {
@@ -387,7 +393,7 @@ TEST(Conditions, EachConditionsObjectiveIsTheSumOfExactlyTheTermsItNames) {
 }
 
 TEST(Conditions, NoBpExecutesTheModelsPredictionWithoutASolver) {
-  const core::ControllerOptions co = ApplyCondition(Condition::kNoBp, {});
+  const core::ControllerOptions co = ApplyCondition(Condition::kNoBp, core::ControllerOptions{});
   EXPECT_FALSE(co.optimize);
   EXPECT_EQ(co.start, core::StartPoint::kPredicted);
   Robot robot;
@@ -504,15 +510,18 @@ class RandomDriver final : public Pr2Driver {
       const JointLimits& lim = model().limits(arm);
       for (int j = 0; j < 7; ++j) {
         const int i = 7 * static_cast<int>(arm) + j;
-        double q = lim.continuous[j] ? rng_.Uniform(-10, 10) : rng_.Uniform(lim.lower[j], lim.upper[j]);
+        double q =
+            lim.continuous[j] ? rng_.Uniform(-10, 10) : rng_.Uniform(lim.lower[j], lim.upper[j]);
         if (rng_.Uniform() < 0.05) q += rng_.Uniform(-1, 1);  // outside the limits
         state_.position[i] = Maybe(q);
         state_.effort[i] = Maybe(rng_.Normal(0, 10));
       }
     }
     state_.stamp = rng_.Uniform() < 0.02 ? now_ - 5.0 : now_;
-    box_.position = Eigen::Vector3d(Maybe(rng_.Uniform(0, 1)), rng_.Uniform(-1, 1), rng_.Uniform(0, 2));
-    box_.orientation = Eigen::Quaterniond(rng_.Normal(), rng_.Normal(), rng_.Normal(), rng_.Normal());
+    box_.position =
+        Eigen::Vector3d(Maybe(rng_.Uniform(0, 1)), rng_.Uniform(-1, 1), rng_.Uniform(0, 2));
+    box_.orientation =
+        Eigen::Quaterniond(rng_.Normal(), rng_.Normal(), rng_.Normal(), rng_.Normal());
     box_.size = Eigen::Vector3d(rng_.Uniform(0, 0.3), rng_.Uniform(0, 0.3), rng_.Uniform(0, 0.1));
     box_.stamp = now_;
     box_refused_ = rng_.Uniform() < 0.01;
@@ -537,7 +546,9 @@ class AdversarialOptimizer final : public core::Optimizer {
     core::Summary s;
     s.solver = Name();
     switch (rng_.Below(5)) {
-      case 0: u->setConstant(kNaN); break;
+      case 0:
+        u->setConstant(kNaN);
+        break;
       case 1:
         for (int i = 0; i < u->size(); ++i) (*u)[i] = rng_.Uniform() < 0.5 ? -1e9 : 1e9;
         break;
@@ -545,8 +556,11 @@ class AdversarialOptimizer final : public core::Optimizer {
         for (int i = 0; i < u->size(); ++i)
           (*u)[i] = box.lower[i] + rng_.Uniform(-1, 2) * (box.upper[i] - box.lower[i]) - g[i];
         break;
-      case 3: throw std::runtime_error("adversarial solver gives up");
-      default: (*u)[rng_.Below(u->size())] = kNaN; break;
+      case 3:
+        throw std::runtime_error("adversarial solver gives up");
+      default:
+        (*u)[rng_.Below(u->size())] = kNaN;
+        break;
     }
     return s;
   }
@@ -578,9 +592,10 @@ TEST(WashControllerSafety, NeverSendsATargetOutsideTheLimitsOverAHundredThousand
     o.max_consecutive_refusals = 1000;
     const bool adversarial = phases % 2 == 0;
     const uint64_t seed = phases;
-    OptimizerFactory make = adversarial
-                                ? OptimizerFactory([seed] { return std::make_unique<AdversarialOptimizer>(seed); })
-                                : Nsgd();
+    OptimizerFactory make =
+        adversarial
+            ? OptimizerFactory([seed] { return std::make_unique<AdversarialOptimizer>(seed); })
+            : Nsgd();
     WashController c(models[phases % models.size()], o, make);
     PhaseReferences refs = phases % 4 < 2 ? rinse : scrub;
     const PhaseResult r = c.RunPhase(driver, refs);
