@@ -360,6 +360,31 @@ bool WashController::RunStep(Pr2Driver& driver, PhaseReferences& refs, int k, Ph
   return true;
 }
 
+namespace {
+void ReadStart(Pr2Driver& driver, JointState* state, ObjectBox* box) {
+  std::string error;
+  if (!driver.ReadJointState(state, &error) || !driver.GetObjectBox(box, &error))
+    throw std::runtime_error("washing references: " + error);
+}
+}  // namespace
+
+PhaseReferences WashController::MakeRinseReferences(Pr2Driver& driver, const SinkGeometry& sink,
+                                                    const ReferenceOptions& options) const {
+  JointState state;
+  ObjectBox box;
+  ReadStart(driver, &state, &box);
+  return PhaseReferences::Rinse(driver.model(), state, box, sink, options_.rinse_steps, options);
+}
+
+PhaseReferences WashController::MakeScrubReferences(Pr2Driver& driver, DirtSource dirt,
+                                                    const ReferenceOptions& options) const {
+  JointState state;
+  ObjectBox box;
+  ReadStart(driver, &state, &box);
+  return PhaseReferences::Scrub(driver.model(), state, box, std::move(dirt), options_.scrub_steps,
+                                options);
+}
+
 WashRunResult WashController::RunWithRetries(
     Pr2Driver& driver, const std::function<PhaseReferences(Pr2Driver&)>& make_refs,
     const RecoveryFn& recover) {

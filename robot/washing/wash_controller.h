@@ -162,12 +162,21 @@ class WashController {
   ~WashController();
 
   // One attempt of a phase (refs.steps() steps) from the driver's current state.
+  // The StateTransform is Reset at the start of every attempt.
   PhaseResult RunPhase(Pr2Driver& driver, PhaseReferences& refs);
   // Makes the references from the driver's state at each attempt, runs the phase, and on an
   // abort calls `recover` and retries (at most max_retries times; a failed recovery stops).
   WashRunResult RunWithRetries(Pr2Driver& driver,
                                const std::function<PhaseReferences(Pr2Driver&)>& make_refs,
                                const RecoveryFn& recover);
+
+  // References from the driver's current state and box (right after grasp and lift), with
+  // options().rinse_steps / scrub_steps steps. Throw std::runtime_error when the driver
+  // refuses the state or the box.
+  PhaseReferences MakeRinseReferences(Pr2Driver& driver, const SinkGeometry& sink,
+                                      const ReferenceOptions& options = {}) const;
+  PhaseReferences MakeScrubReferences(Pr2Driver& driver, DirtSource dirt,
+                                      const ReferenceOptions& options = {}) const;
 
   const WashControllerOptions& options() const { return options_; }
   // The per-step box B_t (exposed for tests): see the header comment.

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -168,25 +169,32 @@ TEST(WashController, RunsTheRinsePhaseAtTwoHertzRecordingEveryStepInsideTheLimit
               1e6 * decide / 80, 1e6 * step / 80);
 }
 
-// Not a check: prints the cost of a control step at the paper's hidden size (39, random weights).
+// Not a check: prints the cost of a control step at the paper's hidden size (39, random
+// weights): medians over 3 scrub phases of 150 steps (wall time, so a loaded machine shows).
 TEST(WashController, ReportsTheControlStepTimeAtThePapersHiddenSize) {
   const core::Layout layout = core::Layout::Washing();
   const core::AutoregressiveModel model(layout, core::Normalizer(layout.dim()), 39, 1);
-  for (const char* name : {"nsgd", "nlopt:lbfgs"}) {
-    Robot robot;
-    WashControllerOptions o;
-    o.abort_threshold = 1.0;
-    WashController c(model, o, [&] { return solvers::MakeOptimizer(name); });
-    PhaseReferences refs = ScrubRefs();
-    const PhaseResult r = c.RunPhase(robot.driver, refs);
-    ASSERT_EQ(r.steps.size(), 150u);
-    double decide = 0, step = 0;
-    for (const auto& s : r.steps) {
-      decide += s.decide_seconds;
-      step += s.step_seconds;
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  for (const char* name : {"nsgd", "nlopt:lbfgs", "nlopt:slsqp"}) {
+    std::vector<double> decide, step;
+    for (int rep = 0; rep < 3; ++rep) {
+      Robot robot;
+      WashControllerOptions o;
+      o.abort_threshold = 1.0;
+      WashController c(model, o, [&] { return solvers::MakeOptimizer(name); });
+      PhaseReferences refs = ScrubRefs();
+      const PhaseResult r = c.RunPhase(robot.driver, refs);
+      ASSERT_EQ(r.steps.size(), 150u);
+      for (const auto& s : r.steps) {
+        decide.push_back(s.decide_seconds);
+        step.push_back(s.step_seconds);
+      }
     }
-    std::printf("scrub, hidden 39, %s: Decide %.1f us, control step %.1f us (mean of 150)\n", name,
-                1e6 * decide / 150, 1e6 * step / 150);
+    std::printf("scrub, hidden 39, %s: median Decide %.1f us, median control step %.1f us (450)\n",
+                name, 1e6 * median(decide), 1e6 * median(step));
   }
 }
 
@@ -314,6 +322,54 @@ TEST(WashController, AbortsAtTheFirstStepWhoseTrainedPredictionReachesTheThresho
   WashController c2(TrainedModel(), o, Nsgd());
   PhaseReferences refs2 = RinseRefs(40);
   EXPECT_EQ(c2.RunPhase(robot2.driver, refs2).status, PhaseStatus::kCompleted);
+}
+
+// s_robot (1 - p) on the torques, as the training data's filter; counts its calls.
+class FilterTransform final : public StateTransform {
+ public:
+  void Reset() override { ++resets; }
+  Eigen::VectorXd Apply(const Eigen::VectorXd& raw_s, double p_prev) override {
+    ++calls;
+    Eigen::VectorXd s = raw_s;
+    s.head(14) *= 1.0 - p_prev;
+    return s;
+  }
+  int resets = 0, calls = 0;
+};
+
+TEST(WashController, FeedsTheModelTheTransformedStateWithThePreviousPrediction) {
+  Robot robot;
+  FilterTransform transform;
+  WashController c(TrainedModel(), {}, Nsgd(), &transform);
+  PhaseReferences refs = RinseRefs(20);
+  const PhaseResult r = c.RunPhase(robot.driver, refs);
+  ASSERT_EQ(r.status, PhaseStatus::kCompleted);
+  EXPECT_EQ(transform.resets, 1);
+  EXPECT_EQ(transform.calls, 20);
+  EXPECT_EQ(r.steps[0].x[38], 0.0);  // p_1 = 0
+  for (int k = 0; k < 20; ++k) {
+    const StepRecord& s = r.steps[k];
+    for (int j = 0; j < 14; ++j) {
+      EXPECT_DOUBLE_EQ(s.x[j], TheStart().state.effort[j] * (1.0 - s.x[38]));
+    }
+    if (k > 0) {
+      EXPECT_GT(s.x[38], 0.0);  // the model's prediction from step k - 1
+    }
+  }
+}
+
+TEST(WashController, MakesReferencesFromTheDriversStateWithThePapersStepCounts) {
+  Robot robot;
+  WashController c(TrainedModel(), {}, Nsgd());
+  EXPECT_EQ(c.MakeRinseReferences(robot.driver, SinkGeometry{}).steps(), 80);
+  const Eigen::Vector3d dirt = TheStart().Dirt();
+  const PhaseReferences scrub =
+      c.MakeScrubReferences(robot.driver, [&]() -> std::optional<Eigen::Vector3d> { return dirt; });
+  EXPECT_EQ(scrub.steps(), 150);
+  EXPECT_EQ(*scrub.target_point(), dirt);
+  Robot stale(0.5);
+  stale.driver.Wait(2.0);
+  EXPECT_THROW(c.MakeRinseReferences(stale.driver, SinkGeometry{}), std::runtime_error);
 }
 
 TEST(WashController, RetriesAfterAnAbortAtMostMaxRetriesTimes) {
