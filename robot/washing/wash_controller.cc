@@ -247,6 +247,53 @@ PhaseResult WashController::RunPhase(Pr2Driver& driver, PhaseReferences& refs) {
   return result;
 }
 
+bool WashController::ReadState(Pr2Driver& driver, JointState* js, StepRecord* rec) {
+  ObjectBox box;
+  if (!driver.ReadJointState(js, &rec->error) || !driver.GetObjectBox(&box, &rec->error))
+    return false;
+  raw_s_.head<kNumArmJoints>() = js->effort;
+  const auto b = box.ToArray();
+  for (int i = 0; i < 10; ++i) raw_s_[kNumArmJoints + i] = b[i];
+  if (!raw_s_.allFinite() || !js->position.allFinite()) {
+    rec->error = "non-finite joint state or object box";
+    return false;
+  }
+  s_ = transform_->Apply(raw_s_, p_input_);
+  if (s_.size() != model_.layout().s_dim() || !s_.allFinite()) {
+    rec->error = "the state transform gave a non-finite or wrongly sized state";
+    return false;
+  }
+  return true;
+}
+
+void WashController::SendAndCommit(Pr2Driver& driver, const PhaseReferences& refs, int k,
+                                   const JointVector& u, StepRecord* rec, PhaseResult* result) {
+  for (Arm arm : {Arm::kRight, Arm::kLeft}) {
+    const CommandReport rep =
+        driver.CommandArm(arm, u.segment<kArmDof>(Offset(arm)), options_.period);
+    rec->u_sent.segment<kArmDof>(Offset(arm)) = rep.sent;
+    rec->position_clamped = rec->position_clamped || rep.position_clamped;
+    rec->velocity_clamped = rec->velocity_clamped || rep.velocity_clamped;
+  }
+  if (rec->position_clamped || rec->velocity_clamped) ++result->driver_clamps;
+  const core::Layout& layout = model_.layout();
+  x_.head(layout.s_dim()) = s_;
+  x_.segment(layout.u().begin, layout.u_dim()) = rec->u_sent;
+  x_[layout.p_index()] = p_input_;
+  rec->x = x_;
+  model_.Step(controller_->state(), x_, &scratch_, &x_next_);  // p_{t+1}, as Commit computes it
+  controller_->Commit(s_, rec->u_sent);
+  const double p_next = x_next_[layout.p_index()];
+  p_input_ = std::isfinite(p_next) ? p_next : 1.0;
+  if (const std::optional<bool> f = refs.FaucetAt(k); f && *f != faucet_on_) {
+    if (driver.SetFaucet(*f)) {
+      faucet_on_ = *f;
+    } else {
+      ++result->faucet_failures;
+    }
+  }
+}
+
 bool WashController::RunStep(Pr2Driver& driver, PhaseReferences& refs, int k, PhaseResult* result) {
   const auto t0 = std::chrono::steady_clock::now();
   StepRecord& rec = result->steps.emplace_back();
@@ -260,20 +307,7 @@ bool WashController::RunStep(Pr2Driver& driver, PhaseReferences& refs, int k, Ph
   };
   // 1-2. Read and preprocess; anything refused or non-finite ends the step with nothing sent.
   JointState js;
-  ObjectBox box;
-  bool ok = driver.ReadJointState(&js, &rec.error) && driver.GetObjectBox(&box, &rec.error);
-  if (ok) {
-    raw_s_.head<kNumArmJoints>() = js.effort;
-    const auto b = box.ToArray();
-    for (int i = 0; i < 10; ++i) raw_s_[kNumArmJoints + i] = b[i];
-    ok = raw_s_.allFinite() && js.position.allFinite();
-    if (!ok) rec.error = "non-finite joint state or object box";
-  }
-  if (ok) {
-    s_ = transform_->Apply(raw_s_, p_input_);
-    ok = s_.size() == model_.layout().s_dim() && s_.allFinite();
-    if (!ok) rec.error = "the state transform gave a non-finite or wrongly sized state";
-  }
+  bool ok = ReadState(driver, &js, &rec);
   core::ControlDecision d;
   core::Box step;
   if (ok) {
@@ -332,30 +366,7 @@ bool WashController::RunStep(Pr2Driver& driver, PhaseReferences& refs, int k, Ph
     return false;
   }
   // 7. Send, commit, faucet, wait.
-  for (Arm arm : {Arm::kRight, Arm::kLeft}) {
-    const CommandReport rep =
-        driver.CommandArm(arm, u.segment<kArmDof>(Offset(arm)), options_.period);
-    rec.u_sent.segment<kArmDof>(Offset(arm)) = rep.sent;
-    rec.position_clamped = rec.position_clamped || rep.position_clamped;
-    rec.velocity_clamped = rec.velocity_clamped || rep.velocity_clamped;
-  }
-  if (rec.position_clamped || rec.velocity_clamped) ++result->driver_clamps;
-  const core::Layout& layout = model_.layout();
-  x_.head(layout.s_dim()) = s_;
-  x_.segment(layout.u().begin, layout.u_dim()) = rec.u_sent;
-  x_[layout.p_index()] = p_input_;
-  rec.x = x_;
-  model_.Step(controller_->state(), x_, &scratch_, &x_next_);  // p_{t+1}, as Commit computes it
-  controller_->Commit(s_, rec.u_sent);
-  const double p_next = x_next_[layout.p_index()];
-  p_input_ = std::isfinite(p_next) ? p_next : 1.0;
-  if (const std::optional<bool> f = refs.FaucetAt(k); f && *f != faucet_on_) {
-    if (driver.SetFaucet(*f)) {
-      faucet_on_ = *f;
-    } else {
-      ++result->faucet_failures;
-    }
-  }
+  SendAndCommit(driver, refs, k, u, &rec, result);
   wait_for_tick();
   return true;
 }

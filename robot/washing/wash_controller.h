@@ -93,6 +93,24 @@ class IdentityStateTransform final : public StateTransform {
   Eigen::VectorXd Apply(const Eigen::VectorXd& raw_s, double) override { return raw_s; }
 };
 
+// Adapting robot/washing/preprocess.h's LivePreprocessor (its Step takes a whole raw row and
+// leaves u and p unchanged), for whoever wires it in:
+//   class LivePreprocessTransform final : public StateTransform {
+//    public:
+//     explicit LivePreprocessTransform(const PreprocessConfig& c)
+//         : live_(c, core::Layout::Washing()), x_(Eigen::VectorXd::Zero(39)) {}
+//     void Reset() override { live_.Reset(); }
+//     Eigen::VectorXd Apply(const Eigen::VectorXd& raw_s, double p_prev) override {
+//       x_.head(24) = raw_s;
+//       x_[38] = p_prev;  // "p fed with x_t": the model's prediction of p_t (0 at t = 1)
+//       return live_.Step(x_).head(24);
+//     }
+//    private:
+//     LivePreprocessor live_;
+//     Eigen::VectorXd x_;
+//   };
+// after RequireMatchingPreprocess(model, config).
+
 using OptimizerFactory = std::function<std::unique_ptr<core::Optimizer>()>;
 // Places the dish, returns to the initial pose; true when the robot is ready to retry.
 using RecoveryFn = std::function<bool(Pr2Driver&)>;
@@ -185,7 +203,13 @@ class WashController {
 
  private:
   class BoundedOptimizer;
+  // One step; false when the phase must stop (abort, too many refusals).
   bool RunStep(Pr2Driver& driver, PhaseReferences& refs, int k, PhaseResult* result);
+  // Reads and preprocesses s_t into s_; false (rec->error set) when refused or non-finite.
+  bool ReadState(Pr2Driver& driver, JointState* js, StepRecord* rec);
+  // Commands both arms with u, commits x_t, switches the faucet when due.
+  void SendAndCommit(Pr2Driver& driver, const PhaseReferences& refs, int k, const JointVector& u,
+                     StepRecord* rec, PhaseResult* result);
 
   const core::AutoregressiveModel& model_;
   WashControllerOptions options_;
