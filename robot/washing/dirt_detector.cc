@@ -149,7 +149,7 @@ double MaskedMedian(const cv::Mat& channel, const cv::Mat& mask) {
 }
 
 // The dish inside the box hull: what differs from the sink, largest component, holes
-// filled, eroded by rim_margin. Empty when nothing in the hull differs from the sink.
+// filled, eroded by rim_margin; the hull itself when nothing in it differs from the sink.
 cv::Mat DishMask(const cv::Mat& lab, const Region& r, const DirtDetectorOptions& o) {
   cv::Mat near, far;
   cv::dilate(r.hull, near, Disk(o.background_gap * r.px_per_m));
@@ -179,13 +179,17 @@ cv::Mat DishMask(const cv::Mat& lab, const Region& r, const DirtDetectorOptions&
       best = i;
   }
   cv::Mat dish = cv::Mat::zeros(fg.size(), CV_8U);
-  if (best == 0 || stats.at<int>(best, cv::CC_STAT_AREA) < 0.05 * cv::countNonZero(r.hull)) {
-    return dish;
+  if (best > 0) {
+    std::vector<std::vector<cv::Point>> contours;
+    cv::findContours(labels == best, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+    cv::drawContours(dish, contours, -1, cv::Scalar(255), cv::FILLED);
+    dish &= r.hull;
   }
-  std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(labels == best, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
-  cv::drawContours(dish, contours, -1, cv::Scalar(255), cv::FILLED);
-  dish &= r.hull;
+  // Every object of the table fills over 40% of its box's outline. Less means the dish
+  // looks like the sink (a dark bowl in a dark basin) and only a shadow or a stain was
+  // segmented: the box's hull stands in; the colour support still rejects the sink and the
+  // dish's outline (no hue change).
+  if (cv::countNonZero(dish) < o.min_dish_fill * cv::countNonZero(r.hull)) dish = r.hull.clone();
   cv::erode(dish, dish, Disk(r.rim_margin * r.px_per_m));
   return dish;
 }
@@ -341,6 +345,8 @@ bool DirtDetectorOptions::IsValid(std::string* error) const {
     return fail("background_gap", background_gap, "is outside [0, 0.1] m");
   if (!(finite(rim_margin) && rim_margin >= 0 && rim_margin <= 0.1))
     return fail("rim_margin", rim_margin, "is outside [0, 0.1] m");
+  if (!(finite(min_dish_fill) && min_dish_fill >= 0 && min_dish_fill <= 1))
+    return fail("min_dish_fill", min_dish_fill, "is outside [0, 1]");
   if (!(finite(stain_delta_ab) && stain_delta_ab >= 0))
     return fail("stain_delta_ab", stain_delta_ab, "must be >= 0");
   if (!(finite(stain_reference_quantile) && stain_reference_quantile >= 0 &&
@@ -392,7 +398,7 @@ DirtDetection DetectDirt(const RgbImage& image, const ObjectBox& box,
   out.clusters = c.clusters;
   out.edge_points = c.points;
   if (cv::countNonZero(dish) == 0) {
-    out.reason = "no dish found inside the box (nothing differs from the sink)";
+    out.reason = "the dish mask is empty after eroding it by rim_margin";
     return out;
   }
   if (c.best == 0) {

@@ -10,7 +10,8 @@
 //  2. Dish mask ("inside the edge of the object"): pixels of the hull whose CIE Lab colour
 //     differs from the sink (median of a ring just outside the hull) by > background_delta_e;
 //     the largest such component, holes filled (dirt is inside the dish), eroded by
-//     rim_margin so the dish's outline edge and the sink never count.
+//     rim_margin so the dish's outline edge and the sink never count (the whole hull when
+//     that component is under min_dish_fill of it: a dish the colour of the sink).
 //  3. Edges: cv::Canny on each of R, G, B (after a Gaussian blur), OR'ed, kept inside the
 //     dish mask.
 //  4. Colour support (our addition, the paper is silent): an edge point is kept only when a
@@ -53,6 +54,9 @@ struct DirtDetectorOptions {
   double background_ring = 0.02;  // m, width of the ring outside the box sampled as sink
   double background_gap = 0.005;  // m, gap between the box outline and that ring
   double rim_margin = 0.008;  // m, the dish mask is eroded by this (at most 1/5 of the box width)
+  // A segmented dish smaller than this share of the projected box is not trusted: the
+  // box's projection is the dish mask instead (a dish the colour of the sink).
+  double min_dish_fill = 0.3;
   // Colour support.
   double stain_delta_ab = 8;  // Lab a*b* distance from the dish's median colour
   bool ignore_bluish = true;  // a shift towards blue (b* < dish b*) is not a stain

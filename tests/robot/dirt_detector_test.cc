@@ -403,6 +403,20 @@ TEST(DetectDirt, WorksAtOtherResolutions) {
   }
 }
 
+TEST(DetectDirt, FindsDirtOnADishTheColourOfTheSinkAndNothingWhenClean) {
+  Scene sc;
+  sc.camera = HeadCamera();
+  sc.dish = RoundPlate();
+  sc.dish.rgb = Eigen::Vector3d(60, 64, 70) / 255;  // no dish mask: the box hull stands in
+  sc.box = BoxAt(sc.dish, 0.15, 0.1, 0.2);
+  sc.blobs = {{{-0.02, 0.03}, 0.02, 0.016, 0.7}};
+  const DirtDetection det = DetectAndMaybeDraw(sc, "sink_coloured");
+  ASSERT_TRUE(det.found) << det.reason;
+  EXPECT_LT((det.point - BlobPoint(sc, 0)).norm(), 0.01);
+  sc.blobs.clear();
+  EXPECT_FALSE(DetectDirt(Render(sc), sc.box).found);
+}
+
 TEST(DetectDirt, FindsTheBlobOverManyDishesPosesAndLights) {
   const int n = 48;  // 6 of each of the 8 dishes
   int hits = 0, found = 0, tried = 0;
