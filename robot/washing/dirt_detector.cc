@@ -231,6 +231,12 @@ cv::Mat StainSupport(const cv::Mat& lab, const cv::Mat& dish, const Region& r,
   const double sigma = 1.4826 * MaskedMedian(dev, dish);
   const double threshold = std::max(o.stain_delta_ab, o.stain_noise_factor * sigma);
   cv::Mat stain = (score > threshold) & dish;
+  // Specular highlights bleach any dish towards white: brighter than the dish and nearly
+  // neutral is never a stain (dirt on a dark dish is brighter too, but it has a hue).
+  cv::Mat chroma;
+  cv::magnitude(ch[1], ch[2], chroma);
+  const double l0 = MaskedMedian(ch[0], dish);
+  stain &= ~((ch[0] > l0) & (chroma < o.highlight_chroma));
   cv::morphologyEx(stain, stain, cv::MORPH_OPEN, Disk(0.5 * o.stain_min_size * r.px_per_m));
   cv::dilate(stain, stain, Disk(o.support_radius * r.px_per_m));
   return stain;
@@ -352,6 +358,8 @@ bool DirtDetectorOptions::IsValid(std::string* error) const {
   if (!(finite(stain_reference_quantile) && stain_reference_quantile >= 0 &&
         stain_reference_quantile <= 1))
     return fail("stain_reference_quantile", stain_reference_quantile, "is outside [0, 1]");
+  if (!(finite(highlight_chroma) && highlight_chroma >= 0))
+    return fail("highlight_chroma", highlight_chroma, "must be >= 0");
   if (!(finite(stain_noise_factor) && stain_noise_factor >= 0))
     return fail("stain_noise_factor", stain_noise_factor, "must be >= 0");
   if (!(finite(stain_min_size) && stain_min_size >= 0 && stain_min_size <= 0.05))

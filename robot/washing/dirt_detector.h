@@ -18,9 +18,10 @@
 //     pixel within support_radius of it is "stain-coloured": its Lab chroma moved away from
 //     the clean dish's colour by > stain_delta_ab (raised to stain_noise_factor robust
 //     sigmas of the dish's a* on noisy, dark dishes; specks < stain_min_size opened away),
-//     where a move towards blue (b* down: water tint, sky/steel reflections) does not count
-//     and lightness (shading, shadows, specular highlights on a neutral dish, the rim and
-//     the bowl walls) is ignored altogether.
+//     where a move towards blue (b* down: water tint, sky/steel reflections) does not count,
+//     nor does a pixel brighter than the dish and nearly neutral (a specular highlight
+//     bleaching a coloured dish), and lightness (shading, shadows, the rim and the bowl
+//     walls) is ignored altogether.
 //  5. Clusters: the kept edge points are dilated by cluster_gap and labelled with
 //     cv::connectedComponentsWithStats; a cluster is the edge points under one component.
 //  6. The largest cluster (most edge points) with >= min_cluster_points points gives the
@@ -67,6 +68,8 @@ struct DirtDetectorOptions {
   // The threshold is at least this many robust sigmas of the dish's a* (noise on dark dishes).
   double stain_noise_factor = 4;
   double stain_min_size = 0.003;  // m, stain-coloured specks narrower than this are noise
+  // A pixel brighter than the dish (L*) with |a*b*| below this is a specular highlight.
+  double highlight_chroma = 6;
   double support_radius = 0.004;  // m, a stain pixel must lie this close to an edge point
   // Clustering.
   double cluster_gap = 0.005;   // m, edge points closer than about 2x this join a cluster

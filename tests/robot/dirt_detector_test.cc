@@ -417,6 +417,23 @@ TEST(DetectDirt, FindsDirtOnADishTheColourOfTheSinkAndNothingWhenClean) {
   EXPECT_FALSE(DetectDirt(Render(sc), sc.box).found);
 }
 
+TEST(DetectDirt, SaturatedHighlightsOnAPaleBlueDishAreNotDirt) {
+  // A highlight bleaches the pale blue star dish to white: its b* rises towards 0, the way a
+  // yellowish stain's would, but it is brighter than the dish and neutral.
+  for (int k = 0; k < 6; ++k) {
+    Scene sc;
+    sc.seed = 300 + k;
+    sc.camera = HeadCamera();
+    sc.dish = StarDish();
+    sc.dish.rgb = {0.75, 0.85, 0.98};  // bluer than the table's, a harder case
+    sc.box = BoxAt(sc.dish, 0.1 * k - 0.25, 0.2, 0.5 * k);
+    sc.light.highlight = 1.5;
+    sc.light.highlight_at = {0.01 * (k - 3), 0.005 * k};
+    const DirtDetection det = DetectAndMaybeDraw(sc, "highlight_" + std::to_string(k));
+    EXPECT_FALSE(det.found) << "pose " << k << ": " << det.cluster_points << " points";
+  }
+}
+
 TEST(DetectDirt, FindsTheBlobOverManyDishesPosesAndLights) {
   const int n = 48;  // 6 of each of the 8 dishes
   int hits = 0, found = 0, tried = 0;
