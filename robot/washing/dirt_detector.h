@@ -10,16 +10,18 @@
 //  2. Dish mask ("inside the edge of the object"): pixels of the hull whose CIE Lab colour
 //     differs from the sink (median of a ring just outside the hull) by > background_delta_e;
 //     the largest such component, holes filled (dirt is inside the dish), eroded by
-//     rim_margin so the dish's outline edge and the sink never count.
+//     rim_margin so the dish's outline edge and the sink never count (the whole hull when
+//     that component is under min_dish_fill of it: a dish the colour of the sink).
 //  3. Edges: cv::Canny on each of R, G, B (after a Gaussian blur), OR'ed, kept inside the
 //     dish mask.
 //  4. Colour support (our addition, the paper is silent): an edge point is kept only when a
 //     pixel within support_radius of it is "stain-coloured": its Lab chroma moved away from
 //     the clean dish's colour by > stain_delta_ab (raised to stain_noise_factor robust
 //     sigmas of the dish's a* on noisy, dark dishes; specks < stain_min_size opened away),
-//     where a move towards blue (b* down: water tint, sky/steel reflections) does not count
-//     and lightness (shading, shadows, specular highlights on a neutral dish, the rim and
-//     the bowl walls) is ignored altogether.
+//     where a move towards blue (b* down: water tint, sky/steel reflections) does not count,
+//     nor does a pixel brighter than the dish and nearly neutral (a specular highlight
+//     bleaching a coloured dish), and lightness (shading, shadows, the rim and the bowl
+//     walls) is ignored altogether.
 //  5. Clusters: the kept edge points are dilated by cluster_gap and labelled with
 //     cv::connectedComponentsWithStats; a cluster is the edge points under one component.
 //  6. The largest cluster (most edge points) with >= min_cluster_points points gives the
@@ -53,6 +55,9 @@ struct DirtDetectorOptions {
   double background_ring = 0.02;  // m, width of the ring outside the box sampled as sink
   double background_gap = 0.005;  // m, gap between the box outline and that ring
   double rim_margin = 0.008;  // m, the dish mask is eroded by this (at most 1/5 of the box width)
+  // A segmented dish smaller than this share of the projected box is not trusted: the
+  // box's projection is the dish mask instead (a dish the colour of the sink).
+  double min_dish_fill = 0.3;
   // Colour support.
   double stain_delta_ab = 8;  // Lab a*b* distance from the dish's median colour
   bool ignore_bluish = true;  // a shift towards blue (b* < dish b*) is not a stain
@@ -63,6 +68,8 @@ struct DirtDetectorOptions {
   // The threshold is at least this many robust sigmas of the dish's a* (noise on dark dishes).
   double stain_noise_factor = 4;
   double stain_min_size = 0.003;  // m, stain-coloured specks narrower than this are noise
+  // A pixel brighter than the dish (L*) with |a*b*| below this is a specular highlight.
+  double highlight_chroma = 6;
   double support_radius = 0.004;  // m, a stain pixel must lie this close to an edge point
   // Clustering.
   double cluster_gap = 0.005;   // m, edge points closer than about 2x this join a cluster
