@@ -10,9 +10,12 @@ function(assistopt_target_defaults target)
     # AVX-512 is left out: Eigen 3.4's AVX-512 kernels trigger false
     # -Wmaybe-uninitialized / -Warray-bounds in GCC 12 (PR 105593), and at our
     # sizes (vectors of 7 to 156 entries) the wider registers were not measured.
-    # PUBLIC: Eigen's alignment (and so the layout of objects that cross the
-    # library boundary) depends on the ISA, so every consumer must use the same
-    # flags; an installed consumer built without them crashes.
-    target_compile_options(${target} PUBLIC -march=native -mno-avx512f)
+    # PRIVATE: the ISA is this build's business; a consumer compiles for its own CPU.
+    target_compile_options(${target} PRIVATE -march=native -mno-avx512f)
   endif()
+  # Eigen's alignment decides the layout of fixed-size members (JointVector, Isometry3d,
+  # ...) that cross the library boundary, and it follows the ISA (16 bytes for SSE, 32
+  # for AVX). Pinned PUBLIC to 16 so the libraries and every consumer agree whatever
+  # -march each uses (AVX loads need no 32-byte alignment on the CPUs that have AVX).
+  target_compile_definitions(${target} PUBLIC EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MAX_STATIC_ALIGN_BYTES=16)
 endfunction()

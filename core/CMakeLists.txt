@@ -18,9 +18,9 @@ set_target_properties(assistopt_core PROPERTIES EXPORT_NAME core OUTPUT_NAME ass
 assistopt_target_defaults(assistopt_core)
 target_include_directories(assistopt_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:include>)
+  $<INSTALL_INTERFACE:include/assistopt>)
 target_link_libraries(assistopt_core
   PUBLIC Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json)
-install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION include/core FILES_MATCHING PATTERN "*.h"
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION include/assistopt/core FILES_MATCHING PATTERN "*.h"
   PATTERN internal EXCLUDE)

@@ -1,5 +1,6 @@
 // `assistopt robot ...`: the simulated PR2 washing scene.
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -7,6 +8,7 @@
 #include "experiments/run_record.h"
 #include "experiments/robot_collect.h"
 #include "experiments/robot_demo.h"
+#include "experiments/robot_prepare.h"
 
 namespace assistopt::experiments {
 namespace {
@@ -86,6 +88,31 @@ void AddRobotCommands(CLI::App& app) {
     std::cout << "collected " << s.trials_run << " trials (" << s.trials_resumed
               << " already done, " << s.trials_dropped << " dropped) in " << s.wall_seconds
               << " s into " << c->out << "\n";
+  });
+  struct PrepareArgs {
+    std::string config, out;
+    bool quick = false;
+    long long seed = 1;
+  };
+  auto pa = std::make_shared<PrepareArgs>();
+  CLI::App* prepare = robot->add_subcommand(
+      "prepare", "the paper's washing data and models: collect (uncorrected and taught), "
+                 "label, preprocess, train one model per phase and training seed; reports");
+  prepare->add_option("--config", pa->config, "YAML config (experiments/robot/paper.yaml)")
+      ->required();
+  prepare->add_option("--out", pa->out, "output folder")->required();
+  prepare->add_flag("--quick", pa->quick, "a few trials on 3 objects and short training");
+  prepare->callback([pa] {
+    if (pa->out.empty()) throw std::invalid_argument("robot prepare: --out is empty");
+    PrepareConfig c = LoadPrepareConfig(pa->config);
+    if (pa->quick) MakeQuick(&c);
+    std::string error;
+    if (!c.IsValid(&error)) throw std::invalid_argument("robot prepare: " + error);
+    std::filesystem::create_directories(pa->out);
+    const nlohmann::json run = RunRecord(static_cast<long long>(c.first_seed), PrepareConfigJson(c));
+    const nlohmann::json data = RunPrepare(c, pa->out, run);
+    std::cout << "wrote " << pa->out << "/{data,labelling}.{md,json} in "
+              << data["wall_seconds"].get<double>() << " s\n";
   });
 }
 

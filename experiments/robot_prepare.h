@@ -12,6 +12,7 @@
 
 #include "core/trainer.h"
 #include "experiments/robot_collect.h"
+#include "experiments/robot_dirt_eval.h"
 #include "robot/washing/labeller.h"
 #include "robot/washing/preprocess.h"
 
@@ -31,6 +32,8 @@ struct PrepareConfig {
   robot::washing::PreprocessConfig preprocessing;
   core::TrainerOptions training;
   std::vector<unsigned long long> training_seeds{1, 2, 3};
+  bool evaluate_dirt = true;  // grade the dirt detector on the head camera (dirt.md)
+  DirtEvalOptions dirt;
   bool IsValid(std::string* error) const;
 };
 
@@ -46,7 +49,8 @@ void MakeQuick(PrepareConfig* config);
 // Runs everything for every phase and writes into `out`:
 //   <phase>/uncorrected/, <phase>/taught/, <phase>/other_person/   raw trials
 //   <phase>/labeller.json, <phase>/dataset/, <phase>/models/model_seed<k>.model,
-//   <phase>/learning_curves.csv, labelling.{md,json}, data.{md,json}
+//   <phase>/learning_curves.csv, labelling.{md,json}, data.{md,json}, learning_curves.png,
+//   dirt.{md,json} and dirt_<object>.png (when evaluate_dirt)
 // Returns the summary JSON (also in data.json).
 nlohmann::json RunPrepare(const PrepareConfig& config, const std::string& out,
                           const nlohmann::json& run_record);

@@ -17,10 +17,10 @@ set_target_properties(assistopt_robot PROPERTIES EXPORT_NAME robot OUTPUT_NAME a
 assistopt_target_defaults(assistopt_robot)
 target_include_directories(assistopt_robot PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:include>)
+  $<INSTALL_INTERFACE:include/assistopt>)
 target_link_libraries(assistopt_robot PUBLIC assistopt::core PRIVATE Ceres::ceres)
 set_property(GLOBAL APPEND PROPERTY ASSISTOPT_EXPORT_TARGETS assistopt_robot)
-install(FILES pr2_model.h ik.h pr2_driver.h fake_driver.h wash_phase.h camera_model.h DESTINATION include/robot)
+install(FILES pr2_model.h ik.h pr2_driver.h fake_driver.h wash_phase.h camera_model.h DESTINATION include/assistopt/robot)
 
 # Lean OpenCV (libopencv-core-dev + libopencv-imgproc-dev) ships no OpenCVConfig.cmake.
 find_path(ASSISTOPT_OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)

@@ -21,7 +21,7 @@ set_target_properties(assistopt_solvers PROPERTIES EXPORT_NAME solvers OUTPUT_NA
 assistopt_target_defaults(assistopt_solvers)
 target_include_directories(assistopt_solvers PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:include>)
+  $<INSTALL_INTERFACE:include/assistopt>)
 target_link_libraries(assistopt_solvers
   PUBLIC assistopt::core
   PRIVATE NLopt::nlopt PkgConfig::IPOPT Ceres::ceres)
@@ -31,8 +31,8 @@ set_property(GLOBAL APPEND PROPERTY ASSISTOPT_EXPORT_TARGETS assistopt_solvers)
 
 # Public headers only: the registry and the per-solver options. internal/ and
 # testing/ stay in the source tree.
-install(FILES registry.h DESTINATION include/solvers)
+install(FILES registry.h DESTINATION include/assistopt/solvers)
 foreach(dir nsgd nlopt ipopt ceres cem)
-  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/ DESTINATION include/solvers/${dir}
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/ DESTINATION include/assistopt/solvers/${dir}
     FILES_MATCHING PATTERN "*.h")
 endforeach()

@@ -21,4 +21,4 @@ target_link_libraries(assistopt_toy2d
   PUBLIC assistopt::core
   PRIVATE box2d::box2d PkgConfig::CAIRO)
 set_property(GLOBAL APPEND PROPERTY ASSISTOPT_EXPORT_TARGETS assistopt_toy2d)
-install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION include/toy2d FILES_MATCHING PATTERN "*.h")
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION include/assistopt/toy2d FILES_MATCHING PATTERN "*.h")

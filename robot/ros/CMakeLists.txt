@@ -66,7 +66,8 @@ endif()
 add_library(assistopt::robot_ros ALIAS assistopt_robot_ros)
 set_target_properties(assistopt_robot_ros PROPERTIES EXPORT_NAME robot_ros OUTPUT_NAME assistopt_robot_ros)
 assistopt_target_defaults(assistopt_robot_ros)
-target_include_directories(assistopt_robot_ros PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_include_directories(assistopt_robot_ros PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:include/assistopt>)
 # The generated ROS 1 message headers use std::allocator<void>::rebind, which C++20
 # removed: the files that include ROS headers are compiled as C++17 (ABI-compatible with
 # the C++20 rest under GCC/libstdc++; only they see ROS).
@@ -82,7 +83,7 @@ find_package(CLI11 2.0 CONFIG REQUIRED)
 add_executable(assistopt_pr2_sim sim_node_main.cc)
 assistopt_target_defaults(assistopt_pr2_sim)
 target_link_libraries(assistopt_pr2_sim PRIVATE assistopt_robot_ros assistopt::robot_sim CLI11::CLI11)
-install(TARGETS assistopt_robot_ros assistopt_pr2_sim
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+set_property(GLOBAL APPEND PROPERTY ASSISTOPT_EXPORT_TARGETS assistopt_robot_ros)
+install(FILES ros_config.h ros_driver.h ros_server.h DESTINATION include/assistopt/robot/ros)
+install(TARGETS assistopt_pr2_sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES config/pr2.json DESTINATION share/assistopt/ros)

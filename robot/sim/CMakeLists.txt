@@ -31,4 +31,4 @@ target_link_libraries(assistopt_robot_sim
   PRIVATE Ceres::ceres ${ASSISTOPT_MUJOCO_LIB} ${ASSISTOPT_OSMESA_LIB} ${ASSISTOPT_GL_LIB})
 target_include_directories(assistopt_robot_sim SYSTEM PRIVATE ${ASSISTOPT_MUJOCO_INCLUDE_DIR} ${ASSISTOPT_OSMESA_INCLUDE_DIR})
 set_property(GLOBAL APPEND PROPERTY ASSISTOPT_EXPORT_TARGETS assistopt_robot_sim)
-install(FILES dishes.h scene.h dish_surface.h camera.h person.h sim_pr2.h DESTINATION include/robot/sim)
+install(FILES dishes.h scene.h dish_surface.h camera.h person.h sim_pr2.h DESTINATION include/assistopt/robot/sim)

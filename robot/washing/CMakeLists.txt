@@ -29,4 +29,4 @@ target_link_libraries(assistopt_washing
 target_include_directories(assistopt_washing SYSTEM PRIVATE ${ASSISTOPT_OPENCV_INCLUDE_DIR} ${OMPL_INCLUDE_DIRS})
 set_property(GLOBAL APPEND PROPERTY ASSISTOPT_EXPORT_TARGETS assistopt_washing)
 install(FILES trajectories.h figures.h labeller.h preprocess.h dirt_detector.h collect.h assist_metrics.h references.h wash_controller.h
-  recovery.h DESTINATION include/robot/washing)
+  recovery.h DESTINATION include/assistopt/robot/washing)

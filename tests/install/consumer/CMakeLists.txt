@@ -8,3 +8,10 @@ if(TARGET assistopt::solvers)
   target_link_libraries(consumer PRIVATE assistopt::solvers)
   target_compile_definitions(consumer PRIVATE HAVE_SOLVERS=1)
 endif()
+if(TARGET assistopt::robot)
+  target_link_libraries(consumer PRIVATE assistopt::robot)
+  target_compile_definitions(consumer PRIVATE HAVE_ROBOT=1)
+endif()
+# Deliberately no -march: the consumer compiles for the generic x86-64 baseline while the
+# libraries were built for this CPU.
+target_compile_features(consumer PRIVATE cxx_std_20)

@@ -1,0 +1,404 @@
+#include "experiments/robot_prepare.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "core/dataset_io.h"
+#include "core/model.h"
+#include "experiments/config_section.h"
+#include "experiments/robot_prepare_report.h"
+#include "robot/washing/assist_metrics.h"
+
+namespace assistopt::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+namespace washing = robot::washing;
+using robot::WashPhase;
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+washing::EffortTrace TraceOf(const washing::TrialRecord& r) {
+  washing::EffortTrace t;
+  t.time = r.time;
+  t.effort = r.effort;
+  t.position = r.position;
+  t.command = r.command;
+  return t;
+}
+
+std::vector<int> TruthOf(const washing::TrialRecord& r) {
+  std::vector<int> p;
+  for (double v : r.p_true) p.push_back(v >= 0.5 ? 1 : 0);
+  return p;
+}
+
+std::vector<double> AsDouble(const std::vector<int>& p) { return {p.begin(), p.end()}; }
+
+bool HeldOut(const washing::TrialRecord& r, const PrepareConfig& c) {
+  return r.trial >= c.trials - c.heldout_trials;
+}
+
+// ------------------------------------------------------------------ labelling
+struct Labelling {
+  washing::RobustLabellerModel model;
+  washing::LabelScores literal, robust, literal_other, robust_other;
+  std::vector<std::vector<int>> taught_labels;  // robust labels of every taught trial
+};
+
+Labelling LabelPhase(const PrepareConfig& c, const robot::Pr2Model& model,
+                     const std::vector<washing::TrialRecord>& uncorrected,
+                     const std::vector<washing::TrialRecord>& taught,
+                     const std::vector<washing::TrialRecord>& other) {
+  Labelling l;
+  std::vector<washing::EffortTrace> calibration;
+  for (const auto& r : uncorrected) calibration.push_back(TraceOf(r));
+  l.model = washing::CalibrateRobustLabeller(calibration, model, c.robust);
+  auto grade = [&](const std::vector<washing::TrialRecord>& trials, washing::LabelScores* literal,
+                   washing::LabelScores* robust, std::vector<std::vector<int>>* keep) {
+    std::vector<std::vector<int>> lit, rob, truth;
+    for (const auto& r : trials) {
+      const washing::EffortTrace t = TraceOf(r);
+      lit.push_back(washing::LabelLiteral(t, c.literal));
+      rob.push_back(washing::LabelRobust(t, l.model, model).p);
+      truth.push_back(TruthOf(r));
+    }
+    *literal = washing::GradeLabels(lit, truth);
+    *robust = washing::GradeLabels(rob, truth);
+    if (keep) *keep = rob;
+  };
+  grade(taught, &l.literal, &l.robust, &l.taught_labels);
+  if (!other.empty()) grade(other, &l.literal_other, &l.robust_other, nullptr);
+  return l;
+}
+
+nlohmann::json ScoresJson(const washing::LabelScores& s) {
+  return {{"steps", s.steps},         {"tp", s.tp},
+          {"fp", s.fp},               {"fn", s.fn},
+          {"precision", s.precision}, {"recall", s.recall},
+          {"f1", s.f1},               {"pushes", s.pushes},
+          {"pushes_detected", s.pushes_detected},
+          {"push_detection_rate", s.push_detection_rate},
+          {"false_alarm_runs", s.false_alarm_runs}};
+}
+
+// ------------------------------------------------------------------ training
+// p_pred[t]: the model's prediction of p_t from x_1..x_{t-1} (p_pred[0] = 0), run step by
+// step through the live preprocessor with the predicted p fed back, as the controller does.
+std::vector<double> PredictAssistance(const core::AutoregressiveModel& model,
+                                      const core::Episode& episode,
+                                      const washing::PreprocessConfig& config) {
+  washing::LivePreprocessor live(config, model.layout());
+  const int p_index = model.layout().p_index();
+  std::vector<double> p_pred(episode.x.rows(), 0.0);
+  core::LstmState state = model.InitialState(), next = state;
+  Eigen::VectorXd x_next;
+  for (Eigen::Index t = 0; t + 1 < episode.x.rows(); ++t) {
+    Eigen::VectorXd row = episode.x.row(t).transpose();
+    row[p_index] = p_pred[t];
+    model.Step(state, live.Step(row), &next, &x_next);
+    state = next;
+    p_pred[t + 1] = x_next[p_index];
+  }
+  return p_pred;
+}
+
+struct Training {
+  std::vector<std::string> model_files;
+  nlohmann::json seeds = nlohmann::json::array();
+  std::string curves_csv;
+};
+
+Training TrainPhase(const PrepareConfig& c, WashPhase phase, const core::Dataset& train,
+                    const std::vector<core::Episode>& heldout, const std::string& dir) {
+  Training out;
+  out.curves_csv = "phase,seed,epoch,train_loss,validation_loss\n";
+  fs::create_directories(dir + "/models");
+  const core::Dataset prepared = washing::PreprocessDataset(train, c.preprocessing);
+  for (unsigned long long seed : c.training_seeds) {
+    core::TrainerOptions o = c.training;
+    o.seed = seed;
+    const auto t0 = std::chrono::steady_clock::now();
+    core::TrainingResult r = core::Trainer(o).Train(prepared);
+    const double seconds = Seconds(t0);
+    r.model.metadata()["phase"] = robot::ToString(phase);
+    r.model.metadata()["training_seed"] = std::to_string(seed);
+    r.model.metadata()["epochs_run"] = std::to_string(r.history.size());
+    r.model.metadata()["best_epoch"] = std::to_string(r.best_epoch);
+    washing::StorePreprocessConfig(r.model, c.preprocessing);
+    const std::string file = dir + "/models/model_seed" + std::to_string(seed) + ".model";
+    core::SaveModel(r.model, file);
+    out.model_files.push_back(file);
+    for (const core::EpochRecord& e : r.history) {
+      out.curves_csv += std::string(robot::ToString(phase)) + "," + std::to_string(seed) + "," +
+                        std::to_string(e.epoch) + "," + FormatG(e.train.total) + "," +
+                        FormatG(e.validation.total) + "\n";
+    }
+    // p prediction on held-out trials, as at run time: the live preprocessor, and the p
+    // fed with x_t is the model's own prediction of p_t (labels are never fed back).
+    std::vector<double> scores;
+    std::vector<int> labels;
+    washing::Anticipation anticipation;
+    const int p_index = r.model.layout().p_index();
+    for (const core::Episode& e : heldout) {
+      const std::vector<double> p_pred = PredictAssistance(r.model, e, c.preprocessing);
+      std::vector<int> p_label(e.x.rows(), 0);
+      for (Eigen::Index t = 0; t < e.x.rows(); ++t) p_label[t] = e.x(t, p_index) >= 0.5 ? 1 : 0;
+      for (Eigen::Index t = 1; t < e.x.rows(); ++t) {
+        scores.push_back(p_pred[t]);
+        labels.push_back(p_label[t]);
+      }
+      const washing::Anticipation a = washing::AnticipatedPushes(p_pred, p_label, 2);
+      anticipation.pushes += a.pushes;
+      anticipation.anticipated += a.anticipated;
+    }
+    const double auc = scores.empty() ? std::nan("") : washing::RocAuc(scores, labels);
+    out.seeds.push_back({{"seed", seed},
+                         {"model", file},
+                         {"epochs_run", r.history.size()},
+                         {"best_epoch", r.best_epoch},
+                         {"best_validation_loss", r.best_validation_loss},
+                         {"train_episodes", r.train_episodes},
+                         {"validation_episodes", r.validation_episodes},
+                         {"seconds", seconds},
+                         {"heldout_episodes", heldout.size()},
+                         {"heldout_auc", std::isnan(auc) ? nlohmann::json() : nlohmann::json(auc)},
+                         {"heldout_pushes", anticipation.pushes},
+                         {"heldout_pushes_anticipated_1s", anticipation.anticipated},
+                         {"heldout_anticipated_share", anticipation.share()}});
+    std::cout << "train " << robot::ToString(phase) << " seed " << seed << ": "
+              << r.history.size() << " epochs, best validation loss " << r.best_validation_loss
+              << ", held-out p AUC " << auc << ", pushes anticipated " << anticipation.anticipated
+              << "/" << anticipation.pushes << ", " << seconds << " s\n"
+              << std::flush;
+  }
+  return out;
+}
+
+// ------------------------------------------------------------------ data summary
+nlohmann::json ObjectRows(WashPhase phase, const std::vector<washing::TrialRecord>& uncorrected,
+                          const std::vector<washing::TrialRecord>& taught,
+                          const std::vector<std::vector<int>>& labels) {
+  std::map<std::string, nlohmann::json> rows;
+  auto add = [&](const washing::TrialRecord& r, const char* set) {
+    nlohmann::json& o = rows[r.object];
+    o["object"] = r.object;
+    nlohmann::json& s = o[set];
+    s["trials"] = s.value("trials", 0) + 1;
+    s["failed"] = s.value("failed", 0) + (r.outcome != "ok" ? 1 : 0);
+    s["dropped"] = s.value("dropped", 0) + (r.outcome == "dropped" ? 1 : 0);
+    for (const char* m : {"splash", "coverage", "dirt_left", "pushes"})
+      if (r.metrics.count(m)) s[std::string("sum_") + m] = s.value(std::string("sum_") + m, 0.0) + r.metrics.at(m);
+    for (const auto& [k, v] : r.metrics)
+      if (k.rfind("pushes_", 0) == 0) s[k] = s.value(k, 0.0) + v;
+    double truth = 0;
+    for (double p : r.p_true) truth += p;
+    s["p_true_steps"] = s.value("p_true_steps", 0.0) + truth;
+    s["steps"] = s.value("steps", 0) + r.length();
+  };
+  for (const auto& r : uncorrected) add(r, "uncorrected");
+  for (size_t i = 0; i < taught.size(); ++i) {
+    add(taught[i], "taught");
+    double labelled = 0;
+    for (int p : labels[i]) labelled += p;
+    nlohmann::json& s = rows[taught[i].object]["taught"];
+    s["p_labelled_steps"] = s.value("p_labelled_steps", 0.0) + labelled;
+    s["kept"] = s.value("kept", 0) + (washing::KeepForTraining(taught[i]) ? 1 : 0);
+  }
+  nlohmann::json out = nlohmann::json::array();
+  for (auto& [name, o] : rows) {
+    for (const char* set : {"uncorrected", "taught"}) {
+      if (!o.contains(set)) continue;
+      nlohmann::json& s = o[set];
+      const double n = s["trials"].get<double>();
+      s["failure_rate"] = s["failed"].get<double>() / n;
+      for (const char* m : {"splash", "coverage", "dirt_left", "pushes"}) {
+        const std::string k = std::string("sum_") + m;
+        if (s.contains(k)) {
+          s[std::string("mean_") + m] = s[k].get<double>() / n;
+          s.erase(k);
+        }
+      }
+      s["p_true_share"] = s["p_true_steps"].get<double>() / s["steps"].get<double>();
+      if (s.contains("p_labelled_steps"))
+        s["p_labelled_share"] = s["p_labelled_steps"].get<double>() / s["steps"].get<double>();
+    }
+    o["phase"] = robot::ToString(phase);
+    out.push_back(o);
+  }
+  return out;
+}
+
+// Figures are drawn by matplotlib from the written CSV (plots/), so a user can re-draw them
+// from the results folder alone; a missing python3-matplotlib skips the figure, loudly.
+void DrawFigure(const std::string& script, const std::string& results_dir) {
+  const std::string path = std::string(ASSISTOPT_SOURCE_DIR) + "/plots/" + script;
+  if (results_dir.find('\'') != std::string::npos || !fs::exists(path)) {
+    std::cerr << "figure skipped: " << path << " not found or odd folder name\n";
+    return;
+  }
+  const std::string cmd = "/usr/bin/python3 '" + path + "' '" + results_dir + "' > /dev/null";
+  if (std::system(cmd.c_str()) != 0)
+    std::cerr << "figure skipped: '" << cmd << "' failed (scripts/setup.sh installs python3-matplotlib)\n";
+}
+
+}  // namespace
+
+robot::sim::PersonOptions DefaultOtherPerson() {
+  robot::sim::PersonOptions p;
+  p.push_force *= 0.6;            // a gentler hand
+  p.splash_threshold *= 1.3;      // tolerates more splash before stepping in
+  p.too_light_time *= 1.5;        // reacts later
+  p.too_hard_time *= 1.5;
+  p.cooldown *= 1.5;
+  return p;
+}
+
+bool PrepareConfig::IsValid(std::string* error) const {
+  std::ostringstream m;
+  std::string sub;
+  if (phases.empty()) m << "phases is empty";
+  else if (trials < 2 || trials > 999) m << "trials = " << trials << " is outside [2, 999]";
+  else if (heldout_trials < 1 || heldout_trials >= trials)
+    m << "heldout_trials = " << heldout_trials << " must be in [1, trials - 1]";
+  else if (other_person_trials < 0 || other_person_trials > 999)
+    m << "other_person_trials = " << other_person_trials << " is outside [0, 999]";
+  else if (first_seed > (1ull << 53)) m << "first_seed = " << first_seed << " is above 2^53";
+  else if (training_seeds.empty()) m << "training.seeds is empty";
+  else if (!sim.IsValid(&sub)) m << "sim: " << sub;
+  else if (!other_person.IsValid(&sub)) m << "other_person: " << sub;
+  else if (!literal.IsValid(&sub)) m << "labeller.literal: " << sub;
+  else if (!robust.IsValid(&sub)) m << "labeller.robust: " << sub;
+  else if (!preprocessing.IsValid(&sub)) m << "preprocessing: " << sub;
+  else if (!training.IsValid(&sub)) m << "training: " << sub;
+  else if (!dirt.IsValid(&sub)) m << "dirt: " << sub;
+  else {
+    try {
+      ResolveObjects(objects);
+    } catch (const std::invalid_argument& e) {
+      m << "objects: " << e.what();
+    }
+  }
+  if (m.str().empty()) return true;
+  if (error) *error = m.str();
+  return false;
+}
+
+void MakeQuick(PrepareConfig* c) {
+  c->objects = "round_plate,rice_bowl,fork";
+  c->trials = 3;
+  c->heldout_trials = 1;
+  c->other_person_trials = 1;
+  c->training.epochs = 3;
+  c->training_seeds = {1};
+  c->dirt.dirty_scenes_per_object = 1;
+  c->dirt.clean_scenes_per_object = 1;
+  c->dirt.figures = 1;
+}
+
+nlohmann::json RunPrepare(const PrepareConfig& c, const std::string& out,
+                          const nlohmann::json& run_record) {
+  std::string error;
+  if (!c.IsValid(&error)) throw std::invalid_argument("robot prepare: " + error);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<std::string> objects = ResolveObjects(c.objects);
+  const robot::Pr2Model model({.torso_lift = c.sim.torso_lift});
+  nlohmann::json data = {{"run", run_record}, {"config", PrepareConfigJson(c)}};
+  nlohmann::json labelling = {{"run", run_record}};
+  std::string curves;
+  for (WashPhase phase : c.phases) {
+    const std::string name = robot::ToString(phase);
+    const std::string dir = out + "/" + name;
+    auto collect = [&](const std::string& sub, bool person, int trials,
+                       const SimCollectOptions& sim) {
+      washing::CollectOptions o;
+      o.phase = phase;
+      o.objects = objects;
+      o.trials = trials;
+      o.first_seed = c.first_seed;
+      o.person = person;
+      washing::Collect(MakeSimTrialRunner(sim), o, dir + "/" + sub, &std::cout);
+      return washing::LoadTrials(dir + "/" + sub);
+    };
+    const auto tc = std::chrono::steady_clock::now();
+    const auto uncorrected = collect("uncorrected", false, c.trials, c.sim);
+    const auto taught = collect("taught", true, c.trials, c.sim);
+    std::vector<washing::TrialRecord> other;
+    if (c.other_person_trials > 0) {
+      SimCollectOptions so = c.sim;
+      so.sim.person = c.other_person;
+      so.scene_seed_offset += 7777;  // other scenes too, not only another person
+      other = [&] {
+        washing::CollectOptions o;
+        o.phase = phase;
+        o.objects = objects;
+        o.trials = c.other_person_trials;
+        o.first_seed = c.first_seed + 500;
+        o.person = true;
+        washing::Collect(MakeSimTrialRunner(so), o, dir + "/other_person", &std::cout);
+        return washing::LoadTrials(dir + "/other_person");
+      }();
+    }
+    const double collect_seconds = Seconds(tc);
+    const Labelling l = LabelPhase(c, model, uncorrected, taught, other);
+    core::WriteFileAtomically(dir + "/labeller.json", washing::RobustLabellerToJson(l.model) + "\n");
+    std::cout << "label " << name << ": robust F1 " << l.robust.f1 << " (other person "
+              << l.robust_other.f1 << "), literal F1 " << l.literal.f1 << "\n";
+    core::Dataset train, all;
+    train.layout = all.layout = core::Layout::Washing();
+    std::vector<core::Episode> heldout;
+    int discarded = 0;
+    for (size_t i = 0; i < taught.size(); ++i) {
+      if (!washing::KeepForTraining(taught[i])) {
+        ++discarded;
+        continue;
+      }
+      core::Episode e = washing::ToEpisode(taught[i], AsDouble(l.taught_labels[i]));
+      all.episodes.push_back(e);
+      (HeldOut(taught[i], c) ? heldout : train.episodes).push_back(std::move(e));
+    }
+    if (train.episodes.empty())
+      throw std::runtime_error("robot prepare: " + name + ": no trial left to train on");
+    core::SaveDataset(all, dir + "/dataset");
+    const Training tr = TrainPhase(c, phase, train, heldout, dir);
+    curves += tr.curves_csv.substr(curves.empty() ? 0 : tr.curves_csv.find('\n') + 1);
+    core::WriteFileAtomically(dir + "/learning_curves.csv", tr.curves_csv);
+    labelling[name] = {{"literal", ScoresJson(l.literal)},
+                       {"robust", ScoresJson(l.robust)},
+                       {"literal_other_person", ScoresJson(l.literal_other)},
+                       {"robust_other_person", ScoresJson(l.robust_other)},
+                       {"calibration_trials", uncorrected.size()},
+                       {"on_threshold_sigma", l.model.on_threshold},
+                       {"off_threshold_sigma", l.model.off_threshold}};
+    data[name] = {{"objects", ObjectRows(phase, uncorrected, taught, l.taught_labels)},
+                  {"trials_taught", taught.size()},
+                  {"trials_discarded_dropped", discarded},
+                  {"episodes_trained", train.episodes.size()},
+                  {"episodes_heldout", heldout.size()},
+                  {"models", tr.seeds},
+                  {"collect_seconds", collect_seconds}};
+  }
+  if (!curves.empty()) core::WriteFileAtomically(out + "/learning_curves.csv", curves);
+  if (c.evaluate_dirt) {
+    const nlohmann::json dirt = EvaluateDirtDetection(c.dirt, out, run_record);
+    data["dirt"] = {{"hit_rate", dirt["hit_rate"]}, {"invented_on_clean", dirt["invented_on_clean"]}};
+  }
+  data["wall_seconds"] = Seconds(t0);
+  core::WriteFileAtomically(out + "/labelling.json", labelling.dump(2) + "\n");
+  core::WriteFileAtomically(out + "/data.json", data.dump(2) + "\n");
+  core::WriteFileAtomically(out + "/labelling.md", LabellingMarkdown(labelling));
+  core::WriteFileAtomically(out + "/data.md", DataMarkdown(data));
+  DrawFigure("learning_curves.py", out);
+  return data;
+}
+
+}  // namespace assistopt::experiments

@@ -1,0 +1,206 @@
+// PrepareConfig <-> YAML / JSON from one declaration per field (BindPrepare): the reader
+// and the writer visit the same list, so a field cannot be read and not written (which
+// would let a cached result pass for another config).
+#include <nlohmann/json.hpp>
+
+#include "experiments/config_section.h"
+#include "experiments/robot_prepare.h"
+
+namespace assistopt::experiments {
+namespace {
+
+using robot::WashPhase;
+
+class YamlReader {
+ public:
+  explicit YamlReader(Section s) : s_(std::move(s)) {}
+  template <typename T>
+  void operator()(const std::string& key, T& value) {
+    s_.Get(key, &value);
+  }
+  void operator()(const std::string& key, std::vector<WashPhase>& phases) {
+    std::vector<std::string> names;
+    s_.Get(key, &names);
+    if (names.empty()) return;
+    phases.clear();
+    for (const std::string& n : names) {
+      try {
+        phases.push_back(robot::ParseWashPhase(n));
+      } catch (const std::invalid_argument& e) {
+        s_.Fail(s_.Key(key), e.what());
+      }
+    }
+  }
+  void operator()(const std::string& key, robot::washing::LiveP& live) {
+    std::string n;
+    s_.Get(key, &n);
+    if (n.empty()) return;
+    if (n == "row") live = robot::washing::LiveP::kRow;
+    else if (n == "zero") live = robot::washing::LiveP::kZero;
+    else s_.Fail(s_.Key(key), "'" + n + "' is not one of row, zero");
+  }
+  void operator()(const std::string& key, robot::washing::ChangeNorm& norm) {
+    std::string n;
+    s_.Get(key, &n);
+    if (n.empty()) return;
+    if (n == "l2") norm = robot::washing::ChangeNorm::kL2;
+    else if (n == "max_scaled") norm = robot::washing::ChangeNorm::kMaxScaled;
+    else s_.Fail(s_.Key(key), "'" + n + "' is not one of l2, max_scaled");
+  }
+  template <typename F>
+  void Child(const std::string& key, F&& bind) {
+    YamlReader r(s_.Child(key));
+    bind(r);
+    r.s_.Finish();
+  }
+  void Finish() const { s_.Finish(); }
+
+ private:
+  Section s_;
+};
+
+class JsonWriter {
+ public:
+  explicit JsonWriter(nlohmann::json* j) : j_(j) {}
+  template <typename T>
+  void operator()(const std::string& key, T& value) {
+    (*j_)[key] = value;
+  }
+  void operator()(const std::string& key, std::vector<WashPhase>& phases) {
+    nlohmann::json a = nlohmann::json::array();
+    for (WashPhase p : phases) a.push_back(robot::ToString(p));
+    (*j_)[key] = a;
+  }
+  void operator()(const std::string& key, robot::washing::LiveP& live) {
+    (*j_)[key] = live == robot::washing::LiveP::kRow ? "row" : "zero";
+  }
+  void operator()(const std::string& key, robot::washing::ChangeNorm& norm) {
+    (*j_)[key] = norm == robot::washing::ChangeNorm::kL2 ? "l2" : "max_scaled";
+  }
+  template <typename F>
+  void Child(const std::string& key, F&& bind) {
+    JsonWriter w(&(*j_)[key]);
+    bind(w);
+  }
+
+ private:
+  nlohmann::json* j_;
+};
+
+template <typename V>
+void BindTrainer(V& v, core::TrainerOptions& t, std::vector<unsigned long long>& seeds) {
+  v("hidden", t.hidden);
+  v("epochs", t.epochs);
+  v("batch_size", t.batch_size);
+  v("learning_rate", t.adam.learning_rate);
+  v("adam_beta1", t.adam.beta1);
+  v("adam_beta2", t.adam.beta2);
+  v("alpha_s", t.loss.alpha_s);
+  v("alpha_u", t.loss.alpha_u);
+  v("alpha_p", t.loss.alpha_p);
+  v("validation_fraction", t.validation_fraction);
+  v("patience", t.patience);
+  v("gradient_clip_norm", t.gradient_clip_norm);
+  v("progress_every", t.progress_every);
+  v("seeds", seeds);
+}
+
+template <typename V>
+void BindPreprocess(V& v, robot::washing::PreprocessConfig& p) {
+  v("smoothing_window", p.smoothing_window);
+  v("filter_by_p", p.filter_by_p);
+  v("live_p", p.live_p);
+  v("augment_copies", p.augment_copies);
+  v("augment_u_std", p.augment_u_std);
+  v("augment_seed", p.augment_seed);
+  v("keep_original", p.keep_original);
+}
+
+template <typename V>
+void BindPerson(V& v, robot::sim::PersonOptions& p) {
+  v("push_force", p.push_force);
+  v("cooldown", p.cooldown);
+  v("splash_threshold", p.splash_threshold);
+  v("too_hard_time", p.too_hard_time);
+  v("too_light_time", p.too_light_time);
+}
+
+template <typename V>
+void BindPrepare(V& v, PrepareConfig& c) {
+  v("phases", c.phases);
+  v("objects", c.objects);
+  v("trials", c.trials);
+  v("first_seed", c.first_seed);
+  v("heldout_trials", c.heldout_trials);
+  v("other_person_trials", c.other_person_trials);
+  v.Child("sim", [&](auto& s) {
+    s("torso_lift", c.sim.torso_lift);
+    s("steps", c.sim.steps);
+    s("scene_seed_offset", c.sim.scene_seed_offset);
+  });
+  v.Child("labeller", [&](auto& l) {
+    l.Child("literal", [&](auto& s) {
+      s("norm", c.literal.norm);
+      s("threshold", c.literal.threshold);
+    });
+    l.Child("robust", [&](auto& s) {
+      robot::washing::RobustLabellerOptions& r = c.robust;
+      s("gravity", r.features.gravity);
+      s("command_lags", r.features.command_lags);
+      s("arm_coupling", r.features.arm_coupling);
+      s("tracking_error", r.features.tracking_error);
+      s("ridge", r.ridge);
+      s("subtract_trace_median", r.subtract_trace_median);
+      s("min_sigma", r.min_sigma);
+      s("quantile", r.quantile);
+      s("margin", r.margin);
+      s("min_on_threshold", r.min_on_threshold);
+      s("off_ratio", r.off_ratio);
+      s("min_steps", r.min_steps);
+      s("max_gap", r.max_gap);
+      s("release_steps", r.release_steps);
+    });
+  });
+  v.Child("preprocessing", [&](auto& s) { BindPreprocess(s, c.preprocessing); });
+  v.Child("other_person", [&](auto& s) { BindPerson(s, c.other_person); });
+  v.Child("training", [&](auto& s) { BindTrainer(s, c.training, c.training_seeds); });
+  v("evaluate_dirt", c.evaluate_dirt);
+  v.Child("dirt", [&](auto& s) {
+    s("dirty_scenes_per_object", c.dirt.dirty_scenes_per_object);
+    s("clean_scenes_per_object", c.dirt.clean_scenes_per_object);
+    s("first_seed", c.dirt.first_seed);
+    s("hit_radius", c.dirt.hit_radius);
+    s("dirt_level", c.dirt.dirt_level);
+    s("wrist_jitter", c.dirt.wrist_jitter);
+    s("figures", c.dirt.figures);
+  });
+}
+
+}  // namespace
+
+PrepareConfig LoadPrepareConfig(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+  PrepareConfig c;
+  c.other_person = DefaultOtherPerson();
+  YamlReader r(Section(root, path, ""));
+  BindPrepare(r, c);
+  r.Finish();
+  std::string error;
+  if (!c.IsValid(&error)) throw std::runtime_error(path + ": " + error);
+  return c;
+}
+
+nlohmann::json PrepareConfigJson(const PrepareConfig& config) {
+  PrepareConfig c = config;  // the binder takes references
+  nlohmann::json j = nlohmann::json::object();
+  JsonWriter w(&j);
+  BindPrepare(w, c);
+  return j;
+}
+
+}  // namespace assistopt::experiments

@@ -1,0 +1,145 @@
+#include "experiments/robot_prepare_report.h"
+
+#include <cstdio>
+#include <map>
+#include <sstream>
+#include <tuple>
+
+namespace assistopt::experiments {
+namespace {
+
+std::string Fixed(double v, int decimals) {
+  char buf[48];
+  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
+  return buf;
+}
+
+std::string Num(const nlohmann::json& j, const char* key, int decimals) {
+  if (!j.contains(key) || j[key].is_null()) return "–";
+  return Fixed(j[key].get<double>(), decimals);
+}
+
+std::string Pct(const nlohmann::json& j, const char* key) {
+  if (!j.contains(key) || j[key].is_null()) return "–";
+  return Fixed(100.0 * j[key].get<double>(), 0) + "%";
+}
+
+std::string RunLine(const nlohmann::json& run) {
+  std::ostringstream o;
+  o << "git " << run.value("git", std::string("?")) << ", seed " << run.value("seed", 0)
+    << ", host " << run.value("host", std::string("?"));
+  return o.str();
+}
+
+}  // namespace
+
+std::string FormatG(double v, int digits) {
+  char buf[48];
+  std::snprintf(buf, sizeof(buf), "%.*g", digits, v);
+  return buf;
+}
+
+std::string LabellingMarkdown(const nlohmann::json& l) {
+  std::ostringstream o;
+  o << "# Labelling p from the torques, graded against the simulator's ground truth\n\n"
+    << "Per-step precision / recall / F1 and the share of pushes detected (a push = a run "
+       "of ground-truth p = 1; detected when a labelled step overlaps it), over every taught "
+       "trial, for the paper's literal torque-change labeller and the robust residual "
+       "labeller (calibrated on the uncorrected, person-off trials of the same phase). "
+       "\"Other person\": trials of a person configured differently (gentler pushes, other "
+       "thresholds and reaction times) in other scenes, labelled with the same calibration.\n\n"
+    << "| phase | labeller | person | steps | precision | recall | F1 | pushes detected |\n"
+    << "|---|---|---|---|---|---|---|---|\n";
+  for (const char* phase : {"rinse", "scrub"}) {
+    if (!l.contains(phase)) continue;
+    const nlohmann::json& p = l[phase];
+    for (const auto& [key, who, person] :
+         {std::tuple{"robust", "robust", "default"}, std::tuple{"robust_other_person", "robust", "other"},
+          std::tuple{"literal", "literal", "default"},
+          std::tuple{"literal_other_person", "literal", "other"}}) {
+      const nlohmann::json& s = p[key];
+      o << "| " << phase << " | " << who << " | " << person << " | " << s.value("steps", 0)
+        << " | " << Num(s, "precision", 3) << " | " << Num(s, "recall", 3) << " | "
+        << Num(s, "f1", 3) << " | " << s.value("pushes_detected", 0) << " / "
+        << s.value("pushes", 0) << " |\n";
+    }
+  }
+  o << "\nThresholds (robust, in noise sigmas): ";
+  for (const char* phase : {"rinse", "scrub"})
+    if (l.contains(phase))
+      o << phase << " on " << Num(l[phase], "on_threshold_sigma", 2) << " / off "
+        << Num(l[phase], "off_threshold_sigma", 2) << " from "
+        << l[phase].value("calibration_trials", 0) << " person-off trials; ";
+  o << "\n\nRun: " << RunLine(l.value("run", nlohmann::json::object())) << "\n";
+  return o.str();
+}
+
+std::string DataMarkdown(const nlohmann::json& d) {
+  std::ostringstream o;
+  o << "# The washing data: uncorrected vs taught trials, labels, models\n\n"
+    << "Per object: the initial trajectory alone (person off) and with the simulated person "
+       "correcting it (taught). A trial fails when rinse splash > 0.1 or coverage < 0.8, "
+       "scrub dirt removed < 0.7, or the dish drops. p_true: the share of steps the person "
+       "assisted (ground truth); p labelled: the robust labeller's share (what is trained "
+       "on). Dropped trials are kept on disk and not trained on.\n";
+  for (const char* phase : {"rinse", "scrub"}) {
+    if (!d.contains(phase)) continue;
+    const nlohmann::json& p = d[phase];
+    const bool rinse = std::string(phase) == "rinse";
+    o << "\n## " << phase << "\n\n| object | uncorrected failed | "
+      << (rinse ? "splash off / on | coverage off / on" : "dirt removed off / on")
+      << " | taught failed | p_true | p labelled | pushes per trial | dropped (kept) |\n"
+      << (rinse ? "|---|---|---|---|---|---|---|---|---|\n" : "|---|---|---|---|---|---|---|---|\n");
+    double off_fail = 0, off_n = 0, on_fail = 0, on_n = 0, p_true = 0, p_lab = 0, steps = 0;
+    for (const nlohmann::json& row : p["objects"]) {
+      const nlohmann::json& u = row["uncorrected"];
+      const nlohmann::json& t = row["taught"];
+      o << "| " << row["object"].get<std::string>() << " | " << u.value("failed", 0) << " / "
+        << u.value("trials", 0) << " | ";
+      if (rinse) {
+        o << Num(u, "mean_splash", 3) << " / " << Num(t, "mean_splash", 3) << " | "
+          << Num(u, "mean_coverage", 2) << " / " << Num(t, "mean_coverage", 2);
+      } else {
+        const double du = 1 - u.value("mean_dirt_left", 1.0), dt = 1 - t.value("mean_dirt_left", 1.0);
+        o << Fixed(du, 2) << " / " << Fixed(dt, 2);
+      }
+      o << " | " << t.value("failed", 0) << " / " << t.value("trials", 0) << " | "
+        << Pct(t, "p_true_share") << " | " << Pct(t, "p_labelled_share") << " | "
+        << Num(t, "mean_pushes", 1) << " | " << t.value("dropped", 0) << " ("
+        << t.value("kept", 0) << " kept) |\n";
+      off_fail += u.value("failed", 0);
+      off_n += u.value("trials", 0);
+      on_fail += t.value("failed", 0);
+      on_n += t.value("trials", 0);
+      p_true += t.value("p_true_steps", 0.0);
+      p_lab += t.value("p_labelled_steps", 0.0);
+      steps += t.value("steps", 0.0);
+    }
+    if (off_n > 0 && on_n > 0 && steps > 0) {
+      o << "\nAll objects: uncorrected failed " << Fixed(100 * off_fail / off_n, 0)
+        << "%, taught failed " << Fixed(100 * on_fail / on_n, 0) << "%, p_true "
+        << Fixed(100 * p_true / steps, 1) << "% of taught steps, p labelled "
+        << Fixed(100 * p_lab / steps, 1) << "%; " << p.value("episodes_trained", 0)
+        << " episodes trained on, " << p.value("episodes_heldout", 0) << " held out, "
+        << p.value("trials_discarded_dropped", 0) << " discarded (dropped).\n";
+    }
+    o << "\nPushes by reason (taught, all objects): ";
+    std::map<std::string, double> reasons;
+    for (const nlohmann::json& row : p["objects"])
+      for (const auto& [k, v] : row["taught"].items())
+        if (k.rfind("pushes_", 0) == 0) reasons[k.substr(7)] += v.get<double>();
+    for (const auto& [k, v] : reasons) o << k << " " << v << "; ";
+    o << "\n\n| model seed | epochs | best validation loss | held-out p AUC | pushes anticipated (p_pred >= 0.5 within 1 s) |\n|---|---|---|---|---|\n";
+    for (const nlohmann::json& m : p["models"]) {
+      o << "| " << m.value("seed", 0) << " | " << m.value("epochs_run", 0) << " | "
+        << Num(m, "best_validation_loss", 4) << " | " << Num(m, "heldout_auc", 3) << " | "
+        << m.value("heldout_pushes_anticipated_1s", 0) << " / " << m.value("heldout_pushes", 0)
+        << " |\n";
+    }
+  }
+  o << "\nWall time: " << Num(d, "wall_seconds", 0) << " s. Run: "
+    << RunLine(d.value("run", nlohmann::json::object())) << "\n";
+  return o.str();
+}
+
+}  // namespace assistopt::experiments
