@@ -114,6 +114,22 @@ void AddRobotCommands(CLI::App& app) {
     std::cout << "wrote " << pa->out << "/{data,labelling}.{md,json} in "
               << data["wall_seconds"].get<double>() << " s\n";
   });
+  struct DirtArgs {
+    std::string out;
+    bool quick = false;
+  };
+  auto da = std::make_shared<DirtArgs>();
+  CLI::App* dirt = robot->add_subcommand(
+      "dirt-eval", "grade the dirt detector on the simulated head camera against the "
+                   "simulator's dirt (every object; dirty and clean dishes)");
+  dirt->add_option("--out", da->out, "output folder (dirt.md, dirt.json, figures)")->required();
+  dirt->add_flag("--quick", da->quick, "one dirty and one clean scene per object");
+  dirt->callback([da] {
+    if (da->out.empty()) throw std::invalid_argument("robot dirt-eval: --out is empty");
+    DirtEvalOptions o;
+    if (da->quick) o.dirty_scenes_per_object = o.clean_scenes_per_object = 1;
+    EvaluateDirtDetection(o, da->out, RunRecord(static_cast<long long>(o.first_seed), {}));
+  });
 }
 
 const bool kRegistered = RegisterCommands("robot", &AddRobotCommands);

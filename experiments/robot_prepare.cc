@@ -193,6 +193,7 @@ nlohmann::json ObjectRows(WashPhase phase, const std::vector<washing::TrialRecor
     nlohmann::json& o = rows[r.object];
     o["object"] = r.object;
     nlohmann::json& s = o[set];
+    if (s.is_null()) s = nlohmann::json::object();
     s["trials"] = s.value("trials", 0) + 1;
     s["failed"] = s.value("failed", 0) + (r.outcome != "ok" ? 1 : 0);
     s["dropped"] = s.value("dropped", 0) + (r.outcome == "dropped" ? 1 : 0);
