@@ -33,7 +33,7 @@ std::string JudgeOutcome(WashPhase phase, const robot::sim::SimMetrics& m, const
 robot::washing::TrialRunner MakeSimTrialRunner(const SimCollectOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("collect (simulator): " + error);
-  return [options](WashPhase phase, const std::string& object, int /*trial*/,
+  return [options](WashPhase phase, const std::string& object, int trial,
                    unsigned long long seed, bool person) {
     using namespace robot;
     Pr2Model model({.torso_lift = options.torso_lift});
@@ -66,6 +66,11 @@ robot::washing::TrialRunner MakeSimTrialRunner(const SimCollectOptions& options)
     const core::StepMatrix& x = rec.episode.x;
     const int T = static_cast<int>(x.rows());
     washing::TrialRecord r;
+    r.phase = phase;
+    r.object = object;
+    r.trial = trial;
+    r.seed = seed;
+    r.person = person;
     r.time = rec.times;
     r.effort = x.middleCols(layout.s_robot().begin, 14);
     r.box = x.middleCols(layout.s_obj().begin, 10);

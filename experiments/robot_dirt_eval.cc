@@ -9,6 +9,7 @@
 
 #include "core/atomic_file.h"
 #include "core/random.h"
+#include "experiments/robot_collect.h"
 #include "robot/sim/dishes.h"
 #include "robot/sim/sim_pr2.h"
 
@@ -101,6 +102,13 @@ bool DirtEvalOptions::IsValid(std::string* error) const {
   else if (!(dirt_level > 0 && dirt_level <= 1)) m = "dirt_level is outside (0, 1]";
   else if (!(wrist_jitter >= 0 && wrist_jitter < 1)) m = "wrist_jitter is outside [0, 1) rad";
   else if (!detector.IsValid(&m)) m = "detector: " + m;
+  else {
+    try {
+      ResolveObjects(objects);
+    } catch (const std::invalid_argument& e) {
+      m = std::string("objects: ") + e.what();
+    }
+  }
   if (m.empty()) return true;
   if (error) *error = m;
   return false;
@@ -114,7 +122,9 @@ nlohmann::json EvaluateDirtDetection(const DirtEvalOptions& o, const std::string
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<Shot> shots;
   int figures = 0;
-  for (const robot::sim::DishSpec& dish : robot::sim::DishTable()) {
+  const std::vector<std::string> names = ResolveObjects(o.objects);
+  for (const std::string& name : names) {
+    const robot::sim::DishSpec& dish = robot::sim::FindDish(name);
     for (int k = 0; k < o.dirty_scenes_per_object + o.clean_scenes_per_object; ++k) {
       const bool dirty = k < o.dirty_scenes_per_object;
       const std::string figure = dirty && k == 0 && figures < o.figures
@@ -126,7 +136,8 @@ nlohmann::json EvaluateDirtDetection(const DirtEvalOptions& o, const std::string
   nlohmann::json per_object = nlohmann::json::array();
   int dirty = 0, hits = 0, found_dirty = 0, clean = 0, invented = 0;
   double seconds = 0;
-  for (const robot::sim::DishSpec& dish : robot::sim::DishTable()) {
+  for (const std::string& name : names) {
+    const robot::sim::DishSpec& dish = robot::sim::FindDish(name);
     int d = 0, h = 0, f = 0, c = 0, inv = 0;
     for (const Shot& s : shots) {
       if (s.object != dish.name) continue;

@@ -13,6 +13,7 @@
 namespace assistopt::experiments {
 
 struct DirtEvalOptions {
+  std::string objects = "all";       // "all", "training", "test" or NAME[,NAME...]
   int dirty_scenes_per_object = 13;  // 16 objects x 13 = 208 dirty images
   int clean_scenes_per_object = 4;   // 64 clean images
   unsigned long long first_seed = 1;

@@ -166,6 +166,7 @@ void BindPrepare(V& v, PrepareConfig& c) {
   v.Child("training", [&](auto& s) { BindTrainer(s, c.training, c.training_seeds); });
   v("evaluate_dirt", c.evaluate_dirt);
   v.Child("dirt", [&](auto& s) {
+    s("objects", c.dirt.objects);
     s("dirty_scenes_per_object", c.dirt.dirty_scenes_per_object);
     s("clean_scenes_per_object", c.dirt.clean_scenes_per_object);
     s("first_seed", c.dirt.first_seed);

@@ -11,3 +11,8 @@ if(TARGET assistopt_experiments AND ASSISTOPT_WITH_ROBOT)
   assistopt_add_test(experiments_robot_demo_test LABEL robot SOURCES robot_demo_test.cc
                      LIBS assistopt_experiments TIMEOUT 300)
 endif()
+if(TARGET assistopt_experiments AND ASSISTOPT_WITH_ROBOT)
+  assistopt_add_test(experiments_robot_prepare_test LABEL robot SOURCES robot_prepare_test.cc
+                     LIBS assistopt_experiments TIMEOUT 300)
+  target_compile_definitions(experiments_robot_prepare_test PRIVATE ASSISTOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -1,0 +1,129 @@
+// End-to-end tests of the washing data pipeline on the simulated PR2 (small sizes).
+#include "experiments/robot_prepare.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/dataset_io.h"
+#include "core/model.h"
+#include "robot/washing/preprocess.h"
+
+namespace assistopt::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+using robot::WashPhase;
+
+SimCollectOptions Short() {
+  SimCollectOptions o;
+  o.steps = 16;
+  return o;
+}
+
+TEST(SimTrialRunner, SameSeedGivesTheSameTrialBitForBit) {
+  const auto run = MakeSimTrialRunner(Short());
+  const auto a = run(WashPhase::kRinse, "round_plate", 0, 7, true);
+  const auto b = run(WashPhase::kRinse, "round_plate", 0, 7, true);
+  EXPECT_EQ(a.effort, b.effort);
+  EXPECT_EQ(a.position, b.position);
+  EXPECT_EQ(a.command, b.command);
+  EXPECT_EQ(a.box, b.box);
+  EXPECT_EQ(a.p_true, b.p_true);
+  const auto c = run(WashPhase::kRinse, "round_plate", 0, 8, true);
+  EXPECT_NE(a.position, c.position);  // another seed sways another way
+}
+
+TEST(SimTrialRunner, RecordsWhatTheRobotMeasuredAndTheCommandsItSent) {
+  const auto r = MakeSimTrialRunner(Short())(WashPhase::kScrub, "rice_bowl", 0, 3, false);
+  ASSERT_EQ(r.length(), 16);
+  r.Validate();
+  EXPECT_EQ(r.p_true.size(), 16u);
+  for (double p : r.p_true) EXPECT_EQ(p, 0.0);  // person off: nobody assists
+  // The left arm (sponge) is commanded while scrubbing: its targets change.
+  EXPECT_GT((r.command.row(10).tail(7) - r.command.row(2).tail(7)).norm(), 1e-3);
+  EXPECT_TRUE(r.metrics.count("dirt_left"));
+}
+
+TEST(ResolveObjects, NamesTheSetsAndRefusesUnknownNames) {
+  EXPECT_EQ(ResolveObjects("training").size(), 9u);
+  EXPECT_EQ(ResolveObjects("test").size(), 7u);
+  EXPECT_EQ(ResolveObjects("fork,spoon").size(), 2u);
+  try {
+    ResolveObjects("fork,teapot");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'teapot'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RunPrepare, WritesEveryOutputAndModelsThatCarryTheirPreprocessing) {
+  PrepareConfig c;
+  c.phases = {WashPhase::kRinse};
+  c.objects = "round_plate";
+  c.trials = 2;
+  c.heldout_trials = 1;
+  c.other_person_trials = 1;
+  c.sim.steps = 24;  // the labeller's calibration needs >= 2 x its 17 features of steps
+  c.training.epochs = 2;
+  c.training.hidden = 8;
+  c.training_seeds = {1, 2};
+  c.dirt.objects = "round_plate";
+  c.dirt.dirty_scenes_per_object = 1;
+  c.dirt.clean_scenes_per_object = 1;
+  c.dirt.figures = 1;
+  const std::string out = ::testing::TempDir() + "/robot_prepare_test";
+  fs::remove_all(out);
+  const nlohmann::json data = RunPrepare(c, out, {{"seed", 1}});
+  for (const char* f : {"data.md", "data.json", "labelling.md", "labelling.json", "dirt.md",
+                        "dirt.json", "learning_curves.csv", "rinse/labeller.json",
+                        "rinse/dataset/manifest.json", "rinse/models/model_seed1.model",
+                        "rinse/models/model_seed2.model", "dirt_round_plate.png"}) {
+    EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
+  }
+  const core::Dataset ds = core::LoadDataset(out + "/rinse/dataset");
+  EXPECT_EQ(ds.episodes.size(), 2u);  // both taught trials (none dropped), labelled
+  const core::AutoregressiveModel m = core::LoadModel(out + "/rinse/models/model_seed1.model");
+  EXPECT_NO_THROW(robot::washing::RequireMatchingPreprocess(m, c.preprocessing));
+  robot::washing::PreprocessConfig other = c.preprocessing;
+  other.smoothing_window = 1;
+  EXPECT_THROW(robot::washing::RequireMatchingPreprocess(m, other), std::runtime_error);
+  EXPECT_EQ(data["rinse"]["episodes_trained"], 1);
+  EXPECT_EQ(data["rinse"]["episodes_heldout"], 1);
+  // Resumable: a second run collects nothing new and gives the same labels.
+  const nlohmann::json again = RunPrepare(c, out, {{"seed", 1}});
+  EXPECT_EQ(again["rinse"]["objects"], data["rinse"]["objects"]);
+}
+
+TEST(LoadPrepareConfig, UnknownKeysAndBadValuesAreErrorsNamingFileAndKey) {
+  const std::string path = ::testing::TempDir() + "/prepare_bad.yaml";
+  std::ofstream(path) << "trials: 10\nlabeller:\n  robust:\n    quantil: 0.9\n";
+  try {
+    LoadPrepareConfig(path);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("labeller.robust.quantil"), std::string::npos) << e.what();
+  }
+  std::ofstream(path) << "trials: 1\n";
+  try {
+    LoadPrepareConfig(path);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("trials = 1"), std::string::npos) << e.what();
+  }
+}
+
+TEST(LoadPrepareConfig, TheShippedPaperConfigLoadsAndRoundTripsThroughJson) {
+  const PrepareConfig c = LoadPrepareConfig(ASSISTOPT_SOURCE_DIR "/experiments/robot/paper.yaml");
+  EXPECT_EQ(c.trials, 10);
+  EXPECT_EQ(c.training.hidden, 39);
+  EXPECT_EQ(c.training_seeds.size(), 3u);
+  const nlohmann::json j = PrepareConfigJson(c);
+  EXPECT_EQ(j["training"]["hidden"], 39);
+  EXPECT_EQ(j["phases"], nlohmann::json::array({"rinse", "scrub"}));
+  EXPECT_TRUE(j["preprocessing"].contains("smoothing_window"));
+}
+
+}  // namespace
+}  // namespace assistopt::experiments
