@@ -1,2 +1,213 @@
-// Placeholder: filled in by the washing-optimisation work (issue 11).
+// Abort and recovery (paper section 4.3: when the model predicts the robot will need
+// help, it stops, places the dish in the sink, returns to the initial pose and starts
+// over), on any Pr2Driver; robot-side only (no simulator header).
+//
+// 1. Collision model (WorkspaceGeometry, base_footprint): the sink basin (floor and four
+//    walls as boxes), the counter around it (four slabs, top at the rim), the faucet
+//    (post and spout as capsules) and, added at planning time, the other arm (upper arm,
+//    forearm and gripper as capsules from Pr2Model::JointFrames at its current angles).
+//    The moving arm is three capsules along its links (ArmCapsules) plus the held dish as
+//    a box at the tool. Tests: capsule-box (exact, by a golden-section search of the
+//    convex segment-to-box distance), capsule-capsule (closest points of two segments),
+//    box-box (separating axes, one box grown by the margin); a pair collides when its
+//    distance is below the clearance margin. Self-collision of the moving arm and the
+//    robot's own base/torso are not modelled.
+// 2. Joint-space planning with OMPL (PlanJointPath): RealVectorStateSpace over the 7
+//    joints with the arm's position limits; the continuous joints (forearm_roll,
+//    wrist_roll) bounded to start +- continuous_window. StateValidityChecker = the
+//    collision model; OMPL checks motions every check_step rad; RRTConnect (or PRM*)
+//    for at most max_seconds; PathSimplifier::simplifyMax; then every segment of the
+//    returned path is re-checked every check_step (0.01 rad) by this code.
+//    Seeding: ompl::RNG::setSeed(seed) is called before the planner's RNGs exist, so a
+//    seed gives the same plan. OMPL's caveat: the seed is process-global and seeds the
+//    generator of every later RNG instance; once an RNG has been made, OMPL logs
+//    "Random number generation already started" (silenced here), but the seed generator
+//    is reset all the same, so the same seed still gives the same sequence as long as the
+//    same objects are created in the same order. Not thread-safe: plan from one thread. A
+//    plan that ends on the time limit (not on a solution) is not reproducible.
+// 3. PlaceDishAndReturn: a place pose low over the basin floor (dish bottom
+//    place_height above the floor, level, fully inside the basin; the pose found by IK
+//    over a grid of dish positions and yaws, first collision-free one wins), a planned
+//    path there with the dish attached, executed through CommandArm at the 2 Hz stream
+//    (waypoints time-parameterised at speed_fraction of the velocity limits), the
+//    gripper opened only once there, a straight lift, then a planned return to the given
+//    initial pose (the placed dish an obstacle).
 #pragma once
+
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "robot/ik.h"
+#include "robot/pr2_driver.h"
+#include "robot/washing/trajectories.h"
+
+namespace assistopt::robot::washing {
+
+// An oriented box: centre and axes in `pose`, half extents along them (m).
+struct CollisionBox {
+  std::string name;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d half = Eigen::Vector3d::Zero();
+};
+
+// A capsule: the points within `radius` of the segment a-b (m).
+struct CollisionCapsule {
+  std::string name;
+  Eigen::Vector3d a = Eigen::Vector3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  double radius = 0;
+};
+
+// The sink as built (numbers of robot/sim/scene.{h,cc}'s SinkLayout and walls, so map and
+// simulator agree; compared by a test). The counter is not in the simulator: it is the
+// map's conservative addition (slabs at rim height around the basin).
+struct BasinDimensions {
+  Eigen::Vector2d center{0.62, -0.06};  // inner centre, xy (SinkLayout::basin_center)
+  Eigen::Vector2d half{0.20, 0.22};     // inner half extents (a 40 x 44 cm basin)
+  double rim_z = 0.74;                  // top of the walls
+  double floor_z = 0.52;                // floor surface
+  double wall = 0.02;                   // half thickness of walls and floor (scene.cc)
+  double counter_width = 0.25;          // m of counter beyond the walls: back and sides
+  double counter_front = 0.02;          // in front (the robot's base stands against it)
+  double counter_thickness = 0.04;      // slab below the rim
+  double post_offset = 0.05;            // faucet post at the back inner wall + this (x)
+  double post_radius = 0.015;           // faucet post capsule (scene.cc)
+  double spout_radius = 0.012;          // spout capsule (scene.cc)
+  bool IsValid(std::string* error) const;
+};
+
+struct WorkspaceGeometry {
+  WorkspaceGeometry() = default;
+  // Basin floor and walls, counter, faucet post (from the rim up to spout.z + 0.03) and
+  // spout (to spout + 0.015 z), as in scene.cc. Throws std::invalid_argument on bad
+  // dimensions.
+  WorkspaceGeometry(const SinkGeometry& sink, const BasinDimensions& basin);
+
+  BasinDimensions basin;
+  std::vector<CollisionBox> boxes;
+  std::vector<CollisionCapsule> capsules;
+
+  // Adds `arm`'s capsules at angles q (e.g. the other arm), names "<prefix>_<link>".
+  void AddArm(const Pr2Model& model, Arm arm, const ArmVector& q, const std::string& prefix);
+  // True when p lies inside the basin's inner volume (floor to rim).
+  bool InsideBasin(const Eigen::Vector3d& p) const;
+};
+
+// Capsule radii of the moving arm (m; the simulator's link geoms, scene.cc LinkGeoms).
+struct ArmShape {
+  double upper_arm_radius = 0.06;  // upper_arm_roll frame, 0.4 m along x
+  double forearm_radius = 0.045;   // forearm_roll frame, 0.321 m along x
+  double gripper_radius = 0.035;   // wrist_roll origin to the tool point (palm and fingers)
+  bool IsValid(std::string* error) const;
+};
+
+// upper arm, forearm, gripper at q.
+std::vector<CollisionCapsule> ArmCapsules(const Pr2Model& model, Arm arm, const ArmVector& q,
+                                          const ArmShape& shape = {},
+                                          const std::string& prefix = "arm");
+
+// Distances (m, 0 when overlapping) and the margin test.
+double SegmentBoxDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                          const CollisionBox& box);
+double SegmentSegmentDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
+                              const Eigen::Vector3d& q0, const Eigen::Vector3d& q1);
+bool CapsuleBoxCollide(const CollisionCapsule& c, const CollisionBox& box, double margin);
+bool CapsuleCapsuleCollide(const CollisionCapsule& c, const CollisionCapsule& d, double margin);
+bool BoxBoxCollide(const CollisionBox& a, const CollisionBox& b, double margin);
+
+// The moving arm with an optional held object (a box fixed in the tool frame).
+struct MovingArm {
+  Arm arm = Arm::kRight;
+  ArmShape shape;
+  bool holding = false;
+  Eigen::Isometry3d tool_to_object = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d object_half = Eigen::Vector3d::Zero();
+};
+
+// First collision of the moving arm at q with the workspace ("" when none; else
+// "<part> - <obstacle>").
+std::string FindCollision(const Pr2Model& model, const MovingArm& moving, const ArmVector& q,
+                          const WorkspaceGeometry& world, double margin);
+
+enum class PlannerKind { kRrtConnect, kPrmStar };
+
+struct PlanOptions {
+  PlannerKind planner = PlannerKind::kRrtConnect;
+  double max_seconds = 2.0;         // s, planning time limit (PRM* uses all of it)
+  double clearance = 0.015;         // m, collision margin of every pair
+  double check_step = 0.01;         // rad, motion and dense re-check resolution
+  double continuous_window = M_PI;  // rad, continuous joints bounded to start +- this
+  double range = 0.0;               // rad, RRTConnect step (0: OMPL's default, 0.2 extent)
+  bool simplify = true;             // PathSimplifier::simplifyMax
+  unsigned int seed = 1;            // ompl::RNG::setSeed (0 is not allowed by OMPL)
+  bool IsValid(std::string* error) const;
+};
+
+struct PlanResult {
+  bool ok = false;
+  std::vector<ArmVector> waypoints;  // start first, goal last (continuous joints unwrapped)
+  double length = 0;                 // rad, sum of joint-space segment norms
+  double seconds = 0;                // wall time of planning + simplification + re-check
+  std::string message;
+};
+
+// Plans a collision-free joint path start -> goal for moving.arm. Throws
+// std::invalid_argument on bad options or non-finite angles; planning failures (start or
+// goal in collision or out of limits, no path in time, dense re-check failure) come back
+// as ok = false with a message.
+PlanResult PlanJointPath(const Pr2Model& model, const MovingArm& moving, const ArmVector& start,
+                         const ArmVector& goal, const WorkspaceGeometry& world,
+                         const PlanOptions& options = {});
+
+// First state along the piecewise-linear path (every `step` rad) that collides; -1 when
+// none. `message` gets the pair.
+int DenseCheck(const Pr2Model& model, const MovingArm& moving,
+               const std::vector<ArmVector>& waypoints, const WorkspaceGeometry& world,
+               double margin, double step, std::string* message = nullptr);
+
+// Times of the waypoints (s, first 0) so that every joint stays within speed_fraction of
+// its velocity limit on each straight segment.
+std::vector<double> TimeParameterise(const Pr2Model& model, Arm arm,
+                                     const std::vector<ArmVector>& waypoints,
+                                     double speed_fraction);
+
+struct RecoveryOptions {
+  Arm arm = Arm::kRight;       // the arm holding the dish
+  double place_height = 0.04;  // m, dish bottom above the basin floor at release
+  double wall_margin = 0.02;   // m, the dish's footprint this far inside the inner walls
+  double grid_step = 0.04;     // m, place-position grid around the basin centre
+  double yaw_step = 0.2618;    // rad (15 deg), place yaws around the current one ...
+  int yaw_steps = 6;           // ... +- this many steps
+  double lift = 0.08;          // m, straight lift of the tool after releasing
+  double speed_fraction = 0.4;  // of the velocity limits (the cubic peaks at 1.5x)
+  double period = 0.5;          // s, the 2 Hz command stream
+  double settle = 0.5;          // s, wait at the place pose before and after opening
+  double goal_tolerance = 0.03;  // rad, max |q - initial| at the end
+  PlanOptions plan;
+  ArmShape shape;
+  IkOptions ik;
+  bool IsValid(std::string* error) const;
+};
+
+struct RecoveryReport {
+  bool ok = false;
+  int waypoints = 0;     // planned waypoints, both paths
+  double seconds = 0;    // driver clock from start to back at the initial pose
+  std::string message;
+  bool collision_free_plan = false;  // both plans passed the dense re-check
+  double plan_seconds = 0;           // wall time of both plans
+  double path_length = 0;            // rad, both paths
+  int commands = 0;                  // CommandArm calls
+  double release_height = -1;        // m, recognised dish bottom above the floor at release
+  double final_error = -1;           // rad, max |q - initial| at the end
+  ArmVector place = ArmVector::Zero();  // the place pose (joint angles)
+};
+
+// Places the held dish in the basin and returns moving arm to `initial` (its angles);
+// the other arm is an obstacle at its current angles, the dish a box from GetObjectBox.
+// Throws std::invalid_argument on bad options; everything else is a report.
+RecoveryReport PlaceDishAndReturn(Pr2Driver& driver, const RecoveryOptions& options,
+                                  const WorkspaceGeometry& world, const ArmVector& initial);
+
+}  // namespace assistopt::robot::washing

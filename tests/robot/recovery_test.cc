@@ -1,2 +1,341 @@
-// Tests of robot/washing/recovery (issue 11).
+// Tests of robot/washing/recovery (issue 11): the collision model, OMPL planning and the
+// place-and-return motion end to end on the simulator.
 #include "robot/washing/recovery.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <regex>
+
+#include "robot/sim/scene.h"
+#include "robot/sim/sim_pr2.h"
+
+namespace assistopt::robot::washing {
+namespace {
+
+WorkspaceGeometry Map() { return WorkspaceGeometry(SinkGeometry{}, BasinDimensions{}); }
+
+// Whether a capsule hits anything of the world.
+bool Hits(const CollisionCapsule& c, const WorkspaceGeometry& w, double margin) {
+  for (const auto& b : w.boxes) {
+    if (CapsuleBoxCollide(c, b, margin)) return true;
+  }
+  for (const auto& d : w.capsules) {
+    if (CapsuleCapsuleCollide(c, d, margin)) return true;
+  }
+  return false;
+}
+
+const CollisionBox& FindBox(const WorkspaceGeometry& w, const std::string& name) {
+  for (const auto& b : w.boxes) {
+    if (b.name == name) return b;
+  }
+  throw std::runtime_error("no box " + name);
+}
+
+// "pos" and "size" of a named geom in the generated MJCF.
+void SceneGeom(const std::string& xml, const std::string& name, Eigen::Vector3d* pos,
+               Eigen::Vector3d* size) {
+  const std::regex re("name=\"" + name + "\" type=\"box\" pos=\"([^\"]+)\" size=\"([^\"]+)\"");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(xml, m, re)) << name;
+  ASSERT_EQ(std::sscanf(m[1].str().c_str(), "%lf %lf %lf", &pos->x(), &pos->y(), &pos->z()), 3);
+  ASSERT_EQ(std::sscanf(m[2].str().c_str(), "%lf %lf %lf", &size->x(), &size->y(), &size->z()), 3);
+}
+
+TEST(Recovery, TheMapMatchesTheSimulatedSink) {
+  const sim::SinkLayout layout;
+  const BasinDimensions basin;
+  EXPECT_TRUE(basin.center.isApprox(layout.basin_center));
+  EXPECT_TRUE(basin.half.isApprox(layout.basin_half));
+  EXPECT_DOUBLE_EQ(basin.rim_z, layout.rim_z);
+  EXPECT_DOUBLE_EQ(basin.floor_z, layout.floor_z);
+  EXPECT_TRUE(SinkGeometry{}.spout.isApprox(layout.spout));
+  EXPECT_TRUE(SinkGeometry{}.handle.isApprox(layout.handle));
+  const Pr2Model model({.torso_lift = 0.2});
+  const std::string xml = sim::BuildSceneXml(model, {});
+  const WorkspaceGeometry map = Map();
+  for (const char* name :
+       {"basin_floor", "basin_front", "basin_back", "basin_right", "basin_left"}) {
+    Eigen::Vector3d pos, size;
+    SceneGeom(xml, name, &pos, &size);
+    const CollisionBox& b = FindBox(map, name);
+    EXPECT_LT((b.pose.translation() - pos).norm(), 1e-6) << name;
+    EXPECT_LT((b.half - size).norm(), 1e-6) << name;
+  }
+}
+
+TEST(Recovery, ACapsuleInsideTheBasinWallCollidesAndOneClearOfItDoesNot) {
+  const WorkspaceGeometry map = Map();
+  // Front wall: x in [0.40, 0.42], z in [0.52, 0.74].
+  EXPECT_TRUE(Hits({"in_wall", {0.41, -0.10, 0.63}, {0.41, 0.0, 0.63}, 0.005}, map, 0.0));
+  // Across the wall (from inside the basin to the robot's side).
+  EXPECT_TRUE(Hits({"through", {0.30, -0.06, 0.65}, {0.55, -0.06, 0.65}, 0.01}, map, 0.0));
+  // In the middle of the basin, 10 cm over the floor: clear.
+  const CollisionCapsule mid{"mid", {0.55, -0.06, 0.62}, {0.70, -0.06, 0.62}, 0.03};
+  EXPECT_FALSE(Hits(mid, map, 0.015));
+  // 2 cm from the inner face of the front wall: clear at 1 cm margin, hit at 3 cm.
+  const CollisionCapsule near{"near", {0.42 + 0.02 + 0.01, -0.1, 0.63},
+                              {0.42 + 0.02 + 0.01, 0.0, 0.63}, 0.01};
+  EXPECT_FALSE(Hits(near, map, 0.01));
+  EXPECT_TRUE(Hits(near, map, 0.03));
+  // The faucet spout.
+  EXPECT_TRUE(Hits({"spout", {0.70, -0.08, 1.09}, {0.70, -0.08, 1.2}, 0.01}, map, 0.0));
+}
+
+TEST(Recovery, DistancesMatchHandComputedValues) {
+  CollisionBox box{"b", Eigen::Isometry3d::Identity(), {0.1, 0.2, 0.3}};
+  EXPECT_NEAR(SegmentBoxDistance({0.3, -1, 0}, {0.3, 1, 0}, box), 0.2, 1e-6);
+  EXPECT_NEAR(SegmentBoxDistance({0.2, 0.3, 0}, {0.5, 0.6, 0}, box), std::hypot(0.1, 0.1), 1e-6);
+  EXPECT_NEAR(SegmentBoxDistance({-1, 0, 0}, {1, 0, 0}, box), 0.0, 1e-9);
+  box.pose = Eigen::Translation3d(1, 0, 0) * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ());
+  // Rotated: half extent along world x is now 0.2.
+  EXPECT_NEAR(SegmentBoxDistance({1.5, -1, 0}, {1.5, 1, 0}, box), 0.3, 1e-6);
+  EXPECT_NEAR(SegmentSegmentDistance({0, 0, 0}, {1, 0, 0}, {0.5, 0.3, -1}, {0.5, 0.3, 1}), 0.3,
+              1e-12);
+  EXPECT_NEAR(SegmentSegmentDistance({0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}), 1.0, 1e-12);
+  EXPECT_NEAR(SegmentSegmentDistance({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}), 1.0, 1e-12);
+  CollisionBox a{"a", Eigen::Isometry3d::Identity(), {0.1, 0.1, 0.1}};
+  CollisionBox b{"b", Eigen::Isometry3d::Identity(), {0.1, 0.1, 0.1}};
+  b.pose = Eigen::Translation3d(0.25, 0, 0) * Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitZ());
+  // b's corner reaches 0.25 - 0.1 sqrt(2) = 0.109 < 0.1 + margin only with a margin.
+  EXPECT_FALSE(BoxBoxCollide(a, b, 0.0));
+  EXPECT_TRUE(BoxBoxCollide(a, b, 0.02));
+  b.pose = Eigen::Translation3d(0.15, 0.15, 0) * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX());
+  EXPECT_TRUE(BoxBoxCollide(a, b, 0.0));
+}
+
+TEST(Recovery, TheOtherArmCounts) {
+  const Pr2Model model({.torso_lift = 0.2});
+  const ArmVector left = sim::SimPr2::DefaultStart(model, Arm::kLeft);
+  WorkspaceGeometry world = Map();
+  const auto forearm = ArmCapsules(model, Arm::kLeft, left)[1];
+  const Eigen::Vector3d m = (forearm.a + forearm.b) / 2;
+  const CollisionCapsule probe{"probe", m - Eigen::Vector3d(0.1, 0, 0),
+                               m + Eigen::Vector3d(0.1, 0, 0), 0.02};
+  EXPECT_FALSE(Hits(probe, world, 0.01));
+  world.AddArm(model, Arm::kLeft, left, "left");
+  EXPECT_TRUE(Hits(probe, world, 0.01));
+  // And the moving arm at the default start is clear of both the sink and the left arm.
+  const ArmVector right = sim::SimPr2::DefaultStart(model, Arm::kRight);
+  EXPECT_EQ(FindCollision(model, {}, right, world, 0.015), "");
+}
+
+// Start and goal around a box put where the straight joint-space line passes.
+struct Detour {
+  Pr2Model model{{.torso_lift = 0.2}};
+  ArmVector start, goal;
+  WorkspaceGeometry world = Map();
+  Detour() {
+    start = sim::SimPr2::DefaultStart(model, Arm::kRight);
+    Eigen::Isometry3d target = model.ForwardKinematics(Arm::kRight, start);
+    target.translation() += Eigen::Vector3d(0.05, 0.25, 0.0);
+    const IkResult ik = SolveIk(model, Arm::kRight, target, start);
+    EXPECT_TRUE(ik.ok()) << ik.message;
+    goal = ik.q;
+    const ArmVector mid = (start + goal) / 2;
+    world.boxes.push_back({"obstacle",
+                           Eigen::Isometry3d(Eigen::Translation3d(
+                               model.ForwardKinematics(Arm::kRight, mid).translation())),
+                           {0.04, 0.04, 0.04}});
+  }
+};
+
+TEST(Recovery, PlanningAroundAnObstacleSucceedsAndEveryDenseStateIsValid) {
+  Detour d;
+  const MovingArm moving;
+  ASSERT_EQ(FindCollision(d.model, moving, d.start, d.world, 0.015), "");
+  ASSERT_EQ(FindCollision(d.model, moving, d.goal, d.world, 0.015), "");
+  // The straight line is blocked.
+  ASSERT_GE(DenseCheck(d.model, moving, {d.start, d.goal}, d.world, 0.015, 0.01), 0);
+  const PlanResult plan = PlanJointPath(d.model, moving, d.start, d.goal, d.world, {});
+  ASSERT_TRUE(plan.ok) << plan.message;
+  EXPECT_GE(plan.waypoints.size(), 3u);
+  EXPECT_TRUE(plan.waypoints.front().isApprox(d.start));
+  EXPECT_TRUE(plan.waypoints.back().isApprox(d.goal));
+  // Independent dense check: every 0.005 rad, every state collision-free and in limits.
+  int states = 0;
+  for (size_t i = 1; i < plan.waypoints.size(); ++i) {
+    const ArmVector a = plan.waypoints[i - 1], b = plan.waypoints[i];
+    const int n = static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / 0.005)) + 1;
+    for (int k = 0; k <= n; ++k, ++states) {
+      const ArmVector q = a + (b - a) * (double(k) / n);
+      ASSERT_TRUE(d.model.WithinLimits(Arm::kRight, q, 1e-9));
+      ASSERT_EQ(FindCollision(d.model, moving, q, d.world, 0.015), "") << "segment " << i;
+    }
+  }
+  std::printf("[ detour ] %zu waypoints, %.3f rad, %.4f s, %d states checked\n",
+              plan.waypoints.size(), plan.length, plan.seconds, states);
+  const PlanResult prm = PlanJointPath(d.model, moving, d.start, d.goal, d.world,
+                                       {.planner = PlannerKind::kPrmStar, .max_seconds = 0.5});
+  ASSERT_TRUE(prm.ok) << prm.message;
+  EXPECT_EQ(DenseCheck(d.model, moving, prm.waypoints, d.world, 0.015, 0.005), -1);
+  std::printf("[ detour PRM* ] %zu waypoints, %.3f rad, %.4f s\n", prm.waypoints.size(),
+              prm.length, prm.seconds);
+}
+
+TEST(Recovery, AGoalInsideAWallFailsCleanlyWithAMessage) {
+  const Pr2Model model({.torso_lift = 0.2});
+  const ArmVector start = sim::SimPr2::DefaultStart(model, Arm::kRight);
+  Eigen::Isometry3d target = model.ForwardKinematics(Arm::kRight, start);
+  target.translation() << 0.41, -0.15, 0.65;  // inside the front wall
+  const IkResult ik = SolveIk(model, Arm::kRight, target, start);
+  ASSERT_TRUE(ik.ok()) << ik.message;
+  const PlanResult plan = PlanJointPath(model, {}, start, ik.q, Map(), {});
+  EXPECT_FALSE(plan.ok);
+  EXPECT_TRUE(plan.waypoints.empty());
+  EXPECT_NE(plan.message.find("goal in collision"), std::string::npos) << plan.message;
+  EXPECT_NE(plan.message.find("basin_front"), std::string::npos) << plan.message;
+}
+
+TEST(Recovery, TheSameSeedGivesTheSamePlan) {
+  Detour d;
+  PlanOptions o;
+  o.seed = 7;
+  const PlanResult a = PlanJointPath(d.model, {}, d.start, d.goal, d.world, o);
+  const PlanResult b = PlanJointPath(d.model, {}, d.start, d.goal, d.world, o);
+  ASSERT_TRUE(a.ok && b.ok) << a.message << " / " << b.message;
+  ASSERT_EQ(a.waypoints.size(), b.waypoints.size());
+  for (size_t i = 0; i < a.waypoints.size(); ++i) EXPECT_EQ(a.waypoints[i], b.waypoints[i]);
+  EXPECT_EQ(a.length, b.length);
+}
+
+TEST(Recovery, BadOptionsThrowNamingTheValue) {
+  Detour d;
+  PlanOptions o;
+  o.clearance = -0.1;
+  try {
+    PlanJointPath(d.model, {}, d.start, d.goal, d.world, o);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("clearance = -0.1"), std::string::npos) << e.what();
+  }
+  RecoveryOptions r;
+  r.place_height = 0.5;
+  std::string error;
+  EXPECT_FALSE(r.IsValid(&error));
+  EXPECT_NE(error.find("place_height = 0.5"), std::string::npos) << error;
+  EXPECT_THROW(WorkspaceGeometry(SinkGeometry{}, BasinDimensions{.rim_z = 0.1}),
+               std::invalid_argument);
+}
+
+// Forwards to the simulator and, every physics step, checks the real arm against the map
+// (margin 0: an actual overlap): the tool point always, the arm capsules, the held dish
+// (its simulated pose) and the other arm at every published state (100 Hz).
+class CheckingDriver final : public Pr2Driver {
+ public:
+  CheckingDriver(sim::SimPr2& sim, const WorkspaceGeometry& world)
+      : Pr2Driver(sim.model(), sim.driver_options()), sim_(sim), world_(world) {}
+
+  bool GetObjectBox(ObjectBox* box, std::string* error) override {
+    return sim_.GetObjectBox(box, error);
+  }
+  bool GetCameraImage(RgbImage* image, std::string* error) override {
+    return sim_.GetCameraImage(image, error);
+  }
+  bool SetFaucet(bool on) override { return sim_.SetFaucet(on); }
+  bool SetGripper(Arm arm, bool open) override {
+    if (arm == Arm::kRight && open && sim_.holding()) {
+      release_pose = sim_.DishPose();
+      slip_at_release = sim_.Metrics().dish_displacement;
+    }
+    return sim_.SetGripper(arm, open);
+  }
+  double Now() const override { return sim_.Now(); }
+  void Wait(double seconds) override {
+    const long n = std::lround(seconds / 0.002);
+    for (long i = 0; i < n; ++i) {
+      sim_.Step();
+      Check(i % 5 == 0);
+    }
+  }
+
+  Eigen::Isometry3d release_pose = Eigen::Isometry3d::Identity();
+  double slip_at_release = -1;
+  std::vector<std::string> collisions;
+  int checks = 0;
+  double min_tool_z = 10;
+
+ protected:
+  JointState LatestJointState() override {
+    JointState s;
+    sim_.ReadJointState(&s);
+    return s;
+  }
+  void SendArmCommand(Arm arm, const ArmVector& target, double duration) override {
+    sim_.CommandArm(arm, target, duration);
+  }
+
+ private:
+  void Check(bool full) {
+    ++checks;
+    const Eigen::Vector3d tool = sim_.ToolPose(Arm::kRight).translation();
+    min_tool_z = std::min(min_tool_z, tool.z());
+    if (Hits({"tool", tool, tool, 0.0}, world_, 0.0)) collisions.push_back("tool point");
+    if (!full) return;
+    JointState s;
+    ASSERT_TRUE(sim_.ReadJointState(&s));
+    WorkspaceGeometry w = world_;
+    w.AddArm(sim_.model(), Arm::kLeft, s.arm_position(Arm::kLeft), "left");
+    const std::string hit =
+        FindCollision(sim_.model(), {}, s.arm_position(Arm::kRight), w, 0.0);
+    if (!hit.empty()) collisions.push_back(hit);
+    if (sim_.holding()) {
+      const CollisionBox dish{"dish", sim_.DishPose(),
+                              Eigen::Vector3d(sim_.dish().depth, sim_.dish().width,
+                                              sim_.dish().height) / 2};
+      for (const auto& b : w.boxes) {
+        if (BoxBoxCollide(dish, b, 0.0)) collisions.push_back("held dish - " + b.name);
+      }
+    }
+  }
+  sim::SimPr2& sim_;
+  const WorkspaceGeometry& world_;
+};
+
+TEST(Recovery, EndToEndTheDishEndsInTheBasinAndTheArmReturnsWithoutCollisions) {
+  const Pr2Model model({.torso_lift = 0.2});
+  sim::SimOptions so;
+  so.person.enabled = false;
+  sim::SimPr2 sim(model, so);
+  const ArmVector initial = sim::SimPr2::DefaultStart(model, Arm::kRight);
+  sim.Reset(initial, sim::SimPr2::DefaultStart(model, Arm::kLeft));
+  ASSERT_TRUE(sim.holding());
+  const WorkspaceGeometry map = Map();
+  CheckingDriver driver(sim, map);
+  const RecoveryReport r = PlaceDishAndReturn(driver, {}, map, initial);
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_TRUE(r.collision_free_plan);
+  EXPECT_FALSE(sim.holding());
+  // Released low: the dish bottom within 6 cm of the floor, level, not yet slipped.
+  const double half_h = sim.dish().height / 2;
+  const double release = r.release_height;
+  const double release_true = driver.release_pose.translation().z() - half_h - map.basin.floor_z;
+  EXPECT_GT(release_true, 0.0);
+  EXPECT_LT(release_true, 0.06);
+  EXPECT_NEAR(release, release_true, 0.01);
+  EXPECT_GT(driver.release_pose.linear()(2, 2), std::cos(0.1));
+  EXPECT_LT(driver.slip_at_release, 0.01);
+  // It lies in the basin now, on the floor.
+  const Eigen::Vector3d dish = sim.DishPose().translation();
+  EXPECT_TRUE(map.InsideBasin(dish)) << dish.transpose();
+  EXPECT_LT(dish.z() - half_h - map.basin.floor_z, 0.01) << dish.transpose();
+  // Back at the initial pose.
+  JointState s;
+  ASSERT_TRUE(sim.ReadJointState(&s));
+  const ArmVector q = s.arm_position(Arm::kRight);
+  EXPECT_LT((model.UnwrapNear(Arm::kRight, q, initial) - initial).cwiseAbs().maxCoeff(), 0.03);
+  EXPECT_LT(r.final_error, 0.03);
+  // No arm-world collision during execution.
+  EXPECT_TRUE(driver.collisions.empty())
+      << driver.collisions.size() << " collisions, first: " << driver.collisions.front();
+  EXPECT_GT(driver.checks, 1000);
+  std::printf(
+      "[ recovery ] %s: %d waypoints, %.3f rad, plan %.3f s, %d commands, %.1f s driver time, "
+      "release %.3f m (true %.3f), final error %.4f rad, lowest tool z %.3f, %d checks\n",
+      r.message.c_str(), r.waypoints, r.path_length, r.plan_seconds, r.commands, r.seconds,
+      release, release_true, r.final_error, driver.min_tool_z, driver.checks);
+}
+
+}  // namespace
+}  // namespace assistopt::robot::washing
