@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <memory>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/PathSimplifier.h>
@@ -63,6 +64,11 @@ struct QuietOmpl {
 };
 
 double MaxAbs(const ArmVector& v) { return v.cwiseAbs().maxCoeff(); }
+
+// z of a box's lowest corner.
+double LowestPoint(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half) {
+  return pose.translation().z() - pose.linear().row(2).cwiseAbs().dot(half);
+}
 
 }  // namespace
 
@@ -445,6 +451,11 @@ bool RecoveryOptions::IsValid(std::string* error) const {
   if (!(wall_margin >= 0)) return Fail(error, "wall_margin = " + Num(wall_margin) + " < 0");
   if (!(grid_step > 0)) return Fail(error, "grid_step = " + Num(grid_step) + " must be > 0");
   if (!(yaw_step > 0) || yaw_steps < 0) return Fail(error, "yaw_step must be > 0, yaw_steps >= 0");
+  if (!(max_tilt >= 0 && max_tilt <= 0.6)) {
+    return Fail(error, "max_tilt = " + Num(max_tilt) + " rad is outside [0, 0.6]");
+  }
+  if (!(tilt_step > 0)) return Fail(error, "tilt_step = " + Num(tilt_step) + " must be > 0");
+  if (max_ik_solves < 1) return Fail(error, "max_ik_solves must be >= 1");
   if (!(lift >= 0 && lift <= 0.3)) return Fail(error, "lift = " + Num(lift) + " is outside [0, 0.3]");
   if (!(speed_fraction > 0 && speed_fraction <= 1)) {
     return Fail(error, "speed_fraction = " + Num(speed_fraction) + " is outside (0, 1]");
@@ -465,7 +476,16 @@ struct PlacePose {
   bool ok = false;
   ArmVector place = ArmVector::Zero();
   ArmVector lift = ArmVector::Zero();
+  double tilt = 0;
   int ik_solves = 0;
+  int ik_failures = 0;
+  std::map<std::string, int> collisions;  // first collision of rejected candidates
+  std::string Summary() const {
+    std::string out = std::to_string(ik_solves) + " IK solves, " + std::to_string(ik_failures) +
+                      " unreachable";
+    for (const auto& [what, n] : collisions) out += ", " + what + " x" + std::to_string(n);
+    return out;
+  }
 };
 
 // Whether the level dish footprint (half extents, yaw) at xy lies inside the basin's inner
@@ -491,8 +511,9 @@ std::vector<Eigen::Vector2d> PlaceGrid(const BasinDimensions& b, double step) {
   return grid;
 }
 
-// A level place pose of the held dish low over the floor, and the lift after release,
-// both collision-free (the lift motion densely checked without the dish).
+// A place pose of the held dish low over the floor (its lowest corner place_height above
+// it; level first, then tilted about the tool y by tilt_step up to max_tilt), and the lift
+// after release, both collision-free (the lift motion densely checked without the dish).
 PlacePose FindPlacePose(const Pr2Model& model, const MovingArm& moving, const ArmVector& q_now,
                         const WorkspaceGeometry& world, const RecoveryOptions& o) {
   PlacePose r;
@@ -500,33 +521,69 @@ PlacePose FindPlacePose(const Pr2Model& model, const MovingArm& moving, const Ar
                                      moving.tool_to_object;
   const Eigen::Vector3d x = dish_now.linear().col(0);
   const double yaw0 = std::atan2(x.y(), x.x());
-  const double z = world.basin.floor_z + o.place_height + moving.object_half.z();
+  const Eigen::Vector3d& half = moving.object_half;
   MovingArm bare = moving;
   bare.holding = false;
   const auto grid = PlaceGrid(world.basin, o.grid_step);
-  for (int k = 0; k <= 2 * o.yaw_steps; ++k) {
-    const int n = (k + 1) / 2 * (k % 2 == 1 ? 1 : -1);  // 0, +1, -1, +2, ...
-    const double yaw = yaw0 + n * o.yaw_step;
-    for (const Eigen::Vector2d& xy : grid) {
-      if (!FootprintInside(world.basin, xy, yaw, moving.object_half, o.wall_margin)) continue;
-      Eigen::Isometry3d dish = Eigen::Isometry3d::Identity();
-      dish.translation() << xy.x(), xy.y(), z;
-      dish.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-      const Eigen::Isometry3d tool = dish * moving.tool_to_object.inverse();
-      ++r.ik_solves;
-      const IkResult ik = SolveIk(model, moving.arm, tool, q_now, o.ik);
-      if (!ik.ok() || Collides(model, moving, ik.q, world, o.plan.clearance, nullptr)) continue;
-      Eigen::Isometry3d up = tool;
-      up.translation().z() += o.lift;
-      const IkResult lift = SolveIk(model, moving.arm, up, ik.q, o.ik);
-      if (!lift.ok()) continue;
-      if (DenseCheck(model, bare, {ik.q, lift.q}, world, o.plan.clearance, o.plan.check_step) >= 0) {
-        continue;
+  const int tilts = static_cast<int>(std::floor(o.max_tilt / o.tilt_step + 1e-9));
+  for (int m = 0; m <= tilts; ++m) {
+    const double tilt = m * o.tilt_step;
+    const double z = world.basin.floor_z + o.place_height + half.x() * std::sin(tilt) +
+                     half.z() * std::cos(tilt);
+    for (int k = 0; k <= 2 * o.yaw_steps; ++k) {
+      const int n = (k + 1) / 2 * (k % 2 == 1 ? 1 : -1);  // 0, +1, -1, +2, ...
+      const double yaw = yaw0 + n * o.yaw_step;
+      for (const Eigen::Vector2d& xy : grid) {
+        CollisionBox dish{"dish", Eigen::Isometry3d::Identity(), half};
+        dish.pose.translation() << xy.x(), xy.y(), z;
+        dish.pose.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                              Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitY()))
+                                 .toRotationMatrix();
+        if (!FootprintInside(world.basin, xy, yaw, half * std::cos(tilt), o.wall_margin)) continue;
+        bool blocked = false;
+        for (const auto& b : world.boxes) blocked = blocked || BoxBoxCollide(dish, b, o.plan.clearance);
+        if (blocked) continue;
+        if (r.ik_solves >= o.max_ik_solves) return r;
+        ++r.ik_solves;
+        const Eigen::Isometry3d tool = dish.pose * moving.tool_to_object.inverse();
+        // Warm starts: the current angles, then the upper arm rolled (the arm's redundancy
+        // moves the elbow over the walls).
+        IkResult ik;
+        std::string what;
+        bool found = false;
+        for (double roll : o.elbow_rolls) {
+          ArmVector warm = q_now;
+          warm[2] += roll;
+          ++r.ik_solves;
+          ik = SolveIk(model, moving.arm, tool, model.ClampPosition(moving.arm, warm), o.ik);
+          if (!ik.ok()) {
+            ++r.ik_failures;
+          } else if (Collides(model, moving, ik.q, world, o.plan.clearance, &what)) {
+            ++r.collisions[what];
+          } else {
+            found = true;
+            break;
+          }
+        }
+        if (!found) continue;
+        Eigen::Isometry3d up = tool;
+        up.translation().z() += o.lift;
+        const IkResult lift = SolveIk(model, moving.arm, up, ik.q, o.ik);
+        if (!lift.ok()) {
+          ++r.ik_failures;
+          continue;
+        }
+        if (DenseCheck(model, bare, {ik.q, lift.q}, world, o.plan.clearance, o.plan.check_step,
+                       &what) >= 0) {
+          ++r.collisions["lift: " + what.substr(what.find(':') + 2)];
+          continue;
+        }
+        r.ok = true;
+        r.place = ik.q;
+        r.lift = lift.q;
+        r.tilt = tilt;
+        return r;
       }
-      r.ok = true;
-      r.place = ik.q;
-      r.lift = lift.q;
-      return r;
     }
   }
   return r;
@@ -607,14 +664,14 @@ RecoveryReport PlaceDishAndReturn(Pr2Driver& driver, const RecoveryOptions& o,
                    box.size / 2};
   const PlacePose place = FindPlacePose(model, moving, s.arm_position(o.arm), world, o);
   if (!place.ok) {
-    return Abort(r, "no collision-free place pose (" + std::to_string(place.ik_solves) +
-                        " IK solves)");
+    return Abort(r, "no collision-free place pose (" + place.Summary() + ")");
   }
   r.place = place.place;
+  r.place_tilt = place.tilt;
   if (!PlanAndGo(driver, moving, place.place, world, o, "place", &r)) return r;
   // Release only here, low over the floor.
   if (driver.GetObjectBox(&box)) {
-    r.release_height = box.position.z() - box.size.z() / 2 - world.basin.floor_z;
+    r.release_height = LowestPoint(BoxPose(box), box.size / 2) - world.basin.floor_z;
   }
   driver.SetGripper(o.arm, true);
   driver.Wait(o.settle);

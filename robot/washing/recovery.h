@@ -135,7 +135,7 @@ enum class PlannerKind { kRrtConnect, kPrmStar };
 struct PlanOptions {
   PlannerKind planner = PlannerKind::kRrtConnect;
   double max_seconds = 2.0;         // s, planning time limit (PRM* uses all of it)
-  double clearance = 0.015;         // m, collision margin of every pair
+  double clearance = 0.01;          // m, collision margin of every pair
   double check_step = 0.01;         // rad, motion and dense re-check resolution
   double continuous_window = M_PI;  // rad, continuous joints bounded to start +- this
   double range = 0.0;               // rad, RRTConnect step (0: OMPL's default, 0.2 extent)
@@ -179,6 +179,11 @@ struct RecoveryOptions {
   double grid_step = 0.04;     // m, place-position grid around the basin centre
   double yaw_step = 0.2618;    // rad (15 deg), place yaws around the current one ...
   int yaw_steps = 6;           // ... +- this many steps
+  double max_tilt = 0.6;       // rad, largest tilt of the dish (far edge down) when level
+  double tilt_step = 0.1;      // ... does not fit; level (0) is tried first
+  int max_ik_solves = 2000;    // IK budget of the place-pose search
+  // Upper-arm-roll offsets (rad) of the IK warm starts per candidate (0: current angles).
+  std::vector<double> elbow_rolls{0.0, -0.6, 0.6, -1.2, 1.2};
   double lift = 0.08;          // m, straight lift of the tool after releasing
   double speed_fraction = 0.4;  // of the velocity limits (the cubic peaks at 1.5x)
   double period = 0.5;          // s, the 2 Hz command stream
@@ -202,6 +207,7 @@ struct RecoveryReport {
   double release_height = -1;        // m, recognised dish bottom above the floor at release
   double final_error = -1;           // rad, max |q - initial| at the end
   ArmVector place = ArmVector::Zero();  // the place pose (joint angles)
+  double place_tilt = 0;                // rad, tilt of the dish at the place pose
 };
 
 // Places the held dish in the basin and returns moving arm to `initial` (its angles);

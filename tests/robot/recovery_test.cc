@@ -309,12 +309,16 @@ TEST(Recovery, EndToEndTheDishEndsInTheBasinAndTheArmReturnsWithoutCollisions) {
   EXPECT_FALSE(sim.holding());
   // Released low: the dish bottom within 6 cm of the floor, level, not yet slipped.
   const double half_h = sim.dish().height / 2;
-  const double release = r.release_height;
-  const double release_true = driver.release_pose.translation().z() - half_h - map.basin.floor_z;
+  const Eigen::Vector3d half(sim.dish().depth / 2, sim.dish().width / 2, half_h);
+  const double release = r.release_height;  // the recognised box's lowest corner
+  const double release_true = driver.release_pose.translation().z() -
+                              driver.release_pose.linear().row(2).cwiseAbs().dot(half) -
+                              map.basin.floor_z;
   EXPECT_GT(release_true, 0.0);
   EXPECT_LT(release_true, 0.06);
   EXPECT_NEAR(release, release_true, 0.01);
-  EXPECT_GT(driver.release_pose.linear()(2, 2), std::cos(0.1));
+  // Level, or tilted by the search's fallback (at most max_tilt).
+  EXPECT_GT(driver.release_pose.linear()(2, 2), std::cos(RecoveryOptions{}.max_tilt + 0.05));
   EXPECT_LT(driver.slip_at_release, 0.01);
   // It lies in the basin now, on the floor.
   const Eigen::Vector3d dish = sim.DishPose().translation();
@@ -331,9 +335,9 @@ TEST(Recovery, EndToEndTheDishEndsInTheBasinAndTheArmReturnsWithoutCollisions) {
       << driver.collisions.size() << " collisions, first: " << driver.collisions.front();
   EXPECT_GT(driver.checks, 1000);
   std::printf(
-      "[ recovery ] %s: %d waypoints, %.3f rad, plan %.3f s, %d commands, %.1f s driver time, "
+      "[ recovery ] %s: tilt %.2f rad, %d waypoints, %.3f rad, plan %.3f s, %d commands, %.1f s driver time, "
       "release %.3f m (true %.3f), final error %.4f rad, lowest tool z %.3f, %d checks\n",
-      r.message.c_str(), r.waypoints, r.path_length, r.plan_seconds, r.commands, r.seconds,
+      r.message.c_str(), r.place_tilt, r.waypoints, r.path_length, r.plan_seconds, r.commands, r.seconds,
       release, release_true, r.final_error, driver.min_tool_z, driver.checks);
 }
 
