@@ -1,11 +1,5 @@
 #include "robot/washing/recovery.h"
 
-#include <algorithm>
-#include <chrono>
-#include <cmath>
-#include <limits>
-#include <map>
-#include <memory>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
@@ -13,6 +7,13 @@
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -111,16 +112,15 @@ WorkspaceGeometry::WorkspaceGeometry(const SinkGeometry& sink, const BasinDimens
   const double y0 = c.y() - hh.y() - 2 * w, y1 = c.y() + hh.y() + 2 * w;
   const double zt = b.rim_z, zb = b.rim_z - b.counter_thickness, cw = b.counter_width;
   boxes.push_back(AxisBox("counter_back", {x1, y0 - cw, zb}, {x1 + cw, y1 + cw, zt}));
-  boxes.push_back(
-      AxisBox("counter_front", {x0 - b.counter_front, y0 - cw, zb}, {x0, y1 + cw, zt}));
+  boxes.push_back(AxisBox("counter_front", {x0 - b.counter_front, y0 - cw, zb}, {x0, y1 + cw, zt}));
   boxes.push_back(AxisBox("counter_right", {x0, y0 - cw, zb}, {x1, y0, zt}));
   boxes.push_back(AxisBox("counter_left", {x0, y1, zb}, {x1, y1 + cw, zt}));
   // Faucet: post from the rim, spout arm to above the water exit, handle (scene.cc).
   const Eigen::Vector3d post(c.x() + hh.x() + b.post_offset, sink.spout.y(), b.rim_z);
   const Eigen::Vector3d top(post.x(), post.y(), sink.spout.z() + 0.03);
   capsules.push_back({"faucet_post", post, top, b.post_radius});
-  capsules.push_back({"faucet_spout", top, sink.spout + Eigen::Vector3d(0, 0, 0.015),
-                      b.spout_radius});
+  capsules.push_back(
+      {"faucet_spout", top, sink.spout + Eigen::Vector3d(0, 0, 0.015), b.spout_radius});
   capsules.push_back({"faucet_handle", top, sink.handle, 0.008});
 }
 
@@ -218,7 +218,8 @@ bool BoxBoxCollide(const CollisionBox& a, const CollisionBox& b, double margin) 
   const Eigen::Vector3d ha = a.half.array() + margin, hb = b.half;
   const Eigen::Matrix3d r = a.pose.linear().transpose() * b.pose.linear();
   const Eigen::Matrix3d ar = r.cwiseAbs().array() + 1e-9;
-  const Eigen::Vector3d t = a.pose.linear().transpose() * (b.pose.translation() - a.pose.translation());
+  const Eigen::Vector3d t =
+      a.pose.linear().transpose() * (b.pose.translation() - a.pose.translation());
   for (int i = 0; i < 3; ++i) {
     if (std::abs(t[i]) > ha[i] + ar.row(i).dot(hb)) return false;
     if (std::abs(t.dot(r.col(i))) > ar.col(i).dot(ha) + hb[i]) return false;
@@ -279,8 +280,8 @@ int DenseCheck(const Pr2Model& model, const MovingArm& moving,
   int index = 0;
   for (size_t i = 0; i < waypoints.size(); ++i) {
     const ArmVector a = waypoints[i];
-    const ArmVector d = i + 1 < waypoints.size() ? ArmVector(waypoints[i + 1] - a)
-                                                 : ArmVector(ArmVector::Zero());
+    const ArmVector d =
+        i + 1 < waypoints.size() ? ArmVector(waypoints[i + 1] - a) : ArmVector(ArmVector::Zero());
     const int n = std::max(1, static_cast<int>(std::ceil(MaxAbs(d) / step)));
     const int last = i + 1 < waypoints.size() ? n - 1 : 0;  // the next segment starts at n
     for (int k = 0; k <= last; ++k, ++index) {
@@ -338,8 +339,7 @@ std::shared_ptr<ob::RealVectorStateSpace> ArmSpace(const Pr2Model& model, Arm ar
 
 // Start/goal checks before OMPL; "" when both are fine.
 std::string CheckEnds(const Pr2Model& model, const MovingArm& moving, const ArmVector& start,
-                      const ArmVector& goal, const WorkspaceGeometry& world,
-                      const PlanOptions& o) {
+                      const ArmVector& goal, const WorkspaceGeometry& world, const PlanOptions& o) {
   const Arm arm = moving.arm;
   if (!model.WithinLimits(arm, start, 1e-6)) return "start is outside the joint limits";
   if (!model.WithinLimits(arm, goal, 1e-6)) return "goal is outside the joint limits";
@@ -396,8 +396,8 @@ PlanResult PlanJointPath(const Pr2Model& model, const MovingArm& moving, const A
   ss.setStartAndGoalStates(s, g);
   const ob::PlannerStatus status = ss.solve(o.max_seconds);
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {
-    result.message = std::string("no path within ") + Num(o.max_seconds) + " s (" +
-                     status.asString() + ")";
+    result.message =
+        std::string("no path within ") + Num(o.max_seconds) + " s (" + status.asString() + ")";
     result.seconds = Seconds(t0);
     return result;
   }
@@ -418,8 +418,8 @@ PlanResult PlanJointPath(const Pr2Model& model, const MovingArm& moving, const A
     return result;
   }
   result.ok = true;
-  result.message = std::to_string(result.waypoints.size()) + " waypoints, " +
-                   Num(result.length) + " rad";
+  result.message =
+      std::to_string(result.waypoints.size()) + " waypoints, " + Num(result.length) + " rad";
   result.seconds = Seconds(t0);
   return result;
 }
@@ -456,7 +456,8 @@ bool RecoveryOptions::IsValid(std::string* error) const {
   }
   if (!(tilt_step > 0)) return Fail(error, "tilt_step = " + Num(tilt_step) + " must be > 0");
   if (max_ik_solves < 1) return Fail(error, "max_ik_solves must be >= 1");
-  if (!(lift >= 0 && lift <= 0.3)) return Fail(error, "lift = " + Num(lift) + " is outside [0, 0.3]");
+  if (!(lift >= 0 && lift <= 0.3))
+    return Fail(error, "lift = " + Num(lift) + " is outside [0, 0.3]");
   if (!(speed_fraction > 0 && speed_fraction <= 1)) {
     return Fail(error, "speed_fraction = " + Num(speed_fraction) + " is outside (0, 1]");
   }
@@ -481,8 +482,8 @@ struct PlacePose {
   int ik_failures = 0;
   std::map<std::string, int> collisions;  // first collision of rejected candidates
   std::string Summary() const {
-    std::string out = std::to_string(ik_solves) + " IK solves, " + std::to_string(ik_failures) +
-                      " unreachable";
+    std::string out =
+        std::to_string(ik_solves) + " IK solves, " + std::to_string(ik_failures) + " unreachable";
     for (const auto& [what, n] : collisions) out += ", " + what + " x" + std::to_string(n);
     return out;
   }
@@ -517,8 +518,8 @@ std::vector<Eigen::Vector2d> PlaceGrid(const BasinDimensions& b, double step) {
 PlacePose FindPlacePose(const Pr2Model& model, const MovingArm& moving, const ArmVector& q_now,
                         const WorkspaceGeometry& world, const RecoveryOptions& o) {
   PlacePose r;
-  const Eigen::Isometry3d dish_now = model.ForwardKinematics(moving.arm, q_now) *
-                                     moving.tool_to_object;
+  const Eigen::Isometry3d dish_now =
+      model.ForwardKinematics(moving.arm, q_now) * moving.tool_to_object;
   const Eigen::Vector3d x = dish_now.linear().col(0);
   const double yaw0 = std::atan2(x.y(), x.x());
   const Eigen::Vector3d& half = moving.object_half;
@@ -541,7 +542,8 @@ PlacePose FindPlacePose(const Pr2Model& model, const MovingArm& moving, const Ar
                                  .toRotationMatrix();
         if (!FootprintInside(world.basin, xy, yaw, half * std::cos(tilt), o.wall_margin)) continue;
         bool blocked = false;
-        for (const auto& b : world.boxes) blocked = blocked || BoxBoxCollide(dish, b, o.plan.clearance);
+        for (const auto& b : world.boxes)
+          blocked = blocked || BoxBoxCollide(dish, b, o.plan.clearance);
         if (blocked) continue;
         if (r.ik_solves >= o.max_ik_solves) return r;
         ++r.ik_solves;

@@ -184,10 +184,10 @@ struct RecoveryOptions {
   int max_ik_solves = 2000;    // IK budget of the place-pose search
   // Upper-arm-roll offsets (rad) of the IK warm starts per candidate (0: current angles).
   std::vector<double> elbow_rolls{0.0, -0.6, 0.6, -1.2, 1.2};
-  double lift = 0.08;          // m, straight lift of the tool after releasing
-  double speed_fraction = 0.4;  // of the velocity limits (the cubic peaks at 1.5x)
-  double period = 0.5;          // s, the 2 Hz command stream
-  double settle = 0.5;          // s, wait at the place pose before and after opening
+  double lift = 0.08;            // m, straight lift of the tool after releasing
+  double speed_fraction = 0.4;   // of the velocity limits (the cubic peaks at 1.5x)
+  double period = 0.5;           // s, the 2 Hz command stream
+  double settle = 0.5;           // s, wait at the place pose before and after opening
   double goal_tolerance = 0.03;  // rad, max |q - initial| at the end
   PlanOptions plan;
   ArmShape shape;
@@ -197,15 +197,15 @@ struct RecoveryOptions {
 
 struct RecoveryReport {
   bool ok = false;
-  int waypoints = 0;     // planned waypoints, both paths
-  double seconds = 0;    // driver clock from start to back at the initial pose
+  int waypoints = 0;   // planned waypoints, both paths
+  double seconds = 0;  // driver clock from start to back at the initial pose
   std::string message;
-  bool collision_free_plan = false;  // both plans passed the dense re-check
-  double plan_seconds = 0;           // wall time of both plans
-  double path_length = 0;            // rad, both paths
-  int commands = 0;                  // CommandArm calls
-  double release_height = -1;        // m, recognised dish bottom above the floor at release
-  double final_error = -1;           // rad, max |q - initial| at the end
+  bool collision_free_plan = false;     // both plans passed the dense re-check
+  double plan_seconds = 0;              // wall time of both plans
+  double path_length = 0;               // rad, both paths
+  int commands = 0;                     // CommandArm calls
+  double release_height = -1;           // m, recognised dish bottom above the floor at release
+  double final_error = -1;              // rad, max |q - initial| at the end
   ArmVector place = ArmVector::Zero();  // the place pose (joint angles)
   double place_tilt = 0;                // rad, tilt of the dish at the place pose
 };
