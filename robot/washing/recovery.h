@@ -25,13 +25,22 @@
 //    is reset all the same, so the same seed still gives the same sequence as long as the
 //    same objects are created in the same order. Not thread-safe: plan from one thread. A
 //    plan that ends on the time limit (not on a solution) is not reproducible.
-// 3. PlaceDishAndReturn: a place pose low over the basin floor (dish bottom
-//    place_height above the floor, level, fully inside the basin; the pose found by IK
-//    over a grid of dish positions and yaws, first collision-free one wins), a planned
-//    path there with the dish attached, executed through CommandArm at the 2 Hz stream
-//    (waypoints time-parameterised at speed_fraction of the velocity limits), the
-//    gripper opened only once there, a straight lift, then a planned return to the given
+// 3. PlaceDishAndReturn: a place pose low over the basin floor (the dish box's lowest
+//    corner place_height = 4 cm above the floor, inside the walls), found by IK over a
+//    grid of dish positions (4 cm), yaws (current +- 6 x 15 deg) and upper-arm-roll warm
+//    starts, the first collision-free one whose straight lift is also clear wins; a
+//    planned path there with the dish attached, executed through CommandArm at the 2 Hz
+//    stream (waypoints time-parameterised at speed_fraction of the velocity limits, every
+//    waypoint a command point so the tracked path is the checked one), the gripper
+//    opened only once there, a straight 8 cm lift, then a planned return to the given
 //    initial pose (the placed dish an obstacle).
+//    Level first, then tilted: the grasp fixes the dish in the gripper's plane, so a level
+//    dish needs a level gripper at the dish's height, i.e. wrist, fingers and dish in one
+//    horizontal line of 0.18 + depth - 0.015 m (0.41 m for the 24.5 cm plate) below the
+//    rim, plus the forearm clearing the front wall. The 40 x 44 cm basin leaves no
+//    collision-free level pose for the default plate with these capsules and a 1 cm margin
+//    (3000 IK solves, even at 5 mm), so the search tilts the dish about the gripper's y
+//    (far edge down) in tilt_step up to max_tilt; the default scene needs 0.6 rad.
 #pragma once
 
 #include <Eigen/Geometry>

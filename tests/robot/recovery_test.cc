@@ -293,13 +293,24 @@ class CheckingDriver final : public Pr2Driver {
   const WorkspaceGeometry& world_;
 };
 
-TEST(Recovery, EndToEndTheDishEndsInTheBasinAndTheArmReturnsWithoutCollisions) {
+// Aborts from `start` (the dish in hand), places it and returns to the default start.
+void RunEndToEnd(const char* label, bool from_rinse) {
   const Pr2Model model({.torso_lift = 0.2});
   sim::SimOptions so;
   so.person.enabled = false;
   sim::SimPr2 sim(model, so);
   const ArmVector initial = sim::SimPr2::DefaultStart(model, Arm::kRight);
-  sim.Reset(initial, sim::SimPr2::DefaultStart(model, Arm::kLeft));
+  ArmVector start = initial;
+  if (from_rinse) {
+    // The rinse pose: the dish centre 17 cm under the spout (RinseOptions::below_spout).
+    const Eigen::Isometry3d tool_to_dish = sim.ToolPose(Arm::kRight).inverse() * sim.DishPose();
+    Eigen::Isometry3d dish = sim.DishPose();
+    dish.translation() = SinkGeometry{}.spout - Eigen::Vector3d(0, 0, 0.17);
+    const IkResult ik = SolveIk(model, Arm::kRight, dish * tool_to_dish.inverse(), initial);
+    ASSERT_TRUE(ik.ok()) << ik.message;
+    start = ik.q;
+  }
+  sim.Reset(start, sim::SimPr2::DefaultStart(model, Arm::kLeft));
   ASSERT_TRUE(sim.holding());
   const WorkspaceGeometry map = Map();
   CheckingDriver driver(sim, map);
@@ -335,12 +346,19 @@ TEST(Recovery, EndToEndTheDishEndsInTheBasinAndTheArmReturnsWithoutCollisions) {
       << driver.collisions.size() << " collisions, first: " << driver.collisions.front();
   EXPECT_GT(driver.checks, 1000);
   std::printf(
-      "[ recovery ] %s: tilt %.2f rad, %d waypoints, %.3f rad, plan %.3f s, %d commands, %.1f s "
+      "[ recovery %s ] %s: tilt %.2f rad, %d waypoints, %.3f rad, plan %.3f s, %d commands, %.1f s "
       "driver time, "
       "release %.3f m (true %.3f), final error %.4f rad, lowest tool z %.3f, %d checks\n",
-      r.message.c_str(), r.place_tilt, r.waypoints, r.path_length, r.plan_seconds, r.commands,
-      r.seconds, release, release_true, r.final_error, driver.min_tool_z, driver.checks);
+      label, r.message.c_str(), r.place_tilt, r.waypoints, r.path_length, r.plan_seconds,
+      r.commands, r.seconds, release, release_true, r.final_error, driver.min_tool_z,
+      driver.checks);
 }
+
+TEST(Recovery, EndToEndTheDishEndsInTheBasinAndTheArmReturnsWithoutCollisions) {
+  RunEndToEnd("default start", false);
+}
+
+TEST(Recovery, EndToEndFromTheRinsePoseUnderTheSpout) { RunEndToEnd("rinse pose", true); }
 
 }  // namespace
 }  // namespace assistopt::robot::washing
