@@ -664,7 +664,9 @@ RecoveryReport PlaceDishAndReturn(Pr2Driver& driver, const RecoveryOptions& o,
   MovingArm moving{o.arm, o.shape, true,
                    model.ForwardKinematics(o.arm, s.arm_position(o.arm)).inverse() * BoxPose(box),
                    box.size / 2};
+  const auto t_search = std::chrono::steady_clock::now();
   const PlacePose place = FindPlacePose(model, moving, s.arm_position(o.arm), world, o);
+  r.search_seconds = Seconds(t_search);
   if (!place.ok) {
     return Abort(r, "no collision-free place pose (" + place.Summary() + ")");
   }

@@ -38,9 +38,9 @@
 //    dish needs a level gripper at the dish's height, i.e. wrist, fingers and dish in one
 //    horizontal line of 0.18 + depth - 0.015 m (0.41 m for the 24.5 cm plate) below the
 //    rim, plus the forearm clearing the front wall. The 40 x 44 cm basin leaves no
-//    collision-free level pose for the default plate with these capsules and a 1 cm margin
-//    (3000 IK solves, even at 5 mm), so the search tilts the dish about the gripper's y
-//    (far edge down) in tilt_step up to max_tilt; the default scene needs 0.6 rad.
+//    collision-free level pose for the default plate with these capsules (none in 2990 IK
+//    solves at a 5 mm margin; none up to 0.5 rad in 10260), so the search tilts the dish about the
+//    gripper's y (far edge down) in tilt_step up to max_tilt; the default scene needs 0.6 rad.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -211,6 +211,7 @@ struct RecoveryReport {
   std::string message;
   bool collision_free_plan = false;     // both plans passed the dense re-check
   double plan_seconds = 0;              // wall time of both plans
+  double search_seconds = 0;            // wall time of the place-pose search (IK)
   double path_length = 0;               // rad, both paths
   int commands = 0;                     // CommandArm calls
   double release_height = -1;           // m, recognised dish bottom above the floor at release

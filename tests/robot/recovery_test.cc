@@ -348,10 +348,11 @@ void RunEndToEnd(const char* label, bool from_rinse) {
   std::printf(
       "[ recovery %s ] %s: tilt %.2f rad, %d waypoints, %.3f rad, plan %.3f s, %d commands, %.1f s "
       "driver time, "
-      "release %.3f m (true %.3f), final error %.4f rad, lowest tool z %.3f, %d checks\n",
+      "release %.3f m (true %.3f), slip %.4f m, search %.2f s, final error %.4f rad, lowest tool z "
+      "%.3f, %d checks\n",
       label, r.message.c_str(), r.place_tilt, r.waypoints, r.path_length, r.plan_seconds,
-      r.commands, r.seconds, release, release_true, r.final_error, driver.min_tool_z,
-      driver.checks);
+      r.commands, r.seconds, release, release_true, driver.slip_at_release, r.search_seconds,
+      r.final_error, driver.min_tool_z, driver.checks);
 }
 
 TEST(Recovery, EndToEndTheDishEndsInTheBasinAndTheArmReturnsWithoutCollisions) {
