@@ -540,7 +540,9 @@ PlacePose FindPlacePose(const Pr2Model& model, const MovingArm& moving, const Ar
         dish.pose.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
                               Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitY()))
                                  .toRotationMatrix();
-        if (!FootprintInside(world.basin, xy, yaw, half * std::cos(tilt), o.wall_margin)) continue;
+        const Eigen::Vector3d flat(half.x() * std::cos(tilt) + half.z() * std::sin(tilt), half.y(),
+                                   half.z());
+        if (!FootprintInside(world.basin, xy, yaw, flat, o.wall_margin)) continue;
         bool blocked = false;
         for (const auto& b : world.boxes)
           blocked = blocked || BoxBoxCollide(dish, b, o.plan.clearance);
@@ -594,13 +596,15 @@ PlacePose FindPlacePose(const Pr2Model& model, const MovingArm& moving, const Ar
 // Sends the path at the driver's stream: every waypoint is a command point, each segment
 // split into ceil(duration / period) equal steps, one CommandArm(.., period) per period.
 int ExecutePath(Pr2Driver& driver, Arm arm, const std::vector<ArmVector>& path,
-                const RecoveryOptions& o) {
+                const RecoveryOptions& o, int* clamped) {
   const std::vector<double> t = TimeParameterise(driver.model(), arm, path, o.speed_fraction);
   int commands = 0;
   for (size_t i = 1; i < path.size(); ++i) {
     const int n = std::max(1, static_cast<int>(std::ceil((t[i] - t[i - 1]) / o.period - 1e-9)));
     for (int k = 1; k <= n; ++k) {
-      driver.CommandArm(arm, path[i - 1] + (path[i] - path[i - 1]) * (double(k) / n), o.period);
+      const CommandReport sent =
+          driver.CommandArm(arm, path[i - 1] + (path[i] - path[i - 1]) * (double(k) / n), o.period);
+      if (clamped && (sent.position_clamped || sent.velocity_clamped)) ++*clamped;
       driver.Wait(o.period);
       ++commands;
     }
@@ -639,7 +643,7 @@ bool PlanAndGo(Pr2Driver& driver, const MovingArm& moving, const ArmVector& goal
   }
   r->waypoints += static_cast<int>(plan.waypoints.size());
   r->path_length += plan.length;
-  r->commands += ExecutePath(driver, moving.arm, plan.waypoints, o);
+  r->commands += ExecutePath(driver, moving.arm, plan.waypoints, o, &r->clamped_commands);
   return true;
 }
 
@@ -680,7 +684,7 @@ RecoveryReport PlaceDishAndReturn(Pr2Driver& driver, const RecoveryOptions& o,
   driver.SetGripper(o.arm, true);
   driver.Wait(o.settle);
   moving.holding = false;
-  r.commands += ExecutePath(driver, o.arm, {place.place, place.lift}, o);
+  r.commands += ExecutePath(driver, o.arm, {place.place, place.lift}, o, &r.clamped_commands);
   // Return: the placed dish becomes an obstacle when the lifted hand is clear of it.
   WorkspaceGeometry back = world;
   if (driver.GetObjectBox(&box)) {

@@ -214,7 +214,8 @@ struct RecoveryReport {
   double search_seconds = 0;            // wall time of the place-pose search (IK)
   double path_length = 0;               // rad, both paths
   int commands = 0;                     // CommandArm calls
-  double release_height = -1;           // m, recognised dish bottom above the floor at release
+  int clamped_commands = 0;             // ... that CommandArm clamped (position or velocity)
+  double release_height = -1;           // m, recognised box's lowest corner above the floor
   double final_error = -1;              // rad, max |q - initial| at the end
   ArmVector place = ArmVector::Zero();  // the place pose (joint angles)
   double place_tilt = 0;                // rad, tilt of the dish at the place pose

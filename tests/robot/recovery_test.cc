@@ -345,6 +345,7 @@ void RunEndToEnd(const char* label, bool from_rinse) {
   EXPECT_TRUE(driver.collisions.empty())
       << driver.collisions.size() << " collisions, first: " << driver.collisions.front();
   EXPECT_GT(driver.checks, 1000);
+  EXPECT_EQ(r.clamped_commands, 0);  // the timing respects the velocity limits
   std::printf(
       "[ recovery %s ] %s: tilt %.2f rad, %d waypoints, %.3f rad, plan %.3f s, %d commands, %.1f s "
       "driver time, "
