@@ -11,7 +11,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -620,7 +619,7 @@ RecoveryReport& Abort(RecoveryReport& r, const std::string& message) {
   return r;
 }
 
-// Reads the state or throws nothing: false with the report's message set.
+// Reads the joint state; false with the report's message set when the driver refuses it.
 bool Read(Pr2Driver& driver, JointState* s, RecoveryReport* r) {
   std::string error;
   if (driver.ReadJointState(s, &error)) return true;

@@ -199,6 +199,12 @@ TEST(Recovery, TheSameSeedGivesTheSamePlan) {
   ASSERT_EQ(a.waypoints.size(), b.waypoints.size());
   for (size_t i = 0; i < a.waypoints.size(); ++i) EXPECT_EQ(a.waypoints[i], b.waypoints[i]);
   EXPECT_EQ(a.length, b.length);
+  // Another seed explores differently (informational: simplification may still converge).
+  o.seed = 8;
+  const PlanResult c = PlanJointPath(d.model, {}, d.start, d.goal, d.world, o);
+  ASSERT_TRUE(c.ok) << c.message;
+  std::printf("[ seeds ] seed 7: %zu waypoints %.6f rad; seed 8: %zu waypoints %.6f rad\n",
+              a.waypoints.size(), a.length, c.waypoints.size(), c.length);
 }
 
 TEST(Recovery, BadOptionsThrowNamingTheValue) {
