@@ -4,7 +4,7 @@
 //
 // 1. Collision model (WorkspaceGeometry, base_footprint): the sink basin (floor and four
 //    walls as boxes), the counter around it (four slabs, top at the rim), the faucet
-//    (post and spout as capsules) and, added at planning time, the other arm (upper arm,
+//    (post, spout and handle as capsules) and, added at planning time, the other arm (upper arm,
 //    forearm and gripper as capsules from Pr2Model::JointFrames at its current angles).
 //    The moving arm is three capsules along its links (ArmCapsules) plus the held dish as
 //    a box at the tool. Tests: capsule-box (exact, by a golden-section search of the
