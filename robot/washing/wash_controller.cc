@@ -7,6 +7,20 @@
 #include <stdexcept>
 
 namespace assistopt::robot::washing {
+
+LivePreprocessTransform::LivePreprocessTransform(const core::AutoregressiveModel& model)
+    : layout_(model.layout()),
+      live_(StoredPreprocessConfig(model), model.layout()),
+      x_(Eigen::VectorXd::Zero(model.layout().dim())) {}
+
+Eigen::VectorXd LivePreprocessTransform::Apply(const Eigen::VectorXd& raw_s, double p_prev) {
+  if (raw_s.size() != layout_.s_dim())
+    throw std::invalid_argument("LivePreprocessTransform: s has " + std::to_string(raw_s.size()) +
+                                " numbers, the layout " + std::to_string(layout_.s_dim()));
+  x_.head(layout_.s_dim()) = raw_s;
+  x_[layout_.p_index()] = p_prev;
+  return live_.Step(x_).head(layout_.s_dim());
+}
 namespace {
 
 // The static box handed to core::Controller: the joint limits, with continuous joints

@@ -51,6 +51,7 @@
 #include "core/optimizer.h"
 #include "robot/pr2_driver.h"
 #include "robot/wash_phase.h"
+#include "robot/washing/preprocess.h"
 #include "robot/washing/references.h"
 
 namespace assistopt::robot::washing {
@@ -93,23 +94,21 @@ class IdentityStateTransform final : public StateTransform {
   Eigen::VectorXd Apply(const Eigen::VectorXd& raw_s, double) override { return raw_s; }
 };
 
-// Adapting robot/washing/preprocess.h's LivePreprocessor (its Step takes a whole raw row and
-// leaves u and p unchanged), for whoever wires it in:
-//   class LivePreprocessTransform final : public StateTransform {
-//    public:
-//     explicit LivePreprocessTransform(const PreprocessConfig& c)
-//         : live_(c, core::Layout::Washing()), x_(Eigen::VectorXd::Zero(39)) {}
-//     void Reset() override { live_.Reset(); }
-//     Eigen::VectorXd Apply(const Eigen::VectorXd& raw_s, double p_prev) override {
-//       x_.head(24) = raw_s;
-//       x_[38] = p_prev;  // "p fed with x_t": the model's prediction of p_t (0 at t = 1)
-//       return live_.Step(x_).head(24);
-//     }
-//    private:
-//     LivePreprocessor live_;
-//     Eigen::VectorXd x_;
-//   };
-// after RequireMatchingPreprocess(model, config).
+// The model's own preprocessing at run time (robot/washing/preprocess.h's LivePreprocessor;
+// it takes a whole raw row and leaves u and p unchanged): the p in the row is "p fed with
+// x_t", the model's prediction of p_t from step t - 1 (0 at t = 1). Construct it from the
+// model: it refuses a model that records no preprocessing (RequireMatchingPreprocess).
+class LivePreprocessTransform final : public StateTransform {
+ public:
+  explicit LivePreprocessTransform(const core::AutoregressiveModel& model);
+  void Reset() override { live_.Reset(); }
+  Eigen::VectorXd Apply(const Eigen::VectorXd& raw_s, double p_prev) override;
+
+ private:
+  core::Layout layout_;
+  LivePreprocessor live_;
+  Eigen::VectorXd x_;
+};
 
 using OptimizerFactory = std::function<std::unique_ptr<core::Optimizer>()>;
 // Places the dish, returns to the initial pose; true when the robot is ready to retry.

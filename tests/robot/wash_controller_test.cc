@@ -713,5 +713,25 @@ TEST(WashControllerSafety, NeverSendsATargetOutsideTheLimitsOverAHundredThousand
   EXPECT_GT(sent_steps, 50000);
 }
 
+TEST(LivePreprocessTransform, AppliesTheModelsStoredPreprocessingLikeTheLivePreprocessor) {
+  const core::Layout layout = core::Layout::Washing();
+  core::AutoregressiveModel model(layout, core::Normalizer(layout.dim()), 4, 1);
+  EXPECT_THROW(LivePreprocessTransform{model}, std::runtime_error);  // no preprocessing stored
+  PreprocessConfig config;  // 3-frame average, s_robot (1 - p) with the fed p
+  StorePreprocessConfig(model, config);
+  LivePreprocessTransform transform(model);
+  LivePreprocessor reference(config, layout);
+  core::Rng rng(3);
+  for (int t = 0; t < 6; ++t) {
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(layout.dim());
+    for (int j = 0; j < layout.s_dim(); ++j) x[j] = rng.Normal(0, 5);
+    const double p_prev = t == 3 ? 0.75 : 0.1 * t;
+    x[layout.p_index()] = p_prev;
+    const Eigen::VectorXd expected = reference.Step(x).head(layout.s_dim());
+    EXPECT_EQ(transform.Apply(x.head(layout.s_dim()), p_prev), expected) << "step " << t;
+  }
+  EXPECT_THROW(transform.Apply(Eigen::VectorXd::Zero(3), 0.0), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace assistopt::robot::washing
