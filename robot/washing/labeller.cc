@@ -55,6 +55,16 @@ double Quantile(std::vector<double> v, double q) {
 // rad per step below which a joint counts as held (no Coulomb friction sign).
 constexpr double kFrictionDeadband = 1e-3;
 
+// Phi^-1(q) for q in (0.5, 1), by bisection on erf (called once per calibration).
+double NormalQuantile(double q) {
+  double lo = 0, hi = 10;
+  for (int i = 0; i < 100; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (0.5 * (1 + std::erf(mid / std::sqrt(2.0))) < q ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 // The robot-side signals every joint's features draw on, T x 14 each.
 struct Signals {
   Eigen::MatrixXd gravity;  // G(q_t), bare arms
@@ -62,12 +72,22 @@ struct Signals {
   Eigen::MatrixXd error;    // c_t - q_t
 };
 
+// a - b, with the continuous joints' difference wrapped into (-pi, pi].
+Eigen::RowVectorXd JointDifference(const Pr2Model& model, const Eigen::RowVectorXd& a,
+                                   const Eigen::RowVectorXd& b) {
+  Eigen::RowVectorXd d = a - b;
+  for (int j = 0; j < kNumArmJoints; ++j)
+    if (model.limits(static_cast<Arm>(j / 7)).continuous[j % 7])
+      d[j] = std::remainder(d[j], 2 * M_PI);
+  return d;
+}
+
 Signals ComputeSignals(const EffortTrace& trace, const Pr2Model& model, bool gravity) {
   const int n = trace.steps();
   Signals s;
   s.gravity = Eigen::MatrixXd::Zero(n, kNumArmJoints);
   s.dc = Eigen::MatrixXd::Zero(n, kNumArmJoints);
-  s.error = trace.command - trace.position;
+  s.error.resize(n, kNumArmJoints);
   for (int t = 0; t < n; ++t) {
     if (gravity) {
       for (int a = 0; a < 2; ++a) {
@@ -76,7 +96,12 @@ Signals ComputeSignals(const EffortTrace& trace, const Pr2Model& model, bool gra
             model.GravityTorques(static_cast<Arm>(a), q).transpose();
       }
     }
-    if (t > 0) s.dc.row(t) = trace.command.row(t) - trace.command.row(t - 1);
+    if (t > 0) {
+      s.dc.row(t) = JointDifference(model, trace.command.row(t), trace.command.row(t - 1));
+    } else if (trace.start_position.size() == kNumArmJoints) {
+      s.dc.row(t) = JointDifference(model, trace.command.row(0), trace.start_position.transpose());
+    }
+    s.error.row(t) = JointDifference(model, trace.command.row(t), trace.position.row(t));
   }
   return s;
 }
@@ -147,6 +172,12 @@ void ValidateTrace(const EffortTrace& trace, const std::string& what) {
   CheckMatrix(trace.effort, what + ".effort", n);
   CheckMatrix(trace.position, what + ".position", n);
   CheckMatrix(trace.command, what + ".command", n);
+  if (trace.start_position.size() != 0 && trace.start_position.size() != kNumArmJoints)
+    throw std::invalid_argument(what + ".start_position has " +
+                                std::to_string(trace.start_position.size()) +
+                                " entries, expected 0 or 14");
+  if (!trace.start_position.allFinite())
+    throw std::invalid_argument(what + ".start_position is not finite");
   for (int t = 0; t < n; ++t) {
     if (!std::isfinite(trace.time[t]))
       throw std::invalid_argument(what + ".time[" + std::to_string(t) + "] is not finite");
@@ -157,7 +188,8 @@ void ValidateTrace(const EffortTrace& trace, const std::string& what) {
 }
 
 EffortTrace TraceFromEpisode(const core::Episode& episode, const core::Layout& layout,
-                             const Eigen::MatrixXd& command, const std::vector<double>& time) {
+                             const Eigen::MatrixXd& command, const std::vector<double>& time,
+                             const Eigen::VectorXd& start_position) {
   if (layout.s_robot().size != kNumArmJoints || layout.u_dim() != kNumArmJoints)
     throw std::invalid_argument("TraceFromEpisode: layout " + layout.Describe() +
                                 " has not 14 torques and 14 angles");
@@ -170,6 +202,7 @@ EffortTrace TraceFromEpisode(const core::Episode& episode, const core::Layout& l
   trace.effort = episode.x.middleCols(layout.s_robot().begin, kNumArmJoints);
   trace.position = episode.x.middleCols(layout.u().begin, kNumArmJoints);
   trace.command = command;
+  trace.start_position = start_position;
   ValidateTrace(trace, "TraceFromEpisode");
   return trace;
 }
@@ -246,6 +279,8 @@ bool RobustLabellerOptions::IsValid(std::string* error) const {
       return fail(std::string(name) + " = " + Num(v) + " must be > 0");
   if (!(ridge >= 0) || !std::isfinite(ridge))
     return fail("ridge = " + Num(ridge) + " must be >= 0");
+  if (!(sigma_quantile > 0 && sigma_quantile < 1))
+    return fail("sigma_quantile = " + Num(sigma_quantile) + " is outside (0, 1)");
   if (!(quantile > 0 && quantile <= 1))
     return fail("quantile = " + Num(quantile) + " is outside (0, 1]");
   if (!(off_quantile > 0 && off_quantile <= 1))
@@ -331,10 +366,11 @@ RobustLabellerModel CalibrateRobustLabeller(const std::vector<EffortTrace>& pers
       for (int j = 0; j < kNumArmJoints; ++j) per_joint[j].push_back(residuals.back()(t, j));
   }
   m.sigma.resize(kNumArmJoints);
+  const double gauss = NormalQuantile(0.5 + 0.5 * o.sigma_quantile);
   for (int j = 0; j < kNumArmJoints; ++j) {
     const double med = Median(per_joint[j]);
     for (double& v : per_joint[j]) v = std::abs(v - med);
-    m.sigma[j] = std::max(o.min_sigma, 1.4826 * Median(per_joint[j]));
+    m.sigma[j] = std::max(o.min_sigma, Quantile(per_joint[j], o.sigma_quantile) / gauss);
   }
   std::vector<double> z;
   for (const auto& r : residuals) {

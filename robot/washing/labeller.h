@@ -20,8 +20,10 @@
 //     sign(dc_t,j), 0 when |dc_t,j| < 1e-3 rad (Coulomb friction of the joint's own motion);
 //     dc_{t-l,i} = c_{t-l,i} - c_{t-l-1,i} for lags l = 0..command_lags-1 and joints i of arm
 //       a (or only i = j without arm_coupling) (the commanded motion: a fast command step
-//       makes an inertial/tracking transient through the PID); c_{-1} = c_0 (before the
-//       trace the arm held still);
+//       makes an inertial/tracking transient through the PID); c_{-1} = start_position
+//       (before the trace the arm held still), or c_0 without one; differences of the
+//       continuous joints (forearm and wrist roll) are wrapped into (-pi, pi], since a
+//       command is unwrapped next to the current angle and /joint_states may not be;
 //     optionally e_t,i = c_t,i - q_t,i (tracking error; OFF by default: the PID effort is
 //       ~ Kp e, so a push, which makes the arm yield, is itself "explained" by e).
 //   Model: tau_t,j ~ w_j . f_t,j, w_j by ridge least squares on person-off calibration
@@ -30,7 +32,7 @@
 //   residuals of joint j when subtract_trace_median (absorbs a payload or offset the
 //   calibration did not see; assumes pushes cover under half the trace), else 0.
 //   Score z_t = max_j |r_t,j| / sigma_j, sigma_j = 1.4826 * MAD of the calibration
-//   residuals of joint j (>= min_sigma).
+//   residuals of joint j (>= min_sigma; sigma_quantile generalises the MAD to a tail quantile).
 //   Labels, in this order:
 //     1. hysteresis: switch on at z_t >= on_threshold, stay on while z_t >= off_threshold;
 //     2. gaps: an off run of <= max_gap steps between two on runs is set on (a push's middle
@@ -60,6 +62,9 @@ struct EffortTrace {
   Eigen::MatrixXd effort;    // N m, measured efforts (JointState::effort)
   Eigen::MatrixXd position;  // rad, measured angles (JointState::position)
   Eigen::MatrixXd command;   // rad, the joint target sent for step t (tracked during (t-1, t])
+  // rad, 14: the angles before the first command (the arm held still there); empty: the
+  // arm is taken to have held c_0 (then the first step's commanded motion is unknown).
+  Eigen::VectorXd start_position;
   int steps() const { return static_cast<int>(effort.rows()); }
 };
 
@@ -71,7 +76,8 @@ void ValidateTrace(const EffortTrace& trace, const std::string& what = "EffortTr
 // A trace from a recorded episode (efforts = s_robot, positions = u of `layout`) and the
 // commands the recorder sent (T x 14), with the episode's times.
 EffortTrace TraceFromEpisode(const core::Episode& episode, const core::Layout& layout,
-                             const Eigen::MatrixXd& command, const std::vector<double>& time);
+                             const Eigen::MatrixXd& command, const std::vector<double>& time,
+                             const Eigen::VectorXd& start_position = {});
 
 // The p column of an episode as 0/1 labels (p >= 0.5).
 std::vector<int> LabelsFromEpisode(const core::Episode& episode, const core::Layout& layout);
@@ -110,7 +116,10 @@ struct RobustLabellerOptions {
   ResidualFeatureOptions features;
   double ridge = 1e-4;  // penalty per row on the unit-RMS columns
   bool subtract_trace_median = true;
-  double min_sigma = 0.05;        // N m, floor of the per-joint noise estimate
+  double min_sigma = 0.05;  // N m, floor of the per-joint noise estimate
+  // sigma_j = Q_sigma_quantile(|r_j - median|) / Phi^-1((1 + sigma_quantile) / 2): 0.5 is
+  // 1.4826 MAD; a higher one scales each joint by its own tail (heavy-tailed contacts).
+  double sigma_quantile = 0.5;
   double quantile = 0.999;        // of the calibration scores
   double margin = 1.25;           // on_threshold = margin * quantile (>= min_on_threshold)
   double min_on_threshold = 4.0;  // in sigmas
