@@ -281,6 +281,9 @@ bool RobustLabellerOptions::IsValid(std::string* error) const {
     return fail("ridge = " + Num(ridge) + " must be >= 0");
   if (!(sigma_quantile > 0 && sigma_quantile < 1))
     return fail("sigma_quantile = " + Num(sigma_quantile) + " is outside (0, 1)");
+  if (!(target_false_positive_rate >= 0 && target_false_positive_rate < 1))
+    return fail("target_false_positive_rate = " + Num(target_false_positive_rate) +
+                " is outside [0, 1)");
   if (!(quantile > 0 && quantile <= 1))
     return fail("quantile = " + Num(quantile) + " is outside (0, 1]");
   if (!(off_quantile > 0 && off_quantile <= 1))
@@ -381,10 +384,33 @@ RobustLabellerModel CalibrateRobustLabeller(const std::vector<EffortTrace>& pers
   m.calibration_steps = rows;
   m.calibration_quantile = o.quantile;
   m.calibration_score_quantile = Quantile(z, o.quantile);
-  m.on_threshold = std::max(o.min_on_threshold, o.margin * m.calibration_score_quantile);
   // Off never inside the band person-off steps reach, so a run ends with the push.
-  m.off_threshold =
-      std::min(m.on_threshold, std::max(o.off_ratio * m.on_threshold, Quantile(z, o.off_quantile)));
+  const double off_floor = Quantile(z, o.off_quantile);
+  auto set_thresholds = [&](double on) {
+    m.on_threshold = on;
+    m.off_threshold = std::min(on, std::max(o.off_ratio * on, off_floor));
+  };
+  double base = m.calibration_score_quantile;
+  if (o.target_false_positive_rate > 0) {
+    // The smallest on threshold whose full label rule keeps the calibration traces' labelled
+    // share at or below the target (bisection; the share falls as the threshold rises).
+    auto rate = [&](double on) {
+      set_thresholds(on);
+      long long fp = 0;
+      for (const auto& r : residuals)
+        for (int v : HysteresisLabels(Scores(r, m.sigma), m.on_threshold, m.off_threshold,
+                                      o.min_steps, o.max_gap, o.release_steps))
+          fp += v;
+      return static_cast<double>(fp) / rows;
+    };
+    double lo = 1e-3, hi = *std::max_element(z.begin(), z.end()) + 1e-9;
+    for (int i = 0; i < 60; ++i) {
+      const double mid = std::sqrt(lo * hi);
+      (rate(mid) <= o.target_false_positive_rate ? hi : lo) = mid;
+    }
+    base = hi;
+  }
+  set_thresholds(std::max(o.min_on_threshold, o.margin * base));
   m.min_steps = o.min_steps;
   m.max_gap = o.max_gap;
   m.release_steps = o.release_steps;

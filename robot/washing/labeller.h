@@ -41,9 +41,11 @@
 //     4. release: each run is extended by release_steps steps, because p_t covers the
 //        interval (t-1, t] and the step whose sample first shows the released arm is the one
 //        in which the person let go.
-//   Calibration thresholds: on_threshold = max(min_on_threshold, margin * Q_quantile(z)) over
-//   every calibration step, off_threshold = min(on_threshold, max(off_ratio * on_threshold,
-//   Q_off_quantile(z))): the run ends once the score is back in the band person-off steps reach.
+//   Calibration thresholds: on_threshold = max(min_on_threshold, margin * B), B = Q_quantile(z)
+//   over every calibration step, or (target_false_positive_rate > 0) the smallest threshold
+//   whose full label rule labels at most that share of the calibration steps; off_threshold =
+//   min(on_threshold, max(off_ratio * on_threshold, Q_off_quantile(z))): the run ends once the
+//   score is back in the band person-off steps reach.
 #pragma once
 
 #include <Eigen/Core>
@@ -103,7 +105,7 @@ std::vector<int> LabelLiteral(const EffortTrace& trace, const LiteralLabellerOpt
 struct ResidualFeatureOptions {
   bool gravity = true;          // G_j(q_t) from Pr2Model
   bool friction = true;         // sign(dc_t,j) (0 within 1e-3 rad): Coulomb friction
-  int command_lags = 2;         // dc_t, dc_{t-1}, ... (0..4)
+  int command_lags = 3;         // dc_t, dc_{t-1}, ... (0..4)
   bool arm_coupling = true;     // dc of all 7 joints of the arm, not only the joint's own
   bool tracking_error = false;  // c_t - q_t (see the header: absorbs pushes)
   bool IsValid(std::string* error) const;
@@ -119,7 +121,11 @@ struct RobustLabellerOptions {
   double min_sigma = 0.05;  // N m, floor of the per-joint noise estimate
   // sigma_j = Q_sigma_quantile(|r_j - median|) / Phi^-1((1 + sigma_quantile) / 2): 0.5 is
   // 1.4826 MAD; a higher one scales each joint by its own tail (heavy-tailed contacts).
-  double sigma_quantile = 0.5;
+  double sigma_quantile = 0.99;
+  // > 0: instead of the quantile, the base of on_threshold is the smallest threshold whose
+  // full rule (hysteresis, gaps, minimum duration, release) labels at most this share of
+  // the calibration steps.
+  double target_false_positive_rate = 0.002;
   double quantile = 0.999;        // of the calibration scores
   double margin = 1.25;           // on_threshold = margin * quantile (>= min_on_threshold)
   double min_on_threshold = 4.0;  // in sigmas

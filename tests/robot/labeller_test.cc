@@ -32,6 +32,8 @@ struct Synth {
   std::vector<Push> pushes;
   std::vector<Move> moves;
   Eigen::VectorXd offset = Eigen::VectorXd::Zero(14);  // N m, e.g. an unseen payload
+  // The arm stood at c_0 - start_jump before the trace (the first command moves it).
+  Eigen::VectorXd start_jump = Eigen::VectorXd::Zero(14);
 };
 
 // The simulated arm's fixed dynamics (the same "robot" for every trace): per-arm coupling
@@ -85,14 +87,14 @@ EffortTrace MakeTrace(const Synth& s, const Pr2Model& model) {
       if (t >= m.step && t < m.step + m.hold) c += m.delta;
     tr.command.row(t) = c.transpose();
   }
+  tr.start_position = tr.command.row(0).transpose() - s.start_jump;
   const PidGains gains = Pr2Model::Gains();
   for (int t = 0; t < n; ++t) {
-    const Eigen::VectorXd dc = t > 0
-                                   ? (tr.command.row(t) - tr.command.row(t - 1)).transpose().eval()
-                                   : Eigen::VectorXd::Zero(14).eval();
+    const Eigen::VectorXd dc =
+        t > 0 ? (tr.command.row(t) - tr.command.row(t - 1)).transpose().eval() : s.start_jump;
     const Eigen::VectorXd dc1 =
         t > 1 ? (tr.command.row(t - 1) - tr.command.row(t - 2)).transpose().eval()
-              : Eigen::VectorXd::Zero(14).eval();
+              : (t == 1 ? s.start_jump : Eigen::VectorXd::Zero(14).eval());
     Eigen::VectorXd push = Eigen::VectorXd::Zero(14);
     for (const Push& p : s.pushes)
       if (t >= p.begin && t < p.begin + p.length) push += p.torque;
@@ -268,6 +270,59 @@ TEST_F(LabellerTest, TraceMedianAbsorbsAnUnseenPayloadOffset) {
   EXPECT_GT(GradeLabels(LabelRobust(tr, lab, model_).p, Truth(s)).fp, 50);
 }
 
+TEST_F(LabellerTest, StartPositionExplainsTheFirstMove) {
+  const RobustLabellerModel lab = Calibrated();
+  Synth s;
+  s.seed = 31;
+  s.start_jump = FaucetMove(0).delta;  // the first command moves the left hand far
+  EffortTrace tr = MakeTrace(s, model_);
+  EXPECT_EQ(Sum(LabelRobust(tr, lab, model_).p), 0);
+  tr.start_position.resize(0);  // unknown: the first step's transient looks like a push
+  EXPECT_GT(LabelRobust(tr, lab, model_).score[0], 3 * lab.on_threshold);
+}
+
+TEST_F(LabellerTest, ContinuousJointsAreComparedModuloTwoPi) {
+  const RobustLabellerModel lab = Calibrated();
+  const Synth s = WithPushes();
+  const EffortTrace tr = MakeTrace(s, model_);
+  // Another representative of the forearm and wrist rolls (4, 6, 11, 13) from step 40 on,
+  // in the commands only, as when a command is unwrapped and the state is not.
+  EffortTrace shifted = tr;
+  for (int j : {4, 6, 11, 13}) shifted.command.col(j).tail(tr.steps() - 40).array() += 2 * M_PI;
+  const RobustLabels a = LabelRobust(tr, lab, model_), b = LabelRobust(shifted, lab, model_);
+  EXPECT_EQ(a.p, b.p);
+  EXPECT_LT((a.score - b.score).cwiseAbs().maxCoeff(), 1e-6);
+  // A revolute joint is not wrapped: the same shift on the elbow is a real move.
+  EffortTrace elbow = tr;
+  elbow.command.col(3).tail(tr.steps() - 40).array() += 2 * M_PI;
+  EXPECT_GT(LabelRobust(elbow, lab, model_).score[40], 10 * lab.on_threshold);
+}
+
+TEST_F(LabellerTest, FalsePositiveTargetRuleMeetsItsTargetOnCalibration) {
+  const std::vector<EffortTrace> cal = PersonOff(model_, 100, 10);
+  RobustLabellerOptions o;
+  o.margin = 1.0;  // the bare threshold the rule finds
+  o.min_on_threshold = 0.1;
+  o.target_false_positive_rate = 0.002;
+  const RobustLabellerModel target = CalibrateRobustLabeller(cal, model_, o);
+  long long labelled = 0, steps = 0;
+  for (const EffortTrace& tr : cal) {
+    labelled += Sum(LabelRobust(tr, target, model_).p);
+    steps += tr.steps();
+  }
+  EXPECT_LE(labelled, 0.002 * steps);
+  // Slightly lower and the calibration traces get more labels than the target allows.
+  RobustLabellerModel lower = target;
+  lower.on_threshold *= 0.97;
+  lower.off_threshold = std::min(lower.off_threshold, lower.on_threshold);
+  long long more = 0;
+  for (const EffortTrace& tr : cal) more += Sum(LabelRobust(tr, lower, model_).p);
+  EXPECT_GT(more, 0.002 * steps);
+  // Minimum duration and hysteresis let it sit below the plain score quantile.
+  o.target_false_positive_rate = 0;
+  EXPECT_LT(target.on_threshold, CalibrateRobustLabeller(cal, model_, o).on_threshold);
+}
+
 TEST(HysteresisTest, OnOffGapMinimumAndRelease) {
   Eigen::VectorXd z(12);
   z << 0, 6, 3, 3, 1, 0, 6, 0, 0, 5, 2.6, 0;
@@ -395,7 +450,7 @@ TEST_F(LabellerTest, JsonRoundTripAndStrictParsing) {
             }).find("'min_steps': must be an integer"),
             std::string::npos);
   EXPECT_NE(ErrorOf([&] {
-              RobustLabellerFromJson(edit("\"command_lags\": 2", "\"command_lags\": 9"));
+              RobustLabellerFromJson(edit("\"command_lags\": 3", "\"command_lags\": 9"));
             }).find("features"),
             std::string::npos);
   EXPECT_NE(ErrorOf([&] {
