@@ -31,8 +31,10 @@
 //   Residual r_t,j = tau_t,j - w_j . f_t,j - b_j, with b_j the median of the trace's own
 //   residuals of joint j when subtract_trace_median (absorbs a payload or offset the
 //   calibration did not see; assumes pushes cover under half the trace), else 0.
-//   Score z_t = max_j |r_t,j| / sigma_j, sigma_j = 1.4826 * MAD of the calibration
-//   residuals of joint j (>= min_sigma; sigma_quantile generalises the MAD to a tail quantile).
+//   Score z_t = max_j |r_t,j| / sigma_j, sigma_j = Q_s(|r_j - median r_j|) / Phi^-1((1 + s) / 2)
+//   over the calibration residuals of joint j (>= min_sigma), s = sigma_quantile: s = 0.5 is
+//   1.4826 MAD; the default 0.99 scales each joint by its own tail, since contacts (sponge,
+//   faucet) make some joints' residuals heavy-tailed and a MAD would let them dominate the max.
 //   Labels, in this order:
 //     1. hysteresis: switch on at z_t >= on_threshold, stay on while z_t >= off_threshold;
 //     2. gaps: an off run of <= max_gap steps between two on runs is set on (a push's middle
@@ -41,9 +43,10 @@
 //     4. release: each run is extended by release_steps steps, because p_t covers the
 //        interval (t-1, t] and the step whose sample first shows the released arm is the one
 //        in which the person let go.
-//   Calibration thresholds: on_threshold = max(min_on_threshold, margin * B), B = Q_quantile(z)
-//   over every calibration step, or (target_false_positive_rate > 0) the smallest threshold
-//   whose full label rule labels at most that share of the calibration steps; off_threshold =
+//   Calibration thresholds: on_threshold = max(min_on_threshold, margin * B), B = the smallest
+//   threshold whose full label rule (1-4) labels at most target_false_positive_rate (0.2 %) of
+//   the calibration steps (bisection), or B = Q_quantile(z) over every calibration step when
+//   the target is 0 (the minimum duration lets the first sit below the second); off_threshold =
 //   min(on_threshold, max(off_ratio * on_threshold, Q_off_quantile(z))): the run ends once the
 //   score is back in the band person-off steps reach.
 #pragma once
