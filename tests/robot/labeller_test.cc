@@ -425,6 +425,30 @@ TEST_F(LabellerTest, BadInputNamesTheField) {
             std::string::npos);
 }
 
+TEST_F(LabellerTest, TraceAndLabelsFromARecordedEpisode) {
+  const Synth s = WithPushes();
+  const EffortTrace tr = MakeTrace(s, model_);
+  const core::Layout layout = core::Layout::Washing();
+  core::Episode e;
+  e.x = core::StepMatrix::Zero(tr.steps(), layout.dim());
+  e.x.middleCols(layout.s_robot().begin, 14) = tr.effort;
+  e.x.middleCols(layout.u().begin, 14) = tr.position;
+  const std::vector<int> truth = Truth(s);
+  for (int t = 0; t < tr.steps(); ++t) e.x(t, layout.p_index()) = truth[t] ? 1.0 : 0.0;
+  const EffortTrace back = TraceFromEpisode(e, layout, tr.command, tr.time, tr.start_position);
+  EXPECT_EQ(back.effort, tr.effort);
+  EXPECT_EQ(back.position, tr.position);
+  EXPECT_EQ(LabelsFromEpisode(e, layout), truth);
+  EXPECT_NE(ErrorOf([&] {
+              TraceFromEpisode(e, layout, tr.command.topRows(5), tr.time);
+            }).find("TraceFromEpisode.command has 5 rows"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] {
+              TraceFromEpisode(e, core::Layout::Toy2d(), tr.command, tr.time);
+            }).find("14 torques"),
+            std::string::npos);
+}
+
 TEST_F(LabellerTest, JsonRoundTripAndStrictParsing) {
   const RobustLabellerModel lab = Calibrated();
   const std::string text = RobustLabellerToJson(lab);
