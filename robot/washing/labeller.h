@@ -20,8 +20,10 @@
 //     sign(dc_t,j), 0 when |dc_t,j| < 1e-3 rad (Coulomb friction of the joint's own motion);
 //     dc_{t-l,i} = c_{t-l,i} - c_{t-l-1,i} for lags l = 0..command_lags-1 and joints i of arm
 //       a (or only i = j without arm_coupling) (the commanded motion: a fast command step
-//       makes an inertial/tracking transient through the PID); c_{-1} = c_0 (before the
-//       trace the arm held still);
+//       makes an inertial/tracking transient through the PID); c_{-1} = start_position
+//       (before the trace the arm held still), or c_0 without one; differences of the
+//       continuous joints (forearm and wrist roll) are wrapped into (-pi, pi], since a
+//       command is unwrapped next to the current angle and /joint_states may not be;
 //     optionally e_t,i = c_t,i - q_t,i (tracking error; OFF by default: the PID effort is
 //       ~ Kp e, so a push, which makes the arm yield, is itself "explained" by e).
 //   Model: tau_t,j ~ w_j . f_t,j, w_j by ridge least squares on person-off calibration
@@ -29,8 +31,10 @@
 //   Residual r_t,j = tau_t,j - w_j . f_t,j - b_j, with b_j the median of the trace's own
 //   residuals of joint j when subtract_trace_median (absorbs a payload or offset the
 //   calibration did not see; assumes pushes cover under half the trace), else 0.
-//   Score z_t = max_j |r_t,j| / sigma_j, sigma_j = 1.4826 * MAD of the calibration
-//   residuals of joint j (>= min_sigma).
+//   Score z_t = max_j |r_t,j| / sigma_j, sigma_j = Q_s(|r_j - median r_j|) / Phi^-1((1 + s) / 2)
+//   over the calibration residuals of joint j (>= min_sigma), s = sigma_quantile: s = 0.5 is
+//   1.4826 MAD; the default 0.99 scales each joint by its own tail, since contacts (sponge,
+//   faucet) make some joints' residuals heavy-tailed and a MAD would let them dominate the max.
 //   Labels, in this order:
 //     1. hysteresis: switch on at z_t >= on_threshold, stay on while z_t >= off_threshold;
 //     2. gaps: an off run of <= max_gap steps between two on runs is set on (a push's middle
@@ -39,9 +43,12 @@
 //     4. release: each run is extended by release_steps steps, because p_t covers the
 //        interval (t-1, t] and the step whose sample first shows the released arm is the one
 //        in which the person let go.
-//   Calibration thresholds: on_threshold = max(min_on_threshold, margin * Q_quantile(z)) over
-//   every calibration step, off_threshold = min(on_threshold, max(off_ratio * on_threshold,
-//   Q_off_quantile(z))): the run ends once the score is back in the band person-off steps reach.
+//   Calibration thresholds: on_threshold = max(min_on_threshold, margin * B), B = the smallest
+//   threshold whose full label rule (1-4) labels at most target_false_positive_rate (0.2 %) of
+//   the calibration steps (bisection), or B = Q_quantile(z) over every calibration step when
+//   the target is 0 (the minimum duration lets the first sit below the second); off_threshold =
+//   min(on_threshold, max(off_ratio * on_threshold, Q_off_quantile(z))): the run ends once the
+//   score is back in the band person-off steps reach.
 #pragma once
 
 #include <Eigen/Core>
@@ -60,6 +67,9 @@ struct EffortTrace {
   Eigen::MatrixXd effort;    // N m, measured efforts (JointState::effort)
   Eigen::MatrixXd position;  // rad, measured angles (JointState::position)
   Eigen::MatrixXd command;   // rad, the joint target sent for step t (tracked during (t-1, t])
+  // rad, 14: the angles before the first command (the arm held still there); empty: the
+  // arm is taken to have held c_0 (then the first step's commanded motion is unknown).
+  Eigen::VectorXd start_position;
   int steps() const { return static_cast<int>(effort.rows()); }
 };
 
@@ -71,7 +81,8 @@ void ValidateTrace(const EffortTrace& trace, const std::string& what = "EffortTr
 // A trace from a recorded episode (efforts = s_robot, positions = u of `layout`) and the
 // commands the recorder sent (T x 14), with the episode's times.
 EffortTrace TraceFromEpisode(const core::Episode& episode, const core::Layout& layout,
-                             const Eigen::MatrixXd& command, const std::vector<double>& time);
+                             const Eigen::MatrixXd& command, const std::vector<double>& time,
+                             const Eigen::VectorXd& start_position = {});
 
 // The p column of an episode as 0/1 labels (p >= 0.5).
 std::vector<int> LabelsFromEpisode(const core::Episode& episode, const core::Layout& layout);
@@ -97,7 +108,7 @@ std::vector<int> LabelLiteral(const EffortTrace& trace, const LiteralLabellerOpt
 struct ResidualFeatureOptions {
   bool gravity = true;          // G_j(q_t) from Pr2Model
   bool friction = true;         // sign(dc_t,j) (0 within 1e-3 rad): Coulomb friction
-  int command_lags = 2;         // dc_t, dc_{t-1}, ... (0..4)
+  int command_lags = 3;         // dc_t, dc_{t-1}, ... (0..4)
   bool arm_coupling = true;     // dc of all 7 joints of the arm, not only the joint's own
   bool tracking_error = false;  // c_t - q_t (see the header: absorbs pushes)
   bool IsValid(std::string* error) const;
@@ -110,7 +121,14 @@ struct RobustLabellerOptions {
   ResidualFeatureOptions features;
   double ridge = 1e-4;  // penalty per row on the unit-RMS columns
   bool subtract_trace_median = true;
-  double min_sigma = 0.05;        // N m, floor of the per-joint noise estimate
+  double min_sigma = 0.05;  // N m, floor of the per-joint noise estimate
+  // sigma_j = Q_sigma_quantile(|r_j - median|) / Phi^-1((1 + sigma_quantile) / 2): 0.5 is
+  // 1.4826 MAD; a higher one scales each joint by its own tail (heavy-tailed contacts).
+  double sigma_quantile = 0.99;
+  // > 0: instead of the quantile, the base of on_threshold is the smallest threshold whose
+  // full rule (hysteresis, gaps, minimum duration, release) labels at most this share of
+  // the calibration steps.
+  double target_false_positive_rate = 0.002;
   double quantile = 0.999;        // of the calibration scores
   double margin = 1.25;           // on_threshold = margin * quantile (>= min_on_threshold)
   double min_on_threshold = 4.0;  // in sigmas
