@@ -72,6 +72,7 @@ robot::washing::TrialRunner MakeSimTrialRunner(const SimCollectOptions& options)
     r.seed = seed;
     r.person = person;
     r.time = rec.times;
+    r.start_position = rec.start_position;
     r.effort = x.middleCols(layout.s_robot().begin, 14);
     r.box = x.middleCols(layout.s_obj().begin, 10);
     r.position = x.middleCols(layout.u().begin, 14);

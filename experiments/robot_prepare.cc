@@ -33,6 +33,7 @@ washing::EffortTrace TraceOf(const washing::TrialRecord& r) {
   t.effort = r.effort;
   t.position = r.position;
   t.command = r.command;
+  t.start_position = r.start_position;
   return t;
 }
 

@@ -85,6 +85,9 @@ void TrialRecord::Validate() const {
                                 std::to_string(T));
   for (double p : p_true)
     if (!(p >= 0 && p <= 1)) throw std::invalid_argument("trial " + object + ": p_true outside [0, 1]");
+  if (start_position.size() != 0 &&
+      (start_position.size() != kArmJoints || !start_position.allFinite()))
+    throw std::invalid_argument("trial " + object + ": start_position must be 14 finite angles");
   for (double t : time)
     if (!std::isfinite(t)) throw std::invalid_argument("trial " + object + ": non-finite time");
   if (object.empty() || object.find_first_of("/\\ ") != std::string::npos)
@@ -124,7 +127,10 @@ void SaveTrial(const TrialRecord& r, const std::string& dir) {
                       {"person", r.person},
                       {"steps", r.length()},
                       {"outcome", r.outcome},
-                      {"metrics", r.metrics}};
+                      {"metrics", r.metrics},
+                      {"start_position", std::vector<double>(r.start_position.data(),
+                                                             r.start_position.data() +
+                                                                 r.start_position.size())}};
   core::WriteFileAtomically(dir + "/trial.json", j.dump(2) + "\n");
 }
 
@@ -149,6 +155,8 @@ TrialRecord LoadTrial(const std::string& dir) {
     r.person = j.at("person").get<bool>();
     r.outcome = j.at("outcome").get<std::string>();
     r.metrics = j.at("metrics").get<std::map<std::string, double>>();
+    const std::vector<double> start = j.at("start_position").get<std::vector<double>>();
+    r.start_position = Eigen::Map<const Eigen::VectorXd>(start.data(), start.size());
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(json_path + ": " + e.what());
   } catch (const std::exception& e) {  // nlohmann's parse, type and out-of-range errors

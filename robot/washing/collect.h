@@ -38,6 +38,7 @@ struct TrialRecord {
   Eigen::MatrixXd box;          // T x 10, object box (ObjectBox::ToArray order)
   Eigen::MatrixXd position;     // T x 14, rad (measured angles = u)
   Eigen::MatrixXd command;      // T x 14, rad (target sent at this step)
+  Eigen::VectorXd start_position;  // 14 measured angles before the first command (or empty)
   std::vector<double> p_true;   // T ground-truth assistance (simulator only; else empty)
   std::string outcome;          // "ok", "failed", "dropped", ... (the runner's judgement)
   std::map<std::string, double> metrics;  // task metrics (splash, coverage, dirt_left, ...)

@@ -33,6 +33,7 @@ class Recorder {
     last_[0] = state_.arm_position(Arm::kRight);
     last_[1] = state_.arm_position(Arm::kLeft);
     sent_ = state_.position;
+    record_.start_position = state_.position;
     record_.episode.x.resize(steps, layout_.dim());
     record_.episode.task = task;
     record_.episode.object = object;

@@ -81,6 +81,7 @@ struct EpisodeRecord {
   std::vector<RgbImage> frames;
   std::vector<int> frame_steps;
   std::vector<double> times;  // s, driver clock of each row
+  JointVector start_position = JointVector::Zero();  // measured angles before the first command
   std::vector<JointVector> commands;  // latest joint targets sent (after clamping) at each row
   int ik_failures = 0;
   int clamped_commands = 0;

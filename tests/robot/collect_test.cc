@@ -35,6 +35,7 @@ TrialRecord Synthetic(const std::string& object, int trial, unsigned long long s
     r.p_true.push_back(t % 3 == 0 ? 1.0 : 0.0);
   }
   r.metrics["splash"] = rng.Uniform();
+  r.start_position = Eigen::VectorXd::LinSpaced(kArmJoints, -1, 1);
   return r;
 }
 
@@ -62,6 +63,7 @@ TEST(TrialRecord, RoundTripsBitForBit) {
   EXPECT_EQ(back.p_true, r.p_true);
   EXPECT_EQ(back.time, r.time);
   EXPECT_EQ(back.metrics, r.metrics);
+  EXPECT_EQ(back.start_position, r.start_position);
 }
 
 TEST(TrialRecord, ACorruptCellIsAnErrorNamingFileLineAndColumn) {
