@@ -13,6 +13,21 @@ sim:
   torso_lift: 0.2          # m
   steps: 0                 # 0: 80 rinse / 150 scrub steps at 2 Hz (paper)
   scene_seed_offset: 1000  # scene (dirt, dish) seed = trajectory seed + this
+labeller:                  # p from the torques (paper 4.1.3); graded in labelling.md
+  literal:
+    norm: l2               # the paper's |tau_t - tau_t-1| > threshold
+    threshold: 8.0         # N m (pushes change 12-17 N m, otherwise 2-5: robot/README.md)
+  robust:                  # residual vs the commanded motion, calibrated on person-off trials
+    command_lags: 3
+    min_steps: 2
+    max_gap: 1
+    release_steps: 1
+preprocessing:             # paper 4.2; stored in the model file
+  smoothing_window: 3      # paper: 3-frame moving average of s_robot
+  filter_by_p: true        # paper: s_robot (1 - p)
+  live_p: row              # at run time the filter uses the model's prediction of p_t
+  augment_copies: 2        # noisy copies of each episode (paper: "Gaussian noise on u"; count ours)
+  augment_u_std: 0.01      # rad (ours)
 training:
   hidden: 39               # paper: 39-dim in / out / hidden
   epochs: 300
