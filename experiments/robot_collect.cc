@@ -85,7 +85,8 @@ robot::washing::TrialRunner MakeSimTrialRunner(const SimCollectOptions& options)
                  {"pushes", static_cast<double>(robot.assistance().size())},
                  {"ik_failures", static_cast<double>(rec.ik_failures)},
                  {"clamped_commands", static_cast<double>(rec.clamped_commands)},
-                 {"faucet_failures", static_cast<double>(rec.faucet_failures)}};
+                 {"faucet_failures", static_cast<double>(rec.faucet_failures)},
+                 {"refused_commands", static_cast<double>(rec.refused_commands)}};
     std::map<std::string, int> reasons;
     for (const sim::AssistEvent& e : robot.assistance()) ++reasons[e.reason];
     for (const auto& [reason, n] : reasons) r.metrics["pushes_" + reason] = n;

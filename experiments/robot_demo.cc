@@ -113,7 +113,9 @@ void WriteDemo(const DemoResult& r, const std::string& dir, const std::string& r
                   {"pushes", r.events.size()},
                   {"ik_failures", r.record.ik_failures},
                   {"clamped_commands", r.record.clamped_commands},
-                  {"faucet_failures", r.record.faucet_failures}};
+                  {"faucet_failures", r.record.faucet_failures},
+                  {"refused_commands", r.record.refused_commands},
+                  {"outcome", r.record.episode.outcome}};
   j["timing"] = {{"sim_time_s", m.sim_time},
                  {"physics_steps", m.steps},
                  {"sim_steps_per_second", r.sim_steps_per_second},

@@ -72,7 +72,7 @@ void BM_RobotSimStep(benchmark::State& state) {
     Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
     t.translation() = sim.sink().handle;
     const robot::IkResult r = robot::SolveIk(model, Arm::kLeft, t, s.arm_position(Arm::kLeft));
-    sim.CommandArm(Arm::kLeft, r.q, 2.0);
+    if (!sim.CommandArm(Arm::kLeft, r.q, 2.0).accepted) state.SkipWithError("command refused");
     sim.Wait(2.5);
     if (!sim.SetFaucet(true)) state.SkipWithError("faucet did not open");
   }

@@ -57,12 +57,21 @@ struct RosConfig {
   double subscriber_timeout = 3.0;   // s: Connect waits this long for both command subscribers
   double state_timeout = 0.5;        // s: older joint states are refused (DriverOptions)
   double min_duration = 0.05;        // s: shortest command duration (DriverOptions)
-  double object_timeout = 1.0;       // s: older object poses are refused
-  double camera_timeout = 2.0;       // s: older images are refused
+  double object_timeout = 1.0;       // s: older object poses are refused (box_timeout)
+  double camera_timeout = 2.0;       // s: older images are refused (image_timeout)
   double faucet_timeout = 2.0;       // s: SetFaucet waits this long for the state reply
 
   static std::array<std::string, kNumArmJoints> DefaultJointNames();
-  DriverOptions driver_options() const { return {state_timeout, min_duration}; }
+  // The Pr2Driver checks with these timeouts (object -> box_timeout, camera ->
+  // image_timeout); max_duration and limit_margin keep their defaults.
+  DriverOptions driver_options() const {
+    DriverOptions o;
+    o.state_timeout = state_timeout;
+    o.min_duration = min_duration;
+    o.box_timeout = object_timeout;
+    o.image_timeout = camera_timeout;
+    return o;
+  }
   bool IsValid(std::string* error) const;
 };
 

@@ -235,7 +235,8 @@ JointState RosPr2Driver::LatestJointState() {
   return s.state;
 }
 
-void RosPr2Driver::SendArmCommand(Arm arm, const ArmVector& target, double duration) {
+bool RosPr2Driver::SendArmCommand(Arm arm, const ArmVector& target, double duration,
+                                  std::string* error) {
   Impl& s = *impl_;
   const int a = static_cast<int>(arm);
   {
@@ -248,11 +249,12 @@ void RosPr2Driver::SendArmCommand(Arm arm, const ArmVector& target, double durat
     if (!s.stopped && !s.ArmConnected(a))
       s.Stop(std::string(s.use_action ? "no action server at " : "no subscriber on ") +
              s.ArmName(a));
+    if (!s.stopped && !::ros::ok()) s.Stop("roscpp is shut down");
     if (s.stopped) {
       ++s.stats.commands_refused;
-      return;
+      *error = "safe stop: " + s.stop_reason;
+      return false;
     }
-    ++s.stats.commands_sent;
   }
   trajectory_msgs::JointTrajectory m;
   m.header.stamp = ::ros::Time(0);  // start now (JTAC, header.stamp == 0)
@@ -260,17 +262,37 @@ void RosPr2Driver::SendArmCommand(Arm arm, const ArmVector& target, double durat
                        s.config.joint_names.begin() + 7 * a + 7);
   m.points.resize(1);
   m.points[0].positions.assign(target.data(), target.data() + kArmDof);
-  m.points[0].time_from_start = ::ros::Duration(duration);
+  // Publishing can still fail (an invalid publisher, a duration out of ros::Duration's
+  // range): that is a refusal too, not a command the caller believes was sent.
+  try {
+    m.points[0].time_from_start = ::ros::Duration(duration);
 #ifdef ASSISTOPT_ROS_ACTION
-  if (s.use_action) {
-    control_msgs::FollowJointTrajectoryGoal goal;
-    goal.trajectory = m;  // tolerances empty: the controller's defaults
-    s.action[a]->sendGoal(goal);
-    s.goal_sent[a] = true;
-    return;
-  }
+    if (s.use_action) {
+      control_msgs::FollowJointTrajectoryGoal goal;
+      goal.trajectory = m;  // tolerances empty: the controller's defaults
+      s.action[a]->sendGoal(goal);
+      s.goal_sent[a] = true;
+    }
 #endif
-  s.arm_pub[a].publish(m);
+    if (!s.use_action) {
+      if (!s.arm_pub[a]) throw std::runtime_error("invalid publisher for " + s.ArmName(a));
+      s.arm_pub[a].publish(m);
+    }
+  } catch (const std::exception& e) {
+    std::lock_guard<std::mutex> lock(s.mutex);
+    ++s.stats.commands_refused;
+    *error = "publish on " + s.ArmName(a) + " failed: " + e.what();
+    return false;
+  }
+  std::lock_guard<std::mutex> lock(s.mutex);
+  ++s.stats.commands_sent;
+  return true;
+}
+
+void RosPr2Driver::OnCommandRefused(Arm, const std::string& reason) {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  ++impl_->stats.commands_refused;
+  ROS_WARN("assistopt ROS driver: %s", reason.c_str());
 }
 
 GoalOutcome RosPr2Driver::LastGoal(Arm arm) const {
@@ -304,40 +326,37 @@ bool RosPr2Driver::WaitForGoal(Arm arm, double timeout, GoalOutcome* outcome) {
   return o.sent && o.done;
 }
 
-bool RosPr2Driver::GetObjectBox(ObjectBox* box, std::string* error) {
+bool RosPr2Driver::ReadObjectBox(ObjectBox* box, std::string* error) {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   const Impl& s = *impl_;
   if (s.box.stamp < 0 || !s.have_size) {
-    if (error)
-      *error = "no object box yet (" + s.config.topics.object_pose + ", " +
-               s.config.topics.object_size + ")";
-    return false;
-  }
-  const double age = Now() - s.box.stamp;
-  if (age > s.config.object_timeout) {
-    if (error)
-      *error = s.config.topics.object_pose + " is " + std::to_string(age) + " s old (timeout " +
-               std::to_string(s.config.object_timeout) + " s)";
+    *error = "no object box yet (" + s.config.topics.object_pose + ", " +
+             s.config.topics.object_size + ")";
     return false;
   }
   *box = s.box;
   return true;
 }
 
-bool RosPr2Driver::GetCameraImage(RgbImage* image, std::string* error) {
+bool RosPr2Driver::ReadCameraImage(RgbImage* image, std::string* error) {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   const Impl& s = *impl_;
-  if (s.image_stamp < 0 || Now() - s.image_stamp > s.config.camera_timeout) {
-    if (error) *error = "no recent image on " + s.config.topics.camera_image;
+  if (s.image_stamp < 0) {
+    *error = "no image yet on " + s.config.topics.camera_image;
     return false;
   }
   *image = s.image;
+  image->stamp = s.image_stamp;
   return true;
 }
 
-bool RosPr2Driver::SetFaucet(bool on) {
+bool RosPr2Driver::WriteFaucet(bool on, std::string* error) {
   Impl& s = *impl_;
-  if (s.faucet_pub.getNumSubscribers() == 0) return false;
+  const RosTopics& t = s.config.topics;
+  if (s.faucet_pub.getNumSubscribers() == 0) {
+    *error = "no subscriber on " + t.faucet_command;
+    return false;
+  }
   std::unique_lock<std::mutex> lock(s.mutex);
   const long long before = s.faucet_replies;
   std_msgs::Bool m;
@@ -345,13 +364,26 @@ bool RosPr2Driver::SetFaucet(bool on) {
   s.faucet_pub.publish(m);
   s.changed.wait_for(lock, std::chrono::duration<double>(s.config.faucet_timeout),
                      [&] { return s.faucet_replies > before; });
-  return s.faucet_replies > before && s.faucet_state == on;
+  if (s.faucet_replies == before) {
+    *error = "no reply on " + t.faucet_state + " within " +
+             std::to_string(s.config.faucet_timeout) + " s";
+    return false;
+  }
+  if (s.faucet_state != on) {
+    *error = t.faucet_state + " says " + (s.faucet_state ? "on" : "off") +
+             " after the request: the toggle did not happen";
+    return false;
+  }
+  return true;
 }
 
-bool RosPr2Driver::SetGripper(Arm arm, bool open) {
+bool RosPr2Driver::WriteGripper(Arm arm, bool open, std::string* error) {
   Impl& s = *impl_;
   const int a = static_cast<int>(arm);
-  if (s.gripper_pub[a].getNumSubscribers() == 0) return false;
+  if (s.gripper_pub[a].getNumSubscribers() == 0) {
+    *error = "no subscriber on " + s.config.topics.gripper_command[a];
+    return false;
+  }
   std_msgs::Bool m;
   m.data = open;
   s.gripper_pub[a].publish(m);

@@ -12,11 +12,14 @@
 //  - object box, camera image, faucet, gripper: the topics and types of RosTopics.
 //
 // Safe stop: a command is sent only while the joint state is fresh (state_timeout) and
-// the arm's command topic has a subscriber. Otherwise (or as soon as ReadJointState
-// finds the state stale) the driver latches a stop with
-// the reason (stop_reason()), sends nothing more (the PR2's controller holds the last
-// trajectory's end point) and refuses further commands until ClearStop(). ReadJointState
-// reports a stale state as usual (false and a message).
+// the arm's command topic has a subscriber (action: a connected server). Otherwise (or
+// as soon as a read finds the state stale) the driver latches a stop with the reason
+// (stop_reason()), sends nothing more (the PR2's controller holds the last trajectory's
+// end point) and refuses further commands until ClearStop(). Each refusal comes back to
+// the caller in CommandReport (accepted = false, error = "safe stop: <reason>"), and so
+// does a failed publish (roscpp shut down, an invalid publisher, a serialisation error).
+// Refusals by Pr2Driver's own checks (a stale state among them) are counted in
+// stats().commands_refused as well. ReadJointState reports a stale state as usual.
 //
 // One roscpp node per process: the first Connect() calls ros::init with the config's
 // master and ip; later ones reuse it (a different master_uri then is an error).
@@ -58,11 +61,6 @@ class RosPr2Driver final : public Pr2Driver {
                                                std::string* error);
   ~RosPr2Driver() override;
 
-  bool GetObjectBox(ObjectBox* box, std::string* error = nullptr) override;
-  bool GetCameraImage(RgbImage* image, std::string* error = nullptr) override;
-  // Publishes the request and waits (faucet_timeout) for the faucet state sent after it.
-  bool SetFaucet(bool on) override;
-  bool SetGripper(Arm arm, bool open) override;
   // Seconds on the steady clock since the process's first driver (not ROS time).
   double Now() const override;
   void Wait(double seconds) override;  // sleeps
@@ -80,7 +78,18 @@ class RosPr2Driver final : public Pr2Driver {
 
  protected:
   JointState LatestJointState() override;
-  void SendArmCommand(Arm arm, const ArmVector& target, double duration) override;
+  bool SendArmCommand(Arm arm, const ArmVector& target, double duration,
+                      std::string* error) override;
+  void OnCommandRefused(Arm arm, const std::string& reason) override;
+  // The box as last received, stamped on receipt of the pose (Pr2Driver checks the age).
+  bool ReadObjectBox(ObjectBox* box, std::string* error) override;
+  bool ReadCameraImage(RgbImage* image, std::string* error) override;
+  // Publishes the request and waits (faucet_timeout) for the faucet state sent after it;
+  // false unless that state equals the request (the node republishes the old state when
+  // the toggle did not happen).
+  bool WriteFaucet(bool on, std::string* error) override;
+  // False when nobody subscribes the gripper topic (there is no ack beyond that).
+  bool WriteGripper(Arm arm, bool open, std::string* error) override;
 
  private:
   struct Impl;

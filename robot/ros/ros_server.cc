@@ -135,6 +135,13 @@ struct Pr2RosServer::Impl {
                         const ::ros::Time& received) {
     const auto& want = options.config.joint_names;
     const CommandReport r = backend.CommandArm(static_cast<Arm>(a), target, duration);
+    if (!r.accepted) {
+      // Nothing moved: no echo, so a test listening there sees that nothing was sent.
+      ++stats.commands_refused;
+      ROS_WARN("%s: command refused: %s", options.config.topics.arm_command[a].c_str(),
+               r.error.c_str());
+      return r;
+    }
     ++stats.commands_accepted;
     if (r.position_clamped || r.velocity_clamped) ++stats.commands_clamped;
     trajectory_msgs::JointTrajectory echo;
@@ -165,6 +172,12 @@ struct Pr2RosServer::Impl {
       return;
     }
     const CommandReport r = Execute(a, target, duration, received);
+    if (!r.accepted) {
+      result.error_code = -1;  // INVALID_GOAL: the backend would not take it
+      result.error_string = r.error;
+      action[a]->setAborted(result, r.error);
+      return;
+    }
     Goal& o = goal[a];
     o.active = true;
     o.target = r.sent;
@@ -229,7 +242,14 @@ struct Pr2RosServer::Impl {
 
   void OnFaucet(const std_msgs::Bool::ConstPtr& m) {
     ++stats.faucet_requests;
-    if (backend.SetFaucet(m->data)) faucet = m->data;
+    std::string why;
+    if (backend.SetFaucet(m->data, &why)) {
+      faucet = m->data;
+    } else {
+      // The old state goes out again below: the driver sees that the toggle did not happen.
+      ++stats.faucet_failures;
+      ROS_WARN("%s: %s", options.config.topics.faucet_command.c_str(), why.c_str());
+    }
     std_msgs::Bool s;
     s.data = faucet;
     faucet_pub.publish(s);
@@ -349,7 +369,9 @@ bool Pr2RosServer::Run(const std::atomic<bool>& stop, std::string* error) {
         ::ros::VoidConstPtr(), nodelay);
     s.gripper_sub[a] = s.nh->subscribe<std_msgs::Bool>(
         t.gripper_command[a], 2, [p, a](const std_msgs::Bool::ConstPtr& m) {
-          p->backend.SetGripper(static_cast<Arm>(a), m->data);
+          std::string why;
+          if (!p->backend.SetGripper(static_cast<Arm>(a), m->data, &why))
+            ROS_WARN("%s", why.c_str());
         });
   }
 #ifdef ASSISTOPT_ROS_ACTION

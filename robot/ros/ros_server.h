@@ -7,8 +7,9 @@
 // Like the PR2's JointTrajectoryActionController, a command's joints are matched by
 // name (a message lacking one of the arm's 7 joints is rejected, INVALID_JOINTS); only
 // the last point is used (target = its positions, duration = its time_from_start) and
-// header.stamp is ignored (treated as 0, "start now"). Each command accepted is
-// republished after clamping on "<command topic>/echo" (a simulator-only diagnostic,
+// header.stamp is ignored (treated as 0, "start now"). A command the backend's CommandArm
+// refuses (stale state, ...) is logged and counted, and not echoed; each command accepted
+// is republished after clamping on "<command topic>/echo" (a simulator-only diagnostic,
 // stamped on receipt) so tests can see what the robot side did and when.
 //
 // When built with control_msgs (ASSISTOPT_ROS_ACTION), /{r,l}_arm_controller/
@@ -50,7 +51,9 @@ struct ServerStats {
   long long commands_accepted = 0;
   long long commands_rejected = 0;  // wrong joints, no points, non-finite values
   long long commands_clamped = 0;
+  long long commands_refused = 0;  // well-formed, but the backend's CommandArm refused it
   long long faucet_requests = 0;
+  long long faucet_failures = 0;  // the backend's SetFaucet returned false
 };
 
 class Pr2RosServer {

@@ -74,7 +74,8 @@ int main(int argc, char** argv) {
     const ros::ServerStats st = server.stats();
     std::cerr << "assistopt_pr2_sim: stopped; " << st.states_published << " joint states, "
               << st.commands_accepted << " commands (" << st.commands_clamped << " clamped, "
-              << st.commands_rejected << " rejected)\n";
+              << st.commands_rejected << " rejected, " << st.commands_refused << " refused); "
+              << st.faucet_requests << " faucet requests (" << st.faucet_failures << " failed)\n";
   } catch (const std::exception& e) {
     std::cerr << "assistopt_pr2_sim: " << e.what() << "\n";
     return 1;

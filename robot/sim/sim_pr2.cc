@@ -438,8 +438,7 @@ struct SimPr2::Impl {
     if (d->time + 1e-9 < next_publish) return;
     next_publish = d->time + o.state_period;
     for (int a = 0; a < 2; ++a) {
-      const ArmVector q = model.Wrap(static_cast<Arm>(a), ArmQ(a));
-      published.position.segment<kArmDof>(7 * a) = q;
+      published.position.segment<kArmDof>(7 * a) = ArmQ(a);  // unwrapped, as the robot
       published.velocity.segment<kArmDof>(7 * a) = ArmQd(a);
       for (int j = 0; j < kArmDof; ++j) {
         published.effort[7 * a + j] =
@@ -557,7 +556,7 @@ void SimPr2::Reset(const ArmVector& right, const ArmVector& left) {
   s.Publish();
 }
 
-bool SimPr2::GetObjectBox(ObjectBox* box, std::string*) {
+bool SimPr2::ReadObjectBox(ObjectBox* box, std::string*) {
   Impl& s = *impl_;
   const Eigen::Isometry3d pose = s.BodyPose(s.dish_body);
   box->position =
@@ -572,21 +571,27 @@ bool SimPr2::GetObjectBox(ObjectBox* box, std::string*) {
   return true;
 }
 
-bool SimPr2::GetCameraImage(RgbImage* image, std::string*) {
+bool SimPr2::ReadCameraImage(RgbImage* image, std::string*) {
   *image = RenderTopView(impl_->surface);
+  image->stamp = impl_->d->time;
   return true;
 }
 
-bool SimPr2::SetFaucet(bool on) {
+bool SimPr2::WriteFaucet(bool on, std::string* error) {
   Impl& s = *impl_;
   const Eigen::Vector3d tool = s.SitePose(s.tool_site[1]).translation();
-  if ((tool - s.o.scene.sink.handle).norm() > s.o.scene.sink.handle_reach) return false;
+  const double reach = (tool - s.o.scene.sink.handle).norm();
+  if (reach > s.o.scene.sink.handle_reach) {
+    *error = "left hand is " + Num(reach) + " m from the faucet handle (reach " +
+             Num(s.o.scene.sink.handle_reach) + " m)";
+    return false;
+  }
   if (on && !s.faucet) s.faucet_on_since = s.d->time;
   s.faucet = on;
   return true;
 }
 
-bool SimPr2::SetGripper(Arm arm, bool open) {
+bool SimPr2::WriteGripper(Arm arm, bool open, std::string*) {
   if (arm == Arm::kRight && open) impl_->held = false;
   return true;
 }
@@ -602,12 +607,13 @@ void SimPr2::Step() { impl_->StepOnce(); }
 
 JointState SimPr2::LatestJointState() { return impl_->published; }
 
-void SimPr2::SendArmCommand(Arm arm, const ArmVector& target, double duration) {
+bool SimPr2::SendArmCommand(Arm arm, const ArmVector& target, double duration, std::string*) {
   Impl& s = *impl_;
   const int a = static_cast<int>(arm);
   ArmVector q, qd;
   s.Desired(a, s.d->time, &q, &qd);
   s.seg[a] = {q, model().UnwrapNear(arm, target, q), s.d->time, duration};
+  return true;
 }
 
 void SimPr2::SetPhase(WashPhase phase) { impl_->phase = phase; }

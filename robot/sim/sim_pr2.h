@@ -14,7 +14,8 @@
 //  - the simulated person's push is an external force on the hand;
 //  - water rays, sponge contacts, dirt and coverage update (dish_surface.h).
 // Published /joint_states at 1/state_period Hz: qpos, qvel, effort = tau_pid + noise,
-// i.e. the actuator torque minus what the counterbalance carries, as on the robot.
+// i.e. the actuator torque minus what the counterbalance carries, as on the robot;
+// continuous joints (unlimited hinges) report the accumulated angle, as the robot does.
 #pragma once
 
 #include <memory>
@@ -89,10 +90,6 @@ class SimPr2 final : public Pr2Driver {
   SimPr2(const Pr2Model& model, const SimOptions& options);
   ~SimPr2() override;
 
-  bool GetObjectBox(ObjectBox* box, std::string* error = nullptr) override;
-  bool GetCameraImage(RgbImage* image, std::string* error = nullptr) override;
-  bool SetFaucet(bool on) override;
-  bool SetGripper(Arm arm, bool open) override;
   double Now() const override;
   void Wait(double seconds) override;
 
@@ -123,7 +120,13 @@ class SimPr2 final : public Pr2Driver {
 
  protected:
   JointState LatestJointState() override;
-  void SendArmCommand(Arm arm, const ArmVector& target, double duration) override;
+  bool SendArmCommand(Arm arm, const ArmVector& target, double duration,
+                      std::string* error) override;
+  bool ReadObjectBox(ObjectBox* box, std::string* error) override;
+  bool ReadCameraImage(RgbImage* image, std::string* error) override;
+  // False (nothing toggled) unless the left tool frame is within handle_reach of the handle.
+  bool WriteFaucet(bool on, std::string* error) override;
+  bool WriteGripper(Arm arm, bool open, std::string* error) override;
 
  private:
   struct Impl;

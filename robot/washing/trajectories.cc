@@ -59,6 +59,13 @@ class Recorder {
   }
   void CommandJoints(Arm arm, const ArmVector& q, double period) {
     const CommandReport rep = driver_.CommandArm(arm, q, period);
+    if (!rep.accepted) {
+      // Nothing was sent: the arm holds its last target, which stays in sent_. The
+      // episode goes on (the next period may be fine) and reports the count.
+      ++record_.refused_commands;
+      record_.last_refusal = rep.error;
+      return;
+    }
     sent_.segment<kArmDof>(7 * static_cast<int>(arm)) = rep.sent;
     if (rep.position_clamped || rep.velocity_clamped) ++record_.clamped_commands;
   }
@@ -106,6 +113,11 @@ class Recorder {
   EpisodeRecord record_;
   double t_prev_ = 0;
 };
+
+// "completed" only when every command was taken.
+std::string Outcome(const EpisodeRecord& r) {
+  return r.refused_commands > 0 ? "commands_refused" : "completed";
+}
 
 }  // namespace
 
@@ -183,7 +195,16 @@ EpisodeRecord RunRinse(Pr2Driver& driver, const SinkGeometry& sink, const RinseO
   const Eigen::Isometry3d at_handle = Pose(sink.handle, left_r);
   const Eigen::Isometry3d near_handle = Pose(sink.handle + Eigen::Vector3d(-0.06, 0, 0.02), left_r);
   const int n = o.steps;
-  bool faucet_on = false;
+  bool faucet_on = false, water_ran = false;
+  auto faucet = [&](bool on) {
+    std::string why;
+    const bool done = driver.SetFaucet(on, &why);
+    if (!done) {
+      ++rec.record().faucet_failures;
+      rec.record().last_refusal = why;
+    }
+    return done;
+  };
   for (int k = 0; k < n; ++k) {
     const double t = k * o.period;
     // Right hand: approach, then sway under the stream.
@@ -206,23 +227,19 @@ EpisodeRecord RunRinse(Pr2Driver& driver, const SinkGeometry& sink, const RinseO
     if (k == 1 || k == 2 || k == off_start + 1 || k == off_start + 2) left = at_handle;
     rec.Command(Arm::kLeft, left, o.period, o.seed * 1000 + 500 + k);
     rec.Record(k, o.period);
-    if ((k == 2 || (k == 3 && !faucet_on)) && !faucet_on) {
-      faucet_on = driver.SetFaucet(true);
-      if (!faucet_on) ++rec.record().faucet_failures;
-    }
-    if ((k == off_start + 2 || k == off_start + 3) && faucet_on) {
-      faucet_on = !driver.SetFaucet(false);
-      if (faucet_on) ++rec.record().faucet_failures;
-    }
+    if ((k == 2 || k == 3) && !faucet_on && !water_ran) water_ran = faucet_on = faucet(true);
+    if ((k == off_start + 2 || k == off_start + 3) && faucet_on) faucet_on = !faucet(false);
   }
   if (hooks.on_phase) hooks.on_phase(WashPhase::kIdle);
   EpisodeRecord out = std::move(rec.record());
-  out.episode.outcome = "completed";
+  // A rinse whose water never ran, or was left running, did not happen as planned.
+  out.episode.outcome = !water_ran || faucet_on ? "faucet_failed" : Outcome(out);
   out.episode.extra["period"] = Num(o.period);
   out.episode.extra["roll_amplitude"] = Num(ar);
   out.episode.extra["pitch_amplitude"] = Num(ap);
   out.episode.extra["ik_failures"] = std::to_string(out.ik_failures);
   out.episode.extra["faucet_failures"] = std::to_string(out.faucet_failures);
+  out.episode.extra["refused_commands"] = std::to_string(out.refused_commands);
   return out;
 }
 
@@ -274,9 +291,10 @@ EpisodeRecord RunScrub(Pr2Driver& driver, const ScrubOptions& o, const WashingHo
   }
   if (hooks.on_phase) hooks.on_phase(WashPhase::kIdle);
   EpisodeRecord out = std::move(rec.record());
-  out.episode.outcome = "completed";
+  out.episode.outcome = Outcome(out);
   out.episode.extra["period"] = Num(o.period);
   out.episode.extra["ik_failures"] = std::to_string(out.ik_failures);
+  out.episode.extra["refused_commands"] = std::to_string(out.refused_commands);
   return out;
 }
 

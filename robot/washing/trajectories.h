@@ -80,16 +80,20 @@ struct EpisodeRecord {
   core::Episode episode;
   std::vector<RgbImage> frames;
   std::vector<int> frame_steps;
-  std::vector<double> times;  // s, driver clock of each row
+  std::vector<double> times;          // s, driver clock of each row
   std::vector<JointVector> commands;  // latest joint targets sent (after clamping) at each row
   int ik_failures = 0;
   int clamped_commands = 0;
-  int faucet_failures = 0;
-  double ik_seconds = 0;  // total IK time
+  int faucet_failures = 0;   // SetFaucet calls that did not toggle the faucet
+  int refused_commands = 0;  // CommandArm refusals (nothing sent; the arm held its target)
+  std::string last_refusal;  // the driver's reason for the last refusal or failed toggle
+  double ik_seconds = 0;     // total IK time
 };
 
 // Throws std::invalid_argument on bad options and std::runtime_error when the driver
-// refuses the state or the box at the start.
+// refuses the state or the box (at the start or at a step). Episode outcome:
+// "completed"; "commands_refused" when CommandArm refused any command; rinse:
+// "faucet_failed" when the water never came on or was not turned off.
 EpisodeRecord RunRinse(Pr2Driver& driver, const SinkGeometry& sink, const RinseOptions& options,
                        const WashingHooks& hooks = {});
 EpisodeRecord RunScrub(Pr2Driver& driver, const ScrubOptions& options,

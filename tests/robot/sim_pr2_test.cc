@@ -292,5 +292,73 @@ TEST(SimPr2, FaucetTurnsOnOnlyWithTheLeftHandAtTheHandle) {
   EXPECT_TRUE(sim.faucet_on());
 }
 
+TEST(SimPr2, AContinuousJointDrivenPastPiReadsBackPastPi) {
+  Pr2Model model({.torso_lift = 0.2});
+  SimPr2 sim(model, Quiet());
+  JointState s;
+  ASSERT_TRUE(sim.ReadJointState(&s));
+  ArmVector q = s.arm_position(Arm::kLeft);
+  for (double roll : {1.0, 2.0, 3.0, 4.0}) {  // l_wrist_roll, 1 rad/s
+    q[6] = roll;
+    const CommandReport r = sim.CommandArm(Arm::kLeft, q, 1.0);
+    ASSERT_TRUE(r.accepted) << r.error;
+    sim.Wait(1.0);
+  }
+  sim.Wait(0.5);
+  ASSERT_TRUE(sim.ReadJointState(&s));
+  // The real /joint_states reports the accumulated angle; a wrapped one would be -2.28.
+  EXPECT_NEAR(s.position[7 + 6], 4.0, 0.05);
+}
+
+TEST(SimPr2, ACommandAcrossPiTurnsTheWristTheShortWay) {
+  Pr2Model model({.torso_lift = 0.2});
+  SimPr2 sim(model, Quiet());
+  JointState s;
+  ASSERT_TRUE(sim.ReadJointState(&s));
+  ArmVector q = s.arm_position(Arm::kLeft);
+  for (double roll : {1.5, 3.1}) {
+    q[6] = roll;
+    ASSERT_TRUE(sim.CommandArm(Arm::kLeft, q, 1.0).accepted);
+    sim.Wait(1.0);
+  }
+  sim.Wait(0.5);
+  q[6] = -3.1;  // the same as 3.18: 0.08 rad on, not 6.2 rad back through 0
+  const CommandReport r = sim.CommandArm(Arm::kLeft, q, 0.5);
+  ASSERT_TRUE(r.accepted) << r.error;
+  EXPECT_FALSE(r.velocity_clamped);
+  double lo = 1e9, hi = -1e9;
+  for (int i = 0; i < 100; ++i) {
+    sim.Wait(0.01);
+    ASSERT_TRUE(sim.ReadJointState(&s));
+    lo = std::min(lo, s.position[7 + 6]);
+    hi = std::max(hi, s.position[7 + 6]);
+  }
+  EXPECT_GT(lo, 3.0);
+  EXPECT_LT(hi, 3.3);
+  EXPECT_NEAR(s.position[7 + 6], 2 * M_PI - 3.1, 0.03);
+}
+
+TEST(SimPr2, ReportsWhyTheFaucetDidNotToggle) {
+  Pr2Model model({.torso_lift = 0.2});
+  SimPr2 sim(model, Quiet());
+  std::string error;
+  EXPECT_FALSE(sim.SetFaucet(true, &error));
+  EXPECT_NE(error.find("from the faucet handle"), std::string::npos) << error;
+  EXPECT_EQ(sim.counts().faucet_failures, 1);
+}
+
+TEST(SimPr2, StampsItsBoxAndImageOnItsClock) {
+  Pr2Model model({.torso_lift = 0.2});
+  SimPr2 sim(model, Quiet());
+  sim.Wait(0.2);
+  ObjectBox b;
+  RgbImage img;
+  std::string error;
+  ASSERT_TRUE(sim.GetObjectBox(&b, &error)) << error;
+  ASSERT_TRUE(sim.GetCameraImage(&img, &error)) << error;
+  EXPECT_DOUBLE_EQ(b.stamp, sim.Now());
+  EXPECT_DOUBLE_EQ(img.stamp, sim.Now());
+}
+
 }  // namespace
 }  // namespace assistopt::robot::sim

@@ -29,6 +29,7 @@ struct FakeRobot {
     b.size << 0.245, 0.245, 0.022;
     b.stamp = 0;
     driver.SetObjectBox(b);
+    driver.set_live_box(true);  // the recogniser keeps seeing the box
   }
 };
 
@@ -62,6 +63,61 @@ TEST(RunRinse, RefusesAStaleStateAtTheStart) {
   RinseOptions o;
   o.steps = 20;
   EXPECT_THROW(RunRinse(robot.driver, SinkGeometry{}, o), std::runtime_error);
+}
+
+TEST(RunRinse, AFaucetThatDoesNotTurnOnIsReportedNotCompleted) {
+  FakeRobot robot;
+  robot.driver.set_faucet_works(false);
+  RinseOptions o;
+  o.steps = 20;
+  const EpisodeRecord r = RunRinse(robot.driver, SinkGeometry{}, o);
+  EXPECT_EQ(r.episode.outcome, "faucet_failed");
+  EXPECT_EQ(r.faucet_failures, 2);  // tried twice, as planned
+  EXPECT_NE(r.last_refusal.find("SetFaucet(on)"), std::string::npos) << r.last_refusal;
+  EXPECT_EQ(robot.driver.counts().faucet_failures, 2);
+}
+
+TEST(RunRinse, AFaucetLeftRunningIsReported) {
+  FakeRobot robot;
+  RinseOptions o;
+  o.steps = 20;
+  WashingHooks hooks;
+  // Break the faucet once the water is on, before the episode turns it off.
+  hooks.assistance = [&](double, double) {
+    if (robot.driver.faucet_on()) robot.driver.set_faucet_works(false);
+    return 0.0;
+  };
+  const EpisodeRecord r = RunRinse(robot.driver, SinkGeometry{}, o, hooks);
+  EXPECT_EQ(r.episode.outcome, "faucet_failed");
+  EXPECT_TRUE(robot.driver.faucet_on());
+  EXPECT_EQ(r.faucet_failures, 2);
+}
+
+TEST(RunRinse, CompletesWhenEverythingWorks) {
+  FakeRobot robot;
+  RinseOptions o;
+  o.steps = 20;
+  const EpisodeRecord r = RunRinse(robot.driver, SinkGeometry{}, o);
+  EXPECT_EQ(r.episode.outcome, "completed");
+  EXPECT_EQ(r.refused_commands, 0);
+  EXPECT_EQ(r.episode.extra.at("refused_commands"), "0");
+}
+
+TEST(RunScrub, CountsRefusedCommandsAndKeepsTheLastTargetSent) {
+  FakeRobot robot;
+  robot.driver.set_live_state(true);  // the robot keeps publishing while it refuses
+  ScrubOptions o;
+  o.steps = 6;
+  robot.driver.set_refuse_commands("safe stop: scripted");
+  const EpisodeRecord r = RunScrub(robot.driver, o);
+  EXPECT_EQ(r.refused_commands, 12);  // both arms, every step
+  EXPECT_EQ(r.episode.outcome, "commands_refused");
+  EXPECT_NE(r.last_refusal.find("safe stop: scripted"), std::string::npos) << r.last_refusal;
+  EXPECT_TRUE(robot.driver.commands().empty());
+  // The recorded targets stay the measured start: nothing new was sent.
+  JointState s;
+  ASSERT_TRUE(robot.driver.ReadJointState(&s));
+  for (const JointVector& c : r.commands) EXPECT_EQ(c, s.position);
 }
 
 TEST(RunScrub, HoldsTheRightHandStill) {

@@ -290,7 +290,9 @@ TEST(RosDriver, StaleJointStatesEndInASafeReportedStop) {
   ASSERT_TRUE(WaitFor([&] { return !d->ReadJointState(&s, &error); }, 8.0));
   EXPECT_NE(error.find("old"), std::string::npos) << error;
   const size_t before = echo.count();
-  d->CommandArm(Arm::kRight, s.arm_position(Arm::kRight), 0.5);
+  const CommandReport r = d->CommandArm(Arm::kRight, s.arm_position(Arm::kRight), 0.5);
+  EXPECT_FALSE(r.accepted);  // the caller hears of it
+  EXPECT_NE(r.error.find("s old"), std::string::npos) << r.error;
   EXPECT_TRUE(d->stopped());
   EXPECT_NE(d->stop_reason().find("stale"), std::string::npos) << d->stop_reason();
   d->Wait(0.3);
@@ -317,7 +319,7 @@ TEST(RosDriver, SimNodeKilledMidRunEndsInASafeReportedStop) {
   ASSERT_TRUE(WaitFor([&] { return !d->ReadJointState(&s, &error); }, 3.0));
   const double detect = Seconds() - t_kill;
   EXPECT_LT(detect, d->config().state_timeout + 0.2);
-  d->CommandArm(Arm::kRight, target, 0.5);
+  EXPECT_FALSE(d->CommandArm(Arm::kRight, target, 0.5).accepted);
   EXPECT_TRUE(d->stopped());
   std::cout << "node killed: state refused after " << detect << " s; stop: " << d->stop_reason()
             << "\n";
@@ -326,6 +328,52 @@ TEST(RosDriver, SimNodeKilledMidRunEndsInASafeReportedStop) {
   const double t0 = Seconds();
   d.reset();  // shutting down the driver does not hang
   EXPECT_LT(Seconds() - t0, 3.0);
+}
+
+TEST(RosDriver, ALostControllerIsASafeStopReportedToTheCaller) {
+  RosTestEnv env;
+  ASSERT_TRUE(env.master_ready()) << env.MasterLog();
+  Process& sim = env.StartSim({"--no-person"});
+  auto d = ConnectOrFail(sim, TestConfig(env));
+  ASSERT_TRUE(d);
+  JointState s;
+  std::string error;
+  ASSERT_TRUE(d->ReadJointState(&s, &error)) << error;
+  const ArmVector hold = s.arm_position(Arm::kRight);
+  ASSERT_TRUE(d->CommandArm(Arm::kRight, hold, 0.5).accepted);
+  sim.Kill();
+  const double t_kill = Seconds();
+  // The command topic loses its subscriber when the socket closes, well before the
+  // state goes stale: the backend's safe stop refuses, not the driver's age check.
+  CommandReport r;
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        r = d->CommandArm(Arm::kRight, hold, 0.5);
+        return !r.accepted;
+      },
+      3.0));
+  const double took = Seconds() - t_kill;
+  std::cout << "controller lost: refused after " << took << " s: " << r.error << "\n";
+  EXPECT_NE(r.error.find("safe stop: no subscriber on /r_arm_controller/command"),
+            std::string::npos)
+      << r.error;
+  EXPECT_LT(took, d->config().state_timeout);
+  EXPECT_TRUE(d->stopped());
+  EXPECT_EQ(d->counts().commands_refused, 1);
+  EXPECT_FALSE(d->CommandArm(Arm::kLeft, s.arm_position(Arm::kLeft), 0.5).accepted);  // latched
+}
+
+TEST(RosDriver, AFaucetToggleThatDidNotHappenIsReported) {
+  RosTestEnv env;
+  ASSERT_TRUE(env.master_ready()) << env.MasterLog();
+  Process& sim = env.StartSim({"--no-person"});
+  auto d = ConnectOrFail(sim, TestConfig(env));
+  ASSERT_TRUE(d);
+  std::string error;
+  // The left hand is at rest, not at the handle: the node's simulator refuses.
+  EXPECT_FALSE(d->SetFaucet(true, &error));
+  EXPECT_NE(error.find("the toggle did not happen"), std::string::npos) << error;
+  EXPECT_EQ(d->counts().faucet_failures, 1);
 }
 
 TEST(RosDriver, SimNodeKilledDuringAnEpisodeStopsTheEpisodeWithTheReason) {
@@ -360,8 +408,11 @@ TEST(RosDriver, SimNodeKilledDuringAnEpisodeStopsTheEpisodeWithTheReason) {
   EXPECT_LT(ran, 2.0 + 0.5 + d->config().state_timeout + 0.5);
   EXPECT_TRUE(d->stopped());  // latched by the stale read or by a refused command
   EXPECT_FALSE(d->stop_reason().empty());
-  // Whatever the episode does next is refused.
-  d->CommandArm(Arm::kRight, d->model().ClampPosition(Arm::kRight, ArmVector::Zero()), 0.5);
+  // Whatever the episode does next is refused, and says so.
+  const CommandReport r =
+      d->CommandArm(Arm::kRight, d->model().ClampPosition(Arm::kRight, ArmVector::Zero()), 0.5);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_FALSE(r.error.empty());
   EXPECT_GE(d->stats().commands_refused, 1);
 }
 
