@@ -370,10 +370,21 @@ TEST(RosDriver, AFaucetToggleThatDidNotHappenIsReported) {
   auto d = ConnectOrFail(sim, TestConfig(env));
   ASSERT_TRUE(d);
   std::string error;
-  // The left hand is at rest, not at the handle: the node's simulator refuses.
-  EXPECT_FALSE(d->SetFaucet(true, &error));
+  // Connect waits only 0.5 s for the (optional) faucet topic: until it is connected the
+  // request fails with "no subscriber", which is a report too, but not the one tested.
+  bool done = true;
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        done = d->SetFaucet(true, &error);
+        return done || error.find("no subscriber") == std::string::npos;
+      },
+      5.0))
+      << error;
+  // The left hand is at rest, not at the handle: the node's simulator refuses, and the
+  // node answers with the unchanged state.
+  EXPECT_FALSE(done);
   EXPECT_NE(error.find("the toggle did not happen"), std::string::npos) << error;
-  EXPECT_EQ(d->counts().faucet_failures, 1);
+  EXPECT_GE(d->counts().faucet_failures, 1);
 }
 
 TEST(RosDriver, SimNodeKilledDuringAnEpisodeStopsTheEpisodeWithTheReason) {
