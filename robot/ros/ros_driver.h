@@ -37,7 +37,7 @@ struct RosDriverStats {
   long long states_received = 0;  // /joint_states messages taken
   long long states_rejected = 0;  // messages lacking an arm joint or inconsistent
   long long commands_sent = 0;
-  long long commands_refused = 0;  // not sent: stopped, stale state or no subscriber
+  long long commands_refused = 0;  // not sent: safe stop, failed publish, or Pr2Driver refused
   std::string last_state_error;    // why the last message was rejected
 };
 

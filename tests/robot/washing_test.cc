@@ -179,6 +179,8 @@ TEST(SimWashing, CoverageGrowsWhileRinsing) {
   };
   const EpisodeRecord r = RunRinse(*run.robot, run.sink(), o, hooks);
   EXPECT_EQ(r.faucet_failures, 0);
+  EXPECT_EQ(r.refused_commands, 0);
+  EXPECT_EQ(r.episode.outcome, "completed") << r.last_refusal;
   ASSERT_EQ(coverage.size(), 16u);
   EXPECT_EQ(coverage[1], 0.0);  // water not yet on
   for (size_t i = 1; i < coverage.size(); ++i) EXPECT_GE(coverage[i], coverage[i - 1]);
