@@ -172,10 +172,8 @@ CommandReport Pr2Driver::CommandArm(Arm arm, const ArmVector& target, double dur
       ((step.cwiseAbs() - step_max).array() > 1e-9 * (1.0 + step_max.array())).any()) {
     return Refuse(arm, "internal: the clamped target failed its own check", true);
   }
-  if (!SendArmCommand(arm, r.sent, duration, &why)) {
-    CommandReport refused = Refuse(arm, why.empty() ? "the backend refused it" : why, false);
-    return refused;
-  }
+  if (!SendArmCommand(arm, r.sent, duration, &why))
+    return Refuse(arm, why.empty() ? "the backend refused it" : why, false);
   r.accepted = true;
   ++counts_.commands_sent;
   if (r.position_clamped || r.velocity_clamped) ++counts_.commands_clamped;

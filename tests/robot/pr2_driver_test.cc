@@ -323,6 +323,85 @@ double Pick(std::mt19937_64& rng, double lo, double hi) {
   return (u(rng) < 0.5 ? lo : hi) + (u(rng) - 0.5) * 0.2;  // near a limit
 }
 
+// A joint state: missing, broken, stale or fresh stamps; angles across (and a few far
+// outside) the limits, continuous joints accumulated to +-40 rad; some broken values.
+JointState RandomState(std::mt19937_64& rng, const Pr2Model& m, double now) {
+  std::uniform_real_distribution<double> u(0, 1);
+  JointState s;
+  const double sc = u(rng);
+  s.stamp = sc < 0.05   ? -1.0
+            : sc < 0.08 ? kNan
+            : sc < 0.25 ? now - 0.5 - 5 * u(rng)  // stale
+                        : now - 0.5 * u(rng);
+  for (int i = 0; i < kNumArmJoints; ++i) {
+    const JointLimits& lim = m.limits(static_cast<Arm>(i / kArmDof));
+    const int j = i % kArmDof;
+    const double lo = lim.continuous[j] ? -40.0 : lim.lower[j] - 0.03;
+    const double hi = lim.continuous[j] ? 40.0 : lim.upper[j] + 0.03;
+    s.position[i] = u(rng) < 0.03 ? Pick(rng, lo, hi) : lo + (hi - lo) * u(rng);
+    s.effort[i] = Pick(rng, -30, 30);
+  }
+  return s;
+}
+
+// Targets within 1 rad of the limits, and extreme or broken ones.
+ArmVector RandomTarget(std::mt19937_64& rng, const JointLimits& lim) {
+  std::uniform_real_distribution<double> u(0, 1);
+  ArmVector target;
+  for (int j = 0; j < kArmDof; ++j) {
+    const double lo = lim.continuous[j] ? -10.0 : lim.lower[j] - 1.0;
+    const double hi = lim.continuous[j] ? 10.0 : lim.upper[j] + 1.0;
+    target[j] = u(rng) < 0.8 ? lo + (hi - lo) * u(rng) : Pick(rng, lo, hi);
+  }
+  return target;
+}
+
+double RandomDuration(std::mt19937_64& rng, const DriverOptions& o) {
+  std::uniform_real_distribution<double> u(0, 1);
+  const double dc = u(rng);
+  if (dc < 0.6) return 0.05 + 2 * u(rng);
+  if (dc < 0.7) return std::pow(10.0, -12 + 10 * u(rng));  // tiny
+  if (dc < 0.8) return std::pow(10.0, 1 + 300 * u(rng));   // huge
+  if (dc < 0.85) return -u(rng);
+  if (dc < 0.9) return u(rng) < 0.5 ? kNan : kInf;
+  return o.min_duration + (o.max_duration - o.min_duration) * u(rng);
+}
+
+// The contract's verdict, worked out independently of the driver.
+bool Legal(const Pr2Model& m, const DriverOptions& o, Arm arm, const JointState& s, double now,
+           const ArmVector& target, double duration) {
+  const JointLimits& lim = m.limits(arm);
+  const ArmVector q = s.arm_position(arm);
+  bool legal = target.allFinite() && std::isfinite(duration) && duration >= o.min_duration &&
+               duration <= o.max_duration && s.stamp >= 0 && now - s.stamp <= o.state_timeout &&
+               q.allFinite();
+  for (int j = 0; j < kArmDof && legal; ++j) {
+    legal = lim.continuous[j]
+                ? std::abs(q[j]) <= kMaxAccumulatedAngle
+                : q[j] >= lim.lower[j] - o.limit_margin && q[j] <= lim.upper[j] + o.limit_margin;
+  }
+  return legal;
+}
+
+// Whether a sent target is inside the revolute limits and within reach of the measured
+// angle q: v_max * duration, plus at most the overshoot (<= limit_margin) that the clamp
+// into the limits takes back; continuous joints also at most pi (the short way).
+bool Safe(const JointLimits& lim, const ArmVector& q, const ArmVector& sent, double duration) {
+  for (int j = 0; j < kArmDof; ++j) {
+    const double step = std::abs(sent[j] - q[j]);
+    const double vmax = lim.velocity[j] * duration;
+    if (!std::isfinite(sent[j])) return false;
+    if (lim.continuous[j]) {
+      if (step > std::min(vmax, M_PI) + 1e-9) return false;
+      continue;
+    }
+    if (sent[j] < lim.lower[j] || sent[j] > lim.upper[j]) return false;
+    const double over = std::max({0.0, lim.lower[j] - q[j], q[j] - lim.upper[j]});
+    if (step > vmax + over + 1e-9) return false;
+  }
+  return true;
+}
+
 TEST(CommandArm, EverySentCommandIsInsideThePositionAndVelocityLimits) {
   const Pr2Model m;
   const DriverOptions o;
@@ -332,90 +411,40 @@ TEST(CommandArm, EverySentCommandIsInsideThePositionAndVelocityLimits) {
   constexpr int kN = 100000;
   long long sent = 0, refused = 0, backend_refused = 0, wrong_verdict = 0, unsafe = 0;
   std::string first_problem;
+  auto problem = [&](int n, const std::string& what) {
+    if (first_problem.empty()) first_problem = "case " + std::to_string(n) + ": " + what;
+  };
   const auto t0 = std::chrono::steady_clock::now();
   for (int n = 0; n < kN; ++n) {
     d.Wait(0.01);
-    const double now = d.Now();
     const Arm arm = u(rng) < 0.5 ? Arm::kRight : Arm::kLeft;
-    const JointLimits& lim = m.limits(arm);
-    JointState s;
-    const double sc = u(rng);
-    s.stamp = sc < 0.05   ? -1.0
-              : sc < 0.08 ? kNan
-              : sc < 0.25 ? now - 0.5 - 5 * u(rng)
-                          : now - 0.5 * u(rng);
-    for (int i = 0; i < kNumArmJoints; ++i) {
-      const Arm a = static_cast<Arm>(i / kArmDof);
-      const int j = i % kArmDof;
-      const bool cont = m.limits(a).continuous[j];
-      const double lo = cont ? -40.0 : m.limits(a).lower[j] - 0.03;
-      const double hi = cont ? 40.0 : m.limits(a).upper[j] + 0.03;
-      s.position[i] = u(rng) < 0.03 ? Pick(rng, lo, hi) : lo + (hi - lo) * u(rng);
-      s.effort[i] = Pick(rng, -30, 30);
-    }
+    const JointState s = RandomState(rng, m, d.Now());
     d.SetJointState(s);
-    ArmVector target;
-    for (int j = 0; j < kArmDof; ++j) {
-      const double lo = lim.continuous[j] ? -10.0 : lim.lower[j] - 1.0;
-      const double hi = lim.continuous[j] ? 10.0 : lim.upper[j] + 1.0;
-      target[j] = u(rng) < 0.8 ? lo + (hi - lo) * u(rng) : Pick(rng, lo, hi);
-    }
-    const double dc = u(rng);
-    const double duration = dc < 0.6    ? 0.05 + 2 * u(rng)
-                            : dc < 0.7  ? std::pow(10.0, -12 + 10 * u(rng))  // tiny
-                            : dc < 0.8  ? std::pow(10.0, 1 + 300 * u(rng))   // huge
-                            : dc < 0.85 ? -u(rng)
-                            : dc < 0.9
-                                ? (u(rng) < 0.5 ? kNan : kInf)
-                                : o.min_duration + (o.max_duration - o.min_duration) * u(rng);
+    const ArmVector target = RandomTarget(rng, m.limits(arm));
+    const double duration = RandomDuration(rng, o);
     const bool backend_ok = u(rng) > 0.05;
     d.set_refuse_commands(backend_ok ? "" : "scripted refusal");
+    const bool legal = Legal(m, o, arm, s, d.Now(), target, duration);
 
-    // What the contract says, worked out here independently of the driver.
-    const ArmVector q = s.arm_position(arm);
-    bool legal = target.allFinite() && std::isfinite(duration) && duration >= o.min_duration &&
-                 duration <= o.max_duration && s.stamp >= 0 && now - s.stamp <= o.state_timeout &&
-                 q.allFinite();
-    for (int j = 0; j < kArmDof && legal; ++j) {
-      legal = lim.continuous[j]
-                  ? std::abs(q[j]) <= kMaxAccumulatedAngle
-                  : q[j] >= lim.lower[j] - o.limit_margin && q[j] <= lim.upper[j] + o.limit_margin;
-    }
     const size_t before = d.commands().size();
     const CommandReport r = d.CommandArm(arm, target, duration);
     const bool reached = d.commands().size() > before;
-    auto problem = [&](const std::string& what) {
-      if (first_problem.empty()) first_problem = "case " + std::to_string(n) + ": " + what;
-    };
     if (r.accepted != (legal && backend_ok) || reached != r.accepted) {
       ++wrong_verdict;
-      problem("accepted " + std::to_string(r.accepted) + ", expected " +
-              std::to_string(legal && backend_ok) + ": " + r.error);
+      problem(n, "accepted " + std::to_string(r.accepted) + ", expected " +
+                     std::to_string(legal && backend_ok) + ": " + r.error);
     }
     if (!r.accepted) {
       (legal ? backend_refused : refused)++;
-      if (r.error.empty()) problem("a refusal without a reason");
+      if (r.error.empty()) problem(n, "a refusal without a reason");
       continue;
     }
     ++sent;
     const FakeDriver::Command& c = d.commands().back();
-    bool ok = c.arm == arm && c.duration == duration && c.target == r.sent;
-    for (int j = 0; j < kArmDof; ++j) {
-      const double step = std::abs(c.target[j] - q[j]);
-      const double vmax = lim.velocity[j] * duration;
-      if (lim.continuous[j]) {
-        ok = ok && std::isfinite(c.target[j]) && step <= std::min(vmax, M_PI) + 1e-9;
-      } else {
-        ok = ok && c.target[j] >= lim.lower[j] && c.target[j] <= lim.upper[j];
-        // From the measured angle: the velocity limit, plus at most the overshoot
-        // (<= limit_margin) that the clamp into the limits takes back.
-        const double over = std::max({0.0, lim.lower[j] - q[j], q[j] - lim.upper[j]});
-        ok = ok && step <= vmax + over + 1e-9;
-      }
-    }
-    if (!ok) {
+    if (c.arm != arm || c.duration != duration || c.target != r.sent ||
+        !Safe(m.limits(arm), s.arm_position(arm), c.target, duration)) {
       ++unsafe;
-      problem("an unsafe command reached the backend");
+      problem(n, "an unsafe command reached the backend");
     }
   }
   const double seconds =
