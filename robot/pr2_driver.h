@@ -23,7 +23,8 @@
 //  - SetFaucet and SetGripper return false with the reason when the request was not
 //    carried out (e.g. the hand is not at the faucet handle); a false is a toggle that
 //    did not happen and callers must report it, not treat it as done.
-// Every refusal and failure is counted in counts().
+// Every refusal and failure is counted in counts(). One thread calls a driver (the
+// control loop); the counts are not synchronised.
 //
 // Continuous joints (forearm_roll, wrist_roll): JointState::position holds the
 // accumulated, unwrapped angle, as the real PR2's /joint_states does (its transmissions
