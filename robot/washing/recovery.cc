@@ -680,7 +680,7 @@ RecoveryReport PlaceDishAndReturn(Pr2Driver& driver, const RecoveryOptions& o,
   if (driver.GetObjectBox(&box)) {
     r.release_height = LowestPoint(BoxPose(box), box.size / 2) - world.basin.floor_z;
   }
-  driver.SetGripper(o.arm, true);
+  if (!driver.SetGripper(o.arm, true, &error)) return Abort(r, "opening the gripper: " + error);
   driver.Wait(o.settle);
   moving.holding = false;
   r.commands += ExecutePath(driver, o.arm, {place.place, place.lift}, o, &r.clamped_commands);

@@ -234,20 +234,6 @@ class CheckingDriver final : public Pr2Driver {
   CheckingDriver(sim::SimPr2& sim, const WorkspaceGeometry& world)
       : Pr2Driver(sim.model(), sim.driver_options()), sim_(sim), world_(world) {}
 
-  bool GetObjectBox(ObjectBox* box, std::string* error) override {
-    return sim_.GetObjectBox(box, error);
-  }
-  bool GetCameraImage(RgbImage* image, std::string* error) override {
-    return sim_.GetCameraImage(image, error);
-  }
-  bool SetFaucet(bool on) override { return sim_.SetFaucet(on); }
-  bool SetGripper(Arm arm, bool open) override {
-    if (arm == Arm::kRight && open && sim_.holding()) {
-      release_pose = sim_.DishPose();
-      slip_at_release = sim_.Metrics().dish_displacement;
-    }
-    return sim_.SetGripper(arm, open);
-  }
   double Now() const override { return sim_.Now(); }
   void Wait(double seconds) override {
     const long n = std::lround(seconds / 0.002);
@@ -269,8 +255,25 @@ class CheckingDriver final : public Pr2Driver {
     sim_.ReadJointState(&s);
     return s;
   }
-  void SendArmCommand(Arm arm, const ArmVector& target, double duration) override {
-    sim_.CommandArm(arm, target, duration);
+  bool SendArmCommand(Arm arm, const ArmVector& target, double duration,
+                      std::string* error) override {
+    const CommandReport r = sim_.CommandArm(arm, target, duration);
+    if (!r.accepted) *error = r.error;
+    return r.accepted;
+  }
+  bool ReadObjectBox(ObjectBox* box, std::string* error) override {
+    return sim_.GetObjectBox(box, error);
+  }
+  bool ReadCameraImage(RgbImage* image, std::string* error) override {
+    return sim_.GetCameraImage(image, error);
+  }
+  bool WriteFaucet(bool on, std::string* error) override { return sim_.SetFaucet(on, error); }
+  bool WriteGripper(Arm arm, bool open, std::string* error) override {
+    if (arm == Arm::kRight && open && sim_.holding()) {
+      release_pose = sim_.DishPose();
+      slip_at_release = sim_.Metrics().dish_displacement;
+    }
+    return sim_.SetGripper(arm, open, error);
   }
 
  private:

@@ -555,17 +555,6 @@ TEST(WashController, TheStepBoxPinsTheFixedArmAndLimitsTheOptimisedArmsSpeed) {
 class RandomDriver final : public Pr2Driver {
  public:
   RandomDriver(const Pr2Model& model, uint64_t seed) : Pr2Driver(model, {}), rng_(seed) { Next(); }
-  bool GetObjectBox(ObjectBox* box, std::string* error) override {
-    if (box_refused_) {
-      if (error) *error = "no box";
-      return false;
-    }
-    *box = box_;
-    return true;
-  }
-  bool GetCameraImage(RgbImage*, std::string*) override { return false; }
-  bool SetFaucet(bool) override { return true; }
-  bool SetGripper(Arm, bool) override { return true; }
   double Now() const override { return now_; }
   void Wait(double seconds) override {
     now_ += seconds;
@@ -575,10 +564,25 @@ class RandomDriver final : public Pr2Driver {
 
  protected:
   JointState LatestJointState() override { return state_; }
-  void SendArmCommand(Arm, const ArmVector& target, double) override {
+  bool SendArmCommand(Arm, const ArmVector& target, double, std::string*) override {
     ++commands;
     if (!target.allFinite()) ++non_finite;
+    return true;
   }
+  bool ReadObjectBox(ObjectBox* box, std::string* error) override {
+    if (box_refused_) {
+      *error = "no box";
+      return false;
+    }
+    *box = box_;
+    return true;
+  }
+  bool ReadCameraImage(RgbImage*, std::string* error) override {
+    *error = "no camera";
+    return false;
+  }
+  bool WriteFaucet(bool, std::string*) override { return true; }
+  bool WriteGripper(Arm, bool, std::string*) override { return true; }
 
  private:
   double Maybe(double v) {
