@@ -8,6 +8,7 @@
 
 #include "core/atomic_file.h"
 #include "core/dataset_io.h"
+#include "robot/sim/outcome.h"
 #include "robot/washing/figures.h"
 
 namespace assistopt::experiments {
@@ -113,7 +114,20 @@ void WriteDemo(const DemoResult& r, const std::string& dir, const std::string& r
                   {"pushes", r.events.size()},
                   {"ik_failures", r.record.ik_failures},
                   {"clamped_commands", r.record.clamped_commands},
-                  {"faucet_failures", r.record.faucet_failures}};
+                  {"faucet_failures", r.record.faucet_failures},
+                  {"hard_time_s", m.hard_time},
+                  {"light_time_s", m.light_time},
+                  {"press_time_s", m.press_time},
+                  {"max_grasp_load", m.max_grasp_load},
+                  {"slip_fraction", m.slip_fraction}};
+  const sim::TaskOutcome outcome = sim::JudgeOutcome(
+      m, r.options.phase == "rinse" ? WashPhase::kRinse : WashPhase::kScrub);
+  j["outcome"] = {{"failed", outcome.failed}, {"reasons", outcome.Reasons()}};
+  nlohmann::json by_reason = nlohmann::json::object();
+  for (const sim::AssistEvent& e : r.events) {
+    by_reason[e.reason] = by_reason.value(e.reason, 0) + 1;
+  }
+  j["pushes_by_reason"] = by_reason;
   j["timing"] = {{"sim_time_s", m.sim_time},
                  {"physics_steps", m.steps},
                  {"sim_steps_per_second", r.sim_steps_per_second},

@@ -11,6 +11,7 @@ add_library(assistopt_robot_sim
   camera.cc
   person.cc
   sim_pr2.cc
+  outcome.cc
 )
 add_library(assistopt::robot_sim ALIAS assistopt_robot_sim)
 set_target_properties(assistopt_robot_sim PROPERTIES EXPORT_NAME robot_sim OUTPUT_NAME assistopt_robot_sim)
@@ -20,4 +21,4 @@ target_link_libraries(assistopt_robot_sim
   PRIVATE Ceres::ceres ${ASSISTOPT_MUJOCO_LIB} ${ASSISTOPT_OPENCV_IMGPROC_LIB} ${ASSISTOPT_OPENCV_CORE_LIB})
 target_include_directories(assistopt_robot_sim SYSTEM PRIVATE ${ASSISTOPT_OPENCV_INCLUDE_DIR} ${ASSISTOPT_MUJOCO_INCLUDE_DIR})
 set_property(GLOBAL APPEND PROPERTY ASSISTOPT_EXPORT_TARGETS assistopt_robot_sim)
-install(FILES dishes.h scene.h dish_surface.h camera.h person.h sim_pr2.h DESTINATION include/robot/sim)
+install(FILES dishes.h scene.h dish_surface.h camera.h person.h sim_pr2.h outcome.h DESTINATION include/robot/sim)

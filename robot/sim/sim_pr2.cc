@@ -58,6 +58,20 @@ bool WaterOptions::IsValid(std::string* error) const {
   return true;
 }
 
+unsigned long long StreamSeed(unsigned long long seed, SimStream stream) {
+  unsigned long long z = seed ^ static_cast<unsigned long long>(stream);
+  z += 0x9E3779B97F4A7C15ULL;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+unsigned long long SimOptions::SceneSeed() const {
+  return scene_seed ? scene_seed : StreamSeed(seed, SimStream::kScene);
+}
+unsigned long long SimOptions::PerceptionSeed() const {
+  return perception_seed ? perception_seed : StreamSeed(seed, SimStream::kPerception);
+}
+
 bool SimOptions::IsValid(std::string* error) const {
   try {
     FindDish(object);
@@ -74,6 +88,11 @@ bool SimOptions::IsValid(std::string* error) const {
   }
   if (!((counterbalance.array() >= 0).all() && (counterbalance.array() <= 1.2).all())) {
     if (error) *error = "counterbalance fractions must be in [0, 1.2]";
+    return false;
+  }
+  if (!(grasp_jitter >= 0 && grasp_jitter <= 0.01 && grasp_yaw_jitter >= 0 &&
+        grasp_yaw_jitter <= 0.3)) {
+    if (error) *error = "grasp_jitter must be in [0, 0.01] m and grasp_yaw_jitter in [0, 0.3] rad";
     return false;
   }
   if (!(effort_noise >= 0)) {
@@ -106,7 +125,8 @@ struct SimPr2::Impl {
   DishSpec dish;
   mjModel* m = nullptr;
   mjData* d = nullptr;
-  core::Rng rng;
+  core::Rng rng;        // perception stream (effort and box noise)
+  core::Rng scene_rng;  // scene stream (grasp pose, water rays)
   DishSurface surface;
   SimulatedPerson person;
   WashPhase phase = WashPhase::kIdle;
@@ -130,6 +150,10 @@ struct SimPr2::Impl {
   bool held = false;
   Eigen::Isometry3d grasp = Eigen::Isometry3d::Identity(), grasp0 = Eigen::Isometry3d::Identity();
   double slip = 0, slip_rot = 0;
+  double grasp_load = 0, max_grasp_load = 0;   // friction-ellipse use (since the last view; all)
+  std::deque<std::pair<double, double>> slip_history;  // (time, slip fraction), last 0.5 s
+  // Task timers (SimMetrics): sponge above the band; meant to press but below it.
+  double hard_time = 0, light_time = 0, press_time = 0;
 
   // Water.
   bool faucet = false;
@@ -149,8 +173,9 @@ struct SimPr2::Impl {
       : model(mdl),
         o(opts),
         dish(FindDish(opts.object)),
-        rng(opts.seed),
-        surface(dish, opts.surface, opts.seed * 7919 + 17),
+        rng(opts.PerceptionSeed()),
+        scene_rng(opts.SceneSeed()),
+        surface(dish, opts.surface, opts.SceneSeed() * 7919 + 17),
         person(opts.person) {}
   ~Impl() {
     if (d) mj_deleteData(d);
@@ -244,6 +269,8 @@ struct SimPr2::Impl {
     const Eigen::Vector3d fingers = tool.translation();
     const Eigen::Vector3d tf = t + (pose.translation() - fingers).cross(f);
     const double lambda = std::hypot(f.norm() / o.grasp.max_force, tf.norm() / o.grasp.max_torque);
+    grasp_load = std::max(grasp_load, lambda);  // the person feels it; reset at each view
+    max_grasp_load = std::max(max_grasp_load, std::min(lambda, 1.0));
     if (lambda > 1.0) {
       f /= lambda;
       t /= lambda;
@@ -276,7 +303,10 @@ struct SimPr2::Impl {
   }
 
   void Control() {
-    const PidGains g = Pr2Model::Gains();
+    PidGains g = Pr2Model::Gains();
+    g.p = g.p.cwiseProduct(o.gain_scale);
+    g.i = g.i.cwiseProduct(o.gain_scale);
+    g.d = g.d.cwiseProduct(o.gain_scale);
     const double t = d->time;
     for (int a = 0; a < 2; ++a) {
       const Arm arm = static_cast<Arm>(a);
@@ -299,11 +329,15 @@ struct SimPr2::Impl {
       tau[a] = u;
       const ArmVector cb = o.counterbalance.cwiseProduct(model.GravityTorques(arm, q));
       for (int j = 0; j < kArmDof; ++j) d->qfrc_applied[vadr[a][j]] = u[j] + cb[j];
-      // External pushes (person, tests) at the tool point.
-      const Eigen::Vector3d push = person.Force(arm, t) + external[a];
-      if (push.squaredNorm() > 0) {
-        const Eigen::Isometry3d tool = SitePose(tool_site[a]);
-        mjtNum ff[3] = {push.x(), push.y(), push.z()}, tt[3] = {0, 0, 0};
+      // The person's hold (a wrench at the tool point) and fixed test forces.
+      const Eigen::Isometry3d tool = SitePose(tool_site[a]);
+      Eigen::Vector3d v, w;
+      PointVelocity(hand_body[a], tool.translation(), &v, &w);
+      Wrench push = person.Guide(arm, t, tool, v, w);
+      push.force += external[a];
+      if (push.force.squaredNorm() > 0 || push.moment.squaredNorm() > 0) {
+        mjtNum ff[3] = {push.force.x(), push.force.y(), push.force.z()};
+        mjtNum tt[3] = {push.moment.x(), push.moment.y(), push.moment.z()};
         mjtNum pt[3] = {tool.translation().x(), tool.translation().y(), tool.translation().z()};
         mj_applyFT(m, d, ff, tt, pt, hand_body[a], d->qfrc_applied);
       }
@@ -328,10 +362,8 @@ struct SimPr2::Impl {
     const Eigen::Isometry3d dish_pose = BodyPose(dish_body);
     const Eigen::Vector3d n = dish_pose.linear().col(2);
     const Eigen::Isometry3d tool = SitePose(tool_site[1]);
-    const Eigen::Vector3d face = tool * Eigen::Vector3d(o.scene.sponge.face(), 0, 0);
-    const Eigen::Vector3d face_local = dish_pose.inverse() * face;
-    sponge_gap =
-        dish.Inside(face_local.x(), face_local.y()) ? face_local.z() - dish.surface_z() : 1.0;
+    sponge_gap = SpongeGap(tool);
+    if (fsum > o.surface.force_high) hard_time += dt();
     if (fsum <= 1e-6) return;
     const Eigen::Vector3d p = psum / fsum;
     const double tilt = std::acos(std::clamp(-tool.linear().col(0).dot(n), -1.0, 1.0));
@@ -354,8 +386,8 @@ struct SimPr2::Impl {
     const double g = 9.81;
     int hits = 0, splashed = 0;
     for (int r = 0; r < o.water.rays; ++r) {
-      const double rad = o.water.stream_radius * std::sqrt(rng.Uniform()),
-                   ang = rng.Uniform(0, 2 * M_PI);
+      const double rad = o.water.stream_radius * std::sqrt(scene_rng.Uniform()),
+                   ang = scene_rng.Uniform(0, 2 * M_PI);
       const mjtNum pnt[3] = {k.spout.x() + rad * std::cos(ang), k.spout.y() + rad * std::sin(ang),
                              k.spout.z()};
       const mjtNum vec[3] = {0, 0, -1};
@@ -377,7 +409,7 @@ struct SimPr2::Impl {
       const double spray = 0.25 * vt.norm();
       const Eigen::Vector3d vout =
           vdp + 0.8 * vt - 0.3 * vn +
-          spray * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal());
+          spray * Eigen::Vector3d(scene_rng.Normal(), scene_rng.Normal(), scene_rng.Normal());
       bool out = false;
       if (p.z() > k.rim_z) {
         const double tf =
@@ -410,6 +442,15 @@ struct SimPr2::Impl {
     return h >= 5 ? static_cast<double>(s) / h : 0.0;
   }
 
+  // Sponge face above the dish surface (m) for the left tool at `tool`; 1 when not over it.
+  double SpongeGap(const Eigen::Isometry3d& tool) const {
+    const Eigen::Isometry3d dish_pose = BodyPose(dish_body);
+    const Eigen::Vector3d face = tool * Eigen::Vector3d(o.scene.sponge.face(), 0, 0);
+    const Eigen::Vector3d local = dish_pose.inverse() * face;
+    return dish.Inside(local.x(), local.y()) ? local.z() - dish.surface_z() : 1.0;
+  }
+
+  // What the person sees (10 Hz); also advances the task timers of SimMetrics.
   void Person() {
     if (d->time < next_person) return;
     next_person = d->time + 0.1;
@@ -419,18 +460,34 @@ struct SimPr2::Impl {
     v.faucet_on = faucet;
     v.water_time = faucet ? d->time - faucet_on_since : 0;
     v.recent_splash = RecentSplash();
-    v.quadrant_coverage = surface.QuadrantCoverage();
+    v.coverage = surface.Coverage();
+    if (phase == WashPhase::kRinse && faucet) v.dry = LargestDryRegion(surface);
     const Eigen::Isometry3d pose = BodyPose(dish_body);
     v.dish_rotation = pose.linear();
     v.dish_center = pose.translation();
     v.dish_half << dish.depth / 2, dish.width / 2;
     v.spout = o.scene.sink.spout;
+    for (int a = 0; a < 2; ++a) v.tool[a] = SitePose(tool_site[a]);
     Eigen::Vector3d w;
-    PointVelocity(hand_body[0], SitePose(tool_site[0]).translation(), &v.right_tool_velocity, &w);
+    PointVelocity(hand_body[0], v.tool[0].translation(), &v.right_tool_velocity, &w);
+    v.has_dirt = surface.DirtCentroid(&v.dirt_center);
     v.sponge_force = sponge_force;
     v.sponge_gap = sponge_gap;
+    // The robot's intent: where its left-arm command is taking the sponge.
+    v.commanded_gap = SpongeGap(model.ForwardKinematics(Arm::kLeft, seg[1].to));
+    v.grasp_load = grasp_load;
+    grasp_load = 0;
     v.grasp_slip_fraction = std::max(slip / o.grasp.drop_slip, slip_rot / o.grasp.drop_rotation);
+    slip_history.emplace_back(d->time, v.grasp_slip_fraction);
+    while (slip_history.size() > 1 && slip_history.front().first < d->time - 0.5 - 1e-9)
+      slip_history.pop_front();
+    const double span = d->time - slip_history.front().first;
+    v.slip_rate = span > 0 ? (v.grasp_slip_fraction - slip_history.front().second) / span : 0.0;
     v.dropped = !held;
+    if (phase == WashPhase::kScrub && v.commanded_gap < o.person.press_intent) {
+      press_time += 0.1;
+      if (sponge_force < o.surface.force_low) light_time += 0.1;
+    }
     person.Update(v);
   }
 
@@ -543,8 +600,13 @@ void SimPr2::Reset(const ArmVector& right, const ArmVector& left) {
   mj_forward(s.m, s.d);
   const Eigen::Vector3d offset(s.dish.depth / 2 - s.o.grasp.grip_depth, 0,
                                s.dish.height / 2 - s.dish.thickness() / 2);
-  s.grasp = Eigen::Isometry3d::Identity();
-  s.grasp.translation() = offset;
+  // Where the fingers caught the dish (scene stream): a few mm and degrees each time.
+  const double jx = s.scene_rng.Uniform(-1, 1), jy = s.scene_rng.Uniform(-1, 1),
+               jyaw = s.scene_rng.Uniform(-1, 1);
+  // The yaw turns the dish about the fingers, not about its centre.
+  Eigen::Isometry3d shift = Eigen::Isometry3d::Identity();
+  shift.translation() = offset + s.o.grasp_jitter * Eigen::Vector3d(jx, jy, 0);
+  s.grasp = Eigen::AngleAxisd(s.o.grasp_yaw_jitter * jyaw, Eigen::Vector3d::UnitZ()) * shift;
   s.grasp0 = s.grasp;
   s.slip = s.slip_rot = 0;
   s.held = true;
@@ -613,7 +675,7 @@ void SimPr2::SendArmCommand(Arm arm, const ArmVector& target, double duration) {
 void SimPr2::SetPhase(WashPhase phase) { impl_->phase = phase; }
 void SimPr2::AddPush(const AssistEvent& e) {
   // Pushes added by tests go through the same force path as the person's.
-  const_cast<std::vector<AssistEvent>&>(impl_->person.events()).push_back(e);
+  impl_->person.AddPush(e);
 }
 const std::vector<AssistEvent>& SimPr2::assistance() const { return impl_->person.events(); }
 bool SimPr2::AssistedBetween(double t0, double t1) const { return impl_->person.Active(t0, t1); }
@@ -644,6 +706,11 @@ SimMetrics SimPr2::Metrics() const {
   r.dish_rotation = RotVec(s.grasp.linear() * s.grasp0.linear().transpose()).norm();
   r.dropped = !s.held;
   r.max_sponge_force = s.max_sponge_force;
+  r.hard_time = s.hard_time;
+  r.light_time = s.light_time;
+  r.press_time = s.press_time;
+  r.max_grasp_load = s.max_grasp_load;
+  r.slip_fraction = std::max(s.slip / s.o.grasp.drop_slip, s.slip_rot / s.o.grasp.drop_rotation);
   r.steps = s.steps;
   r.sim_time = s.d->time;
   r.wall_time = s.wall;

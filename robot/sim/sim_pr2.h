@@ -49,12 +49,34 @@ struct WaterOptions {
   bool IsValid(std::string* error) const;
 };
 
+// Random streams. "Which object" is SimOptions::object, "which trial" the seeds; the
+// trajectory's random element has its own seed (RinseOptions/ScrubOptions::seed).
+//  scene:      dirt layout, the dish's grasp pose, water-ray sampling and spray;
+//  perception: effort noise, object-box noise (the camera's stream derives from it too).
+// A stream seed of 0 derives it from `seed` with StreamSeed(seed, kScene / kPerception),
+// so the old single `seed` still sets every stream, each different.
+enum class SimStream : unsigned long long {
+  kScene = 0x5CE4E5EEDULL,
+  kPerception = 0x9E7CE97ULL,
+  kCamera = 0xCA3E7AULL,
+};
+// SplitMix64 of seed ^ stream: independent-looking streams from one seed.
+unsigned long long StreamSeed(unsigned long long seed, SimStream stream);
+
 struct SimOptions {
-  unsigned long long seed = 1;         // dirt layout, noise, recognition noise
+  unsigned long long seed = 1;             // master seed: derives the streams left at 0
+  unsigned long long scene_seed = 0;       // 0: StreamSeed(seed, kScene)
+  unsigned long long perception_seed = 0;  // 0: StreamSeed(seed, kPerception)
+  double grasp_jitter = 0.004;             // m, uniform +- jitter of the grasp offset (scene)
+  double grasp_yaw_jitter = 0.08;          // rad, uniform +- yaw of the dish in the hand (scene)
   std::string object = "round_plate";  // DishTable() name
   SceneOptions scene;  // time step, sink layout, sponge (scene.dish is set from object)
   ArmVector counterbalance =
       (ArmVector() << 0, 0.95, 0.95, 0, 0, 0, 0).finished();  // fraction of G
+  // "Soft joints" (paper section 4.2: direct teaching works because the joints yield):
+  // per-joint factor on the pr2_arm_controllers.yaml P, I and D gains (i_clamp stays in
+  // N*m). 1 = the stock controller.
+  ArmVector gain_scale = ArmVector::Constant(0.3);
   double effort_noise = 0.1;                                  // N*m, std of the published effort
   double state_period = 0.01;                                 // s (100 Hz /joint_states)
   double box_noise_position = 0.002;                          // m, std of the recognised box centre
@@ -65,6 +87,8 @@ struct SimOptions {
   SurfaceOptions surface;
   PersonOptions person;
   DriverOptions driver;
+  unsigned long long SceneSeed() const;
+  unsigned long long PerceptionSeed() const;
   bool IsValid(std::string* error) const;
 };
 
@@ -77,6 +101,11 @@ struct SimMetrics {
   double dish_rotation = 0;      // rad, grasp rotation slip since the start
   bool dropped = false;
   double max_sponge_force = 0;  // N
+  double hard_time = 0;         // s with the sponge force above the cleaning band
+  double press_time = 0;        // s the robot meant to press (commanded face at the surface)
+  double light_time = 0;        // s of press_time with the force below the band
+  double max_grasp_load = 0;    // largest friction-ellipse use of the grasp, in [0, 1]
+  double slip_fraction = 0;     // accumulated slip / drop slip (1: dropped)
   long long steps = 0;          // physics steps so far
   double sim_time = 0;          // s
   double wall_time = 0;         // s spent in mj_step and the scene updates

@@ -103,6 +103,45 @@ class Recorder {
   double t_prev_ = 0;
 };
 
+// The left hand's fixed trajectory relative to the faucet (rinse): from the rest pose
+// to just before the handle in one smooth command of `move` steps (a single 0.5 s step
+// saturated shoulder_pan at its 30 N*m limit), two steps at the handle (the water is
+// toggled after the second), one step back to just before it, and home in `move` steps;
+// the same again at the end to turn the water off.
+struct LeftMove {
+  bool send = false;  // false: the previous command is still running
+  Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
+  int steps = 1;  // command duration in periods
+};
+class FaucetPlan {
+ public:
+  FaucetPlan(int n, int move, const Eigen::Isometry3d& rest, const Eigen::Isometry3d& near,
+             const Eigen::Isometry3d& at)
+      : rest_(rest), near_(near), at_(at) {
+    // Short rinses (tests) shrink the move; 2 * (2 move + 4) steps are needed.
+    move_ = std::clamp((n - 8) / 4, 1, move);
+    off_start_ = n - (2 * move_ + 4);
+    on_step = move_ + 1;
+    off_step = off_start_ + move_ + 1;
+  }
+  LeftMove At(int k) const {
+    const int base = k >= off_start_ ? off_start_ : 0, i = k - base;
+    const int m = move_;
+    if (i == 0) return {true, near_, m};
+    if (i < m) return {};
+    if (i == m || i == m + 1) return {true, at_, 1};
+    if (i == m + 2) return {true, near_, 1};
+    if (i == m + 3) return {true, rest_, m};
+    if (i < 2 * m + 3) return {};
+    return {true, rest_, 1};  // hold the rest pose
+  }
+  int on_step = 0, off_step = 0;  // steps after which the water is toggled
+
+ private:
+  Eigen::Isometry3d rest_, near_, at_;
+  int move_ = 1, off_start_ = 0;
+};
+
 }  // namespace
 
 Eigen::Isometry3d BoxPose(const ObjectBox& box) {
@@ -128,6 +167,10 @@ bool RinseOptions::IsValid(std::string* error) const {
     return fail("noise, sway_xy >= 0, sway_fraction in [0, 1] and below_spout > 0");
   }
   if (approach_steps < 1) return fail("approach_steps must be >= 1");
+  if (!(sway_fraction_min >= 0 && sway_fraction_min <= sway_fraction))
+    return fail("sway_fraction_min = " + Num(sway_fraction_min) + " must be in [0, sway_fraction]");
+  if (faucet_move_steps < 1)
+    return fail("faucet_move_steps = " + std::to_string(faucet_move_steps) + " must be >= 1");
   return true;
 }
 
@@ -165,8 +208,9 @@ EpisodeRecord RunRinse(Pr2Driver& driver, const SinkGeometry& sink, const RinseO
   const Eigen::Isometry3d box0 = BoxPose(rec.box());
   const Eigen::Isometry3d tool_to_box = tool0.inverse() * box0;
   const Eigen::Vector3d bx = box0.linear().col(0);
+  const double sway_fraction = rng.Uniform(o.sway_fraction_min, o.sway_fraction);
   const double sway =
-      o.sway_xy + o.sway_fraction * 0.5 * std::max(rec.box().size.x(), rec.box().size.y());
+      o.sway_xy + sway_fraction * 0.5 * std::max(rec.box().size.x(), rec.box().size.y());
   const double yaw0 = std::atan2(bx.y(), bx.x());
   const double ar = rng.Uniform(o.roll_min, o.roll_max), ap = rng.Uniform(o.pitch_min, o.pitch_max);
   const double fr = rng.Uniform(o.freq_min, o.freq_max), fp = rng.Uniform(o.freq_min, o.freq_max);
@@ -179,6 +223,7 @@ EpisodeRecord RunRinse(Pr2Driver& driver, const SinkGeometry& sink, const RinseO
   const Eigen::Isometry3d at_handle = Pose(sink.handle, left_r);
   const Eigen::Isometry3d near_handle = Pose(sink.handle + Eigen::Vector3d(-0.06, 0, 0.02), left_r);
   const int n = o.steps;
+  const FaucetPlan faucet(n, o.faucet_move_steps, left_rest, near_handle, at_handle);
   bool faucet_on = false;
   for (int k = 0; k < n; ++k) {
     const double t = k * o.period;
@@ -196,17 +241,14 @@ EpisodeRecord RunRinse(Pr2Driver& driver, const SinkGeometry& sink, const RinseO
                                   .toRotationMatrix();
     rec.Command(Arm::kRight, Pose(center, r) * tool_to_box.inverse(), o.period, o.seed * 1000 + k);
     // Left hand: fixed trajectory relative to the faucet handle.
-    const int off_start = n - 6;
-    Eigen::Isometry3d left = left_rest;
-    if (k == 0 || k == 3 || k == off_start || k == n - 3) left = near_handle;
-    if (k == 1 || k == 2 || k == off_start + 1 || k == off_start + 2) left = at_handle;
-    rec.Command(Arm::kLeft, left, o.period, o.seed * 1000 + 500 + k);
+    const LeftMove mv = faucet.At(k);
+    if (mv.send) rec.Command(Arm::kLeft, mv.target, mv.steps * o.period, o.seed * 1000 + 500 + k);
     rec.Record(k, o.period);
-    if ((k == 2 || (k == 3 && !faucet_on)) && !faucet_on) {
+    if ((k == faucet.on_step || k == faucet.on_step + 1) && !faucet_on) {
       faucet_on = driver.SetFaucet(true);
       if (!faucet_on) ++rec.record().faucet_failures;
     }
-    if ((k == off_start + 2 || k == off_start + 3) && faucet_on) {
+    if ((k == faucet.off_step || k == faucet.off_step + 1) && faucet_on) {
       faucet_on = !driver.SetFaucet(false);
       if (faucet_on) ++rec.record().faucet_failures;
     }
@@ -217,6 +259,7 @@ EpisodeRecord RunRinse(Pr2Driver& driver, const SinkGeometry& sink, const RinseO
   out.episode.extra["period"] = Num(o.period);
   out.episode.extra["roll_amplitude"] = Num(ar);
   out.episode.extra["pitch_amplitude"] = Num(ap);
+  out.episode.extra["sway_fraction"] = Num(sway_fraction);
   out.episode.extra["ik_failures"] = std::to_string(out.ik_failures);
   out.episode.extra["faucet_failures"] = std::to_string(out.faucet_failures);
   return out;

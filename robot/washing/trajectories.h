@@ -49,8 +49,11 @@ struct RinseOptions {
   double freq_min = 0.08, freq_max = 0.2;    // Hz
   double sway_xy = 0.01;                     // m, horizontal sway amplitude, plus
   double sway_fraction = 0.5;  // of the box's half size (brings each part under the stream)
+  double sway_fraction_min = 0.5;  // per trial sway_fraction ~ U(min, sway_fraction)
   double noise = 0.04;         // rad, std of the added normal noise
   int approach_steps = 4;      // steps to bring the dish under the spout
+  int faucet_move_steps = 3;   // periods of the left hand's move rest <-> faucet (fewer
+                               // only when steps < 8 + 4 * this)
   unsigned long long seed = 1;
   std::string object;  // recorded in the episode
   int frames = 4;      // camera frames kept (evenly spaced)
