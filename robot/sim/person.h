@@ -56,22 +56,22 @@ struct PersonOptions {
   // (quasi-static hand/arm contact in ISO/TS 15066 allows 140-150 N; people guiding a
   // PR2 arm use a few tens of N); 6 N*m twisting the gripper with one hand.
   double max_force = 50.0;      // N, bound on |F| at the tool frame
-  double max_moment = 6.0;      // N*m, bound on |M|
+  double max_moment = 8.0;      // N*m, bound on |M|
   double stiffness = 1500.0;    // N/m, K (saturates 3.3 cm from the target)
   double damping = 60.0;        // N*s/m, D (60 N at 1 m/s: slows a sway)
-  double rot_stiffness = 25.0;  // N*m/rad, K_r (saturates 0.24 rad from the target)
+  double rot_stiffness = 40.0;  // N*m/rad, K_r (saturates 0.24 rad from the target)
   double rot_damping = 2.0;     // N*m*s/rad, D_r
   double onset = 0.2;           // s, raised-cosine ramp when taking hold
   double release = 0.3;         // s, raised-cosine ramp when letting go
   double min_hold = 1.0;        // s, shortest hold
-  double timeout = 4.0;         // s, longest hold (the person gives up)
+  double timeout = 3.0;         // s, longest hold (the person gives up)
   double cooldown = 1.0;        // s from a release to the next hold
   // Scripted pushes (tests, SimPr2::AddPush): push_force along the event's direction.
   double push_force = 30.0;  // N
   double ramp = 0.15;        // s, raised-cosine ramp of a scripted push
   // Rinse rules.
-  double splash_threshold = 0.12;    // share of dish-hitting rays splashed in the last 0.5 s
-  double splash_resolved = 0.05;     // share: below this the splash is over
+  double splash_threshold = 0.15;    // share of dish-hitting rays splashed in the last 0.5 s
+  double splash_resolved = 0.08;     // share: below this the splash is over
   double unrinsed_after = 6.0;       // s of running water before judging coverage
   double unrinsed_region = 0.12;     // share of the outline: largest dry region allowed at last
   double unrinsed_full_time = 20.0;  // s of water by which only unrinsed_region may stay dry

@@ -44,12 +44,12 @@ struct RinseOptions {
   int steps = 80;                            // paper: 80 steps for rinsing
   double period = 0.5;                       // s (2 Hz)
   double below_spout = 0.17;                 // m, dish centre under the spout
-  double roll_min = 0.15, roll_max = 0.5;    // rad, sway amplitude A_r ~ U(min, max)
-  double pitch_min = 0.1, pitch_max = 0.35;  // rad, A_p
+  double roll_min = 0.15, roll_max = 0.6;    // rad, sway amplitude A_r ~ U(min, max)
+  double pitch_min = 0.1, pitch_max = 0.45;  // rad, A_p
   double freq_min = 0.08, freq_max = 0.2;    // Hz
   double sway_xy = 0.01;                     // m, horizontal sway amplitude, plus
   double sway_fraction = 0.5;  // of the box's half size (brings each part under the stream)
-  double sway_fraction_min = 0.5;  // per trial sway_fraction ~ U(min, sway_fraction)
+  double sway_fraction_min = 0.05;  // per trial sway_fraction ~ U(min, sway_fraction)
   double noise = 0.04;         // rad, std of the added normal noise
   int approach_steps = 4;      // steps to bring the dish under the spout
   int faucet_move_steps = 3;   // periods of the left hand's move rest <-> faucet (fewer
