@@ -70,7 +70,7 @@ struct PersonOptions {
   double push_force = 30.0;  // N
   double ramp = 0.15;        // s, raised-cosine ramp of a scripted push
   // Rinse rules.
-  double splash_threshold = 0.15;    // share of dish-hitting rays splashed in the last 0.5 s
+  double splash_threshold = 0.2;     // share of dish-hitting rays splashed in the last 0.5 s
   double splash_resolved = 0.08;     // share: below this the splash is over
   double unrinsed_after = 6.0;       // s of running water before judging coverage
   double unrinsed_region = 0.12;     // share of the outline: largest dry region allowed at last
@@ -81,10 +81,10 @@ struct PersonOptions {
   double force_low = 2.0;       // N
   double force_high = 15.0;     // N
   double force_target = 7.0;    // N, the pressure the person guides to
-  double force_gain = 0.002;    // m/(N*s): how fast the person's target moves per N of error
+  double force_gain = 0.004;    // m/(N*s): how fast the person's target moves per N of error
   double too_hard_time = 0.2;   // s above force_high
   double too_light_time = 0.6;  // s below force_low while the robot means to press
-  double contact_gap = 0.01;    // m, sponge face within this of the surface: near contact
+  double contact_gap = 0.03;    // m, sponge face within this of the surface: near contact
   double press_intent = 0.003;  // m, commanded face this close (or below): meant to press
   double dirt_pull = 20.0;      // N, largest sideways pull towards the dirt (too light)
   // Drop rule.

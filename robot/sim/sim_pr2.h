@@ -76,7 +76,7 @@ struct SimOptions {
   // "Soft joints" (paper section 4.2: direct teaching works because the joints yield):
   // per-joint factor on the pr2_arm_controllers.yaml P, I and D gains (i_clamp stays in
   // N*m). 1 = the stock controller.
-  ArmVector gain_scale = (ArmVector() << 0.3, 0.3, 0.3, 0.3, 0.15, 0.15, 0.15).finished();
+  ArmVector gain_scale = ArmVector::Constant(0.3);
   double effort_noise = 0.1;                                  // N*m, std of the published effort
   double state_period = 0.01;                                 // s (100 Hz /joint_states)
   double box_noise_position = 0.002;                          // m, std of the recognised box centre

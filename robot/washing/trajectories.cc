@@ -189,6 +189,8 @@ bool ScrubOptions::IsValid(std::string* error) const {
     return fail("press range [" + Num(press_min) + ", " + Num(press_max) +
                 "] m is outside [-0.02, 0.05]");
   }
+  if (!(press_spread >= 0 && press_spread <= 0.02))
+    return fail("press_spread = " + Num(press_spread) + " m is outside [0, 0.02]");
   if (!(region > 0 && region <= 1)) return fail("region = " + Num(region) + " is outside (0, 1]");
   if (!(hover >= 0 && slide_radius >= 0 && sponge_face > 0))
     return fail("hover, slide_radius >= 0, sponge_face > 0");
@@ -280,6 +282,7 @@ EpisodeRecord RunScrub(Pr2Driver& driver, const ScrubOptions& o, const WashingHo
       Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
 
   Eigen::Vector2d point(0, 0);
+  const double press_center = rng.Uniform(o.press_min, o.press_max);
   double press = 0;
   for (int k = 0; k < o.steps; ++k) {
     // First approach_steps: above the first point at approach_height, so the sponge
@@ -292,7 +295,7 @@ EpisodeRecord RunScrub(Pr2Driver& driver, const ScrubOptions& o, const WashingHo
       const double hx = std::max(0.0, o.region * d / 2 - o.sponge_half_extent);
       const double hy = std::max(0.0, o.region * w / 2 - o.sponge_half_extent);
       point << rng.Uniform(0.0, hx), rng.Uniform(-hy, hy);
-      press = rng.Uniform(o.press_min, o.press_max);
+      press = press_center + rng.Uniform(-o.press_spread, o.press_spread);
     }
     // Relative to the box recognised at the start: the right hand holds still, and
     // following the live box would ratchet (the press moves the dish, the next target
@@ -316,6 +319,7 @@ EpisodeRecord RunScrub(Pr2Driver& driver, const ScrubOptions& o, const WashingHo
   out.episode.outcome = "completed";
   out.episode.extra["period"] = Num(o.period);
   out.episode.extra["ik_failures"] = std::to_string(out.ik_failures);
+  out.episode.extra["press_center"] = Num(press_center);
   return out;
 }
 

@@ -48,12 +48,12 @@ struct RinseOptions {
   double pitch_min = 0.1, pitch_max = 0.45;  // rad, A_p
   double freq_min = 0.08, freq_max = 0.2;    // Hz
   double sway_xy = 0.01;                     // m, horizontal sway amplitude, plus
-  double sway_fraction = 0.5;  // of the box's half size (brings each part under the stream)
+  double sway_fraction = 0.5;       // of the box's half size (brings each part under the stream)
   double sway_fraction_min = 0.05;  // per trial sway_fraction ~ U(min, sway_fraction)
-  double noise = 0.04;         // rad, std of the added normal noise
-  int approach_steps = 4;      // steps to bring the dish under the spout
-  int faucet_move_steps = 3;   // periods of the left hand's move rest <-> faucet (fewer
-                               // only when steps < 8 + 4 * this)
+  double noise = 0.04;              // rad, std of the added normal noise
+  int approach_steps = 4;           // steps to bring the dish under the spout
+  int faucet_move_steps = 3;        // periods of the left hand's move rest <-> faucet (fewer
+                                    // only when steps < 8 + 4 * this)
   unsigned long long seed = 1;
   std::string object;  // recorded in the episode
   int frames = 4;      // camera frames kept (evenly spaced)
@@ -67,8 +67,12 @@ struct ScrubOptions {
   int approach_steps = 3;         // first steps: above the first point at approach_height
   double approach_height = 0.12;  // m
   double hover = 0.03;            // m above the surface
-  double press_min = 0.0, press_max = 0.008;  // m, press depth ~ U(min, max)
-  double slide_radius = 0.015;                // m
+  // Press depth below the surface: a per-trial centre ~ U(press_min, press_max) (how firmly
+  // this trial scrubs: the shallow end is too light on the soft-jointed arm, the deep
+  // end presses hard) plus, per point, U(-press_spread, press_spread).
+  double press_min = 0.002, press_max = 0.025;  // m
+  double press_spread = 0.006;                  // m
+  double slide_radius = 0.015;                  // m
   double region = 0.7;               // share of the box's depth/width the points are drawn from
   double floor_thickness = 0.004;    // m: upper surface = box bottom + this
   double sponge_face = 0.04;         // m: sponge face at left tool + x * this

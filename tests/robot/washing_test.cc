@@ -46,14 +46,26 @@ TEST(RunRinse, RecordsTheWashingLayoutAndTogglesTheFaucet) {
   EXPECT_EQ(r.faucet_failures, 0);
   EXPECT_FALSE(robot.driver.faucet_on());  // turned on, then off again
   for (int t = 0; t < r.episode.length(); ++t) EXPECT_EQ(r.episode.x(t, layout.p_index()), 0.0);
-  // Two commands per step (both arms), every one inside the limits, at 2 Hz.
-  ASSERT_EQ(robot.driver.commands().size(), 40u);
+  // The right hand every step at 2 Hz; the left hand's moves between rest and faucet are
+  // single 1.5 s commands (3 steps), the rest 0.5 s: 6 left commands per toggle.
+  int right = 0, left = 0, long_moves = 0;
   for (const auto& c : robot.driver.commands()) {
     EXPECT_TRUE(robot.model.WithinLimits(c.arm, c.target, 1e-9));
-    EXPECT_DOUBLE_EQ(c.duration, 0.5);
+    if (c.arm == Arm::kRight) {
+      ++right;
+      EXPECT_DOUBLE_EQ(c.duration, 0.5);
+    } else {
+      ++left;
+      EXPECT_TRUE(c.duration == 0.5 || c.duration == 1.5) << c.duration;
+      long_moves += c.duration == 1.5;
+    }
   }
+  EXPECT_EQ(right, 20);
+  EXPECT_EQ(left, 12);
+  EXPECT_EQ(long_moves, 4);  // rest -> faucet and back, twice
   // u is the measured angles: the fake reached the last commands.
-  EXPECT_NEAR(r.episode.x(19, layout.u().begin + 3), robot.driver.commands()[38].target[3], 1e-12);
+  const auto& last = robot.driver.commands().back();
+  EXPECT_NEAR(r.episode.x(19, layout.u().begin + 7 + 3), last.target[3], 1e-12);
 }
 
 TEST(RunRinse, RefusesAStaleStateAtTheStart) {
@@ -146,6 +158,29 @@ TEST(SimWashing, DirtShrinksWhileScrubbing) {
   EXPECT_LT(m.dirt_left, 0.95);
   EXPECT_GT(m.max_sponge_force, 1.0);
   EXPECT_TRUE(run.robot->holding());
+}
+
+// Largest recorded |l_shoulder_pan effort| (2 Hz) over a 20-step rinse.
+double MaxLeftPanEffort(int faucet_move_steps) {
+  SimRun run(3, /*person=*/false);
+  RinseOptions o;
+  o.steps = 20;
+  o.faucet_move_steps = faucet_move_steps;
+  double max_pan = 0;
+  const EpisodeRecord r = RunRinse(*run.robot, run.sink(), o, run.hooks);
+  EXPECT_EQ(r.faucet_failures, 0);
+  const core::Layout layout = core::Layout::Washing();
+  for (int t = 0; t < r.episode.length(); ++t)
+    max_pan = std::max(max_pan, std::abs(r.episode.x(t, layout.s_robot().begin + 7)));
+  return max_pan;
+}
+
+TEST(SimWashing, TheLeftHandReachesTheFaucetWithoutSaturatingTheShoulder) {
+  const double smooth = MaxLeftPanEffort(3), jump = MaxLeftPanEffort(1);
+  RecordProperty("max_pan_effort_3_steps", std::to_string(smooth));
+  RecordProperty("max_pan_effort_1_step", std::to_string(jump));
+  EXPECT_LT(smooth, 20.0) << "one-step jump: " << jump;  // l_shoulder_pan limit 30 N*m
+  EXPECT_GT(jump, smooth);
 }
 
 TEST(SimWashing, SameSeedGivesTheSameEpisode) {
