@@ -259,8 +259,8 @@ bool SimulatedPerson::Resolved(const PersonView& v) const {
   }
   if (r == "too_hard") return v.sponge_force < 0.8 * o.force_high;
   if (r == "too_light") {
-    return (v.sponge_force > 1.5 * o.force_low && v.sponge_force < o.force_high) ||
-           v.commanded_gap > o.press_intent;
+    // Kept until the robot lifts (the person presses through the press), unless too hard.
+    return v.sponge_force > o.force_high || v.commanded_gap > o.press_intent;
   }
   if (r == "drop") return v.grasp_load < o.drop_load && v.slip_rate < 0.2 * o.drop_slip_rate;
   return true;

@@ -26,8 +26,8 @@
 //                      press_intent of the surface or below it), the sponge is within
 //                      contact_gap of the surface and the force stays below force_low for
 //                      too_light_time -> press it down (to force_target) and pull it
-//                      towards the dirt; resolved once the force is inside the band or
-//                      the robot lifts (its intent changes).
+//                      towards the dirt; held through the press until the robot lifts
+//                      (its intent changes) or the force exceeds force_high.
 //  both   "drop":      the grasp is loaded beyond drop_load of its friction limit for
 //                      drop_time, or the dish slips faster than drop_slip_rate -> lift and
 //                      hold the right hand (support the dish) and, while scrubbing,
@@ -83,7 +83,7 @@ struct PersonOptions {
   double force_target = 7.0;    // N, the pressure the person guides to
   double force_gain = 0.004;    // m/(N*s): how fast the person's target moves per N of error
   double too_hard_time = 0.2;   // s above force_high
-  double too_light_time = 0.6;  // s below force_low while the robot means to press
+  double too_light_time = 0.3;  // s below force_low while the robot means to press
   double contact_gap = 0.03;    // m, sponge face within this of the surface: near contact
   double press_intent = 0.003;  // m, commanded face this close (or below): meant to press
   double dirt_pull = 20.0;      // N, largest sideways pull towards the dirt (too light)

@@ -241,9 +241,9 @@ TEST(PersonTooLight, DoesNotFireWhileTheRobotHovers) {
 TEST(PersonTooLight, FiresWhenMeantToPressButLightPressesDownAndLetsGo) {
   const PersonOptions o;
   SimulatedPerson person{o};
-  double force = 0.5;
+  double force = 0.5, commanded = -0.004;
   auto make = [&](double t) {
-    PersonView v = Scrub(t, force, 0.004, -0.004);
+    PersonView v = Scrub(t, force, 0.004, commanded);
     v.has_dirt = true;
     v.dirt_center = Eigen::Vector2d(0.0, 0.06);  // 3 cm to +y of the sponge (dish axes = world)
     return v;
@@ -257,8 +257,13 @@ TEST(PersonTooLight, FiresWhenMeantToPressButLightPressesDownAndLetsGo) {
       person.Guide(Arm::kLeft, 2, v.tool[kL], Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
   EXPECT_LT(w.force.z(), -2.0);  // onto the dish
   EXPECT_GT(w.force.y(), 1.0);   // towards the dirt
+  // Back in the band the person keeps pressing through the press...
   force = 6;
-  Watch(&person, 2, 4, make);
+  Watch(&person, 2, 2.5, make);
+  EXPECT_TRUE(person.holding());
+  // ...and lets go when the robot lifts the sponge.
+  commanded = 0.03;
+  Watch(&person, 2.5, 4, make);
   EXPECT_FALSE(person.holding());
 }
 
