@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "robot/sim/dishes.h"
+#include "robot/sim/outcome.h"
 #include "robot/washing/trajectories.h"
 
 namespace assistopt::experiments {
@@ -22,12 +23,11 @@ bool SimCollectOptions::IsValid(std::string* error) const {
   return sim.IsValid(error);
 }
 
-std::string JudgeOutcome(WashPhase phase, const robot::sim::SimMetrics& m, const OutcomeRule& r) {
+std::string TrialOutcome(WashPhase phase, const robot::sim::SimMetrics& m,
+                         const std::string& driver_outcome) {
   if (m.dropped) return "dropped";
-  if (phase == WashPhase::kRinse && (m.splash > r.max_splash || m.coverage < r.min_coverage))
-    return "failed";
-  if (phase == WashPhase::kScrub && 1.0 - m.dirt_left < r.min_dirt_removed) return "failed";
-  return "ok";
+  if (driver_outcome != "completed") return driver_outcome;
+  return robot::sim::JudgeOutcome(m, phase).failed ? "failed" : "ok";
 }
 
 robot::washing::TrialRunner MakeSimTrialRunner(const SimCollectOptions& options) {
@@ -81,7 +81,14 @@ robot::washing::TrialRunner MakeSimTrialRunner(const SimCollectOptions& options)
     r.p_true.resize(T);
     for (int t = 0; t < T; ++t) r.p_true[t] = x(t, layout.p_index());
     const sim::SimMetrics m = robot.Metrics();
-    r.outcome = JudgeOutcome(phase, m);
+    r.outcome = TrialOutcome(phase, m, rec.episode.outcome);
+    const robot::sim::TaskOutcome judged = robot::sim::JudgeOutcome(m, phase);
+    for (const auto& [name, flag] : {std::pair{"fail_splash", judged.splash},
+                                     {"fail_unrinsed", judged.unrinsed},
+                                     {"fail_too_hard", judged.too_hard},
+                                     {"fail_too_light", judged.too_light},
+                                     {"fail_near_drop", judged.near_drop}})
+      r.metrics[name] = flag ? 1.0 : 0.0;
     r.metrics = {{"splash", m.splash},
                  {"coverage", m.coverage},
                  {"dirt_left", m.dirt_left},

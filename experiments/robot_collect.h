@@ -21,16 +21,12 @@ struct SimCollectOptions {
   bool IsValid(std::string* error) const;
 };
 
-// The task outcome judged from the simulator's metrics (ground truth): "dropped",
-// "failed" (rinse: splash > max_splash or coverage < min_coverage; scrub: dirt removed
-// < min_dirt_removed) or "ok".
-struct OutcomeRule {
-  double max_splash = 0.1;
-  double min_coverage = 0.8;
-  double min_dirt_removed = 0.7;
-};
-std::string JudgeOutcome(robot::WashPhase phase, const robot::sim::SimMetrics& metrics,
-                         const OutcomeRule& rule = {});
+// A trial's outcome: "dropped"; the driver's own verdict when the trajectory did not run
+// as planned ("faucet_failed", "commands_refused"); else "failed" when the simulator's
+// judgement (robot/sim/outcome.h: splash, unrinsed, too hard, too light, near drop) says
+// so, or "ok".
+std::string TrialOutcome(robot::WashPhase phase, const robot::sim::SimMetrics& metrics,
+                         const std::string& driver_outcome);
 
 robot::washing::TrialRunner MakeSimTrialRunner(const SimCollectOptions& options);
 

@@ -383,7 +383,7 @@ nlohmann::json RunPrepare(const PrepareConfig& c, const std::string& out,
                        {"off_threshold_sigma", l.model.off_threshold}};
     data[name] = {{"objects", ObjectRows(phase, uncorrected, taught, l.taught_labels)},
                   {"trials_taught", taught.size()},
-                  {"trials_discarded_dropped", discarded},
+                  {"trials_discarded", discarded},
                   {"episodes_trained", train.episodes.size()},
                   {"episodes_heldout", heldout.size()},
                   {"models", tr.seeds},

@@ -78,8 +78,10 @@ std::string DataMarkdown(const nlohmann::json& d) {
   std::ostringstream o;
   o << "# The washing data: uncorrected vs taught trials, labels, models\n\n"
     << "Per object: the initial trajectory alone (person off) and with the simulated person "
-       "correcting it (taught). A trial fails when rinse splash > 0.1 or coverage < 0.8, "
-       "scrub dirt removed < 0.7, or the dish drops. p_true: the share of steps the person "
+       "correcting it (taught). A trial fails (robot/sim/outcome.h) when a rinse splashes "
+       "(> 0.1 of the rays) or leaves the dish dry (coverage < 0.8), a scrub presses too hard "
+       "(> 0.5 s above 15 N) or too lightly (below 2 N for > 35% of the pressing), or the "
+       "dish nearly drops (slip > 1 cm) or drops. p_true: the share of steps the person "
        "assisted (ground truth); p labelled: the robust labeller's share (what is trained "
        "on). Dropped trials are kept on disk and not trained on.\n";
   for (const char* phase : {"rinse", "scrub"}) {
@@ -121,7 +123,7 @@ std::string DataMarkdown(const nlohmann::json& d) {
         << Fixed(100 * p_true / steps, 1) << "% of taught steps, p labelled "
         << Fixed(100 * p_lab / steps, 1) << "%; " << p.value("episodes_trained", 0)
         << " episodes trained on, " << p.value("episodes_heldout", 0) << " held out, "
-        << p.value("trials_discarded_dropped", 0) << " discarded (dropped).\n";
+        << p.value("trials_discarded", 0) << " discarded (dropped, or the trajectory did not run).\n";
     }
     o << "\nPushes by reason (taught, all objects): ";
     std::map<std::string, double> reasons;

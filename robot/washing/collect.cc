@@ -331,6 +331,8 @@ std::vector<TrialRecord> LoadTrials(const std::string& dir) {
   return out;
 }
 
-bool KeepForTraining(const TrialRecord& trial) { return trial.outcome != "dropped"; }
+bool KeepForTraining(const TrialRecord& trial) {
+  return trial.outcome == "ok" || trial.outcome == "failed";
+}
 
 }  // namespace assistopt::robot::washing

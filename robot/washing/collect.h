@@ -93,9 +93,11 @@ CollectSummary Collect(const TrialRunner& runner, const CollectOptions& options,
 // Every done trial in `directory` (sorted by object, then trial).
 std::vector<TrialRecord> LoadTrials(const std::string& directory);
 
-// The documented rule for dropped dishes: a trial whose dish dropped is kept on disk
-// (it counts in data.md) but not trained on, since after the drop the recorded steps
-// show no washing, only an empty hand.
+// The documented rule: a trial is trained on when it ran as planned, its outcome "ok" or
+// "failed" (a failed uncorrected or taught trial is exactly what the model must learn
+// from). A trial whose dish dropped ("dropped": after the drop the steps show an empty
+// hand) or whose trajectory did not run ("faucet_failed", "commands_refused") is kept on
+// disk and counted in data.md, but not trained on.
 bool KeepForTraining(const TrialRecord& trial);
 
 }  // namespace assistopt::robot::washing

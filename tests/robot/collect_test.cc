@@ -194,8 +194,12 @@ TEST(ToEpisode, PutsEffortsBoxAnglesAndLabelsInTheWashingLayout) {
 TEST(KeepForTraining, DiscardsDroppedTrials) {
   TrialRecord r = Synthetic("cup", 0, 1);
   EXPECT_TRUE(KeepForTraining(r));
-  r.outcome = "dropped";
-  EXPECT_FALSE(KeepForTraining(r));
+  r.outcome = "failed";
+  EXPECT_TRUE(KeepForTraining(r));
+  for (const char* bad : {"dropped", "faucet_failed", "commands_refused"}) {
+    r.outcome = bad;
+    EXPECT_FALSE(KeepForTraining(r)) << bad;
+  }
 }
 
 }  // namespace
