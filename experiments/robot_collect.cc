@@ -82,6 +82,10 @@ robot::washing::TrialRunner MakeSimTrialRunner(const SimCollectOptions& options)
     for (int t = 0; t < T; ++t) r.p_true[t] = x(t, layout.p_index());
     const sim::SimMetrics m = robot.Metrics();
     r.outcome = TrialOutcome(phase, m, rec.episode.outcome);
+    // MuJoCo resets its data (time back to 0) when the integration becomes unstable; such
+    // a trial's steps after the reset are not a washing trial.
+    for (size_t t = 1; t < rec.times.size(); ++t)
+      if (!(rec.times[t] > rec.times[t - 1])) r.outcome = "sim_diverged";
     const robot::sim::TaskOutcome judged = robot::sim::JudgeOutcome(m, phase);
     for (const auto& [name, flag] : {std::pair{"fail_splash", judged.splash},
                                      {"fail_unrinsed", judged.unrinsed},

@@ -24,7 +24,7 @@ struct SimCollectOptions {
 // A trial's outcome: "dropped"; the driver's own verdict when the trajectory did not run
 // as planned ("faucet_failed", "commands_refused"); else "failed" when the simulator's
 // judgement (robot/sim/outcome.h: splash, unrinsed, too hard, too light, near drop) says
-// so, or "ok".
+// so, or "ok". The runner marks "sim_diverged" when MuJoCo reset an unstable simulation.
 std::string TrialOutcome(robot::WashPhase phase, const robot::sim::SimMetrics& metrics,
                          const std::string& driver_outcome);
 

@@ -62,12 +62,16 @@ Labelling LabelPhase(const PrepareConfig& c, const robot::Pr2Model& model,
                      const std::vector<washing::TrialRecord>& other) {
   Labelling l;
   std::vector<washing::EffortTrace> calibration;
-  for (const auto& r : uncorrected) calibration.push_back(TraceOf(r));
+  for (const auto& r : uncorrected)
+    if (washing::KeepForTraining(r)) calibration.push_back(TraceOf(r));
   l.model = washing::CalibrateRobustLabeller(calibration, model, c.robust);
   auto grade = [&](const std::vector<washing::TrialRecord>& trials, washing::LabelScores* literal,
                    washing::LabelScores* robust, std::vector<std::vector<int>>* keep) {
     std::vector<std::vector<int>> lit, rob, truth;
     for (const auto& r : trials) {
+      if (!washing::KeepForTraining(r)) {  // did not run as planned: not labelled, not graded
+        continue;
+      }
       const washing::EffortTrace t = TraceOf(r);
       lit.push_back(washing::LabelLiteral(t, c.literal));
       rob.push_back(washing::LabelRobust(t, l.model, model).p);
@@ -75,7 +79,12 @@ Labelling LabelPhase(const PrepareConfig& c, const robot::Pr2Model& model,
     }
     *literal = washing::GradeLabels(lit, truth);
     *robust = washing::GradeLabels(rob, truth);
-    if (keep) *keep = rob;
+    if (keep) {
+      keep->clear();
+      for (const auto& r : trials) keep->emplace_back(r.length(), 0);
+      for (size_t i = 0, k = 0; i < trials.size(); ++i)
+        if (washing::KeepForTraining(trials[i])) (*keep)[i] = rob[k++];
+    }
   };
   grade(taught, &l.literal, &l.robust, &l.taught_labels);
   if (!other.empty()) grade(other, &l.literal_other, &l.robust_other, nullptr);

@@ -96,8 +96,9 @@ std::vector<TrialRecord> LoadTrials(const std::string& directory);
 // The documented rule: a trial is trained on when it ran as planned, its outcome "ok" or
 // "failed" (a failed uncorrected or taught trial is exactly what the model must learn
 // from). A trial whose dish dropped ("dropped": after the drop the steps show an empty
-// hand) or whose trajectory did not run ("faucet_failed", "commands_refused") is kept on
-// disk and counted in data.md, but not trained on.
+// hand), whose trajectory did not run ("faucet_failed", "commands_refused") or whose
+// simulation diverged ("sim_diverged") is kept on disk and counted in data.md, but not
+// trained on, labelled or used for calibration.
 bool KeepForTraining(const TrialRecord& trial);
 
 }  // namespace assistopt::robot::washing

@@ -266,6 +266,7 @@ bool WashController::ReadState(Pr2Driver& driver, JointState* js, StepRecord* re
   if (!driver.ReadJointState(js, &rec->error) || !driver.GetObjectBox(&box, &rec->error))
     return false;
   raw_s_.head<kNumArmJoints>() = js->effort;
+  measured_ = js->position;
   const auto b = box.ToArray();
   for (int i = 0; i < 10; ++i) raw_s_[kNumArmJoints + i] = b[i];
   if (!raw_s_.allFinite() || !js->position.allFinite()) {
@@ -285,6 +286,15 @@ void WashController::SendAndCommit(Pr2Driver& driver, const PhaseReferences& ref
   for (Arm arm : {Arm::kRight, Arm::kLeft}) {
     const CommandReport rep =
         driver.CommandArm(arm, u.segment<kArmDof>(Offset(arm)), options_.period);
+    if (!rep.accepted) {
+      // The driver refused (stale or out-of-range state, a safe stop): that arm holds its
+      // last target; the step counts as refused, what did run is still recorded.
+      rec->refused = true;
+      rec->error = "command " + std::string(ArmName(arm)) + " refused: " + rep.error;
+      rec->u_sent.segment<kArmDof>(Offset(arm)) = measured_.segment<kArmDof>(Offset(arm));
+      continue;
+    }
+    ++rec->commands_accepted;
     rec->u_sent.segment<kArmDof>(Offset(arm)) = rep.sent;
     rec->position_clamped = rec->position_clamped || rep.position_clamped;
     rec->velocity_clamped = rec->velocity_clamped || rep.velocity_clamped;

@@ -143,7 +143,9 @@ struct StepRecord {
   std::array<double, 10> s_obj_ref{};
   double p_pred = 0.0;            // predicted p_{t+1} at u_t
   core::Summary summary;          // the solver's report (empty solver name for No BP)
-  bool refused = false;           // state read refused or non-finite: nothing sent
+  bool refused = false;  // state read refused or non-finite (nothing sent), or the driver
+                         // refused an arm's command (that arm holds; see commands_accepted)
+  int commands_accepted = 0;  // arm commands the driver took (0..2)
   bool aborted = false;           // p_pred >= threshold: nothing sent
   bool projected = false;         // the decision was outside B_t (or NaN) and was projected
   bool optimizer_failed = false;  // the solver threw or returned a non-finite point
@@ -206,6 +208,7 @@ class WashController {
   bool RunStep(Pr2Driver& driver, PhaseReferences& refs, int k, PhaseResult* result);
   // Reads and preprocesses s_t into s_; false (rec->error set) when refused or non-finite.
   bool ReadState(Pr2Driver& driver, JointState* js, StepRecord* rec);
+  JointVector measured_ = JointVector::Zero();  // angles read at this step
   // Commands both arms with u, commits x_t, switches the faucet when due.
   void SendAndCommit(Pr2Driver& driver, const PhaseReferences& refs, int k, const JointVector& u,
                      StepRecord* rec, PhaseResult* result);

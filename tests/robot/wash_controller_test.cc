@@ -59,6 +59,7 @@ struct Robot {
     driver.SetJointState(TheStart().state);
     driver.SetObjectBox(TheStart().box);
     driver.set_track_commands(true);
+    driver.set_live_box(true);  // a fresh recognition each step, as a camera gives
   }
 };
 
@@ -606,8 +607,8 @@ class RandomDriver final : public Pr2Driver {
     state_.stamp = rng_.Uniform() < 0.02 ? now_ - 5.0 : now_;
     box_.position =
         Eigen::Vector3d(Maybe(rng_.Uniform(0, 1)), rng_.Uniform(-1, 1), rng_.Uniform(0, 2));
-    box_.orientation =
-        Eigen::Quaterniond(rng_.Normal(), rng_.Normal(), rng_.Normal(), rng_.Normal());
+    box_.orientation =  // random but valid: the driver refuses an unnormalised quaternion
+        Eigen::Quaterniond(rng_.Normal(), rng_.Normal(), rng_.Normal(), rng_.Normal()).normalized();
     box_.size = Eigen::Vector3d(rng_.Uniform(0, 0.3), rng_.Uniform(0, 0.3), rng_.Uniform(0, 0.1));
     box_.stamp = now_;
     box_refused_ = rng_.Uniform() < 0.01;
@@ -669,7 +670,7 @@ TEST(WashControllerSafety, NeverSendsATargetOutsideTheLimitsOverAHundredThousand
   RandomDriver driver(TheStart().model, 5);
   core::Rng rng(9);
   long long steps = 0, refused = 0, aborted = 0, sent_steps = 0, clamps = 0, failures = 0;
-  long long outside_box = 0;
+  long long outside_box = 0, accepted = 0;
   int phases = 0;
   while (steps < 100000) {
     WashControllerOptions o;
@@ -690,6 +691,7 @@ TEST(WashControllerSafety, NeverSendsATargetOutsideTheLimitsOverAHundredThousand
       refused += s.refused;
       aborted += s.aborted;
       failures += s.optimizer_failed;
+      accepted += s.commands_accepted;
       if (s.refused || s.aborted) continue;
       ++sent_steps;
       clamps += s.position_clamped || s.velocity_clamped;
@@ -711,7 +713,7 @@ TEST(WashControllerSafety, NeverSendsATargetOutsideTheLimitsOverAHundredThousand
   EXPECT_EQ(driver.non_finite, 0);
   EXPECT_EQ(clamps, 0);  // the driver never had to clamp: every target was inside the limits
   EXPECT_EQ(outside_box, 0);
-  EXPECT_EQ(driver.commands, 2 * sent_steps);
+  EXPECT_EQ(driver.commands, accepted);  // every command that reached the robot is recorded
   EXPECT_GT(refused, 1000);
   EXPECT_GT(failures, 1000);
   EXPECT_GT(sent_steps, 50000);
