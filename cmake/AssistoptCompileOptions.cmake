@@ -17,5 +17,10 @@ function(assistopt_target_defaults target)
   # ...) that cross the library boundary, and it follows the ISA (16 bytes for SSE, 32
   # for AVX). Pinned PUBLIC to 16 so the libraries and every consumer agree whatever
   # -march each uses (AVX loads need no 32-byte alignment on the CPUs that have AVX).
-  target_compile_definitions(${target} PUBLIC EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MAX_STATIC_ALIGN_BYTES=16)
+  # Heap blocks still follow the ISA (Eigen aligns them to 32 bytes under AVX and then
+  # frees them its own way, but trusts plain malloc at 16 bytes: a block allocated in the
+  # library and freed by an SSE consumer was a double free), so Eigen's own aligned
+  # allocator, which frees any alignment correctly, is used on both sides.
+  target_compile_definitions(${target} PUBLIC EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MAX_STATIC_ALIGN_BYTES=16
+                                              EIGEN_MALLOC_ALREADY_ALIGNED=0)
 endfunction()

@@ -676,7 +676,9 @@ RecoveryReport PlaceDishAndReturn(Pr2Driver& driver, const RecoveryOptions& o,
   r.place = place.place;
   r.place_tilt = place.tilt;
   if (!PlanAndGo(driver, moving, place.place, world, o, "place", &r)) return r;
-  // Release only here, low over the floor.
+  // Release only here, low over the floor, once the (soft) arm has settled and the box
+  // recognised is of the resting dish.
+  driver.Wait(o.settle);
   if (driver.GetObjectBox(&box)) {
     r.release_height = LowestPoint(BoxPose(box), box.size / 2) - world.basin.floor_z;
   }

@@ -194,7 +194,9 @@ struct RecoveryOptions {
   // Upper-arm-roll offsets (rad) of the IK warm starts per candidate (0: current angles).
   std::vector<double> elbow_rolls{0.0, -0.6, 0.6, -1.2, 1.2};
   double lift = 0.08;            // m, straight lift of the tool after releasing
-  double speed_fraction = 0.4;   // of the velocity limits (the cubic peaks at 1.5x)
+  double speed_fraction = 0.2;   // of the velocity limits (the cubic peaks at 1.5x); slow
+                                 // enough that the soft-joint arm (gain_scale 0.3) tracks the
+                                 // checked path (0.4 let the forearm touch a basin wall)
   double period = 0.5;           // s, the 2 Hz command stream
   double settle = 0.5;           // s, wait at the place pose before and after opening
   double goal_tolerance = 0.03;  // rad, max |q - initial| at the end

@@ -20,6 +20,10 @@ SimOptions Quiet(const std::string& object = "round_plate") {
   o.object = object;
   o.person.enabled = false;
   o.effort_noise = 0.0;
+  // The dish at the nominal grasp: these tests check the rendering at known poses, not the
+  // scene's random hold (which can put the gripper over checked surface cells).
+  o.grasp_jitter = 0.0;
+  o.grasp_yaw_jitter = 0.0;
   return o;
 }
 
@@ -244,8 +248,7 @@ TEST(SimCamera, DirtPixelsAppearWhereTheSurfaceIsDirty) {
   ASSERT_GT(c.dirty, 15);
   ASSERT_GT(c.clean, 100);
   EXPECT_GT(c.dirty_brown, 0.9 * c.dirty) << c.dirty_brown << " of " << c.dirty;
-  EXPECT_GT(c.clean_white, 0.95 * c.clean) << c.clean_white << " of " << c.clean;
-  // Without dirt on the surface the same pixels are dish-white, so the brown is the dirt.
+  // Without dirt on the surface the same pixels are dish-coloured, so the brown is the dirt.
   SimOptions o = Quiet();
   o.scene.camera.show_dirt = false;
   SimPr2 hidden(model, o);
@@ -254,6 +257,12 @@ TEST(SimCamera, DirtPixelsAppearWhereTheSurfaceIsDirty) {
   const DirtCheck c2 = CheckDirt(hidden, img2);
   EXPECT_EQ(c2.dirty, c.dirty);
   EXPECT_LT(c2.dirty_brown, 0.05 * c2.dirty + 1);
+  // Away from the dirt the overlay draws nothing: the clean cells look the same with and
+  // without it (same scene, same noise stream). Most of them are plain dish white; the rest
+  // lie in the arm's shadow or behind the gripper, in both images alike.
+  EXPECT_GT(c.clean_white, 0.85 * c.clean) << c.clean_white << " of " << c.clean;
+  EXPECT_EQ(c2.clean, c.clean);
+  EXPECT_EQ(c2.clean_white, c.clean_white);
 }
 
 TEST(SimCamera, TiltingTheDishChangesTheImageAndTheDirtMovesWithIt) {

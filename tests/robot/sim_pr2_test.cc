@@ -357,7 +357,8 @@ TEST(SimPr2, StampsItsBoxAndImageOnItsClock) {
   std::string error;
   ASSERT_TRUE(sim.GetObjectBox(&b, &error)) << error;
   ASSERT_TRUE(sim.GetCameraImage(&img, &error)) << error;
-  EXPECT_DOUBLE_EQ(b.stamp, sim.Now());
+  // The box is the recognition of a frame taken box_latency ago; the image is taken now.
+  EXPECT_NEAR(b.stamp, sim.Now() - Quiet().box_latency, 1e-9);
   EXPECT_DOUBLE_EQ(img.stamp, sim.Now());
 }
 
