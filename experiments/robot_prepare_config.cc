@@ -2,6 +2,9 @@
 // and the writer visit the same list, so a field cannot be read and not written (which
 // would let a cached result pass for another config).
 #include <nlohmann/json.hpp>
+#include <type_traits>
+#include <utility>
+#include <vector>
 
 #include "experiments/config_section.h"
 #include "experiments/robot_prepare.h"
@@ -10,6 +13,19 @@ namespace assistopt::experiments {
 namespace {
 
 using robot::WashPhase;
+
+// The config spelling of each enum value, one table per enum for reading and writing.
+template <typename E>
+std::vector<std::pair<E, const char*>> EnumNames();
+template <>
+std::vector<std::pair<robot::washing::LiveP, const char*>> EnumNames() {
+  return {{robot::washing::LiveP::kRow, "row"}, {robot::washing::LiveP::kZero, "zero"}};
+}
+template <>
+std::vector<std::pair<robot::washing::ChangeNorm, const char*>> EnumNames() {
+  return {{robot::washing::ChangeNorm::kL2, "l2"},
+          {robot::washing::ChangeNorm::kMaxScaled, "max_scaled"}};
+}
 
 class YamlReader {
  public:
@@ -31,21 +47,22 @@ class YamlReader {
       }
     }
   }
-  void operator()(const std::string& key, robot::washing::LiveP& live) {
+  template <typename E>
+  void operator()(const std::string& key, E& value)
+    requires std::is_enum_v<E>
+  {
     std::string n;
     s_.Get(key, &n);
     if (n.empty()) return;
-    if (n == "row") live = robot::washing::LiveP::kRow;
-    else if (n == "zero") live = robot::washing::LiveP::kZero;
-    else s_.Fail(s_.Key(key), "'" + n + "' is not one of row, zero");
-  }
-  void operator()(const std::string& key, robot::washing::ChangeNorm& norm) {
-    std::string n;
-    s_.Get(key, &n);
-    if (n.empty()) return;
-    if (n == "l2") norm = robot::washing::ChangeNorm::kL2;
-    else if (n == "max_scaled") norm = robot::washing::ChangeNorm::kMaxScaled;
-    else s_.Fail(s_.Key(key), "'" + n + "' is not one of l2, max_scaled");
+    std::string known;
+    for (const auto& [v, name] : EnumNames<E>()) {
+      if (n == name) {
+        value = v;
+        return;
+      }
+      known += (known.empty() ? "" : ", ") + std::string(name);
+    }
+    s_.Fail(s_.Key(key), "'" + n + "' is not one of " + known);
   }
   template <typename F>
   void Child(const std::string& key, F&& bind) {
@@ -71,11 +88,12 @@ class JsonWriter {
     for (WashPhase p : phases) a.push_back(robot::ToString(p));
     (*j_)[key] = a;
   }
-  void operator()(const std::string& key, robot::washing::LiveP& live) {
-    (*j_)[key] = live == robot::washing::LiveP::kRow ? "row" : "zero";
-  }
-  void operator()(const std::string& key, robot::washing::ChangeNorm& norm) {
-    (*j_)[key] = norm == robot::washing::ChangeNorm::kL2 ? "l2" : "max_scaled";
+  template <typename E>
+  void operator()(const std::string& key, E& value)
+    requires std::is_enum_v<E>
+  {
+    for (const auto& [v, name] : EnumNames<E>())
+      if (v == value) (*j_)[key] = name;
   }
   template <typename F>
   void Child(const std::string& key, F&& bind) {

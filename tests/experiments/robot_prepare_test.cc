@@ -105,6 +105,15 @@ TEST(LoadPrepareConfig, UnknownKeysAndBadValuesAreErrorsNamingFileAndKey) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("labeller.robust.quantil"), std::string::npos) << e.what();
   }
+  std::ofstream(path) << "preprocessing:\n  live_p: sometimes\n";
+  try {
+    LoadPrepareConfig(path);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("preprocessing.live_p: 'sometimes' is not one of row, zero"),
+              std::string::npos)
+        << e.what();
+  }
   std::ofstream(path) << "trials: 1\n";
   try {
     LoadPrepareConfig(path);
@@ -123,6 +132,8 @@ TEST(LoadPrepareConfig, TheShippedPaperConfigLoadsAndRoundTripsThroughJson) {
   EXPECT_EQ(j["training"]["hidden"], 39);
   EXPECT_EQ(j["phases"], nlohmann::json::array({"rinse", "scrub"}));
   EXPECT_TRUE(j["preprocessing"].contains("smoothing_window"));
+  EXPECT_EQ(j["preprocessing"]["live_p"], "row");  // enums by their config spelling
+  EXPECT_EQ(j["labeller"]["literal"]["norm"], "l2");
 }
 
 }  // namespace
