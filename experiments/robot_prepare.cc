@@ -387,7 +387,7 @@ nlohmann::json RunPrepare(const PrepareConfig& c, const std::string& out,
                        {"robust", ScoresJson(l.robust)},
                        {"literal_other_person", ScoresJson(l.literal_other)},
                        {"robust_other_person", ScoresJson(l.robust_other)},
-                       {"calibration_trials", uncorrected.size()},
+                       {"calibration_trials", l.model.calibration_traces},
                        {"on_threshold_sigma", l.model.on_threshold},
                        {"off_threshold_sigma", l.model.off_threshold}};
     data[name] = {{"objects", ObjectRows(phase, uncorrected, taught, l.taught_labels)},
