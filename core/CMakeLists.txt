@@ -4,6 +4,7 @@ add_library(assistopt_core
   controller.cc
   dataset_io.cc
   episode.cc
+  intervals.cc
   layout.cc
   lstm.cc
   model.cc

@@ -4,7 +4,7 @@
 find_package(CLI11 2.0 CONFIG REQUIRED)
 find_package(yaml-cpp 0.6 REQUIRED)
 
-set(experiment_sources run_record.cc)
+set(experiment_sources run_record.cc plot_script.cc)
 set(cli_sources main.cc solvers_cli.cc)
 set(bench_sources bench/core_bench.cc bench/solvers_bench.cc)
 set(module_libs assistopt::core assistopt::solvers)
@@ -15,7 +15,7 @@ if(ASSISTOPT_WITH_TOY2D)
 endif()
 if(ASSISTOPT_WITH_ROBOT)
   list(APPEND experiment_sources robot_demo.cc robot_collect.cc robot_prepare.cc robot_prepare_config.cc
-       robot_prepare_report.cc robot_dirt_eval.cc)
+       robot_prepare_report.cc robot_dirt_eval.cc robot_wash.cc robot_ablation.cc)
   list(APPEND cli_sources robot_cli.cc)
   list(APPEND bench_sources bench/robot_bench.cc)
   list(APPEND module_libs assistopt::robot assistopt::robot_sim assistopt::washing)

@@ -8,6 +8,7 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace assistopt::experiments {
 
@@ -38,6 +39,21 @@ class Section {
     seen_.insert(key);
     return Section(node_ ? node_[key] : YAML::Node(), file_, Key(key));
   }
+
+  // A list of maps (e.g. `more_solvers: [{name: ipopt}]`): one Section per element, named
+  // "key[i]"; absent -> empty; anything but a sequence is an error.
+  std::vector<Section> Children(const std::string& key) {
+    seen_.insert(key);
+    std::vector<Section> out;
+    if (!node_ || !node_[key]) return out;
+    const YAML::Node list = node_[key];
+    if (!list.IsSequence()) Fail(Key(key), "must be a list");
+    for (size_t i = 0; i < list.size(); ++i)
+      out.emplace_back(list[i], file_, Key(key) + "[" + std::to_string(i) + "]");
+    return out;
+  }
+
+  bool Has(const std::string& key) const { return node_ && node_[key]; }
 
   YAML::Node Raw(const std::string& key) {
     seen_.insert(key);

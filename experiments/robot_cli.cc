@@ -4,11 +4,16 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "core/atomic_file.h"
 #include "experiments/cli.h"
 #include "experiments/run_record.h"
+#include "experiments/robot_ablation.h"
 #include "experiments/robot_collect.h"
 #include "experiments/robot_demo.h"
 #include "experiments/robot_prepare.h"
+#include "experiments/robot_wash.h"
+#include "robot/sim/dishes.h"
+#include "robot/washing/figures.h"
 
 namespace assistopt::experiments {
 namespace {
@@ -113,6 +118,120 @@ void AddRobotCommands(CLI::App& app) {
     const nlohmann::json data = RunPrepare(c, pa->out, run);
     std::cout << "wrote " << pa->out << "/{data,labelling}.{md,json} in "
               << data["wall_seconds"].get<double>() << " s\n";
+  });
+  struct AblationArgs {
+    std::string config, prepared, out;
+    bool quick = false;
+    int threads = 0;
+  };
+  auto aa = std::make_shared<AblationArgs>();
+  auto run_ablation = [](const AblationArgs& a, const std::string& prepared, const std::string& out) {
+    AblationConfig c = LoadAblationConfig(a.config);
+    if (a.quick) MakeQuickAblation(&c);
+    if (a.threads > 0) c.threads = a.threads;
+    std::string error;
+    if (!c.IsValid(&error)) throw std::invalid_argument("robot ablation: " + error);
+    const nlohmann::json run = RunRecord(static_cast<long long>(c.first_seed), AblationConfigJson(c));
+    const nlohmann::json j = RunAblation(c, prepared, out, run, &std::cout);
+    std::cout << "wrote " << out << "/washing.{md,json} (" << j["episodes"].get<size_t>()
+              << " episodes, " << j["resumed"].get<int>() << " resumed) in "
+              << j["wall_seconds"].get<double>() << " s\n";
+  };
+  CLI::App* ablation = robot->add_subcommand(
+      "ablation", "the washing ablation (paper 4.3): No BP, BP without p / u / s, full BP and "
+                  "more solvers on the test dishes with the prepared models; resumable");
+  ablation->add_option("--config", aa->config, "YAML config (its washing: section)")->required();
+  ablation->add_option("--prepared", aa->prepared, "folder `robot prepare` wrote (its models)")
+      ->required();
+  ablation->add_option("--out", aa->out, "output folder (washing.{md,json}, episodes/, traces/)")
+      ->required();
+  ablation->add_flag("--quick", aa->quick, "2 objects, 1 seed, No BP and full BP, short phases");
+  ablation->add_option("--threads", aa->threads, "episodes run in parallel (0: the config's)");
+  ablation->callback([aa, run_ablation] {
+    if (aa->out.empty() || aa->prepared.empty())
+      throw std::invalid_argument("robot ablation: --out and --prepared must not be empty");
+    run_ablation(*aa, aa->prepared, aa->out);
+  });
+  auto ra = std::make_shared<AblationArgs>();
+  CLI::App* reproduce = robot->add_subcommand(
+      "reproduce", "the paper's washing half end to end: `robot prepare` (data, labels, models) "
+                   "into OUT, then `robot ablation` into OUT/washing");
+  reproduce->add_option("--config", ra->config, "YAML config (experiments/robot/paper.yaml)")
+      ->required();
+  reproduce->add_option("--out", ra->out, "output folder")->required();
+  reproduce->add_flag("--quick", ra->quick, "a few trials, short training, a small ablation");
+  reproduce->add_option("--threads", ra->threads, "ablation episodes in parallel (0: config)");
+  reproduce->callback([ra, run_ablation] {
+    if (ra->out.empty()) throw std::invalid_argument("robot reproduce: --out is empty");
+    PrepareConfig c = LoadPrepareConfig(ra->config);
+    LoadAblationConfig(ra->config);  // a bad washing: section fails before the long prepare
+    if (ra->quick) MakeQuick(&c);
+    std::string error;
+    if (!c.IsValid(&error)) throw std::invalid_argument("robot reproduce: " + error);
+    std::filesystem::create_directories(ra->out);
+    const nlohmann::json data =
+        RunPrepare(c, ra->out, RunRecord(static_cast<long long>(c.first_seed), PrepareConfigJson(c)));
+    std::cout << "prepared " << ra->out << " in " << data["wall_seconds"].get<double>() << " s\n";
+    run_ablation(*ra, ra->out, ra->out + "/washing");
+  });
+  struct WashArgs {
+    std::string phase, object = "test_fork", condition = "full_bp", solver = "nsgd", model, out,
+        config;
+    unsigned long long seed = 5001;
+    int steps = 0;
+    bool person = true;
+    double abort_threshold = -1;  // < 0: the config's (paper 0.8)
+    int max_retries = -1;         // < 0: the config's
+  };
+  auto wa = std::make_shared<WashArgs>();
+  CLI::App* wash = robot->add_subcommand(
+      "wash", "one washing episode by back-propagation through a trained model on the "
+              "simulated PR2 (the person watching); writes episode.json, trace.csv, frames");
+  wash->add_option("--phase", wa->phase, "rinse or scrub")->required();
+  wash->add_option("--model", wa->model, "model file (robot prepare: <phase>/models/*.model)")
+      ->required();
+  wash->add_option("--object", wa->object, "object from the paper's table");
+  wash->add_option("--condition", wa->condition,
+                   "no_bp, bp_without_p, bp_without_u, bp_without_s, full_bp");
+  wash->add_option("--solver", wa->solver, "registered solver (assistopt solvers list)");
+  wash->add_option("--seed", wa->seed, "scene seed");
+  wash->add_option("--steps", wa->steps, "2 Hz steps (0: the paper's 80 rinse / 150 scrub)");
+  wash->add_flag("!--no-person", wa->person, "nobody watches (no ground truth of help)");
+  wash->add_option("--config", wa->config, "YAML config whose washing: section sets the options");
+  wash->add_option("--abort-threshold", wa->abort_threshold, "abort when p_pred >= this (default: the config's, paper 0.8)");
+  wash->add_option("--max-retries", wa->max_retries, "retries after aborts (default: the config's)");
+  wash->add_option("--out", wa->out, "output folder")->required();
+  wash->callback([wa] {
+    if (wa->out.empty()) throw std::invalid_argument("robot wash: --out is empty");
+    WashEpisodeSpec spec;
+    spec.phase = robot::ParseWashPhase(wa->phase);
+    robot::sim::FindDish(wa->object);
+    spec.object = wa->object;
+    spec.seed = wa->seed;
+    spec.condition = robot::washing::ParseCondition(wa->condition);
+    spec.solver.name = wa->solver;
+    SimWashOptions o = wa->config.empty() ? SimWashOptions{} : LoadAblationConfig(wa->config).wash;
+    o.person = wa->person;
+    if (wa->abort_threshold >= 0) o.controller.abort_threshold = wa->abort_threshold;
+    if (wa->max_retries >= 0) o.controller.max_retries = wa->max_retries;
+    if (wa->steps > 0) o.controller.rinse_steps = o.controller.scrub_steps = wa->steps;
+    const core::AutoregressiveModel model = core::LoadModel(wa->model, core::Layout::Washing());
+    const int n = spec.phase == robot::WashPhase::kRinse ? o.controller.rinse_steps
+                                                          : o.controller.scrub_steps;
+    std::vector<int> frames;
+    for (int f = 0; f < 5; ++f) frames.push_back(f * (n - 1) / 4);
+    const WashEpisodeResult r = RunSimWashEpisode(model, spec, o, frames);
+    std::filesystem::create_directories(wa->out);
+    nlohmann::json j = WashEpisodeJson(r);
+    j["run"] = RunRecord(static_cast<long long>(wa->seed), {{"model", wa->model}});
+    core::WriteFileAtomically(wa->out + "/episode.json", j.dump(1));
+    core::WriteFileAtomically(wa->out + "/trace.csv", WashTraceCsv(r));
+    if (!r.frames.empty())
+      robot::washing::WriteFramesPng(r.frames, r.frame_steps, wa->out + "/frames.png");
+    std::cout << spec.Key() << ": " << (r.success ? "success" : "failed: " + r.failure)
+              << ", person's share " << r.metrics.at("assistance_share") << ", mean p_pred "
+              << r.metrics.at("mean_p_pred") << ", aborts " << r.metrics.at("aborts") << ", wall "
+              << r.metrics.at("wall_seconds") << " s; wrote " << wa->out << "\n";
   });
   struct DirtArgs {
     std::string out;

@@ -73,6 +73,8 @@ robot::washing::TrialRunner MakeSimTrialRunner(const SimCollectOptions& options)
     r.person = person;
     r.time = rec.times;
     r.start_position = rec.start_position;
+    r.start_effort = rec.start_effort;
+    r.start_box = Eigen::Map<const Eigen::VectorXd>(rec.start_box.data(), 10);
     r.effort = x.middleCols(layout.s_robot().begin, 14);
     r.box = x.middleCols(layout.s_obj().begin, 10);
     r.position = x.middleCols(layout.u().begin, 14);
@@ -86,13 +88,6 @@ robot::washing::TrialRunner MakeSimTrialRunner(const SimCollectOptions& options)
     // a trial's steps after the reset are not a washing trial.
     for (size_t t = 1; t < rec.times.size(); ++t)
       if (!(rec.times[t] > rec.times[t - 1])) r.outcome = "sim_diverged";
-    const robot::sim::TaskOutcome judged = robot::sim::JudgeOutcome(m, phase);
-    for (const auto& [name, flag] : {std::pair{"fail_splash", judged.splash},
-                                     {"fail_unrinsed", judged.unrinsed},
-                                     {"fail_too_hard", judged.too_hard},
-                                     {"fail_too_light", judged.too_light},
-                                     {"fail_near_drop", judged.near_drop}})
-      r.metrics[name] = flag ? 1.0 : 0.0;
     r.metrics = {{"splash", m.splash},
                  {"coverage", m.coverage},
                  {"dirt_left", m.dirt_left},
@@ -104,6 +99,13 @@ robot::washing::TrialRunner MakeSimTrialRunner(const SimCollectOptions& options)
                  {"clamped_commands", static_cast<double>(rec.clamped_commands)},
                  {"faucet_failures", static_cast<double>(rec.faucet_failures)},
                  {"refused_commands", static_cast<double>(rec.refused_commands)}};
+    const robot::sim::TaskOutcome judged = robot::sim::JudgeOutcome(m, phase);
+    for (const auto& [name, flag] : {std::pair{"fail_splash", judged.splash},
+                                     {"fail_unrinsed", judged.unrinsed},
+                                     {"fail_too_hard", judged.too_hard},
+                                     {"fail_too_light", judged.too_light},
+                                     {"fail_near_drop", judged.near_drop}})
+      r.metrics[name] = flag ? 1.0 : 0.0;
     std::map<std::string, int> reasons;
     for (const sim::AssistEvent& e : robot.assistance()) ++reasons[e.reason];
     for (const auto& [reason, n] : reasons) r.metrics["pushes_" + reason] = n;

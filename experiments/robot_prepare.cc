@@ -13,6 +13,7 @@
 #include "core/dataset_io.h"
 #include "core/model.h"
 #include "experiments/config_section.h"
+#include "experiments/plot_script.h"
 #include "experiments/robot_prepare_report.h"
 #include "robot/washing/assist_metrics.h"
 
@@ -249,19 +250,6 @@ nlohmann::json ObjectRows(WashPhase phase, const std::vector<washing::TrialRecor
   return out;
 }
 
-// Figures are drawn by matplotlib from the written CSV (plots/), so a user can re-draw them
-// from the results folder alone; a missing python3-matplotlib skips the figure, loudly.
-void DrawFigure(const std::string& script, const std::string& results_dir) {
-  const std::string path = std::string(ASSISTOPT_SOURCE_DIR) + "/plots/" + script;
-  if (results_dir.find('\'') != std::string::npos || !fs::exists(path)) {
-    std::cerr << "figure skipped: " << path << " not found or odd folder name\n";
-    return;
-  }
-  const std::string cmd = "/usr/bin/python3 '" + path + "' '" + results_dir + "' > /dev/null";
-  if (std::system(cmd.c_str()) != 0)
-    std::cerr << "figure skipped: '" << cmd << "' failed (scripts/setup.sh installs python3-matplotlib)\n";
-}
-
 }  // namespace
 
 robot::sim::PersonOptions DefaultOtherPerson() {
@@ -408,7 +396,7 @@ nlohmann::json RunPrepare(const PrepareConfig& c, const std::string& out,
   core::WriteFileAtomically(out + "/data.json", data.dump(2) + "\n");
   core::WriteFileAtomically(out + "/labelling.md", LabellingMarkdown(labelling));
   core::WriteFileAtomically(out + "/data.md", DataMarkdown(data));
-  DrawFigure("learning_curves.py", out);
+  DrawPlotScript("learning_curves.py", out);
   return data;
 }
 

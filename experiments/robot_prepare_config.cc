@@ -7,12 +7,14 @@
 #include <vector>
 
 #include "experiments/config_section.h"
+#include "experiments/robot_ablation.h"
 #include "experiments/robot_prepare.h"
 
 namespace assistopt::experiments {
 namespace {
 
 using robot::WashPhase;
+using robot::washing::Condition;
 
 // The config spelling of each enum value, one table per enum for reading and writing.
 template <typename E>
@@ -25,6 +27,14 @@ template <>
 std::vector<std::pair<robot::washing::ChangeNorm, const char*>> EnumNames() {
   return {{robot::washing::ChangeNorm::kL2, "l2"},
           {robot::washing::ChangeNorm::kMaxScaled, "max_scaled"}};
+}
+
+template <typename V>
+void BindSolver(V& v, SolverSpec& s) {
+  v("name", s.name);
+  v("options", s.options);
+  v("p_constraint", s.p_constraint);
+  v("p_max", s.p_max);
 }
 
 class YamlReader {
@@ -45,6 +55,29 @@ class YamlReader {
       } catch (const std::invalid_argument& e) {
         s_.Fail(s_.Key(key), e.what());
       }
+    }
+  }
+  void operator()(const std::string& key, std::vector<Condition>& conditions) {
+    std::vector<std::string> names;
+    s_.Get(key, &names);
+    if (names.empty()) return;
+    conditions.clear();
+    for (const std::string& n : names) {
+      try {
+        conditions.push_back(robot::washing::ParseCondition(n));
+      } catch (const std::invalid_argument& e) {
+        s_.Fail(s_.Key(key), e.what());
+      }
+    }
+  }
+  void operator()(const std::string& key, std::vector<SolverSpec>& solvers) {
+    std::vector<Section> list = s_.Children(key);
+    if (!s_.Has(key)) return;
+    solvers.clear();
+    for (Section& element : list) {
+      YamlReader r(std::move(element));
+      BindSolver(r, solvers.emplace_back());
+      r.Finish();
     }
   }
   template <typename E>
@@ -71,6 +104,7 @@ class YamlReader {
     r.s_.Finish();
   }
   void Finish() const { s_.Finish(); }
+  void Skip(const std::string& key) { s_.Raw(key); }  // read by another loader
 
  private:
   Section s_;
@@ -86,6 +120,21 @@ class JsonWriter {
   void operator()(const std::string& key, std::vector<WashPhase>& phases) {
     nlohmann::json a = nlohmann::json::array();
     for (WashPhase p : phases) a.push_back(robot::ToString(p));
+    (*j_)[key] = a;
+  }
+  void operator()(const std::string& key, std::vector<Condition>& conditions) {
+    nlohmann::json a = nlohmann::json::array();
+    for (Condition c : conditions) a.push_back(robot::washing::ToString(c));
+    (*j_)[key] = a;
+  }
+  void operator()(const std::string& key, std::vector<SolverSpec>& solvers) {
+    nlohmann::json a = nlohmann::json::array();
+    for (SolverSpec& solver : solvers) {
+      nlohmann::json one = nlohmann::json::object();
+      JsonWriter w(&one);
+      BindSolver(w, solver);
+      a.push_back(one);
+    }
     (*j_)[key] = a;
   }
   template <typename E>
@@ -195,6 +244,59 @@ void BindPrepare(V& v, PrepareConfig& c) {
   });
 }
 
+template <typename V>
+void BindAblation(V& v, AblationConfig& c) {
+  v("phases", c.phases);
+  v("objects", c.objects);
+  v("seeds", c.seeds);
+  v("first_seed", c.first_seed);
+  v("training_seeds", c.training_seeds);
+  v("conditions", c.conditions);
+  v.Child("solver", [&](auto& s) { BindSolver(s, c.solver); });
+  v("more_solvers", c.more_solvers);
+  v("threads", c.threads);
+  v("person", c.wash.person);
+  v.Child("controller", [&](auto& s) {
+    robot::washing::WashControllerOptions& o = c.wash.controller;
+    s("iterations", o.controller.budget.max_iterations);
+    s("beta_s", o.controller.objective.beta_s);
+    s("beta_u", o.controller.objective.beta_u);
+    s("beta_p", o.controller.objective.beta_p);
+    s("horizon", o.controller.objective.horizon);
+    s("delta_window", o.controller.objective.delta_window);
+    s("max_delta", o.controller.objective.max_delta);
+    s("abort_threshold", o.abort_threshold);
+    s("rinse_steps", o.rinse_steps);
+    s("scrub_steps", o.scrub_steps);
+    s("velocity_scale", o.velocity_scale);
+    s("max_retries", o.max_retries);
+  });
+  v.Child("references", [&](auto& s) {
+    s("below_spout", c.wash.references.below_spout);
+    s("sponge_face", c.wash.references.sponge_face);
+    s("press", c.wash.references.press);
+    s("redetect_every", c.wash.references.redetect_every);
+  });
+  v.Child("recovery", [&](auto& s) {
+    s("place_height", c.wash.recovery.place_height);
+    s("max_tilt", c.wash.recovery.max_tilt);
+    s("max_ik_solves", c.wash.recovery.max_ik_solves);
+    s("speed_fraction", c.wash.recovery.speed_fraction);
+  });
+  v.Child("success", [&](auto& s) {
+    s("max_splash", c.wash.success.outcome.max_splash);
+    s("min_coverage", c.wash.success.outcome.min_coverage);
+    s("max_hard_time", c.wash.success.outcome.max_hard_time);
+    s("max_light_share", c.wash.success.outcome.max_light_share);
+    s("near_drop_slip", c.wash.success.outcome.near_drop_slip);
+    s("min_dirt_removed", c.wash.success.min_dirt_removed);
+  });
+  v.Child("sim", [&](auto& s) {
+    s("torso_lift", c.wash.sim.torso_lift);
+    s("scene_seed_offset", c.wash.sim.scene_seed_offset);
+  });
+}
+
 }  // namespace
 
 PrepareConfig LoadPrepareConfig(const std::string& path) {
@@ -208,6 +310,7 @@ PrepareConfig LoadPrepareConfig(const std::string& path) {
   c.other_person = DefaultOtherPerson();
   YamlReader r(Section(root, path, ""));
   BindPrepare(r, c);
+  r.Skip("washing");  // LoadAblationConfig's
   r.Finish();
   std::string error;
   if (!c.IsValid(&error)) throw std::runtime_error(path + ": " + error);
@@ -219,6 +322,30 @@ nlohmann::json PrepareConfigJson(const PrepareConfig& config) {
   nlohmann::json j = nlohmann::json::object();
   JsonWriter w(&j);
   BindPrepare(w, c);
+  return j;
+}
+
+AblationConfig LoadAblationConfig(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+  AblationConfig c = DefaultAblationConfig();
+  YamlReader r(Section(root ? root["washing"] : YAML::Node(), path, "washing"));
+  BindAblation(r, c);
+  r.Finish();
+  std::string error;
+  if (!c.IsValid(&error)) throw std::runtime_error(path + ": washing: " + error);
+  return c;
+}
+
+nlohmann::json AblationConfigJson(const AblationConfig& config) {
+  AblationConfig c = config;
+  nlohmann::json j = nlohmann::json::object();
+  JsonWriter w(&j);
+  BindAblation(w, c);
   return j;
 }
 

@@ -1,6 +1,7 @@
 #include "robot/ik.h"
 
 #include <ceres/ceres.h>
+#include <ceres/normal_prior.h>
 
 #include <chrono>
 #include <cmath>
@@ -73,6 +74,8 @@ bool IkOptions::IsValid(std::string* error) const {
                 " must be > 0");
   if (max_iterations < 1)
     return fail("max_iterations = " + std::to_string(max_iterations) + " must be >= 1");
+  if (!(warm_start_weight >= 0 && warm_start_weight <= 10))
+    return fail("warm_start_weight = " + std::to_string(warm_start_weight) + " is outside [0, 10]");
   if (max_restarts < 0)
     return fail("max_restarts = " + std::to_string(max_restarts) + " must be >= 0");
   return true;
@@ -105,6 +108,14 @@ IkResult SolveIk(const Pr2Model& model, Arm arm, const Eigen::Isometry3d& target
     problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
     ceres::Problem problem(problem_options);
     problem.AddResidualBlock(new ToolPoseCost(model, arm, target, options), nullptr, q);
+    if (options.warm_start_weight > 0) {
+      // The prior is on the caller's warm start (also for random restarts: a restart
+      // may find another branch, but the nearest point of that branch).
+      problem.AddResidualBlock(
+          new ceres::NormalPrior(options.warm_start_weight * ceres::Matrix::Identity(kArmDof, kArmDof),
+                                 ceres::Vector(model.ClampPosition(arm, warm_start))),
+          nullptr, q);
+    }
     for (int i = 0; i < kArmDof; ++i) {
       if (lim.continuous[i]) continue;
       problem.SetParameterLowerBound(q, i, lim.lower[i]);
@@ -121,6 +132,20 @@ IkResult SolveIk(const Pr2Model& model, Arm arm, const Eigen::Isometry3d& target
     so.num_threads = 1;
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
+    if (options.warm_start_weight > 0) {
+      // The prior chose the branch; a second solve without it, from there, meets the
+      // tolerance (with it the pose is off by about w^2 |q - q_warm| / |J|).
+      ceres::Problem polish(problem_options);
+      polish.AddResidualBlock(new ToolPoseCost(model, arm, target, options), nullptr, q);
+      for (int i = 0; i < kArmDof; ++i) {
+        if (lim.continuous[i]) continue;
+        polish.SetParameterLowerBound(q, i, lim.lower[i]);
+        polish.SetParameterUpperBound(q, i, lim.upper[i]);
+      }
+      ceres::Solver::Summary polished;
+      ceres::Solve(so, &polish, &polished);
+      best.iterations += static_cast<int>(polished.iterations.size());
+    }
 
     ArmVector sol = Eigen::Map<ArmVector>(q);
     sol = model.ClampPosition(arm, model.UnwrapNear(arm, sol, warm_start));

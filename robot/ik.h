@@ -21,6 +21,14 @@ struct IkOptions {
   double orientation_tolerance = 1e-2;  // rad: success if |log(R R*^T)| below this
   int max_iterations = 100;             // Ceres iterations per start
   int max_restarts = 8;                 // random starts after the warm start fails
+  // w_q, 1/rad: adds the residual w_q (q - q_warm), so among the solutions of the redundant
+  // 7-dof arm the one nearest the warm start wins (0: off). A tracked trajectory needs it:
+  // without it the forearm and wrist rolls, redundant near a straight wrist, jumped by up
+  // to 1 rad between consecutive 2 Hz targets of the taught rinse (p99 1.07 rad), and a
+  // model trained on those targets predicted such jumps and shook the dish out of the hand.
+  // The solve with the prior picks the branch; a second solve without it, from there, meets
+  // the tolerances.
+  double warm_start_weight = 0.0;
   unsigned long long seed = 1;          // seed of the restarts
   bool IsValid(std::string* error) const;
 };

@@ -6,28 +6,17 @@
 #include <string>
 #include <vector>
 
+#include "core/intervals.h"
+
 namespace assistopt::toy2d {
 
 struct EpisodeResult;
 
-struct Interval {
-  double lower = 0.0;
-  double upper = 0.0;
-};
-
-// Wilson score interval for `successes` out of `n` at the given two-sided
-// confidence (0.95 -> z = 1.959964). n = 0 gives [0, 1].
-Interval WilsonInterval(int successes, int n, double confidence = 0.95);
-
-// Two-sided Student t interval for the mean of `values`; fewer than two values
-// give [mean, mean] (NaN for none).
-Interval MeanTInterval(const std::vector<double>& values, double confidence = 0.95);
-
-// Quantile of Student's t with `dof` degrees of freedom (dof >= 1), e.g.
-// StudentTQuantile(0.975, 4) = 2.776445. Throws std::invalid_argument outside (0, 1).
-double StudentTQuantile(double probability, double dof);
-// Quantile of the standard normal.
-double NormalQuantile(double probability);
+using core::Interval;
+using core::MeanTInterval;
+using core::NormalQuantile;
+using core::StudentTQuantile;
+using core::WilsonInterval;
 
 // What one evaluated episode contributes to the table.
 struct EpisodeOutcome {

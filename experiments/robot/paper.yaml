@@ -39,3 +39,34 @@ training:
   validation_fraction: 0.1
   patience: 60
   seeds: [1, 2, 3]
+washing:                   # `robot ablation` / `robot reproduce`: paper 4.3 on the test dishes
+  objects: test            # the 7 test objects (paper table)
+  seeds: 10                # scenes per object (issue 11: >= 10)
+  first_seed: 5001         # a range the data never used (collection 1-10)
+  training_seeds: [1, 2, 3]  # episode k washes with the model of seed k mod 3
+  conditions: [no_bp, bp_without_p, bp_without_u, bp_without_s, full_bp]
+  solver: {name: nsgd}     # paper: normalised gradient steps (Algorithm 2)
+  more_solvers:            # full BP again, same budget
+    - {name: "nlopt:lbfgs"}
+    - {name: ipopt, p_constraint: true, p_max: 0.5}
+  threads: 2
+  person: true             # the person watches: ground truth of "needs help"
+  controller:
+    iterations: 5          # paper C_iter^test
+    beta_s: 1.0            # paper gives no betas (ours)
+    beta_u: 1.0
+    beta_p: 1.0
+    abort_threshold: 0.8   # paper
+    rinse_steps: 80        # paper
+    scrub_steps: 150       # paper
+    max_retries: 2         # ours
+  references:
+    redetect_every: 6      # scrub: dirt re-detected every 6 steps (3 s; ours)
+  success:                 # fixed before the run
+    max_splash: 0.1
+    min_coverage: 0.8
+    min_dirt_removed: 0.7
+  recovery:                # abort -> place the dish in the basin, return, start over
+    place_height: 0.1      # m above the floor at release (ours; at 4 cm the bowls and the
+                           # fork have no collision-free place pose in the basin)
+    max_ik_solves: 6000    # place-pose search budget (ours)

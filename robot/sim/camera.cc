@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
@@ -61,6 +62,16 @@ Eigen::Isometry3d HeadCameraPose(const Pr2Model& model, const CameraOptions& opt
   return LookAt(eye, options.target);
 }
 
+namespace {
+// OSMesa binds a context to the calling thread and MuJoCo's renderer keeps GL state in
+// it; cameras of simulators running in different threads (the washing ablation runs
+// episodes in parallel) take turns, so no two contexts are made, used or freed at once.
+std::mutex& GlMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+}  // namespace
+
 struct HeadCamera::Impl {
   const mjModel* m = nullptr;
   CameraOptions o;
@@ -78,6 +89,7 @@ struct HeadCamera::Impl {
   bool truncated = false;
 
   ~Impl() {
+    const std::lock_guard<std::mutex> lock(GlMutex());
     if (gl) OSMesaMakeCurrent(gl, gl_buffer.data(), GL_UNSIGNED_BYTE, o.width, o.height);
     if (context_made) mjr_freeContext(&context);
     if (scene_made) mjv_freeScene(&scene);
@@ -200,6 +212,7 @@ HeadCamera::HeadCamera(const mjModel_* model, const CameraOptions& options,
         " x " + std::to_string(model->vis.global.offheight) + " is smaller than " +
         std::to_string(options.width) + " x " + std::to_string(options.height));
   }
+  const std::lock_guard<std::mutex> lock(GlMutex());
   s.gl = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
   if (!s.gl) {
     throw std::runtime_error(
@@ -232,6 +245,7 @@ void HeadCamera::Render(mjData_* data, const DishSurface& surface,
                         const Eigen::Isometry3d& dish_pose,
                         const std::vector<CameraMarker>& markers, RgbImage* image) {
   Impl& s = *impl_;
+  const std::lock_guard<std::mutex> lock(GlMutex());
   s.MakeCurrent();
   mjv_updateScene(s.m, data, &s.option, &s.perturb, &s.camera, mjCAT_ALL, &s.scene);
   s.overlays = 0;

@@ -18,6 +18,7 @@ add_library(assistopt_washing
   references.cc
   wash_controller.cc
   recovery.cc
+  camera_dirt_source.cc
 )
 add_library(assistopt::washing ALIAS assistopt_washing)
 set_target_properties(assistopt_washing PROPERTIES EXPORT_NAME washing OUTPUT_NAME assistopt_washing)
@@ -29,4 +30,4 @@ target_link_libraries(assistopt_washing
 target_include_directories(assistopt_washing SYSTEM PRIVATE ${ASSISTOPT_OPENCV_INCLUDE_DIR} ${OMPL_INCLUDE_DIRS})
 set_property(GLOBAL APPEND PROPERTY ASSISTOPT_EXPORT_TARGETS assistopt_washing)
 install(FILES trajectories.h figures.h labeller.h preprocess.h dirt_detector.h collect.h assist_metrics.h references.h wash_controller.h
-  recovery.h DESTINATION include/assistopt/robot/washing)
+  recovery.h camera_dirt_source.h DESTINATION include/assistopt/robot/washing)

@@ -15,9 +15,14 @@
 #include "core/layout.h"
 
 namespace assistopt::robot::washing {
+
 namespace {
 
 namespace fs = std::filesystem;
+
+std::vector<double> AsVector(const Eigen::VectorXd& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
 
 constexpr int kCsvColumns = 1 + kArmJoints + kBoxNumbers + kArmJoints + kArmJoints;  // + p_true
 constexpr uintmax_t kMaxTrialFileBytes = 64ull << 20;
@@ -88,6 +93,10 @@ void TrialRecord::Validate() const {
   if (start_position.size() != 0 &&
       (start_position.size() != kArmJoints || !start_position.allFinite()))
     throw std::invalid_argument("trial " + object + ": start_position must be 14 finite angles");
+  if (start_effort.size() != 0 && (start_effort.size() != kArmJoints || !start_effort.allFinite()))
+    throw std::invalid_argument("trial " + object + ": start_effort must be 14 finite efforts");
+  if (start_box.size() != 0 && (start_box.size() != kBoxNumbers || !start_box.allFinite()))
+    throw std::invalid_argument("trial " + object + ": start_box must be 10 finite numbers");
   for (double t : time)
     if (!std::isfinite(t)) throw std::invalid_argument("trial " + object + ": non-finite time");
   if (object.empty() || object.find_first_of("/\\ ") != std::string::npos)
@@ -128,9 +137,9 @@ void SaveTrial(const TrialRecord& r, const std::string& dir) {
                       {"steps", r.length()},
                       {"outcome", r.outcome},
                       {"metrics", r.metrics},
-                      {"start_position", std::vector<double>(r.start_position.data(),
-                                                             r.start_position.data() +
-                                                                 r.start_position.size())}};
+                      {"start_position", AsVector(r.start_position)},
+                      {"start_effort", AsVector(r.start_effort)},
+                      {"start_box", AsVector(r.start_box)}};
   core::WriteFileAtomically(dir + "/trial.json", j.dump(2) + "\n");
 }
 
@@ -155,8 +164,14 @@ TrialRecord LoadTrial(const std::string& dir) {
     r.person = j.at("person").get<bool>();
     r.outcome = j.at("outcome").get<std::string>();
     r.metrics = j.at("metrics").get<std::map<std::string, double>>();
-    const std::vector<double> start = j.at("start_position").get<std::vector<double>>();
-    r.start_position = Eigen::Map<const Eigen::VectorXd>(start.data(), start.size());
+    auto vector = [&j](const char* key) {
+      const std::vector<double> v = j.value(key, std::vector<double>{});
+      return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), v.size()));
+    };
+    if (!j.contains("start_position")) throw std::runtime_error("no start_position");
+    r.start_position = vector("start_position");
+    r.start_effort = vector("start_effort");  // absent in trials recorded before the fix
+    r.start_box = vector("start_box");
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(json_path + ": " + e.what());
   } catch (const std::exception& e) {  // nlohmann's parse, type and out-of-range errors
@@ -225,6 +240,10 @@ core::Episode ToEpisode(const TrialRecord& r, const std::vector<double>& p) {
   if (static_cast<int>(p.size()) != T)
     throw std::invalid_argument("ToEpisode: " + std::to_string(p.size()) + " labels for " +
                                 std::to_string(T) + " steps of " + r.object);
+  if (r.start_effort.size() != kArmJoints || r.start_box.size() != kBoxNumbers)
+    throw std::invalid_argument("ToEpisode: trial " + r.object + " " + std::to_string(r.trial) +
+                                " has no start state (start_effort, start_box): it was "
+                                "recorded before they were; collect it again");
   const core::Layout layout = core::Layout::Washing();
   core::Episode e;
   e.x.resize(T, layout.dim());
@@ -233,9 +252,14 @@ core::Episode ToEpisode(const TrialRecord& r, const std::vector<double>& p) {
       throw std::invalid_argument("ToEpisode: label " + Format(p[t]) + " at step " +
                                   std::to_string(t) + " is outside [0, 1]");
     auto row = e.x.row(t);
-    row.segment(layout.s_robot().begin, kArmJoints) = r.effort.row(t);
-    row.segment(layout.s_obj().begin, kBoxNumbers) = r.box.row(t);
-    row.segment(layout.u().begin, kArmJoints) = r.position.row(t);
+    if (t == 0) {
+      row.segment(layout.s_robot().begin, kArmJoints) = r.start_effort.transpose();
+      row.segment(layout.s_obj().begin, kBoxNumbers) = r.start_box.transpose();
+    } else {
+      row.segment(layout.s_robot().begin, kArmJoints) = r.effort.row(t - 1);
+      row.segment(layout.s_obj().begin, kBoxNumbers) = r.box.row(t - 1);
+    }
+    row.segment(layout.u().begin, kArmJoints) = r.command.row(t);
     row[layout.p_index()] = p[t];
   }
   e.task = ToString(r.phase);

@@ -39,6 +39,8 @@ struct TrialRecord {
   Eigen::MatrixXd position;     // T x 14, rad (measured angles = u)
   Eigen::MatrixXd command;      // T x 14, rad (target sent at this step)
   Eigen::VectorXd start_position;  // 14 measured angles before the first command (or empty)
+  Eigen::VectorXd start_effort;    // 14 efforts before the first command (or empty)
+  Eigen::VectorXd start_box;       // 10 box numbers before the first command (or empty)
   std::vector<double> p_true;   // T ground-truth assistance (simulator only; else empty)
   std::string outcome;          // "ok", "failed", "dropped", ... (the runner's judgement)
   std::map<std::string, double> metrics;  // task metrics (splash, coverage, dirt_left, ...)
@@ -57,8 +59,15 @@ void SaveTrial(const TrialRecord& trial, const std::string& directory);
 TrialRecord LoadTrial(const std::string& directory);
 bool TrialDone(const std::string& directory);
 
-// The episode the model is trained on: x_t = (effort, box, angles, p_t) in
-// core::Layout::Washing() order, with the given labels (size T, values in [0, 1]).
+// The episode the model is trained on, in core::Layout::Washing() order, as the washing
+// controller builds x_t at run time: x_t = (s_t, u_t, p_t) with s_t = the efforts and box
+// observed *before* command t (row t - 1 of the trial; the start state for t = 0), u_t =
+// command t (the joint targets sent at step t, the control input) and p_t = the label of
+// step t (size T, values in [0, 1]). A trial row is recorded after its command ran, so
+// pairing row t's state with row t's angles (as the first version did) fed the model a
+// state one step newer than the controller can ever observe when it chooses u_t; the
+// controller then ran off the data from its first step (issue 11's diagnostic). Throws
+// std::invalid_argument when the trial has no start state (recorded since that fix).
 core::Episode ToEpisode(const TrialRecord& trial, const std::vector<double>& p);
 
 // Runs one trial on a robot: a simulator, or a real PR2 with its operator.

@@ -703,4 +703,55 @@ RecoveryReport PlaceDishAndReturn(Pr2Driver& driver, const RecoveryOptions& o,
   return r;
 }
 
+RecoveryReport RetractArm(Pr2Driver& driver, const MovingArm& moving, const ArmVector& goal,
+                          const RecoveryOptions& o, const WorkspaceGeometry& world_in) {
+  std::string error;
+  if (!o.IsValid(&error)) throw std::invalid_argument("RecoveryOptions: " + error);
+  if (!goal.allFinite()) throw std::invalid_argument("RetractArm: goal not finite");
+  RecoveryReport r;
+  const Pr2Model& model = driver.model();
+  const double t_start = driver.Now();
+  JointState s;
+  if (!Read(driver, &s, &r)) return r;
+  // The world: the map, the other arm where it is now and the dish it holds.
+  WorkspaceGeometry world = world_in;
+  const Arm other = moving.arm == Arm::kRight ? Arm::kLeft : Arm::kRight;
+  world.AddArm(model, other, s.arm_position(other), "other");
+  ObjectBox box;
+  if (driver.GetObjectBox(&box)) world.boxes.push_back({"held_dish", BoxPose(box), box.size / 2});
+  // A straight lift first: the tool may rest on the dish, where every state is "in collision".
+  const ArmVector q0 = s.arm_position(moving.arm);
+  Eigen::Isometry3d up = model.ForwardKinematics(moving.arm, q0);
+  up.translation().z() += o.lift;
+  const IkResult lift = SolveIk(model, moving.arm, up, q0, o.ik);
+  if (!lift.ok()) return Abort(r, "retract: no IK for the straight lift");
+  r.commands += ExecutePath(driver, moving.arm, {q0, lift.q}, o, &r.clamped_commands);
+  if (!PlanAndGo(driver, moving, goal, world, o, "retract", &r)) return r;
+  r.collision_free_plan = true;
+  if (!Read(driver, &s, &r)) return r;
+  r.final_error = MaxAbs(model.UnwrapNear(moving.arm, s.arm_position(moving.arm), goal) - goal);
+  r.seconds = driver.Now() - t_start;
+  r.ok = r.final_error <= o.goal_tolerance;
+  r.message = r.ok ? "retracted" : "retracted with error " + Num(r.final_error) + " rad";
+  return r;
+}
+
+bool ShutFaucet(Pr2Driver& driver, const SinkGeometry& sink, const ArmVector& rest, double period,
+                int move_steps, const IkOptions& ik, std::string* message) {
+  if (!rest.allFinite()) throw std::invalid_argument("ShutFaucet: rest not finite");
+  const int m = std::max(1, move_steps);
+  // 2 m + 4 steps: a single visit (PlanFaucet's on and off visits coincide).
+  const FaucetPlan plan = PlanFaucet(driver.model(), rest, sink, 2 * m + 4, m, ik);
+  bool off = false;
+  std::string why;
+  for (int k = 0; k < static_cast<int>(plan.targets.size()); ++k) {
+    const CommandReport sent = driver.CommandArm(Arm::kLeft, plan.targets[k], period);
+    if (!sent.accepted) why = "command refused: " + sent.error;
+    driver.Wait(period);
+    if (!off && (k == plan.on_step || k == plan.on_step + 1)) off = driver.SetFaucet(false, &why);
+  }
+  if (message) *message = off ? "water off" : "water not switched off: " + why;
+  return off;
+}
+
 }  // namespace assistopt::robot::washing

@@ -229,4 +229,21 @@ struct RecoveryReport {
 RecoveryReport PlaceDishAndReturn(Pr2Driver& driver, const RecoveryOptions& options,
                                   const WorkspaceGeometry& world, const ArmVector& initial);
 
+// Moves `moving.arm` (e.g. the sponge hand, which may rest on the dish) out of the way and
+// back to `goal`: a straight lift of the tool by options.lift (not collision-checked: it
+// leaves the contact), then a planned path with the other arm and the dish it holds (from
+// GetObjectBox) as obstacles, executed like PlaceDishAndReturn's. Throws
+// std::invalid_argument on bad options or a non-finite goal; failures are a report.
+RecoveryReport RetractArm(Pr2Driver& driver, const MovingArm& moving, const ArmVector& goal,
+                          const RecoveryOptions& options, const WorkspaceGeometry& world);
+
+// Turns the water off with the faucet hand (left), as the rinse's fixed trajectory does at
+// its end: PlanFaucet's visit from `rest` (move_steps per move), one CommandArm per period,
+// SetFaucet(false) after the first at-handle step and again after the second if refused; the
+// hand ends at `rest`. An aborted rinse leaves the water running (the hand is elsewhere);
+// placing the dish under a running tap splashes and brings the person in. True when the
+// water is off (or the driver reports the switch done); `message` says why not.
+bool ShutFaucet(Pr2Driver& driver, const SinkGeometry& sink, const ArmVector& rest, double period,
+                int move_steps, const IkOptions& ik, std::string* message);
+
 }  // namespace assistopt::robot::washing

@@ -27,6 +27,7 @@ bool ReferenceOptions::IsValid(std::string* error) const {
   if (!(sponge_face > 0 && std::isfinite(sponge_face))) return fail("sponge_face must be > 0");
   if (!(press >= -0.05 && press <= 0.05)) return fail("press must be in [-0.05, 0.05] m");
   if (redetect_every < 0) return fail("redetect_every must be >= 0");
+  if (faucet_move_steps < 1 || faucet_move_steps > 20) return fail("faucet_move_steps must be in [1, 20]");
   return ik.IsValid(error);
 }
 
@@ -68,27 +69,13 @@ PhaseReferences PhaseReferences::Rinse(const Pr2Model& model, const JointState& 
            Eigen::AngleAxisd(yaw0, Eigen::Vector3d::UnitZ()).toRotationMatrix());
   r.target_point_ = sink.spout;
   r.SolveTarget(box_target * tool_to_box.inverse());
-  // Left hand: the fixed trajectory relative to the faucet handle (as RunRinse).
-  const Eigen::Matrix3d level = Eigen::Matrix3d::Identity();
-  const Eigen::Isometry3d at_handle = Pose(sink.handle, level);
-  const Eigen::Isometry3d near_handle = Pose(sink.handle + Eigen::Vector3d(-0.06, 0, 0.02), level);
-  const ArmVector rest = start.arm_position(Arm::kLeft);
-  const int off_start = steps - 6;
-  ArmVector warm = rest;
-  for (int k = 0; k < steps; ++k) {
-    const Eigen::Isometry3d* pose = nullptr;
-    if (k == 0 || k == 3 || k == off_start || k == steps - 3) pose = &near_handle;
-    if (k == 1 || k == 2 || k == off_start + 1 || k == off_start + 2) pose = &at_handle;
-    if (pose == nullptr) {
-      r.fixed_[k] = rest;
-      continue;
-    }
-    IkOptions ik = options.ik;
-    ik.seed = options.ik.seed * 1000 + 500 + k;
-    const IkResult res = SolveIk(model, Arm::kLeft, *pose, warm, ik);
-    if (!res.ok()) ++r.ik_failures_;
-    r.fixed_[k] = warm = res.q;
-  }
+  // Left hand: the faucet trajectory of the initial trajectory (RunRinse), step by step.
+  const FaucetPlan plan = PlanFaucet(model, start.arm_position(Arm::kLeft), sink, steps,
+                                     options.faucet_move_steps, options.ik);
+  r.fixed_ = plan.targets;
+  r.faucet_on_step_ = plan.on_step;
+  r.faucet_off_step_ = plan.off_step;
+  r.ik_failures_ += plan.ik_failures;
   r.Update(0);
   return r;
 }
@@ -159,8 +146,8 @@ const ArmVector& PhaseReferences::FixedTarget(int k) const {
 
 std::optional<bool> PhaseReferences::FaucetAt(int k) const {
   if (phase_ != WashPhase::kRinse) return std::nullopt;
-  if (k == 2 || k == 3) return true;
-  if (k == steps_ - 4 || k == steps_ - 3) return false;
+  if (k == faucet_on_step_ || k == faucet_on_step_ + 1) return true;
+  if (k == faucet_off_step_ || k == faucet_off_step_ + 1) return false;
   return std::nullopt;
 }
 

@@ -14,8 +14,8 @@
 //       the caller's detector); the sponge face is put on d, facing down the box's z axis n:
 //       tool = (d + n (sponge_face - press), R_box Ry(pi/2)), as RunScrub's press pose.
 //   The other arm follows a fixed trajectory, and its u_ref is that trajectory: rinse, the
-//   left hand runs the faucet (rest, near the handle, at the handle, as RunRinse: at steps
-//   0-3 and n-6..n-3); scrub, the right hand holds the dish at its start angles.
+//   left hand runs the faucet on RunRinse's own per-step plan (PlanFaucet, trajectories.h);
+//   scrub, the right hand holds the dish at its start angles.
 //
 // What the paper leaves open, and what is chosen here:
 //  - u_ref of the fixed arm at step t is its fixed target of step t + 1 (the model predicts
@@ -53,7 +53,9 @@ struct ReferenceOptions {
   double sponge_face = 0.04;  // m: scrub, sponge face at left tool + x * this (ScrubOptions)
   double press = 0.0;         // m: scrub, target depth of the sponge face below the dirty point
   int redetect_every = 6;     // scrub: steps between dirt detections; 0 = only at step 0
-  IkOptions ik{.max_restarts = 2};  // IK of u_ref and of the fixed trajectory
+  int faucet_move_steps = 3;  // rinse: the faucet hand's moves (RinseOptions::faucet_move_steps)
+  // IK of u_ref and of the fixed trajectory (as the initial trajectories': one branch).
+  IkOptions ik{.max_restarts = 2, .warm_start_weight = 0.02};
   bool IsValid(std::string* error) const;
 };
 
@@ -82,8 +84,9 @@ class PhaseReferences {
   int steps() const { return steps_; }
   // The fixed arm's joint target at step k (k clamped into [0, steps - 1]).
   const ArmVector& FixedTarget(int k) const;
-  // Rinse: the faucet state to request after step k's command (on at steps 2-3, off at
-  // n-4..n-3, as RunRinse; a second step retries a refused switch); nullopt otherwise.
+  // Rinse: the faucet state to request after step k's command (on after PlanFaucet's on_step
+  // and the step after, off likewise after off_step, as RunRinse; the second step retries
+  // a refused switch); nullopt otherwise.
   std::optional<bool> FaucetAt(int k) const;
 
   // The optimised arm's tool target and its IK solution (u_ref of that arm).
@@ -119,6 +122,7 @@ class PhaseReferences {
   core::ControlReferences refs_;
   int detections_ = 0, missed_detections_ = 0, ik_failures_ = 0;
   int last_detection_step_ = -1;
+  int faucet_on_step_ = 0, faucet_off_step_ = 0;
 };
 
 }  // namespace assistopt::robot::washing

@@ -18,11 +18,16 @@ Eigen::Isometry3d Pose(const Eigen::Vector3d& p, const Eigen::Matrix3d& r) {
 }
 
 // Shared 2 Hz loop state: IK per arm, recording.
+// An IK solution this close to its target is still sent (m, rad).
+constexpr double kNearPosition = 0.02, kNearOrientation = 0.15;
+
 class Recorder {
  public:
   Recorder(Pr2Driver& driver, const WashingHooks& hooks, int steps, int frames,
-           const std::string& task, const std::string& object, unsigned long long seed)
+           const std::string& task, const std::string& object, unsigned long long seed,
+           double ik_warm_start_weight)
       : driver_(driver),
+        ik_warm_start_weight_(ik_warm_start_weight),
         hooks_(hooks),
         layout_(core::Layout::Washing()),
         frames_(frames),
@@ -34,6 +39,8 @@ class Recorder {
     last_[1] = state_.arm_position(Arm::kLeft);
     sent_ = state_.position;
     record_.start_position = state_.position;
+    record_.start_effort = state_.effort;
+    record_.start_box = box_.ToArray();
     record_.episode.x.resize(steps, layout_.dim());
     record_.episode.task = task;
     record_.episode.object = object;
@@ -48,14 +55,19 @@ class Recorder {
   // IK for a tool target (warm start at the last solution) and command it.
   void Command(Arm arm, const Eigen::Isometry3d& target, double period, unsigned long long seed) {
     const int a = static_cast<int>(arm);
-    const IkResult r =
-        SolveIk(driver_.model(), arm, target, last_[a], {.max_restarts = 2, .seed = seed});
+    // A tracked target stays on the warm start's branch: no random restarts when the
+    // branch prior is on (a restart that succeeds lands on another branch: a 1-2 rad jump
+    // of the rolls between two 2 Hz targets); an unreachable target holds the last one.
+    const IkResult r = SolveIk(driver_.model(), arm, target, last_[a],
+                               {.max_restarts = ik_warm_start_weight_ > 0 ? 0 : 2,
+                                .warm_start_weight = ik_warm_start_weight_,
+                                .seed = seed});
     record_.ik_seconds += r.seconds;
-    if (r.ok()) {
+    if (!r.ok()) ++record_.ik_failures;
+    // A target just out of reach (a joint at its limit) is approached as far as the branch
+    // allows; one far off is not followed (the last target holds).
+    if (r.ok() || (r.position_error <= kNearPosition && r.orientation_error <= kNearOrientation))
       last_[a] = r.q;
-    } else {
-      ++record_.ik_failures;
-    }
     CommandJoints(arm, last_[a], period);
   }
   void CommandJoints(Arm arm, const ArmVector& q, double period) {
@@ -104,6 +116,7 @@ class Recorder {
 
  private:
   Pr2Driver& driver_;
+  double ik_warm_start_weight_;
   const WashingHooks& hooks_;
   core::Layout layout_;
   int frames_, steps_;
@@ -120,46 +133,42 @@ std::string Outcome(const EpisodeRecord& r) {
   return r.refused_commands > 0 ? "commands_refused" : "completed";
 }
 
-// The left hand's fixed trajectory relative to the faucet (rinse): from the rest pose
-// to just before the handle in one smooth command of `move` steps (a single 0.5 s step
-// saturated shoulder_pan at its 30 N*m limit), two steps at the handle (the water is
-// toggled after the second), one step back to just before it, and home in `move` steps;
-// the same again at the end to turn the water off.
-struct LeftMove {
-  bool send = false;  // false: the previous command is still running
-  Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
-  int steps = 1;  // command duration in periods
-};
-class FaucetPlan {
- public:
-  FaucetPlan(int n, int move, const Eigen::Isometry3d& rest, const Eigen::Isometry3d& near,
-             const Eigen::Isometry3d& at)
-      : rest_(rest), near_(near), at_(at) {
-    // Short rinses (tests) shrink the move; 2 * (2 move + 4) steps are needed.
-    move_ = std::clamp((n - 8) / 4, 1, move);
-    off_start_ = n - (2 * move_ + 4);
-    on_step = move_ + 1;
-    off_step = off_start_ + move_ + 1;
-  }
-  LeftMove At(int k) const {
-    const int base = k >= off_start_ ? off_start_ : 0, i = k - base;
-    const int m = move_;
-    if (i == 0) return {true, near_, m};
-    if (i < m) return {};
-    if (i == m || i == m + 1) return {true, at_, 1};
-    if (i == m + 2) return {true, near_, 1};
-    if (i == m + 3) return {true, rest_, m};
-    if (i < 2 * m + 3) return {};
-    return {true, rest_, 1};  // hold the rest pose
-  }
-  int on_step = 0, off_step = 0;  // steps after which the water is toggled
-
- private:
-  Eigen::Isometry3d rest_, near_, at_;
-  int move_ = 1, off_start_ = 0;
-};
-
 }  // namespace
+
+FaucetPlan PlanFaucet(const Pr2Model& model, const ArmVector& rest, const SinkGeometry& sink,
+                      int steps, int move_steps, const IkOptions& ik) {
+  FaucetPlan plan;
+  // Short rinses (tests) shrink the move; 2 * (2 move + 4) steps are needed.
+  const int m = std::clamp((steps - 8) / 4, 1, std::max(1, move_steps));
+  const int off_start = steps - (2 * m + 4);
+  plan.on_step = m + 1;
+  plan.off_step = off_start + m + 1;
+  const Eigen::Matrix3d level = Eigen::Matrix3d::Identity();
+  const Eigen::Isometry3d at = Pose(sink.handle, level);
+  const Eigen::Isometry3d near = Pose(sink.handle + Eigen::Vector3d(-0.06, 0, 0.02), level);
+  IkOptions o = ik;
+  o.seed = ik.seed * 1000 + 500;
+  const IkResult near_ik = SolveIk(model, Arm::kLeft, near, rest, o);
+  o.seed += 1;
+  const IkResult at_ik = SolveIk(model, Arm::kLeft, at, near_ik.q, o);
+  plan.ik_failures = (near_ik.ok() ? 0 : 1) + (at_ik.ok() ? 0 : 1);
+  const ArmVector& q_near = near_ik.q;
+  const ArmVector& q_at = at_ik.q;
+  plan.targets.assign(steps, rest);
+  auto visit = [&](int base) {  // rest -> near (m steps), at x2, near, near -> rest (m steps)
+    auto put = [&](int k, const ArmVector& q) {
+      if (k >= 0 && k < steps) plan.targets[k] = q;
+    };
+    for (int i = 0; i < m; ++i) put(base + i, rest + (q_near - rest) * (i + 1.0) / m);
+    put(base + m, q_at);
+    put(base + m + 1, q_at);
+    put(base + m + 2, q_near);
+    for (int i = 0; i < m; ++i) put(base + m + 3 + i, q_near + (rest - q_near) * (i + 1.0) / m);
+  };
+  visit(0);
+  visit(off_start);
+  return plan;
+}
 
 Eigen::Isometry3d BoxPose(const ObjectBox& box) {
   return Pose(box.position, box.orientation.normalized().toRotationMatrix());
@@ -219,7 +228,8 @@ EpisodeRecord RunRinse(Pr2Driver& driver, const SinkGeometry& sink, const RinseO
   std::string error;
   if (!o.IsValid(&error)) throw std::invalid_argument("RinseOptions: " + error);
   core::Rng rng(o.seed);
-  Recorder rec(driver, hooks, o.steps, o.frames, "rinse", o.object, o.seed);
+  Recorder rec(driver, hooks, o.steps, o.frames, "rinse", o.object, o.seed,
+               o.ik_warm_start_weight);
   const Pr2Model& model = driver.model();
   if (hooks.on_phase) hooks.on_phase(WashPhase::kRinse);
 
@@ -237,12 +247,11 @@ EpisodeRecord RunRinse(Pr2Driver& driver, const SinkGeometry& sink, const RinseO
   const double phr = rng.Uniform(0, 2 * M_PI), php = rng.Uniform(0, 2 * M_PI);
   const double phx = rng.Uniform(0, 2 * M_PI), phy = rng.Uniform(0, 2 * M_PI);
 
-  const Eigen::Isometry3d left_rest = model.ForwardKinematics(Arm::kLeft, rec.last(Arm::kLeft));
-  const Eigen::Matrix3d left_r = Eigen::Matrix3d::Identity();
-  const Eigen::Isometry3d at_handle = Pose(sink.handle, left_r);
-  const Eigen::Isometry3d near_handle = Pose(sink.handle + Eigen::Vector3d(-0.06, 0, 0.02), left_r);
   const int n = o.steps;
-  const FaucetPlan faucet_plan(n, o.faucet_move_steps, left_rest, near_handle, at_handle);
+  const FaucetPlan faucet_plan =
+      PlanFaucet(model, rec.last(Arm::kLeft), sink, n, o.faucet_move_steps,
+                 {.max_restarts = 2, .warm_start_weight = o.ik_warm_start_weight, .seed = o.seed});
+  rec.record().ik_failures += faucet_plan.ik_failures;
   bool faucet_on = false, water_ran = false;
   auto faucet = [&](bool on) {
     std::string why;
@@ -268,9 +277,8 @@ EpisodeRecord RunRinse(Pr2Driver& driver, const SinkGeometry& sink, const RinseO
                                Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()))
                                   .toRotationMatrix();
     rec.Command(Arm::kRight, Pose(center, r) * tool_to_box.inverse(), o.period, o.seed * 1000 + k);
-    // Left hand: fixed trajectory relative to the faucet handle.
-    const LeftMove mv = faucet_plan.At(k);
-    if (mv.send) rec.Command(Arm::kLeft, mv.target, mv.steps * o.period, o.seed * 1000 + 500 + k);
+    // Left hand: the fixed trajectory to the faucet handle, one 2 Hz target per step.
+    rec.CommandJoints(Arm::kLeft, faucet_plan.targets[k], o.period);
     rec.Record(k, o.period);
     if ((k == faucet_plan.on_step || k == faucet_plan.on_step + 1) && !faucet_on && !water_ran)
       water_ran = faucet_on = faucet(true);
@@ -295,7 +303,8 @@ EpisodeRecord RunScrub(Pr2Driver& driver, const ScrubOptions& o, const WashingHo
   std::string error;
   if (!o.IsValid(&error)) throw std::invalid_argument("ScrubOptions: " + error);
   core::Rng rng(o.seed);
-  Recorder rec(driver, hooks, o.steps, o.frames, "scrub", o.object, o.seed);
+  Recorder rec(driver, hooks, o.steps, o.frames, "scrub", o.object, o.seed,
+               o.ik_warm_start_weight);
   if (hooks.on_phase) hooks.on_phase(WashPhase::kScrub);
   const ArmVector right_hold = rec.last(Arm::kRight);
   const ObjectBox b0 = rec.box();

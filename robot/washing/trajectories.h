@@ -16,6 +16,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <array>
 #include <functional>
 #include <string>
 #include <vector>
@@ -57,6 +58,9 @@ struct RinseOptions {
   unsigned long long seed = 1;
   std::string object;  // recorded in the episode
   int frames = 4;      // camera frames kept (evenly spaced)
+  // IkOptions::warm_start_weight of every target's IK: consecutive targets stay on one
+  // branch of the redundant arm (no roll jumps in the taught data).
+  double ik_warm_start_weight = 0.02;
   bool IsValid(std::string* error) const;
 };
 
@@ -80,6 +84,7 @@ struct ScrubOptions {
   unsigned long long seed = 1;
   std::string object;
   int frames = 4;
+  double ik_warm_start_weight = 0.02;  // as RinseOptions
   bool IsValid(std::string* error) const;
 };
 
@@ -89,6 +94,8 @@ struct EpisodeRecord {
   std::vector<int> frame_steps;
   std::vector<double> times;  // s, driver clock of each row
   JointVector start_position = JointVector::Zero();  // measured angles before the first command
+  JointVector start_effort = JointVector::Zero();    // measured efforts before the first command
+  std::array<double, 10> start_box{};                // object box before the first command
   std::vector<JointVector> commands;  // latest joint targets sent (after clamping) at each row
   int ik_failures = 0;
   int clamped_commands = 0;
@@ -106,6 +113,23 @@ EpisodeRecord RunRinse(Pr2Driver& driver, const SinkGeometry& sink, const RinseO
                        const WashingHooks& hooks = {});
 EpisodeRecord RunScrub(Pr2Driver& driver, const ScrubOptions& options,
                        const WashingHooks& hooks = {});
+
+// The left hand's fixed rinse trajectory (the faucet hand), one joint target per 2 Hz step,
+// shared by the initial trajectory (RunRinse) and the washing controller's fixed arm
+// (PhaseReferences::Rinse), so the model sees at run time the motion it was taught with:
+// rest -> just before the handle in `move` steps (joint-space interpolation of the IK
+// solutions; one 0.5 s move saturated shoulder_pan at its 30 N m limit), two steps at the
+// handle (the water is toggled after the first of them, retried after the second), one step
+// back before it, home in `move` steps; the same again at the end to turn the water off.
+// Short rinses shrink `move` (2 (2 move + 4) steps are needed). IK: near the handle warm-started
+// at `rest`, at the handle warm-started there (seeds ik.seed * 1000 + 500, + 1).
+struct FaucetPlan {
+  std::vector<ArmVector> targets;  // per step
+  int on_step = 0, off_step = 0;   // steps after whose command the water is switched
+  int ik_failures = 0;
+};
+FaucetPlan PlanFaucet(const Pr2Model& model, const ArmVector& rest, const SinkGeometry& sink,
+                      int steps, int move_steps, const IkOptions& ik);
 
 // Box pose as an isometry (position, orientation) and back.
 Eigen::Isometry3d BoxPose(const ObjectBox& box);

@@ -255,7 +255,9 @@ PhaseResult WashController::RunPhase(Pr2Driver& driver, PhaseReferences& refs) {
   consecutive_refusals_ = 0;
   phase_start_ = driver.Now();
   for (int k = 0; k < refs.steps(); ++k) {
-    if (!RunStep(driver, refs, k, &result)) break;
+    const bool go_on = RunStep(driver, refs, k, &result);
+    if (observer_) observer_(result.steps.back());
+    if (!go_on) break;
   }
   if (faucet_on_ && driver.SetFaucet(false)) faucet_on_ = false;  // never leave the water on
   return result;
@@ -339,6 +341,7 @@ bool WashController::RunStep(Pr2Driver& driver, PhaseReferences& refs, int k, Ph
     refs_ = refs.Update(k);
     ApplyCondition(options_.condition, &refs_);
     rec.u_ref = refs_.u;
+    rec.has_target = refs.has_target();
     step = StepBox(driver.model(), js.position, refs.fixed_arm(), refs.FixedTarget(k),
                    options_.period, options_.velocity_scale);
     rec.lower = step.lower;

@@ -44,6 +44,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/controller.h"
@@ -139,6 +140,7 @@ struct StepRecord {
   JointVector u_decided = JointVector::Zero();  // the controller's u_t (before projection)
   JointVector u_sent = JointVector::Zero();     // after projection into B_t and the driver
   JointVector u_ref = JointVector::Zero();
+  bool has_target = false;  // the optimised arm's u_ref is set (scrub: a dirty point was seen)
   JointVector lower = JointVector::Zero(), upper = JointVector::Zero();  // B_t
   std::array<double, 10> s_obj_ref{};
   double p_pred = 0.0;            // predicted p_{t+1} at u_t
@@ -198,6 +200,10 @@ class WashController {
                                       const ReferenceOptions& options = {}) const;
 
   const WashControllerOptions& options() const { return options_; }
+  // Called after every step with its record, once the step's wait is over (the driver is at
+  // the next tick): a simulator samples its ground truth here, a logger writes the step.
+  using StepObserver = std::function<void(const StepRecord&)>;
+  void set_step_observer(StepObserver observer) { observer_ = std::move(observer); }
   // The per-step box B_t (exposed for tests): see the header comment.
   static core::Box StepBox(const Pr2Model& model, const JointVector& measured, Arm fixed_arm,
                            const ArmVector& fixed_target, double period, double velocity_scale);
@@ -215,6 +221,7 @@ class WashController {
 
   const core::AutoregressiveModel& model_;
   WashControllerOptions options_;
+  StepObserver observer_;
   std::unique_ptr<core::Optimizer> inner_;
   std::unique_ptr<BoundedOptimizer> bounded_;
   IdentityStateTransform identity_;

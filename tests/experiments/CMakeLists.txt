@@ -16,3 +16,8 @@ if(TARGET assistopt_experiments AND ASSISTOPT_WITH_ROBOT)
                      LIBS assistopt_experiments TIMEOUT 300)
   target_compile_definitions(experiments_robot_prepare_test PRIVATE ASSISTOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+if(TARGET assistopt_experiments AND ASSISTOPT_WITH_ROBOT)
+  assistopt_add_test(experiments_robot_wash_test LABEL robot SOURCES robot_wash_test.cc
+                     LIBS assistopt_experiments TIMEOUT 300)
+  target_compile_definitions(experiments_robot_wash_test PRIVATE ASSISTOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

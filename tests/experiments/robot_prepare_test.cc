@@ -44,6 +44,10 @@ TEST(SimTrialRunner, RecordsWhatTheRobotMeasuredAndTheCommandsItSent) {
   // The left arm (sponge) is commanded while scrubbing: its targets change.
   EXPECT_GT((r.command.row(10).tail(7) - r.command.row(2).tail(7)).norm(), 1e-3);
   EXPECT_TRUE(r.metrics.count("dirt_left"));
+  // The simulator's verdict is kept, reason by reason (it was overwritten before).
+  for (const char* why : {"fail_splash", "fail_unrinsed", "fail_too_hard", "fail_too_light",
+                          "fail_near_drop"})
+    EXPECT_TRUE(r.metrics.count(why)) << why;
 }
 
 TEST(ResolveObjects, NamesTheSetsAndRefusesUnknownNames) {

@@ -36,6 +36,8 @@ TrialRecord Synthetic(const std::string& object, int trial, unsigned long long s
   }
   r.metrics["splash"] = rng.Uniform();
   r.start_position = Eigen::VectorXd::LinSpaced(kArmJoints, -1, 1);
+  r.start_effort = Eigen::VectorXd::LinSpaced(kArmJoints, -3, 3);
+  r.start_box = Eigen::VectorXd::LinSpaced(kBoxNumbers, 0.1, 1);
   return r;
 }
 
@@ -64,6 +66,8 @@ TEST(TrialRecord, RoundTripsBitForBit) {
   EXPECT_EQ(back.time, r.time);
   EXPECT_EQ(back.metrics, r.metrics);
   EXPECT_EQ(back.start_position, r.start_position);
+  EXPECT_EQ(back.start_effort, r.start_effort);
+  EXPECT_EQ(back.start_box, r.start_box);
 }
 
 TEST(TrialRecord, ACorruptCellIsAnErrorNamingFileLineAndColumn) {
@@ -177,18 +181,26 @@ TEST(Collect, BadOptionsAreErrorsNamingThem) {
   EXPECT_FALSE(o.IsValid(&error));
 }
 
-TEST(ToEpisode, PutsEffortsBoxAnglesAndLabelsInTheWashingLayout) {
+TEST(ToEpisode, PairsTheStateObservedBeforeEachCommandWithThatCommand) {
   const TrialRecord r = Synthetic("cup", 1, 3, 4);
   const core::Episode e = ToEpisode(r, {0, 1, 1, 0});
   const core::Layout l = core::Layout::Washing();
   ASSERT_EQ(e.x.cols(), l.dim());
-  EXPECT_EQ(e.x(2, l.s_robot().begin + 3), r.effort(2, 3));
-  EXPECT_EQ(e.x(1, l.s_obj().begin + 9), r.box(1, 9));
-  EXPECT_EQ(e.x(3, l.u().begin + 13), r.position(3, 13));
+  ASSERT_EQ(e.x.rows(), 4);
+  // x_t = (state before command t, command t, p_t): row t - 1's state, the start at t = 0.
+  EXPECT_EQ(e.x(0, l.s_robot().begin + 3), r.start_effort[3]);
+  EXPECT_EQ(e.x(0, l.s_obj().begin + 9), r.start_box[9]);
+  EXPECT_EQ(e.x(2, l.s_robot().begin + 3), r.effort(1, 3));
+  EXPECT_EQ(e.x(1, l.s_obj().begin + 9), r.box(0, 9));
+  EXPECT_EQ(e.x(3, l.u().begin + 13), r.command(3, 13));
+  EXPECT_EQ(e.x(0, l.u().begin), r.command(0, 0));
   EXPECT_EQ(e.x(1, l.p_index()), 1.0);
   EXPECT_EQ(e.x(3, l.p_index()), 0.0);
   EXPECT_THROW(ToEpisode(r, {0, 1}), std::invalid_argument);
   EXPECT_THROW(ToEpisode(r, {0, 2, 0, 0}), std::invalid_argument);
+  TrialRecord old = r;  // recorded before the start state was
+  old.start_effort.resize(0);
+  EXPECT_THROW(ToEpisode(old, {0, 1, 1, 0}), std::invalid_argument);
 }
 
 TEST(KeepForTraining, DiscardsDroppedTrials) {

@@ -63,17 +63,31 @@ TEST(RinseReferences, LeftHandFollowsTheFaucetTrajectoryAndItsUrefIsTheNextTarge
   EXPECT_EQ(r.optimized_arm(), Arm::kRight);
   EXPECT_EQ(r.fixed_arm(), Arm::kLeft);
   EXPECT_EQ(r.ik_failures(), 0);
-  // Steps 1 and 2 are at the handle, level; step 10 is the rest pose.
-  const Eigen::Isometry3d at = s.model.ForwardKinematics(Arm::kLeft, r.FixedTarget(1));
+  // The initial trajectory's own plan (80 steps, moves of 3): rest -> near the handle over
+  // steps 0-2, at the handle at steps 3 and 4, back, rest from step 9 (hold) on.
+  const FaucetPlan plan = PlanFaucet(s.model, s.state.arm_position(Arm::kLeft), sink, 80, 3,
+                                     ReferenceOptions{}.ik);
+  for (int k = 0; k < 80; ++k) EXPECT_EQ(r.FixedTarget(k), plan.targets[k]) << k;
+  const Eigen::Isometry3d at = s.model.ForwardKinematics(Arm::kLeft, r.FixedTarget(3));
   EXPECT_LT((at.translation() - sink.handle).norm(), 1e-3);
   EXPECT_LT(AngleError(at, Eigen::Isometry3d::Identity()), 1e-2);
+  EXPECT_EQ(r.FixedTarget(4), r.FixedTarget(3));
   EXPECT_EQ(r.FixedTarget(10), s.state.arm_position(Arm::kLeft));
+  // One step of the move is a third of it: no 0.5 s jump to the handle.
+  const ArmVector rest = s.state.arm_position(Arm::kLeft);
+  EXPECT_LT((r.FixedTarget(0) - rest).cwiseAbs().maxCoeff(),
+            0.34 * (r.FixedTarget(2) - rest).cwiseAbs().maxCoeff() + 1e-9);
   const core::ControlReferences& refs = r.Update(0);
   EXPECT_EQ(ArmVector(refs.u.segment<7>(7)), r.FixedTarget(1));
   EXPECT_TRUE(refs.u_mask.all());
-  // Faucet on at step 2 (retry 3), off at n - 4 (retry n - 3).
-  EXPECT_EQ(r.FaucetAt(2), std::optional<bool>(true));
-  EXPECT_EQ(r.FaucetAt(76), std::optional<bool>(false));
+  // Faucet on after step 4 (retry 5), off after n - 6 (retry n - 5), as RunRinse.
+  EXPECT_EQ(plan.on_step, 4);
+  EXPECT_EQ(plan.off_step, 74);
+  EXPECT_FALSE(r.FaucetAt(2).has_value());
+  EXPECT_EQ(r.FaucetAt(4), std::optional<bool>(true));
+  EXPECT_EQ(r.FaucetAt(5), std::optional<bool>(true));
+  EXPECT_EQ(r.FaucetAt(74), std::optional<bool>(false));
+  EXPECT_EQ(r.FaucetAt(75), std::optional<bool>(false));
   EXPECT_FALSE(r.FaucetAt(40).has_value());
 }
 

@@ -43,27 +43,28 @@ TEST(RunRinse, RecordsTheWashingLayoutAndTogglesTheFaucet) {
   ASSERT_EQ(r.episode.length(), 20);
   ASSERT_EQ(r.episode.x.cols(), layout.dim());
   EXPECT_EQ(r.episode.task, "rinse");
-  EXPECT_EQ(r.ik_failures, 0);
+  // A sway target at its extreme can be out of the branch's reach (one branch, no random
+  // restarts: trajectories.cc): counted, approached, never a jump (below).
+  EXPECT_LE(r.ik_failures, 4);
   EXPECT_EQ(r.faucet_failures, 0);
   EXPECT_FALSE(robot.driver.faucet_on());  // turned on, then off again
   for (int t = 0; t < r.episode.length(); ++t) EXPECT_EQ(r.episode.x(t, layout.p_index()), 0.0);
-  // The right hand every step at 2 Hz; the left hand's moves between rest and faucet are
-  // single 1.5 s commands (3 steps), the rest 0.5 s: 6 left commands per toggle.
-  int right = 0, left = 0, long_moves = 0;
+  // Both hands get one 0.5 s target per 2 Hz step (the faucet hand's moves are spread over
+  // 3 steps by PlanFaucet), and consecutive targets stay on one IK branch.
+  int right = 0, left = 0;
+  ArmVector previous[2];
+  bool seen[2] = {false, false};
   for (const auto& c : robot.driver.commands()) {
     EXPECT_TRUE(robot.model.WithinLimits(c.arm, c.target, 1e-9));
-    if (c.arm == Arm::kRight) {
-      ++right;
-      EXPECT_DOUBLE_EQ(c.duration, 0.5);
-    } else {
-      ++left;
-      EXPECT_TRUE(c.duration == 0.5 || c.duration == 1.5) << c.duration;
-      long_moves += c.duration == 1.5;
-    }
+    EXPECT_DOUBLE_EQ(c.duration, 0.5);
+    const int a = static_cast<int>(c.arm);
+    if (seen[a]) EXPECT_LT((c.target - previous[a]).cwiseAbs().maxCoeff(), 0.5);
+    previous[a] = c.target;
+    seen[a] = true;
+    (c.arm == Arm::kRight ? right : left) += 1;
   }
   EXPECT_EQ(right, 20);
-  EXPECT_EQ(left, 12);
-  EXPECT_EQ(long_moves, 4);  // rest -> faucet and back, twice
+  EXPECT_EQ(left, 20);
   // u is the measured angles: the fake reached the last commands.
   const auto& last = robot.driver.commands().back();
   EXPECT_NEAR(r.episode.x(19, layout.u().begin + 7 + 3), last.target[3], 1e-12);

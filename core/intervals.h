@@ -1,0 +1,28 @@
+// 95% intervals shared by the experiments' tables: Wilson score intervals for rates and
+// Student t intervals for means (the toy game's table, the washing ablation).
+#pragma once
+
+#include <vector>
+
+namespace assistopt::core {
+
+struct Interval {
+  double lower = 0.0;
+  double upper = 0.0;
+};
+
+// Wilson score interval for `successes` out of `n` at the given two-sided
+// confidence (0.95 -> z = 1.959964). n = 0 gives [0, 1].
+Interval WilsonInterval(int successes, int n, double confidence = 0.95);
+
+// Two-sided Student t interval for the mean of `values`; fewer than two values
+// give [mean, mean] (NaN for none).
+Interval MeanTInterval(const std::vector<double>& values, double confidence = 0.95);
+
+// Quantile of Student's t with `dof` degrees of freedom (dof >= 1), e.g.
+// StudentTQuantile(0.975, 4) = 2.776445. Throws std::invalid_argument outside (0, 1).
+double StudentTQuantile(double probability, double dof);
+// Quantile of the standard normal.
+double NormalQuantile(double probability);
+
+}  // namespace assistopt::core

@@ -1,0 +1,402 @@
+#include "experiments/robot_ablation.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "core/atomic_file.h"
+#include "experiments/plot_script.h"
+#include "robot/washing/figures.h"
+
+namespace assistopt::experiments {
+
+namespace fs = std::filesystem;
+using robot::WashPhase;
+using robot::washing::Condition;
+
+bool AblationConfig::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (phases.empty()) return fail("phases is empty");
+  if (seeds < 1 || seeds > 100000) return fail("seeds = " + std::to_string(seeds) + " is outside [1, 100000]");
+  if (first_seed < 1 || first_seed > (1ull << 40))
+    return fail("first_seed = " + std::to_string(first_seed) + " is outside [1, 2^40]");
+  if (training_seeds.empty()) return fail("training_seeds is empty");
+  if (conditions.empty() && more_solvers.empty()) return fail("no condition and no solver to run");
+  if (threads < 1 || threads > 256) return fail("threads = " + std::to_string(threads) + " is outside [1, 256]");
+  try {
+    ResolveObjects(objects);
+  } catch (const std::exception& e) {
+    return fail(e.what());
+  }
+  return wash.IsValid(error);
+}
+
+AblationConfig DefaultAblationConfig() {
+  AblationConfig c;
+  c.more_solvers = {SolverSpec{.name = "nlopt:lbfgs"},
+                    SolverSpec{.name = "ipopt", .p_constraint = true, .p_max = 0.5}};
+  return c;
+}
+
+void MakeQuickAblation(AblationConfig* c) {
+  c->objects = "test_fork,flat_bowl";
+  c->seeds = 1;
+  c->training_seeds.resize(1);
+  c->conditions = {Condition::kNoBp, Condition::kFullBp};
+  c->more_solvers.clear();
+  c->wash.controller.rinse_steps = 12;
+  c->wash.controller.scrub_steps = 12;
+  c->wash.controller.max_retries = 1;
+}
+
+std::vector<WashEpisodeSpec> PlanAblation(const AblationConfig& c) {
+  std::vector<WashEpisodeSpec> plan;
+  const std::vector<std::string> objects = ResolveObjects(c.objects);
+  for (WashPhase phase : c.phases)
+    for (const std::string& object : objects)
+      for (int k = 0; k < c.seeds; ++k) {
+        WashEpisodeSpec s;
+        s.phase = phase;
+        s.object = object;
+        s.seed = c.first_seed + static_cast<unsigned long long>(k);
+        s.training_seed = c.training_seeds[k % c.training_seeds.size()];
+        for (Condition condition : c.conditions) {
+          s.condition = condition;
+          s.solver = c.solver;
+          plan.push_back(s);
+        }
+        for (const SolverSpec& solver : c.more_solvers) {
+          s.condition = Condition::kFullBp;
+          s.solver = solver;
+          plan.push_back(s);
+        }
+      }
+  return plan;
+}
+
+namespace {
+
+std::string FileKey(const WashEpisodeSpec& s) {
+  std::string key = s.Key();
+  for (char& ch : key)
+    if (ch == '/' || ch == '<' || ch == '=' || ch == '+' || ch == ':') ch = '_';
+  return key;
+}
+
+const std::vector<std::string>& TableMetrics() {
+  static const std::vector<std::string> names{
+      "assistance_share", "mean_p_pred", "u_error", "s_obj_error", "box_position_error_m",
+      "coverage", "splash", "dish_displacement_m", "dirt_removed", "in_band_share",
+      "peak_force_n", "dropped", "aborts", "recoveries", "failed_recoveries", "steps",
+      "decide_ms", "wall_seconds", "pushes"};
+  return names;
+}
+
+bool SharesMetric(const std::string& m) {
+  for (const char* share : {"assistance_share", "mean_p_pred", "coverage", "splash",
+                            "dirt_removed", "in_band_share", "dropped"})
+    if (m == share) return true;
+  return false;
+}
+
+std::string Fixed(double v, int digits) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(digits) << v;
+  return os.str();
+}
+
+std::string MeanCi(const AblationCell& c, const std::string& metric, int digits) {
+  if (!c.mean.count(metric)) return "-";
+  const core::Interval ci = c.ci.at(metric);
+  return Fixed(c.mean.at(metric), digits) + " [" + Fixed(ci.lower, digits) + ", " +
+         Fixed(ci.upper, digits) + "]";
+}
+
+std::string Percent(int k, int n, const core::Interval& ci) {
+  if (n == 0) return "-";
+  return Fixed(100.0 * k / n, 0) + "% [" + Fixed(100 * ci.lower, 0) + ", " +
+         Fixed(100 * ci.upper, 0) + "] (" + std::to_string(k) + "/" + std::to_string(n) + ")";
+}
+
+nlohmann::json CellJson(const AblationCell& c) {
+  nlohmann::json j = {{"phase", c.phase},           {"condition", c.condition},
+                      {"solver", c.solver},         {"episodes", c.episodes},
+                      {"successes", c.successes},   {"success_ci", {c.success_ci.lower, c.success_ci.upper}}};
+  for (const auto& [k, v] : c.mean) j["mean"][k] = v;
+  for (const auto& [k, v] : c.ci) j["ci"][k] = {v.lower, v.upper};
+  return j;
+}
+
+// The goals of issue 11, checked on the pooled cells: full BP needs the person at least 50%
+// less often than No BP with non-overlapping intervals, and succeeds on every test dish (a
+// majority of its episodes succeed).
+nlohmann::json CheckGoals(const std::vector<nlohmann::json>& episodes,
+                          const std::vector<std::string>& objects, const std::string& phase,
+                          const std::string& solver) {
+  const std::vector<AblationCell> pooled = PoolAblation(episodes);
+  const AblationCell* none = nullptr;
+  const AblationCell* full = nullptr;
+  for (const AblationCell& c : pooled) {
+    if (c.phase != phase || c.solver != solver) continue;
+    if (c.condition == "no_bp") none = &c;
+    if (c.condition == "full_bp") full = &c;
+  }
+  nlohmann::json g = {{"phase", phase}};
+  if (!none || !full) return g;
+  const double a0 = none->mean.at("assistance_share"), a1 = full->mean.at("assistance_share");
+  const core::Interval c0 = none->ci.at("assistance_share"), c1 = full->ci.at("assistance_share");
+  g["no_bp_assistance"] = a0;
+  g["full_bp_assistance"] = a1;
+  g["reduction"] = a0 > 0 ? 1.0 - a1 / a0 : 0.0;
+  g["intervals_overlap"] = !(c1.upper < c0.lower);
+  g["half_as_often"] = a0 > 0 && a1 <= 0.5 * a0 && c1.upper < c0.lower;
+  int dishes_ok = 0;
+  nlohmann::json per = nlohmann::json::object();
+  for (const std::string& o : objects) {
+    for (const AblationCell& c : PoolAblation(episodes, o)) {
+      if (c.phase == phase && c.solver == solver && c.condition == "full_bp") {
+        per[o] = c.episodes ? static_cast<double>(c.successes) / c.episodes : 0.0;
+        if (2 * c.successes > c.episodes) ++dishes_ok;
+      }
+    }
+  }
+  g["full_bp_success_per_dish"] = per;
+  g["dishes_succeeded"] = dishes_ok;
+  g["dishes"] = objects.size();
+  g["all_dishes"] = dishes_ok == static_cast<int>(objects.size());
+  return g;
+}
+
+std::string Markdown(const AblationConfig& config, const std::vector<nlohmann::json>& episodes,
+                     const nlohmann::json& goals, double wall_seconds) {
+  const std::vector<std::string> objects = ResolveObjects(config.objects);
+  std::ostringstream md;
+  md << "# Washing by back-propagation: the ablation on the test dishes\n\n"
+     << "`assistopt robot ablation` (or `robot reproduce`): " << episodes.size()
+     << " episodes on " << objects.size() << " test objects, " << config.seeds
+     << " seeds each (scene seeds " << config.first_seed << "-"
+     << config.first_seed + config.seeds - 1 << ", never used for the data), models of "
+     << config.training_seeds.size() << " training seeds (episode k: seed k mod "
+     << config.training_seeds.size() << "), in " << Fixed(wall_seconds, 0)
+     << " s. The simulated person watches every episode and pushes when its rules fire "
+        "(as in the teaching): its share of steps is the ground truth of \"needs help\". "
+        "95% intervals: Wilson for rates, Student t for means, over episodes.\n\n"
+     << "Success (fixed before the run): the phase runs to its end (not aborted out of "
+     << config.wash.controller.max_retries << " retries), the collection's judgement passes "
+        "(rinse: splash <= "
+     << config.wash.success.outcome.max_splash << ", coverage >= "
+     << config.wash.success.outcome.min_coverage
+     << "; scrub: not too hard, not too light), no near drop; scrub: dirt removed >= "
+     << config.wash.success.min_dirt_removed << ".\n\n";
+  const std::vector<AblationCell> pooled = PoolAblation(episodes);
+  for (WashPhase phase : config.phases) {
+    const std::string ph = robot::ToString(phase);
+    md << "## " << ph << "\n\n";
+    md << "| condition | solver | success | person's share of steps | mean p_pred | |u - u_ref| "
+          "rad | |s_obj - s_obj^ref| | ";
+    md << (phase == WashPhase::kRinse ? "coverage | splash | dish displacement m"
+                                      : "dirt removed | force in band | peak force N");
+    md << " | aborts | drops |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const AblationCell& c : pooled) {
+      if (c.phase != ph) continue;
+      md << "| " << c.condition << " | " << c.solver << " | "
+         << Percent(c.successes, c.episodes, c.success_ci) << " | "
+         << MeanCi(c, "assistance_share", 3) << " | " << MeanCi(c, "mean_p_pred", 3) << " | "
+         << MeanCi(c, "u_error", 3) << " | " << MeanCi(c, "s_obj_error", 3) << " | ";
+      if (phase == WashPhase::kRinse) {
+        md << MeanCi(c, "coverage", 2) << " | " << MeanCi(c, "splash", 3) << " | "
+           << MeanCi(c, "dish_displacement_m", 4);
+      } else {
+        md << MeanCi(c, "dirt_removed", 2) << " | " << MeanCi(c, "in_band_share", 2) << " | "
+           << MeanCi(c, "peak_force_n", 1);
+      }
+      md << " | " << MeanCi(c, "aborts", 2) << " | " << MeanCi(c, "dropped", 2) << " |\n";
+    }
+    md << "\nPer object (success, person's share of steps):\n\n| object |";
+    std::vector<std::string> columns;
+    for (const AblationCell& c : pooled)
+      if (c.phase == ph) columns.push_back(c.condition + " / " + c.solver);
+    for (const std::string& col : columns) md << " " << col << " |";
+    md << "\n|---|";
+    for (size_t i = 0; i < columns.size(); ++i) md << "---|";
+    md << "\n";
+    for (const std::string& o : objects) {
+      md << "| " << o << " |";
+      for (const AblationCell& c : PoolAblation(episodes, o)) {
+        if (c.phase != ph) continue;
+        md << " " << c.successes << "/" << c.episodes << ", "
+           << Fixed(c.mean.count("assistance_share") ? c.mean.at("assistance_share") : 0, 3)
+           << " |";
+      }
+      md << "\n";
+    }
+    for (const nlohmann::json& g : goals) {
+      if (g["phase"] != ph || !g.contains("reduction")) continue;
+      md << "\nGoals (" << config.solver.Label() << "): full BP needs the person "
+         << Fixed(100 * g["reduction"].get<double>(), 0) << "% less often than No BP ("
+         << Fixed(g["full_bp_assistance"].get<double>(), 3) << " vs "
+         << Fixed(g["no_bp_assistance"].get<double>(), 3) << "; intervals "
+         << (g["intervals_overlap"].get<bool>() ? "overlap" : "do not overlap") << "): "
+         << (g["half_as_often"].get<bool>() ? "met" : "NOT met") << ". Full BP succeeds on "
+         << g["dishes_succeeded"].get<int>() << " of " << g["dishes"].get<int>()
+         << " dishes (a majority of a dish's episodes): "
+         << (g["all_dishes"].get<bool>() ? "met" : "NOT met") << ".\n";
+    }
+    md << "\n";
+  }
+  md << "Paper (section 4.3, figs. 16-19): with full BP the robot \"achieved scrubbing and "
+        "rinsing of all seven types of tableware\"; without p the predicted assistance rose, "
+        "without u the motion left the reference, without s the dish moved in the hand. The "
+        "paper reports these as time series of one trial per condition, with no rates.\n";
+  return md.str();
+}
+
+}  // namespace
+
+std::vector<AblationCell> PoolAblation(const std::vector<nlohmann::json>& episodes,
+                                       const std::string& object) {
+  std::vector<AblationCell> cells;
+  std::map<std::string, std::map<std::string, std::vector<double>>> values;
+  for (const nlohmann::json& e : episodes) {
+    if (!object.empty() && e["object"] != object) continue;
+    const std::string phase = e["phase"], condition = e["condition"], solver = e["solver"];
+    auto it = std::find_if(cells.begin(), cells.end(), [&](const AblationCell& c) {
+      return c.phase == phase && c.condition == condition && c.solver == solver;
+    });
+    if (it == cells.end()) {
+      cells.push_back({.phase = phase, .condition = condition, .solver = solver});
+      it = cells.end() - 1;
+    }
+    ++it->episodes;
+    if (e["success"].get<bool>()) ++it->successes;
+    const std::string key = phase + "|" + condition + "|" + solver;
+    for (const std::string& m : TableMetrics())
+      if (e["metrics"].contains(m)) values[key][m].push_back(e["metrics"][m].get<double>());
+  }
+  for (AblationCell& c : cells) {
+    c.success_ci = core::WilsonInterval(c.successes, c.episodes);
+    for (const auto& [m, v] : values[c.phase + "|" + c.condition + "|" + c.solver]) {
+      double sum = 0;
+      for (double x : v) sum += x;
+      c.mean[m] = sum / static_cast<double>(v.size());
+      c.ci[m] = core::MeanTInterval(v);
+      if (SharesMetric(m)) {  // a share's interval stays inside [0, 1]
+        c.ci[m].lower = std::max(0.0, c.ci[m].lower);
+        c.ci[m].upper = std::min(1.0, c.ci[m].upper);
+      }
+    }
+  }
+  return cells;
+}
+
+nlohmann::json RunAblation(const AblationConfig& config, const std::string& prepared,
+                           const std::string& out, const nlohmann::json& run_record,
+                           std::ostream* progress) {
+  std::string error;
+  if (!config.IsValid(&error)) throw std::invalid_argument("robot ablation: " + error);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<WashEpisodeSpec> plan = PlanAblation(config);
+  fs::create_directories(out + "/episodes");
+  fs::create_directories(out + "/traces");
+  // Models: one per (phase, training seed), loaded once, shared read-only by the workers.
+  std::map<std::string, core::AutoregressiveModel> models;
+  for (WashPhase phase : config.phases)
+    for (unsigned long long seed : config.training_seeds) {
+      const std::string file = prepared + "/" + robot::ToString(phase) + "/models/model_seed" +
+                               std::to_string(seed) + ".model";
+      if (!fs::exists(file))
+        throw std::runtime_error("robot ablation: no model " + file +
+                                 " (run `assistopt robot prepare` into " + prepared + " first)");
+      models.emplace(std::string(robot::ToString(phase)) + std::to_string(seed),
+                     core::LoadModel(file, core::Layout::Washing()));
+    }
+  // The figure episodes: the first object and seed of each phase, every condition.
+  const std::vector<std::string> objects = ResolveObjects(config.objects);
+  auto is_figure = [&](const WashEpisodeSpec& s) {
+    return s.object == objects.front() && s.seed == config.first_seed;
+  };
+  std::vector<nlohmann::json> records(plan.size());
+  std::atomic<size_t> next{0};
+  std::atomic<int> done{0}, resumed{0};
+  std::mutex io;
+  auto work = [&] {
+    for (size_t i = next++; i < plan.size(); i = next++) {
+      const WashEpisodeSpec& spec = plan[i];
+      const std::string file = out + "/episodes/" + FileKey(spec) + ".json";
+      const bool figure = is_figure(spec);
+      if (fs::exists(file) && (!figure || fs::exists(out + "/traces/" + FileKey(spec) + ".csv"))) {
+        try {
+          records[i] = nlohmann::json::parse(core::ReadFile(file));
+          if (records[i].value("key", "") == spec.Key()) {
+            ++resumed;
+            ++done;
+            continue;
+          }
+        } catch (const std::exception&) {
+          // unreadable: run it again
+        }
+      }
+      const core::AutoregressiveModel& model =
+          models.at(std::string(robot::ToString(spec.phase)) + std::to_string(spec.training_seed));
+      std::vector<int> frames;
+      if (figure && spec.condition == Condition::kFullBp && spec.solver.name == config.solver.name &&
+          !spec.solver.p_constraint) {
+        const int n = spec.phase == WashPhase::kRinse ? config.wash.controller.rinse_steps
+                                                      : config.wash.controller.scrub_steps;
+        for (int f = 0; f < 5; ++f) frames.push_back(f * (n - 1) / 4);
+      }
+      const WashEpisodeResult r = RunSimWashEpisode(model, spec, config.wash, frames);
+      records[i] = WashEpisodeJson(r);
+      if (figure || r.metrics.at("aborts") > 0)
+        core::WriteFileAtomically(out + "/traces/" + FileKey(spec) + ".csv", WashTraceCsv(r));
+      if (!r.frames.empty())
+        robot::washing::WriteFramesPng(r.frames, r.frame_steps,
+                                       out + (spec.phase == WashPhase::kRinse ? "/fig20_rinse_frames.png"
+                                                                      : "/fig21_scrub_frames.png"));
+      core::WriteFileAtomically(file, records[i].dump(1));
+      const int d = ++done;
+      if (progress) {
+        const std::lock_guard<std::mutex> lock(io);
+        *progress << "[" << d << "/" << plan.size() << "] " << spec.Key() << ": "
+                  << (r.success ? "ok" : r.failure) << ", person "
+                  << Fixed(r.metrics.at("assistance_share"), 3) << ", p_pred "
+                  << Fixed(r.metrics.at("mean_p_pred"), 3) << ", aborts "
+                  << r.metrics.at("aborts") << ", " << Fixed(r.metrics.at("wall_seconds"), 1)
+                  << " s" << std::endl;
+      }
+    }
+  };
+  std::vector<std::thread> workers;
+  const int n_threads = std::min<int>(config.threads, static_cast<int>(plan.size()));
+  for (int t = 0; t < n_threads; ++t) workers.emplace_back(work);
+  for (std::thread& t : workers) t.join();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  nlohmann::json goals = nlohmann::json::array();
+  for (WashPhase phase : config.phases)
+    goals.push_back(CheckGoals(records, objects, robot::ToString(phase), config.solver.Label()));
+  nlohmann::json cells = nlohmann::json::array();
+  for (const AblationCell& c : PoolAblation(records)) cells.push_back(CellJson(c));
+  nlohmann::json per_object = nlohmann::json::object();
+  for (const std::string& o : objects)
+    for (const AblationCell& c : PoolAblation(records, o)) per_object[o].push_back(CellJson(c));
+  nlohmann::json j = {{"run", run_record},     {"episodes", plan.size()},
+                      {"resumed", resumed.load()}, {"wall_seconds", wall},
+                      {"pooled", cells},       {"per_object", per_object},
+                      {"goals", goals}};
+  core::WriteFileAtomically(out + "/washing.json", j.dump(1));
+  core::WriteFileAtomically(out + "/washing.md", Markdown(config, records, goals, wall));
+  DrawPlotScript("washing_figures.py", out);
+  return j;
+}
+
+}  // namespace assistopt::experiments

@@ -1,0 +1,73 @@
+// `assistopt robot ablation` (and the second half of `robot reproduce`): the paper's
+// washing ablation (section 4.3, figures 16-22) on the test dishes with the models that
+// `robot prepare` trained. Plan (which episodes), compute (one episode each, in parallel,
+// every episode's record written atomically so a run resumes), report (pooled and per
+// object, 95% intervals, washing.{md,json}; traces for the figures) are separate steps.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/intervals.h"
+#include "experiments/robot_wash.h"
+
+namespace assistopt::experiments {
+
+struct AblationConfig {
+  std::vector<robot::WashPhase> phases{robot::WashPhase::kRinse, robot::WashPhase::kScrub};
+  std::string objects = "test";  // the paper's 7 test objects
+  int seeds = 10;                // per object (issue 11: >= 10)
+  // A range no trial of the data ever used (collection: first_seed 1, 10 trials; dirt
+  // evaluation: its own first_seed), so every scene is new to the models.
+  unsigned long long first_seed = 5001;
+  // Episode k of an object runs with the model of training_seeds[k % size] (each seed's
+  // model washes every object; all conditions see the same model for the same episode).
+  std::vector<unsigned long long> training_seeds{1, 2, 3};
+  std::vector<robot::washing::Condition> conditions{
+      robot::washing::Condition::kNoBp, robot::washing::Condition::kBpWithoutP,
+      robot::washing::Condition::kBpWithoutU, robot::washing::Condition::kBpWithoutS,
+      robot::washing::Condition::kFullBp};
+  SolverSpec solver;                     // the conditions' solver (paper: nsgd)
+  std::vector<SolverSpec> more_solvers;  // full BP again with each, at the same budget
+  SimWashOptions wash;
+  int threads = 2;
+  bool IsValid(std::string* error) const;
+};
+
+// The default: the paper's settings, nlopt:lbfgs and ipopt with p_pred <= 0.5 beside nsgd.
+AblationConfig DefaultAblationConfig();
+// --quick: one phase's worth of a few episodes per phase (CI and smoke runs).
+void MakeQuickAblation(AblationConfig* config);
+
+// Strict YAML: the `washing:` section of the robot config (experiments/robot/paper.yaml);
+// unknown keys are errors naming file and key, missing keys keep DefaultAblationConfig().
+AblationConfig LoadAblationConfig(const std::string& path);
+nlohmann::json AblationConfigJson(const AblationConfig& config);
+
+// Every episode of the plan, in a fixed order (phase, object, seed, condition, solver).
+std::vector<WashEpisodeSpec> PlanAblation(const AblationConfig& config);
+
+// One row of the table: the episodes of one (phase, condition, solver), pooled.
+struct AblationCell {
+  std::string phase, condition, solver;
+  int episodes = 0, successes = 0;
+  core::Interval success_ci;  // Wilson 95%
+  // metric -> mean and Student t 95% interval over the episodes.
+  std::map<std::string, double> mean;
+  std::map<std::string, core::Interval> ci;
+};
+// Pools episode records (WashEpisodeJson) by (phase, condition, solver); `object` empty:
+// all objects, else only that object's episodes.
+std::vector<AblationCell> PoolAblation(const std::vector<nlohmann::json>& episodes,
+                                       const std::string& object = "");
+
+// Runs the plan with the models in `prepared` (<phase>/models/model_seed<k>.model), writing
+// out/episodes/<key>.json (skipped when present: the run resumes), the figure traces and
+// frames, washing.md and washing.json; returns washing.json. `progress` gets one line per
+// episode (may be null).
+nlohmann::json RunAblation(const AblationConfig& config, const std::string& prepared,
+                           const std::string& out, const nlohmann::json& run_record,
+                           std::ostream* progress);
+
+}  // namespace assistopt::experiments

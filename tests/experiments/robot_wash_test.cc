@@ -1,0 +1,242 @@
+// The washing episode on the simulated PR2 and the ablation around it (small sizes;
+// hand-set models, so these tests do not depend on a trained one).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "core/atomic_file.h"
+#include "core/model.h"
+#include "experiments/robot_ablation.h"
+#include "experiments/robot_wash.h"
+#include "robot/washing/preprocess.h"
+
+namespace assistopt::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+using robot::WashPhase;
+using robot::washing::Condition;
+
+// All weights zero but the p head's bias: p_pred = p always, u_pred = 0 (the normaliser's
+// mean); it records the default preprocessing, as a trained model does.
+core::AutoregressiveModel ConstantModel(double p) {
+  const core::Layout layout = core::Layout::Washing();
+  core::LstmWeights w(core::LstmShape{layout.dim(), 4, layout.dim()});
+  w.flat().setZero();
+  w.d(w.flat())[layout.p_index()] = std::log(p / (1 - p));
+  core::AutoregressiveModel m(layout, core::Normalizer(layout.dim()), w);
+  robot::washing::StorePreprocessConfig(m, robot::washing::PreprocessConfig{});
+  return m;
+}
+
+SimWashOptions Short(int steps) {
+  SimWashOptions o;
+  o.controller.rinse_steps = o.controller.scrub_steps = steps;
+  return o;
+}
+
+WashEpisodeSpec Spec(WashPhase phase, Condition condition) {
+  WashEpisodeSpec s;
+  s.phase = phase;
+  s.object = "test_fork";
+  s.seed = 5001;
+  s.condition = condition;
+  return s;
+}
+
+TEST(RunSimWashEpisode, SameSeedGivesTheSameEpisode) {
+  const core::AutoregressiveModel model = ConstantModel(0.2);
+  const WashEpisodeSpec spec = Spec(WashPhase::kRinse, Condition::kFullBp);
+  const WashEpisodeResult a = RunSimWashEpisode(model, spec, Short(8));
+  const WashEpisodeResult b = RunSimWashEpisode(model, spec, Short(8));
+  ASSERT_EQ(a.trace.size(), 8u);
+  ASSERT_EQ(a.trace.size(), b.trace.size());
+  for (size_t t = 0; t < a.trace.size(); ++t) {
+    EXPECT_EQ(a.trace[t].p_pred, b.trace[t].p_pred) << t;
+    EXPECT_EQ(a.trace[t].effort, b.trace[t].effort) << t;
+    EXPECT_EQ(a.trace[t].u_error, b.trace[t].u_error) << t;
+  }
+  for (const auto& [name, value] : a.metrics) {
+    if (name == "wall_seconds" || name == "decide_ms") continue;
+    EXPECT_EQ(value, b.metrics.at(name)) << name;
+  }
+  // Another scene seed is another episode.
+  WashEpisodeSpec other = spec;
+  other.seed = 5002;
+  const WashEpisodeResult c = RunSimWashEpisode(model, other, Short(8));
+  bool differs = false;
+  for (size_t t = 0; t < c.trace.size(); ++t) differs = differs || c.trace[t].effort != a.trace[t].effort;
+  EXPECT_TRUE(differs);
+}
+
+TEST(RunSimWashEpisode, RecordsEveryStepWithFiniteMetricsAndAConsistentVerdict) {
+  const core::AutoregressiveModel model = ConstantModel(0.2);
+  for (WashPhase phase : {WashPhase::kRinse, WashPhase::kScrub}) {
+    const WashEpisodeResult r =
+        RunSimWashEpisode(model, Spec(phase, Condition::kNoBp), Short(7), {0, 6});
+    EXPECT_EQ(r.trace.size(), 7u);
+    EXPECT_EQ(r.status, "completed");
+    EXPECT_EQ(r.frames.size(), 2u);
+    for (const auto& [name, value] : r.metrics) EXPECT_TRUE(std::isfinite(value)) << name;
+    EXPECT_EQ(r.success, r.failure.empty());
+    EXPECT_EQ(r.metrics.at("success"), r.success ? 1.0 : 0.0);
+    EXPECT_EQ(r.metrics.at("aborts"), 0);
+    EXPECT_NEAR(r.metrics.at("mean_p_pred"), 0.2, 1e-9);
+    EXPECT_GE(r.metrics.at("assistance_share"), 0.0);
+    EXPECT_LE(r.metrics.at("assistance_share"), 1.0);
+    // Seven 2 Hz steps are far too short to rinse or scrub a dish: the verdict says so.
+    EXPECT_FALSE(r.success);
+    if (phase == WashPhase::kScrub) EXPECT_GE(r.metrics.at("detections"), 2);
+    // The CSV has a header and one row per step.
+    const std::string csv = WashTraceCsv(r);
+    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 8);
+  }
+}
+
+TEST(RunSimWashEpisode, AnAbortPlacesTheDishReturnsAndStartsOver) {
+  // p_pred = 0.9 >= 0.8 at every step: each attempt aborts at its first step.
+  const core::AutoregressiveModel model = ConstantModel(0.9);
+  for (WashPhase phase : {WashPhase::kRinse, WashPhase::kScrub}) {
+    SimWashOptions o = Short(6);
+    o.controller.max_retries = 1;
+    const WashEpisodeResult r = RunSimWashEpisode(model, Spec(phase, Condition::kFullBp), o);
+    EXPECT_EQ(r.status, "aborted") << ToString(phase);
+    EXPECT_EQ(r.metrics.at("aborts"), 2) << ToString(phase);
+    EXPECT_EQ(r.metrics.at("recoveries"), 1) << ToString(phase);
+    EXPECT_EQ(r.metrics.at("failed_recoveries"), 0) << ToString(phase);
+    ASSERT_FALSE(r.recovery_messages.empty());
+    EXPECT_EQ(r.recovery_messages.back(), "place and return: placed and returned");
+    if (phase == WashPhase::kScrub) EXPECT_EQ(r.recovery_messages.front(), "retract sponge: retracted");
+    if (phase == WashPhase::kRinse) EXPECT_EQ(r.recovery_messages.front(), "faucet: water off");
+    EXPECT_FALSE(r.success);
+    EXPECT_NE(r.failure.find("aborted"), std::string::npos) << r.failure;
+    EXPECT_EQ(r.metrics.at("dropped"), 0);  // placed, not dropped
+    ASSERT_EQ(r.trace.size(), 2u);          // one aborted step per attempt
+    EXPECT_TRUE(r.trace[0].aborted && r.trace[1].aborted);
+    EXPECT_EQ(r.trace[1].attempt, 1);
+  }
+}
+
+TEST(PlanAblation, CrossesObjectsSeedsConditionsAndSolversWithTrainingSeedsInTurn) {
+  AblationConfig c = DefaultAblationConfig();
+  c.objects = "test_fork,flat_bowl";
+  c.seeds = 4;
+  const std::vector<WashEpisodeSpec> plan = PlanAblation(c);
+  // 2 phases x 2 objects x 4 seeds x (5 conditions + 2 solvers).
+  ASSERT_EQ(plan.size(), 2u * 2 * 4 * 7);
+  std::set<std::string> keys;
+  for (const WashEpisodeSpec& s : plan) {
+    keys.insert(s.Key());
+    EXPECT_EQ(s.training_seed, c.training_seeds[(s.seed - c.first_seed) % 3]) << s.Key();
+    if (s.solver.name != "nsgd") EXPECT_EQ(s.condition, Condition::kFullBp);
+  }
+  EXPECT_EQ(keys.size(), plan.size());
+  EXPECT_EQ(plan[5].Key(), "rinse/test_fork/s5001/t1/full_bp/nlopt:lbfgs");
+  EXPECT_EQ(plan[6].solver.Label(), "ipopt+p<=0.5");
+  EXPECT_TRUE(plan[6].solver.p_constraint);
+}
+
+nlohmann::json Record(const std::string& object, const std::string& condition, bool success,
+                      double share) {
+  return {{"phase", "rinse"},
+          {"object", object},
+          {"condition", condition},
+          {"solver", "nsgd"},
+          {"success", success},
+          {"metrics", {{"assistance_share", share}, {"coverage", 0.9}}}};
+}
+
+TEST(PoolAblation, PoolsByPhaseConditionAndSolverWithIntervals) {
+  const std::vector<nlohmann::json> records{
+      Record("a", "no_bp", false, 0.4), Record("b", "no_bp", true, 0.2),
+      Record("a", "full_bp", true, 0.1), Record("b", "full_bp", true, 0.0),
+      Record("a", "no_bp", true, 0.3)};
+  const std::vector<AblationCell> cells = PoolAblation(records);
+  ASSERT_EQ(cells.size(), 2u);
+  EXPECT_EQ(cells[0].condition, "no_bp");
+  EXPECT_EQ(cells[0].episodes, 3);
+  EXPECT_EQ(cells[0].successes, 2);
+  EXPECT_NEAR(cells[0].mean.at("assistance_share"), 0.3, 1e-12);
+  // t interval of {0.4, 0.2, 0.3}: 0.3 +- 4.302653 * 0.1 / sqrt(3).
+  EXPECT_NEAR(cells[0].ci.at("assistance_share").upper, 0.3 + 4.302653 * 0.1 / std::sqrt(3.0), 1e-5);
+  EXPECT_NEAR(cells[0].ci.at("assistance_share").lower, 0.3 - 4.302653 * 0.1 / std::sqrt(3.0), 1e-5);
+  // {0.1, 0.0}: 0.05 +- 12.706 * 0.0707 / sqrt(2) reaches below 0: a share's interval is clipped.
+  EXPECT_EQ(cells[1].ci.at("assistance_share").lower, 0.0);
+  EXPECT_NEAR(cells[1].ci.at("assistance_share").upper, 0.05 + 12.7062 * 0.05, 1e-3);
+  EXPECT_NEAR(cells[0].success_ci.lower, core::WilsonInterval(2, 3).lower, 1e-12);
+  const std::vector<AblationCell> only_a = PoolAblation(records, "a");
+  ASSERT_EQ(only_a.size(), 2u);
+  EXPECT_EQ(only_a[0].episodes, 2);
+  EXPECT_NEAR(only_a[1].mean.at("assistance_share"), 0.1, 1e-12);
+}
+
+TEST(LoadAblationConfig, TheShippedConfigLoadsAndBadKeysNameFileAndKey) {
+  const AblationConfig c = LoadAblationConfig(std::string(ASSISTOPT_SOURCE_DIR) +
+                                              "/experiments/robot/paper.yaml");
+  EXPECT_EQ(c.objects, "test");
+  EXPECT_EQ(c.seeds, 10);
+  EXPECT_EQ(c.conditions.size(), 5u);
+  ASSERT_EQ(c.more_solvers.size(), 2u);
+  EXPECT_EQ(c.more_solvers[1].name, "ipopt");
+  EXPECT_TRUE(c.more_solvers[1].p_constraint);
+  EXPECT_EQ(c.wash.controller.controller.budget.max_iterations, 5);
+  EXPECT_EQ(AblationConfigJson(c)["more_solvers"][0]["name"], "nlopt:lbfgs");
+  const std::string path = ::testing::TempDir() + "/ablation_bad.yaml";
+  auto fails_with = [&](const std::string& yaml, const std::string& what) {
+    core::WriteFileAtomically(path, yaml);
+    try {
+      LoadAblationConfig(path);
+      ADD_FAILURE() << "accepted: " << yaml;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  fails_with("washing:\n  controler: {iterations: 5}\n", "washing.controler");
+  fails_with("washing:\n  conditions: [full_bp, half_bp]\n", "half_bp");
+  fails_with("washing:\n  more_solvers: [{nam: ipopt}]\n", "washing.more_solvers[0].nam");
+  fails_with("washing:\n  seeds: 0\n", "seeds");
+  fails_with("washing:\n  objects: test_fork,plate9\n", "plate9");
+}
+
+TEST(RunAblation, WritesEveryOutputAndResumes) {
+  const std::string dir = ::testing::TempDir() + "/robot_ablation_test";
+  fs::remove_all(dir);
+  for (const char* phase : {"rinse", "scrub"}) {
+    fs::create_directories(dir + "/prepared/" + phase + "/models");
+    core::SaveModel(ConstantModel(0.2),
+                    dir + "/prepared/" + phase + "/models/model_seed1.model");
+  }
+  AblationConfig c = DefaultAblationConfig();
+  MakeQuickAblation(&c);
+  c.objects = "test_fork";
+  c.wash.controller.rinse_steps = c.wash.controller.scrub_steps = 5;
+  const nlohmann::json j = RunAblation(c, dir + "/prepared", dir + "/out", {{"seed", 1}}, nullptr);
+  EXPECT_EQ(j["episodes"], 4);  // 2 phases x 1 object x 1 seed x (no BP, full BP)
+  EXPECT_EQ(j["resumed"], 0);
+  for (const char* f : {"washing.md", "washing.json", "fig20_rinse_frames.png", "fig21_scrub_frames.png",
+                        "traces/rinse_test_fork_s5001_t1_no_bp_nsgd.csv",
+                        "traces/scrub_test_fork_s5001_t1_full_bp_nsgd.csv",
+                        "episodes/scrub_test_fork_s5001_t1_full_bp_nsgd.json"})
+    EXPECT_TRUE(fs::exists(dir + "/out/" + f)) << f;
+  EXPECT_EQ(j["pooled"].size(), 4u);
+  const std::string md = core::ReadFile(dir + "/out/washing.md");
+  EXPECT_NE(md.find("| full_bp | nsgd |"), std::string::npos) << md;
+  const nlohmann::json again = RunAblation(c, dir + "/prepared", dir + "/out", {{"seed", 1}}, nullptr);
+  EXPECT_EQ(again["resumed"], 4);
+  EXPECT_EQ(again["pooled"], j["pooled"]);
+  // A missing model is named before anything runs.
+  c.training_seeds = {7};
+  try {
+    RunAblation(c, dir + "/prepared", dir + "/out2", {}, nullptr);
+    ADD_FAILURE() << "ran without a model";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("model_seed7.model"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace assistopt::experiments
