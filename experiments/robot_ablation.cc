@@ -356,7 +356,8 @@ nlohmann::json RunAblation(const AblationConfig& config, const std::string& prep
       }
       const WashEpisodeResult r = RunSimWashEpisode(model, spec, config.wash, frames);
       records[i] = WashEpisodeJson(r);
-      if (figure || r.metrics.at("aborts") > 0)
+      // Traces: the figure episodes, and the first object's aborted ones (figure 22).
+      if (figure || (spec.object == objects.front() && r.metrics.at("aborts") > 0))
         core::WriteFileAtomically(out + "/traces/" + FileKey(spec) + ".csv", WashTraceCsv(r));
       if (!r.frames.empty())
         robot::washing::WriteFramesPng(r.frames, r.frame_steps,

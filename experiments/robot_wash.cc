@@ -66,14 +66,6 @@ double Mean(const std::vector<double>& v) {
   return sum / static_cast<double>(v.size());
 }
 
-// OMPL's random seed is process-global and its planners are not meant to run in several
-// threads at once (robot/washing/recovery.h): episodes running in parallel plan their
-// recoveries one at a time, each from its own seed, so a plan depends on its episode only.
-std::mutex& PlanningMutex() {
-  static std::mutex mutex;
-  return mutex;
-}
-
 // The sponge hand's collision shape: a box ahead of the left tool point (SpongeGeometry).
 washing::MovingArm SpongeArm(const washing::RecoveryOptions& o, double sponge_face) {
   washing::MovingArm m{Arm::kLeft, o.shape, true, Eigen::Isometry3d::Identity(),
@@ -183,7 +175,6 @@ WashEpisodeResult RunSimWashEpisode(const core::AutoregressiveModel& model,
   ro.arm = Arm::kRight;  // the hand holding the dish
   ro.plan.seed = static_cast<unsigned int>(spec.seed % 1000000u) + 1;
   auto recover = [&](robot::Pr2Driver& driver) {
-    const std::lock_guard<std::mutex> lock(PlanningMutex());
     dropped = dropped || !sim.holding();
     if (!sim.holding()) {
       result.recovery_messages.push_back("dish dropped: nothing to place");

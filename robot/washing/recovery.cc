@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <mutex>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -366,6 +367,11 @@ PlanResult PlanJointPath(const Pr2Model& model, const MovingArm& moving, const A
   if (!start.allFinite() || !goal_in.allFinite()) {
     throw std::invalid_argument("PlanJointPath: start and goal must be finite");
   }
+  // OMPL's seed is process-global and its planners share RNG state: plans from several
+  // threads (the washing ablation runs episodes in parallel) take turns, each seeded anew,
+  // so a plan depends on its own inputs only.
+  static std::mutex planning;
+  const std::lock_guard<std::mutex> lock(planning);
   const auto t0 = std::chrono::steady_clock::now();
   PlanResult result;
   const ArmVector goal = model.UnwrapNear(moving.arm, goal_in, start);

@@ -23,7 +23,8 @@
 //    generator of every later RNG instance; once an RNG has been made, OMPL logs
 //    "Random number generation already started" (silenced here), but the seed generator
 //    is reset all the same, so the same seed still gives the same sequence as long as the
-//    same objects are created in the same order. Not thread-safe: plan from one thread. A
+//    same objects are created in the same order. PlanJointPath serialises itself (a
+//    process-wide lock), so threads may call it; each plan is seeded anew. A
 //    plan that ends on the time limit (not on a solution) is not reproducible.
 // 3. PlaceDishAndReturn: a place pose low over the basin floor (the dish box's lowest
 //    corner place_height = 4 cm above the floor, inside the walls), found by IK over a

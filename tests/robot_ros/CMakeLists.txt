@@ -27,6 +27,12 @@ if(ASSISTOPT_ROSMASTER)
     target_link_libraries(robot_ros_driver_test PRIVATE PkgConfig::ROS_ACTIONLIB)
     target_compile_definitions(robot_ros_driver_test PRIVATE ASSISTOPT_ROS_ACTION=1)
   endif()
+  assistopt_add_test(robot_ros_washing_test LABEL ros TIMEOUT 90
+    SOURCES ros_washing_test.cc LIBS assistopt::robot_ros assistopt::robot_sim assistopt::washing assistopt::solvers)
+  target_compile_definitions(robot_ros_washing_test PRIVATE
+    ASSISTOPT_ROSMASTER="${ASSISTOPT_ROSMASTER}"
+    ASSISTOPT_PR2_SIM="$<TARGET_FILE:assistopt_pr2_sim>")
+  add_dependencies(robot_ros_washing_test assistopt_pr2_sim)
   # Includes ROS message headers (see robot/ros/CMakeLists.txt): C++17.
   set_source_files_properties(ros_driver_test.cc PROPERTIES COMPILE_OPTIONS "${ASSISTOPT_ROS_CXX17}")
 else()
