@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -157,7 +158,7 @@ nlohmann::json CheckGoals(const std::vector<nlohmann::json>& episodes,
   g["no_bp_assistance"] = a0;
   g["full_bp_assistance"] = a1;
   g["reduction"] = a0 > 0 ? 1.0 - a1 / a0 : 0.0;
-  g["intervals_overlap"] = !(c1.upper < c0.lower);
+  g["intervals_overlap"] = !(c1.upper < c0.lower || c0.upper < c1.lower);
   g["half_as_often"] = a0 > 0 && a1 <= 0.5 * a0 && c1.upper < c0.lower;
   int dishes_ok = 0;
   nlohmann::json per = nlohmann::json::object();
@@ -176,6 +177,12 @@ nlohmann::json CheckGoals(const std::vector<nlohmann::json>& episodes,
   return g;
 }
 
+double EpisodeSeconds(const std::vector<nlohmann::json>& episodes) {
+  double sum = 0;
+  for (const nlohmann::json& e : episodes) sum += e["metrics"].value("wall_seconds", 0.0);
+  return sum;
+}
+
 std::string Markdown(const AblationConfig& config, const std::vector<nlohmann::json>& episodes,
                      const nlohmann::json& goals, double wall_seconds) {
   const std::vector<std::string> objects = ResolveObjects(config.objects);
@@ -186,8 +193,9 @@ std::string Markdown(const AblationConfig& config, const std::vector<nlohmann::j
      << " seeds each (scene seeds " << config.first_seed << "-"
      << config.first_seed + config.seeds - 1 << ", never used for the data), models of "
      << config.training_seeds.size() << " training seeds (episode k: seed k mod "
-     << config.training_seeds.size() << "), in " << Fixed(wall_seconds, 0)
-     << " s. The simulated person watches every episode and pushes when its rules fire "
+     << config.training_seeds.size() << "); the episodes took " << Fixed(EpisodeSeconds(episodes), 0)
+     << " s of worker time (this run: " << Fixed(wall_seconds, 0)
+     << " s wall, resumed episodes not re-run). The simulated person watches every episode and pushes when its rules fire "
         "(as in the teaching): its share of steps is the ground truth of \"needs help\". "
         "95% intervals: Wilson for rates, Student t for means, over episodes.\n\n"
      << "Success (fixed before the run): the phase runs to its end (not aborted out of "
@@ -241,8 +249,10 @@ std::string Markdown(const AblationConfig& config, const std::vector<nlohmann::j
     }
     for (const nlohmann::json& g : goals) {
       if (g["phase"] != ph || !g.contains("reduction")) continue;
+      const double reduction = g["reduction"].get<double>();
       md << "\nGoals (" << config.solver.Label() << "): full BP needs the person "
-         << Fixed(100 * g["reduction"].get<double>(), 0) << "% less often than No BP ("
+         << Fixed(100 * std::abs(reduction), 0) << (reduction >= 0 ? "% less" : "% MORE")
+         << " often than No BP ("
          << Fixed(g["full_bp_assistance"].get<double>(), 3) << " vs "
          << Fixed(g["no_bp_assistance"].get<double>(), 3) << "; intervals "
          << (g["intervals_overlap"].get<bool>() ? "overlap" : "do not overlap") << "): "

@@ -270,6 +270,7 @@ void BindAblation(V& v, AblationConfig& c) {
     s("scrub_steps", o.scrub_steps);
     s("velocity_scale", o.velocity_scale);
     s("max_retries", o.max_retries);
+    s("start_at_reference", o.start_at_reference);
   });
   v.Child("references", [&](auto& s) {
     s("below_spout", c.wash.references.below_spout);

@@ -58,7 +58,7 @@ def main(directory):
         first = min(traces[phase], key=lambda t: (t["seed"], t["object"]))
         figure[phase] = {t["condition"]: t for t in traces[phase]
                          if t["object"] == first["object"] and t["seed"] == first["seed"]
-                         and t["solver"] == "nsgd"}
+                         and t["solver"] == "nsgd"} or {first["condition"]: first}
     for key, ylabel, name in [("p_pred", "predicted assistance p_pred", "fig16_p_pred.png"),
                               ("u_error", "|u - u_ref| (rad, optimised arm)", "fig17_u_error.png"),
                               ("s_obj_error", "|s_obj - s_obj^ref| (box)", "fig18_s_error.png")]:

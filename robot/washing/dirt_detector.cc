@@ -73,6 +73,9 @@ void ValidateInputs(const RgbImage& image, const ObjectBox& box,
 
 // Projects the box, picks the crop and the work scale; false (and a reason) when the box
 // is behind the camera or outside the image.
+constexpr double kMaxDepth = 5.0;     // m: farther boxes are not on the table
+constexpr double kMaxUpsample = 8.0;  // work pixels per input pixel, at most
+
 bool MakeRegion(const RgbImage& image, const ObjectBox& box, const DirtDetectorOptions& o,
                 Region* r, std::string* reason) {
   const Eigen::Matrix3d rot = box.orientation.normalized().toRotationMatrix();
@@ -90,11 +93,19 @@ bool MakeRegion(const RgbImage& image, const ObjectBox& box, const DirtDetectorO
   }
   const CameraIntrinsics& k = image.camera.intrinsics;
   const double depth = (image.camera.pose.inverse() * box.position).z();
+  if (!(depth <= kMaxDepth)) {
+    // A dish that fell out of the scene (the simulator's dropped dish keeps falling): a far
+    // box would ask for a work image of its metres at work_px_per_m from a few pixels.
+    *reason = "the box is " + std::to_string(depth) + " m from the camera (more than " +
+              std::to_string(kMaxDepth) + " m: not on the table)";
+    return false;
+  }
   const double input_px_per_m = 0.5 * (k.fx + k.fy) / depth;
   // Cap the work image so a huge box (or a camera pressed against it) stays cheap.
   const double extent = std::max(box.size.x(), box.size.y()) + 2 * o.background_ring;
   const double px_per_m = std::min(o.work_px_per_m, 1500.0 / extent);
-  const double scale = px_per_m / input_px_per_m;
+  // Upsampling the input more than kMaxUpsample times adds no information, only memory.
+  const double scale = std::min(px_per_m / input_px_per_m, kMaxUpsample);
 
   const cv::Rect2f bounds = cv::boundingRect(corners);
   const float pad = static_cast<float>((o.background_gap + o.background_ring) * input_px_per_m + 2);

@@ -245,7 +245,13 @@ PhaseResult WashController::RunPhase(Pr2Driver& driver, PhaseReferences& refs) {
   JointState start;
   // Algorithm 1 line 1: u_0 = the angles right after grasp and lift, p_0 = 0.
   if (driver.ReadJointState(&start, nullptr) && start.position.allFinite()) {
-    controller_->Reset(start.position);
+    JointVector u0 = start.position;
+    if (options_.start_at_reference) {
+      const core::ControlReferences& r0 = refs.Update(0);
+      for (int j = 0; j < kNumArmJoints; ++j)
+        if (r0.u_mask[j] && std::isfinite(r0.u[j])) u0[j] = r0.u[j];
+    }
+    controller_->Reset(u0);
   } else {
     controller_->Reset(0.5 * (controller_->box().lower + controller_->box().upper));
   }

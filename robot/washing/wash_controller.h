@@ -127,6 +127,11 @@ struct WashControllerOptions {
   double velocity_scale = 1.0;       // share of the model's velocity limits used by B_t, (0, 1]
   int max_consecutive_refusals = 4;  // refused / non-finite reads in a row that stop a phase
   int max_retries = 2;               // RunWithRetries: retries after aborts
+  // u_0 (Algorithm 1 line 1; the start point of step 0): false, the measured angles after
+  // grasp and lift; true, the step-0 reference u_ref where it is set (the measured angles
+  // elsewhere), as the initial trajectory's first command heads for its first target (the
+  // scrub's first taught command is a long move towards the dish, never the rest pose).
+  bool start_at_reference = false;
   bool IsValid(std::string* error) const;
 };
 

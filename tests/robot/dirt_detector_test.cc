@@ -495,6 +495,18 @@ TEST(DetectDirt, SaysWhyWhenTheBoxIsNotInView) {
   det = DetectDirt(img, aside);
   EXPECT_FALSE(det.found);
   EXPECT_NE(det.reason.find("outside the image"), std::string::npos) << det.reason;
+  // A dish that fell out of the scene, straight below the camera's view of the sink and far
+  // away (the simulator's dropped dish keeps falling): refused, not a huge work image (a
+  // 776 m fall once asked for gigabytes and never returned).
+  for (double fall : {5.0, 50.0, 776.0}) {
+    ObjectBox fallen = sc.box;
+    fallen.position.z() -= fall;
+    const auto t0 = std::chrono::steady_clock::now();
+    det = DetectDirt(img, fallen);
+    EXPECT_FALSE(det.found) << fall;
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0)
+        << fall;
+  }
 }
 
 std::string ErrorOf(const RgbImage& img, const ObjectBox& box, const DirtDetectorOptions& o = {}) {

@@ -223,6 +223,34 @@ TEST(WashController, ScrubsForAHundredAndFiftyStepsHoldingTheRightHandStill) {
   EXPECT_EQ(refs.detections(), 1);  // a fixed dirty point is detected once
 }
 
+TEST(WashController, StartAtReferenceMakesTheFirstDecisionHeadForTheReference) {
+  // No BP executes the start point at step 0: the measured angles by default, the step-0
+  // reference u_ref with start_at_reference (projected into B_0: at most one velocity step).
+  for (bool at_reference : {false, true}) {
+    Robot robot;
+    WashControllerOptions o;
+    o.condition = Condition::kNoBp;
+    o.start_at_reference = at_reference;
+    WashController c(TrainedModel(), o, {});
+    PhaseReferences refs = ScrubRefs(3);
+    const ArmVector target = refs.optimized_ref();  // the sponge hand's IK target
+    const ArmVector rest = TheStart().state.arm_position(Arm::kLeft);
+    ASSERT_GT((target - rest).cwiseAbs().maxCoeff(), 0.1);
+    const PhaseResult r = c.RunPhase(robot.driver, refs);
+    ASSERT_FALSE(r.steps.empty());
+    const ArmVector first = r.steps[0].u_decided.segment<7>(7);
+    if (!at_reference) {
+      EXPECT_LT((first - rest).cwiseAbs().maxCoeff(), 1e-12);
+    } else {
+      EXPECT_LT((first - target).cwiseAbs().maxCoeff(), 1e-12);  // decided: the reference
+      const ArmVector sent = r.steps[0].u_sent.segment<7>(7);
+      EXPECT_GT((sent - rest).cwiseAbs().maxCoeff(), 1e-3);  // sent: a step towards it
+      for (int j = 0; j < 7; ++j)
+        EXPECT_LE(std::abs(sent[j] - rest[j]), std::abs(target[j] - rest[j]) + 1e-12) << j;
+    }
+  }
+}
+
 TEST(WashController, AStaleStateIsRefusedAndNothingIsSent) {
   Robot robot(0.5);
   JointState stale = TheStart().state;

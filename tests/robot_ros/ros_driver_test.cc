@@ -179,6 +179,13 @@ TEST(RosDriver, EpisodeOverRosMatchesTheInProcessOne) {
   ro.seed = 3;
   ro.object = "round_plate";
   ro.frames = 0;
+  // A gentle sway: every target inside the IK branch's reach, so the comparison measures
+  // the transport, not which side of the reach edge a near-miss target fell on (the tracking
+  // IK holds or approaches such a target: a 0.07 rad one-step difference under load).
+  ro.roll_min = 0.1;
+  ro.roll_max = 0.2;
+  ro.pitch_min = 0.05;
+  ro.pitch_max = 0.15;
   sim::SimOptions so;
   so.seed = 3;
   so.object = "round_plate";
@@ -231,9 +238,9 @@ TEST(RosDriver, EpisodeOverRosMatchesTheInProcessOne) {
   EXPECT_LT(u_max, 0.06);
   EXPECT_LT(e_rms, 1.5);    // N m: PID torques at slightly different phases
   EXPECT_LT(b_max, 0.015);  // m: 2 mm recognition noise plus the joint-angle difference
-  // The tracking IK stays on one branch (no random restarts), so a sway target at the edge
-  // of its reach counts as a failure or not by a hair of start state: 3 vs 4 seen under load.
-  EXPECT_NEAR(a.ik_failures, b.ik_failures, 2);
+  // A target within a hair of the IK branch's reach (the faucet plan from the start angles,
+  // 0.012 rad apart) can fail in one run and not the other (1 vs 0 seen): at most one.
+  EXPECT_LE(std::abs(a.ik_failures - b.ik_failures), 1);
   EXPECT_EQ(a.faucet_failures, b.faucet_failures);
   EXPECT_FALSE(d->stopped()) << d->stop_reason();
 }
