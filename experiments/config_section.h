@@ -12,11 +12,34 @@
 
 namespace assistopt::experiments {
 
+// yaml-cpp keeps both entries of a repeated key and node[key] returns the first, so
+// `dt: 0.1` then `dt: 0` would run with 0.1: a repeated key is an error naming the file,
+// the line (1-based) and the dotted key. `recursive`: also every map below.
+inline void RejectDuplicateKeys(const YAML::Node& node, const std::string& file,
+                                const std::string& prefix, bool recursive) {
+  if (!node) return;
+  auto dotted = [&prefix](const std::string& key) { return prefix.empty() ? key : prefix + "." + key; };
+  if (node.IsMap()) {
+    std::set<std::string> seen;
+    for (const auto& kv : node) {
+      const std::string key = kv.first.as<std::string>();
+      if (!seen.insert(key).second)
+        throw std::runtime_error(file + ":" + std::to_string(kv.first.Mark().line + 1) + ": " +
+                                 dotted(key) + ": duplicate key (the first one would win)");
+      if (recursive) RejectDuplicateKeys(kv.second, file, dotted(key), true);
+    }
+  } else if (recursive && node.IsSequence()) {
+    for (size_t i = 0; i < node.size(); ++i)
+      RejectDuplicateKeys(node[i], file, prefix + "[" + std::to_string(i) + "]", true);
+  }
+}
+
 class Section {
  public:
   Section(const YAML::Node& node, std::string file, std::string prefix)
       : node_(node), file_(std::move(file)), prefix_(std::move(prefix)) {
     if (node_ && !node_.IsNull() && !node_.IsMap()) Fail(prefix_.empty() ? "(top level)" : prefix_, "must be a map");
+    RejectDuplicateKeys(node_, file_, prefix_, false);
   }
 
   [[noreturn]] void Fail(const std::string& key, const std::string& why) const {

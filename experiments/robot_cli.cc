@@ -6,6 +6,7 @@
 
 #include "core/atomic_file.h"
 #include "experiments/cli.h"
+#include "experiments/cli_paths.h"
 #include "experiments/run_record.h"
 #include "experiments/robot_ablation.h"
 #include "experiments/robot_collect.h"
@@ -31,7 +32,7 @@ void AddRobotCommands(CLI::App& app) {
   demo->add_option("--object", options->object,
                    "object from the paper's table (e.g. round_plate, test_fork)")
       ->required();
-  demo->add_option("--out", *out, "output folder (default results/robot/demo_<phase>_<object>)");
+  demo->add_option("--out", *out, "output folder (default results/robot/demo_<phase>_<object>)")->check(OutputFolder());
   demo->add_option("--seed", options->seed, "seed (dirt, sway, noise)");
   demo->add_option("--steps", options->steps, "2 Hz steps (0: paper's 80 rinse / 150 scrub)");
   demo->add_option("--torso", options->torso_lift, "torso lift [m]");
@@ -70,7 +71,7 @@ void AddRobotCommands(CLI::App& app) {
   collect->add_option("--phase", c->phase, "rinse or scrub")->required();
   collect->add_option("--objects", c->objects, "training, test, all or NAME[,NAME...]");
   collect->add_option("--trials", c->trials, "trials per object (paper: 10)");
-  collect->add_option("--out", c->out, "output folder (one sub-folder per trial)")->required();
+  collect->add_option("--out", c->out, "output folder (one sub-folder per trial)")->required()->check(OutputFolder());
   collect->add_option("--first-seed", c->first_seed, "trial k uses seed first_seed + k");
   collect->add_option("--person", c->person, "on (taught) or off (uncorrected; calibration)");
   collect->add_option("--steps", c->steps, "2 Hz steps (0: the paper's 80 rinse / 150 scrub)");
@@ -105,7 +106,7 @@ void AddRobotCommands(CLI::App& app) {
                  "label, preprocess, train one model per phase and training seed; reports");
   prepare->add_option("--config", pa->config, "YAML config (experiments/robot/paper.yaml)")
       ->required();
-  prepare->add_option("--out", pa->out, "output folder")->required();
+  prepare->add_option("--out", pa->out, "output folder")->required()->check(OutputFolder());
   prepare->add_flag("--quick", pa->quick, "a few trials on 3 objects and short training");
   prepare->callback([pa] {
     if (pa->out.empty()) throw std::invalid_argument("robot prepare: --out is empty");
@@ -144,7 +145,7 @@ void AddRobotCommands(CLI::App& app) {
   ablation->add_option("--prepared", aa->prepared, "folder `robot prepare` wrote (its models)")
       ->required();
   ablation->add_option("--out", aa->out, "output folder (washing.{md,json}, episodes/, traces/)")
-      ->required();
+      ->required()->check(OutputFolder());
   ablation->add_flag("--quick", aa->quick, "2 objects, 1 seed, No BP and full BP, short phases");
   ablation->add_option("--threads", aa->threads, "episodes run in parallel (0: the config's)");
   ablation->callback([aa, run_ablation] {
@@ -158,7 +159,7 @@ void AddRobotCommands(CLI::App& app) {
                    "into OUT, then `robot ablation` into OUT/washing");
   reproduce->add_option("--config", ra->config, "YAML config (experiments/robot/paper.yaml)")
       ->required();
-  reproduce->add_option("--out", ra->out, "output folder")->required();
+  reproduce->add_option("--out", ra->out, "output folder")->required()->check(OutputFolder());
   reproduce->add_flag("--quick", ra->quick, "a few trials, short training, a small ablation");
   reproduce->add_option("--threads", ra->threads, "ablation episodes in parallel (0: config)");
   reproduce->callback([ra, run_ablation] {
@@ -200,7 +201,7 @@ void AddRobotCommands(CLI::App& app) {
   wash->add_option("--config", wa->config, "YAML config whose washing: section sets the options");
   wash->add_option("--abort-threshold", wa->abort_threshold, "abort when p_pred >= this (default: the config's, paper 0.8)");
   wash->add_option("--max-retries", wa->max_retries, "retries after aborts (default: the config's)");
-  wash->add_option("--out", wa->out, "output folder")->required();
+  wash->add_option("--out", wa->out, "output folder")->required()->check(OutputFolder());
   wash->callback([wa] {
     if (wa->out.empty()) throw std::invalid_argument("robot wash: --out is empty");
     WashEpisodeSpec spec;
@@ -241,7 +242,7 @@ void AddRobotCommands(CLI::App& app) {
   CLI::App* dirt = robot->add_subcommand(
       "dirt-eval", "grade the dirt detector on the simulated head camera against the "
                    "simulator's dirt (every object; dirty and clean dishes)");
-  dirt->add_option("--out", da->out, "output folder (dirt.md, dirt.json, figures)")->required();
+  dirt->add_option("--out", da->out, "output folder (dirt.md, dirt.json, figures)")->required()->check(OutputFolder());
   dirt->add_flag("--quick", da->quick, "one dirty and one clean scene per object");
   dirt->callback([da] {
     if (da->out.empty()) throw std::invalid_argument("robot dirt-eval: --out is empty");

@@ -22,6 +22,7 @@
 #include "core/atomic_file.h"
 #include "core/model.h"
 #include "core/trainer.h"
+#include "experiments/config_section.h"
 #include "experiments/run_record.h"
 #include "toy2d/collect.h"
 #include "toy2d/plot.h"
@@ -228,6 +229,7 @@ SweepConfig LoadSweepConfig(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(path + ": not valid YAML: " + e.what());
   }
+  RejectDuplicateKeys(root, path, "", /*recursive=*/true);
   CheckKeys(root, path, "", {"base", "seeds", "training_seeds", "jobs", "methods"});
   SweepConfig c;
   c.file = path;

@@ -5,6 +5,7 @@
 
 #include "core/atomic_file.h"
 #include "experiments/cli.h"
+#include "experiments/cli_paths.h"
 #include "experiments/sweep.h"
 
 namespace assistopt::experiments {
@@ -25,7 +26,7 @@ void AddSweepCommands(CLI::App& app) {
                "best point, report it on test seeds (resumable: finished points are skipped)");
   sweep->add_option("--config", args->config, "sweep YAML")->capture_default_str();
   sweep->add_option("--out", args->out, "output folder (records.jsonl, models/, tradeoff.{md,json,png})")
-      ->capture_default_str();
+      ->capture_default_str()->check(OutputFolder());
   sweep->add_flag("--quick", args->quick, "tiny data and training, few episodes, 2 values per axis (smoke run)");
   sweep->add_option("--jobs", args->jobs, "points run at once (default: the file's jobs)");
   sweep->add_option("--seed", args->seed, "recorded with the run")->capture_default_str();

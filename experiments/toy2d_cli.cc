@@ -8,6 +8,7 @@
 #include "core/dataset_io.h"
 #include "core/model.h"
 #include "experiments/cli.h"
+#include "experiments/cli_paths.h"
 #include "experiments/toy2d_experiment.h"
 
 namespace assistopt::experiments {
@@ -41,7 +42,7 @@ void AddToy2dCommands(CLI::App& app) {
 
   CLI::App* reproduce = toy->add_subcommand("reproduce", "collect, train, evaluate; write the path-planning table");
   reproduce->add_option("--config", args->config, "YAML config")->capture_default_str();
-  reproduce->add_option("--out", args->out, "output folder")->capture_default_str();
+  reproduce->add_option("--out", args->out, "output folder")->capture_default_str()->check(OutputFolder());
   reproduce->add_flag("--quick", args->quick, "a small smoke run (CI)");
   reproduce->add_option("--seed", args->seed, "first training seed")->capture_default_str();
   reproduce->callback([args] {
@@ -54,7 +55,7 @@ void AddToy2dCommands(CLI::App& app) {
 
   CLI::App* collect = toy->add_subcommand("collect", "play games with the scripted human; save the successful ones");
   collect->add_option("--config", args->config, "YAML config")->capture_default_str();
-  collect->add_option("--out", args->out, "dataset folder")->required();
+  collect->add_option("--out", args->out, "dataset folder")->required()->check(OutputFolder());
   collect->add_flag("--quick", args->quick, "a small run");
   collect->callback([args] {
     const Toy2dExperimentConfig c = LoadWithArgs(*args);
@@ -68,7 +69,7 @@ void AddToy2dCommands(CLI::App& app) {
   CLI::App* train = toy->add_subcommand("train", "train the autoregressive model on a dataset folder");
   train->add_option("--config", args->config, "YAML config")->capture_default_str();
   train->add_option("--data", args->data, "dataset folder")->required();
-  train->add_option("--out", args->out, "model file")->required();
+  train->add_option("--out", args->out, "model file")->required()->check(OutputFile());
   train->add_flag("--quick", args->quick, "a short training");
   train->add_option("--seed", args->seed, "training seed")->capture_default_str();
   train->callback([args] {

@@ -21,3 +21,8 @@ if(TARGET assistopt_experiments AND ASSISTOPT_WITH_ROBOT)
                      LIBS assistopt_experiments TIMEOUT 300)
   target_compile_definitions(experiments_robot_wash_test PRIVATE ASSISTOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+if(TARGET assistopt_experiments)
+  find_package(CLI11 2.0 CONFIG REQUIRED)
+  assistopt_add_test(experiments_cli_paths_test LABEL core SOURCES cli_paths_test.cc
+                     LIBS assistopt_experiments CLI11::CLI11)
+endif()

@@ -199,6 +199,7 @@ TEST(LoadAblationConfig, TheShippedConfigLoadsAndBadKeysNameFileAndKey) {
   fails_with("washing:\n  conditions: [full_bp, half_bp]\n", "half_bp");
   fails_with("washing:\n  more_solvers: [{nam: ipopt}]\n", "washing.more_solvers[0].nam");
   fails_with("washing:\n  seeds: 0\n", "seeds");
+  fails_with("washing:\n  seeds: 3\n  seeds: 30\n", ":3: washing.seeds: duplicate key");
   fails_with("washing:\n  objects: test_fork,plate9\n", "plate9");
 }
 

@@ -82,6 +82,14 @@ TEST(Sweep, RejectsOverlappingSeedRangesAndUnknownKeys) {
   EXPECT_THROW(ExpandGrid(LoadSweepConfig(Write(dir, "typo.yaml", typo))), std::runtime_error);
   std::string seeds = std::string(kSweep) + "  - name: s\n    condition: bp_u\n    grid: {evaluation.first_seed: [1]}\n";
   EXPECT_THROW(LoadSweepConfig(Write(dir, "seeds.yaml", seeds)), std::runtime_error);
+  // A repeated key, even inside a method of the list, is an error with its line (issue 15 D4).
+  std::string twice = std::string(kSweep) + "  - name: d\n    condition: bp_u\n    condition: bp_p\n";
+  try {
+    LoadSweepConfig(Write(dir, "twice.yaml", twice));
+    FAIL() << "duplicate accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("condition: duplicate key"), std::string::npos) << e.what();
+  }
 }
 
 nlohmann::json Record(const std::string& id, const std::string& split, double ra, int index = 0) {

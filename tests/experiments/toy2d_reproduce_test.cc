@@ -81,6 +81,14 @@ TEST(Toy2dConfig, AnUnknownKeyIsNamedWithItsSection) {
   EXPECT_NE(e.find("bad.yaml: training.epohcs: unknown key"), std::string::npos) << e;
 }
 
+TEST(Toy2dConfig, ADuplicateKeyIsAnErrorWithItsLine) {
+  // issue 15 D4: yaml-cpp would keep the first of the two values silently.
+  std::string e = ConfigError("game:\n  dt: 0.1\n  dt: 0\n");
+  EXPECT_NE(e.find("bad.yaml:3: game.dt: duplicate key"), std::string::npos) << e;
+  e = ConfigError("training:\n  epochs: 5\ntraining:\n  epochs: 6\n");
+  EXPECT_NE(e.find("bad.yaml:3: training: duplicate key"), std::string::npos) << e;
+}
+
 TEST(Toy2dConfig, ABadValueIsNamed) {
   EXPECT_NE(ConfigError("evaluation:\n  episodes: many\n").find("evaluation.episodes: bad value"), std::string::npos);
   EXPECT_NE(ConfigError("evaluation:\n  start: sideways\n").find("must be 'predicted' or 'previous'"),

@@ -1,0 +1,36 @@
+// Output-path validators for the CLI (issue 15 D3): an empty or blank --out, or one naming
+// the wrong kind of thing, is rejected before any work, with the option's name (CLI11 adds it).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <string>
+
+namespace assistopt::experiments {
+
+namespace internal {
+inline std::string CheckOutput(const std::string& path, bool folder) {
+  if (path.find_first_not_of(" \t\r\n") == std::string::npos)
+    return "an empty output path would write into the current or the root folder";
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  if (std::filesystem::exists(st)) {
+    if (folder && !std::filesystem::is_directory(st))
+      return "'" + path + "' exists and is not a folder";
+    if (!folder && std::filesystem::is_directory(st))
+      return "'" + path + "' is a folder, not a file";
+  }
+  return "";
+}
+}  // namespace internal
+
+// A folder written into (created when missing).
+inline CLI::Validator OutputFolder() {
+  return CLI::Validator([](std::string& p) { return internal::CheckOutput(p, true); }, "FOLDER");
+}
+// A file written (atomically) in place.
+inline CLI::Validator OutputFile() {
+  return CLI::Validator([](std::string& p) { return internal::CheckOutput(p, false); }, "FILE");
+}
+
+}  // namespace assistopt::experiments
