@@ -55,4 +55,19 @@ std::string ReadFile(const std::string& path) {
   return os.str();
 }
 
+std::string ReadRegularFile(const std::string& path, unsigned long long max_bytes) {
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(st)) throw std::runtime_error("cannot open '" + path + "'");
+  if (!std::filesystem::is_regular_file(st))
+    throw std::runtime_error("'" + path + "' is not a regular file" +
+                             (std::filesystem::is_directory(st) ? " (a folder)" : ""));
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) throw std::runtime_error("cannot read the size of '" + path + "'");
+  if (size > max_bytes)
+    throw std::runtime_error("'" + path + "' has " + std::to_string(size) + " bytes, more than " +
+                             std::to_string(max_bytes));
+  return ReadFile(path);
+}
+
 }  // namespace assistopt::core

@@ -13,5 +13,8 @@ void WriteFileAtomically(const std::string& path, std::string_view contents);
 
 // Reads a whole file; throws std::runtime_error naming the path.
 std::string ReadFile(const std::string& path);
+// Reads a regular file of at most max_bytes; a directory, a device (/dev/zero), a FIFO or a
+// larger file is refused with the path and the reason, before anything is read.
+std::string ReadRegularFile(const std::string& path, unsigned long long max_bytes);
 
 }  // namespace assistopt::core

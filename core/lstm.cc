@@ -7,7 +7,9 @@
 namespace assistopt::core {
 
 Eigen::Index LstmShape::NumWeights() const {
-  const Eigen::Index h4 = 4 * hidden;
+  // 64-bit: hidden 2^29 overflowed the int product (issue 15 D7). The loader bounds the
+  // sizes before it asks, so this cannot overflow Eigen::Index.
+  const Eigen::Index h4 = 4 * static_cast<Eigen::Index>(hidden);
   return h4 * input + h4 * hidden + h4 + static_cast<Eigen::Index>(output) * hidden + output;
 }
 

@@ -9,6 +9,7 @@
 //   checksum <16 hex digits>       FNV-1a 64 of every byte before this line
 #include <bit>
 #include <cinttypes>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <nlohmann/json.hpp>
@@ -26,6 +27,9 @@ namespace {
 static_assert(std::endian::native == std::endian::little, "model files assume a little-endian host");
 
 constexpr char kMagic[] = "assistopt-model\n";
+// Bounds of what a model file may claim (the paper's model: hidden 39, a few 100 kB).
+constexpr long long kMaxHidden = 4096;
+constexpr unsigned long long kMaxModelFileBytes = 1ull << 30;
 
 uint64_t Fnv1a64(std::string_view bytes) {
   uint64_t h = 1469598103934665603ULL;
@@ -86,6 +90,11 @@ class Reader {
 }  // namespace
 
 void SaveModel(const AutoregressiveModel& model, const std::string& path) {
+  const auto& flat = model.weights().flat();
+  for (Eigen::Index i = 0; i < flat.size(); ++i)
+    if (!std::isfinite(flat[i]))
+      throw std::runtime_error("SaveModel '" + path + "': weight " + std::to_string(i) +
+                               " is not finite; a diverged model is not written");
   nlohmann::json header = {
       {"layout", internal::LayoutToJson(model.layout())},
       {"hidden", model.hidden()},
@@ -108,7 +117,8 @@ void SaveModel(const AutoregressiveModel& model, const std::string& path) {
 }
 
 AutoregressiveModel LoadModel(const std::string& path) {
-  const std::string bytes = ReadFile(path);
+  // A regular file of bounded size (issue 15 D13: /dev/zero was read until memory ran out).
+  const std::string bytes = ReadRegularFile(path, kMaxModelFileBytes);
   Reader r(path, bytes);
   if (bytes.compare(0, std::strlen(kMagic), kMagic) != 0) r.Fail("not an assistopt model (bad magic)");
   r.Bytes(std::strlen(kMagic), "magic");
@@ -139,7 +149,17 @@ AutoregressiveModel LoadModel(const std::string& path) {
   std::vector<double> offset, scale;
   std::map<std::string, std::string> metadata;
   try {
-    hidden = header.at("hidden").get<int>();
+    // Strict header (issue 15 D11): an integer hidden size in range, the one cell we have.
+    const nlohmann::json& h = header.at("hidden");
+    if (!h.is_number_integer()) r.Fail("field 'hidden' must be an integer, not " + h.dump());
+    const long long hidden_ll = h.get<long long>();
+    if (hidden_ll < 1 || hidden_ll > kMaxHidden)
+      r.Fail("field 'hidden' = " + std::to_string(hidden_ll) + " is outside [1, " +
+             std::to_string(kMaxHidden) + "]");
+    hidden = static_cast<int>(hidden_ll);
+    if (!header.contains("cell") || header.at("cell") != "lstm")
+      r.Fail("field 'cell' must be \"lstm\", not " +
+             (header.contains("cell") ? header.at("cell").dump() : std::string("missing")));
     offset = header.at("normalizer").at("offset").get<std::vector<double>>();
     scale = header.at("normalizer").at("scale").get<std::vector<double>>();
     if (header.contains("metadata")) metadata = header["metadata"].get<std::map<std::string, std::string>>();
@@ -151,12 +171,19 @@ AutoregressiveModel LoadModel(const std::string& path) {
     r.Fail("field 'normalizer' has " + std::to_string(offset.size()) + " dimensions, layout has " +
            std::to_string(layout.dim()));
   }
-  LstmWeights weights(LstmShape{layout.dim(), hidden, layout.dim()});
-  if (n_weights != weights.flat().size()) {
+  // Sizes checked before anything is allocated (issue 15 D7: hidden 5000 allocated ~800 MB
+  // before the count was compared).
+  const LstmShape shape{layout.dim(), hidden, layout.dim()};
+  if (n_weights != shape.NumWeights()) {
     r.Fail("field 'weights' has " + std::to_string(n_weights) + " values, hidden " + std::to_string(hidden) +
-           " and layout need " + std::to_string(weights.flat().size()));
+           " and layout need " + std::to_string(shape.NumWeights()));
   }
+  LstmWeights weights(shape);
   std::memcpy(weights.flat().data(), weight_bytes.data(), weight_bytes.size());
+  // A model that diverged in training is all NaN; it must not load and run (issue 15 D2).
+  for (Eigen::Index i = 0; i < weights.flat().size(); ++i)
+    if (!std::isfinite(weights.flat()[i]))
+      r.Fail("weight " + std::to_string(i) + " is not finite (" + std::to_string(weights.flat()[i]) + ")");
   Normalizer normalizer;
   try {
     normalizer = Normalizer(Eigen::Map<Eigen::VectorXd>(offset.data(), offset.size()),

@@ -18,7 +18,8 @@ bool TrainerOptions::IsValid(std::string* error) const {
   if (hidden <= 0) return fail("hidden must be > 0, got " + std::to_string(hidden));
   if (epochs < 0) return fail("epochs must be >= 0, got " + std::to_string(epochs));
   if (batch_size <= 0) return fail("batch_size must be > 0, got " + std::to_string(batch_size));
-  if (!(adam.learning_rate > 0.0)) return fail("adam.learning_rate must be > 0");
+  if (!(adam.learning_rate > 0.0 && std::isfinite(adam.learning_rate)))
+    return fail("adam.learning_rate must be finite and > 0");
   if (!(adam.beta1 >= 0.0 && adam.beta1 < 1.0 && adam.beta2 >= 0.0 && adam.beta2 < 1.0)) {
     return fail("adam betas must be in [0, 1)");
   }
@@ -262,7 +263,16 @@ TrainingResult Trainer::Train(AutoregressiveModel model, const Dataset& data) co
     result.history.push_back(record);
     const double score = n_val > 0 ? record.validation.total : record.train.total;
     if (!std::isfinite(score)) {
-      std::fprintf(stderr, "trainer: loss became %f at epoch %d; keeping the best weights\n", score, epoch);
+      // Nothing finite to keep is an error, not an all-NaN model that loads and runs
+      // (issue 15 D2: learning_rate .inf "kept the best weights" that never existed).
+      if (result.best_epoch == 0) {
+        throw std::runtime_error("trainer: the loss is " + std::to_string(score) + " at epoch " +
+                                 std::to_string(epoch) +
+                                 " and no epoch gave a finite one: no model to keep (learning_rate " +
+                                 std::to_string(options_.adam.learning_rate) + " too large?)");
+      }
+      std::fprintf(stderr, "trainer: loss became %f at epoch %d; keeping the weights of epoch %d\n",
+                   score, epoch, result.best_epoch);
       break;
     }
     if (score < best) {

@@ -1,5 +1,6 @@
-// Output-path validators for the CLI (issue 15 D3): an empty or blank --out, or one naming
-// the wrong kind of thing, is rejected before any work, with the option's name (CLI11 adds it).
+// Argument validators for the CLI, run before any work, with the option's name (CLI11 adds
+// it): output paths (issue 15 D3: an empty or blank --out, or one naming the wrong kind of
+// thing) and seeds (D15).
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -31,6 +32,18 @@ inline CLI::Validator OutputFolder() {
 // A file written (atomically) in place.
 inline CLI::Validator OutputFile() {
   return CLI::Validator([](std::string& p) { return internal::CheckOutput(p, false); }, "FILE");
+}
+
+// A seed: a whole number in [0, 2^53] (issue 15 D15: "-1" became 18446744073709551615).
+inline CLI::Validator SeedValue() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+        if (!digits || text.size() > 16 || std::stoull(text) > (1ull << 53))
+          return "seed '" + text + "' is not a whole number in [0, 2^53]";
+        return "";
+      },
+      "SEED");
 }
 
 }  // namespace assistopt::experiments

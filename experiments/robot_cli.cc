@@ -33,7 +33,7 @@ void AddRobotCommands(CLI::App& app) {
                    "object from the paper's table (e.g. round_plate, test_fork)")
       ->required();
   demo->add_option("--out", *out, "output folder (default results/robot/demo_<phase>_<object>)")->check(OutputFolder());
-  demo->add_option("--seed", options->seed, "seed (dirt, sway, noise)");
+  demo->add_option("--seed", options->seed, "seed (dirt, sway, noise)")->check(SeedValue());
   demo->add_option("--steps", options->steps, "2 Hz steps (0: paper's 80 rinse / 150 scrub)");
   demo->add_option("--torso", options->torso_lift, "torso lift [m]");
   demo->add_flag("!--no-person", options->person, "run without the simulated person");
@@ -72,7 +72,7 @@ void AddRobotCommands(CLI::App& app) {
   collect->add_option("--objects", c->objects, "training, test, all or NAME[,NAME...]");
   collect->add_option("--trials", c->trials, "trials per object (paper: 10)");
   collect->add_option("--out", c->out, "output folder (one sub-folder per trial)")->required()->check(OutputFolder());
-  collect->add_option("--first-seed", c->first_seed, "trial k uses seed first_seed + k");
+  collect->add_option("--first-seed", c->first_seed, "trial k uses seed first_seed + k")->check(SeedValue());
   collect->add_option("--person", c->person, "on (taught) or off (uncorrected; calibration)");
   collect->add_option("--steps", c->steps, "2 Hz steps (0: the paper's 80 rinse / 150 scrub)");
   collect->callback([c] {
@@ -195,7 +195,7 @@ void AddRobotCommands(CLI::App& app) {
   wash->add_option("--condition", wa->condition,
                    "no_bp, bp_without_p, bp_without_u, bp_without_s, full_bp");
   wash->add_option("--solver", wa->solver, "registered solver (assistopt solvers list)");
-  wash->add_option("--seed", wa->seed, "scene seed");
+  wash->add_option("--seed", wa->seed, "scene seed")->check(SeedValue());
   wash->add_option("--steps", wa->steps, "2 Hz steps (0: the paper's 80 rinse / 150 scrub)");
   wash->add_flag("!--no-person", wa->person, "nobody watches (no ground truth of help)");
   wash->add_option("--config", wa->config, "YAML config whose washing: section sets the options");

@@ -29,7 +29,7 @@ void AddSweepCommands(CLI::App& app) {
       ->capture_default_str()->check(OutputFolder());
   sweep->add_flag("--quick", args->quick, "tiny data and training, few episodes, 2 values per axis (smoke run)");
   sweep->add_option("--jobs", args->jobs, "points run at once (default: the file's jobs)");
-  sweep->add_option("--seed", args->seed, "recorded with the run")->capture_default_str();
+  sweep->add_option("--seed", args->seed, "recorded with the run")->capture_default_str()->check(SeedValue());
   sweep->callback([args] {
     SweepConfig c = LoadSweepConfig(args->config);
     if (args->quick) MakeQuick(&c);

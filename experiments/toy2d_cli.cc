@@ -44,7 +44,7 @@ void AddToy2dCommands(CLI::App& app) {
   reproduce->add_option("--config", args->config, "YAML config")->capture_default_str();
   reproduce->add_option("--out", args->out, "output folder")->capture_default_str()->check(OutputFolder());
   reproduce->add_flag("--quick", args->quick, "a small smoke run (CI)");
-  reproduce->add_option("--seed", args->seed, "first training seed")->capture_default_str();
+  reproduce->add_option("--seed", args->seed, "first training seed")->capture_default_str()->check(SeedValue());
   reproduce->callback([args] {
     const Toy2dExperimentConfig c = LoadWithArgs(*args);
     const nlohmann::json j = Reproduce(c, args->out, args->seed, args->config);
@@ -71,7 +71,7 @@ void AddToy2dCommands(CLI::App& app) {
   train->add_option("--data", args->data, "dataset folder")->required();
   train->add_option("--out", args->out, "model file")->required()->check(OutputFile());
   train->add_flag("--quick", args->quick, "a short training");
-  train->add_option("--seed", args->seed, "training seed")->capture_default_str();
+  train->add_option("--seed", args->seed, "training seed")->capture_default_str()->check(SeedValue());
   train->callback([args] {
     Toy2dExperimentConfig c = LoadWithArgs(*args);
     core::TrainerOptions options = c.training;

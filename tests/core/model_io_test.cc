@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cstring>
 #include <filesystem>
+#include <limits>
 
 #include "core/atomic_file.h"
 #include "core/model.h"
@@ -90,6 +93,94 @@ TEST_F(CorruptModelFile, ALayoutMismatchNamesBothLayouts) {
     EXPECT_NE(std::string(e.what()).find("layout mismatch"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("agent_x"), std::string::npos) << e.what();
   }
+}
+
+// The file's parts, to change one and seal it again with a valid checksum (so the loader's
+// own checks, not the checksum, must catch what is wrong).
+struct ModelParts {
+  std::string header;       // JSON text
+  long long weights = 0;    // count line
+  std::string weight_bytes;
+  static ModelParts Of(const std::string& bytes) {
+    ModelParts p;
+    const size_t h = bytes.find("header ");
+    const size_t h_end = bytes.find('\n', h);
+    const size_t n = std::stoull(bytes.substr(h + 7, h_end - h - 7));
+    p.header = bytes.substr(h_end + 1, n);
+    const size_t w = h_end + 1 + n;
+    const size_t w_end = bytes.find('\n', w);
+    p.weights = std::stoll(bytes.substr(w + 8, w_end - w - 8));
+    p.weight_bytes = bytes.substr(w_end + 1, static_cast<size_t>(p.weights) * sizeof(double));
+    return p;
+  }
+  std::string Seal() const {
+    std::string out = "assistopt-model\nversion 1\nheader " + std::to_string(header.size()) + "\n" +
+                      header + "weights " + std::to_string(weights) + "\n" + weight_bytes;
+    uint64_t hash = 1469598103934665603ULL;
+    for (unsigned char c : out) {
+      hash ^= c;
+      hash *= 1099511628211ULL;
+    }
+    char sum[40];
+    std::snprintf(sum, sizeof(sum), "checksum %016llx\n", static_cast<unsigned long long>(hash));
+    return out + sum;
+  }
+};
+
+std::string Replaced(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from << " not in " << text;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+TEST_F(CorruptModelFile, TheResealedOriginalLoads) {  // the helper itself is right
+  EXPECT_EQ(LoadError(Write("resealed.model", ModelParts::Of(bytes_).Seal())), "");
+}
+
+TEST_F(CorruptModelFile, NonFiniteWeightsAreRejectedAndNeverWritten) {  // issue 15 D2
+  ModelParts p = ModelParts::Of(bytes_);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::memcpy(p.weight_bytes.data() + 3 * sizeof(double), &nan, sizeof(double));
+  const std::string error = LoadError(Write("nan.model", p.Seal()));
+  EXPECT_NE(error.find("weight 3 is not finite"), std::string::npos) << error;
+  AutoregressiveModel m = testing::RandomModel(Layout::Toy2d(), 4, 6);
+  m.mutable_weights().flat()[5] = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(SaveModel(m, TempPath("inf.model")), std::runtime_error);
+  EXPECT_FALSE(std::filesystem::exists(TempPath("inf.model")));
+}
+
+TEST_F(CorruptModelFile, AClaimedHiddenSizeIsCheckedBeforeAllocating) {  // issue 15 D7, D11
+  const ModelParts good = ModelParts::Of(bytes_);
+  for (const auto& [hidden, why] : std::vector<std::pair<std::string, std::string>>{
+           {"5000", "is outside [1, 4096]"},
+           {"536870912", "is outside [1, 4096]"},
+           {"16.7", "must be an integer"},
+           {"\"4\"", "must be an integer"},
+           {"0", "is outside"}}) {
+    ModelParts p = good;
+    p.header = Replaced(p.header, "\"hidden\":4", "\"hidden\":" + hidden);
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string error = LoadError(Write("hidden.model", p.Seal()));
+    EXPECT_NE(error.find(why), std::string::npos) << hidden << ": " << error;
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 0.5);
+  }
+  // A hidden size in range that does not match the weight count: named, nothing allocated.
+  ModelParts p = good;
+  p.header = Replaced(p.header, "\"hidden\":4", "\"hidden\":4000");
+  EXPECT_NE(LoadError(Write("hidden.model", p.Seal())).find("values, hidden 4000"), std::string::npos);
+  // The cell: only "lstm".
+  for (const std::string& cell : {std::string("\"gru\""), std::string("42")}) {
+    ModelParts q = good;
+    q.header = Replaced(q.header, "\"cell\":\"lstm\"", "\"cell\":" + cell);
+    EXPECT_NE(LoadError(Write("cell.model", q.Seal())).find("field 'cell' must be"), std::string::npos);
+  }
+}
+
+TEST(ModelFile, NotARegularFileIsRefusedBeforeReading) {  // issue 15 D13
+  EXPECT_NE(LoadError("/dev/zero").find("not a regular file"), std::string::npos);
+  EXPECT_NE(LoadError(std::filesystem::temp_directory_path().string()).find("a folder"),
+            std::string::npos);
 }
 
 TEST(Model, RejectsInputsOfTheWrongSize) {

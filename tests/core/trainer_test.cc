@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cstdio>
 
 #include "core/training_loss.h"
@@ -87,6 +89,23 @@ TEST(BatchTrainer, BatchGradientOverVariableLengthsMatchesFiniteDifferences) {
     worst = std::max(worst, RelativeError((fp - fm) / 2e-6, grad[i]));
   }
   EXPECT_LE(worst, 1e-6);
+}
+
+TEST(Trainer, ATrainingThatNeverGaveAFiniteLossIsAnErrorNotANanModel) {  // issue 15 D2
+  const Dataset data = testing::SyntheticDataset(8, 10, 1);
+  TrainerOptions options;
+  options.hidden = 4;
+  options.epochs = 3;
+  options.validation_fraction = 0.0;
+  options.adam.learning_rate = 1e300;  // diverges in the first epoch
+  try {
+    Trainer(options).Train(data);
+    FAIL() << "a diverged training returned a model";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no model to keep"), std::string::npos) << e.what();
+  }
+  options.adam.learning_rate = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(Trainer(options).Train(data), std::invalid_argument);  // refused up front
 }
 
 TEST(Trainer, LearnsASyntheticSystemWithAKnownAssistanceRule) {

@@ -40,5 +40,12 @@ TEST(OutputPaths, EmptyAndWrongKindOfPathsAreRejectedNamingTheOption) {
   EXPECT_EQ(Parse(OutputFile(), file), "");                // replaced atomically later
 }
 
+TEST(Seeds, NegativeFractionalAndHugeSeedsAreRejected) {
+  for (const char* bad : {"-1", "1.5", "", "1e30", "18446744073709551615", "seven"})
+    EXPECT_NE(Parse(SeedValue(), bad).find("not a whole number"), std::string::npos) << bad;
+  for (const char* good : {"0", "1", "5001", "9007199254740992"})
+    EXPECT_EQ(Parse(SeedValue(), good), "") << good;
+}
+
 }  // namespace
 }  // namespace assistopt::experiments
