@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -157,7 +158,10 @@ Dataset LoadDataset(const std::string& directory) {
   if (field("format") != "assistopt-dataset") {
     throw std::runtime_error(path + ": field 'format' is " + field("format").dump() + ", expected \"assistopt-dataset\"");
   }
-  if (!field("version").is_number_integer() || field("version").get<int>() != kDatasetFormatVersion) {
+  // get<long long>: 4294967297 read as int was 1 (issue 15 D10).
+  if (!field("version").is_number_integer() || field("version").is_number_unsigned() &&
+                                                   field("version").get<unsigned long long>() > (1ull << 62) ||
+      field("version").get<long long>() != kDatasetFormatVersion) {
     throw std::runtime_error(path + ": field 'version' is " + field("version").dump() + ", this build reads " +
                              std::to_string(kDatasetFormatVersion));
   }
@@ -165,6 +169,8 @@ Dataset LoadDataset(const std::string& directory) {
   dataset.layout = internal::LayoutFromJson(field("layout"), path);
   const nlohmann::json& list = field("episodes");
   if (!list.is_array()) throw std::runtime_error(path + ": field 'episodes' must be an array");
+  std::map<std::string, size_t> files;  // an episode listed twice would sit in training and
+                                        // validation at once (issue 15 D9)
   for (size_t i = 0; i < list.size(); ++i) {
     const nlohmann::json& item = list[i];
     const std::string where = path + ": episodes[" + std::to_string(i) + "]";
@@ -176,7 +182,17 @@ Dataset LoadDataset(const std::string& directory) {
       }
       e.task = item.value("task", "");
       e.object = item.value("object", "");
-      e.seed = item.value("seed", 0LL);
+      if (const auto [it, fresh] = files.emplace(file, i); !fresh)
+        throw std::runtime_error(where + ": file '" + file + "' is already episodes[" +
+                                 std::to_string(it->second) + "]");
+      if (item.contains("seed")) {  // a whole number in int64 (1.5 and 1e30 were coerced: D10)
+        const nlohmann::json& seed = item["seed"];
+        if (!seed.is_number_integer() ||
+            (seed.is_number_unsigned() && seed.get<unsigned long long>() > 9223372036854775807ull))
+          throw std::runtime_error(where + ": field 'seed' must be a whole number in int64, got " +
+                                   seed.dump());
+        e.seed = seed.get<long long>();
+      }
       e.outcome = item.value("outcome", "");
       if (item.contains("extra")) e.extra = item["extra"].get<std::map<std::string, std::string>>();
       e.x = LoadEpisodeCsv(directory + "/" + file, dataset.layout);

@@ -199,6 +199,13 @@ LossTerms Accumulate(const LossTerms& a, const LossTerms& b, double wb) {
 
 TrainingResult Trainer::Train(AutoregressiveModel model, const Dataset& data) const {
   if (data.episodes.empty()) throw std::invalid_argument("trainer: the dataset has no episodes");
+  // A model learns transitions: an empty or one-row episode has none, and trained on
+  // silently it gave a "validation loss 0.00000" (issue 15 D9).
+  for (size_t i = 0; i < data.episodes.size(); ++i)
+    if (data.episodes[i].x.rows() < 2)
+      throw std::invalid_argument("trainer: episode " + std::to_string(i) + " has " +
+                                  std::to_string(data.episodes[i].x.rows()) +
+                                  " rows; at least 2 (one transition) are needed");
   if (data.layout != model.layout()) {
     throw std::invalid_argument("trainer: dataset layout " + data.layout.Describe() +
                                 " differs from the model's " + model.layout().Describe());

@@ -92,6 +92,33 @@ TEST_F(BadDataset, AWrongManifestVersionAndBrokenJsonAreNamed) {
   EXPECT_NE(LoadError(dir_).find("manifest.json: not valid JSON"), std::string::npos);
 }
 
+// The saved manifest with one substitution (issue 15 D9, D10).
+std::string ManifestWith(const std::string& dir, const std::string& from, const std::string& to) {
+  std::string text = ReadFile(dir + "/manifest.json");
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from << " not in " << text;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+TEST_F(BadDataset, ManifestNumbersAreNotCoerced) {  // issue 15 D10
+  const std::string good = ReadFile(dir_ + "/manifest.json");
+  WriteFileAtomically(dir_ + "/manifest.json", ManifestWith(dir_, "\"version\": 1", "\"version\": 4294967297"));
+  EXPECT_NE(LoadError(dir_).find("field 'version' is 4294967297"), std::string::npos) << LoadError(dir_);
+  for (const std::string& seed : {"1.5", "1e30", "18446744073709551616", "\"7\""}) {
+    WriteFileAtomically(dir_ + "/manifest.json", good);
+    WriteFileAtomically(dir_ + "/manifest.json", ManifestWith(dir_, "\"seed\": 1", "\"seed\": " + seed));
+    EXPECT_NE(LoadError(dir_).find("field 'seed' must be a whole number"), std::string::npos)
+        << seed << ": " << LoadError(dir_);
+  }
+}
+
+TEST_F(BadDataset, AnEpisodeListedTwiceIsRejected) {  // issue 15 D9
+  WriteFileAtomically(dir_ + "/manifest.json",
+                      ManifestWith(dir_, "\"episode_0001.csv\"", "\"episode_0000.csv\""));
+  EXPECT_NE(LoadError(dir_).find("is already episodes[0]"), std::string::npos) << LoadError(dir_);
+}
+
 TEST_F(BadDataset, AFilePathEscapingTheDirectoryIsRejected) {
   WriteFileAtomically(dir_ + "/manifest.json",
                       R"({"format": "assistopt-dataset", "version": 1,

@@ -108,6 +108,20 @@ TEST(Trainer, ATrainingThatNeverGaveAFiniteLossIsAnErrorNotANanModel) {  // issu
   EXPECT_THROW(Trainer(options).Train(data), std::invalid_argument);  // refused up front
 }
 
+TEST(Trainer, RefusesEpisodesWithoutATransition) {  // issue 15 D9
+  Dataset data = testing::SyntheticDataset(4, 10, 1);
+  data.episodes[2].x.conservativeResize(1, Eigen::NoChange);
+  TrainerOptions options;
+  options.hidden = 4;
+  options.epochs = 1;
+  try {
+    Trainer(options).Train(data);
+    FAIL() << "trained on a one-row episode";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("episode 2 has 1 rows"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Trainer, LearnsASyntheticSystemWithAKnownAssistanceRule) {
   const Dataset data = testing::SyntheticDataset(80, 25, 1);
   TrainerOptions options;
