@@ -14,6 +14,7 @@
 #include "core/atomic_file.h"
 #include "experiments/plot_script.h"
 #include "robot/washing/figures.h"
+#include "solvers/registry.h"
 
 namespace assistopt::experiments {
 
@@ -37,6 +38,17 @@ bool AblationConfig::IsValid(std::string* error) const {
     ResolveObjects(objects);
   } catch (const std::exception& e) {
     return fail(e.what());
+  }
+  // Every solver and its options through the registry before any episode runs.
+  std::vector<const SolverSpec*> specs{&solver};
+  for (const SolverSpec& s : more_solvers) specs.push_back(&s);
+  for (const SolverSpec* s : specs) {
+    if (!(s->p_max > 0 && s->p_max < 1)) return fail("solver " + s->name + ": p_max must be in (0, 1)");
+    try {
+      solvers::MakeOptimizer(s->name, s->options);
+    } catch (const std::invalid_argument& e) {
+      return fail("solver " + s->name + ": " + e.what());
+    }
   }
   return wash.IsValid(error);
 }

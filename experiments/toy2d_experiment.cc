@@ -129,7 +129,16 @@ bool Toy2dExperimentConfig::IsValid(std::string* error) const {
   if (episodes <= 0) return fail("evaluation.episodes must be > 0");
   if (table_episodes < 0) return fail("solver_table.episodes must be >= 0");
   if (!budget.IsValid(error)) return false;
-  if (!(beta_u >= 0 && beta_p >= 0)) return fail("evaluation.beta_u and beta_p must be >= 0");
+  if (!(beta_u >= 0 && beta_p >= 0 && std::isfinite(beta_u) && std::isfinite(beta_p)))
+    return fail("evaluation.beta_u and beta_p must be finite and >= 0 (beta_u " +
+                std::to_string(beta_u) + ", beta_p " + std::to_string(beta_p) + ")");
+  // The solver and its options through the registry, before any work (issue 15 D5: an
+  // unknown solver or a bad option was found after collection and training).
+  try {
+    solvers::MakeOptimizer(solver, solver_options);
+  } catch (const std::invalid_argument& e) {
+    return fail("evaluation.solver / evaluation.solver_options: " + std::string(e.what()));
+  }
   if (threads <= 0) return fail("threads must be > 0");
   if (table_horizon < 1) return fail("solver_table.horizon must be >= 1");
   if (horizon < 1) return fail("evaluation.horizon must be >= 1");

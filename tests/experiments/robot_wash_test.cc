@@ -200,6 +200,8 @@ TEST(LoadAblationConfig, TheShippedConfigLoadsAndBadKeysNameFileAndKey) {
   fails_with("washing:\n  more_solvers: [{nam: ipopt}]\n", "washing.more_solvers[0].nam");
   fails_with("washing:\n  seeds: 0\n", "seeds");
   fails_with("washing:\n  seeds: 3\n  seeds: 30\n", ":3: washing.seeds: duplicate key");
+  fails_with("washing:\n  more_solvers: [{name: adam}]\n", "solver adam");
+  fails_with("washing:\n  solver: {name: nsgd, options: {epsilonn: 1}}\n", "epsilonn");
   fails_with("washing:\n  objects: test_fork,plate9\n", "plate9");
 }
 

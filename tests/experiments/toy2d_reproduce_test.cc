@@ -89,6 +89,16 @@ TEST(Toy2dConfig, ADuplicateKeyIsAnErrorWithItsLine) {
   EXPECT_NE(e.find("bad.yaml:3: training: duplicate key"), std::string::npos) << e;
 }
 
+TEST(Toy2dConfig, SolverAndBetasAreCheckedBeforeAnyWork) {  // issue 15 D5
+  std::string e = ConfigError("evaluation:\n  solver: adam\n");
+  EXPECT_NE(e.find("evaluation.solver"), std::string::npos) << e;
+  EXPECT_NE(e.find("adam"), std::string::npos) << e;
+  e = ConfigError("evaluation:\n  solver: nsgd\n  solver_options: {epsilonn: 1}\n");
+  EXPECT_NE(e.find("epsilonn"), std::string::npos) << e;
+  e = ConfigError("evaluation:\n  beta_p: .inf\n");
+  EXPECT_NE(e.find("must be finite"), std::string::npos) << e;
+}
+
 TEST(Toy2dConfig, ABadValueIsNamed) {
   EXPECT_NE(ConfigError("evaluation:\n  episodes: many\n").find("evaluation.episodes: bad value"), std::string::npos);
   EXPECT_NE(ConfigError("evaluation:\n  start: sideways\n").find("must be 'predicted' or 'previous'"),
