@@ -26,3 +26,9 @@ if(TARGET assistopt_experiments)
   assistopt_add_test(experiments_cli_paths_test LABEL core SOURCES cli_paths_test.cc
                      LIBS assistopt_experiments CLI11::CLI11)
 endif()
+if(TARGET assistopt AND ASSISTOPT_WITH_ROBOT)
+  add_test(NAME robot.ReproduceQuickWritesEveryOutput
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robot_reproduce_smoke.sh $<TARGET_FILE:assistopt>
+                   ${PROJECT_SOURCE_DIR}/experiments/robot/paper.yaml ${CMAKE_CURRENT_BINARY_DIR}/robot_reproduce_smoke)
+  set_tests_properties(robot.ReproduceQuickWritesEveryOutput PROPERTIES LABELS robot TIMEOUT 300)
+endif()
