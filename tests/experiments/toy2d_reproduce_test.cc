@@ -66,7 +66,11 @@ TEST(Toy2dReproduce, SameSeedGivesTheSameTable) {
 }
 
 std::string ConfigError(const std::string& yaml) {
-  const std::string path = TempDir("config") + "/bad.yaml";
+  // One folder per test case: ctest runs the cases as parallel processes, and TempDir
+  // empties its folder (a shared one raced).
+  const std::string path =
+      TempDir(std::string("config_") + ::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+      "/bad.yaml";
   core::WriteFileAtomically(path, yaml);
   try {
     LoadToy2dConfig(path);
