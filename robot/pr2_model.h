@@ -1,4 +1,4 @@
-// PR2 arm model from the pr2_description numbers (see ../shared/notes/pr2.md):
+// PR2 arm model from the pr2_description numbers (docs/pr2_interface.md sec. 1.4-1.6):
 // both 7-DOF arms, forward kinematics of {r,l}_gripper_tool_frame in
 // base_footprint, the geometric Jacobian, gravity torques, limits and
 // continuous-joint wrapping. The torso height is fixed per model.

@@ -18,7 +18,7 @@ packages=(
   # figures drawn from the written CSV/JSON (plots/)
   python3-matplotlib
   # ROS 1 driver backend (robot/ros): roscpp, the standard messages, a master for the
-  # loopback tests, rostopic for debugging (../shared/notes/pr2.md sec. 2.2; the ros-*
+  # loopback tests, rostopic for debugging (docs/pr2_interface.md sec. 2.2; the ros-*
   # .msg sources are for generating the project's own control_msgs)
   libroscpp-dev libsensor-msgs-dev libtrajectory-msgs-dev libactionlib-dev libactionlib-msgs-dev
   libstd-msgs-dev libgeometry-msgs-dev

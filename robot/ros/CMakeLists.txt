@@ -1,5 +1,5 @@
 # assistopt::robot_ros: the ROS 1 backend of Pr2Driver (roscpp from Debian, see
-# ../shared/notes/pr2.md sec. 2) and the assistopt_pr2_sim node. Built only when roscpp
+# docs/pr2_interface.md sec. 2) and the assistopt_pr2_sim node. Built only when roscpp
 # and the message packages are found; scripts/setup.sh installs them.
 find_package(PkgConfig REQUIRED)
 include(GNUInstallDirs)

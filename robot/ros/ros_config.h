@@ -1,5 +1,5 @@
 // Configuration of the ROS 1 backend: topic names, the 14 arm joint names and the
-// timeouts. The defaults are the real PR2's (../shared/notes/pr2.md sec. 1.1, 1.4);
+// timeouts. The defaults are the real PR2's (docs/pr2_interface.md sec. 1.1, 1.4);
 // config/pr2.json holds the same values as a file. No ROS types appear here.
 #pragma once
 

@@ -1,5 +1,5 @@
 // The project's generated control_msgs must match the robot's byte for byte: their MD5
-// sums are the ones in ../shared/notes/pr2.md sec. 1.3 (cross-checked there).
+// sums are the ones in docs/pr2_interface.md sec. 1.3 (cross-checked there).
 #include <control_msgs/FollowJointTrajectoryAction.h>
 #include <control_msgs/JointTolerance.h>
 #include <gtest/gtest.h>
