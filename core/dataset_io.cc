@@ -158,10 +158,8 @@ Dataset LoadDataset(const std::string& directory) {
   if (field("format") != "assistopt-dataset") {
     throw std::runtime_error(path + ": field 'format' is " + field("format").dump() + ", expected \"assistopt-dataset\"");
   }
-  // get<long long>: 4294967297 read as int was 1 (issue 15 D10).
-  if (!field("version").is_number_integer() || field("version").is_number_unsigned() &&
-                                                   field("version").get<unsigned long long>() > (1ull << 62) ||
-      field("version").get<long long>() != kDatasetFormatVersion) {
+  // Compared as JSON numbers, not after get<int>() (4294967297 was read as 1: issue 15 D10).
+  if (!field("version").is_number_integer() || field("version") != kDatasetFormatVersion) {
     throw std::runtime_error(path + ": field 'version' is " + field("version").dump() + ", this build reads " +
                              std::to_string(kDatasetFormatVersion));
   }

@@ -149,16 +149,27 @@ nlohmann::json CellJson(const AblationCell& c) {
   return j;
 }
 
+// The episodes pooled once for the goals, the tables and washing.json: all objects, and
+// per object.
+struct Pooled {
+  std::vector<AblationCell> all;
+  std::map<std::string, std::vector<AblationCell>> per_object;
+};
+Pooled PoolAll(const std::vector<nlohmann::json>& episodes, const std::vector<std::string>& objects) {
+  Pooled p;
+  p.all = PoolAblation(episodes);
+  for (const std::string& o : objects) p.per_object[o] = PoolAblation(episodes, o);
+  return p;
+}
+
 // The goals of issue 11, checked on the pooled cells: full BP needs the person at least 50%
 // less often than No BP with non-overlapping intervals, and succeeds on every test dish (a
 // majority of its episodes succeed).
-nlohmann::json CheckGoals(const std::vector<nlohmann::json>& episodes,
-                          const std::vector<std::string>& objects, const std::string& phase,
-                          const std::string& solver) {
-  const std::vector<AblationCell> pooled = PoolAblation(episodes);
+nlohmann::json CheckGoals(const Pooled& pooled, const std::vector<std::string>& objects,
+                          const std::string& phase, const std::string& solver) {
   const AblationCell* none = nullptr;
   const AblationCell* full = nullptr;
-  for (const AblationCell& c : pooled) {
+  for (const AblationCell& c : pooled.all) {
     if (c.phase != phase || c.solver != solver) continue;
     if (c.condition == "no_bp") none = &c;
     if (c.condition == "full_bp") full = &c;
@@ -175,7 +186,7 @@ nlohmann::json CheckGoals(const std::vector<nlohmann::json>& episodes,
   int dishes_ok = 0;
   nlohmann::json per = nlohmann::json::object();
   for (const std::string& o : objects) {
-    for (const AblationCell& c : PoolAblation(episodes, o)) {
+    for (const AblationCell& c : pooled.per_object.at(o)) {
       if (c.phase == phase && c.solver == solver && c.condition == "full_bp") {
         per[o] = c.episodes ? static_cast<double>(c.successes) / c.episodes : 0.0;
         if (2 * c.successes > c.episodes) ++dishes_ok;
@@ -196,7 +207,7 @@ double EpisodeSeconds(const std::vector<nlohmann::json>& episodes) {
 }
 
 std::string Markdown(const AblationConfig& config, const std::vector<nlohmann::json>& episodes,
-                     const nlohmann::json& goals, double wall_seconds) {
+                     const Pooled& pooled_cells, const nlohmann::json& goals, double wall_seconds) {
   const std::vector<std::string> objects = ResolveObjects(config.objects);
   std::ostringstream md;
   md << "# Washing by back-propagation: the ablation on the test dishes\n\n"
@@ -217,7 +228,7 @@ std::string Markdown(const AblationConfig& config, const std::vector<nlohmann::j
      << config.wash.success.outcome.min_coverage
      << "; scrub: not too hard, not too light), no near drop; scrub: dirt removed >= "
      << config.wash.success.min_dirt_removed << ".\n\n";
-  const std::vector<AblationCell> pooled = PoolAblation(episodes);
+  const std::vector<AblationCell>& pooled = pooled_cells.all;
   for (WashPhase phase : config.phases) {
     const std::string ph = robot::ToString(phase);
     md << "## " << ph << "\n\n";
@@ -251,7 +262,7 @@ std::string Markdown(const AblationConfig& config, const std::vector<nlohmann::j
     md << "\n";
     for (const std::string& o : objects) {
       md << "| " << o << " |";
-      for (const AblationCell& c : PoolAblation(episodes, o)) {
+      for (const AblationCell& c : pooled_cells.per_object.at(o)) {
         if (c.phase != ph) continue;
         md << " " << c.successes << "/" << c.episodes << ", "
            << Fixed(c.mean.count("assistance_share") ? c.mean.at("assistance_share") : 0, 3)
@@ -404,20 +415,21 @@ nlohmann::json RunAblation(const AblationConfig& config, const std::string& prep
   for (std::thread& t : workers) t.join();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
+  const Pooled pooled = PoolAll(records, objects);
   nlohmann::json goals = nlohmann::json::array();
   for (WashPhase phase : config.phases)
-    goals.push_back(CheckGoals(records, objects, robot::ToString(phase), config.solver.Label()));
+    goals.push_back(CheckGoals(pooled, objects, robot::ToString(phase), config.solver.Label()));
   nlohmann::json cells = nlohmann::json::array();
-  for (const AblationCell& c : PoolAblation(records)) cells.push_back(CellJson(c));
+  for (const AblationCell& c : pooled.all) cells.push_back(CellJson(c));
   nlohmann::json per_object = nlohmann::json::object();
-  for (const std::string& o : objects)
-    for (const AblationCell& c : PoolAblation(records, o)) per_object[o].push_back(CellJson(c));
+  for (const auto& [o, object_cells] : pooled.per_object)
+    for (const AblationCell& c : object_cells) per_object[o].push_back(CellJson(c));
   nlohmann::json j = {{"run", run_record},     {"episodes", plan.size()},
                       {"resumed", resumed.load()}, {"wall_seconds", wall},
                       {"pooled", cells},       {"per_object", per_object},
                       {"goals", goals}};
   core::WriteFileAtomically(out + "/washing.json", j.dump(1));
-  core::WriteFileAtomically(out + "/washing.md", Markdown(config, records, goals, wall));
+  core::WriteFileAtomically(out + "/washing.md", Markdown(config, records, pooled, goals, wall));
   DrawPlotScript("washing_figures.py", out);
   return j;
 }

@@ -76,7 +76,6 @@ void AddRobotCommands(CLI::App& app) {
   collect->add_option("--person", c->person, "on (taught) or off (uncorrected; calibration)");
   collect->add_option("--steps", c->steps, "2 Hz steps (0: the paper's 80 rinse / 150 scrub)");
   collect->callback([c] {
-    if (c->out.empty()) throw std::invalid_argument("robot collect: --out is empty");
     if (c->person != "on" && c->person != "off")
       throw std::invalid_argument("robot collect: --person '" + c->person + "' is not on or off");
     robot::washing::CollectOptions o;
@@ -108,15 +107,18 @@ void AddRobotCommands(CLI::App& app) {
       ->required();
   prepare->add_option("--out", pa->out, "output folder")->required()->check(OutputFolder());
   prepare->add_flag("--quick", pa->quick, "a few trials on 3 objects and short training");
-  prepare->callback([pa] {
-    if (pa->out.empty()) throw std::invalid_argument("robot prepare: --out is empty");
-    PrepareConfig c = LoadPrepareConfig(pa->config);
-    if (pa->quick) MakeQuick(&c);
+  // Shared by `prepare` and `reproduce`: load, --quick, validate, run; returns data.json.
+  auto run_prepare = [](const char* command, const std::string& config, bool quick,
+                        const std::string& out) {
+    PrepareConfig c = LoadPrepareConfig(config);
+    if (quick) MakeQuick(&c);
     std::string error;
-    if (!c.IsValid(&error)) throw std::invalid_argument("robot prepare: " + error);
-    std::filesystem::create_directories(pa->out);
-    const nlohmann::json run = RunRecord(static_cast<long long>(c.first_seed), PrepareConfigJson(c));
-    const nlohmann::json data = RunPrepare(c, pa->out, run);
+    if (!c.IsValid(&error)) throw std::invalid_argument(std::string(command) + ": " + error);
+    std::filesystem::create_directories(out);
+    return RunPrepare(c, out, RunRecord(static_cast<long long>(c.first_seed), PrepareConfigJson(c)));
+  };
+  prepare->callback([pa, run_prepare] {
+    const nlohmann::json data = run_prepare("robot prepare", pa->config, pa->quick, pa->out);
     std::cout << "wrote " << pa->out << "/{data,labelling}.{md,json} in "
               << data["wall_seconds"].get<double>() << " s\n";
   });
@@ -149,8 +151,7 @@ void AddRobotCommands(CLI::App& app) {
   ablation->add_flag("--quick", aa->quick, "2 objects, 1 seed, No BP and full BP, short phases");
   ablation->add_option("--threads", aa->threads, "episodes run in parallel (0: the config's)");
   ablation->callback([aa, run_ablation] {
-    if (aa->out.empty() || aa->prepared.empty())
-      throw std::invalid_argument("robot ablation: --out and --prepared must not be empty");
+    if (aa->prepared.empty()) throw std::invalid_argument("robot ablation: --prepared is empty");
     run_ablation(*aa, aa->prepared, aa->out);
   });
   auto ra = std::make_shared<AblationArgs>();
@@ -162,16 +163,9 @@ void AddRobotCommands(CLI::App& app) {
   reproduce->add_option("--out", ra->out, "output folder")->required()->check(OutputFolder());
   reproduce->add_flag("--quick", ra->quick, "a few trials, short training, a small ablation");
   reproduce->add_option("--threads", ra->threads, "ablation episodes in parallel (0: config)");
-  reproduce->callback([ra, run_ablation] {
-    if (ra->out.empty()) throw std::invalid_argument("robot reproduce: --out is empty");
-    PrepareConfig c = LoadPrepareConfig(ra->config);
+  reproduce->callback([ra, run_prepare, run_ablation] {
     LoadAblationConfig(ra->config);  // a bad washing: section fails before the long prepare
-    if (ra->quick) MakeQuick(&c);
-    std::string error;
-    if (!c.IsValid(&error)) throw std::invalid_argument("robot reproduce: " + error);
-    std::filesystem::create_directories(ra->out);
-    const nlohmann::json data =
-        RunPrepare(c, ra->out, RunRecord(static_cast<long long>(c.first_seed), PrepareConfigJson(c)));
+    const nlohmann::json data = run_prepare("robot reproduce", ra->config, ra->quick, ra->out);
     std::cout << "prepared " << ra->out << " in " << data["wall_seconds"].get<double>() << " s\n";
     run_ablation(*ra, ra->out, ra->out + "/washing");
   });
@@ -203,7 +197,6 @@ void AddRobotCommands(CLI::App& app) {
   wash->add_option("--max-retries", wa->max_retries, "retries after aborts (default: the config's)");
   wash->add_option("--out", wa->out, "output folder")->required()->check(OutputFolder());
   wash->callback([wa] {
-    if (wa->out.empty()) throw std::invalid_argument("robot wash: --out is empty");
     WashEpisodeSpec spec;
     spec.phase = robot::ParseWashPhase(wa->phase);
     robot::sim::FindDish(wa->object);
@@ -245,7 +238,6 @@ void AddRobotCommands(CLI::App& app) {
   dirt->add_option("--out", da->out, "output folder (dirt.md, dirt.json, figures)")->required()->check(OutputFolder());
   dirt->add_flag("--quick", da->quick, "one dirty and one clean scene per object");
   dirt->callback([da] {
-    if (da->out.empty()) throw std::invalid_argument("robot dirt-eval: --out is empty");
     DirtEvalOptions o;
     if (da->quick) o.dirty_scenes_per_object = o.clean_scenes_per_object = 1;
     EvaluateDirtDetection(o, da->out, RunRecord(static_cast<long long>(o.first_seed), {}));

@@ -45,30 +45,10 @@ class YamlReader {
     s_.Get(key, &value);
   }
   void operator()(const std::string& key, std::vector<WashPhase>& phases) {
-    std::vector<std::string> names;
-    s_.Get(key, &names);
-    if (names.empty()) return;
-    phases.clear();
-    for (const std::string& n : names) {
-      try {
-        phases.push_back(robot::ParseWashPhase(n));
-      } catch (const std::invalid_argument& e) {
-        s_.Fail(s_.Key(key), e.what());
-      }
-    }
+    ReadNames(key, &phases, [](const std::string& n) { return robot::ParseWashPhase(n); });
   }
   void operator()(const std::string& key, std::vector<Condition>& conditions) {
-    std::vector<std::string> names;
-    s_.Get(key, &names);
-    if (names.empty()) return;
-    conditions.clear();
-    for (const std::string& n : names) {
-      try {
-        conditions.push_back(robot::washing::ParseCondition(n));
-      } catch (const std::invalid_argument& e) {
-        s_.Fail(s_.Key(key), e.what());
-      }
-    }
+    ReadNames(key, &conditions, [](const std::string& n) { return robot::washing::ParseCondition(n); });
   }
   void operator()(const std::string& key, std::vector<SolverSpec>& solvers) {
     std::vector<Section> list = s_.Children(key);
@@ -107,6 +87,23 @@ class YamlReader {
   void Skip(const std::string& key) { s_.Raw(key); }  // read by another loader
 
  private:
+  // A list of names parsed into values; an empty or missing list keeps the default, a bad
+  // name fails naming the key.
+  template <typename E, typename Parse>
+  void ReadNames(const std::string& key, std::vector<E>* out, Parse parse) {
+    std::vector<std::string> names;
+    s_.Get(key, &names);
+    if (names.empty()) return;
+    out->clear();
+    for (const std::string& n : names) {
+      try {
+        out->push_back(parse(n));
+      } catch (const std::invalid_argument& e) {
+        s_.Fail(s_.Key(key), e.what());
+      }
+    }
+  }
+
   Section s_;
 };
 
@@ -118,14 +115,10 @@ class JsonWriter {
     (*j_)[key] = value;
   }
   void operator()(const std::string& key, std::vector<WashPhase>& phases) {
-    nlohmann::json a = nlohmann::json::array();
-    for (WashPhase p : phases) a.push_back(robot::ToString(p));
-    (*j_)[key] = a;
+    WriteNames(key, phases, [](WashPhase p) { return robot::ToString(p); });
   }
   void operator()(const std::string& key, std::vector<Condition>& conditions) {
-    nlohmann::json a = nlohmann::json::array();
-    for (Condition c : conditions) a.push_back(robot::washing::ToString(c));
-    (*j_)[key] = a;
+    WriteNames(key, conditions, [](Condition c) { return robot::washing::ToString(c); });
   }
   void operator()(const std::string& key, std::vector<SolverSpec>& solvers) {
     nlohmann::json a = nlohmann::json::array();
@@ -151,6 +144,13 @@ class JsonWriter {
   }
 
  private:
+  template <typename E, typename Name>
+  void WriteNames(const std::string& key, const std::vector<E>& values, Name name) {
+    nlohmann::json a = nlohmann::json::array();
+    for (E v : values) a.push_back(name(v));
+    (*j_)[key] = a;
+  }
+
   nlohmann::json* j_;
 };
 

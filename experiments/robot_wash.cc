@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <iomanip>
-#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
@@ -139,7 +138,7 @@ WashEpisodeResult RunSimWashEpisode(const core::AutoregressiveModel& model,
     if (rec.has_target)
       t.u_error = (rec.u_sent - rec.u_ref).segment<robot::kArmDof>(off).norm();
     if (rec.x.size() > 0) {
-      const core::Layout layout = model.layout();
+      const core::Layout& layout = model.layout();
       const Eigen::VectorXd box = rec.x.segment(layout.s_obj().begin, 10);
       double sq = 0, pos = 0;
       for (int i = 0; i < 10; ++i) sq += std::pow(box[i] - rec.s_obj_ref[i], 2);

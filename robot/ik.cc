@@ -106,8 +106,17 @@ IkResult SolveIk(const Pr2Model& model, Arm arm, const Eigen::Isometry3d& target
     for (int i = 0; i < kArmDof; ++i) q[i] = start[i];
     ceres::Problem::Options problem_options;
     problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+    // The tool-pose cost with the position limits (continuous joints unbounded).
+    auto pose_problem = [&](ceres::Problem* problem) {
+      problem->AddResidualBlock(new ToolPoseCost(model, arm, target, options), nullptr, q);
+      for (int i = 0; i < kArmDof; ++i) {
+        if (lim.continuous[i]) continue;
+        problem->SetParameterLowerBound(q, i, lim.lower[i]);
+        problem->SetParameterUpperBound(q, i, lim.upper[i]);
+      }
+    };
     ceres::Problem problem(problem_options);
-    problem.AddResidualBlock(new ToolPoseCost(model, arm, target, options), nullptr, q);
+    pose_problem(&problem);
     if (options.warm_start_weight > 0) {
       // The prior is on the caller's warm start (also for random restarts: a restart
       // may find another branch, but the nearest point of that branch).
@@ -115,11 +124,6 @@ IkResult SolveIk(const Pr2Model& model, Arm arm, const Eigen::Isometry3d& target
           new ceres::NormalPrior(options.warm_start_weight * ceres::Matrix::Identity(kArmDof, kArmDof),
                                  ceres::Vector(model.ClampPosition(arm, warm_start))),
           nullptr, q);
-    }
-    for (int i = 0; i < kArmDof; ++i) {
-      if (lim.continuous[i]) continue;
-      problem.SetParameterLowerBound(q, i, lim.lower[i]);
-      problem.SetParameterUpperBound(q, i, lim.upper[i]);
     }
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::DENSE_QR;
@@ -136,12 +140,7 @@ IkResult SolveIk(const Pr2Model& model, Arm arm, const Eigen::Isometry3d& target
       // The prior chose the branch; a second solve without it, from there, meets the
       // tolerance (with it the pose is off by about w^2 |q - q_warm| / |J|).
       ceres::Problem polish(problem_options);
-      polish.AddResidualBlock(new ToolPoseCost(model, arm, target, options), nullptr, q);
-      for (int i = 0; i < kArmDof; ++i) {
-        if (lim.continuous[i]) continue;
-        polish.SetParameterLowerBound(q, i, lim.lower[i]);
-        polish.SetParameterUpperBound(q, i, lim.upper[i]);
-      }
+      pose_problem(&polish);
       ceres::Solver::Summary polished;
       ceres::Solve(so, &polish, &polished);
       best.iterations += static_cast<int>(polished.iterations.size());

@@ -652,6 +652,19 @@ bool PlanAndGo(Pr2Driver& driver, const MovingArm& moving, const ArmVector& goal
   return true;
 }
 
+// The end of a motion to `goal`: reads where the arm stopped; ok when within goal_tolerance
+// ("<done>", else "<moved> with error E rad").
+RecoveryReport& Arrived(Pr2Driver& driver, Arm arm, const ArmVector& goal, const RecoveryOptions& o,
+                        double t_start, const char* done, const char* moved, RecoveryReport* r) {
+  JointState s;
+  if (!Read(driver, &s, r)) return *r;
+  r->final_error = MaxAbs(driver.model().UnwrapNear(arm, s.arm_position(arm), goal) - goal);
+  r->seconds = driver.Now() - t_start;
+  r->ok = r->final_error <= o.goal_tolerance;
+  r->message = r->ok ? done : std::string(moved) + " with error " + Num(r->final_error) + " rad";
+  return *r;
+}
+
 }  // namespace
 
 RecoveryReport PlaceDishAndReturn(Pr2Driver& driver, const RecoveryOptions& o,
@@ -700,13 +713,7 @@ RecoveryReport PlaceDishAndReturn(Pr2Driver& driver, const RecoveryOptions& o,
   }
   if (!PlanAndGo(driver, moving, initial, back, o, "return", &r)) return r;
   r.collision_free_plan = true;
-  if (!Read(driver, &s, &r)) return r;
-  const ArmVector q = s.arm_position(o.arm);
-  r.final_error = MaxAbs(model.UnwrapNear(o.arm, q, initial) - initial);
-  r.seconds = driver.Now() - t_start;
-  r.ok = r.final_error <= o.goal_tolerance;
-  r.message = r.ok ? "placed and returned" : "returned with error " + Num(r.final_error) + " rad";
-  return r;
+  return Arrived(driver, o.arm, initial, o, t_start, "placed and returned", "returned", &r);
 }
 
 RecoveryReport RetractArm(Pr2Driver& driver, const MovingArm& moving, const ArmVector& goal,
@@ -734,12 +741,7 @@ RecoveryReport RetractArm(Pr2Driver& driver, const MovingArm& moving, const ArmV
   r.commands += ExecutePath(driver, moving.arm, {q0, lift.q}, o, &r.clamped_commands);
   if (!PlanAndGo(driver, moving, goal, world, o, "retract", &r)) return r;
   r.collision_free_plan = true;
-  if (!Read(driver, &s, &r)) return r;
-  r.final_error = MaxAbs(model.UnwrapNear(moving.arm, s.arm_position(moving.arm), goal) - goal);
-  r.seconds = driver.Now() - t_start;
-  r.ok = r.final_error <= o.goal_tolerance;
-  r.message = r.ok ? "retracted" : "retracted with error " + Num(r.final_error) + " rad";
-  return r;
+  return Arrived(driver, moving.arm, goal, o, t_start, "retracted", "retracted", &r);
 }
 
 bool ShutFaucet(Pr2Driver& driver, const SinkGeometry& sink, const ArmVector& rest, double period,
