@@ -11,11 +11,19 @@
 // Choices the paper leaves open (documented in docs/method.md): the p fed with
 // x_t is the model's prediction of p_t from the previous step (p_1 = 0); the
 // No-BP condition executes the start point without optimising.
+//
+// An ensemble (not in the paper): several models trained on the same data with
+// different seeds, each keeping its own LSTM state, buffer and predictions. The
+// control is optimised on the mean of their objectives (so a direction only one
+// model believes in counts a 1/N share), starts from the mean of their predicted
+// controls, and p_pred / x_pred are the members' means. One model is the
+// paper's controller exactly.
 #pragma once
 
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/control_objective.h"
 #include "core/model.h"
@@ -52,6 +60,10 @@ class Controller {
   // `optimizer` may be null only when options.optimize is false. The model and
   // optimizer must outlive the controller. Throws on invalid options or box.
   Controller(const AutoregressiveModel& model, Box box, ControllerOptions options, Optimizer* optimizer);
+  // The ensemble of `models` (at least one, all with the same layout; each must
+  // outlive the controller).
+  Controller(const std::vector<const AutoregressiveModel*>& models, Box box, ControllerOptions options,
+             Optimizer* optimizer);
 
   // Algorithm 1 lines 1-2: the initial control u_0 (projected into the box),
   // p_0 = 0, an empty buffer.
@@ -72,21 +84,43 @@ class Controller {
   int steps() const { return steps_; }
   const Box& box() const { return box_; }
   const ControllerOptions& options() const { return options_; }
-  const LstmState& state() const { return state_; }
+  // The first member's state (the only one without an ensemble).
+  const LstmState& state() const { return members_.front().state; }
+  int ensemble_size() const { return static_cast<int>(members_.size()); }
 
  private:
-  const AutoregressiveModel& model_;
+  // One model of the ensemble with everything it has seen and predicted.
+  struct Member {
+    Member(const AutoregressiveModel& m, const ControlObjectiveOptions& options);
+    const AutoregressiveModel* model;
+    ControlObjective objective;
+    ControlObjective prediction;  // horizon-1 twin used to predict at the chosen u
+    LstmState state, next_state;
+    Eigen::VectorXd u_predicted;  // its prediction of the next control
+    double p_input = 0.0;         // p fed with the next x_t (its own prediction)
+    PredictionWindow window;
+  };
+  // The mean of the members' objectives (and constraints).
+  class MeanObjective final : public DifferentiableFunction {
+   public:
+    explicit MeanObjective(const std::vector<Member>& members) : members_(members) {}
+    int NumParameters() const override { return members_.front().objective.NumParameters(); }
+    bool Evaluate(const double* u, double* cost, double* gradient) const override;
+    int NumConstraints() const override { return members_.front().objective.NumConstraints(); }
+    bool EvaluateConstraints(const double* u, double* values, double* jacobian) const override;
+
+   private:
+    const std::vector<Member>& members_;
+    mutable Eigen::VectorXd scratch_, scratch_jacobian_;
+  };
+
+  const Layout& layout() const { return members_.front().model->layout(); }
+
+  std::vector<Member> members_;
   Box box_;
   ControllerOptions options_;
   Optimizer* optimizer_;
-  ControlObjective objective_;
-  ControlObjective prediction_;  // horizon-1 twin used to predict at the chosen u
-
-  LstmState state_, next_state_;
   Eigen::VectorXd u_prev_;       // last executed control
-  Eigen::VectorXd u_predicted_;  // the model's prediction of the next control
-  double p_input_ = 0.0;         // p fed with the next x_t
-  PredictionWindow window_;
   int steps_ = 0;
 };
 

@@ -158,5 +158,79 @@ TEST(Controller, RejectsABoxOfTheWrongSizeAndAMissingOptimizer) {
   EXPECT_THROW(Controller(model, UnitBox(2), ControllerOptions{}, nullptr), std::invalid_argument);
 }
 
+
+TEST(Controller, AnEnsembleOfOneModelTwiceDecidesExactlyAsTheModelAlone) {
+  const Layout layout = testing::MakeLayout(2, 0, 2);
+  const AutoregressiveModel model = testing::RandomModel(layout, 6, 4);
+  PlainNormalizedGradient nsgd_a(0.1), nsgd_b(0.1);
+  ControllerOptions options;
+  options.budget.max_iterations = 5;
+  Controller single(model, UnitBox(2), options, &nsgd_a);
+  Controller twice(std::vector<const AutoregressiveModel*>{&model, &model}, UnitBox(2), options, &nsgd_b);
+  EXPECT_EQ(twice.ensemble_size(), 2);
+  single.Reset(Eigen::Vector2d(0.1, 0.0));
+  twice.Reset(Eigen::Vector2d(0.1, 0.0));
+  Rng rng(3);
+  for (int t = 0; t < 20; ++t) {
+    Eigen::VectorXd s(2);
+    s << rng.Normal(), rng.Normal();
+    const ControlDecision a = single.Step(s, GoalRefs(layout, 0.5, -0.2));
+    const ControlDecision b = twice.Step(s, GoalRefs(layout, 0.5, -0.2));
+    ASSERT_EQ(a.u, b.u) << "step " << t;  // halves of equal values sum exactly
+    ASSERT_EQ(a.p_pred, b.p_pred) << "step " << t;
+  }
+}
+
+TEST(Controller, AnEnsembleStartsFromTheMeanPredictionAndReportsTheMeanAssistance) {
+  const Layout layout = testing::MakeLayout(2, 0, 2);
+  const AutoregressiveModel m1 = testing::RandomModel(layout, 5, 11), m2 = testing::RandomModel(layout, 5, 12);
+  ControllerOptions options;
+  options.optimize = false;  // No BP: the executed control is the start point, so each step can be checked
+  const Eigen::Vector2d u0(0.3, -0.1);
+  const Box wide{Eigen::Vector2d::Constant(-5.0), Eigen::Vector2d::Constant(5.0)};
+  Controller c1(m1, wide, options, nullptr), c2(m2, wide, options, nullptr);
+  Controller both(std::vector<const AutoregressiveModel*>{&m1, &m2}, wide, options, nullptr);
+  for (Controller* c : {&c1, &c2, &both}) c->Reset(u0);
+  // A member's p at a given u: a controller whose box is that single point, replaying the history.
+  std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> history;
+  auto p_at = [&](const AutoregressiveModel& m, const Eigen::VectorXd& s, const Eigen::VectorXd& u) {
+    Controller probe(m, Box{u, u}, options, nullptr);
+    probe.Reset(u);
+    for (const auto& [hs, hu] : history) probe.Commit(hs, hu);
+    return probe.Decide(s, ControlReferences::None(layout)).p_pred;
+  };
+  Rng rng(5);
+  int compared = 0;
+  for (int t = 0; t < 10; ++t) {
+    Eigen::VectorXd s(2);
+    s << rng.Normal(), rng.Normal();
+    const ControlReferences refs = ControlReferences::None(layout);
+    const ControlDecision e = both.Decide(s, refs);
+    const Eigen::VectorXd u1 = c1.Decide(s, refs).u, u2 = c2.Decide(s, refs).u;
+    if (t == 0) {
+      EXPECT_EQ(e.u, Eigen::VectorXd(u0));
+    } else if ((u1.array().abs() < 5.0).all() && (u2.array().abs() < 5.0).all()) {
+      // Neither member's prediction was clamped, so the mean of theirs is the ensemble's start.
+      EXPECT_LT((e.u - 0.5 * (u1 + u2)).norm(), 1e-12) << "step " << t;
+      ++compared;
+    }
+    EXPECT_NEAR(e.p_pred, 0.5 * (p_at(m1, s, e.u) + p_at(m2, s, e.u)), 1e-12) << "step " << t;
+    for (Controller* c : {&c1, &c2, &both}) c->Commit(s, e.u);
+    history.emplace_back(s, e.u);
+  }
+  EXPECT_GT(compared, 3);
+}
+
+TEST(Controller, AnEnsembleRejectsNoModelsANullModelAndMixedLayouts) {
+  const Layout a = testing::MakeLayout(2, 0, 2), b = testing::MakeLayout(3, 0, 2);
+  const AutoregressiveModel ma = testing::RandomModel(a, 3, 1), mb = testing::RandomModel(b, 3, 2);
+  ControllerOptions options;
+  options.optimize = false;
+  using Models = std::vector<const AutoregressiveModel*>;
+  EXPECT_THROW(Controller(Models{}, UnitBox(2), options, nullptr), std::invalid_argument);
+  EXPECT_THROW(Controller(Models{&ma, nullptr}, UnitBox(2), options, nullptr), std::invalid_argument);
+  EXPECT_THROW(Controller(Models{&ma, &mb}, UnitBox(2), options, nullptr), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace assistopt::core
