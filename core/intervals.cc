@@ -117,4 +117,18 @@ Interval MeanTInterval(const std::vector<double>& values, double confidence) {
   return {mean - half, mean + half};
 }
 
+Spread SpreadOf(const std::vector<double>& per_group, double confidence) {
+  Spread s;
+  s.groups = static_cast<int>(per_group.size());
+  s.mean_ci = MeanTInterval(per_group, confidence);
+  if (per_group.empty()) {
+    s.mean = s.min = s.max = std::numeric_limits<double>::quiet_NaN();
+    return s;
+  }
+  s.mean = std::accumulate(per_group.begin(), per_group.end(), 0.0) / static_cast<double>(per_group.size());
+  s.min = *std::min_element(per_group.begin(), per_group.end());
+  s.max = *std::max_element(per_group.begin(), per_group.end());
+  return s;
+}
+
 }  // namespace assistopt::core

@@ -19,6 +19,17 @@ Interval WilsonInterval(int successes, int n, double confidence = 0.95);
 // give [mean, mean] (NaN for none).
 Interval MeanTInterval(const std::vector<double>& values, double confidence = 0.95);
 
+// How a figure varies between independent groups (datasets, say): one value per
+// group. The interval is the t interval of the group mean (n - 1 degrees of
+// freedom), the honest one when the groups, not the episodes, are the samples.
+struct Spread {
+  int groups = 0;
+  double mean = 0.0;
+  double min = 0.0, max = 0.0;
+  Interval mean_ci;  // [mean, mean] for one group, NaN for none
+};
+Spread SpreadOf(const std::vector<double>& per_group, double confidence = 0.95);
+
 // Quantile of Student's t with `dof` degrees of freedom (dof >= 1), e.g.
 // StudentTQuantile(0.975, 4) = 2.776445. Throws std::invalid_argument outside (0, 1).
 double StudentTQuantile(double probability, double dof);

@@ -94,6 +94,7 @@ Toy2dExperimentConfig FromYaml(const YAML::Node& root, const std::string& path) 
   ReadGame(top.Child("game"), &c.game);
 
   Section col = top.Child("collection");
+  col.Get("datasets", &c.datasets);
   col.Get("num_episodes", &c.collection.num_episodes);
   col.Get("first_seed", &c.collection.first_seed);
   col.Get("max_attempts", &c.collection.max_attempts);
@@ -146,7 +147,19 @@ Toy2dExperimentConfig FromYaml(const YAML::Node& root, const std::string& path) 
   ev.Get("diagnostic_clearance", &c.diagnostic_clearance);
   ev.Get("threads", &c.threads);
   ev.Get("figure_seed_index", &c.figure_seed_index);
+  ev.Get("ensemble", &c.ensemble);
   ev.Finish();
+
+  // shifts: [{name: faster_obstacle, game: {obstacle_max_speed: 30.0}}, ...]: each the
+  // config's game with the listed keys changed.
+  for (Section shift : top.Children("shifts")) {
+    GameShift g;
+    g.game = c.game;
+    shift.Get("name", &g.name);
+    ReadGame(shift.Child("game"), &g.game);
+    shift.Finish();
+    c.shifts.push_back(std::move(g));
+  }
 
   Section st = top.Child("solver_table");
   st.Get("solvers", &c.table_solvers);
@@ -162,23 +175,29 @@ Toy2dExperimentConfig FromYaml(const YAML::Node& root, const std::string& path) 
 }
 }  // namespace
 
+namespace {
+nlohmann::json GameJson(const toy2d::GameConfig& g) {
+  return {{"arena_size", g.arena_size}, {"start_x", g.start_x}, {"start_y", g.start_y}, {"goal_x", g.goal_x},
+          {"goal_y", g.goal_y}, {"goal_radius", g.goal_radius}, {"dt", g.dt}, {"agent_radius", g.agent_radius},
+          {"obstacle_radius", g.obstacle_radius}, {"u_max", g.u_max}, {"nominal_speed", g.nominal_speed},
+          {"obstacle_start_x", g.obstacle_start_x}, {"obstacle_start_y", g.obstacle_start_y},
+          {"obstacle_start_spread", g.obstacle_start_spread}, {"obstacle_max_speed", g.obstacle_max_speed},
+          {"obstacle_turn_std", g.obstacle_turn_std}, {"obstacle_speed_std", g.obstacle_speed_std},
+          {"max_steps", g.max_steps}, {"end_on_touch", g.end_on_touch},
+          {"clamp_agent_to_arena", g.clamp_agent_to_arena}};
+}
+}  // namespace
+
 nlohmann::json ToJson(const Toy2dExperimentConfig& c) {
-  const toy2d::GameConfig& g = c.game;
   const toy2d::HumanConfig& h = c.collection.human;
   const toy2d::InitialTrajectoryConfig& i = c.collection.initial;
+  nlohmann::json shifts = nlohmann::json::array();
+  for (const GameShift& s : c.shifts) shifts.push_back({{"name", s.name}, {"game", GameJson(s.game)}});
   // Every key the loader reads for the data and the model (the sweep hashes these to cache models).
   return {
-      {"game",
-       {{"arena_size", g.arena_size}, {"start_x", g.start_x}, {"start_y", g.start_y}, {"goal_x", g.goal_x},
-        {"goal_y", g.goal_y}, {"goal_radius", g.goal_radius}, {"dt", g.dt}, {"agent_radius", g.agent_radius},
-        {"obstacle_radius", g.obstacle_radius}, {"u_max", g.u_max}, {"nominal_speed", g.nominal_speed},
-        {"obstacle_start_x", g.obstacle_start_x}, {"obstacle_start_y", g.obstacle_start_y},
-        {"obstacle_start_spread", g.obstacle_start_spread}, {"obstacle_max_speed", g.obstacle_max_speed},
-        {"obstacle_turn_std", g.obstacle_turn_std}, {"obstacle_speed_std", g.obstacle_speed_std},
-        {"max_steps", g.max_steps}, {"end_on_touch", g.end_on_touch},
-        {"clamp_agent_to_arena", g.clamp_agent_to_arena}}},
+      {"game", GameJson(c.game)},
       {"collection",
-       {{"num_episodes", c.collection.num_episodes}, {"first_seed", c.collection.first_seed},
+       {{"datasets", c.datasets}, {"num_episodes", c.collection.num_episodes}, {"first_seed", c.collection.first_seed},
         {"max_attempts", c.collection.max_attempts}, {"stop_on_touch", c.collection.stop_on_touch},
         {"exploration_std", i.exploration_std}, {"exploration_correlation", i.exploration_correlation},
         {"initial_speed", i.speed},
@@ -200,7 +219,8 @@ nlohmann::json ToJson(const Toy2dExperimentConfig& c) {
         {"solver_options", c.solver_options}, {"iterations", c.budget.max_iterations}, {"beta_u", c.beta_u},
         {"beta_p", c.beta_p}, {"start", StartPointName(c.start)},
         {"delta_window", c.delta_window}, {"horizon", c.horizon}, {"p_constraint", c.p_constraint},
-        {"p_max", c.p_max}, {"diagnostic_clearance", c.diagnostic_clearance}}},
+        {"p_max", c.p_max}, {"diagnostic_clearance", c.diagnostic_clearance}, {"ensemble", c.ensemble}}},
+      {"shifts", shifts},
       {"solver_table",
        {{"solvers", c.table_solvers}, {"episodes", c.table_episodes}, {"horizon", c.table_horizon},
         {"p_max", c.table_p_max}}},

@@ -1,41 +1,31 @@
 #include "experiments/toy2d_experiment.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
 #include <memory>
-#include <sstream>
 #include <stdexcept>
 #include <thread>
 
-#include "core/atomic_file.h"
-#include "core/dataset_io.h"
-#include "experiments/run_record.h"
 #include "solvers/registry.h"
 #include "toy2d/control.h"
-#include "toy2d/oracle.h"
-#include "toy2d/plot.h"
 
 namespace assistopt::experiments {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-// The learned controller behind the game's ControlSource seam (Algorithm 1).
+// The learned controller behind the game's ControlSource seam (Algorithm 1);
+// several models act as one ensemble controller.
 class LearnedSource final : public toy2d::ControlSource {
  public:
-  LearnedSource(const core::AutoregressiveModel& model, const toy2d::GameConfig& game,
+  LearnedSource(const std::vector<const core::AutoregressiveModel*>& models, const toy2d::GameConfig& game,
                 const core::ControllerOptions& options, std::unique_ptr<core::Optimizer> optimizer)
       : game_(game),
         optimizer_(std::move(optimizer)),
-        controller_(model, game.ControlBox(), options, optimizer_.get()),
-        refs_(core::ControlReferences::None(model.layout())),
-        none_(core::ControlReferences::None(model.layout())),
-        assistance_(model, AssistanceOnly()) {
+        controller_(models, game.ControlBox(), options, optimizer_.get()),
+        refs_(core::ControlReferences::None(models.front()->layout())),
+        none_(core::ControlReferences::None(models.front()->layout())),
+        assistance_(*models.front(), AssistanceOnly()),
+        p_index_(models.front()->layout().p_index()) {
     refs_.u_mask.setConstant(true);  // u_ref: the goal direction; s_ref is not set (paper 3.2)
   }
 
@@ -50,15 +40,19 @@ class LearnedSource final : public toy2d::ControlSource {
     if (t == 0) p_prev_ = 0.0;
     const core::ControlDecision d = controller_.Decide(s_, refs_);
     // The diagnostic: grad_u BCE(p_pred, 0) = p_pred * grad_u logit, a positive
-    // multiple of grad_u p_pred, at the control that is executed.
+    // multiple of grad_u p_pred, at the control that is executed (an ensemble's
+    // first model: the landscape of one model, comparable across conditions).
     assistance_.Reset(controller_.state(), s_, p_prev_, none_);
     double bce = 0.0;
     Eigen::Vector2d grad = Eigen::Vector2d::Zero();
-    if (d.u.size() == 2 && assistance_.Evaluate(d.u.data(), &bce, grad.data()) && grad.allFinite()) {
+    const bool evaluated = d.u.size() == 2 && assistance_.Evaluate(d.u.data(), &bce, grad.data());
+    if (evaluated && grad.allFinite()) {
       (*extras)["neg_grad_p_x"] = -grad.x();
       (*extras)["neg_grad_p_y"] = -grad.y();
     }
-    p_prev_ = d.p_pred;  // what Commit feeds with x_{t+1} when the decision runs unchanged
+    // What Commit feeds the first model with x_{t+1} when the decision runs
+    // unchanged: its own prediction of p (the ensemble's mean for one model).
+    p_prev_ = controller_.ensemble_size() > 1 && evaluated ? assistance_.LastPrediction()[p_index_] : d.p_pred;
     (*extras)["p_pred"] = d.p_pred;
     (*extras)["control_ms"] = 1e3 * d.seconds;
     (*extras)["abort"] = d.abort ? 1.0 : 0.0;
@@ -79,12 +73,12 @@ class LearnedSource final : public toy2d::ControlSource {
     o.delta_window = false;
     return o;
   }
-
   toy2d::GameConfig game_;
   std::unique_ptr<core::Optimizer> optimizer_;
   core::Controller controller_;
   core::ControlReferences refs_, none_;
   core::ControlObjective assistance_;  // L_p alone, for the landscape diagnostic
+  int p_index_;
   Eigen::VectorXd s_;
   double p_prev_ = 0.0;
 };
@@ -145,7 +139,23 @@ bool Toy2dExperimentConfig::IsValid(std::string* error) const {
   if (!(p_max > 0 && p_max < 1)) return fail("evaluation.p_max must be in (0, 1)");
   if (!(diagnostic_clearance > 0)) return fail("evaluation.diagnostic_clearance must be > 0");
   if (!(table_p_max > 0 && table_p_max < 1)) return fail("solver_table.p_max must be in (0, 1)");
-  const long long collection_end = collection.first_seed + collection.max_attempts;
+  if (datasets < 1 || datasets > 100) return fail("collection.datasets must be in [1, 100], got " + std::to_string(datasets));
+  // Seeds stay far from the int64 edge, so first + datasets * attempts cannot overflow.
+  constexpr long long kSeedLimit = 1LL << 52;
+  if (collection.first_seed < 0 || collection.first_seed > kSeedLimit || first_eval_seed < 0 ||
+      first_eval_seed > kSeedLimit) {
+    return fail("collection.first_seed and evaluation.first_seed must be in [0, 2^52]");
+  }
+  for (const GameShift& shift : shifts) {
+    std::string why;
+    if (shift.name.empty()) return fail("shifts: every shift needs a name");
+    if (!shift.game.IsValid(&why)) return fail("shifts." + shift.name + ".game: " + why);
+    for (const GameShift& other : shifts) {
+      if (&other != &shift && other.name == shift.name) return fail("shifts: the name '" + shift.name + "' is used twice");
+    }
+  }
+  // Every dataset's games: [first_seed, first_seed + datasets * max_attempts).
+  const long long collection_end = collection.first_seed + static_cast<long long>(datasets) * collection.max_attempts;
   if (first_eval_seed < collection_end && first_eval_seed + episodes > collection.first_seed) {
     return fail("evaluation seeds [" + std::to_string(first_eval_seed) + ", +" + std::to_string(episodes) +
                 ") overlap the collection seeds [" + std::to_string(collection.first_seed) + ", " +
@@ -156,6 +166,13 @@ bool Toy2dExperimentConfig::IsValid(std::string* error) const {
     if (std::find(names.begin(), names.end(), name) == names.end()) return fail("unknown solver '" + name + "'");
   }
   return true;
+}
+
+toy2d::CollectionConfig Toy2dExperimentConfig::CollectionFor(int k) const {
+  if (k < 0 || k >= datasets) throw std::out_of_range("dataset " + std::to_string(k) + " of " + std::to_string(datasets));
+  toy2d::CollectionConfig c = collection;
+  c.first_seed = collection.first_seed + static_cast<long long>(k) * collection.max_attempts;
+  return c;
 }
 
 std::vector<Condition> Toy2dExperimentConfig::PaperConditions() const {
@@ -259,6 +276,12 @@ nlohmann::json ToJson(const GradientDiagnostic& d) {
 
 ConditionResult Evaluate(const core::AutoregressiveModel& model, const Toy2dExperimentConfig& config,
                          const Condition& condition, int episodes, long long first_seed) {
+  return Evaluate(std::vector<const core::AutoregressiveModel*>{&model}, config, condition, episodes, first_seed);
+}
+
+ConditionResult Evaluate(const std::vector<const core::AutoregressiveModel*>& models,
+                         const Toy2dExperimentConfig& config, const Condition& condition, int episodes,
+                         long long first_seed) {
   ConditionResult result;
   result.condition = condition;
   result.episodes.resize(episodes);
@@ -275,7 +298,7 @@ ConditionResult Evaluate(const core::AutoregressiveModel& model, const Toy2dExpe
         // episodes: results do not depend on the number of workers.
         std::unique_ptr<core::Optimizer> optimizer;
         if (condition.optimize) optimizer = solvers::MakeOptimizer(condition.solver, condition.solver_options);
-        LearnedSource source(model, config.game, options, std::move(optimizer));
+        LearnedSource source(models, config.game, options, std::move(optimizer));
         result.episodes[i] = toy2d::RunEpisode(game, source, first_seed + i);
       }
     } catch (...) {
@@ -334,27 +357,6 @@ nlohmann::json MetricsJson(const ConditionResult& r) {
           {"grad_p_away", ToJson(r.gradient)}};
 }
 
-namespace {
-
-std::string Pct(double r) {
-  char b[16];
-  std::snprintf(b, sizeof(b), "%.0f%%", 100 * r);
-  return b;
-}
-std::string PctCi(double r, const toy2d::Interval& i) {
-  char b[48];
-  std::snprintf(b, sizeof(b), "%.0f%% [%.0f, %.0f]", 100 * r, 100 * i.lower, 100 * i.upper);
-  return b;
-}
-std::string Steps(const toy2d::Metrics& m) {
-  if (m.reached == 0) return "–";
-  char b[48];
-  std::snprintf(b, sizeof(b), "%.1f [%.1f, %.1f]", m.mean_steps, m.mean_steps_ci.lower, m.mean_steps_ci.upper);
-  return b;
-}
-
-}  // namespace
-
 ConditionResult Pool(const std::vector<ConditionResult>& parts) {
   ConditionResult pooled;
   pooled.condition = parts.front().condition;
@@ -384,222 +386,6 @@ ConditionResult Pool(const std::vector<ConditionResult>& parts) {
   pooled.gradient.share_away = near ? away / near : 0.0;
   pooled.gradient.share_ci = toy2d::WilsonInterval(static_cast<int>(std::lround(away)), near);
   return pooled;
-}
-
-namespace {
-
-const std::map<std::string, std::array<double, 3>> kPaper = {
-    {"no_bp", {0.88, 0.55, 54}}, {"bp_u", {1.00, 0.62, 48}}, {"bp_p", {0.76, 0.50, 147}}, {"bp_up", {0.98, 0.90, 74}}};
-const std::map<std::string, std::string> kLabel = {
-    {"no_bp", "No BP"}, {"bp_u", "BP u"}, {"bp_p", "BP p"}, {"bp_up", "BP u and p"}};
-
-}  // namespace
-
-nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string& out, long long seed,
-                         const std::string& config_path) {
-  std::string why;
-  if (!config.IsValid(&why)) throw std::invalid_argument(config_path + ": " + why);
-  const auto t0 = Clock::now();
-  std::filesystem::create_directories(out + "/models");
-  nlohmann::json json = RunRecord(seed, ToJson(config));
-  json["config_file"] = config_path;
-
-  // 1. What the teacher does, on seeds apart from collection and evaluation.
-  std::fprintf(stderr, "toy2d: measuring the scripted human ...\n");
-  const toy2d::TeacherEffect teacher = toy2d::MeasureTeacher(
-      config.game, config.collection.initial, config.collection.human, config.first_eval_seed + 5000000, 500);
-  json["teacher"] = {{"seeds", teacher.seeds},
-                     {"straight_line_touch_rate", teacher.straight_touch_rate()},
-                     {"human_prevented_rate", teacher.prevented_rate()},
-                     {"human_success_rate", teacher.success_rate()}};
-
-  // 2. Demonstrations.
-  std::fprintf(stderr, "toy2d: collecting %d successful games ...\n", config.collection.num_episodes);
-  toy2d::CollectionReport report;
-  const core::Dataset data = toy2d::Collect(config.game, config.collection, &report);
-  core::SaveDataset(data, out + "/dataset");
-  json["collection"] = {{"attempts", report.attempts},
-                        {"kept", report.kept},
-                        {"discarded_touch", report.discarded_touch},
-                        {"discarded_timeout", report.discarded_timeout},
-                        {"kept_steps", report.kept_steps},
-                        {"kept_human_steps", report.kept_human_steps},
-                        {"seconds", Since(t0)}};
-
-  // 3. Models, one per training seed.
-  std::vector<core::AutoregressiveModel> models;
-  nlohmann::json training = nlohmann::json::array();
-  for (long long s : config.training_seeds) {
-    core::TrainerOptions options = config.training;
-    options.seed = static_cast<uint64_t>(s);
-    if (options.progress_every == 0) options.progress_every = std::max(1, options.epochs / 20);
-    const auto t_train = Clock::now();
-    core::TrainingResult r = core::Trainer(options).Train(data);
-    r.model.metadata()["training_seed"] = std::to_string(s);
-    r.model.metadata()["epochs_run"] = std::to_string(r.history.size());
-    r.model.metadata()["best_epoch"] = std::to_string(r.best_epoch);
-    core::SaveModel(r.model, out + "/models/model_seed" + std::to_string(s) + ".model");
-    std::vector<double> train_loss, val_loss;
-    for (const auto& h : r.history) {
-      train_loss.push_back(h.train.total);
-      val_loss.push_back(h.validation.total);
-    }
-    if (models.empty()) toy2d::WriteLearningCurve(out + "/learning_curve.png", train_loss, val_loss, {}, "toy2d model, training seed " + std::to_string(s));
-    training.push_back({{"seed", s},
-                        {"epochs_run", r.history.size()},
-                        {"best_epoch", r.best_epoch},
-                        {"best_validation_loss", r.best_validation_loss},
-                        {"final_train_loss", train_loss.back()},
-                        {"train_episodes", r.train_episodes},
-                        {"validation_episodes", r.validation_episodes},
-                        {"seconds", Since(t_train)}});
-    models.push_back(std::move(r.model));
-  }
-  json["training"] = training;
-
-  // 4. The paper's four conditions, for every model, then pooled.
-  std::map<std::string, std::vector<ConditionResult>> by_condition;
-  for (size_t m = 0; m < models.size(); ++m) {
-    for (const Condition& c : config.PaperConditions()) {
-      std::fprintf(stderr, "toy2d: model %zu/%zu, %s: %d episodes ...\n", m + 1, models.size(), c.name.c_str(),
-                   config.episodes);
-      by_condition[c.name].push_back(Evaluate(models[m], config, c, config.episodes));
-    }
-  }
-  nlohmann::json conditions, per_seed;
-  std::vector<toy2d::TrajectoryPanel> panels;
-  for (const Condition& c : config.PaperConditions()) {
-    const ConditionResult pooled = Pool(by_condition[c.name]);
-    conditions[c.name] = MetricsJson(pooled);
-    for (size_t m = 0; m < models.size(); ++m) {
-      per_seed[std::to_string(config.training_seeds[m])][c.name] = MetricsJson(by_condition[c.name][m]);
-    }
-    const int idx = std::min<int>(config.figure_seed_index, config.episodes - 1);
-    panels.push_back({kLabel.at(c.name), by_condition[c.name][0].episodes[idx]});
-  }
-  json["conditions"] = conditions;
-  json["conditions_per_training_seed"] = per_seed;
-  toy2d::WriteTrajectoryFigure(out + "/trajectories.png", config.game, panels);
-  toy2d::WriteAssistanceFigure(out + "/assistance.png", panels);
-
-  // 5. The solver table on the first model.
-  nlohmann::json solvers_json;
-  std::vector<ConditionResult> solver_rows;
-  if (config.table_episodes > 0) {
-    for (const Condition& c : config.SolverConditions()) {
-      std::fprintf(stderr, "toy2d: solver table, %s: %d episodes ...\n", c.name.c_str(), config.table_episodes);
-      solver_rows.push_back(Evaluate(models[0], config, c, config.table_episodes));
-      solvers_json[c.name] = MetricsJson(solver_rows.back());
-    }
-  }
-  // The ceiling: a planner that knows the obstacle's future, on the same seeds.
-  if (config.table_episodes > 0) {
-    std::fprintf(stderr, "toy2d: oracle (knows the obstacle's future): %d episodes ...\n", config.table_episodes);
-    ConditionResult oracle;
-    oracle.condition.name = "oracle";
-    oracle.condition.optimize = false;
-    for (int i = 0; i < config.table_episodes; ++i) {
-      oracle.episodes.push_back(toy2d::PlanOracle(config.game, config.first_eval_seed + i).episode);
-    }
-    oracle.metrics = toy2d::ComputeMetrics(oracle.episodes);
-    solvers_json["oracle"] = MetricsJson(oracle);
-    solver_rows.push_back(oracle);
-  }
-  json["solvers"] = solvers_json;
-  json["seconds"] = Since(t0);
-
-  // 6. The report.
-  std::ostringstream md;
-  md << "# Path planning (paper Table 1) reproduced on the Box2D toy game\n\n"
-     << "Generated by `assistopt toy2d reproduce --config " << config_path << "` (git " << json["git"].get<std::string>()
-     << ", seed " << seed << ", " << json["cpu"].get<std::string>() << "), in " << static_cast<int>(Since(t0))
-     << " s. Rates are over all evaluation episodes of all " << models.size()
-     << " training seeds pooled (" << config.episodes << " episodes per condition and seed, the same evaluation seeds "
-     << "in every condition), with 95% Wilson intervals; steps are the mean over episodes that reached the goal with a "
-        "95% t-interval.\n\n";
-  md << "| | paper No BP | measured No BP | paper BP u | measured BP u | paper BP p | measured BP p | paper BP u and p | measured BP u and p |\n"
-     << "|---|---|---|---|---|---|---|---|---|\n";
-  auto row = [&](const char* label, int which) {
-    md << "| " << label;
-    for (const char* c : {"no_bp", "bp_u", "bp_p", "bp_up"}) {
-      const ConditionResult pooled = Pool(by_condition[c]);
-      const auto& paper = kPaper.at(c);
-      if (which == 2) {
-        char b[16];
-        std::snprintf(b, sizeof(b), "%.0f", paper[2]);
-        md << " | " << b << " | " << Steps(pooled.metrics);
-      } else if (which == 3) {
-        md << " | – | " << PctCi(pooled.metrics.reach_and_avoid_rate, pooled.metrics.reach_and_avoid_ci);
-      } else {
-        const double r = which == 0 ? pooled.metrics.reach_rate : pooled.metrics.avoid_rate;
-        const auto& ci = which == 0 ? pooled.metrics.reach_ci : pooled.metrics.avoid_ci;
-        md << " | " << Pct(paper[which]) << " | " << PctCi(r, ci);
-      }
-    }
-    md << " |\n";
-  };
-  row("Reach goal", 0);
-  row("Avoid obstacle", 1);
-  row("Average steps", 2);
-  row("Reach and avoid", 3);
-  md << "\nPer training seed (reach / avoid / steps):\n\n| seed | No BP | BP u | BP p | BP u and p |\n|---|---|---|---|---|\n";
-  for (size_t m = 0; m < models.size(); ++m) {
-    md << "| " << config.training_seeds[m];
-    for (const char* c : {"no_bp", "bp_u", "bp_p", "bp_up"}) {
-      const auto& mm = by_condition[c][m].metrics;
-      char b[64];
-      std::snprintf(b, sizeof(b), "%.0f%% / %.0f%% / %.1f", 100 * mm.reach_rate, 100 * mm.avoid_rate, mm.mean_steps);
-      md << " | " << b;
-    }
-    md << " |\n";
-  }
-  md << "\nDiagnostics (pooled): mean predicted p, share of steps with p_pred >= 0.5, control time per step, and "
-        "the learned assistance landscape on steps where the obstacle is close: the mean cosine between "
-        "-grad_u p_pred and the direction away from the obstacle, and the share of those steps where it is "
-        "positive (chance: 0 and 50%).\n\n"
-     << "| condition | mean p_pred | steps p_pred >= 0.5 | ms / step | mean cos(-grad p, away) | share away [95%] |\n"
-     << "|---|---|---|---|---|---|\n";
-  for (const char* c : {"no_bp", "bp_u", "bp_p", "bp_up"}) {
-    const ConditionResult pooled = Pool(by_condition[c]);
-    const GradientDiagnostic& g = pooled.gradient;
-    char b[192];
-    std::snprintf(b, sizeof(b), "| %s | %.3f | %.1f%% | %.4f | %.3f | %.0f%% [%.0f, %.0f] (%d steps) |\n",
-                  kLabel.at(c).c_str(), pooled.mean_p_pred, 100 * pooled.share_p_pred_high,
-                  pooled.control_ms_per_step, g.mean_cosine, 100 * g.share_away, 100 * g.share_ci.lower,
-                  100 * g.share_ci.upper, g.near_steps);
-    md << b;
-  }
-  if (!solver_rows.empty()) {
-    md << "\n## Solvers (BP u and p, first training seed, " << config.table_episodes
-       << " episodes each, budget " << config.budget.max_iterations << " iterations)\n\n"
-       << "| solver | reach goal | avoid obstacle | reach and avoid | avg steps | mean p_pred | ms / step |\n"
-       << "|---|---|---|---|---|---|---|\n";
-    for (const auto& r : solver_rows) {
-      char b[64];
-      if (r.condition.name == "oracle") {
-        std::snprintf(b, sizeof(b), " | – | – |\n");  // a planner: no model, no per-step control time
-      } else {
-        std::snprintf(b, sizeof(b), " | %.3f | %.4f |\n", r.mean_p_pred, r.control_ms_per_step);
-      }
-      md << "| " << r.condition.name << " | " << PctCi(r.metrics.reach_rate, r.metrics.reach_ci) << " | "
-         << PctCi(r.metrics.avoid_rate, r.metrics.avoid_ci) << " | "
-         << PctCi(r.metrics.reach_and_avoid_rate, r.metrics.reach_and_avoid_ci) << " | " << Steps(r.metrics) << b;
-    }
-  }
-  char teach[256];
-  std::snprintf(teach, sizeof(teach),
-                "\nThe scripted human over %d seeds: the straight line alone touches the obstacle in %.0f%% of games; "
-                "the human prevents %.0f%% of those touches.\n",
-                teacher.seeds, 100 * teacher.straight_touch_rate(), 100 * teacher.prevented_rate());
-  md << teach;
-  md << "\nCollection: " << report.kept << " successful games kept out of " << report.attempts << " played ("
-     << report.discarded_touch << " touched, " << report.discarded_timeout << " timed out); "
-     << report.kept_human_steps << " of " << report.kept_steps << " recorded steps have p = 1.\n";
-  md << "\nFigures: `trajectories.png` (one evaluation seed, the four conditions), `assistance.png` (p over time), "
-        "`learning_curve.png`.\n";
-  core::WriteFileAtomically(out + "/path_planning.md", md.str());
-  core::WriteFileAtomically(out + "/path_planning.json", json.dump(2) + "\n");
-  return json;
 }
 
 }  // namespace assistopt::experiments

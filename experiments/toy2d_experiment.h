@@ -31,9 +31,21 @@ struct Condition {
   double p_max = 0.5;
 };
 
+// An evaluation game unlike the demonstrations (issue 14): the model trained on
+// the standard game plays this one.
+struct GameShift {
+  std::string name;        // e.g. "faster_obstacle"
+  toy2d::GameConfig game;  // the config's game with the shift's overrides
+};
+
 struct Toy2dExperimentConfig {
   toy2d::GameConfig game;                // evaluation games (collection uses the same arena)
   toy2d::CollectionConfig collection;    // demonstrations (paper C_dataset = 150)
+  // Independent datasets (collection.datasets): dataset k plays the games from
+  // collection.first_seed + k * collection.max_attempts, so the datasets never share
+  // a game. Every dataset trains one model per training seed; results are pooled
+  // over all of them and reported per dataset with the spread between datasets.
+  int datasets = 1;
   core::TrainerOptions training;         // the model and Adam
   std::vector<long long> training_seeds = {1, 2, 3};
   // Evaluation (paper: C_epoch^test = 200 steps, C_iter^test = 5).
@@ -61,6 +73,16 @@ struct Toy2dExperimentConfig {
   double table_p_max = 0.5;              // the hard-constraint row (Ipopt)
   int threads = 2;                       // evaluation workers (results do not depend on it)
   int figure_seed_index = 0;             // which evaluation episode the figure shows
+  // evaluation.ensemble: each dataset's training-seed models act together as one
+  // controller (core::Controller's ensemble: the mean objective), instead of one
+  // controller per model.
+  bool ensemble = false;
+  // Evaluation games unlike the demonstrations; No BP and BP u and p are played
+  // on each with the same models.
+  std::vector<GameShift> shifts;
+
+  // The demonstrations of dataset k (0 <= k < datasets).
+  toy2d::CollectionConfig CollectionFor(int k) const;
 
   bool IsValid(std::string* error) const;
   // The four paper conditions with this config's solver and betas.
@@ -111,6 +133,11 @@ ConditionResult Evaluate(const core::AutoregressiveModel& model, const Toy2dExpe
 // Evaluates on seeds first_seed .. first_seed + episodes - 1 instead of the config's.
 ConditionResult Evaluate(const core::AutoregressiveModel& model, const Toy2dExperimentConfig& config,
                          const Condition& condition, int episodes, long long first_seed);
+
+// The same with an ensemble of models acting as one controller (one model: as above).
+ConditionResult Evaluate(const std::vector<const core::AutoregressiveModel*>& models,
+                         const Toy2dExperimentConfig& config, const Condition& condition, int episodes,
+                         long long first_seed);
 
 // Pools per-model results (episodes concatenated, per-step averages weighted by episodes).
 ConditionResult Pool(const std::vector<ConditionResult>& parts);

@@ -14,6 +14,8 @@ struct EpisodeResult;
 
 using core::Interval;
 using core::MeanTInterval;
+using core::Spread;
+using core::SpreadOf;
 using core::NormalQuantile;
 using core::StudentTQuantile;
 using core::WilsonInterval;

@@ -141,5 +141,112 @@ TEST(ShippedConfigs, TheSweepAndTheFreshSeedCheckLoad) {
   EXPECT_EQ(fresh.first_eval_seed, 3000000);
 }
 
+TEST(Toy2dDatasets, EachDatasetPlaysItsOwnGamesAndTheyNeverOverlap) {
+  Toy2dExperimentConfig c;
+  c.collection.first_seed = 7;
+  c.collection.max_attempts = 1000;
+  c.datasets = 4;
+  for (int k = 0; k < 4; ++k) {
+    const toy2d::CollectionConfig ck = c.CollectionFor(k);
+    EXPECT_EQ(ck.first_seed, 7 + 1000 * k);
+    EXPECT_EQ(ck.max_attempts, 1000);  // every game of dataset k stays below dataset k + 1's first
+    EXPECT_EQ(ck.num_episodes, c.collection.num_episodes);
+  }
+  EXPECT_THROW(c.CollectionFor(4), std::out_of_range);
+  std::string why;
+  c.first_eval_seed = 3500;  // inside dataset 3's games
+  EXPECT_FALSE(c.IsValid(&why));
+  EXPECT_NE(why.find("overlap the collection seeds [7, 4007)"), std::string::npos) << why;
+  c.datasets = 0;
+  EXPECT_FALSE(c.IsValid(&why));
+  EXPECT_NE(why.find("collection.datasets"), std::string::npos) << why;
+}
+
+TEST(Toy2dDatasets, ShiftsAndEnsembleAreReadStrictly) {
+  const std::string root = ASSISTOPT_SOURCE_DIR;
+  std::string e = ConfigError("shifts:\n  - {name: fast, game: {obstacle_max_sped: 30}}\n");
+  EXPECT_NE(e.find("shifts[0].game.obstacle_max_sped: unknown key"), std::string::npos) << e;
+  e = ConfigError("shifts:\n  - {name: a, game: {obstacle_radius: 9}}\n  - {name: a, game: {}}\n");
+  EXPECT_NE(e.find("'a' is used twice"), std::string::npos) << e;
+  e = ConfigError("shifts:\n  - {name: big, game: {obstacle_radius: -1}}\n");
+  EXPECT_NE(e.find("shifts.big.game"), std::string::npos) << e;
+  e = ConfigError("evaluation:\n  ensemble: maybe\n");
+  EXPECT_NE(e.find("evaluation.ensemble: bad value"), std::string::npos) << e;
+  const Toy2dExperimentConfig c = ParseToy2dConfig(
+      "game: {obstacle_radius: 8.0}\nshifts:\n  - {name: big, game: {obstacle_radius: 12.0}}\n", "inline");
+  ASSERT_EQ(c.shifts.size(), 1u);
+  EXPECT_EQ(c.shifts[0].game.obstacle_radius, 12.0);
+  EXPECT_EQ(c.shifts[0].game.u_max, c.game.u_max);  // everything else is the config's game
+  // Written back: the sweep hashes and records exactly what runs.
+  const nlohmann::json j = ToJson(c);
+  EXPECT_EQ(j["shifts"][0]["game"]["obstacle_radius"], 12.0);
+  EXPECT_EQ(j["collection"]["datasets"], 1);
+  EXPECT_EQ(j["evaluation"]["ensemble"], false);
+}
+
+TEST(Toy2dDatasets, TwoDatasetsAnEnsembleAndAShiftAreReportedPerDatasetAndPooled) {
+  Toy2dExperimentConfig c = SmokeConfig();
+  c.datasets = 2;
+  c.training_seeds = {1, 2};
+  c.ensemble = true;
+  c.table_episodes = 0;
+  GameShift shift;
+  shift.name = "larger_obstacle";
+  shift.game = c.game;
+  shift.game.obstacle_radius = 12.0;
+  c.shifts = {shift};
+  const std::string out = TempDir("datasets");
+  const nlohmann::json j = Reproduce(c, out, 1, "smoke");
+  for (const char* f : {"datasets/1/manifest.json", "datasets/10001/manifest.json", "models/data1_seed1.model",
+                        "models/data1_seed2.model", "models/data10001_seed1.model", "models/data10001_seed2.model"}) {
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
+  }
+  ASSERT_EQ(j["collections"].size(), 2u);
+  EXPECT_EQ(j["collections"][1]["first_seed"], 10001);
+  EXPECT_EQ(j["training"].size(), 4u);
+  // One ensemble controller per dataset.
+  ASSERT_EQ(j["conditions_per_model"].size(), 2u);
+  EXPECT_EQ(j["conditions_per_model"][1]["unit"], "data 10001 / ensemble");
+  ASSERT_EQ(j["conditions_per_dataset"].size(), 2u);
+  for (const char* cond : {"no_bp", "bp_up"}) {
+    const auto& b = j["between_datasets"][cond];
+    const double r0 = j["conditions_per_dataset"][0][cond]["reach_and_avoid"].get<double>();
+    const double r1 = j["conditions_per_dataset"][1][cond]["reach_and_avoid"].get<double>();
+    EXPECT_DOUBLE_EQ(b["mean"].get<double>(), 0.5 * (r0 + r1)) << cond;
+    EXPECT_EQ(b["min"].get<double>(), std::min(r0, r1)) << cond;
+    EXPECT_EQ(b["max"].get<double>(), std::max(r0, r1)) << cond;
+    // Equal episodes per dataset: the pooled rate is the datasets' mean.
+    EXPECT_DOUBLE_EQ(j["conditions"][cond]["reach_and_avoid"].get<double>(), 0.5 * (r0 + r1)) << cond;
+    EXPECT_EQ(j["conditions"][cond]["episodes"], 2 * c.episodes) << cond;
+  }
+  EXPECT_EQ(j["goal"]["met"].get<bool>(),
+            j["goal"]["pooled"].get<double>() >= 0.95 && j["goal"]["worst_dataset"].get<double>() >= 0.90);
+  ASSERT_EQ(j["shifts"].size(), 1u);
+  EXPECT_EQ(j["shifts"][0]["change"], "obstacle_radius 8.0 → 12.0");
+  EXPECT_EQ(j["shifts"][0]["bp_up"]["episodes"], 2 * c.episodes);
+  EXPECT_TRUE(j["shifts"][0].contains("no_bp"));
+  const std::string md = core::ReadFile(out + "/path_planning.md");
+  EXPECT_NE(md.find("## Between datasets"), std::string::npos);
+  EXPECT_NE(md.find("## Shifted games"), std::string::npos);
+  EXPECT_NE(md.find("| 10001 |"), std::string::npos) << md;
+}
+
+TEST(Toy2dDatasets, ShiftedGamesAreReallyHarder) {
+  // The shift reaches the evaluation: a far larger obstacle is touched more often by the same No BP model.
+  Toy2dExperimentConfig c = SmokeConfig();
+  c.episodes = 40;
+  c.table_episodes = 0;
+  core::TrainerOptions t = c.training;
+  const core::Dataset data = toy2d::Collect(c.game, c.collection, nullptr);
+  t.seed = 1;
+  const core::AutoregressiveModel model = core::Trainer(t).Train(data).model;
+  const Condition no_bp = c.PaperConditions()[0];
+  const double standard = Evaluate(model, c, no_bp, c.episodes).metrics.avoid_rate;
+  Toy2dExperimentConfig shifted = c;
+  shifted.game.obstacle_radius = 24.0;
+  const double larger = Evaluate(model, shifted, no_bp, c.episodes).metrics.avoid_rate;
+  EXPECT_LT(larger, standard);
+}
+
 }  // namespace
 }  // namespace assistopt::experiments

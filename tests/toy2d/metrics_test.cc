@@ -45,6 +45,23 @@ TEST(MeanTInterval, MatchesAHandComputedExample) {
   EXPECT_TRUE(std::isnan(MeanTInterval({}).lower));
 }
 
+TEST(SpreadOf, GivesTheBetweenGroupMeanRangeAndTInterval) {
+  // Five datasets' reach-and-avoid: mean 0.8, sd sqrt(0.0025) = 0.05, se 0.02236,
+  // t_{0.975,4} = 2.776445 -> 0.8 -+ 0.062083.
+  const Spread s = SpreadOf({0.85, 0.75, 0.80, 0.86, 0.74});
+  EXPECT_EQ(s.groups, 5);
+  EXPECT_NEAR(s.mean, 0.80, 1e-12);
+  EXPECT_EQ(s.min, 0.74);
+  EXPECT_EQ(s.max, 0.86);
+  const double sd = std::sqrt((0.0025 + 0.0025 + 0 + 0.0036 + 0.0036) / 4.0);
+  EXPECT_NEAR(s.mean_ci.lower, 0.80 - 2.776445 * sd / std::sqrt(5.0), 1e-6);
+  EXPECT_NEAR(s.mean_ci.upper, 0.80 + 2.776445 * sd / std::sqrt(5.0), 1e-6);
+  const Spread one = SpreadOf({0.9});
+  EXPECT_EQ(one.mean_ci.lower, 0.9);
+  EXPECT_EQ(one.mean_ci.upper, 0.9);
+  EXPECT_TRUE(std::isnan(SpreadOf({}).mean));
+}
+
 TEST(ComputeMetrics, CountsRatesAndStepsOnHandMadeEpisodes) {
   // 10 episodes: 8 reached (2 of them touched), 2 timeouts (1 touched).
   std::vector<EpisodeOutcome> outcomes = {{true, false, 40}, {true, false, 50}, {true, false, 60},
