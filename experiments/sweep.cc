@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "core/atomic_file.h"
+#include "core/intervals.h"
 #include "core/model.h"
 #include "core/trainer.h"
 #include "experiments/config_section.h"
@@ -36,7 +37,7 @@ double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 
 const std::set<std::string> kConditions = {"no_bp", "bp_u", "bp_p", "bp_up"};
 // Keys the sweep owns: the seed ranges and the training seeds.
-const std::set<std::string> kReservedKeys = {"collection.first_seed", "collection.max_attempts",
+const std::set<std::string> kReservedKeys = {"collection.first_seed", "collection.max_attempts", "collection.datasets",
                                              "evaluation.first_seed", "evaluation.episodes", "training.seeds",
                                              "evaluation.threads"};
 
@@ -187,8 +188,11 @@ bool SweepConfig::IsValid(std::string* error) const {
   if (collection.count <= 0 || validation.count <= 0 || test.count <= 0) {
     return fail("seeds: every range needs a positive count/episodes");
   }
+  if (datasets < 1 || datasets > 100) return fail("seeds.datasets must be in [1, 100], got " + std::to_string(datasets));
+  // All datasets' games together.
+  const SeedRange all_collections{collection.first, collection.count * datasets};
   const std::array<std::pair<const char*, const SeedRange*>, 3> ranges = {
-      {{"collection", &collection}, {"validation", &validation}, {"test", &test}}};
+      {{"collection", &all_collections}, {"validation", &validation}, {"test", &test}}};
   for (size_t i = 0; i < ranges.size(); ++i) {
     for (size_t j = i + 1; j < ranges.size(); ++j) {
       if (Overlap(*ranges[i].second, *ranges[j].second)) {
@@ -239,8 +243,13 @@ SweepConfig LoadSweepConfig(const std::string& path) {
     c.base_yaml = core::ReadFile(c.base_file);
   }
   const YAML::Node seeds = root["seeds"];
-  CheckKeys(seeds, path, "seeds", {"collection", "validation", "test"});
+  CheckKeys(seeds, path, "seeds", {"collection", "datasets", "validation", "test"});
   if (seeds) {
+    try {
+      if (seeds["datasets"]) c.datasets = seeds["datasets"].as<int>();
+    } catch (const YAML::Exception& e) {
+      Fail(path, "seeds.datasets", std::string("bad value: ") + e.what());
+    }
     c.collection = ReadRange(seeds["collection"], path, "seeds.collection", "count", c.collection);
     c.validation = ReadRange(seeds["validation"], path, "seeds.validation", "episodes", c.validation);
     c.test = ReadRange(seeds["test"], path, "seeds.test", "episodes", c.test);
@@ -333,6 +342,7 @@ std::vector<SweepPoint> ExpandGrid(const SweepConfig& config) {
         for (const auto& [k, v] : p.overrides) Override(root, k, v);
         Override(root, "collection.first_seed", std::to_string(config.collection.first));
         Override(root, "collection.max_attempts", std::to_string(config.collection.count));
+        Override(root, "collection.datasets", std::to_string(config.datasets));
         Override(root, "evaluation.first_seed", std::to_string(config.validation.first));
         Override(root, "evaluation.episodes", std::to_string(config.validation.count));
         Override(root, "evaluation.threads", "1");
@@ -353,11 +363,21 @@ std::vector<SweepPoint> ExpandGrid(const SweepConfig& config) {
       }
       p.condition.name = m.name;
       // Hashes of the parsed settings, so a key set to its default equals a key left out.
-      const nlohmann::json settings = ToJson(p.config);
+      // Keys added after the first sweep are left out at their defaults, so the points and
+      // models of earlier records keep their ids.
+      nlohmann::json settings = ToJson(p.config);
+      if (p.config.datasets == 1) settings["collection"].erase("datasets");
+      if (!p.config.ensemble) settings["evaluation"].erase("ensemble");
+      if (p.config.shifts.empty()) settings.erase("shifts");
       nlohmann::json model_part = {
           {"game", settings["game"]}, {"collection", settings["collection"]}, {"training", settings["training"]}};
       model_part["training"].erase("seeds");
-      p.model_key = Hash(model_part.dump());
+      model_part["collection"].erase("datasets");  // one model key per dataset, below
+      for (int k = 0; k < p.config.datasets; ++k) {
+        model_part["collection"]["first_seed"] = p.config.CollectionFor(k).first_seed;
+        p.dataset_model_keys.push_back(Hash(model_part.dump()));
+      }
+      p.model_key = p.dataset_model_keys.front();
       p.id = Hash(m.name + "|" + m.condition + "|" + settings.dump());
       p.resolved = {{"settings", settings}, {"yaml", p.resolved}};
       points.push_back(std::move(p));
@@ -424,6 +444,7 @@ struct ModelJob {
   std::string key;
   long long seed = 0;
   const SweepPoint* point = nullptr;  // any point with this key (its config trains the model)
+  int dataset = 0;                    // which of the point's datasets
   std::string path() const { return "models/" + key + "_seed" + std::to_string(seed) + ".model"; }
 };
 
@@ -431,19 +452,22 @@ nlohmann::json TrainModel(const ModelJob& job, const std::string& out) {
   const Toy2dExperimentConfig& c = job.point->config;
   const auto t0 = Clock::now();
   toy2d::CollectionReport report;
-  const core::Dataset data = toy2d::Collect(c.game, c.collection, &report);
+  const toy2d::CollectionConfig collection = c.CollectionFor(job.dataset);
+  const core::Dataset data = toy2d::Collect(c.game, collection, &report);
   core::TrainerOptions options = c.training;
   options.seed = static_cast<uint64_t>(job.seed);
   options.progress_every = 0;
   core::TrainingResult r = core::Trainer(options).Train(data);
   r.model.metadata()["training_seed"] = std::to_string(job.seed);
   r.model.metadata()["model_key"] = job.key;
+  r.model.metadata()["collection_first_seed"] = std::to_string(collection.first_seed);
   core::SaveModel(r.model, out + "/" + job.path());
   nlohmann::json info = {{"model_key", job.key},
                          {"training_seed", job.seed},
                          {"file", job.path()},
                          {"collection",
-                          {{"attempts", report.attempts},
+                          {{"first_seed", collection.first_seed},
+                           {"attempts", report.attempts},
                            {"kept", report.kept},
                            {"kept_steps", report.kept_steps},
                            {"kept_human_steps", report.kept_human_steps}}},
@@ -628,9 +652,11 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
   std::vector<ModelJob> jobs;
   std::set<std::string> seen;
   for (const SweepPoint& p : points) {
-    for (long long s : config.training_seeds) {
-      ModelJob j{p.model_key, s, &p};
-      if (seen.insert(j.path()).second) jobs.push_back(j);
+    for (int k = 0; k < p.config.datasets; ++k) {
+      for (long long s : config.training_seeds) {
+        ModelJob j{p.dataset_model_keys[k], s, &p, k};
+        if (seen.insert(j.path()).second) jobs.push_back(j);
+      }
     }
   }
   std::map<std::string, nlohmann::json> model_info;
@@ -668,15 +694,43 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
     const auto t_point = Clock::now();
     std::vector<ConditionResult> parts;
     nlohmann::json per_seed = nlohmann::json::array(), used = nlohmann::json::array();
-    for (long long s : config.training_seeds) {
-      const std::string key = ModelJob{p.model_key, s, &p}.path();
-      parts.push_back(Evaluate(models.at(key), p.config, p.condition, static_cast<int>(range.count), range.first));
-      nlohmann::json m = MetricsJson(parts.back());
-      m["training_seed"] = s;
-      per_seed.push_back(m);
-      used.push_back(model_info.at(key));
+    nlohmann::json per_dataset = nlohmann::json::array();
+    std::vector<double> dataset_rates;
+    for (int k = 0; k < p.config.datasets; ++k) {
+      std::vector<const core::AutoregressiveModel*> ensemble;
+      std::vector<ConditionResult> dataset_parts;
+      for (long long s : config.training_seeds) {
+        const std::string key = ModelJob{p.dataset_model_keys[k], s, &p, k}.path();
+        used.push_back(model_info.at(key));
+        if (p.config.ensemble) {
+          ensemble.push_back(&models.at(key));
+          continue;
+        }
+        dataset_parts.push_back(
+            Evaluate(models.at(key), p.config, p.condition, static_cast<int>(range.count), range.first));
+        nlohmann::json m = MetricsJson(dataset_parts.back());
+        m["training_seed"] = s;
+        m["dataset"] = k;
+        per_seed.push_back(m);
+      }
+      if (p.config.ensemble) {
+        dataset_parts.push_back(Evaluate(ensemble, p.config, p.condition, static_cast<int>(range.count), range.first));
+      }
+      const ConditionResult in_dataset = Pool(dataset_parts);
+      nlohmann::json m = MetricsJson(in_dataset);
+      m["dataset"] = k;
+      m["collection_first_seed"] = p.config.CollectionFor(k).first_seed;
+      per_dataset.push_back(m);
+      dataset_rates.push_back(in_dataset.metrics.reach_and_avoid_rate);
+      parts.insert(parts.end(), dataset_parts.begin(), dataset_parts.end());
     }
-    const ConditionResult pooled = Pool(parts);
+    const core::Spread spread = core::SpreadOf(dataset_rates);
+    nlohmann::json metrics = MetricsJson(Pool(parts));
+    metrics["between_datasets"] = {{"datasets", spread.groups},
+                                   {"reach_and_avoid_mean", spread.mean},
+                                   {"reach_and_avoid_mean_ci95", {spread.mean_ci.lower, spread.mean_ci.upper}},
+                                   {"reach_and_avoid_min", spread.min},
+                                   {"reach_and_avoid_max", spread.max}};
     nlohmann::json overrides = nlohmann::json::object();
     for (const auto& [k, v] : p.overrides) overrides[k] = v;
     nlohmann::json set = nlohmann::json::object();
@@ -694,8 +748,9 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
                              {"training_seeds", config.training_seeds},
                              {"model_key", p.model_key},
                              {"models", used},
-                             {"metrics", MetricsJson(pooled)},
+                             {"metrics", metrics},
                              {"per_training_seed", per_seed},
+                             {"per_dataset", per_dataset},
                              {"seconds", Since(t_point)},
                              {"sweep_file", config.file},
                              {"base_file", config.base_file},
@@ -781,6 +836,7 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
   json["sweep_file"] = config.file;
   json["base_file"] = config.base_file;
   json["seeds"] = {{"collection", {{"first", config.collection.first}, {"count", config.collection.count}}},
+                   {"datasets", config.datasets},
                    {"validation", {{"first", config.validation.first}, {"episodes", config.validation.count}}},
                    {"test", {{"first", config.test.first}, {"episodes", config.test.count}}}};
   json["training_seeds"] = config.training_seeds;
@@ -813,7 +869,12 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
      << static_cast<int>(Since(t0)) << " s.\n\n"
      << "Seeds: collection " << RangeText(config.collection) << ", validation " << RangeText(config.validation)
      << ", test " << RangeText(config.test) << " (disjoint; checked). Each point is pooled over "
-     << config.training_seeds.size() << " training seed(s) (one model each); " << config.validation.count
+     << (config.datasets > 1 ? std::to_string(config.datasets) + " independent datasets (dataset k: games from " +
+                                   std::to_string(config.collection.first) + " + k × " +
+                                   std::to_string(config.collection.count) + ") × "
+                             : std::string())
+     << config.training_seeds.size() << " training seed(s) (one model each, or one ensemble per dataset where "
+     << "`ensemble=true`); " << config.validation.count
      << " validation and " << config.test.count
      << " test episodes per model. Each method's point is selected on validation (highest reach-and-avoid; ties: "
         "avoid, reach, fewer steps) and reported on test. 95% Wilson intervals; steps: mean over episodes that "
@@ -822,16 +883,29 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
      << " to the obstacle, the mean cosine between -grad_u p_pred (at the executed u) and the direction away from "
         "the obstacle, and the share of those steps with cosine > 0 (chance: 0 and 50%).\n\n";
   if (!config.global_set.empty()) md << "Overrides on every point (--quick): `" << json["global_set"].dump() << "`.\n\n";
+  // Several datasets: a column with the spread of reach-and-avoid between them.
+  const bool spread_column = config.datasets > 1;
+  auto spread_cell = [&](const nlohmann::json& m) -> std::string {
+    if (!spread_column) return "";
+    if (!m.contains("between_datasets")) return " – |";
+    const auto& b = m["between_datasets"];
+    return Fmt(" %.0f", 100 * b["reach_and_avoid_min"].get<double>()) +
+           Fmt("–%.0f%% |", 100 * b["reach_and_avoid_max"].get<double>());
+  };
+  const std::string spread_head = spread_column ? " datasets min–max |" : "";
+  const std::string spread_rule = spread_column ? "---|" : "";
   md << "## Headline: each method's selected point on the test seeds\n\n"
-     << "| method | selected point (validation) | val. reach and avoid | reach | avoid | reach and avoid | steps | "
-        "ms / step | grad cos | grad away |\n|---|---|---|---|---|---|---|---|---|---|\n";
+     << "| method | selected point (validation) | val. reach and avoid | reach | avoid | reach and avoid |"
+     << spread_head << " steps | ms / step | grad cos | grad away |\n|---|---|---|---|---|---|" << spread_rule
+     << "---|---|---|---|\n";
   for (const auto& mj : methods_json) {
     if (!mj.contains("selected") || !mj["selected"]["test"].is_object()) continue;
     const auto& s = mj["selected"];
     const auto& t = s["test"];
     md << "| " << mj["label"].get<std::string>() << " | " << OverridesText(s["overrides"]) << " | "
        << Fmt("%.0f%%", 100 * s["validation"]["reach_and_avoid"].get<double>()) << " | " << Pct(t, "reach_goal")
-       << " | " << Pct(t, "avoid_obstacle") << " | **" << Pct(t, "reach_and_avoid") << "** | " << Steps(t) << " | "
+       << " | " << Pct(t, "avoid_obstacle") << " | **" << Pct(t, "reach_and_avoid") << "** |" << spread_cell(t) << " "
+       << Steps(t) << " | "
        << Fmt("%.4f", t["control_ms_per_step"].get<double>()) << " | "
        << Fmt("%.2f", t["grad_p_away"]["mean_cosine"].get<double>()) << " | "
        << Fmt("%.0f%%", 100 * t["grad_p_away"]["share_away"].get<double>()) << " |\n";
@@ -845,15 +919,16 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
     if (!mj["set"].empty()) md << ", set " << OverridesText(mj["set"]);
     md << "; " << mj["episodes_per_model"]["validation"].get<long long>() << " validation / "
        << mj["episodes_per_model"]["test"].get<long long>() << " test episodes per model";
-    md << ")\n\n| # | point | reach | avoid | reach and avoid | steps | mean p_pred | ms / step | grad cos | grad away |\n"
-       << "|---|---|---|---|---|---|---|---|---|---|\n";
+    md << ")\n\n| # | point | reach | avoid | reach and avoid |" << spread_head
+       << " steps | mean p_pred | ms / step | grad cos | grad away |\n|---|---|---|---|---|" << spread_rule
+       << "---|---|---|---|---|\n";
     for (const auto& p : mj["points"]) {
       const auto& v = p["validation"];
       if (!v.is_object()) continue;
       const bool sel = mj.contains("selected") && mj["selected"]["id"] == p["id"];
       md << "| " << p["index"].get<int>() << (sel ? " *" : "") << " | " << OverridesText(p["overrides"]) << " | "
-         << Pct(v, "reach_goal") << " | " << Pct(v, "avoid_obstacle") << " | " << Pct(v, "reach_and_avoid") << " | "
-         << Steps(v) << " | " << Fmt("%.3f", v["mean_p_pred"].get<double>()) << " | "
+         << Pct(v, "reach_goal") << " | " << Pct(v, "avoid_obstacle") << " | " << Pct(v, "reach_and_avoid") << " |"
+         << spread_cell(v) << " " << Steps(v) << " | " << Fmt("%.3f", v["mean_p_pred"].get<double>()) << " | "
          << Fmt("%.4f", v["control_ms_per_step"].get<double>()) << " | "
          << Fmt("%.2f", v["grad_p_away"]["mean_cosine"].get<double>()) << " | "
          << Fmt("%.0f%%", 100 * v["grad_p_away"]["share_away"].get<double>()) << " |\n";

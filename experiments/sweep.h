@@ -2,7 +2,8 @@
 // toy2d experiment config (objective, solver, game, collection, training).
 //
 // A sweep file names a base toy2d config, three disjoint seed ranges
-// (collection, validation, test), the training seeds and a list of methods;
+// (collection, validation, test), optionally a number of independent datasets,
+// the training seeds and a list of methods;
 // each method is one of the paper's conditions with fixed overrides ("set")
 // and a grid (dotted config key -> list of values) whose cartesian product
 // gives its points:
@@ -10,6 +11,7 @@
 //   base: ../paper.yaml
 //   seeds:
 //     collection: {first: 1, count: 10000}
+//     datasets: 5                # optional; dataset k: games from first + k * count
 //     validation: {first: 2000000, episodes: 100}
 //     test: {first: 1000000, episodes: 200}
 //   training_seeds: [1, 2, 3]
@@ -62,6 +64,10 @@ struct SweepConfig {
   std::string base_yaml;  // the base toy2d config text
   std::string base_file;
   SeedRange collection{1, 10000};
+  // seeds.datasets: independent datasets per model setting; dataset k collects from
+  // collection.first + k * collection.count (collection.datasets of the toy2d config).
+  // Every point is pooled over datasets x training seeds.
+  int datasets = 1;
   SeedRange validation{2000000, 100};
   SeedRange test{1000000, 200};
   std::vector<long long> training_seeds = {1, 2, 3};
@@ -90,7 +96,8 @@ struct SweepPoint {
   Toy2dExperimentConfig config;  // parsed (and validated) from `resolved`
   Condition condition;
   std::string id;         // hash of method, condition and resolved config
-  std::string model_key;  // hash of the game, collection and training sections
+  std::string model_key;  // hash of the game, collection and training sections (dataset 0)
+  std::vector<std::string> dataset_model_keys;  // the same for each dataset (front() == model_key)
 };
 
 // Expands every method's grid (cartesian product, last axis fastest). Each

@@ -162,5 +162,54 @@ TEST(Sweep, RunsSelectsReportsAndSkipsFinishedPointsOnRerun) {
   EXPECT_EQ(third["run"]["validation_evaluated"].get<int>() + third["run"]["test_evaluated"].get<int>(), 1);
 }
 
+TEST(Sweep, DatasetsAreAnAxisOfIndependentModelsPooledWithTheirSpread) {
+  const std::string dir = TempDir("datasets");
+  Write(dir, "base.yaml", kBase);
+  const std::string text =
+      "base: base.yaml\n"
+      "seeds:\n  collection: {first: 1, count: 1000}\n  datasets: 2\n"
+      "  validation: {first: 500000, episodes: 4}\n  test: {first: 900000, episodes: 3}\n"
+      "training_seeds: [1]\njobs: 2\n"
+      "methods:\n  - name: bp_up\n    condition: bp_up\n    grid: {evaluation.ensemble: [false, true]}\n";
+  const SweepConfig c = LoadSweepConfig(Write(dir, "sweep.yaml", text));
+  EXPECT_EQ(c.datasets, 2);
+  const std::vector<SweepPoint> points = ExpandGrid(c);
+  ASSERT_EQ(points.size(), 2u);
+  // One model key per dataset, the first equal to a one-dataset sweep's (its cached models stay valid).
+  ASSERT_EQ(points[0].dataset_model_keys.size(), 2u);
+  EXPECT_NE(points[0].dataset_model_keys[0], points[0].dataset_model_keys[1]);
+  EXPECT_EQ(points[0].dataset_model_keys, points[1].dataset_model_keys);  // ensemble: evaluation only
+  const std::vector<SweepPoint> one = ExpandGrid(Tiny(TempDir("datasets_one")));
+  EXPECT_EQ(points[0].dataset_model_keys[0], one[0].model_key);
+  EXPECT_EQ(points[0].config.CollectionFor(1).first_seed, 1001);
+  // The second dataset's games must not reach the validation seeds.
+  std::string overlap = text;
+  overlap.replace(overlap.find("first: 500000"), 13, "first: 1500");
+  try {
+    LoadSweepConfig(Write(dir, "overlap.yaml", overlap));
+    FAIL() << "overlap accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("collection seeds [1, 2001) overlap"), std::string::npos) << e.what();
+  }
+  std::string reserved = text + "  - name: d\n    condition: bp_u\n    grid: {collection.datasets: [3]}\n";
+  EXPECT_THROW(LoadSweepConfig(Write(dir, "reserved.yaml", reserved)), std::runtime_error);
+
+  SweepOptions o;
+  o.out = dir + "/out";
+  const nlohmann::json run = RunSweep(c, o);
+  EXPECT_EQ(run["run"]["models_trained"].get<int>(), 2);  // 2 datasets x 1 training seed, shared by both points
+  for (const auto& r : ReadRecords(o.out + "/records.jsonl")) {
+    ASSERT_EQ(r["per_dataset"].size(), 2u);
+    const double a = r["per_dataset"][0]["reach_and_avoid"].get<double>();
+    const double b = r["per_dataset"][1]["reach_and_avoid"].get<double>();
+    const auto& spread = r["metrics"]["between_datasets"];
+    EXPECT_DOUBLE_EQ(spread["reach_and_avoid_min"].get<double>(), std::min(a, b));
+    EXPECT_DOUBLE_EQ(spread["reach_and_avoid_mean"].get<double>(), 0.5 * (a + b));
+    EXPECT_EQ(r["metrics"]["episodes"].get<int>(), 2 * r["seeds"]["episodes"].get<int>());
+    EXPECT_EQ(r["models"].size(), 2u);
+  }
+  EXPECT_NE(core::ReadFile(o.out + "/tradeoff.md").find("datasets min–max"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace assistopt::experiments
