@@ -9,6 +9,10 @@ namespace assistopt::core {
 
 // Throws std::runtime_error naming the path on any I/O failure. Creates the
 // parent directory when missing.
+//
+// The temporary file is `path.tmp.<host>.<pid>.XXXXXX`. A writer killed before its
+// rename leaves one behind; the next write of the same target removes those of this
+// host whose process no longer exists (a shared folder's other hosts keep theirs).
 void WriteFileAtomically(const std::string& path, std::string_view contents);
 
 // Reads a whole file; throws std::runtime_error naming the path.

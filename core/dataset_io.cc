@@ -122,6 +122,10 @@ StepMatrix LoadEpisodeCsv(const std::string& path, const Layout& layout) {
 void SaveDataset(const Dataset& dataset, const std::string& directory) {
   dataset.Validate();
   std::filesystem::create_directories(directory);
+  // Rewriting a dataset in place: the old manifest goes first, so a write that stops
+  // half-way (killed, disk full) leaves a folder that does not load, never the old
+  // manifest over a mix of old and new episodes (issue 15 D1).
+  std::filesystem::remove(directory + "/manifest.json");
   nlohmann::json episodes = nlohmann::json::array();
   for (size_t i = 0; i < dataset.episodes.size(); ++i) {
     const Episode& e = dataset.episodes[i];
@@ -141,6 +145,12 @@ void SaveDataset(const Dataset& dataset, const std::string& directory) {
                                    {"episodes", episodes}};
   // The manifest is written last: a dataset is complete once it exists.
   WriteFileAtomically(directory + "/manifest.json", manifest.dump(2) + "\n");
+  // Episodes of an earlier, longer dataset in the same folder are not part of this one.
+  for (size_t i = dataset.episodes.size();; ++i) {
+    char name[48];
+    std::snprintf(name, sizeof(name), "episode_%04zu.csv", i);
+    if (!std::filesystem::remove(directory + "/" + name)) break;
+  }
 }
 
 Dataset LoadDataset(const std::string& directory) {

@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <filesystem>
+#include <fstream>
 
 namespace assistopt::core {
 namespace {
@@ -22,6 +26,33 @@ TEST(AtomicFile, ReplacesContentsCreatesFoldersAndLeavesNoTemporaryFile) {
     ++files;
   }
   EXPECT_EQ(files, 1);
+}
+
+TEST(AtomicFile, TemporariesOfAKilledWriterAreRemovedByTheNextWrite) {  // issue 15 D14
+  const fs::path dir = fs::temp_directory_path() / "assistopt_atomic_file_stale";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  char host_c[256] = {};
+  ASSERT_EQ(gethostname(host_c, sizeof(host_c) - 1), 0);
+  std::string host(host_c);
+  for (char& c : host) c = (c == '.' || c == '/') ? '_' : c;
+  // A process that has exited: its pid is free.
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  ASSERT_GT(child, 0);
+  waitpid(child, nullptr, 0);
+  auto touch = [&](const std::string& name) { std::ofstream(dir / name) << "half"; };
+  const std::string dead = "m.model.tmp." + host + "." + std::to_string(child) + ".Ab12Cd";
+  const std::string alive = "m.model.tmp." + host + "." + std::to_string(getppid()) + ".Ef34Gh";
+  const std::string other_host = "m.model.tmp.someotherhost." + std::to_string(child) + ".Ij56Kl";
+  const std::string other_target = "n.model.tmp." + host + "." + std::to_string(child) + ".Mn78Op";
+  for (const auto& n : {dead, alive, other_host, other_target}) touch(n);
+  WriteFileAtomically((dir / "m.model").string(), "complete");
+  EXPECT_FALSE(fs::exists(dir / dead));        // its writer is gone
+  EXPECT_TRUE(fs::exists(dir / alive));        // a live writer's file stays
+  EXPECT_TRUE(fs::exists(dir / other_host));   // a shared folder's other hosts judge their own
+  EXPECT_TRUE(fs::exists(dir / other_target)); // another target's
+  EXPECT_EQ(ReadFile((dir / "m.model").string()), "complete");
 }
 
 TEST(AtomicFile, AnUnwritablePathThrowsNamingIt) {

@@ -43,6 +43,26 @@ TEST(DatasetFiles, RoundTripKeepsValuesAndMetadataExactly) {
   EXPECT_EQ(loaded.episodes[2].seed, 2);
 }
 
+TEST(DatasetFiles, AnInterruptedRewriteNeverLeavesTheOldManifestOverNewEpisodes) {  // issue 15 D1
+  const std::string dir = TempDir("rewrite");
+  SaveDataset(testing::SyntheticDataset(3, 5, 1), dir);
+  // The second write stops after its first episode (a folder stands where the second
+  // goes), as a run killed there would; then the old second episode is put back, so
+  // the folder holds exactly what a kill leaves: new episode 0, old episodes 1 and 2.
+  const std::string old_second = ReadFile(dir + "/episode_0001.csv");
+  std::filesystem::remove(dir + "/episode_0001.csv");
+  std::filesystem::create_directories(dir + "/episode_0001.csv/blocker");
+  EXPECT_ANY_THROW(SaveDataset(testing::SyntheticDataset(3, 6, 2), dir));
+  std::filesystem::remove_all(dir + "/episode_0001.csv");
+  WriteFileAtomically(dir + "/episode_0001.csv", old_second);
+  const std::string e = LoadError(dir);
+  EXPECT_NE(e.find("manifest.json"), std::string::npos) << "a mix of old and new episodes was accepted: " << e;
+  // A complete rewrite loads, and no episode of the longer old dataset is left over.
+  SaveDataset(testing::SyntheticDataset(2, 6, 2), dir);
+  EXPECT_EQ(LoadDataset(dir).episodes.size(), 2u);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/episode_0002.csv"));
+}
+
 class BadDataset : public ::testing::Test {
  protected:
   void SetUp() override {
