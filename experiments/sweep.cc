@@ -867,7 +867,8 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
      << " points, " << todo.size() << " evaluated on validation (" << skipped << " already recorded), "
      << test_todo.size() << " on test, " << trained << " of " << jobs.size() << " models trained, "
      << static_cast<int>(Since(t0)) << " s.\n\n"
-     << "Seeds: collection " << RangeText(config.collection) << ", validation " << RangeText(config.validation)
+     << "Seeds: collection " << RangeText(SeedRange{config.collection.first, config.collection.count * config.datasets})
+     << ", validation " << RangeText(config.validation)
      << ", test " << RangeText(config.test) << " (disjoint; checked). Each point is pooled over "
      << (config.datasets > 1 ? std::to_string(config.datasets) + " independent datasets (dataset k: games from " +
                                    std::to_string(config.collection.first) + " + k × " +

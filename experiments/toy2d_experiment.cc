@@ -206,6 +206,7 @@ std::vector<Condition> Toy2dExperimentConfig::SolverConditions() const {
     if (name == solver) c.solver_options = solver_options;
     c.beta_u = beta_u;
     c.beta_p = beta_p;
+    c.horizon = horizon;  // the four conditions' H, so the nsgd row is the BP u and p row
     rows.push_back(c);
   }
   Condition constrained;
@@ -215,6 +216,7 @@ std::vector<Condition> Toy2dExperimentConfig::SolverConditions() const {
   constrained.beta_p = 0.0;  // the assistance rate is a constraint instead of a penalty
   constrained.p_constraint = true;
   constrained.p_max = table_p_max;
+  constrained.horizon = horizon;
   rows.push_back(constrained);
   Condition horizon;
   horizon.name = solver + "+H=" + std::to_string(table_horizon);

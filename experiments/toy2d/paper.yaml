@@ -28,6 +28,7 @@ game:
 collection:
   num_episodes: 150          # paper: C_dataset^train = 150 successful games
   first_seed: 1              # game i uses seed first_seed + i; evaluate on disjoint seeds
+  datasets: 5                # independent datasets (issue 14): dataset k plays games first_seed + k * max_attempts + i
   max_attempts: 10000
   stop_on_touch: true        # a touched game is discarded anyway; only faster
   initial:

@@ -4,8 +4,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "core/atomic_file.h"
+#include "core/dataset_io.h"
 #include "experiments/sweep.h"
 #include "experiments/toy2d_experiment.h"
 
@@ -129,12 +131,26 @@ TEST(Toy2dConfig, ThePaperConfigLoadsAndKeepsThePapersValues) {
   EXPECT_EQ(c.training.patience, 60);
   EXPECT_EQ(c.solver_options.at("epsilon"), "4.0");
   EXPECT_EQ(c.collection.initial.exploration_std, 0.0);
+  EXPECT_EQ(c.datasets, 5);  // the table is pooled over independent datasets (issue 14)
 }
 
 TEST(ShippedConfigs, TheSweepAndTheFreshSeedCheckLoad) {
   const std::string root = ASSISTOPT_SOURCE_DIR;
   const SweepConfig sweep = LoadSweepConfig(root + "/experiments/toy2d/sweeps/tradeoff.yaml");
   EXPECT_EQ(ExpandGrid(sweep).size(), 132u);
+  const SweepConfig datasets = LoadSweepConfig(root + "/experiments/toy2d/sweeps/datasets.yaml");
+  EXPECT_EQ(datasets.datasets, 5);
+  EXPECT_EQ(ExpandGrid(datasets).size(), 54u);
+  // The new-data check: the selected point, on datasets and seeds the sweep never used.
+  const Toy2dExperimentConfig check = LoadToy2dConfig(root + "/experiments/toy2d/checks/new_data.yaml");
+  EXPECT_EQ(check.datasets, 5);
+  EXPECT_EQ(check.horizon, 5);
+  EXPECT_EQ(check.beta_p, 30.0);
+  EXPECT_EQ(check.shifts.size(), 4u);
+  EXPECT_GE(check.collection.first_seed, datasets.collection.first + datasets.datasets * datasets.collection.count);
+  for (const SeedRange& r : {datasets.validation, datasets.test}) {
+    EXPECT_TRUE(check.first_eval_seed >= r.end() || check.first_eval_seed + check.episodes <= r.first);
+  }
   const Toy2dExperimentConfig fresh = LoadToy2dConfig(root + "/experiments/toy2d/checks/fresh_seeds.yaml");
   EXPECT_EQ(fresh.collection.initial.exploration_std, 40.0);
   EXPECT_EQ(fresh.beta_p, 30.0);
@@ -203,6 +219,12 @@ TEST(Toy2dDatasets, TwoDatasetsAnEnsembleAndAShiftAreReportedPerDatasetAndPooled
   }
   ASSERT_EQ(j["collections"].size(), 2u);
   EXPECT_EQ(j["collections"][1]["first_seed"], 10001);
+  // Independent collections: no game is in both datasets.
+  std::set<long long> first_games, second_games;
+  for (const auto& e : core::LoadDataset(out + "/datasets/1").episodes) first_games.insert(e.seed);
+  for (const auto& e : core::LoadDataset(out + "/datasets/10001").episodes) second_games.insert(e.seed);
+  EXPECT_EQ(first_games.size(), static_cast<size_t>(c.collection.num_episodes));
+  for (long long g : second_games) EXPECT_EQ(first_games.count(g), 0u) << g;
   EXPECT_EQ(j["training"].size(), 4u);
   // One ensemble controller per dataset.
   ASSERT_EQ(j["conditions_per_model"].size(), 2u);
