@@ -32,6 +32,7 @@ bool TrainerOptions::IsValid(std::string* error) const {
   if (!(gradient_clip_norm >= 0.0)) return fail("gradient_clip_norm must be >= 0");
   if (checkpoint_every <= 0) return fail("checkpoint_every must be > 0");
   if (progress_every < 0) return fail("progress_every must be >= 0");
+  if (score_every <= 0) return fail("score_every must be > 0");
   std::string why;
   if (!loss.IsValid(&why)) return fail(why);
   return true;
@@ -229,7 +230,24 @@ TrainingResult Trainer::Train(AutoregressiveModel model, const Dataset& data) co
   std::vector<int> val_idx(order.end() - n_val, order.end());
   std::vector<int> train_idx(order.begin(), order.end() - n_val);
 
-  TrainingResult result{model, {}, 0, 0.0, false, static_cast<int>(train_idx.size()), n_val};
+  TrainingResult result{model, {}, 0, 0.0, 0.0, {}, false, static_cast<int>(train_idx.size()), n_val};
+  const bool by_score = static_cast<bool>(options_.snapshot_score);
+  int loss_best_epoch = 0;
+  Eigen::VectorXd loss_best_weights;  // the fallback when no snapshot gets scored
+  double best_score = -std::numeric_limits<double>::infinity();
+  int scored_epoch = 0;
+  // Scores the current weights; keeps them when they beat every earlier snapshot.
+  auto score_snapshot = [&](int epoch) {
+    if (!by_score || epoch == scored_epoch) return;
+    scored_epoch = epoch;
+    const double v = options_.snapshot_score(model);
+    result.scores.emplace_back(epoch, v);
+    if (std::isfinite(v) && v > best_score) {
+      best_score = v;
+      result.best_epoch = epoch;
+      result.model.mutable_weights().flat() = model.weights().flat();
+    }
+  };
   BatchTrainer step(&model, options_);
   double best = std::numeric_limits<double>::infinity();
   int since_best = 0;
@@ -285,11 +303,17 @@ TrainingResult Trainer::Train(AutoregressiveModel model, const Dataset& data) co
     if (score < best) {
       best = score;
       since_best = 0;
-      result.best_epoch = epoch;
-      result.model.mutable_weights().flat() = model.weights().flat();
+      loss_best_epoch = epoch;
+      loss_best_weights = model.weights().flat();
+      if (!by_score) {
+        result.best_epoch = epoch;
+        result.model.mutable_weights().flat() = model.weights().flat();
+      }
     } else {
       ++since_best;
     }
+    const bool stopping = options_.patience > 0 && since_best >= options_.patience;
+    if (epoch % options_.score_every == 0 || epoch == options_.epochs || stopping) score_snapshot(epoch);
     if (!options_.checkpoint_path.empty() && epoch % options_.checkpoint_every == 0) {
       SaveModel(result.model, options_.checkpoint_path);
     }
@@ -299,14 +323,20 @@ TrainingResult Trainer::Train(AutoregressiveModel model, const Dataset& data) co
                    record.validation.total, result.best_epoch, record.seconds);
       if (epoch == options_.epochs) std::fprintf(stderr, "\n");
     }
-    if (options_.patience > 0 && since_best >= options_.patience) {
+    if (stopping) {
       result.stopped_early = true;
       if (options_.progress_every > 0) std::fprintf(stderr, "\ntrain: early stop at epoch %d\n", epoch);
       break;
     }
   }
+  // No snapshot scored (the loss went non-finite first): the lowest-loss weights.
+  if (by_score && result.best_epoch == 0 && loss_best_epoch > 0) {
+    result.best_epoch = loss_best_epoch;
+    result.model.mutable_weights().flat() = loss_best_weights;
+  }
   if (result.best_epoch == 0) result.model.mutable_weights().flat() = model.weights().flat();
   result.best_validation_loss = best;
+  result.best_score = by_score ? best_score : 0.0;
   if (!options_.checkpoint_path.empty()) SaveModel(result.model, options_.checkpoint_path);
   return result;
 }

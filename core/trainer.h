@@ -43,6 +43,13 @@ struct TrainerOptions {
   int checkpoint_every = 10;     // epochs between checkpoint writes
   int progress_every = 0;        // print a progress line to stderr every N epochs; 0 = quiet
   Precision precision = Precision::kFloat;  // of forward, backward and Adam; the model stays double
+  // Selection on what the model is for instead of the loss (issue 14: "early stopping on a
+  // control-relevant metric"): when set, the snapshot of every `score_every`-th epoch (and
+  // the last) is scored, larger is better, and the best-scoring one is kept (ties: the
+  // earlier). The loss still decides when training stops (patience). The score must be
+  // deterministic for the result to be (e.g. a fixed set of validation games).
+  std::function<double(const AutoregressiveModel&)> snapshot_score;
+  int score_every = 10;
 
   bool IsValid(std::string* error) const;
 };
@@ -58,7 +65,9 @@ struct TrainingResult {
   AutoregressiveModel model;   // the weights with the best validation loss (or the last ones)
   std::vector<EpochRecord> history;
   int best_epoch = 0;
-  double best_validation_loss = 0.0;
+  double best_validation_loss = 0.0;  // with snapshot_score: the lowest seen (not the kept epoch's)
+  double best_score = 0.0;            // with snapshot_score: the kept snapshot's score
+  std::vector<std::pair<int, double>> scores;  // with snapshot_score: (epoch, score) of every snapshot
   bool stopped_early = false;
   int train_episodes = 0;
   int validation_episodes = 0;

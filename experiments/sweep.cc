@@ -357,6 +357,13 @@ std::vector<SweepPoint> ExpandGrid(const SweepConfig& config) {
       std::ostringstream yaml;
       yaml << root;
       p.config = ParseToy2dConfig(yaml.str(), where + " point " + std::to_string(flat));
+      if (p.config.selection.by_control()) {
+        const SeedRange games{p.config.selection.first_seed, p.config.selection.episodes};
+        if (Overlap(games, config.test) || Overlap(games, config.validation)) {
+          throw std::runtime_error(where + ": training.select_first_seed: the selection games " + RangeText(games) +
+                                   " overlap the sweep's validation or test seeds");
+        }
+      }
       p.resolved = YamlToJson(root);
       for (const Condition& c : p.config.PaperConditions()) {
         if (c.name == m.condition) p.condition = c;
@@ -369,10 +376,15 @@ std::vector<SweepPoint> ExpandGrid(const SweepConfig& config) {
       if (p.config.datasets == 1) settings["collection"].erase("datasets");
       if (!p.config.ensemble) settings["evaluation"].erase("ensemble");
       if (p.config.shifts.empty()) settings.erase("shifts");
+      if (!p.config.selection.by_control()) {
+        for (const char* k : {"select_on", "select_every", "select_episodes", "select_first_seed"}) settings["training"].erase(k);
+      }
       nlohmann::json model_part = {
           {"game", settings["game"]}, {"collection", settings["collection"]}, {"training", settings["training"]}};
       model_part["training"].erase("seeds");
       model_part["collection"].erase("datasets");  // one model key per dataset, below
+      // A model selected by its control score depends on the evaluation settings it was scored with.
+      if (p.config.selection.by_control()) model_part["evaluation"] = settings["evaluation"];
       for (int k = 0; k < p.config.datasets; ++k) {
         model_part["collection"]["first_seed"] = p.config.CollectionFor(k).first_seed;
         p.dataset_model_keys.push_back(Hash(model_part.dump()));
@@ -454,8 +466,7 @@ nlohmann::json TrainModel(const ModelJob& job, const std::string& out) {
   toy2d::CollectionReport report;
   const toy2d::CollectionConfig collection = c.CollectionFor(job.dataset);
   const core::Dataset data = toy2d::Collect(c.game, collection, &report);
-  core::TrainerOptions options = c.training;
-  options.seed = static_cast<uint64_t>(job.seed);
+  core::TrainerOptions options = c.TrainingFor(job.seed);
   options.progress_every = 0;
   core::TrainingResult r = core::Trainer(options).Train(data);
   r.model.metadata()["training_seed"] = std::to_string(job.seed);
@@ -474,6 +485,7 @@ nlohmann::json TrainModel(const ModelJob& job, const std::string& out) {
                          {"epochs_run", r.history.size()},
                          {"best_epoch", r.best_epoch},
                          {"best_validation_loss", r.best_validation_loss},
+                         {"best_score", r.best_score},
                          {"seconds", Since(t0)}};
   core::WriteFileAtomically(out + "/" + job.path() + ".json", info.dump(2) + "\n");
   return info;

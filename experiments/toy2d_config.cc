@@ -121,6 +121,10 @@ Toy2dExperimentConfig FromYaml(const YAML::Node& root, const std::string& path) 
   tr.Get("gradient_clip_norm", &c.training.gradient_clip_norm);
   tr.Get("progress_every", &c.training.progress_every);
   tr.Get("seeds", &c.training_seeds);
+  tr.Get("select_on", &c.selection.on);
+  tr.Get("select_every", &c.selection.every);
+  tr.Get("select_episodes", &c.selection.episodes);
+  tr.Get("select_first_seed", &c.selection.first_seed);
   tr.Finish();
 
   Section ev = top.Child("evaluation");
@@ -213,7 +217,8 @@ nlohmann::json ToJson(const Toy2dExperimentConfig& c) {
         {"alpha_u", c.training.loss.alpha_u}, {"alpha_p", c.training.loss.alpha_p},
         {"validation_fraction", c.training.validation_fraction}, {"patience", c.training.patience},
         {"u_noise_std", c.training.u_noise_std}, {"gradient_clip_norm", c.training.gradient_clip_norm},
-        {"seeds", c.training_seeds}}},
+        {"seeds", c.training_seeds}, {"select_on", c.selection.on}, {"select_every", c.selection.every},
+        {"select_episodes", c.selection.episodes}, {"select_first_seed", c.selection.first_seed}}},
       {"evaluation",
        {{"episodes", c.episodes}, {"first_seed", c.first_eval_seed}, {"solver", c.solver},
         {"solver_options", c.solver_options}, {"iterations", c.budget.max_iterations}, {"beta_u", c.beta_u},

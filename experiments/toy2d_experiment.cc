@@ -154,12 +154,32 @@ bool Toy2dExperimentConfig::IsValid(std::string* error) const {
       if (&other != &shift && other.name == shift.name) return fail("shifts: the name '" + shift.name + "' is used twice");
     }
   }
+  if (selection.on != "loss" && selection.on != "reach_and_avoid") {
+    return fail("training.select_on must be 'loss' or 'reach_and_avoid', got '" + selection.on + "'");
+  }
+  if (selection.every < 1) return fail("training.select_every must be >= 1");
+  if (selection.episodes < 1 || selection.episodes > 10000) return fail("training.select_episodes must be in [1, 10000]");
+  if (selection.first_seed < 0 || selection.first_seed > kSeedLimit) {
+    return fail("training.select_first_seed must be in [0, 2^52]");
+  }
   // Every dataset's games: [first_seed, first_seed + datasets * max_attempts).
   const long long collection_end = collection.first_seed + static_cast<long long>(datasets) * collection.max_attempts;
   if (first_eval_seed < collection_end && first_eval_seed + episodes > collection.first_seed) {
     return fail("evaluation seeds [" + std::to_string(first_eval_seed) + ", +" + std::to_string(episodes) +
                 ") overlap the collection seeds [" + std::to_string(collection.first_seed) + ", " +
                 std::to_string(collection_end) + ")");
+  }
+  // The selection games are seeds of their own, apart from the evaluation and the data.
+  if (selection.by_control()) {
+    const long long a = selection.first_seed, b = selection.first_seed + selection.episodes;
+    if (a < first_eval_seed + episodes && first_eval_seed < b) {
+      return fail("training.select_first_seed: the selection games [" + std::to_string(a) + ", " + std::to_string(b) +
+                  ") overlap the evaluation seeds");
+    }
+    if (a < collection_end && collection.first_seed < b) {
+      return fail("training.select_first_seed: the selection games [" + std::to_string(a) + ", " + std::to_string(b) +
+                  ") overlap the collection seeds");
+    }
   }
   for (const auto& name : table_solvers) {
     const auto names = solvers::RegisteredSolverNames();
@@ -173,6 +193,24 @@ toy2d::CollectionConfig Toy2dExperimentConfig::CollectionFor(int k) const {
   toy2d::CollectionConfig c = collection;
   c.first_seed = collection.first_seed + static_cast<long long>(k) * collection.max_attempts;
   return c;
+}
+
+core::TrainerOptions Toy2dExperimentConfig::TrainingFor(long long training_seed) const {
+  core::TrainerOptions options = training;
+  options.seed = static_cast<uint64_t>(training_seed);
+  if (!selection.by_control()) return options;
+  Toy2dExperimentConfig scoring = *this;
+  scoring.threads = 1;  // inside a training job; the sweep already runs jobs in parallel
+  Condition bp_up;
+  for (const Condition& c : PaperConditions()) {
+    if (c.name == "bp_up") bp_up = c;
+  }
+  options.score_every = selection.every;
+  options.snapshot_score = [scoring, bp_up](const core::AutoregressiveModel& model) {
+    return Evaluate(model, scoring, bp_up, scoring.selection.episodes, scoring.selection.first_seed)
+        .metrics.reach_and_avoid_rate;
+  };
+  return options;
 }
 
 std::vector<Condition> Toy2dExperimentConfig::PaperConditions() const {

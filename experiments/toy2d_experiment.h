@@ -38,6 +38,18 @@ struct GameShift {
   toy2d::GameConfig game;  // the config's game with the shift's overrides
 };
 
+// Which trained snapshot is kept (issue 14): the lowest validation loss (the paper), or
+// the best reach-and-avoid of BP u and p (this config's evaluation settings) on a few
+// games of their own seed range, scored every `every` epochs.
+struct SnapshotSelection {
+  std::string on = "loss";       // "loss" | "reach_and_avoid"
+  int every = 10;                // epochs between scores
+  int episodes = 30;             // games per score
+  long long first_seed = 4000000;  // their seeds: first_seed .. + episodes - 1
+
+  bool by_control() const { return on == "reach_and_avoid"; }
+};
+
 struct Toy2dExperimentConfig {
   toy2d::GameConfig game;                // evaluation games (collection uses the same arena)
   toy2d::CollectionConfig collection;    // demonstrations (paper C_dataset = 150)
@@ -48,6 +60,7 @@ struct Toy2dExperimentConfig {
   int datasets = 1;
   core::TrainerOptions training;         // the model and Adam
   std::vector<long long> training_seeds = {1, 2, 3};
+  SnapshotSelection selection;           // training.select_on, select_every, ...
   // Evaluation (paper: C_epoch^test = 200 steps, C_iter^test = 5).
   int episodes = 200;                    // per condition and training seed
   long long first_eval_seed = 1000000;   // disjoint from collection seeds
@@ -83,6 +96,9 @@ struct Toy2dExperimentConfig {
 
   // The demonstrations of dataset k (0 <= k < datasets).
   toy2d::CollectionConfig CollectionFor(int k) const;
+  // The trainer's options for one training seed, with the snapshot score when
+  // selection.on is a control metric (it plays games, so it needs this config).
+  core::TrainerOptions TrainingFor(long long training_seed) const;
 
   bool IsValid(std::string* error) const;
   // The four paper conditions with this config's solver and betas.

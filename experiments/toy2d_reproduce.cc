@@ -65,8 +65,7 @@ DatasetModels CollectAndTrain(const Toy2dExperimentConfig& config, int k, const 
   const core::Dataset data = toy2d::Collect(config.game, collection, &d.report);
   core::SaveDataset(data, out + "/" + DatasetDir(config, d.first_seed));
   for (long long s : config.training_seeds) {
-    core::TrainerOptions options = config.training;
-    options.seed = static_cast<uint64_t>(s);
+    core::TrainerOptions options = config.TrainingFor(s);
     if (options.progress_every == 0) options.progress_every = std::max(1, options.epochs / 20);
     const auto t_train = Clock::now();
     core::TrainingResult r = core::Trainer(options).Train(data);
@@ -89,6 +88,8 @@ DatasetModels CollectAndTrain(const Toy2dExperimentConfig& config, int k, const 
                           {"epochs_run", r.history.size()},
                           {"best_epoch", r.best_epoch},
                           {"best_validation_loss", r.best_validation_loss},
+                          {"selected_on", config.selection.on},
+                          {"best_score", r.best_score},
                           {"final_train_loss", train_loss.back()},
                           {"train_episodes", r.train_episodes},
                           {"validation_episodes", r.validation_episodes},

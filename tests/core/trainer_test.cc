@@ -213,6 +213,34 @@ TEST(Trainer, EarlyStoppingStopsAndKeepsTheBestWeights) {
   EXPECT_DOUBLE_EQ(best, r.best_validation_loss);
 }
 
+TEST(Trainer, ASnapshotScoreKeepsTheBestScoringEpochNotTheLowestLoss) {
+  const Dataset data = testing::SyntheticDataset(12, 10, 2);
+  TrainerOptions options;
+  options.hidden = 5;
+  options.epochs = 30;
+  options.seed = 4;
+  options.score_every = 5;
+  // Scores handed out in call order: epochs 5, 10, ..., 30; the best (3) first at epoch 10.
+  const std::vector<double> table = {1.0, 3.0, 2.0, 3.0, 0.0, std::nan("")};
+  size_t calls = 0;
+  options.snapshot_score = [&](const AutoregressiveModel&) { return table.at(calls++); };
+  const TrainingResult r = Trainer(options).Train(data);
+  ASSERT_EQ(r.scores.size(), 6u);
+  EXPECT_EQ(r.scores[1], (std::pair<int, double>{10, 3.0}));
+  EXPECT_EQ(r.best_epoch, 10);
+  EXPECT_EQ(r.best_score, 3.0);
+  // The loss is still reported as the lowest seen.
+  double lowest = 1e300;
+  for (const auto& h : r.history) lowest = std::min(lowest, h.validation.total);
+  EXPECT_DOUBLE_EQ(r.best_validation_loss, lowest);
+  // The kept weights are epoch 10's: the same run stopped after 10 epochs, scored once there.
+  TrainerOptions rising = options;
+  rising.epochs = 10;
+  rising.score_every = 10;
+  rising.snapshot_score = [](const AutoregressiveModel&) { return 1.0; };
+  EXPECT_EQ(Trainer(rising).Train(data).model.weights().flat(), r.model.weights().flat());
+}
+
 TEST(Trainer, RejectsInvalidOptionsAndEmptyData) {
   TrainerOptions options;
   options.batch_size = 0;

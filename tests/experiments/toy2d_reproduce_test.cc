@@ -140,7 +140,7 @@ TEST(ShippedConfigs, TheSweepAndTheFreshSeedCheckLoad) {
   EXPECT_EQ(ExpandGrid(sweep).size(), 132u);
   const SweepConfig datasets = LoadSweepConfig(root + "/experiments/toy2d/sweeps/datasets.yaml");
   EXPECT_EQ(datasets.datasets, 5);
-  EXPECT_EQ(ExpandGrid(datasets).size(), 54u);
+  EXPECT_EQ(ExpandGrid(datasets).size(), 56u);
   // The new-data check: the selected point, on datasets and seeds the sweep never used.
   const Toy2dExperimentConfig check = LoadToy2dConfig(root + "/experiments/toy2d/checks/new_data.yaml");
   EXPECT_EQ(check.datasets, 5);
@@ -251,6 +251,36 @@ TEST(Toy2dDatasets, TwoDatasetsAnEnsembleAndAShiftAreReportedPerDatasetAndPooled
   EXPECT_NE(md.find("## Between datasets"), std::string::npos);
   EXPECT_NE(md.find("## Shifted games"), std::string::npos);
   EXPECT_NE(md.find("| 10001 |"), std::string::npos) << md;
+}
+
+TEST(Toy2dSelection, AControlScoreKeepsTheSnapshotThatPlaysBestOnItsOwnSeeds) {
+  Toy2dExperimentConfig c = SmokeConfig();
+  c.selection.on = "reach_and_avoid";
+  c.selection.every = 5;
+  c.selection.episodes = 6;
+  std::string why;
+  ASSERT_TRUE(c.IsValid(&why)) << why;
+  const core::TrainerOptions options = c.TrainingFor(1);
+  ASSERT_TRUE(static_cast<bool>(options.snapshot_score));
+  EXPECT_EQ(options.seed, 1u);
+  EXPECT_EQ(options.score_every, 5);
+  const core::Dataset data = toy2d::Collect(c.game, c.collection, nullptr);
+  const core::TrainingResult r = core::Trainer(options).Train(data);
+  ASSERT_FALSE(r.scores.empty());
+  double best = -1;
+  for (const auto& [epoch, score] : r.scores) best = std::max(best, score);
+  EXPECT_EQ(r.best_score, best);
+  // The score is the kept model's BP u and p reach-and-avoid on the selection seeds.
+  const Condition bp_up = c.PaperConditions()[3];
+  EXPECT_EQ(Evaluate(r.model, c, bp_up, 6, c.selection.first_seed).metrics.reach_and_avoid_rate, r.best_score);
+  // The loss-selected default has no score.
+  EXPECT_FALSE(static_cast<bool>(SmokeConfig().TrainingFor(1).snapshot_score));
+  // The selection games must not be evaluation or collection games, and the key is strict.
+  c.selection.first_seed = c.first_eval_seed + 2;
+  EXPECT_FALSE(c.IsValid(&why));
+  EXPECT_NE(why.find("overlap the evaluation seeds"), std::string::npos) << why;
+  const std::string e = ConfigError("training:\n  select_on: luck\n");
+  EXPECT_NE(e.find("training.select_on must be 'loss' or 'reach_and_avoid'"), std::string::npos) << e;
 }
 
 TEST(Toy2dDatasets, ShiftedGamesAreReallyHarder) {

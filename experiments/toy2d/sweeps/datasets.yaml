@@ -82,3 +82,11 @@ methods:
     condition: bp_up
     set: {collection.initial.exploration_std: 40.0, evaluation.horizon: 5, evaluation.ensemble: true}
     grid: {evaluation.beta_p: [10.0, 30.0]}
+  # Early stopping on a control-relevant metric instead of the loss: every 10 epochs the
+  # snapshot plays 30 games of its own seeds (4000000+, apart from validation and test) with
+  # this point's BP u+p, and the best reach-and-avoid is kept.
+  - name: select_on_control
+    label: "BP u+p, models kept by reach-and-avoid (exploration 40, beta_p 30)"
+    condition: bp_up
+    set: {collection.initial.exploration_std: 40.0, evaluation.beta_p: 30.0, training.select_on: reach_and_avoid}
+    grid: {evaluation.horizon: [1, 5]}
