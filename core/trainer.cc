@@ -15,11 +15,15 @@ bool TrainerOptions::IsValid(std::string* error) const {
     if (error) *error = "trainer options: " + why;
     return false;
   };
-  if (hidden <= 0) return fail("hidden must be > 0, got " + std::to_string(hidden));
-  if (epochs < 0) return fail("epochs must be >= 0, got " + std::to_string(epochs));
-  if (batch_size <= 0) return fail("batch_size must be > 0, got " + std::to_string(batch_size));
-  if (!(adam.learning_rate > 0.0 && std::isfinite(adam.learning_rate)))
-    return fail("adam.learning_rate must be finite and > 0");
+  // Upper bounds (issue 15 D6): far beyond any model of this framework, below what would
+  // only exhaust memory or time.
+  if (hidden <= 0 || hidden > 4096) return fail("hidden must lie in [1, 4096], got " + std::to_string(hidden));
+  if (epochs < 0 || epochs > 1000000) return fail("epochs must lie in [0, 1e6], got " + std::to_string(epochs));
+  if (batch_size <= 0 || batch_size > 100000) {
+    return fail("batch_size must lie in [1, 1e5], got " + std::to_string(batch_size));
+  }
+  if (!(adam.learning_rate > 0.0 && adam.learning_rate <= 10.0))
+    return fail("adam.learning_rate must lie in (0, 10]");
   if (!(adam.beta1 >= 0.0 && adam.beta1 < 1.0 && adam.beta2 >= 0.0 && adam.beta2 < 1.0)) {
     return fail("adam betas must be in [0, 1)");
   }
@@ -27,9 +31,11 @@ bool TrainerOptions::IsValid(std::string* error) const {
   if (!(validation_fraction >= 0.0 && validation_fraction < 1.0)) {
     return fail("validation_fraction must be in [0, 1), got " + std::to_string(validation_fraction));
   }
-  if (patience < 0) return fail("patience must be >= 0");
-  if (!(u_noise_std >= 0.0)) return fail("u_noise_std must be >= 0");
-  if (!(gradient_clip_norm >= 0.0)) return fail("gradient_clip_norm must be >= 0");
+  if (patience < 0 || patience > 1000000) return fail("patience must lie in [0, 1e6]");
+  if (!(u_noise_std >= 0.0 && u_noise_std <= 100.0)) return fail("u_noise_std must lie in [0, 100]");
+  if (!(gradient_clip_norm >= 0.0 && std::isfinite(gradient_clip_norm))) {
+    return fail("gradient_clip_norm must be finite and >= 0");
+  }
   if (checkpoint_every <= 0) return fail("checkpoint_every must be > 0");
   if (progress_every < 0) return fail("progress_every must be >= 0");
   if (score_every <= 0) return fail("score_every must be > 0");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <stdexcept>
 #include <thread>
@@ -113,16 +114,46 @@ double MeanFinite(const std::vector<double>& v, double* count) {
 
 }  // namespace
 
+namespace {
+// The parts' messages name their structs ("toy2d::GameConfig.dt = 0: ..."); a config's
+// user reads dotted keys ("game.dt = 0: ...").
+std::string DottedKeys(std::string message) {
+  static const std::pair<const char*, const char*> kPrefixes[] = {
+      {"toy2d::GameConfig.", "game."},
+      {"toy2d::CollectionConfig.", "collection."},
+      {"toy2d::HumanConfig.", "collection.human."},
+      {"toy2d::InitialTrajectoryConfig.", "collection.initial."},
+      {"trainer options: ", "training: "}};
+  for (const auto& [from, to] : kPrefixes) {
+    for (size_t at = message.find(from); at != std::string::npos; at = message.find(from, at)) {
+      message.replace(at, std::strlen(from), to);
+    }
+  }
+  return message;
+}
+}  // namespace
+
 bool Toy2dExperimentConfig::IsValid(std::string* error) const {
   auto fail = [&](const std::string& why) {
     if (error) *error = why;
     return false;
   };
-  if (!game.IsValid(error) || !collection.IsValid(error) || !training.IsValid(error)) return false;
-  if (training_seeds.empty()) return fail("training_seeds must not be empty");
-  if (episodes <= 0) return fail("evaluation.episodes must be > 0");
-  if (table_episodes < 0) return fail("solver_table.episodes must be >= 0");
+  // The parts' own checks, their messages given the config's dotted keys (issue 15 D5).
+  std::string why;
+  if (!game.IsValid(&why)) return fail(DottedKeys(why));
+  if (!collection.IsValid(&why)) return fail(DottedKeys(why));
+  if (!training.IsValid(&why)) return fail(DottedKeys(why));
+  if (training_seeds.empty()) return fail("training.seeds must not be empty");
+  // Upper bounds (issue 15 D6): each far beyond a sensible run, below what only exhausts time.
+  if (episodes <= 0 || episodes > 1000000) return fail("evaluation.episodes must lie in [1, 1e6]");
+  if (table_episodes < 0 || table_episodes > 1000000) return fail("solver_table.episodes must lie in [0, 1e6]");
   if (!budget.IsValid(error)) return false;
+  if (budget.max_iterations > 100000) return fail("evaluation.iterations must be <= 1e5");
+  if (threads > 256) return fail("evaluation.threads must be <= 256");
+  if (horizon > 100 || table_horizon > 100) return fail("evaluation.horizon and solver_table.horizon must be <= 100");
+  if (figure_seed_index < 0 || figure_seed_index >= episodes) {
+    return fail("evaluation.figure_seed_index must lie in [0, evaluation.episodes)");
+  }
   if (!(beta_u >= 0 && beta_p >= 0 && std::isfinite(beta_u) && std::isfinite(beta_p)))
     return fail("evaluation.beta_u and beta_p must be finite and >= 0 (beta_u " +
                 std::to_string(beta_u) + ", beta_p " + std::to_string(beta_p) + ")");
@@ -147,9 +178,8 @@ bool Toy2dExperimentConfig::IsValid(std::string* error) const {
     return fail("collection.first_seed and evaluation.first_seed must be in [0, 2^52]");
   }
   for (const GameShift& shift : shifts) {
-    std::string why;
     if (shift.name.empty()) return fail("shifts: every shift needs a name");
-    if (!shift.game.IsValid(&why)) return fail("shifts." + shift.name + ".game: " + why);
+    if (!shift.game.IsValid(&why)) return fail("shifts." + shift.name + ": " + DottedKeys(why));
     for (const GameShift& other : shifts) {
       if (&other != &shift && other.name == shift.name) return fail("shifts: the name '" + shift.name + "' is used twice");
     }

@@ -7,8 +7,12 @@
 namespace assistopt::toy2d {
 
 bool CollectionConfig::IsValid(std::string* error) const {
-  if (num_episodes < 1) {
-    if (error) *error = "toy2d::CollectionConfig.num_episodes must be >= 1";
+  if (num_episodes < 1 || num_episodes > 100000) {
+    if (error) *error = "toy2d::CollectionConfig.num_episodes must lie in [1, 100000]";
+    return false;
+  }
+  if (max_attempts > 10000000) {
+    if (error) *error = "toy2d::CollectionConfig.max_attempts must be <= 1e7";
     return false;
   }
   if (max_attempts < num_episodes) {

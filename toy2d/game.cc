@@ -20,34 +20,50 @@ bool GameConfig::IsValid(std::string* error) const {
     }
     return false;
   };
-  if (!(arena_size > 0.0)) return fail("arena_size", arena_size, "must be > 0");
+  // Upper bounds too (issue 15 D6): .inf or 1e308 ran to a meaningless table, a huge
+  // max_steps ended in std::bad_alloc. The limits are far beyond any sensible game.
+  constexpr double kMaxLength = 1e4, kMaxSpeed = 1e4;
+  constexpr int kMaxSteps = 100000;
+  if (!(arena_size > 0.0 && arena_size <= kMaxLength)) return fail("arena_size", arena_size, "must lie in (0, 1e4]");
   auto inside = [&](double v) { return v >= 0.0 && v <= arena_size; };
   if (!inside(start_x)) return fail("start_x", start_x, "must lie in [0, arena_size]");
   if (!inside(start_y)) return fail("start_y", start_y, "must lie in [0, arena_size]");
   if (!inside(goal_x)) return fail("goal_x", goal_x, "must lie in [0, arena_size]");
   if (!inside(goal_y)) return fail("goal_y", goal_y, "must lie in [0, arena_size]");
-  if (!(goal_radius > 0.0)) return fail("goal_radius", goal_radius, "must be > 0");
-  if (!(dt > 0.0)) return fail("dt", dt, "must be > 0");
-  if (!(agent_radius > 0.0)) return fail("agent_radius", agent_radius, "must be > 0");
+  if (!(goal_radius > 0.0 && goal_radius <= arena_size)) {
+    return fail("goal_radius", goal_radius, "must lie in (0, arena_size]");
+  }
+  if (!(dt > 0.0 && dt <= 10.0)) return fail("dt", dt, "must lie in (0, 10] s");
+  if (!(agent_radius > 0.0 && 2.0 * agent_radius < arena_size)) {
+    return fail("agent_radius", agent_radius, "must lie in (0, arena_size / 2)");
+  }
   if (!(obstacle_radius > 0.0)) return fail("obstacle_radius", obstacle_radius, "must be > 0");
   if (!(2.0 * obstacle_radius < arena_size)) {
     return fail("obstacle_radius", obstacle_radius, "must be < arena_size / 2");
   }
-  if (!(u_max > 0.0)) return fail("u_max", u_max, "must be > 0");
-  if (!(nominal_speed > 0.0)) return fail("nominal_speed", nominal_speed, "must be > 0");
-  if (!(obstacle_start_spread >= 0.0)) {
-    return fail("obstacle_start_spread", obstacle_start_spread, "must be >= 0");
+  if (!(u_max > 0.0 && u_max <= kMaxSpeed)) return fail("u_max", u_max, "must lie in (0, 1e4]");
+  if (!(nominal_speed > 0.0 && nominal_speed <= kMaxSpeed)) {
+    return fail("nominal_speed", nominal_speed, "must lie in (0, 1e4]");
+  }
+  if (!inside(obstacle_start_x)) return fail("obstacle_start_x", obstacle_start_x, "must lie in [0, arena_size]");
+  if (!inside(obstacle_start_y)) return fail("obstacle_start_y", obstacle_start_y, "must lie in [0, arena_size]");
+  if (!(obstacle_start_spread >= 0.0 && obstacle_start_spread <= arena_size)) {
+    return fail("obstacle_start_spread", obstacle_start_spread, "must lie in [0, arena_size]");
   }
   if (!(obstacle_max_speed >= 0.0)) {
     return fail("obstacle_max_speed", obstacle_max_speed, "must be >= 0");
   }
-  if (!(obstacle_turn_std >= 0.0)) return fail("obstacle_turn_std", obstacle_turn_std, ">= 0");
-  if (!(obstacle_speed_std >= 0.0)) return fail("obstacle_speed_std", obstacle_speed_std, ">= 0");
+  if (!(obstacle_turn_std >= 0.0 && obstacle_turn_std <= 10.0)) {
+    return fail("obstacle_turn_std", obstacle_turn_std, "must lie in [0, 10] rad");
+  }
+  if (!(obstacle_speed_std >= 0.0 && obstacle_speed_std <= kMaxSpeed)) {
+    return fail("obstacle_speed_std", obstacle_speed_std, "must lie in [0, 1e4]");
+  }
   if (!(obstacle_max_speed * dt < 2.0 * obstacle_radius)) {
     return fail("obstacle_max_speed", obstacle_max_speed,
                 "one step (speed * dt) must be shorter than the obstacle's diameter");
   }
-  if (max_steps <= 0) return fail("max_steps", max_steps, "must be > 0");
+  if (max_steps <= 0 || max_steps > kMaxSteps) return fail("max_steps", max_steps, "must lie in [1, 100000]");
   return true;
 }
 

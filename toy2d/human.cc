@@ -13,7 +13,16 @@ bool HumanConfig::IsValid(std::string* error) const {
     if (error) *error = "toy2d::HumanConfig." + why;
     return false;
   };
-  if (lookahead_steps < 1) return fail("lookahead_steps must be >= 1");
+  // Upper bounds (issue 15 D6: lookahead_steps 1e9 ran past any timeout).
+  if (lookahead_steps < 1 || lookahead_steps > 1000) return fail("lookahead_steps must lie in [1, 1000]");
+  if (reaction_delay_max > 1000) return fail("reaction_delay_max must be <= 1000");
+  if (release_steps > 1000) return fail("release_steps must be <= 1000");
+  for (const double v : {margin_max, steer_extra, release_extra, std::fabs(speed)}) {
+    if (!(v <= 1e4)) return fail("margins, extras and speed must be at most 1e4 (and finite)");
+  }
+  if (!(heading_step_deg <= 180.0 && heading_noise_deg <= 180.0)) {
+    return fail("heading_step_deg and heading_noise_deg must be at most 180");
+  }
   if (!(margin_min >= 0.0 && margin_max >= margin_min)) {
     return fail("margin_min/max must satisfy 0 <= margin_min <= margin_max");
   }

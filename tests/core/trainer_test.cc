@@ -97,15 +97,18 @@ TEST(Trainer, ATrainingThatNeverGaveAFiniteLossIsAnErrorNotANanModel) {  // issu
   options.hidden = 4;
   options.epochs = 3;
   options.validation_fraction = 0.0;
-  options.adam.learning_rate = 1e300;  // diverges in the first epoch
+  options.loss.alpha_s = 1e308;  // finite weights whose loss overflows in the first epoch
   try {
     Trainer(options).Train(data);
     FAIL() << "a diverged training returned a model";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("no model to keep"), std::string::npos) << e.what();
   }
+  options.loss.alpha_s = 1.0;
   options.adam.learning_rate = std::numeric_limits<double>::infinity();
   EXPECT_THROW(Trainer(options).Train(data), std::invalid_argument);  // refused up front
+  options.adam.learning_rate = 1e300;  // issue 15 D6: an upper bound, before any work
+  EXPECT_THROW(Trainer(options).Train(data), std::invalid_argument);
 }
 
 TEST(Trainer, RefusesEpisodesWithoutATransition) {  // issue 15 D9

@@ -105,6 +105,28 @@ TEST(Toy2dConfig, SolverAndBetasAreCheckedBeforeAnyWork) {  // issue 15 D5
   EXPECT_NE(e.find("must be finite"), std::string::npos) << e;
 }
 
+TEST(Toy2dConfig, ValuesPastTheirDocumentedRangeAreRefusedWithTheirDottedKey) {  // issue 15 D5, D6
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"evaluation:\n  iterations: 1000000000\n", "evaluation.iterations must be <= 1e5"},
+      {"evaluation:\n  horizon: 1000000\n", "evaluation.horizon and solver_table.horizon must be <= 100"},
+      {"collection:\n  human:\n    lookahead_steps: 1000000000\n", "collection.human.lookahead_steps must lie in [1, 1000]"},
+      {"game:\n  goal_radius: .inf\n", "game.goal_radius = inf: must lie in (0, arena_size]"},
+      {"game:\n  max_steps: 100000000\n", "game.max_steps = 1e+08: must lie in [1, 100000]"},
+      {"game:\n  u_max: .inf\n", "game.u_max = inf"},
+      {"game:\n  nominal_speed: .inf\n", "game.nominal_speed = inf"},
+      {"game:\n  arena_size: 1e308\n", "game.arena_size = 1e+308"},
+      {"collection:\n  first_seed: 9223372036854775807\n", "collection.first_seed and evaluation.first_seed must be in [0, 2^52]"},
+      {"training:\n  hidden: 100000\n", "training: hidden must lie in [1, 4096]"},
+      {"training:\n  learning_rate: 1e308\n", "training: adam.learning_rate must lie in (0, 10]"},
+      {"evaluation:\n  episodes: 10\n  figure_seed_index: 10\n", "evaluation.figure_seed_index"},
+      {"collection:\n  initial:\n    exploration_std: .inf\n", "collection.initial.exploration_std must lie in [0, 1e4]"},
+  };
+  for (const auto& [yaml, expected] : cases) {
+    const std::string e = ConfigError(yaml);
+    EXPECT_NE(e.find(expected), std::string::npos) << yaml << " -> " << e;
+  }
+}
+
 TEST(Toy2dConfig, ABadValueIsNamed) {
   EXPECT_NE(ConfigError("evaluation:\n  episodes: many\n").find("evaluation.episodes: bad value"), std::string::npos);
   EXPECT_NE(ConfigError("evaluation:\n  start: sideways\n").find("must be 'predicted' or 'previous'"),
@@ -185,7 +207,7 @@ TEST(Toy2dDatasets, ShiftsAndEnsembleAreReadStrictly) {
   e = ConfigError("shifts:\n  - {name: a, game: {obstacle_radius: 9}}\n  - {name: a, game: {}}\n");
   EXPECT_NE(e.find("'a' is used twice"), std::string::npos) << e;
   e = ConfigError("shifts:\n  - {name: big, game: {obstacle_radius: -1}}\n");
-  EXPECT_NE(e.find("shifts.big.game"), std::string::npos) << e;
+  EXPECT_NE(e.find("shifts.big: game.obstacle_radius"), std::string::npos) << e;
   e = ConfigError("evaluation:\n  ensemble: maybe\n");
   EXPECT_NE(e.find("evaluation.ensemble: bad value"), std::string::npos) << e;
   const Toy2dExperimentConfig c = ParseToy2dConfig(
