@@ -1,16 +1,19 @@
 #include "core/dataset_io.h"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
 #include "core/atomic_file.h"
+#include "core/message.h"
 #include "core/internal/layout_json.h"
 
 namespace assistopt::core {
@@ -41,6 +44,36 @@ std::string FormatDouble(double v) {
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%.17g", v);
   return buf;
+}
+
+}  // namespace
+
+namespace {
+
+// Values beyond this are refused: the normaliser squares them (1e200 made its scale inf).
+constexpr double kMaxMagnitude = 1e100;
+
+// A plain decimal number: [+-] digits [. digits] [(e|E) [+-] digits], at least one digit
+// before the exponent. No hex floats, inf, nan or spaces (issue 15 D8).
+bool IsDecimalNumber(const std::string& s) {
+  size_t i = 0;
+  const size_t n = s.size();
+  if (i < n && (s[i] == '+' || s[i] == '-')) ++i;
+  size_t digits = 0;
+  while (i < n && std::isdigit(static_cast<unsigned char>(s[i]))) ++i, ++digits;
+  if (i < n && s[i] == '.') {
+    ++i;
+    while (i < n && std::isdigit(static_cast<unsigned char>(s[i]))) ++i, ++digits;
+  }
+  if (digits == 0) return false;
+  if (i < n && (s[i] == 'e' || s[i] == 'E')) {
+    ++i;
+    if (i < n && (s[i] == '+' || s[i] == '-')) ++i;
+    size_t exponent = 0;
+    while (i < n && std::isdigit(static_cast<unsigned char>(s[i]))) ++i, ++exponent;
+    if (exponent == 0) return false;
+  }
+  return i == n;
 }
 
 }  // namespace
@@ -76,6 +109,9 @@ StepMatrix LoadEpisodeCsv(const std::string& path, const Layout& layout) {
     throw fail("empty file (expected a header row with the columns " + layout.Describe() + ")");
   }
   line_no = 1;
+  // A UTF-8 byte-order mark (spreadsheet exports write one) is not part of the first name
+  // (issue 15 D12: it showed only as "missing column").
+  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
   const std::vector<std::string> header = SplitCsvLine(line);
   // Column of the file holding each layout dimension.
   std::vector<int> source(layout.dim(), -1);
@@ -101,10 +137,17 @@ StepMatrix LoadEpisodeCsv(const std::string& path, const Layout& layout) {
       const std::string& cell = cells[source[j]];
       char* end = nullptr;
       errno = 0;
-      const double v = std::strtod(cell.c_str(), &end);
-      if (cell.empty() || end != cell.c_str() + cell.size() || errno == ERANGE || !std::isfinite(v)) {
-        throw fail("column " + std::to_string(source[j] + 1) + " ('" + layout.names()[j] + "'): '" + cell +
-                   "' is not a finite number");
+      const double v = IsDecimalNumber(cell) ? std::strtod(cell.c_str(), &end) : std::nan("");
+      // strtod reports ERANGE for a subnormal too (which the %.17g writer can produce):
+      // only an overflow is an error (issue 15 D8).
+      const bool overflow = errno == ERANGE && !(std::fabs(v) < std::numeric_limits<double>::min());
+      if (cell.empty() || end != cell.c_str() + cell.size() || overflow || !std::isfinite(v)) {
+        throw fail("column " + std::to_string(source[j] + 1) + " ('" + layout.names()[j] + "'): '" +
+                   ClipForMessage(cell, 40) + "' is not a finite decimal number");
+      }
+      if (std::fabs(v) > kMaxMagnitude) {
+        throw fail("column " + std::to_string(source[j] + 1) + " ('" + layout.names()[j] + "'): " + ClipForMessage(cell, 40) +
+                   " is out of range (|value| <= 1e100, so that the normaliser's squares stay finite)");
       }
       if (j == layout.p_index() && (v < 0.0 || v > 1.0)) {
         throw fail("column " + std::to_string(source[j] + 1) + " ('" + layout.names()[j] + "'): p = " + cell +
@@ -186,12 +229,13 @@ Dataset LoadDataset(const std::string& directory) {
     try {
       const std::string file = item.at("file").get<std::string>();
       if (file.empty() || file.find("..") != std::string::npos || file[0] == '/') {
-        throw std::runtime_error(where + ": field 'file' must be a plain relative name, got '" + file + "'");
+        throw std::runtime_error(where + ": field 'file' must be a plain relative name, got '" +
+                                 ClipForMessage(file) + "'");
       }
       e.task = item.value("task", "");
       e.object = item.value("object", "");
       if (const auto [it, fresh] = files.emplace(file, i); !fresh)
-        throw std::runtime_error(where + ": file '" + file + "' is already episodes[" +
+        throw std::runtime_error(where + ": file '" + ClipForMessage(file) + "' is already episodes[" +
                                  std::to_string(it->second) + "]");
       if (item.contains("seed")) {  // a whole number in int64 (1.5 and 1e30 were coerced: D10)
         const nlohmann::json& seed = item["seed"];
@@ -205,7 +249,7 @@ Dataset LoadDataset(const std::string& directory) {
       if (item.contains("extra")) e.extra = item["extra"].get<std::map<std::string, std::string>>();
       e.x = LoadEpisodeCsv(directory + "/" + file, dataset.layout);
     } catch (const nlohmann::json::exception& ex) {
-      throw std::runtime_error(where + ": " + ex.what());
+      throw std::runtime_error(where + ": " + ClipForMessage(ex.what(), 200));
     }
     dataset.episodes.push_back(std::move(e));
   }

@@ -17,6 +17,7 @@
 #include <stdexcept>
 
 #include "core/atomic_file.h"
+#include "core/message.h"
 #include "core/internal/layout_json.h"
 #include "core/model.h"
 
@@ -66,7 +67,7 @@ class Reader {
     errno = 0;
     const long long n = std::strtoll(v.c_str(), &end, 10);
     if (errno || end == v.c_str() || *end != '\0' || n < 0 || n > max) {
-      Fail("field '" + key + "' has invalid value '" + v + "'");
+      Fail("field '" + key + "' has invalid value '" + ClipForMessage(v) + "'");
     }
     return n;
   }
@@ -142,7 +143,7 @@ AutoregressiveModel LoadModel(const std::string& path) {
   try {
     header = nlohmann::json::parse(header_text);
   } catch (const nlohmann::json::exception& e) {
-    r.Fail(std::string("header is not valid JSON: ") + e.what());
+    r.Fail("header is not valid JSON: " + ClipForMessage(e.what(), 200));
   }
   const Layout layout = internal::LayoutFromJson(header.value("layout", nlohmann::json()), "model file '" + path + "'");
   int hidden = 0;
@@ -159,17 +160,18 @@ AutoregressiveModel LoadModel(const std::string& path) {
     hidden = static_cast<int>(hidden_ll);
     if (!header.contains("cell") || header.at("cell") != "lstm")
       r.Fail("field 'cell' must be \"lstm\", not " +
-             (header.contains("cell") ? header.at("cell").dump() : std::string("missing")));
+             (header.contains("cell") ? ClipForMessage(header.at("cell").dump()) : std::string("missing")));
     offset = header.at("normalizer").at("offset").get<std::vector<double>>();
     scale = header.at("normalizer").at("scale").get<std::vector<double>>();
     if (header.contains("metadata")) metadata = header["metadata"].get<std::map<std::string, std::string>>();
   } catch (const nlohmann::json::exception& e) {
-    r.Fail(std::string("header field missing or malformed: ") + e.what());
+    r.Fail("header field missing or malformed: " + ClipForMessage(e.what(), 200));
   }
   if (hidden <= 0) r.Fail("field 'hidden' has invalid value " + std::to_string(hidden));
   if (static_cast<int>(offset.size()) != layout.dim() || static_cast<int>(scale.size()) != layout.dim()) {
-    r.Fail("field 'normalizer' has " + std::to_string(offset.size()) + " dimensions, layout has " +
-           std::to_string(layout.dim()));
+    r.Fail("field 'normalizer' has " + std::to_string(offset.size()) + " offsets and " +
+           std::to_string(scale.size()) + " scales, the layout has " + std::to_string(layout.dim()) +
+           " dimensions");
   }
   // Sizes checked before anything is allocated (issue 15 D7: hidden 5000 allocated ~800 MB
   // before the count was compared).
@@ -189,7 +191,7 @@ AutoregressiveModel LoadModel(const std::string& path) {
     normalizer = Normalizer(Eigen::Map<Eigen::VectorXd>(offset.data(), offset.size()),
                             Eigen::Map<Eigen::VectorXd>(scale.data(), scale.size()));
   } catch (const std::invalid_argument& e) {
-    r.Fail(std::string("field 'normalizer': ") + e.what());
+    r.Fail("field 'normalizer': " + ClipForMessage(e.what(), 200));
   }
   AutoregressiveModel model(layout, normalizer, std::move(weights));
   model.metadata() = std::move(metadata);

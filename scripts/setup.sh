@@ -15,6 +15,9 @@ packages=(
   libbox2d-dev libcairo2-dev libmujoco-dev libosmesa6-dev libgl-dev libopencv-core-dev libopencv-imgproc-dev
   # tests, benchmarks, CLI, configs, files
   libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev libyaml-cpp-dev
+  # the sanitizer build and the libFuzzer targets (scripts/test_sanitized.sh): clang with
+  # its ASan/UBSan/libFuzzer runtimes
+  clang libclang-rt-14-dev
   # figures drawn from the written CSV/JSON (plots/)
   python3-matplotlib
   # ROS 1 driver backend (robot/ros): roscpp, the standard messages, a master for the

@@ -21,3 +21,7 @@ set_tests_properties(install.ConsumerBuildsAgainstTheInstalledPackage PROPERTIES
 if(ASSISTOPT_WITH_SOLVERS)
   add_subdirectory(experiments)
 endif()
+
+if(ASSISTOPT_FUZZ)
+  add_subdirectory(fuzz)
+endif()

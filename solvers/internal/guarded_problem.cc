@@ -192,12 +192,14 @@ bool GuardedProblem::Better(double cost, double violation, const Point& b) const
 }
 
 void GuardedProblem::Record(const Eigen::VectorXd& x, double cost, double violation) {
-  if (!last_) last_.emplace();
+  // `= Point{}`, not emplace(): clang does not see a nested struct with default member
+  // initializers as default-constructible from inside its enclosing class.
+  if (!last_) last_ = Point{};
   last_->x = x;
   last_->cost = cost;
   last_->violation = violation;
   if (!best_ || Better(cost, violation, *best_)) {
-    if (!best_) best_.emplace();
+    if (!best_) best_ = Point{};
     best_->x = x;
     best_->cost = cost;
     best_->violation = violation;

@@ -76,8 +76,35 @@ class BadDataset : public ::testing::Test {
 TEST_F(BadDataset, ANonNumberIsNamedByFileLineAndColumn) {
   WriteCsv("x,y,ux,uy,p\n1,2,3,4,0\n1,2,abc,4,0\n");
   const std::string error = LoadError(dir_);
-  EXPECT_NE(error.find("episode_0001.csv:3: column 3 ('ux'): 'abc' is not a finite number"), std::string::npos)
+  EXPECT_NE(error.find("episode_0001.csv:3: column 3 ('ux'): 'abc' is not a finite decimal number"), std::string::npos)
       << error;
+}
+
+TEST_F(BadDataset, NumberRulesAreTheDocumentedOnes) {  // issue 15 D8
+  auto error_for = [&](const std::string& cell) {
+    WriteCsv("x,y,ux,uy,p\n1,2,3,4,0\n" + cell + ",2,3,4,0\n");
+    return LoadError(dir_);
+  };
+  // Too large for the normaliser: named with file, line and column here, not later.
+  std::string e = error_for("1e200");
+  EXPECT_NE(e.find("episode_0001.csv:3: column 1 ('x'): 1e200 is out of range"), std::string::npos) << e;
+  // Hex floats, inf and nan are not decimal numbers.
+  for (const char* bad : {"0x1p3", "inf", "-nan", "1e", ".", "1.2.3", "1 2"}) {
+    e = error_for(bad);
+    EXPECT_NE(e.find("is not a finite decimal number"), std::string::npos) << bad << ": " << e;
+  }
+  // Subnormals (what %.17g writes for tiny values) and the usual forms load.
+  for (const char* good : {"4.9406564584124654e-324", "1e-310", "-0", "+1.5", "2.", ".5", "1E+3"}) {
+    EXPECT_EQ(error_for(good), "") << good;
+  }
+  // A long bad cell is cut in the message.
+  e = error_for(std::string(5000, '9') + "x");
+  EXPECT_LT(e.size(), 400u) << e.size();
+}
+
+TEST_F(BadDataset, AByteOrderMarkIsNotPartOfTheFirstColumnName) {  // issue 15 D12
+  WriteCsv("\xEF\xBB\xBFx,y,ux,uy,p\n1,2,3,4,0\n1,2,3,4,1\n");
+  EXPECT_EQ(LoadError(dir_), "");
 }
 
 TEST_F(BadDataset, AMissingColumnIsNamed) {

@@ -177,6 +177,34 @@ TEST_F(CorruptModelFile, AClaimedHiddenSizeIsCheckedBeforeAllocating) {  // issu
   }
 }
 
+TEST_F(CorruptModelFile, MessagesStayShortAndCountRight) {  // issue 15 D12
+  auto error_of = [&](const std::string& bytes) {
+    try {
+      LoadModel(Write("bad.model", bytes), Layout::Toy2d());
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  // A 5 MB version line is quoted in a few dozen characters.
+  std::string e = error_of("assistopt-model\nversion " + std::string(5 << 20, '7') + "\n");
+  EXPECT_NE(e.find("field 'version' has invalid value"), std::string::npos) << e.substr(0, 200);
+  EXPECT_LT(e.size(), 300u);
+  // A huge non-lstm cell value, the same.
+  ModelParts parts = ModelParts::Of(bytes_);
+  parts.header = Replaced(parts.header, "\"cell\":\"lstm\"", "\"cell\":\"" + std::string(100000, 'g') + "\"");
+  e = error_of(parts.Seal());
+  EXPECT_NE(e.find("field 'cell' must be"), std::string::npos) << e.substr(0, 200);
+  EXPECT_LT(e.size(), 400u);
+  // Offsets and scales of different lengths are both counted (was "has 7 dimensions, layout has 7").
+  parts = ModelParts::Of(bytes_);
+  const size_t scale = parts.header.find("\"scale\":[");
+  ASSERT_NE(scale, std::string::npos);
+  parts.header.insert(scale + 9, "1.0,");
+  e = error_of(parts.Seal());
+  EXPECT_NE(e.find("7 offsets and 8 scales, the layout has 7 dimensions"), std::string::npos) << e;
+}
+
 TEST(ModelFile, NotARegularFileIsRefusedBeforeReading) {  // issue 15 D13
   EXPECT_NE(LoadError("/dev/zero").find("not a regular file"), std::string::npos);
   EXPECT_NE(LoadError(std::filesystem::temp_directory_path().string()).find("a folder"),
