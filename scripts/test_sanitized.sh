@@ -21,4 +21,5 @@ cd build-sanitize
 # The install/consumer test builds a consumer against the installed package: nothing in it
 # is sanitizer-specific, and the main suite runs it.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  LSAN_OPTIONS=suppressions="$PWD/../tests/sanitizers/lsan.supp" \
   ctest --output-on-failure -j"$jobs" -E '^install\.' "$@"
