@@ -5,8 +5,10 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/atomic_file.h"
 #include "core/layout.h"
 #include "core/random.h"
+#include "tests/robot/mutation_util.h"
 
 namespace assistopt::robot::washing {
 namespace {
@@ -88,6 +90,29 @@ TEST(TrialRecord, ACorruptCellIsAnErrorNamingFileLineAndColumn) {
     EXPECT_NE(m.find("trial.csv:2:2"), std::string::npos) << m;
     EXPECT_NE(m.find("not a finite number"), std::string::npos) << m;
   }
+}
+
+TEST(TrialRecord, TwoThousandMutatedTrialsLoadOrFailCleanly) {  // issue 15: every loader
+  const std::string dir = TempDir("mutants"), bad = TempDir("mutant");
+  SaveTrial(Synthetic("cup", 0, 1, 4), dir);
+  const std::string csv = core::ReadFile(dir + "/trial.csv"), json = core::ReadFile(dir + "/trial.json");
+  std::mt19937_64 rng(15);
+  int loaded = 0, refused = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const bool in_csv = i % 2 == 0;
+    fs::create_directories(bad);
+    core::WriteFileAtomically(bad + "/trial.csv", in_csv ? testing::Mutate(csv, &rng) : csv);
+    core::WriteFileAtomically(bad + "/trial.json", in_csv ? json : testing::Mutate(json, &rng));
+    try {
+      LoadTrial(bad);
+      ++loaded;
+    } catch (const std::exception& e) {
+      ++refused;
+      EXPECT_LT(std::string(e.what()).size(), 2000u) << "an unbounded message";
+    }
+  }
+  EXPECT_EQ(loaded + refused, 2000);
+  EXPECT_GT(refused, 1000);  // most mutants are broken, and they are caught
 }
 
 TEST(TrialRecord, AMismatchedStepCountIsRejectedNamingTheFile) {

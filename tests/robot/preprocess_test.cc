@@ -6,6 +6,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <random>
+
+#include "tests/robot/mutation_util.h"
 
 namespace assistopt::robot::washing {
 namespace {
@@ -251,6 +254,21 @@ TEST(PreprocessTest, ModelFileRecordsItAndMismatchIsRefused) {
   other = {};
   other.filter_by_p = false;
   EXPECT_THROW(RequireMatchingPreprocess(loaded, other), std::runtime_error);
+}
+
+TEST(PreprocessConfig, MutatedJsonLoadsOrFailsCleanly) {  // issue 15: the config stored in model files
+  const std::string good = PreprocessConfigToJson(PreprocessConfig{});
+  std::mt19937_64 rng(16);
+  int refused = 0;
+  for (int i = 0; i < 3000; ++i) {
+    try {
+      PreprocessConfigFromJson(testing::Mutate(good, &rng));
+    } catch (const std::exception& e) {
+      ++refused;
+      EXPECT_LT(std::string(e.what()).size(), 2000u);
+    }
+  }
+  EXPECT_GT(refused, 1500);
 }
 
 }  // namespace
