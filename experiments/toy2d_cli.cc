@@ -25,9 +25,16 @@ struct Toy2dArgs {
 };
 
 Toy2dExperimentConfig LoadWithArgs(const Toy2dArgs& a) {
-  Toy2dExperimentConfig c = std::filesystem::exists(a.config) || a.config != "experiments/toy2d/paper.yaml"
-                                ? LoadToy2dConfig(a.config)
-                                : Toy2dExperimentConfig{};
+  // No silent fallback to the struct defaults when the default config is not found (run
+  // from another folder, issue 12 item 8): they differ from paper.yaml (epochs 200 vs 300).
+  if (!std::filesystem::exists(a.config)) {
+    throw std::runtime_error(a.config + ": cannot open the config file" +
+                             (a.config == "experiments/toy2d/paper.yaml"
+                                  ? std::string(" (the default is relative to the repository root: run from there or "
+                                                "pass --config)")
+                                  : std::string()));
+  }
+  Toy2dExperimentConfig c = LoadToy2dConfig(a.config);
   if (a.quick) MakeQuick(&c);
   // The seed picks the training seeds (as many as the config lists); collection
   // and evaluation seeds stay those of the config, so evaluation stays held out.
@@ -74,14 +81,34 @@ void AddToy2dCommands(CLI::App& app) {
   train->add_option("--seed", args->seed, "training seed")->capture_default_str()->check(SeedValue());
   train->callback([args] {
     Toy2dExperimentConfig c = LoadWithArgs(*args);
-    core::TrainerOptions options = c.training;
-    options.seed = static_cast<uint64_t>(args->seed);
+    core::TrainerOptions options = c.TrainingFor(args->seed);
     if (options.progress_every == 0) options.progress_every = std::max(1, options.epochs / 20);
     core::TrainingResult r = core::Trainer(options).Train(core::LoadDataset(args->data));
     r.model.metadata()["training_seed"] = std::to_string(args->seed);
     core::SaveModel(r.model, args->out);
     std::printf("trained %zu epochs (best %d, validation loss %.5f) -> %s\n", r.history.size(), r.best_epoch,
                 r.best_validation_loss, args->out.c_str());
+  });
+
+  auto folders = std::make_shared<std::vector<std::string>>();
+  auto summary_out = std::make_shared<std::string>();
+  CLI::App* summary =
+      toy->add_subcommand("summary", "one table of several reproductions side by side (path_planning.json of each)");
+  summary->add_option("--results", *folders, "result folders, in row order")->required()->check(CLI::ExistingDirectory);
+  summary->add_option("--out", *summary_out, "Markdown file to write (also printed)")->check(OutputFile());
+  summary->callback([folders, summary_out] {
+    std::vector<std::pair<std::string, nlohmann::json>> runs;
+    for (const std::string& f : *folders) {
+      const std::string path = f + "/path_planning.json";
+      try {
+        runs.emplace_back(f, nlohmann::json::parse(core::ReadFile(path)));
+      } catch (const nlohmann::json::exception& e) {
+        throw std::runtime_error(path + ": not valid JSON: " + std::string(e.what()).substr(0, 200));
+      }
+    }
+    const std::string table = SummaryTable(runs);
+    if (!summary_out->empty()) core::WriteFileAtomically(*summary_out, table);
+    std::cout << table;
   });
 
   CLI::App* evaluate = toy->add_subcommand("evaluate", "evaluate a model file under one condition");

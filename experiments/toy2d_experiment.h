@@ -160,6 +160,12 @@ ConditionResult Pool(const std::vector<ConditionResult>& parts);
 // reach/avoid/reach-and-avoid with intervals, steps, p_pred, ms per step, the diagnostic.
 nlohmann::json MetricsJson(const ConditionResult& r);
 
+// One table of several reproductions side by side (the literal reading and a variant,
+// say): a row per run and condition with reach, avoid, reach-and-avoid (and its range
+// over datasets), steps, and the config each came from. `runs` are path_planning.json
+// contents with the folder they were read from.
+std::string SummaryTable(const std::vector<std::pair<std::string, nlohmann::json>>& runs);
+
 // The whole reproduction; writes into `out` and returns the path_planning.json content.
 nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string& out, long long seed,
                          const std::string& config_path);

@@ -13,6 +13,7 @@
 
 #include "core/atomic_file.h"
 #include "core/dataset_io.h"
+#include "core/message.h"
 #include "experiments/run_record.h"
 #include "experiments/toy2d_experiment.h"
 #include "toy2d/oracle.h"
@@ -462,6 +463,48 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
   core::WriteFileAtomically(out + "/path_planning.md", md.str());
   core::WriteFileAtomically(out + "/path_planning.json", json.dump(2) + "\n");
   return json;
+}
+
+std::string SummaryTable(const std::vector<std::pair<std::string, nlohmann::json>>& runs) {
+  auto pct_ci = [](const nlohmann::json& m, const char* key) {
+    const auto& ci = m.at(std::string(key) + "_ci95");
+    char b[48];
+    std::snprintf(b, sizeof(b), "%.0f%% [%.0f, %.0f]", 100 * m.at(key).get<double>(), 100 * ci.at(0).get<double>(),
+                  100 * ci.at(1).get<double>());
+    return std::string(b);
+  };
+  std::ostringstream md;
+  md << "| run (config) | condition | reach goal | avoid obstacle | reach and avoid | datasets min–max | avg steps |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  for (const auto& [folder, j] : runs) {
+    const std::string where = folder + "/path_planning.json";
+    try {
+      const std::string config = j.value("config_file", std::string("?"));
+      for (const char* c : kConditions) {
+        const nlohmann::json& m = j.at("conditions").at(c);
+        std::string range = "–";
+        if (j.contains("between_datasets") && j["between_datasets"].contains(c) &&
+            j["between_datasets"][c].value("datasets", 0) > 1) {
+          const auto& b = j["between_datasets"][c];
+          char r[40];
+          std::snprintf(r, sizeof(r), "%.0f–%.0f%%", 100 * b.at("min").get<double>(), 100 * b.at("max").get<double>());
+          range = r;
+        }
+        char steps[32] = "–";
+        if (m.at("avg_steps").is_number() && std::isfinite(m.at("avg_steps").get<double>())) {
+          std::snprintf(steps, sizeof(steps), "%.1f", m.at("avg_steps").get<double>());
+        }
+        md << "| " << folder << " (`" << config << "`) | " << kLabel.at(c) << " | " << pct_ci(m, "reach_goal") << " | "
+           << pct_ci(m, "avoid_obstacle") << " | " << pct_ci(m, "reach_and_avoid") << " | " << range << " | " << steps
+           << " |\n";
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw std::runtime_error(where + ": not a path-planning result: " + core::ClipForMessage(e.what(), 200));
+    }
+  }
+  md << "\nPaper (Table 1): No BP 88% / 55% / 54 steps, BP u 100% / 62% / 48, BP p 76% / 50% / 147, "
+        "BP u and p 98% / 90% / 74 (reach / avoid / steps).\n";
+  return md.str();
 }
 
 }  // namespace assistopt::experiments

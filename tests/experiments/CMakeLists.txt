@@ -32,3 +32,12 @@ if(TARGET assistopt AND ASSISTOPT_WITH_ROBOT)
                    ${PROJECT_SOURCE_DIR}/experiments/robot/paper.yaml ${CMAKE_CURRENT_BINARY_DIR}/robot_reproduce_smoke)
   set_tests_properties(robot.ReproduceQuickWritesEveryOutput PROPERTIES LABELS robot TIMEOUT 300)
 endif()
+if(TARGET assistopt AND ASSISTOPT_WITH_TOY2D)
+  # Run from a folder without experiments/toy2d/paper.yaml, the default config is an error,
+  # not the struct defaults (which differ from paper.yaml: issue 12 item 8).
+  add_test(NAME toy2d.TheDefaultConfigIsNeverSilentlyReplaced
+           COMMAND $<TARGET_FILE:assistopt> toy2d collect --out ${CMAKE_CURRENT_BINARY_DIR}/no_config_data
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(toy2d.TheDefaultConfigIsNeverSilentlyReplaced PROPERTIES LABELS toy2d
+                       PASS_REGULAR_EXPRESSION "experiments/toy2d/paper.yaml: cannot open the config file")
+endif()

@@ -305,6 +305,36 @@ TEST(Toy2dSelection, AControlScoreKeepsTheSnapshotThatPlaysBestOnItsOwnSeeds) {
   EXPECT_NE(e.find("training.select_on must be 'loss' or 'reach_and_avoid'"), std::string::npos) << e;
 }
 
+TEST(Toy2dSummary, PutsRunsSideBySideWithTheirConfigsAndDatasetRanges) {
+  auto metrics = [](double ra) {
+    return nlohmann::json{{"reach_goal", 1.0},      {"reach_goal_ci95", {0.99, 1.0}},
+                          {"avoid_obstacle", ra},   {"avoid_obstacle_ci95", {ra - 0.01, ra + 0.01}},
+                          {"reach_and_avoid", ra},  {"reach_and_avoid_ci95", {ra - 0.01, ra + 0.01}},
+                          {"avg_steps", 50.0}};
+  };
+  nlohmann::json literal = {{"config_file", "paper.yaml"}}, variant = {{"config_file", "new_data.yaml"}};
+  for (const char* c : {"no_bp", "bp_u", "bp_p", "bp_up"}) {
+    literal["conditions"][c] = metrics(0.52);
+    variant["conditions"][c] = metrics(0.97);
+    variant["between_datasets"][c] = {{"datasets", 5}, {"min", 0.943}, {"max", 0.987}};
+  }
+  const std::string md = SummaryTable({{"lit", literal}, {"var", variant}});
+  EXPECT_NE(md.find("| lit (`paper.yaml`) | BP u and p | 100% [99, 100] | 52% [51, 53] | 52% [51, 53] | – | 50.0 |"),
+            std::string::npos) << md;
+  EXPECT_NE(md.find("| var (`new_data.yaml`) | BP u and p | 100% [99, 100] | 97% [96, 98] | 97% [96, 98] | 94–99% |"),
+            std::string::npos) << md;
+  EXPECT_LT(md.find("| lit"), md.find("| var"));  // rows in the order given
+  nlohmann::json broken = literal;
+  broken["conditions"].erase("bp_p");
+  try {
+    SummaryTable({{"old", broken}});
+    FAIL() << "a result without BP p was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("old/path_planning.json: not a path-planning result"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Toy2dDatasets, ShiftedGamesAreReallyHarder) {
   // The shift reaches the evaluation: a far larger obstacle is touched more often by the same No BP model.
   Toy2dExperimentConfig c = SmokeConfig();
