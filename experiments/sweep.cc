@@ -189,8 +189,7 @@ bool SweepConfig::IsValid(std::string* error) const {
     return fail("seeds: every range needs a positive count/episodes");
   }
   if (datasets < 1 || datasets > 100) return fail("seeds.datasets must be in [1, 100], got " + std::to_string(datasets));
-  // All datasets' games together.
-  const SeedRange all_collections{collection.first, collection.count * datasets};
+  const SeedRange all_collections = collection_seeds();
   const std::array<std::pair<const char*, const SeedRange*>, 3> ranges = {
       {{"collection", &all_collections}, {"validation", &validation}, {"test", &test}}};
   for (size_t i = 0; i < ranges.size(); ++i) {
@@ -365,9 +364,7 @@ std::vector<SweepPoint> ExpandGrid(const SweepConfig& config) {
         }
       }
       p.resolved = YamlToJson(root);
-      for (const Condition& c : p.config.PaperConditions()) {
-        if (c.name == m.condition) p.condition = c;
-      }
+      p.condition = p.config.PaperCondition(m.condition);
       p.condition.name = m.name;
       // Hashes of the parsed settings, so a key set to its default equals a key left out.
       // Keys added after the first sweep are left out at their defaults, so the points and
@@ -709,24 +706,22 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
     nlohmann::json per_dataset = nlohmann::json::array();
     std::vector<double> dataset_rates;
     for (int k = 0; k < p.config.datasets; ++k) {
-      std::vector<const core::AutoregressiveModel*> ensemble;
-      std::vector<ConditionResult> dataset_parts;
+      std::vector<const core::AutoregressiveModel*> dataset_models;
       for (long long s : config.training_seeds) {
         const std::string key = ModelJob{p.dataset_model_keys[k], s, &p, k}.path();
         used.push_back(model_info.at(key));
-        if (p.config.ensemble) {
-          ensemble.push_back(&models.at(key));
-          continue;
-        }
+        dataset_models.push_back(&models.at(key));
+      }
+      std::vector<ConditionResult> dataset_parts;
+      const auto controllers = DatasetControllers(dataset_models, p.config.ensemble);
+      for (size_t i = 0; i < controllers.size(); ++i) {
         dataset_parts.push_back(
-            Evaluate(models.at(key), p.config, p.condition, static_cast<int>(range.count), range.first));
+            Evaluate(controllers[i], p.config, p.condition, static_cast<int>(range.count), range.first));
+        if (p.config.ensemble) continue;  // one controller of all seeds: no per-seed row
         nlohmann::json m = MetricsJson(dataset_parts.back());
-        m["training_seed"] = s;
+        m["training_seed"] = config.training_seeds[i];
         m["dataset"] = k;
         per_seed.push_back(m);
-      }
-      if (p.config.ensemble) {
-        dataset_parts.push_back(Evaluate(ensemble, p.config, p.condition, static_cast<int>(range.count), range.first));
       }
       const ConditionResult in_dataset = Pool(dataset_parts);
       nlohmann::json m = MetricsJson(in_dataset);
@@ -879,7 +874,7 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
      << " points, " << todo.size() << " evaluated on validation (" << skipped << " already recorded), "
      << test_todo.size() << " on test, " << trained << " of " << jobs.size() << " models trained, "
      << static_cast<int>(Since(t0)) << " s.\n\n"
-     << "Seeds: collection " << RangeText(SeedRange{config.collection.first, config.collection.count * config.datasets})
+     << "Seeds: collection " << RangeText(config.collection_seeds())
      << ", validation " << RangeText(config.validation)
      << ", test " << RangeText(config.test) << " (disjoint; checked). Each point is pooled over "
      << (config.datasets > 1 ? std::to_string(config.datasets) + " independent datasets (dataset k: games from " +

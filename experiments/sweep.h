@@ -76,6 +76,9 @@ struct SweepConfig {
   // Applied to every point after the method's overrides (e.g. by --quick).
   std::vector<std::pair<std::string, std::string>> global_set;
 
+  // Every dataset's games together: [collection.first, collection.first + datasets * count).
+  SeedRange collection_seeds() const { return {collection.first, collection.count * datasets}; }
+
   // Seed ranges disjoint and non-empty, methods named uniquely, conditions known,
   // no grid or set key that moves the seed ranges.
   bool IsValid(std::string* error) const;

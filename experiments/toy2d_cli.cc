@@ -6,6 +6,7 @@
 
 #include "core/atomic_file.h"
 #include "core/dataset_io.h"
+#include "core/message.h"
 #include "core/model.h"
 #include "experiments/cli.h"
 #include "experiments/cli_paths.h"
@@ -103,7 +104,7 @@ void AddToy2dCommands(CLI::App& app) {
       try {
         runs.emplace_back(f, nlohmann::json::parse(core::ReadFile(path)));
       } catch (const nlohmann::json::exception& e) {
-        throw std::runtime_error(path + ": not valid JSON: " + std::string(e.what()).substr(0, 200));
+        throw std::runtime_error(path + ": not valid JSON: " + core::ClipForMessage(e.what(), 200));
       }
     }
     const std::string table = SummaryTable(runs);
@@ -119,13 +120,9 @@ void AddToy2dCommands(CLI::App& app) {
   evaluate->callback([args] {
     const Toy2dExperimentConfig c = LoadWithArgs(*args);
     const core::AutoregressiveModel model = core::LoadModel(args->model, core::Layout::Toy2d());
-    for (const Condition& cond : c.PaperConditions()) {
-      if (cond.name != args->condition) continue;
-      const ConditionResult r = Evaluate(model, c, cond, c.episodes);
-      std::printf("%s: %s\n", cond.name.c_str(), r.metrics.Describe().c_str());
-      return;
-    }
-    throw std::invalid_argument("unknown condition '" + args->condition + "' (no_bp, bp_u, bp_p, bp_up)");
+    const Condition cond = c.PaperCondition(args->condition);
+    const ConditionResult r = Evaluate(model, c, cond, c.episodes);
+    std::printf("%s: %s\n", cond.name.c_str(), r.metrics.Describe().c_str());
   });
 }
 

@@ -112,9 +112,6 @@ double MeanFinite(const std::vector<double>& v, double* count) {
   return n ? sum / n : 0.0;
 }
 
-}  // namespace
-
-namespace {
 // The parts' messages name their structs ("toy2d::GameConfig.dt = 0: ..."); a config's
 // user reads dotted keys ("game.dt = 0: ...").
 std::string DottedKeys(std::string message) {
@@ -192,9 +189,12 @@ bool Toy2dExperimentConfig::IsValid(std::string* error) const {
   if (selection.first_seed < 0 || selection.first_seed > kSeedLimit) {
     return fail("training.select_first_seed must be in [0, 2^52]");
   }
+  // Seed ranges are half-open: [a0, a1) and [b0, b1) share a seed when each starts before the other ends.
+  auto overlap = [](long long a0, long long a1, long long b0, long long b1) { return a0 < b1 && b0 < a1; };
   // Every dataset's games: [first_seed, first_seed + datasets * max_attempts).
   const long long collection_end = collection.first_seed + static_cast<long long>(datasets) * collection.max_attempts;
-  if (first_eval_seed < collection_end && first_eval_seed + episodes > collection.first_seed) {
+  const long long eval_end = first_eval_seed + episodes;
+  if (overlap(first_eval_seed, eval_end, collection.first_seed, collection_end)) {
     return fail("evaluation seeds [" + std::to_string(first_eval_seed) + ", +" + std::to_string(episodes) +
                 ") overlap the collection seeds [" + std::to_string(collection.first_seed) + ", " +
                 std::to_string(collection_end) + ")");
@@ -202,11 +202,11 @@ bool Toy2dExperimentConfig::IsValid(std::string* error) const {
   // The selection games are seeds of their own, apart from the evaluation and the data.
   if (selection.by_control()) {
     const long long a = selection.first_seed, b = selection.first_seed + selection.episodes;
-    if (a < first_eval_seed + episodes && first_eval_seed < b) {
+    if (overlap(a, b, first_eval_seed, eval_end)) {
       return fail("training.select_first_seed: the selection games [" + std::to_string(a) + ", " + std::to_string(b) +
                   ") overlap the evaluation seeds");
     }
-    if (a < collection_end && collection.first_seed < b) {
+    if (overlap(a, b, collection.first_seed, collection_end)) {
       return fail("training.select_first_seed: the selection games [" + std::to_string(a) + ", " + std::to_string(b) +
                   ") overlap the collection seeds");
     }
@@ -231,10 +231,7 @@ core::TrainerOptions Toy2dExperimentConfig::TrainingFor(long long training_seed)
   if (!selection.by_control()) return options;
   Toy2dExperimentConfig scoring = *this;
   scoring.threads = 1;  // inside a training job; the sweep already runs jobs in parallel
-  Condition bp_up;
-  for (const Condition& c : PaperConditions()) {
-    if (c.name == "bp_up") bp_up = c;
-  }
+  const Condition bp_up = PaperCondition("bp_up");
   options.score_every = selection.every;
   options.snapshot_score = [scoring, bp_up](const core::AutoregressiveModel& model) {
     return Evaluate(model, scoring, bp_up, scoring.selection.episodes, scoring.selection.first_seed)
@@ -263,6 +260,13 @@ std::vector<Condition> Toy2dExperimentConfig::PaperConditions() const {
   bp_up.beta_u = beta_u;
   bp_up.beta_p = beta_p;
   return {no_bp, bp_u, bp_p, bp_up};
+}
+
+Condition Toy2dExperimentConfig::PaperCondition(const std::string& name) const {
+  for (const Condition& c : PaperConditions()) {
+    if (c.name == name) return c;
+  }
+  throw std::invalid_argument("unknown condition '" + name + "' (no_bp, bp_u, bp_p, bp_up)");
 }
 
 std::vector<Condition> Toy2dExperimentConfig::SolverConditions() const {
@@ -425,6 +429,14 @@ nlohmann::json MetricsJson(const ConditionResult& r) {
           {"control_ms_per_step", r.control_ms_per_step},
           {"aborts", r.aborts},
           {"grad_p_away", ToJson(r.gradient)}};
+}
+
+std::vector<std::vector<const core::AutoregressiveModel*>> DatasetControllers(
+    const std::vector<const core::AutoregressiveModel*>& models, bool ensemble) {
+  if (ensemble) return {models};
+  std::vector<std::vector<const core::AutoregressiveModel*>> alone;
+  for (const core::AutoregressiveModel* m : models) alone.push_back({m});
+  return alone;
 }
 
 ConditionResult Pool(const std::vector<ConditionResult>& parts) {

@@ -103,6 +103,8 @@ struct Toy2dExperimentConfig {
   bool IsValid(std::string* error) const;
   // The four paper conditions with this config's solver and betas.
   std::vector<Condition> PaperConditions() const;
+  // One of them by name; throws std::invalid_argument naming the four.
+  Condition PaperCondition(const std::string& name) const;
   std::vector<Condition> SolverConditions() const;
 };
 
@@ -154,6 +156,11 @@ ConditionResult Evaluate(const core::AutoregressiveModel& model, const Toy2dExpe
 ConditionResult Evaluate(const std::vector<const core::AutoregressiveModel*>& models,
                          const Toy2dExperimentConfig& config, const Condition& condition, int episodes,
                          long long first_seed);
+
+// The controllers one dataset's models make (config.ensemble): all of them as one
+// ensemble, or each alone (in the models' order).
+std::vector<std::vector<const core::AutoregressiveModel*>> DatasetControllers(
+    const std::vector<const core::AutoregressiveModel*>& models, bool ensemble);
 
 // Pools per-model results (episodes concatenated, per-step averages weighted by episodes).
 ConditionResult Pool(const std::vector<ConditionResult>& parts);

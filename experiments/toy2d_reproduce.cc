@@ -103,16 +103,13 @@ DatasetModels CollectAndTrain(const Toy2dExperimentConfig& config, int k, const 
 std::vector<Unit> MakeUnits(const Toy2dExperimentConfig& config, const std::vector<DatasetModels>& data) {
   std::vector<Unit> units;
   for (size_t k = 0; k < data.size(); ++k) {
-    const std::string prefix = "data " + std::to_string(data[k].first_seed) + " / ";
-    if (config.ensemble) {
-      Unit u{static_cast<int>(k), prefix + "ensemble", {}};
-      for (const auto& m : data[k].models) u.models.push_back(&m);
-      units.push_back(u);
-      continue;
-    }
-    for (size_t m = 0; m < data[k].models.size(); ++m) {
-      units.push_back({static_cast<int>(k), prefix + "seed " + std::to_string(config.training_seeds[m]),
-                       {&data[k].models[m]}});
+    std::vector<const core::AutoregressiveModel*> models;
+    for (const auto& m : data[k].models) models.push_back(&m);
+    const auto controllers = DatasetControllers(models, config.ensemble);
+    for (size_t i = 0; i < controllers.size(); ++i) {
+      const std::string who = config.ensemble ? "ensemble" : "seed " + std::to_string(config.training_seeds[i]);
+      units.push_back({static_cast<int>(k), "data " + std::to_string(data[k].first_seed) + " / " + who,
+                       controllers[i]});
     }
   }
   return units;
@@ -132,32 +129,38 @@ PerUnit EvaluateUnits(const std::vector<Unit>& units, const Toy2dExperimentConfi
   return results;
 }
 
-// The results of dataset k's units pooled.
-ConditionResult PoolDataset(const PerUnit& results, const std::vector<Unit>& units, int k) {
-  PerUnit parts;
-  for (size_t i = 0; i < units.size(); ++i) {
-    if (units[i].dataset == k) parts.push_back(results[i]);
-  }
-  return Pool(parts);
-}
+// One condition's results pooled once: over every unit, per dataset, and the spread of
+// reach-and-avoid between the datasets.
+struct Pooled {
+  ConditionResult all;
+  std::vector<ConditionResult> datasets;  // [k]: dataset k's units
+  std::vector<double> rates;              // [k]: its reach-and-avoid
+  core::Spread spread;
+};
 
-// Reach-and-avoid of each dataset and their spread.
-core::Spread DatasetSpread(const PerUnit& results, const std::vector<Unit>& units, int datasets,
-                           std::vector<double>* per_dataset) {
-  per_dataset->clear();
+Pooled PoolUnits(const PerUnit& results, const std::vector<Unit>& units, int datasets) {
+  Pooled p;
+  p.all = Pool(results);
   for (int k = 0; k < datasets; ++k) {
-    per_dataset->push_back(PoolDataset(results, units, k).metrics.reach_and_avoid_rate);
+    PerUnit parts;
+    for (size_t i = 0; i < units.size(); ++i) {
+      if (units[i].dataset == k) parts.push_back(results[i]);
+    }
+    p.datasets.push_back(Pool(parts));
+    p.rates.push_back(p.datasets.back().metrics.reach_and_avoid_rate);
   }
-  return core::SpreadOf(*per_dataset);
+  p.spread = core::SpreadOf(p.rates);
+  return p;
 }
 
-nlohmann::json SpreadJson(const core::Spread& s, const std::vector<double>& per_dataset) {
+nlohmann::json SpreadJson(const Pooled& p) {
+  const core::Spread& s = p.spread;
   return {{"datasets", s.groups},
           {"mean", s.mean},
           {"mean_ci95_between_datasets", {s.mean_ci.lower, s.mean_ci.upper}},
           {"min", s.min},
           {"max", s.max},
-          {"per_dataset", per_dataset}};
+          {"per_dataset", p.rates}};
 }
 
 std::string Pct(double r) {
@@ -240,15 +243,16 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
 
   // 3. The paper's four conditions, for every unit, then pooled and per dataset.
   std::map<std::string, PerUnit> by_condition;
-  for (const Condition& c : config.PaperConditions()) by_condition[c.name] = EvaluateUnits(units, config, c, "table");
+  std::map<std::string, Pooled> pooled;
+  for (const Condition& c : config.PaperConditions()) {
+    by_condition[c.name] = EvaluateUnits(units, config, c, "table");
+    pooled[c.name] = PoolUnits(by_condition[c.name], units, config.datasets);
+  }
   nlohmann::json conditions, per_unit = nlohmann::json::array(), per_dataset = nlohmann::json::array(), between;
-  std::map<std::string, core::Spread> spreads;
   std::vector<toy2d::TrajectoryPanel> panels;
   for (const Condition& c : config.PaperConditions()) {
-    conditions[c.name] = MetricsJson(Pool(by_condition[c.name]));
-    std::vector<double> rates;
-    spreads[c.name] = DatasetSpread(by_condition[c.name], units, config.datasets, &rates);
-    between[c.name] = SpreadJson(spreads[c.name], rates);
+    conditions[c.name] = MetricsJson(pooled[c.name].all);
+    between[c.name] = SpreadJson(pooled[c.name]);
     const int idx = std::min<int>(config.figure_seed_index, config.episodes - 1);
     panels.push_back({kLabel.at(c.name), by_condition[c.name][0].episodes[idx]});
   }
@@ -259,19 +263,20 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
   }
   for (int k = 0; k < config.datasets; ++k) {
     nlohmann::json row = {{"collection_first_seed", data[k].first_seed}};
-    for (const char* c : kConditions) row[c] = MetricsJson(PoolDataset(by_condition[c], units, k));
+    for (const char* c : kConditions) row[c] = MetricsJson(pooled[c].datasets[k]);
     per_dataset.push_back(row);
   }
   json["conditions"] = conditions;
   json["conditions_per_model"] = per_unit;
   json["conditions_per_dataset"] = per_dataset;
   json["between_datasets"] = between;
-  const double pooled_up = Pool(by_condition["bp_up"]).metrics.reach_and_avoid_rate;
-  const bool goal_met = pooled_up >= kGoalPooled && spreads["bp_up"].min >= kGoalWorstDataset;
+  const double pooled_up = pooled["bp_up"].all.metrics.reach_and_avoid_rate;
+  const double worst_up = pooled["bp_up"].spread.min;
+  const bool goal_met = pooled_up >= kGoalPooled && worst_up >= kGoalWorstDataset;
   json["goal"] = {{"bp_up_reach_and_avoid_pooled_at_least", kGoalPooled},
                   {"worst_dataset_at_least", kGoalWorstDataset},
                   {"pooled", pooled_up},
-                  {"worst_dataset", spreads["bp_up"].min},
+                  {"worst_dataset", worst_up},
                   {"met", goal_met}};
   toy2d::WriteTrajectoryFigure(out + "/trajectories.png", config.game, panels);
   toy2d::WriteAssistanceFigure(out + "/assistance.png", panels);
@@ -279,8 +284,7 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
   // 4. Shifted games: the same units, No BP and BP u and p.
   struct ShiftResult {
     std::string name, change;
-    ConditionResult no_bp, bp_up;
-    core::Spread spread_no_bp, spread_bp_up;
+    Pooled no_bp, bp_up;
   };
   std::vector<ShiftResult> shift_rows;
   nlohmann::json shifts_json = nlohmann::json::array();
@@ -292,15 +296,12 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
     r.name = config.shifts[i].name;
     r.change = ShiftText(settings["game"], settings["shifts"][i]["game"]);
     nlohmann::json sj = {{"name", r.name}, {"change", r.change}};
-    for (const Condition& c : config.PaperConditions()) {
-      if (c.name != "no_bp" && c.name != "bp_up") continue;
-      const PerUnit results = EvaluateUnits(units, shifted, c, "shift " + r.name);
-      std::vector<double> rates;
-      const core::Spread spread = DatasetSpread(results, units, config.datasets, &rates);
-      (c.name == "no_bp" ? r.no_bp : r.bp_up) = Pool(results);
-      (c.name == "no_bp" ? r.spread_no_bp : r.spread_bp_up) = spread;
-      sj[c.name] = MetricsJson(Pool(results));
-      sj[c.name]["between_datasets"] = SpreadJson(spread, rates);
+    for (const char* name : {"no_bp", "bp_up"}) {
+      const Condition c = config.PaperCondition(name);
+      Pooled& p = c.name == "no_bp" ? r.no_bp : r.bp_up;
+      p = PoolUnits(EvaluateUnits(units, shifted, c, "shift " + r.name), units, config.datasets);
+      sj[name] = MetricsJson(p.all);
+      sj[name]["between_datasets"] = SpreadJson(p);
     }
     shifts_json.push_back(sj);
     shift_rows.push_back(std::move(r));
@@ -345,12 +346,10 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
      << "with 95% Wilson intervals; steps are the mean over episodes that reached the goal with a 95% t-interval.\n\n";
   md << "| | paper No BP | measured No BP | paper BP u | measured BP u | paper BP p | measured BP p | paper BP u and p | measured BP u and p |\n"
      << "|---|---|---|---|---|---|---|---|---|\n";
-  std::map<std::string, ConditionResult> pooled;
-  for (const char* c : kConditions) pooled[c] = Pool(by_condition[c]);
   auto row = [&](const char* label, int which) {
     md << "| " << label;
     for (const char* c : kConditions) {
-      const toy2d::Metrics& m = pooled[c].metrics;
+      const toy2d::Metrics& m = pooled[c].all.metrics;
       const auto& paper = kPaper.at(c);
       if (which == 2) {
         char b[16];
@@ -375,8 +374,8 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
        << " datasets with its 95% t-interval (the datasets are the samples, " << config.datasets - 1
        << " degrees of freedom), and the range.\n\n| condition | pooled | mean over datasets [95%] | min–max |\n|---|---|---|---|\n";
     for (const char* c : kConditions) {
-      md << "| " << kLabel.at(c) << " | " << Pct(pooled[c].metrics.reach_and_avoid_rate) << " | "
-         << SpreadText(spreads[c]) << " |\n";
+      md << "| " << kLabel.at(c) << " | " << Pct(pooled[c].all.metrics.reach_and_avoid_rate) << " | "
+         << SpreadText(pooled[c].spread) << " |\n";
     }
     md << "\nPer dataset (reach / avoid / steps):\n\n| dataset (first game seed) | games played | steps with p = 1 | No BP | BP u | BP p | BP u and p |\n|---|---|---|---|---|---|---|\n";
     for (int k = 0; k < config.datasets; ++k) {
@@ -384,7 +383,7 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
       char b[64];
       std::snprintf(b, sizeof(b), "%.1f%%", 100.0 * r.kept_human_steps / std::max<long long>(1, r.kept_steps));
       md << "| " << data[k].first_seed << " | " << r.attempts << " | " << b;
-      for (const char* c : kConditions) md << " | " << ReachAvoid(PoolDataset(by_condition[c], units, k).metrics);
+      for (const char* c : kConditions) md << " | " << ReachAvoid(pooled[c].datasets[k].metrics);
       md << " |\n";
     }
   }
@@ -392,7 +391,7 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
   std::snprintf(goal, sizeof(goal),
                 "\nGoal (issue 14): BP u and p reach-and-avoid >= %.0f%% pooled and no dataset below %.0f%%: "
                 "pooled %.1f%%, worst dataset %.1f%% -> **%s**.\n",
-                100 * kGoalPooled, 100 * kGoalWorstDataset, 100 * pooled_up, 100 * spreads["bp_up"].min,
+                100 * kGoalPooled, 100 * kGoalWorstDataset, 100 * pooled_up, 100 * worst_up,
                 goal_met ? "met" : "not met");
   md << goal;
   md << "\nPer controller (reach / avoid / steps):\n\n| controller | No BP | BP u | BP p | BP u and p |\n|---|---|---|---|---|\n";
@@ -409,11 +408,12 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
      << "| condition | mean p_pred | steps p_pred >= 0.5 | ms / step | mean cos(-grad p, away) | share away [95%] |\n"
      << "|---|---|---|---|---|---|\n";
   for (const char* c : kConditions) {
-    const GradientDiagnostic& g = pooled[c].gradient;
+    const ConditionResult& all = pooled[c].all;
+    const GradientDiagnostic& g = all.gradient;
     char b[192];
     std::snprintf(b, sizeof(b), "| %s | %.3f | %.1f%% | %.4f | %.3f | %.0f%% [%.0f, %.0f] (%d steps) |\n",
-                  kLabel.at(c).c_str(), pooled[c].mean_p_pred, 100 * pooled[c].share_p_pred_high,
-                  pooled[c].control_ms_per_step, g.mean_cosine, 100 * g.share_away, 100 * g.share_ci.lower,
+                  kLabel.at(c).c_str(), all.mean_p_pred, 100 * all.share_p_pred_high,
+                  all.control_ms_per_step, g.mean_cosine, 100 * g.share_away, 100 * g.share_ci.lower,
                   100 * g.share_ci.upper, g.near_steps);
     md << b;
   }
@@ -424,9 +424,9 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
        << "|---|---|---|---|---|---|\n";
     for (const ShiftResult& r : shift_rows) {
       md << "| " << r.name << " | " << r.change << " | "
-         << PctCi(r.no_bp.metrics.reach_and_avoid_rate, r.no_bp.metrics.reach_and_avoid_ci) << " | "
-         << PctCi(r.bp_up.metrics.reach_and_avoid_rate, r.bp_up.metrics.reach_and_avoid_ci) << " | "
-         << SpreadText(r.spread_bp_up) << " | " << ReachAvoid(r.bp_up.metrics) << " |\n";
+         << PctCi(r.no_bp.all.metrics.reach_and_avoid_rate, r.no_bp.all.metrics.reach_and_avoid_ci) << " | "
+         << PctCi(r.bp_up.all.metrics.reach_and_avoid_rate, r.bp_up.all.metrics.reach_and_avoid_ci) << " | "
+         << SpreadText(r.bp_up.spread) << " | " << ReachAvoid(r.bp_up.all.metrics) << " |\n";
     }
   }
   if (!solver_rows.empty()) {
