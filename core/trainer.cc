@@ -238,14 +238,13 @@ TrainingResult Trainer::Train(AutoregressiveModel model, const Dataset& data) co
 
   TrainingResult result{model, {}, 0, 0.0, 0.0, {}, false, static_cast<int>(train_idx.size()), n_val};
   const bool by_score = static_cast<bool>(options_.snapshot_score);
+  // With a score: the lowest-loss weights, kept aside as the fallback when no snapshot gets scored.
   int loss_best_epoch = 0;
-  Eigen::VectorXd loss_best_weights;  // the fallback when no snapshot gets scored
+  Eigen::VectorXd loss_best_weights;
   double best_score = -std::numeric_limits<double>::infinity();
-  int scored_epoch = 0;
   // Scores the current weights; keeps them when they beat every earlier snapshot.
   auto score_snapshot = [&](int epoch) {
-    if (!by_score || epoch == scored_epoch) return;
-    scored_epoch = epoch;
+    if (!by_score) return;
     const double v = options_.snapshot_score(model);
     result.scores.emplace_back(epoch, v);
     if (std::isfinite(v) && v > best_score) {
@@ -309,9 +308,10 @@ TrainingResult Trainer::Train(AutoregressiveModel model, const Dataset& data) co
     if (score < best) {
       best = score;
       since_best = 0;
-      loss_best_epoch = epoch;
-      loss_best_weights = model.weights().flat();
-      if (!by_score) {
+      if (by_score) {
+        loss_best_epoch = epoch;
+        loss_best_weights = model.weights().flat();
+      } else {
         result.best_epoch = epoch;
         result.model.mutable_weights().flat() = model.weights().flat();
       }
