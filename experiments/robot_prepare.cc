@@ -254,7 +254,9 @@ nlohmann::json ObjectRows(WashPhase phase, const std::vector<washing::TrialRecor
 
 robot::sim::PersonOptions DefaultOtherPerson() {
   robot::sim::PersonOptions p;
-  p.push_force *= 0.6;            // a gentler hand
+  // Only the scripted test pushes: the hold itself (max_force, stiffness) stays the
+  // default person's here; experiments/robot/checks/fresh_data.yaml varies it.
+  p.push_force *= 0.6;
   p.splash_threshold *= 1.3;      // tolerates more splash before stepping in
   p.too_light_time *= 1.5;        // reacts later
   p.too_hard_time *= 1.5;

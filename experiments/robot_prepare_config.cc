@@ -185,9 +185,20 @@ void BindPreprocess(V& v, robot::washing::PreprocessConfig& p) {
 
 template <typename V>
 void BindPerson(V& v, robot::sim::PersonOptions& p) {
+  // The hold (how hard and how stiffly the person guides; push_force is only the
+  // scripted test pushes'), its timing, and the rules' thresholds and reaction times.
+  v("max_force", p.max_force);
+  v("stiffness", p.stiffness);
+  v("damping", p.damping);
+  v("onset", p.onset);
+  v("release", p.release);
+  v("min_hold", p.min_hold);
   v("push_force", p.push_force);
   v("cooldown", p.cooldown);
   v("splash_threshold", p.splash_threshold);
+  v("splash_resolved", p.splash_resolved);
+  v("unrinsed_after", p.unrinsed_after);
+  v("force_target", p.force_target);
   v("too_hard_time", p.too_hard_time);
   v("too_light_time", p.too_light_time);
 }
@@ -213,13 +224,25 @@ void BindPrepare(V& v, PrepareConfig& c) {
     l.Child("robust", [&](auto& s) {
       robot::washing::RobustLabellerOptions& r = c.robust;
       s("gravity", r.features.gravity);
+      s("friction", r.features.friction);
       s("command_lags", r.features.command_lags);
       s("arm_coupling", r.features.arm_coupling);
       s("tracking_error", r.features.tracking_error);
+      s("joint_channel", r.joint_channel);
+      s.Child("force", [&](auto& f) {
+        f("enabled", r.force.enabled);
+        f("command_positions", r.force.command_positions);
+        f("damping", r.force.damping);
+      });
+      s("settle_error", r.settle_error);
+      s("settle_steps", r.settle_steps);
       s("ridge", r.ridge);
       s("subtract_trace_median", r.subtract_trace_median);
       s("min_sigma", r.min_sigma);
+      s("sigma_quantile", r.sigma_quantile);
+      s("target_false_positive_rate", r.target_false_positive_rate);
       s("quantile", r.quantile);
+      s("off_quantile", r.off_quantile);
       s("margin", r.margin);
       s("min_on_threshold", r.min_on_threshold);
       s("off_ratio", r.off_ratio);

@@ -46,8 +46,9 @@ std::string LabellingMarkdown(const nlohmann::json& l) {
        "of ground-truth p = 1; detected when a labelled step overlaps it), over every taught "
        "trial, for the paper's literal torque-change labeller and the robust residual "
        "labeller (calibrated on the uncorrected, person-off trials of the same phase). "
-       "\"Other person\": trials of a person configured differently (gentler pushes, other "
-       "thresholds and reaction times) in other scenes, labelled with the same calibration.\n\n"
+       "\"Other person\": trials of a person configured differently (the config's "
+       "other_person: the rules' thresholds and reaction times, and the hold where it is set) "
+       "in other scenes, labelled with the same calibration.\n\n"
     << "| phase | labeller | person | steps | precision | recall | F1 | pushes detected |\n"
     << "|---|---|---|---|---|---|---|---|\n";
   for (const char* phase : {"rinse", "scrub"}) {

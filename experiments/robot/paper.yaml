@@ -19,6 +19,10 @@ labeller:                  # p from the torques (paper 4.1.3); graded in labelli
     threshold: 8.0         # N m (pushes change 12-17 N m, otherwise 2-5: robot/README.md)
   robust:                  # residual vs the commanded motion, calibrated on person-off trials
     command_lags: 3
+    force:                 # closed-chain force channel: forces between the hands cancel (ours)
+      enabled: true
+    settle_error: 0.2      # rad: the steps after a velocity-limited move are not scored (ours)
+    settle_steps: 2
     min_steps: 2
     max_gap: 1
     release_steps: 1

@@ -70,6 +70,10 @@ struct Signals {
   Eigen::MatrixXd gravity;  // G(q_t), bare arms
   Eigen::MatrixXd dc;       // c_t - c_{t-1}, row 0 = 0
   Eigen::MatrixXd error;    // c_t - q_t
+  // Force channel (empty when off): y_t = F_R + F_L of the efforts, and each arm's tool
+  // force of its bare-arm gravity torques, T x 3 each.
+  Eigen::MatrixXd force_sum, gravity_force[2];
+  std::vector<int> settling;  // T, the header's settling rule
 };
 
 // a - b, with the continuous joints' difference wrapped into (-pi, pi].
@@ -82,7 +86,44 @@ Eigen::RowVectorXd JointDifference(const Pr2Model& model, const Eigen::RowVector
   return d;
 }
 
-Signals ComputeSignals(const EffortTrace& trace, const Pr2Model& model, bool gravity) {
+// The settling rule of the header on the tracking errors (T x 14).
+std::vector<int> SettlingSteps(const Eigen::MatrixXd& error, double settle_error, int steps) {
+  const int n = static_cast<int>(error.rows());
+  std::vector<int> settling(n, 0);
+  if (!(settle_error > 0)) return settling;
+  for (int k = 0; k < n; ++k) {
+    const double e = std::max(error.row(k).head<kArmDof>().norm(), error.row(k).tail<kArmDof>().norm());
+    if (e <= settle_error) continue;
+    for (int t = k; t <= std::min(n - 1, k + steps); ++t) settling[t] = 1;
+  }
+  return settling;
+}
+
+void AddForceSignals(const EffortTrace& trace, const Pr2Model& model, double damping,
+                     Signals* s) {
+  const int n = trace.steps();
+  s->force_sum = Eigen::MatrixXd::Zero(n, 3);
+  for (auto& g : s->gravity_force) g = Eigen::MatrixXd::Zero(n, 3);
+  for (int t = 0; t < n; ++t) {
+    for (int a = 0; a < 2; ++a) {
+      const Arm arm = static_cast<Arm>(a);
+      const ArmVector q = trace.position.row(t).segment<kArmDof>(7 * a).transpose();
+      const ArmJacobian j = model.Jacobian(arm, q);
+      Eigen::Matrix<double, 6, 6> jjt = j * j.transpose();
+      jjt.diagonal().array() += damping;
+      const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> solve(jjt);
+      auto tool_force = [&](const ArmVector& tau) -> Eigen::RowVector3d {
+        return -solve.solve(j * tau).head<3>().transpose();
+      };
+      s->force_sum.row(t) +=
+          tool_force(trace.effort.row(t).segment<kArmDof>(7 * a).transpose());
+      s->gravity_force[a].row(t) = tool_force(s->gravity.row(t).segment<kArmDof>(7 * a).transpose());
+    }
+  }
+}
+
+Signals ComputeSignals(const EffortTrace& trace, const Pr2Model& model, bool gravity,
+                       const ForceChannelOptions& force, double settle_error, int settle_steps) {
   const int n = trace.steps();
   Signals s;
   s.gravity = Eigen::MatrixXd::Zero(n, kNumArmJoints);
@@ -103,7 +144,51 @@ Signals ComputeSignals(const EffortTrace& trace, const Pr2Model& model, bool gra
     }
     s.error.row(t) = JointDifference(model, trace.command.row(t), trace.position.row(t));
   }
+  s.settling = SettlingSteps(s.error, settle_error, settle_steps);
+  if (force.enabled) AddForceSignals(trace, model, force.damping, &s);
   return s;
+}
+
+// T x ForceFeatureCount rows of the force channel (the header's list, in its order).
+Eigen::MatrixXd ForceFeatures(const EffortTrace& trace, const Signals& s,
+                              const ResidualFeatureOptions& o, const ForceChannelOptions& f) {
+  const int n = static_cast<int>(s.dc.rows());
+  Eigen::MatrixXd x(n, ForceFeatureCount(o, f));
+  for (int t = 0; t < n; ++t) {
+    int k = 0;
+    x(t, k++) = 1.0;
+    if (o.gravity)
+      for (int a = 0; a < 2; ++a)
+        for (int c = 0; c < 3; ++c) x(t, k++) = s.gravity_force[a](t, c);
+    for (int l = 0; l < o.command_lags; ++l)
+      for (int i = 0; i < kNumArmJoints; ++i) x(t, k++) = t - l >= 0 ? s.dc(t - l, i) : 0.0;
+    if (f.command_positions)
+      for (int i = 0; i < kNumArmJoints; ++i) {
+        x(t, k++) = std::sin(trace.command(t, i));
+        x(t, k++) = std::cos(trace.command(t, i));
+      }
+  }
+  return x;
+}
+
+// Rows of `m` whose settling flag is 0.
+Eigen::MatrixXd Unsettled(const Eigen::MatrixXd& m, const std::vector<int>& settling) {
+  int keep = 0;
+  for (int v : settling) keep += v == 0;
+  Eigen::MatrixXd out(keep, m.cols());
+  for (int t = 0, r = 0; t < m.rows(); ++t)
+    if (!settling[t]) out.row(r++) = m.row(t);
+  return out;
+}
+
+// Subtracts each column's median over the unsettled rows.
+void SubtractColumnMedians(const std::vector<int>& settling, Eigen::MatrixXd* r) {
+  for (int c = 0; c < r->cols(); ++c) {
+    std::vector<double> v;
+    for (int t = 0; t < r->rows(); ++t)
+      if (!settling[t]) v.push_back((*r)(t, c));
+    r->col(c).array() -= Median(std::move(v));
+  }
 }
 
 // T x FeatureCount rows for joint j (the header's f_t,j, in its order).
@@ -128,26 +213,67 @@ Eigen::MatrixXd JointFeatures(const Signals& s, const ResidualFeatureOptions& o,
   return f;
 }
 
-// r = tau - w f (- per-trace median), T x 14.
+// r = tau - w f (- per-trace median over the unsettled steps), T x 14.
 Eigen::MatrixXd Residuals(const EffortTrace& trace, const Signals& s,
                           const ResidualFeatureOptions& o, const Eigen::MatrixXd& weights,
                           bool subtract_median) {
   Eigen::MatrixXd r(trace.steps(), kNumArmJoints);
-  for (int j = 0; j < kNumArmJoints; ++j) {
+  for (int j = 0; j < kNumArmJoints; ++j)
     r.col(j) = trace.effort.col(j) - JointFeatures(s, o, j) * weights.row(j).transpose();
-    if (subtract_median) {
-      std::vector<double> v(r.col(j).data(), r.col(j).data() + r.rows());
-      r.col(j).array() -= Median(std::move(v));
-    }
-  }
+  if (subtract_median) SubtractColumnMedians(s.settling, &r);
   return r;
 }
 
+// r_f = y - W_f x (- per-trace median over the unsettled steps), T x 3.
+Eigen::MatrixXd ForceResiduals(const EffortTrace& trace, const Signals& s,
+                               const ResidualFeatureOptions& o, const ForceChannelOptions& f,
+                               const Eigen::MatrixXd& weights, bool subtract_median) {
+  Eigen::MatrixXd r = s.force_sum - ForceFeatures(trace, s, o, f) * weights.transpose();
+  if (subtract_median) SubtractColumnMedians(s.settling, &r);
+  return r;
+}
+
+// max_j |r_j| / sigma_j per row (0 for an empty residual).
 Eigen::VectorXd Scores(const Eigen::MatrixXd& residual, const Eigen::VectorXd& sigma) {
-  Eigen::VectorXd z(residual.rows());
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(residual.rows());
+  if (residual.cols() == 0) return z;
   for (int t = 0; t < residual.rows(); ++t)
     z[t] = (residual.row(t).transpose().cwiseAbs().array() / sigma.array()).maxCoeff();
   return z;
+}
+
+// The combined score of the header: the enabled channels' maximum, 0 on settling steps.
+Eigen::VectorXd CombinedScores(const Eigen::MatrixXd& joint_residual, const Eigen::VectorXd& sigma,
+                               const Eigen::MatrixXd& force_residual,
+                               const Eigen::VectorXd& force_sigma, bool joint_channel,
+                               const std::vector<int>& settling) {
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(settling.size()));
+  if (joint_channel) z = Scores(joint_residual, sigma);
+  if (force_residual.cols() > 0) z = z.cwiseMax(Scores(force_residual, force_sigma));
+  for (size_t t = 0; t < settling.size(); ++t)
+    if (settling[t]) z[static_cast<Eigen::Index>(t)] = 0;
+  return z;
+}
+
+// sigma_c = max(min_sigma, Q_q(|r_c - median r_c|) / Phi^-1((1 + q) / 2)) per column of
+// the pooled residual rows.
+Eigen::VectorXd NoiseScale(const std::vector<Eigen::MatrixXd>& residuals,
+                           const std::vector<std::vector<int>>& settling, double quantile,
+                           double min_sigma) {
+  const int cols = static_cast<int>(residuals.front().cols());
+  std::vector<std::vector<double>> per(cols);
+  for (size_t i = 0; i < residuals.size(); ++i)
+    for (int t = 0; t < residuals[i].rows(); ++t)
+      if (!settling[i][t])
+        for (int c = 0; c < cols; ++c) per[c].push_back(residuals[i](t, c));
+  Eigen::VectorXd sigma(cols);
+  const double gauss = NormalQuantile(0.5 + 0.5 * quantile);
+  for (int c = 0; c < cols; ++c) {
+    const double med = Median(per[c]);
+    for (double& v : per[c]) v = std::abs(v - med);
+    sigma[c] = std::max(min_sigma, Quantile(per[c], quantile) / gauss);
+  }
+  return sigma;
 }
 
 // Ridge least squares on unit-RMS columns; the bias (column 0) is not penalised.
@@ -265,6 +391,39 @@ int FeatureCount(const ResidualFeatureOptions& o) {
          (o.tracking_error ? per : 0);
 }
 
+bool ForceChannelOptions::IsValid(std::string* error) const {
+  if (!(damping > 0) || !std::isfinite(damping)) {
+    if (error) *error = "damping = " + Num(damping) + " must be > 0";
+    return false;
+  }
+  return true;
+}
+
+int ForceFeatureCount(const ResidualFeatureOptions& o, const ForceChannelOptions& f) {
+  return 1 + (o.gravity ? 6 : 0) + o.command_lags * kNumArmJoints +
+         (f.command_positions ? 2 * kNumArmJoints : 0);
+}
+
+namespace {
+// The settling and channel fields shared by the options and the model.
+bool ChannelsValid(bool joint_channel, const ForceChannelOptions& force, double settle_error,
+                   int settle_steps, std::string* error) {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  std::string sub;
+  if (!force.IsValid(&sub)) return fail("force." + sub);
+  if (!joint_channel && !force.enabled)
+    return fail("joint_channel and force.enabled are both off: nothing to score");
+  if (!(settle_error >= 0) || !std::isfinite(settle_error))
+    return fail("settle_error = " + Num(settle_error) + " must be >= 0 (0: off)");
+  if (settle_steps < 0 || settle_steps > 10)
+    return fail("settle_steps = " + std::to_string(settle_steps) + " is outside [0, 10]");
+  return true;
+}
+}  // namespace
+
 bool RobustLabellerOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& m) {
     if (error) *error = m;
@@ -272,6 +431,7 @@ bool RobustLabellerOptions::IsValid(std::string* error) const {
   };
   std::string sub;
   if (!features.IsValid(&sub)) return fail("features." + sub);
+  if (!ChannelsValid(joint_channel, force, settle_error, settle_steps, &sub)) return fail(sub);
   const std::pair<const char*, double> positive[] = {
       {"min_sigma", min_sigma}, {"margin", margin}, {"min_on_threshold", min_on_threshold}};
   for (const auto& [name, v] : positive)
@@ -314,6 +474,22 @@ bool RobustLabellerModel::IsValid(std::string* error) const {
   for (int j = 0; j < sigma.size(); ++j)
     if (!(sigma[j] > 0) || !std::isfinite(sigma[j]))
       return fail("sigma[" + std::to_string(j) + "] = " + Num(sigma[j]) + " must be > 0");
+  if (!ChannelsValid(joint_channel, force, settle_error, settle_steps, &sub)) return fail(sub);
+  if (force.enabled) {
+    const int nff = ForceFeatureCount(features, force);
+    if (force_weights.rows() != 3 || force_weights.cols() != nff)
+      return fail("force_weights is " + std::to_string(force_weights.rows()) + " x " +
+                  std::to_string(force_weights.cols()) + ", expected 3 x " + std::to_string(nff));
+    if (!force_weights.allFinite()) return fail("force_weights has a non-finite entry");
+    if (force_sigma.size() != 3)
+      return fail("force_sigma has " + std::to_string(force_sigma.size()) + " entries, expected 3");
+    for (int c = 0; c < 3; ++c)
+      if (!(force_sigma[c] > 0) || !std::isfinite(force_sigma[c]))
+        return fail("force_sigma[" + std::to_string(c) + "] = " + Num(force_sigma[c]) +
+                    " must be > 0");
+  } else if (force_weights.size() != 0 || force_sigma.size() != 0) {
+    return fail("force_weights / force_sigma are set but the force channel is off");
+  }
   if (!(on_threshold > 0) || !std::isfinite(on_threshold))
     return fail("on_threshold = " + Num(on_threshold) + " must be > 0");
   if (!(off_threshold > 0 && off_threshold <= on_threshold))
@@ -331,54 +507,78 @@ RobustLabellerModel CalibrateRobustLabeller(const std::vector<EffortTrace>& pers
   if (person_off.empty())
     throw std::invalid_argument("CalibrateRobustLabeller: no person-off traces");
   std::vector<Signals> signals;
-  long long rows = 0;
+  std::vector<std::vector<int>> settling;
+  long long rows = 0, fit_rows = 0;
   for (size_t i = 0; i < person_off.size(); ++i) {
     ValidateTrace(person_off[i], "person_off[" + std::to_string(i) + "]");
-    signals.push_back(ComputeSignals(person_off[i], model, o.features.gravity));
+    signals.push_back(ComputeSignals(person_off[i], model, o.features.gravity, o.force,
+                                     o.settle_error, o.settle_steps));
+    settling.push_back(signals.back().settling);
     rows += person_off[i].steps();
+    for (int v : settling.back()) fit_rows += v == 0;
   }
   const int nf = FeatureCount(o.features);
-  if (rows < 2 * nf)
-    throw std::invalid_argument("CalibrateRobustLabeller: " + std::to_string(rows) +
-                                " person-off steps for " + std::to_string(nf) +
-                                " features per joint; need >= " + std::to_string(2 * nf));
+  const int nff = o.force.enabled ? ForceFeatureCount(o.features, o.force) : 0;
+  if (fit_rows < 2 * std::max(nf, nff))
+    throw std::invalid_argument("CalibrateRobustLabeller: " + std::to_string(fit_rows) +
+                                " person-off steps (not settling) for " +
+                                std::to_string(std::max(nf, nff)) +
+                                " features per model; need >= " +
+                                std::to_string(2 * std::max(nf, nff)));
   RobustLabellerModel m;
   m.features = o.features;
   m.torso_lift = model.options().torso_lift;
   m.subtract_trace_median = o.subtract_trace_median;
+  m.joint_channel = o.joint_channel;
+  m.force = o.force;
+  m.settle_error = o.settle_error;
+  m.settle_steps = o.settle_steps;
   m.weights.resize(kNumArmJoints, nf);
   for (int j = 0; j < kNumArmJoints; ++j) {
-    Eigen::MatrixXd a(rows, nf);
-    Eigen::VectorXd y(rows);
+    Eigen::MatrixXd a(fit_rows, nf);
+    Eigen::VectorXd y(fit_rows);
     long long r = 0;
     for (size_t i = 0; i < person_off.size(); ++i) {
-      const int n = person_off[i].steps();
-      a.middleRows(r, n) = JointFeatures(signals[i], o.features, j);
-      y.segment(r, n) = person_off[i].effort.col(j);
-      r += n;
+      const Eigen::MatrixXd f = Unsettled(JointFeatures(signals[i], o.features, j), settling[i]);
+      a.middleRows(r, f.rows()) = f;
+      y.segment(r, f.rows()) = Unsettled(person_off[i].effort.col(j), settling[i]);
+      r += f.rows();
     }
     m.weights.row(j) = RidgeFit(a, y, o.ridge).transpose();
   }
-  // Noise per joint from the pooled residuals, then the score distribution.
-  std::vector<Eigen::MatrixXd> residuals;
-  std::vector<std::vector<double>> per_joint(kNumArmJoints);
+  if (o.force.enabled) {
+    Eigen::MatrixXd a(fit_rows, nff), y(fit_rows, 3);
+    long long r = 0;
+    for (size_t i = 0; i < person_off.size(); ++i) {
+      const Eigen::MatrixXd f =
+          Unsettled(ForceFeatures(person_off[i], signals[i], o.features, o.force), settling[i]);
+      a.middleRows(r, f.rows()) = f;
+      y.middleRows(r, f.rows()) = Unsettled(signals[i].force_sum, settling[i]);
+      r += f.rows();
+    }
+    m.force_weights.resize(3, nff);
+    for (int c = 0; c < 3; ++c) m.force_weights.row(c) = RidgeFit(a, y.col(c), o.ridge).transpose();
+  }
+  // Noise per joint (and force axis) from the pooled residuals, then the score distribution.
+  std::vector<Eigen::MatrixXd> residuals, force_residuals;
   for (size_t i = 0; i < person_off.size(); ++i) {
     residuals.push_back(
         Residuals(person_off[i], signals[i], o.features, m.weights, o.subtract_trace_median));
-    for (int t = 0; t < residuals.back().rows(); ++t)
-      for (int j = 0; j < kNumArmJoints; ++j) per_joint[j].push_back(residuals.back()(t, j));
+    if (o.force.enabled)
+      force_residuals.push_back(ForceResiduals(person_off[i], signals[i], o.features, o.force,
+                                               m.force_weights, o.subtract_trace_median));
   }
-  m.sigma.resize(kNumArmJoints);
-  const double gauss = NormalQuantile(0.5 + 0.5 * o.sigma_quantile);
-  for (int j = 0; j < kNumArmJoints; ++j) {
-    const double med = Median(per_joint[j]);
-    for (double& v : per_joint[j]) v = std::abs(v - med);
-    m.sigma[j] = std::max(o.min_sigma, Quantile(per_joint[j], o.sigma_quantile) / gauss);
-  }
+  m.sigma = NoiseScale(residuals, settling, o.sigma_quantile, o.min_sigma);
+  if (o.force.enabled)
+    m.force_sigma = NoiseScale(force_residuals, settling, o.sigma_quantile, o.min_sigma);
+  std::vector<Eigen::VectorXd> scores;
   std::vector<double> z;
-  for (const auto& r : residuals) {
-    const Eigen::VectorXd s = Scores(r, m.sigma);
-    z.insert(z.end(), s.data(), s.data() + s.size());
+  for (size_t i = 0; i < person_off.size(); ++i) {
+    scores.push_back(CombinedScores(residuals[i], m.sigma,
+                                    o.force.enabled ? force_residuals[i] : Eigen::MatrixXd(),
+                                    m.force_sigma, m.joint_channel, settling[i]));
+    for (int t = 0; t < scores.back().size(); ++t)
+      if (!settling[i][t]) z.push_back(scores.back()[t]);
   }
   m.calibration_traces = static_cast<int>(person_off.size());
   m.calibration_steps = rows;
@@ -397,9 +597,9 @@ RobustLabellerModel CalibrateRobustLabeller(const std::vector<EffortTrace>& pers
     auto rate = [&](double on) {
       set_thresholds(on);
       long long fp = 0;
-      for (const auto& r : residuals)
-        for (int v : HysteresisLabels(Scores(r, m.sigma), m.on_threshold, m.off_threshold,
-                                      o.min_steps, o.max_gap, o.release_steps))
+      for (const auto& score : scores)
+        for (int v : HysteresisLabels(score, m.on_threshold, m.off_threshold, o.min_steps,
+                                      o.max_gap, o.release_steps))
           fp += v;
       return static_cast<double>(fp) / rows;
     };
@@ -461,11 +661,17 @@ RobustLabels LabelRobust(const EffortTrace& trace, const RobustLabellerModel& la
     throw std::invalid_argument(
         "LabelRobust: the labeller was calibrated at torso_lift = " + Num(labeller.torso_lift) +
         " m, the model has " + Num(model.options().torso_lift) + " m");
-  const Signals s = ComputeSignals(trace, model, labeller.features.gravity);
+  const Signals s = ComputeSignals(trace, model, labeller.features.gravity, labeller.force,
+                                   labeller.settle_error, labeller.settle_steps);
   RobustLabels out;
   out.residual =
       Residuals(trace, s, labeller.features, labeller.weights, labeller.subtract_trace_median);
-  out.score = Scores(out.residual, labeller.sigma);
+  if (labeller.force.enabled)
+    out.force_residual = ForceResiduals(trace, s, labeller.features, labeller.force,
+                                        labeller.force_weights, labeller.subtract_trace_median);
+  out.settling = s.settling;
+  out.score = CombinedScores(out.residual, labeller.sigma, out.force_residual,
+                             labeller.force_sigma, labeller.joint_channel, s.settling);
   out.p = HysteresisLabels(out.score, labeller.on_threshold, labeller.off_threshold,
                            labeller.min_steps, labeller.max_gap, labeller.release_steps);
   return out;
@@ -513,13 +719,15 @@ Eigen::VectorXd GetVector(const json& v, const std::string& field, int size) {
 }
 
 constexpr const char* kFormat = "assistopt.washing.robust_labeller";
+// 2: the force channel and the settling rule (a version-1 file predates them: re-calibrate).
+constexpr int kVersion = 2;
 
 }  // namespace
 
 std::string RobustLabellerToJson(const RobustLabellerModel& m) {
   json j;
   j["format"] = kFormat;
-  j["version"] = 1;
+  j["version"] = kVersion;
   j["features"] = {{"gravity", m.features.gravity},
                    {"friction", m.features.friction},
                    {"command_lags", m.features.command_lags},
@@ -535,6 +743,21 @@ std::string RobustLabellerToJson(const RobustLabellerModel& m) {
   }
   j["weights"] = w;
   j["sigma"] = std::vector<double>(m.sigma.data(), m.sigma.data() + m.sigma.size());
+  j["joint_channel"] = m.joint_channel;
+  json fw = json::array();
+  for (int r = 0; r < m.force_weights.rows(); ++r) {
+    json row = json::array();
+    for (int c = 0; c < m.force_weights.cols(); ++c) row.push_back(m.force_weights(r, c));
+    fw.push_back(row);
+  }
+  j["force"] = {{"enabled", m.force.enabled},
+                {"command_positions", m.force.command_positions},
+                {"damping", m.force.damping},
+                {"weights", fw},
+                {"sigma", std::vector<double>(m.force_sigma.data(),
+                                              m.force_sigma.data() + m.force_sigma.size())}};
+  j["settle_error"] = m.settle_error;
+  j["settle_steps"] = m.settle_steps;
   j["on_threshold"] = m.on_threshold;
   j["off_threshold"] = m.off_threshold;
   j["min_steps"] = m.min_steps;
@@ -557,10 +780,13 @@ RobustLabellerModel RobustLabellerFromJson(const std::string& text) {
   CheckKeys(
       j, "",
       {"format", "version", "features", "torso_lift", "subtract_trace_median", "weights", "sigma",
-       "on_threshold", "off_threshold", "min_steps", "max_gap", "release_steps", "calibration"});
+       "joint_channel", "force", "settle_error", "settle_steps", "on_threshold", "off_threshold",
+       "min_steps", "max_gap", "release_steps", "calibration"});
   if (!j["format"].is_string() || j["format"] != kFormat)
     JsonFail("format", std::string("must be \"") + kFormat + "\"");
-  if (GetInt(j, "version", "") != 1) JsonFail("version", "must be 1");
+  if (GetInt(j, "version", "") != kVersion)
+    JsonFail("version", "must be " + std::to_string(kVersion) +
+                            " (an older file predates the force channel: re-run the calibration)");
   RobustLabellerModel m;
   const json& f = j["features"];
   CheckKeys(f, "features",
@@ -582,6 +808,25 @@ RobustLabellerModel RobustLabellerFromJson(const std::string& text) {
   for (int r = 0; r < kNumArmJoints; ++r)
     m.weights.row(r) = GetVector(w[r], "weights[" + std::to_string(r) + "]", nf).transpose();
   m.sigma = GetVector(j["sigma"], "sigma", kNumArmJoints);
+  m.joint_channel = GetBool(j, "joint_channel", "");
+  const json& fc = j["force"];
+  CheckKeys(fc, "force", {"enabled", "command_positions", "damping", "weights", "sigma"});
+  m.force.enabled = GetBool(fc, "enabled", "force.");
+  m.force.command_positions = GetBool(fc, "command_positions", "force.");
+  m.force.damping = GetNumber(fc, "damping", "force.");
+  if (!m.force.IsValid(&error)) JsonFail("force", error);
+  const json& fw = fc["weights"];
+  const int frows = m.force.enabled ? 3 : 0;
+  if (!fw.is_array() || static_cast<int>(fw.size()) != frows)
+    JsonFail("force.weights", "must be an array of " + std::to_string(frows) + " rows");
+  const int nff = ForceFeatureCount(m.features, m.force);
+  m.force_weights.resize(frows, frows ? nff : 0);
+  for (int r = 0; r < frows; ++r)
+    m.force_weights.row(r) =
+        GetVector(fw[r], "force.weights[" + std::to_string(r) + "]", nff).transpose();
+  m.force_sigma = GetVector(fc["sigma"], "force.sigma", frows);
+  m.settle_error = GetNumber(j, "settle_error", "");
+  m.settle_steps = static_cast<int>(GetInt(j, "settle_steps", ""));
   m.on_threshold = GetNumber(j, "on_threshold", "");
   m.off_threshold = GetNumber(j, "off_threshold", "");
   m.min_steps = static_cast<int>(GetInt(j, "min_steps", ""));

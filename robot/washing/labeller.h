@@ -43,6 +43,26 @@
 //     4. release: each run is extended by release_steps steps, because p_t covers the
 //        interval (t-1, t] and the step whose sample first shows the released arm is the one
 //        in which the person let go.
+//   Force channel (ours; force.enabled): the closed chain of the two arms. Each arm's
+//   effort maps to the force at its tool, F_a = -[(J_a J_a^T + d I)^-1 J_a tau_a]_0..2
+//   (tau = -J^T W for an external wrench W; J at the measured angles, Pr2Model). A force
+//   between the two hands (the sponge pressing the held dish, a dish pushing back) acts on
+//   both arms with opposite signs and cancels in y_t = F_R + F_L, whatever its size; a
+//   person's hand on either arm does not. y_t is regressed (ridge, per axis) on
+//   [1, F_R(G_R(q)), F_L(G_L(q)), dc_{t-l,i} of all 14 joints for l < command_lags,
+//   sin c_t,i and cos c_t,i of all 14 joints (force.command_positions: the contact's
+//   dependence on where the plan puts the hands)], its residual has the per-trace median
+//   removed (subtract_trace_median: the dish's weight) and is scaled per axis by sigma_f
+//   (the joints' quantile rule). Score z_t = max(joint score, max_axis |r_f| / sigma_f),
+//   either channel switchable. Scrubbing is why: the sponge's contact force swings by
+//   10-20 N along a stroke and makes the joint residuals heavy-tailed (recall 0.17).
+//   Settling (settle_error > 0): step t is not scored (z_t = 0, so p_t = 0) and not
+//   calibrated on when an arm's tracking error ||c_k - q_k|| (rad, over its 7 joints)
+//   exceeded settle_error at some k in [t - settle_steps, t]: after a velocity-limited
+//   move (the phase's first move from rest, 2.5 rad in 0.5 s) the arm rings for a step or
+//   two in a way that is not linear in the commands. A person's push deflects the stiff
+//   arms by at most 0.08 rad (scrub) / 0.16 rad (rinse) in the collected data, so 0.2 rad
+//   cannot be reached by a push alone.
 //   Calibration thresholds: on_threshold = max(min_on_threshold, margin * B), B = the smallest
 //   threshold whose full label rule (1-4) labels at most target_false_positive_rate (0.2 %) of
 //   the calibration steps (bisection), or B = Q_quantile(z) over every calibration step when
@@ -117,8 +137,23 @@ struct ResidualFeatureOptions {
 // Features of one joint's model, per step.
 int FeatureCount(const ResidualFeatureOptions& options);
 
+// The force channel of the header.
+struct ForceChannelOptions {
+  bool enabled = false;
+  bool command_positions = true;  // sin / cos of the 14 commanded angles as features
+  double damping = 1e-4;          // d of (J J^T + d I)^-1 (m^2; keeps a singular arm finite)
+  bool IsValid(std::string* error) const;
+};
+
+// Features of the force channel, per step.
+int ForceFeatureCount(const ResidualFeatureOptions& features, const ForceChannelOptions& force);
+
 struct RobustLabellerOptions {
   ResidualFeatureOptions features;
+  bool joint_channel = true;  // the per-joint residual score
+  ForceChannelOptions force;  // the closed-chain force score
+  double settle_error = 0;    // rad; > 0: the header's settling rule (0.2 in the paper config)
+  int settle_steps = 2;
   double ridge = 1e-4;  // penalty per row on the unit-RMS columns
   bool subtract_trace_median = true;
   double min_sigma = 0.05;  // N m, floor of the per-joint noise estimate
@@ -145,8 +180,14 @@ struct RobustLabellerModel {
   ResidualFeatureOptions features;
   double torso_lift = 0;  // m, of the Pr2Model the gravity features came from
   bool subtract_trace_median = true;
+  bool joint_channel = true;
   Eigen::MatrixXd weights;  // 14 x FeatureCount(features), physical units
   Eigen::VectorXd sigma;    // 14, N m
+  ForceChannelOptions force;
+  Eigen::MatrixXd force_weights;  // 3 x ForceFeatureCount (empty when force is off)
+  Eigen::VectorXd force_sigma;    // 3, N (empty when force is off)
+  double settle_error = 0;
+  int settle_steps = 2;
   double on_threshold = 0, off_threshold = 0;
   int min_steps = 2, max_gap = 1, release_steps = 1;
   // Provenance: calibration size and its score quantile.
@@ -164,9 +205,11 @@ RobustLabellerModel CalibrateRobustLabeller(const std::vector<EffortTrace>& pers
                                             const RobustLabellerOptions& options = {});
 
 struct RobustLabels {
-  std::vector<int> p;        // 0/1 per step
-  Eigen::VectorXd score;     // z_t
-  Eigen::MatrixXd residual;  // T x 14, r_t,j in N m (after the median)
+  std::vector<int> p;              // 0/1 per step
+  Eigen::VectorXd score;           // z_t (0 on settling steps)
+  Eigen::MatrixXd residual;        // T x 14, r_t,j in N m (after the median)
+  Eigen::MatrixXd force_residual;  // T x 3, N (empty when the force channel is off)
+  std::vector<int> settling;       // 1 where the settling rule left the step unscored
 };
 
 // Throws std::invalid_argument on a bad trace or when `model`'s torso differs from the

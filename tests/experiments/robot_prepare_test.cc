@@ -138,6 +138,31 @@ TEST(LoadPrepareConfig, TheShippedPaperConfigLoadsAndRoundTripsThroughJson) {
   EXPECT_TRUE(j["preprocessing"].contains("smoothing_window"));
   EXPECT_EQ(j["preprocessing"]["live_p"], "row");  // enums by their config spelling
   EXPECT_EQ(j["labeller"]["literal"]["norm"], "l2");
+  // The labeller's force channel and settling rule are read and written (the paper config
+  // turns both on).
+  EXPECT_TRUE(c.robust.force.enabled);
+  EXPECT_DOUBLE_EQ(c.robust.settle_error, 0.2);
+  EXPECT_EQ(j["labeller"]["robust"]["force"]["enabled"], true);
+  EXPECT_EQ(j["labeller"]["robust"]["settle_steps"], 2);
+}
+
+TEST(LoadPrepareConfig, TheFreshDataChecksLoadAndDifferFromThePaperRange) {
+  const PrepareConfig paper =
+      LoadPrepareConfig(ASSISTOPT_SOURCE_DIR "/experiments/robot/paper.yaml");
+  for (const char* name : {"fresh_data.yaml", "fresh_data_full.yaml"}) {
+    const PrepareConfig c =
+        LoadPrepareConfig(std::string(ASSISTOPT_SOURCE_DIR "/experiments/robot/checks/") + name);
+    // Seeds after every range the paper config uses (its trials and its other person's).
+    EXPECT_GT(c.first_seed, paper.first_seed + 500 + paper.other_person_trials) << name;
+    EXPECT_NE(c.sim.scene_seed_offset, paper.sim.scene_seed_offset) << name;
+    // A third person: the hold itself differs, not only the timings.
+    EXPECT_LT(c.other_person.max_force, paper.other_person.max_force) << name;
+    EXPECT_LT(c.other_person.stiffness, paper.other_person.stiffness) << name;
+    // The labeller is the paper config's.
+    EXPECT_EQ(c.robust.force.enabled, paper.robust.force.enabled) << name;
+    EXPECT_EQ(c.robust.settle_error, paper.robust.settle_error) << name;
+    EXPECT_EQ(c.robust.features.command_lags, paper.robust.features.command_lags) << name;
+  }
 }
 
 }  // namespace

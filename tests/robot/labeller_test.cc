@@ -478,13 +478,179 @@ TEST_F(LabellerTest, JsonRoundTripAndStrictParsing) {
             }).find("features"),
             std::string::npos);
   EXPECT_NE(ErrorOf([&] {
-              RobustLabellerFromJson(edit("\"sigma\": [", "\"sigma\": [1.0,"));
+              RobustLabellerFromJson(edit("\"sigma\": [\n", "\"sigma\": [1.0,\n"));
             }).find("'sigma'"),
             std::string::npos);
   EXPECT_NE(ErrorOf([&] { RobustLabellerFromJson("{"); }).find("parse error"), std::string::npos);
   // A different torso changes the gravity features: refused.
   const Pr2Model raised(Pr2ModelOptions{.torso_lift = 0.2});
   EXPECT_NE(ErrorOf([&] { LabelRobust(tr, lab, raised); }).find("torso_lift"), std::string::npos);
+}
+
+// Adds the joint torques with which the PID resists a force at an arm's tool
+// (tau = -J^T [F; 0], J at the measured angles of step t).
+void AddToolForce(const Pr2Model& model, Arm arm, int t, const Eigen::Vector3d& force,
+                  EffortTrace* tr) {
+  const int a = static_cast<int>(arm);
+  const ArmVector q = tr->position.row(t).segment<kArmDof>(7 * a).transpose();
+  Eigen::Matrix<double, 6, 1> w = Eigen::Matrix<double, 6, 1>::Zero();
+  w.head<3>() = force;
+  tr->effort.row(t).segment<kArmDof>(7 * a) -= (model.Jacobian(arm, q).transpose() * w).transpose();
+}
+
+// A force between the hands (the sponge on the held dish): +f on the left tool, -f on the
+// right one, swinging with the stroke (period 6 steps, amplitude `amplitude` N).
+void AddInternalForce(const Pr2Model& model, double amplitude, uint64_t seed, EffortTrace* tr) {
+  core::Rng rng(seed);
+  const double phase = rng.Uniform(0, 2 * M_PI);
+  for (int t = 0; t < tr->steps(); ++t) {
+    const Eigen::Vector3d f(0.3 * amplitude * std::sin(2 * M_PI * t / 6 + phase), 0,
+                            amplitude * (1 + std::sin(2 * M_PI * t / 6 + phase)));
+    AddToolForce(model, Arm::kLeft, t, f, tr);
+    AddToolForce(model, Arm::kRight, t, -f, tr);
+  }
+}
+
+// Person-off scrubbing: the hands' own slow motion and the stroke's force between them (no
+// faucet moves in this phase).
+std::vector<EffortTrace> ScrubbingPersonOff(const Pr2Model& model, uint64_t first_seed, int count) {
+  std::vector<EffortTrace> out;
+  for (int i = 0; i < count; ++i) {
+    Synth s;
+    s.seed = first_seed + i;
+    out.push_back(MakeTrace(s, model));
+    AddInternalForce(model, 6.0, first_seed + 1000 + i, &out.back());
+  }
+  return out;
+}
+
+TEST_F(LabellerTest, ForceChannelCancelsForcesBetweenTheHandsAndFindsAPerson) {
+  const std::vector<EffortTrace> cal = ScrubbingPersonOff(model_, 100, 10);
+  RobustLabellerOptions joints, force;
+  force.joint_channel = false;
+  force.force.enabled = true;
+  const RobustLabellerModel by_joints = CalibrateRobustLabeller(cal, model_, joints);
+  const RobustLabellerModel by_force = CalibrateRobustLabeller(cal, model_, force);
+  ASSERT_EQ(by_force.force_weights.rows(), 3);
+  ASSERT_EQ(by_force.force_weights.cols(), ForceFeatureCount(force.features, force.force));
+
+  // A stroke pressing three times harder than any calibration trace, and a person pressing
+  // the sponge arm down with 12 N over steps 60-65.
+  Synth s;
+  s.seed = 41;
+  EffortTrace tr = MakeTrace(s, model_);
+  AddInternalForce(model_, 18.0, 77, &tr);
+  const std::vector<int> none(tr.steps(), 0);
+  EXPECT_GT(GradeLabels(LabelRobust(tr, by_joints, model_).p, none).fp, 0)
+      << "the joint residuals should see the harder stroke";
+  const RobustLabels quiet = LabelRobust(tr, by_force, model_);
+  EXPECT_EQ(Sum(quiet.p), 0) << "max force score " << quiet.score.maxCoeff();
+
+  std::vector<int> truth(tr.steps(), 0);
+  for (int t = 60; t < 66; ++t) {
+    AddToolForce(model_, Arm::kLeft, t, Eigen::Vector3d(0, 0, -12), &tr);
+    truth[t] = 1;
+  }
+  truth[66] = 1;  // the step in which the person let go
+  const RobustLabels r = LabelRobust(tr, by_force, model_);
+  ASSERT_EQ(r.force_residual.rows(), tr.steps());
+  EXPECT_LT(r.force_residual(62, 2), -8.0) << "the person's 12 N down, in N";
+  const LabelScores sc = GradeLabels(r.p, truth);
+  EXPECT_EQ(sc.pushes_detected, 1);
+  EXPECT_EQ(sc.fp, 0);
+  EXPECT_GE(sc.recall, 6.0 / 7.0);
+}
+
+TEST_F(LabellerTest, SettlingStepsAreNeitherScoredNorCalibratedOn) {
+  // The arm lags its command by 0.3 rad at step 50 (a velocity-limited move) and rings for
+  // two steps with torques no linear feature explains.
+  auto ringing = [&](uint64_t seed) {
+    Synth s;
+    s.seed = seed;
+    EffortTrace tr = MakeTrace(s, model_);
+    tr.position(50, 8) = tr.command(50, 8) - 0.3;
+    tr.effort.row(50).segment<4>(7) += Eigen::RowVector4d(25, -20, 15, 10);
+    tr.effort.row(51).segment<4>(7) += Eigen::RowVector4d(-15, 18, -12, 9);
+    tr.effort.row(52).segment<4>(7) += Eigen::RowVector4d(8, -6, 7, -5);
+    return tr;
+  };
+  std::vector<EffortTrace> cal = PersonOff(model_, 100, 10);
+  for (int i = 0; i < 3; ++i) cal.push_back(ringing(300 + i));
+  RobustLabellerOptions plain, settle;
+  settle.settle_error = 0.2;
+  settle.settle_steps = 2;
+  const RobustLabellerModel lab_plain = CalibrateRobustLabeller(cal, model_, plain);
+  const RobustLabellerModel lab_settle = CalibrateRobustLabeller(cal, model_, settle);
+  // The ringing inflates the plain calibration's noise and threshold.
+  EXPECT_GT(lab_plain.on_threshold * lab_plain.sigma[7], lab_settle.on_threshold * lab_settle.sigma[7]);
+
+  Synth s = WithPushes();
+  EffortTrace tr = MakeTrace(s, model_);
+  tr.position(50, 8) = tr.command(50, 8) - 0.3;
+  tr.effort.row(51).segment<4>(7) += Eigen::RowVector4d(-15, 18, -12, 9);
+  const RobustLabels r = LabelRobust(tr, lab_settle, model_);
+  for (int t : {50, 51, 52}) {
+    EXPECT_EQ(r.settling[t], 1) << t;
+    EXPECT_EQ(r.score[t], 0) << t;
+  }
+  EXPECT_EQ(r.settling[53], 0);
+  EXPECT_EQ(r.settling[49], 0);
+  // Every push is still found, nothing else is labelled.
+  const LabelScores sc = GradeLabels(r.p, Truth(s));
+  EXPECT_EQ(sc.pushes_detected, 4);
+  EXPECT_EQ(sc.fp, 0);
+}
+
+TEST_F(LabellerTest, ChannelAndSettlingOptionsAreChecked) {
+  RobustLabellerOptions o;
+  std::string error;
+  o.joint_channel = false;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("nothing to score"), std::string::npos) << error;
+  o.force.enabled = true;
+  EXPECT_TRUE(o.IsValid(&error)) << error;
+  o.force.damping = 0;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("force.damping"), std::string::npos) << error;
+  o.force.damping = 1e-4;
+  o.settle_error = -1;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("settle_error"), std::string::npos) << error;
+  o.settle_error = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(o.IsValid(&error));
+  o.settle_error = 0.2;
+  o.settle_steps = -1;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("settle_steps"), std::string::npos) << error;
+}
+
+TEST_F(LabellerTest, ForceChannelJsonRoundTrip) {
+  RobustLabellerOptions o;
+  o.force.enabled = true;
+  o.settle_error = 0.2;
+  const RobustLabellerModel lab = CalibrateRobustLabeller(ScrubbingPersonOff(model_, 100, 10), model_, o);
+  const std::string text = RobustLabellerToJson(lab);
+  const RobustLabellerModel back = RobustLabellerFromJson(text);
+  EXPECT_EQ(back.force_weights, lab.force_weights);
+  EXPECT_EQ(back.force_sigma, lab.force_sigma);
+  EXPECT_EQ(back.settle_error, 0.2);
+  EXPECT_TRUE(back.force.enabled);
+  EffortTrace tr = MakeTrace(WithPushes(), model_);
+  AddInternalForce(model_, 6.0, 5, &tr);
+  EXPECT_EQ(LabelRobust(tr, back, model_).p, LabelRobust(tr, lab, model_).p);
+  // The force weights' size follows the features: a short row is named.
+  std::string bad = text;
+  const size_t at = bad.find("\"weights\": [", bad.find("\"force\""));
+  ASSERT_NE(at, std::string::npos);
+  const size_t row = bad.find('[', bad.find('[', at) + 1);
+  bad.insert(row + 1, "1.0, ");
+  EXPECT_NE(ErrorOf([&] { RobustLabellerFromJson(bad); }).find("force.weights[0]"),
+            std::string::npos);
+  // A version-1 file (before the force channel) is refused with the remedy.
+  std::string old = text;
+  old.replace(old.find("\"version\": 2"), 12, "\"version\": 1");
+  EXPECT_NE(ErrorOf([&] { RobustLabellerFromJson(old); }).find("re-run the calibration"),
+            std::string::npos);
 }
 
 }  // namespace
