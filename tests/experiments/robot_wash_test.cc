@@ -173,6 +173,30 @@ TEST(PoolAblation, PoolsByPhaseConditionAndSolverWithIntervals) {
   EXPECT_NEAR(only_a[1].mean.at("assistance_share"), 0.1, 1e-12);
 }
 
+TEST(LoadAblationConfig, TheNoAbortDiagnosticDiffersFromThePaperOnlyWhereItSays) {
+  const std::string dir = std::string(ASSISTOPT_SOURCE_DIR) + "/experiments/robot/";
+  const AblationConfig paper = LoadAblationConfig(dir + "paper.yaml");
+  const AblationConfig c = LoadAblationConfig(dir + "checks/scrub_no_abort.yaml");
+  ASSERT_EQ(c.phases.size(), 1u);
+  EXPECT_EQ(c.phases[0], robot::WashPhase::kScrub);
+  EXPECT_EQ(c.conditions.size(), 2u);
+  EXPECT_TRUE(c.more_solvers.empty());
+  EXPECT_EQ(c.wash.controller.abort_threshold, 1.0);
+  EXPECT_EQ(paper.wash.controller.abort_threshold, 0.8);
+  // Everything else is the paper's: the same scenes, models and controller.
+  EXPECT_EQ(c.first_seed, paper.first_seed);
+  EXPECT_EQ(c.seeds, paper.seeds);
+  EXPECT_EQ(c.training_seeds, paper.training_seeds);
+  nlohmann::json a = AblationConfigJson(c), b = AblationConfigJson(paper);
+  for (nlohmann::json* j : {&a, &b}) {
+    j->erase("phases");
+    j->erase("conditions");
+    j->erase("more_solvers");
+    (*j)["controller"].erase("abort_threshold");
+  }
+  EXPECT_EQ(a, b);
+}
+
 TEST(LoadAblationConfig, TheShippedConfigLoadsAndBadKeysNameFileAndKey) {
   const AblationConfig c = LoadAblationConfig(std::string(ASSISTOPT_SOURCE_DIR) +
                                               "/experiments/robot/paper.yaml");
