@@ -488,6 +488,57 @@ nlohmann::json TrainModel(const ModelJob& job, const std::string& out) {
   return info;
 }
 
+// The models of a run: trained once (under a lock file, so concurrent shards on a shared
+// folder never train the same model twice), loaded once, shared by every evaluation.
+class ModelStore {
+ public:
+  explicit ModelStore(std::string out) : out_(std::move(out)) {}
+
+  // The model of `job` and its training record: from memory, from the cache folder, or
+  // trained now. Thread-safe; a model being trained by another thread or process is
+  // waited for.
+  std::pair<const core::AutoregressiveModel*, const nlohmann::json*> Get(const ModelJob& job) {
+    const std::string key = job.path();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      auto it = models_.find(key);
+      if (it != models_.end()) return {&it->second, &info_.at(key)};
+    }
+    const std::string file = out_ + "/" + key;
+    nlohmann::json info;
+    bool trained_now = false;
+    {
+      const FileLock lock(file + ".lock");
+      if (std::filesystem::exists(file) && std::filesystem::exists(file + ".json")) {
+        info = nlohmann::json::parse(core::ReadFile(file + ".json"));
+      } else {
+        std::fprintf(stderr, "sweep: training model %s seed %lld ...\n", job.key.c_str(), job.seed);
+        info = TrainModel(job, out_);
+        trained_now = true;
+      }
+    }
+    core::AutoregressiveModel m = core::LoadModel(file, core::Layout::Toy2d());
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (trained_now) ++trained_;
+    info_.emplace(key, std::move(info));
+    auto [it, inserted] = models_.emplace(key, std::move(m));
+    (void)inserted;  // another thread loaded it meanwhile: the same file
+    return {&it->second, &info_.at(key)};
+  }
+
+  int trained() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return trained_;
+  }
+
+ private:
+  std::string out_;
+  mutable std::mutex mutex_;
+  std::map<std::string, core::AutoregressiveModel> models_;
+  std::map<std::string, nlohmann::json> info_;
+  int trained_ = 0;
+};
+
 const std::map<std::string, std::array<double, 3>> kPaper = {
     {"no_bp", {0.88, 0.55, 54}}, {"bp_u", {1.00, 0.62, 48}}, {"bp_p", {0.76, 0.50, 147}}, {"bp_up", {0.98, 0.90, 74}}};
 
@@ -639,12 +690,53 @@ void WriteParetoFigure(const std::string& path, const nlohmann::json& methods) {
 
 }  // namespace
 
+std::string SweepPlanHash(const SweepConfig& config, const std::vector<SweepPoint>& points) {
+  std::vector<std::string> ids;
+  for (const SweepPoint& p : points) ids.push_back(p.id);
+  std::vector<long long> caps = {config.validation.first, config.validation.count, config.test.first,
+                                 config.test.count};
+  for (const SweepMethod& m : config.methods) {
+    caps.push_back(m.validation_episodes);
+    caps.push_back(m.test_episodes);
+  }
+  return PlanHash(ids, config.training_seeds, caps);
+}
+
+nlohmann::json MergeSweep(const SweepConfig& config, const SweepOptions& options,
+                          const std::vector<std::string>& shard_dirs) {
+  if (!options.shard.whole()) throw std::invalid_argument("sweep merge: --shard does not apply to a merge");
+  const std::string& out = options.out;
+  std::filesystem::create_directories(out + "/models");
+  const std::string plan = SweepPlanHash(config, ExpandGrid(config));
+  int duplicates = 0;
+  const std::vector<nlohmann::json> merged = MergeShardRecords(out, shard_dirs, plan, &duplicates);
+  // Models trained in other folders (shards without a shared folder): copied in, atomically.
+  for (const std::string& d : shard_dirs) {
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(d + "/models", ec)) {
+      const std::string name = e.path().filename().string();
+      if (!e.is_regular_file() || name.size() < 5 || name.compare(name.size() - 5, 5, ".lock") == 0) continue;
+      const std::string target = out + "/models/" + name;
+      if (!std::filesystem::exists(target)) core::WriteFileAtomically(target, core::ReadFile(e.path().string()));
+    }
+  }
+  std::string text;
+  for (const auto& r : merged) text += r.dump() + "\n";
+  core::WriteFileAtomically(out + "/records.jsonl", text);
+  std::fprintf(stderr, "sweep merge: %zu records (%d repeats dropped) into %s/records.jsonl\n", merged.size(),
+               duplicates, out.c_str());
+  return RunSweep(config, options);
+}
+
 nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) {
   const auto t0 = Clock::now();
   const std::string& out = options.out;
   std::filesystem::create_directories(out + "/models");
   const std::vector<SweepPoint> points = ExpandGrid(config);
-  const std::string records_path = out + "/records.jsonl";
+  const ShardSpec& shard = options.shard;
+  const std::string plan = SweepPlanHash(config, points);
+  // A shard appends to its own file; the whole plan to records.jsonl.
+  const std::string records_path = shard.whole() ? out + "/records.jsonl" : ShardRecordsPath(out, shard);
   std::vector<nlohmann::json> records = ReadRecords(records_path);
   if (std::filesystem::exists(records_path) && std::filesystem::file_size(records_path) > 0) {
     const std::string text = core::ReadFile(records_path);
@@ -652,6 +744,16 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
   }
   std::set<std::string> done;
   for (const auto& r : records) done.insert(r.value("id", "") + "/" + r.value("split", ""));
+  if (!shard.whole()) {
+    // What any process recorded in this folder is done (a resubmitted shard, a shard of
+    // another N, a finished single-process run).
+    std::vector<std::string> files = ShardRecordFiles(out);
+    files.push_back(out + "/records.jsonl");
+    for (const std::string& f : files) {
+      if (f == records_path) continue;
+      for (const auto& r : ReadRecords(f)) done.insert(r.value("id", "") + "/" + r.value("split", ""));
+    }
+  }
   std::map<std::string, const SweepPoint*> by_id;
   for (const SweepPoint& p : points) by_id[p.id] = &p;
   std::fprintf(stderr, "sweep: %zu points in %zu methods, %zu records already in %s\n", points.size(),
@@ -668,30 +770,18 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
       }
     }
   }
-  std::map<std::string, nlohmann::json> model_info;
-  std::map<std::string, core::AutoregressiveModel> models;
+  // A shard trains its share of the models first (model job i for i % N == K); the
+  // models of other shards' shares are trained or waited for when a point needs them.
+  std::vector<ModelJob> own_jobs;
+  for (size_t i = 0; i < jobs.size(); ++i)
+    if (shard.Owns(i)) own_jobs.push_back(jobs[i]);
+  ModelStore store(out);
   std::mutex mutex;
-  int trained = 0;
   const auto t_models = Clock::now();
-  ParallelFor(static_cast<int>(jobs.size()), config.jobs, [&](int i) {
-    const ModelJob& j = jobs[i];
-    nlohmann::json info;
-    const std::string file = out + "/" + j.path();
-    if (std::filesystem::exists(file) && std::filesystem::exists(file + ".json")) {
-      info = nlohmann::json::parse(core::ReadFile(file + ".json"));
-    } else {
-      std::fprintf(stderr, "sweep: training model %s seed %lld ...\n", j.key.c_str(), j.seed);
-      info = TrainModel(j, out);
-      std::lock_guard<std::mutex> lock(mutex);
-      ++trained;
-    }
-    core::AutoregressiveModel m = core::LoadModel(file, core::Layout::Toy2d());
-    std::lock_guard<std::mutex> lock(mutex);
-    model_info[j.path()] = info;
-    models.emplace(j.path(), std::move(m));
-  });
+  ParallelFor(static_cast<int>(own_jobs.size()), config.jobs, [&](int i) { store.Get(own_jobs[i]); });
   const double model_seconds = Since(t_models);
-  std::fprintf(stderr, "sweep: %zu models (%d trained) in %.0f s\n", jobs.size(), trained, model_seconds);
+  std::fprintf(stderr, "sweep: %zu models (%d trained) in %.0f s\n", own_jobs.size(), store.trained(),
+               model_seconds);
 
   const nlohmann::json run = RunRecord(options.seed, nlohmann::json::object());
   auto evaluate = [&](const SweepPoint& p, const std::string& split) {
@@ -708,9 +798,9 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
     for (int k = 0; k < p.config.datasets; ++k) {
       std::vector<const core::AutoregressiveModel*> dataset_models;
       for (long long s : config.training_seeds) {
-        const std::string key = ModelJob{p.dataset_model_keys[k], s, &p, k}.path();
-        used.push_back(model_info.at(key));
-        dataset_models.push_back(&models.at(key));
+        const auto [model, info] = store.Get(ModelJob{p.dataset_model_keys[k], s, &p, k});
+        used.push_back(*info);
+        dataset_models.push_back(model);
       }
       std::vector<ConditionResult> dataset_parts;
       const auto controllers = DatasetControllers(dataset_models, p.config.ensemble);
@@ -745,6 +835,7 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
     for (const auto& [k, v] : config.global_set) set[k] = v;
     nlohmann::json record = {{"id", p.id},
                              {"split", split},
+                             {"plan", plan},
                              {"method", p.method},
                              {"label", method.label},
                              {"condition", method.condition},
@@ -783,13 +874,27 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
   // 2. Every point on the validation seeds. Ipopt points run one at a time on
   // one worker (MUMPS is not re-entrant) while the others take the rest.
   std::vector<const SweepPoint*> todo;
-  for (const SweepPoint& p : points) {
-    if (!done.count(p.id + "/validation")) todo.push_back(&p);
+  size_t owned = 0;
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (!shard.Owns(i)) continue;
+    ++owned;
+    if (!done.count(points[i].id + "/validation")) todo.push_back(&points[i]);
   }
   const auto t_validation = Clock::now();
-  const size_t skipped = points.size() - todo.size();
+  const size_t skipped = owned - todo.size();
   RunScheduled(todo, config.jobs, [&](const SweepPoint& p) { evaluate(p, "validation"); });
   const double validation_seconds = Since(t_validation);
+  if (!shard.whole()) {
+    // The test evaluations need every shard's validation records: `sweep merge` runs them.
+    const int trained = store.trained();
+    std::fprintf(stderr, "sweep: shard %s: %zu of %zu points evaluated (%zu already recorded), %d models trained, "
+                 "%.0f s\n", shard.Name().c_str(), todo.size(), owned, skipped, trained, Since(t0));
+    return {{"shard", shard.Name()},         {"plan", plan},
+            {"points", owned},               {"validation_evaluated", todo.size()},
+            {"validation_skipped", skipped}, {"models", own_jobs.size()},
+            {"models_trained", trained},     {"records", records_path},
+            {"seconds", Since(t0)}};
+  }
 
   // 3. Selection on validation only, then the selected points on the test seeds.
   const auto selected = SelectOnValidation(points, records);
@@ -859,7 +964,7 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
                  {"validation_skipped", skipped},
                  {"test_evaluated", test_todo.size()},
                  {"models", jobs.size()},
-                 {"models_trained", trained},
+                 {"models_trained", store.trained()},
                  {"model_seconds", model_seconds},
                  {"validation_seconds", validation_seconds},
                  {"test_seconds", test_seconds},
@@ -872,7 +977,7 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
      << "Generated by `assistopt sweep --config " << config.file << "` (git " << run["git"].get<std::string>() << ", "
      << run["cpu"].get<std::string>() << ", " << config.jobs << " jobs). This invocation: " << points.size()
      << " points, " << todo.size() << " evaluated on validation (" << skipped << " already recorded), "
-     << test_todo.size() << " on test, " << trained << " of " << jobs.size() << " models trained, "
+     << test_todo.size() << " on test, " << store.trained() << " of " << jobs.size() << " models trained, "
      << static_cast<int>(Since(t0)) << " s.\n\n"
      << "Seeds: collection " << RangeText(config.collection_seeds())
      << ", validation " << RangeText(config.validation)

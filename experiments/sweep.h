@@ -36,6 +36,7 @@
 #include <utility>
 #include <vector>
 
+#include "experiments/sweep_shard.h"
 #include "experiments/toy2d_experiment.h"
 
 namespace assistopt::experiments {
@@ -119,10 +120,24 @@ struct SweepOptions {
   std::string out;          // records.jsonl, models/, tradeoff.{md,json,png}
   bool write_report = true;
   long long seed = 1;       // recorded
+  // One shard of the plan (sweep_shard.h): its models, then its validation points, into
+  // out/records.shard-K-of-N.jsonl; no test evaluations and no report (see MergeSweep).
+  ShardSpec shard;
 };
 
+// The plan's hash (sweep_shard.h PlanHash) for these points.
+std::string SweepPlanHash(const SweepConfig& config, const std::vector<SweepPoint>& points);
+
 // Runs (or resumes) the sweep and writes the report; returns tradeoff.json's content.
+// With options.shard not whole: runs that shard and returns a summary (no report).
 nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options);
+
+// After the shards: merges their records into out/records.jsonl (MergeShardRecords over
+// out and `shard_dirs`; models those folders trained are copied into out/models when
+// missing), then runs the rest of the plan as RunSweep does (every evaluation no shard
+// recorded, the test evaluations of the selected points) and writes the report.
+nlohmann::json MergeSweep(const SweepConfig& config, const SweepOptions& options,
+                          const std::vector<std::string>& shard_dirs);
 
 // The records in out/records.jsonl (empty when there is none).
 std::vector<nlohmann::json> ReadRecords(const std::string& path);

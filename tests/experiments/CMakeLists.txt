@@ -6,6 +6,8 @@ if(TARGET assistopt_experiments AND ASSISTOPT_WITH_TOY2D)
 endif()
 if(TARGET assistopt_experiments AND ASSISTOPT_WITH_TOY2D)
   assistopt_add_test(experiments_sweep_test LABEL toy2d SOURCES sweep_test.cc LIBS assistopt_experiments TIMEOUT 300)
+  assistopt_add_test(experiments_sweep_shard_test LABEL toy2d SOURCES sweep_shard_test.cc
+                     LIBS assistopt_experiments TIMEOUT 300)
 endif()
 if(TARGET assistopt_experiments AND ASSISTOPT_WITH_ROBOT)
   assistopt_add_test(experiments_robot_demo_test LABEL robot SOURCES robot_demo_test.cc
