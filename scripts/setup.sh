@@ -20,6 +20,8 @@ packages=(
   clang libclang-rt-14-dev
   # figures drawn from the written CSV/JSON (plots/)
   python3-matplotlib
+  # the cluster test: a single-node SLURM started by tests/cluster/slurm_sweep_test.sh
+  slurm-wlm munge
   # ROS 1 driver backend (robot/ros): roscpp, the standard messages, a master for the
   # loopback tests, rostopic for debugging (docs/pr2_interface.md sec. 2.2; the ros-*
   # .msg sources are for generating the project's own control_msgs)

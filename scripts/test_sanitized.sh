@@ -18,8 +18,9 @@ cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS
   -DASSISTOPT_BUILD_BENCHMARKS=OFF -DASSISTOPT_NATIVE=OFF
 cmake --build build-sanitize -j"$jobs"
 cd build-sanitize
-# The install/consumer test builds a consumer against the installed package: nothing in it
-# is sanitizer-specific, and the main suite runs it.
+# The install/consumer test builds a consumer against the installed package, the cluster
+# test starts a SLURM and runs the CLI under it: nothing in either is sanitizer-specific
+# (the shard code's unit tests run here), and the main suite runs both.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   LSAN_OPTIONS=suppressions="$PWD/../tests/sanitizers/lsan.supp" \
-  ctest --output-on-failure -j"$jobs" -E '^install\.' "$@"
+  ctest --output-on-failure -j"$jobs" -E '^(install|cluster)\.' "$@"

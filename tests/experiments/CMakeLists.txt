@@ -35,6 +35,13 @@ if(TARGET assistopt AND ASSISTOPT_WITH_ROBOT)
   set_tests_properties(robot.ReproduceQuickWritesEveryOutput PROPERTIES LABELS robot TIMEOUT 300)
 endif()
 if(TARGET assistopt AND ASSISTOPT_WITH_TOY2D)
+  # The quick sweep as a 4-shard SLURM job array + merge on a single-node cluster the test
+  # starts and stops (issue 13); skipped (77) where slurm-wlm / munge are missing.
+  add_test(NAME cluster.SlurmShardedSweepEqualsOneProcess
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/cluster/slurm_sweep_test.sh $<TARGET_FILE:assistopt>
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cluster.SlurmShardedSweepEqualsOneProcess PROPERTIES LABELS cluster TIMEOUT 600
+                       SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
   # Run from a folder without experiments/toy2d/paper.yaml, the default config is an error,
   # not the struct defaults (which differ from paper.yaml: issue 12 item 8).
   add_test(NAME toy2d.TheDefaultConfigIsNeverSilentlyReplaced
