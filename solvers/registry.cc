@@ -46,7 +46,9 @@ const OptionTable<IpoptOptions>& IpoptTable() {
       .Add("mu_strategy", &IpoptOptions::mu_strategy, "Ipopt mu_strategy: adaptive or monotone")
       .Add("warm_start", &IpoptOptions::warm_start, "start from the previous solve's multipliers")
       .Add("warm_start_mu", &IpoptOptions::warm_start_mu, "Ipopt mu_init on a warm start")
-      .Add("print_level", &IpoptOptions::print_level, "Ipopt print_level, 0..12 (0 = quiet)");
+      .Add("print_level", &IpoptOptions::print_level, "Ipopt print_level, 0..12 (0 = quiet)")
+      .Add("mumps_mem_percent", &IpoptOptions::mumps_mem_percent,
+           "Ipopt mumps_mem_percent (MUMPS workspace beyond its estimate, %; Ipopt's default 1000)");
   return *table;
 }
 

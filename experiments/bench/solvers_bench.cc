@@ -6,8 +6,11 @@
 // The numbers in solvers/README.md come from this file.
 #include <benchmark/benchmark.h>
 
+#include <map>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/control_objective.h"
 #include "core/model.h"
@@ -16,6 +19,8 @@
 
 namespace assistopt {
 namespace {
+
+using SolverOptions = std::map<std::string, std::string>;
 
 // A control step's objective: the model after a short random history, s_obj
 // references set (as in the paper), u references at zero, p_ref = 0.
@@ -59,9 +64,9 @@ struct WashingScene {
 };
 
 void Solve(benchmark::State& state, const std::string& solver_name, const core::Budget& budget,
-           int horizon) {
+           int horizon, const SolverOptions& options = {}) {
   const WashingScene scene(horizon);
-  auto solver = solvers::MakeOptimizer(solver_name);
+  auto solver = solvers::MakeOptimizer(solver_name, options);
   Eigen::VectorXd u;
   core::Summary s;
   double evaluations = 0, improvement = 0;
@@ -87,6 +92,21 @@ const bool kRegistered = [] {
                                    [name, budget](benchmark::State& st) { Solve(st, name, budget, 1); })
           ->Unit(benchmark::kMicrosecond);
     }
+  }
+  // Ipopt's settings against its per-solve cost (issue 13), 10 evaluations: the adapter's
+  // default (mumps_mem_percent 5), Ipopt's own MUMPS workspace (1000 %), and the monotone
+  // barrier update (fewer linear solves per iteration; other iterates).
+  const std::vector<std::pair<std::string, SolverOptions>> ipopt_settings = {
+      {"default", {}},
+      {"mumps_mem_percent:1000", {{"mumps_mem_percent", "1000"}}},
+      {"monotone", {{"mu_strategy", "monotone"}}}};
+  for (const auto& [label, options] : ipopt_settings) {
+    benchmark::RegisterBenchmark(("BM_IpoptSettings/" + label).c_str(),
+                                 [options = options](benchmark::State& st) {
+                                   Solve(st, "ipopt", core::Budget{.max_iterations = 0, .max_evaluations = 10}, 1,
+                                         options);
+                                 })
+        ->Unit(benchmark::kMicrosecond);
   }
   // The paper's solver with its own budget, C_iter^test = 5, over horizons H = 1, 5, 10.
   for (const int horizon : {1, 5, 10}) {

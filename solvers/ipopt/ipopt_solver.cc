@@ -27,6 +27,8 @@ bool IpoptOptions::IsValid(std::string* error) const {
   }
   if (!(warm_start_mu > 0.0)) return fail("warm_start_mu must be > 0");
   if (print_level < 0 || print_level > 12) return fail("print_level must be in [0, 12]");
+  if (mumps_mem_percent < 0 || mumps_mem_percent > 100000)
+    return fail("mumps_mem_percent must be in [0, 100000]");
   return true;
 }
 
@@ -210,6 +212,7 @@ class IpoptSolver final : public core::Optimizer {
     o->SetNumericValue("constr_viol_tol", options_.constraint_tolerance);
     o->SetNumericValue("acceptable_tol", options_.acceptable_tolerance);
     o->SetStringValue("mu_strategy", options_.mu_strategy);
+    o->SetIntegerValue("mumps_mem_percent", options_.mumps_mem_percent);
     o->SetNumericValue("nlp_lower_bound_inf", -0.5 * kInfinity);
     o->SetNumericValue("nlp_upper_bound_inf", 0.5 * kInfinity);
   }

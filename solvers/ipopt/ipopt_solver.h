@@ -26,6 +26,12 @@ struct IpoptOptions {
   bool warm_start = false;               // reuse the previous solve's multipliers
   double warm_start_mu = 1e-4;           // `mu_init` on a warm start
   int print_level = 0;                   // Ipopt's `print_level`, 0..12
+  // Ipopt `mumps_mem_percent`: MUMPS' workspace beyond its own estimate, in percent.
+  // Ipopt's default, 1000, allocates (and frees) ten times the estimate at every
+  // factorization: a quarter of a 10-iteration solve of a 14-variable problem here. When
+  // the workspace is short MUMPS says so and Ipopt raises the percentage and factorizes
+  // again, so the iterates are the same (checked: identical results and f_drop).
+  int mumps_mem_percent = 5;
 
   bool IsValid(std::string* error) const;
 };
