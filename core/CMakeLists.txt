@@ -6,6 +6,7 @@ add_library(assistopt_core
   episode.cc
   intervals.cc
   layout.cc
+  inference_lstm.cc
   lstm.cc
   model.cc
   model_io.cc

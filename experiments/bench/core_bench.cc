@@ -2,7 +2,10 @@
 //   assistopt_bench --benchmark_filter='Model|Training|Control'
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+
 #include "core/controller.h"
+#include "core/inference_lstm.h"
 #include "core/lstm.h"
 #include "core/model.h"
 #include "core/random.h"
@@ -33,6 +36,38 @@ void BM_ModelStep(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ModelStep)->Arg(39)->Arg(7);
+
+// The same step on the float inference path (core/inference_lstm.h), state kept in float;
+// range(1): the kernel (0 = the fastest available, 1 = AVX2, 2 = Eigen's products).
+void BM_ModelStepFloat(benchmark::State& state) {
+  const core::AutoregressiveModel model = MakeModel(static_cast<int>(state.range(0)));
+  const core::InferenceKernel wanted[] = {core::InferenceKernel::kAuto, core::InferenceKernel::kAvx2,
+                                          core::InferenceKernel::kEigen};
+  const auto available = core::InferenceLstm::AvailableKernels();
+  const core::InferenceKernel kernel = wanted[state.range(1)];
+  if (kernel != core::InferenceKernel::kAuto &&
+      std::find(available.begin(), available.end(), kernel) == available.end()) {
+    state.SkipWithError("kernel not available on this CPU");
+    return;
+  }
+  const core::InferenceLstm fast(model.weights(), kernel);
+  core::Rng rng(2);
+  Eigen::VectorXf x(model.dim()), y(model.dim());
+  for (int i = 0; i < model.dim(); ++i) x[i] = static_cast<float>(rng.Normal());
+  core::FloatLstmState a = fast.InitialState(), b = fast.InitialState();
+  for (auto _ : state) {
+    fast.Step(a, x, &b, &y);
+    std::swap(a, b);
+    benchmark::DoNotOptimize(y.data());
+  }
+  state.SetLabel(core::ToString(fast.kernel()));
+}
+BENCHMARK(BM_ModelStepFloat)
+    ->ArgNames({"dim", "kernel"})
+    ->Args({39, 0})
+    ->Args({7, 0})
+    ->Args({39, 1})
+    ->Args({39, 2});
 
 // Forward + backward + Adam on a batch of 4 episodes of T = 150 steps, 39 dims.
 void BM_TrainingStep(benchmark::State& state) {
