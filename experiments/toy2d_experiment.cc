@@ -5,112 +5,12 @@
 #include <cstring>
 #include <memory>
 #include <stdexcept>
-#include <thread>
 
 #include "solvers/registry.h"
-#include "toy2d/control.h"
 
 namespace assistopt::experiments {
 
 namespace {
-
-// The learned controller behind the game's ControlSource seam (Algorithm 1);
-// several models act as one ensemble controller.
-class LearnedSource final : public toy2d::ControlSource {
- public:
-  LearnedSource(const std::vector<const core::AutoregressiveModel*>& models, const toy2d::GameConfig& game,
-                const core::ControllerOptions& options, std::unique_ptr<core::Optimizer> optimizer)
-      : game_(game),
-        optimizer_(std::move(optimizer)),
-        controller_(models, game.ControlBox(), options, optimizer_.get()),
-        refs_(core::ControlReferences::None(models.front()->layout())),
-        none_(core::ControlReferences::None(models.front()->layout())),
-        assistance_(*models.front(), AssistanceOnly()),
-        p_index_(models.front()->layout().p_index()) {
-    refs_.u_mask.setConstant(true);  // u_ref: the goal direction; s_ref is not set (paper 3.2)
-  }
-
-  Eigen::VectorXd Act(const toy2d::Observation& s, int t, toy2d::StepExtras* extras) override {
-    s_ = s.AsVector();
-    // u_ref: the unit direction to the goal times the nominal speed (paper 3.2).
-    Eigen::VectorXd direction = (game_.goal() - s.agent).eval();
-    const double distance = direction.norm();
-    direction = distance > 1e-9 ? (direction / distance).eval() : Eigen::VectorXd::Zero(2);
-    if (t == 0) controller_.Reset(direction * game_.nominal_speed);  // Algorithm 1 line 1: u_0
-    refs_.u = direction * game_.nominal_speed;
-    if (t == 0) p_prev_ = 0.0;
-    const core::ControlDecision d = controller_.Decide(s_, refs_);
-    // The diagnostic: grad_u BCE(p_pred, 0) = p_pred * grad_u logit, a positive
-    // multiple of grad_u p_pred, at the control that is executed (an ensemble's
-    // first model: the landscape of one model, comparable across conditions).
-    assistance_.Reset(controller_.state(), s_, p_prev_, none_);
-    double bce = 0.0;
-    Eigen::Vector2d grad = Eigen::Vector2d::Zero();
-    const bool evaluated = d.u.size() == 2 && assistance_.Evaluate(d.u.data(), &bce, grad.data());
-    if (evaluated && grad.allFinite()) {
-      (*extras)["neg_grad_p_x"] = -grad.x();
-      (*extras)["neg_grad_p_y"] = -grad.y();
-    }
-    // What Commit feeds the first model with x_{t+1} when the decision runs
-    // unchanged: its own prediction of p (the ensemble's mean for one model).
-    p_prev_ = controller_.ensemble_size() > 1 && evaluated ? assistance_.LastPrediction()[p_index_] : d.p_pred;
-    (*extras)["p_pred"] = d.p_pred;
-    (*extras)["control_ms"] = 1e3 * d.seconds;
-    (*extras)["abort"] = d.abort ? 1.0 : 0.0;
-    return d.u;
-  }
-
-  void OnExecuted(const Eigen::VectorXd& u, double /*p*/, int /*t*/) override {
-    // No person during evaluation: the buffer keeps the predicted p (Algorithm 1 line 7).
-    controller_.Commit(s_, u);
-  }
-
- private:
-  static core::ControlObjectiveOptions AssistanceOnly() {
-    core::ControlObjectiveOptions o;
-    o.beta_s = 0.0;
-    o.beta_u = 0.0;
-    o.beta_p = 1.0;
-    o.delta_window = false;
-    return o;
-  }
-  toy2d::GameConfig game_;
-  std::unique_ptr<core::Optimizer> optimizer_;
-  core::Controller controller_;
-  core::ControlReferences refs_, none_;
-  core::ControlObjective assistance_;  // L_p alone, for the landscape diagnostic
-  int p_index_;
-  Eigen::VectorXd s_;
-  double p_prev_ = 0.0;
-};
-
-core::ControllerOptions ControllerOptionsFor(const Toy2dExperimentConfig& config, const Condition& c) {
-  core::ControllerOptions o;
-  o.optimize = c.optimize;
-  o.budget = config.budget;
-  o.start = config.start;
-  o.objective.beta_s = 0.0;  // s_ref is not set in the toy (paper 3.2)
-  o.objective.beta_u = c.beta_u;
-  o.objective.beta_p = c.beta_p;
-  o.objective.horizon = c.horizon;
-  o.objective.p_constraint = c.p_constraint;
-  o.objective.p_max = c.p_max;
-  o.objective.delta_window = config.delta_window;
-  return o;
-}
-
-double MeanFinite(const std::vector<double>& v, double* count) {
-  double sum = 0;
-  int n = 0;
-  for (double x : v) {
-    if (std::isfinite(x)) {
-      sum += x;
-      ++n;
-    }
-  }
-  if (count) *count = n;
-  return n ? sum / n : 0.0;
-}
 
 // The parts' messages name their structs ("toy2d::GameConfig.dt = 0: ..."); a config's
 // user reads dotted keys ("game.dt = 0: ...").
@@ -129,6 +29,21 @@ std::string DottedKeys(std::string message) {
   return message;
 }
 }  // namespace
+
+core::ControllerOptions ControllerOptionsFor(const Toy2dExperimentConfig& config, const Condition& c) {
+  core::ControllerOptions o;
+  o.optimize = c.optimize;
+  o.budget = config.budget;
+  o.start = config.start;
+  o.objective.beta_s = 0.0;  // s_ref is not set in the toy (paper 3.2)
+  o.objective.beta_u = c.beta_u;
+  o.objective.beta_p = c.beta_p;
+  o.objective.horizon = c.horizon;
+  o.objective.p_constraint = c.p_constraint;
+  o.objective.p_max = c.p_max;
+  o.objective.delta_window = config.delta_window;
+  return o;
+}
 
 bool Toy2dExperimentConfig::IsValid(std::string* error) const {
   auto fail = [&](const std::string& why) {
@@ -315,32 +230,6 @@ ConditionResult Evaluate(const core::AutoregressiveModel& model, const Toy2dExpe
   return Evaluate(model, config, condition, episodes, config.first_eval_seed);
 }
 
-GradientDiagnostic ComputeGradientDiagnostic(const std::vector<toy2d::EpisodeResult>& episodes,
-                                             const toy2d::GameConfig& game, double near_clearance) {
-  GradientDiagnostic d;
-  const toy2d::DirectionDiagnostic share = toy2d::AwayFromObstacle(
-      episodes, game.agent_radius, game.obstacle_radius, near_clearance, "neg_grad_p_x", "neg_grad_p_y");
-  double sum_cos = 0.0;
-  int n = 0;
-  for (const toy2d::EpisodeResult& r : episodes) {
-    const auto ix = r.extras.find("neg_grad_p_x"), iy = r.extras.find("neg_grad_p_y");
-    if (ix == r.extras.end() || iy == r.extras.end()) continue;
-    for (int t = 0; t < r.steps; ++t) {
-      const Eigen::Vector2d away = r.agent[t] - r.obstacle[t];
-      if (away.norm() - game.agent_radius - game.obstacle_radius >= near_clearance) continue;
-      const Eigen::Vector2d dir(ix->second[t], iy->second[t]);
-      if (!dir.allFinite() || dir.squaredNorm() == 0.0 || away.squaredNorm() == 0.0) continue;
-      sum_cos += dir.dot(away) / (dir.norm() * away.norm());
-      ++n;
-    }
-  }
-  d.near_steps = share.steps;
-  d.mean_cosine = n ? sum_cos / n : 0.0;
-  d.share_away = share.share;
-  d.share_ci = share.ci;
-  return d;
-}
-
 nlohmann::json ToJson(const GradientDiagnostic& d) {
   return {{"near_steps", d.near_steps},
           {"mean_cosine", d.mean_cosine},
@@ -356,54 +245,20 @@ ConditionResult Evaluate(const core::AutoregressiveModel& model, const Toy2dExpe
 ConditionResult Evaluate(const std::vector<const core::AutoregressiveModel*>& models,
                          const Toy2dExperimentConfig& config, const Condition& condition, int episodes,
                          long long first_seed) {
-  ConditionResult result;
-  result.condition = condition;
-  result.episodes.resize(episodes);
-  const core::ControllerOptions options = ControllerOptionsFor(config, condition);
+  toy2d::EvaluationOptions o;
+  o.controller = ControllerOptionsFor(config, condition);
   std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument("condition " + condition.name + ": " + why);
-  const int workers = std::max(1, std::min(config.threads, episodes));
-  std::vector<std::exception_ptr> errors(workers);
-  auto work = [&](int w) {
-    try {
-      toy2d::Game game(config.game);
-      for (int i = w; i < episodes; i += workers) {
-        // A fresh solver per episode, so no solver state (a sampler's RNG) crosses
-        // episodes: results do not depend on the number of workers.
-        std::unique_ptr<core::Optimizer> optimizer;
-        if (condition.optimize) optimizer = solvers::MakeOptimizer(condition.solver, condition.solver_options);
-        LearnedSource source(models, config.game, options, std::move(optimizer));
-        result.episodes[i] = toy2d::RunEpisode(game, source, first_seed + i);
-      }
-    } catch (...) {
-      errors[w] = std::current_exception();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int w = 1; w < workers; ++w) pool.emplace_back(work, w);
-  work(0);
-  for (auto& t : pool) t.join();
-  for (auto& e : errors) {
-    if (e) std::rethrow_exception(e);
+  if (!o.controller.IsValid(&why)) throw std::invalid_argument("condition " + condition.name + ": " + why);
+  if (condition.optimize) {
+    o.optimizer = [&condition] { return solvers::MakeOptimizer(condition.solver, condition.solver_options); };
   }
-  result.metrics = toy2d::ComputeMetrics(result.episodes);
-  double n_p = 0, n_ms = 0, sum_p = 0, sum_ms = 0, high = 0;
-  for (const auto& e : result.episodes) {
-    double c1 = 0, c2 = 0;
-    const auto& p = e.extras.at("p_pred");
-    const double mp = MeanFinite(p, &c1);
-    sum_p += mp * c1;
-    n_p += c1;
-    for (double v : p) high += v >= 0.5;
-    const double ms = MeanFinite(e.extras.at("control_ms"), &c2);
-    sum_ms += ms * c2;
-    n_ms += c2;
-    for (double a : e.extras.at("abort")) result.aborts += a > 0.5;
-  }
-  result.mean_p_pred = n_p ? sum_p / n_p : 0.0;
-  result.share_p_pred_high = n_p ? high / n_p : 0.0;
-  result.control_ms_per_step = n_ms ? sum_ms / n_ms : 0.0;
-  result.gradient = ComputeGradientDiagnostic(result.episodes, config.game, config.diagnostic_clearance);
+  o.episodes = episodes;
+  o.first_seed = first_seed;
+  o.threads = config.threads;
+  o.diagnostic_clearance = config.diagnostic_clearance;
+  ConditionResult result;
+  static_cast<toy2d::EvaluationResult&>(result) = toy2d::Evaluate(models, config.game, o);
+  result.condition = condition;
   return result;
 }
 
@@ -441,32 +296,9 @@ std::vector<std::vector<const core::AutoregressiveModel*>> DatasetControllers(
 
 ConditionResult Pool(const std::vector<ConditionResult>& parts) {
   ConditionResult pooled;
+  static_cast<toy2d::EvaluationResult&>(pooled) =
+      toy2d::Pool(std::vector<toy2d::EvaluationResult>(parts.begin(), parts.end()));
   pooled.condition = parts.front().condition;
-  double n = 0;
-  for (const auto& p : parts) {
-    pooled.episodes.insert(pooled.episodes.end(), p.episodes.begin(), p.episodes.end());
-    const double k = static_cast<double>(p.episodes.size());
-    pooled.mean_p_pred += k * p.mean_p_pred;
-    pooled.share_p_pred_high += k * p.share_p_pred_high;
-    pooled.control_ms_per_step += k * p.control_ms_per_step;
-    pooled.aborts += p.aborts;
-    n += k;
-  }
-  pooled.mean_p_pred /= n;
-  pooled.share_p_pred_high /= n;
-  pooled.control_ms_per_step /= n;
-  pooled.metrics = toy2d::ComputeMetrics(pooled.episodes);
-  // The diagnostic pooled over the near steps of every part.
-  double cos = 0, away = 0;
-  for (const auto& p : parts) {
-    cos += p.gradient.mean_cosine * p.gradient.near_steps;
-    away += p.gradient.share_away * p.gradient.near_steps;
-    pooled.gradient.near_steps += p.gradient.near_steps;
-  }
-  const int near = pooled.gradient.near_steps;
-  pooled.gradient.mean_cosine = near ? cos / near : 0.0;
-  pooled.gradient.share_away = near ? away / near : 0.0;
-  pooled.gradient.share_ci = toy2d::WilsonInterval(static_cast<int>(std::lround(away)), near);
   return pooled;
 }
 

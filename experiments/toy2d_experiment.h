@@ -12,6 +12,7 @@
 #include "core/model.h"
 #include "core/trainer.h"
 #include "toy2d/collect.h"
+#include "toy2d/evaluate.h"
 #include "toy2d/game.h"
 #include "toy2d/metrics.h"
 #include "toy2d/runner.h"
@@ -117,32 +118,19 @@ nlohmann::json ToJson(const Toy2dExperimentConfig& config);
 // --quick: a CI smoke run (tiny data, short training, few episodes).
 void MakeQuick(Toy2dExperimentConfig* config);
 
-// See ConditionResult::gradient.
-struct GradientDiagnostic {
-  int near_steps = 0;         // near steps with a non-zero gradient
-  double mean_cosine = 0.0;   // mean cos(-grad_u p_pred, a - o)
-  double share_away = 0.0;    // share with cosine > 0
-  toy2d::Interval share_ci;   // Wilson 95%
-};
-
-// Computes the diagnostic from the "neg_grad_p_x/y" extras the learned source reports.
-GradientDiagnostic ComputeGradientDiagnostic(const std::vector<toy2d::EpisodeResult>& episodes,
-                                             const toy2d::GameConfig& game, double near_clearance);
+// The diagnostic and the evaluation live with the game (toy2d/evaluate.h); a condition's
+// result is that evaluation with the condition it ran.
+using toy2d::ComputeGradientDiagnostic;
+using toy2d::GradientDiagnostic;
 nlohmann::json ToJson(const GradientDiagnostic& d);
 
-struct ConditionResult {
+struct ConditionResult : toy2d::EvaluationResult {
   Condition condition;
-  std::vector<toy2d::EpisodeResult> episodes;
-  toy2d::Metrics metrics;
-  double mean_p_pred = 0.0;              // over all evaluated steps
-  double share_p_pred_high = 0.0;        // steps with p_pred >= 0.5
-  double control_ms_per_step = 0.0;
-  int aborts = 0;                        // steps with p_pred >= 0.8 (not acted on in the toy)
-  // The learned assistance landscape (toy2d.md): on near-obstacle steps, the
-  // direction -grad_u p_pred at the executed u against the direction away from
-  // the obstacle (a - o). Chance: mean cosine 0, share 0.5.
-  GradientDiagnostic gradient;
 };
+
+// The controller options a condition runs with under this config (betas, horizon, the
+// hard p constraint, the budget, the start point, the delta window).
+core::ControllerOptions ControllerOptionsFor(const Toy2dExperimentConfig& config, const Condition& condition);
 
 // Plays `config.episodes` evaluation games with the model under `condition`.
 ConditionResult Evaluate(const core::AutoregressiveModel& model, const Toy2dExperimentConfig& config,

@@ -5,6 +5,8 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo>=1.16)
 
 add_library(assistopt_toy2d
   collect.cc
+  evaluate.cc
+  learned_control.cc
   control.cc
   game.cc
   human.cc

@@ -7,3 +7,4 @@ assistopt_add_test(toy2d_metrics_test LABEL toy2d SOURCES metrics_test.cc LIBS a
 assistopt_add_test(toy2d_plot_test LABEL toy2d SOURCES plot_test.cc LIBS assistopt::toy2d)
 assistopt_add_test(toy2d_oracle_test LABEL toy2d SOURCES oracle_test.cc LIBS assistopt::toy2d)
 assistopt_add_test(toy2d_measurements_test LABEL toy2d SOURCES measurements_test.cc LIBS assistopt::toy2d)
+assistopt_add_test(toy2d_evaluate_test LABEL toy2d SOURCES evaluate_test.cc LIBS assistopt::toy2d)
