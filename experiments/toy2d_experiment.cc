@@ -30,21 +30,6 @@ std::string DottedKeys(std::string message) {
 }
 }  // namespace
 
-core::ControllerOptions ControllerOptionsFor(const Toy2dExperimentConfig& config, const Condition& c) {
-  core::ControllerOptions o;
-  o.optimize = c.optimize;
-  o.budget = config.budget;
-  o.start = config.start;
-  o.objective.beta_s = 0.0;  // s_ref is not set in the toy (paper 3.2)
-  o.objective.beta_u = c.beta_u;
-  o.objective.beta_p = c.beta_p;
-  o.objective.horizon = c.horizon;
-  o.objective.p_constraint = c.p_constraint;
-  o.objective.p_max = c.p_max;
-  o.objective.delta_window = config.delta_window;
-  return o;
-}
-
 bool Toy2dExperimentConfig::IsValid(std::string* error) const {
   auto fail = [&](const std::string& why) {
     if (error) *error = why;
@@ -155,26 +140,35 @@ core::TrainerOptions Toy2dExperimentConfig::TrainingFor(long long training_seed)
   return options;
 }
 
+core::ControllerOptions Toy2dExperimentConfig::ControllerBase() const {
+  core::ControllerOptions o;
+  o.budget = budget;
+  o.start = start;
+  o.objective.beta_s = 0.0;  // s_ref is not set in the toy (paper 3.2)
+  o.objective.delta_window = delta_window;
+  return o;
+}
+
 std::vector<Condition> Toy2dExperimentConfig::PaperConditions() const {
   Condition base;
+  base.controller = ControllerBase();
   base.solver = solver;
   base.solver_options = solver_options;
-  base.horizon = horizon;
-  base.p_constraint = p_constraint;
-  base.p_max = p_max;
-  Condition no_bp = base, bp_u = base, bp_p = base, bp_up = base;
-  no_bp.name = "no_bp";
-  no_bp.optimize = false;
-  bp_u.name = "bp_u";
-  bp_u.beta_u = beta_u;
-  bp_u.beta_p = 0.0;
-  bp_p.name = "bp_p";
-  bp_p.beta_u = 0.0;
-  bp_p.beta_p = beta_p;
-  bp_up.name = "bp_up";
-  bp_up.beta_u = beta_u;
-  bp_up.beta_p = beta_p;
-  return {no_bp, bp_u, bp_p, bp_up};
+  base.controller.objective.horizon = horizon;
+  base.controller.objective.p_constraint = p_constraint;
+  base.controller.objective.p_max = p_max;
+  auto with = [&](const char* name, bool optimize, double b_u, double b_p) {
+    Condition c = base;
+    c.name = name;
+    c.controller.optimize = optimize;
+    c.controller.objective.beta_u = b_u;
+    c.controller.objective.beta_p = b_p;
+    return c;
+  };
+  // No BP keeps the objective's default betas (it optimises nothing; the betas only
+  // shape the reported objective).
+  return {with("no_bp", false, 1.0, 1.0), with("bp_u", true, beta_u, 0.0), with("bp_p", true, 0.0, beta_p),
+          with("bp_up", true, beta_u, beta_p)};
 }
 
 Condition Toy2dExperimentConfig::PaperCondition(const std::string& name) const {
@@ -185,34 +179,31 @@ Condition Toy2dExperimentConfig::PaperCondition(const std::string& name) const {
 }
 
 std::vector<Condition> Toy2dExperimentConfig::SolverConditions() const {
-  std::vector<Condition> rows;
-  for (const auto& name : table_solvers) {
+  auto row = [&](const std::string& name, const std::string& row_solver, double b_u, double b_p, int h) {
     Condition c;
     c.name = name;
-    c.solver = name;
+    c.controller = ControllerBase();
+    c.solver = row_solver;
+    c.controller.objective.beta_u = b_u;
+    c.controller.objective.beta_p = b_p;
+    c.controller.objective.horizon = h;
+    return c;
+  };
+  std::vector<Condition> rows;
+  for (const auto& name : table_solvers) {
+    // The four conditions' H, so the nsgd row is the BP u and p row.
+    Condition c = row(name, name, beta_u, beta_p, horizon);
     if (name == solver) c.solver_options = solver_options;
-    c.beta_u = beta_u;
-    c.beta_p = beta_p;
-    c.horizon = horizon;  // the four conditions' H, so the nsgd row is the BP u and p row
     rows.push_back(c);
   }
-  Condition constrained;
-  constrained.name = "ipopt+p<=" + std::to_string(table_p_max).substr(0, 4);
-  constrained.solver = "ipopt";
-  constrained.beta_u = beta_u;
-  constrained.beta_p = 0.0;  // the assistance rate is a constraint instead of a penalty
-  constrained.p_constraint = true;
-  constrained.p_max = table_p_max;
-  constrained.horizon = horizon;
+  // The assistance rate as a constraint instead of a penalty.
+  Condition constrained = row("ipopt+p<=" + std::to_string(table_p_max).substr(0, 4), "ipopt", beta_u, 0.0, horizon);
+  constrained.controller.objective.p_constraint = true;
+  constrained.controller.objective.p_max = table_p_max;
   rows.push_back(constrained);
-  Condition horizon;
-  horizon.name = solver + "+H=" + std::to_string(table_horizon);
-  horizon.solver = solver;
-  horizon.solver_options = solver_options;
-  horizon.beta_u = beta_u;
-  horizon.beta_p = beta_p;
-  horizon.horizon = table_horizon;
-  rows.push_back(horizon);
+  Condition receding = row(solver + "+H=" + std::to_string(table_horizon), solver, beta_u, beta_p, table_horizon);
+  receding.solver_options = solver_options;
+  rows.push_back(receding);
   return rows;
 }
 
@@ -246,10 +237,10 @@ ConditionResult Evaluate(const std::vector<const core::AutoregressiveModel*>& mo
                          const Toy2dExperimentConfig& config, const Condition& condition, int episodes,
                          long long first_seed) {
   toy2d::EvaluationOptions o;
-  o.controller = ControllerOptionsFor(config, condition);
+  o.controller = condition.controller;
   std::string why;
   if (!o.controller.IsValid(&why)) throw std::invalid_argument("condition " + condition.name + ": " + why);
-  if (condition.optimize) {
+  if (condition.controller.optimize) {
     o.optimizer = [&condition] { return solvers::MakeOptimizer(condition.solver, condition.solver_options); };
   }
   o.episodes = episodes;

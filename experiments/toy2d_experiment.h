@@ -19,17 +19,15 @@
 
 namespace assistopt::experiments {
 
-// One evaluated method: which terms are back-propagated and by which solver.
+// One evaluated method: the controller it runs (which terms are back-propagated, the
+// horizon, the hard p constraint, the budget...) and the solver, by registry name.
 struct Condition {
-  std::string name;            // "no_bp", "bp_u", "bp_p", "bp_up", or a solver-table row
-  bool optimize = true;        // false: No BP
-  double beta_u = 1.0;         // 0 disables the u term
-  double beta_p = 1.0;         // 0 disables the p term
+  std::string name;  // "no_bp", "bp_u", "bp_p", "bp_up", or a solver-table row
+  // optimize false: No BP; objective.beta_u / beta_p 0: that term off; beta_s is 0 in the
+  // toy (s_ref is not set, paper 3.2); budget, start and delta window from the config.
+  core::ControllerOptions controller;
   std::string solver = "nsgd";
   std::map<std::string, std::string> solver_options;
-  int horizon = 1;
-  bool p_constraint = false;   // Ipopt's hard p_pred <= p_max instead of the BCE term
-  double p_max = 0.5;
 };
 
 // An evaluation game unlike the demonstrations (issue 14): the model trained on
@@ -102,6 +100,9 @@ struct Toy2dExperimentConfig {
   core::TrainerOptions TrainingFor(long long training_seed) const;
 
   bool IsValid(std::string* error) const;
+  // The controller every condition starts from: this config's budget, start point and
+  // delta window, beta_s = 0, the objective's defaults otherwise.
+  core::ControllerOptions ControllerBase() const;
   // The four paper conditions with this config's solver and betas.
   std::vector<Condition> PaperConditions() const;
   // One of them by name; throws std::invalid_argument naming the four.
@@ -127,10 +128,6 @@ nlohmann::json ToJson(const GradientDiagnostic& d);
 struct ConditionResult : toy2d::EvaluationResult {
   Condition condition;
 };
-
-// The controller options a condition runs with under this config (betas, horizon, the
-// hard p constraint, the budget, the start point, the delta window).
-core::ControllerOptions ControllerOptionsFor(const Toy2dExperimentConfig& config, const Condition& condition);
 
 // Plays `config.episodes` evaluation games with the model under `condition`.
 ConditionResult Evaluate(const core::AutoregressiveModel& model, const Toy2dExperimentConfig& config,

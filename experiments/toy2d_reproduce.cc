@@ -321,7 +321,7 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
     std::fprintf(stderr, "toy2d: oracle (knows the obstacle's future): %d episodes ...\n", config.table_episodes);
     ConditionResult oracle;
     oracle.condition.name = "oracle";
-    oracle.condition.optimize = false;
+    oracle.condition.controller.optimize = false;
     for (int i = 0; i < config.table_episodes; ++i) {
       oracle.episodes.push_back(toy2d::PlanOracle(config.game, config.first_eval_seed + i).episode);
     }

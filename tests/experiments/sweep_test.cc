@@ -48,11 +48,11 @@ TEST(Sweep, ExpandsTheCartesianProductOfEachMethodsGrid) {
   const std::vector<SweepPoint> points = ExpandGrid(Tiny(TempDir("expand")));
   ASSERT_EQ(points.size(), 1u + 6u + 2u);
   EXPECT_EQ(points[0].method, "no_bp");
-  EXPECT_FALSE(points[0].condition.optimize);
+  EXPECT_FALSE(points[0].condition.controller.optimize);
   // Last axis fastest, values applied to the parsed config.
   EXPECT_EQ(points[1].overrides[0], (std::pair<std::string, std::string>{"evaluation.beta_p", "0.1"}));
   EXPECT_EQ(points[2].overrides[1].second, "4.0");
-  EXPECT_DOUBLE_EQ(points[4].condition.beta_p, 10.0);
+  EXPECT_DOUBLE_EQ(points[4].condition.controller.objective.beta_p, 10.0);
   EXPECT_EQ(points[6].condition.solver_options.at("epsilon"), "8.0");
   // The sweep imposes its seed ranges on every point.
   EXPECT_EQ(points[3].config.collection.first_seed, 1);
