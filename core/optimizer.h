@@ -10,6 +10,8 @@
 #include <memory>
 #include <string>
 
+#include "core/box.h"
+
 namespace assistopt::core {
 
 // An objective of n parameters. Implementations may keep mutable caches, so one
@@ -34,19 +36,6 @@ class DifferentiableFunction {
                                    double* /*jacobian*/) const {
     return NumConstraints() == 0;
   }
-};
-
-// The box every commanded control must respect (paper: u_min^threshold, u_max^threshold).
-struct Box {
-  Eigen::VectorXd lower;
-  Eigen::VectorXd upper;
-
-  int size() const { return static_cast<int>(lower.size()); }
-  // True when both ends have `n` entries, no NaN, and lower <= upper everywhere.
-  bool IsValid(int n, std::string* error) const;
-  // Clamps u into the box in place (NaN entries become the box centre).
-  void Project(Eigen::Ref<Eigen::VectorXd> u) const;
-  bool Contains(const Eigen::Ref<const Eigen::VectorXd>& u, double tolerance = 0.0) const;
 };
 
 // How much work a solve may do. A non-positive limit means "no limit", but at
@@ -91,6 +80,12 @@ struct Summary {
   }
 };
 
+// What persists between Minimize calls on one object: only what a solver documents as
+// warm-start state. Of the registered ones only Ipopt keeps any (the last solve's
+// multipliers, used when warm_start = true and the sizes match); nsgd, NLopt, Ceres and
+// CEM keep their options only (CEM seeds its sampler afresh at every solve). Never the
+// objective, the box or the budget, which every call passes anew. Callers that want no
+// dependence on call order at all make a fresh solver per episode (toy2d/evaluate.h does).
 class Optimizer {
  public:
   virtual ~Optimizer() = default;

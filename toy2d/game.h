@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "core/optimizer.h"
+#include "core/box.h"
 
 namespace assistopt::toy2d {
 
