@@ -28,7 +28,8 @@ void AddRobotCommands(CLI::App& app) {
   CLI::App* demo = robot->add_subcommand("demo",
                                          "run the initial trajectory of one phase with the "
                                          "simulated person; write episode, metrics, figures");
-  demo->add_option("--phase", options->phase, "rinse or scrub")->required();
+  auto demo_phase = std::make_shared<std::string>();
+  demo->add_option("--phase", *demo_phase, "rinse or scrub")->required();
   demo->add_option("--object", options->object,
                    "object from the paper's table (e.g. round_plate, test_fork)")
       ->required();
@@ -37,11 +38,12 @@ void AddRobotCommands(CLI::App& app) {
   demo->add_option("--steps", options->steps, "2 Hz steps (0: paper's 80 rinse / 150 scrub)");
   demo->add_option("--torso", options->torso_lift, "torso lift [m]");
   demo->add_flag("!--no-person", options->person, "run without the simulated person");
-  demo->callback([options, out] {
+  demo->callback([options, out, demo_phase] {
+    options->phase = robot::ParseWashPhase(*demo_phase);
     const DemoResult r = RunDemo(*options);
     const std::string dir =
-        out->empty() ? "results/robot/demo_" + options->phase + "_" + options->object : *out;
-    nlohmann::json config = {{"phase", options->phase},
+        out->empty() ? "results/robot/demo_" + *demo_phase + "_" + options->object : *out;
+    nlohmann::json config = {{"phase", *demo_phase},
                              {"object", options->object},
                              {"steps", options->steps},
                              {"person", options->person},
@@ -49,7 +51,7 @@ void AddRobotCommands(CLI::App& app) {
     WriteDemo(r, dir,
                               RunRecord(static_cast<long long>(options->seed), config).dump());
     const auto& m = r.metrics;
-    std::cout << options->phase << " " << options->object << " seed " << options->seed << ": "
+    std::cout << *demo_phase << " " << options->object << " seed " << options->seed << ": "
               << r.record.episode.length() << " steps, splash " << m.splash << ", coverage "
               << m.coverage << ", dirt left " << m.dirt_left << ", dish displacement "
               << m.dish_displacement << " m / " << m.dish_rotation << " rad"

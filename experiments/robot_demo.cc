@@ -17,8 +17,8 @@ using namespace robot;
 using namespace robot::washing;
 
 bool DemoOptions::IsValid(std::string* error) const {
-  if (phase != "rinse" && phase != "scrub") {
-    if (error) *error = "phase '" + phase + "' is not one of rinse, scrub";
+  if (phase != WashPhase::kRinse && phase != WashPhase::kScrub) {
+    if (error) *error = std::string("phase '") + ToString(phase) + "' is not one of rinse, scrub";
     return false;
   }
   try {
@@ -31,7 +31,7 @@ bool DemoOptions::IsValid(std::string* error) const {
     if (error) *error = "steps = " + std::to_string(steps) + " is outside [0, 100000]";
     return false;
   }
-  if (phase == "rinse" && steps != 0 && steps < 12) {
+  if (phase == WashPhase::kRinse && steps != 0 && steps < 12) {
     if (error) *error = "steps = " + std::to_string(steps) + " is below 12, the shortest rinse";
     return false;
   }
@@ -57,7 +57,7 @@ DemoResult RunDemo(const DemoOptions& o) {
   hooks.assistance = [&](double a, double b) { return robot.AssistedBetween(a, b) ? 1.0 : 0.0; };
   DemoResult r;
   r.options = o;
-  if (o.phase == "rinse") {
+  if (o.phase == WashPhase::kRinse) {
     RinseOptions ro;
     ro.seed = o.seed;
     ro.object = o.object;
@@ -94,7 +94,7 @@ void WriteDemo(const DemoResult& r, const std::string& dir, const std::string& r
   ds.episodes.push_back(r.record.episode);
   core::SaveDataset(ds, dir + "/dataset");
   nlohmann::json j;
-  j["phase"] = r.options.phase;
+  j["phase"] = ToString(r.options.phase);
   j["object"] = r.options.object;
   j["seed"] = r.options.seed;
   j["steps"] = r.record.episode.length();
@@ -123,7 +123,7 @@ void WriteDemo(const DemoResult& r, const std::string& dir, const std::string& r
                   {"slip_fraction", m.slip_fraction}};
   j["driver_outcome"] = r.record.episode.outcome;  // completed / commands_refused / faucet_failed
   const sim::TaskOutcome outcome = sim::JudgeOutcome(
-      m, r.options.phase == "rinse" ? WashPhase::kRinse : WashPhase::kScrub);
+      m, r.options.phase);
   j["outcome"] = {{"failed", outcome.failed}, {"reasons", outcome.Reasons()}};
   nlohmann::json by_reason = nlohmann::json::object();
   for (const sim::AssistEvent& e : r.events) {
@@ -147,7 +147,7 @@ void WriteDemo(const DemoResult& r, const std::string& dir, const std::string& r
   if (!r.record.frames.empty())
     WriteFramesPng(r.record.frames, r.record.frame_steps, dir + "/frames.png");
   WriteEffortsPng(r.record.episode, 0.5,
-                  r.options.phase + " / " + r.options.object + " / seed " +
+                  std::string(ToString(r.options.phase)) + " / " + r.options.object + " / seed " +
                       std::to_string(r.options.seed) +
                       "  (shaded: p = 1, the simulated person pushes)",
                   dir + "/efforts.png");

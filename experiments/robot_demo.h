@@ -2,6 +2,8 @@
 // simulated person, and its outputs (episode, metrics, figures).
 #pragma once
 
+#include "robot/wash_phase.h"
+
 #include <string>
 #include <vector>
 
@@ -14,7 +16,7 @@ namespace sim = robot::sim;
 using robot::washing::EpisodeRecord;
 
 struct DemoOptions {
-  std::string phase = "rinse";         // "rinse" or "scrub"
+  robot::WashPhase phase = robot::WashPhase::kRinse;  // kRinse or kScrub
   std::string object = "round_plate";  // sim::DishTable() name
   unsigned long long seed = 1;
   int steps = 0;            // 0: the paper's 80 (rinse) / 150 (scrub)

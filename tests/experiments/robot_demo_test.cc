@@ -11,7 +11,7 @@ namespace {
 
 TEST(RunDemo, WritesALoadableEpisodeMetricsAndFigures) {
   DemoOptions o;
-  o.phase = "scrub";
+  o.phase = robot::WashPhase::kScrub;
   o.object = "rice_bowl";
   o.steps = 12;
   o.seed = 4;
