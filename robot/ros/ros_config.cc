@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace assistopt::robot::ros {
+namespace assistopt::robot::ros1 {
 
 std::array<std::string, kNumArmJoints> RosConfig::DefaultJointNames() {
   std::array<std::string, kNumArmJoints> n;
@@ -252,4 +252,4 @@ bool JointStatePicker::Pick(const std::vector<std::string>& names,
   return true;
 }
 
-}  // namespace assistopt::robot::ros
+}  // namespace assistopt::robot::ros1

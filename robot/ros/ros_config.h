@@ -10,7 +10,7 @@
 #include "robot/pr2_driver.h"
 #include "robot/pr2_model.h"
 
-namespace assistopt::robot::ros {
+namespace assistopt::robot::ros1 {
 
 // Topics and their message types. Arm state and commands are the PR2's own; the
 // washing-task extras (object, camera, faucet, gripper) are this project's choice,
@@ -98,4 +98,4 @@ class JointStatePicker {
   std::array<int, kNumArmJoints> index_;
 };
 
-}  // namespace assistopt::robot::ros
+}  // namespace assistopt::robot::ros1

@@ -21,17 +21,17 @@
 #include <control_msgs/FollowJointTrajectoryAction.h>
 #endif
 
-namespace assistopt::robot::ros {
+namespace assistopt::robot::ros1 {
 
 struct RosPr2Driver::Impl {
   explicit Impl(const RosConfig& c) : config(c), picker(c.joint_names) {}
 
   RosConfig config;
-  std::unique_ptr<::ros::NodeHandle> nh;
-  ::ros::CallbackQueue queue;
-  std::unique_ptr<::ros::AsyncSpinner> spinner;
-  ::ros::Subscriber joint_sub, pose_sub, size_sub, image_sub, faucet_sub;
-  ::ros::Publisher arm_pub[2], faucet_pub, gripper_pub[2];
+  std::unique_ptr<ros::NodeHandle> nh;
+  ros::CallbackQueue queue;
+  std::unique_ptr<ros::AsyncSpinner> spinner;
+  ros::Subscriber joint_sub, pose_sub, size_sub, image_sub, faucet_sub;
+  ros::Publisher arm_pub[2], faucet_pub, gripper_pub[2];
   bool use_action = false;
 #ifdef ASSISTOPT_ROS_ACTION
   using Client = actionlib::SimpleActionClient<control_msgs::FollowJointTrajectoryAction>;
@@ -163,23 +163,23 @@ std::unique_ptr<RosPr2Driver> RosPr2Driver::Connect(const Pr2Model& model, const
   std::unique_ptr<RosPr2Driver> d(new RosPr2Driver(model, config));
   Impl& s = *d->impl_;
   const RosTopics& t = config.topics;
-  s.nh = std::make_unique<::ros::NodeHandle>();
+  s.nh = std::make_unique<ros::NodeHandle>();
   s.nh->setCallbackQueue(&s.queue);
   Impl* p = &s;
-  auto nodelay = ::ros::TransportHints().tcpNoDelay();
+  auto nodelay = ros::TransportHints().tcpNoDelay();
   s.joint_sub = s.nh->subscribe<sensor_msgs::JointState>(
       t.joint_states, 10, [p](const sensor_msgs::JointState::ConstPtr& m) { p->OnJointState(m); },
-      ::ros::VoidConstPtr(), nodelay);
+      ros::VoidConstPtr(), nodelay);
   s.pose_sub = s.nh->subscribe<geometry_msgs::PoseStamped>(
       t.object_pose, 2, [p](const geometry_msgs::PoseStamped::ConstPtr& m) { p->OnPose(m); },
-      ::ros::VoidConstPtr(), nodelay);
+      ros::VoidConstPtr(), nodelay);
   s.size_sub = s.nh->subscribe<geometry_msgs::Vector3Stamped>(
       t.object_size, 2, [p](const geometry_msgs::Vector3Stamped::ConstPtr& m) { p->OnSize(m); });
   s.image_sub = s.nh->subscribe<sensor_msgs::Image>(
       t.camera_image, 1, [p](const sensor_msgs::Image::ConstPtr& m) { p->OnImage(m); });
   s.faucet_sub = s.nh->subscribe<std_msgs::Bool>(
       t.faucet_state, 4, [p](const std_msgs::Bool::ConstPtr& m) { p->OnFaucet(m); },
-      ::ros::VoidConstPtr(), nodelay);
+      ros::VoidConstPtr(), nodelay);
   s.use_action = config.command_interface == "action";
   for (int a = 0; a < 2; ++a) {
 #ifdef ASSISTOPT_ROS_ACTION
@@ -191,7 +191,7 @@ std::unique_ptr<RosPr2Driver> RosPr2Driver::Connect(const Pr2Model& model, const
     s.gripper_pub[a] = s.nh->advertise<std_msgs::Bool>(t.gripper_command[a], 2);
   }
   s.faucet_pub = s.nh->advertise<std_msgs::Bool>(t.faucet_command, 2);
-  s.spinner = std::make_unique<::ros::AsyncSpinner>(1, &s.queue);
+  s.spinner = std::make_unique<ros::AsyncSpinner>(1, &s.queue);
   s.spinner->start();
 
   const double t0 = SteadySeconds();
@@ -249,7 +249,7 @@ bool RosPr2Driver::SendArmCommand(Arm arm, const ArmVector& target, double durat
     if (!s.stopped && !s.ArmConnected(a))
       s.Stop(std::string(s.use_action ? "no action server at " : "no subscriber on ") +
              s.ArmName(a));
-    if (!s.stopped && !::ros::ok()) s.Stop("roscpp is shut down");
+    if (!s.stopped && !ros::ok()) s.Stop("roscpp is shut down");
     if (s.stopped) {
       ++s.stats.commands_refused;
       *error = "safe stop: " + s.stop_reason;
@@ -257,7 +257,7 @@ bool RosPr2Driver::SendArmCommand(Arm arm, const ArmVector& target, double durat
     }
   }
   trajectory_msgs::JointTrajectory m;
-  m.header.stamp = ::ros::Time(0);  // start now (JTAC, header.stamp == 0)
+  m.header.stamp = ros::Time(0);  // start now (JTAC, header.stamp == 0)
   m.joint_names.assign(s.config.joint_names.begin() + 7 * a,
                        s.config.joint_names.begin() + 7 * a + 7);
   m.points.resize(1);
@@ -265,7 +265,7 @@ bool RosPr2Driver::SendArmCommand(Arm arm, const ArmVector& target, double durat
   // Publishing can still fail (an invalid publisher, a duration out of ros::Duration's
   // range): that is a refusal too, not a command the caller believes was sent.
   try {
-    m.points[0].time_from_start = ::ros::Duration(duration);
+    m.points[0].time_from_start = ros::Duration(duration);
 #ifdef ASSISTOPT_ROS_ACTION
     if (s.use_action) {
       control_msgs::FollowJointTrajectoryGoal goal;
@@ -415,4 +415,4 @@ RosDriverStats RosPr2Driver::stats() const {
   return impl_->stats;
 }
 
-}  // namespace assistopt::robot::ros
+}  // namespace assistopt::robot::ros1

@@ -31,7 +31,7 @@
 #include "robot/pr2_driver.h"
 #include "robot/ros/ros_config.h"
 
-namespace assistopt::robot::ros {
+namespace assistopt::robot::ros1 {
 
 struct RosDriverStats {
   long long states_received = 0;  // /joint_states messages taken
@@ -97,4 +97,4 @@ class RosPr2Driver final : public Pr2Driver {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace assistopt::robot::ros
+}  // namespace assistopt::robot::ros1

@@ -3,7 +3,7 @@
 
 #include <string>
 
-namespace assistopt::robot::ros {
+namespace assistopt::robot::ros1 {
 
 // ros::init once per process (remapping __master / __ip from the arguments when they are
 // not empty, no SIGINT handler, no /rosout), roscpp's master retry limited to
@@ -15,4 +15,4 @@ bool InitRos(const std::string& node_name, const std::string& master_uri, const 
 // Seconds on the steady clock since the first call in this process.
 double SteadySeconds();
 
-}  // namespace assistopt::robot::ros
+}  // namespace assistopt::robot::ros1

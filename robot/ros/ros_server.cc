@@ -22,7 +22,7 @@
 #include <control_msgs/FollowJointTrajectoryAction.h>
 #endif
 
-namespace assistopt::robot::ros {
+namespace assistopt::robot::ros1 {
 
 const std::vector<std::string>& OtherPr2JointNames() {
   static const std::vector<std::string> names = [] {
@@ -68,9 +68,9 @@ struct Pr2RosServer::Impl {
   ServerStats stats;
   std::mt19937_64 rng;
   bool faucet = false;
-  std::unique_ptr<::ros::NodeHandle> nh;
-  ::ros::Publisher joint_pub, pose_pub, size_pub, image_pub, faucet_pub, echo_pub[2];
-  ::ros::Subscriber arm_sub[2], faucet_sub, gripper_sub[2];
+  std::unique_ptr<ros::NodeHandle> nh;
+  ros::Publisher joint_pub, pose_pub, size_pub, image_pub, faucet_pub, echo_pub[2];
+  ros::Subscriber arm_sub[2], faucet_sub, gripper_sub[2];
   std::vector<std::string> names;  // published order (before shuffling)
   std::vector<int> arm_slot;       // names index -> arm joint 0..13 or -1
 
@@ -116,7 +116,7 @@ struct Pr2RosServer::Impl {
   }
 
   void OnCommand(int a, const trajectory_msgs::JointTrajectory::ConstPtr& m) {
-    const ::ros::Time received = ::ros::Time::now();
+    const ros::Time received = ros::Time::now();
     ArmVector target;
     double duration;
     std::string why;
@@ -132,7 +132,7 @@ struct Pr2RosServer::Impl {
   }
 
   CommandReport Execute(int a, const ArmVector& target, double duration,
-                        const ::ros::Time& received) {
+                        const ros::Time& received) {
     const auto& want = options.config.joint_names;
     const CommandReport r = backend.CommandArm(static_cast<Arm>(a), target, duration);
     if (!r.accepted) {
@@ -149,7 +149,7 @@ struct Pr2RosServer::Impl {
     echo.joint_names.assign(want.begin() + 7 * a, want.begin() + 7 * a + 7);
     echo.points.resize(1);
     echo.points[0].positions.assign(r.sent.data(), r.sent.data() + kArmDof);
-    echo.points[0].time_from_start = ::ros::Duration(duration);
+    echo.points[0].time_from_start = ros::Duration(duration);
     // effort[0..1]: 1 where the position / velocity limit clamped the target.
     echo.points[0].effort = {r.position_clamped ? 1.0 : 0.0, r.velocity_clamped ? 1.0 : 0.0};
     echo_pub[a].publish(echo);
@@ -158,7 +158,7 @@ struct Pr2RosServer::Impl {
 
 #ifdef ASSISTOPT_ROS_ACTION
   void OnGoal(int a) {
-    const ::ros::Time received = ::ros::Time::now();
+    const ros::Time received = ros::Time::now();
     const auto g = action[a]->acceptNewGoal();  // the previous goal is preempted
     goal[a].active = false;
     control_msgs::FollowJointTrajectoryResult result;
@@ -212,7 +212,7 @@ struct Pr2RosServer::Impl {
       const ArmVector err = o.target - q;
       if (now >= o.next_feedback) {
         control_msgs::FollowJointTrajectoryFeedback f;
-        f.header.stamp = ::ros::Time::now();
+        f.header.stamp = ros::Time::now();
         const auto& want = options.config.joint_names;
         f.joint_names.assign(want.begin() + 7 * a, want.begin() + 7 * a + 7);
         f.desired.positions.assign(o.target.data(), o.target.data() + kArmDof);
@@ -259,7 +259,7 @@ struct Pr2RosServer::Impl {
     JointState s;
     if (!backend.ReadJointState(&s)) return;  // the backend has none: publish nothing
     sensor_msgs::JointState m;
-    m.header.stamp = ::ros::Time::now();
+    m.header.stamp = ros::Time::now();
     const size_t n = names.size();
     std::vector<size_t> order(n);
     std::iota(order.begin(), order.end(), 0);
@@ -285,7 +285,7 @@ struct Pr2RosServer::Impl {
   void PublishBox() {
     ObjectBox b;
     if (!backend.GetObjectBox(&b)) return;
-    const ::ros::Time now = ::ros::Time::now();
+    const ros::Time now = ros::Time::now();
     geometry_msgs::PoseStamped p;
     p.header.stamp = now;
     p.header.frame_id = "base_footprint";
@@ -310,7 +310,7 @@ struct Pr2RosServer::Impl {
     RgbImage img;
     if (!backend.GetCameraImage(&img) || img.width <= 0) return;
     sensor_msgs::Image m;
-    m.header.stamp = ::ros::Time::now();
+    m.header.stamp = ros::Time::now();
     m.header.frame_id = "dish_camera";
     m.width = img.width;
     m.height = img.height;
@@ -336,7 +336,7 @@ bool Pr2RosServer::Run(const std::atomic<bool>& stop, std::string* error) {
   const ServerOptions& o = s.options;
   const RosConfig& c = o.config;
   if (!InitRos(c.node_name, c.master_uri, c.ip, c.master_timeout, error)) return false;
-  s.nh = std::make_unique<::ros::NodeHandle>();
+  s.nh = std::make_unique<ros::NodeHandle>();
   // Published order: the other joints first, the arms interleaved with the grippers in a
   // non-controller order (the robot promises none).
   const auto& other = OtherPr2JointNames();
@@ -353,7 +353,7 @@ bool Pr2RosServer::Run(const std::atomic<bool>& stop, std::string* error) {
       if (s.names[i] == c.joint_names[j]) s.arm_slot[i] = j;
 
   const RosTopics& t = c.topics;
-  auto nodelay = ::ros::TransportHints().tcpNoDelay();
+  auto nodelay = ros::TransportHints().tcpNoDelay();
   s.joint_pub = s.nh->advertise<sensor_msgs::JointState>(t.joint_states, 10);
   s.pose_pub = s.nh->advertise<geometry_msgs::PoseStamped>(t.object_pose, 2);
   s.size_pub = s.nh->advertise<geometry_msgs::Vector3Stamped>(t.object_size, 1, true);
@@ -366,7 +366,7 @@ bool Pr2RosServer::Run(const std::atomic<bool>& stop, std::string* error) {
     s.arm_sub[a] = s.nh->subscribe<trajectory_msgs::JointTrajectory>(
         t.arm_command[a], 8,
         [p, a](const trajectory_msgs::JointTrajectory::ConstPtr& m) { p->OnCommand(a, m); },
-        ::ros::VoidConstPtr(), nodelay);
+        ros::VoidConstPtr(), nodelay);
     s.gripper_sub[a] = s.nh->subscribe<std_msgs::Bool>(
         t.gripper_command[a], 2, [p, a](const std_msgs::Bool::ConstPtr& m) {
           std::string why;
@@ -384,7 +384,7 @@ bool Pr2RosServer::Run(const std::atomic<bool>& stop, std::string* error) {
 #endif
   s.faucet_sub = s.nh->subscribe<std_msgs::Bool>(
       t.faucet_command, 4, [p](const std_msgs::Bool::ConstPtr& m) { p->OnFaucet(m); },
-      ::ros::VoidConstPtr(), nodelay);
+      ros::VoidConstPtr(), nodelay);
   {
     std_msgs::Bool f;
     f.data = s.faucet;
@@ -396,8 +396,8 @@ bool Pr2RosServer::Run(const std::atomic<bool>& stop, std::string* error) {
   const double state_period = 1.0 / o.state_rate, box_period = 1.0 / o.box_rate,
                image_period = 1.0 / o.image_rate;
   double next_state = backend0, next_box = backend0, next_image = backend0;
-  while (!stop.load() && ::ros::ok()) {
-    ::ros::spinOnce();  // commands go into the backend at the current backend time
+  while (!stop.load() && ros::ok()) {
+    ros::spinOnce();  // commands go into the backend at the current backend time
     const double wall = SteadySeconds() - wall0;
     const double target = backend0 + wall * o.real_time_factor;
     const bool states_on = o.stop_states_after < 0 || wall < o.stop_states_after;
@@ -427,4 +427,4 @@ bool Pr2RosServer::Run(const std::atomic<bool>& stop, std::string* error) {
   return true;
 }
 
-}  // namespace assistopt::robot::ros
+}  // namespace assistopt::robot::ros1

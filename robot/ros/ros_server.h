@@ -24,7 +24,7 @@
 #include "robot/pr2_driver.h"
 #include "robot/ros/ros_config.h"
 
-namespace assistopt::robot::ros {
+namespace assistopt::robot::ros1 {
 
 struct ServerOptions {
   RosConfig config;               // topics and joint names (node_name "assistopt_pr2_sim")
@@ -78,4 +78,4 @@ class Pr2RosServer {
 // laser tilt, grippers).
 const std::vector<std::string>& OtherPr2JointNames();
 
-}  // namespace assistopt::robot::ros
+}  // namespace assistopt::robot::ros1

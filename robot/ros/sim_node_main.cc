@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
   unsigned long long seed = 1;
   double torso = 0.2;
   bool no_person = false;
-  ros::ServerOptions so;
+  ros1::ServerOptions so;
   so.config.node_name = "assistopt_pr2_sim";
   app.add_option("--config", config_path, "ROS config (JSON; defaults are the real PR2's)");
   app.add_option("--master-uri", master_uri, "ROS master URI (default $ROS_MASTER_URI)");
@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
   try {
     if (!config_path.empty()) {
       const std::string name = so.config.node_name;
-      so.config = ros::LoadRosConfig(config_path);
+      so.config = ros1::LoadRosConfig(config_path);
       so.config.node_name = name;
     }
     if (!master_uri.empty()) so.config.master_uri = master_uri;
@@ -65,13 +65,13 @@ int main(int argc, char** argv) {
     so.backend_step = sim_options.scene.timestep;
     std::signal(SIGINT, OnSignal);
     std::signal(SIGTERM, OnSignal);
-    ros::Pr2RosServer server(robot, so);
+    ros1::Pr2RosServer server(robot, so);
     std::string error;
     if (!server.Run(g_stop, &error)) {
       std::cerr << "assistopt_pr2_sim: " << error << "\n";
       return 2;
     }
-    const ros::ServerStats st = server.stats();
+    const ros1::ServerStats st = server.stats();
     std::cerr << "assistopt_pr2_sim: stopped; " << st.states_published << " joint states, "
               << st.commands_accepted << " commands (" << st.commands_clamped << " clamped, "
               << st.commands_rejected << " rejected, " << st.commands_refused << " refused); "

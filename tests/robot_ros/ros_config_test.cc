@@ -7,7 +7,7 @@
 #include <fstream>
 #include <random>
 
-namespace assistopt::robot::ros {
+namespace assistopt::robot::ros1 {
 namespace {
 
 TEST(RosConfig, DefaultsAreTheRealPr2s) {
@@ -155,4 +155,4 @@ TEST(JointStatePicker, ReportsMissingArmJointsAndInconsistentArrays) {
 }
 
 }  // namespace
-}  // namespace assistopt::robot::ros
+}  // namespace assistopt::robot::ros1

@@ -24,7 +24,7 @@
 #include "tests/robot_ros/ros_test_driver.h"
 #include "tests/robot_ros/ros_test_util.h"
 
-namespace assistopt::robot::ros {
+namespace assistopt::robot::ros1 {
 namespace {
 
 using testing::Process;
@@ -56,14 +56,14 @@ bool WaitFor(F done, double timeout) {
 class EchoListener {
  public:
   explicit EchoListener(const std::string& topic) {
-    ::ros::NodeHandle nh;
+    ros::NodeHandle nh;
     sub_ = nh.subscribe<trajectory_msgs::JointTrajectory>(
         topic, 64,
         [this](const trajectory_msgs::JointTrajectory::ConstPtr& m) {
           std::lock_guard<std::mutex> lock(mutex_);
           received_.push_back({Seconds(), *m});
         },
-        ::ros::VoidConstPtr(), ::ros::TransportHints().tcpNoDelay());
+        ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
     spinner_.start();
   }
   ~EchoListener() { spinner_.stop(); }
@@ -80,8 +80,8 @@ class EchoListener {
   }
 
  private:
-  ::ros::AsyncSpinner spinner_{1};
-  ::ros::Subscriber sub_;
+  ros::AsyncSpinner spinner_{1};
+  ros::Subscriber sub_;
   std::mutex mutex_;
   std::vector<std::pair<double, trajectory_msgs::JointTrajectory>> received_;
 };
@@ -133,9 +133,9 @@ TEST(RosDriver, MapsShuffledJointStatesByName) {
   ASSERT_TRUE(d);
   // The raw messages list every PR2 joint, in a new order each time.
   const auto m1 =
-      ::ros::topic::waitForMessage<sensor_msgs::JointState>("/joint_states", ::ros::Duration(2.0));
+      ros::topic::waitForMessage<sensor_msgs::JointState>("/joint_states", ros::Duration(2.0));
   const auto m2 =
-      ::ros::topic::waitForMessage<sensor_msgs::JointState>("/joint_states", ::ros::Duration(2.0));
+      ros::topic::waitForMessage<sensor_msgs::JointState>("/joint_states", ros::Duration(2.0));
   ASSERT_TRUE(m1 && m2);
   EXPECT_GT(m1->name.size(), 30u);
   EXPECT_NE(m1->name, m2->name);
@@ -161,7 +161,7 @@ TEST(RosDriver, MapsShuffledJointStatesByName) {
   EXPECT_LT((left - tl).cwiseAbs().maxCoeff(), 0.02) << (left - tl).transpose();
   // And a raw message read by name agrees with the driver (the arms are at rest).
   const auto m3 =
-      ::ros::topic::waitForMessage<sensor_msgs::JointState>("/joint_states", ::ros::Duration(2.0));
+      ros::topic::waitForMessage<sensor_msgs::JointState>("/joint_states", ros::Duration(2.0));
   ASSERT_TRUE(m3);
   ASSERT_TRUE(d->ReadJointState(&s, &error)) << error;
   for (int i = 0; i < kNumArmJoints; ++i) {
@@ -470,14 +470,14 @@ TEST(RosDriver, AGoalWithAMissingJointIsAbortedWithInvalidJoints) {
   ASSERT_TRUE(d);
   actionlib::SimpleActionClient<control_msgs::FollowJointTrajectoryAction> client(
       "/r_arm_controller/follow_joint_trajectory", true);
-  ASSERT_TRUE(client.waitForServer(::ros::Duration(3.0)));
+  ASSERT_TRUE(client.waitForServer(ros::Duration(3.0)));
   control_msgs::FollowJointTrajectoryGoal g;
   for (int j = 0; j < 6; ++j) g.trajectory.joint_names.push_back(JointName(Arm::kRight, j));
   g.trajectory.points.resize(1);
   g.trajectory.points[0].positions.assign(6, 0.0);
-  g.trajectory.points[0].time_from_start = ::ros::Duration(0.5);
+  g.trajectory.points[0].time_from_start = ros::Duration(0.5);
   client.sendGoal(g);
-  ASSERT_TRUE(client.waitForResult(::ros::Duration(3.0)));
+  ASSERT_TRUE(client.waitForResult(ros::Duration(3.0)));
   EXPECT_EQ(client.getState().toString(), "ABORTED");
   EXPECT_EQ(client.getResult()->error_code,
             control_msgs::FollowJointTrajectoryResult::INVALID_JOINTS);
@@ -549,4 +549,4 @@ TEST(RosDriver, MeasuresTheCommandRoundTrip) {
 }
 
 }  // namespace
-}  // namespace assistopt::robot::ros
+}  // namespace assistopt::robot::ros1

@@ -7,7 +7,7 @@
 #include "robot/ros/ros_config.h"
 #include "tests/robot_ros/ros_test_util.h"
 
-namespace assistopt::robot::ros::testing {
+namespace assistopt::robot::ros1::testing {
 
 inline const Pr2Model& NodeModel() {
   static const Pr2Model m([] {
@@ -26,4 +26,4 @@ inline RosConfig TestConfig(const RosTestEnv& env) {
   return c;
 }
 
-}  // namespace assistopt::robot::ros::testing
+}  // namespace assistopt::robot::ros1::testing

@@ -24,7 +24,7 @@
 
 extern char** environ;
 
-namespace assistopt::robot::ros::testing {
+namespace assistopt::robot::ros1::testing {
 
 inline double Seconds() {
   using namespace std::chrono;
@@ -180,4 +180,4 @@ class RosTestEnv {
   std::vector<std::unique_ptr<Process>> sims_;
 };
 
-}  // namespace assistopt::robot::ros::testing
+}  // namespace assistopt::robot::ros1::testing

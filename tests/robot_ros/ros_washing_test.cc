@@ -16,7 +16,7 @@
 #include "tests/robot_ros/ros_test_driver.h"
 #include "tests/robot_ros/ros_test_util.h"
 
-namespace assistopt::robot::ros {
+namespace assistopt::robot::ros1 {
 namespace {
 
 using testing::Process;
@@ -115,4 +115,4 @@ TEST(RosDriver, BackPropagatedRinseOverRosMatchesTheInProcessOne) {
 }
 
 }  // namespace
-}  // namespace assistopt::robot::ros
+}  // namespace assistopt::robot::ros1
