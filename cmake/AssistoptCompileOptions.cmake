@@ -8,8 +8,9 @@ function(assistopt_target_defaults target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
   if(ASSISTOPT_NATIVE AND ASSISTOPT_HAS_MARCH_NATIVE)
     # AVX-512 is left out: Eigen 3.4's AVX-512 kernels trigger false
-    # -Wmaybe-uninitialized / -Warray-bounds in GCC 12 (PR 105593), and at our
-    # sizes (vectors of 7 to 156 entries) the wider registers were not measured.
+    # -Wmaybe-uninitialized / -Warray-bounds in GCC 12 (PR 105593). Where it was measured
+    # to pay (the float inference step, core/inference_lstm.cc: 0.55 -> 0.50 us) it is
+    # compiled per function with target attributes and chosen at run time by CPUID.
     # PRIVATE: the ISA is this build's business; a consumer compiles for its own CPU.
     target_compile_options(${target} PRIVATE -march=native -mno-avx512f)
   endif()
