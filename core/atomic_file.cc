@@ -43,7 +43,8 @@ void RemoveStaleTemporaries(const std::filesystem::path& target, const std::stri
     if (rest.find_first_not_of("0123456789") != dot) continue;
     const long pid = std::stol(rest.substr(0, dot));
     if (pid <= 0 || pid == static_cast<long>(::getpid())) continue;
-    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive, or not ours to judge
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH)
+      continue;  // alive, or not ours to judge
     std::error_code remove_ec;
     fs::remove(it->path(), remove_ec);
   }
@@ -60,7 +61,9 @@ void WriteFileAtomically(const std::string& path, std::string_view contents) {
   RemoveStaleTemporaries(target, host);
   std::string tmp = path + ".tmp." + host + "." + std::to_string(::getpid()) + ".XXXXXX";
   const int fd = mkstemp(tmp.data());
-  if (fd < 0) throw std::runtime_error("cannot create temporary file for '" + path + "': " + std::strerror(errno));
+  if (fd < 0)
+    throw std::runtime_error("cannot create temporary file for '" + path +
+                             "': " + std::strerror(errno));
   size_t written = 0;
   while (written < contents.size()) {
     const ssize_t n = ::write(fd, contents.data() + written, contents.size() - written);

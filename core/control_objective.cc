@@ -31,10 +31,12 @@ bool ControlReferences::IsValid(const Layout& layout, std::string* error) const 
                 std::to_string(u.size()) + " and " + std::to_string(u_mask.size()));
   }
   for (Eigen::Index i = 0; i < s.size(); ++i) {
-    if (s_mask[i] && !std::isfinite(s[i])) return fail("s_ref[" + std::to_string(i) + "] is not finite");
+    if (s_mask[i] && !std::isfinite(s[i]))
+      return fail("s_ref[" + std::to_string(i) + "] is not finite");
   }
   for (Eigen::Index i = 0; i < u.size(); ++i) {
-    if (u_mask[i] && !std::isfinite(u[i])) return fail("u_ref[" + std::to_string(i) + "] is not finite");
+    if (u_mask[i] && !std::isfinite(u[i]))
+      return fail("u_ref[" + std::to_string(i) + "] is not finite");
   }
   if (!(p >= 0.0 && p <= 1.0)) return fail("p_ref must be in [0, 1], got " + std::to_string(p));
   return true;
@@ -46,15 +48,18 @@ bool ControlObjectiveOptions::IsValid(std::string* error) const {
     return false;
   };
   for (double b : {beta_s, beta_u, beta_p}) {
-    if (!(b >= 0.0) || !std::isfinite(b)) return fail("beta_s, beta_u, beta_p must be finite and >= 0");
+    if (!(b >= 0.0) || !std::isfinite(b))
+      return fail("beta_s, beta_u, beta_p must be finite and >= 0");
   }
   if (horizon < 1) return fail("horizon must be >= 1, got " + std::to_string(horizon));
   if (max_delta < 0) return fail("max_delta must be >= 0, got " + std::to_string(max_delta));
-  if (!(p_max > 0.0 && p_max < 1.0)) return fail("p_max must be in (0, 1), got " + std::to_string(p_max));
+  if (!(p_max > 0.0 && p_max < 1.0))
+    return fail("p_max must be in (0, 1), got " + std::to_string(p_max));
   return true;
 }
 
-ControlObjective::ControlObjective(const AutoregressiveModel& model, ControlObjectiveOptions options)
+ControlObjective::ControlObjective(const AutoregressiveModel& model,
+                                   ControlObjectiveOptions options)
     : model_(model), options_(options) {
   std::string why;
   if (!options_.IsValid(&why)) throw std::invalid_argument(why);
@@ -97,10 +102,11 @@ void ControlObjective::Reset(const LstmState& state, const Eigen::VectorXd& s, d
   std::string why;
   if (!refs.IsValid(layout, &why)) throw std::invalid_argument(why);
   if (s.size() != s_dim_) {
-    throw std::invalid_argument("control objective: state has " + std::to_string(s.size()) + " entries, layout needs " +
-                                std::to_string(s_dim_));
+    throw std::invalid_argument("control objective: state has " + std::to_string(s.size()) +
+                                " entries, layout needs " + std::to_string(s_dim_));
   }
-  if (state.h.size() != h_ || state.c.size() != h_) throw std::invalid_argument("control objective: LSTM state size mismatch");
+  if (state.h.size() != h_ || state.c.size() != h_)
+    throw std::invalid_argument("control objective: LSTM state size mismatch");
   state_ = state;
   const Eigen::VectorXd& off = model_.normalizer().offset();
   const Eigen::VectorXd& sc = model_.normalizer().scale();
@@ -124,7 +130,9 @@ void ControlObjective::Reset(const LstmState& state, const Eigen::VectorXd& s, d
   forward_valid_ = false;
 
   past_s_ = past_u_ = past_p_ = 0.0;
-  n_past_ = options_.delta_window ? std::min<int>(options_.max_delta, static_cast<int>(window.size())) : 0;
+  n_past_ = options_.delta_window
+                ? std::min<int>(options_.max_delta, static_cast<int>(window.size()))
+                : 0;
   for (int k = 0; k < n_past_; ++k) {
     const Eigen::VectorXd& w = window[window.size() - 1 - k];
     for (int i : s_idx_) past_s_ += (w[i] - s_ref_n_[i]) * (w[i] - s_ref_n_[i]);
@@ -162,9 +170,10 @@ void ControlObjective::Forward(const double* u) const {
     const Eigen::VectorXd& c_prev = k == 0 ? state_.c : cell_[k - 1];
     // Vectorised nonlinearities: the transcendental functions dominate a step.
     a.head(2 * h_).array() = (1.0 + (-a.head(2 * h_).array()).exp()).inverse();  // i, f
-    a.segment(2 * h_, h_).array() = FastTanh(a.segment(2 * h_, h_).array());        // g
+    a.segment(2 * h_, h_).array() = FastTanh(a.segment(2 * h_, h_).array());     // g
     a.tail(h_).array() = (1.0 + (-a.tail(h_).array()).exp()).inverse();          // o
-    cell_[k].array() = a.segment(h_, h_).array() * c_prev.array() + a.head(h_).array() * a.segment(2 * h_, h_).array();
+    cell_[k].array() = a.segment(h_, h_).array() * c_prev.array() +
+                       a.head(h_).array() * a.segment(2 * h_, h_).array();
     tanh_cell_[k].array() = FastTanh(cell_[k].array());
     hidden_[k].array() = a.tail(h_).array() * tanh_cell_[k].array();
     y_[k] = d;
@@ -245,7 +254,8 @@ bool ControlObjective::Evaluate(const double* u, double* cost, double* gradient)
   return true;
 }
 
-bool ControlObjective::EvaluateConstraints(const double* u, double* values, double* jacobian) const {
+bool ControlObjective::EvaluateConstraints(const double* u, double* values,
+                                           double* jacobian) const {
   if (!options_.p_constraint) return true;
   const int H = options_.horizon, n = NumParameters();
   Forward(u);

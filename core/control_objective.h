@@ -34,11 +34,11 @@
 namespace assistopt::core {
 
 struct ControlReferences {
-  Eigen::VectorXd s;       // s_const^ref, physical units (s_dim); used where s_mask is true
+  Eigen::VectorXd s;  // s_const^ref, physical units (s_dim); used where s_mask is true
   Eigen::Matrix<bool, Eigen::Dynamic, 1> s_mask;  // s_robot^ref is "not set" in the paper
-  Eigen::VectorXd u;       // u_const^ref, physical units (u_dim)
+  Eigen::VectorXd u;                              // u_const^ref, physical units (u_dim)
   Eigen::Matrix<bool, Eigen::Dynamic, 1> u_mask;
-  double p = 0.0;          // p_const^ref (paper: 0)
+  double p = 0.0;  // p_const^ref (paper: 0)
 
   // References with nothing set (all masks false), p_ref = 0.
   static ControlReferences None(const Layout& layout);
@@ -46,14 +46,14 @@ struct ControlReferences {
 };
 
 struct ControlObjectiveOptions {
-  double beta_s = 1.0;      // paper beta_s (value not given)
-  double beta_u = 1.0;      // paper beta_u
-  double beta_p = 1.0;      // paper beta_p
-  int horizon = 1;          // H: controls optimised through the model's rollout (paper: 1)
-  bool delta_window = true; // average with the previous predictions (eq. 9-11)
-  int max_delta = 3;        // paper: delta = 3 once tau >= 4
+  double beta_s = 1.0;        // paper beta_s (value not given)
+  double beta_u = 1.0;        // paper beta_u
+  double beta_p = 1.0;        // paper beta_p
+  int horizon = 1;            // H: controls optimised through the model's rollout (paper: 1)
+  bool delta_window = true;   // average with the previous predictions (eq. 9-11)
+  int max_delta = 3;          // paper: delta = 3 once tau >= 4
   bool p_constraint = false;  // expose p_pred - p_max <= 0 as constraints
-  double p_max = 0.5;       // bound of the hard assistance constraint
+  double p_max = 0.5;         // bound of the hard assistance constraint
 
   bool IsValid(std::string* error) const;
 };
@@ -70,8 +70,8 @@ class ControlObjective final : public DifferentiableFunction {
   // Prepares the evaluation at time t: `state` after x_1..x_{t-1}, the current
   // state `s` (physical), the previous assistance rate `p_prev`, the references
   // and the window of previous predictions (at most max_delta are used).
-  void Reset(const LstmState& state, const Eigen::VectorXd& s, double p_prev, const ControlReferences& refs,
-             const PredictionWindow& window = {});
+  void Reset(const LstmState& state, const Eigen::VectorXd& s, double p_prev,
+             const ControlReferences& refs, const PredictionWindow& window = {});
 
   int NumParameters() const override { return options_.horizon * u_dim_; }
   bool Evaluate(const double* u, double* cost, double* gradient) const override;

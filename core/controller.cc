@@ -9,7 +9,9 @@ bool ControllerOptions::IsValid(std::string* error) const {
   if (!objective.IsValid(error)) return false;
   if (optimize && !budget.IsValid(error)) return false;
   if (!(abort_threshold > 0.0 && abort_threshold <= 1.0)) {
-    if (error) *error = "controller options: abort_threshold must be in (0, 1], got " + std::to_string(abort_threshold);
+    if (error)
+      *error = "controller options: abort_threshold must be in (0, 1], got " +
+               std::to_string(abort_threshold);
     return false;
   }
   return true;
@@ -22,8 +24,10 @@ ControlObjectiveOptions SingleStep(ControlObjectiveOptions o) {
   return o;
 }
 
-std::vector<const AutoregressiveModel*> Checked(const std::vector<const AutoregressiveModel*>& models) {
-  if (models.empty()) throw std::invalid_argument("controller: the ensemble needs at least one model");
+std::vector<const AutoregressiveModel*> Checked(
+    const std::vector<const AutoregressiveModel*>& models) {
+  if (models.empty())
+    throw std::invalid_argument("controller: the ensemble needs at least one model");
   for (const AutoregressiveModel* m : models) {
     if (m == nullptr) throw std::invalid_argument("controller: a null model in the ensemble");
     if (m->layout().dim() != models.front()->layout().dim() ||
@@ -55,8 +59,10 @@ bool Controller::MeanObjective::Evaluate(const double* u, double* cost, double* 
   return true;
 }
 
-bool Controller::MeanObjective::EvaluateConstraints(const double* u, double* values, double* jacobian) const {
-  if (members_.size() == 1) return members_.front().objective.EvaluateConstraints(u, values, jacobian);
+bool Controller::MeanObjective::EvaluateConstraints(const double* u, double* values,
+                                                    double* jacobian) const {
+  if (members_.size() == 1)
+    return members_.front().objective.EvaluateConstraints(u, values, jacobian);
   const int m_count = NumConstraints(), n = NumParameters();
   if (m_count == 0) return true;
   const double w = 1.0 / static_cast<double>(members_.size());
@@ -67,7 +73,8 @@ bool Controller::MeanObjective::EvaluateConstraints(const double* u, double* val
   scratch_.resize(m_count);
   scratch_jacobian_.resize(static_cast<Eigen::Index>(m_count) * n);
   for (const Member& m : members_) {
-    if (!m.objective.EvaluateConstraints(u, scratch_.data(), jacobian ? scratch_jacobian_.data() : nullptr)) {
+    if (!m.objective.EvaluateConstraints(u, scratch_.data(),
+                                         jacobian ? scratch_jacobian_.data() : nullptr)) {
       return false;
     }
     v += w * scratch_;
@@ -76,15 +83,18 @@ bool Controller::MeanObjective::EvaluateConstraints(const double* u, double* val
   return true;
 }
 
-Controller::Controller(const AutoregressiveModel& model, Box box, ControllerOptions options, Optimizer* optimizer)
-    : Controller(std::vector<const AutoregressiveModel*>{&model}, std::move(box), options, optimizer) {}
-
-Controller::Controller(const std::vector<const AutoregressiveModel*>& models, Box box, ControllerOptions options,
+Controller::Controller(const AutoregressiveModel& model, Box box, ControllerOptions options,
                        Optimizer* optimizer)
+    : Controller(std::vector<const AutoregressiveModel*>{&model}, std::move(box), options,
+                 optimizer) {}
+
+Controller::Controller(const std::vector<const AutoregressiveModel*>& models, Box box,
+                       ControllerOptions options, Optimizer* optimizer)
     : box_(std::move(box)), options_(options), optimizer_(optimizer) {
   std::string why;
   if (!options_.IsValid(&why)) throw std::invalid_argument(why);
-  for (const AutoregressiveModel* m : Checked(models)) members_.emplace_back(*m, options_.objective);
+  for (const AutoregressiveModel* m : Checked(models))
+    members_.emplace_back(*m, options_.objective);
   if (!box_.IsValid(layout().u_dim(), &why)) throw std::invalid_argument("controller: " + why);
   if (options_.optimize && optimizer_ == nullptr) {
     throw std::invalid_argument("controller: an optimizer is required when optimize is true");
@@ -94,8 +104,8 @@ Controller::Controller(const std::vector<const AutoregressiveModel*>& models, Bo
 
 void Controller::Reset(const Eigen::VectorXd& u0) {
   if (u0.size() != layout().u_dim()) {
-    throw std::invalid_argument("controller: u0 has " + std::to_string(u0.size()) + " entries, expected " +
-                                std::to_string(layout().u_dim()));
+    throw std::invalid_argument("controller: u0 has " + std::to_string(u0.size()) +
+                                " entries, expected " + std::to_string(layout().u_dim()));
   }
   u_prev_ = u0;
   box_.Project(u_prev_);
@@ -154,18 +164,21 @@ ControlDecision Controller::Decide(const Eigen::VectorXd& s, const ControlRefere
   return d;
 }
 
-void Controller::Commit(const Eigen::VectorXd& s, const Eigen::VectorXd& u_executed, std::optional<double> p_observed) {
+void Controller::Commit(const Eigen::VectorXd& s, const Eigen::VectorXd& u_executed,
+                        std::optional<double> p_observed) {
   const Layout& lay = layout();
   if (s.size() != lay.s_dim() || u_executed.size() != lay.u_dim()) {
     throw std::invalid_argument("controller: Commit got a state of " + std::to_string(s.size()) +
-                                " and a control of " + std::to_string(u_executed.size()) + " entries, expected " +
-                                std::to_string(lay.s_dim()) + " and " + std::to_string(lay.u_dim()));
+                                " and a control of " + std::to_string(u_executed.size()) +
+                                " entries, expected " + std::to_string(lay.s_dim()) + " and " +
+                                std::to_string(lay.u_dim()));
   }
   if (!s.allFinite() || !u_executed.allFinite()) {
     throw std::invalid_argument("controller: Commit got a non-finite state or control");
   }
   if (p_observed && !(*p_observed >= 0.0 && *p_observed <= 1.0)) {
-    throw std::invalid_argument("controller: observed p must be in [0, 1], got " + std::to_string(*p_observed));
+    throw std::invalid_argument("controller: observed p must be in [0, 1], got " +
+                                std::to_string(*p_observed));
   }
   Eigen::VectorXd x(lay.dim());
   x.head(lay.s_dim()) = s;
@@ -178,7 +191,8 @@ void Controller::Commit(const Eigen::VectorXd& s, const Eigen::VectorXd& u_execu
     // The prediction made from what really ran feeds the next step.
     const Eigen::VectorXd x_next = m.model->FromOutput(y);
     m.window.push_back(y);
-    while (static_cast<int>(m.window.size()) > std::max(1, options_.objective.max_delta)) m.window.pop_front();
+    while (static_cast<int>(m.window.size()) > std::max(1, options_.objective.max_delta))
+      m.window.pop_front();
     m.u_predicted = x_next.segment(lay.u().begin, lay.u_dim());
     m.p_input = x_next[lay.p_index()];
   }

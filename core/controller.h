@@ -38,32 +38,33 @@ enum class StartPoint {
 
 struct ControllerOptions {
   ControlObjectiveOptions objective;
-  Budget budget;                    // paper C_iter^test = 5 iterations
-  double abort_threshold = 0.8;     // paper: abort when p_pred >= 0.8
+  Budget budget;                 // paper C_iter^test = 5 iterations
+  double abort_threshold = 0.8;  // paper: abort when p_pred >= 0.8
   StartPoint start = StartPoint::kPredicted;
-  bool optimize = true;             // false: "No BP", execute the start point
+  bool optimize = true;  // false: "No BP", execute the start point
 
   bool IsValid(std::string* error) const;
 };
 
 struct ControlDecision {
-  Eigen::VectorXd u;                // the control to execute, inside the box
-  double p_pred = 0.0;              // predicted assistance rate p_{t+1} at u
-  Eigen::VectorXd x_pred;           // predicted x_{t+1}, physical units
-  bool abort = false;               // p_pred >= abort_threshold
-  Summary summary;                  // the solver's report (empty solver name for No BP)
-  double seconds = 0.0;             // wall time of Decide
+  Eigen::VectorXd u;       // the control to execute, inside the box
+  double p_pred = 0.0;     // predicted assistance rate p_{t+1} at u
+  Eigen::VectorXd x_pred;  // predicted x_{t+1}, physical units
+  bool abort = false;      // p_pred >= abort_threshold
+  Summary summary;         // the solver's report (empty solver name for No BP)
+  double seconds = 0.0;    // wall time of Decide
 };
 
 class Controller {
  public:
   // `optimizer` may be null only when options.optimize is false. The model and
   // optimizer must outlive the controller. Throws on invalid options or box.
-  Controller(const AutoregressiveModel& model, Box box, ControllerOptions options, Optimizer* optimizer);
+  Controller(const AutoregressiveModel& model, Box box, ControllerOptions options,
+             Optimizer* optimizer);
   // The ensemble of `models` (at least one, all with the same layout; each must
   // outlive the controller).
-  Controller(const std::vector<const AutoregressiveModel*>& models, Box box, ControllerOptions options,
-             Optimizer* optimizer);
+  Controller(const std::vector<const AutoregressiveModel*>& models, Box box,
+             ControllerOptions options, Optimizer* optimizer);
 
   // Algorithm 1 lines 1-2: the initial control u_0 (projected into the box),
   // p_0 = 0, an empty buffer.
@@ -120,7 +121,7 @@ class Controller {
   Box box_;
   ControllerOptions options_;
   Optimizer* optimizer_;
-  Eigen::VectorXd u_prev_;       // last executed control
+  Eigen::VectorXd u_prev_;  // last executed control
   int steps_ = 0;
 };
 

@@ -13,8 +13,8 @@
 #include <stdexcept>
 
 #include "core/atomic_file.h"
-#include "core/message.h"
 #include "core/internal/layout_json.h"
+#include "core/message.h"
 
 namespace assistopt::core {
 
@@ -80,8 +80,9 @@ bool IsDecimalNumber(const std::string& s) {
 
 void SaveEpisodeCsv(const Episode& episode, const Layout& layout, const std::string& path) {
   if (episode.x.cols() != layout.dim()) {
-    throw std::invalid_argument("cannot save '" + path + "': episode has " + std::to_string(episode.x.cols()) +
-                                " columns, layout has " + std::to_string(layout.dim()));
+    throw std::invalid_argument("cannot save '" + path + "': episode has " +
+                                std::to_string(episode.x.cols()) + " columns, layout has " +
+                                std::to_string(layout.dim()));
   }
   std::string out;
   for (int j = 0; j < layout.dim(); ++j) out += (j ? "," : "") + layout.names()[j];
@@ -122,7 +123,8 @@ StepMatrix LoadEpisodeCsv(const std::string& path, const Layout& layout) {
     source[idx] = static_cast<int>(c);
   }
   for (int j = 0; j < layout.dim(); ++j) {
-    if (source[j] < 0) throw fail("missing column '" + layout.names()[j] + "' (layout " + layout.Describe() + ")");
+    if (source[j] < 0)
+      throw fail("missing column '" + layout.names()[j] + "' (layout " + layout.Describe() + ")");
   }
   std::vector<double> values;
   long long rows = 0;
@@ -131,7 +133,8 @@ StepMatrix LoadEpisodeCsv(const std::string& path, const Layout& layout) {
     if (line.empty() || line == "\r") continue;
     const std::vector<std::string> cells = SplitCsvLine(line);
     if (cells.size() != header.size()) {
-      throw fail("has " + std::to_string(cells.size()) + " cells, the header has " + std::to_string(header.size()));
+      throw fail("has " + std::to_string(cells.size()) + " cells, the header has " +
+                 std::to_string(header.size()));
     }
     for (int j = 0; j < layout.dim(); ++j) {
       const std::string& cell = cells[source[j]];
@@ -146,12 +149,14 @@ StepMatrix LoadEpisodeCsv(const std::string& path, const Layout& layout) {
                    ClipForMessage(cell, 40) + "' is not a finite decimal number");
       }
       if (std::fabs(v) > kMaxMagnitude) {
-        throw fail("column " + std::to_string(source[j] + 1) + " ('" + layout.names()[j] + "'): " + ClipForMessage(cell, 40) +
-                   " is out of range (|value| <= 1e100, so that the normaliser's squares stay finite)");
+        throw fail(
+            "column " + std::to_string(source[j] + 1) + " ('" + layout.names()[j] +
+            "'): " + ClipForMessage(cell, 40) +
+            " is out of range (|value| <= 1e100, so that the normaliser's squares stay finite)");
       }
       if (j == layout.p_index() && (v < 0.0 || v > 1.0)) {
-        throw fail("column " + std::to_string(source[j] + 1) + " ('" + layout.names()[j] + "'): p = " + cell +
-                   " is outside [0, 1]");
+        throw fail("column " + std::to_string(source[j] + 1) + " ('" + layout.names()[j] +
+                   "'): p = " + cell + " is outside [0, 1]");
       }
       values.push_back(v);
     }
@@ -205,16 +210,18 @@ Dataset LoadDataset(const std::string& directory) {
     throw std::runtime_error(path + ": not valid JSON: " + e.what());
   }
   auto field = [&](const char* key) -> const nlohmann::json& {
-    if (!manifest.is_object() || !manifest.contains(key)) throw std::runtime_error(path + ": missing field '" + key + "'");
+    if (!manifest.is_object() || !manifest.contains(key))
+      throw std::runtime_error(path + ": missing field '" + key + "'");
     return manifest[key];
   };
   if (field("format") != "assistopt-dataset") {
-    throw std::runtime_error(path + ": field 'format' is " + field("format").dump() + ", expected \"assistopt-dataset\"");
+    throw std::runtime_error(path + ": field 'format' is " + field("format").dump() +
+                             ", expected \"assistopt-dataset\"");
   }
   // Compared as JSON numbers, not after get<int>() (4294967297 was read as 1: issue 15 D10).
   if (!field("version").is_number_integer() || field("version") != kDatasetFormatVersion) {
-    throw std::runtime_error(path + ": field 'version' is " + field("version").dump() + ", this build reads " +
-                             std::to_string(kDatasetFormatVersion));
+    throw std::runtime_error(path + ": field 'version' is " + field("version").dump() +
+                             ", this build reads " + std::to_string(kDatasetFormatVersion));
   }
   Dataset dataset;
   dataset.layout = internal::LayoutFromJson(field("layout"), path);
@@ -235,8 +242,8 @@ Dataset LoadDataset(const std::string& directory) {
       e.task = item.value("task", "");
       e.object = item.value("object", "");
       if (const auto [it, fresh] = files.emplace(file, i); !fresh)
-        throw std::runtime_error(where + ": file '" + ClipForMessage(file) + "' is already episodes[" +
-                                 std::to_string(it->second) + "]");
+        throw std::runtime_error(where + ": file '" + ClipForMessage(file) +
+                                 "' is already episodes[" + std::to_string(it->second) + "]");
       if (item.contains("seed")) {  // a whole number in int64 (1.5 and 1e30 were coerced: D10)
         const nlohmann::json& seed = item["seed"];
         if (!seed.is_number_integer() ||

@@ -15,11 +15,11 @@ namespace assistopt::core {
 using StepMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 struct Episode {
-  StepMatrix x;          // T x layout.dim()
-  std::string task;      // e.g. "toy2d", "rinse", "scrub"
-  std::string object;    // e.g. "round_plate"; empty for the toy
-  long long seed = 0;    // seed of the run that produced it
-  std::string outcome;   // e.g. "success", "touch", "timeout"
+  StepMatrix x;                              // T x layout.dim()
+  std::string task;                          // e.g. "toy2d", "rinse", "scrub"
+  std::string object;                        // e.g. "round_plate"; empty for the toy
+  long long seed = 0;                        // seed of the run that produced it
+  std::string outcome;                       // e.g. "success", "touch", "timeout"
   std::map<std::string, std::string> extra;  // free-form metadata, kept on round trip
 
   int length() const { return static_cast<int>(x.rows()); }

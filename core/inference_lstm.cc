@@ -21,7 +21,8 @@ constexpr int kBlock = 80;  // rows per register block: 10 AVX2 / 5 AVX-512 accu
 
 // ---------------------------------------------------------------- portable (Eigen)
 void TanhScalar(float* v, int n) {
-  for (int k = 0; k < n; ++k) v[k] = 1.0f - 2.0f / (std::exp(std::clamp(2.0f * v[k], -40.0f, 40.0f)) + 1.0f);
+  for (int k = 0; k < n; ++k)
+    v[k] = 1.0f - 2.0f / (std::exp(std::clamp(2.0f * v[k], -40.0f, 40.0f)) + 1.0f);
 }
 
 #if ASSISTOPT_X86_KERNELS
@@ -30,10 +31,12 @@ void TanhScalar(float* v, int n) {
 // stream by (independent chains: one accumulator per block would be a chain of `cols`
 // dependent FMAs, latency-bound; the head's 5 tail blocks cost 0.2 us that way).
 template <int NB>
-__attribute__((target("avx2,fma"))) void BlockAvx2(const float* w, int cols, const float* x, float* out, int r0) {
+__attribute__((target("avx2,fma"))) void BlockAvx2(const float* w, int cols, const float* x,
+                                                   float* out, int r0) {
   __m256 acc[NB];
   for (int k = 0; k < NB; ++k) acc[k] = _mm256_loadu_ps(out + r0 + 8 * k);
-  const float* panel = w + static_cast<size_t>(r0) * cols;  // this block's rows, column after column
+  const float* panel =
+      w + static_cast<size_t>(r0) * cols;  // this block's rows, column after column
   for (int j = 0; j < cols; ++j) {
     const __m256 xj = _mm256_set1_ps(x[j]);
     const float* col = panel + static_cast<size_t>(j) * 8 * NB;
@@ -43,21 +46,40 @@ __attribute__((target("avx2,fma"))) void BlockAvx2(const float* w, int cols, con
 }
 
 // out += A x, A in panels (PanelLayout), rows a multiple of 8.
-__attribute__((target("avx2,fma"))) void ProductAvx2(const float* w, int rows, int cols, const float* x,
-                                                     float* out) {
+__attribute__((target("avx2,fma"))) void ProductAvx2(const float* w, int rows, int cols,
+                                                     const float* x, float* out) {
   int r0 = 0;
   for (; r0 + kBlock <= rows; r0 += kBlock) BlockAvx2<10>(w, cols, x, out, r0);
   switch ((rows - r0) / 8) {  // the rest in one pass
-    case 9: BlockAvx2<9>(w, cols, x, out, r0); break;
-    case 8: BlockAvx2<8>(w, cols, x, out, r0); break;
-    case 7: BlockAvx2<7>(w, cols, x, out, r0); break;
-    case 6: BlockAvx2<6>(w, cols, x, out, r0); break;
-    case 5: BlockAvx2<5>(w, cols, x, out, r0); break;
-    case 4: BlockAvx2<4>(w, cols, x, out, r0); break;
-    case 3: BlockAvx2<3>(w, cols, x, out, r0); break;
-    case 2: BlockAvx2<2>(w, cols, x, out, r0); break;
-    case 1: BlockAvx2<1>(w, cols, x, out, r0); break;
-    default: break;
+    case 9:
+      BlockAvx2<9>(w, cols, x, out, r0);
+      break;
+    case 8:
+      BlockAvx2<8>(w, cols, x, out, r0);
+      break;
+    case 7:
+      BlockAvx2<7>(w, cols, x, out, r0);
+      break;
+    case 6:
+      BlockAvx2<6>(w, cols, x, out, r0);
+      break;
+    case 5:
+      BlockAvx2<5>(w, cols, x, out, r0);
+      break;
+    case 4:
+      BlockAvx2<4>(w, cols, x, out, r0);
+      break;
+    case 3:
+      BlockAvx2<3>(w, cols, x, out, r0);
+      break;
+    case 2:
+      BlockAvx2<2>(w, cols, x, out, r0);
+      break;
+    case 1:
+      BlockAvx2<1>(w, cols, x, out, r0);
+      break;
+    default:
+      break;
   }
 }
 
@@ -75,7 +97,8 @@ __attribute__((target("avx2,fma"))) inline __m256 ExpAvx2(__m256 x) {
   p = _mm256_fmadd_ps(p, r, _mm256_set1_ps(5.0000001201e-1f));
   p = _mm256_fmadd_ps(p, _mm256_mul_ps(r, r), _mm256_add_ps(r, _mm256_set1_ps(1.0f)));
   // 2^n into the exponent field (n in [-58, 58] after the caller's clamp).
-  const __m256i e = _mm256_slli_epi32(_mm256_add_epi32(_mm256_cvtps_epi32(n), _mm256_set1_epi32(127)), 23);
+  const __m256i e =
+      _mm256_slli_epi32(_mm256_add_epi32(_mm256_cvtps_epi32(n), _mm256_set1_epi32(127)), 23);
   return _mm256_mul_ps(p, _mm256_castsi256_ps(e));
 }
 
@@ -84,7 +107,8 @@ __attribute__((target("avx2,fma"))) void TanhAvx2(float* v, int n) {
   const __m256 lo = _mm256_set1_ps(-40.0f), hi = _mm256_set1_ps(40.0f);
   int k = 0;
   for (; k + 8 <= n; k += 8) {
-    const __m256 z = _mm256_min_ps(hi, _mm256_max_ps(lo, _mm256_mul_ps(two, _mm256_loadu_ps(v + k))));
+    const __m256 z =
+        _mm256_min_ps(hi, _mm256_max_ps(lo, _mm256_mul_ps(two, _mm256_loadu_ps(v + k))));
     const __m256 d = _mm256_add_ps(ExpAvx2(z), one);
     __m256 r = _mm256_rcp_ps(d);
     r = _mm256_mul_ps(r, _mm256_fnmadd_ps(d, r, two));  // one Newton step: r (2 - d r)
@@ -101,29 +125,40 @@ __attribute__((target("avx2,fma"))) void TanhAvx2(float* v, int n) {
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 template <int NB>
-__attribute__((target("avx512f"))) void BlockAvx512(const float* w, int cols, const float* x, float* out, int r0) {
+__attribute__((target("avx512f"))) void BlockAvx512(const float* w, int cols, const float* x,
+                                                    float* out, int r0) {
   __m512 acc[NB];
   for (int k = 0; k < NB; ++k) acc[k] = _mm512_loadu_ps(out + r0 + 16 * k);
   const float* panel = w + static_cast<size_t>(r0) * cols;
   for (int j = 0; j < cols; ++j) {
     const __m512 xj = _mm512_set1_ps(x[j]);
     const float* col = panel + static_cast<size_t>(j) * 16 * NB;
-    for (int k = 0; k < NB; ++k) acc[k] = _mm512_fmadd_ps(_mm512_loadu_ps(col + 16 * k), xj, acc[k]);
+    for (int k = 0; k < NB; ++k)
+      acc[k] = _mm512_fmadd_ps(_mm512_loadu_ps(col + 16 * k), xj, acc[k]);
   }
   for (int k = 0; k < NB; ++k) _mm512_storeu_ps(out + r0 + 16 * k, acc[k]);
 }
 
 // out += A x, A in panels (PanelLayout), rows a multiple of 16.
-__attribute__((target("avx512f"))) void ProductAvx512(const float* w, int rows, int cols, const float* x,
-                                                      float* out) {
+__attribute__((target("avx512f"))) void ProductAvx512(const float* w, int rows, int cols,
+                                                      const float* x, float* out) {
   int r0 = 0;
   for (; r0 + kBlock <= rows; r0 += kBlock) BlockAvx512<5>(w, cols, x, out, r0);
   switch ((rows - r0) / 16) {
-    case 4: BlockAvx512<4>(w, cols, x, out, r0); break;
-    case 3: BlockAvx512<3>(w, cols, x, out, r0); break;
-    case 2: BlockAvx512<2>(w, cols, x, out, r0); break;
-    case 1: BlockAvx512<1>(w, cols, x, out, r0); break;
-    default: break;
+    case 4:
+      BlockAvx512<4>(w, cols, x, out, r0);
+      break;
+    case 3:
+      BlockAvx512<3>(w, cols, x, out, r0);
+      break;
+    case 2:
+      BlockAvx512<2>(w, cols, x, out, r0);
+      break;
+    case 1:
+      BlockAvx512<1>(w, cols, x, out, r0);
+      break;
+    default:
+      break;
   }
 }
 
@@ -148,7 +183,8 @@ __attribute__((target("avx512f"))) void TanhAvx512(float* v, int n) {
   for (int k = 0; k < n; k += 16) {
     // The last 1..16 values under a mask (a scalar tail cost as much as the vectors).
     const __mmask16 m = n - k >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (n - k)) - 1);
-    const __m512 z = _mm512_min_ps(hi, _mm512_max_ps(lo, _mm512_mul_ps(two, _mm512_maskz_loadu_ps(m, v + k))));
+    const __m512 z =
+        _mm512_min_ps(hi, _mm512_max_ps(lo, _mm512_mul_ps(two, _mm512_maskz_loadu_ps(m, v + k))));
     const __m512 d = _mm512_add_ps(ExpAvx512(z), one);
     __m512 r = _mm512_rcp14_ps(d);
     r = _mm512_mul_ps(r, _mm512_fnmadd_ps(d, r, two));
@@ -163,7 +199,8 @@ __attribute__((target("avx512f"))) void TanhAvx512(float* v, int n) {
 bool CpuHas(InferenceKernel k) {
   __builtin_cpu_init();
   if (k == InferenceKernel::kAvx512) return __builtin_cpu_supports("avx512f");
-  if (k == InferenceKernel::kAvx2) return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  if (k == InferenceKernel::kAvx2)
+    return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
   return k == InferenceKernel::kEigen;
 }
 #else
@@ -174,7 +211,8 @@ bool CpuHas(InferenceKernel k) { return k == InferenceKernel::kEigen; }
 void Product(InferenceKernel kernel, const float* a, int rows, int cols, const Eigen::VectorXf& x,
              Eigen::VectorXf* out) {
 #if ASSISTOPT_X86_KERNELS
-  if (kernel == InferenceKernel::kAvx512) return ProductAvx512(a, rows, cols, x.data(), out->data());
+  if (kernel == InferenceKernel::kAvx512)
+    return ProductAvx512(a, rows, cols, x.data(), out->data());
   if (kernel == InferenceKernel::kAvx2) return ProductAvx2(a, rows, cols, x.data(), out->data());
 #endif
   (void)kernel;
@@ -194,17 +232,22 @@ void Tanh(InferenceKernel kernel, float* v, int n) {
 
 const char* ToString(InferenceKernel kernel) {
   switch (kernel) {
-    case InferenceKernel::kAuto: return "auto";
-    case InferenceKernel::kEigen: return "eigen";
-    case InferenceKernel::kAvx2: return "avx2";
-    case InferenceKernel::kAvx512: return "avx512";
+    case InferenceKernel::kAuto:
+      return "auto";
+    case InferenceKernel::kEigen:
+      return "eigen";
+    case InferenceKernel::kAvx2:
+      return "avx2";
+    case InferenceKernel::kAvx512:
+      return "avx512";
   }
   return "?";
 }
 
 std::vector<InferenceKernel> InferenceLstm::AvailableKernels() {
   std::vector<InferenceKernel> out;
-  for (InferenceKernel k : {InferenceKernel::kAvx512, InferenceKernel::kAvx2, InferenceKernel::kEigen})
+  for (InferenceKernel k :
+       {InferenceKernel::kAvx512, InferenceKernel::kAvx2, InferenceKernel::kEigen})
     if (CpuHas(k)) out.push_back(k);
   return out;
 }
@@ -212,7 +255,8 @@ std::vector<InferenceKernel> InferenceLstm::AvailableKernels() {
 void InferenceLstm::Block::Assign(const Eigen::MatrixXf& m, bool panels) {
   rows = static_cast<int>(m.rows());
   cols = static_cast<int>(m.cols());
-  const size_t bytes = std::max<size_t>(64, (static_cast<size_t>(rows) * cols * sizeof(float) + 63) / 64 * 64);
+  const size_t bytes =
+      std::max<size_t>(64, (static_cast<size_t>(rows) * cols * sizeof(float) + 63) / 64 * 64);
   float* p = static_cast<float*>(std::aligned_alloc(64, bytes));
   if (!p) throw std::bad_alloc();
   data = {p, [](float* q) { std::free(q); }};
@@ -230,7 +274,8 @@ void InferenceLstm::Block::Assign(const Eigen::MatrixXf& m, bool panels) {
   }
 }
 
-InferenceLstm::InferenceLstm(const LstmWeights& weights, InferenceKernel kernel) : shape_(weights.shape()) {
+InferenceLstm::InferenceLstm(const LstmWeights& weights, InferenceKernel kernel)
+    : shape_(weights.shape()) {
   kernel_ = kernel == InferenceKernel::kAuto ? AvailableKernels().front() : kernel;
   if (!CpuHas(kernel_))
     throw std::invalid_argument(std::string("InferenceLstm: the ") + ToString(kernel_) +
@@ -297,7 +342,8 @@ void InferenceLstm::Step(const FloatLstmState& in, const Eigen::VectorXf& x, Flo
   }
 }
 
-void InferenceLstm::Step(const LstmState& in, const Eigen::VectorXd& x, LstmState* out, Eigen::VectorXd* y) const {
+void InferenceLstm::Step(const LstmState& in, const Eigen::VectorXd& x, LstmState* out,
+                         Eigen::VectorXd* y) const {
   scratch_.h = in.h.cast<float>();
   scratch_.c = in.c.cast<float>();
   xf_ = x.cast<float>();

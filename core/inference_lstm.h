@@ -43,7 +43,8 @@ class InferenceLstm {
  public:
   // kAuto picks the fastest kernel this build and CPU have; asking for one they lack throws
   // std::invalid_argument naming it.
-  explicit InferenceLstm(const LstmWeights& weights, InferenceKernel kernel = InferenceKernel::kAuto);
+  explicit InferenceLstm(const LstmWeights& weights,
+                         InferenceKernel kernel = InferenceKernel::kAuto);
 
   const LstmShape& shape() const { return shape_; }
   InferenceKernel kernel() const { return kernel_; }
@@ -51,10 +52,12 @@ class InferenceLstm {
 
   // One step from `in` (may alias `out`): `out` gets the new state, `y` the head's output.
   // Sizes must match the shape (unchecked in release builds: this is the hot path).
-  void Step(const FloatLstmState& in, const Eigen::VectorXf& x, FloatLstmState* out, Eigen::VectorXf* y) const;
+  void Step(const FloatLstmState& in, const Eigen::VectorXf& x, FloatLstmState* out,
+            Eigen::VectorXf* y) const;
 
   // The same step from and to double (converts x, the state and y).
-  void Step(const LstmState& in, const Eigen::VectorXd& x, LstmState* out, Eigen::VectorXd* y) const;
+  void Step(const LstmState& in, const Eigen::VectorXd& x, LstmState* out,
+            Eigen::VectorXd* y) const;
 
   // The kernels this build and CPU can run (kEigen always).
   static std::vector<InferenceKernel> AvailableKernels();
@@ -72,10 +75,10 @@ class InferenceLstm {
     void Assign(const Eigen::MatrixXf& m, bool panels);
     Eigen::Map<const Eigen::MatrixXf> map() const { return {data.get(), rows, cols}; }
   };
-  int rows_ = 0;            // 4H rounded up to a multiple of 16
-  Block wu_;                // rows_ x (I + H): [W U], the sigmoid rows halved
-  Eigen::VectorXf bias_;    // rows_, likewise
-  Block head_;              // O (rounded up to 16) x H
+  int rows_ = 0;          // 4H rounded up to a multiple of 16
+  Block wu_;              // rows_ x (I + H): [W U], the sigmoid rows halved
+  Eigen::VectorXf bias_;  // rows_, likewise
+  Block head_;            // O (rounded up to 16) x H
   Eigen::VectorXf head_bias_;
   // Scratch (mutable: Step is logically const; one InferenceLstm per thread).
   mutable Eigen::VectorXf xh_, a_, c_, h_, y_;

@@ -125,7 +125,8 @@ Spread SpreadOf(const std::vector<double>& per_group, double confidence) {
     s.mean = s.min = s.max = std::numeric_limits<double>::quiet_NaN();
     return s;
   }
-  s.mean = std::accumulate(per_group.begin(), per_group.end(), 0.0) / static_cast<double>(per_group.size());
+  s.mean = std::accumulate(per_group.begin(), per_group.end(), 0.0) /
+           static_cast<double>(per_group.size());
   s.min = *std::min_element(per_group.begin(), per_group.end());
   s.max = *std::max_element(per_group.begin(), per_group.end());
   return s;

@@ -12,12 +12,14 @@ Layout::Layout(std::vector<std::string> s_robot, std::vector<std::string> s_obj,
       s_obj_size_(static_cast<int>(s_obj.size())),
       u_size_(static_cast<int>(u.size())) {
   if (u.empty()) throw std::invalid_argument("layout: u must have at least one dimension");
-  for (auto* group : {&s_robot, &s_obj, &u}) names_.insert(names_.end(), group->begin(), group->end());
+  for (auto* group : {&s_robot, &s_obj, &u})
+    names_.insert(names_.end(), group->begin(), group->end());
   names_.push_back(std::move(p));
   std::set<std::string> seen;
   for (const auto& name : names_) {
     if (name.empty()) throw std::invalid_argument("layout: empty dimension name");
-    if (!seen.insert(name).second) throw std::invalid_argument("layout: repeated dimension name '" + name + "'");
+    if (!seen.insert(name).second)
+      throw std::invalid_argument("layout: repeated dimension name '" + name + "'");
   }
 }
 
@@ -27,7 +29,7 @@ Layout Layout::Toy2d() {
 
 Layout Layout::Washing() {
   static const char* kJoints[] = {"shoulder_pan", "shoulder_lift", "upper_arm_roll", "elbow_flex",
-                                  "forearm_roll", "wrist_flex", "wrist_roll"};
+                                  "forearm_roll", "wrist_flex",    "wrist_roll"};
   std::vector<std::string> torques, angles;
   for (const char* side : {"r", "l"}) {
     for (const char* joint : kJoints) {
@@ -35,7 +37,7 @@ Layout Layout::Washing() {
       angles.push_back(std::string("q_") + side + "_" + joint);
     }
   }
-  std::vector<std::string> box = {"box_x", "box_y", "box_z", "box_qw", "box_qx",
+  std::vector<std::string> box = {"box_x",  "box_y",  "box_z",     "box_qw",    "box_qx",
                                   "box_qy", "box_qz", "box_depth", "box_width", "box_height"};
   return Layout(torques, box, angles, "p");
 }

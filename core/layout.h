@@ -42,7 +42,10 @@ class Layout {
   // Index of a name, or -1.
   int IndexOf(const std::string& name) const;
 
-  bool operator==(const Layout& other) const { return names_ == other.names_ && s_robot_size_ == other.s_robot_size_ && s_obj_size_ == other.s_obj_size_ && u_size_ == other.u_size_; }
+  bool operator==(const Layout& other) const {
+    return names_ == other.names_ && s_robot_size_ == other.s_robot_size_ &&
+           s_obj_size_ == other.s_obj_size_ && u_size_ == other.u_size_;
+  }
   bool operator!=(const Layout& other) const { return !(*this == other); }
 
   // "s_robot=[..] s_obj=[..] u=[..] p=.." for error messages.

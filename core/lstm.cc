@@ -27,7 +27,8 @@ BasicLstmWeights<Scalar>::BasicLstmWeights(const LstmShape& shape)
 template <typename Scalar>
 void BasicLstmWeights<Scalar>::InitializeUniform(Rng& rng) {
   const double k = 1.0 / std::sqrt(static_cast<double>(shape_.hidden));
-  for (Eigen::Index i = 0; i < flat_.size(); ++i) flat_[i] = static_cast<Scalar>(rng.Uniform(-k, k));
+  for (Eigen::Index i = 0; i < flat_.size(); ++i)
+    flat_[i] = static_cast<Scalar>(rng.Uniform(-k, k));
 }
 
 template <typename Scalar>
@@ -61,15 +62,15 @@ void ActivateGates(int h, Block&& a) {
   using S = typename std::decay_t<Block>::Scalar;
   a.topRows(2 * h) = (S(1) + (-a.topRows(2 * h).array()).exp()).inverse().matrix();  // i, f
   a.middleRows(2 * h, h) = FastTanh(a.middleRows(2 * h, h).array()).matrix();        // g
-  a.bottomRows(h) = (S(1) + (-a.bottomRows(h).array()).exp()).inverse().matrix();     // o
+  a.bottomRows(h) = (S(1) + (-a.bottomRows(h).array()).exp()).inverse().matrix();    // o
 }
 
 }  // namespace
 
 template <typename Scalar>
 void LstmForward(const BasicLstmWeights<Scalar>& weights,
-                 const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& inputs, int steps, int batch,
-                 BasicLstmBatchWorkspace<Scalar>* ws) {
+                 const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& inputs, int steps,
+                 int batch, BasicLstmBatchWorkspace<Scalar>* ws) {
   const LstmShape& s = weights.shape();
   ws->Resize(s, steps, batch);
   const int h = s.hidden;
@@ -102,12 +103,13 @@ void LstmForward(const BasicLstmWeights<Scalar>& weights,
 }
 
 template <typename Scalar>
-void LstmBackward(const BasicLstmWeights<Scalar>& weights,
-                  const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& inputs,
-                  const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& d_output,
-                  BasicLstmBatchWorkspace<Scalar>* ws,
-                  std::type_identity_t<Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>* d_weights,
-                  std::type_identity_t<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>>* d_inputs) {
+void LstmBackward(
+    const BasicLstmWeights<Scalar>& weights,
+    const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& inputs,
+    const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& d_output,
+    BasicLstmBatchWorkspace<Scalar>* ws,
+    std::type_identity_t<Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>* d_weights,
+    std::type_identity_t<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>>* d_inputs) {
   const LstmShape& s = weights.shape();
   const int h = s.hidden;
   const int steps = ws->steps, batch = ws->batch;
@@ -167,7 +169,8 @@ void LstmStep(const LstmWeights& weights, const Eigen::VectorXd& x, const LstmSt
   ActivateGates(h, a);
   out->c.resize(h);
   out->h.resize(h);
-  out->c.array() = a.segment(h, h).array() * in.c.array() + a.head(h).array() * a.segment(2 * h, h).array();
+  out->c.array() =
+      a.segment(h, h).array() * in.c.array() + a.head(h).array() * a.segment(2 * h, h).array();
   out->h.array() = a.tail(h).array() * FastTanh(out->c.array());
   if (y) {
     *y = weights.d();
@@ -184,9 +187,11 @@ template void LstmForward<double>(const BasicLstmWeights<double>&, const Eigen::
                                   BasicLstmBatchWorkspace<double>*);
 template void LstmForward<float>(const BasicLstmWeights<float>&, const Eigen::MatrixXf&, int, int,
                                  BasicLstmBatchWorkspace<float>*);
-template void LstmBackward<double>(const BasicLstmWeights<double>&, const Eigen::MatrixXd&, const Eigen::MatrixXd&,
-                                   BasicLstmBatchWorkspace<double>*, Eigen::VectorXd*, Eigen::MatrixXd*);
-template void LstmBackward<float>(const BasicLstmWeights<float>&, const Eigen::MatrixXf&, const Eigen::MatrixXf&,
-                                  BasicLstmBatchWorkspace<float>*, Eigen::VectorXf*, Eigen::MatrixXf*);
+template void LstmBackward<double>(const BasicLstmWeights<double>&, const Eigen::MatrixXd&,
+                                   const Eigen::MatrixXd&, BasicLstmBatchWorkspace<double>*,
+                                   Eigen::VectorXd*, Eigen::MatrixXd*);
+template void LstmBackward<float>(const BasicLstmWeights<float>&, const Eigen::MatrixXf&,
+                                  const Eigen::MatrixXf&, BasicLstmBatchWorkspace<float>*,
+                                  Eigen::VectorXf*, Eigen::MatrixXf*);
 
 }  // namespace assistopt::core

@@ -95,12 +95,12 @@ struct BasicLstmBatchWorkspace {
   Mat hidden;     // H x TB
   Mat output;     // O x TB (y_t)
   // Backward caches.
-  Mat d_hidden;   // H x TB
-  Mat d_gates;    // 4H x TB, w.r.t. the pre-activations
-  Mat d_h_next;   // H x B
-  Mat d_c_next;   // H x B
-  Mat d_c;        // H x B
-  Mat d_h;        // H x B
+  Mat d_hidden;  // H x TB
+  Mat d_gates;   // 4H x TB, w.r.t. the pre-activations
+  Mat d_h_next;  // H x B
+  Mat d_c_next;  // H x B
+  Mat d_c;       // H x B
+  Mat d_h;       // H x B
 
   void Resize(const LstmShape& shape, int steps, int batch);
 };
@@ -111,20 +111,21 @@ using LstmBatchWorkspace = BasicLstmBatchWorkspace<double>;
 // at zero. Results are left in `ws` (ws.output is the prediction).
 template <typename Scalar>
 void LstmForward(const BasicLstmWeights<Scalar>& weights,
-                 const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& inputs, int steps, int batch,
-                 BasicLstmBatchWorkspace<Scalar>* ws);
+                 const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& inputs, int steps,
+                 int batch, BasicLstmBatchWorkspace<Scalar>* ws);
 
 // Backward of a loss whose gradient w.r.t. ws->output is `d_output` (O x TB),
 // after LstmForward on the same inputs. Accumulates into *d_weights (flat, same
 // shape as weights.flat(); zero it first) and, when non-null, writes the
 // gradient w.r.t. the inputs into *d_inputs (input x TB).
 template <typename Scalar>
-void LstmBackward(const BasicLstmWeights<Scalar>& weights,
-                  const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& inputs,
-                  const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& d_output,
-                  BasicLstmBatchWorkspace<Scalar>* ws,
-                  std::type_identity_t<Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>* d_weights,
-                  std::type_identity_t<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>>* d_inputs);
+void LstmBackward(
+    const BasicLstmWeights<Scalar>& weights,
+    const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& inputs,
+    const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& d_output,
+    BasicLstmBatchWorkspace<Scalar>* ws,
+    std::type_identity_t<Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>* d_weights,
+    std::type_identity_t<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>>* d_inputs);
 
 // One step from a stored state: state_out = cell(state_in, x), y = head(h_out).
 // Allocation-free when the outputs already have the right sizes.

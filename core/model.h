@@ -42,7 +42,8 @@ class AutoregressiveModel {
 
   // One step: feeds x_t (physical) to the LSTM from `in`, leaves the new state in
   // `out` and the prediction of x_{t+1} (physical) in `x_next`.
-  void Step(const LstmState& in, const Eigen::VectorXd& x, LstmState* out, Eigen::VectorXd* x_next) const;
+  void Step(const LstmState& in, const Eigen::VectorXd& x, LstmState* out,
+            Eigen::VectorXd* x_next) const;
 
   // Row t of the result is the prediction of x_{t+1} from x_1..x_t.
   StepMatrix PredictSequence(const StepMatrix& x) const;

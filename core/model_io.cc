@@ -17,15 +17,16 @@
 #include <stdexcept>
 
 #include "core/atomic_file.h"
-#include "core/message.h"
 #include "core/internal/layout_json.h"
+#include "core/message.h"
 #include "core/model.h"
 
 namespace assistopt::core {
 
 namespace {
 
-static_assert(std::endian::native == std::endian::little, "model files assume a little-endian host");
+static_assert(std::endian::native == std::endian::little,
+              "model files assume a little-endian host");
 
 constexpr char kMagic[] = "assistopt-model\n";
 // Bounds of what a model file may claim (the paper's model: hidden 39, a few 100 kB).
@@ -56,7 +57,8 @@ class Reader {
     const size_t nl = bytes_.find('\n', pos_);
     if (nl == std::string::npos) Fail("truncated before field '" + key + "'");
     const std::string line = bytes_.substr(pos_, nl - pos_);
-    if (line.rfind(key + " ", 0) != 0) Fail("expected field '" + key + "', found '" + line.substr(0, 40) + "'");
+    if (line.rfind(key + " ", 0) != 0)
+      Fail("expected field '" + key + "', found '" + line.substr(0, 40) + "'");
     pos_ = nl + 1;
     return line.substr(key.size() + 1);
   }
@@ -101,7 +103,8 @@ void SaveModel(const AutoregressiveModel& model, const std::string& path) {
       {"hidden", model.hidden()},
       {"cell", "lstm"},
       {"normalizer",
-       {{"offset", ToVector(model.normalizer().offset())}, {"scale", ToVector(model.normalizer().scale())}}},
+       {{"offset", ToVector(model.normalizer().offset())},
+        {"scale", ToVector(model.normalizer().scale())}}},
       {"metadata", model.metadata()},
   };
   const std::string header_text = header.dump();
@@ -110,7 +113,8 @@ void SaveModel(const AutoregressiveModel& model, const std::string& path) {
   out += "version " + std::to_string(kModelFileVersion) + "\n";
   out += "header " + std::to_string(header_text.size()) + "\n" + header_text;
   out += "weights " + std::to_string(w.size()) + "\n";
-  out.append(reinterpret_cast<const char*>(w.data()), sizeof(double) * static_cast<size_t>(w.size()));
+  out.append(reinterpret_cast<const char*>(w.data()),
+             sizeof(double) * static_cast<size_t>(w.size()));
   char sum[40];
   std::snprintf(sum, sizeof(sum), "checksum %016" PRIx64 "\n", Fnv1a64(out));
   out += sum;
@@ -121,7 +125,8 @@ AutoregressiveModel LoadModel(const std::string& path) {
   // A regular file of bounded size (issue 15 D13: /dev/zero was read until memory ran out).
   const std::string bytes = ReadRegularFile(path, kMaxModelFileBytes);
   Reader r(path, bytes);
-  if (bytes.compare(0, std::strlen(kMagic), kMagic) != 0) r.Fail("not an assistopt model (bad magic)");
+  if (bytes.compare(0, std::strlen(kMagic), kMagic) != 0)
+    r.Fail("not an assistopt model (bad magic)");
   r.Bytes(std::strlen(kMagic), "magic");
   const long long version = r.Count("version", 1 << 20);
   if (version != kModelFileVersion) {
@@ -131,12 +136,15 @@ AutoregressiveModel LoadModel(const std::string& path) {
   const long long header_size = r.Count("header", 1 << 26);
   const std::string_view header_text = r.Bytes(static_cast<size_t>(header_size), "the header");
   const long long n_weights = r.Count("weights", 1LL << 32);
-  const std::string_view weight_bytes = r.Bytes(static_cast<size_t>(n_weights) * sizeof(double), "the weights");
+  const std::string_view weight_bytes =
+      r.Bytes(static_cast<size_t>(n_weights) * sizeof(double), "the weights");
   const size_t checked = r.pos();
   const std::string sum_text = r.Line("checksum");
   char expected[20];
-  std::snprintf(expected, sizeof(expected), "%016" PRIx64, Fnv1a64(std::string_view(bytes).substr(0, checked)));
-  if (sum_text != expected) r.Fail("checksum mismatch (file is corrupt): stored " + sum_text + ", computed " + expected);
+  std::snprintf(expected, sizeof(expected), "%016" PRIx64,
+                Fnv1a64(std::string_view(bytes).substr(0, checked)));
+  if (sum_text != expected)
+    r.Fail("checksum mismatch (file is corrupt): stored " + sum_text + ", computed " + expected);
   if (r.pos() != bytes.size()) r.Fail("trailing bytes after the checksum");
 
   nlohmann::json header;
@@ -145,7 +153,8 @@ AutoregressiveModel LoadModel(const std::string& path) {
   } catch (const nlohmann::json::exception& e) {
     r.Fail("header is not valid JSON: " + ClipForMessage(e.what(), 200));
   }
-  const Layout layout = internal::LayoutFromJson(header.value("layout", nlohmann::json()), "model file '" + path + "'");
+  const Layout layout = internal::LayoutFromJson(header.value("layout", nlohmann::json()),
+                                                 "model file '" + path + "'");
   int hidden = 0;
   std::vector<double> offset, scale;
   std::map<std::string, std::string> metadata;
@@ -159,33 +168,37 @@ AutoregressiveModel LoadModel(const std::string& path) {
              std::to_string(kMaxHidden) + "]");
     hidden = static_cast<int>(hidden_ll);
     if (!header.contains("cell") || header.at("cell") != "lstm")
-      r.Fail("field 'cell' must be \"lstm\", not " +
-             (header.contains("cell") ? ClipForMessage(header.at("cell").dump()) : std::string("missing")));
+      r.Fail("field 'cell' must be \"lstm\", not " + (header.contains("cell")
+                                                          ? ClipForMessage(header.at("cell").dump())
+                                                          : std::string("missing")));
     offset = header.at("normalizer").at("offset").get<std::vector<double>>();
     scale = header.at("normalizer").at("scale").get<std::vector<double>>();
-    if (header.contains("metadata")) metadata = header["metadata"].get<std::map<std::string, std::string>>();
+    if (header.contains("metadata"))
+      metadata = header["metadata"].get<std::map<std::string, std::string>>();
   } catch (const nlohmann::json::exception& e) {
     r.Fail("header field missing or malformed: " + ClipForMessage(e.what(), 200));
   }
   if (hidden <= 0) r.Fail("field 'hidden' has invalid value " + std::to_string(hidden));
-  if (static_cast<int>(offset.size()) != layout.dim() || static_cast<int>(scale.size()) != layout.dim()) {
+  if (static_cast<int>(offset.size()) != layout.dim() ||
+      static_cast<int>(scale.size()) != layout.dim()) {
     r.Fail("field 'normalizer' has " + std::to_string(offset.size()) + " offsets and " +
-           std::to_string(scale.size()) + " scales, the layout has " + std::to_string(layout.dim()) +
-           " dimensions");
+           std::to_string(scale.size()) + " scales, the layout has " +
+           std::to_string(layout.dim()) + " dimensions");
   }
   // Sizes checked before anything is allocated (issue 15 D7: hidden 5000 allocated ~800 MB
   // before the count was compared).
   const LstmShape shape{layout.dim(), hidden, layout.dim()};
   if (n_weights != shape.NumWeights()) {
-    r.Fail("field 'weights' has " + std::to_string(n_weights) + " values, hidden " + std::to_string(hidden) +
-           " and layout need " + std::to_string(shape.NumWeights()));
+    r.Fail("field 'weights' has " + std::to_string(n_weights) + " values, hidden " +
+           std::to_string(hidden) + " and layout need " + std::to_string(shape.NumWeights()));
   }
   LstmWeights weights(shape);
   std::memcpy(weights.flat().data(), weight_bytes.data(), weight_bytes.size());
   // A model that diverged in training is all NaN; it must not load and run (issue 15 D2).
   for (Eigen::Index i = 0; i < weights.flat().size(); ++i)
     if (!std::isfinite(weights.flat()[i]))
-      r.Fail("weight " + std::to_string(i) + " is not finite (" + std::to_string(weights.flat()[i]) + ")");
+      r.Fail("weight " + std::to_string(i) + " is not finite (" +
+             std::to_string(weights.flat()[i]) + ")");
   Normalizer normalizer;
   try {
     normalizer = Normalizer(Eigen::Map<Eigen::VectorXd>(offset.data(), offset.size()),
@@ -201,8 +214,8 @@ AutoregressiveModel LoadModel(const std::string& path) {
 AutoregressiveModel LoadModel(const std::string& path, const Layout& expected) {
   AutoregressiveModel model = LoadModel(path);
   if (model.layout() != expected) {
-    throw std::runtime_error("model file '" + path + "': layout mismatch: file has " + model.layout().Describe() +
-                             ", expected " + expected.Describe());
+    throw std::runtime_error("model file '" + path + "': layout mismatch: file has " +
+                             model.layout().Describe() + ", expected " + expected.Describe());
   }
   return model;
 }

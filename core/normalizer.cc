@@ -10,7 +10,8 @@ Normalizer::Normalizer(int dim)
 
 Normalizer::Normalizer(Eigen::VectorXd offset, Eigen::VectorXd scale)
     : offset_(std::move(offset)), scale_(std::move(scale)) {
-  if (offset_.size() != scale_.size()) throw std::invalid_argument("normalizer: offset and scale sizes differ");
+  if (offset_.size() != scale_.size())
+    throw std::invalid_argument("normalizer: offset and scale sizes differ");
   for (Eigen::Index i = 0; i < scale_.size(); ++i) {
     if (!(scale_[i] > 0.0) || !std::isfinite(scale_[i]) || !std::isfinite(offset_[i])) {
       throw std::invalid_argument("normalizer: dimension " + std::to_string(i) +
@@ -42,10 +43,13 @@ Normalizer Normalizer::Fit(const Dataset& data, double min_scale) {
 }
 
 StepMatrix Normalizer::Normalize(const StepMatrix& x) const {
-  return ((x.rowwise() - offset_.transpose()).array().rowwise() / scale_.transpose().array()).matrix();
+  return ((x.rowwise() - offset_.transpose()).array().rowwise() / scale_.transpose().array())
+      .matrix();
 }
 StepMatrix Normalizer::Denormalize(const StepMatrix& z) const {
-  return ((z.array().rowwise() * scale_.transpose().array()).rowwise() + offset_.transpose().array()).matrix();
+  return ((z.array().rowwise() * scale_.transpose().array()).rowwise() +
+          offset_.transpose().array())
+      .matrix();
 }
 Eigen::VectorXd Normalizer::Normalize(const Eigen::VectorXd& x) const {
   return ((x - offset_).array() / scale_.array()).matrix();

@@ -56,13 +56,20 @@ bool Budget::IsValid(std::string* error) const {
 
 const char* ToString(Termination termination) {
   switch (termination) {
-    case Termination::kConverged: return "converged";
-    case Termination::kIterationLimit: return "iteration_limit";
-    case Termination::kEvaluationLimit: return "evaluation_limit";
-    case Termination::kTimeLimit: return "time_limit";
-    case Termination::kNumericalFailure: return "numerical_failure";
-    case Termination::kInfeasible: return "infeasible";
-    case Termination::kBackendFailure: return "backend_failure";
+    case Termination::kConverged:
+      return "converged";
+    case Termination::kIterationLimit:
+      return "iteration_limit";
+    case Termination::kEvaluationLimit:
+      return "evaluation_limit";
+    case Termination::kTimeLimit:
+      return "time_limit";
+    case Termination::kNumericalFailure:
+      return "numerical_failure";
+    case Termination::kInfeasible:
+      return "infeasible";
+    case Termination::kBackendFailure:
+      return "backend_failure";
   }
   return "unknown";
 }

@@ -41,35 +41,35 @@ class DifferentiableFunction {
 // How much work a solve may do. A non-positive limit means "no limit", but at
 // least one of the three must be positive.
 struct Budget {
-  int max_iterations = 5;        // paper: C_iter^test = 5
-  int max_evaluations = 0;       // function evaluations (value or value+gradient)
-  double max_seconds = 0.0;      // wall time
+  int max_iterations = 5;    // paper: C_iter^test = 5
+  int max_evaluations = 0;   // function evaluations (value or value+gradient)
+  double max_seconds = 0.0;  // wall time
 
   bool IsValid(std::string* error) const;
 };
 
 enum class Termination {
-  kConverged,          // the solver's own convergence test passed
-  kIterationLimit,     // Budget::max_iterations reached
-  kEvaluationLimit,    // Budget::max_evaluations reached
-  kTimeLimit,          // Budget::max_seconds reached
-  kNumericalFailure,   // the objective returned false or non-finite values
-  kInfeasible,         // constraints could not be satisfied
-  kBackendFailure,     // the backend reported an error (message says which)
+  kConverged,         // the solver's own convergence test passed
+  kIterationLimit,    // Budget::max_iterations reached
+  kEvaluationLimit,   // Budget::max_evaluations reached
+  kTimeLimit,         // Budget::max_seconds reached
+  kNumericalFailure,  // the objective returned false or non-finite values
+  kInfeasible,        // constraints could not be satisfied
+  kBackendFailure,    // the backend reported an error (message says which)
 };
 
 const char* ToString(Termination termination);
 
 // What every solve reports (backend return codes are mapped into it).
 struct Summary {
-  std::string solver;                  // registry name, e.g. "nlopt:lbfgs"
+  std::string solver;  // registry name, e.g. "nlopt:lbfgs"
   Termination termination = Termination::kBackendFailure;
-  std::string message;                 // human-readable reason, backend's words included
-  double initial_cost = 0.0;           // f(u0) after projecting u0 into the box
-  double final_cost = 0.0;             // f at the returned u
+  std::string message;        // human-readable reason, backend's words included
+  double initial_cost = 0.0;  // f(u0) after projecting u0 into the box
+  double final_cost = 0.0;    // f at the returned u
   int iterations = 0;
-  int evaluations = 0;                 // objective evaluations
-  double seconds = 0.0;                // wall time of the solve
+  int evaluations = 0;                    // objective evaluations
+  double seconds = 0.0;                   // wall time of the solve
   double max_constraint_violation = 0.0;  // max(0, max_i c_i(u)) at the returned u
 
   // True for terminations that leave a usable point (every one does; this says

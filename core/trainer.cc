@@ -17,8 +17,10 @@ bool TrainerOptions::IsValid(std::string* error) const {
   };
   // Upper bounds (issue 15 D6): far beyond any model of this framework, below what would
   // only exhaust memory or time.
-  if (hidden <= 0 || hidden > 4096) return fail("hidden must lie in [1, 4096], got " + std::to_string(hidden));
-  if (epochs < 0 || epochs > 1000000) return fail("epochs must lie in [0, 1e6], got " + std::to_string(epochs));
+  if (hidden <= 0 || hidden > 4096)
+    return fail("hidden must lie in [1, 4096], got " + std::to_string(hidden));
+  if (epochs < 0 || epochs > 1000000)
+    return fail("epochs must lie in [0, 1e6], got " + std::to_string(epochs));
   if (batch_size <= 0 || batch_size > 100000) {
     return fail("batch_size must lie in [1, 1e5], got " + std::to_string(batch_size));
   }
@@ -29,10 +31,12 @@ bool TrainerOptions::IsValid(std::string* error) const {
   }
   if (!(adam.epsilon > 0.0)) return fail("adam.epsilon must be > 0");
   if (!(validation_fraction >= 0.0 && validation_fraction < 1.0)) {
-    return fail("validation_fraction must be in [0, 1), got " + std::to_string(validation_fraction));
+    return fail("validation_fraction must be in [0, 1), got " +
+                std::to_string(validation_fraction));
   }
   if (patience < 0 || patience > 1000000) return fail("patience must lie in [0, 1e6]");
-  if (!(u_noise_std >= 0.0 && u_noise_std <= 100.0)) return fail("u_noise_std must lie in [0, 100]");
+  if (!(u_noise_std >= 0.0 && u_noise_std <= 100.0))
+    return fail("u_noise_std must lie in [0, 100]");
   if (!(gradient_clip_norm >= 0.0 && std::isfinite(gradient_clip_norm))) {
     return fail("gradient_clip_norm must be finite and >= 0");
   }
@@ -50,7 +54,8 @@ struct BatchTrainer::Engine {
   virtual ~Engine() = default;
   virtual LossTerms Step(const std::vector<const StepMatrix*>& batch, Rng* noise_rng) = 0;
   virtual LossTerms Evaluate(const std::vector<const StepMatrix*>& batch) = 0;
-  virtual LossTerms Gradient(const std::vector<const StepMatrix*>& batch, Eigen::VectorXd* gradient) = 0;
+  virtual LossTerms Gradient(const std::vector<const StepMatrix*>& batch,
+                             Eigen::VectorXd* gradient) = 0;
 };
 
 namespace {
@@ -77,7 +82,8 @@ class TypedEngine final : public BatchTrainer::Engine {
     const LossTerms terms = ForwardBackward(steps, static_cast<int>(batch.size()), &gradient_);
     if (options_.gradient_clip_norm > 0.0) {
       const double norm = static_cast<double>(gradient_.norm());
-      if (norm > options_.gradient_clip_norm) gradient_ *= static_cast<S>(options_.gradient_clip_norm / norm);
+      if (norm > options_.gradient_clip_norm)
+        gradient_ *= static_cast<S>(options_.gradient_clip_norm / norm);
     }
     // Adam with bias correction.
     const AdamOptions& a = options_.adam;
@@ -102,7 +108,8 @@ class TypedEngine final : public BatchTrainer::Engine {
     return TrainingLoss(model_->layout(), options_.loss, outputs_, targets_, mask_, nullptr);
   }
 
-  LossTerms Gradient(const std::vector<const StepMatrix*>& batch, Eigen::VectorXd* gradient) override {
+  LossTerms Gradient(const std::vector<const StepMatrix*>& batch,
+                     Eigen::VectorXd* gradient) override {
     LoadWeights();
     const int steps = Assemble(batch, nullptr);
     gradient->setZero(weights_.flat().size());
@@ -119,7 +126,8 @@ class TypedEngine final : public BatchTrainer::Engine {
   LossTerms ForwardBackward(int steps, int batch, Vec* gradient) {
     LstmForward(weights_, inputs_, steps, batch, &ws_);
     outputs_ = ws_.output.template cast<double>();
-    const LossTerms terms = TrainingLoss(model_->layout(), options_.loss, outputs_, targets_, mask_, &d_outputs_);
+    const LossTerms terms =
+        TrainingLoss(model_->layout(), options_.loss, outputs_, targets_, mask_, &d_outputs_);
     d_outputs_s_ = d_outputs_.template cast<S>();
     LstmBackward(weights_, inputs_, d_outputs_s_, &ws_, gradient, nullptr);
     return terms;
@@ -179,8 +187,11 @@ BatchTrainer::~BatchTrainer() = default;
 LossTerms BatchTrainer::Step(const std::vector<const StepMatrix*>& batch, Rng* noise_rng) {
   return engine_->Step(batch, noise_rng);
 }
-LossTerms BatchTrainer::Evaluate(const std::vector<const StepMatrix*>& batch) { return engine_->Evaluate(batch); }
-LossTerms BatchTrainer::Gradient(const std::vector<const StepMatrix*>& batch, Eigen::VectorXd* gradient) {
+LossTerms BatchTrainer::Evaluate(const std::vector<const StepMatrix*>& batch) {
+  return engine_->Evaluate(batch);
+}
+LossTerms BatchTrainer::Gradient(const std::vector<const StepMatrix*>& batch,
+                                 Eigen::VectorXd* gradient) {
   return engine_->Gradient(batch, gradient);
 }
 
@@ -236,7 +247,8 @@ TrainingResult Trainer::Train(AutoregressiveModel model, const Dataset& data) co
   std::vector<int> val_idx(order.end() - n_val, order.end());
   std::vector<int> train_idx(order.begin(), order.end() - n_val);
 
-  TrainingResult result{model, {}, 0, 0.0, 0.0, {}, false, static_cast<int>(train_idx.size()), n_val};
+  TrainingResult result{model, {}, 0, 0.0, 0.0, {}, false, static_cast<int>(train_idx.size()),
+                        n_val};
   const bool by_score = static_cast<bool>(options_.snapshot_score);
   // With a score: the lowest-loss weights, kept aside as the fallback when no snapshot gets scored.
   int loss_best_epoch = 0;
@@ -289,17 +301,18 @@ TrainingResult Trainer::Train(AutoregressiveModel model, const Dataset& data) co
     record.epoch = epoch;
     record.train = Accumulate(LossTerms{}, train_sum, batches ? 1.0 / batches : 0.0);
     record.validation = n_val > 0 ? evaluate(val_idx) : LossTerms{};
-    record.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    record.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     result.history.push_back(record);
     const double score = n_val > 0 ? record.validation.total : record.train.total;
     if (!std::isfinite(score)) {
       // Nothing finite to keep is an error, not an all-NaN model that loads and runs
       // (issue 15 D2: learning_rate .inf "kept the best weights" that never existed).
       if (result.best_epoch == 0) {
-        throw std::runtime_error("trainer: the loss is " + std::to_string(score) + " at epoch " +
-                                 std::to_string(epoch) +
-                                 " and no epoch gave a finite one: no model to keep (learning_rate " +
-                                 std::to_string(options_.adam.learning_rate) + " too large?)");
+        throw std::runtime_error(
+            "trainer: the loss is " + std::to_string(score) + " at epoch " + std::to_string(epoch) +
+            " and no epoch gave a finite one: no model to keep (learning_rate " +
+            std::to_string(options_.adam.learning_rate) + " too large?)");
       }
       std::fprintf(stderr, "trainer: loss became %f at epoch %d; keeping the weights of epoch %d\n",
                    score, epoch, result.best_epoch);
@@ -319,19 +332,24 @@ TrainingResult Trainer::Train(AutoregressiveModel model, const Dataset& data) co
       ++since_best;
     }
     const bool stopping = options_.patience > 0 && since_best >= options_.patience;
-    if (epoch % options_.score_every == 0 || epoch == options_.epochs || stopping) score_snapshot(epoch);
+    if (epoch % options_.score_every == 0 || epoch == options_.epochs || stopping)
+      score_snapshot(epoch);
     if (!options_.checkpoint_path.empty() && epoch % options_.checkpoint_every == 0) {
       SaveModel(result.model, options_.checkpoint_path);
     }
-    if (options_.progress_every > 0 && (epoch % options_.progress_every == 0 || epoch == options_.epochs)) {
-      std::fprintf(stderr, "\rtrain: epoch %d/%d  loss %.5f (s %.4f u %.4f p %.4f)  val %.5f  best@%d  %.1fs   ",
-                   epoch, options_.epochs, record.train.total, record.train.s, record.train.u, record.train.p,
-                   record.validation.total, result.best_epoch, record.seconds);
+    if (options_.progress_every > 0 &&
+        (epoch % options_.progress_every == 0 || epoch == options_.epochs)) {
+      std::fprintf(
+          stderr,
+          "\rtrain: epoch %d/%d  loss %.5f (s %.4f u %.4f p %.4f)  val %.5f  best@%d  %.1fs   ",
+          epoch, options_.epochs, record.train.total, record.train.s, record.train.u,
+          record.train.p, record.validation.total, result.best_epoch, record.seconds);
       if (epoch == options_.epochs) std::fprintf(stderr, "\n");
     }
     if (stopping) {
       result.stopped_early = true;
-      if (options_.progress_every > 0) std::fprintf(stderr, "\ntrain: early stop at epoch %d\n", epoch);
+      if (options_.progress_every > 0)
+        std::fprintf(stderr, "\ntrain: early stop at epoch %d\n", epoch);
       break;
     }
   }

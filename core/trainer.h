@@ -29,19 +29,20 @@ struct AdamOptions {
 enum class Precision { kFloat, kDouble };
 
 struct TrainerOptions {
-  int hidden = 39;               // LSTM hidden size (paper: 39)
-  int epochs = 200;              // paper C_epoch^train = 100000; see experiments for the value used
-  int batch_size = 4;            // paper C_batch^train = 4
+  int hidden = 39;     // LSTM hidden size (paper: 39)
+  int epochs = 200;    // paper C_epoch^train = 100000; see experiments for the value used
+  int batch_size = 4;  // paper C_batch^train = 4
   AdamOptions adam;
-  LossWeights loss;              // alpha_s, alpha_u, alpha_p
+  LossWeights loss;                  // alpha_s, alpha_u, alpha_p
   double validation_fraction = 0.1;  // share of episodes held out (at least one when > 0)
-  int patience = 0;              // stop after this many epochs without a better validation loss; 0 = never
-  double u_noise_std = 0.0;      // Gaussian noise on the input u, normalised units (paper 4.2 augmentation)
+  int patience = 0;  // stop after this many epochs without a better validation loss; 0 = never
+  double u_noise_std =
+      0.0;  // Gaussian noise on the input u, normalised units (paper 4.2 augmentation)
   double gradient_clip_norm = 0.0;  // clip the global gradient norm; 0 = off
-  uint64_t seed = 1;             // weights, shuffling, split and noise
-  std::string checkpoint_path;   // when set, the best model so far is saved here (atomically)
-  int checkpoint_every = 10;     // epochs between checkpoint writes
-  int progress_every = 0;        // print a progress line to stderr every N epochs; 0 = quiet
+  uint64_t seed = 1;                // weights, shuffling, split and noise
+  std::string checkpoint_path;      // when set, the best model so far is saved here (atomically)
+  int checkpoint_every = 10;        // epochs between checkpoint writes
+  int progress_every = 0;           // print a progress line to stderr every N epochs; 0 = quiet
   Precision precision = Precision::kFloat;  // of forward, backward and Adam; the model stays double
   // Selection on what the model is for instead of the loss (issue 14: "early stopping on a
   // control-relevant metric"): when set, the snapshot of every `score_every`-th epoch (and
@@ -62,12 +63,13 @@ struct EpochRecord {
 };
 
 struct TrainingResult {
-  AutoregressiveModel model;   // the weights with the best validation loss (or the last ones)
+  AutoregressiveModel model;  // the weights with the best validation loss (or the last ones)
   std::vector<EpochRecord> history;
   int best_epoch = 0;
   double best_validation_loss = 0.0;  // with snapshot_score: the lowest seen (not the kept epoch's)
   double best_score = 0.0;            // with snapshot_score: the kept snapshot's score
-  std::vector<std::pair<int, double>> scores;  // with snapshot_score: (epoch, score) of every snapshot
+  std::vector<std::pair<int, double>>
+      scores;  // with snapshot_score: (epoch, score) of every snapshot
   bool stopped_early = false;
   int train_episodes = 0;
   int validation_episodes = 0;

@@ -17,7 +17,8 @@ bool LossWeights::IsValid(std::string* error) const {
 }
 
 LossTerms TrainingLoss(const Layout& layout, const LossWeights& w, const Eigen::MatrixXd& y,
-                       const Eigen::MatrixXd& target, const Eigen::VectorXd& mask, Eigen::MatrixXd* dy) {
+                       const Eigen::MatrixXd& target, const Eigen::VectorXd& mask,
+                       Eigen::MatrixXd* dy) {
   const Range s = layout.s(), u = layout.u();
   const int p = layout.p_index();
   const double n = mask.sum();

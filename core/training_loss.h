@@ -30,11 +30,13 @@ struct LossTerms {
 // `outputs` and `targets` are dim x N (outputs: normalised s, u and the p logit;
 // targets: normalised s, u and the 0/1 label p); `mask` has N entries, 1 for a
 // valid column and 0 for padding. Writes dL/d outputs into *d_outputs when non-null.
-LossTerms TrainingLoss(const Layout& layout, const LossWeights& weights, const Eigen::MatrixXd& outputs,
-                       const Eigen::MatrixXd& targets, const Eigen::VectorXd& mask,
-                       Eigen::MatrixXd* d_outputs);
+LossTerms TrainingLoss(const Layout& layout, const LossWeights& weights,
+                       const Eigen::MatrixXd& outputs, const Eigen::MatrixXd& targets,
+                       const Eigen::VectorXd& mask, Eigen::MatrixXd* d_outputs);
 
 // log(1 + exp(z)) without overflow.
-inline double Softplus(double z) { return z > 0 ? z + std::log1p(std::exp(-z)) : std::log1p(std::exp(z)); }
+inline double Softplus(double z) {
+  return z > 0 ? z + std::log1p(std::exp(-z)) : std::log1p(std::exp(z));
+}
 
 }  // namespace assistopt::core

@@ -38,7 +38,8 @@ inline CLI::Validator OutputFile() {
 inline CLI::Validator SeedValue() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
-        const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+        const bool digits =
+            !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
         if (!digits || text.size() > 16 || std::stoull(text) > (1ull << 53))
           return "seed '" + text + "' is not a whole number in [0, 2^53]";
         return "";

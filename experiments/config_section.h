@@ -18,7 +18,9 @@ namespace assistopt::experiments {
 inline void RejectDuplicateKeys(const YAML::Node& node, const std::string& file,
                                 const std::string& prefix, bool recursive) {
   if (!node) return;
-  auto dotted = [&prefix](const std::string& key) { return prefix.empty() ? key : prefix + "." + key; };
+  auto dotted = [&prefix](const std::string& key) {
+    return prefix.empty() ? key : prefix + "." + key;
+  };
   if (node.IsMap()) {
     std::set<std::string> seen;
     for (const auto& kv : node) {
@@ -38,14 +40,17 @@ class Section {
  public:
   Section(const YAML::Node& node, std::string file, std::string prefix)
       : node_(node), file_(std::move(file)), prefix_(std::move(prefix)) {
-    if (node_ && !node_.IsNull() && !node_.IsMap()) Fail(prefix_.empty() ? "(top level)" : prefix_, "must be a map");
+    if (node_ && !node_.IsNull() && !node_.IsMap())
+      Fail(prefix_.empty() ? "(top level)" : prefix_, "must be a map");
     RejectDuplicateKeys(node_, file_, prefix_, false);
   }
 
   [[noreturn]] void Fail(const std::string& key, const std::string& why) const {
     throw std::runtime_error(file_ + ": " + key + ": " + why);
   }
-  std::string Key(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+  std::string Key(const std::string& key) const {
+    return prefix_.empty() ? key : prefix_ + "." + key;
+  }
 
   template <typename T>
   void Get(const std::string& key, T* out) {

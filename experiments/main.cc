@@ -23,7 +23,8 @@ bool RegisterCommands(const char* module, CommandAdder adder) {
 }  // namespace assistopt::experiments
 
 int main(int argc, char** argv) {
-  CLI::App app{"assistopt: learning from interruptive direct teaching, with pluggable control optimisers"};
+  CLI::App app{
+      "assistopt: learning from interruptive direct teaching, with pluggable control optimisers"};
   app.require_subcommand(1);
   for (const auto& [name, adder] : assistopt::experiments::Registry()) adder(app);
   try {

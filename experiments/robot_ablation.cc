@@ -28,12 +28,14 @@ bool AblationConfig::IsValid(std::string* error) const {
     return false;
   };
   if (phases.empty()) return fail("phases is empty");
-  if (seeds < 1 || seeds > 100000) return fail("seeds = " + std::to_string(seeds) + " is outside [1, 100000]");
+  if (seeds < 1 || seeds > 100000)
+    return fail("seeds = " + std::to_string(seeds) + " is outside [1, 100000]");
   if (first_seed < 1 || first_seed > (1ull << 40))
     return fail("first_seed = " + std::to_string(first_seed) + " is outside [1, 2^40]");
   if (training_seeds.empty()) return fail("training_seeds is empty");
   if (conditions.empty() && more_solvers.empty()) return fail("no condition and no solver to run");
-  if (threads < 1 || threads > 256) return fail("threads = " + std::to_string(threads) + " is outside [1, 256]");
+  if (threads < 1 || threads > 256)
+    return fail("threads = " + std::to_string(threads) + " is outside [1, 256]");
   try {
     ResolveObjects(objects);
   } catch (const std::exception& e) {
@@ -43,7 +45,8 @@ bool AblationConfig::IsValid(std::string* error) const {
   std::vector<const SolverSpec*> specs{&solver};
   for (const SolverSpec& s : more_solvers) specs.push_back(&s);
   for (const SolverSpec* s : specs) {
-    if (!(s->p_max > 0 && s->p_max < 1)) return fail("solver " + s->name + ": p_max must be in (0, 1)");
+    if (!(s->p_max > 0 && s->p_max < 1))
+      return fail("solver " + s->name + ": p_max must be in (0, 1)");
     try {
       solvers::MakeOptimizer(s->name, s->options);
     } catch (const std::invalid_argument& e) {
@@ -106,17 +109,31 @@ std::string FileKey(const WashEpisodeSpec& s) {
 }
 
 const std::vector<std::string>& TableMetrics() {
-  static const std::vector<std::string> names{
-      "assistance_share", "mean_p_pred", "u_error", "s_obj_error", "box_position_error_m",
-      "coverage", "splash", "dish_displacement_m", "dirt_removed", "in_band_share",
-      "peak_force_n", "dropped", "aborts", "recoveries", "failed_recoveries", "steps",
-      "decide_ms", "wall_seconds", "pushes"};
+  static const std::vector<std::string> names{"assistance_share",
+                                              "mean_p_pred",
+                                              "u_error",
+                                              "s_obj_error",
+                                              "box_position_error_m",
+                                              "coverage",
+                                              "splash",
+                                              "dish_displacement_m",
+                                              "dirt_removed",
+                                              "in_band_share",
+                                              "peak_force_n",
+                                              "dropped",
+                                              "aborts",
+                                              "recoveries",
+                                              "failed_recoveries",
+                                              "steps",
+                                              "decide_ms",
+                                              "wall_seconds",
+                                              "pushes"};
   return names;
 }
 
 bool SharesMetric(const std::string& m) {
-  for (const char* share : {"assistance_share", "mean_p_pred", "coverage", "splash",
-                            "dirt_removed", "in_band_share", "dropped"})
+  for (const char* share : {"assistance_share", "mean_p_pred", "coverage", "splash", "dirt_removed",
+                            "in_band_share", "dropped"})
     if (m == share) return true;
   return false;
 }
@@ -141,9 +158,10 @@ std::string Percent(int k, int n, const core::Interval& ci) {
 }
 
 nlohmann::json CellJson(const AblationCell& c) {
-  nlohmann::json j = {{"phase", c.phase},           {"condition", c.condition},
-                      {"solver", c.solver},         {"episodes", c.episodes},
-                      {"successes", c.successes},   {"success_ci", {c.success_ci.lower, c.success_ci.upper}}};
+  nlohmann::json j = {
+      {"phase", c.phase},         {"condition", c.condition},
+      {"solver", c.solver},       {"episodes", c.episodes},
+      {"successes", c.successes}, {"success_ci", {c.success_ci.lower, c.success_ci.upper}}};
   for (const auto& [k, v] : c.mean) j["mean"][k] = v;
   for (const auto& [k, v] : c.ci) j["ci"][k] = {v.lower, v.upper};
   return j;
@@ -155,7 +173,8 @@ struct Pooled {
   std::vector<AblationCell> all;
   std::map<std::string, std::vector<AblationCell>> per_object;
 };
-Pooled PoolAll(const std::vector<nlohmann::json>& episodes, const std::vector<std::string>& objects) {
+Pooled PoolAll(const std::vector<nlohmann::json>& episodes,
+               const std::vector<std::string>& objects) {
   Pooled p;
   p.all = PoolAblation(episodes);
   for (const std::string& o : objects) p.per_object[o] = PoolAblation(episodes, o);
@@ -211,21 +230,23 @@ std::string Markdown(const AblationConfig& config, const std::vector<nlohmann::j
   const std::vector<std::string> objects = ResolveObjects(config.objects);
   std::ostringstream md;
   md << "# Washing by back-propagation: the ablation on the test dishes\n\n"
-     << "`assistopt robot ablation` (or `robot reproduce`): " << episodes.size()
-     << " episodes on " << objects.size() << " test objects, " << config.seeds
-     << " seeds each (scene seeds " << config.first_seed << "-"
-     << config.first_seed + config.seeds - 1 << ", never used for the data), models of "
-     << config.training_seeds.size() << " training seeds (episode k: seed k mod "
-     << config.training_seeds.size() << "); the episodes took " << Fixed(EpisodeSeconds(episodes), 0)
+     << "`assistopt robot ablation` (or `robot reproduce`): " << episodes.size() << " episodes on "
+     << objects.size() << " test objects, " << config.seeds << " seeds each (scene seeds "
+     << config.first_seed << "-" << config.first_seed + config.seeds - 1
+     << ", never used for the data), models of " << config.training_seeds.size()
+     << " training seeds (episode k: seed k mod " << config.training_seeds.size()
+     << "); the episodes took " << Fixed(EpisodeSeconds(episodes), 0)
      << " s of worker time (this run: " << Fixed(wall_seconds, 0)
-     << " s wall, resumed episodes not re-run). The simulated person watches every episode and pushes when its rules fire "
+     << " s wall, resumed episodes not re-run). The simulated person watches every episode and "
+        "pushes when its rules fire "
         "(as in the teaching): its share of steps is the ground truth of \"needs help\". "
         "95% intervals: Wilson for rates, Student t for means, over episodes.\n\n"
      << "Success (fixed before the run): the phase runs to its end (not aborted out of "
-     << config.wash.controller.max_retries << " retries), the collection's judgement passes "
+     << config.wash.controller.max_retries
+     << " retries), the collection's judgement passes "
         "(rinse: splash <= "
-     << config.wash.success.outcome.max_splash << ", coverage >= "
-     << config.wash.success.outcome.min_coverage
+     << config.wash.success.outcome.max_splash
+     << ", coverage >= " << config.wash.success.outcome.min_coverage
      << "; scrub: not too hard, not too light), no near drop; scrub: dirt removed >= "
      << config.wash.success.min_dirt_removed << ".\n\n";
   const std::vector<AblationCell>& pooled = pooled_cells.all;
@@ -275,13 +296,12 @@ std::string Markdown(const AblationConfig& config, const std::vector<nlohmann::j
       const double reduction = g["reduction"].get<double>();
       md << "\nGoals (" << config.solver.Label() << "): full BP needs the person "
          << Fixed(100 * std::abs(reduction), 0) << (reduction >= 0 ? "% less" : "% MORE")
-         << " often than No BP ("
-         << Fixed(g["full_bp_assistance"].get<double>(), 3) << " vs "
+         << " often than No BP (" << Fixed(g["full_bp_assistance"].get<double>(), 3) << " vs "
          << Fixed(g["no_bp_assistance"].get<double>(), 3) << "; intervals "
-         << (g["intervals_overlap"].get<bool>() ? "overlap" : "do not overlap") << "): "
-         << (g["half_as_often"].get<bool>() ? "met" : "NOT met") << ". Full BP succeeds on "
-         << g["dishes_succeeded"].get<int>() << " of " << g["dishes"].get<int>()
-         << " dishes (a majority of a dish's episodes): "
+         << (g["intervals_overlap"].get<bool>() ? "overlap" : "do not overlap")
+         << "): " << (g["half_as_often"].get<bool>() ? "met" : "NOT met")
+         << ". Full BP succeeds on " << g["dishes_succeeded"].get<int>() << " of "
+         << g["dishes"].get<int>() << " dishes (a majority of a dish's episodes): "
          << (g["all_dishes"].get<bool>() ? "met" : "NOT met") << ".\n";
     }
     md << "\n";
@@ -381,8 +401,8 @@ nlohmann::json RunAblation(const AblationConfig& config, const std::string& prep
       const core::AutoregressiveModel& model =
           models.at(std::string(robot::ToString(spec.phase)) + std::to_string(spec.training_seed));
       std::vector<int> frames;
-      if (figure && spec.condition == Condition::kFullBp && spec.solver.name == config.solver.name &&
-          !spec.solver.p_constraint) {
+      if (figure && spec.condition == Condition::kFullBp &&
+          spec.solver.name == config.solver.name && !spec.solver.p_constraint) {
         const int n = spec.phase == WashPhase::kRinse ? config.wash.controller.rinse_steps
                                                       : config.wash.controller.scrub_steps;
         for (int f = 0; f < 5; ++f) frames.push_back(f * (n - 1) / 4);
@@ -393,9 +413,10 @@ nlohmann::json RunAblation(const AblationConfig& config, const std::string& prep
       if (figure || (spec.object == objects.front() && r.metrics.at("aborts") > 0))
         core::WriteFileAtomically(out + "/traces/" + FileKey(spec) + ".csv", WashTraceCsv(r));
       if (!r.frames.empty())
-        robot::washing::WriteFramesPng(r.frames, r.frame_steps,
-                                       out + (spec.phase == WashPhase::kRinse ? "/fig20_rinse_frames.png"
-                                                                      : "/fig21_scrub_frames.png"));
+        robot::washing::WriteFramesPng(
+            r.frames, r.frame_steps,
+            out + (spec.phase == WashPhase::kRinse ? "/fig20_rinse_frames.png"
+                                                   : "/fig21_scrub_frames.png"));
       core::WriteFileAtomically(file, records[i].dump(1));
       const int d = ++done;
       if (progress) {
@@ -403,9 +424,8 @@ nlohmann::json RunAblation(const AblationConfig& config, const std::string& prep
         *progress << "[" << d << "/" << plan.size() << "] " << spec.Key() << ": "
                   << (r.success ? "ok" : r.failure) << ", person "
                   << Fixed(r.metrics.at("assistance_share"), 3) << ", p_pred "
-                  << Fixed(r.metrics.at("mean_p_pred"), 3) << ", aborts "
-                  << r.metrics.at("aborts") << ", " << Fixed(r.metrics.at("wall_seconds"), 1)
-                  << " s" << std::endl;
+                  << Fixed(r.metrics.at("mean_p_pred"), 3) << ", aborts " << r.metrics.at("aborts")
+                  << ", " << Fixed(r.metrics.at("wall_seconds"), 1) << " s" << std::endl;
       }
     }
   };
@@ -424,10 +444,10 @@ nlohmann::json RunAblation(const AblationConfig& config, const std::string& prep
   nlohmann::json per_object = nlohmann::json::object();
   for (const auto& [o, object_cells] : pooled.per_object)
     for (const AblationCell& c : object_cells) per_object[o].push_back(CellJson(c));
-  nlohmann::json j = {{"run", run_record},     {"episodes", plan.size()},
-                      {"resumed", resumed.load()}, {"wall_seconds", wall},
-                      {"pooled", cells},       {"per_object", per_object},
-                      {"goals", goals}};
+  nlohmann::json j = {
+      {"run", run_record},    {"episodes", plan.size()}, {"resumed", resumed.load()},
+      {"wall_seconds", wall}, {"pooled", cells},         {"per_object", per_object},
+      {"goals", goals}};
   core::WriteFileAtomically(out + "/washing.json", j.dump(1));
   core::WriteFileAtomically(out + "/washing.md", Markdown(config, records, pooled, goals, wall));
   DrawPlotScript("washing_figures.py", out);

@@ -7,12 +7,12 @@
 #include "core/atomic_file.h"
 #include "experiments/cli.h"
 #include "experiments/cli_paths.h"
-#include "experiments/run_record.h"
 #include "experiments/robot_ablation.h"
 #include "experiments/robot_collect.h"
 #include "experiments/robot_demo.h"
 #include "experiments/robot_prepare.h"
 #include "experiments/robot_wash.h"
+#include "experiments/run_record.h"
 #include "robot/sim/dishes.h"
 #include "robot/washing/figures.h"
 
@@ -33,7 +33,8 @@ void AddRobotCommands(CLI::App& app) {
   demo->add_option("--object", options->object,
                    "object from the paper's table (e.g. round_plate, test_fork)")
       ->required();
-  demo->add_option("--out", *out, "output folder (default results/robot/demo_<phase>_<object>)")->check(OutputFolder());
+  demo->add_option("--out", *out, "output folder (default results/robot/demo_<phase>_<object>)")
+      ->check(OutputFolder());
   demo->add_option("--seed", options->seed, "seed (dirt, sway, noise)")->check(SeedValue());
   demo->add_option("--steps", options->steps, "2 Hz steps (0: paper's 80 rinse / 150 scrub)");
   demo->add_option("--torso", options->torso_lift, "torso lift [m]");
@@ -48,8 +49,7 @@ void AddRobotCommands(CLI::App& app) {
                              {"steps", options->steps},
                              {"person", options->person},
                              {"torso_lift", options->torso_lift}};
-    WriteDemo(r, dir,
-                              RunRecord(static_cast<long long>(options->seed), config).dump());
+    WriteDemo(r, dir, RunRecord(static_cast<long long>(options->seed), config).dump());
     const auto& m = r.metrics;
     std::cout << *demo_phase << " " << options->object << " seed " << options->seed << ": "
               << r.record.episode.length() << " steps, splash " << m.splash << ", coverage "
@@ -68,13 +68,17 @@ void AddRobotCommands(CLI::App& app) {
   };
   auto c = std::make_shared<CollectArgs>();
   CLI::App* collect = robot->add_subcommand(
-      "collect", "collect taught trials (paper 4.1): the initial trajectory with the person "
-                 "correcting it, one raw trial record per object and trial; resumable");
+      "collect",
+      "collect taught trials (paper 4.1): the initial trajectory with the person "
+      "correcting it, one raw trial record per object and trial; resumable");
   collect->add_option("--phase", c->phase, "rinse or scrub")->required();
   collect->add_option("--objects", c->objects, "training, test, all or NAME[,NAME...]");
   collect->add_option("--trials", c->trials, "trials per object (paper: 10)");
-  collect->add_option("--out", c->out, "output folder (one sub-folder per trial)")->required()->check(OutputFolder());
-  collect->add_option("--first-seed", c->first_seed, "trial k uses seed first_seed + k")->check(SeedValue());
+  collect->add_option("--out", c->out, "output folder (one sub-folder per trial)")
+      ->required()
+      ->check(OutputFolder());
+  collect->add_option("--first-seed", c->first_seed, "trial k uses seed first_seed + k")
+      ->check(SeedValue());
   collect->add_option("--person", c->person, "on (taught) or off (uncorrected; calibration)");
   collect->add_option("--steps", c->steps, "2 Hz steps (0: the paper's 80 rinse / 150 scrub)");
   collect->callback([c] {
@@ -103,8 +107,9 @@ void AddRobotCommands(CLI::App& app) {
   };
   auto pa = std::make_shared<PrepareArgs>();
   CLI::App* prepare = robot->add_subcommand(
-      "prepare", "the paper's washing data and models: collect (uncorrected and taught), "
-                 "label, preprocess, train one model per phase and training seed; reports");
+      "prepare",
+      "the paper's washing data and models: collect (uncorrected and taught), "
+      "label, preprocess, train one model per phase and training seed; reports");
   prepare->add_option("--config", pa->config, "YAML config (experiments/robot/paper.yaml)")
       ->required();
   prepare->add_option("--out", pa->out, "output folder")->required()->check(OutputFolder());
@@ -117,7 +122,8 @@ void AddRobotCommands(CLI::App& app) {
     std::string error;
     if (!c.IsValid(&error)) throw std::invalid_argument(std::string(command) + ": " + error);
     std::filesystem::create_directories(out);
-    return RunPrepare(c, out, RunRecord(static_cast<long long>(c.first_seed), PrepareConfigJson(c)));
+    return RunPrepare(c, out,
+                      RunRecord(static_cast<long long>(c.first_seed), PrepareConfigJson(c)));
   };
   prepare->callback([pa, run_prepare] {
     const nlohmann::json data = run_prepare("robot prepare", pa->config, pa->quick, pa->out);
@@ -130,26 +136,30 @@ void AddRobotCommands(CLI::App& app) {
     int threads = 0;
   };
   auto aa = std::make_shared<AblationArgs>();
-  auto run_ablation = [](const AblationArgs& a, const std::string& prepared, const std::string& out) {
+  auto run_ablation = [](const AblationArgs& a, const std::string& prepared,
+                         const std::string& out) {
     AblationConfig c = LoadAblationConfig(a.config);
     if (a.quick) MakeQuickAblation(&c);
     if (a.threads > 0) c.threads = a.threads;
     std::string error;
     if (!c.IsValid(&error)) throw std::invalid_argument("robot ablation: " + error);
-    const nlohmann::json run = RunRecord(static_cast<long long>(c.first_seed), AblationConfigJson(c));
+    const nlohmann::json run =
+        RunRecord(static_cast<long long>(c.first_seed), AblationConfigJson(c));
     const nlohmann::json j = RunAblation(c, prepared, out, run, &std::cout);
     std::cout << "wrote " << out << "/washing.{md,json} (" << j["episodes"].get<size_t>()
               << " episodes, " << j["resumed"].get<int>() << " resumed) in "
               << j["wall_seconds"].get<double>() << " s\n";
   };
   CLI::App* ablation = robot->add_subcommand(
-      "ablation", "the washing ablation (paper 4.3): No BP, BP without p / u / s, full BP and "
-                  "more solvers on the test dishes with the prepared models; resumable");
+      "ablation",
+      "the washing ablation (paper 4.3): No BP, BP without p / u / s, full BP and "
+      "more solvers on the test dishes with the prepared models; resumable");
   ablation->add_option("--config", aa->config, "YAML config (its washing: section)")->required();
   ablation->add_option("--prepared", aa->prepared, "folder `robot prepare` wrote (its models)")
       ->required();
   ablation->add_option("--out", aa->out, "output folder (washing.{md,json}, episodes/, traces/)")
-      ->required()->check(OutputFolder());
+      ->required()
+      ->check(OutputFolder());
   ablation->add_flag("--quick", aa->quick, "2 objects, 1 seed, No BP and full BP, short phases");
   ablation->add_option("--threads", aa->threads, "episodes run in parallel (0: the config's)");
   ablation->callback([aa, run_ablation] {
@@ -158,8 +168,9 @@ void AddRobotCommands(CLI::App& app) {
   });
   auto ra = std::make_shared<AblationArgs>();
   CLI::App* reproduce = robot->add_subcommand(
-      "reproduce", "the paper's washing half end to end: `robot prepare` (data, labels, models) "
-                   "into OUT, then `robot ablation` into OUT/washing");
+      "reproduce",
+      "the paper's washing half end to end: `robot prepare` (data, labels, models) "
+      "into OUT, then `robot ablation` into OUT/washing");
   reproduce->add_option("--config", ra->config, "YAML config (experiments/robot/paper.yaml)")
       ->required();
   reproduce->add_option("--out", ra->out, "output folder")->required()->check(OutputFolder());
@@ -173,7 +184,7 @@ void AddRobotCommands(CLI::App& app) {
   });
   struct WashArgs {
     std::string phase, object = "test_fork", condition = "full_bp", solver = "nsgd", model, out,
-        config;
+                       config;
     unsigned long long seed = 5001;
     int steps = 0;
     bool person = true;
@@ -182,8 +193,9 @@ void AddRobotCommands(CLI::App& app) {
   };
   auto wa = std::make_shared<WashArgs>();
   CLI::App* wash = robot->add_subcommand(
-      "wash", "one washing episode by back-propagation through a trained model on the "
-              "simulated PR2 (the person watching); writes episode.json, trace.csv, frames");
+      "wash",
+      "one washing episode by back-propagation through a trained model on the "
+      "simulated PR2 (the person watching); writes episode.json, trace.csv, frames");
   wash->add_option("--phase", wa->phase, "rinse or scrub")->required();
   wash->add_option("--model", wa->model, "model file (robot prepare: <phase>/models/*.model)")
       ->required();
@@ -195,8 +207,10 @@ void AddRobotCommands(CLI::App& app) {
   wash->add_option("--steps", wa->steps, "2 Hz steps (0: the paper's 80 rinse / 150 scrub)");
   wash->add_flag("!--no-person", wa->person, "nobody watches (no ground truth of help)");
   wash->add_option("--config", wa->config, "YAML config whose washing: section sets the options");
-  wash->add_option("--abort-threshold", wa->abort_threshold, "abort when p_pred >= this (default: the config's, paper 0.8)");
-  wash->add_option("--max-retries", wa->max_retries, "retries after aborts (default: the config's)");
+  wash->add_option("--abort-threshold", wa->abort_threshold,
+                   "abort when p_pred >= this (default: the config's, paper 0.8)");
+  wash->add_option("--max-retries", wa->max_retries,
+                   "retries after aborts (default: the config's)");
   wash->add_option("--out", wa->out, "output folder")->required()->check(OutputFolder());
   wash->callback([wa] {
     WashEpisodeSpec spec;
@@ -213,7 +227,7 @@ void AddRobotCommands(CLI::App& app) {
     if (wa->steps > 0) o.controller.rinse_steps = o.controller.scrub_steps = wa->steps;
     const core::AutoregressiveModel model = core::LoadModel(wa->model, core::Layout::Washing());
     const int n = spec.phase == robot::WashPhase::kRinse ? o.controller.rinse_steps
-                                                          : o.controller.scrub_steps;
+                                                         : o.controller.scrub_steps;
     std::vector<int> frames;
     for (int f = 0; f < 5; ++f) frames.push_back(f * (n - 1) / 4);
     const WashEpisodeResult r = RunSimWashEpisode(model, spec, o, frames);
@@ -234,10 +248,13 @@ void AddRobotCommands(CLI::App& app) {
     bool quick = false;
   };
   auto da = std::make_shared<DirtArgs>();
-  CLI::App* dirt = robot->add_subcommand(
-      "dirt-eval", "grade the dirt detector on the simulated head camera against the "
-                   "simulator's dirt (every object; dirty and clean dishes)");
-  dirt->add_option("--out", da->out, "output folder (dirt.md, dirt.json, figures)")->required()->check(OutputFolder());
+  CLI::App* dirt =
+      robot->add_subcommand("dirt-eval",
+                            "grade the dirt detector on the simulated head camera against the "
+                            "simulator's dirt (every object; dirty and clean dishes)");
+  dirt->add_option("--out", da->out, "output folder (dirt.md, dirt.json, figures)")
+      ->required()
+      ->check(OutputFolder());
   dirt->add_flag("--quick", da->quick, "one dirty and one clean scene per object");
   dirt->callback([da] {
     DirtEvalOptions o;

@@ -33,8 +33,8 @@ std::string TrialOutcome(WashPhase phase, const robot::sim::SimMetrics& m,
 robot::washing::TrialRunner MakeSimTrialRunner(const SimCollectOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("collect (simulator): " + error);
-  return [options](WashPhase phase, const std::string& object, int trial,
-                   unsigned long long seed, bool person) {
+  return [options](WashPhase phase, const std::string& object, int trial, unsigned long long seed,
+                   bool person) {
     using namespace robot;
     Pr2Model model({.torso_lift = options.torso_lift});
     sim::SimOptions so = options.sim;

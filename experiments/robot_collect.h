@@ -14,9 +14,9 @@
 namespace assistopt::experiments {
 
 struct SimCollectOptions {
-  double torso_lift = 0.2;               // m
-  int steps = 0;                         // 0: the paper's 80 (rinse) / 150 (scrub)
-  robot::sim::SimOptions sim;            // person, noise, grasp, ... (object and seed set per trial)
+  double torso_lift = 0.2;     // m
+  int steps = 0;               // 0: the paper's 80 (rinse) / 150 (scrub)
+  robot::sim::SimOptions sim;  // person, noise, grasp, ... (object and seed set per trial)
   unsigned long long scene_seed_offset = 1000;  // scene seed = trajectory seed + offset
   bool IsValid(std::string* error) const;
 };

@@ -122,8 +122,7 @@ void WriteDemo(const DemoResult& r, const std::string& dir, const std::string& r
                   {"max_grasp_load", m.max_grasp_load},
                   {"slip_fraction", m.slip_fraction}};
   j["driver_outcome"] = r.record.episode.outcome;  // completed / commands_refused / faucet_failed
-  const sim::TaskOutcome outcome = sim::JudgeOutcome(
-      m, r.options.phase);
+  const sim::TaskOutcome outcome = sim::JudgeOutcome(m, r.options.phase);
   j["outcome"] = {{"failed", outcome.failed}, {"reasons", outcome.Reasons()}};
   nlohmann::json by_reason = nlohmann::json::object();
   for (const sim::AssistEvent& e : r.events) {

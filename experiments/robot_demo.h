@@ -2,12 +2,11 @@
 // simulated person, and its outputs (episode, metrics, figures).
 #pragma once
 
-#include "robot/wash_phase.h"
-
 #include <string>
 #include <vector>
 
 #include "robot/sim/sim_pr2.h"
+#include "robot/wash_phase.h"
 #include "robot/washing/trajectories.h"
 
 namespace assistopt::experiments {
@@ -17,7 +16,7 @@ using robot::washing::EpisodeRecord;
 
 struct DemoOptions {
   robot::WashPhase phase = robot::WashPhase::kRinse;  // kRinse or kScrub
-  std::string object = "round_plate";  // sim::DishTable() name
+  std::string object = "round_plate";                 // sim::DishTable() name
   unsigned long long seed = 1;
   int steps = 0;            // 0: the paper's 80 (rinse) / 150 (scrub)
   bool person = true;       // the simulated person assists

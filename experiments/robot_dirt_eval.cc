@@ -56,7 +56,8 @@ Shot TakeShot(const DirtEvalOptions& o, const std::string& object, unsigned long
   robot::RgbImage image;
   std::string error;
   if (!sim.GetObjectBox(&box, &error) || !sim.GetCameraImage(&image, &error))
-    throw std::runtime_error("dirt evaluation: " + object + " seed " + std::to_string(seed) + ": " + error);
+    throw std::runtime_error("dirt evaluation: " + object + " seed " + std::to_string(seed) + ": " +
+                             error);
   Shot shot{object, seed, dirty};
   const auto t0 = std::chrono::steady_clock::now();
   robot::washing::DirtDebug debug;
@@ -98,10 +99,14 @@ bool DirtEvalOptions::IsValid(std::string* error) const {
     m = "dirty_scenes_per_object is outside [1, 1000]";
   else if (clean_scenes_per_object < 0 || clean_scenes_per_object > 1000)
     m = "clean_scenes_per_object is outside [0, 1000]";
-  else if (!(hit_radius > 0 && hit_radius < 0.2)) m = "hit_radius is outside (0, 0.2) m";
-  else if (!(dirt_level > 0 && dirt_level <= 1)) m = "dirt_level is outside (0, 1]";
-  else if (!(wrist_jitter >= 0 && wrist_jitter < 1)) m = "wrist_jitter is outside [0, 1) rad";
-  else if (!detector.IsValid(&m)) m = "detector: " + m;
+  else if (!(hit_radius > 0 && hit_radius < 0.2))
+    m = "hit_radius is outside (0, 0.2) m";
+  else if (!(dirt_level > 0 && dirt_level <= 1))
+    m = "dirt_level is outside (0, 1]";
+  else if (!(wrist_jitter >= 0 && wrist_jitter < 1))
+    m = "wrist_jitter is outside [0, 1) rad";
+  else if (!detector.IsValid(&m))
+    m = "detector: " + m;
   else {
     try {
       ResolveObjects(objects);
@@ -128,7 +133,8 @@ nlohmann::json EvaluateDirtDetection(const DirtEvalOptions& o, const std::string
     for (int k = 0; k < o.dirty_scenes_per_object + o.clean_scenes_per_object; ++k) {
       const bool dirty = k < o.dirty_scenes_per_object;
       const std::string figure = dirty && k == 0 && figures < o.figures
-                                     ? out + "/dirt_" + dish.name + ".png" : std::string();
+                                     ? out + "/dirt_" + dish.name + ".png"
+                                     : std::string();
       figures += figure.empty() ? 0 : 1;
       shots.push_back(TakeShot(o, dish.name, o.first_seed + k, dirty, figure));
     }
@@ -151,36 +157,47 @@ nlohmann::json EvaluateDirtDetection(const DirtEvalOptions& o, const std::string
         inv += s.found;
       }
     }
-    per_object.push_back({{"object", dish.name}, {"training", dish.training}, {"dirty_images", d},
-                          {"hits", h}, {"found", f}, {"clean_images", c}, {"invented", inv}});
+    per_object.push_back({{"object", dish.name},
+                          {"training", dish.training},
+                          {"dirty_images", d},
+                          {"hits", h},
+                          {"found", f},
+                          {"clean_images", c},
+                          {"invented", inv}});
     dirty += d, hits += h, found_dirty += f, clean += c, invented += inv;
   }
   const auto [lo, hi] = Wilson(hits, dirty);
-  nlohmann::json j = {{"run", run_record},
-                      {"dirty_images", dirty},
-                      {"hits", hits},
-                      {"hit_rate", dirty ? static_cast<double>(hits) / dirty : 0.0},
-                      {"hit_rate_wilson95", {lo, hi}},
-                      {"found_on_dirty", found_dirty},
-                      {"clean_images", clean},
-                      {"invented_on_clean", invented},
-                      {"hit_radius_m", o.hit_radius},
-                      {"dirt_level", o.dirt_level},
-                      {"detector_ms_mean", shots.empty() ? 0.0 : 1e3 * seconds / shots.size()},
-                      {"wall_seconds",
-                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()},
-                      {"objects", per_object}};
+  nlohmann::json j = {
+      {"run", run_record},
+      {"dirty_images", dirty},
+      {"hits", hits},
+      {"hit_rate", dirty ? static_cast<double>(hits) / dirty : 0.0},
+      {"hit_rate_wilson95", {lo, hi}},
+      {"found_on_dirty", found_dirty},
+      {"clean_images", clean},
+      {"invented_on_clean", invented},
+      {"hit_radius_m", o.hit_radius},
+      {"dirt_level", o.dirt_level},
+      {"detector_ms_mean", shots.empty() ? 0.0 : 1e3 * seconds / shots.size()},
+      {"wall_seconds",
+       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()},
+      {"objects", per_object}};
   std::ostringstream md;
   md << "# Dirt detection on the simulated head camera\n\n"
      << "Canny edges inside the dish's projected outline, clustered, centroid of the largest "
         "cluster mapped onto the dish's upper surface (robot/washing/dirt_detector.h). A hit: "
-        "the detected point lies within " << o.hit_radius * 100 << " cm (the sponge radius) of "
-        "a surface cell still carrying dirt >= " << o.dirt_level << " (simulator ground truth). "
-        "Scenes: dirt layout, the dish's hold (wrist offsets up to " << o.wrist_jitter
-     << " rad) and recognition noise vary with the seed.\n\n"
-     << "**Hits: " << hits << " / " << dirty << " = " << Pct(static_cast<double>(hits) / std::max(1, dirty))
-     << " [" << Pct(lo) << ", " << Pct(hi) << "] (95% Wilson); invented points on clean dishes: "
-     << invented << " / " << clean << ".** Goal: >= 95% hits, 0 invented.\n\n"
+        "the detected point lies within "
+     << o.hit_radius * 100
+     << " cm (the sponge radius) of "
+        "a surface cell still carrying dirt >= "
+     << o.dirt_level
+     << " (simulator ground truth). "
+        "Scenes: dirt layout, the dish's hold (wrist offsets up to "
+     << o.wrist_jitter << " rad) and recognition noise vary with the seed.\n\n"
+     << "**Hits: " << hits << " / " << dirty << " = "
+     << Pct(static_cast<double>(hits) / std::max(1, dirty)) << " [" << Pct(lo) << ", " << Pct(hi)
+     << "] (95% Wilson); invented points on clean dishes: " << invented << " / " << clean
+     << ".** Goal: >= 95% hits, 0 invented.\n\n"
      << "| object | set | dirty images | found | hits | clean images | invented |\n"
         "|---|---|---|---|---|---|---|\n";
   for (const nlohmann::json& r : per_object) {

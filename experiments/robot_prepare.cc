@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -93,10 +93,14 @@ Labelling LabelPhase(const PrepareConfig& c, const robot::Pr2Model& model,
 }
 
 nlohmann::json ScoresJson(const washing::LabelScores& s) {
-  return {{"steps", s.steps},         {"tp", s.tp},
-          {"fp", s.fp},               {"fn", s.fn},
-          {"precision", s.precision}, {"recall", s.recall},
-          {"f1", s.f1},               {"pushes", s.pushes},
+  return {{"steps", s.steps},
+          {"tp", s.tp},
+          {"fp", s.fp},
+          {"fn", s.fn},
+          {"precision", s.precision},
+          {"recall", s.recall},
+          {"f1", s.f1},
+          {"pushes", s.pushes},
           {"pushes_detected", s.pushes_detected},
           {"push_detection_rate", s.push_detection_rate},
           {"false_alarm_runs", s.false_alarm_runs}};
@@ -186,10 +190,10 @@ Training TrainPhase(const PrepareConfig& c, WashPhase phase, const core::Dataset
                          {"heldout_pushes", anticipation.pushes},
                          {"heldout_pushes_anticipated_1s", anticipation.anticipated},
                          {"heldout_anticipated_share", anticipation.share()}});
-    std::cout << "train " << robot::ToString(phase) << " seed " << seed << ": "
-              << r.history.size() << " epochs, best validation loss " << r.best_validation_loss
-              << ", held-out p AUC " << auc << ", pushes anticipated " << anticipation.anticipated
-              << "/" << anticipation.pushes << ", " << seconds << " s\n"
+    std::cout << "train " << robot::ToString(phase) << " seed " << seed << ": " << r.history.size()
+              << " epochs, best validation loss " << r.best_validation_loss << ", held-out p AUC "
+              << auc << ", pushes anticipated " << anticipation.anticipated << "/"
+              << anticipation.pushes << ", " << seconds << " s\n"
               << std::flush;
   }
   return out;
@@ -209,7 +213,8 @@ nlohmann::json ObjectRows(WashPhase phase, const std::vector<washing::TrialRecor
     s["failed"] = s.value("failed", 0) + (r.outcome != "ok" ? 1 : 0);
     s["dropped"] = s.value("dropped", 0) + (r.outcome == "dropped" ? 1 : 0);
     for (const char* m : {"splash", "coverage", "dirt_left", "pushes"})
-      if (r.metrics.count(m)) s[std::string("sum_") + m] = s.value(std::string("sum_") + m, 0.0) + r.metrics.at(m);
+      if (r.metrics.count(m))
+        s[std::string("sum_") + m] = s.value(std::string("sum_") + m, 0.0) + r.metrics.at(m);
     for (const auto& [k, v] : r.metrics)
       if (k.rfind("pushes_", 0) == 0) s[k] = s.value(k, 0.0) + v;
     double truth = 0;
@@ -257,8 +262,8 @@ robot::sim::PersonOptions DefaultOtherPerson() {
   // Only the scripted test pushes: the hold itself (max_force, stiffness) stays the
   // default person's here; experiments/robot/checks/fresh_data.yaml varies it.
   p.push_force *= 0.6;
-  p.splash_threshold *= 1.3;      // tolerates more splash before stepping in
-  p.too_light_time *= 1.5;        // reacts later
+  p.splash_threshold *= 1.3;  // tolerates more splash before stepping in
+  p.too_light_time *= 1.5;    // reacts later
   p.too_hard_time *= 1.5;
   p.cooldown *= 1.5;
   return p;
@@ -267,21 +272,32 @@ robot::sim::PersonOptions DefaultOtherPerson() {
 bool PrepareConfig::IsValid(std::string* error) const {
   std::ostringstream m;
   std::string sub;
-  if (phases.empty()) m << "phases is empty";
-  else if (trials < 2 || trials > 999) m << "trials = " << trials << " is outside [2, 999]";
+  if (phases.empty())
+    m << "phases is empty";
+  else if (trials < 2 || trials > 999)
+    m << "trials = " << trials << " is outside [2, 999]";
   else if (heldout_trials < 1 || heldout_trials >= trials)
     m << "heldout_trials = " << heldout_trials << " must be in [1, trials - 1]";
   else if (other_person_trials < 0 || other_person_trials > 999)
     m << "other_person_trials = " << other_person_trials << " is outside [0, 999]";
-  else if (first_seed > (1ull << 53)) m << "first_seed = " << first_seed << " is above 2^53";
-  else if (training_seeds.empty()) m << "training.seeds is empty";
-  else if (!sim.IsValid(&sub)) m << "sim: " << sub;
-  else if (!other_person.IsValid(&sub)) m << "other_person: " << sub;
-  else if (!literal.IsValid(&sub)) m << "labeller.literal: " << sub;
-  else if (!robust.IsValid(&sub)) m << "labeller.robust: " << sub;
-  else if (!preprocessing.IsValid(&sub)) m << "preprocessing: " << sub;
-  else if (!training.IsValid(&sub)) m << "training: " << sub;
-  else if (!dirt.IsValid(&sub)) m << "dirt: " << sub;
+  else if (first_seed > (1ull << 53))
+    m << "first_seed = " << first_seed << " is above 2^53";
+  else if (training_seeds.empty())
+    m << "training.seeds is empty";
+  else if (!sim.IsValid(&sub))
+    m << "sim: " << sub;
+  else if (!other_person.IsValid(&sub))
+    m << "other_person: " << sub;
+  else if (!literal.IsValid(&sub))
+    m << "labeller.literal: " << sub;
+  else if (!robust.IsValid(&sub))
+    m << "labeller.robust: " << sub;
+  else if (!preprocessing.IsValid(&sub))
+    m << "preprocessing: " << sub;
+  else if (!training.IsValid(&sub))
+    m << "training: " << sub;
+  else if (!dirt.IsValid(&sub))
+    m << "dirt: " << sub;
   else {
     try {
       ResolveObjects(objects);
@@ -351,7 +367,8 @@ nlohmann::json RunPrepare(const PrepareConfig& c, const std::string& out,
     }
     const double collect_seconds = Seconds(tc);
     const Labelling l = LabelPhase(c, model, uncorrected, taught, other);
-    core::WriteFileAtomically(dir + "/labeller.json", washing::RobustLabellerToJson(l.model) + "\n");
+    core::WriteFileAtomically(dir + "/labeller.json",
+                              washing::RobustLabellerToJson(l.model) + "\n");
     std::cout << "label " << name << ": robust F1 " << l.robust.f1 << " (other person "
               << l.robust_other.f1 << "), literal F1 " << l.literal.f1 << "\n";
     core::Dataset train, all;
@@ -391,7 +408,8 @@ nlohmann::json RunPrepare(const PrepareConfig& c, const std::string& out,
   if (!curves.empty()) core::WriteFileAtomically(out + "/learning_curves.csv", curves);
   if (c.evaluate_dirt) {
     const nlohmann::json dirt = EvaluateDirtDetection(c.dirt, out, run_record);
-    data["dirt"] = {{"hit_rate", dirt["hit_rate"]}, {"invented_on_clean", dirt["invented_on_clean"]}};
+    data["dirt"] = {{"hit_rate", dirt["hit_rate"]},
+                    {"invented_on_clean", dirt["invented_on_clean"]}};
   }
   data["wall_seconds"] = Seconds(t0);
   core::WriteFileAtomically(out + "/labelling.json", labelling.dump(2) + "\n");

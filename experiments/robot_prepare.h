@@ -23,8 +23,8 @@ struct PrepareConfig {
   std::string objects = "training";  // paper: the 9 training objects
   int trials = 10;                   // per object (paper: 10)
   unsigned long long first_seed = 1;
-  int heldout_trials = 2;  // the last trials of each object: not trained on, p prediction
-  SimCollectOptions sim;   // steps, torso, simulator options
+  int heldout_trials = 2;       // the last trials of each object: not trained on, p prediction
+  SimCollectOptions sim;        // steps, torso, simulator options
   int other_person_trials = 2;  // per object, by the differently configured person
   robot::sim::PersonOptions other_person;  // (set in DefaultOtherPerson())
   robot::washing::LiteralLabellerOptions literal;

@@ -48,7 +48,8 @@ class YamlReader {
     ReadNames(key, &phases, [](const std::string& n) { return robot::ParseWashPhase(n); });
   }
   void operator()(const std::string& key, std::vector<Condition>& conditions) {
-    ReadNames(key, &conditions, [](const std::string& n) { return robot::washing::ParseCondition(n); });
+    ReadNames(key, &conditions,
+              [](const std::string& n) { return robot::washing::ParseCondition(n); });
   }
   void operator()(const std::string& key, std::vector<SolverSpec>& solvers) {
     std::vector<Section> list = s_.Children(key);
@@ -61,9 +62,7 @@ class YamlReader {
     }
   }
   template <typename E>
-  void operator()(const std::string& key, E& value)
-    requires std::is_enum_v<E>
-  {
+  void operator()(const std::string& key, E& value) requires std::is_enum_v<E> {
     std::string n;
     s_.Get(key, &n);
     if (n.empty()) return;
@@ -131,9 +130,7 @@ class JsonWriter {
     (*j_)[key] = a;
   }
   template <typename E>
-  void operator()(const std::string& key, E& value)
-    requires std::is_enum_v<E>
-  {
+  void operator()(const std::string& key, E& value) requires std::is_enum_v<E> {
     for (const auto& [v, name] : EnumNames<E>())
       if (v == value) (*j_)[key] = name;
   }

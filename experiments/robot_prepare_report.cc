@@ -55,14 +55,14 @@ std::string LabellingMarkdown(const nlohmann::json& l) {
     if (!l.contains(phase)) continue;
     const nlohmann::json& p = l[phase];
     for (const auto& [key, who, person] :
-         {std::tuple{"robust", "robust", "default"}, std::tuple{"robust_other_person", "robust", "other"},
+         {std::tuple{"robust", "robust", "default"},
+          std::tuple{"robust_other_person", "robust", "other"},
           std::tuple{"literal", "literal", "default"},
           std::tuple{"literal_other_person", "literal", "other"}}) {
       const nlohmann::json& s = p[key];
-      o << "| " << phase << " | " << who << " | " << person << " | " << s.value("steps", 0)
-        << " | " << Num(s, "precision", 3) << " | " << Num(s, "recall", 3) << " | "
-        << Num(s, "f1", 3) << " | " << s.value("pushes_detected", 0) << " / "
-        << s.value("pushes", 0) << " |\n";
+      o << "| " << phase << " | " << who << " | " << person << " | " << s.value("steps", 0) << " | "
+        << Num(s, "precision", 3) << " | " << Num(s, "recall", 3) << " | " << Num(s, "f1", 3)
+        << " | " << s.value("pushes_detected", 0) << " / " << s.value("pushes", 0) << " |\n";
     }
   }
   o << "\nThresholds (robust, in noise sigmas): ";
@@ -92,7 +92,8 @@ std::string DataMarkdown(const nlohmann::json& d) {
     o << "\n## " << phase << "\n\n| object | uncorrected failed | "
       << (rinse ? "splash off / on | coverage off / on" : "dirt removed off / on")
       << " | taught failed | p_true | p labelled | pushes per trial | dropped (kept) |\n"
-      << (rinse ? "|---|---|---|---|---|---|---|---|---|\n" : "|---|---|---|---|---|---|---|---|\n");
+      << (rinse ? "|---|---|---|---|---|---|---|---|---|\n"
+                : "|---|---|---|---|---|---|---|---|\n");
     double off_fail = 0, off_n = 0, on_fail = 0, on_n = 0, p_true = 0, p_lab = 0, steps = 0;
     for (const nlohmann::json& row : p["objects"]) {
       const nlohmann::json& u = row["uncorrected"];
@@ -103,13 +104,14 @@ std::string DataMarkdown(const nlohmann::json& d) {
         o << Num(u, "mean_splash", 3) << " / " << Num(t, "mean_splash", 3) << " | "
           << Num(u, "mean_coverage", 2) << " / " << Num(t, "mean_coverage", 2);
       } else {
-        const double du = 1 - u.value("mean_dirt_left", 1.0), dt = 1 - t.value("mean_dirt_left", 1.0);
+        const double du = 1 - u.value("mean_dirt_left", 1.0),
+                     dt = 1 - t.value("mean_dirt_left", 1.0);
         o << Fixed(du, 2) << " / " << Fixed(dt, 2);
       }
       o << " | " << t.value("failed", 0) << " / " << t.value("trials", 0) << " | "
         << Pct(t, "p_true_share") << " | " << Pct(t, "p_labelled_share") << " | "
-        << Num(t, "mean_pushes", 1) << " | " << t.value("dropped", 0) << " ("
-        << t.value("kept", 0) << " kept) |\n";
+        << Num(t, "mean_pushes", 1) << " | " << t.value("dropped", 0) << " (" << t.value("kept", 0)
+        << " kept) |\n";
       off_fail += u.value("failed", 0);
       off_n += u.value("trials", 0);
       on_fail += t.value("failed", 0);
@@ -124,7 +126,8 @@ std::string DataMarkdown(const nlohmann::json& d) {
         << Fixed(100 * p_true / steps, 1) << "% of taught steps, p labelled "
         << Fixed(100 * p_lab / steps, 1) << "%; " << p.value("episodes_trained", 0)
         << " episodes trained on, " << p.value("episodes_heldout", 0) << " held out, "
-        << p.value("trials_discarded", 0) << " discarded (dropped, or the trajectory did not run).\n";
+        << p.value("trials_discarded", 0)
+        << " discarded (dropped, or the trajectory did not run).\n";
     }
     o << "\nPushes by reason (taught, all objects): ";
     std::map<std::string, double> reasons;
@@ -132,7 +135,8 @@ std::string DataMarkdown(const nlohmann::json& d) {
       for (const auto& [k, v] : row["taught"].items())
         if (k.rfind("pushes_", 0) == 0) reasons[k.substr(7)] += v.get<double>();
     for (const auto& [k, v] : reasons) o << k << " " << v << "; ";
-    o << "\n\n| model seed | epochs | best validation loss | held-out p AUC | pushes anticipated (p_pred >= 0.5 within 1 s) |\n|---|---|---|---|---|\n";
+    o << "\n\n| model seed | epochs | best validation loss | held-out p AUC | pushes anticipated "
+         "(p_pred >= 0.5 within 1 s) |\n|---|---|---|---|---|\n";
     for (const nlohmann::json& m : p["models"]) {
       o << "| " << m.value("seed", 0) << " | " << m.value("epochs_run", 0) << " | "
         << Num(m, "best_validation_loss", 4) << " | " << Num(m, "heldout_auc", 3) << " | "
@@ -140,8 +144,8 @@ std::string DataMarkdown(const nlohmann::json& d) {
         << " |\n";
     }
   }
-  o << "\nWall time: " << Num(d, "wall_seconds", 0) << " s. Run: "
-    << RunLine(d.value("run", nlohmann::json::object())) << "\n";
+  o << "\nWall time: " << Num(d, "wall_seconds", 0)
+    << " s. Run: " << RunLine(d.value("run", nlohmann::json::object())) << "\n";
   return o.str();
 }
 

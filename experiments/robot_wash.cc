@@ -19,7 +19,8 @@ namespace washing = robot::washing;
 
 bool WashSuccess::IsValid(std::string* error) const {
   if (!(min_dirt_removed >= 0 && min_dirt_removed <= 1)) {
-    if (error) *error = "min_dirt_removed = " + std::to_string(min_dirt_removed) + " is outside [0, 1]";
+    if (error)
+      *error = "min_dirt_removed = " + std::to_string(min_dirt_removed) + " is outside [0, 1]";
     return false;
   }
   return outcome.IsValid(error);
@@ -135,8 +136,7 @@ WashEpisodeResult RunSimWashEpisode(const core::AutoregressiveModel& model,
     t.x = rec.x;
     t.refused = rec.refused;
     const int off = robot::kArmDof * static_cast<int>(optimised);  // right 0..6, left 7..13
-    if (rec.has_target)
-      t.u_error = (rec.u_sent - rec.u_ref).segment<robot::kArmDof>(off).norm();
+    if (rec.has_target) t.u_error = (rec.u_sent - rec.u_ref).segment<robot::kArmDof>(off).norm();
     if (rec.x.size() > 0) {
       const core::Layout& layout = model.layout();
       const Eigen::VectorXd box = rec.x.segment(layout.s_obj().begin, 10);
@@ -153,8 +153,8 @@ WashEpisodeResult RunSimWashEpisode(const core::AutoregressiveModel& model,
       contact.push_back(t.sponge_force > 0 ? 1.0 : 0.0);
     }
     result.trace.push_back(t);
-    if (attempt == 0 && std::find(frame_steps.begin(), frame_steps.end(), rec.step) !=
-                            frame_steps.end()) {
+    if (attempt == 0 &&
+        std::find(frame_steps.begin(), frame_steps.end(), rec.step) != frame_steps.end()) {
       robot::RgbImage image;
       if (sim.GetCameraImage(&image)) {
         result.frames.push_back(std::move(image));

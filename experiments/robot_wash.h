@@ -84,17 +84,17 @@ struct WashEpisodeSpec {
 // One executed 2 Hz step (refused and aborted steps included), for the figures.
 struct WashStepTrace {
   int attempt = 0, step = 0;
-  double time = 0;         // s, simulator clock at the start of the step
-  double p_pred = 0;       // the model's predicted p_{t+1}
-  double p_true = 0;       // the person pushed during this step (ground truth)
-  double u_error = 0;      // rad, |u_sent - u_ref| of the optimised arm
-  double s_obj_error = 0;  // |s_obj - s_obj^ref| (10 box numbers)
+  double time = 0;                // s, simulator clock at the start of the step
+  double p_pred = 0;              // the model's predicted p_{t+1}
+  double p_true = 0;              // the person pushed during this step (ground truth)
+  double u_error = 0;             // rad, |u_sent - u_ref| of the optimised arm
+  double s_obj_error = 0;         // |s_obj - s_obj^ref| (10 box numbers)
   double box_position_error = 0;  // m, box centre vs its reference
   double sponge_force = 0;        // N (scrub)
   bool aborted = false, refused = false;
-  robot::JointVector effort = robot::JointVector::Zero();  // N m, measured, both arms
-  robot::JointVector u_sent = robot::JointVector::Zero();  // rad, the targets sent
-  robot::JointVector u_ref = robot::JointVector::Zero();   // rad, the references
+  robot::JointVector effort = robot::JointVector::Zero();     // N m, measured, both arms
+  robot::JointVector u_sent = robot::JointVector::Zero();     // rad, the targets sent
+  robot::JointVector u_ref = robot::JointVector::Zero();      // rad, the references
   robot::JointVector u_decided = robot::JointVector::Zero();  // rad, before projection
   Eigen::VectorXd x;  // x_t as fed to the model (after preprocessing); empty when refused
 };

@@ -20,8 +20,8 @@ namespace {
 void PrintList() {
   for (const auto& info : solvers::RegisteredSolvers()) {
     std::cout << info.name << "  (" << info.backend << ")\n  " << info.description << "\n"
-              << "  gradient: " << (info.uses_gradient ? "yes" : "no")
-              << "   constraints: " << (info.honours_constraints ? "honoured" : "ignored (reported)")
+              << "  gradient: " << (info.uses_gradient ? "yes" : "no") << "   constraints: "
+              << (info.honours_constraints ? "honoured" : "ignored (reported)")
               << "\n  bounds: " << info.bounds << "\n";
     for (const auto& o : info.options) {
       std::cout << "    " << o.key << " = " << o.default_value << "   " << o.meaning << "\n";
@@ -45,14 +45,16 @@ std::map<std::string, std::string> ParseOptions(const std::vector<std::string>& 
 // Builds the solver and runs it on Rosenbrock (2 dims) and the constrained problem.
 void Check(const std::string& name, const std::vector<std::string>& pairs, int max_evaluations) {
   auto solver = solvers::MakeOptimizer(name, ParseOptions(pairs));
-  for (const auto& p : {solvers::testing::RosenbrockProblem(2), solvers::testing::AssistanceConstraintProblem()}) {
+  for (const auto& p :
+       {solvers::testing::RosenbrockProblem(2), solvers::testing::AssistanceConstraintProblem()}) {
     Eigen::VectorXd u = p.start;
-    const core::Summary s =
-        solver->Minimize(*p.function, p.box, {.max_iterations = 0, .max_evaluations = max_evaluations}, &u);
-    std::cout << name << " on " << p.name << ": " << core::ToString(s.termination) << " (" << s.message
-              << ")\n  f " << s.initial_cost << " -> " << s.final_cost << " (optimum " << p.optimal_cost
-              << "), constraint violation " << s.max_constraint_violation << ", " << s.iterations
-              << " iterations, " << s.evaluations << " evaluations, " << s.seconds * 1e3 << " ms\n";
+    const core::Summary s = solver->Minimize(
+        *p.function, p.box, {.max_iterations = 0, .max_evaluations = max_evaluations}, &u);
+    std::cout << name << " on " << p.name << ": " << core::ToString(s.termination) << " ("
+              << s.message << ")\n  f " << s.initial_cost << " -> " << s.final_cost << " (optimum "
+              << p.optimal_cost << "), constraint violation " << s.max_constraint_violation << ", "
+              << s.iterations << " iterations, " << s.evaluations << " evaluations, "
+              << s.seconds * 1e3 << " ms\n";
   }
 }
 
@@ -64,7 +66,8 @@ void AddSolversCommands(CLI::App& app) {
   auto name = std::make_shared<std::string>();
   auto pairs = std::make_shared<std::vector<std::string>>();
   auto evaluations = std::make_shared<int>(2000);
-  CLI::App* check = cmd->add_subcommand("check", "build a solver from a name and options and run it on two test problems");
+  CLI::App* check = cmd->add_subcommand(
+      "check", "build a solver from a name and options and run it on two test problems");
   check->add_option("name", *name, "registry name, e.g. nlopt:slsqp")->required();
   check->add_option("-o,--option", *pairs, "key=value, repeatable");
   check->add_option("--max-evaluations", *evaluations, "evaluation budget per problem");

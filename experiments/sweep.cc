@@ -33,12 +33,15 @@ namespace assistopt::experiments {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double Since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 const std::set<std::string> kConditions = {"no_bp", "bp_u", "bp_p", "bp_up"};
 // Keys the sweep owns: the seed ranges and the training seeds.
-const std::set<std::string> kReservedKeys = {"collection.first_seed", "collection.max_attempts", "collection.datasets",
-                                             "evaluation.first_seed", "evaluation.episodes", "training.seeds",
+const std::set<std::string> kReservedKeys = {"collection.first_seed", "collection.max_attempts",
+                                             "collection.datasets",   "evaluation.first_seed",
+                                             "evaluation.episodes",   "training.seeds",
                                              "evaluation.threads"};
 
 std::string Hash(const std::string& text) {
@@ -74,7 +77,8 @@ std::vector<std::string> SplitKey(const std::string& key) {
   return parts;
 }
 
-void SetPath(YAML::Node node, const std::vector<std::string>& parts, size_t i, const YAML::Node& value) {
+void SetPath(YAML::Node node, const std::vector<std::string>& parts, size_t i,
+             const YAML::Node& value) {
   if (i + 1 == parts.size()) {
     node[parts[i]] = value;
     return;
@@ -85,7 +89,8 @@ void SetPath(YAML::Node node, const std::vector<std::string>& parts, size_t i, c
 
 void Override(YAML::Node root, const std::string& key, const std::string& value) {
   const auto parts = SplitKey(key);
-  if (parts.empty() || std::any_of(parts.begin(), parts.end(), [](const std::string& p) { return p.empty(); })) {
+  if (parts.empty() ||
+      std::any_of(parts.begin(), parts.end(), [](const std::string& p) { return p.empty(); })) {
     throw std::runtime_error("bad config key '" + key + "'");
   }
   SetPath(root, parts, 0, YAML::Load(value));
@@ -115,7 +120,8 @@ void CheckKeys(const YAML::Node& n, const std::string& file, const std::string& 
   }
 }
 
-std::vector<std::pair<std::string, std::string>> ReadOverrides(const YAML::Node& n, const std::string& file,
+std::vector<std::pair<std::string, std::string>> ReadOverrides(const YAML::Node& n,
+                                                               const std::string& file,
                                                                const std::string& where) {
   std::vector<std::pair<std::string, std::string>> out;
   if (!n) return out;
@@ -124,8 +130,8 @@ std::vector<std::pair<std::string, std::string>> ReadOverrides(const YAML::Node&
   return out;
 }
 
-SeedRange ReadRange(const YAML::Node& n, const std::string& file, const std::string& where, const char* count_key,
-                    SeedRange fallback) {
+SeedRange ReadRange(const YAML::Node& n, const std::string& file, const std::string& where,
+                    const char* count_key, SeedRange fallback) {
   if (!n) return fallback;
   CheckKeys(n, file, where, {"first", count_key});
   SeedRange r = fallback;
@@ -138,7 +144,9 @@ SeedRange ReadRange(const YAML::Node& n, const std::string& file, const std::str
   return r;
 }
 
-bool Overlap(const SeedRange& a, const SeedRange& b) { return a.first < b.end() && b.first < a.end(); }
+bool Overlap(const SeedRange& a, const SeedRange& b) {
+  return a.first < b.end() && b.first < a.end();
+}
 
 std::string RangeText(const SeedRange& r) {
   return "[" + std::to_string(r.first) + ", " + std::to_string(r.end()) + ")";
@@ -188,15 +196,17 @@ bool SweepConfig::IsValid(std::string* error) const {
   if (collection.count <= 0 || validation.count <= 0 || test.count <= 0) {
     return fail("seeds: every range needs a positive count/episodes");
   }
-  if (datasets < 1 || datasets > 100) return fail("seeds.datasets must be in [1, 100], got " + std::to_string(datasets));
+  if (datasets < 1 || datasets > 100)
+    return fail("seeds.datasets must be in [1, 100], got " + std::to_string(datasets));
   const SeedRange all_collections = collection_seeds();
   const std::array<std::pair<const char*, const SeedRange*>, 3> ranges = {
       {{"collection", &all_collections}, {"validation", &validation}, {"test", &test}}};
   for (size_t i = 0; i < ranges.size(); ++i) {
     for (size_t j = i + 1; j < ranges.size(); ++j) {
       if (Overlap(*ranges[i].second, *ranges[j].second)) {
-        return fail(std::string("seeds: the ") + ranges[i].first + " seeds " + RangeText(*ranges[i].second) +
-                    " overlap the " + ranges[j].first + " seeds " + RangeText(*ranges[j].second));
+        return fail(std::string("seeds: the ") + ranges[i].first + " seeds " +
+                    RangeText(*ranges[i].second) + " overlap the " + ranges[j].first + " seeds " +
+                    RangeText(*ranges[j].second));
       }
     }
   }
@@ -207,16 +217,20 @@ bool SweepConfig::IsValid(std::string* error) const {
   for (const SweepMethod& m : methods) {
     if (m.name.empty()) return fail("every method needs a name");
     if (!names.insert(m.name).second) return fail("method name '" + m.name + "' is used twice");
-    if (m.validation_episodes < 0 || m.test_episodes < 0) return fail("method " + m.name + ": episodes must be >= 0");
+    if (m.validation_episodes < 0 || m.test_episodes < 0)
+      return fail("method " + m.name + ": episodes must be >= 0");
     if (!kConditions.count(m.condition)) {
-      return fail("method " + m.name + ": condition must be no_bp, bp_u, bp_p or bp_up, got '" + m.condition + "'");
+      return fail("method " + m.name + ": condition must be no_bp, bp_u, bp_p or bp_up, got '" +
+                  m.condition + "'");
     }
     auto reserved = [&](const std::string& k) { return kReservedKeys.count(k) > 0; };
     for (const auto& [k, v] : m.set) {
-      if (reserved(k)) return fail("method " + m.name + ": '" + k + "' is set by the sweep's seeds");
+      if (reserved(k))
+        return fail("method " + m.name + ": '" + k + "' is set by the sweep's seeds");
     }
     for (const auto& [k, values] : m.grid) {
-      if (reserved(k)) return fail("method " + m.name + ": '" + k + "' is set by the sweep's seeds");
+      if (reserved(k))
+        return fail("method " + m.name + ": '" + k + "' is set by the sweep's seeds");
       if (values.empty()) return fail("method " + m.name + ": grid axis '" + k + "' has no values");
     }
   }
@@ -237,7 +251,8 @@ SweepConfig LoadSweepConfig(const std::string& path) {
   SweepConfig c;
   c.file = path;
   if (root["base"]) {
-    const std::filesystem::path base = std::filesystem::path(path).parent_path() / root["base"].as<std::string>();
+    const std::filesystem::path base =
+        std::filesystem::path(path).parent_path() / root["base"].as<std::string>();
     c.base_file = base.lexically_normal().string();
     c.base_yaml = core::ReadFile(c.base_file);
   }
@@ -250,11 +265,13 @@ SweepConfig LoadSweepConfig(const std::string& path) {
       Fail(path, "seeds.datasets", std::string("bad value: ") + e.what());
     }
     c.collection = ReadRange(seeds["collection"], path, "seeds.collection", "count", c.collection);
-    c.validation = ReadRange(seeds["validation"], path, "seeds.validation", "episodes", c.validation);
+    c.validation =
+        ReadRange(seeds["validation"], path, "seeds.validation", "episodes", c.validation);
     c.test = ReadRange(seeds["test"], path, "seeds.test", "episodes", c.test);
   }
   try {
-    if (root["training_seeds"]) c.training_seeds = root["training_seeds"].as<std::vector<long long>>();
+    if (root["training_seeds"])
+      c.training_seeds = root["training_seeds"].as<std::vector<long long>>();
     if (root["jobs"]) c.jobs = root["jobs"].as<int>();
   } catch (const YAML::Exception& e) {
     Fail(path, "training_seeds/jobs", std::string("bad value: ") + e.what());
@@ -273,7 +290,8 @@ SweepConfig LoadSweepConfig(const std::string& path) {
     if (m["episodes"]) {
       CheckKeys(m["episodes"], path, where + ".episodes", {"validation", "test"});
       try {
-        if (m["episodes"]["validation"]) sm.validation_episodes = m["episodes"]["validation"].as<long long>();
+        if (m["episodes"]["validation"])
+          sm.validation_episodes = m["episodes"]["validation"].as<long long>();
         if (m["episodes"]["test"]) sm.test_episodes = m["episodes"]["test"].as<long long>();
       } catch (const YAML::Exception& e) {
         Fail(path, where + ".episodes", std::string("bad value: ") + e.what());
@@ -297,7 +315,9 @@ SweepConfig LoadSweepConfig(const std::string& path) {
 }
 
 void MakeQuick(SweepConfig* c) {
-  c->global_set = {{"collection.num_episodes", "12"}, {"training.epochs", "15"}, {"training.hidden", "16"},
+  c->global_set = {{"collection.num_episodes", "12"},
+                   {"training.epochs", "15"},
+                   {"training.hidden", "16"},
                    {"training.patience", "15"}};
   c->training_seeds = {c->training_seeds.front()};
   c->validation.count = std::min<long long>(c->validation.count, 6);
@@ -318,7 +338,8 @@ void MakeQuick(SweepConfig* c) {
 std::vector<SweepPoint> ExpandGrid(const SweepConfig& config) {
   std::string why;
   if (!config.IsValid(&why)) throw std::invalid_argument(config.file + ": " + why);
-  const YAML::Node base = config.base_yaml.empty() ? YAML::Node(YAML::NodeType::Map) : YAML::Load(config.base_yaml);
+  const YAML::Node base =
+      config.base_yaml.empty() ? YAML::Node(YAML::NodeType::Map) : YAML::Load(config.base_yaml);
   std::vector<SweepPoint> points;
   for (const SweepMethod& m : config.methods) {
     size_t total = 1;
@@ -330,7 +351,8 @@ std::vector<SweepPoint> ExpandGrid(const SweepConfig& config) {
       size_t rest = flat;
       for (size_t a = m.grid.size(); a-- > 0;) {  // last axis fastest
         const auto& axis = m.grid[a];
-        p.overrides.insert(p.overrides.begin(), {axis.first, axis.second[rest % axis.second.size()]});
+        p.overrides.insert(p.overrides.begin(),
+                           {axis.first, axis.second[rest % axis.second.size()]});
         rest /= axis.second.size();
       }
       YAML::Node root = YAML::Clone(base);
@@ -359,7 +381,8 @@ std::vector<SweepPoint> ExpandGrid(const SweepConfig& config) {
       if (p.config.selection.by_control()) {
         const SeedRange games{p.config.selection.first_seed, p.config.selection.episodes};
         if (Overlap(games, config.test) || Overlap(games, config.validation)) {
-          throw std::runtime_error(where + ": training.select_first_seed: the selection games " + RangeText(games) +
+          throw std::runtime_error(where + ": training.select_first_seed: the selection games " +
+                                   RangeText(games) +
                                    " overlap the sweep's validation or test seeds");
         }
       }
@@ -374,13 +397,16 @@ std::vector<SweepPoint> ExpandGrid(const SweepConfig& config) {
       if (!p.config.ensemble) settings["evaluation"].erase("ensemble");
       if (p.config.shifts.empty()) settings.erase("shifts");
       if (!p.config.selection.by_control()) {
-        for (const char* k : {"select_on", "select_every", "select_episodes", "select_first_seed"}) settings["training"].erase(k);
+        for (const char* k : {"select_on", "select_every", "select_episodes", "select_first_seed"})
+          settings["training"].erase(k);
       }
-      nlohmann::json model_part = {
-          {"game", settings["game"]}, {"collection", settings["collection"]}, {"training", settings["training"]}};
+      nlohmann::json model_part = {{"game", settings["game"]},
+                                   {"collection", settings["collection"]},
+                                   {"training", settings["training"]}};
       model_part["training"].erase("seeds");
       model_part["collection"].erase("datasets");  // one model key per dataset, below
-      // A model selected by its control score depends on the evaluation settings it was scored with.
+      // A model selected by its control score depends on the evaluation settings it was scored
+      // with.
       if (p.config.selection.by_control()) model_part["evaluation"] = settings["evaluation"];
       for (int k = 0; k < p.config.datasets; ++k) {
         model_part["collection"]["first_seed"] = p.config.CollectionFor(k).first_seed;
@@ -411,13 +437,14 @@ std::array<double, 5> SelectionKey(const nlohmann::json& record) {
 
 }  // namespace
 
-std::vector<std::pair<std::string, std::string>> SelectOnValidation(const std::vector<SweepPoint>& points,
-                                                                    const std::vector<nlohmann::json>& records) {
+std::vector<std::pair<std::string, std::string>> SelectOnValidation(
+    const std::vector<SweepPoint>& points, const std::vector<nlohmann::json>& records) {
   std::set<std::string> ids;
   std::vector<std::string> methods;
   for (const SweepPoint& p : points) {
     ids.insert(p.id);
-    if (std::find(methods.begin(), methods.end(), p.method) == methods.end()) methods.push_back(p.method);
+    if (std::find(methods.begin(), methods.end(), p.method) == methods.end())
+      methods.push_back(p.method);
   }
   std::vector<std::pair<std::string, std::string>> selected;
   for (const std::string& method : methods) {
@@ -539,21 +566,23 @@ class ModelStore {
   int trained_ = 0;
 };
 
-const std::map<std::string, std::array<double, 3>> kPaper = {
-    {"no_bp", {0.88, 0.55, 54}}, {"bp_u", {1.00, 0.62, 48}}, {"bp_p", {0.76, 0.50, 147}}, {"bp_up", {0.98, 0.90, 74}}};
+const std::map<std::string, std::array<double, 3>> kPaper = {{"no_bp", {0.88, 0.55, 54}},
+                                                             {"bp_u", {1.00, 0.62, 48}},
+                                                             {"bp_p", {0.76, 0.50, 147}},
+                                                             {"bp_up", {0.98, 0.90, 74}}};
 
 std::string Pct(const nlohmann::json& m, const std::string& key) {
   char b[48];
   const auto& ci = m[key + "_ci95"];
-  std::snprintf(b, sizeof(b), "%.0f%% [%.0f, %.0f]", 100 * m[key].get<double>(), 100 * ci[0].get<double>(),
-                100 * ci[1].get<double>());
+  std::snprintf(b, sizeof(b), "%.0f%% [%.0f, %.0f]", 100 * m[key].get<double>(),
+                100 * ci[0].get<double>(), 100 * ci[1].get<double>());
   return b;
 }
 std::string Steps(const nlohmann::json& m) {
   if (!m["avg_steps"].is_number() || !std::isfinite(m["avg_steps"].get<double>())) return "–";
   char b[48];
-  std::snprintf(b, sizeof(b), "%.1f [%.1f, %.1f]", m["avg_steps"].get<double>(), m["avg_steps_ci95"][0].get<double>(),
-                m["avg_steps_ci95"][1].get<double>());
+  std::snprintf(b, sizeof(b), "%.1f [%.1f, %.1f]", m["avg_steps"].get<double>(),
+                m["avg_steps_ci95"][0].get<double>(), m["avg_steps_ci95"][1].get<double>());
   return b;
 }
 std::string Fmt(const char* f, double v) {
@@ -565,7 +594,8 @@ std::string OverridesText(const nlohmann::json& overrides) {
   std::string s;
   for (const auto& [k, v] : overrides.items()) {
     std::string key = k;
-    for (const char* prefix : {"evaluation.solver_options.", "evaluation.", "collection.initial.", "collection."}) {
+    for (const char* prefix :
+         {"evaluation.solver_options.", "evaluation.", "collection.initial.", "collection."}) {
       if (key.rfind(prefix, 0) == 0) {
         key = key.substr(std::string(prefix).size());
         break;
@@ -578,15 +608,16 @@ std::string OverridesText(const nlohmann::json& overrides) {
 
 toy2d::Rgb Palette(size_t i) {
   static const std::vector<toy2d::Rgb> colors = {
-      {0.12, 0.47, 0.71}, {1.00, 0.50, 0.05}, {0.17, 0.63, 0.17}, {0.84, 0.15, 0.16}, {0.58, 0.40, 0.74},
-      {0.55, 0.34, 0.29}, {0.89, 0.47, 0.76}, {0.50, 0.50, 0.50}, {0.74, 0.74, 0.13}, {0.09, 0.75, 0.81},
-      {0.00, 0.00, 0.50}, {0.50, 0.00, 0.00}, {0.00, 0.40, 0.20}, {0.90, 0.75, 0.00}};
+      {0.12, 0.47, 0.71}, {1.00, 0.50, 0.05}, {0.17, 0.63, 0.17}, {0.84, 0.15, 0.16},
+      {0.58, 0.40, 0.74}, {0.55, 0.34, 0.29}, {0.89, 0.47, 0.76}, {0.50, 0.50, 0.50},
+      {0.74, 0.74, 0.13}, {0.09, 0.75, 0.81}, {0.00, 0.00, 0.50}, {0.50, 0.00, 0.00},
+      {0.00, 0.40, 0.20}, {0.90, 0.75, 0.00}};
   return colors[i % colors.size()];
 }
 
 // A marker as short segments: '+' (cross), 'x' (diagonal cross), 'd' (diamond).
-void AddMarker(std::vector<toy2d::Series>* out, double x, double y, char shape, double r, toy2d::Rgb color,
-               double width, const std::string& label, double ry = -1) {
+void AddMarker(std::vector<toy2d::Series>* out, double x, double y, char shape, double r,
+               toy2d::Rgb color, double width, const std::string& label, double ry = -1) {
   if (ry < 0) ry = r;
   auto seg = [&](double x0, double y0, double x1, double y1, const std::string& l) {
     toy2d::Series s;
@@ -660,11 +691,12 @@ void WriteParetoFigure(const std::string& path, const nlohmann::json& methods) {
       const double x = v["reach_goal"].get<double>(), y = v["avoid_obstacle"].get<double>();
       line.x.push_back(x);
       line.y.push_back(y);
-      AddMarker(&pareto.series, x, y, '+', 0.006, color, 1.2, first ? m["label"].get<std::string>() : "");
+      AddMarker(&pareto.series, x, y, '+', 0.006, color, 1.2,
+                first ? m["label"].get<std::string>() : "");
       line2.x.push_back(p["index"].get<double>());
       line2.y.push_back(v["reach_and_avoid"].get<double>());
-      AddMarker(&ra.series, p["index"].get<double>(), v["reach_and_avoid"].get<double>(), '+', 0.2, color, 1.2,
-                first ? m["label"].get<std::string>() : "", 0.008);
+      AddMarker(&ra.series, p["index"].get<double>(), v["reach_and_avoid"].get<double>(), '+', 0.2,
+                color, 1.2, first ? m["label"].get<std::string>() : "", 0.008);
       first = false;
       ++k;
     }
@@ -672,18 +704,22 @@ void WriteParetoFigure(const std::string& path, const nlohmann::json& methods) {
     if (line2.x.size() > 1) ra.series.push_back(line2);
     if (m.contains("selected") && m["selected"].contains("test")) {
       const auto& t = m["selected"]["test"];
-      AddMarker(&pareto.series, t["reach_goal"].get<double>(), t["avoid_obstacle"].get<double>(), 'd', 0.012, color,
-                2.5, "");
-      AddMarker(&ra.series, m["selected"]["index"].get<double>(), t["reach_and_avoid"].get<double>(), 'd', 0.4, color,
-                2.5, "", 0.015);
+      AddMarker(&pareto.series, t["reach_goal"].get<double>(), t["avoid_obstacle"].get<double>(),
+                'd', 0.012, color, 2.5, "");
+      AddMarker(&ra.series, m["selected"]["index"].get<double>(),
+                t["reach_and_avoid"].get<double>(), 'd', 0.4, color, 2.5, "", 0.015);
     }
   }
-  const std::map<std::string, std::string> names = {
-      {"no_bp", "paper No BP"}, {"bp_u", "paper BP u"}, {"bp_p", "paper BP p"}, {"bp_up", "paper BP u+p"}};
-  const std::map<std::string, double> grey = {{"no_bp", 0.0}, {"bp_u", 0.25}, {"bp_p", 0.45}, {"bp_up", 0.0}};
+  const std::map<std::string, std::string> names = {{"no_bp", "paper No BP"},
+                                                    {"bp_u", "paper BP u"},
+                                                    {"bp_p", "paper BP p"},
+                                                    {"bp_up", "paper BP u+p"}};
+  const std::map<std::string, double> grey = {
+      {"no_bp", 0.0}, {"bp_u", 0.25}, {"bp_p", 0.45}, {"bp_up", 0.0}};
   for (const auto& [c, v] : kPaper) {
     const double g = grey.at(c);
-    AddMarker(&pareto.series, v[0], v[1], c == "bp_up" ? 'd' : 'x', 0.01, {g, g, g}, 2.0, names.at(c));
+    AddMarker(&pareto.series, v[0], v[1], c == "bp_up" ? 'd' : 'x', 0.01, {g, g, g}, 2.0,
+              names.at(c));
   }
   toy2d::WriteLinePlots(path, {pareto, ra}, 760, 620);
 }
@@ -693,8 +729,8 @@ void WriteParetoFigure(const std::string& path, const nlohmann::json& methods) {
 std::string SweepPlanHash(const SweepConfig& config, const std::vector<SweepPoint>& points) {
   std::vector<std::string> ids;
   for (const SweepPoint& p : points) ids.push_back(p.id);
-  std::vector<long long> caps = {config.validation.first, config.validation.count, config.test.first,
-                                 config.test.count};
+  std::vector<long long> caps = {config.validation.first, config.validation.count,
+                                 config.test.first, config.test.count};
   for (const SweepMethod& m : config.methods) {
     caps.push_back(m.validation_episodes);
     caps.push_back(m.test_episodes);
@@ -704,7 +740,8 @@ std::string SweepPlanHash(const SweepConfig& config, const std::vector<SweepPoin
 
 nlohmann::json MergeSweep(const SweepConfig& config, const SweepOptions& options,
                           const std::vector<std::string>& shard_dirs) {
-  if (!options.shard.whole()) throw std::invalid_argument("sweep merge: --shard does not apply to a merge");
+  if (!options.shard.whole())
+    throw std::invalid_argument("sweep merge: --shard does not apply to a merge");
   const std::string& out = options.out;
   std::filesystem::create_directories(out + "/models");
   const std::string plan = SweepPlanHash(config, ExpandGrid(config));
@@ -715,16 +752,18 @@ nlohmann::json MergeSweep(const SweepConfig& config, const SweepOptions& options
     std::error_code ec;
     for (const auto& e : std::filesystem::directory_iterator(d + "/models", ec)) {
       const std::string name = e.path().filename().string();
-      if (!e.is_regular_file() || name.size() < 5 || name.compare(name.size() - 5, 5, ".lock") == 0) continue;
+      if (!e.is_regular_file() || name.size() < 5 || name.compare(name.size() - 5, 5, ".lock") == 0)
+        continue;
       const std::string target = out + "/models/" + name;
-      if (!std::filesystem::exists(target)) core::WriteFileAtomically(target, core::ReadFile(e.path().string()));
+      if (!std::filesystem::exists(target))
+        core::WriteFileAtomically(target, core::ReadFile(e.path().string()));
     }
   }
   std::string text;
   for (const auto& r : merged) text += r.dump() + "\n";
   core::WriteFileAtomically(out + "/records.jsonl", text);
-  std::fprintf(stderr, "sweep merge: %zu records (%d repeats dropped) into %s/records.jsonl\n", merged.size(),
-               duplicates, out.c_str());
+  std::fprintf(stderr, "sweep merge: %zu records (%d repeats dropped) into %s/records.jsonl\n",
+               merged.size(), duplicates, out.c_str());
   return RunSweep(config, options);
 }
 
@@ -736,11 +775,13 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
   const ShardSpec& shard = options.shard;
   const std::string plan = SweepPlanHash(config, points);
   // A shard appends to its own file; the whole plan to records.jsonl.
-  const std::string records_path = shard.whole() ? out + "/records.jsonl" : ShardRecordsPath(out, shard);
+  const std::string records_path =
+      shard.whole() ? out + "/records.jsonl" : ShardRecordsPath(out, shard);
   std::vector<nlohmann::json> records = ReadRecords(records_path);
   if (std::filesystem::exists(records_path) && std::filesystem::file_size(records_path) > 0) {
     const std::string text = core::ReadFile(records_path);
-    if (text.back() != '\n') std::ofstream(records_path, std::ios::app) << "\n";  // after a torn line
+    if (text.back() != '\n')
+      std::ofstream(records_path, std::ios::app) << "\n";  // after a torn line
   }
   std::set<std::string> done;
   for (const auto& r : records) done.insert(r.value("id", "") + "/" + r.value("split", ""));
@@ -751,13 +792,14 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
     files.push_back(out + "/records.jsonl");
     for (const std::string& f : files) {
       if (f == records_path) continue;
-      for (const auto& r : ReadRecords(f)) done.insert(r.value("id", "") + "/" + r.value("split", ""));
+      for (const auto& r : ReadRecords(f))
+        done.insert(r.value("id", "") + "/" + r.value("split", ""));
     }
   }
   std::map<std::string, const SweepPoint*> by_id;
   for (const SweepPoint& p : points) by_id[p.id] = &p;
-  std::fprintf(stderr, "sweep: %zu points in %zu methods, %zu records already in %s\n", points.size(),
-               config.methods.size(), records.size(), records_path.c_str());
+  std::fprintf(stderr, "sweep: %zu points in %zu methods, %zu records already in %s\n",
+               points.size(), config.methods.size(), records.size(), records_path.c_str());
 
   // 1. Models: one per distinct data/training setting and training seed.
   std::vector<ModelJob> jobs;
@@ -778,15 +820,17 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
   ModelStore store(out);
   std::mutex mutex;
   const auto t_models = Clock::now();
-  ParallelFor(static_cast<int>(own_jobs.size()), config.jobs, [&](int i) { store.Get(own_jobs[i]); });
+  ParallelFor(static_cast<int>(own_jobs.size()), config.jobs,
+              [&](int i) { store.Get(own_jobs[i]); });
   const double model_seconds = Since(t_models);
-  std::fprintf(stderr, "sweep: %zu models (%d trained) in %.0f s\n", own_jobs.size(), store.trained(),
-               model_seconds);
+  std::fprintf(stderr, "sweep: %zu models (%d trained) in %.0f s\n", own_jobs.size(),
+               store.trained(), model_seconds);
 
   const nlohmann::json run = RunRecord(options.seed, nlohmann::json::object());
   auto evaluate = [&](const SweepPoint& p, const std::string& split) {
     const SweepMethod& method =
-        *std::find_if(config.methods.begin(), config.methods.end(), [&](const SweepMethod& m) { return m.name == p.method; });
+        *std::find_if(config.methods.begin(), config.methods.end(),
+                      [&](const SweepMethod& m) { return m.name == p.method; });
     SeedRange range = split == "test" ? config.test : config.validation;
     const long long cap = split == "test" ? method.test_episodes : method.validation_episodes;
     if (cap > 0) range.count = std::min(range.count, cap);
@@ -805,8 +849,8 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
       std::vector<ConditionResult> dataset_parts;
       const auto controllers = DatasetControllers(dataset_models, p.config.ensemble);
       for (size_t i = 0; i < controllers.size(); ++i) {
-        dataset_parts.push_back(
-            Evaluate(controllers[i], p.config, p.condition, static_cast<int>(range.count), range.first));
+        dataset_parts.push_back(Evaluate(controllers[i], p.config, p.condition,
+                                         static_cast<int>(range.count), range.first));
         if (p.config.ensemble) continue;  // one controller of all seeds: no per-seed row
         nlohmann::json m = MetricsJson(dataset_parts.back());
         m["training_seed"] = config.training_seeds[i];
@@ -823,11 +867,12 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
     }
     const core::Spread spread = core::SpreadOf(dataset_rates);
     nlohmann::json metrics = MetricsJson(Pool(parts));
-    metrics["between_datasets"] = {{"datasets", spread.groups},
-                                   {"reach_and_avoid_mean", spread.mean},
-                                   {"reach_and_avoid_mean_ci95", {spread.mean_ci.lower, spread.mean_ci.upper}},
-                                   {"reach_and_avoid_min", spread.min},
-                                   {"reach_and_avoid_max", spread.max}};
+    metrics["between_datasets"] = {
+        {"datasets", spread.groups},
+        {"reach_and_avoid_mean", spread.mean},
+        {"reach_and_avoid_mean_ci95", {spread.mean_ci.lower, spread.mean_ci.upper}},
+        {"reach_and_avoid_min", spread.min},
+        {"reach_and_avoid_max", spread.max}};
     nlohmann::json overrides = nlohmann::json::object();
     for (const auto& [k, v] : p.overrides) overrides[k] = v;
     nlohmann::json set = nlohmann::json::object();
@@ -866,9 +911,10 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
     records.push_back(record);
     done.insert(p.id + "/" + split);
     const auto& m = record["metrics"];
-    std::fprintf(stderr, "sweep: %-7s %s #%d %s: reach %.2f avoid %.2f r&a %.2f (%.1f s)\n", split.c_str(),
-                 p.method.c_str(), p.index, OverridesText(overrides).c_str(), m["reach_goal"].get<double>(),
-                 m["avoid_obstacle"].get<double>(), m["reach_and_avoid"].get<double>(), record["seconds"].get<double>());
+    std::fprintf(stderr, "sweep: %-7s %s #%d %s: reach %.2f avoid %.2f r&a %.2f (%.1f s)\n",
+                 split.c_str(), p.method.c_str(), p.index, OverridesText(overrides).c_str(),
+                 m["reach_goal"].get<double>(), m["avoid_obstacle"].get<double>(),
+                 m["reach_and_avoid"].get<double>(), record["seconds"].get<double>());
   };
 
   // 2. Every point on the validation seeds. Ipopt points run one at a time on
@@ -887,12 +933,19 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
   if (!shard.whole()) {
     // The test evaluations need every shard's validation records: `sweep merge` runs them.
     const int trained = store.trained();
-    std::fprintf(stderr, "sweep: shard %s: %zu of %zu points evaluated (%zu already recorded), %d models trained, "
-                 "%.0f s\n", shard.Name().c_str(), todo.size(), owned, skipped, trained, Since(t0));
-    return {{"shard", shard.Name()},         {"plan", plan},
-            {"points", owned},               {"validation_evaluated", todo.size()},
-            {"validation_skipped", skipped}, {"models", own_jobs.size()},
-            {"models_trained", trained},     {"records", records_path},
+    std::fprintf(
+        stderr,
+        "sweep: shard %s: %zu of %zu points evaluated (%zu already recorded), %d models trained, "
+        "%.0f s\n",
+        shard.Name().c_str(), todo.size(), owned, skipped, trained, Since(t0));
+    return {{"shard", shard.Name()},
+            {"plan", plan},
+            {"points", owned},
+            {"validation_evaluated", todo.size()},
+            {"validation_skipped", skipped},
+            {"models", own_jobs.size()},
+            {"models_trained", trained},
+            {"records", records_path},
             {"seconds", Since(t0)}};
   }
 
@@ -912,15 +965,19 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
   std::map<std::string, std::string> selected_id(selected.begin(), selected.end());
   nlohmann::json methods_json = nlohmann::json::array();
   for (const SweepMethod& m : config.methods) {
-    nlohmann::json mj = {{"name", m.name}, {"label", m.label}, {"condition", m.condition},
+    nlohmann::json mj = {{"name", m.name},
+                         {"label", m.label},
+                         {"condition", m.condition},
                          {"grid_axes", static_cast<int>(m.grid.size())}};
     nlohmann::json set = nlohmann::json::object();
     for (const auto& [k, v] : m.set) set[k] = v;
     mj["set"] = set;
     mj["episodes_per_model"] = {
-        {"validation", m.validation_episodes > 0 ? std::min(m.validation_episodes, config.validation.count)
-                                                 : config.validation.count},
-        {"test", m.test_episodes > 0 ? std::min(m.test_episodes, config.test.count) : config.test.count}};
+        {"validation", m.validation_episodes > 0
+                           ? std::min(m.validation_episodes, config.validation.count)
+                           : config.validation.count},
+        {"test",
+         m.test_episodes > 0 ? std::min(m.test_episodes, config.test.count) : config.test.count}};
     nlohmann::json grid = nlohmann::json::object();
     for (const auto& [k, v] : m.grid) grid[k] = v;
     mj["grid"] = grid;
@@ -947,17 +1004,20 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
   json.erase("config");
   json["sweep_file"] = config.file;
   json["base_file"] = config.base_file;
-  json["seeds"] = {{"collection", {{"first", config.collection.first}, {"count", config.collection.count}}},
-                   {"datasets", config.datasets},
-                   {"validation", {{"first", config.validation.first}, {"episodes", config.validation.count}}},
-                   {"test", {{"first", config.test.first}, {"episodes", config.test.count}}}};
+  json["seeds"] = {
+      {"collection", {{"first", config.collection.first}, {"count", config.collection.count}}},
+      {"datasets", config.datasets},
+      {"validation", {{"first", config.validation.first}, {"episodes", config.validation.count}}},
+      {"test", {{"first", config.test.first}, {"episodes", config.test.count}}}};
   json["training_seeds"] = config.training_seeds;
   json["global_set"] = nlohmann::json::object();
   for (const auto& [k, v] : config.global_set) json["global_set"][k] = v;
   json["paper"] = nlohmann::json::object();
-  for (const auto& [c, v] : kPaper) json["paper"][c] = {{"reach_goal", v[0]}, {"avoid_obstacle", v[1]}, {"avg_steps", v[2]}};
-  json["selection"] = "per method, the point with the highest reach-and-avoid on the validation seeds "
-                      "(ties: avoid, reach, fewer steps, earlier point); test seeds only report it";
+  for (const auto& [c, v] : kPaper)
+    json["paper"][c] = {{"reach_goal", v[0]}, {"avoid_obstacle", v[1]}, {"avg_steps", v[2]}};
+  json["selection"] =
+      "per method, the point with the highest reach-and-avoid on the validation seeds "
+      "(ties: avoid, reach, fewer steps, earlier point); test seeds only report it";
   json["methods"] = methods_json;
   json["run"] = {{"points", points.size()},
                  {"validation_evaluated", todo.size()},
@@ -974,28 +1034,34 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
 
   std::ostringstream md;
   md << "# The reach/avoid trade-off on the toy game (issue 7)\n\n"
-     << "Generated by `assistopt sweep --config " << config.file << "` (git " << run["git"].get<std::string>() << ", "
-     << run["cpu"].get<std::string>() << ", " << config.jobs << " jobs). This invocation: " << points.size()
-     << " points, " << todo.size() << " evaluated on validation (" << skipped << " already recorded), "
-     << test_todo.size() << " on test, " << store.trained() << " of " << jobs.size() << " models trained, "
+     << "Generated by `assistopt sweep --config " << config.file << "` (git "
+     << run["git"].get<std::string>() << ", " << run["cpu"].get<std::string>() << ", "
+     << config.jobs << " jobs). This invocation: " << points.size() << " points, " << todo.size()
+     << " evaluated on validation (" << skipped << " already recorded), " << test_todo.size()
+     << " on test, " << store.trained() << " of " << jobs.size() << " models trained, "
      << static_cast<int>(Since(t0)) << " s.\n\n"
-     << "Seeds: collection " << RangeText(config.collection_seeds())
-     << ", validation " << RangeText(config.validation)
-     << ", test " << RangeText(config.test) << " (disjoint; checked). Each point is pooled over "
-     << (config.datasets > 1 ? std::to_string(config.datasets) + " independent datasets (dataset k: games from " +
-                                   std::to_string(config.collection.first) + " + k × " +
-                                   std::to_string(config.collection.count) + ") × "
-                             : std::string())
-     << config.training_seeds.size() << " training seed(s) (one model each, or one ensemble per dataset where "
-     << "`ensemble=true`); " << config.validation.count
-     << " validation and " << config.test.count
-     << " test episodes per model. Each method's point is selected on validation (highest reach-and-avoid; ties: "
-        "avoid, reach, fewer steps) and reported on test. 95% Wilson intervals; steps: mean over episodes that "
+     << "Seeds: collection " << RangeText(config.collection_seeds()) << ", validation "
+     << RangeText(config.validation) << ", test " << RangeText(config.test)
+     << " (disjoint; checked). Each point is pooled over "
+     << (config.datasets > 1
+             ? std::to_string(config.datasets) + " independent datasets (dataset k: games from " +
+                   std::to_string(config.collection.first) + " + k × " +
+                   std::to_string(config.collection.count) + ") × "
+             : std::string())
+     << config.training_seeds.size()
+     << " training seed(s) (one model each, or one ensemble per dataset where "
+     << "`ensemble=true`); " << config.validation.count << " validation and " << config.test.count
+     << " test episodes per model. Each method's point is selected on validation (highest "
+        "reach-and-avoid; ties: "
+        "avoid, reach, fewer steps) and reported on test. 95% Wilson intervals; steps: mean over "
+        "episodes that "
         "reached the goal, 95% t-interval. `grad cos` / `grad away`: on steps with clearance < "
      << Fmt("%.0f", points.front().config.diagnostic_clearance)
-     << " to the obstacle, the mean cosine between -grad_u p_pred (at the executed u) and the direction away from "
+     << " to the obstacle, the mean cosine between -grad_u p_pred (at the executed u) and the "
+        "direction away from "
         "the obstacle, and the share of those steps with cosine > 0 (chance: 0 and 50%).\n\n";
-  if (!config.global_set.empty()) md << "Overrides on every point (--quick): `" << json["global_set"].dump() << "`.\n\n";
+  if (!config.global_set.empty())
+    md << "Overrides on every point (--quick): `" << json["global_set"].dump() << "`.\n\n";
   // Several datasets: a column with the spread of reach-and-avoid between them.
   const bool spread_column = config.datasets > 1;
   auto spread_cell = [&](const nlohmann::json& m) -> std::string {
@@ -1008,49 +1074,56 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
   const std::string spread_head = spread_column ? " datasets min–max |" : "";
   const std::string spread_rule = spread_column ? "---|" : "";
   md << "## Headline: each method's selected point on the test seeds\n\n"
-     << "| method | selected point (validation) | val. reach and avoid | reach | avoid | reach and avoid |"
-     << spread_head << " steps | ms / step | grad cos | grad away |\n|---|---|---|---|---|---|" << spread_rule
-     << "---|---|---|---|\n";
+     << "| method | selected point (validation) | val. reach and avoid | reach | avoid | reach and "
+        "avoid |"
+     << spread_head << " steps | ms / step | grad cos | grad away |\n|---|---|---|---|---|---|"
+     << spread_rule << "---|---|---|---|\n";
   for (const auto& mj : methods_json) {
     if (!mj.contains("selected") || !mj["selected"]["test"].is_object()) continue;
     const auto& s = mj["selected"];
     const auto& t = s["test"];
     md << "| " << mj["label"].get<std::string>() << " | " << OverridesText(s["overrides"]) << " | "
-       << Fmt("%.0f%%", 100 * s["validation"]["reach_and_avoid"].get<double>()) << " | " << Pct(t, "reach_goal")
-       << " | " << Pct(t, "avoid_obstacle") << " | **" << Pct(t, "reach_and_avoid") << "** |" << spread_cell(t) << " "
-       << Steps(t) << " | "
+       << Fmt("%.0f%%", 100 * s["validation"]["reach_and_avoid"].get<double>()) << " | "
+       << Pct(t, "reach_goal") << " | " << Pct(t, "avoid_obstacle") << " | **"
+       << Pct(t, "reach_and_avoid") << "** |" << spread_cell(t) << " " << Steps(t) << " | "
        << Fmt("%.4f", t["control_ms_per_step"].get<double>()) << " | "
        << Fmt("%.2f", t["grad_p_away"]["mean_cosine"].get<double>()) << " | "
        << Fmt("%.0f%%", 100 * t["grad_p_away"]["share_away"].get<double>()) << " |\n";
   }
-  md << "\nPaper (Table 1, one operating point each): No BP 88% / 55%, BP u 100% / 62%, BP p 76% / 50%, "
+  md << "\nPaper (Table 1, one operating point each): No BP 88% / 55%, BP u 100% / 62%, BP p 76% / "
+        "50%, "
         "BP u and p 98% / 90% (reach / avoid; reach-and-avoid >= 88% for BP u and p).\n";
   md << "\n## Every point on the validation seeds\n";
   for (const auto& mj : methods_json) {
-    md << "\n### " << mj["label"].get<std::string>() << " (`" << mj["name"].get<std::string>() << "`, condition "
-       << mj["condition"].get<std::string>();
+    md << "\n### " << mj["label"].get<std::string>() << " (`" << mj["name"].get<std::string>()
+       << "`, condition " << mj["condition"].get<std::string>();
     if (!mj["set"].empty()) md << ", set " << OverridesText(mj["set"]);
     md << "; " << mj["episodes_per_model"]["validation"].get<long long>() << " validation / "
        << mj["episodes_per_model"]["test"].get<long long>() << " test episodes per model";
     md << ")\n\n| # | point | reach | avoid | reach and avoid |" << spread_head
-       << " steps | mean p_pred | ms / step | grad cos | grad away |\n|---|---|---|---|---|" << spread_rule
-       << "---|---|---|---|---|\n";
+       << " steps | mean p_pred | ms / step | grad cos | grad away |\n|---|---|---|---|---|"
+       << spread_rule << "---|---|---|---|---|\n";
     for (const auto& p : mj["points"]) {
       const auto& v = p["validation"];
       if (!v.is_object()) continue;
       const bool sel = mj.contains("selected") && mj["selected"]["id"] == p["id"];
-      md << "| " << p["index"].get<int>() << (sel ? " *" : "") << " | " << OverridesText(p["overrides"]) << " | "
-         << Pct(v, "reach_goal") << " | " << Pct(v, "avoid_obstacle") << " | " << Pct(v, "reach_and_avoid") << " |"
-         << spread_cell(v) << " " << Steps(v) << " | " << Fmt("%.3f", v["mean_p_pred"].get<double>()) << " | "
+      md << "| " << p["index"].get<int>() << (sel ? " *" : "") << " | "
+         << OverridesText(p["overrides"]) << " | " << Pct(v, "reach_goal") << " | "
+         << Pct(v, "avoid_obstacle") << " | " << Pct(v, "reach_and_avoid") << " |" << spread_cell(v)
+         << " " << Steps(v) << " | " << Fmt("%.3f", v["mean_p_pred"].get<double>()) << " | "
          << Fmt("%.4f", v["control_ms_per_step"].get<double>()) << " | "
          << Fmt("%.2f", v["grad_p_away"]["mean_cosine"].get<double>()) << " | "
          << Fmt("%.0f%%", 100 * v["grad_p_away"]["share_away"].get<double>()) << " |\n";
     }
   }
-  md << "\n(* = selected.) Figure: `tradeoff.png` (left: avoid against reach for every sweep point on validation, "
-        "the selected points on test as diamonds, the paper's four points in grey/black, dashed iso-lines of "
-        "reach + avoid - 1, a lower bound of reach-and-avoid that is exact at reach = 1; right: reach-and-avoid "
-        "per grid point). Every evaluation is one line of `records.jsonl` (config, seeds, models, metrics, git, "
+  md << "\n(* = selected.) Figure: `tradeoff.png` (left: avoid against reach for every sweep point "
+        "on validation, "
+        "the selected points on test as diamonds, the paper's four points in grey/black, dashed "
+        "iso-lines of "
+        "reach + avoid - 1, a lower bound of reach-and-avoid that is exact at reach = 1; right: "
+        "reach-and-avoid "
+        "per grid point). Every evaluation is one line of `records.jsonl` (config, seeds, models, "
+        "metrics, git, "
         "host).\n";
   json["seconds"] = Since(t0);
   WriteParetoFigure(out + "/tradeoff.png", methods_json);

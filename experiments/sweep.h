@@ -48,9 +48,9 @@ struct SeedRange {
 };
 
 struct SweepMethod {
-  std::string name;       // unique; e.g. "bp_up_nsgd"
-  std::string label;      // for tables and the figure; default: name
-  std::string condition;  // no_bp | bp_u | bp_p | bp_up
+  std::string name;                                      // unique; e.g. "bp_up_nsgd"
+  std::string label;                                     // for tables and the figure; default: name
+  std::string condition;                                 // no_bp | bp_u | bp_p | bp_up
   std::vector<std::pair<std::string, std::string>> set;  // fixed overrides (key, YAML value)
   // Grid axes in file order: key -> values (YAML scalars as written).
   std::vector<std::pair<std::string, std::vector<std::string>>> grid;
@@ -96,7 +96,7 @@ struct SweepPoint {
   std::string method;
   int index = 0;                                               // in the method's grid order
   std::vector<std::pair<std::string, std::string>> overrides;  // the grid values of this point
-  nlohmann::json resolved;      // the whole toy2d config of this point (canonical)
+  nlohmann::json resolved;       // the whole toy2d config of this point (canonical)
   Toy2dExperimentConfig config;  // parsed (and validated) from `resolved`
   Condition condition;
   std::string id;         // hash of method, condition and resolved config
@@ -113,13 +113,13 @@ std::vector<SweepPoint> ExpandGrid(const SweepConfig& config);
 // avoid, then reach, then fewer steps, then the earlier point). Records of
 // other splits and of points not in `points` are ignored. Returns (method,
 // point id) in method order; methods without validation records are left out.
-std::vector<std::pair<std::string, std::string>> SelectOnValidation(const std::vector<SweepPoint>& points,
-                                                                    const std::vector<nlohmann::json>& records);
+std::vector<std::pair<std::string, std::string>> SelectOnValidation(
+    const std::vector<SweepPoint>& points, const std::vector<nlohmann::json>& records);
 
 struct SweepOptions {
-  std::string out;          // records.jsonl, models/, tradeoff.{md,json,png}
+  std::string out;  // records.jsonl, models/, tradeoff.{md,json,png}
   bool write_report = true;
-  long long seed = 1;       // recorded
+  long long seed = 1;  // recorded
   // One shard of the plan (sweep_shard.h): its models, then its validation points, into
   // out/records.shard-K-of-N.jsonl; no test evaluations and no report (see MergeSweep).
   ShardSpec shard;

@@ -36,17 +36,21 @@ std::string Quote(const std::string& s) {
 
 }  // namespace
 
-std::string ShardSpec::Name() const { return std::to_string(index) + "-of-" + std::to_string(count); }
+std::string ShardSpec::Name() const {
+  return std::to_string(index) + "-of-" + std::to_string(count);
+}
 
 ShardSpec ParseShard(const std::string& text) {
   const size_t slash = text.find('/');
   auto fail = [&](const std::string& why) {
-    throw std::invalid_argument("--shard '" + text + "': " + why + " (expected K/N with 0 <= K < N)");
+    throw std::invalid_argument("--shard '" + text + "': " + why +
+                                " (expected K/N with 0 <= K < N)");
   };
   if (slash == std::string::npos || slash == 0 || slash + 1 == text.size()) fail("no K/N");
   const std::string k = text.substr(0, slash), n = text.substr(slash + 1);
   auto digits = [](const std::string& s) {
-    return !s.empty() && s.size() <= 5 && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+    return !s.empty() && s.size() <= 5 &&
+           std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
   };
   if (!digits(k) || !digits(n)) fail("K and N must be whole numbers");
   ShardSpec s{std::stoi(k), std::stoi(n)};
@@ -55,7 +59,8 @@ ShardSpec ParseShard(const std::string& text) {
   return s;
 }
 
-std::string PlanHash(const std::vector<std::string>& point_ids, const std::vector<long long>& training_seeds,
+std::string PlanHash(const std::vector<std::string>& point_ids,
+                     const std::vector<long long>& training_seeds,
                      const std::vector<long long>& episode_caps) {
   std::string text = "points";
   for (const std::string& id : point_ids) text += "|" + id;
@@ -86,7 +91,8 @@ std::vector<std::string> ShardRecordFiles(const std::string& dir) {
 
 FileLock::FileLock(const std::string& path) {
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw std::runtime_error(path + ": cannot open the lock file: " + std::strerror(errno));
+  if (fd_ < 0)
+    throw std::runtime_error(path + ": cannot open the lock file: " + std::strerror(errno));
   while (::flock(fd_, LOCK_EX) != 0) {
     if (errno == EINTR) continue;
     const std::string why = std::strerror(errno);
@@ -99,7 +105,8 @@ FileLock::~FileLock() {
   if (fd_ >= 0) ::close(fd_);  // closing releases the flock
 }
 
-std::vector<nlohmann::json> MergeShardRecords(const std::string& out, const std::vector<std::string>& dirs,
+std::vector<nlohmann::json> MergeShardRecords(const std::string& out,
+                                              const std::vector<std::string>& dirs,
                                               const std::string& plan, int* duplicates) {
   std::vector<nlohmann::json> merged;
   std::set<std::string> seen;
@@ -135,20 +142,24 @@ std::vector<nlohmann::json> MergeShardRecords(const std::string& out, const std:
   read(out + "/records.jsonl", false);
   std::vector<std::string> all_dirs = {out};
   for (const std::string& d : dirs)
-    if (std::filesystem::weakly_canonical(d) != std::filesystem::weakly_canonical(out)) all_dirs.push_back(d);
+    if (std::filesystem::weakly_canonical(d) != std::filesystem::weakly_canonical(out))
+      all_dirs.push_back(d);
   for (const std::string& d : all_dirs) {
-    if (!std::filesystem::is_directory(d)) throw std::runtime_error(d + ": not a folder of shard records");
+    if (!std::filesystem::is_directory(d))
+      throw std::runtime_error(d + ": not a folder of shard records");
     for (const std::string& f : ShardRecordFiles(d)) read(f, true);
   }
   if (duplicates) *duplicates = dropped;
   return merged;
 }
 
-std::string SlurmScript(const std::string& binary, const std::string& config, const std::string& out, int shards,
-                        int jobs, bool quick, const std::string& workdir) {
+std::string SlurmScript(const std::string& binary, const std::string& config,
+                        const std::string& out, int shards, int jobs, bool quick,
+                        const std::string& workdir) {
   if (shards < 1 || shards > 10000) throw std::invalid_argument("--shards must be in [1, 10000]");
-  const std::string common = Quote(binary) + " sweep --config " + Quote(config) + " --out " + Quote(out) +
-                             " --jobs " + std::to_string(jobs) + (quick ? " --quick" : "");
+  const std::string common = Quote(binary) + " sweep --config " + Quote(config) + " --out " +
+                             Quote(out) + " --jobs " + std::to_string(jobs) +
+                             (quick ? " --quick" : "");
   std::ostringstream s;
   s << "#!/usr/bin/env bash\n"
     << "# Written by `assistopt sweep --emit-slurm`: submits the sweep as a SLURM job array of "
@@ -161,15 +172,20 @@ std::string SlurmScript(const std::string& binary, const std::string& config, co
     << "mkdir -p " << Quote(out) << "\n"
     << "shard_job=$(sbatch --parsable \"$@\" --job-name=assistopt-sweep --array=0-" << shards - 1
     << " --ntasks=1 --cpus-per-task=" << jobs << " --output=" << Quote(out + "/slurm-shard-%a.log")
-    << " --wrap=" << Quote("exec " + common + " --shard ${SLURM_ARRAY_TASK_ID}/" + std::to_string(shards)) << ")\n"
+    << " --wrap="
+    << Quote("exec " + common + " --shard ${SLURM_ARRAY_TASK_ID}/" + std::to_string(shards))
+    << ")\n"
     << "shard_job=${shard_job%%;*}\n"
-    << "merge_job=$(sbatch --parsable \"$@\" --job-name=assistopt-sweep-merge --dependency=afterok:${shard_job}"
+    << "merge_job=$(sbatch --parsable \"$@\" --job-name=assistopt-sweep-merge "
+       "--dependency=afterok:${shard_job}"
     << " --ntasks=1 --cpus-per-task=" << jobs << " --output=" << Quote(out + "/slurm-merge.log")
-    << " --wrap=" << Quote("exec " + Quote(binary) + " sweep merge --config " + Quote(config) + " --out " +
-                           Quote(out) + " --jobs " + std::to_string(jobs) + (quick ? " --quick" : ""))
+    << " --wrap="
+    << Quote("exec " + Quote(binary) + " sweep merge --config " + Quote(config) + " --out " +
+             Quote(out) + " --jobs " + std::to_string(jobs) + (quick ? " --quick" : ""))
     << ")\n"
     << "merge_job=${merge_job%%;*}\n"
-    << "echo \"shards: job ${shard_job} (array 0-" << shards - 1 << "), merge: job ${merge_job}\"\n";
+    << "echo \"shards: job ${shard_job} (array 0-" << shards - 1
+    << "), merge: job ${merge_job}\"\n";
   return s.str();
 }
 

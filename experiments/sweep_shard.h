@@ -40,7 +40,8 @@ ShardSpec ParseShard(const std::string& text);
 
 // The hash of a plan: its point ids in order, the training seeds and the episode caps
 // (everything that decides which evaluations exist and what each one computes).
-std::string PlanHash(const std::vector<std::string>& point_ids, const std::vector<long long>& training_seeds,
+std::string PlanHash(const std::vector<std::string>& point_ids,
+                     const std::vector<long long>& training_seeds,
                      const std::vector<long long>& episode_caps);
 
 // out/records.shard-K-of-N.jsonl.
@@ -67,13 +68,15 @@ class FileLock {
 // is not `plan` (or that has none) throws std::runtime_error naming the file and line.
 // Cut-short lines (a shard killed mid-write) are skipped. `duplicates`, when set, counts
 // the dropped repeats.
-std::vector<nlohmann::json> MergeShardRecords(const std::string& out, const std::vector<std::string>& dirs,
+std::vector<nlohmann::json> MergeShardRecords(const std::string& out,
+                                              const std::vector<std::string>& dirs,
                                               const std::string& plan, int* duplicates = nullptr);
 
 // The script `--emit-slurm FILE` writes: run with bash, it submits the shards as one
 // sbatch job array (array index = shard) and the merge as a job that starts after every
 // shard ended well (afterok); extra arguments go to both sbatch calls (e.g. --partition).
-std::string SlurmScript(const std::string& binary, const std::string& config, const std::string& out, int shards,
-                        int jobs, bool quick, const std::string& workdir);
+std::string SlurmScript(const std::string& binary, const std::string& config,
+                        const std::string& out, int shards, int jobs, bool quick,
+                        const std::string& workdir);
 
 }  // namespace assistopt::experiments

@@ -29,17 +29,19 @@ Toy2dExperimentConfig LoadWithArgs(const Toy2dArgs& a) {
   // No silent fallback to the struct defaults when the default config is not found (run
   // from another folder, issue 12 item 8): they differ from paper.yaml (epochs 200 vs 300).
   if (!std::filesystem::exists(a.config)) {
-    throw std::runtime_error(a.config + ": cannot open the config file" +
-                             (a.config == "experiments/toy2d/paper.yaml"
-                                  ? std::string(" (the default is relative to the repository root: run from there or "
-                                                "pass --config)")
-                                  : std::string()));
+    throw std::runtime_error(
+        a.config + ": cannot open the config file" +
+        (a.config == "experiments/toy2d/paper.yaml"
+             ? std::string(" (the default is relative to the repository root: run from there or "
+                           "pass --config)")
+             : std::string()));
   }
   Toy2dExperimentConfig c = LoadToy2dConfig(a.config);
   if (a.quick) MakeQuick(&c);
   // The seed picks the training seeds (as many as the config lists); collection
   // and evaluation seeds stay those of the config, so evaluation stays held out.
-  for (size_t i = 0; i < c.training_seeds.size(); ++i) c.training_seeds[i] = a.seed + static_cast<long long>(i);
+  for (size_t i = 0; i < c.training_seeds.size(); ++i)
+    c.training_seeds[i] = a.seed + static_cast<long long>(i);
   return c;
 }
 
@@ -48,20 +50,26 @@ void AddToy2dCommands(CLI::App& app) {
   CLI::App* toy = app.add_subcommand("toy2d", "the Box2D path-planning game (paper section 3)");
   toy->require_subcommand(1);
 
-  CLI::App* reproduce = toy->add_subcommand("reproduce", "collect, train, evaluate; write the path-planning table");
+  CLI::App* reproduce =
+      toy->add_subcommand("reproduce", "collect, train, evaluate; write the path-planning table");
   reproduce->add_option("--config", args->config, "YAML config")->capture_default_str();
-  reproduce->add_option("--out", args->out, "output folder")->capture_default_str()->check(OutputFolder());
+  reproduce->add_option("--out", args->out, "output folder")
+      ->capture_default_str()
+      ->check(OutputFolder());
   reproduce->add_flag("--quick", args->quick, "a small smoke run (CI)");
-  reproduce->add_option("--seed", args->seed, "first training seed")->capture_default_str()->check(SeedValue());
+  reproduce->add_option("--seed", args->seed, "first training seed")
+      ->capture_default_str()
+      ->check(SeedValue());
   reproduce->callback([args] {
     const Toy2dExperimentConfig c = LoadWithArgs(*args);
     const nlohmann::json j = Reproduce(c, args->out, args->seed, args->config);
     std::cout << core::ReadFile(args->out + "/path_planning.md");
-    std::fprintf(stderr, "toy2d: wrote %s/path_planning.{md,json} and figures in %.0f s\n", args->out.c_str(),
-                 j["seconds"].get<double>());
+    std::fprintf(stderr, "toy2d: wrote %s/path_planning.{md,json} and figures in %.0f s\n",
+                 args->out.c_str(), j["seconds"].get<double>());
   });
 
-  CLI::App* collect = toy->add_subcommand("collect", "play games with the scripted human; save the successful ones");
+  CLI::App* collect = toy->add_subcommand(
+      "collect", "play games with the scripted human; save the successful ones");
   collect->add_option("--config", args->config, "YAML config")->capture_default_str();
   collect->add_option("--out", args->out, "dataset folder")->required()->check(OutputFolder());
   collect->add_flag("--quick", args->quick, "a small run");
@@ -70,16 +78,20 @@ void AddToy2dCommands(CLI::App& app) {
     toy2d::CollectionReport report;
     const core::Dataset data = toy2d::Collect(c.game, c.collection, &report);
     core::SaveDataset(data, args->out);
-    std::printf("collected %d successful games of %d played (%d touched, %d timed out) into %s\n", report.kept,
-                report.attempts, report.discarded_touch, report.discarded_timeout, args->out.c_str());
+    std::printf("collected %d successful games of %d played (%d touched, %d timed out) into %s\n",
+                report.kept, report.attempts, report.discarded_touch, report.discarded_timeout,
+                args->out.c_str());
   });
 
-  CLI::App* train = toy->add_subcommand("train", "train the autoregressive model on a dataset folder");
+  CLI::App* train =
+      toy->add_subcommand("train", "train the autoregressive model on a dataset folder");
   train->add_option("--config", args->config, "YAML config")->capture_default_str();
   train->add_option("--data", args->data, "dataset folder")->required();
   train->add_option("--out", args->out, "model file")->required()->check(OutputFile());
   train->add_flag("--quick", args->quick, "a short training");
-  train->add_option("--seed", args->seed, "training seed")->capture_default_str()->check(SeedValue());
+  train->add_option("--seed", args->seed, "training seed")
+      ->capture_default_str()
+      ->check(SeedValue());
   train->callback([args] {
     Toy2dExperimentConfig c = LoadWithArgs(*args);
     core::TrainerOptions options = c.TrainingFor(args->seed);
@@ -87,16 +99,19 @@ void AddToy2dCommands(CLI::App& app) {
     core::TrainingResult r = core::Trainer(options).Train(core::LoadDataset(args->data));
     r.model.metadata()["training_seed"] = std::to_string(args->seed);
     core::SaveModel(r.model, args->out);
-    std::printf("trained %zu epochs (best %d, validation loss %.5f) -> %s\n", r.history.size(), r.best_epoch,
-                r.best_validation_loss, args->out.c_str());
+    std::printf("trained %zu epochs (best %d, validation loss %.5f) -> %s\n", r.history.size(),
+                r.best_epoch, r.best_validation_loss, args->out.c_str());
   });
 
   auto folders = std::make_shared<std::vector<std::string>>();
   auto summary_out = std::make_shared<std::string>();
-  CLI::App* summary =
-      toy->add_subcommand("summary", "one table of several reproductions side by side (path_planning.json of each)");
-  summary->add_option("--results", *folders, "result folders, in row order")->required()->check(CLI::ExistingDirectory);
-  summary->add_option("--out", *summary_out, "Markdown file to write (also printed)")->check(OutputFile());
+  CLI::App* summary = toy->add_subcommand(
+      "summary", "one table of several reproductions side by side (path_planning.json of each)");
+  summary->add_option("--results", *folders, "result folders, in row order")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  summary->add_option("--out", *summary_out, "Markdown file to write (also printed)")
+      ->check(OutputFile());
   summary->callback([folders, summary_out] {
     std::vector<std::pair<std::string, nlohmann::json>> runs;
     for (const std::string& f : *folders) {
@@ -115,7 +130,8 @@ void AddToy2dCommands(CLI::App& app) {
   CLI::App* evaluate = toy->add_subcommand("evaluate", "evaluate a model file under one condition");
   evaluate->add_option("--config", args->config, "YAML config")->capture_default_str();
   evaluate->add_option("--model", args->model, "model file")->required();
-  evaluate->add_option("--condition", args->condition, "no_bp | bp_u | bp_p | bp_up")->capture_default_str();
+  evaluate->add_option("--condition", args->condition, "no_bp | bp_u | bp_p | bp_up")
+      ->capture_default_str();
   evaluate->add_flag("--quick", args->quick, "few episodes");
   evaluate->callback([args] {
     const Toy2dExperimentConfig c = LoadWithArgs(*args);

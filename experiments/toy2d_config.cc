@@ -13,7 +13,6 @@ namespace assistopt::experiments {
 
 namespace {
 
-
 void ReadGame(Section s, toy2d::GameConfig* g) {
   s.Get("arena_size", &g->arena_size);
   s.Get("start_x", &g->start_x);
@@ -181,13 +180,25 @@ Toy2dExperimentConfig FromYaml(const YAML::Node& root, const std::string& path) 
 
 namespace {
 nlohmann::json GameJson(const toy2d::GameConfig& g) {
-  return {{"arena_size", g.arena_size}, {"start_x", g.start_x}, {"start_y", g.start_y}, {"goal_x", g.goal_x},
-          {"goal_y", g.goal_y}, {"goal_radius", g.goal_radius}, {"dt", g.dt}, {"agent_radius", g.agent_radius},
-          {"obstacle_radius", g.obstacle_radius}, {"u_max", g.u_max}, {"nominal_speed", g.nominal_speed},
-          {"obstacle_start_x", g.obstacle_start_x}, {"obstacle_start_y", g.obstacle_start_y},
-          {"obstacle_start_spread", g.obstacle_start_spread}, {"obstacle_max_speed", g.obstacle_max_speed},
-          {"obstacle_turn_std", g.obstacle_turn_std}, {"obstacle_speed_std", g.obstacle_speed_std},
-          {"max_steps", g.max_steps}, {"end_on_touch", g.end_on_touch},
+  return {{"arena_size", g.arena_size},
+          {"start_x", g.start_x},
+          {"start_y", g.start_y},
+          {"goal_x", g.goal_x},
+          {"goal_y", g.goal_y},
+          {"goal_radius", g.goal_radius},
+          {"dt", g.dt},
+          {"agent_radius", g.agent_radius},
+          {"obstacle_radius", g.obstacle_radius},
+          {"u_max", g.u_max},
+          {"nominal_speed", g.nominal_speed},
+          {"obstacle_start_x", g.obstacle_start_x},
+          {"obstacle_start_y", g.obstacle_start_y},
+          {"obstacle_start_spread", g.obstacle_start_spread},
+          {"obstacle_max_speed", g.obstacle_max_speed},
+          {"obstacle_turn_std", g.obstacle_turn_std},
+          {"obstacle_speed_std", g.obstacle_speed_std},
+          {"max_steps", g.max_steps},
+          {"end_on_touch", g.end_on_touch},
           {"clamp_agent_to_arena", g.clamp_agent_to_arena}};
 }
 }  // namespace
@@ -196,38 +207,70 @@ nlohmann::json ToJson(const Toy2dExperimentConfig& c) {
   const toy2d::HumanConfig& h = c.collection.human;
   const toy2d::InitialTrajectoryConfig& i = c.collection.initial;
   nlohmann::json shifts = nlohmann::json::array();
-  for (const GameShift& s : c.shifts) shifts.push_back({{"name", s.name}, {"game", GameJson(s.game)}});
+  for (const GameShift& s : c.shifts)
+    shifts.push_back({{"name", s.name}, {"game", GameJson(s.game)}});
   // Every key the loader reads for the data and the model (the sweep hashes these to cache models).
   return {
       {"game", GameJson(c.game)},
       {"collection",
-       {{"datasets", c.datasets}, {"num_episodes", c.collection.num_episodes}, {"first_seed", c.collection.first_seed},
-        {"max_attempts", c.collection.max_attempts}, {"stop_on_touch", c.collection.stop_on_touch},
-        {"exploration_std", i.exploration_std}, {"exploration_correlation", i.exploration_correlation},
+       {{"datasets", c.datasets},
+        {"num_episodes", c.collection.num_episodes},
+        {"first_seed", c.collection.first_seed},
+        {"max_attempts", c.collection.max_attempts},
+        {"stop_on_touch", c.collection.stop_on_touch},
+        {"exploration_std", i.exploration_std},
+        {"exploration_correlation", i.exploration_correlation},
         {"initial_speed", i.speed},
         {"human",
-         {{"lookahead_steps", h.lookahead_steps}, {"margin_min", h.margin_min}, {"margin_max", h.margin_max},
-          {"reaction_delay_min", h.reaction_delay_min}, {"reaction_delay_max", h.reaction_delay_max},
-          {"steer_extra", h.steer_extra}, {"release_extra", h.release_extra}, {"release_steps", h.release_steps},
-          {"speed", h.speed}, {"heading_step_deg", h.heading_step_deg}, {"max_deviation_deg", h.max_deviation_deg},
+         {{"lookahead_steps", h.lookahead_steps},
+          {"margin_min", h.margin_min},
+          {"margin_max", h.margin_max},
+          {"reaction_delay_min", h.reaction_delay_min},
+          {"reaction_delay_max", h.reaction_delay_max},
+          {"steer_extra", h.steer_extra},
+          {"release_extra", h.release_extra},
+          {"release_steps", h.release_steps},
+          {"speed", h.speed},
+          {"heading_step_deg", h.heading_step_deg},
+          {"max_deviation_deg", h.max_deviation_deg},
           {"heading_noise_deg", h.heading_noise_deg}}}}},
       {"training",
-       {{"hidden", c.training.hidden}, {"epochs", c.training.epochs}, {"batch_size", c.training.batch_size},
-        {"learning_rate", c.training.adam.learning_rate}, {"alpha_s", c.training.loss.alpha_s},
-        {"alpha_u", c.training.loss.alpha_u}, {"alpha_p", c.training.loss.alpha_p},
-        {"validation_fraction", c.training.validation_fraction}, {"patience", c.training.patience},
-        {"u_noise_std", c.training.u_noise_std}, {"gradient_clip_norm", c.training.gradient_clip_norm},
-        {"seeds", c.training_seeds}, {"select_on", c.selection.on}, {"select_every", c.selection.every},
-        {"select_episodes", c.selection.episodes}, {"select_first_seed", c.selection.first_seed}}},
+       {{"hidden", c.training.hidden},
+        {"epochs", c.training.epochs},
+        {"batch_size", c.training.batch_size},
+        {"learning_rate", c.training.adam.learning_rate},
+        {"alpha_s", c.training.loss.alpha_s},
+        {"alpha_u", c.training.loss.alpha_u},
+        {"alpha_p", c.training.loss.alpha_p},
+        {"validation_fraction", c.training.validation_fraction},
+        {"patience", c.training.patience},
+        {"u_noise_std", c.training.u_noise_std},
+        {"gradient_clip_norm", c.training.gradient_clip_norm},
+        {"seeds", c.training_seeds},
+        {"select_on", c.selection.on},
+        {"select_every", c.selection.every},
+        {"select_episodes", c.selection.episodes},
+        {"select_first_seed", c.selection.first_seed}}},
       {"evaluation",
-       {{"episodes", c.episodes}, {"first_seed", c.first_eval_seed}, {"solver", c.solver},
-        {"solver_options", c.solver_options}, {"iterations", c.budget.max_iterations}, {"beta_u", c.beta_u},
-        {"beta_p", c.beta_p}, {"start", StartPointName(c.start)},
-        {"delta_window", c.delta_window}, {"horizon", c.horizon}, {"p_constraint", c.p_constraint},
-        {"p_max", c.p_max}, {"diagnostic_clearance", c.diagnostic_clearance}, {"ensemble", c.ensemble}}},
+       {{"episodes", c.episodes},
+        {"first_seed", c.first_eval_seed},
+        {"solver", c.solver},
+        {"solver_options", c.solver_options},
+        {"iterations", c.budget.max_iterations},
+        {"beta_u", c.beta_u},
+        {"beta_p", c.beta_p},
+        {"start", StartPointName(c.start)},
+        {"delta_window", c.delta_window},
+        {"horizon", c.horizon},
+        {"p_constraint", c.p_constraint},
+        {"p_max", c.p_max},
+        {"diagnostic_clearance", c.diagnostic_clearance},
+        {"ensemble", c.ensemble}}},
       {"shifts", shifts},
       {"solver_table",
-       {{"solvers", c.table_solvers}, {"episodes", c.table_episodes}, {"horizon", c.table_horizon},
+       {{"solvers", c.table_solvers},
+        {"episodes", c.table_episodes},
+        {"horizon", c.table_horizon},
         {"p_max", c.table_p_max}}},
   };
 }

@@ -43,11 +43,13 @@ bool Toy2dExperimentConfig::IsValid(std::string* error) const {
   if (training_seeds.empty()) return fail("training.seeds must not be empty");
   // Upper bounds (issue 15 D6): each far beyond a sensible run, below what only exhausts time.
   if (episodes <= 0 || episodes > 1000000) return fail("evaluation.episodes must lie in [1, 1e6]");
-  if (table_episodes < 0 || table_episodes > 1000000) return fail("solver_table.episodes must lie in [0, 1e6]");
+  if (table_episodes < 0 || table_episodes > 1000000)
+    return fail("solver_table.episodes must lie in [0, 1e6]");
   if (!budget.IsValid(error)) return false;
   if (budget.max_iterations > 100000) return fail("evaluation.iterations must be <= 1e5");
   if (threads > 256) return fail("evaluation.threads must be <= 256");
-  if (horizon > 100 || table_horizon > 100) return fail("evaluation.horizon and solver_table.horizon must be <= 100");
+  if (horizon > 100 || table_horizon > 100)
+    return fail("evaluation.horizon and solver_table.horizon must be <= 100");
   if (figure_seed_index < 0 || figure_seed_index >= episodes) {
     return fail("evaluation.figure_seed_index must lie in [0, evaluation.episodes)");
   }
@@ -67,7 +69,8 @@ bool Toy2dExperimentConfig::IsValid(std::string* error) const {
   if (!(p_max > 0 && p_max < 1)) return fail("evaluation.p_max must be in (0, 1)");
   if (!(diagnostic_clearance > 0)) return fail("evaluation.diagnostic_clearance must be > 0");
   if (!(table_p_max > 0 && table_p_max < 1)) return fail("solver_table.p_max must be in (0, 1)");
-  if (datasets < 1 || datasets > 100) return fail("collection.datasets must be in [1, 100], got " + std::to_string(datasets));
+  if (datasets < 1 || datasets > 100)
+    return fail("collection.datasets must be in [1, 100], got " + std::to_string(datasets));
   // Seeds stay far from the int64 edge, so first + datasets * attempts cannot overflow.
   constexpr long long kSeedLimit = 1LL << 52;
   if (collection.first_seed < 0 || collection.first_seed > kSeedLimit || first_eval_seed < 0 ||
@@ -78,48 +81,58 @@ bool Toy2dExperimentConfig::IsValid(std::string* error) const {
     if (shift.name.empty()) return fail("shifts: every shift needs a name");
     if (!shift.game.IsValid(&why)) return fail("shifts." + shift.name + ": " + DottedKeys(why));
     for (const GameShift& other : shifts) {
-      if (&other != &shift && other.name == shift.name) return fail("shifts: the name '" + shift.name + "' is used twice");
+      if (&other != &shift && other.name == shift.name)
+        return fail("shifts: the name '" + shift.name + "' is used twice");
     }
   }
   if (selection.on != "loss" && selection.on != "reach_and_avoid") {
-    return fail("training.select_on must be 'loss' or 'reach_and_avoid', got '" + selection.on + "'");
+    return fail("training.select_on must be 'loss' or 'reach_and_avoid', got '" + selection.on +
+                "'");
   }
   if (selection.every < 1) return fail("training.select_every must be >= 1");
-  if (selection.episodes < 1 || selection.episodes > 10000) return fail("training.select_episodes must be in [1, 10000]");
+  if (selection.episodes < 1 || selection.episodes > 10000)
+    return fail("training.select_episodes must be in [1, 10000]");
   if (selection.first_seed < 0 || selection.first_seed > kSeedLimit) {
     return fail("training.select_first_seed must be in [0, 2^52]");
   }
-  // Seed ranges are half-open: [a0, a1) and [b0, b1) share a seed when each starts before the other ends.
-  auto overlap = [](long long a0, long long a1, long long b0, long long b1) { return a0 < b1 && b0 < a1; };
+  // Seed ranges are half-open: [a0, a1) and [b0, b1) share a seed when each starts before the other
+  // ends.
+  auto overlap = [](long long a0, long long a1, long long b0, long long b1) {
+    return a0 < b1 && b0 < a1;
+  };
   // Every dataset's games: [first_seed, first_seed + datasets * max_attempts).
-  const long long collection_end = collection.first_seed + static_cast<long long>(datasets) * collection.max_attempts;
+  const long long collection_end =
+      collection.first_seed + static_cast<long long>(datasets) * collection.max_attempts;
   const long long eval_end = first_eval_seed + episodes;
   if (overlap(first_eval_seed, eval_end, collection.first_seed, collection_end)) {
-    return fail("evaluation seeds [" + std::to_string(first_eval_seed) + ", +" + std::to_string(episodes) +
-                ") overlap the collection seeds [" + std::to_string(collection.first_seed) + ", " +
-                std::to_string(collection_end) + ")");
+    return fail("evaluation seeds [" + std::to_string(first_eval_seed) + ", +" +
+                std::to_string(episodes) + ") overlap the collection seeds [" +
+                std::to_string(collection.first_seed) + ", " + std::to_string(collection_end) +
+                ")");
   }
   // The selection games are seeds of their own, apart from the evaluation and the data.
   if (selection.by_control()) {
     const long long a = selection.first_seed, b = selection.first_seed + selection.episodes;
     if (overlap(a, b, first_eval_seed, eval_end)) {
-      return fail("training.select_first_seed: the selection games [" + std::to_string(a) + ", " + std::to_string(b) +
-                  ") overlap the evaluation seeds");
+      return fail("training.select_first_seed: the selection games [" + std::to_string(a) + ", " +
+                  std::to_string(b) + ") overlap the evaluation seeds");
     }
     if (overlap(a, b, collection.first_seed, collection_end)) {
-      return fail("training.select_first_seed: the selection games [" + std::to_string(a) + ", " + std::to_string(b) +
-                  ") overlap the collection seeds");
+      return fail("training.select_first_seed: the selection games [" + std::to_string(a) + ", " +
+                  std::to_string(b) + ") overlap the collection seeds");
     }
   }
   for (const auto& name : table_solvers) {
     const auto names = solvers::RegisteredSolverNames();
-    if (std::find(names.begin(), names.end(), name) == names.end()) return fail("unknown solver '" + name + "'");
+    if (std::find(names.begin(), names.end(), name) == names.end())
+      return fail("unknown solver '" + name + "'");
   }
   return true;
 }
 
 toy2d::CollectionConfig Toy2dExperimentConfig::CollectionFor(int k) const {
-  if (k < 0 || k >= datasets) throw std::out_of_range("dataset " + std::to_string(k) + " of " + std::to_string(datasets));
+  if (k < 0 || k >= datasets)
+    throw std::out_of_range("dataset " + std::to_string(k) + " of " + std::to_string(datasets));
   toy2d::CollectionConfig c = collection;
   c.first_seed = collection.first_seed + static_cast<long long>(k) * collection.max_attempts;
   return c;
@@ -167,8 +180,8 @@ std::vector<Condition> Toy2dExperimentConfig::PaperConditions() const {
   };
   // No BP keeps the objective's default betas (it optimises nothing; the betas only
   // shape the reported objective).
-  return {with("no_bp", false, 1.0, 1.0), with("bp_u", true, beta_u, 0.0), with("bp_p", true, 0.0, beta_p),
-          with("bp_up", true, beta_u, beta_p)};
+  return {with("no_bp", false, 1.0, 1.0), with("bp_u", true, beta_u, 0.0),
+          with("bp_p", true, 0.0, beta_p), with("bp_up", true, beta_u, beta_p)};
 }
 
 Condition Toy2dExperimentConfig::PaperCondition(const std::string& name) const {
@@ -179,7 +192,8 @@ Condition Toy2dExperimentConfig::PaperCondition(const std::string& name) const {
 }
 
 std::vector<Condition> Toy2dExperimentConfig::SolverConditions() const {
-  auto row = [&](const std::string& name, const std::string& row_solver, double b_u, double b_p, int h) {
+  auto row = [&](const std::string& name, const std::string& row_solver, double b_u, double b_p,
+                 int h) {
     Condition c;
     c.name = name;
     c.controller = ControllerBase();
@@ -197,11 +211,13 @@ std::vector<Condition> Toy2dExperimentConfig::SolverConditions() const {
     rows.push_back(c);
   }
   // The assistance rate as a constraint instead of a penalty.
-  Condition constrained = row("ipopt+p<=" + std::to_string(table_p_max).substr(0, 4), "ipopt", beta_u, 0.0, horizon);
+  Condition constrained =
+      row("ipopt+p<=" + std::to_string(table_p_max).substr(0, 4), "ipopt", beta_u, 0.0, horizon);
   constrained.controller.objective.p_constraint = true;
   constrained.controller.objective.p_max = table_p_max;
   rows.push_back(constrained);
-  Condition receding = row(solver + "+H=" + std::to_string(table_horizon), solver, beta_u, beta_p, table_horizon);
+  Condition receding =
+      row(solver + "+H=" + std::to_string(table_horizon), solver, beta_u, beta_p, table_horizon);
   receding.solver_options = solver_options;
   rows.push_back(receding);
   return rows;
@@ -216,8 +232,9 @@ void MakeQuick(Toy2dExperimentConfig* c) {
   c->table_episodes = 3;
 }
 
-ConditionResult Evaluate(const core::AutoregressiveModel& model, const Toy2dExperimentConfig& config,
-                         const Condition& condition, int episodes) {
+ConditionResult Evaluate(const core::AutoregressiveModel& model,
+                         const Toy2dExperimentConfig& config, const Condition& condition,
+                         int episodes) {
   return Evaluate(model, config, condition, episodes, config.first_eval_seed);
 }
 
@@ -228,20 +245,25 @@ nlohmann::json ToJson(const GradientDiagnostic& d) {
           {"share_away_ci95", {d.share_ci.lower, d.share_ci.upper}}};
 }
 
-ConditionResult Evaluate(const core::AutoregressiveModel& model, const Toy2dExperimentConfig& config,
-                         const Condition& condition, int episodes, long long first_seed) {
-  return Evaluate(std::vector<const core::AutoregressiveModel*>{&model}, config, condition, episodes, first_seed);
+ConditionResult Evaluate(const core::AutoregressiveModel& model,
+                         const Toy2dExperimentConfig& config, const Condition& condition,
+                         int episodes, long long first_seed) {
+  return Evaluate(std::vector<const core::AutoregressiveModel*>{&model}, config, condition,
+                  episodes, first_seed);
 }
 
 ConditionResult Evaluate(const std::vector<const core::AutoregressiveModel*>& models,
-                         const Toy2dExperimentConfig& config, const Condition& condition, int episodes,
-                         long long first_seed) {
+                         const Toy2dExperimentConfig& config, const Condition& condition,
+                         int episodes, long long first_seed) {
   toy2d::EvaluationOptions o;
   o.controller = condition.controller;
   std::string why;
-  if (!o.controller.IsValid(&why)) throw std::invalid_argument("condition " + condition.name + ": " + why);
+  if (!o.controller.IsValid(&why))
+    throw std::invalid_argument("condition " + condition.name + ": " + why);
   if (condition.controller.optimize) {
-    o.optimizer = [&condition] { return solvers::MakeOptimizer(condition.solver, condition.solver_options); };
+    o.optimizer = [&condition] {
+      return solvers::MakeOptimizer(condition.solver, condition.solver_options);
+    };
   }
   o.episodes = episodes;
   o.first_seed = first_seed;

@@ -41,50 +41,51 @@ struct GameShift {
 // the best reach-and-avoid of BP u and p (this config's evaluation settings) on a few
 // games of their own seed range, scored every `every` epochs.
 struct SnapshotSelection {
-  std::string on = "loss";       // "loss" | "reach_and_avoid"
-  int every = 10;                // epochs between scores
-  int episodes = 30;             // games per score
+  std::string on = "loss";         // "loss" | "reach_and_avoid"
+  int every = 10;                  // epochs between scores
+  int episodes = 30;               // games per score
   long long first_seed = 4000000;  // their seeds: first_seed .. + episodes - 1
 
   bool by_control() const { return on == "reach_and_avoid"; }
 };
 
 struct Toy2dExperimentConfig {
-  toy2d::GameConfig game;                // evaluation games (collection uses the same arena)
-  toy2d::CollectionConfig collection;    // demonstrations (paper C_dataset = 150)
+  toy2d::GameConfig game;              // evaluation games (collection uses the same arena)
+  toy2d::CollectionConfig collection;  // demonstrations (paper C_dataset = 150)
   // Independent datasets (collection.datasets): dataset k plays the games from
   // collection.first_seed + k * collection.max_attempts, so the datasets never share
   // a game. Every dataset trains one model per training seed; results are pooled
   // over all of them and reported per dataset with the spread between datasets.
   int datasets = 1;
-  core::TrainerOptions training;         // the model and Adam
+  core::TrainerOptions training;  // the model and Adam
   std::vector<long long> training_seeds = {1, 2, 3};
-  SnapshotSelection selection;           // training.select_on, select_every, ...
+  SnapshotSelection selection;  // training.select_on, select_every, ...
   // Evaluation (paper: C_epoch^test = 200 steps, C_iter^test = 5).
-  int episodes = 200;                    // per condition and training seed
-  long long first_eval_seed = 1000000;   // disjoint from collection seeds
-  std::string solver = "nsgd";           // the four paper conditions use this solver
+  int episodes = 200;                   // per condition and training seed
+  long long first_eval_seed = 1000000;  // disjoint from collection seeds
+  std::string solver = "nsgd";          // the four paper conditions use this solver
   std::map<std::string, std::string> solver_options = {{"epsilon", "4.0"}};
-  core::Budget budget;                   // iterations per control step (paper: 5)
-  double beta_u = 1.0;                   // weight of L_u in BP u and BP u and p
-  double beta_p = 1.0;                   // weight of L_p in BP p and BP u and p
+  core::Budget budget;  // iterations per control step (paper: 5)
+  double beta_u = 1.0;  // weight of L_u in BP u and BP u and p
+  double beta_p = 1.0;  // weight of L_p in BP p and BP u and p
   core::StartPoint start = core::StartPoint::kPredicted;
   bool delta_window = true;
-  int horizon = 1;                       // H of the four conditions (paper: 1)
-  bool p_constraint = false;             // hard p_pred <= p_max (constrained solvers; set beta_p = 0 with it)
+  int horizon = 1;            // H of the four conditions (paper: 1)
+  bool p_constraint = false;  // hard p_pred <= p_max (constrained solvers; set beta_p = 0 with it)
   double p_max = 0.5;
   // The assistance-landscape diagnostic: steps whose clearance to the obstacle
   // is below this (arena units) count as "near".
   double diagnostic_clearance = 8.0;
   // The solver table: BP u and p with each solver at the same budget, plus the
   // formulations the paper does not have.
-  std::vector<std::string> table_solvers = {"nsgd", "nlopt:lbfgs", "nlopt:mma", "nlopt:slsqp", "nlopt:bobyqa",
-                                            "ipopt", "ceres:lbfgs", "cem"};
+  std::vector<std::string> table_solvers = {"nsgd",        "nlopt:lbfgs",  "nlopt:mma",
+                                            "nlopt:slsqp", "nlopt:bobyqa", "ipopt",
+                                            "ceres:lbfgs", "cem"};
   int table_episodes = 100;
-  int table_horizon = 5;                 // the receding-horizon row
-  double table_p_max = 0.5;              // the hard-constraint row (Ipopt)
-  int threads = 2;                       // evaluation workers (results do not depend on it)
-  int figure_seed_index = 0;             // which evaluation episode the figure shows
+  int table_horizon = 5;      // the receding-horizon row
+  double table_p_max = 0.5;   // the hard-constraint row (Ipopt)
+  int threads = 2;            // evaluation workers (results do not depend on it)
+  int figure_seed_index = 0;  // which evaluation episode the figure shows
   // evaluation.ensemble: each dataset's training-seed models act together as one
   // controller (core::Controller's ensemble: the mean objective), instead of one
   // controller per model.
@@ -130,17 +131,19 @@ struct ConditionResult : toy2d::EvaluationResult {
 };
 
 // Plays `config.episodes` evaluation games with the model under `condition`.
-ConditionResult Evaluate(const core::AutoregressiveModel& model, const Toy2dExperimentConfig& config,
-                         const Condition& condition, int episodes);
+ConditionResult Evaluate(const core::AutoregressiveModel& model,
+                         const Toy2dExperimentConfig& config, const Condition& condition,
+                         int episodes);
 
 // Evaluates on seeds first_seed .. first_seed + episodes - 1 instead of the config's.
-ConditionResult Evaluate(const core::AutoregressiveModel& model, const Toy2dExperimentConfig& config,
-                         const Condition& condition, int episodes, long long first_seed);
+ConditionResult Evaluate(const core::AutoregressiveModel& model,
+                         const Toy2dExperimentConfig& config, const Condition& condition,
+                         int episodes, long long first_seed);
 
 // The same with an ensemble of models acting as one controller (one model: as above).
 ConditionResult Evaluate(const std::vector<const core::AutoregressiveModel*>& models,
-                         const Toy2dExperimentConfig& config, const Condition& condition, int episodes,
-                         long long first_seed);
+                         const Toy2dExperimentConfig& config, const Condition& condition,
+                         int episodes, long long first_seed);
 
 // The controllers one dataset's models make (config.ensemble): all of them as one
 // ensemble, or each alone (in the models' order).
@@ -159,7 +162,7 @@ nlohmann::json MetricsJson(const ConditionResult& r);
 std::string SummaryTable(const std::vector<std::pair<std::string, nlohmann::json>>& runs);
 
 // The whole reproduction; writes into `out` and returns the path_planning.json content.
-nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string& out, long long seed,
-                         const std::string& config_path);
+nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string& out,
+                         long long seed, const std::string& config_path);
 
 }  // namespace assistopt::experiments

@@ -24,10 +24,14 @@ namespace assistopt::experiments {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double Since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
-const std::map<std::string, std::array<double, 3>> kPaper = {
-    {"no_bp", {0.88, 0.55, 54}}, {"bp_u", {1.00, 0.62, 48}}, {"bp_p", {0.76, 0.50, 147}}, {"bp_up", {0.98, 0.90, 74}}};
+const std::map<std::string, std::array<double, 3>> kPaper = {{"no_bp", {0.88, 0.55, 54}},
+                                                             {"bp_u", {1.00, 0.62, 48}},
+                                                             {"bp_p", {0.76, 0.50, 147}},
+                                                             {"bp_up", {0.98, 0.90, 74}}};
 const std::map<std::string, std::string> kLabel = {
     {"no_bp", "No BP"}, {"bp_u", "BP u"}, {"bp_p", "BP p"}, {"bp_up", "BP u and p"}};
 const char* const kConditions[] = {"no_bp", "bp_u", "bp_p", "bp_up"};
@@ -52,17 +56,20 @@ struct Unit {
 std::string DatasetDir(const Toy2dExperimentConfig& c, long long first_seed) {
   return c.datasets == 1 ? "dataset" : "datasets/" + std::to_string(first_seed);
 }
-std::string ModelFile(const Toy2dExperimentConfig& c, long long first_seed, long long training_seed) {
+std::string ModelFile(const Toy2dExperimentConfig& c, long long first_seed,
+                      long long training_seed) {
   const std::string seed = "seed" + std::to_string(training_seed) + ".model";
-  return c.datasets == 1 ? "models/model_" + seed : "models/data" + std::to_string(first_seed) + "_" + seed;
+  return c.datasets == 1 ? "models/model_" + seed
+                         : "models/data" + std::to_string(first_seed) + "_" + seed;
 }
 
 DatasetModels CollectAndTrain(const Toy2dExperimentConfig& config, int k, const std::string& out) {
   DatasetModels d;
   const toy2d::CollectionConfig collection = config.CollectionFor(k);
   d.first_seed = collection.first_seed;
-  std::fprintf(stderr, "toy2d: dataset %d/%d (games from seed %lld): collecting %d successful games ...\n", k + 1,
-               config.datasets, d.first_seed, collection.num_episodes);
+  std::fprintf(stderr,
+               "toy2d: dataset %d/%d (games from seed %lld): collecting %d successful games ...\n",
+               k + 1, config.datasets, d.first_seed, collection.num_episodes);
   const core::Dataset data = toy2d::Collect(config.game, collection, &d.report);
   core::SaveDataset(data, out + "/" + DatasetDir(config, d.first_seed));
   for (long long s : config.training_seeds) {
@@ -100,16 +107,18 @@ DatasetModels CollectAndTrain(const Toy2dExperimentConfig& config, int k, const 
   return d;
 }
 
-std::vector<Unit> MakeUnits(const Toy2dExperimentConfig& config, const std::vector<DatasetModels>& data) {
+std::vector<Unit> MakeUnits(const Toy2dExperimentConfig& config,
+                            const std::vector<DatasetModels>& data) {
   std::vector<Unit> units;
   for (size_t k = 0; k < data.size(); ++k) {
     std::vector<const core::AutoregressiveModel*> models;
     for (const auto& m : data[k].models) models.push_back(&m);
     const auto controllers = DatasetControllers(models, config.ensemble);
     for (size_t i = 0; i < controllers.size(); ++i) {
-      const std::string who = config.ensemble ? "ensemble" : "seed " + std::to_string(config.training_seeds[i]);
-      units.push_back({static_cast<int>(k), "data " + std::to_string(data[k].first_seed) + " / " + who,
-                       controllers[i]});
+      const std::string who =
+          config.ensemble ? "ensemble" : "seed " + std::to_string(config.training_seeds[i]);
+      units.push_back({static_cast<int>(k),
+                       "data " + std::to_string(data[k].first_seed) + " / " + who, controllers[i]});
     }
   }
   return units;
@@ -118,13 +127,14 @@ std::vector<Unit> MakeUnits(const Toy2dExperimentConfig& config, const std::vect
 // results[i] belongs to units[i].
 using PerUnit = std::vector<ConditionResult>;
 
-PerUnit EvaluateUnits(const std::vector<Unit>& units, const Toy2dExperimentConfig& config, const Condition& c,
-                      const std::string& what) {
+PerUnit EvaluateUnits(const std::vector<Unit>& units, const Toy2dExperimentConfig& config,
+                      const Condition& c, const std::string& what) {
   PerUnit results;
   for (size_t i = 0; i < units.size(); ++i) {
-    std::fprintf(stderr, "toy2d: %s, %s (%zu/%zu), %s: %d episodes ...\n", what.c_str(), units[i].name.c_str(),
-                 i + 1, units.size(), c.name.c_str(), config.episodes);
-    results.push_back(Evaluate(units[i].models, config, c, config.episodes, config.first_eval_seed));
+    std::fprintf(stderr, "toy2d: %s, %s (%zu/%zu), %s: %d episodes ...\n", what.c_str(),
+                 units[i].name.c_str(), i + 1, units.size(), c.name.c_str(), config.episodes);
+    results.push_back(
+        Evaluate(units[i].models, config, c, config.episodes, config.first_eval_seed));
   }
   return results;
 }
@@ -176,18 +186,20 @@ std::string PctCi(double r, const core::Interval& i) {
 std::string Steps(const toy2d::Metrics& m) {
   if (m.reached == 0) return "–";
   char b[48];
-  std::snprintf(b, sizeof(b), "%.1f [%.1f, %.1f]", m.mean_steps, m.mean_steps_ci.lower, m.mean_steps_ci.upper);
+  std::snprintf(b, sizeof(b), "%.1f [%.1f, %.1f]", m.mean_steps, m.mean_steps_ci.lower,
+                m.mean_steps_ci.upper);
   return b;
 }
 std::string SpreadText(const core::Spread& s) {
   char b[96];
-  std::snprintf(b, sizeof(b), "%.0f%% [%.0f, %.0f] | %.0f–%.0f%%", 100 * s.mean, 100 * s.mean_ci.lower,
-                100 * s.mean_ci.upper, 100 * s.min, 100 * s.max);
+  std::snprintf(b, sizeof(b), "%.0f%% [%.0f, %.0f] | %.0f–%.0f%%", 100 * s.mean,
+                100 * s.mean_ci.lower, 100 * s.mean_ci.upper, 100 * s.min, 100 * s.max);
   return b;
 }
 std::string ReachAvoid(const toy2d::Metrics& m) {
   char b[64];
-  std::snprintf(b, sizeof(b), "%.0f%% / %.0f%% / %.1f", 100 * m.reach_rate, 100 * m.avoid_rate, m.mean_steps);
+  std::snprintf(b, sizeof(b), "%.0f%% / %.0f%% / %.1f", 100 * m.reach_rate, 100 * m.avoid_rate,
+                m.mean_steps);
   return b;
 }
 
@@ -196,15 +208,16 @@ std::string ShiftText(const nlohmann::json& base, const nlohmann::json& shifted)
   std::string text;
   for (const auto& [key, value] : shifted.items()) {
     if (base.contains(key) && base[key] == value) continue;
-    text += (text.empty() ? "" : ", ") + key + " " + base.value(key, nlohmann::json()).dump() + " → " + value.dump();
+    text += (text.empty() ? "" : ", ") + key + " " + base.value(key, nlohmann::json()).dump() +
+            " → " + value.dump();
   }
   return text.empty() ? "(none)" : text;
 }
 
 }  // namespace
 
-nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string& out, long long seed,
-                         const std::string& config_path) {
+nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string& out,
+                         long long seed, const std::string& config_path) {
   std::string why;
   if (!config.IsValid(&why)) throw std::invalid_argument(config_path + ": " + why);
   const auto t0 = Clock::now();
@@ -214,8 +227,9 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
 
   // 1. What the teacher does, on seeds apart from collection and evaluation.
   std::fprintf(stderr, "toy2d: measuring the scripted human ...\n");
-  const toy2d::TeacherEffect teacher = toy2d::MeasureTeacher(
-      config.game, config.collection.initial, config.collection.human, config.first_eval_seed + 5000000, 500);
+  const toy2d::TeacherEffect teacher =
+      toy2d::MeasureTeacher(config.game, config.collection.initial, config.collection.human,
+                            config.first_eval_seed + 5000000, 500);
   json["teacher"] = {{"seeds", teacher.seeds},
                      {"straight_line_touch_rate", teacher.straight_touch_rate()},
                      {"human_prevented_rate", teacher.prevented_rate()},
@@ -248,7 +262,8 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
     by_condition[c.name] = EvaluateUnits(units, config, c, "table");
     pooled[c.name] = PoolUnits(by_condition[c.name], units, config.datasets);
   }
-  nlohmann::json conditions, per_unit = nlohmann::json::array(), per_dataset = nlohmann::json::array(), between;
+  nlohmann::json conditions, per_unit = nlohmann::json::array(),
+                             per_dataset = nlohmann::json::array(), between;
   std::vector<toy2d::TrajectoryPanel> panels;
   for (const Condition& c : config.PaperConditions()) {
     conditions[c.name] = MetricsJson(pooled[c.name].all);
@@ -257,7 +272,8 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
     panels.push_back({kLabel.at(c.name), by_condition[c.name][0].episodes[idx]});
   }
   for (size_t i = 0; i < units.size(); ++i) {
-    nlohmann::json row = {{"unit", units[i].name}, {"collection_first_seed", data[units[i].dataset].first_seed}};
+    nlohmann::json row = {{"unit", units[i].name},
+                          {"collection_first_seed", data[units[i].dataset].first_seed}};
     for (const char* c : kConditions) row[c] = MetricsJson(by_condition[c][i]);
     per_unit.push_back(row);
   }
@@ -313,12 +329,15 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
   std::vector<ConditionResult> solver_rows;
   if (config.table_episodes > 0) {
     for (const Condition& c : config.SolverConditions()) {
-      std::fprintf(stderr, "toy2d: solver table, %s: %d episodes ...\n", c.name.c_str(), config.table_episodes);
-      solver_rows.push_back(Evaluate(units[0].models, config, c, config.table_episodes, config.first_eval_seed));
+      std::fprintf(stderr, "toy2d: solver table, %s: %d episodes ...\n", c.name.c_str(),
+                   config.table_episodes);
+      solver_rows.push_back(
+          Evaluate(units[0].models, config, c, config.table_episodes, config.first_eval_seed));
       solvers_json[c.name] = MetricsJson(solver_rows.back());
     }
     // The ceiling: a planner that knows the obstacle's future, on the same seeds.
-    std::fprintf(stderr, "toy2d: oracle (knows the obstacle's future): %d episodes ...\n", config.table_episodes);
+    std::fprintf(stderr, "toy2d: oracle (knows the obstacle's future): %d episodes ...\n",
+                 config.table_episodes);
     ConditionResult oracle;
     oracle.condition.name = "oracle";
     oracle.condition.controller.optimize = false;
@@ -333,18 +352,23 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
   json["seconds"] = Since(t0);
 
   // 6. The report.
-  const int per_dataset_units = config.ensemble ? 1 : static_cast<int>(config.training_seeds.size());
+  const int per_dataset_units =
+      config.ensemble ? 1 : static_cast<int>(config.training_seeds.size());
   std::ostringstream md;
   md << "# Path planning (paper Table 1) reproduced on the Box2D toy game\n\n"
-     << "Generated by `assistopt toy2d reproduce --config " << config_path << "` (git " << json["git"].get<std::string>()
-     << ", seed " << seed << ", " << json["cpu"].get<std::string>() << "), in " << static_cast<int>(Since(t0))
-     << " s. " << config.datasets << " independent dataset(s) of " << config.collection.num_episodes
+     << "Generated by `assistopt toy2d reproduce --config " << config_path << "` (git "
+     << json["git"].get<std::string>() << ", seed " << seed << ", "
+     << json["cpu"].get<std::string>() << "), in " << static_cast<int>(Since(t0)) << " s. "
+     << config.datasets << " independent dataset(s) of " << config.collection.num_episodes
      << " games × " << config.training_seeds.size() << " training seed(s)"
-     << (config.ensemble ? ", each dataset's models acting as one ensemble controller" : "") << ". Rates are over all "
-     << units.size() * config.episodes << " evaluation episodes of all " << units.size() << " controller(s) pooled ("
-     << config.episodes << " episodes per condition and controller, the same evaluation seeds in every condition), "
-     << "with 95% Wilson intervals; steps are the mean over episodes that reached the goal with a 95% t-interval.\n\n";
-  md << "| | paper No BP | measured No BP | paper BP u | measured BP u | paper BP p | measured BP p | paper BP u and p | measured BP u and p |\n"
+     << (config.ensemble ? ", each dataset's models acting as one ensemble controller" : "")
+     << ". Rates are over all " << units.size() * config.episodes << " evaluation episodes of all "
+     << units.size() << " controller(s) pooled (" << config.episodes
+     << " episodes per condition and controller, the same evaluation seeds in every condition), "
+     << "with 95% Wilson intervals; steps are the mean over episodes that reached the goal with a "
+        "95% t-interval.\n\n";
+  md << "| | paper No BP | measured No BP | paper BP u | measured BP u | paper BP p | measured BP "
+        "p | paper BP u and p | measured BP u and p |\n"
      << "|---|---|---|---|---|---|---|---|---|\n";
   auto row = [&](const char* label, int which) {
     md << "| " << label;
@@ -372,91 +396,111 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
     md << "\n## Between datasets\n\nReach and avoid of each dataset (its " << per_dataset_units
        << " controller(s) pooled): the mean over the " << config.datasets
        << " datasets with its 95% t-interval (the datasets are the samples, " << config.datasets - 1
-       << " degrees of freedom), and the range.\n\n| condition | pooled | mean over datasets [95%] | min–max |\n|---|---|---|---|\n";
+       << " degrees of freedom), and the range.\n\n| condition | pooled | mean over datasets [95%] "
+          "| min–max |\n|---|---|---|---|\n";
     for (const char* c : kConditions) {
-      md << "| " << kLabel.at(c) << " | " << Pct(pooled[c].all.metrics.reach_and_avoid_rate) << " | "
-         << SpreadText(pooled[c].spread) << " |\n";
+      md << "| " << kLabel.at(c) << " | " << Pct(pooled[c].all.metrics.reach_and_avoid_rate)
+         << " | " << SpreadText(pooled[c].spread) << " |\n";
     }
-    md << "\nPer dataset (reach / avoid / steps):\n\n| dataset (first game seed) | games played | steps with p = 1 | No BP | BP u | BP p | BP u and p |\n|---|---|---|---|---|---|---|\n";
+    md << "\nPer dataset (reach / avoid / steps):\n\n| dataset (first game seed) | games played | "
+          "steps with p = 1 | No BP | BP u | BP p | BP u and p |\n|---|---|---|---|---|---|---|\n";
     for (int k = 0; k < config.datasets; ++k) {
       const toy2d::CollectionReport& r = data[k].report;
       char b[64];
-      std::snprintf(b, sizeof(b), "%.1f%%", 100.0 * r.kept_human_steps / std::max<long long>(1, r.kept_steps));
+      std::snprintf(b, sizeof(b), "%.1f%%",
+                    100.0 * r.kept_human_steps / std::max<long long>(1, r.kept_steps));
       md << "| " << data[k].first_seed << " | " << r.attempts << " | " << b;
       for (const char* c : kConditions) md << " | " << ReachAvoid(pooled[c].datasets[k].metrics);
       md << " |\n";
     }
   }
   char goal[320];
-  std::snprintf(goal, sizeof(goal),
-                "\nGoal (issue 14): BP u and p reach-and-avoid >= %.0f%% pooled and no dataset below %.0f%%: "
-                "pooled %.1f%%, worst dataset %.1f%% -> **%s**.\n",
-                100 * kGoalPooled, 100 * kGoalWorstDataset, 100 * pooled_up, 100 * worst_up,
-                goal_met ? "met" : "not met");
+  std::snprintf(
+      goal, sizeof(goal),
+      "\nGoal (issue 14): BP u and p reach-and-avoid >= %.0f%% pooled and no dataset below %.0f%%: "
+      "pooled %.1f%%, worst dataset %.1f%% -> **%s**.\n",
+      100 * kGoalPooled, 100 * kGoalWorstDataset, 100 * pooled_up, 100 * worst_up,
+      goal_met ? "met" : "not met");
   md << goal;
-  md << "\nPer controller (reach / avoid / steps):\n\n| controller | No BP | BP u | BP p | BP u and p |\n|---|---|---|---|---|\n";
+  md << "\nPer controller (reach / avoid / steps):\n\n| controller | No BP | BP u | BP p | BP u "
+        "and p |\n|---|---|---|---|---|\n";
   for (size_t i = 0; i < units.size(); ++i) {
     md << "| " << units[i].name;
     for (const char* c : kConditions) md << " | " << ReachAvoid(by_condition[c][i].metrics);
     md << " |\n";
   }
-  md << "\nDiagnostics (pooled): mean predicted p, share of steps with p_pred >= 0.5, control time per step, and "
-        "the learned assistance landscape on steps where the obstacle is close: the mean cosine between "
-        "-grad_u p_pred and the direction away from the obstacle, and the share of those steps where it is "
+  md << "\nDiagnostics (pooled): mean predicted p, share of steps with p_pred >= 0.5, control time "
+        "per step, and "
+        "the learned assistance landscape on steps where the obstacle is close: the mean cosine "
+        "between "
+        "-grad_u p_pred and the direction away from the obstacle, and the share of those steps "
+        "where it is "
         "positive (chance: 0 and 50%"
      << (config.ensemble ? "; an ensemble's first model" : "") << ").\n\n"
-     << "| condition | mean p_pred | steps p_pred >= 0.5 | ms / step | mean cos(-grad p, away) | share away [95%] |\n"
+     << "| condition | mean p_pred | steps p_pred >= 0.5 | ms / step | mean cos(-grad p, away) | "
+        "share away [95%] |\n"
      << "|---|---|---|---|---|---|\n";
   for (const char* c : kConditions) {
     const ConditionResult& all = pooled[c].all;
     const GradientDiagnostic& g = all.gradient;
     char b[192];
-    std::snprintf(b, sizeof(b), "| %s | %.3f | %.1f%% | %.4f | %.3f | %.0f%% [%.0f, %.0f] (%d steps) |\n",
+    std::snprintf(b, sizeof(b),
+                  "| %s | %.3f | %.1f%% | %.4f | %.3f | %.0f%% [%.0f, %.0f] (%d steps) |\n",
                   kLabel.at(c).c_str(), all.mean_p_pred, 100 * all.share_p_pred_high,
-                  all.control_ms_per_step, g.mean_cosine, 100 * g.share_away, 100 * g.share_ci.lower,
-                  100 * g.share_ci.upper, g.near_steps);
+                  all.control_ms_per_step, g.mean_cosine, 100 * g.share_away,
+                  100 * g.share_ci.lower, 100 * g.share_ci.upper, g.near_steps);
     md << b;
   }
   if (!shift_rows.empty()) {
-    md << "\n## Shifted games\n\nThe same models (trained on the standard game) on games unlike the demonstrations, "
-       << "the same evaluation seeds. Reach and avoid pooled [95% Wilson]; per dataset: mean [95% t] | min–max.\n\n"
-       << "| shift | what changes | No BP | BP u and p | BP u and p per dataset | BP u and p reach / avoid / steps |\n"
+    md << "\n## Shifted games\n\nThe same models (trained on the standard game) on games unlike "
+          "the demonstrations, "
+       << "the same evaluation seeds. Reach and avoid pooled [95% Wilson]; per dataset: mean [95% "
+          "t] | min–max.\n\n"
+       << "| shift | what changes | No BP | BP u and p | BP u and p per dataset | BP u and p reach "
+          "/ avoid / steps |\n"
        << "|---|---|---|---|---|---|\n";
     for (const ShiftResult& r : shift_rows) {
       md << "| " << r.name << " | " << r.change << " | "
-         << PctCi(r.no_bp.all.metrics.reach_and_avoid_rate, r.no_bp.all.metrics.reach_and_avoid_ci) << " | "
-         << PctCi(r.bp_up.all.metrics.reach_and_avoid_rate, r.bp_up.all.metrics.reach_and_avoid_ci) << " | "
-         << SpreadText(r.bp_up.spread) << " | " << ReachAvoid(r.bp_up.all.metrics) << " |\n";
+         << PctCi(r.no_bp.all.metrics.reach_and_avoid_rate, r.no_bp.all.metrics.reach_and_avoid_ci)
+         << " | "
+         << PctCi(r.bp_up.all.metrics.reach_and_avoid_rate, r.bp_up.all.metrics.reach_and_avoid_ci)
+         << " | " << SpreadText(r.bp_up.spread) << " | " << ReachAvoid(r.bp_up.all.metrics)
+         << " |\n";
     }
   }
   if (!solver_rows.empty()) {
     md << "\n## Solvers (BP u and p, " << units[0].name << ", " << config.table_episodes
        << " episodes each, budget " << config.budget.max_iterations << " iterations)\n\n"
-       << "| solver | reach goal | avoid obstacle | reach and avoid | avg steps | mean p_pred | ms / step |\n"
+       << "| solver | reach goal | avoid obstacle | reach and avoid | avg steps | mean p_pred | ms "
+          "/ step |\n"
        << "|---|---|---|---|---|---|---|\n";
     for (const auto& r : solver_rows) {
       char b[64];
       if (r.condition.name == "oracle") {
-        std::snprintf(b, sizeof(b), " | – | – |\n");  // a planner: no model, no per-step control time
+        std::snprintf(b, sizeof(b),
+                      " | – | – |\n");  // a planner: no model, no per-step control time
       } else {
         std::snprintf(b, sizeof(b), " | %.3f | %.4f |\n", r.mean_p_pred, r.control_ms_per_step);
       }
-      md << "| " << r.condition.name << " | " << PctCi(r.metrics.reach_rate, r.metrics.reach_ci) << " | "
-         << PctCi(r.metrics.avoid_rate, r.metrics.avoid_ci) << " | "
-         << PctCi(r.metrics.reach_and_avoid_rate, r.metrics.reach_and_avoid_ci) << " | " << Steps(r.metrics) << b;
+      md << "| " << r.condition.name << " | " << PctCi(r.metrics.reach_rate, r.metrics.reach_ci)
+         << " | " << PctCi(r.metrics.avoid_rate, r.metrics.avoid_ci) << " | "
+         << PctCi(r.metrics.reach_and_avoid_rate, r.metrics.reach_and_avoid_ci) << " | "
+         << Steps(r.metrics) << b;
     }
   }
   char teach[256];
   std::snprintf(teach, sizeof(teach),
-                "\nThe scripted human over %d seeds: the straight line alone touches the obstacle in %.0f%% of games; "
+                "\nThe scripted human over %d seeds: the straight line alone touches the obstacle "
+                "in %.0f%% of games; "
                 "the human prevents %.0f%% of those touches.\n",
                 teacher.seeds, 100 * teacher.straight_touch_rate(), 100 * teacher.prevented_rate());
   md << teach;
   for (const DatasetModels& d : data) {
     const toy2d::CollectionReport& r = d.report;
-    md << "\nCollection (games from seed " << d.first_seed << "): " << r.kept << " successful games kept out of "
-       << r.attempts << " played (" << r.discarded_touch << " touched, " << r.discarded_timeout << " timed out); "
-       << r.kept_human_steps << " of " << r.kept_steps << " recorded steps have p = 1.\n";
+    md << "\nCollection (games from seed " << d.first_seed << "): " << r.kept
+       << " successful games kept out of " << r.attempts << " played (" << r.discarded_touch
+       << " touched, " << r.discarded_timeout << " timed out); " << r.kept_human_steps << " of "
+       << r.kept_steps << " recorded steps have p = 1.\n";
   }
   md << "\nFigures: `trajectories.png` (one evaluation seed, the four conditions, " << units[0].name
      << "), `assistance.png` (p over time), `learning_curve.png`.\n";
@@ -469,12 +513,13 @@ std::string SummaryTable(const std::vector<std::pair<std::string, nlohmann::json
   auto pct_ci = [](const nlohmann::json& m, const char* key) {
     const auto& ci = m.at(std::string(key) + "_ci95");
     char b[48];
-    std::snprintf(b, sizeof(b), "%.0f%% [%.0f, %.0f]", 100 * m.at(key).get<double>(), 100 * ci.at(0).get<double>(),
-                  100 * ci.at(1).get<double>());
+    std::snprintf(b, sizeof(b), "%.0f%% [%.0f, %.0f]", 100 * m.at(key).get<double>(),
+                  100 * ci.at(0).get<double>(), 100 * ci.at(1).get<double>());
     return std::string(b);
   };
   std::ostringstream md;
-  md << "| run (config) | condition | reach goal | avoid obstacle | reach and avoid | datasets min–max | avg steps |\n"
+  md << "| run (config) | condition | reach goal | avoid obstacle | reach and avoid | datasets "
+        "min–max | avg steps |\n"
      << "|---|---|---|---|---|---|---|\n";
   for (const auto& [folder, j] : runs) {
     const std::string where = folder + "/path_planning.json";
@@ -487,22 +532,25 @@ std::string SummaryTable(const std::vector<std::pair<std::string, nlohmann::json
             j["between_datasets"][c].value("datasets", 0) > 1) {
           const auto& b = j["between_datasets"][c];
           char r[40];
-          std::snprintf(r, sizeof(r), "%.0f–%.0f%%", 100 * b.at("min").get<double>(), 100 * b.at("max").get<double>());
+          std::snprintf(r, sizeof(r), "%.0f–%.0f%%", 100 * b.at("min").get<double>(),
+                        100 * b.at("max").get<double>());
           range = r;
         }
         char steps[32] = "–";
         if (m.at("avg_steps").is_number() && std::isfinite(m.at("avg_steps").get<double>())) {
           std::snprintf(steps, sizeof(steps), "%.1f", m.at("avg_steps").get<double>());
         }
-        md << "| " << folder << " (`" << config << "`) | " << kLabel.at(c) << " | " << pct_ci(m, "reach_goal") << " | "
-           << pct_ci(m, "avoid_obstacle") << " | " << pct_ci(m, "reach_and_avoid") << " | " << range << " | " << steps
-           << " |\n";
+        md << "| " << folder << " (`" << config << "`) | " << kLabel.at(c) << " | "
+           << pct_ci(m, "reach_goal") << " | " << pct_ci(m, "avoid_obstacle") << " | "
+           << pct_ci(m, "reach_and_avoid") << " | " << range << " | " << steps << " |\n";
       }
     } catch (const nlohmann::json::exception& e) {
-      throw std::runtime_error(where + ": not a path-planning result: " + core::ClipForMessage(e.what(), 200));
+      throw std::runtime_error(
+          where + ": not a path-planning result: " + core::ClipForMessage(e.what(), 200));
     }
   }
-  md << "\nPaper (Table 1): No BP 88% / 55% / 54 steps, BP u 100% / 62% / 48, BP p 76% / 50% / 147, "
+  md << "\nPaper (Table 1): No BP 88% / 55% / 54 steps, BP u 100% / 62% / 48, BP p 76% / 50% / "
+        "147, "
         "BP u and p 98% / 90% / 74 (reach / avoid / steps).\n";
   return md.str();
 }

@@ -57,8 +57,7 @@ Eigen::Vector3d CameraModel::Ray(const Eigen::Vector2d& pixel) const {
 }
 
 bool CameraModel::IntersectPlane(const Eigen::Vector2d& pixel, const Eigen::Vector3d& plane_point,
-                                 const Eigen::Vector3d& plane_normal,
-                                 Eigen::Vector3d* hit) const {
+                                 const Eigen::Vector3d& plane_normal, Eigen::Vector3d* hit) const {
   const Eigen::Vector3d d = Ray(pixel);
   const double denom = plane_normal.dot(d);
   if (std::abs(denom) < 1e-9) return false;

@@ -11,9 +11,9 @@
 namespace assistopt::robot {
 
 struct CameraIntrinsics {
-  int width = 0, height = 0;   // pixels
-  double fx = 0, fy = 0;       // pixels (focal length / pixel size)
-  double cx = 0, cy = 0;       // pixels, principal point
+  int width = 0, height = 0;  // pixels
+  double fx = 0, fy = 0;      // pixels (focal length / pixel size)
+  double cx = 0, cy = 0;      // pixels, principal point
   // A camera with vertical field of view `fovy` (rad) and square pixels, centred.
   static CameraIntrinsics FromFovy(int width, int height, double fovy);
   bool IsValid(std::string* error) const;

@@ -121,8 +121,9 @@ IkResult SolveIk(const Pr2Model& model, Arm arm, const Eigen::Isometry3d& target
       // The prior is on the caller's warm start (also for random restarts: a restart
       // may find another branch, but the nearest point of that branch).
       problem.AddResidualBlock(
-          new ceres::NormalPrior(options.warm_start_weight * ceres::Matrix::Identity(kArmDof, kArmDof),
-                                 ceres::Vector(model.ClampPosition(arm, warm_start))),
+          new ceres::NormalPrior(
+              options.warm_start_weight * ceres::Matrix::Identity(kArmDof, kArmDof),
+              ceres::Vector(model.ClampPosition(arm, warm_start))),
           nullptr, q);
     }
     ceres::Solver::Options so;

@@ -29,7 +29,7 @@ struct IkOptions {
   // The solve with the prior picks the branch; a second solve without it, from there, meets
   // the tolerances.
   double warm_start_weight = 0.0;
-  unsigned long long seed = 1;          // seed of the restarts
+  unsigned long long seed = 1;  // seed of the restarts
   bool IsValid(std::string* error) const;
 };
 

@@ -18,6 +18,8 @@ packages=(
   # the sanitizer build and the libFuzzer targets (scripts/test_sanitized.sh): clang with
   # its ASan/UBSan/libFuzzer runtimes
   clang libclang-rt-14-dev
+  # the format check (tests/format/check_format.sh)
+  clang-format
   # figures drawn from the written CSV/JSON (plots/)
   python3-matplotlib
   # the cluster test: a single-node SLURM started by tests/cluster/slurm_sweep_test.sh

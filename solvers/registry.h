@@ -27,12 +27,12 @@ struct OptionDoc {
 };
 
 struct SolverInfo {
-  std::string name;          // registry name, e.g. "nlopt:slsqp"
-  std::string description;   // one line
-  std::string backend;       // "assistopt", "NLopt 2.7", "Ipopt 3.11", "Ceres 2.1"
-  bool uses_gradient = true;        // calls Evaluate with a gradient
-  bool honours_constraints = false; // enforces c(u) <= 0; otherwise only reports it
-  std::string bounds;        // how u_min <= u <= u_max is kept
+  std::string name;                  // registry name, e.g. "nlopt:slsqp"
+  std::string description;           // one line
+  std::string backend;               // "assistopt", "NLopt 2.7", "Ipopt 3.11", "Ceres 2.1"
+  bool uses_gradient = true;         // calls Evaluate with a gradient
+  bool honours_constraints = false;  // enforces c(u) <= 0; otherwise only reports it
+  std::string bounds;                // how u_min <= u <= u_max is kept
   std::vector<OptionDoc> options;
 };
 

@@ -12,6 +12,9 @@ if(ASSISTOPT_WITH_ROBOT)
   endif()
 endif()
 
+# Every C++ source is clang-format clean (issue 12 item 8).
+add_test(NAME format.ClangFormatClean COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(format.ClangFormatClean PROPERTIES LABELS format SKIP_RETURN_CODE 77)
 # The installed package config works for a consumer (find_package(assistopt)).
 add_test(NAME install.ConsumerBuildsAgainstTheInstalledPackage
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}

@@ -21,7 +21,8 @@ bool InitialTrajectoryConfig::IsValid(std::string* error) const {
     return false;
   };
   if (!(std::fabs(speed) <= 1e4)) return fail("speed must be finite and at most 1e4");
-  if (!(exploration_std >= 0.0 && exploration_std <= 1e4)) return fail("exploration_std must lie in [0, 1e4]");
+  if (!(exploration_std >= 0.0 && exploration_std <= 1e4))
+    return fail("exploration_std must lie in [0, 1e4]");
   if (!(exploration_correlation >= 0.0 && exploration_correlation < 1.0)) {
     return fail("exploration_correlation must lie in [0, 1)");
   }

@@ -26,11 +26,12 @@ double MeanFinite(const std::vector<double>& v, double* count) {
 
 }  // namespace
 
-GradientDiagnostic ComputeGradientDiagnostic(const std::vector<EpisodeResult>& episodes, const GameConfig& game,
-                                             double near_clearance) {
+GradientDiagnostic ComputeGradientDiagnostic(const std::vector<EpisodeResult>& episodes,
+                                             const GameConfig& game, double near_clearance) {
   GradientDiagnostic d;
-  const DirectionDiagnostic share = AwayFromObstacle(episodes, game.agent_radius, game.obstacle_radius,
-                                                     near_clearance, "neg_grad_p_x", "neg_grad_p_y");
+  const DirectionDiagnostic share =
+      AwayFromObstacle(episodes, game.agent_radius, game.obstacle_radius, near_clearance,
+                       "neg_grad_p_x", "neg_grad_p_y");
   double sum_cos = 0.0;
   int n = 0;
   for (const EpisodeResult& r : episodes) {
@@ -52,12 +53,13 @@ GradientDiagnostic ComputeGradientDiagnostic(const std::vector<EpisodeResult>& e
   return d;
 }
 
-EvaluationResult Evaluate(const std::vector<const core::AutoregressiveModel*>& models, const GameConfig& game,
-                          const EvaluationOptions& options) {
+EvaluationResult Evaluate(const std::vector<const core::AutoregressiveModel*>& models,
+                          const GameConfig& game, const EvaluationOptions& options) {
   std::string why;
   if (!options.controller.IsValid(&why)) throw std::invalid_argument(why);
   if (options.controller.optimize && !options.optimizer)
-    throw std::invalid_argument("toy2d::Evaluate: controller.optimize without an optimizer factory");
+    throw std::invalid_argument(
+        "toy2d::Evaluate: controller.optimize without an optimizer factory");
   const int episodes = options.episodes;
   EvaluationResult result;
   result.episodes.resize(episodes);

@@ -31,14 +31,14 @@ struct GradientDiagnostic {
 };
 
 // From the "neg_grad_p_x/y" extras LearnedControl reports.
-GradientDiagnostic ComputeGradientDiagnostic(const std::vector<EpisodeResult>& episodes, const GameConfig& game,
-                                             double near_clearance);
+GradientDiagnostic ComputeGradientDiagnostic(const std::vector<EpisodeResult>& episodes,
+                                             const GameConfig& game, double near_clearance);
 
 struct EvaluationOptions {
   core::ControllerOptions controller;
-  OptimizerFactory optimizer;         // required when controller.optimize
+  OptimizerFactory optimizer;  // required when controller.optimize
   int episodes = 200;
-  long long first_seed = 1000000;     // games first_seed .. first_seed + episodes - 1
+  long long first_seed = 1000000;  // games first_seed .. first_seed + episodes - 1
   int threads = 2;
   double diagnostic_clearance = 8.0;  // "near" the obstacle (arena units)
 };
@@ -46,18 +46,18 @@ struct EvaluationOptions {
 struct EvaluationResult {
   std::vector<EpisodeResult> episodes;
   Metrics metrics;
-  double mean_p_pred = 0.0;          // over all evaluated steps
-  double share_p_pred_high = 0.0;    // steps with p_pred >= 0.5
+  double mean_p_pred = 0.0;        // over all evaluated steps
+  double share_p_pred_high = 0.0;  // steps with p_pred >= 0.5
   double control_ms_per_step = 0.0;
-  int aborts = 0;                    // steps with p_pred >= the abort threshold (not acted on here)
+  int aborts = 0;  // steps with p_pred >= the abort threshold (not acted on here)
   GradientDiagnostic gradient;
 };
 
 // Plays the games with LearnedControl over `models` (one model, or an ensemble acting as
 // one controller). Throws std::invalid_argument on invalid controller options or a missing
 // optimiser factory.
-EvaluationResult Evaluate(const std::vector<const core::AutoregressiveModel*>& models, const GameConfig& game,
-                          const EvaluationOptions& options);
+EvaluationResult Evaluate(const std::vector<const core::AutoregressiveModel*>& models,
+                          const GameConfig& game, const EvaluationOptions& options);
 
 // Pools results (episodes concatenated, per-step averages weighted by episodes, the
 // diagnostic over every part's near steps).

@@ -24,7 +24,8 @@ bool GameConfig::IsValid(std::string* error) const {
   // max_steps ended in std::bad_alloc. The limits are far beyond any sensible game.
   constexpr double kMaxLength = 1e4, kMaxSpeed = 1e4;
   constexpr int kMaxSteps = 100000;
-  if (!(arena_size > 0.0 && arena_size <= kMaxLength)) return fail("arena_size", arena_size, "must lie in (0, 1e4]");
+  if (!(arena_size > 0.0 && arena_size <= kMaxLength))
+    return fail("arena_size", arena_size, "must lie in (0, 1e4]");
   auto inside = [&](double v) { return v >= 0.0 && v <= arena_size; };
   if (!inside(start_x)) return fail("start_x", start_x, "must lie in [0, arena_size]");
   if (!inside(start_y)) return fail("start_y", start_y, "must lie in [0, arena_size]");
@@ -45,8 +46,10 @@ bool GameConfig::IsValid(std::string* error) const {
   if (!(nominal_speed > 0.0 && nominal_speed <= kMaxSpeed)) {
     return fail("nominal_speed", nominal_speed, "must lie in (0, 1e4]");
   }
-  if (!inside(obstacle_start_x)) return fail("obstacle_start_x", obstacle_start_x, "must lie in [0, arena_size]");
-  if (!inside(obstacle_start_y)) return fail("obstacle_start_y", obstacle_start_y, "must lie in [0, arena_size]");
+  if (!inside(obstacle_start_x))
+    return fail("obstacle_start_x", obstacle_start_x, "must lie in [0, arena_size]");
+  if (!inside(obstacle_start_y))
+    return fail("obstacle_start_y", obstacle_start_y, "must lie in [0, arena_size]");
   if (!(obstacle_start_spread >= 0.0 && obstacle_start_spread <= arena_size)) {
     return fail("obstacle_start_spread", obstacle_start_spread, "must lie in [0, arena_size]");
   }
@@ -63,7 +66,8 @@ bool GameConfig::IsValid(std::string* error) const {
     return fail("obstacle_max_speed", obstacle_max_speed,
                 "one step (speed * dt) must be shorter than the obstacle's diameter");
   }
-  if (max_steps <= 0 || max_steps > kMaxSteps) return fail("max_steps", max_steps, "must lie in [1, 100000]");
+  if (max_steps <= 0 || max_steps > kMaxSteps)
+    return fail("max_steps", max_steps, "must lie in [1, 100000]");
   return true;
 }
 

@@ -14,7 +14,8 @@ bool HumanConfig::IsValid(std::string* error) const {
     return false;
   };
   // Upper bounds (issue 15 D6: lookahead_steps 1e9 ran past any timeout).
-  if (lookahead_steps < 1 || lookahead_steps > 1000) return fail("lookahead_steps must lie in [1, 1000]");
+  if (lookahead_steps < 1 || lookahead_steps > 1000)
+    return fail("lookahead_steps must lie in [1, 1000]");
   if (reaction_delay_max > 1000) return fail("reaction_delay_max must be <= 1000");
   if (release_steps > 1000) return fail("release_steps must be <= 1000");
   for (const double v : {margin_max, steer_extra, release_extra, std::fabs(speed)}) {

@@ -14,8 +14,9 @@ core::ControlObjectiveOptions AssistanceOnly() {
 
 }  // namespace
 
-LearnedControl::LearnedControl(const std::vector<const core::AutoregressiveModel*>& models, const GameConfig& game,
-                               const core::ControllerOptions& options, std::unique_ptr<core::Optimizer> optimizer)
+LearnedControl::LearnedControl(const std::vector<const core::AutoregressiveModel*>& models,
+                               const GameConfig& game, const core::ControllerOptions& options,
+                               std::unique_ptr<core::Optimizer> optimizer)
     : game_(game),
       optimizer_(std::move(optimizer)),
       controller_(models, game.ControlBox(), options, optimizer_.get()),
@@ -49,7 +50,8 @@ Eigen::VectorXd LearnedControl::Act(const Observation& s, int t, StepExtras* ext
   }
   // What Commit feeds the first model with x_{t+1} when the decision runs
   // unchanged: its own prediction of p (the ensemble's mean for one model).
-  p_prev_ = controller_.ensemble_size() > 1 && evaluated ? assistance_.LastPrediction()[p_index_] : d.p_pred;
+  p_prev_ = controller_.ensemble_size() > 1 && evaluated ? assistance_.LastPrediction()[p_index_]
+                                                         : d.p_pred;
   (*extras)["p_pred"] = d.p_pred;
   (*extras)["control_ms"] = 1e3 * d.seconds;
   (*extras)["abort"] = d.abort ? 1.0 : 0.0;

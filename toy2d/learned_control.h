@@ -24,8 +24,9 @@ namespace assistopt::toy2d {
 class LearnedControl final : public ControlSource {
  public:
   // `optimizer` may be null when options.optimize is false (No BP).
-  LearnedControl(const std::vector<const core::AutoregressiveModel*>& models, const GameConfig& game,
-                 const core::ControllerOptions& options, std::unique_ptr<core::Optimizer> optimizer);
+  LearnedControl(const std::vector<const core::AutoregressiveModel*>& models,
+                 const GameConfig& game, const core::ControllerOptions& options,
+                 std::unique_ptr<core::Optimizer> optimizer);
 
   Eigen::VectorXd Act(const Observation& s, int t, StepExtras* extras) override;
   void OnExecuted(const Eigen::VectorXd& u, double p, int t) override;

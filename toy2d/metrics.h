@@ -14,9 +14,9 @@ struct EpisodeResult;
 
 using core::Interval;
 using core::MeanTInterval;
+using core::NormalQuantile;
 using core::Spread;
 using core::SpreadOf;
-using core::NormalQuantile;
 using core::StudentTQuantile;
 using core::WilsonInterval;
 

@@ -234,7 +234,6 @@ void DrawTrajectoryPanel(cairo_t* cr, const GameConfig& config, const Trajectory
 
 }  // namespace
 
-
 void WriteLinePlots(const std::string& path, const std::vector<LinePanel>& panels, int panel_width,
                     int panel_height) {
   const int n = std::max<int>(1, panels.size());

@@ -66,5 +66,4 @@ void WriteLearningCurve(const std::string& path, const std::vector<double>& trai
                         const std::vector<double>& epochs = {},
                         const std::string& title = "learning curve", bool log_y = true);
 
-
 }  // namespace assistopt::toy2d

@@ -15,7 +15,9 @@
 namespace assistopt {
 namespace {
 
-core::Layout LayoutForDim(int dim) { return dim == 39 ? core::Layout::Washing() : core::Layout::Toy2d(); }
+core::Layout LayoutForDim(int dim) {
+  return dim == 39 ? core::Layout::Washing() : core::Layout::Toy2d();
+}
 
 core::AutoregressiveModel MakeModel(int dim, int hidden = 39) {
   const core::Layout layout = LayoutForDim(dim);
@@ -41,8 +43,8 @@ BENCHMARK(BM_ModelStep)->Arg(39)->Arg(7);
 // range(1): the kernel (0 = the fastest available, 1 = AVX2, 2 = Eigen's products).
 void BM_ModelStepFloat(benchmark::State& state) {
   const core::AutoregressiveModel model = MakeModel(static_cast<int>(state.range(0)));
-  const core::InferenceKernel wanted[] = {core::InferenceKernel::kAuto, core::InferenceKernel::kAvx2,
-                                          core::InferenceKernel::kEigen};
+  const core::InferenceKernel wanted[] = {
+      core::InferenceKernel::kAuto, core::InferenceKernel::kAvx2, core::InferenceKernel::kEigen};
   const auto available = core::InferenceLstm::AvailableKernels();
   const core::InferenceKernel kernel = wanted[state.range(1)];
   if (kernel != core::InferenceKernel::kAuto &&
@@ -78,7 +80,8 @@ void BM_TrainingStep(benchmark::State& state) {
     for (Eigen::Index i = 0; i < e.size(); ++i) e.data()[i] = rng.Normal();
     for (int t = 0; t < 150; ++t) e(t, 38) = rng.Uniform() < 0.2;
   }
-  std::vector<const core::StepMatrix*> batch = {&episodes[0], &episodes[1], &episodes[2], &episodes[3]};
+  std::vector<const core::StepMatrix*> batch = {&episodes[0], &episodes[1], &episodes[2],
+                                                &episodes[3]};
   core::BatchTrainer trainer(&model, core::TrainerOptions{});
   for (auto _ : state) benchmark::DoNotOptimize(trainer.Step(batch, nullptr).total);
 }

@@ -88,8 +88,9 @@ const bool kRegistered = [] {
   for (const auto& name : solvers::RegisteredSolverNames()) {
     for (const int evaluations : {10, 50}) {
       const core::Budget budget{.max_iterations = 0, .max_evaluations = evaluations};
-      benchmark::RegisterBenchmark(("BM_Solve/" + name + "/evals:" + std::to_string(evaluations)).c_str(),
-                                   [name, budget](benchmark::State& st) { Solve(st, name, budget, 1); })
+      benchmark::RegisterBenchmark(
+          ("BM_Solve/" + name + "/evals:" + std::to_string(evaluations)).c_str(),
+          [name, budget](benchmark::State& st) { Solve(st, name, budget, 1); })
           ->Unit(benchmark::kMicrosecond);
     }
   }
@@ -101,12 +102,10 @@ const bool kRegistered = [] {
       {"mumps_mem_percent:1000", {{"mumps_mem_percent", "1000"}}},
       {"monotone", {{"mu_strategy", "monotone"}}}};
   for (const auto& [label, options] : ipopt_settings) {
-    benchmark::RegisterBenchmark(("BM_IpoptSettings/" + label).c_str(),
-                                 [options = options](benchmark::State& st) {
-                                   Solve(st, "ipopt", core::Budget{.max_iterations = 0, .max_evaluations = 10}, 1,
-                                         options);
-                                 })
-        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("BM_IpoptSettings/" + label).c_str(), [options = options](
+                                                                            benchmark::State& st) {
+      Solve(st, "ipopt", core::Budget{.max_iterations = 0, .max_evaluations = 10}, 1, options);
+    })->Unit(benchmark::kMicrosecond);
   }
   // The paper's solver with its own budget, C_iter^test = 5, over horizons H = 1, 5, 10.
   for (const int horizon : {1, 5, 10}) {

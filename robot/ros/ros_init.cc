@@ -26,8 +26,8 @@ bool InitRos(const std::string& node_name, const std::string& master_uri, const 
     if (!master_uri.empty()) remappings["__master"] = master_uri;
     if (!ip.empty()) remappings["__ip"] = ip;
     ros::init(remappings, node_name,
-                ros::init_options::NoSigintHandler | ros::init_options::AnonymousName |
-                    ros::init_options::NoRosout);
+              ros::init_options::NoSigintHandler | ros::init_options::AnonymousName |
+                  ros::init_options::NoRosout);
     initialised = true;
     initialised_master = master_uri;
   } else if (!master_uri.empty() && master_uri != initialised_master &&

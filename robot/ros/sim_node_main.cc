@@ -32,7 +32,8 @@ int main(int argc, char** argv) {
   app.add_option("--config", config_path, "ROS config (JSON; defaults are the real PR2's)");
   app.add_option("--master-uri", master_uri, "ROS master URI (default $ROS_MASTER_URI)");
   app.add_option("--object", object, "dish (sim/dishes.h)");
-  app.add_option("--seed", seed, "simulator master seed (derives the scene and perception streams)");
+  app.add_option("--seed", seed,
+                 "simulator master seed (derives the scene and perception streams)");
   app.add_option("--torso", torso, "torso lift, m")->check(CLI::Range(0.0, 0.33));
   app.add_option("--phase", phase, "simulated person's phase: idle, rinse, scrub")
       ->check(CLI::IsMember({"idle", "rinse", "scrub"}));

@@ -175,7 +175,7 @@ struct SimPr2::Impl {
   bool held = false;
   Eigen::Isometry3d grasp = Eigen::Isometry3d::Identity(), grasp0 = Eigen::Isometry3d::Identity();
   double slip = 0, slip_rot = 0;
-  double grasp_load = 0, max_grasp_load = 0;   // friction-ellipse use (since the last view; all)
+  double grasp_load = 0, max_grasp_load = 0;  // friction-ellipse use (since the last view; all)
   std::deque<std::pair<double, double>> slip_history;  // (time, slip fraction), last 0.5 s
   // Task timers (SimMetrics): sponge above the band; meant to press but below it.
   double hard_time = 0, light_time = 0, press_time = 0;

@@ -72,7 +72,7 @@ struct SimOptions {
   unsigned long long perception_seed = 0;  // 0: StreamSeed(seed, kPerception)
   double grasp_jitter = 0.004;             // m, uniform +- jitter of the grasp offset (scene)
   double grasp_yaw_jitter = 0.08;          // rad, uniform +- yaw of the dish in the hand (scene)
-  std::string object = "round_plate";  // DishTable() name
+  std::string object = "round_plate";      // DishTable() name
   SceneOptions scene;  // time step, sink layout, sponge, head camera (scene.camera);
                        // scene.dish is set from object
   ArmVector counterbalance =
@@ -81,10 +81,10 @@ struct SimOptions {
   // per-joint factor on the pr2_arm_controllers.yaml P, I and D gains (i_clamp stays in
   // N*m). 1 = the stock controller.
   ArmVector gain_scale = ArmVector::Constant(0.3);
-  double effort_noise = 0.1;                                  // N*m, std of the published effort
-  double state_period = 0.01;                                 // s (100 Hz /joint_states)
-  double box_noise_position = 0.002;                          // m, std of the recognised box centre
-  double box_noise_angle = 0.01;                              // rad
+  double effort_noise = 0.1;          // N*m, std of the published effort
+  double state_period = 0.01;         // s (100 Hz /joint_states)
+  double box_noise_position = 0.002;  // m, std of the recognised box centre
+  double box_noise_angle = 0.01;      // rad
   // m, std of the recognised box's depth/width/height (a point-cloud fit misjudges the
   // extent by a few mm, more than the centre); sizes are kept >= 1 mm.
   double box_noise_size = 0.003;

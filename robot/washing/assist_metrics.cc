@@ -34,7 +34,8 @@ double RocAuc(const std::vector<double>& score, const std::vector<int>& label) {
   }
   const long long negatives = static_cast<long long>(score.size()) - positives;
   if (positives == 0 || negatives == 0) return std::nan("");
-  return (rank_sum - 0.5 * positives * (positives + 1)) / (static_cast<double>(positives) * negatives);
+  return (rank_sum - 0.5 * positives * (positives + 1)) /
+         (static_cast<double>(positives) * negatives);
 }
 
 Anticipation AnticipatedPushes(const std::vector<double>& p_pred, const std::vector<int>& label,

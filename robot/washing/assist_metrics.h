@@ -14,8 +14,8 @@ namespace assistopt::robot::washing {
 double RocAuc(const std::vector<double>& score, const std::vector<int>& label);
 
 struct Anticipation {
-  int pushes = 0;        // maximal runs of label = 1
-  int anticipated = 0;   // with p_pred >= threshold at some step in [start - window, start]
+  int pushes = 0;       // maximal runs of label = 1
+  int anticipated = 0;  // with p_pred >= threshold at some step in [start - window, start]
   double share() const { return pushes ? static_cast<double>(anticipated) / pushes : 0.0; }
 };
 

@@ -15,9 +15,9 @@ namespace assistopt::robot::washing {
 struct DirtSourceStats {
   int calls = 0;
   int found = 0;
-  int refused = 0;            // the driver refused the image or the box (stale, missing)
-  double seconds = 0;         // wall time of reads and detections
-  std::string last_reason;    // why the last call found nothing
+  int refused = 0;          // the driver refused the image or the box (stale, missing)
+  double seconds = 0;       // wall time of reads and detections
+  std::string last_reason;  // why the last call found nothing
 };
 
 // `driver` (and `stats`, when given) must outlive the returned source. Throws

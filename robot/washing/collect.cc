@@ -89,7 +89,8 @@ void TrialRecord::Validate() const {
                                 std::to_string(p_true.size()) + " values, expected " +
                                 std::to_string(T));
   for (double p : p_true)
-    if (!(p >= 0 && p <= 1)) throw std::invalid_argument("trial " + object + ": p_true outside [0, 1]");
+    if (!(p >= 0 && p <= 1))
+      throw std::invalid_argument("trial " + object + ": p_true outside [0, 1]");
   if (start_position.size() != 0 &&
       (start_position.size() != kArmJoints || !start_position.allFinite()))
     throw std::invalid_argument("trial " + object + ": start_position must be 14 finite angles");
@@ -189,7 +190,8 @@ TrialRecord LoadTrial(const std::string& dir) {
   }
   const bool truth = cols == Header(true);
   if (!truth && cols != Header(false))
-    throw std::runtime_error(csv_path + ": header is not the trial header (time, effort_0.., box_0.., "
+    throw std::runtime_error(csv_path +
+                             ": header is not the trial header (time, effort_0.., box_0.., "
                              "position_0.., command_0.. [, p_true])");
   std::vector<std::vector<double>> rows;
   int line_no = 1;
@@ -200,8 +202,8 @@ TrialRecord LoadTrial(const std::string& dir) {
     std::stringstream ls(line);
     std::string c;
     while (std::getline(ls, c, ',')) {
-      row.push_back(ParseCell(c, csv_path + ":" + std::to_string(line_no) + ":" +
-                                     std::to_string(row.size() + 1)));
+      row.push_back(ParseCell(
+          c, csv_path + ":" + std::to_string(line_no) + ":" + std::to_string(row.size() + 1)));
     }
     if (row.size() != cols.size())
       throw std::runtime_error(csv_path + ":" + std::to_string(line_no) + ": " +
@@ -273,10 +275,14 @@ core::Episode ToEpisode(const TrialRecord& r, const std::vector<double>& p) {
 
 bool CollectOptions::IsValid(std::string* error) const {
   std::string m;
-  if (phase == WashPhase::kIdle) m = "phase must be rinse or scrub";
-  else if (objects.empty()) m = "objects is empty";
-  else if (trials < 1 || trials > 999) m = "trials = " + std::to_string(trials) + " is outside [1, 999]";
-  else if (first_seed > (1ull << 53)) m = "first_seed = " + std::to_string(first_seed) + " is above 2^53";
+  if (phase == WashPhase::kIdle)
+    m = "phase must be rinse or scrub";
+  else if (objects.empty())
+    m = "objects is empty";
+  else if (trials < 1 || trials > 999)
+    m = "trials = " + std::to_string(trials) + " is outside [1, 999]";
+  else if (first_seed > (1ull << 53))
+    m = "first_seed = " + std::to_string(first_seed) + " is above 2^53";
   for (const std::string& o : objects)
     if (m.empty() && (o.empty() || o.find_first_of("/\\ ,") != std::string::npos))
       m = "object name '" + o + "' is empty or not a plain name";
@@ -289,8 +295,8 @@ unsigned long long TrialSeed(unsigned long long first_seed, int trial) {
   return first_seed + static_cast<unsigned long long>(trial);
 }
 
-CollectSummary Collect(const TrialRunner& runner, const CollectOptions& o,
-                       const std::string& dir, std::ostream* progress) {
+CollectSummary Collect(const TrialRunner& runner, const CollectOptions& o, const std::string& dir,
+                       std::ostream* progress) {
   std::string error;
   if (!o.IsValid(&error)) throw std::invalid_argument("collect: " + error);
   if (dir.empty()) throw std::invalid_argument("collect: the output folder is empty");
@@ -348,7 +354,8 @@ std::vector<TrialRecord> LoadTrials(const std::string& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw std::runtime_error(dir + ": not a folder of trials");
   for (const auto& entry : fs::directory_iterator(dir))
-    if (entry.is_directory() && TrialDone(entry.path().string())) folders.push_back(entry.path().string());
+    if (entry.is_directory() && TrialDone(entry.path().string()))
+      folders.push_back(entry.path().string());
   std::sort(folders.begin(), folders.end());
   std::vector<TrialRecord> out;
   for (const std::string& f : folders) out.push_back(LoadTrial(f));

@@ -31,18 +31,18 @@ struct TrialRecord {
   WashPhase phase = WashPhase::kRinse;
   std::string object;
   int trial = 0;
-  unsigned long long seed = 0;  // the trial's trajectory seed (see TrialSeed)
-  bool person = true;           // whether the person was there to correct
-  std::vector<double> time;     // s, driver clock of each step
-  Eigen::MatrixXd effort;       // T x 14, N m (measured /joint_states effort)
-  Eigen::MatrixXd box;          // T x 10, object box (ObjectBox::ToArray order)
-  Eigen::MatrixXd position;     // T x 14, rad (measured angles = u)
-  Eigen::MatrixXd command;      // T x 14, rad (target sent at this step)
-  Eigen::VectorXd start_position;  // 14 measured angles before the first command (or empty)
-  Eigen::VectorXd start_effort;    // 14 efforts before the first command (or empty)
-  Eigen::VectorXd start_box;       // 10 box numbers before the first command (or empty)
-  std::vector<double> p_true;   // T ground-truth assistance (simulator only; else empty)
-  std::string outcome;          // "ok", "failed", "dropped", ... (the runner's judgement)
+  unsigned long long seed = 0;            // the trial's trajectory seed (see TrialSeed)
+  bool person = true;                     // whether the person was there to correct
+  std::vector<double> time;               // s, driver clock of each step
+  Eigen::MatrixXd effort;                 // T x 14, N m (measured /joint_states effort)
+  Eigen::MatrixXd box;                    // T x 10, object box (ObjectBox::ToArray order)
+  Eigen::MatrixXd position;               // T x 14, rad (measured angles = u)
+  Eigen::MatrixXd command;                // T x 14, rad (target sent at this step)
+  Eigen::VectorXd start_position;         // 14 measured angles before the first command (or empty)
+  Eigen::VectorXd start_effort;           // 14 efforts before the first command (or empty)
+  Eigen::VectorXd start_box;              // 10 box numbers before the first command (or empty)
+  std::vector<double> p_true;             // T ground-truth assistance (simulator only; else empty)
+  std::string outcome;                    // "ok", "failed", "dropped", ... (the runner's judgement)
   std::map<std::string, double> metrics;  // task metrics (splash, coverage, dirt_left, ...)
 
   int length() const { return static_cast<int>(time.size()); }
@@ -71,8 +71,8 @@ bool TrialDone(const std::string& directory);
 core::Episode ToEpisode(const TrialRecord& trial, const std::vector<double>& p);
 
 // Runs one trial on a robot: a simulator, or a real PR2 with its operator.
-using TrialRunner = std::function<TrialRecord(WashPhase phase, const std::string& object,
-                                              int trial, unsigned long long seed, bool person)>;
+using TrialRunner = std::function<TrialRecord(WashPhase phase, const std::string& object, int trial,
+                                              unsigned long long seed, bool person)>;
 
 struct CollectOptions {
   WashPhase phase = WashPhase::kRinse;
@@ -88,9 +88,9 @@ struct CollectOptions {
 unsigned long long TrialSeed(unsigned long long first_seed, int trial);
 
 struct CollectSummary {
-  int trials_run = 0;       // run now
-  int trials_resumed = 0;   // found done on disk and not redone
-  int trials_dropped = 0;   // outcome "dropped" (kept on disk, see KeepForTraining)
+  int trials_run = 0;      // run now
+  int trials_resumed = 0;  // found done on disk and not redone
+  int trials_dropped = 0;  // outcome "dropped" (kept on disk, see KeepForTraining)
   double wall_seconds = 0;
 };
 

@@ -92,15 +92,15 @@ std::vector<int> SettlingSteps(const Eigen::MatrixXd& error, double settle_error
   std::vector<int> settling(n, 0);
   if (!(settle_error > 0)) return settling;
   for (int k = 0; k < n; ++k) {
-    const double e = std::max(error.row(k).head<kArmDof>().norm(), error.row(k).tail<kArmDof>().norm());
+    const double e =
+        std::max(error.row(k).head<kArmDof>().norm(), error.row(k).tail<kArmDof>().norm());
     if (e <= settle_error) continue;
     for (int t = k; t <= std::min(n - 1, k + steps); ++t) settling[t] = 1;
   }
   return settling;
 }
 
-void AddForceSignals(const EffortTrace& trace, const Pr2Model& model, double damping,
-                     Signals* s) {
+void AddForceSignals(const EffortTrace& trace, const Pr2Model& model, double damping, Signals* s) {
   const int n = trace.steps();
   s->force_sum = Eigen::MatrixXd::Zero(n, 3);
   for (auto& g : s->gravity_force) g = Eigen::MatrixXd::Zero(n, 3);
@@ -115,9 +115,9 @@ void AddForceSignals(const EffortTrace& trace, const Pr2Model& model, double dam
       auto tool_force = [&](const ArmVector& tau) -> Eigen::RowVector3d {
         return -solve.solve(j * tau).head<3>().transpose();
       };
-      s->force_sum.row(t) +=
-          tool_force(trace.effort.row(t).segment<kArmDof>(7 * a).transpose());
-      s->gravity_force[a].row(t) = tool_force(s->gravity.row(t).segment<kArmDof>(7 * a).transpose());
+      s->force_sum.row(t) += tool_force(trace.effort.row(t).segment<kArmDof>(7 * a).transpose());
+      s->gravity_force[a].row(t) =
+          tool_force(s->gravity.row(t).segment<kArmDof>(7 * a).transpose());
     }
   }
 }
@@ -520,11 +520,10 @@ RobustLabellerModel CalibrateRobustLabeller(const std::vector<EffortTrace>& pers
   const int nf = FeatureCount(o.features);
   const int nff = o.force.enabled ? ForceFeatureCount(o.features, o.force) : 0;
   if (fit_rows < 2 * std::max(nf, nff))
-    throw std::invalid_argument("CalibrateRobustLabeller: " + std::to_string(fit_rows) +
-                                " person-off steps (not settling) for " +
-                                std::to_string(std::max(nf, nff)) +
-                                " features per model; need >= " +
-                                std::to_string(2 * std::max(nf, nff)));
+    throw std::invalid_argument(
+        "CalibrateRobustLabeller: " + std::to_string(fit_rows) +
+        " person-off steps (not settling) for " + std::to_string(std::max(nf, nff)) +
+        " features per model; need >= " + std::to_string(2 * std::max(nf, nff)));
   RobustLabellerModel m;
   m.features = o.features;
   m.torso_lift = model.options().torso_lift;
@@ -670,8 +669,8 @@ RobustLabels LabelRobust(const EffortTrace& trace, const RobustLabellerModel& la
     out.force_residual = ForceResiduals(trace, s, labeller.features, labeller.force,
                                         labeller.force_weights, labeller.subtract_trace_median);
   out.settling = s.settling;
-  out.score = CombinedScores(out.residual, labeller.sigma, out.force_residual,
-                             labeller.force_sigma, labeller.joint_channel, s.settling);
+  out.score = CombinedScores(out.residual, labeller.sigma, out.force_residual, labeller.force_sigma,
+                             labeller.joint_channel, s.settling);
   out.p = HysteresisLabels(out.score, labeller.on_threshold, labeller.off_threshold,
                            labeller.min_steps, labeller.max_gap, labeller.release_steps);
   return out;
@@ -777,11 +776,10 @@ RobustLabellerModel RobustLabellerFromJson(const std::string& text) {
   } catch (const json::exception& e) {
     throw std::runtime_error(std::string("robust labeller JSON: parse error: ") + e.what());
   }
-  CheckKeys(
-      j, "",
-      {"format", "version", "features", "torso_lift", "subtract_trace_median", "weights", "sigma",
-       "joint_channel", "force", "settle_error", "settle_steps", "on_threshold", "off_threshold",
-       "min_steps", "max_gap", "release_steps", "calibration"});
+  CheckKeys(j, "",
+            {"format", "version", "features", "torso_lift", "subtract_trace_median", "weights",
+             "sigma", "joint_channel", "force", "settle_error", "settle_steps", "on_threshold",
+             "off_threshold", "min_steps", "max_gap", "release_steps", "calibration"});
   if (!j["format"].is_string() || j["format"] != kFormat)
     JsonFail("format", std::string("must be \"") + kFormat + "\"");
   if (GetInt(j, "version", "") != kVersion)

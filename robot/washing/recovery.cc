@@ -10,10 +10,10 @@
 
 #include <algorithm>
 #include <chrono>
-#include <mutex>
 #include <cmath>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 

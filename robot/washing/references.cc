@@ -27,7 +27,8 @@ bool ReferenceOptions::IsValid(std::string* error) const {
   if (!(sponge_face > 0 && std::isfinite(sponge_face))) return fail("sponge_face must be > 0");
   if (!(press >= -0.05 && press <= 0.05)) return fail("press must be in [-0.05, 0.05] m");
   if (redetect_every < 0) return fail("redetect_every must be >= 0");
-  if (faucet_move_steps < 1 || faucet_move_steps > 20) return fail("faucet_move_steps must be in [1, 20]");
+  if (faucet_move_steps < 1 || faucet_move_steps > 20)
+    return fail("faucet_move_steps must be in [1, 20]");
   return ik.IsValid(error);
 }
 

@@ -228,8 +228,7 @@ EpisodeRecord RunRinse(Pr2Driver& driver, const SinkGeometry& sink, const RinseO
   std::string error;
   if (!o.IsValid(&error)) throw std::invalid_argument("RinseOptions: " + error);
   core::Rng rng(o.seed);
-  Recorder rec(driver, hooks, o.steps, o.frames, "rinse", o.object, o.seed,
-               o.ik_warm_start_weight);
+  Recorder rec(driver, hooks, o.steps, o.frames, "rinse", o.object, o.seed, o.ik_warm_start_weight);
   const Pr2Model& model = driver.model();
   if (hooks.on_phase) hooks.on_phase(WashPhase::kRinse);
 
@@ -303,8 +302,7 @@ EpisodeRecord RunScrub(Pr2Driver& driver, const ScrubOptions& o, const WashingHo
   std::string error;
   if (!o.IsValid(&error)) throw std::invalid_argument("ScrubOptions: " + error);
   core::Rng rng(o.seed);
-  Recorder rec(driver, hooks, o.steps, o.frames, "scrub", o.object, o.seed,
-               o.ik_warm_start_weight);
+  Recorder rec(driver, hooks, o.steps, o.frames, "scrub", o.object, o.seed, o.ik_warm_start_weight);
   if (hooks.on_phase) hooks.on_phase(WashPhase::kScrub);
   const ArmVector right_hold = rec.last(Arm::kRight);
   const ObjectBox b0 = rec.box();

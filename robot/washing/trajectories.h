@@ -92,7 +92,7 @@ struct EpisodeRecord {
   core::Episode episode;
   std::vector<RgbImage> frames;
   std::vector<int> frame_steps;
-  std::vector<double> times;  // s, driver clock of each row
+  std::vector<double> times;                         // s, driver clock of each row
   JointVector start_position = JointVector::Zero();  // measured angles before the first command
   JointVector start_effort = JointVector::Zero();    // measured efforts before the first command
   std::array<double, 10> start_box{};                // object box before the first command

@@ -148,13 +148,13 @@ struct StepRecord {
   bool has_target = false;  // the optimised arm's u_ref is set (scrub: a dirty point was seen)
   JointVector lower = JointVector::Zero(), upper = JointVector::Zero();  // B_t
   std::array<double, 10> s_obj_ref{};
-  double p_pred = 0.0;            // predicted p_{t+1} at u_t
-  core::Summary summary;          // the solver's report (empty solver name for No BP)
-  bool refused = false;  // state read refused or non-finite (nothing sent), or the driver
-                         // refused an arm's command (that arm holds; see commands_accepted)
+  double p_pred = 0.0;        // predicted p_{t+1} at u_t
+  core::Summary summary;      // the solver's report (empty solver name for No BP)
+  bool refused = false;       // state read refused or non-finite (nothing sent), or the driver
+                              // refused an arm's command (that arm holds; see commands_accepted)
   int commands_accepted = 0;  // arm commands the driver took (0..2)
-  bool aborted = false;           // p_pred >= threshold: nothing sent
-  bool projected = false;         // the decision was outside B_t (or NaN) and was projected
+  bool aborted = false;       // p_pred >= threshold: nothing sent
+  bool projected = false;     // the decision was outside B_t (or NaN) and was projected
   bool optimizer_failed = false;  // the solver threw or returned a non-finite point
   bool position_clamped = false, velocity_clamped = false;  // by the driver
   std::string error;                                        // why a read was refused

@@ -138,8 +138,8 @@ class CrossEntropy final : public core::Optimizer {
       guard.SetIterations(k + 1);
     }
     if (termination == core::Termination::kIterationLimit) {
-      message = std::to_string(guard.iterations()) + " iterations of " + std::to_string(pop) +
-                " samples";
+      message =
+          std::to_string(guard.iterations()) + " iterations of " + std::to_string(pop) + " samples";
     }
     return guard.Finish(termination, message, u);
   }

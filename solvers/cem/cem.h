@@ -15,17 +15,17 @@
 namespace assistopt::solvers {
 
 struct CemOptions {
-  int population = 64;          // samples per iteration
-  int elites = 16;              // samples refitted to, 1 <= elites <= population
+  int population = 64;  // samples per iteration
+  int elites = 16;      // samples refitted to, 1 <= elites <= population
   // Iterations (generations). 0 = Budget::max_iterations; a positive budget caps it.
   int iterations = 0;
   // Initial std per dimension, as a fraction of the box width u_max - u_min;
   // taken as an absolute std where a bound is infinite.
   double initial_std = 0.25;
-  double min_std = 1e-6;        // converged when every std is below this (units of u)
-  double smoothing = 0.0;       // momentum of mean and std, in [0, 1)
-  bool include_mean = true;     // sample 0 of each iteration is the current mean
-  std::uint64_t seed = 0;       // random seed
+  double min_std = 1e-6;     // converged when every std is below this (units of u)
+  double smoothing = 0.0;    // momentum of mean and std, in [0, 1)
+  bool include_mean = true;  // sample 0 of each iteration is the current mean
+  std::uint64_t seed = 0;    // random seed
 
   bool IsValid(std::string* error) const;
 };

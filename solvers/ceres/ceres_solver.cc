@@ -24,7 +24,8 @@ bool CeresOptions::IsValid(std::string* error) const {
       !(parameter_tolerance >= 0.0)) {
     return fail("tolerances must be >= 0");
   }
-  if (!(boundary_margin > 0.0 && boundary_margin < 1.0)) return fail("boundary_margin must be in (0, 1)");
+  if (!(boundary_margin > 0.0 && boundary_margin < 1.0))
+    return fail("boundary_margin must be in (0, 1)");
   return true;
 }
 
@@ -156,9 +157,8 @@ class CeresSolver final : public core::Optimizer {
       ceres::GradientProblemSolver::Summary summary;
       ceres::Solve(o, problem, z.data(), &summary);
       message = "Ceres: " + summary.message;
-      const int iterations = summary.iterations.empty()
-                                 ? 0
-                                 : static_cast<int>(summary.iterations.size()) - 1;
+      const int iterations =
+          summary.iterations.empty() ? 0 : static_cast<int>(summary.iterations.size()) - 1;
       guard.SetIterations(iterations);
       switch (summary.termination_type) {
         case ceres::CONVERGENCE:

@@ -20,11 +20,11 @@
 namespace assistopt::solvers {
 
 struct CeresOptions {
-  int lbfgs_rank = 20;                // max_lbfgs_rank
-  double function_tolerance = 1e-10;  // |df| / f below this: converged
-  double gradient_tolerance = 1e-10;  // max-norm of the projected gradient, in z
-  double parameter_tolerance = 1e-10; // |dz| / (|z| + tol) below this: converged
-  double boundary_margin = 1e-3;      // how far a start on a bound is moved inside
+  int lbfgs_rank = 20;                 // max_lbfgs_rank
+  double function_tolerance = 1e-10;   // |df| / f below this: converged
+  double gradient_tolerance = 1e-10;   // max-norm of the projected gradient, in z
+  double parameter_tolerance = 1e-10;  // |dz| / (|z| + tol) below this: converged
+  double boundary_margin = 1e-3;       // how far a start on a bound is moved inside
 
   bool IsValid(std::string* error) const;
 };

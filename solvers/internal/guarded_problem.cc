@@ -30,12 +30,15 @@ GuardedProblem::GuardedProblem(std::string solver, const core::DifferentiableFun
   n_ = f.NumParameters();
   m_ = f.NumConstraints();
   const std::string where = "solver '" + solver_ + "': ";
-  if (n_ <= 0) throw std::invalid_argument(where + "objective has " + std::to_string(n_) + " parameters");
-  if (m_ < 0) throw std::invalid_argument(where + "objective has " + std::to_string(m_) + " constraints");
+  if (n_ <= 0)
+    throw std::invalid_argument(where + "objective has " + std::to_string(n_) + " parameters");
+  if (m_ < 0)
+    throw std::invalid_argument(where + "objective has " + std::to_string(m_) + " constraints");
   if (u0 == nullptr) throw std::invalid_argument(where + "u is null");
   if (u0->size() != n_) {
     throw std::invalid_argument(where + "u has " + std::to_string(u0->size()) +
-                                " entries, the objective has " + std::to_string(n_) + " parameters");
+                                " entries, the objective has " + std::to_string(n_) +
+                                " parameters");
   }
   std::string error;
   if (!box_.IsValid(n_, &error)) throw std::invalid_argument(where + error);
@@ -51,9 +54,8 @@ GuardedProblem::GuardedProblem(std::string solver, const core::DifferentiableFun
 
   Eigen::VectorXd g(n_);
   double cost = kNaN;
-  initial_cost_ = Evaluate(start_.data(), &cost, options_.needs_gradient ? g.data() : nullptr)
-                      ? cost
-                      : kNaN;
+  initial_cost_ =
+      Evaluate(start_.data(), &cost, options_.needs_gradient ? g.data() : nullptr) ? cost : kNaN;
 }
 
 double GuardedProblem::ElapsedSeconds() const {
@@ -87,7 +89,8 @@ bool GuardedProblem::ComputeConstraints(const Eigen::VectorXd& x, bool with_jaco
                                         Eigen::VectorXd* values, Eigen::VectorXd* jacobian) {
   bool ok = false;
   try {
-    ok = f_.EvaluateConstraints(x.data(), values->data(), with_jacobian ? jacobian->data() : nullptr);
+    ok = f_.EvaluateConstraints(x.data(), values->data(),
+                                with_jacobian ? jacobian->data() : nullptr);
   } catch (...) {
     if (!exception_) exception_ = std::current_exception();
     RequestStop(core::Termination::kNumericalFailure,
@@ -101,7 +104,8 @@ bool GuardedProblem::Evaluate(const double* x, double* cost, double* gradient) {
   scratch_ = Eigen::Map<const Eigen::VectorXd>(x, n_);
   box_.Project(scratch_);
   const bool want_gradient = gradient != nullptr;
-  if (cache_valid_ && scratch_ == cache_x_ && (!want_gradient || cache_has_gradient_ || !cache_ok_)) {
+  if (cache_valid_ && scratch_ == cache_x_ &&
+      (!want_gradient || cache_has_gradient_ || !cache_ok_)) {
     if (!cache_ok_) return false;
     *cost = cache_cost_;
     if (want_gradient) Eigen::Map<Eigen::VectorXd>(gradient, n_) = cache_gradient_;
@@ -127,7 +131,8 @@ bool GuardedProblem::Evaluate(const double* x, double* cost, double* gradient) {
   }
   std::string why;
   if (ok && !std::isfinite(value)) why = "non-finite cost";
-  if (ok && why.empty() && want_gradient && !cache_gradient_.allFinite()) why = "non-finite gradient";
+  if (ok && why.empty() && want_gradient && !cache_gradient_.allFinite())
+    why = "non-finite gradient";
   if (!ok && why.empty()) why = "objective returned false";
   ok = ok && why.empty() && !exception_;
 
@@ -230,7 +235,8 @@ core::Summary GuardedProblem::Finish(core::Termination termination, std::string 
   }
   if (failed_evaluations_ > 0) {
     s.message += "; " + std::to_string(failed_evaluations_) + " of " +
-                 std::to_string(evaluations_) + " evaluations failed (first: " + first_failure_ + ")";
+                 std::to_string(evaluations_) + " evaluations failed (first: " + first_failure_ +
+                 ")";
   }
   if (m_ > 0 && chosen && chosen->violation > options_.constraint_tolerance) {
     std::ostringstream os;

@@ -14,23 +14,22 @@
 // evaluation.
 #pragma once
 
+#include <Eigen/Core>
 #include <chrono>
 #include <exception>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
 #include "core/optimizer.h"
 
 namespace assistopt::solvers::internal {
 
 struct GuardOptions {
-  bool needs_gradient = true;             // evaluate the start with its gradient
-  bool honours_constraints = false;       // rank points feasible-first
-  bool needs_constraint_jacobian = false; // evaluate dc/du alongside c
-  double constraint_tolerance = 1e-6;     // c_i(u) <= tol counts as feasible
+  bool needs_gradient = true;              // evaluate the start with its gradient
+  bool honours_constraints = false;        // rank points feasible-first
+  bool needs_constraint_jacobian = false;  // evaluate dc/du alongside c
+  double constraint_tolerance = 1e-6;      // c_i(u) <= tol counts as feasible
 };
 
 class GuardedProblem {

@@ -1,10 +1,9 @@
 #include "solvers/ipopt/ipopt_solver.h"
 
-#include <coin/IpIpoptApplication.hpp>
-#include <coin/IpTNLP.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <coin/IpIpoptApplication.hpp>
+#include <coin/IpTNLP.hpp>
 #include <mutex>
 #include <stdexcept>
 #include <vector>
@@ -126,9 +125,9 @@ class Nlp final : public Ipopt::TNLP {
   }
 
   bool intermediate_callback(Ipopt::AlgorithmMode /*mode*/, Index iter, Number /*obj_value*/,
-                             Number /*inf_pr*/, Number /*inf_du*/, Number /*mu*/,
-                             Number /*d_norm*/, Number /*regularization_size*/,
-                             Number /*alpha_du*/, Number /*alpha_pr*/, Index /*ls_trials*/,
+                             Number /*inf_pr*/, Number /*inf_du*/, Number /*mu*/, Number /*d_norm*/,
+                             Number /*regularization_size*/, Number /*alpha_du*/,
+                             Number /*alpha_pr*/, Index /*ls_trials*/,
                              const Ipopt::IpoptData* /*ip_data*/,
                              Ipopt::IpoptCalculatedQuantities* /*ip_cq*/) override {
     guard_->SetIterations(iter);
@@ -165,22 +164,54 @@ class Nlp final : public Ipopt::TNLP {
 core::Termination Map(Ipopt::ApplicationReturnStatus status, std::string* message) {
   using core::Termination;
   switch (status) {
-    case Ipopt::Solve_Succeeded: *message = "Ipopt: optimal solution found"; return Termination::kConverged;
-    case Ipopt::Solved_To_Acceptable_Level: *message = "Ipopt: solved to acceptable level"; return Termination::kConverged;
-    case Ipopt::Feasible_Point_Found: *message = "Ipopt: feasible point found"; return Termination::kConverged;
-    case Ipopt::Search_Direction_Becomes_Too_Small: *message = "Ipopt: search direction becomes too small"; return Termination::kConverged;
-    case Ipopt::Infeasible_Problem_Detected: *message = "Ipopt: infeasible problem detected"; return Termination::kInfeasible;
-    case Ipopt::Diverging_Iterates: *message = "Ipopt: diverging iterates"; return Termination::kNumericalFailure;
-    case Ipopt::User_Requested_Stop: *message = "Ipopt: user requested stop"; return Termination::kBackendFailure;
-    case Ipopt::Maximum_Iterations_Exceeded: *message = "Ipopt: maximum iterations exceeded"; return Termination::kIterationLimit;
-    case Ipopt::Maximum_CpuTime_Exceeded: *message = "Ipopt: maximum CPU time exceeded"; return Termination::kTimeLimit;
-    case Ipopt::Restoration_Failed: *message = "Ipopt: restoration failed"; return Termination::kBackendFailure;
-    case Ipopt::Error_In_Step_Computation: *message = "Ipopt: error in step computation"; return Termination::kBackendFailure;
-    case Ipopt::Invalid_Number_Detected: *message = "Ipopt: invalid number detected"; return Termination::kNumericalFailure;
-    case Ipopt::Not_Enough_Degrees_Of_Freedom: *message = "Ipopt: not enough degrees of freedom"; return Termination::kBackendFailure;
-    case Ipopt::Invalid_Problem_Definition: *message = "Ipopt: invalid problem definition"; return Termination::kBackendFailure;
-    case Ipopt::Invalid_Option: *message = "Ipopt: invalid option"; return Termination::kBackendFailure;
-    default: *message = "Ipopt: return status " + std::to_string(static_cast<int>(status)); return Termination::kBackendFailure;
+    case Ipopt::Solve_Succeeded:
+      *message = "Ipopt: optimal solution found";
+      return Termination::kConverged;
+    case Ipopt::Solved_To_Acceptable_Level:
+      *message = "Ipopt: solved to acceptable level";
+      return Termination::kConverged;
+    case Ipopt::Feasible_Point_Found:
+      *message = "Ipopt: feasible point found";
+      return Termination::kConverged;
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      *message = "Ipopt: search direction becomes too small";
+      return Termination::kConverged;
+    case Ipopt::Infeasible_Problem_Detected:
+      *message = "Ipopt: infeasible problem detected";
+      return Termination::kInfeasible;
+    case Ipopt::Diverging_Iterates:
+      *message = "Ipopt: diverging iterates";
+      return Termination::kNumericalFailure;
+    case Ipopt::User_Requested_Stop:
+      *message = "Ipopt: user requested stop";
+      return Termination::kBackendFailure;
+    case Ipopt::Maximum_Iterations_Exceeded:
+      *message = "Ipopt: maximum iterations exceeded";
+      return Termination::kIterationLimit;
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      *message = "Ipopt: maximum CPU time exceeded";
+      return Termination::kTimeLimit;
+    case Ipopt::Restoration_Failed:
+      *message = "Ipopt: restoration failed";
+      return Termination::kBackendFailure;
+    case Ipopt::Error_In_Step_Computation:
+      *message = "Ipopt: error in step computation";
+      return Termination::kBackendFailure;
+    case Ipopt::Invalid_Number_Detected:
+      *message = "Ipopt: invalid number detected";
+      return Termination::kNumericalFailure;
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      *message = "Ipopt: not enough degrees of freedom";
+      return Termination::kBackendFailure;
+    case Ipopt::Invalid_Problem_Definition:
+      *message = "Ipopt: invalid problem definition";
+      return Termination::kBackendFailure;
+    case Ipopt::Invalid_Option:
+      *message = "Ipopt: invalid option";
+      return Termination::kBackendFailure;
+    default:
+      *message = "Ipopt: return status " + std::to_string(static_cast<int>(status));
+      return Termination::kBackendFailure;
   }
 }
 
@@ -226,10 +257,9 @@ class IpoptSolver final : public core::Optimizer {
 
   core::Summary Minimize(const core::DifferentiableFunction& f, const core::Box& box,
                          const core::Budget& budget, Eigen::VectorXd* u) override {
-    internal::GuardedProblem guard("ipopt", f, box, budget, u,
-                                   {.needs_gradient = true,
-                                    .honours_constraints = true,
-                                    .needs_constraint_jacobian = true});
+    internal::GuardedProblem guard(
+        "ipopt", f, box, budget, u,
+        {.needs_gradient = true, .honours_constraints = true, .needs_constraint_jacobian = true});
     auto o = app_->Options();
     o->SetIntegerValue("max_iter", budget.max_iterations > 0 ? budget.max_iterations : 3000);
     o->SetNumericValue("max_cpu_time", budget.max_seconds > 0.0 ? budget.max_seconds : 1e6);

@@ -13,11 +13,16 @@ namespace assistopt::solvers {
 
 const char* ToString(NloptAlgorithm algorithm) {
   switch (algorithm) {
-    case NloptAlgorithm::kLbfgs: return "lbfgs";
-    case NloptAlgorithm::kMma: return "mma";
-    case NloptAlgorithm::kSlsqp: return "slsqp";
-    case NloptAlgorithm::kBobyqa: return "bobyqa";
-    case NloptAlgorithm::kCobyla: return "cobyla";
+    case NloptAlgorithm::kLbfgs:
+      return "lbfgs";
+    case NloptAlgorithm::kMma:
+      return "mma";
+    case NloptAlgorithm::kSlsqp:
+      return "slsqp";
+    case NloptAlgorithm::kBobyqa:
+      return "bobyqa";
+    case NloptAlgorithm::kCobyla:
+      return "cobyla";
   }
   return "unknown";
 }
@@ -30,7 +35,8 @@ bool NloptOptions::IsValid(std::string* error) const {
   if (!(ftol_rel >= 0.0) || !(ftol_abs >= 0.0) || !(xtol_rel >= 0.0)) {
     return fail("ftol_rel, ftol_abs and xtol_rel must be >= 0");
   }
-  if (!(initial_step >= 0.0) || !std::isfinite(initial_step)) return fail("initial_step must be >= 0");
+  if (!(initial_step >= 0.0) || !std::isfinite(initial_step))
+    return fail("initial_step must be >= 0");
   if (lbfgs_memory < 0) return fail("lbfgs_memory must be >= 0");
   if (!(constraint_tolerance >= 0.0)) return fail("constraint_tolerance must be >= 0");
   return true;
@@ -46,11 +52,16 @@ struct AlgorithmTraits {
 
 AlgorithmTraits Traits(NloptAlgorithm a) {
   switch (a) {
-    case NloptAlgorithm::kLbfgs: return {NLOPT_LD_LBFGS, true, false};
-    case NloptAlgorithm::kMma: return {NLOPT_LD_MMA, true, true};
-    case NloptAlgorithm::kSlsqp: return {NLOPT_LD_SLSQP, true, true};
-    case NloptAlgorithm::kBobyqa: return {NLOPT_LN_BOBYQA, false, false};
-    case NloptAlgorithm::kCobyla: return {NLOPT_LN_COBYLA, false, true};
+    case NloptAlgorithm::kLbfgs:
+      return {NLOPT_LD_LBFGS, true, false};
+    case NloptAlgorithm::kMma:
+      return {NLOPT_LD_MMA, true, true};
+    case NloptAlgorithm::kSlsqp:
+      return {NLOPT_LD_SLSQP, true, true};
+    case NloptAlgorithm::kBobyqa:
+      return {NLOPT_LN_BOBYQA, false, false};
+    case NloptAlgorithm::kCobyla:
+      return {NLOPT_LN_COBYLA, false, true};
   }
   return {NLOPT_LD_LBFGS, true, false};
 }
@@ -106,10 +117,11 @@ class NloptSolver final : public core::Optimizer {
     // Some NLopt algorithms make one call past maxeval: the guard refuses it.
     core::Budget effective = budget;
     effective.max_evaluations = max_eval;
-    internal::GuardedProblem guard(Name(), f, box, effective, u,
-                                   {.needs_gradient = traits.gradient,
-                                    .honours_constraints = traits.constraints,
-                                    .needs_constraint_jacobian = traits.gradient && traits.constraints});
+    internal::GuardedProblem guard(
+        Name(), f, box, effective, u,
+        {.needs_gradient = traits.gradient,
+         .honours_constraints = traits.constraints,
+         .needs_constraint_jacobian = traits.gradient && traits.constraints});
     const unsigned n = static_cast<unsigned>(guard.n());
     nlopt_opt opt = nlopt_create(traits.id, n);
     if (!opt) return guard.Finish(core::Termination::kBackendFailure, "nlopt_create failed", u);

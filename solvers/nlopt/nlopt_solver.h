@@ -21,13 +21,13 @@ const char* ToString(NloptAlgorithm algorithm);
 
 struct NloptOptions {
   NloptAlgorithm algorithm = NloptAlgorithm::kLbfgs;  // chosen by the registry name
-  double ftol_rel = 1e-10;      // stop when |df| / |f| < ftol_rel (0 = off)
-  double ftol_abs = 0.0;        // stop when |df| < ftol_abs (0 = off)
-  double xtol_rel = 1e-8;       // stop when every |dx_i| / |x_i| < xtol_rel (0 = off)
+  double ftol_rel = 1e-10;                            // stop when |df| / |f| < ftol_rel (0 = off)
+  double ftol_abs = 0.0;                              // stop when |df| < ftol_abs (0 = off)
+  double xtol_rel = 1e-8;  // stop when every |dx_i| / |x_i| < xtol_rel (0 = off)
   // Derivative-free algorithms: initial step in units of u. 0 = NLopt's choice
   // (a fraction of the box width).
   double initial_step = 0.0;
-  int lbfgs_memory = 0;         // L-BFGS/MMA stored updates; 0 = NLopt's default
+  int lbfgs_memory = 0;                // L-BFGS/MMA stored updates; 0 = NLopt's default
   double constraint_tolerance = 1e-8;  // c_i(u) <= tol is feasible for NLopt
 
   bool IsValid(std::string* error) const;

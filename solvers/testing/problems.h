@@ -21,8 +21,8 @@ struct Problem {
   std::shared_ptr<const core::DifferentiableFunction> function;
   core::Box box;
   Eigen::VectorXd start;
-  Eigen::VectorXd optimum;   // u*, empty when it is not unique
-  double optimal_cost = 0.0; // f(u*)
+  Eigen::VectorXd optimum;    // u*, empty when it is not unique
+  double optimal_cost = 0.0;  // f(u*)
 };
 
 inline Eigen::VectorXd Constant(int n, double v) { return Eigen::VectorXd::Constant(n, v); }
@@ -110,7 +110,8 @@ class AssistanceConstrained final : public core::DifferentiableFunction {
 // tanh recurrent cell over the 39-dim input x_k = (s_t [24], u_k [14], p_t [1])
 // (s_t and p_t held at the current observation), H steps ahead,
 //   h_k = tanh(A h_k-1 + B x_k + c),  (s_k, logit p_k) = V h_k + d,
-//   L = 1/H sum_k [ beta_s |s_k - s_ref_k|^2 / 24 + beta_p BCE(p_k, 0) + beta_u |u_k - u_ref|^2 / 14 ],
+//   L = 1/H sum_k [ beta_s |s_k - s_ref_k|^2 / 24 + beta_p BCE(p_k, 0) + beta_u |u_k - u_ref|^2 /
+//   14 ],
 // minimised over u = (u_1 .. u_H), 14 H parameters. With with_constraint the
 // mean predicted assistance rate is a constraint: mean_k p_k - p_max <= 0.
 class RecurrentObjective final : public core::DifferentiableFunction {
@@ -221,7 +222,8 @@ class RecurrentObjective final : public core::DifferentiableFunction {
     h_[0] = h0_;
     Eigen::VectorXd x = x_fixed_;
     for (int k = 0; k < H; ++k) {
-      x.segment(kStateDim, kControlDim) = Eigen::Map<const Eigen::VectorXd>(u + k * kControlDim, kControlDim);
+      x.segment(kStateDim, kControlDim) =
+          Eigen::Map<const Eigen::VectorXd>(u + k * kControlDim, kControlDim);
       h_[k + 1] = (a_ * h_[k] + b_ * x + c_).array().tanh().matrix();
       out_[k] = v_ * h_[k + 1] + d_;
     }
@@ -254,8 +256,8 @@ inline Problem BoundedQuadratic() {
   Eigen::VectorXd w(5), c(5);
   w << 1.0, 2.0, 0.5, 4.0, 1.5;
   c << 1.7, -0.3, -2.5, 0.4, 1.2;
-  Problem p{"bounded_quadratic", std::make_shared<Quadratic>(w, c), MakeBox(5, -1.0, 1.0),
-            Eigen::VectorXd::Zero(5), c.cwiseMax(-1.0).cwiseMin(1.0), 0.0};
+  Problem p{"bounded_quadratic",      std::make_shared<Quadratic>(w, c), MakeBox(5, -1.0, 1.0),
+            Eigen::VectorXd::Zero(5), c.cwiseMax(-1.0).cwiseMin(1.0),    0.0};
   p.optimal_cost = (w.array() * (p.optimum - c).array().square()).sum();
   return p;
 }
@@ -263,8 +265,12 @@ inline Problem BoundedQuadratic() {
 inline Problem RosenbrockProblem(int n) {
   Eigen::VectorXd start(n);
   for (int i = 0; i < n; ++i) start[i] = i % 2 ? 1.0 : -1.2;
-  return {"rosenbrock" + std::to_string(n), std::make_shared<Rosenbrock>(n), MakeBox(n, -2.0, 2.0),
-          start, Constant(n, 1.0), 0.0};
+  return {"rosenbrock" + std::to_string(n),
+          std::make_shared<Rosenbrock>(n),
+          MakeBox(n, -2.0, 2.0),
+          start,
+          Constant(n, 1.0),
+          0.0};
 }
 
 // p <= p_max active at the optimum (the unconstrained optimum a has p = 0.73).
@@ -274,8 +280,8 @@ inline Problem AssistanceConstraintProblem() {
   w << 1.0, 1.0, 0.0, -0.5;
   auto f = std::make_shared<AssistanceConstrained>(a, w, 0.0, 0.3);
   const Eigen::VectorXd opt = f->Optimum();
-  return {"assistance_constraint", f, MakeBox(4, -3.0, 3.0), Eigen::VectorXd::Zero(4), opt,
-          (opt - a).squaredNorm()};
+  return {"assistance_constraint",  f,   MakeBox(4, -3.0, 3.0),
+          Eigen::VectorXd::Zero(4), opt, (opt - a).squaredNorm()};
 }
 
 // The stand-in model objective (H = 1, 14 controls) tracking its own prediction
@@ -288,8 +294,12 @@ inline Problem ModelTrackingProblem() {
   Eigen::VectorXd u_true(RecurrentObjective::kControlDim);
   for (int i = 0; i < u_true.size(); ++i) u_true[i] = 0.6 * std::sin(1.7 * i + 0.3);
   f->TrackControls(u_true);
-  return {"model_tracking", f, MakeBox(RecurrentObjective::kControlDim, -1.0, 1.0),
-          Eigen::VectorXd::Zero(RecurrentObjective::kControlDim), Eigen::VectorXd(), 0.0};
+  return {"model_tracking",
+          f,
+          MakeBox(RecurrentObjective::kControlDim, -1.0, 1.0),
+          Eigen::VectorXd::Zero(RecurrentObjective::kControlDim),
+          Eigen::VectorXd(),
+          0.0};
 }
 
 }  // namespace assistopt::solvers::testing

@@ -1,7 +1,6 @@
 #include "core/atomic_file.h"
 
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -48,10 +47,10 @@ TEST(AtomicFile, TemporariesOfAKilledWriterAreRemovedByTheNextWrite) {  // issue
   const std::string other_target = "n.model.tmp." + host + "." + std::to_string(child) + ".Mn78Op";
   for (const auto& n : {dead, alive, other_host, other_target}) touch(n);
   WriteFileAtomically((dir / "m.model").string(), "complete");
-  EXPECT_FALSE(fs::exists(dir / dead));        // its writer is gone
-  EXPECT_TRUE(fs::exists(dir / alive));        // a live writer's file stays
-  EXPECT_TRUE(fs::exists(dir / other_host));   // a shared folder's other hosts judge their own
-  EXPECT_TRUE(fs::exists(dir / other_target)); // another target's
+  EXPECT_FALSE(fs::exists(dir / dead));         // its writer is gone
+  EXPECT_TRUE(fs::exists(dir / alive));         // a live writer's file stays
+  EXPECT_TRUE(fs::exists(dir / other_host));    // a shared folder's other hosts judge their own
+  EXPECT_TRUE(fs::exists(dir / other_target));  // another target's
   EXPECT_EQ(ReadFile((dir / "m.model").string()), "complete");
 }
 
@@ -60,7 +59,8 @@ TEST(AtomicFile, AnUnwritablePathThrowsNamingIt) {
     WriteFileAtomically("/proc/definitely/not/here.txt", "x");
     FAIL() << "expected a throw";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("/proc/definitely/not/here.txt"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/proc/definitely/not/here.txt"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -50,7 +50,8 @@ void ExpectGradientMatches(const ControlObjective& f, const Eigen::VectorXd& u) 
     return c;
   };
   for (int i = 0; i < f.NumParameters(); ++i) {
-    EXPECT_LE(RelativeError(testing::CentralDifference(value, u, i, 1e-6), grad[i]), 1e-6) << "u[" << i << "]";
+    EXPECT_LE(RelativeError(testing::CentralDifference(value, u, i, 1e-6), grad[i]), 1e-6)
+        << "u[" << i << "]";
   }
 }
 
@@ -93,7 +94,8 @@ TEST(ControlObjective, ConstraintJacobianMatchesFiniteDifferences) {
       return out[k];
     };
     for (int i = 0; i < f.NumParameters(); ++i) {
-      EXPECT_LE(RelativeError(testing::CentralDifference(ck, u, i, 1e-6), jac_rowmajor(i, k)), 1e-6);
+      EXPECT_LE(RelativeError(testing::CentralDifference(ck, u, i, 1e-6), jac_rowmajor(i, k)),
+                1e-6);
     }
   }
   EXPECT_NEAR(c[0] + 0.4, f.LastAssistance()[0], 1e-12);
@@ -131,9 +133,11 @@ TEST(ControlObjective, ValueIsThePapersWeightedSumOverTheDeltaWindow) {
   const Normalizer& n = setup.model.normalizer();
   std::vector<Eigen::VectorXd> items = {f.LastOutput()};
   for (int k = 0; k < 3; ++k) items.push_back(setup.window[setup.window.size() - 1 - k]);
-  const Eigen::VectorXd s_ref = ((setup.refs.s - n.offset().head(5)).array() / n.scale().head(5).array()).matrix();
+  const Eigen::VectorXd s_ref =
+      ((setup.refs.s - n.offset().head(5)).array() / n.scale().head(5).array()).matrix();
   const Eigen::VectorXd u_ref =
-      ((setup.refs.u - n.offset().segment(5, 3)).array() / n.scale().segment(5, 3).array()).matrix();
+      ((setup.refs.u - n.offset().segment(5, 3)).array() / n.scale().segment(5, 3).array())
+          .matrix();
   double ls = 0, lu = 0, lp = 0;
   for (const auto& y : items) {
     for (int i = 3; i < 5; ++i) ls += std::pow(y[i] - s_ref[i], 2);

@@ -39,7 +39,9 @@ class PlainNormalizedGradient final : public Optimizer {
   double eps_;
 };
 
-Box UnitBox(int n) { return {Eigen::VectorXd::Constant(n, -1.0), Eigen::VectorXd::Constant(n, 1.0)}; }
+Box UnitBox(int n) {
+  return {Eigen::VectorXd::Constant(n, -1.0), Eigen::VectorXd::Constant(n, 1.0)};
+}
 
 ControlReferences GoalRefs(const Layout& layout, double ux, double uy) {
   ControlReferences r = ControlReferences::None(layout);
@@ -145,9 +147,12 @@ TEST(Controller, CommitRejectsWrongSizesNonFiniteValuesAndABadLabel) {
   Controller c(model, UnitBox(2), options, nullptr);
   EXPECT_THROW(c.Commit(Eigen::VectorXd::Zero(3), Eigen::VectorXd::Zero(2)), std::invalid_argument);
   EXPECT_THROW(c.Commit(Eigen::VectorXd::Zero(2), Eigen::VectorXd::Zero(1)), std::invalid_argument);
-  EXPECT_THROW(c.Commit(Eigen::VectorXd::Zero(2), Eigen::VectorXd::Constant(2, NAN)), std::invalid_argument);
-  EXPECT_THROW(c.Commit(Eigen::VectorXd::Zero(2), Eigen::VectorXd::Zero(2), 1.5), std::invalid_argument);
-  EXPECT_THROW(c.Decide(Eigen::VectorXd::Zero(5), ControlReferences::None(layout)), std::invalid_argument);
+  EXPECT_THROW(c.Commit(Eigen::VectorXd::Zero(2), Eigen::VectorXd::Constant(2, NAN)),
+               std::invalid_argument);
+  EXPECT_THROW(c.Commit(Eigen::VectorXd::Zero(2), Eigen::VectorXd::Zero(2), 1.5),
+               std::invalid_argument);
+  EXPECT_THROW(c.Decide(Eigen::VectorXd::Zero(5), ControlReferences::None(layout)),
+               std::invalid_argument);
   EXPECT_EQ(c.steps(), 0);
 }
 
@@ -158,7 +163,6 @@ TEST(Controller, RejectsABoxOfTheWrongSizeAndAMissingOptimizer) {
   EXPECT_THROW(Controller(model, UnitBox(2), ControllerOptions{}, nullptr), std::invalid_argument);
 }
 
-
 TEST(Controller, AnEnsembleOfOneModelTwiceDecidesExactlyAsTheModelAlone) {
   const Layout layout = testing::MakeLayout(2, 0, 2);
   const AutoregressiveModel model = testing::RandomModel(layout, 6, 4);
@@ -166,7 +170,8 @@ TEST(Controller, AnEnsembleOfOneModelTwiceDecidesExactlyAsTheModelAlone) {
   ControllerOptions options;
   options.budget.max_iterations = 5;
   Controller single(model, UnitBox(2), options, &nsgd_a);
-  Controller twice(std::vector<const AutoregressiveModel*>{&model, &model}, UnitBox(2), options, &nsgd_b);
+  Controller twice(std::vector<const AutoregressiveModel*>{&model, &model}, UnitBox(2), options,
+                   &nsgd_b);
   EXPECT_EQ(twice.ensemble_size(), 2);
   single.Reset(Eigen::Vector2d(0.1, 0.0));
   twice.Reset(Eigen::Vector2d(0.1, 0.0));
@@ -183,9 +188,11 @@ TEST(Controller, AnEnsembleOfOneModelTwiceDecidesExactlyAsTheModelAlone) {
 
 TEST(Controller, AnEnsembleStartsFromTheMeanPredictionAndReportsTheMeanAssistance) {
   const Layout layout = testing::MakeLayout(2, 0, 2);
-  const AutoregressiveModel m1 = testing::RandomModel(layout, 5, 11), m2 = testing::RandomModel(layout, 5, 12);
+  const AutoregressiveModel m1 = testing::RandomModel(layout, 5, 11),
+                            m2 = testing::RandomModel(layout, 5, 12);
   ControllerOptions options;
-  options.optimize = false;  // No BP: the executed control is the start point, so each step can be checked
+  options.optimize =
+      false;  // No BP: the executed control is the start point, so each step can be checked
   const Eigen::Vector2d u0(0.3, -0.1);
   const Box wide{Eigen::Vector2d::Constant(-5.0), Eigen::Vector2d::Constant(5.0)};
   Controller c1(m1, wide, options, nullptr), c2(m2, wide, options, nullptr);
@@ -193,7 +200,8 @@ TEST(Controller, AnEnsembleStartsFromTheMeanPredictionAndReportsTheMeanAssistanc
   for (Controller* c : {&c1, &c2, &both}) c->Reset(u0);
   // A member's p at a given u: a controller whose box is that single point, replaying the history.
   std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> history;
-  auto p_at = [&](const AutoregressiveModel& m, const Eigen::VectorXd& s, const Eigen::VectorXd& u) {
+  auto p_at = [&](const AutoregressiveModel& m, const Eigen::VectorXd& s,
+                  const Eigen::VectorXd& u) {
     Controller probe(m, Box{u, u}, options, nullptr);
     probe.Reset(u);
     for (const auto& [hs, hu] : history) probe.Commit(hs, hu);
@@ -228,7 +236,8 @@ TEST(Controller, AnEnsembleRejectsNoModelsANullModelAndMixedLayouts) {
   options.optimize = false;
   using Models = std::vector<const AutoregressiveModel*>;
   EXPECT_THROW(Controller(Models{}, UnitBox(2), options, nullptr), std::invalid_argument);
-  EXPECT_THROW(Controller(Models{&ma, nullptr}, UnitBox(2), options, nullptr), std::invalid_argument);
+  EXPECT_THROW(Controller(Models{&ma, nullptr}, UnitBox(2), options, nullptr),
+               std::invalid_argument);
   EXPECT_THROW(Controller(Models{&ma, &mb}, UnitBox(2), options, nullptr), std::invalid_argument);
 }
 

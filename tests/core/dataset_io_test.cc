@@ -56,7 +56,8 @@ TEST(DatasetFiles, AnInterruptedRewriteNeverLeavesTheOldManifestOverNewEpisodes)
   std::filesystem::remove_all(dir + "/episode_0001.csv");
   WriteFileAtomically(dir + "/episode_0001.csv", old_second);
   const std::string e = LoadError(dir);
-  EXPECT_NE(e.find("manifest.json"), std::string::npos) << "a mix of old and new episodes was accepted: " << e;
+  EXPECT_NE(e.find("manifest.json"), std::string::npos)
+      << "a mix of old and new episodes was accepted: " << e;
   // A complete rewrite loads, and no episode of the longer old dataset is left over.
   SaveDataset(testing::SyntheticDataset(2, 6, 2), dir);
   EXPECT_EQ(LoadDataset(dir).episodes.size(), 2u);
@@ -76,7 +77,8 @@ class BadDataset : public ::testing::Test {
 TEST_F(BadDataset, ANonNumberIsNamedByFileLineAndColumn) {
   WriteCsv("x,y,ux,uy,p\n1,2,3,4,0\n1,2,abc,4,0\n");
   const std::string error = LoadError(dir_);
-  EXPECT_NE(error.find("episode_0001.csv:3: column 3 ('ux'): 'abc' is not a finite decimal number"), std::string::npos)
+  EXPECT_NE(error.find("episode_0001.csv:3: column 3 ('ux'): 'abc' is not a finite decimal number"),
+            std::string::npos)
       << error;
 }
 
@@ -87,7 +89,8 @@ TEST_F(BadDataset, NumberRulesAreTheDocumentedOnes) {  // issue 15 D8
   };
   // Too large for the normaliser: named with file, line and column here, not later.
   std::string e = error_for("1e200");
-  EXPECT_NE(e.find("episode_0001.csv:3: column 1 ('x'): 1e200 is out of range"), std::string::npos) << e;
+  EXPECT_NE(e.find("episode_0001.csv:3: column 1 ('x'): 1e200 is out of range"), std::string::npos)
+      << e;
   // Hex floats, inf and nan are not decimal numbers.
   for (const char* bad : {"0x1p3", "inf", "-nan", "1e", ".", "1.2.3", "1 2"}) {
     e = error_for(bad);
@@ -133,7 +136,8 @@ TEST_F(BadDataset, ColumnsMayComeInAnyOrderWithExtras) {
 }
 
 TEST_F(BadDataset, AWrongManifestVersionAndBrokenJsonAreNamed) {
-  WriteFileAtomically(dir_ + "/manifest.json", "{\"format\": \"assistopt-dataset\", \"version\": 3}");
+  WriteFileAtomically(dir_ + "/manifest.json",
+                      "{\"format\": \"assistopt-dataset\", \"version\": 3}");
   EXPECT_NE(LoadError(dir_).find("field 'version' is 3"), std::string::npos);
   WriteFileAtomically(dir_ + "/manifest.json", "{not json");
   EXPECT_NE(LoadError(dir_).find("manifest.json: not valid JSON"), std::string::npos);
@@ -150,11 +154,14 @@ std::string ManifestWith(const std::string& dir, const std::string& from, const 
 
 TEST_F(BadDataset, ManifestNumbersAreNotCoerced) {  // issue 15 D10
   const std::string good = ReadFile(dir_ + "/manifest.json");
-  WriteFileAtomically(dir_ + "/manifest.json", ManifestWith(dir_, "\"version\": 1", "\"version\": 4294967297"));
-  EXPECT_NE(LoadError(dir_).find("field 'version' is 4294967297"), std::string::npos) << LoadError(dir_);
+  WriteFileAtomically(dir_ + "/manifest.json",
+                      ManifestWith(dir_, "\"version\": 1", "\"version\": 4294967297"));
+  EXPECT_NE(LoadError(dir_).find("field 'version' is 4294967297"), std::string::npos)
+      << LoadError(dir_);
   for (const std::string& seed : {"1.5", "1e30", "18446744073709551616", "\"7\""}) {
     WriteFileAtomically(dir_ + "/manifest.json", good);
-    WriteFileAtomically(dir_ + "/manifest.json", ManifestWith(dir_, "\"seed\": 1", "\"seed\": " + seed));
+    WriteFileAtomically(dir_ + "/manifest.json",
+                        ManifestWith(dir_, "\"seed\": 1", "\"seed\": " + seed));
     EXPECT_NE(LoadError(dir_).find("field 'seed' must be a whole number"), std::string::npos)
         << seed << ": " << LoadError(dir_);
   }

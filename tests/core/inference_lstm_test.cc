@@ -45,7 +45,8 @@ TEST_P(InferenceLstmTest, EveryKernelFollowsTheDoubleStepOver200Steps) {
       std::swap(fa, fb);
       worst_y = std::max(worst_y, (y - fy).cwiseAbs().maxCoeff() / (1 + y.cwiseAbs().maxCoeff()));
       worst_h = std::max(worst_h, (a.h - fa.h).cwiseAbs().maxCoeff());
-      worst_c = std::max(worst_c, (a.c - fa.c).cwiseAbs().maxCoeff() / (1 + a.c.cwiseAbs().maxCoeff()));
+      worst_c =
+          std::max(worst_c, (a.c - fa.c).cwiseAbs().maxCoeff() / (1 + a.c.cwiseAbs().maxCoeff()));
     }
     EXPECT_LT(worst_y, 2e-5) << ToString(kernel) << ": h " << worst_h << " c " << worst_c;
     EXPECT_LT(worst_h, 2e-5) << ToString(kernel);
@@ -54,7 +55,8 @@ TEST_P(InferenceLstmTest, EveryKernelFollowsTheDoubleStepOver200Steps) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, InferenceLstmTest,
-                         ::testing::Values(Shape{39, 39, 39},  // washing: 160 gate rows, 2 register blocks
+                         ::testing::Values(Shape{39, 39,
+                                                 39},  // washing: 160 gate rows, 2 register blocks
                                            Shape{7, 39, 7},    // toy
                                            Shape{5, 3, 2},     // 12 gate rows: padding only
                                            Shape{3, 21, 4}));  // 96 rows: one 80-row block + a tail

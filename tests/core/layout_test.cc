@@ -41,7 +41,8 @@ TEST(Dataset, ValidateNamesTheBadValue) {
     d.Validate();
     FAIL() << "expected a throw";
   } catch (const std::invalid_argument& error) {
-    EXPECT_NE(std::string(error.what()).find("step 2 column 'p'"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("step 2 column 'p'"), std::string::npos)
+        << error.what();
   }
 }
 

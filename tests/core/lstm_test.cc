@@ -15,7 +15,8 @@ struct Case {
 };
 
 // L = sum(R .* Y) for a fixed random R, so dL/dY = R.
-double LinearLoss(const LstmWeights& w, const Eigen::MatrixXd& x, const Eigen::MatrixXd& r, int steps, int batch) {
+double LinearLoss(const LstmWeights& w, const Eigen::MatrixXd& x, const Eigen::MatrixXd& r,
+                  int steps, int batch) {
   LstmBatchWorkspace ws;
   LstmForward(w, x, steps, batch, &ws);
   return (ws.output.array() * r.array()).sum();
@@ -47,7 +48,8 @@ TEST_P(LstmGradientTest, WeightAndInputGradientsMatchFiniteDifferences) {
     wp.flat()[i] += h;
     LstmWeights wm = w;
     wm.flat()[i] -= h;
-    const double fd = (LinearLoss(wp, x, r, c.steps, c.batch) - LinearLoss(wm, x, r, c.steps, c.batch)) / (2 * h);
+    const double fd =
+        (LinearLoss(wp, x, r, c.steps, c.batch) - LinearLoss(wm, x, r, c.steps, c.batch)) / (2 * h);
     worst = std::max(worst, RelativeError(fd, grad[i]));
   }
   EXPECT_LE(worst, 1e-6) << "weights";
@@ -56,15 +58,17 @@ TEST_P(LstmGradientTest, WeightAndInputGradientsMatchFiniteDifferences) {
     Eigen::MatrixXd xp = x, xm = x;
     xp.data()[i] += h;
     xm.data()[i] -= h;
-    const double fd = (LinearLoss(w, xp, r, c.steps, c.batch) - LinearLoss(w, xm, r, c.steps, c.batch)) / (2 * h);
+    const double fd =
+        (LinearLoss(w, xp, r, c.steps, c.batch) - LinearLoss(w, xm, r, c.steps, c.batch)) / (2 * h);
     worst = std::max(worst, RelativeError(fd, dx.data()[i]));
   }
   EXPECT_LE(worst, 1e-6) << "inputs";
 }
 
 INSTANTIATE_TEST_SUITE_P(RandomSizes, LstmGradientTest,
-                         ::testing::Values(Case{1, 1, 1, 1, 1}, Case{3, 4, 2, 5, 1}, Case{7, 5, 7, 6, 3},
-                                           Case{5, 8, 3, 2, 4}, Case{2, 3, 6, 9, 2}));
+                         ::testing::Values(Case{1, 1, 1, 1, 1}, Case{3, 4, 2, 5, 1},
+                                           Case{7, 5, 7, 6, 3}, Case{5, 8, 3, 2, 4},
+                                           Case{2, 3, 6, 9, 2}));
 
 TEST(Lstm, SingleStepsReproduceTheBatchedForwardPass) {
   Rng rng(5);

@@ -98,8 +98,8 @@ TEST_F(CorruptModelFile, ALayoutMismatchNamesBothLayouts) {
 // The file's parts, to change one and seal it again with a valid checksum (so the loader's
 // own checks, not the checksum, must catch what is wrong).
 struct ModelParts {
-  std::string header;       // JSON text
-  long long weights = 0;    // count line
+  std::string header;     // JSON text
+  long long weights = 0;  // count line
   std::string weight_bytes;
   static ModelParts Of(const std::string& bytes) {
     ModelParts p;
@@ -152,12 +152,12 @@ TEST_F(CorruptModelFile, NonFiniteWeightsAreRejectedAndNeverWritten) {  // issue
 
 TEST_F(CorruptModelFile, AClaimedHiddenSizeIsCheckedBeforeAllocating) {  // issue 15 D7, D11
   const ModelParts good = ModelParts::Of(bytes_);
-  for (const auto& [hidden, why] : std::vector<std::pair<std::string, std::string>>{
-           {"5000", "is outside [1, 4096]"},
-           {"536870912", "is outside [1, 4096]"},
-           {"16.7", "must be an integer"},
-           {"\"4\"", "must be an integer"},
-           {"0", "is outside"}}) {
+  for (const auto& [hidden, why] :
+       std::vector<std::pair<std::string, std::string>>{{"5000", "is outside [1, 4096]"},
+                                                        {"536870912", "is outside [1, 4096]"},
+                                                        {"16.7", "must be an integer"},
+                                                        {"\"4\"", "must be an integer"},
+                                                        {"0", "is outside"}}) {
     ModelParts p = good;
     p.header = Replaced(p.header, "\"hidden\":4", "\"hidden\":" + hidden);
     const auto t0 = std::chrono::steady_clock::now();
@@ -168,12 +168,14 @@ TEST_F(CorruptModelFile, AClaimedHiddenSizeIsCheckedBeforeAllocating) {  // issu
   // A hidden size in range that does not match the weight count: named, nothing allocated.
   ModelParts p = good;
   p.header = Replaced(p.header, "\"hidden\":4", "\"hidden\":4000");
-  EXPECT_NE(LoadError(Write("hidden.model", p.Seal())).find("values, hidden 4000"), std::string::npos);
+  EXPECT_NE(LoadError(Write("hidden.model", p.Seal())).find("values, hidden 4000"),
+            std::string::npos);
   // The cell: only "lstm".
   for (const std::string& cell : {std::string("\"gru\""), std::string("42")}) {
     ModelParts q = good;
     q.header = Replaced(q.header, "\"cell\":\"lstm\"", "\"cell\":" + cell);
-    EXPECT_NE(LoadError(Write("cell.model", q.Seal())).find("field 'cell' must be"), std::string::npos);
+    EXPECT_NE(LoadError(Write("cell.model", q.Seal())).find("field 'cell' must be"),
+              std::string::npos);
   }
 }
 
@@ -192,11 +194,13 @@ TEST_F(CorruptModelFile, MessagesStayShortAndCountRight) {  // issue 15 D12
   EXPECT_LT(e.size(), 300u);
   // A huge non-lstm cell value, the same.
   ModelParts parts = ModelParts::Of(bytes_);
-  parts.header = Replaced(parts.header, "\"cell\":\"lstm\"", "\"cell\":\"" + std::string(100000, 'g') + "\"");
+  parts.header =
+      Replaced(parts.header, "\"cell\":\"lstm\"", "\"cell\":\"" + std::string(100000, 'g') + "\"");
   e = error_of(parts.Seal());
   EXPECT_NE(e.find("field 'cell' must be"), std::string::npos) << e.substr(0, 200);
   EXPECT_LT(e.size(), 400u);
-  // Offsets and scales of different lengths are both counted (was "has 7 dimensions, layout has 7").
+  // Offsets and scales of different lengths are both counted (was "has 7 dimensions, layout has
+  // 7").
   parts = ModelParts::Of(bytes_);
   const size_t scale = parts.header.find("\"scale\":[");
   ASSERT_NE(scale, std::string::npos);
@@ -215,8 +219,10 @@ TEST(Model, RejectsInputsOfTheWrongSize) {
   const AutoregressiveModel model = testing::RandomModel(Layout::Toy2d(), 4, 8);
   LstmState next;
   Eigen::VectorXd pred;
-  EXPECT_THROW(model.Step(model.InitialState(), Eigen::VectorXd::Zero(6), &next, &pred), std::invalid_argument);
-  EXPECT_THROW(model.Step(LstmState::Zero(5), Eigen::VectorXd::Zero(7), &next, &pred), std::invalid_argument);
+  EXPECT_THROW(model.Step(model.InitialState(), Eigen::VectorXd::Zero(6), &next, &pred),
+               std::invalid_argument);
+  EXPECT_THROW(model.Step(LstmState::Zero(5), Eigen::VectorXd::Zero(7), &next, &pred),
+               std::invalid_argument);
   EXPECT_THROW(model.PredictSequence(StepMatrix::Zero(3, 8)), std::invalid_argument);
 }
 

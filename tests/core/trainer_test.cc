@@ -2,9 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include <limits>
-
 #include <cstdio>
+#include <limits>
 
 #include "core/training_loss.h"
 #include "tests/core/test_util.h"
@@ -36,7 +35,8 @@ TEST(TrainingLoss, GradientMatchesFiniteDifferences) {
     yp.data()[i] += 1e-6;
     ym.data()[i] -= 1e-6;
     const double fd = (TrainingLoss(layout, w, yp, target, mask, nullptr).total -
-                       TrainingLoss(layout, w, ym, target, mask, nullptr).total) / 2e-6;
+                       TrainingLoss(layout, w, ym, target, mask, nullptr).total) /
+                      2e-6;
     EXPECT_LE(RelativeError(fd, dy.data()[i]), 1e-6) << "entry " << i;
   }
   // Padded columns contribute nothing.
@@ -46,13 +46,12 @@ TEST(TrainingLoss, GradientMatchesFiniteDifferences) {
 TEST(TrainingLoss, TermsAreThePapersMseAndBce) {
   const Layout layout = testing::MakeLayout(1, 0, 1);
   Eigen::MatrixXd y(3, 2), t(3, 2);
-  y << 1.0, 2.0,   // s
-       0.0, 0.0,   // u
-       0.0, 0.0;   // p logit 0 -> p = 0.5
-  t << 0.0, 0.0,
-       1.0, 1.0,
-       1.0, 0.0;
-  const LossTerms terms = TrainingLoss(layout, LossWeights{1, 2, 3}, y, t, Eigen::VectorXd::Ones(2), nullptr);
+  y << 1.0, 2.0,  // s
+      0.0, 0.0,   // u
+      0.0, 0.0;   // p logit 0 -> p = 0.5
+  t << 0.0, 0.0, 1.0, 1.0, 1.0, 0.0;
+  const LossTerms terms =
+      TrainingLoss(layout, LossWeights{1, 2, 3}, y, t, Eigen::VectorXd::Ones(2), nullptr);
   EXPECT_DOUBLE_EQ(terms.s, (1.0 + 4.0) / 2.0);
   EXPECT_DOUBLE_EQ(terms.u, 1.0);
   EXPECT_NEAR(terms.p, std::log(2.0), 1e-15);
@@ -137,8 +136,9 @@ TEST(Trainer, LearnsASyntheticSystemWithAKnownAssistanceRule) {
   ASSERT_FALSE(result.history.empty());
   const EpochRecord& first = result.history.front();
   const EpochRecord& best = result.history[result.best_epoch - 1];
-  std::printf("best epoch %d: validation s %.9f u %.9f p %.9f total %.9f (first %.5f)\n", result.best_epoch,
-              best.validation.s, best.validation.u, best.validation.p, best.validation.total, first.validation.total);
+  std::printf("best epoch %d: validation s %.9f u %.9f p %.9f total %.9f (first %.5f)\n",
+              result.best_epoch, best.validation.s, best.validation.u, best.validation.p,
+              best.validation.total, first.validation.total);
   // Measured (seed 4): s 0.0026, u 0.0023, p 0.015; the bounds leave a margin of about 3x.
   EXPECT_LT(best.validation.s, 0.01);
   EXPECT_LT(best.validation.u, 0.01);
@@ -248,7 +248,8 @@ TEST(Trainer, RejectsInvalidOptionsAndEmptyData) {
   TrainerOptions options;
   options.batch_size = 0;
   EXPECT_THROW(Trainer{options}, std::invalid_argument);
-  EXPECT_THROW(Trainer(TrainerOptions{}).Train(Dataset{testing::MakeLayout(1, 0, 1), {}}), std::invalid_argument);
+  EXPECT_THROW(Trainer(TrainerOptions{}).Train(Dataset{testing::MakeLayout(1, 0, 1), {}}),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -45,8 +45,8 @@ TEST(SimTrialRunner, RecordsWhatTheRobotMeasuredAndTheCommandsItSent) {
   EXPECT_GT((r.command.row(10).tail(7) - r.command.row(2).tail(7)).norm(), 1e-3);
   EXPECT_TRUE(r.metrics.count("dirt_left"));
   // The simulator's verdict is kept, reason by reason (it was overwritten before).
-  for (const char* why : {"fail_splash", "fail_unrinsed", "fail_too_hard", "fail_too_light",
-                          "fail_near_drop"})
+  for (const char* why :
+       {"fail_splash", "fail_unrinsed", "fail_too_hard", "fail_too_light", "fail_near_drop"})
     EXPECT_TRUE(r.metrics.count(why)) << why;
 }
 
@@ -114,8 +114,9 @@ TEST(LoadPrepareConfig, UnknownKeysAndBadValuesAreErrorsNamingFileAndKey) {
     LoadPrepareConfig(path);
     FAIL();
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("preprocessing.live_p: 'sometimes' is not one of row, zero"),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("preprocessing.live_p: 'sometimes' is not one of row, zero"),
+        std::string::npos)
         << e.what();
   }
   std::ofstream(path) << "trials: 1\n";

@@ -1,5 +1,7 @@
 // The washing episode on the simulated PR2 and the ablation around it (small sizes;
 // hand-set models, so these tests do not depend on a trained one).
+#include "experiments/robot_wash.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,7 +12,6 @@
 #include "core/atomic_file.h"
 #include "core/model.h"
 #include "experiments/robot_ablation.h"
-#include "experiments/robot_wash.h"
 #include "robot/washing/preprocess.h"
 
 namespace assistopt::experiments {
@@ -68,7 +69,8 @@ TEST(RunSimWashEpisode, SameSeedGivesTheSameEpisode) {
   other.seed = 5002;
   const WashEpisodeResult c = RunSimWashEpisode(model, other, Short(8));
   bool differs = false;
-  for (size_t t = 0; t < c.trace.size(); ++t) differs = differs || c.trace[t].effort != a.trace[t].effort;
+  for (size_t t = 0; t < c.trace.size(); ++t)
+    differs = differs || c.trace[t].effort != a.trace[t].effort;
   EXPECT_TRUE(differs);
 }
 
@@ -109,7 +111,8 @@ TEST(RunSimWashEpisode, AnAbortPlacesTheDishReturnsAndStartsOver) {
     EXPECT_EQ(r.metrics.at("failed_recoveries"), 0) << ToString(phase);
     ASSERT_FALSE(r.recovery_messages.empty());
     EXPECT_EQ(r.recovery_messages.back(), "place and return: placed and returned");
-    if (phase == WashPhase::kScrub) EXPECT_EQ(r.recovery_messages.front(), "retract sponge: retracted");
+    if (phase == WashPhase::kScrub)
+      EXPECT_EQ(r.recovery_messages.front(), "retract sponge: retracted");
     if (phase == WashPhase::kRinse) EXPECT_EQ(r.recovery_messages.front(), "faucet: water off");
     EXPECT_FALSE(r.success);
     EXPECT_NE(r.failure.find("aborted"), std::string::npos) << r.failure;
@@ -141,12 +144,9 @@ TEST(PlanAblation, CrossesObjectsSeedsConditionsAndSolversWithTrainingSeedsInTur
 
 nlohmann::json Record(const std::string& object, const std::string& condition, bool success,
                       double share) {
-  return {{"phase", "rinse"},
-          {"object", object},
-          {"condition", condition},
-          {"solver", "nsgd"},
-          {"success", success},
-          {"metrics", {{"assistance_share", share}, {"coverage", 0.9}}}};
+  return {{"phase", "rinse"},       {"object", object},
+          {"condition", condition}, {"solver", "nsgd"},
+          {"success", success},     {"metrics", {{"assistance_share", share}, {"coverage", 0.9}}}};
 }
 
 TEST(PoolAblation, PoolsByPhaseConditionAndSolverWithIntervals) {
@@ -161,8 +161,10 @@ TEST(PoolAblation, PoolsByPhaseConditionAndSolverWithIntervals) {
   EXPECT_EQ(cells[0].successes, 2);
   EXPECT_NEAR(cells[0].mean.at("assistance_share"), 0.3, 1e-12);
   // t interval of {0.4, 0.2, 0.3}: 0.3 +- 4.302653 * 0.1 / sqrt(3).
-  EXPECT_NEAR(cells[0].ci.at("assistance_share").upper, 0.3 + 4.302653 * 0.1 / std::sqrt(3.0), 1e-5);
-  EXPECT_NEAR(cells[0].ci.at("assistance_share").lower, 0.3 - 4.302653 * 0.1 / std::sqrt(3.0), 1e-5);
+  EXPECT_NEAR(cells[0].ci.at("assistance_share").upper, 0.3 + 4.302653 * 0.1 / std::sqrt(3.0),
+              1e-5);
+  EXPECT_NEAR(cells[0].ci.at("assistance_share").lower, 0.3 - 4.302653 * 0.1 / std::sqrt(3.0),
+              1e-5);
   // {0.1, 0.0}: 0.05 +- 12.706 * 0.0707 / sqrt(2) reaches below 0: a share's interval is clipped.
   EXPECT_EQ(cells[1].ci.at("assistance_share").lower, 0.0);
   EXPECT_NEAR(cells[1].ci.at("assistance_share").upper, 0.05 + 12.7062 * 0.05, 1e-3);
@@ -198,8 +200,8 @@ TEST(LoadAblationConfig, TheNoAbortDiagnosticDiffersFromThePaperOnlyWhereItSays)
 }
 
 TEST(LoadAblationConfig, TheShippedConfigLoadsAndBadKeysNameFileAndKey) {
-  const AblationConfig c = LoadAblationConfig(std::string(ASSISTOPT_SOURCE_DIR) +
-                                              "/experiments/robot/paper.yaml");
+  const AblationConfig c =
+      LoadAblationConfig(std::string(ASSISTOPT_SOURCE_DIR) + "/experiments/robot/paper.yaml");
   EXPECT_EQ(c.objects, "test");
   EXPECT_EQ(c.seeds, 10);
   EXPECT_EQ(c.conditions.size(), 5u);
@@ -234,8 +236,7 @@ TEST(RunAblation, WritesEveryOutputAndResumes) {
   fs::remove_all(dir);
   for (const char* phase : {"rinse", "scrub"}) {
     fs::create_directories(dir + "/prepared/" + phase + "/models");
-    core::SaveModel(ConstantModel(0.2),
-                    dir + "/prepared/" + phase + "/models/model_seed1.model");
+    core::SaveModel(ConstantModel(0.2), dir + "/prepared/" + phase + "/models/model_seed1.model");
   }
   AblationConfig c = DefaultAblationConfig();
   MakeQuickAblation(&c);
@@ -244,15 +245,16 @@ TEST(RunAblation, WritesEveryOutputAndResumes) {
   const nlohmann::json j = RunAblation(c, dir + "/prepared", dir + "/out", {{"seed", 1}}, nullptr);
   EXPECT_EQ(j["episodes"], 4);  // 2 phases x 1 object x 1 seed x (no BP, full BP)
   EXPECT_EQ(j["resumed"], 0);
-  for (const char* f : {"washing.md", "washing.json", "fig20_rinse_frames.png", "fig21_scrub_frames.png",
-                        "traces/rinse_test_fork_s5001_t1_no_bp_nsgd.csv",
+  for (const char* f : {"washing.md", "washing.json", "fig20_rinse_frames.png",
+                        "fig21_scrub_frames.png", "traces/rinse_test_fork_s5001_t1_no_bp_nsgd.csv",
                         "traces/scrub_test_fork_s5001_t1_full_bp_nsgd.csv",
                         "episodes/scrub_test_fork_s5001_t1_full_bp_nsgd.json"})
     EXPECT_TRUE(fs::exists(dir + "/out/" + f)) << f;
   EXPECT_EQ(j["pooled"].size(), 4u);
   const std::string md = core::ReadFile(dir + "/out/washing.md");
   EXPECT_NE(md.find("| full_bp | nsgd |"), std::string::npos) << md;
-  const nlohmann::json again = RunAblation(c, dir + "/prepared", dir + "/out", {{"seed", 1}}, nullptr);
+  const nlohmann::json again =
+      RunAblation(c, dir + "/prepared", dir + "/out", {{"seed", 1}}, nullptr);
   EXPECT_EQ(again["resumed"], 4);
   EXPECT_EQ(again["pooled"], j["pooled"]);
   // A missing model is named before anything runs.

@@ -49,8 +49,10 @@ const char* kSweep =
     "methods:\n"
     "  - name: no_bp\n    condition: no_bp\n"
     "  - name: bp_up\n    condition: bp_up\n"
-    "    grid:\n      evaluation.beta_p: [0.1, 10]\n      evaluation.solver_options.epsilon: [1.0, 4.0, 8.0]\n"
-    "  - name: explore\n    condition: bp_up\n    grid:\n      collection.initial.exploration_std: [0.0, 10.0]\n";
+    "    grid:\n      evaluation.beta_p: [0.1, 10]\n      evaluation.solver_options.epsilon: [1.0, "
+    "4.0, 8.0]\n"
+    "  - name: explore\n    condition: bp_up\n    grid:\n      collection.initial.exploration_std: "
+    "[0.0, 10.0]\n";
 
 SweepConfig Tiny(const std::string& dir) {
   core::WriteFileAtomically(dir + "/base.yaml", kBase);
@@ -68,7 +70,8 @@ nlohmann::json Results(nlohmann::json j) {
       for (auto& v : x) strip(v);
     }
   };
-  nlohmann::json r = {{"methods", j["methods"]}, {"seeds", j["seeds"]}, {"training_seeds", j["training_seeds"]}};
+  nlohmann::json r = {
+      {"methods", j["methods"]}, {"seeds", j["seeds"]}, {"training_seeds", j["training_seeds"]}};
   strip(r);
   return r;
 }
@@ -80,7 +83,9 @@ TEST(ParseShard, AcceptsKOfNAndNamesTheTextOtherwise) {
   EXPECT_EQ(s.Name(), "2-of-5");
   EXPECT_TRUE(ParseShard("0/1").whole());
   for (const char* bad : {"5/5", "1", "/3", "2/", "-1/3", "a/3", "1/0", "0/20000", "1/3/4"}) {
-    EXPECT_NE(ErrorOf([&] { ParseShard(bad); }).find(std::string("'") + bad + "'"), std::string::npos) << bad;
+    EXPECT_NE(ErrorOf([&] { ParseShard(bad); }).find(std::string("'") + bad + "'"),
+              std::string::npos)
+        << bad;
   }
 }
 
@@ -135,9 +140,10 @@ TEST(MergeShardRecords, DropsRepeatsSkipsTornLinesAndRefusesAnotherPlan) {
   core::WriteFileAtomically(dir + "/records.shard-0-of-2.jsonl",
                             "{\"id\": \"a\", \"split\": \"validation\", \"plan\": \"P\"}\n"
                             "{\"id\": \"b\", \"split\": \"validation\", \"plan\": \"P\"}\n");
-  core::WriteFileAtomically(dir + "/records.shard-1-of-2.jsonl",
-                            "{\"id\": \"b\", \"split\": \"validation\", \"plan\": \"P\"}\n"
-                            "{\"id\": \"c\", \"split\": \"validation\", \"plan\": \"P\"}\n{\"id\": \"d\", \"spl");
+  core::WriteFileAtomically(
+      dir + "/records.shard-1-of-2.jsonl",
+      "{\"id\": \"b\", \"split\": \"validation\", \"plan\": \"P\"}\n"
+      "{\"id\": \"c\", \"split\": \"validation\", \"plan\": \"P\"}\n{\"id\": \"d\", \"spl");
   int repeats = -1;
   const auto merged = MergeShardRecords(dir, {}, "P", &repeats);
   ASSERT_EQ(merged.size(), 3u);
@@ -145,7 +151,8 @@ TEST(MergeShardRecords, DropsRepeatsSkipsTornLinesAndRefusesAnotherPlan) {
   EXPECT_EQ(merged[0].contains("plan"), false);  // the single-process record comes first
   EXPECT_EQ(merged[2]["id"], "c");
   EXPECT_EQ(repeats, 2);
-  EXPECT_NE(ErrorOf([&] { MergeShardRecords(dir, {dir + "/nowhere"}, "P"); }).find("nowhere"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] { MergeShardRecords(dir, {dir + "/nowhere"}, "P"); }).find("nowhere"),
+            std::string::npos);
   // A shard record of another plan names the file and its line.
   core::WriteFileAtomically(dir + "/records.shard-1-of-3.jsonl",
                             "{\"id\": \"e\", \"split\": \"validation\", \"plan\": \"Q\"}\n");
@@ -155,14 +162,16 @@ TEST(MergeShardRecords, DropsRepeatsSkipsTornLinesAndRefusesAnotherPlan) {
 }
 
 TEST(SlurmScript, SubmitsAnArrayOfShardsAndAMergeAfterIt) {
-  const std::string s = SlurmScript("/opt/a b/assistopt", "/w/sweep.yaml", "/shared/out", 4, 2, true, "/w");
+  const std::string s =
+      SlurmScript("/opt/a b/assistopt", "/w/sweep.yaml", "/shared/out", 4, 2, true, "/w");
   EXPECT_NE(s.find("--array=0-3"), std::string::npos);
   EXPECT_NE(s.find("--shard ${SLURM_ARRAY_TASK_ID}/4"), std::string::npos);
   EXPECT_NE(s.find("--dependency=afterok:${shard_job}"), std::string::npos);
   EXPECT_NE(s.find("sweep merge --config"), std::string::npos);
   EXPECT_NE(s.find("--quick"), std::string::npos);
   EXPECT_NE(s.find("--cpus-per-task=2"), std::string::npos);
-  EXPECT_NE(s.find("'\\''/opt/a b/assistopt'\\''"), std::string::npos) << "a path with a space stays one word";
+  EXPECT_NE(s.find("'\\''/opt/a b/assistopt'\\''"), std::string::npos)
+      << "a path with a space stays one word";
   EXPECT_THROW(SlurmScript("a", "b", "c", 0, 1, false, "/"), std::invalid_argument);
 }
 
@@ -191,7 +200,8 @@ TEST(SweepShards, ShardsAndMergeGiveTheSingleProcessTablesAndRecoverAKilledShard
     for (std::string l; std::getline(in, l);) lines.push_back(l);
   }
   ASSERT_GE(lines.size(), 2u);
-  core::WriteFileAtomically(first, lines[0] + "\n" + lines[1].substr(0, lines[1].size() / 2));  // killed mid-line
+  core::WriteFileAtomically(
+      first, lines[0] + "\n" + lines[1].substr(0, lines[1].size() / 2));  // killed mid-line
   o.shard = ShardSpec{0, 3};
   EXPECT_EQ(RunSweep(c, o)["validation_evaluated"].get<int>(), static_cast<int>(lines.size()) - 1);
 
@@ -209,9 +219,11 @@ TEST(SweepShards, ShardsAndMergeGiveTheSingleProcessTablesAndRecoverAKilledShard
   EXPECT_EQ(ReadRecords(o.out + "/records.jsonl").size(), 12u);  // nothing lost, nothing twice
 
   // Shards of another config are refused by the merge.
-  core::WriteFileAtomically(o.out + "/records.shard-9-of-10.jsonl",
-                            "{\"id\": \"x\", \"split\": \"validation\", \"plan\": \"0000000000000000\"}\n");
-  EXPECT_NE(ErrorOf([&] { MergeSweep(c, o, {}); }).find("records.shard-9-of-10.jsonl:1"), std::string::npos);
+  core::WriteFileAtomically(
+      o.out + "/records.shard-9-of-10.jsonl",
+      "{\"id\": \"x\", \"split\": \"validation\", \"plan\": \"0000000000000000\"}\n");
+  EXPECT_NE(ErrorOf([&] { MergeSweep(c, o, {}); }).find("records.shard-9-of-10.jsonl:1"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -36,8 +36,10 @@ const char* kSweep =
     "methods:\n"
     "  - name: no_bp\n    condition: no_bp\n"
     "  - name: bp_up\n    label: BP u and p\n    condition: bp_up\n"
-    "    grid:\n      evaluation.beta_p: [0.1, 10]\n      evaluation.solver_options.epsilon: [1.0, 4.0, 8.0]\n"
-    "  - name: explore\n    condition: bp_up\n    grid:\n      collection.initial.exploration_std: [0.0, 10.0]\n";
+    "    grid:\n      evaluation.beta_p: [0.1, 10]\n      evaluation.solver_options.epsilon: [1.0, "
+    "4.0, 8.0]\n"
+    "  - name: explore\n    condition: bp_up\n    grid:\n      collection.initial.exploration_std: "
+    "[0.0, 10.0]\n";
 
 SweepConfig Tiny(const std::string& dir) {
   Write(dir, "base.yaml", kBase);
@@ -50,7 +52,8 @@ TEST(Sweep, ExpandsTheCartesianProductOfEachMethodsGrid) {
   EXPECT_EQ(points[0].method, "no_bp");
   EXPECT_FALSE(points[0].condition.controller.optimize);
   // Last axis fastest, values applied to the parsed config.
-  EXPECT_EQ(points[1].overrides[0], (std::pair<std::string, std::string>{"evaluation.beta_p", "0.1"}));
+  EXPECT_EQ(points[1].overrides[0],
+            (std::pair<std::string, std::string>{"evaluation.beta_p", "0.1"}));
   EXPECT_EQ(points[2].overrides[1].second, "4.0");
   EXPECT_DOUBLE_EQ(points[4].condition.controller.objective.beta_p, 10.0);
   EXPECT_EQ(points[6].condition.solver_options.at("epsilon"), "8.0");
@@ -75,35 +78,48 @@ TEST(Sweep, RejectsOverlappingSeedRangesAndUnknownKeys) {
     LoadSweepConfig(Write(dir, "overlap.yaml", bad));
     FAIL() << "overlap accepted";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("validation seeds [500000, 500004) overlap the test seeds"), std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("validation seeds [500000, 500004) overlap the test seeds"),
+        std::string::npos)
         << e.what();
   }
-  std::string typo = std::string(kSweep) + "  - name: t\n    condition: bp_u\n    grid: {evaluation.bta_u: [1]}\n";
+  std::string typo =
+      std::string(kSweep) + "  - name: t\n    condition: bp_u\n    grid: {evaluation.bta_u: [1]}\n";
   EXPECT_THROW(ExpandGrid(LoadSweepConfig(Write(dir, "typo.yaml", typo))), std::runtime_error);
-  std::string seeds = std::string(kSweep) + "  - name: s\n    condition: bp_u\n    grid: {evaluation.first_seed: [1]}\n";
+  std::string seeds = std::string(kSweep) +
+                      "  - name: s\n    condition: bp_u\n    grid: {evaluation.first_seed: [1]}\n";
   EXPECT_THROW(LoadSweepConfig(Write(dir, "seeds.yaml", seeds)), std::runtime_error);
   // A repeated key, even inside a method of the list, is an error with its line (issue 15 D4).
-  std::string twice = std::string(kSweep) + "  - name: d\n    condition: bp_u\n    condition: bp_p\n";
+  std::string twice =
+      std::string(kSweep) + "  - name: d\n    condition: bp_u\n    condition: bp_p\n";
   try {
     LoadSweepConfig(Write(dir, "twice.yaml", twice));
     FAIL() << "duplicate accepted";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("condition: duplicate key"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("condition: duplicate key"), std::string::npos)
+        << e.what();
   }
 }
 
 nlohmann::json Record(const std::string& id, const std::string& split, double ra, int index = 0) {
-  return {{"id", id}, {"split", split}, {"method", "bp_up"}, {"point_index", index},
-          {"metrics", {{"reach_and_avoid", ra}, {"avoid_obstacle", ra}, {"reach_goal", 1.0}, {"avg_steps", 45.0}}}};
+  return {{"id", id},
+          {"split", split},
+          {"method", "bp_up"},
+          {"point_index", index},
+          {"metrics",
+           {{"reach_and_avoid", ra},
+            {"avoid_obstacle", ra},
+            {"reach_goal", 1.0},
+            {"avg_steps", 45.0}}}};
 }
 
 TEST(Sweep, SelectionUsesValidationRecordsOnly) {
   const std::vector<SweepPoint> points = ExpandGrid(Tiny(TempDir("select")));
   const std::string a = points[1].id, b = points[2].id;
   // b is far better on test, a on validation: a is chosen.
-  const std::vector<nlohmann::json> records = {Record(a, "validation", 0.7, 0), Record(b, "validation", 0.6, 1),
-                                               Record(b, "test", 1.0, 1), Record(a, "test", 0.1, 0),
-                                               Record("gone", "validation", 0.99, 9)};
+  const std::vector<nlohmann::json> records = {
+      Record(a, "validation", 0.7, 0), Record(b, "validation", 0.6, 1), Record(b, "test", 1.0, 1),
+      Record(a, "test", 0.1, 0), Record("gone", "validation", 0.99, 9)};
   const auto selected = SelectOnValidation(points, records);
   ASSERT_EQ(selected.size(), 1u);
   EXPECT_EQ(selected[0], (std::pair<std::string, std::string>{"bp_up", a}));
@@ -125,8 +141,8 @@ TEST(Sweep, RunsSelectsReportsAndSkipsFinishedPointsOnRerun) {
   const auto records = ReadRecords(o.out + "/records.jsonl");
   ASSERT_EQ(records.size(), 12u);
   for (const auto& r : records) {
-    for (const char* k : {"id", "split", "method", "overrides", "seeds", "models", "metrics", "git", "host",
-                          "resolved_config", "training_seeds"}) {
+    for (const char* k : {"id", "split", "method", "overrides", "seeds", "models", "metrics", "git",
+                          "host", "resolved_config", "training_seeds"}) {
       EXPECT_TRUE(r.contains(k)) << k;
     }
     const long long first_seed = r["seeds"]["first"].get<long long>();
@@ -138,7 +154,8 @@ TEST(Sweep, RunsSelectsReportsAndSkipsFinishedPointsOnRerun) {
   // The selected point of each method is its best validation point.
   for (const auto& m : first["methods"]) {
     double best = -1;
-    for (const auto& p : m["points"]) best = std::max(best, p["validation"]["reach_and_avoid"].get<double>());
+    for (const auto& p : m["points"])
+      best = std::max(best, p["validation"]["reach_and_avoid"].get<double>());
     EXPECT_DOUBLE_EQ(m["selected"]["validation"]["reach_and_avoid"].get<double>(), best);
     EXPECT_TRUE(m["selected"]["test"].is_object());
   }
@@ -159,7 +176,9 @@ TEST(Sweep, RunsSelectsReportsAndSkipsFinishedPointsOnRerun) {
   for (size_t i = 1; i < lines.size(); ++i) kept += lines[i] + "\n";
   core::WriteFileAtomically(o.out + "/records.jsonl", kept + "{\"id\": \"torn");
   const nlohmann::json third = RunSweep(c, o);
-  EXPECT_EQ(third["run"]["validation_evaluated"].get<int>() + third["run"]["test_evaluated"].get<int>(), 1);
+  EXPECT_EQ(
+      third["run"]["validation_evaluated"].get<int>() + third["run"]["test_evaluated"].get<int>(),
+      1);
 }
 
 TEST(Sweep, DatasetsAreAnAxisOfIndependentModelsPooledWithTheirSpread) {
@@ -170,15 +189,18 @@ TEST(Sweep, DatasetsAreAnAxisOfIndependentModelsPooledWithTheirSpread) {
       "seeds:\n  collection: {first: 1, count: 1000}\n  datasets: 2\n"
       "  validation: {first: 500000, episodes: 4}\n  test: {first: 900000, episodes: 3}\n"
       "training_seeds: [1]\njobs: 2\n"
-      "methods:\n  - name: bp_up\n    condition: bp_up\n    grid: {evaluation.ensemble: [false, true]}\n";
+      "methods:\n  - name: bp_up\n    condition: bp_up\n    grid: {evaluation.ensemble: [false, "
+      "true]}\n";
   const SweepConfig c = LoadSweepConfig(Write(dir, "sweep.yaml", text));
   EXPECT_EQ(c.datasets, 2);
   const std::vector<SweepPoint> points = ExpandGrid(c);
   ASSERT_EQ(points.size(), 2u);
-  // One model key per dataset, the first equal to a one-dataset sweep's (its cached models stay valid).
+  // One model key per dataset, the first equal to a one-dataset sweep's (its cached models stay
+  // valid).
   ASSERT_EQ(points[0].dataset_model_keys.size(), 2u);
   EXPECT_NE(points[0].dataset_model_keys[0], points[0].dataset_model_keys[1]);
-  EXPECT_EQ(points[0].dataset_model_keys, points[1].dataset_model_keys);  // ensemble: evaluation only
+  EXPECT_EQ(points[0].dataset_model_keys,
+            points[1].dataset_model_keys);  // ensemble: evaluation only
   const std::vector<SweepPoint> one = ExpandGrid(Tiny(TempDir("datasets_one")));
   EXPECT_EQ(points[0].dataset_model_keys[0], one[0].model_key);
   EXPECT_EQ(points[0].config.CollectionFor(1).first_seed, 1001);
@@ -189,15 +211,18 @@ TEST(Sweep, DatasetsAreAnAxisOfIndependentModelsPooledWithTheirSpread) {
     LoadSweepConfig(Write(dir, "overlap.yaml", overlap));
     FAIL() << "overlap accepted";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("collection seeds [1, 2001) overlap"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("collection seeds [1, 2001) overlap"), std::string::npos)
+        << e.what();
   }
-  std::string reserved = text + "  - name: d\n    condition: bp_u\n    grid: {collection.datasets: [3]}\n";
+  std::string reserved =
+      text + "  - name: d\n    condition: bp_u\n    grid: {collection.datasets: [3]}\n";
   EXPECT_THROW(LoadSweepConfig(Write(dir, "reserved.yaml", reserved)), std::runtime_error);
 
   SweepOptions o;
   o.out = dir + "/out";
   const nlohmann::json run = RunSweep(c, o);
-  EXPECT_EQ(run["run"]["models_trained"].get<int>(), 2);  // 2 datasets x 1 training seed, shared by both points
+  EXPECT_EQ(run["run"]["models_trained"].get<int>(),
+            2);  // 2 datasets x 1 training seed, shared by both points
   for (const auto& r : ReadRecords(o.out + "/records.jsonl")) {
     ASSERT_EQ(r["per_dataset"].size(), 2u);
     const double a = r["per_dataset"][0]["reach_and_avoid"].get<double>();

@@ -31,8 +31,9 @@ Toy2dExperimentConfig SmokeConfig() {
 TEST(Toy2dReproduce, SmokeRunWritesTheTableJsonAndFigures) {
   const std::string out = TempDir("smoke");
   const nlohmann::json j = Reproduce(SmokeConfig(), out, 1, "smoke");
-  for (const char* f : {"path_planning.md", "path_planning.json", "trajectories.png", "assistance.png",
-                        "learning_curve.png", "dataset/manifest.json", "models/model_seed1.model"}) {
+  for (const char* f :
+       {"path_planning.md", "path_planning.json", "trajectories.png", "assistance.png",
+        "learning_curve.png", "dataset/manifest.json", "models/model_seed1.model"}) {
     EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
   }
   for (const char* c : {"no_bp", "bp_u", "bp_p", "bp_up"}) {
@@ -71,7 +72,8 @@ std::string ConfigError(const std::string& yaml) {
   // One folder per test case: ctest runs the cases as parallel processes, and TempDir
   // empties its folder (a shared one raced).
   const std::string path =
-      TempDir(std::string("config_") + ::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+      TempDir(std::string("config_") +
+              ::testing::UnitTest::GetInstance()->current_test_info()->name()) +
       "/bad.yaml";
   core::WriteFileAtomically(path, yaml);
   try {
@@ -108,18 +110,22 @@ TEST(Toy2dConfig, SolverAndBetasAreCheckedBeforeAnyWork) {  // issue 15 D5
 TEST(Toy2dConfig, ValuesPastTheirDocumentedRangeAreRefusedWithTheirDottedKey) {  // issue 15 D5, D6
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"evaluation:\n  iterations: 1000000000\n", "evaluation.iterations must be <= 1e5"},
-      {"evaluation:\n  horizon: 1000000\n", "evaluation.horizon and solver_table.horizon must be <= 100"},
-      {"collection:\n  human:\n    lookahead_steps: 1000000000\n", "collection.human.lookahead_steps must lie in [1, 1000]"},
+      {"evaluation:\n  horizon: 1000000\n",
+       "evaluation.horizon and solver_table.horizon must be <= 100"},
+      {"collection:\n  human:\n    lookahead_steps: 1000000000\n",
+       "collection.human.lookahead_steps must lie in [1, 1000]"},
       {"game:\n  goal_radius: .inf\n", "game.goal_radius = inf: must lie in (0, arena_size]"},
       {"game:\n  max_steps: 100000000\n", "game.max_steps = 1e+08: must lie in [1, 100000]"},
       {"game:\n  u_max: .inf\n", "game.u_max = inf"},
       {"game:\n  nominal_speed: .inf\n", "game.nominal_speed = inf"},
       {"game:\n  arena_size: 1e308\n", "game.arena_size = 1e+308"},
-      {"collection:\n  first_seed: 9223372036854775807\n", "collection.first_seed and evaluation.first_seed must be in [0, 2^52]"},
+      {"collection:\n  first_seed: 9223372036854775807\n",
+       "collection.first_seed and evaluation.first_seed must be in [0, 2^52]"},
       {"training:\n  hidden: 100000\n", "training: hidden must lie in [1, 4096]"},
       {"training:\n  learning_rate: 1e308\n", "training: adam.learning_rate must lie in (0, 10]"},
       {"evaluation:\n  episodes: 10\n  figure_seed_index: 10\n", "evaluation.figure_seed_index"},
-      {"collection:\n  initial:\n    exploration_std: .inf\n", "collection.initial.exploration_std must lie in [0, 1e4]"},
+      {"collection:\n  initial:\n    exploration_std: .inf\n",
+       "collection.initial.exploration_std must lie in [0, 1e4]"},
   };
   for (const auto& [yaml, expected] : cases) {
     const std::string e = ConfigError(yaml);
@@ -128,10 +134,13 @@ TEST(Toy2dConfig, ValuesPastTheirDocumentedRangeAreRefusedWithTheirDottedKey) { 
 }
 
 TEST(Toy2dConfig, ABadValueIsNamed) {
-  EXPECT_NE(ConfigError("evaluation:\n  episodes: many\n").find("evaluation.episodes: bad value"), std::string::npos);
-  EXPECT_NE(ConfigError("evaluation:\n  start: sideways\n").find("must be 'predicted' or 'previous'"),
+  EXPECT_NE(ConfigError("evaluation:\n  episodes: many\n").find("evaluation.episodes: bad value"),
             std::string::npos);
-  EXPECT_NE(ConfigError("solver_table:\n  solvers: [nsgd, adam]\n").find("unknown solver 'adam'"), std::string::npos);
+  EXPECT_NE(
+      ConfigError("evaluation:\n  start: sideways\n").find("must be 'predicted' or 'previous'"),
+      std::string::npos);
+  EXPECT_NE(ConfigError("solver_table:\n  solvers: [nsgd, adam]\n").find("unknown solver 'adam'"),
+            std::string::npos);
 }
 
 TEST(Toy2dConfig, EvaluationSeedsMustNotOverlapCollection) {
@@ -140,11 +149,12 @@ TEST(Toy2dConfig, EvaluationSeedsMustNotOverlapCollection) {
 }
 
 TEST(Toy2dConfig, ThePaperConfigLoadsAndKeepsThePapersValues) {
-  const Toy2dExperimentConfig c = LoadToy2dConfig(std::string(ASSISTOPT_SOURCE_DIR) + "/experiments/toy2d/paper.yaml");
-  EXPECT_EQ(c.collection.num_episodes, 150);   // C_dataset^train
-  EXPECT_EQ(c.training.batch_size, 4);         // C_batch^train
-  EXPECT_EQ(c.game.max_steps, 200);            // C_epoch^test
-  EXPECT_EQ(c.budget.max_iterations, 5);       // C_iter^test
+  const Toy2dExperimentConfig c =
+      LoadToy2dConfig(std::string(ASSISTOPT_SOURCE_DIR) + "/experiments/toy2d/paper.yaml");
+  EXPECT_EQ(c.collection.num_episodes, 150);  // C_dataset^train
+  EXPECT_EQ(c.training.batch_size, 4);        // C_batch^train
+  EXPECT_EQ(c.game.max_steps, 200);           // C_epoch^test
+  EXPECT_EQ(c.budget.max_iterations, 5);      // C_iter^test
   EXPECT_EQ(c.training.hidden, 39);
   EXPECT_EQ(c.training_seeds.size(), 3u);
   EXPECT_GE(c.episodes, 200);
@@ -164,16 +174,20 @@ TEST(ShippedConfigs, TheSweepAndTheFreshSeedCheckLoad) {
   EXPECT_EQ(datasets.datasets, 5);
   EXPECT_EQ(ExpandGrid(datasets).size(), 56u);
   // The new-data check: the selected point, on datasets and seeds the sweep never used.
-  const Toy2dExperimentConfig check = LoadToy2dConfig(root + "/experiments/toy2d/checks/new_data.yaml");
+  const Toy2dExperimentConfig check =
+      LoadToy2dConfig(root + "/experiments/toy2d/checks/new_data.yaml");
   EXPECT_EQ(check.datasets, 5);
   EXPECT_EQ(check.horizon, 5);
   EXPECT_EQ(check.beta_p, 30.0);
   EXPECT_EQ(check.shifts.size(), 4u);
-  EXPECT_GE(check.collection.first_seed, datasets.collection.first + datasets.datasets * datasets.collection.count);
+  EXPECT_GE(check.collection.first_seed,
+            datasets.collection.first + datasets.datasets * datasets.collection.count);
   for (const SeedRange& r : {datasets.validation, datasets.test}) {
-    EXPECT_TRUE(check.first_eval_seed >= r.end() || check.first_eval_seed + check.episodes <= r.first);
+    EXPECT_TRUE(check.first_eval_seed >= r.end() ||
+                check.first_eval_seed + check.episodes <= r.first);
   }
-  const Toy2dExperimentConfig fresh = LoadToy2dConfig(root + "/experiments/toy2d/checks/fresh_seeds.yaml");
+  const Toy2dExperimentConfig fresh =
+      LoadToy2dConfig(root + "/experiments/toy2d/checks/fresh_seeds.yaml");
   EXPECT_EQ(fresh.collection.initial.exploration_std, 40.0);
   EXPECT_EQ(fresh.beta_p, 30.0);
   EXPECT_EQ(fresh.first_eval_seed, 3000000);
@@ -211,7 +225,8 @@ TEST(Toy2dDatasets, ShiftsAndEnsembleAreReadStrictly) {
   e = ConfigError("evaluation:\n  ensemble: maybe\n");
   EXPECT_NE(e.find("evaluation.ensemble: bad value"), std::string::npos) << e;
   const Toy2dExperimentConfig c = ParseToy2dConfig(
-      "game: {obstacle_radius: 8.0}\nshifts:\n  - {name: big, game: {obstacle_radius: 12.0}}\n", "inline");
+      "game: {obstacle_radius: 8.0}\nshifts:\n  - {name: big, game: {obstacle_radius: 12.0}}\n",
+      "inline");
   ASSERT_EQ(c.shifts.size(), 1u);
   EXPECT_EQ(c.shifts[0].game.obstacle_radius, 12.0);
   EXPECT_EQ(c.shifts[0].game.u_max, c.game.u_max);  // everything else is the config's game
@@ -235,8 +250,9 @@ TEST(Toy2dDatasets, TwoDatasetsAnEnsembleAndAShiftAreReportedPerDatasetAndPooled
   c.shifts = {shift};
   const std::string out = TempDir("datasets");
   const nlohmann::json j = Reproduce(c, out, 1, "smoke");
-  for (const char* f : {"datasets/1/manifest.json", "datasets/10001/manifest.json", "models/data1_seed1.model",
-                        "models/data1_seed2.model", "models/data10001_seed1.model", "models/data10001_seed2.model"}) {
+  for (const char* f : {"datasets/1/manifest.json", "datasets/10001/manifest.json",
+                        "models/data1_seed1.model", "models/data1_seed2.model",
+                        "models/data10001_seed1.model", "models/data10001_seed2.model"}) {
     EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
   }
   ASSERT_EQ(j["collections"].size(), 2u);
@@ -244,7 +260,8 @@ TEST(Toy2dDatasets, TwoDatasetsAnEnsembleAndAShiftAreReportedPerDatasetAndPooled
   // Independent collections: no game is in both datasets.
   std::set<long long> first_games, second_games;
   for (const auto& e : core::LoadDataset(out + "/datasets/1").episodes) first_games.insert(e.seed);
-  for (const auto& e : core::LoadDataset(out + "/datasets/10001").episodes) second_games.insert(e.seed);
+  for (const auto& e : core::LoadDataset(out + "/datasets/10001").episodes)
+    second_games.insert(e.seed);
   EXPECT_EQ(first_games.size(), static_cast<size_t>(c.collection.num_episodes));
   for (long long g : second_games) EXPECT_EQ(first_games.count(g), 0u) << g;
   EXPECT_EQ(j["training"].size(), 4u);
@@ -260,11 +277,12 @@ TEST(Toy2dDatasets, TwoDatasetsAnEnsembleAndAShiftAreReportedPerDatasetAndPooled
     EXPECT_EQ(b["min"].get<double>(), std::min(r0, r1)) << cond;
     EXPECT_EQ(b["max"].get<double>(), std::max(r0, r1)) << cond;
     // Equal episodes per dataset: the pooled rate is the datasets' mean.
-    EXPECT_DOUBLE_EQ(j["conditions"][cond]["reach_and_avoid"].get<double>(), 0.5 * (r0 + r1)) << cond;
+    EXPECT_DOUBLE_EQ(j["conditions"][cond]["reach_and_avoid"].get<double>(), 0.5 * (r0 + r1))
+        << cond;
     EXPECT_EQ(j["conditions"][cond]["episodes"], 2 * c.episodes) << cond;
   }
-  EXPECT_EQ(j["goal"]["met"].get<bool>(),
-            j["goal"]["pooled"].get<double>() >= 0.95 && j["goal"]["worst_dataset"].get<double>() >= 0.90);
+  EXPECT_EQ(j["goal"]["met"].get<bool>(), j["goal"]["pooled"].get<double>() >= 0.95 &&
+                                              j["goal"]["worst_dataset"].get<double>() >= 0.90);
   ASSERT_EQ(j["shifts"].size(), 1u);
   EXPECT_EQ(j["shifts"][0]["change"], "obstacle_radius 8.0 → 12.0");
   EXPECT_EQ(j["shifts"][0]["bp_up"]["episodes"], 2 * c.episodes);
@@ -294,7 +312,8 @@ TEST(Toy2dSelection, AControlScoreKeepsTheSnapshotThatPlaysBestOnItsOwnSeeds) {
   EXPECT_EQ(r.best_score, best);
   // The score is the kept model's BP u and p reach-and-avoid on the selection seeds.
   const Condition bp_up = c.PaperConditions()[3];
-  EXPECT_EQ(Evaluate(r.model, c, bp_up, 6, c.selection.first_seed).metrics.reach_and_avoid_rate, r.best_score);
+  EXPECT_EQ(Evaluate(r.model, c, bp_up, 6, c.selection.first_seed).metrics.reach_and_avoid_rate,
+            r.best_score);
   // The loss-selected default has no score.
   EXPECT_FALSE(static_cast<bool>(SmokeConfig().TrainingFor(1).snapshot_score));
   // The selection games must not be evaluation or collection games, and the key is strict.
@@ -302,27 +321,33 @@ TEST(Toy2dSelection, AControlScoreKeepsTheSnapshotThatPlaysBestOnItsOwnSeeds) {
   EXPECT_FALSE(c.IsValid(&why));
   EXPECT_NE(why.find("overlap the evaluation seeds"), std::string::npos) << why;
   const std::string e = ConfigError("training:\n  select_on: luck\n");
-  EXPECT_NE(e.find("training.select_on must be 'loss' or 'reach_and_avoid'"), std::string::npos) << e;
+  EXPECT_NE(e.find("training.select_on must be 'loss' or 'reach_and_avoid'"), std::string::npos)
+      << e;
 }
 
 TEST(Toy2dSummary, PutsRunsSideBySideWithTheirConfigsAndDatasetRanges) {
   auto metrics = [](double ra) {
-    return nlohmann::json{{"reach_goal", 1.0},      {"reach_goal_ci95", {0.99, 1.0}},
-                          {"avoid_obstacle", ra},   {"avoid_obstacle_ci95", {ra - 0.01, ra + 0.01}},
-                          {"reach_and_avoid", ra},  {"reach_and_avoid_ci95", {ra - 0.01, ra + 0.01}},
+    return nlohmann::json{{"reach_goal", 1.0},     {"reach_goal_ci95", {0.99, 1.0}},
+                          {"avoid_obstacle", ra},  {"avoid_obstacle_ci95", {ra - 0.01, ra + 0.01}},
+                          {"reach_and_avoid", ra}, {"reach_and_avoid_ci95", {ra - 0.01, ra + 0.01}},
                           {"avg_steps", 50.0}};
   };
-  nlohmann::json literal = {{"config_file", "paper.yaml"}}, variant = {{"config_file", "new_data.yaml"}};
+  nlohmann::json literal = {{"config_file", "paper.yaml"}},
+                 variant = {{"config_file", "new_data.yaml"}};
   for (const char* c : {"no_bp", "bp_u", "bp_p", "bp_up"}) {
     literal["conditions"][c] = metrics(0.52);
     variant["conditions"][c] = metrics(0.97);
     variant["between_datasets"][c] = {{"datasets", 5}, {"min", 0.943}, {"max", 0.987}};
   }
   const std::string md = SummaryTable({{"lit", literal}, {"var", variant}});
-  EXPECT_NE(md.find("| lit (`paper.yaml`) | BP u and p | 100% [99, 100] | 52% [51, 53] | 52% [51, 53] | – | 50.0 |"),
-            std::string::npos) << md;
-  EXPECT_NE(md.find("| var (`new_data.yaml`) | BP u and p | 100% [99, 100] | 97% [96, 98] | 97% [96, 98] | 94–99% |"),
-            std::string::npos) << md;
+  EXPECT_NE(md.find("| lit (`paper.yaml`) | BP u and p | 100% [99, 100] | 52% [51, 53] | 52% [51, "
+                    "53] | – | 50.0 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| var (`new_data.yaml`) | BP u and p | 100% [99, 100] | 97% [96, 98] | 97% "
+                    "[96, 98] | 94–99% |"),
+            std::string::npos)
+      << md;
   EXPECT_LT(md.find("| lit"), md.find("| var"));  // rows in the order given
   nlohmann::json broken = literal;
   broken["conditions"].erase("bp_p");
@@ -330,13 +355,15 @@ TEST(Toy2dSummary, PutsRunsSideBySideWithTheirConfigsAndDatasetRanges) {
     SummaryTable({{"old", broken}});
     FAIL() << "a result without BP p was accepted";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("old/path_planning.json: not a path-planning result"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("old/path_planning.json: not a path-planning result"),
+              std::string::npos)
         << e.what();
   }
 }
 
 TEST(Toy2dDatasets, ShiftedGamesAreReallyHarder) {
-  // The shift reaches the evaluation: a far larger obstacle is touched more often by the same No BP model.
+  // The shift reaches the evaluation: a far larger obstacle is touched more often by the same No BP
+  // model.
   Toy2dExperimentConfig c = SmokeConfig();
   c.episodes = 40;
   c.table_episodes = 0;

@@ -17,8 +17,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   size_t begin = 0;
   for (int part = 0; part < 3; ++part) {
     const size_t end = text.find(kSplit, begin);
-    const std::string_view piece = text.substr(begin, end == std::string_view::npos ? std::string_view::npos : end - begin);
-    const std::string name = part == 0 ? "manifest.json" : "episode_000" + std::to_string(part - 1) + ".csv";
+    const std::string_view piece =
+        text.substr(begin, end == std::string_view::npos ? std::string_view::npos : end - begin);
+    const std::string name =
+        part == 0 ? "manifest.json" : "episode_000" + std::to_string(part - 1) + ".csv";
     core::WriteFileAtomically(dir + "/" + name, piece);
     if (end == std::string_view::npos) break;
     begin = end + kSplit.size();

@@ -95,7 +95,8 @@ TEST(TrialRecord, ACorruptCellIsAnErrorNamingFileLineAndColumn) {
 TEST(TrialRecord, TwoThousandMutatedTrialsLoadOrFailCleanly) {  // issue 15: every loader
   const std::string dir = TempDir("mutants"), bad = TempDir("mutant");
   SaveTrial(Synthetic("cup", 0, 1, 4), dir);
-  const std::string csv = core::ReadFile(dir + "/trial.csv"), json = core::ReadFile(dir + "/trial.json");
+  const std::string csv = core::ReadFile(dir + "/trial.csv"),
+                    json = core::ReadFile(dir + "/trial.json");
   std::mt19937_64 rng(15);
   int loaded = 0, refused = 0;
   for (int i = 0; i < 2000; ++i) {
@@ -142,8 +143,8 @@ TEST(Collect, ResumesWithoutRedoingFinishedTrials) {
   o.trials = 3;
   o.first_seed = 10;
   int calls = 0;
-  TrialRunner runner = [&](WashPhase, const std::string& object, int trial,
-                           unsigned long long seed, bool) {
+  TrialRunner runner = [&](WashPhase, const std::string& object, int trial, unsigned long long seed,
+                           bool) {
     ++calls;
     return Synthetic(object, trial, seed);
   };
@@ -167,8 +168,8 @@ TEST(Collect, RefusesAFolderHoldingAnotherCollection) {
   CollectOptions o;
   o.objects = {"cup"};
   o.trials = 1;
-  TrialRunner runner = [&](WashPhase, const std::string& object, int trial,
-                           unsigned long long seed, bool) { return Synthetic(object, trial, seed); };
+  TrialRunner runner = [&](WashPhase, const std::string& object, int trial, unsigned long long seed,
+                           bool) { return Synthetic(object, trial, seed); };
   Collect(runner, o, dir);
   o.person = false;
   EXPECT_THROW(Collect(runner, o, dir), std::runtime_error);
@@ -180,8 +181,8 @@ TEST(Collect, SameObjectIndexGetsTheSameTrajectorySeedOnEveryObject) {
   o.objects = {"a", "b"};
   o.trials = 2;
   std::vector<std::pair<std::string, unsigned long long>> seen;
-  TrialRunner runner = [&](WashPhase, const std::string& object, int trial,
-                           unsigned long long seed, bool) {
+  TrialRunner runner = [&](WashPhase, const std::string& object, int trial, unsigned long long seed,
+                           bool) {
     seen.emplace_back(object, seed);
     return Synthetic(object, trial, seed);
   };

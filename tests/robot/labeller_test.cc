@@ -582,7 +582,8 @@ TEST_F(LabellerTest, SettlingStepsAreNeitherScoredNorCalibratedOn) {
   const RobustLabellerModel lab_plain = CalibrateRobustLabeller(cal, model_, plain);
   const RobustLabellerModel lab_settle = CalibrateRobustLabeller(cal, model_, settle);
   // The ringing inflates the plain calibration's noise and threshold.
-  EXPECT_GT(lab_plain.on_threshold * lab_plain.sigma[7], lab_settle.on_threshold * lab_settle.sigma[7]);
+  EXPECT_GT(lab_plain.on_threshold * lab_plain.sigma[7],
+            lab_settle.on_threshold * lab_settle.sigma[7]);
 
   Synth s = WithPushes();
   EffortTrace tr = MakeTrace(s, model_);
@@ -628,7 +629,8 @@ TEST_F(LabellerTest, ForceChannelJsonRoundTrip) {
   RobustLabellerOptions o;
   o.force.enabled = true;
   o.settle_error = 0.2;
-  const RobustLabellerModel lab = CalibrateRobustLabeller(ScrubbingPersonOff(model_, 100, 10), model_, o);
+  const RobustLabellerModel lab =
+      CalibrateRobustLabeller(ScrubbingPersonOff(model_, 100, 10), model_, o);
   const std::string text = RobustLabellerToJson(lab);
   const RobustLabellerModel back = RobustLabellerFromJson(text);
   EXPECT_EQ(back.force_weights, lab.force_weights);

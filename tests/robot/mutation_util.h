@@ -22,10 +22,18 @@ inline std::string Mutate(const std::string& text, std::mt19937_64* rng) {
       case 0:
         if (!s.empty()) s[at] = static_cast<char>((*rng)() % 256);
         break;
-      case 1: s.insert(s.begin() + static_cast<long>(at), static_cast<char>((*rng)() % 256)); break;
-      case 2: s.erase(at, len); break;
-      case 3: s.insert(at, s.substr(at, len)); break;
-      default: s.insert(at, 1, kSpecial[(*rng)() % (sizeof(kSpecial) - 1)]); break;
+      case 1:
+        s.insert(s.begin() + static_cast<long>(at), static_cast<char>((*rng)() % 256));
+        break;
+      case 2:
+        s.erase(at, len);
+        break;
+      case 3:
+        s.insert(at, s.substr(at, len));
+        break;
+      default:
+        s.insert(at, 1, kSpecial[(*rng)() % (sizeof(kSpecial) - 1)]);
+        break;
     }
   }
   return s;

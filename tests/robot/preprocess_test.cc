@@ -256,7 +256,8 @@ TEST(PreprocessTest, ModelFileRecordsItAndMismatchIsRefused) {
   EXPECT_THROW(RequireMatchingPreprocess(loaded, other), std::runtime_error);
 }
 
-TEST(PreprocessConfig, MutatedJsonLoadsOrFailsCleanly) {  // issue 15: the config stored in model files
+TEST(PreprocessConfig,
+     MutatedJsonLoadsOrFailsCleanly) {  // issue 15: the config stored in model files
   const std::string good = PreprocessConfigToJson(PreprocessConfig{});
   std::mt19937_64 rng(16);
   int refused = 0;

@@ -65,8 +65,8 @@ TEST(RinseReferences, LeftHandFollowsTheFaucetTrajectoryAndItsUrefIsTheNextTarge
   EXPECT_EQ(r.ik_failures(), 0);
   // The initial trajectory's own plan (80 steps, moves of 3): rest -> near the handle over
   // steps 0-2, at the handle at steps 3 and 4, back, rest from step 9 (hold) on.
-  const FaucetPlan plan = PlanFaucet(s.model, s.state.arm_position(Arm::kLeft), sink, 80, 3,
-                                     ReferenceOptions{}.ik);
+  const FaucetPlan plan =
+      PlanFaucet(s.model, s.state.arm_position(Arm::kLeft), sink, 80, 3, ReferenceOptions{}.ik);
   for (int k = 0; k < 80; ++k) EXPECT_EQ(r.FixedTarget(k), plan.targets[k]) << k;
   const Eigen::Isometry3d at = s.model.ForwardKinematics(Arm::kLeft, r.FixedTarget(3));
   EXPECT_LT((at.translation() - sink.handle).norm(), 1e-3);

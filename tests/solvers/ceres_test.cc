@@ -1,9 +1,8 @@
-#include "solvers/ceres/ceres_solver.h"
-
 #include <gtest/gtest.h>
 
 #include <limits>
 
+#include "solvers/ceres/ceres_solver.h"
 #include "solvers/testing/problems.h"
 #include "tests/solvers/contract_checks.h"
 

@@ -14,8 +14,8 @@ namespace assistopt::solvers::testing {
 // box, the Summary names the solver, says why it stopped, respects the budget,
 // and its final cost is f at the returned u.
 inline void ExpectContract(const std::string& solver, const core::DifferentiableFunction& f,
-                           const core::Box& box, const core::Budget& budget,
-                           const core::Summary& s, const Eigen::VectorXd& u) {
+                           const core::Box& box, const core::Budget& budget, const core::Summary& s,
+                           const Eigen::VectorXd& u) {
   SCOPED_TRACE(solver + ": " + core::ToString(s.termination) + ": " + s.message);
   ASSERT_EQ(u.size(), f.NumParameters());
   EXPECT_TRUE(u.allFinite());

@@ -34,7 +34,8 @@ class Faulty final : public core::DifferentiableFunction {
   bool Evaluate(const double* u, double* cost, double* gradient) const override {
     ++calls_;
     switch (mode_) {
-      case kFalseEverywhere: return false;
+      case kFalseEverywhere:
+        return false;
       case kFalseRegion:
         if (u[0] > 0.3) return false;
         break;
@@ -55,7 +56,9 @@ class Faulty final : public core::DifferentiableFunction {
       case kThrowAfter:
         if (calls_ > after_) throw std::runtime_error("model file went away");
         break;
-      case kSlow: std::this_thread::sleep_for(std::chrono::milliseconds(2)); break;
+      case kSlow:
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        break;
     }
     return inner_.Evaluate(u, cost, gradient);
   }
@@ -132,7 +135,7 @@ TEST_P(SolverContract, ReportsAnObjectiveThatAlwaysFails) {
 
 TEST_P(SolverContract, KeepsAFeasiblePointWhenTheObjectiveFailsInARegion) {
   const Quadratic inner = Simple();  // optimum u_0 = 1 lies in the failing region u_0 > 0.3
-  bool uses_gradient = true;  // a derivative-free solver never sees a NaN gradient
+  bool uses_gradient = true;         // a derivative-free solver never sees a NaN gradient
   for (const auto& info : RegisteredSolvers()) {
     if (info.name == GetParam()) uses_gradient = info.uses_gradient;
   }
@@ -194,7 +197,8 @@ TEST_P(SolverContract, HonoursAWallTimeBudget) {
   const core::Summary s = Make()->Minimize(slow, p.box, budget, &u);
   ExpectContract(GetParam(), slow, p.box, budget, s, u);
   EXPECT_EQ(s.termination, core::Termination::kTimeLimit) << s.message;
-  EXPECT_LT(s.seconds, 0.05 + 0.15);  // one evaluation past the limit, plus slack for a loaded machine
+  EXPECT_LT(s.seconds,
+            0.05 + 0.15);  // one evaluation past the limit, plus slack for a loaded machine
 }
 
 TEST_P(SolverContract, RejectsBrokenInputs) {

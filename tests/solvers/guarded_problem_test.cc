@@ -97,7 +97,8 @@ TEST(GuardedProblem, RanksFeasiblePointsFirstWhenConstraintsAreHonoured) {
   const Counting f(1);
   const Eigen::VectorXd u0 = Eigen::Vector2d(0.9, 0.0);  // feasible, cost 0.81
   for (const bool honours : {true, false}) {
-    GuardedProblem guard("test", f, kBox, {.max_iterations = 1}, &u0, {.honours_constraints = honours});
+    GuardedProblem guard("test", f, kBox, {.max_iterations = 1}, &u0,
+                         {.honours_constraints = honours});
     const double infeasible[2] = {0.0, 0.0};  // cost 0, violates u0 >= 0.5
     double cost = 0;
     guard.Evaluate(infeasible, &cost, nullptr);
@@ -122,8 +123,8 @@ TEST(GuardedProblem, StoresAnExceptionAndRethrowsItFromFinish) {
   GuardedProblem guard("test", f, kBox, {.max_iterations = 1}, &u0, {.needs_gradient = false});
   const double bad[2] = {0.9, 0.0}, fine[2] = {0.1, 0.0};
   double cost = 0;
-  EXPECT_FALSE(guard.Evaluate(bad, &cost, nullptr));  // no exception escapes here
-  EXPECT_FALSE(guard.Evaluate(fine, &cost, nullptr)); // and nothing more is evaluated
+  EXPECT_FALSE(guard.Evaluate(bad, &cost, nullptr));   // no exception escapes here
+  EXPECT_FALSE(guard.Evaluate(fine, &cost, nullptr));  // and nothing more is evaluated
   EXPECT_TRUE(guard.StopRequested());
   Eigen::VectorXd u;
   EXPECT_THROW(guard.Finish(core::Termination::kConverged, "", &u), std::logic_error);

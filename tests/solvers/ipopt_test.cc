@@ -1,10 +1,9 @@
-#include "solvers/ipopt/ipopt_solver.h"
-
 #include <gtest/gtest.h>
 
 #include <thread>
 #include <vector>
 
+#include "solvers/ipopt/ipopt_solver.h"
 #include "solvers/testing/problems.h"
 #include "tests/solvers/contract_checks.h"
 #include "tests/solvers/trained_model_problem.h"
@@ -34,7 +33,8 @@ TEST(IpoptSolver, HonoursTheControlObjectivesPConstraint) {
   const double p_free = unconstrained.objective->LastAssistance()[0];
   const auto constrained = testing::MakeTrainedModelObjective(true, 0.8 * p_free);
   u = u0;
-  const core::Summary s = MakeIpopt()->Minimize(*constrained.objective, box, {.max_iterations = 200}, &u);
+  const core::Summary s =
+      MakeIpopt()->Minimize(*constrained.objective, box, {.max_iterations = 200}, &u);
   double cost = 0.0;
   constrained.objective->Evaluate(u.data(), &cost, nullptr);
   EXPECT_LE(constrained.objective->LastAssistance()[0], 0.8 * p_free + 1e-6) << s.message;

@@ -1,7 +1,6 @@
-#include "solvers/nlopt/nlopt_solver.h"
-
 #include <gtest/gtest.h>
 
+#include "solvers/nlopt/nlopt_solver.h"
 #include "solvers/testing/problems.h"
 #include "tests/solvers/contract_checks.h"
 
@@ -18,13 +17,16 @@ TEST(NloptSolver, MapsTheBindingLimitIntoTheSummary) {
   const testing::Problem p = testing::RosenbrockProblem(2);
   auto solver = MakeNlopt(With(NloptAlgorithm::kLbfgs));
   Eigen::VectorXd u = p.start;
-  EXPECT_EQ(solver->Minimize(*p.function, p.box, {.max_iterations = 4, .max_evaluations = 9}, &u).termination,
+  EXPECT_EQ(solver->Minimize(*p.function, p.box, {.max_iterations = 4, .max_evaluations = 9}, &u)
+                .termination,
             core::Termination::kIterationLimit);
   u = p.start;
-  EXPECT_EQ(solver->Minimize(*p.function, p.box, {.max_iterations = 9, .max_evaluations = 4}, &u).termination,
+  EXPECT_EQ(solver->Minimize(*p.function, p.box, {.max_iterations = 9, .max_evaluations = 4}, &u)
+                .termination,
             core::Termination::kEvaluationLimit);
   u = p.start;
-  const core::Summary s = solver->Minimize(*p.function, p.box, {.max_iterations = 0, .max_evaluations = 500}, &u);
+  const core::Summary s =
+      solver->Minimize(*p.function, p.box, {.max_iterations = 0, .max_evaluations = 500}, &u);
   EXPECT_EQ(s.termination, core::Termination::kConverged);
   EXPECT_NE(s.message.find("NLopt"), std::string::npos) << s.message;
 }
@@ -34,8 +36,8 @@ TEST(NloptSolver, ConstrainedAlgorithmsSatisfyTheAssistanceConstraint) {
   for (const auto a : {NloptAlgorithm::kMma, NloptAlgorithm::kSlsqp, NloptAlgorithm::kCobyla}) {
     SCOPED_TRACE(ToString(a));
     Eigen::VectorXd u = p.start;
-    const core::Summary s =
-        MakeNlopt(With(a))->Minimize(*p.function, p.box, {.max_iterations = 0, .max_evaluations = 3000}, &u);
+    const core::Summary s = MakeNlopt(With(a))->Minimize(
+        *p.function, p.box, {.max_iterations = 0, .max_evaluations = 3000}, &u);
     EXPECT_LE(s.max_constraint_violation, 1e-6);
     EXPECT_LT((u - p.optimum).norm(), 1e-3);
   }
@@ -44,8 +46,9 @@ TEST(NloptSolver, ConstrainedAlgorithmsSatisfyTheAssistanceConstraint) {
 TEST(NloptSolver, UnconstrainedAlgorithmsReportTheViolation) {
   const testing::Problem p = testing::AssistanceConstraintProblem();
   Eigen::VectorXd u = p.start;
-  const core::Summary s = MakeNlopt(With(NloptAlgorithm::kLbfgs))
-                              ->Minimize(*p.function, p.box, {.max_iterations = 0, .max_evaluations = 300}, &u);
+  const core::Summary s =
+      MakeNlopt(With(NloptAlgorithm::kLbfgs))
+          ->Minimize(*p.function, p.box, {.max_iterations = 0, .max_evaluations = 300}, &u);
   EXPECT_GT(s.max_constraint_violation, 0.1);  // it went to the unconstrained optimum
   EXPECT_NE(s.message.find("ignores the 1 constraint"), std::string::npos) << s.message;
   EXPECT_TRUE(s.Succeeded());
@@ -65,8 +68,8 @@ TEST(NloptSolver, DerivativeFreeAlgorithmsNeverAskForAGradient) {
   } f;
   for (const auto a : {NloptAlgorithm::kBobyqa, NloptAlgorithm::kCobyla}) {
     Eigen::VectorXd u = Eigen::VectorXd::Constant(3, 0.9);
-    const core::Summary s =
-        MakeNlopt(With(a))->Minimize(f, testing::MakeBox(3, -1, 1), {.max_iterations = 0, .max_evaluations = 400}, &u);
+    const core::Summary s = MakeNlopt(With(a))->Minimize(
+        f, testing::MakeBox(3, -1, 1), {.max_iterations = 0, .max_evaluations = 400}, &u);
     EXPECT_NEAR(u[1], 0.5, 1e-3) << ToString(a) << ": " << s.message;
   }
   EXPECT_EQ(f.gradient_calls, 0);

@@ -38,7 +38,7 @@ TEST(NormalizedSgd, DefaultsToFiveIterationsFromTheBudget) {
   const Quadratic f(Eigen::VectorXd::Ones(3), Eigen::VectorXd::Constant(3, 10.0));
   Eigen::VectorXd u = Eigen::VectorXd::Zero(3);
   const core::Summary s = MakeNsgd()->Minimize(f, MakeBox(3, -20, 20), core::Budget{}, &u);
-  EXPECT_EQ(s.iterations, 5);  // core::Budget's default: C_iter^test = 5
+  EXPECT_EQ(s.iterations, 5);              // core::Budget's default: C_iter^test = 5
   EXPECT_NEAR(u.norm(), 5 * 0.01, 1e-12);  // five steps of epsilon along the diagonal
 }
 
@@ -86,7 +86,8 @@ TEST(NormalizedSgd, BudgetCapsTheOptionsIterations) {
   NsgdOptions options;
   options.iterations = 50;
   Eigen::VectorXd u = Eigen::VectorXd::Zero(1);
-  const core::Summary s = MakeNsgd(options)->Minimize(f, MakeBox(1, -9, 9), {.max_iterations = 7}, &u);
+  const core::Summary s =
+      MakeNsgd(options)->Minimize(f, MakeBox(1, -9, 9), {.max_iterations = 7}, &u);
   EXPECT_EQ(s.iterations, 7);
 }
 

@@ -9,7 +9,8 @@
 namespace assistopt::solvers::testing {
 namespace {
 
-void ExpectGradientMatchesFiniteDifferences(const core::DifferentiableFunction& f, const Eigen::VectorXd& u) {
+void ExpectGradientMatchesFiniteDifferences(const core::DifferentiableFunction& f,
+                                            const Eigen::VectorXd& u) {
   const int n = f.NumParameters(), m = f.NumConstraints();
   Eigen::VectorXd g(n), jac(m * n), c(m), cp(m), cm(m);
   double cost = 0;
@@ -68,8 +69,9 @@ TEST(TestProblems, ClaimedOptimaHold) {
   Eigen::VectorXd value(1), jac(4), g(4);
   c.function->EvaluateConstraints(c.optimum.data(), value.data(), jac.data());
   c.function->Evaluate(c.optimum.data(), &cost, g.data());
-  EXPECT_NEAR(value[0], 0.0, 1e-12);                       // active
-  EXPECT_NEAR((g.normalized() + jac.normalized()).norm(), 0.0, 1e-9);  // KKT: grad f = -lambda grad c
+  EXPECT_NEAR(value[0], 0.0, 1e-12);  // active
+  EXPECT_NEAR((g.normalized() + jac.normalized()).norm(), 0.0,
+              1e-9);  // KKT: grad f = -lambda grad c
   Eigen::VectorXd free_opt(4);
   free_opt << 1.0, 0.5, -0.5, 1.0;
   c.function->EvaluateConstraints(free_opt.data(), value.data(), nullptr);

@@ -23,7 +23,8 @@ struct TrainedModelObjective {
 
 // Trains once per process (about a second) and returns the objective at a
 // state after a short history, with references s_ref = (1.4, 0.2), u_ref = 0.
-inline TrainedModelObjective MakeTrainedModelObjective(bool p_constraint = false, double p_max = 0.5) {
+inline TrainedModelObjective MakeTrainedModelObjective(bool p_constraint = false,
+                                                       double p_max = 0.5) {
   static const core::AutoregressiveModel trained = [] {
     core::TrainerOptions options;
     options.hidden = 8;
@@ -93,8 +94,8 @@ inline double GridMinimum(const core::DifferentiableFunction& f, const core::Box
 
 inline Problem TrainedModelProblem() {
   static const TrainedModelObjective model = MakeTrainedModelObjective();
-  Problem p{"trained_model", model.objective, MakeBox(2, -1.0, 1.0), Constant(2, 0.0),
-            Eigen::VectorXd(), 0.0};
+  Problem p{"trained_model",  model.objective,   MakeBox(2, -1.0, 1.0),
+            Constant(2, 0.0), Eigen::VectorXd(), 0.0};
   static Eigen::VectorXd argmin;
   static const double f_star = GridMinimum(*model.objective, p.box, &argmin);
   p.optimum = Eigen::VectorXd();  // compared by cost: the grid locates u* only to 1e-4
@@ -115,8 +116,8 @@ inline Problem TrainedModelConstrainedProblem() {
     return 0.8 * objective.LastAssistance()[0];
   }();
   static const TrainedModelObjective model = MakeTrainedModelObjective(true, p_max);
-  Problem p{"trained_model_p_max", model.objective, MakeBox(2, -1.0, 1.0), Constant(2, 0.0),
-            Eigen::VectorXd(), 0.0};
+  Problem p{"trained_model_p_max", model.objective,   MakeBox(2, -1.0, 1.0),
+            Constant(2, 0.0),      Eigen::VectorXd(), 0.0};
   static Eigen::VectorXd argmin;
   static const double f_star = GridMinimum(*model.objective, p.box, &argmin);
   p.optimal_cost = f_star;

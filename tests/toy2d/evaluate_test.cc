@@ -17,8 +17,8 @@ class StepOptimizer final : public core::Optimizer {
  public:
   explicit StepOptimizer(std::atomic<int>* made) { ++*made; }
   std::string Name() const override { return "test:step"; }
-  core::Summary Minimize(const core::DifferentiableFunction& f, const core::Box& box, const core::Budget&,
-                         Eigen::VectorXd* u) override {
+  core::Summary Minimize(const core::DifferentiableFunction& f, const core::Box& box,
+                         const core::Budget&, Eigen::VectorXd* u) override {
     core::Summary s;
     s.solver = Name();
     *u = u->cwiseMax(box.lower).cwiseMin(box.upper);
@@ -83,7 +83,8 @@ TEST(Evaluate, TheOptimiserChangesTheGameAndIsRequiredWhenOptimizing) {
   const EvaluationResult bp = Evaluate({&model}, game, o);
   bool differs = false;
   for (size_t i = 0; i < bp.episodes.size(); ++i)
-    differs = differs || (bp.episodes[i].agent.back() - no_bp.episodes[i].agent.back()).norm() > 1e-9;
+    differs =
+        differs || (bp.episodes[i].agent.back() - no_bp.episodes[i].agent.back()).norm() > 1e-9;
   EXPECT_TRUE(differs);
   // The learned source reports its per-step extras.
   for (const char* k : {"p_pred", "control_ms", "abort", "neg_grad_p_x", "neg_grad_p_y"})
@@ -96,11 +97,13 @@ TEST(Evaluate, PoolingTwoHalvesIsEvaluatingAllAtOnce) {
   EvaluationOptions all = Options(6, 2), first = Options(3, 1), second = Options(3, 1);
   second.first_seed = all.first_seed + 3;
   const EvaluationResult whole = Evaluate({&model}, game, all);
-  const EvaluationResult pooled = Pool({Evaluate({&model}, game, first), Evaluate({&model}, game, second)});
+  const EvaluationResult pooled =
+      Pool({Evaluate({&model}, game, first), Evaluate({&model}, game, second)});
   ASSERT_EQ(pooled.episodes.size(), 6u);
   EXPECT_EQ(pooled.metrics.reach_rate, whole.metrics.reach_rate);
   EXPECT_EQ(pooled.metrics.avoid_rate, whole.metrics.avoid_rate);
-  EXPECT_NEAR(pooled.mean_p_pred, whole.mean_p_pred, 1e-9 + 0.05 * whole.mean_p_pred);  // step-weighted vs episode-weighted
+  EXPECT_NEAR(pooled.mean_p_pred, whole.mean_p_pred,
+              1e-9 + 0.05 * whole.mean_p_pred);  // step-weighted vs episode-weighted
   EXPECT_EQ(pooled.gradient.near_steps, whole.gradient.near_steps);
 }
 

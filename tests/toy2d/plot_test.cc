@@ -65,6 +65,5 @@ TEST_F(PlotTest, WritesALearningCurveAndLeavesNoTemporaryFile) {
   EXPECT_TRUE(OnlyFile(dir_, "curve.png"));
 }
 
-
 }  // namespace
 }  // namespace assistopt::toy2d

@@ -31,9 +31,11 @@ int main() {
 #else
   Controller controller(loaded, box, options, solver_ptr);
 #endif
-  const ControlDecision d = controller.Step(Eigen::VectorXd::Zero(4), ControlReferences::None(layout));
+  const ControlDecision d =
+      controller.Step(Eigen::VectorXd::Zero(4), ControlReferences::None(layout));
   bool ok = box.Contains(d.u) && d.p_pred >= 0.0 && d.p_pred <= 1.0;
-  std::printf("consumer: u = (%g, %g), p = %g: %s\n", d.u[0], d.u[1], d.p_pred, ok ? "ok" : "FAILED");
+  std::printf("consumer: u = (%g, %g), p = %g: %s\n", d.u[0], d.u[1], d.p_pred,
+              ok ? "ok" : "FAILED");
 #ifdef HAVE_ROBOT
   // Fixed-size Eigen objects cross the library boundary here (Isometry3d, a struct of
   // 14-vectors): the consumer is built without the library's -march, so this checks that
