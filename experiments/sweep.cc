@@ -44,17 +44,6 @@ const std::set<std::string> kReservedKeys = {"collection.first_seed", "collectio
                                              "evaluation.episodes",   "training.seeds",
                                              "evaluation.threads"};
 
-std::string Hash(const std::string& text) {
-  uint64_t h = 1469598103934665603ull;  // FNV-1a 64
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char b[17];
-  std::snprintf(b, sizeof(b), "%016llx", static_cast<unsigned long long>(h));
-  return b;
-}
-
 // YAML -> JSON with every scalar as its text: objects are sorted, so the dump is canonical.
 nlohmann::json YamlToJson(const YAML::Node& n) {
   if (!n || n.IsNull()) return nullptr;
@@ -410,10 +399,10 @@ std::vector<SweepPoint> ExpandGrid(const SweepConfig& config) {
       if (p.config.selection.by_control()) model_part["evaluation"] = settings["evaluation"];
       for (int k = 0; k < p.config.datasets; ++k) {
         model_part["collection"]["first_seed"] = p.config.CollectionFor(k).first_seed;
-        p.dataset_model_keys.push_back(Hash(model_part.dump()));
+        p.dataset_model_keys.push_back(Fnv1a64Hex(model_part.dump()));
       }
       p.model_key = p.dataset_model_keys.front();
-      p.id = Hash(m.name + "|" + m.condition + "|" + settings.dump());
+      p.id = Fnv1a64Hex(m.name + "|" + m.condition + "|" + settings.dump());
       p.resolved = {{"settings", settings}, {"yaml", p.resolved}};
       points.push_back(std::move(p));
     }
@@ -738,13 +727,19 @@ std::string SweepPlanHash(const SweepConfig& config, const std::vector<SweepPoin
   return PlanHash(ids, config.training_seeds, caps);
 }
 
+namespace {
+nlohmann::json RunPlan(const SweepConfig& config, const std::vector<SweepPoint>& points,
+                       const SweepOptions& options);
+}  // namespace
+
 nlohmann::json MergeSweep(const SweepConfig& config, const SweepOptions& options,
                           const std::vector<std::string>& shard_dirs) {
   if (!options.shard.whole())
     throw std::invalid_argument("sweep merge: --shard does not apply to a merge");
   const std::string& out = options.out;
   std::filesystem::create_directories(out + "/models");
-  const std::string plan = SweepPlanHash(config, ExpandGrid(config));
+  const std::vector<SweepPoint> points = ExpandGrid(config);
+  const std::string plan = SweepPlanHash(config, points);
   int duplicates = 0;
   const std::vector<nlohmann::json> merged = MergeShardRecords(out, shard_dirs, plan, &duplicates);
   // Models trained in other folders (shards without a shared folder): copied in, atomically.
@@ -764,14 +759,20 @@ nlohmann::json MergeSweep(const SweepConfig& config, const SweepOptions& options
   core::WriteFileAtomically(out + "/records.jsonl", text);
   std::fprintf(stderr, "sweep merge: %zu records (%d repeats dropped) into %s/records.jsonl\n",
                merged.size(), duplicates, out.c_str());
-  return RunSweep(config, options);
+  return RunPlan(config, points, options);
 }
 
 nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) {
+  return RunPlan(config, ExpandGrid(config), options);
+}
+
+namespace {
+// RunSweep on an expanded plan (a merge has expanded it already).
+nlohmann::json RunPlan(const SweepConfig& config, const std::vector<SweepPoint>& points,
+                       const SweepOptions& options) {
   const auto t0 = Clock::now();
   const std::string& out = options.out;
   std::filesystem::create_directories(out + "/models");
-  const std::vector<SweepPoint> points = ExpandGrid(config);
   const ShardSpec& shard = options.shard;
   const std::string plan = SweepPlanHash(config, points);
   // A shard appends to its own file; the whole plan to records.jsonl.
@@ -1131,5 +1132,7 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
   core::WriteFileAtomically(out + "/tradeoff.json", json.dump(2) + "\n");
   return json;
 }
+
+}  // namespace
 
 }  // namespace assistopt::experiments

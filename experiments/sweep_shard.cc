@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -16,17 +17,6 @@
 namespace assistopt::experiments {
 namespace {
 
-std::string Fnv(const std::string& text) {
-  uint64_t h = 1469598103934665603ull;  // FNV-1a 64, as the sweep's point ids
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char b[17];
-  std::snprintf(b, sizeof(b), "%016llx", static_cast<unsigned long long>(h));
-  return b;
-}
-
 // Single quotes for bash (a ' inside becomes '\'').
 std::string Quote(const std::string& s) {
   std::string q = "'";
@@ -35,6 +25,17 @@ std::string Quote(const std::string& s) {
 }
 
 }  // namespace
+
+std::string Fnv1a64Hex(const std::string& text) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char b[17];
+  std::snprintf(b, sizeof(b), "%016llx", static_cast<unsigned long long>(h));
+  return b;
+}
 
 std::string ShardSpec::Name() const {
   return std::to_string(index) + "-of-" + std::to_string(count);
@@ -68,7 +69,7 @@ std::string PlanHash(const std::vector<std::string>& point_ids,
   for (long long s : training_seeds) text += "|" + std::to_string(s);
   text += "|caps";
   for (long long c : episode_caps) text += "|" + std::to_string(c);
-  return Fnv(text);
+  return Fnv1a64Hex(text);
 }
 
 std::string ShardRecordsPath(const std::string& out, const ShardSpec& shard) {

@@ -38,6 +38,10 @@ struct ShardSpec {
 // Parses "K/N" (0 <= K < N <= 10000); throws std::invalid_argument naming the text.
 ShardSpec ParseShard(const std::string& text);
 
+// FNV-1a (64 bits) of `text` as 16 hex digits: the sweep's point ids, model keys and plan
+// hashes.
+std::string Fnv1a64Hex(const std::string& text);
+
 // The hash of a plan: its point ids in order, the training seeds and the episode caps
 // (everything that decides which evaluations exist and what each one computes).
 std::string PlanHash(const std::vector<std::string>& point_ids,

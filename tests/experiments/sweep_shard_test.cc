@@ -17,6 +17,7 @@
 
 #include "core/atomic_file.h"
 #include "experiments/sweep.h"
+#include "tests/experiments/tiny_sweep.h"
 
 namespace assistopt::experiments {
 namespace {
@@ -37,28 +38,7 @@ std::string ErrorOf(const std::function<void()>& f) {
   return "";
 }
 
-// The sweep test's tiny two-model sweep (tests/experiments/sweep_test.cc).
-const char* kBase =
-    "collection:\n  num_episodes: 8\ntraining:\n  hidden: 8\n  epochs: 6\n  patience: 6\n"
-    "evaluation:\n  solver: nsgd\n  solver_options: {epsilon: 4.0}\n";
-const char* kSweep =
-    "base: base.yaml\n"
-    "seeds:\n  collection: {first: 1, count: 1000}\n  validation: {first: 500000, episodes: 4}\n"
-    "  test: {first: 900000, episodes: 3}\n"
-    "training_seeds: [1]\njobs: 2\n"
-    "methods:\n"
-    "  - name: no_bp\n    condition: no_bp\n"
-    "  - name: bp_up\n    condition: bp_up\n"
-    "    grid:\n      evaluation.beta_p: [0.1, 10]\n      evaluation.solver_options.epsilon: [1.0, "
-    "4.0, 8.0]\n"
-    "  - name: explore\n    condition: bp_up\n    grid:\n      collection.initial.exploration_std: "
-    "[0.0, 10.0]\n";
-
-SweepConfig Tiny(const std::string& dir) {
-  core::WriteFileAtomically(dir + "/base.yaml", kBase);
-  core::WriteFileAtomically(dir + "/sweep.yaml", kSweep);
-  return LoadSweepConfig(dir + "/sweep.yaml");
-}
+using sweep_testing::TinySweep;
 
 // tradeoff.json without what depends on the clock or the invocation.
 nlohmann::json Results(nlohmann::json j) {
@@ -177,7 +157,7 @@ TEST(SlurmScript, SubmitsAnArrayOfShardsAndAMergeAfterIt) {
 
 TEST(SweepShards, ShardsAndMergeGiveTheSingleProcessTablesAndRecoverAKilledShard) {
   const std::string dir = TempDir("e2e");
-  const SweepConfig c = Tiny(dir);
+  const SweepConfig c = TinySweep(dir);
   SweepOptions single;
   single.out = dir + "/single";
   const nlohmann::json one = RunSweep(c, single);

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "core/atomic_file.h"
+#include "tests/experiments/tiny_sweep.h"
 
 namespace assistopt::experiments {
 namespace {
@@ -24,30 +25,12 @@ std::string Write(const std::string& dir, const std::string& name, const std::st
   return dir + "/" + name;
 }
 
-// A tiny base (12 games, 15 epochs, hidden 8) and a two-method grid.
-const char* kBase =
-    "collection:\n  num_episodes: 8\ntraining:\n  hidden: 8\n  epochs: 6\n  patience: 6\n"
-    "evaluation:\n  solver: nsgd\n  solver_options: {epsilon: 4.0}\n";
-const char* kSweep =
-    "base: base.yaml\n"
-    "seeds:\n  collection: {first: 1, count: 1000}\n  validation: {first: 500000, episodes: 4}\n"
-    "  test: {first: 900000, episodes: 3}\n"
-    "training_seeds: [1]\njobs: 2\n"
-    "methods:\n"
-    "  - name: no_bp\n    condition: no_bp\n"
-    "  - name: bp_up\n    label: BP u and p\n    condition: bp_up\n"
-    "    grid:\n      evaluation.beta_p: [0.1, 10]\n      evaluation.solver_options.epsilon: [1.0, "
-    "4.0, 8.0]\n"
-    "  - name: explore\n    condition: bp_up\n    grid:\n      collection.initial.exploration_std: "
-    "[0.0, 10.0]\n";
-
-SweepConfig Tiny(const std::string& dir) {
-  Write(dir, "base.yaml", kBase);
-  return LoadSweepConfig(Write(dir, "sweep.yaml", kSweep));
-}
+using sweep_testing::kTinyBase;
+using sweep_testing::kTinySweep;
+using sweep_testing::TinySweep;
 
 TEST(Sweep, ExpandsTheCartesianProductOfEachMethodsGrid) {
-  const std::vector<SweepPoint> points = ExpandGrid(Tiny(TempDir("expand")));
+  const std::vector<SweepPoint> points = ExpandGrid(TinySweep(TempDir("expand")));
   ASSERT_EQ(points.size(), 1u + 6u + 2u);
   EXPECT_EQ(points[0].method, "no_bp");
   EXPECT_FALSE(points[0].condition.controller.optimize);
@@ -71,8 +54,8 @@ TEST(Sweep, ExpandsTheCartesianProductOfEachMethodsGrid) {
 
 TEST(Sweep, RejectsOverlappingSeedRangesAndUnknownKeys) {
   const std::string dir = TempDir("invalid");
-  Write(dir, "base.yaml", kBase);
-  std::string bad = kSweep;
+  Write(dir, "base.yaml", kTinyBase);
+  std::string bad = kTinySweep;
   bad.replace(bad.find("first: 900000"), 13, "first: 500002");
   try {
     LoadSweepConfig(Write(dir, "overlap.yaml", bad));
@@ -83,15 +66,15 @@ TEST(Sweep, RejectsOverlappingSeedRangesAndUnknownKeys) {
         std::string::npos)
         << e.what();
   }
-  std::string typo =
-      std::string(kSweep) + "  - name: t\n    condition: bp_u\n    grid: {evaluation.bta_u: [1]}\n";
+  std::string typo = std::string(kTinySweep) +
+                     "  - name: t\n    condition: bp_u\n    grid: {evaluation.bta_u: [1]}\n";
   EXPECT_THROW(ExpandGrid(LoadSweepConfig(Write(dir, "typo.yaml", typo))), std::runtime_error);
-  std::string seeds = std::string(kSweep) +
+  std::string seeds = std::string(kTinySweep) +
                       "  - name: s\n    condition: bp_u\n    grid: {evaluation.first_seed: [1]}\n";
   EXPECT_THROW(LoadSweepConfig(Write(dir, "seeds.yaml", seeds)), std::runtime_error);
   // A repeated key, even inside a method of the list, is an error with its line (issue 15 D4).
   std::string twice =
-      std::string(kSweep) + "  - name: d\n    condition: bp_u\n    condition: bp_p\n";
+      std::string(kTinySweep) + "  - name: d\n    condition: bp_u\n    condition: bp_p\n";
   try {
     LoadSweepConfig(Write(dir, "twice.yaml", twice));
     FAIL() << "duplicate accepted";
@@ -114,7 +97,7 @@ nlohmann::json Record(const std::string& id, const std::string& split, double ra
 }
 
 TEST(Sweep, SelectionUsesValidationRecordsOnly) {
-  const std::vector<SweepPoint> points = ExpandGrid(Tiny(TempDir("select")));
+  const std::vector<SweepPoint> points = ExpandGrid(TinySweep(TempDir("select")));
   const std::string a = points[1].id, b = points[2].id;
   // b is far better on test, a on validation: a is chosen.
   const std::vector<nlohmann::json> records = {
@@ -127,7 +110,7 @@ TEST(Sweep, SelectionUsesValidationRecordsOnly) {
 
 TEST(Sweep, RunsSelectsReportsAndSkipsFinishedPointsOnRerun) {
   const std::string dir = TempDir("run");
-  const SweepConfig c = Tiny(dir);
+  const SweepConfig c = TinySweep(dir);
   SweepOptions o;
   o.out = dir + "/out";
   const nlohmann::json first = RunSweep(c, o);
@@ -183,7 +166,7 @@ TEST(Sweep, RunsSelectsReportsAndSkipsFinishedPointsOnRerun) {
 
 TEST(Sweep, DatasetsAreAnAxisOfIndependentModelsPooledWithTheirSpread) {
   const std::string dir = TempDir("datasets");
-  Write(dir, "base.yaml", kBase);
+  Write(dir, "base.yaml", kTinyBase);
   const std::string text =
       "base: base.yaml\n"
       "seeds:\n  collection: {first: 1, count: 1000}\n  datasets: 2\n"
@@ -201,7 +184,7 @@ TEST(Sweep, DatasetsAreAnAxisOfIndependentModelsPooledWithTheirSpread) {
   EXPECT_NE(points[0].dataset_model_keys[0], points[0].dataset_model_keys[1]);
   EXPECT_EQ(points[0].dataset_model_keys,
             points[1].dataset_model_keys);  // ensemble: evaluation only
-  const std::vector<SweepPoint> one = ExpandGrid(Tiny(TempDir("datasets_one")));
+  const std::vector<SweepPoint> one = ExpandGrid(TinySweep(TempDir("datasets_one")));
   EXPECT_EQ(points[0].dataset_model_keys[0], one[0].model_key);
   EXPECT_EQ(points[0].config.CollectionFor(1).first_seed, 1001);
   // The second dataset's games must not reach the validation seeds.
