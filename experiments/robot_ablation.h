@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/intervals.h"
+#include "experiments/config_keys.h"
 #include "experiments/robot_wash.h"
 
 namespace assistopt::experiments {
@@ -44,6 +45,8 @@ void MakeQuickAblation(AblationConfig* config);
 // unknown keys are errors naming file and key, missing keys keep DefaultAblationConfig().
 AblationConfig LoadAblationConfig(const std::string& path);
 nlohmann::json AblationConfigJson(const AblationConfig& config);
+// Every key the YAML may set, with its type, default and role (docs/config_keys.md).
+std::vector<ConfigKey> AblationConfigKeys();
 
 // Every episode of the plan, in a fixed order (phase, object, seed, condition, solver).
 std::vector<WashEpisodeSpec> PlanAblation(const AblationConfig& config);

@@ -25,6 +25,9 @@ void AddRobotCommands(CLI::App& app) {
   robot->require_subcommand(1);
   auto options = std::make_shared<DemoOptions>();
   auto out = std::make_shared<std::string>();
+  robot->add_subcommand("keys", "print every config key with its type, default and role (Markdown)")
+      ->callback([] { std::cout << RobotKeyReference(); });
+
   CLI::App* demo = robot->add_subcommand("demo",
                                          "run the initial trajectory of one phase with the "
                                          "simulated person; write episode, metrics, figures");

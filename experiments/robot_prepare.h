@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/trainer.h"
+#include "experiments/config_keys.h"
 #include "experiments/robot_collect.h"
 #include "experiments/robot_dirt_eval.h"
 #include "robot/washing/labeller.h"
@@ -43,6 +44,11 @@ robot::sim::PersonOptions DefaultOtherPerson();
 // Strict YAML (unknown keys are errors naming file and key); missing keys keep defaults.
 PrepareConfig LoadPrepareConfig(const std::string& path);
 nlohmann::json PrepareConfigJson(const PrepareConfig& config);
+// Every key the YAML may set, with its type, default and role (docs/config_keys.md).
+std::vector<ConfigKey> PrepareConfigKeys();
+// docs/config/robot_keys.md: the prepare and ablation keys as a Markdown page
+// (`assistopt robot keys`).
+std::string RobotKeyReference();
 // --quick: a few trials on 3 objects, short training (for CI and smoke runs).
 void MakeQuick(PrepareConfig* config);
 

@@ -6,28 +6,46 @@
 #include <utility>
 #include <vector>
 
-#include "experiments/config_section.h"
+#include "experiments/config_binding.h"
 #include "experiments/robot_ablation.h"
 #include "experiments/robot_prepare.h"
 
 namespace assistopt::experiments {
+
+// The config spelling of each enum value (reading, writing and the key reference).
+template <>
+std::vector<std::pair<robot::washing::LiveP, const char*>>
+EnumSpelling<robot::washing::LiveP>::Table() {
+  return {{robot::washing::LiveP::kRow, "row"}, {robot::washing::LiveP::kZero, "zero"}};
+}
+template <>
+std::vector<std::pair<robot::washing::ChangeNorm, const char*>>
+EnumSpelling<robot::washing::ChangeNorm>::Table() {
+  return {{robot::washing::ChangeNorm::kL2, "l2"},
+          {robot::washing::ChangeNorm::kMaxScaled, "max_scaled"}};
+}
+template <>
+std::vector<std::pair<robot::WashPhase, const char*>> EnumSpelling<robot::WashPhase>::Table() {
+  std::vector<std::pair<robot::WashPhase, const char*>> t;
+  for (robot::WashPhase p : {robot::WashPhase::kRinse, robot::WashPhase::kScrub})
+    t.emplace_back(p, robot::ToString(p));
+  return t;
+}
+template <>
+std::vector<std::pair<robot::washing::Condition, const char*>>
+EnumSpelling<robot::washing::Condition>::Table() {
+  using robot::washing::Condition;
+  std::vector<std::pair<Condition, const char*>> t;
+  for (Condition c : {Condition::kNoBp, Condition::kBpWithoutP, Condition::kBpWithoutU,
+                      Condition::kBpWithoutS, Condition::kFullBp})
+    t.emplace_back(c, robot::washing::ToString(c));
+  return t;
+}
+
 namespace {
 
 using robot::WashPhase;
 using robot::washing::Condition;
-
-// The config spelling of each enum value, one table per enum for reading and writing.
-template <typename E>
-std::vector<std::pair<E, const char*>> EnumNames();
-template <>
-std::vector<std::pair<robot::washing::LiveP, const char*>> EnumNames() {
-  return {{robot::washing::LiveP::kRow, "row"}, {robot::washing::LiveP::kZero, "zero"}};
-}
-template <>
-std::vector<std::pair<robot::washing::ChangeNorm, const char*>> EnumNames() {
-  return {{robot::washing::ChangeNorm::kL2, "l2"},
-          {robot::washing::ChangeNorm::kMaxScaled, "max_scaled"}};
-}
 
 template <typename V>
 void BindSolver(V& v, SolverSpec& s) {
@@ -36,120 +54,6 @@ void BindSolver(V& v, SolverSpec& s) {
   v("p_constraint", s.p_constraint);
   v("p_max", s.p_max);
 }
-
-class YamlReader {
- public:
-  explicit YamlReader(Section s) : s_(std::move(s)) {}
-  template <typename T>
-  void operator()(const std::string& key, T& value) {
-    s_.Get(key, &value);
-  }
-  void operator()(const std::string& key, std::vector<WashPhase>& phases) {
-    ReadNames(key, &phases, [](const std::string& n) { return robot::ParseWashPhase(n); });
-  }
-  void operator()(const std::string& key, std::vector<Condition>& conditions) {
-    ReadNames(key, &conditions,
-              [](const std::string& n) { return robot::washing::ParseCondition(n); });
-  }
-  void operator()(const std::string& key, std::vector<SolverSpec>& solvers) {
-    std::vector<Section> list = s_.Children(key);
-    if (!s_.Has(key)) return;
-    solvers.clear();
-    for (Section& element : list) {
-      YamlReader r(std::move(element));
-      BindSolver(r, solvers.emplace_back());
-      r.Finish();
-    }
-  }
-  template <typename E>
-  void operator()(const std::string& key, E& value) requires std::is_enum_v<E> {
-    std::string n;
-    s_.Get(key, &n);
-    if (n.empty()) return;
-    std::string known;
-    for (const auto& [v, name] : EnumNames<E>()) {
-      if (n == name) {
-        value = v;
-        return;
-      }
-      known += (known.empty() ? "" : ", ") + std::string(name);
-    }
-    s_.Fail(s_.Key(key), "'" + n + "' is not one of " + known);
-  }
-  template <typename F>
-  void Child(const std::string& key, F&& bind) {
-    YamlReader r(s_.Child(key));
-    bind(r);
-    r.s_.Finish();
-  }
-  void Finish() const { s_.Finish(); }
-  void Skip(const std::string& key) { s_.Raw(key); }  // read by another loader
-
- private:
-  // A list of names parsed into values; an empty or missing list keeps the default, a bad
-  // name fails naming the key.
-  template <typename E, typename Parse>
-  void ReadNames(const std::string& key, std::vector<E>* out, Parse parse) {
-    std::vector<std::string> names;
-    s_.Get(key, &names);
-    if (names.empty()) return;
-    out->clear();
-    for (const std::string& n : names) {
-      try {
-        out->push_back(parse(n));
-      } catch (const std::invalid_argument& e) {
-        s_.Fail(s_.Key(key), e.what());
-      }
-    }
-  }
-
-  Section s_;
-};
-
-class JsonWriter {
- public:
-  explicit JsonWriter(nlohmann::json* j) : j_(j) {}
-  template <typename T>
-  void operator()(const std::string& key, T& value) {
-    (*j_)[key] = value;
-  }
-  void operator()(const std::string& key, std::vector<WashPhase>& phases) {
-    WriteNames(key, phases, [](WashPhase p) { return robot::ToString(p); });
-  }
-  void operator()(const std::string& key, std::vector<Condition>& conditions) {
-    WriteNames(key, conditions, [](Condition c) { return robot::washing::ToString(c); });
-  }
-  void operator()(const std::string& key, std::vector<SolverSpec>& solvers) {
-    nlohmann::json a = nlohmann::json::array();
-    for (SolverSpec& solver : solvers) {
-      nlohmann::json one = nlohmann::json::object();
-      JsonWriter w(&one);
-      BindSolver(w, solver);
-      a.push_back(one);
-    }
-    (*j_)[key] = a;
-  }
-  template <typename E>
-  void operator()(const std::string& key, E& value) requires std::is_enum_v<E> {
-    for (const auto& [v, name] : EnumNames<E>())
-      if (v == value) (*j_)[key] = name;
-  }
-  template <typename F>
-  void Child(const std::string& key, F&& bind) {
-    JsonWriter w(&(*j_)[key]);
-    bind(w);
-  }
-
- private:
-  template <typename E, typename Name>
-  void WriteNames(const std::string& key, const std::vector<E>& values, Name name) {
-    nlohmann::json a = nlohmann::json::array();
-    for (E v : values) a.push_back(name(v));
-    (*j_)[key] = a;
-  }
-
-  nlohmann::json* j_;
-};
 
 template <typename V>
 void BindTrainer(V& v, core::TrainerOptions& t, std::vector<unsigned long long>& seeds) {
@@ -165,7 +69,7 @@ void BindTrainer(V& v, core::TrainerOptions& t, std::vector<unsigned long long>&
   v("validation_fraction", t.validation_fraction);
   v("patience", t.patience);
   v("gradient_clip_norm", t.gradient_clip_norm);
-  v("progress_every", t.progress_every);
+  v("progress_every", t.progress_every, FieldRole::kRunOnly);
   v("seeds", seeds);
 }
 
@@ -273,8 +177,9 @@ void BindAblation(V& v, AblationConfig& c) {
   v("training_seeds", c.training_seeds);
   v("conditions", c.conditions);
   v.Child("solver", [&](auto& s) { BindSolver(s, c.solver); });
-  v("more_solvers", c.more_solvers);
-  v("threads", c.threads);
+  v.List("more_solvers", c.more_solvers, SolverSpec{},
+         [](auto& s, SolverSpec& one) { BindSolver(s, one); });
+  v("threads", c.threads, FieldRole::kRunOnly);
   v("person", c.wash.person);
   v.Child("controller", [&](auto& s) {
     robot::washing::WashControllerOptions& o = c.wash.controller;
@@ -360,6 +265,35 @@ AblationConfig LoadAblationConfig(const std::string& path) {
   std::string error;
   if (!c.IsValid(&error)) throw std::runtime_error(path + ": washing: " + error);
   return c;
+}
+
+std::vector<ConfigKey> PrepareConfigKeys() {
+  PrepareConfig c;
+  c.other_person = DefaultOtherPerson();
+  std::vector<ConfigKey> keys;
+  KeyLister l(&keys);
+  BindPrepare(l, c);
+  return keys;
+}
+
+std::vector<ConfigKey> AblationConfigKeys() {
+  AblationConfig c = DefaultAblationConfig();
+  std::vector<ConfigKey> keys;
+  KeyLister l(&keys, "washing");
+  BindAblation(l, c);
+  return keys;
+}
+
+std::string RobotKeyReference() {
+  return "<!-- written by `assistopt robot keys > docs/config/robot_keys.md`; the test "
+         "RobotConfig.TheKeyReferenceIsCurrent fails when it is stale -->\n"
+         "# Keys of a robot config (`experiments/robot/*.yaml`)\n\n"
+         "Every key is optional; the default is the struct's. `robot prepare` reads the top "
+         "level, `robot ablation` the `washing` map. Role *result*: the key can change data, "
+         "models or numbers; *run only*: it changes how a run executes.\n\n"
+         "## robot prepare\n\n" +
+         KeyReferenceMarkdown(PrepareConfigKeys()) + "\n## robot ablation\n\n" +
+         KeyReferenceMarkdown(AblationConfigKeys());
 }
 
 nlohmann::json AblationConfigJson(const AblationConfig& config) {

@@ -378,14 +378,12 @@ std::vector<SweepPoint> ExpandGrid(const SweepConfig& config) {
       p.resolved = YamlToJson(root);
       p.condition = p.config.PaperCondition(m.condition);
       p.condition.name = m.name;
-      // Hashes of the parsed settings, so a key set to its default equals a key left out.
-      // Keys added after the first sweep are left out at their defaults, so the points and
-      // models of earlier records keep their ids.
-      nlohmann::json settings = ToJson(p.config);
-      if (p.config.datasets == 1) settings["collection"].erase("datasets");
-      if (!p.config.ensemble) settings["evaluation"].erase("ensemble");
-      if (p.config.shifts.empty()) settings.erase("shifts");
-      if (!p.config.selection.by_control()) {
+      // Hashes of the parsed settings, so a key set to its default equals a key left out:
+      // every field that can change a result, from the config's one field table (run-only
+      // fields such as threads left out). A field added to the table changes every id and
+      // model key once, on purpose: re-training beats reusing a model made without it.
+      nlohmann::json settings = ToJson(p.config, /*result_only=*/true);
+      if (!p.config.selection.by_control()) {  // not read when selecting on the loss
         for (const char* k : {"select_on", "select_every", "select_episodes", "select_first_seed"})
           settings["training"].erase(k);
       }

@@ -127,6 +127,9 @@ void AddToy2dCommands(CLI::App& app) {
     std::cout << table;
   });
 
+  toy->add_subcommand("keys", "print every config key with its type, default and role (Markdown)")
+      ->callback([] { std::cout << Toy2dKeyReference(); });
+
   CLI::App* evaluate = toy->add_subcommand("evaluate", "evaluate a model file under one condition");
   evaluate->add_option("--config", args->config, "YAML config")->capture_default_str();
   evaluate->add_option("--model", args->model, "model file")->required();

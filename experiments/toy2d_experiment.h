@@ -11,6 +11,7 @@
 #include "core/controller.h"
 #include "core/model.h"
 #include "core/trainer.h"
+#include "experiments/config_keys.h"
 #include "toy2d/collect.h"
 #include "toy2d/evaluate.h"
 #include "toy2d/game.h"
@@ -116,7 +117,14 @@ struct Toy2dExperimentConfig {
 Toy2dExperimentConfig LoadToy2dConfig(const std::string& path);
 // The same from YAML text; `name` stands for the file in error messages.
 Toy2dExperimentConfig ParseToy2dConfig(const std::string& yaml, const std::string& name);
-nlohmann::json ToJson(const Toy2dExperimentConfig& config);
+// The config as JSON with the YAML's keys and nesting (the same field table as the reader,
+// experiments/config_binding.h). result_only: without the fields that cannot change a
+// result (threads, progress lines, the figure's episode): what the sweep hashes.
+nlohmann::json ToJson(const Toy2dExperimentConfig& config, bool result_only = false);
+// Every key the YAML may set, with its type, struct default and role.
+std::vector<ConfigKey> Toy2dConfigKeys();
+// docs/config/toy2d_keys.md: those keys as a Markdown page (`assistopt toy2d keys`).
+std::string Toy2dKeyReference();
 // --quick: a CI smoke run (tiny data, short training, few episodes).
 void MakeQuick(Toy2dExperimentConfig* config);
 

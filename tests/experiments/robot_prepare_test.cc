@@ -6,9 +6,12 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/atomic_file.h"
 #include "core/dataset_io.h"
 #include "core/model.h"
+#include "experiments/robot_ablation.h"
 #include "robot/washing/preprocess.h"
+#include "tests/experiments/config_table_check.h"
 
 namespace assistopt::experiments {
 namespace {
@@ -145,6 +148,53 @@ TEST(LoadPrepareConfig, TheShippedPaperConfigLoadsAndRoundTripsThroughJson) {
   EXPECT_DOUBLE_EQ(c.robust.settle_error, 0.2);
   EXPECT_EQ(j["labeller"]["robust"]["force"]["enabled"], true);
   EXPECT_EQ(j["labeller"]["robust"]["settle_steps"], 2);
+}
+
+// The field tables (issue 12 item 2): every key written is read back and listed.
+nlohmann::json RereadPrepare(const nlohmann::json& j) {
+  const std::string path = ::testing::TempDir() + "/prepare_reread.yaml";
+  std::ofstream(path) << j.dump();  // JSON is YAML
+  return PrepareConfigJson(LoadPrepareConfig(path));
+}
+
+nlohmann::json RereadAblation(const nlohmann::json& j) {
+  const std::string path = ::testing::TempDir() + "/ablation_reread.yaml";
+  std::ofstream(path) << nlohmann::json{{"washing", j}}.dump();
+  return AblationConfigJson(LoadAblationConfig(path));
+}
+
+TEST(RobotConfig, TheWrittenJsonReadsBackAsTheSameConfig) {
+  const std::string paper = ASSISTOPT_SOURCE_DIR "/experiments/robot/paper.yaml";
+  const nlohmann::json prepare = PrepareConfigJson(LoadPrepareConfig(paper));
+  EXPECT_EQ(RereadPrepare(prepare), prepare);
+  const nlohmann::json ablation = AblationConfigJson(LoadAblationConfig(paper));
+  EXPECT_EQ(RereadAblation(ablation), ablation);
+  config_testing::ExpectListerMatchesWriter(PrepareConfigKeys(), prepare, "");
+  config_testing::ExpectListerMatchesWriter(AblationConfigKeys(), ablation, "washing");
+}
+
+TEST(RobotConfig, EveryScalarKeyTheWriterWritesIsRead) {
+  const std::string paper = ASSISTOPT_SOURCE_DIR "/experiments/robot/paper.yaml";
+  const nlohmann::json prepare = PrepareConfigJson(LoadPrepareConfig(paper));
+  const config_testing::PerturbResult p =
+      config_testing::ExpectEveryScalarKeyIsRead(PrepareConfigKeys(), prepare, "", RereadPrepare);
+  const nlohmann::json ablation = AblationConfigJson(LoadAblationConfig(paper));
+  const config_testing::PerturbResult a = config_testing::ExpectEveryScalarKeyIsRead(
+      AblationConfigKeys(), ablation, "washing", RereadAblation);
+  std::string refused;
+  for (const std::string& k : p.refused) refused += "\n  " + k;
+  for (const std::string& k : a.refused) refused += "\n  washing." + k;
+  EXPECT_GE(p.read_back, 60) << refused;
+  EXPECT_GE(a.read_back, 25) << refused;
+  EXPECT_LE(p.refused.size() + a.refused.size(), 10u) << refused;
+}
+
+TEST(RobotConfig, TheKeyReferenceIsCurrent) {
+  const std::string path = ASSISTOPT_SOURCE_DIR "/docs/config/robot_keys.md";
+  std::string committed;
+  ASSERT_NO_THROW(committed = core::ReadFile(path)) << path;
+  EXPECT_EQ(committed, RobotKeyReference())
+      << path << " is stale: run `assistopt robot keys > docs/config/robot_keys.md`";
 }
 
 TEST(LoadPrepareConfig, TheFreshDataChecksLoadAndDifferFromThePaperRange) {

@@ -10,6 +10,7 @@
 #include "core/dataset_io.h"
 #include "experiments/sweep.h"
 #include "experiments/toy2d_experiment.h"
+#include "tests/experiments/config_table_check.h"
 
 namespace assistopt::experiments {
 namespace {
@@ -136,11 +137,75 @@ TEST(Toy2dConfig, ValuesPastTheirDocumentedRangeAreRefusedWithTheirDottedKey) { 
 TEST(Toy2dConfig, ABadValueIsNamed) {
   EXPECT_NE(ConfigError("evaluation:\n  episodes: many\n").find("evaluation.episodes: bad value"),
             std::string::npos);
-  EXPECT_NE(
-      ConfigError("evaluation:\n  start: sideways\n").find("must be 'predicted' or 'previous'"),
-      std::string::npos);
+  EXPECT_NE(ConfigError("evaluation:\n  start: sideways\n")
+                .find("evaluation.start: 'sideways' is not one of predicted, previous"),
+            std::string::npos);
   EXPECT_NE(ConfigError("solver_table:\n  solvers: [nsgd, adam]\n").find("unknown solver 'adam'"),
             std::string::npos);
+}
+
+// The field table (issue 12 item 2): one declaration per key serves the reader, the writer
+// and the lister, so they cannot disagree; these tests would catch a key read under one
+// name and written under another (as collection.initial.exploration_std once was).
+Toy2dExperimentConfig PaperConfigWithAShift() {
+  Toy2dExperimentConfig c = LoadToy2dConfig(ASSISTOPT_SOURCE_DIR "/experiments/toy2d/paper.yaml");
+  GameShift g{"faster", c.game};
+  g.game.obstacle_max_speed *= 1.5;
+  c.shifts.push_back(g);
+  return c;
+}
+
+TEST(Toy2dConfig, TheWrittenJsonReadsBackAsTheSameConfig) {
+  const Toy2dExperimentConfig c = PaperConfigWithAShift();
+  const nlohmann::json j = ToJson(c);
+  // JSON is YAML: the written form is itself a config file.
+  EXPECT_EQ(ToJson(ParseToy2dConfig(j.dump(), "written.json")), j);
+  EXPECT_EQ(j["collection"]["initial"]["exploration_std"],
+            c.collection.initial.exploration_std);  // the YAML's nesting and names
+  EXPECT_EQ(j["evaluation"]["start"], "predicted");
+  EXPECT_EQ(j["shifts"][0]["game"]["obstacle_max_speed"], c.shifts[0].game.obstacle_max_speed);
+}
+
+TEST(Toy2dConfig, TheListerNamesExactlyTheWrittenKeys) {
+  config_testing::ExpectListerMatchesWriter(Toy2dConfigKeys(), ToJson(PaperConfigWithAShift()), "");
+}
+
+TEST(Toy2dConfig, EveryScalarKeyTheWriterWritesIsRead) {
+  const nlohmann::json written = ToJson(PaperConfigWithAShift());
+  const config_testing::PerturbResult r = config_testing::ExpectEveryScalarKeyIsRead(
+      Toy2dConfigKeys(), written, "",
+      [](const nlohmann::json& j) { return ToJson(ParseToy2dConfig(j.dump(), "perturbed.json")); });
+  std::string refused;
+  for (const std::string& k : r.refused) refused += "\n  " + k;
+  // Most keys accept the nudge; the few refused are checked by the range test above.
+  EXPECT_GE(r.read_back, 60) << "refused:" << refused;
+  EXPECT_LE(r.refused.size(), 8u) << refused;
+}
+
+TEST(Toy2dConfig, RunOnlyKeysAreWrittenButNotHashed) {
+  Toy2dExperimentConfig a = PaperConfigWithAShift(), b = a;
+  b.threads = a.threads + 3;
+  b.figure_seed_index = a.figure_seed_index + 1;
+  b.training.progress_every = 7;
+  EXPECT_NE(ToJson(a), ToJson(b));
+  EXPECT_EQ(ToJson(a, true), ToJson(b, true));
+  EXPECT_FALSE(ToJson(a, true)["evaluation"].contains("threads"));
+  // A result key that used to be unsettable (Adam's beta2, the training precision) is hashed.
+  b = a;
+  b.training.adam.beta2 = 0.99;
+  EXPECT_NE(ToJson(a, true), ToJson(b, true));
+  b = a;
+  b.training.precision = core::Precision::kDouble;
+  EXPECT_NE(ToJson(a, true), ToJson(b, true));
+  EXPECT_EQ(ToJson(b)["training"]["precision"], "double");
+}
+
+TEST(Toy2dConfig, TheKeyReferenceIsCurrent) {
+  const std::string path = ASSISTOPT_SOURCE_DIR "/docs/config/toy2d_keys.md";
+  std::string committed;
+  ASSERT_NO_THROW(committed = core::ReadFile(path)) << path;
+  EXPECT_EQ(committed, Toy2dKeyReference())
+      << path << " is stale: run `assistopt toy2d keys > docs/config/toy2d_keys.md`";
 }
 
 TEST(Toy2dConfig, EvaluationSeedsMustNotOverlapCollection) {
