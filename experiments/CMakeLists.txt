@@ -1,6 +1,7 @@
 # The experiment programs: a library of reproductions (used by the CLI and the
 # end-to-end tests), the `assistopt` CLI (one *_cli.cc per module, registered at
-# start-up) and the Google Benchmark binary `assistopt_bench` (one *_bench.cc per module).
+# start-up) and the Google Benchmark binary `assistopt_bench` (one *_bench.cc per module;
+# `assistopt_bench_libtorch`, its LibTorch peer, where LibTorch is found).
 find_package(CLI11 2.0 CONFIG REQUIRED)
 find_package(yaml-cpp 0.6 REQUIRED)
 
@@ -44,4 +45,14 @@ if(ASSISTOPT_BUILD_BENCHMARKS AND bench_sources)
   add_executable(assistopt_bench ${bench_sources})
   assistopt_target_defaults(assistopt_bench)
   target_link_libraries(assistopt_bench PRIVATE assistopt_experiments benchmark::benchmark benchmark::benchmark_main)
+
+  # The LibTorch peer (issue 13): the same model and work in LibTorch under the same
+  # benchmark names, run beside assistopt_bench by scripts/bench_peer.sh. Optional: built
+  # only where LibTorch's CMake config is found (Debian libtorch-dev,
+  # `scripts/setup.sh --with-libtorch`). Its own folder keeps Torch's find-module variables
+  # out of this one.
+  option(ASSISTOPT_BENCH_LIBTORCH "Build assistopt_bench_libtorch when LibTorch is found" ON)
+  if(ASSISTOPT_BENCH_LIBTORCH)
+    add_subdirectory(bench)
+  endif()
 endif()

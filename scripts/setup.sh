@@ -1,8 +1,19 @@
 #!/usr/bin/env bash
 # Installs every Debian package assistopt needs, idempotently: packages already
 # present are skipped and `apt-get update` runs only when something is missing.
-# Usage: scripts/setup.sh
+# Usage: scripts/setup.sh [--with-libtorch]
+#   --with-libtorch  also the LibTorch peer benchmark's packages (Debian libtorch-dev, ~500 MB
+#                    with its dependencies, and the single-threaded OpenBLAS that
+#                    scripts/bench_peer.sh gives it); not needed to build or test assistopt
 set -euo pipefail
+
+with_libtorch=0
+for arg in "$@"; do
+  case "$arg" in
+    --with-libtorch) with_libtorch=1 ;;
+    *) echo "usage: scripts/setup.sh [--with-libtorch]" >&2; exit 2 ;;
+  esac
+done
 
 packages=(
   # toolchain (a bare Debian lacks some of these)
@@ -33,6 +44,10 @@ packages=(
   ros-std-msgs ros-geometry-msgs ros-sensor-msgs ros-trajectory-msgs ros-actionlib-msgs
   python3-sensor-msgs python3-trajectory-msgs python3-genmsg python3-gencpp
 )
+if ((with_libtorch)); then
+  # the LibTorch peer of assistopt_bench (experiments/bench/libtorch_bench.cc, issue 13)
+  packages+=(libtorch-dev libopenblas0-serial)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -21,6 +21,15 @@ add_test(NAME install.ConsumerBuildsAgainstTheInstalledPackage
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer -DGENERATOR=${CMAKE_GENERATOR}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer_test.cmake)
 set_tests_properties(install.ConsumerBuildsAgainstTheInstalledPackage PROPERTIES LABELS install TIMEOUT 300)
+# The LibTorch peer benchmark runs (its self-check against assistopt included), where it is
+# built (LibTorch found, issue 13).
+if(TARGET assistopt_bench_libtorch)
+  add_test(NAME bench.LibtorchPeerSelfCheckAndSmokeRun
+    COMMAND assistopt_bench_libtorch --benchmark_min_time=0.001
+            --benchmark_filter=BM_ModelStep/39|BM_ControlStep/history:1/)
+  set_tests_properties(bench.LibtorchPeerSelfCheckAndSmokeRun PROPERTIES LABELS bench TIMEOUT 120
+    ENVIRONMENT "OMP_NUM_THREADS=1")
+endif()
 if(ASSISTOPT_WITH_SOLVERS)
   add_subdirectory(experiments)
 endif()
