@@ -8,6 +8,7 @@
 
 #include "core/atomic_file.h"
 #include "core/dataset_io.h"
+#include "experiments/plot_script.h"
 #include "robot/sim/outcome.h"
 #include "robot/washing/figures.h"
 
@@ -145,11 +146,7 @@ void WriteDemo(const DemoResult& r, const std::string& dir, const std::string& r
   core::WriteFileAtomically(dir + "/assistance.csv", csv.str());
   if (!r.record.frames.empty())
     WriteFramesPng(r.record.frames, r.record.frame_steps, dir + "/frames.png");
-  WriteEffortsPng(r.record.episode, 0.5,
-                  std::string(ToString(r.options.phase)) + " / " + r.options.object + " / seed " +
-                      std::to_string(r.options.seed) +
-                      "  (shaded: p = 1, the simulated person pushes)",
-                  dir + "/efforts.png");
+  DrawPlotScript("demo_efforts.py", dir);  // efforts.png from dataset/ and metrics.json
 }
 
 }  // namespace assistopt::experiments

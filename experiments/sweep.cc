@@ -24,9 +24,9 @@
 #include "core/model.h"
 #include "core/trainer.h"
 #include "experiments/config_section.h"
+#include "experiments/plot_script.h"
 #include "experiments/run_record.h"
 #include "toy2d/collect.h"
-#include "toy2d/plot.h"
 
 namespace assistopt::experiments {
 
@@ -593,124 +593,6 @@ std::string OverridesText(const nlohmann::json& overrides) {
   return s.empty() ? "(base)" : s;
 }
 
-toy2d::Rgb Palette(size_t i) {
-  static const std::vector<toy2d::Rgb> colors = {
-      {0.12, 0.47, 0.71}, {1.00, 0.50, 0.05}, {0.17, 0.63, 0.17}, {0.84, 0.15, 0.16},
-      {0.58, 0.40, 0.74}, {0.55, 0.34, 0.29}, {0.89, 0.47, 0.76}, {0.50, 0.50, 0.50},
-      {0.74, 0.74, 0.13}, {0.09, 0.75, 0.81}, {0.00, 0.00, 0.50}, {0.50, 0.00, 0.00},
-      {0.00, 0.40, 0.20}, {0.90, 0.75, 0.00}};
-  return colors[i % colors.size()];
-}
-
-// A marker as short segments: '+' (cross), 'x' (diagonal cross), 'd' (diamond).
-void AddMarker(std::vector<toy2d::Series>* out, double x, double y, char shape, double r,
-               toy2d::Rgb color, double width, const std::string& label, double ry = -1) {
-  if (ry < 0) ry = r;
-  auto seg = [&](double x0, double y0, double x1, double y1, const std::string& l) {
-    toy2d::Series s;
-    s.x = {x0, x1};
-    s.y = {y0, y1};
-    s.color = color;
-    s.width = width;
-    s.label = l;
-    out->push_back(s);
-  };
-  if (shape == 'd') {
-    toy2d::Series s;
-    s.x = {x - r, x, x + r, x, x - r};
-    s.y = {y, y + ry, y, y - ry, y};
-    s.color = color;
-    s.width = width;
-    s.label = label;
-    out->push_back(s);
-  } else if (shape == 'x') {
-    seg(x - r, y - ry, x + r, y + ry, label);
-    seg(x - r, y + ry, x + r, y - ry, "");
-  } else {
-    seg(x - r, y, x + r, y, label);
-    seg(x, y - ry, x, y + ry, "");
-  }
-}
-
-void WriteParetoFigure(const std::string& path, const nlohmann::json& methods) {
-  toy2d::LinePanel pareto, ra;
-  pareto.title = "avoid vs reach: sweep on validation (+), selected on test (diamond)";
-  pareto.x_label = "reach goal";
-  pareto.y_label = "avoid obstacle";
-  pareto.y_min = 0.0;
-  pareto.y_max = 1.02;
-  ra.title = "reach and avoid per grid point (validation), selected on test (diamond)";
-  ra.x_label = "grid point (file order)";
-  ra.y_label = "reach and avoid";
-  ra.y_min = 0.0;
-  ra.y_max = 1.02;
-  // Iso-lines of the bound reach + avoid - 1 <= reach-and-avoid (exact where reach = 1).
-  for (double c : {0.5, 0.7, 0.9}) {
-    toy2d::Series s;
-    s.x = {c, 1.0};
-    s.y = {1.0, c};
-    s.color = {0.7, 0.7, 0.7};
-    s.dashed = true;
-    s.width = 1.0;
-    s.label = c == 0.9 ? "reach+avoid-1 = 0.5/0.7/0.9 (reach-and-avoid >= it)" : "";
-    pareto.series.push_back(s);
-  }
-  size_t max_points = 1;
-  for (const auto& m : methods) max_points = std::max(max_points, m["points"].size());
-  toy2d::Series goal;
-  goal.x = {0.0, static_cast<double>(max_points - 1)};
-  goal.y = {0.9, 0.9};
-  goal.color = {0.3, 0.3, 0.3};
-  goal.dashed = true;
-  goal.label = "goal 0.9";
-  ra.series.push_back(goal);
-  size_t i = 0;
-  for (const auto& m : methods) {
-    const toy2d::Rgb color = Palette(i++);
-    toy2d::Series line, line2;
-    line.color = line2.color = color;
-    line.width = line2.width = 0.8;
-    int k = 0;
-    bool first = true;
-    for (const auto& p : m["points"]) {
-      const auto& v = p["validation"];
-      if (!v.is_object()) continue;
-      const double x = v["reach_goal"].get<double>(), y = v["avoid_obstacle"].get<double>();
-      line.x.push_back(x);
-      line.y.push_back(y);
-      AddMarker(&pareto.series, x, y, '+', 0.006, color, 1.2,
-                first ? m["label"].get<std::string>() : "");
-      line2.x.push_back(p["index"].get<double>());
-      line2.y.push_back(v["reach_and_avoid"].get<double>());
-      AddMarker(&ra.series, p["index"].get<double>(), v["reach_and_avoid"].get<double>(), '+', 0.2,
-                color, 1.2, first ? m["label"].get<std::string>() : "", 0.008);
-      first = false;
-      ++k;
-    }
-    if (m["grid_axes"].get<int>() == 1 && line.x.size() > 1) pareto.series.push_back(line);
-    if (line2.x.size() > 1) ra.series.push_back(line2);
-    if (m.contains("selected") && m["selected"].contains("test")) {
-      const auto& t = m["selected"]["test"];
-      AddMarker(&pareto.series, t["reach_goal"].get<double>(), t["avoid_obstacle"].get<double>(),
-                'd', 0.012, color, 2.5, "");
-      AddMarker(&ra.series, m["selected"]["index"].get<double>(),
-                t["reach_and_avoid"].get<double>(), 'd', 0.4, color, 2.5, "", 0.015);
-    }
-  }
-  const std::map<std::string, std::string> names = {{"no_bp", "paper No BP"},
-                                                    {"bp_u", "paper BP u"},
-                                                    {"bp_p", "paper BP p"},
-                                                    {"bp_up", "paper BP u+p"}};
-  const std::map<std::string, double> grey = {
-      {"no_bp", 0.0}, {"bp_u", 0.25}, {"bp_p", 0.45}, {"bp_up", 0.0}};
-  for (const auto& [c, v] : kPaper) {
-    const double g = grey.at(c);
-    AddMarker(&pareto.series, v[0], v[1], c == "bp_up" ? 'd' : 'x', 0.01, {g, g, g}, 2.0,
-              names.at(c));
-  }
-  toy2d::WriteLinePlots(path, {pareto, ra}, 760, 620);
-}
-
 }  // namespace
 
 std::string SweepPlanHash(const SweepConfig& config, const std::vector<SweepPoint>& points) {
@@ -1115,19 +997,16 @@ nlohmann::json RunPlan(const SweepConfig& config, const std::vector<SweepPoint>&
          << Fmt("%.0f%%", 100 * v["grad_p_away"]["share_away"].get<double>()) << " |\n";
     }
   }
-  md << "\n(* = selected.) Figure: `tradeoff.png` (left: avoid against reach for every sweep point "
-        "on validation, "
-        "the selected points on test as diamonds, the paper's four points in grey/black, dashed "
-        "iso-lines of "
-        "reach + avoid - 1, a lower bound of reach-and-avoid that is exact at reach = 1; right: "
-        "reach-and-avoid "
-        "per grid point). Every evaluation is one line of `records.jsonl` (config, seeds, models, "
-        "metrics, git, "
-        "host).\n";
+  md << "\n(* = selected.) Figures (`plots/tradeoff.py` from `tradeoff.json`): `tradeoff.png` "
+        "(avoid against reach on the test seeds: the Pareto front of the selected points, the "
+        "other selected points, the paper's four points) and `tradeoff_grid.png` "
+        "(reach-and-avoid of every grid point on validation, per method, the selected point on "
+        "test). Every evaluation is one line of `records.jsonl` (config, seeds, models, metrics, "
+        "git, host).\n";
   json["seconds"] = Since(t0);
-  WriteParetoFigure(out + "/tradeoff.png", methods_json);
   core::WriteFileAtomically(out + "/tradeoff.md", md.str());
   core::WriteFileAtomically(out + "/tradeoff.json", json.dump(2) + "\n");
+  DrawPlotScript("tradeoff.py", out);
   return json;
 }
 

@@ -14,10 +14,11 @@
 #include "core/atomic_file.h"
 #include "core/dataset_io.h"
 #include "core/message.h"
+#include "experiments/plot_script.h"
 #include "experiments/run_record.h"
 #include "experiments/toy2d_experiment.h"
+#include "toy2d/figure_data.h"
 #include "toy2d/oracle.h"
-#include "toy2d/plot.h"
 
 namespace assistopt::experiments {
 
@@ -44,6 +45,7 @@ struct DatasetModels {
   toy2d::CollectionReport report;
   std::vector<core::AutoregressiveModel> models;
   nlohmann::json training = nlohmann::json::array();
+  std::vector<toy2d::LearningCurve> curves;  // one per model, for learning_curve.csv
 };
 
 // A controller under evaluation: one model, or a dataset's models as one ensemble.
@@ -82,15 +84,9 @@ DatasetModels CollectAndTrain(const Toy2dExperimentConfig& config, int k, const 
     r.model.metadata()["epochs_run"] = std::to_string(r.history.size());
     r.model.metadata()["best_epoch"] = std::to_string(r.best_epoch);
     core::SaveModel(r.model, out + "/" + ModelFile(config, d.first_seed, s));
-    std::vector<double> train_loss, val_loss;
-    for (const auto& h : r.history) {
-      train_loss.push_back(h.train.total);
-      val_loss.push_back(h.validation.total);
-    }
-    if (k == 0 && d.models.empty()) {
-      toy2d::WriteLearningCurve(out + "/learning_curve.png", train_loss, val_loss, {},
-                                "toy2d model, training seed " + std::to_string(s));
-    }
+    std::vector<double> train_loss;
+    for (const auto& h : r.history) train_loss.push_back(h.train.total);
+    d.curves.push_back({d.first_seed, s, r.validation_episodes > 0, r.history});
     d.training.push_back({{"collection_first_seed", d.first_seed},
                           {"seed", s},
                           {"epochs_run", r.history.size()},
@@ -250,6 +246,9 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
                            {"kept_human_steps", r.kept_human_steps}});
     for (const auto& t : data.back().training) training.push_back(t);
   }
+  std::vector<toy2d::LearningCurve> curves;
+  for (const DatasetModels& d : data) curves.insert(curves.end(), d.curves.begin(), d.curves.end());
+  core::WriteFileAtomically(out + "/learning_curve.csv", toy2d::LearningCurvesCsv(curves));
   json["collection"] = collections.front();  // the first dataset (one dataset: the only one)
   json["collections"] = collections;
   json["training"] = training;
@@ -264,12 +263,12 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
   }
   nlohmann::json conditions, per_unit = nlohmann::json::array(),
                              per_dataset = nlohmann::json::array(), between;
-  std::vector<toy2d::TrajectoryPanel> panels;
+  std::vector<toy2d::FigureEpisode> panels;
   for (const Condition& c : config.PaperConditions()) {
     conditions[c.name] = MetricsJson(pooled[c.name].all);
     between[c.name] = SpreadJson(pooled[c.name]);
     const int idx = std::min<int>(config.figure_seed_index, config.episodes - 1);
-    panels.push_back({kLabel.at(c.name), by_condition[c.name][0].episodes[idx]});
+    panels.push_back({c.name, kLabel.at(c.name), by_condition[c.name][0].episodes[idx]});
   }
   for (size_t i = 0; i < units.size(); ++i) {
     nlohmann::json row = {{"unit", units[i].name},
@@ -294,8 +293,7 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
                   {"pooled", pooled_up},
                   {"worst_dataset", worst_up},
                   {"met", goal_met}};
-  toy2d::WriteTrajectoryFigure(out + "/trajectories.png", config.game, panels);
-  toy2d::WriteAssistanceFigure(out + "/assistance.png", panels);
+  core::WriteFileAtomically(out + "/figure_episodes.csv", toy2d::FigureEpisodesCsv(panels));
 
   // 4. Shifted games: the same units, No BP and BP u and p.
   struct ShiftResult {
@@ -502,10 +500,12 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
        << " touched, " << r.discarded_timeout << " timed out); " << r.kept_human_steps << " of "
        << r.kept_steps << " recorded steps have p = 1.\n";
   }
-  md << "\nFigures: `trajectories.png` (one evaluation seed, the four conditions, " << units[0].name
-     << "), `assistance.png` (p over time), `learning_curve.png`.\n";
+  md << "\nFigures (`plots/toy2d_figures.py` from `figure_episodes.csv` and `learning_curve.csv`): "
+        "`trajectories.png` (one evaluation seed, the four conditions, "
+     << units[0].name << "), `assistance.png` (p over time), `learning_curve.png` (every model).\n";
   core::WriteFileAtomically(out + "/path_planning.md", md.str());
   core::WriteFileAtomically(out + "/path_planning.json", json.dump(2) + "\n");
+  DrawPlotScript("toy2d_figures.py", out);  // from figure_episodes.csv, learning_curve.csv
   return json;
 }
 

@@ -7,37 +7,31 @@ fig22_abort.png). The figure episodes are the first test object and scene seed o
 phase, one per condition (traces/<phase>_<object>_s<seed>_t<k>_<condition>_<solver>.csv);
 fig22 is the first episode of the run that aborted (p_pred >= the threshold, the dish
 placed, the robot back at its start, the phase started over).
+Bad or missing input: a message naming the file, line and column; exit status 1.
 """
-import csv
 import glob
 import os
 import re
-import sys
-import tempfile
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+import figure_io
+from figure_io import InputError, plt
 
 CONDITIONS = ["no_bp", "bp_without_p", "bp_without_u", "bp_without_s", "full_bp"]
 NAME = re.compile(r"^(rinse|scrub)_(.+)_s(\d+)_t(\d+)_(no_bp|bp_without_p|bp_without_u|"
                   r"bp_without_s|full_bp)_(.+)\.csv$")
 
 
+COLUMNS = ["attempt", "step", "time", "p_pred", "p_true", "u_error", "s_obj_error", "aborted"] + [
+    f"effort{j}" for j in range(14)]
+
+
 def load(path):
-    rows = list(csv.DictReader(open(path, newline="")))
-    return [{k: float(v) for k, v in r.items()} for r in rows]
+    rows = figure_io.read_csv(path, COLUMNS)
+    return [{k: figure_io.number(path, r, k) for k in COLUMNS} for r in rows]
 
 
-def save(fig, directory, name):
-    out = os.path.join(directory, name)
-    fd, tmp = tempfile.mkstemp(prefix="." + name, suffix=".png", dir=directory)
-    os.close(fd)
-    fig.savefig(tmp, dpi=110, bbox_inches="tight")
-    os.replace(tmp, out)  # atomic: a reader never sees half a PNG
-    plt.close(fig)
-    print(f"wrote {out}")
+def legend_outside(ax, **kwargs):
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False, **kwargs)
 
 
 def main(directory):
@@ -50,7 +44,8 @@ def main(directory):
                 dict(object=obj, seed=int(seed), condition=condition, solver=solver,
                      rows=load(path)))
     if not traces:
-        sys.exit(f"{directory}/traces: no trace")
+        raise InputError(f"{os.path.join(directory, 'traces')}: no trace "
+                         "(<phase>_<object>_s<seed>_t<k>_<condition>_<solver>.csv)")
     phases = [p for p in ("rinse", "scrub") if p in traces]
     # The figure episodes: per phase the first object/seed, the default solver (nsgd).
     figure = {}
@@ -82,12 +77,12 @@ def main(directory):
             first = next(iter(figure[phase].values()))
             ax.set_title(f"{phase}, {first['object']}, seed {first['seed']}")
             ax.grid(True, alpha=0.3)
-        axes[0][0].legend(fontsize=8)
+        legend_outside(axes[0][-1], fontsize=8)
         if key == "p_pred":
             fig.text(0.01, -0.04, "grey: steps the person pushed during the full-BP episode",
                      fontsize=8)
         fig.tight_layout()
-        save(fig, directory, name)
+        figure_io.save(fig, directory, name)
     # Fig 19: efforts of both arms, full BP.
     fig, axes = plt.subplots(2, len(phases), figsize=(6 * len(phases), 6), squeeze=False)
     for col, phase in enumerate(phases):
@@ -104,9 +99,9 @@ def main(directory):
             ax.set_xlabel("time (s)")
             ax.set_ylabel("N m")
             ax.grid(True, alpha=0.3)
-    axes[0][0].legend(fontsize=7, ncol=2)
+    legend_outside(axes[0][-1], fontsize=7)
     fig.tight_layout()
-    save(fig, directory, "fig19_efforts.png")
+    figure_io.save(fig, directory, "fig19_efforts.png")
     # Fig 22: an aborted episode's p_pred over its attempts.
     aborted = [t for phase in phases for t in traces[phase]
                if any(r["aborted"] > 0 for r in t["rows"])]
@@ -125,13 +120,11 @@ def main(directory):
         ax.set_ylabel("p_pred")
         ax.set_title(f"abort and recovery: {t['object']} seed {t['seed']}, {t['condition']}, "
                      f"{t['solver']}")
-        ax.legend(fontsize=8)
+        legend_outside(ax, fontsize=8)
         ax.grid(True, alpha=0.3)
         fig.tight_layout()
-        save(fig, directory, "fig22_abort.png")
+        figure_io.save(fig, directory, "fig22_abort.png")
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
-        sys.exit(__doc__)
-    main(sys.argv[1])
+    figure_io.run(main, __doc__)

@@ -15,6 +15,13 @@ endif()
 # Every C++ source is clang-format clean (issue 12 item 8).
 add_test(NAME format.ClangFormatClean COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(format.ClangFormatClean PROPERTIES LABELS format SKIP_RETURN_CODE 77)
+# Every figure is drawn by a matplotlib script in plots/ from the data a command wrote (issue 12
+# item 7): each script on a tiny fixture, plots/redraw.py, and bad input named; skipped (77)
+# without python3-matplotlib.
+foreach(case Toy2dFigures Tradeoff DemoEfforts LearningCurves WashingFigures Redraw BadInputIsNamed)
+  add_test(NAME plots.${case} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plots/check_plots.sh ${PROJECT_SOURCE_DIR} ${case})
+  set_tests_properties(plots.${case} PROPERTIES LABELS plots SKIP_RETURN_CODE 77 TIMEOUT 120)
+endforeach()
 # The installed package config works for a consumer (find_package(assistopt)).
 add_test(NAME install.ConsumerBuildsAgainstTheInstalledPackage
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}

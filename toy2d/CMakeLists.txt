@@ -1,18 +1,16 @@
 # assistopt::toy2d: the Box2D path-planning game of the paper's section 3.
 find_package(box2d 2.4 REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo>=1.16)
 
 add_library(assistopt_toy2d
   collect.cc
   evaluate.cc
+  figure_data.cc
   learned_control.cc
   control.cc
   game.cc
   human.cc
   metrics.cc
   oracle.cc
-  plot.cc
   runner.cc
   world.cc
 )
@@ -21,6 +19,6 @@ set_target_properties(assistopt_toy2d PROPERTIES EXPORT_NAME toy2d OUTPUT_NAME a
 assistopt_target_defaults(assistopt_toy2d)
 target_link_libraries(assistopt_toy2d
   PUBLIC assistopt::core
-  PRIVATE box2d::box2d PkgConfig::CAIRO)
+  PRIVATE box2d::box2d)
 set_property(GLOBAL APPEND PROPERTY ASSISTOPT_EXPORT_TARGETS assistopt_toy2d)
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION include/assistopt/toy2d FILES_MATCHING PATTERN "*.h")

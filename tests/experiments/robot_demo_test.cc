@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "core/dataset_io.h"
+#include "experiments/plot_script.h"
 
 namespace assistopt::experiments {
 namespace {
@@ -25,9 +26,11 @@ TEST(RunDemo, WritesALoadableEpisodeMetricsAndFigures) {
   EXPECT_EQ(ds.episodes[0].task, "scrub");
   EXPECT_EQ(ds.episodes[0].object, "rice_bowl");
   EXPECT_EQ(ds.layout, core::Layout::Washing());
-  for (const char* f : {"metrics.json", "assistance.csv", "frames.png", "efforts.png"}) {
+  for (const char* f : {"metrics.json", "assistance.csv", "frames.png"}) {
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
   }
+  // plots/demo_efforts.py draws it from dataset/ and metrics.json (python3-matplotlib).
+  if (PlotScriptsCanRun()) EXPECT_TRUE(std::filesystem::exists(dir + "/efforts.png"));
   o.object = "teapot";
   try {
     RunDemo(o);

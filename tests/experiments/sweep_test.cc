@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "core/atomic_file.h"
+#include "experiments/plot_script.h"
 #include "tests/experiments/tiny_sweep.h"
 
 namespace assistopt::experiments {
@@ -117,8 +118,12 @@ TEST(Sweep, RunsSelectsReportsAndSkipsFinishedPointsOnRerun) {
   EXPECT_EQ(first["run"]["validation_evaluated"].get<int>(), 9);
   EXPECT_EQ(first["run"]["test_evaluated"].get<int>(), 3);
   EXPECT_EQ(first["run"]["models_trained"].get<int>(), 2);
-  for (const char* f : {"tradeoff.md", "tradeoff.json", "tradeoff.png", "records.jsonl"}) {
+  for (const char* f : {"tradeoff.md", "tradeoff.json", "records.jsonl"}) {
     EXPECT_TRUE(std::filesystem::exists(o.out + "/" + f)) << f;
+  }
+  if (PlotScriptsCanRun()) {  // plots/tradeoff.py draws them from tradeoff.json
+    for (const char* f : {"tradeoff.png", "tradeoff_grid.png"})
+      EXPECT_TRUE(std::filesystem::exists(o.out + "/" + f)) << f;
   }
   // Records describe themselves.
   const auto records = ReadRecords(o.out + "/records.jsonl");

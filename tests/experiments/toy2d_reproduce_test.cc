@@ -8,6 +8,7 @@
 
 #include "core/atomic_file.h"
 #include "core/dataset_io.h"
+#include "experiments/plot_script.h"
 #include "experiments/sweep.h"
 #include "experiments/toy2d_experiment.h"
 #include "tests/experiments/config_table_check.h"
@@ -33,10 +34,22 @@ TEST(Toy2dReproduce, SmokeRunWritesTheTableJsonAndFigures) {
   const std::string out = TempDir("smoke");
   const nlohmann::json j = Reproduce(SmokeConfig(), out, 1, "smoke");
   for (const char* f :
-       {"path_planning.md", "path_planning.json", "trajectories.png", "assistance.png",
-        "learning_curve.png", "dataset/manifest.json", "models/model_seed1.model"}) {
+       {"path_planning.md", "path_planning.json", "figure_episodes.csv", "learning_curve.csv",
+        "dataset/manifest.json", "models/model_seed1.model"}) {
     EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
   }
+  if (PlotScriptsCanRun()) {  // plots/toy2d_figures.py draws them from the CSV
+    for (const char* f : {"trajectories.png", "assistance.png", "learning_curve.png"})
+      EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
+  }
+  // The figure data: the four conditions' episode on the figure seed, every model's curve.
+  const std::string episodes = core::ReadFile(out + "/figure_episodes.csv");
+  for (const char* c : {"\nno_bp,No BP,", "\nbp_u,BP u,", "\nbp_p,BP p,", "\nbp_up,BP u and p,"})
+    EXPECT_NE(episodes.find(c), std::string::npos) << c;
+  EXPECT_EQ(
+      core::ReadFile(out + "/learning_curve.csv")
+          .rfind("collection_first_seed,training_seed,epoch,train_loss,validation_loss\n1,1,1,", 0),
+      0u);
   for (const char* c : {"no_bp", "bp_u", "bp_p", "bp_up"}) {
     const auto& m = j["conditions"][c];
     EXPECT_EQ(m["episodes"].get<int>(), 6) << c;
