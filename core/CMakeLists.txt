@@ -10,6 +10,7 @@ add_library(assistopt_core
   lstm.cc
   model.cc
   model_io.cc
+  no_optimizer.cc
   normalizer.cc
   optimizer.cc
   trainer.cc

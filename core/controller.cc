@@ -7,7 +7,7 @@ namespace assistopt::core {
 
 bool ControllerOptions::IsValid(std::string* error) const {
   if (!objective.IsValid(error)) return false;
-  if (optimize && !budget.IsValid(error)) return false;
+  if (!budget.IsValid(error)) return false;
   if (!(abort_threshold > 0.0 && abort_threshold <= 1.0)) {
     if (error)
       *error = "controller options: abort_threshold must be in (0, 1], got " +
@@ -96,8 +96,9 @@ Controller::Controller(const std::vector<const AutoregressiveModel*>& models, Bo
   for (const AutoregressiveModel* m : Checked(models))
     members_.emplace_back(*m, options_.objective);
   if (!box_.IsValid(layout().u_dim(), &why)) throw std::invalid_argument("controller: " + why);
-  if (options_.optimize && optimizer_ == nullptr) {
-    throw std::invalid_argument("controller: an optimizer is required when optimize is true");
+  if (optimizer_ == nullptr) {
+    throw std::invalid_argument(
+        "controller: an optimizer is required (No BP is core::NoOptimizer, solver 'none')");
   }
   Reset(0.5 * (box_.lower + box_.upper));
 }
@@ -131,21 +132,19 @@ ControlDecision Controller::Decide(const Eigen::VectorXd& s, const ControlRefere
     d.u = u_prev_;
   }
   box_.Project(d.u);
-  if (options_.optimize) {
-    for (Member& m : members_) m.objective.Reset(m.state, s, m.p_input, refs, m.window);
-    // Horizon > 1: every future control starts from the same point.
-    Eigen::VectorXd plan = d.u.replicate(H, 1);
-    Box plan_box{box_.lower.replicate(H, 1), box_.upper.replicate(H, 1)};
-    const MeanObjective mean(members_);
-    d.summary = optimizer_->Minimize(mean, plan_box, options_.budget, &plan);
-    // The solver contract says the plan is inside the box; enforce it anyway,
-    // since what is commanded must respect the bounds whatever a solver does.
-    plan_box.Project(plan);
-    d.u = plan.head(u_dim);
-  }
+  for (Member& m : members_) m.objective.Reset(m.state, s, m.p_input, refs, m.window);
+  // Horizon > 1: every future control starts from the same point.
+  Eigen::VectorXd plan = d.u.replicate(H, 1);
+  Box plan_box{box_.lower.replicate(H, 1), box_.upper.replicate(H, 1)};
+  const MeanObjective mean(members_);
+  d.summary = optimizer_->Minimize(mean, plan_box, options_.budget, &plan);
+  // The solver contract says the plan is inside the box; enforce it anyway,
+  // since what is commanded must respect the bounds whatever a solver does.
+  plan_box.Project(plan);
+  d.u = plan.head(u_dim);
   // The prediction at the chosen control (the horizon-1 objective is already
-  // set up for this state when it was optimised), averaged over the members.
-  const bool reuse = options_.optimize && H == 1;
+  // set up for this state), averaged over the members.
+  const bool reuse = H == 1;
   for (Member& m : members_) {
     ControlObjective& at_u = reuse ? m.objective : m.prediction;
     if (!reuse) at_u.Reset(m.state, s, m.p_input, refs, m.window);

@@ -41,7 +41,6 @@ struct ControllerOptions {
   Budget budget;                 // paper C_iter^test = 5 iterations
   double abort_threshold = 0.8;  // paper: abort when p_pred >= 0.8
   StartPoint start = StartPoint::kPredicted;
-  bool optimize = true;  // false: "No BP", execute the start point
 
   bool IsValid(std::string* error) const;
 };
@@ -51,14 +50,15 @@ struct ControlDecision {
   double p_pred = 0.0;     // predicted assistance rate p_{t+1} at u
   Eigen::VectorXd x_pred;  // predicted x_{t+1}, physical units
   bool abort = false;      // p_pred >= abort_threshold
-  Summary summary;         // the solver's report (empty solver name for No BP)
+  Summary summary;         // the solver's report ("none" for No BP)
   double seconds = 0.0;    // wall time of Decide
 };
 
 class Controller {
  public:
-  // `optimizer` may be null only when options.optimize is false. The model and
-  // optimizer must outlive the controller. Throws on invalid options or box.
+  // `optimizer` must not be null; "No BP" (execute the start point) is core::NoOptimizer,
+  // the registry's `none`. The model and optimizer must outlive the controller. Throws on
+  // invalid options, a null optimizer or a bad box.
   Controller(const AutoregressiveModel& model, Box box, ControllerOptions options,
              Optimizer* optimizer);
   // The ensemble of `models` (at least one, all with the same layout; each must

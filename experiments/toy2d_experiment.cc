@@ -173,7 +173,10 @@ std::vector<Condition> Toy2dExperimentConfig::PaperConditions() const {
   auto with = [&](const char* name, bool optimize, double b_u, double b_p) {
     Condition c = base;
     c.name = name;
-    c.controller.optimize = optimize;
+    if (!optimize) {  // No BP is the solver that does not optimise
+      c.solver = "none";
+      c.solver_options.clear();
+    }
     c.controller.objective.beta_u = b_u;
     c.controller.objective.beta_p = b_p;
     return c;
@@ -260,11 +263,9 @@ ConditionResult Evaluate(const std::vector<const core::AutoregressiveModel*>& mo
   std::string why;
   if (!o.controller.IsValid(&why))
     throw std::invalid_argument("condition " + condition.name + ": " + why);
-  if (condition.controller.optimize) {
-    o.optimizer = [&condition] {
-      return solvers::MakeOptimizer(condition.solver, condition.solver_options);
-    };
-  }
+  o.optimizer = [&condition] {
+    return solvers::MakeOptimizer(condition.solver, condition.solver_options);
+  };
   o.episodes = episodes;
   o.first_seed = first_seed;
   o.threads = config.threads;

@@ -338,7 +338,7 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
                  config.table_episodes);
     ConditionResult oracle;
     oracle.condition.name = "oracle";
-    oracle.condition.controller.optimize = false;
+    oracle.condition.solver = "none";  // it plans; no learned control is optimised
     for (int i = 0; i < config.table_episodes; ++i) {
       oracle.episodes.push_back(toy2d::PlanOracle(config.game, config.first_eval_seed + i).episode);
     }

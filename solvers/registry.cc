@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/no_optimizer.h"
 #include "solvers/cem/cem.h"
 #include "solvers/ceres/ceres_solver.h"
 #include "solvers/internal/option_table.h"
@@ -117,6 +118,20 @@ Entry NloptEntry(NloptAlgorithm algorithm, std::string description, bool gradien
 const std::vector<Entry>& Entries() {
   static const std::vector<Entry> entries = [] {
     std::vector<Entry> e;
+    e.push_back({{"none",
+                  "no optimisation (the paper's No BP): the start point, projected into the box",
+                  "assistopt",
+                  false,
+                  false,
+                  "projection of the start point",
+                  {},
+                  /*optimises=*/false},
+                 [](const Options& o) -> std::unique_ptr<core::Optimizer> {
+                   if (!o.empty())
+                     throw std::invalid_argument("solver 'none' takes no options, got '" +
+                                                 o.begin()->first + "'");
+                   return std::make_unique<core::NoOptimizer>();
+                 }});
     e.push_back(
         {{"nsgd", "the paper's Algorithm 2: normalised gradient steps u -= eps g/|g|, clipped",
           "assistopt", true, false, "projection (clip) after every step", NsgdTable().Docs()},

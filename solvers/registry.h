@@ -1,6 +1,7 @@
 // Builds a core::Optimizer from a registry name and string options, so that YAML
-// configs and sweeps can name solvers: `nsgd`, `nlopt:lbfgs`, `nlopt:mma`,
-// `nlopt:slsqp`, `nlopt:bobyqa`, `nlopt:cobyla`, `ipopt`, `ceres:lbfgs`, `cem`.
+// configs and sweeps can name solvers: `none` (no optimisation: the paper's No BP), `nsgd`,
+// `nlopt:lbfgs`, `nlopt:mma`, `nlopt:slsqp`, `nlopt:bobyqa`, `nlopt:cobyla`, `ipopt`,
+// `ceres:lbfgs`, `cem`.
 //
 //   auto solver = solvers::MakeOptimizer("nsgd", {{"epsilon", "0.02"}});
 //   core::Summary s = solver->Minimize(f, box, budget, &u);
@@ -34,6 +35,7 @@ struct SolverInfo {
   bool honours_constraints = false;  // enforces c(u) <= 0; otherwise only reports it
   std::string bounds;                // how u_min <= u <= u_max is kept
   std::vector<OptionDoc> options;
+  bool optimises = true;  // false only for `none`: one evaluation, no budget to use
 };
 
 // The solver registered under `name`, configured from `options` (key -> value).

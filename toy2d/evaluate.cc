@@ -57,9 +57,9 @@ EvaluationResult Evaluate(const std::vector<const core::AutoregressiveModel*>& m
                           const GameConfig& game, const EvaluationOptions& options) {
   std::string why;
   if (!options.controller.IsValid(&why)) throw std::invalid_argument(why);
-  if (options.controller.optimize && !options.optimizer)
+  if (!options.optimizer)
     throw std::invalid_argument(
-        "toy2d::Evaluate: controller.optimize without an optimizer factory");
+        "toy2d::Evaluate: no optimizer factory (No BP is core::NoOptimizer, solver 'none')");
   const int episodes = options.episodes;
   EvaluationResult result;
   result.episodes.resize(episodes);
@@ -71,9 +71,7 @@ EvaluationResult Evaluate(const std::vector<const core::AutoregressiveModel*>& m
       for (int i = w; i < episodes; i += workers) {
         // A fresh solver per episode, so no solver state (a sampler's RNG) crosses
         // episodes: results do not depend on the number of workers.
-        std::unique_ptr<core::Optimizer> optimizer;
-        if (options.controller.optimize) optimizer = options.optimizer();
-        LearnedControl source(models, game, options.controller, std::move(optimizer));
+        LearnedControl source(models, game, options.controller, options.optimizer());
         result.episodes[i] = RunEpisode(g, source, options.first_seed + i);
       }
     } catch (...) {

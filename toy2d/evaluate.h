@@ -36,7 +36,7 @@ GradientDiagnostic ComputeGradientDiagnostic(const std::vector<EpisodeResult>& e
 
 struct EvaluationOptions {
   core::ControllerOptions controller;
-  OptimizerFactory optimizer;  // required when controller.optimize
+  OptimizerFactory optimizer;  // required; No BP: a core::NoOptimizer
   int episodes = 200;
   long long first_seed = 1000000;  // games first_seed .. first_seed + episodes - 1
   int threads = 2;

@@ -23,7 +23,7 @@ namespace assistopt::toy2d {
 
 class LearnedControl final : public ControlSource {
  public:
-  // `optimizer` may be null when options.optimize is false (No BP).
+  // `optimizer` must not be null (No BP: core::NoOptimizer).
   LearnedControl(const std::vector<const core::AutoregressiveModel*>& models,
                  const GameConfig& game, const core::ControllerOptions& options,
                  std::unique_ptr<core::Optimizer> optimizer);

@@ -6,6 +6,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/no_optimizer.h"
+
 namespace assistopt::robot::washing {
 
 LivePreprocessTransform::LivePreprocessTransform(const core::AutoregressiveModel& model)
@@ -103,7 +105,6 @@ ConditionTerms TermsOf(Condition condition) {
 
 core::ControllerOptions ApplyCondition(Condition condition, core::ControllerOptions base) {
   const ConditionTerms t = TermsOf(condition);
-  base.optimize = t.optimize;
   if (!t.optimize) base.start = core::StartPoint::kPredicted;
   if (!t.s) base.objective.beta_s = 0.0;
   if (!t.u) base.objective.beta_u = 0.0;
@@ -195,16 +196,21 @@ WashController::WashController(const core::AutoregressiveModel& model,
     throw std::invalid_argument("WashController: the model's layout is not Layout::Washing()");
   core::ControllerOptions c = ApplyCondition(options_.condition, options_.controller);
   c.abort_threshold = options_.abort_threshold;
-  if (c.optimize) {
+  const bool optimize = TermsOf(options_.condition).optimize;
+  if (optimize) {
     if (!make_optimizer)
       throw std::invalid_argument("WashController: an optimizer factory is required");
     inner_ = make_optimizer();
     if (!inner_) throw std::invalid_argument("WashController: the optimizer factory returned null");
+  } else {
+    // No BP executes the model's prediction inside the joint limits; the step box B_t is
+    // the solver's (what reaches the arm is velocity-clamped when commanded either way).
+    inner_ = std::make_unique<core::NoOptimizer>();
   }
   bounded_ = std::make_unique<BoundedOptimizer>(inner_.get());
   // The joint limits of the default model: every Pr2Model has the same (pr2_description).
   controller_ = std::make_unique<core::Controller>(model, JointLimitBox(Pr2Model()), c,
-                                                   c.optimize ? bounded_.get() : nullptr);
+                                                   optimize ? bounded_.get() : inner_.get());
   const core::Layout& layout = model.layout();
   refs_ = core::ControlReferences::None(layout);
   raw_s_.setZero(layout.s_dim());

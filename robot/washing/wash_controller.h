@@ -75,7 +75,7 @@ struct ConditionTerms {
 };
 ConditionTerms TermsOf(Condition condition);
 // `base` with exactly the condition's terms: a disabled term's beta becomes 0, enabled
-// betas keep their values; No BP sets optimize = false and start = kPredicted.
+// betas keep their values; No BP sets start = kPredicted (its solver is core::NoOptimizer).
 core::ControllerOptions ApplyCondition(Condition condition, core::ControllerOptions base);
 // Clears the masks of the disabled s and u terms (so neither they nor the delta window
 // contribute); p has no mask, its beta is 0.

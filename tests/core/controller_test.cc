@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/no_optimizer.h"
 #include "core/trainer.h"
 #include "tests/core/test_util.h"
 
@@ -54,8 +55,8 @@ TEST(Controller, NoBpExecutesTheModelsOwnPredictionInsideTheBox) {
   const Layout layout = testing::MakeLayout(2, 0, 2);
   const AutoregressiveModel model = testing::RandomModel(layout, 6, 3);
   ControllerOptions options;
-  options.optimize = false;
-  Controller c(model, UnitBox(2), options, nullptr);
+  NoOptimizer none;
+  Controller c(model, UnitBox(2), options, &none);
   c.Reset(Eigen::Vector2d(0.2, 0.1));
   Eigen::VectorXd s(2);
   s << 0.0, 0.0;
@@ -118,9 +119,9 @@ TEST(Controller, AbortsWhenPredictedAssistanceReachesTheThreshold) {
   t.adam.learning_rate = 5e-3;
   const AutoregressiveModel model = Trainer(t).Train(data).model;
   ControllerOptions options;
-  options.optimize = false;
+  NoOptimizer none;
   options.abort_threshold = 0.8;
-  Controller c(model, UnitBox(2), options, nullptr);
+  Controller c(model, UnitBox(2), options, &none);
   // Drive along +x from x = 0: the abort must come once x passes 1, not before.
   c.Reset(Eigen::Vector2d(1.0, 0.0));
   int abort_step = -1;
@@ -143,8 +144,8 @@ TEST(Controller, CommitRejectsWrongSizesNonFiniteValuesAndABadLabel) {
   const Layout layout = testing::MakeLayout(2, 0, 2);
   const AutoregressiveModel model = testing::RandomModel(layout, 3, 7);
   ControllerOptions options;
-  options.optimize = false;
-  Controller c(model, UnitBox(2), options, nullptr);
+  NoOptimizer none;
+  Controller c(model, UnitBox(2), options, &none);
   EXPECT_THROW(c.Commit(Eigen::VectorXd::Zero(3), Eigen::VectorXd::Zero(2)), std::invalid_argument);
   EXPECT_THROW(c.Commit(Eigen::VectorXd::Zero(2), Eigen::VectorXd::Zero(1)), std::invalid_argument);
   EXPECT_THROW(c.Commit(Eigen::VectorXd::Zero(2), Eigen::VectorXd::Constant(2, NAN)),
@@ -191,18 +192,18 @@ TEST(Controller, AnEnsembleStartsFromTheMeanPredictionAndReportsTheMeanAssistanc
   const AutoregressiveModel m1 = testing::RandomModel(layout, 5, 11),
                             m2 = testing::RandomModel(layout, 5, 12);
   ControllerOptions options;
-  options.optimize =
-      false;  // No BP: the executed control is the start point, so each step can be checked
+  // No BP: the executed control is the start point, so each step can be checked.
+  NoOptimizer none;
   const Eigen::Vector2d u0(0.3, -0.1);
   const Box wide{Eigen::Vector2d::Constant(-5.0), Eigen::Vector2d::Constant(5.0)};
-  Controller c1(m1, wide, options, nullptr), c2(m2, wide, options, nullptr);
-  Controller both(std::vector<const AutoregressiveModel*>{&m1, &m2}, wide, options, nullptr);
+  Controller c1(m1, wide, options, &none), c2(m2, wide, options, &none);
+  Controller both(std::vector<const AutoregressiveModel*>{&m1, &m2}, wide, options, &none);
   for (Controller* c : {&c1, &c2, &both}) c->Reset(u0);
   // A member's p at a given u: a controller whose box is that single point, replaying the history.
   std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> history;
   auto p_at = [&](const AutoregressiveModel& m, const Eigen::VectorXd& s,
                   const Eigen::VectorXd& u) {
-    Controller probe(m, Box{u, u}, options, nullptr);
+    Controller probe(m, Box{u, u}, options, &none);
     probe.Reset(u);
     for (const auto& [hs, hu] : history) probe.Commit(hs, hu);
     return probe.Decide(s, ControlReferences::None(layout)).p_pred;
@@ -229,16 +230,29 @@ TEST(Controller, AnEnsembleStartsFromTheMeanPredictionAndReportsTheMeanAssistanc
   EXPECT_GT(compared, 3);
 }
 
+TEST(Controller, ANullOptimizerIsRefusedNoBpIsTheNoneSolver) {
+  const Layout layout = testing::MakeLayout(2, 0, 2);
+  const AutoregressiveModel model = testing::RandomModel(layout, 3, 5);
+  EXPECT_THROW(Controller(model, UnitBox(2), ControllerOptions{}, nullptr), std::invalid_argument);
+  NoOptimizer none;
+  Controller c(model, UnitBox(2), ControllerOptions{}, &none);
+  c.Reset(Eigen::Vector2d(3.0, -0.5));  // outside the box: projected, then kept
+  const ControlDecision d = c.Step(Eigen::Vector2d::Zero(), ControlReferences::None(layout));
+  EXPECT_EQ(d.u, Eigen::Vector2d(1.0, -0.5));
+  EXPECT_EQ(d.summary.solver, "none");
+  EXPECT_EQ(d.summary.iterations, 0);
+  EXPECT_EQ(d.summary.evaluations, 1);
+}
+
 TEST(Controller, AnEnsembleRejectsNoModelsANullModelAndMixedLayouts) {
   const Layout a = testing::MakeLayout(2, 0, 2), b = testing::MakeLayout(3, 0, 2);
   const AutoregressiveModel ma = testing::RandomModel(a, 3, 1), mb = testing::RandomModel(b, 3, 2);
   ControllerOptions options;
-  options.optimize = false;
+  NoOptimizer none;
   using Models = std::vector<const AutoregressiveModel*>;
-  EXPECT_THROW(Controller(Models{}, UnitBox(2), options, nullptr), std::invalid_argument);
-  EXPECT_THROW(Controller(Models{&ma, nullptr}, UnitBox(2), options, nullptr),
-               std::invalid_argument);
-  EXPECT_THROW(Controller(Models{&ma, &mb}, UnitBox(2), options, nullptr), std::invalid_argument);
+  EXPECT_THROW(Controller(Models{}, UnitBox(2), options, &none), std::invalid_argument);
+  EXPECT_THROW(Controller(Models{&ma, nullptr}, UnitBox(2), options, &none), std::invalid_argument);
+  EXPECT_THROW(Controller(Models{&ma, &mb}, UnitBox(2), options, &none), std::invalid_argument);
 }
 
 }  // namespace

@@ -34,7 +34,7 @@ TEST(Sweep, ExpandsTheCartesianProductOfEachMethodsGrid) {
   const std::vector<SweepPoint> points = ExpandGrid(TinySweep(TempDir("expand")));
   ASSERT_EQ(points.size(), 1u + 6u + 2u);
   EXPECT_EQ(points[0].method, "no_bp");
-  EXPECT_FALSE(points[0].condition.controller.optimize);
+  EXPECT_EQ(points[0].condition.solver, "none");  // No BP is the solver that does not optimise
   // Last axis fastest, values applied to the parsed config.
   EXPECT_EQ(points[1].overrides[0],
             (std::pair<std::string, std::string>{"evaluation.beta_p", "0.1"}));

@@ -453,7 +453,7 @@ TEST(Conditions, EachConditionsObjectiveIsTheSumOfExactlyTheTermsItNames) {
                          Condition::kFullBp}) {
     const ConditionTerms t = TermsOf(cond);
     const core::ControllerOptions co = ApplyCondition(cond, base);
-    ASSERT_TRUE(co.optimize);
+    ASSERT_TRUE(t.optimize);
     core::ControlReferences r = full;
     ApplyCondition(cond, &r);
     core::ControlObjective obj(model, co.objective);
@@ -505,7 +505,7 @@ TEST(Conditions, EachConditionsObjectiveIsTheSumOfExactlyTheTermsItNames) {
 
 TEST(Conditions, NoBpExecutesTheModelsPredictionWithoutASolver) {
   const core::ControllerOptions co = ApplyCondition(Condition::kNoBp, core::ControllerOptions{});
-  EXPECT_FALSE(co.optimize);
+  EXPECT_FALSE(TermsOf(Condition::kNoBp).optimize);
   EXPECT_EQ(co.start, core::StartPoint::kPredicted);
   Robot robot;
   WashControllerOptions o;
@@ -518,7 +518,8 @@ TEST(Conditions, NoBpExecutesTheModelsPredictionWithoutASolver) {
   core::LstmState state = TrainedModel().InitialState(), next;
   Eigen::VectorXd x_next;
   for (int k = 0; k < 20; ++k) {
-    EXPECT_TRUE(r.steps[k].summary.solver.empty());
+    EXPECT_EQ(r.steps[k].summary.solver, "none");
+    EXPECT_EQ(r.steps[k].summary.iterations, 0);
     if (k > 0) {
       JointVector predicted = x_next.segment(24, 14);
       core::Box b{r.steps[k].lower, r.steps[k].upper};

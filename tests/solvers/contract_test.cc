@@ -74,6 +74,12 @@ class Faulty final : public core::DifferentiableFunction {
 class SolverContract : public ::testing::TestWithParam<std::string> {
  protected:
   std::unique_ptr<core::Optimizer> Make() const { return MakeOptimizer(GetParam()); }
+  // `none` (No BP) evaluates once and stops: budgets and mid-solve exceptions do not apply.
+  bool Optimises() const {
+    for (const auto& info : RegisteredSolvers())
+      if (info.name == GetParam()) return info.optimises;
+    return true;
+  }
   // f = |u - c|^2 in 3 dims, optimum (1, -0.5, 0.25) inside [-2, 2]^3.
   static Quadratic Simple() {
     Eigen::VectorXd c(3);
@@ -157,6 +163,7 @@ TEST_P(SolverContract, KeepsAFeasiblePointWhenTheObjectiveFailsInARegion) {
 }
 
 TEST_P(SolverContract, RethrowsAnObjectiveExceptionAfterStoppingTheBackend) {
+  if (!Optimises()) GTEST_SKIP() << GetParam() << " evaluates once and stops";
   const Rosenbrock inner(4);  // no solver converges in 3 evaluations
   const Faulty f(inner, Faulty::kThrowAfter, 3);
   const core::Box box = MakeBox(4, -2.0, 2.0);
@@ -169,6 +176,7 @@ TEST_P(SolverContract, RethrowsAnObjectiveExceptionAfterStoppingTheBackend) {
 }
 
 TEST_P(SolverContract, HonoursAnEvaluationBudget) {
+  if (!Optimises()) GTEST_SKIP() << GetParam() << " evaluates once and stops";
   const Problem p = RosenbrockProblem(4);
   for (const int max_evaluations : {1, 3, 17}) {
     Eigen::VectorXd u = p.start;
@@ -180,6 +188,7 @@ TEST_P(SolverContract, HonoursAnEvaluationBudget) {
 }
 
 TEST_P(SolverContract, HonoursAnIterationBudget) {
+  if (!Optimises()) GTEST_SKIP() << GetParam() << " evaluates once and stops";
   const Problem p = RosenbrockProblem(4);
   Eigen::VectorXd u = p.start;
   const core::Budget budget{.max_iterations = 3};
@@ -190,6 +199,7 @@ TEST_P(SolverContract, HonoursAnIterationBudget) {
 }
 
 TEST_P(SolverContract, HonoursAWallTimeBudget) {
+  if (!Optimises()) GTEST_SKIP() << GetParam() << " evaluates once and stops";
   const Problem p = RosenbrockProblem(4);
   const Faulty slow(*p.function, Faulty::kSlow);  // 2 ms per evaluation
   Eigen::VectorXd u = p.start;
@@ -214,6 +224,24 @@ TEST_P(SolverContract, RejectsBrokenInputs) {
 }
 
 TEST_P(SolverContract, NameIsTheRegistryName) { EXPECT_EQ(Make()->Name(), GetParam()); }
+
+TEST(NoneSolver, LeavesTheProjectedStartAndReportsItsCost) {
+  Eigen::VectorXd c(3);
+  c << 1.0, -0.5, 0.25;
+  const Quadratic f(Eigen::VectorXd::Ones(3), c);
+  auto none = MakeOptimizer("none");
+  Eigen::VectorXd u = Eigen::Vector3d(5.0, std::nan(""), -0.5);
+  const core::Summary s = none->Minimize(f, MakeBox(3, -2.0, 2.0), {}, &u);
+  EXPECT_EQ(u, Eigen::Vector3d(2.0, 0.0, -0.5));  // clipped, NaN -> the box centre
+  EXPECT_EQ(s.termination, core::Termination::kConverged);
+  EXPECT_EQ(s.iterations, 0);
+  EXPECT_EQ(s.evaluations, 1);
+  double cost = 0.0;
+  f.Evaluate(u.data(), &cost, nullptr);
+  EXPECT_EQ(s.initial_cost, cost);
+  EXPECT_EQ(s.final_cost, cost);
+  EXPECT_THROW(MakeOptimizer("none", {{"epsilon", "1"}}), std::invalid_argument);
+}
 
 std::string SafeName(const ::testing::TestParamInfo<std::string>& info) {
   std::string name = info.param;

@@ -38,12 +38,14 @@ struct Expect {
   enum Kind {
     kOptimum,   // |u - u*|_inf <= tol (or f - f* <= tol when u* is not unique)
     kImproves,  // f(u) < f(u0) (a fair claim for methods that cannot converge tightly)
+    kStays,     // u = the projected start, f(u) = f(u0) (`none`, the paper's No BP)
   } kind = kImproves;
   double tol = 0.0;
 };
 
 constexpr Expect Opt(double tol) { return {Expect::kOptimum, tol}; }
 constexpr Expect Imp() { return {Expect::kImproves, 0.0}; }
+constexpr Expect Stay() { return {Expect::kStays, 0.0}; }
 
 // Columns: bounded_quadratic, rosenbrock2, rosenbrock14, assistance_constraint, model_tracking,
 // trained_model, trained_model_p_max.
@@ -51,6 +53,7 @@ constexpr Expect Imp() { return {Expect::kImproves, 0.0}; }
 // (their u must be feasible and optimal); the others' violation is printed.
 const std::map<std::string, std::vector<Expect>>& Expectations() {
   static const std::map<std::string, std::vector<Expect>> table = {
+      {"none", {Stay(), Stay(), Stay(), Stay(), Stay(), Stay(), Stay()}},
       {"nsgd", {Opt(2e-2), Imp(), Imp(), Imp(), Imp(), Opt(1e-4), Imp()}},
       {"nlopt:lbfgs", {Opt(1e-6), Opt(1e-4), Opt(1e-4), Imp(), Opt(1e-8), Opt(1e-6), Imp()}},
       {"nlopt:mma", {Opt(1e-6), Opt(1e-3), Opt(1e-3), Opt(1e-4), Opt(1e-6), Opt(1e-6), Opt(1e-5)}},
@@ -106,6 +109,14 @@ TEST_P(SolverHarness, ReachesTheKnownOptimum) {
   if (constrained && honours) {
     EXPECT_LE(s.max_constraint_violation, 1e-6);
     EXPECT_TRUE(s.Succeeded());
+  }
+  if (expect.kind == Expect::kStays) {
+    Eigen::VectorXd projected = p.start;
+    p.box.Project(projected);
+    EXPECT_EQ(u, projected);
+    EXPECT_EQ(s.final_cost, s.initial_cost);
+    EXPECT_EQ(s.evaluations, 1);
+    return;
   }
   if (expect.kind == Expect::kImproves) {
     if (!constrained || honours) {

@@ -7,6 +7,7 @@
 #include <atomic>
 
 #include "core/layout.h"
+#include "core/no_optimizer.h"
 #include "core/normalizer.h"
 
 namespace assistopt::toy2d {
@@ -42,7 +43,7 @@ core::AutoregressiveModel Model() {
 
 EvaluationOptions Options(int episodes, int threads) {
   EvaluationOptions o;
-  o.controller.optimize = false;  // No BP
+  o.optimizer = [] { return std::make_unique<core::NoOptimizer>(); };  // No BP
   o.episodes = episodes;
   o.first_seed = 700;
   o.threads = threads;
@@ -56,7 +57,6 @@ TEST(Evaluate, ResultsDoNotDependOnTheNumberOfWorkers) {
   for (const bool optimize : {false, true}) {
     EvaluationOptions one = Options(5, 1), three = Options(5, 3);
     for (EvaluationOptions* o : {&one, &three}) {
-      o->controller.optimize = optimize;
       if (optimize) o->optimizer = [&made] { return std::make_unique<StepOptimizer>(&made); };
     }
     const EvaluationResult a = Evaluate({&model}, game, one), b = Evaluate({&model}, game, three);
@@ -76,7 +76,7 @@ TEST(Evaluate, TheOptimiserChangesTheGameAndIsRequiredWhenOptimizing) {
   const GameConfig game;
   EvaluationOptions o = Options(3, 1);
   const EvaluationResult no_bp = Evaluate({&model}, game, o);
-  o.controller.optimize = true;
+  o.optimizer = nullptr;
   EXPECT_THROW(Evaluate({&model}, game, o), std::invalid_argument);
   std::atomic<int> made{0};
   o.optimizer = [&made] { return std::make_unique<StepOptimizer>(&made); };

@@ -4,6 +4,7 @@
 
 #include "core/controller.h"
 #include "core/model.h"
+#include "core/no_optimizer.h"
 #ifdef HAVE_SOLVERS
 #include "solvers/registry.h"
 #endif
@@ -22,8 +23,8 @@ int main() {
 #ifdef HAVE_SOLVERS
   auto solver = assistopt::solvers::MakeOptimizer("nsgd");
 #else
-  options.optimize = false;
-  Optimizer* solver_ptr = nullptr;
+  NoOptimizer none;  // No BP
+  Optimizer* solver_ptr = &none;
 #endif
   Box box{Eigen::VectorXd::Constant(2, -1.0), Eigen::VectorXd::Constant(2, 1.0)};
 #ifdef HAVE_SOLVERS
