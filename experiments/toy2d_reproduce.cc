@@ -210,98 +210,50 @@ std::string ShiftText(const nlohmann::json& base, const nlohmann::json& shifted)
   return text.empty() ? "(none)" : text;
 }
 
-}  // namespace
+// What a reproduction computed: the stages below fill it, the reporters read it.
+struct ShiftResult {
+  std::string name, change;
+  Pooled no_bp, bp_up;
+};
 
-nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string& out,
-                         long long seed, const std::string& config_path) {
-  std::string why;
-  if (!config.IsValid(&why)) throw std::invalid_argument(config_path + ": " + why);
-  const auto t0 = Clock::now();
-  std::filesystem::create_directories(out + "/models");
-  nlohmann::json json = RunRecord(seed, ToJson(config));
-  json["config_file"] = config_path;
-
-  // 1. What the teacher does, on seeds apart from collection and evaluation.
-  std::fprintf(stderr, "toy2d: measuring the scripted human ...\n");
-  const toy2d::TeacherEffect teacher =
-      toy2d::MeasureTeacher(config.game, config.collection.initial, config.collection.human,
-                            config.first_eval_seed + 5000000, 500);
-  json["teacher"] = {{"seeds", teacher.seeds},
-                     {"straight_line_touch_rate", teacher.straight_touch_rate()},
-                     {"human_prevented_rate", teacher.prevented_rate()},
-                     {"human_success_rate", teacher.success_rate()}};
-
-  // 2. Demonstrations and models, dataset by dataset.
+struct ReproduceResult {
+  toy2d::TeacherEffect teacher;
   std::vector<DatasetModels> data;
-  nlohmann::json collections = nlohmann::json::array(), training = nlohmann::json::array();
-  for (int k = 0; k < config.datasets; ++k) {
-    data.push_back(CollectAndTrain(config, k, out));
-    const toy2d::CollectionReport& r = data.back().report;
-    collections.push_back({{"first_seed", data.back().first_seed},
-                           {"attempts", r.attempts},
-                           {"kept", r.kept},
-                           {"discarded_touch", r.discarded_touch},
-                           {"discarded_timeout", r.discarded_timeout},
-                           {"kept_steps", r.kept_steps},
-                           {"kept_human_steps", r.kept_human_steps}});
-    for (const auto& t : data.back().training) training.push_back(t);
-  }
-  std::vector<toy2d::LearningCurve> curves;
-  for (const DatasetModels& d : data) curves.insert(curves.end(), d.curves.begin(), d.curves.end());
-  core::WriteFileAtomically(out + "/learning_curve.csv", toy2d::LearningCurvesCsv(curves));
-  json["collection"] = collections.front();  // the first dataset (one dataset: the only one)
-  json["collections"] = collections;
-  json["training"] = training;
-  const std::vector<Unit> units = MakeUnits(config, data);
-
-  // 3. The paper's four conditions, for every unit, then pooled and per dataset.
+  std::vector<Unit> units;  // point into data's models
   std::map<std::string, PerUnit> by_condition;
   std::map<std::string, Pooled> pooled;
-  for (const Condition& c : config.PaperConditions()) {
-    by_condition[c.name] = EvaluateUnits(units, config, c, "table");
-    pooled[c.name] = PoolUnits(by_condition[c.name], units, config.datasets);
-  }
-  nlohmann::json conditions, per_unit = nlohmann::json::array(),
-                             per_dataset = nlohmann::json::array(), between;
-  std::vector<toy2d::FigureEpisode> panels;
-  for (const Condition& c : config.PaperConditions()) {
-    conditions[c.name] = MetricsJson(pooled[c.name].all);
-    between[c.name] = SpreadJson(pooled[c.name]);
-    const int idx = std::min<int>(config.figure_seed_index, config.episodes - 1);
-    panels.push_back({c.name, kLabel.at(c.name), by_condition[c.name][0].episodes[idx]});
-  }
-  for (size_t i = 0; i < units.size(); ++i) {
-    nlohmann::json row = {{"unit", units[i].name},
-                          {"collection_first_seed", data[units[i].dataset].first_seed}};
-    for (const char* c : kConditions) row[c] = MetricsJson(by_condition[c][i]);
-    per_unit.push_back(row);
-  }
-  for (int k = 0; k < config.datasets; ++k) {
-    nlohmann::json row = {{"collection_first_seed", data[k].first_seed}};
-    for (const char* c : kConditions) row[c] = MetricsJson(pooled[c].datasets[k]);
-    per_dataset.push_back(row);
-  }
-  json["conditions"] = conditions;
-  json["conditions_per_model"] = per_unit;
-  json["conditions_per_dataset"] = per_dataset;
-  json["between_datasets"] = between;
-  const double pooled_up = pooled["bp_up"].all.metrics.reach_and_avoid_rate;
-  const double worst_up = pooled["bp_up"].spread.min;
-  const bool goal_met = pooled_up >= kGoalPooled && worst_up >= kGoalWorstDataset;
-  json["goal"] = {{"bp_up_reach_and_avoid_pooled_at_least", kGoalPooled},
-                  {"worst_dataset_at_least", kGoalWorstDataset},
-                  {"pooled", pooled_up},
-                  {"worst_dataset", worst_up},
-                  {"met", goal_met}};
-  core::WriteFileAtomically(out + "/figure_episodes.csv", toy2d::FigureEpisodesCsv(panels));
+  std::vector<toy2d::FigureEpisode> panels;  // the figure's episode of each condition
+  std::vector<ShiftResult> shifts;
+  std::vector<ConditionResult> solver_rows;  // the solver table, the oracle last
+  double seconds = 0.0;                      // up to the end of the solver table
 
-  // 4. Shifted games: the same units, No BP and BP u and p.
-  struct ShiftResult {
-    std::string name, change;
-    Pooled no_bp, bp_up;
-  };
-  std::vector<ShiftResult> shift_rows;
-  nlohmann::json shifts_json = nlohmann::json::array();
+  double PooledUp() const { return pooled.at("bp_up").all.metrics.reach_and_avoid_rate; }
+  double WorstUp() const { return pooled.at("bp_up").spread.min; }
+  bool GoalMet() const { return PooledUp() >= kGoalPooled && WorstUp() >= kGoalWorstDataset; }
+};
+
+// 1. What the teacher does, on seeds apart from collection and evaluation.
+toy2d::TeacherEffect MeasureTeacher(const Toy2dExperimentConfig& config) {
+  std::fprintf(stderr, "toy2d: measuring the scripted human ...\n");
+  return toy2d::MeasureTeacher(config.game, config.collection.initial, config.collection.human,
+                               config.first_eval_seed + 5000000, 500);
+}
+
+// 3. The paper's four conditions, for every unit, then pooled and per dataset.
+void EvaluatePaperConditions(const Toy2dExperimentConfig& config, ReproduceResult* r) {
+  for (const Condition& c : config.PaperConditions()) {
+    r->by_condition[c.name] = EvaluateUnits(r->units, config, c, "table");
+    r->pooled[c.name] = PoolUnits(r->by_condition[c.name], r->units, config.datasets);
+  }
+  const int idx = std::min<int>(config.figure_seed_index, config.episodes - 1);
+  for (const Condition& c : config.PaperConditions())
+    r->panels.push_back({c.name, kLabel.at(c.name), r->by_condition[c.name][0].episodes[idx]});
+}
+
+// 4. Shifted games: the same units, No BP and BP u and p.
+std::vector<ShiftResult> EvaluateShifts(const Toy2dExperimentConfig& config,
+                                        const std::vector<Unit>& units) {
+  std::vector<ShiftResult> rows;
   const nlohmann::json settings = ToJson(config);
   for (size_t i = 0; i < config.shifts.size(); ++i) {
     Toy2dExperimentConfig shifted = config;
@@ -309,69 +261,128 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
     ShiftResult r;
     r.name = config.shifts[i].name;
     r.change = ShiftText(settings["game"], settings["shifts"][i]["game"]);
-    nlohmann::json sj = {{"name", r.name}, {"change", r.change}};
     for (const char* name : {"no_bp", "bp_up"}) {
       const Condition c = config.PaperCondition(name);
       Pooled& p = c.name == "no_bp" ? r.no_bp : r.bp_up;
       p = PoolUnits(EvaluateUnits(units, shifted, c, "shift " + r.name), units, config.datasets);
-      sj[name] = MetricsJson(p.all);
-      sj[name]["between_datasets"] = SpreadJson(p);
     }
-    shifts_json.push_back(sj);
-    shift_rows.push_back(std::move(r));
+    rows.push_back(std::move(r));
   }
-  json["shifts"] = shifts_json;
+  return rows;
+}
 
-  // 5. The solver table on the first unit.
-  nlohmann::json solvers_json;
-  std::vector<ConditionResult> solver_rows;
-  if (config.table_episodes > 0) {
-    for (const Condition& c : config.SolverConditions()) {
-      std::fprintf(stderr, "toy2d: solver table, %s: %d episodes ...\n", c.name.c_str(),
-                   config.table_episodes);
-      solver_rows.push_back(
-          Evaluate(units[0].models, config, c, config.table_episodes, config.first_eval_seed));
-      solvers_json[c.name] = MetricsJson(solver_rows.back());
-    }
-    // The ceiling: a planner that knows the obstacle's future, on the same seeds.
-    std::fprintf(stderr, "toy2d: oracle (knows the obstacle's future): %d episodes ...\n",
+// 5. The solver table on the first unit, and the oracle's ceiling on the same seeds.
+std::vector<ConditionResult> EvaluateSolverTable(const Toy2dExperimentConfig& config,
+                                                 const Unit& unit) {
+  std::vector<ConditionResult> rows;
+  if (config.table_episodes <= 0) return rows;
+  for (const Condition& c : config.SolverConditions()) {
+    std::fprintf(stderr, "toy2d: solver table, %s: %d episodes ...\n", c.name.c_str(),
                  config.table_episodes);
-    ConditionResult oracle;
-    oracle.condition.name = "oracle";
-    oracle.condition.solver = "none";  // it plans; no learned control is optimised
-    for (int i = 0; i < config.table_episodes; ++i) {
-      oracle.episodes.push_back(toy2d::PlanOracle(config.game, config.first_eval_seed + i).episode);
-    }
-    oracle.metrics = toy2d::ComputeMetrics(oracle.episodes);
-    solvers_json["oracle"] = MetricsJson(oracle);
-    solver_rows.push_back(oracle);
+    rows.push_back(Evaluate(unit.models, config, c, config.table_episodes, config.first_eval_seed));
   }
-  json["solvers"] = solvers_json;
-  json["seconds"] = Since(t0);
+  std::fprintf(stderr, "toy2d: oracle (knows the obstacle's future): %d episodes ...\n",
+               config.table_episodes);
+  ConditionResult oracle;
+  oracle.condition.name = "oracle";
+  oracle.condition.solver = "none";  // it plans; no learned control is optimised
+  for (int i = 0; i < config.table_episodes; ++i)
+    oracle.episodes.push_back(toy2d::PlanOracle(config.game, config.first_eval_seed + i).episode);
+  oracle.metrics = toy2d::ComputeMetrics(oracle.episodes);
+  rows.push_back(oracle);
+  return rows;
+}
 
-  // 6. The report.
-  const int per_dataset_units =
-      config.ensemble ? 1 : static_cast<int>(config.training_seeds.size());
-  std::ostringstream md;
-  md << "# Path planning (paper Table 1) reproduced on the Box2D toy game\n\n"
-     << "Generated by `assistopt toy2d reproduce --config " << config_path << "` (git "
-     << json["git"].get<std::string>() << ", seed " << seed << ", "
-     << json["cpu"].get<std::string>() << "), in " << static_cast<int>(Since(t0)) << " s. "
-     << config.datasets << " independent dataset(s) of " << config.collection.num_episodes
-     << " games × " << config.training_seeds.size() << " training seed(s)"
-     << (config.ensemble ? ", each dataset's models acting as one ensemble controller" : "")
-     << ". Rates are over all " << units.size() * config.episodes << " evaluation episodes of all "
-     << units.size() << " controller(s) pooled (" << config.episodes
-     << " episodes per condition and controller, the same evaluation seeds in every condition), "
-     << "with 95% Wilson intervals; steps are the mean over episodes that reached the goal with a "
-        "95% t-interval.\n\n";
+ReproduceResult Compute(const Toy2dExperimentConfig& config, const std::string& out,
+                        Clock::time_point t0) {
+  ReproduceResult r;
+  r.teacher = MeasureTeacher(config);
+  // 2. Demonstrations and models, dataset by dataset.
+  for (int k = 0; k < config.datasets; ++k) r.data.push_back(CollectAndTrain(config, k, out));
+  r.units = MakeUnits(config, r.data);
+  EvaluatePaperConditions(config, &r);
+  r.shifts = EvaluateShifts(config, r.units);
+  r.solver_rows = EvaluateSolverTable(config, r.units[0]);
+  r.seconds = Since(t0);
+  return r;
+}
+
+// path_planning.json: the run record plus every number of the result.
+nlohmann::json ResultJson(const ReproduceResult& r, const Toy2dExperimentConfig& config,
+                          nlohmann::json json) {
+  const toy2d::TeacherEffect& t = r.teacher;
+  json["teacher"] = {{"seeds", t.seeds},
+                     {"straight_line_touch_rate", t.straight_touch_rate()},
+                     {"human_prevented_rate", t.prevented_rate()},
+                     {"human_success_rate", t.success_rate()}};
+  nlohmann::json collections = nlohmann::json::array(), training = nlohmann::json::array();
+  for (const DatasetModels& d : r.data) {
+    const toy2d::CollectionReport& c = d.report;
+    collections.push_back({{"first_seed", d.first_seed},
+                           {"attempts", c.attempts},
+                           {"kept", c.kept},
+                           {"discarded_touch", c.discarded_touch},
+                           {"discarded_timeout", c.discarded_timeout},
+                           {"kept_steps", c.kept_steps},
+                           {"kept_human_steps", c.kept_human_steps}});
+    for (const auto& one : d.training) training.push_back(one);
+  }
+  json["collection"] = collections.front();  // the first dataset (one dataset: the only one)
+  json["collections"] = collections;
+  json["training"] = training;
+  nlohmann::json conditions, per_unit = nlohmann::json::array(),
+                             per_dataset = nlohmann::json::array(), between;
+  for (const char* c : kConditions) {
+    conditions[c] = MetricsJson(r.pooled.at(c).all);
+    between[c] = SpreadJson(r.pooled.at(c));
+  }
+  for (size_t i = 0; i < r.units.size(); ++i) {
+    nlohmann::json row = {{"unit", r.units[i].name},
+                          {"collection_first_seed", r.data[r.units[i].dataset].first_seed}};
+    for (const char* c : kConditions) row[c] = MetricsJson(r.by_condition.at(c)[i]);
+    per_unit.push_back(row);
+  }
+  for (int k = 0; k < config.datasets; ++k) {
+    nlohmann::json row = {{"collection_first_seed", r.data[k].first_seed}};
+    for (const char* c : kConditions) row[c] = MetricsJson(r.pooled.at(c).datasets[k]);
+    per_dataset.push_back(row);
+  }
+  json["conditions"] = conditions;
+  json["conditions_per_model"] = per_unit;
+  json["conditions_per_dataset"] = per_dataset;
+  json["between_datasets"] = between;
+  json["goal"] = {{"bp_up_reach_and_avoid_pooled_at_least", kGoalPooled},
+                  {"worst_dataset_at_least", kGoalWorstDataset},
+                  {"pooled", r.PooledUp()},
+                  {"worst_dataset", r.WorstUp()},
+                  {"met", r.GoalMet()}};
+  nlohmann::json shifts = nlohmann::json::array();
+  for (const ShiftResult& s : r.shifts) {
+    nlohmann::json sj = {{"name", s.name}, {"change", s.change}};
+    for (const auto& [name, p] : {std::pair<const char*, const Pooled*>{"no_bp", &s.no_bp},
+                                  std::pair<const char*, const Pooled*>{"bp_up", &s.bp_up}}) {
+      sj[name] = MetricsJson(p->all);
+      sj[name]["between_datasets"] = SpreadJson(*p);
+    }
+    shifts.push_back(sj);
+  }
+  json["shifts"] = shifts;
+  nlohmann::json solvers;
+  for (const ConditionResult& row : r.solver_rows) solvers[row.condition.name] = MetricsJson(row);
+  json["solvers"] = solvers;
+  json["seconds"] = r.seconds;
+  return json;
+}
+
+// The paper's table beside the measured one, pooled over every controller.
+void WritePaperTable(const ReproduceResult& r, std::ostream& md) {
   md << "| | paper No BP | measured No BP | paper BP u | measured BP u | paper BP p | measured BP "
         "p | paper BP u and p | measured BP u and p |\n"
      << "|---|---|---|---|---|---|---|---|---|\n";
   auto row = [&](const char* label, int which) {
     md << "| " << label;
     for (const char* c : kConditions) {
-      const toy2d::Metrics& m = pooled[c].all.metrics;
+      const toy2d::Metrics& m = r.pooled.at(c).all.metrics;
       const auto& paper = kPaper.at(c);
       if (which == 2) {
         char b[16];
@@ -390,43 +401,56 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
   row("Avoid obstacle", 1);
   row("Average steps", 2);
   row("Reach and avoid", 3);
-  if (config.datasets > 1) {
-    md << "\n## Between datasets\n\nReach and avoid of each dataset (its " << per_dataset_units
-       << " controller(s) pooled): the mean over the " << config.datasets
-       << " datasets with its 95% t-interval (the datasets are the samples, " << config.datasets - 1
-       << " degrees of freedom), and the range.\n\n| condition | pooled | mean over datasets [95%] "
-          "| min–max |\n|---|---|---|---|\n";
-    for (const char* c : kConditions) {
-      md << "| " << kLabel.at(c) << " | " << Pct(pooled[c].all.metrics.reach_and_avoid_rate)
-         << " | " << SpreadText(pooled[c].spread) << " |\n";
-    }
-    md << "\nPer dataset (reach / avoid / steps):\n\n| dataset (first game seed) | games played | "
-          "steps with p = 1 | No BP | BP u | BP p | BP u and p |\n|---|---|---|---|---|---|---|\n";
-    for (int k = 0; k < config.datasets; ++k) {
-      const toy2d::CollectionReport& r = data[k].report;
-      char b[64];
-      std::snprintf(b, sizeof(b), "%.1f%%",
-                    100.0 * r.kept_human_steps / std::max<long long>(1, r.kept_steps));
-      md << "| " << data[k].first_seed << " | " << r.attempts << " | " << b;
-      for (const char* c : kConditions) md << " | " << ReachAvoid(pooled[c].datasets[k].metrics);
-      md << " |\n";
-    }
+}
+
+void WriteBetweenDatasets(const ReproduceResult& r, const Toy2dExperimentConfig& config,
+                          std::ostream& md) {
+  if (config.datasets <= 1) return;
+  const int per_dataset_units =
+      config.ensemble ? 1 : static_cast<int>(config.training_seeds.size());
+  md << "\n## Between datasets\n\nReach and avoid of each dataset (its " << per_dataset_units
+     << " controller(s) pooled): the mean over the " << config.datasets
+     << " datasets with its 95% t-interval (the datasets are the samples, " << config.datasets - 1
+     << " degrees of freedom), and the range.\n\n| condition | pooled | mean over datasets [95%] "
+        "| min–max |\n|---|---|---|---|\n";
+  for (const char* c : kConditions) {
+    md << "| " << kLabel.at(c) << " | " << Pct(r.pooled.at(c).all.metrics.reach_and_avoid_rate)
+       << " | " << SpreadText(r.pooled.at(c).spread) << " |\n";
   }
+  md << "\nPer dataset (reach / avoid / steps):\n\n| dataset (first game seed) | games played | "
+        "steps with p = 1 | No BP | BP u | BP p | BP u and p |\n|---|---|---|---|---|---|---|\n";
+  for (int k = 0; k < config.datasets; ++k) {
+    const toy2d::CollectionReport& c = r.data[k].report;
+    char b[64];
+    std::snprintf(b, sizeof(b), "%.1f%%",
+                  100.0 * c.kept_human_steps / std::max<long long>(1, c.kept_steps));
+    md << "| " << r.data[k].first_seed << " | " << c.attempts << " | " << b;
+    for (const char* cond : kConditions)
+      md << " | " << ReachAvoid(r.pooled.at(cond).datasets[k].metrics);
+    md << " |\n";
+  }
+}
+
+void WriteGoalAndControllers(const ReproduceResult& r, std::ostream& md) {
   char goal[320];
   std::snprintf(
       goal, sizeof(goal),
       "\nGoal (issue 14): BP u and p reach-and-avoid >= %.0f%% pooled and no dataset below %.0f%%: "
       "pooled %.1f%%, worst dataset %.1f%% -> **%s**.\n",
-      100 * kGoalPooled, 100 * kGoalWorstDataset, 100 * pooled_up, 100 * worst_up,
-      goal_met ? "met" : "not met");
+      100 * kGoalPooled, 100 * kGoalWorstDataset, 100 * r.PooledUp(), 100 * r.WorstUp(),
+      r.GoalMet() ? "met" : "not met");
   md << goal;
   md << "\nPer controller (reach / avoid / steps):\n\n| controller | No BP | BP u | BP p | BP u "
         "and p |\n|---|---|---|---|---|\n";
-  for (size_t i = 0; i < units.size(); ++i) {
-    md << "| " << units[i].name;
-    for (const char* c : kConditions) md << " | " << ReachAvoid(by_condition[c][i].metrics);
+  for (size_t i = 0; i < r.units.size(); ++i) {
+    md << "| " << r.units[i].name;
+    for (const char* c : kConditions) md << " | " << ReachAvoid(r.by_condition.at(c)[i].metrics);
     md << " |\n";
   }
+}
+
+void WriteDiagnostics(const ReproduceResult& r, const Toy2dExperimentConfig& config,
+                      std::ostream& md) {
   md << "\nDiagnostics (pooled): mean predicted p, share of steps with p_pred >= 0.5, control time "
         "per step, and "
         "the learned assistance landscape on steps where the obstacle is close: the mean cosine "
@@ -439,7 +463,7 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
         "share away [95%] |\n"
      << "|---|---|---|---|---|---|\n";
   for (const char* c : kConditions) {
-    const ConditionResult& all = pooled[c].all;
+    const ConditionResult& all = r.pooled.at(c).all;
     const GradientDiagnostic& g = all.gradient;
     char b[192];
     std::snprintf(b, sizeof(b),
@@ -449,61 +473,119 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
                   100 * g.share_ci.lower, 100 * g.share_ci.upper, g.near_steps);
     md << b;
   }
-  if (!shift_rows.empty()) {
-    md << "\n## Shifted games\n\nThe same models (trained on the standard game) on games unlike "
-          "the demonstrations, "
-       << "the same evaluation seeds. Reach and avoid pooled [95% Wilson]; per dataset: mean [95% "
-          "t] | min–max.\n\n"
-       << "| shift | what changes | No BP | BP u and p | BP u and p per dataset | BP u and p reach "
-          "/ avoid / steps |\n"
-       << "|---|---|---|---|---|---|\n";
-    for (const ShiftResult& r : shift_rows) {
-      md << "| " << r.name << " | " << r.change << " | "
-         << PctCi(r.no_bp.all.metrics.reach_and_avoid_rate, r.no_bp.all.metrics.reach_and_avoid_ci)
-         << " | "
-         << PctCi(r.bp_up.all.metrics.reach_and_avoid_rate, r.bp_up.all.metrics.reach_and_avoid_ci)
-         << " | " << SpreadText(r.bp_up.spread) << " | " << ReachAvoid(r.bp_up.all.metrics)
-         << " |\n";
-    }
+}
+
+void WriteShifts(const std::vector<ShiftResult>& shifts, std::ostream& md) {
+  if (shifts.empty()) return;
+  md << "\n## Shifted games\n\nThe same models (trained on the standard game) on games unlike "
+        "the demonstrations, "
+     << "the same evaluation seeds. Reach and avoid pooled [95% Wilson]; per dataset: mean [95% "
+        "t] | min–max.\n\n"
+     << "| shift | what changes | No BP | BP u and p | BP u and p per dataset | BP u and p reach "
+        "/ avoid / steps |\n"
+     << "|---|---|---|---|---|---|\n";
+  for (const ShiftResult& r : shifts) {
+    md << "| " << r.name << " | " << r.change << " | "
+       << PctCi(r.no_bp.all.metrics.reach_and_avoid_rate, r.no_bp.all.metrics.reach_and_avoid_ci)
+       << " | "
+       << PctCi(r.bp_up.all.metrics.reach_and_avoid_rate, r.bp_up.all.metrics.reach_and_avoid_ci)
+       << " | " << SpreadText(r.bp_up.spread) << " | " << ReachAvoid(r.bp_up.all.metrics) << " |\n";
   }
-  if (!solver_rows.empty()) {
-    md << "\n## Solvers (BP u and p, " << units[0].name << ", " << config.table_episodes
-       << " episodes each, budget " << config.budget.max_iterations << " iterations)\n\n"
-       << "| solver | reach goal | avoid obstacle | reach and avoid | avg steps | mean p_pred | ms "
-          "/ step |\n"
-       << "|---|---|---|---|---|---|---|\n";
-    for (const auto& r : solver_rows) {
-      char b[64];
-      if (r.condition.name == "oracle") {
-        std::snprintf(b, sizeof(b),
-                      " | – | – |\n");  // a planner: no model, no per-step control time
-      } else {
-        std::snprintf(b, sizeof(b), " | %.3f | %.4f |\n", r.mean_p_pred, r.control_ms_per_step);
-      }
-      md << "| " << r.condition.name << " | " << PctCi(r.metrics.reach_rate, r.metrics.reach_ci)
-         << " | " << PctCi(r.metrics.avoid_rate, r.metrics.avoid_ci) << " | "
-         << PctCi(r.metrics.reach_and_avoid_rate, r.metrics.reach_and_avoid_ci) << " | "
-         << Steps(r.metrics) << b;
+}
+
+void WriteSolverTable(const ReproduceResult& r, const Toy2dExperimentConfig& config,
+                      std::ostream& md) {
+  if (r.solver_rows.empty()) return;
+  md << "\n## Solvers (BP u and p, " << r.units[0].name << ", " << config.table_episodes
+     << " episodes each, budget " << config.budget.max_iterations << " iterations)\n\n"
+     << "| solver | reach goal | avoid obstacle | reach and avoid | avg steps | mean p_pred | ms "
+        "/ step |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  for (const auto& row : r.solver_rows) {
+    char b[64];
+    if (row.condition.name == "oracle") {
+      std::snprintf(b, sizeof(b), " | – | – |\n");  // a planner: no model, no per-step control time
+    } else {
+      std::snprintf(b, sizeof(b), " | %.3f | %.4f |\n", row.mean_p_pred, row.control_ms_per_step);
     }
+    md << "| " << row.condition.name << " | " << PctCi(row.metrics.reach_rate, row.metrics.reach_ci)
+       << " | " << PctCi(row.metrics.avoid_rate, row.metrics.avoid_ci) << " | "
+       << PctCi(row.metrics.reach_and_avoid_rate, row.metrics.reach_and_avoid_ci) << " | "
+       << Steps(row.metrics) << b;
   }
+}
+
+void WriteTeacherAndCollections(const ReproduceResult& r, std::ostream& md) {
   char teach[256];
   std::snprintf(teach, sizeof(teach),
                 "\nThe scripted human over %d seeds: the straight line alone touches the obstacle "
                 "in %.0f%% of games; "
                 "the human prevents %.0f%% of those touches.\n",
-                teacher.seeds, 100 * teacher.straight_touch_rate(), 100 * teacher.prevented_rate());
+                r.teacher.seeds, 100 * r.teacher.straight_touch_rate(),
+                100 * r.teacher.prevented_rate());
   md << teach;
-  for (const DatasetModels& d : data) {
-    const toy2d::CollectionReport& r = d.report;
-    md << "\nCollection (games from seed " << d.first_seed << "): " << r.kept
-       << " successful games kept out of " << r.attempts << " played (" << r.discarded_touch
-       << " touched, " << r.discarded_timeout << " timed out); " << r.kept_human_steps << " of "
-       << r.kept_steps << " recorded steps have p = 1.\n";
+  for (const DatasetModels& d : r.data) {
+    const toy2d::CollectionReport& c = d.report;
+    md << "\nCollection (games from seed " << d.first_seed << "): " << c.kept
+       << " successful games kept out of " << c.attempts << " played (" << c.discarded_touch
+       << " touched, " << c.discarded_timeout << " timed out); " << c.kept_human_steps << " of "
+       << c.kept_steps << " recorded steps have p = 1.\n";
   }
+}
+
+// path_planning.md, section by section.
+std::string ResultMarkdown(const ReproduceResult& r, const Toy2dExperimentConfig& config,
+                           const nlohmann::json& json, long long seed,
+                           const std::string& config_path, double seconds) {
+  std::ostringstream md;
+  md << "# Path planning (paper Table 1) reproduced on the Box2D toy game\n\n"
+     << "Generated by `assistopt toy2d reproduce --config " << config_path << "` (git "
+     << json["git"].get<std::string>() << ", seed " << seed << ", "
+     << json["cpu"].get<std::string>() << "), in " << static_cast<int>(seconds) << " s. "
+     << config.datasets << " independent dataset(s) of " << config.collection.num_episodes
+     << " games × " << config.training_seeds.size() << " training seed(s)"
+     << (config.ensemble ? ", each dataset's models acting as one ensemble controller" : "")
+     << ". Rates are over all " << r.units.size() * config.episodes
+     << " evaluation episodes of all " << r.units.size() << " controller(s) pooled ("
+     << config.episodes
+     << " episodes per condition and controller, the same evaluation seeds in every condition), "
+     << "with 95% Wilson intervals; steps are the mean over episodes that reached the goal with a "
+        "95% t-interval.\n\n";
+  WritePaperTable(r, md);
+  WriteBetweenDatasets(r, config, md);
+  WriteGoalAndControllers(r, md);
+  WriteDiagnostics(r, config, md);
+  WriteShifts(r.shifts, md);
+  WriteSolverTable(r, config, md);
+  WriteTeacherAndCollections(r, md);
   md << "\nFigures (`plots/toy2d_figures.py` from `figure_episodes.csv` and `learning_curve.csv`): "
         "`trajectories.png` (one evaluation seed, the four conditions, "
-     << units[0].name << "), `assistance.png` (p over time), `learning_curve.png` (every model).\n";
-  core::WriteFileAtomically(out + "/path_planning.md", md.str());
+     << r.units[0].name
+     << "), `assistance.png` (p over time), `learning_curve.png` (every model).\n";
+  return md.str();
+}
+
+}  // namespace
+
+// plan -> compute (ReproduceResult) -> reporters (JSON, Markdown, the figures' CSV).
+nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string& out,
+                         long long seed, const std::string& config_path) {
+  std::string why;
+  if (!config.IsValid(&why)) throw std::invalid_argument(config_path + ": " + why);
+  const auto t0 = Clock::now();
+  std::filesystem::create_directories(out + "/models");
+  nlohmann::json record = RunRecord(seed, ToJson(config));
+  record["config_file"] = config_path;
+  const ReproduceResult r = Compute(config, out, t0);
+
+  std::vector<toy2d::LearningCurve> curves;
+  for (const DatasetModels& d : r.data)
+    curves.insert(curves.end(), d.curves.begin(), d.curves.end());
+  core::WriteFileAtomically(out + "/learning_curve.csv", toy2d::LearningCurvesCsv(curves));
+  core::WriteFileAtomically(out + "/figure_episodes.csv", toy2d::FigureEpisodesCsv(r.panels));
+  const nlohmann::json json = ResultJson(r, config, std::move(record));
+  core::WriteFileAtomically(out + "/path_planning.md",
+                            ResultMarkdown(r, config, json, seed, config_path, Since(t0)));
   core::WriteFileAtomically(out + "/path_planning.json", json.dump(2) + "\n");
   DrawPlotScript("toy2d_figures.py", out);  // from figure_episodes.csv, learning_curve.csv
   return json;
