@@ -24,8 +24,9 @@
 #include "core/model.h"
 #include "core/trainer.h"
 #include "experiments/config_section.h"
-#include "experiments/plot_script.h"
+#include "experiments/elapsed.h"
 #include "experiments/run_record.h"
+#include "experiments/sweep_report.h"
 #include "toy2d/collect.h"
 
 namespace assistopt::experiments {
@@ -33,9 +34,6 @@ namespace assistopt::experiments {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double Since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 const std::set<std::string> kConditions = {"no_bp", "bp_u", "bp_p", "bp_up"};
 // Keys the sweep owns: the seed ranges and the training seeds.
@@ -137,10 +135,6 @@ bool Overlap(const SeedRange& a, const SeedRange& b) {
   return a.first < b.end() && b.first < a.end();
 }
 
-std::string RangeText(const SeedRange& r) {
-  return "[" + std::to_string(r.first) + ", " + std::to_string(r.end()) + ")";
-}
-
 // Runs fn(0..n-1) on `jobs` threads; rethrows the first error.
 void ParallelFor(int n, int jobs, const std::function<void(int)>& fn) {
   std::atomic<int> next{0};
@@ -194,8 +188,8 @@ bool SweepConfig::IsValid(std::string* error) const {
     for (size_t j = i + 1; j < ranges.size(); ++j) {
       if (Overlap(*ranges[i].second, *ranges[j].second)) {
         return fail(std::string("seeds: the ") + ranges[i].first + " seeds " +
-                    RangeText(*ranges[i].second) + " overlap the " + ranges[j].first + " seeds " +
-                    RangeText(*ranges[j].second));
+                    SeedRangeText(*ranges[i].second) + " overlap the " + ranges[j].first +
+                    " seeds " + SeedRangeText(*ranges[j].second));
       }
     }
   }
@@ -371,7 +365,7 @@ std::vector<SweepPoint> ExpandGrid(const SweepConfig& config) {
         const SeedRange games{p.config.selection.first_seed, p.config.selection.episodes};
         if (Overlap(games, config.test) || Overlap(games, config.validation)) {
           throw std::runtime_error(where + ": training.select_first_seed: the selection games " +
-                                   RangeText(games) +
+                                   SeedRangeText(games) +
                                    " overlap the sweep's validation or test seeds");
         }
       }
@@ -497,7 +491,7 @@ nlohmann::json TrainModel(const ModelJob& job, const std::string& out) {
                          {"best_epoch", r.best_epoch},
                          {"best_validation_loss", r.best_validation_loss},
                          {"best_score", r.best_score},
-                         {"seconds", Since(t0)}};
+                         {"seconds", SecondsSince(t0)}};
   core::WriteFileAtomically(out + "/" + job.path() + ".json", info.dump(2) + "\n");
   return info;
 }
@@ -553,46 +547,6 @@ class ModelStore {
   int trained_ = 0;
 };
 
-const std::map<std::string, std::array<double, 3>> kPaper = {{"no_bp", {0.88, 0.55, 54}},
-                                                             {"bp_u", {1.00, 0.62, 48}},
-                                                             {"bp_p", {0.76, 0.50, 147}},
-                                                             {"bp_up", {0.98, 0.90, 74}}};
-
-std::string Pct(const nlohmann::json& m, const std::string& key) {
-  char b[48];
-  const auto& ci = m[key + "_ci95"];
-  std::snprintf(b, sizeof(b), "%.0f%% [%.0f, %.0f]", 100 * m[key].get<double>(),
-                100 * ci[0].get<double>(), 100 * ci[1].get<double>());
-  return b;
-}
-std::string Steps(const nlohmann::json& m) {
-  if (!m["avg_steps"].is_number() || !std::isfinite(m["avg_steps"].get<double>())) return "–";
-  char b[48];
-  std::snprintf(b, sizeof(b), "%.1f [%.1f, %.1f]", m["avg_steps"].get<double>(),
-                m["avg_steps_ci95"][0].get<double>(), m["avg_steps_ci95"][1].get<double>());
-  return b;
-}
-std::string Fmt(const char* f, double v) {
-  char b[48];
-  std::snprintf(b, sizeof(b), f, v);
-  return b;
-}
-std::string OverridesText(const nlohmann::json& overrides) {
-  std::string s;
-  for (const auto& [k, v] : overrides.items()) {
-    std::string key = k;
-    for (const char* prefix :
-         {"evaluation.solver_options.", "evaluation.", "collection.initial.", "collection."}) {
-      if (key.rfind(prefix, 0) == 0) {
-        key = key.substr(std::string(prefix).size());
-        break;
-      }
-    }
-    s += (s.empty() ? "" : ", ") + key + "=" + v.get<std::string>();
-  }
-  return s.empty() ? "(base)" : s;
-}
-
 }  // namespace
 
 std::string SweepPlanHash(const SweepConfig& config, const std::vector<SweepPoint>& points) {
@@ -647,42 +601,41 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options) 
 }
 
 namespace {
-// RunSweep on an expanded plan (a merge has expanded it already).
-nlohmann::json RunPlan(const SweepConfig& config, const std::vector<SweepPoint>& points,
-                       const SweepOptions& options) {
-  const auto t0 = Clock::now();
-  const std::string& out = options.out;
-  std::filesystem::create_directories(out + "/models");
-  const ShardSpec& shard = options.shard;
-  const std::string plan = SweepPlanHash(config, points);
-  // A shard appends to its own file; the whole plan to records.jsonl.
-  const std::string records_path =
-      shard.whole() ? out + "/records.jsonl" : ShardRecordsPath(out, shard);
-  std::vector<nlohmann::json> records = ReadRecords(records_path);
-  if (std::filesystem::exists(records_path) && std::filesystem::file_size(records_path) > 0) {
-    const std::string text = core::ReadFile(records_path);
-    if (text.back() != '\n')
-      std::ofstream(records_path, std::ios::app) << "\n";  // after a torn line
+
+// --- 1. Set-up and resume: the records file and what is recorded already.
+struct RecordsFile {
+  std::string path;  // a shard appends to its own file; the plan to records.jsonl
+  std::vector<nlohmann::json> records;  // this file's, then each record appended
+  std::set<std::string> done;           // "id/split" recorded by any process in the folder
+};
+
+RecordsFile OpenRecords(const std::string& out, const ShardSpec& shard) {
+  RecordsFile file;
+  file.path = shard.whole() ? out + "/records.jsonl" : ShardRecordsPath(out, shard);
+  file.records = ReadRecords(file.path);
+  if (std::filesystem::exists(file.path) && std::filesystem::file_size(file.path) > 0) {
+    const std::string text = core::ReadFile(file.path);
+    if (text.back() != '\n') std::ofstream(file.path, std::ios::app) << "\n";  // after a torn line
   }
-  std::set<std::string> done;
-  for (const auto& r : records) done.insert(r.value("id", "") + "/" + r.value("split", ""));
+  for (const auto& r : file.records)
+    file.done.insert(r.value("id", "") + "/" + r.value("split", ""));
   if (!shard.whole()) {
     // What any process recorded in this folder is done (a resubmitted shard, a shard of
     // another N, a finished single-process run).
     std::vector<std::string> files = ShardRecordFiles(out);
     files.push_back(out + "/records.jsonl");
     for (const std::string& f : files) {
-      if (f == records_path) continue;
+      if (f == file.path) continue;
       for (const auto& r : ReadRecords(f))
-        done.insert(r.value("id", "") + "/" + r.value("split", ""));
+        file.done.insert(r.value("id", "") + "/" + r.value("split", ""));
     }
   }
-  std::map<std::string, const SweepPoint*> by_id;
-  for (const SweepPoint& p : points) by_id[p.id] = &p;
-  std::fprintf(stderr, "sweep: %zu points in %zu methods, %zu records already in %s\n",
-               points.size(), config.methods.size(), records.size(), records_path.c_str());
+  return file;
+}
 
-  // 1. Models: one per distinct data/training setting and training seed.
+// --- 2. Models: one per distinct data/training setting and training seed, in plan order.
+std::vector<ModelJob> PlanModelJobs(const SweepConfig& config,
+                                    const std::vector<SweepPoint>& points) {
   std::vector<ModelJob> jobs;
   std::set<std::string> seen;
   for (const SweepPoint& p : points) {
@@ -693,320 +646,275 @@ nlohmann::json RunPlan(const SweepConfig& config, const std::vector<SweepPoint>&
       }
     }
   }
-  // A shard trains its share of the models first (model job i for i % N == K); the
-  // models of other shards' shares are trained or waited for when a point needs them.
+  return jobs;
+}
+
+struct ModelStage {
+  size_t own_jobs = 0;  // the jobs this process trained or loaded up front
+  double seconds = 0;
+};
+
+// A shard trains its share of the models first (model job i for i % N == K); the models
+// of other shards' shares are trained or waited for when a point needs them.
+ModelStage PrepareModels(const SweepConfig& config, const std::vector<ModelJob>& jobs,
+                         const ShardSpec& shard, ModelStore* store) {
   std::vector<ModelJob> own_jobs;
   for (size_t i = 0; i < jobs.size(); ++i)
     if (shard.Owns(i)) own_jobs.push_back(jobs[i]);
-  ModelStore store(out);
-  std::mutex mutex;
   const auto t_models = Clock::now();
   ParallelFor(static_cast<int>(own_jobs.size()), config.jobs,
-              [&](int i) { store.Get(own_jobs[i]); });
-  const double model_seconds = Since(t_models);
-  std::fprintf(stderr, "sweep: %zu models (%d trained) in %.0f s\n", own_jobs.size(),
-               store.trained(), model_seconds);
+              [&](int i) { store->Get(own_jobs[i]); });
+  ModelStage stage{own_jobs.size(), SecondsSince(t_models)};
+  std::fprintf(stderr, "sweep: %zu models (%d trained) in %.0f s\n", stage.own_jobs,
+               store->trained(), stage.seconds);
+  return stage;
+}
 
-  const nlohmann::json run = RunRecord(options.seed, nlohmann::json::object());
-  auto evaluate = [&](const SweepPoint& p, const std::string& split) {
+// --- 3. One evaluation: a point on a split's seeds, pooled over datasets x training seeds.
+struct PointEvaluation {
+  nlohmann::json metrics;                             // pooled, with the between-dataset spread
+  nlohmann::json per_seed = nlohmann::json::array();  // one row per model (not for ensembles)
+  nlohmann::json per_dataset = nlohmann::json::array();
+  nlohmann::json models = nlohmann::json::array();  // the training records of the models used
+};
+
+PointEvaluation EvaluateOnSeeds(const SweepConfig& config, const SweepPoint& p,
+                                const SeedRange& range, ModelStore* store) {
+  PointEvaluation e;
+  std::vector<ConditionResult> parts;
+  std::vector<double> dataset_rates;
+  for (int k = 0; k < p.config.datasets; ++k) {
+    std::vector<const core::AutoregressiveModel*> dataset_models;
+    for (long long s : config.training_seeds) {
+      const auto [model, info] = store->Get(ModelJob{p.dataset_model_keys[k], s, &p, k});
+      e.models.push_back(*info);
+      dataset_models.push_back(model);
+    }
+    std::vector<ConditionResult> dataset_parts;
+    const auto controllers = DatasetControllers(dataset_models, p.config.ensemble);
+    for (size_t i = 0; i < controllers.size(); ++i) {
+      dataset_parts.push_back(Evaluate(controllers[i], p.config, p.condition,
+                                       static_cast<int>(range.count), range.first));
+      if (p.config.ensemble) continue;  // one controller of all seeds: no per-seed row
+      nlohmann::json m = MetricsJson(dataset_parts.back());
+      m["training_seed"] = config.training_seeds[i];
+      m["dataset"] = k;
+      e.per_seed.push_back(m);
+    }
+    const ConditionResult in_dataset = Pool(dataset_parts);
+    nlohmann::json m = MetricsJson(in_dataset);
+    m["dataset"] = k;
+    m["collection_first_seed"] = p.config.CollectionFor(k).first_seed;
+    e.per_dataset.push_back(m);
+    dataset_rates.push_back(in_dataset.metrics.reach_and_avoid_rate);
+    parts.insert(parts.end(), dataset_parts.begin(), dataset_parts.end());
+  }
+  const core::Spread spread = core::SpreadOf(dataset_rates);
+  e.metrics = MetricsJson(Pool(parts));
+  e.metrics["between_datasets"] = {
+      {"datasets", spread.groups},
+      {"reach_and_avoid_mean", spread.mean},
+      {"reach_and_avoid_mean_ci95", {spread.mean_ci.lower, spread.mean_ci.upper}},
+      {"reach_and_avoid_min", spread.min},
+      {"reach_and_avoid_max", spread.max}};
+  return e;
+}
+
+// Evaluates points on a split and appends one self-describing record each. Called from
+// RunScheduled's workers: the records file is appended to under a lock.
+class PointEvaluator {
+ public:
+  PointEvaluator(const SweepConfig& config, std::string plan, const nlohmann::json& run,
+                 ModelStore* store, RecordsFile* records)
+      : config_(config), plan_(std::move(plan)), run_(run), store_(store), records_(records) {}
+
+  void operator()(const SweepPoint& p, const std::string& split) {
     const SweepMethod& method =
-        *std::find_if(config.methods.begin(), config.methods.end(),
+        *std::find_if(config_.methods.begin(), config_.methods.end(),
                       [&](const SweepMethod& m) { return m.name == p.method; });
-    SeedRange range = split == "test" ? config.test : config.validation;
+    SeedRange range = split == "test" ? config_.test : config_.validation;
     const long long cap = split == "test" ? method.test_episodes : method.validation_episodes;
     if (cap > 0) range.count = std::min(range.count, cap);
     const auto t_point = Clock::now();
-    std::vector<ConditionResult> parts;
-    nlohmann::json per_seed = nlohmann::json::array(), used = nlohmann::json::array();
-    nlohmann::json per_dataset = nlohmann::json::array();
-    std::vector<double> dataset_rates;
-    for (int k = 0; k < p.config.datasets; ++k) {
-      std::vector<const core::AutoregressiveModel*> dataset_models;
-      for (long long s : config.training_seeds) {
-        const auto [model, info] = store.Get(ModelJob{p.dataset_model_keys[k], s, &p, k});
-        used.push_back(*info);
-        dataset_models.push_back(model);
-      }
-      std::vector<ConditionResult> dataset_parts;
-      const auto controllers = DatasetControllers(dataset_models, p.config.ensemble);
-      for (size_t i = 0; i < controllers.size(); ++i) {
-        dataset_parts.push_back(Evaluate(controllers[i], p.config, p.condition,
-                                         static_cast<int>(range.count), range.first));
-        if (p.config.ensemble) continue;  // one controller of all seeds: no per-seed row
-        nlohmann::json m = MetricsJson(dataset_parts.back());
-        m["training_seed"] = config.training_seeds[i];
-        m["dataset"] = k;
-        per_seed.push_back(m);
-      }
-      const ConditionResult in_dataset = Pool(dataset_parts);
-      nlohmann::json m = MetricsJson(in_dataset);
-      m["dataset"] = k;
-      m["collection_first_seed"] = p.config.CollectionFor(k).first_seed;
-      per_dataset.push_back(m);
-      dataset_rates.push_back(in_dataset.metrics.reach_and_avoid_rate);
-      parts.insert(parts.end(), dataset_parts.begin(), dataset_parts.end());
-    }
-    const core::Spread spread = core::SpreadOf(dataset_rates);
-    nlohmann::json metrics = MetricsJson(Pool(parts));
-    metrics["between_datasets"] = {
-        {"datasets", spread.groups},
-        {"reach_and_avoid_mean", spread.mean},
-        {"reach_and_avoid_mean_ci95", {spread.mean_ci.lower, spread.mean_ci.upper}},
-        {"reach_and_avoid_min", spread.min},
-        {"reach_and_avoid_max", spread.max}};
+    PointEvaluation e = EvaluateOnSeeds(config_, p, range, store_);
+    Append(Record(p, method, split, range, std::move(e), t_point));
+  }
+
+ private:
+  nlohmann::json Record(const SweepPoint& p, const SweepMethod& method, const std::string& split,
+                        const SeedRange& range, PointEvaluation e,
+                        Clock::time_point t_point) const {
     nlohmann::json overrides = nlohmann::json::object();
     for (const auto& [k, v] : p.overrides) overrides[k] = v;
     nlohmann::json set = nlohmann::json::object();
     for (const auto& [k, v] : method.set) set[k] = v;
-    for (const auto& [k, v] : config.global_set) set[k] = v;
-    nlohmann::json record = {{"id", p.id},
-                             {"split", split},
-                             {"plan", plan},
-                             {"method", p.method},
-                             {"label", method.label},
-                             {"condition", method.condition},
-                             {"point_index", p.index},
-                             {"overrides", overrides},
-                             {"set", set},
-                             {"seeds", {{"first", range.first}, {"episodes", range.count}}},
-                             {"training_seeds", config.training_seeds},
-                             {"model_key", p.model_key},
-                             {"models", used},
-                             {"metrics", metrics},
-                             {"per_training_seed", per_seed},
-                             {"per_dataset", per_dataset},
-                             {"seconds", Since(t_point)},
-                             {"sweep_file", config.file},
-                             {"base_file", config.base_file},
-                             {"git", run["git"]},
-                             {"host", run["host"]},
-                             {"cpu", run["cpu"]},
-                             {"compiler", run["compiler"]},
-                             {"finished_utc", RunRecord(0, nullptr)["started_utc"]},
-                             {"resolved_config", p.resolved}};
-    std::lock_guard<std::mutex> lock(mutex);
-    std::ofstream f(records_path, std::ios::app);
+    for (const auto& [k, v] : config_.global_set) set[k] = v;
+    return {{"id", p.id},
+            {"split", split},
+            {"plan", plan_},
+            {"method", p.method},
+            {"label", method.label},
+            {"condition", method.condition},
+            {"point_index", p.index},
+            {"overrides", overrides},
+            {"set", set},
+            {"seeds", {{"first", range.first}, {"episodes", range.count}}},
+            {"training_seeds", config_.training_seeds},
+            {"model_key", p.model_key},
+            {"models", std::move(e.models)},
+            {"metrics", std::move(e.metrics)},
+            {"per_training_seed", std::move(e.per_seed)},
+            {"per_dataset", std::move(e.per_dataset)},
+            {"seconds", SecondsSince(t_point)},
+            {"sweep_file", config_.file},
+            {"base_file", config_.base_file},
+            {"git", run_["git"]},
+            {"host", run_["host"]},
+            {"cpu", run_["cpu"]},
+            {"compiler", run_["compiler"]},
+            {"finished_utc", RunRecord(0, nullptr)["started_utc"]},
+            {"resolved_config", p.resolved}};
+  }
+
+  // Appends `record` to the records file and prints its progress line.
+  void Append(const nlohmann::json& record) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::ofstream f(records_->path, std::ios::app);
     f << record.dump() << "\n";
     f.flush();
-    if (!f) throw std::runtime_error(records_path + ": cannot append a record");
-    records.push_back(record);
-    done.insert(p.id + "/" + split);
+    if (!f) throw std::runtime_error(records_->path + ": cannot append a record");
+    records_->records.push_back(record);
+    const std::string split = record["split"].get<std::string>();
+    records_->done.insert(record["id"].get<std::string>() + "/" + split);
     const auto& m = record["metrics"];
     std::fprintf(stderr, "sweep: %-7s %s #%d %s: reach %.2f avoid %.2f r&a %.2f (%.1f s)\n",
-                 split.c_str(), p.method.c_str(), p.index, OverridesText(overrides).c_str(),
+                 split.c_str(), record["method"].get<std::string>().c_str(),
+                 record["point_index"].get<int>(), SweepOverridesText(record["overrides"]).c_str(),
                  m["reach_goal"].get<double>(), m["avoid_obstacle"].get<double>(),
                  m["reach_and_avoid"].get<double>(), record["seconds"].get<double>());
-  };
+  }
 
-  // 2. Every point on the validation seeds. Ipopt points run one at a time on
-  // one worker (MUMPS is not re-entrant) while the others take the rest.
+  const SweepConfig& config_;
+  const std::string plan_;
+  const nlohmann::json& run_;
+  ModelStore* store_;
+  RecordsFile* records_;
+  std::mutex mutex_;
+};
+
+// --- 4. Every point of this process on the validation seeds (those not recorded yet).
+struct ValidationStage {
+  size_t owned = 0;      // points of this shard (all points for the whole plan)
+  size_t evaluated = 0;  // by this invocation
+  size_t skipped = 0;    // already recorded
+  double seconds = 0;
+};
+
+ValidationStage EvaluateValidation(const SweepConfig& config, const std::vector<SweepPoint>& points,
+                                   const ShardSpec& shard, const RecordsFile& records,
+                                   PointEvaluator* evaluate) {
+  ValidationStage stage;
   std::vector<const SweepPoint*> todo;
-  size_t owned = 0;
   for (size_t i = 0; i < points.size(); ++i) {
     if (!shard.Owns(i)) continue;
-    ++owned;
-    if (!done.count(points[i].id + "/validation")) todo.push_back(&points[i]);
+    ++stage.owned;
+    if (!records.done.count(points[i].id + "/validation")) todo.push_back(&points[i]);
   }
   const auto t_validation = Clock::now();
-  const size_t skipped = owned - todo.size();
-  RunScheduled(todo, config.jobs, [&](const SweepPoint& p) { evaluate(p, "validation"); });
-  const double validation_seconds = Since(t_validation);
-  if (!shard.whole()) {
-    // The test evaluations need every shard's validation records: `sweep merge` runs them.
-    const int trained = store.trained();
-    std::fprintf(
-        stderr,
-        "sweep: shard %s: %zu of %zu points evaluated (%zu already recorded), %d models trained, "
-        "%.0f s\n",
-        shard.Name().c_str(), todo.size(), owned, skipped, trained, Since(t0));
-    return {{"shard", shard.Name()},
-            {"plan", plan},
-            {"points", owned},
-            {"validation_evaluated", todo.size()},
-            {"validation_skipped", skipped},
-            {"models", own_jobs.size()},
-            {"models_trained", trained},
-            {"records", records_path},
-            {"seconds", Since(t0)}};
-  }
+  stage.evaluated = todo.size();
+  stage.skipped = stage.owned - todo.size();
+  RunScheduled(todo, config.jobs, [&](const SweepPoint& p) { (*evaluate)(p, "validation"); });
+  stage.seconds = SecondsSince(t_validation);
+  return stage;
+}
 
-  // 3. Selection on validation only, then the selected points on the test seeds.
-  const auto selected = SelectOnValidation(points, records);
+// A shard stops after its validation points: the test evaluations need every shard's
+// validation records (`sweep merge` runs them). Its summary, printed and returned.
+nlohmann::json ShardSummary(const ShardSpec& shard, const std::string& plan,
+                            const ValidationStage& validation, const ModelStage& models,
+                            int trained, const std::string& records_path, Clock::time_point t0) {
+  std::fprintf(
+      stderr,
+      "sweep: shard %s: %zu of %zu points evaluated (%zu already recorded), %d models trained, "
+      "%.0f s\n",
+      shard.Name().c_str(), validation.evaluated, validation.owned, validation.skipped, trained,
+      SecondsSince(t0));
+  return {{"shard", shard.Name()},
+          {"plan", plan},
+          {"points", validation.owned},
+          {"validation_evaluated", validation.evaluated},
+          {"validation_skipped", validation.skipped},
+          {"models", models.own_jobs},
+          {"models_trained", trained},
+          {"records", records_path},
+          {"seconds", SecondsSince(t0)}};
+}
+
+// --- 5. Selection on validation only, then the selected points on the test seeds.
+struct TestStage {
+  std::vector<std::pair<std::string, std::string>> selected;  // (method, point id)
+  size_t evaluated = 0;
+  double seconds = 0;
+};
+
+TestStage EvaluateSelected(const SweepConfig& config, const std::vector<SweepPoint>& points,
+                           const RecordsFile& records, PointEvaluator* evaluate) {
+  TestStage stage;
+  std::map<std::string, const SweepPoint*> by_id;
+  for (const SweepPoint& p : points) by_id[p.id] = &p;
+  stage.selected = SelectOnValidation(points, records.records);
   std::vector<const SweepPoint*> test_todo;
-  for (const auto& [method, id] : selected) {
-    if (!done.count(id + "/test")) test_todo.push_back(by_id.at(id));
+  for (const auto& [method, id] : stage.selected) {
+    if (!records.done.count(id + "/test")) test_todo.push_back(by_id.at(id));
   }
   const auto t_test = Clock::now();
-  RunScheduled(test_todo, config.jobs, [&](const SweepPoint& p) { evaluate(p, "test"); });
-  const double test_seconds = Since(t_test);
+  RunScheduled(test_todo, config.jobs, [&](const SweepPoint& p) { (*evaluate)(p, "test"); });
+  stage.evaluated = test_todo.size();
+  stage.seconds = SecondsSince(t_test);
+  return stage;
+}
 
-  // 4. The report.
-  std::map<std::string, const nlohmann::json*> latest;  // id/split -> record
-  for (const auto& r : records) latest[r.value("id", "") + "/" + r.value("split", "")] = &r;
-  std::map<std::string, std::string> selected_id(selected.begin(), selected.end());
-  nlohmann::json methods_json = nlohmann::json::array();
-  for (const SweepMethod& m : config.methods) {
-    nlohmann::json mj = {{"name", m.name},
-                         {"label", m.label},
-                         {"condition", m.condition},
-                         {"grid_axes", static_cast<int>(m.grid.size())}};
-    nlohmann::json set = nlohmann::json::object();
-    for (const auto& [k, v] : m.set) set[k] = v;
-    mj["set"] = set;
-    mj["episodes_per_model"] = {
-        {"validation", m.validation_episodes > 0
-                           ? std::min(m.validation_episodes, config.validation.count)
-                           : config.validation.count},
-        {"test",
-         m.test_episodes > 0 ? std::min(m.test_episodes, config.test.count) : config.test.count}};
-    nlohmann::json grid = nlohmann::json::object();
-    for (const auto& [k, v] : m.grid) grid[k] = v;
-    mj["grid"] = grid;
-    mj["points"] = nlohmann::json::array();
-    for (const SweepPoint& p : points) {
-      if (p.method != m.name) continue;
-      nlohmann::json pj = {{"id", p.id}, {"index", p.index}, {"model_key", p.model_key}};
-      nlohmann::json o = nlohmann::json::object();
-      for (const auto& [k, v] : p.overrides) o[k] = v;
-      pj["overrides"] = o;
-      auto it = latest.find(p.id + "/validation");
-      pj["validation"] = it != latest.end() ? (*it->second)["metrics"] : nlohmann::json();
-      mj["points"].push_back(pj);
-      if (selected_id.count(m.name) && selected_id[m.name] == p.id) {
-        nlohmann::json sj = pj;
-        auto t = latest.find(p.id + "/test");
-        sj["test"] = t != latest.end() ? (*t->second)["metrics"] : nlohmann::json();
-        mj["selected"] = sj;
-      }
-    }
-    methods_json.push_back(mj);
-  }
-  nlohmann::json json = run;
-  json.erase("config");
-  json["sweep_file"] = config.file;
-  json["base_file"] = config.base_file;
-  json["seeds"] = {
-      {"collection", {{"first", config.collection.first}, {"count", config.collection.count}}},
-      {"datasets", config.datasets},
-      {"validation", {{"first", config.validation.first}, {"episodes", config.validation.count}}},
-      {"test", {{"first", config.test.first}, {"episodes", config.test.count}}}};
-  json["training_seeds"] = config.training_seeds;
-  json["global_set"] = nlohmann::json::object();
-  for (const auto& [k, v] : config.global_set) json["global_set"][k] = v;
-  json["paper"] = nlohmann::json::object();
-  for (const auto& [c, v] : kPaper)
-    json["paper"][c] = {{"reach_goal", v[0]}, {"avoid_obstacle", v[1]}, {"avg_steps", v[2]}};
-  json["selection"] =
-      "per method, the point with the highest reach-and-avoid on the validation seeds "
-      "(ties: avoid, reach, fewer steps, earlier point); test seeds only report it";
-  json["methods"] = methods_json;
-  json["run"] = {{"points", points.size()},
-                 {"validation_evaluated", todo.size()},
-                 {"validation_skipped", skipped},
-                 {"test_evaluated", test_todo.size()},
-                 {"models", jobs.size()},
-                 {"models_trained", store.trained()},
-                 {"model_seconds", model_seconds},
-                 {"validation_seconds", validation_seconds},
-                 {"test_seconds", test_seconds},
-                 {"seconds", Since(t0)},
-                 {"jobs", config.jobs}};
-  if (!options.write_report) return json;
+// RunSweep on an expanded plan (a merge has expanded it already): the stages above, then
+// (6) the result and (7) its reporters (sweep_report.h).
+nlohmann::json RunPlan(const SweepConfig& config, const std::vector<SweepPoint>& points,
+                       const SweepOptions& options) {
+  const auto t0 = Clock::now();
+  const std::string& out = options.out;
+  std::filesystem::create_directories(out + "/models");
+  const ShardSpec& shard = options.shard;
+  const std::string plan = SweepPlanHash(config, points);
+  RecordsFile records = OpenRecords(out, shard);
+  std::fprintf(stderr, "sweep: %zu points in %zu methods, %zu records already in %s\n",
+               points.size(), config.methods.size(), records.records.size(), records.path.c_str());
 
-  std::ostringstream md;
-  md << "# The reach/avoid trade-off on the toy game (issue 7)\n\n"
-     << "Generated by `assistopt sweep --config " << config.file << "` (git "
-     << run["git"].get<std::string>() << ", " << run["cpu"].get<std::string>() << ", "
-     << config.jobs << " jobs). This invocation: " << points.size() << " points, " << todo.size()
-     << " evaluated on validation (" << skipped << " already recorded), " << test_todo.size()
-     << " on test, " << store.trained() << " of " << jobs.size() << " models trained, "
-     << static_cast<int>(Since(t0)) << " s.\n\n"
-     << "Seeds: collection " << RangeText(config.collection_seeds()) << ", validation "
-     << RangeText(config.validation) << ", test " << RangeText(config.test)
-     << " (disjoint; checked). Each point is pooled over "
-     << (config.datasets > 1
-             ? std::to_string(config.datasets) + " independent datasets (dataset k: games from " +
-                   std::to_string(config.collection.first) + " + k × " +
-                   std::to_string(config.collection.count) + ") × "
-             : std::string())
-     << config.training_seeds.size()
-     << " training seed(s) (one model each, or one ensemble per dataset where "
-     << "`ensemble=true`); " << config.validation.count << " validation and " << config.test.count
-     << " test episodes per model. Each method's point is selected on validation (highest "
-        "reach-and-avoid; ties: "
-        "avoid, reach, fewer steps) and reported on test. 95% Wilson intervals; steps: mean over "
-        "episodes that "
-        "reached the goal, 95% t-interval. `grad cos` / `grad away`: on steps with clearance < "
-     << Fmt("%.0f", points.front().config.diagnostic_clearance)
-     << " to the obstacle, the mean cosine between -grad_u p_pred (at the executed u) and the "
-        "direction away from "
-        "the obstacle, and the share of those steps with cosine > 0 (chance: 0 and 50%).\n\n";
-  if (!config.global_set.empty())
-    md << "Overrides on every point (--quick): `" << json["global_set"].dump() << "`.\n\n";
-  // Several datasets: a column with the spread of reach-and-avoid between them.
-  const bool spread_column = config.datasets > 1;
-  auto spread_cell = [&](const nlohmann::json& m) -> std::string {
-    if (!spread_column) return "";
-    if (!m.contains("between_datasets")) return " – |";
-    const auto& b = m["between_datasets"];
-    return Fmt(" %.0f", 100 * b["reach_and_avoid_min"].get<double>()) +
-           Fmt("–%.0f%% |", 100 * b["reach_and_avoid_max"].get<double>());
-  };
-  const std::string spread_head = spread_column ? " datasets min–max |" : "";
-  const std::string spread_rule = spread_column ? "---|" : "";
-  md << "## Headline: each method's selected point on the test seeds\n\n"
-     << "| method | selected point (validation) | val. reach and avoid | reach | avoid | reach and "
-        "avoid |"
-     << spread_head << " steps | ms / step | grad cos | grad away |\n|---|---|---|---|---|---|"
-     << spread_rule << "---|---|---|---|\n";
-  for (const auto& mj : methods_json) {
-    if (!mj.contains("selected") || !mj["selected"]["test"].is_object()) continue;
-    const auto& s = mj["selected"];
-    const auto& t = s["test"];
-    md << "| " << mj["label"].get<std::string>() << " | " << OverridesText(s["overrides"]) << " | "
-       << Fmt("%.0f%%", 100 * s["validation"]["reach_and_avoid"].get<double>()) << " | "
-       << Pct(t, "reach_goal") << " | " << Pct(t, "avoid_obstacle") << " | **"
-       << Pct(t, "reach_and_avoid") << "** |" << spread_cell(t) << " " << Steps(t) << " | "
-       << Fmt("%.4f", t["control_ms_per_step"].get<double>()) << " | "
-       << Fmt("%.2f", t["grad_p_away"]["mean_cosine"].get<double>()) << " | "
-       << Fmt("%.0f%%", 100 * t["grad_p_away"]["share_away"].get<double>()) << " |\n";
-  }
-  md << "\nPaper (Table 1, one operating point each): No BP 88% / 55%, BP u 100% / 62%, BP p 76% / "
-        "50%, "
-        "BP u and p 98% / 90% (reach / avoid; reach-and-avoid >= 88% for BP u and p).\n";
-  md << "\n## Every point on the validation seeds\n";
-  for (const auto& mj : methods_json) {
-    md << "\n### " << mj["label"].get<std::string>() << " (`" << mj["name"].get<std::string>()
-       << "`, condition " << mj["condition"].get<std::string>();
-    if (!mj["set"].empty()) md << ", set " << OverridesText(mj["set"]);
-    md << "; " << mj["episodes_per_model"]["validation"].get<long long>() << " validation / "
-       << mj["episodes_per_model"]["test"].get<long long>() << " test episodes per model";
-    md << ")\n\n| # | point | reach | avoid | reach and avoid |" << spread_head
-       << " steps | mean p_pred | ms / step | grad cos | grad away |\n|---|---|---|---|---|"
-       << spread_rule << "---|---|---|---|---|\n";
-    for (const auto& p : mj["points"]) {
-      const auto& v = p["validation"];
-      if (!v.is_object()) continue;
-      const bool sel = mj.contains("selected") && mj["selected"]["id"] == p["id"];
-      md << "| " << p["index"].get<int>() << (sel ? " *" : "") << " | "
-         << OverridesText(p["overrides"]) << " | " << Pct(v, "reach_goal") << " | "
-         << Pct(v, "avoid_obstacle") << " | " << Pct(v, "reach_and_avoid") << " |" << spread_cell(v)
-         << " " << Steps(v) << " | " << Fmt("%.3f", v["mean_p_pred"].get<double>()) << " | "
-         << Fmt("%.4f", v["control_ms_per_step"].get<double>()) << " | "
-         << Fmt("%.2f", v["grad_p_away"]["mean_cosine"].get<double>()) << " | "
-         << Fmt("%.0f%%", 100 * v["grad_p_away"]["share_away"].get<double>()) << " |\n";
-    }
-  }
-  md << "\n(* = selected.) Figures (`plots/tradeoff.py` from `tradeoff.json`): `tradeoff.png` "
-        "(avoid against reach on the test seeds: the Pareto front of the selected points, the "
-        "other selected points, the paper's four points) and `tradeoff_grid.png` "
-        "(reach-and-avoid of every grid point on validation, per method, the selected point on "
-        "test). Every evaluation is one line of `records.jsonl` (config, seeds, models, metrics, "
-        "git, host).\n";
-  json["seconds"] = Since(t0);
-  core::WriteFileAtomically(out + "/tradeoff.md", md.str());
-  core::WriteFileAtomically(out + "/tradeoff.json", json.dump(2) + "\n");
-  DrawPlotScript("tradeoff.py", out);
+  const std::vector<ModelJob> jobs = PlanModelJobs(config, points);
+  ModelStore store(out);
+  const ModelStage models = PrepareModels(config, jobs, shard, &store);
+
+  const nlohmann::json run = RunRecord(options.seed, nlohmann::json::object());
+  PointEvaluator evaluate(config, plan, run, &store, &records);
+  const ValidationStage validation = EvaluateValidation(config, points, shard, records, &evaluate);
+  if (!shard.whole())
+    return ShardSummary(shard, plan, validation, models, store.trained(), records.path, t0);
+  TestStage test = EvaluateSelected(config, points, records, &evaluate);
+
+  SweepResult result;
+  result.config = &config;
+  result.points = &points;
+  result.run = run;
+  result.records = std::move(records.records);
+  result.selected = std::move(test.selected);
+  result.validation_evaluated = validation.evaluated;
+  result.validation_skipped = validation.skipped;
+  result.test_evaluated = test.evaluated;
+  result.models = jobs.size();
+  result.models_trained = store.trained();
+  result.model_seconds = models.seconds;
+  result.validation_seconds = validation.seconds;
+  result.test_seconds = test.seconds;
+  result.started = t0;
+  nlohmann::json json = SweepJson(result);
+  if (options.write_report) WriteSweepReport(result, out, &json);
   return json;
 }
 
