@@ -7,6 +7,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -80,6 +82,21 @@ struct Summary {
   }
 };
 
+// What an iteration callback sees after each iteration of a solve (what an "iteration" is
+// differs per solver: solvers/README.md's table says).
+struct IterationState {
+  int iteration = 0;    // 1, 2, ...: Summary::iterations so far
+  int evaluations = 0;  // objective evaluations so far
+  // The point the solve would return if it stopped now (feasible first for solvers that
+  // honour constraints, then lowest cost) and its cost; best_u is valid during the call only.
+  double best_cost = std::numeric_limits<double>::quiet_NaN();
+  const Eigen::VectorXd* best_u = nullptr;
+  double seconds = 0.0;  // since the solve started
+};
+// Observation only (like a Ceres IterationCallback that always continues): it cannot stop
+// or steer the solve, so a trace never changes a result.
+using IterationCallback = std::function<void(const IterationState&)>;
+
 // What persists between Minimize calls on one object: only what a solver documents as
 // warm-start state. Of the registered ones only Ipopt keeps any (the last solve's
 // multipliers, used when warm_start = true and the sizes match); nsgd, NLopt, Ceres and
@@ -98,6 +115,14 @@ class Optimizer {
   // always inside the box and finite, whatever happened.
   virtual Summary Minimize(const DifferentiableFunction& f, const Box& box, const Budget& budget,
                            Eigen::VectorXd* u) = 0;
+
+  // Optional: called on the solving thread after every iteration of every later Minimize
+  // (never for `none`, which does not iterate). Empty: no calls. Persists between calls.
+  void SetIterationCallback(IterationCallback callback) { on_iteration_ = std::move(callback); }
+  const IterationCallback& iteration_callback() const { return on_iteration_; }
+
+ private:
+  IterationCallback on_iteration_;
 };
 
 }  // namespace assistopt::core

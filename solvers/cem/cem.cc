@@ -67,7 +67,8 @@ class CrossEntropy final : public core::Optimizer {
 
   core::Summary Minimize(const core::DifferentiableFunction& f, const core::Box& box,
                          const core::Budget& budget, Eigen::VectorXd* u) override {
-    internal::GuardedProblem guard("cem", f, box, budget, u, {.needs_gradient = false});
+    internal::GuardedProblem guard("cem", f, box, budget, u,
+                                   {.needs_gradient = false, .on_iteration = iteration_callback()});
     int generations = guard.IterationLimit();
     if (options_.iterations > 0) generations = std::min(generations, options_.iterations);
 

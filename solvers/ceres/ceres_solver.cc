@@ -132,7 +132,8 @@ class CeresSolver final : public core::Optimizer {
 
   core::Summary Minimize(const core::DifferentiableFunction& f, const core::Box& box,
                          const core::Budget& budget, Eigen::VectorXd* u) override {
-    internal::GuardedProblem guard(Name(), f, box, budget, u, {.needs_gradient = true});
+    internal::GuardedProblem guard(Name(), f, box, budget, u,
+                                   {.needs_gradient = true, .on_iteration = iteration_callback()});
     const BoxMap map(guard.box());
     std::vector<double> z(guard.n());
     map.ToZ(guard.start(), options_.boundary_margin, z.data());

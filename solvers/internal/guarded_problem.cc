@@ -58,6 +58,28 @@ GuardedProblem::GuardedProblem(std::string solver, const core::DifferentiableFun
       Evaluate(start_.data(), &cost, options_.needs_gradient ? g.data() : nullptr) ? cost : kNaN;
 }
 
+void GuardedProblem::SetIterations(int iterations) {
+  const bool advanced = iterations > iterations_;
+  iterations_ = iterations;
+  if (!advanced || !options_.on_iteration) return;
+  core::IterationState state;
+  state.iteration = iterations_;
+  state.evaluations = evaluations_;
+  if (best_) {
+    state.best_cost = best_->cost;
+    state.best_u = &best_->x;
+  }
+  state.seconds = ElapsedSeconds();
+  // A throwing callback is treated like a throwing objective: stored, the backend stopped,
+  // rethrown by Finish (nothing may cross a backend's C callback).
+  try {
+    options_.on_iteration(state);
+  } catch (...) {
+    if (!exception_) exception_ = std::current_exception();
+    RequestStop(core::Termination::kNumericalFailure, "the iteration callback threw");
+  }
+}
+
 double GuardedProblem::ElapsedSeconds() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
 }

@@ -30,6 +30,7 @@ struct GuardOptions {
   bool honours_constraints = false;        // rank points feasible-first
   bool needs_constraint_jacobian = false;  // evaluate dc/du alongside c
   double constraint_tolerance = 1e-6;      // c_i(u) <= tol counts as feasible
+  core::IterationCallback on_iteration;    // the Optimizer's, called by SetIterations
 };
 
 class GuardedProblem {
@@ -57,7 +58,9 @@ class GuardedProblem {
   // True once the budget is spent (evaluations or time) or f threw: the adapter
   // should stop its backend. Checks the clock.
   bool StopRequested();
-  void SetIterations(int iterations) { iterations_ = iterations; }
+  // The adapter's iteration count; each increase calls GuardOptions::on_iteration once
+  // with the best point so far (so every solver traces the same way).
+  void SetIterations(int iterations);
   int iterations() const { return iterations_; }
   // Budget::max_iterations, or a huge number where it is non-positive.
   int IterationLimit() const;
@@ -65,6 +68,8 @@ class GuardedProblem {
   double ElapsedSeconds() const;
   int failed_evaluations() const { return failed_evaluations_; }
   bool HasSuccessfulEvaluation() const { return best_.has_value(); }
+  // True once f or the iteration callback threw (Finish rethrows it).
+  bool Threw() const { return static_cast<bool>(exception_); }
 
   // Chooses the returned point (the best seen, or with prefer_last the last
   // successfully evaluated one), writes it to *u, fills the Summary. A stop the

@@ -257,9 +257,11 @@ class IpoptSolver final : public core::Optimizer {
 
   core::Summary Minimize(const core::DifferentiableFunction& f, const core::Box& box,
                          const core::Budget& budget, Eigen::VectorXd* u) override {
-    internal::GuardedProblem guard(
-        "ipopt", f, box, budget, u,
-        {.needs_gradient = true, .honours_constraints = true, .needs_constraint_jacobian = true});
+    internal::GuardedProblem guard("ipopt", f, box, budget, u,
+                                   {.needs_gradient = true,
+                                    .honours_constraints = true,
+                                    .needs_constraint_jacobian = true,
+                                    .on_iteration = iteration_callback()});
     auto o = app_->Options();
     o->SetIntegerValue("max_iter", budget.max_iterations > 0 ? budget.max_iterations : 3000);
     o->SetNumericValue("max_cpu_time", budget.max_seconds > 0.0 ? budget.max_seconds : 1e6);

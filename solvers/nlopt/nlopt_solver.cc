@@ -82,6 +82,8 @@ double ObjectiveCallback(unsigned /*n*/, const double* x, double* gradient, void
     nlopt_force_stop(ctx->opt);
     return HUGE_VAL;
   }
+  ctx->guard->SetIterations(ctx->guard->evaluations());  // an iteration is one evaluation
+  if (ctx->guard->Threw()) nlopt_force_stop(ctx->opt);   // the iteration callback threw
   return cost;
 }
 
@@ -121,7 +123,8 @@ class NloptSolver final : public core::Optimizer {
         Name(), f, box, effective, u,
         {.needs_gradient = traits.gradient,
          .honours_constraints = traits.constraints,
-         .needs_constraint_jacobian = traits.gradient && traits.constraints});
+         .needs_constraint_jacobian = traits.gradient && traits.constraints,
+         .on_iteration = iteration_callback()});
     const unsigned n = static_cast<unsigned>(guard.n());
     nlopt_opt opt = nlopt_create(traits.id, n);
     if (!opt) return guard.Finish(core::Termination::kBackendFailure, "nlopt_create failed", u);

@@ -32,7 +32,8 @@ class NormalizedSgd final : public core::Optimizer {
 
   core::Summary Minimize(const core::DifferentiableFunction& f, const core::Box& box,
                          const core::Budget& budget, Eigen::VectorXd* u) override {
-    internal::GuardedProblem guard("nsgd", f, box, budget, u, {.needs_gradient = true});
+    internal::GuardedProblem guard("nsgd", f, box, budget, u,
+                                   {.needs_gradient = true, .on_iteration = iteration_callback()});
     int steps = guard.IterationLimit();
     if (options_.iterations > 0) steps = std::min(steps, options_.iterations);
 

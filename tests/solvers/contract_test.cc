@@ -223,6 +223,58 @@ TEST_P(SolverContract, RejectsBrokenInputs) {
   EXPECT_THROW(solver->Minimize(f, box, {.max_iterations = 0}, &u), std::invalid_argument);
 }
 
+TEST_P(SolverContract, TheIterationCallbackTracesEveryIterationWithoutChangingTheResult) {
+  const Problem p = RosenbrockProblem(4);
+  const core::Budget budget{.max_iterations = 6};
+  Eigen::VectorXd plain_u = p.start, traced_u = p.start;
+  const core::Summary plain = Make()->Minimize(*p.function, p.box, budget, &plain_u);
+  auto traced_solver = Make();
+  std::vector<core::IterationState> trace;
+  std::vector<Eigen::VectorXd> points;
+  traced_solver->SetIterationCallback([&](const core::IterationState& s) {
+    trace.push_back(s);
+    points.push_back(s.best_u ? *s.best_u : Eigen::VectorXd());
+  });
+  const core::Summary traced = traced_solver->Minimize(*p.function, p.box, budget, &traced_u);
+  // Observation only: the same point and cost with and without the callback.
+  EXPECT_EQ(traced_u, plain_u);
+  EXPECT_EQ(traced.final_cost, plain.final_cost);
+  EXPECT_EQ(traced.iterations, plain.iterations);
+  if (!Optimises()) {
+    EXPECT_TRUE(trace.empty());
+    return;
+  }
+  ASSERT_FALSE(trace.empty()) << traced.iterations << " iterations, no callback";
+  EXPECT_EQ(trace.back().iteration, traced.iterations);
+  for (size_t i = 0; i < trace.size(); ++i) {
+    SCOPED_TRACE("call " + std::to_string(i));
+    if (i > 0) {
+      EXPECT_GT(trace[i].iteration, trace[i - 1].iteration);
+      EXPECT_LE(trace[i].best_cost, trace[i - 1].best_cost);  // unconstrained: the best so far
+      EXPECT_GE(trace[i].evaluations, trace[i - 1].evaluations);
+    }
+    ASSERT_EQ(points[i].size(), 4);
+    EXPECT_TRUE(p.box.Contains(points[i]));
+  }
+  EXPECT_GE(trace.back().best_cost, traced.final_cost);
+}
+
+TEST_P(SolverContract, AThrowingIterationCallbackIsRethrownAfterTheBackendStops) {
+  if (!Optimises()) GTEST_SKIP() << GetParam() << " does not iterate";
+  const Problem p = RosenbrockProblem(4);
+  auto solver = Make();
+  int calls = 0;
+  solver->SetIterationCallback([&calls](const core::IterationState&) {
+    if (++calls == 2) throw std::runtime_error("trace full");
+  });
+  Eigen::VectorXd u = p.start;
+  EXPECT_THROW(solver->Minimize(*p.function, p.box, {.max_iterations = 50}, &u),
+               std::runtime_error);
+  EXPECT_EQ(calls, 2);  // stopped at the throw
+  EXPECT_TRUE(u.allFinite());
+  EXPECT_TRUE(p.box.Contains(u));
+}
+
 TEST_P(SolverContract, NameIsTheRegistryName) { EXPECT_EQ(Make()->Name(), GetParam()); }
 
 TEST(NoneSolver, LeavesTheProjectedStartAndReportsItsCost) {
