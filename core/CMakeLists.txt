@@ -12,6 +12,7 @@ add_library(assistopt_core
   model_io.cc
   no_optimizer.cc
   normalizer.cc
+  parallel_for.cc
   optimizer.cc
   trainer.cc
   training_loss.cc

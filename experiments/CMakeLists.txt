@@ -5,7 +5,7 @@
 find_package(CLI11 2.0 CONFIG REQUIRED)
 find_package(yaml-cpp 0.6 REQUIRED)
 
-set(experiment_sources run_record.cc plot_script.cc config_keys.cc)
+set(experiment_sources run_record.cc plot_script.cc config_keys.cc train_model.cc)
 set(cli_sources main.cc solvers_cli.cc)
 set(bench_sources bench/core_bench.cc bench/solvers_bench.cc)
 set(module_libs assistopt::core assistopt::solvers)

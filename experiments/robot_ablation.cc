@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "core/atomic_file.h"
+#include "core/parallel_for.h"
 #include "experiments/plot_script.h"
 #include "robot/washing/figures.h"
 #include "solvers/registry.h"
@@ -378,61 +379,56 @@ nlohmann::json RunAblation(const AblationConfig& config, const std::string& prep
     return s.object == objects.front() && s.seed == config.first_seed;
   };
   std::vector<nlohmann::json> records(plan.size());
-  std::atomic<size_t> next{0};
   std::atomic<int> done{0}, resumed{0};
   std::mutex io;
-  auto work = [&] {
-    for (size_t i = next++; i < plan.size(); i = next++) {
-      const WashEpisodeSpec& spec = plan[i];
-      const std::string file = out + "/episodes/" + FileKey(spec) + ".json";
-      const bool figure = is_figure(spec);
-      if (fs::exists(file) && (!figure || fs::exists(out + "/traces/" + FileKey(spec) + ".csv"))) {
-        try {
-          records[i] = nlohmann::json::parse(core::ReadFile(file));
-          if (records[i].value("key", "") == spec.Key()) {
-            ++resumed;
-            ++done;
-            continue;
-          }
-        } catch (const std::exception&) {
-          // unreadable: run it again
+  // An episode that throws stops the hand-out and is rethrown here (core::ParallelFor),
+  // instead of terminating the process from a worker thread.
+  core::ParallelFor(static_cast<int>(plan.size()), config.threads, [&](int i, int) {
+    const WashEpisodeSpec& spec = plan[i];
+    const std::string file = out + "/episodes/" + FileKey(spec) + ".json";
+    const bool figure = is_figure(spec);
+    if (fs::exists(file) && (!figure || fs::exists(out + "/traces/" + FileKey(spec) + ".csv"))) {
+      try {
+        records[i] = nlohmann::json::parse(core::ReadFile(file));
+        if (records[i].value("key", "") == spec.Key()) {
+          ++resumed;
+          ++done;
+          return;
         }
-      }
-      const core::AutoregressiveModel& model =
-          models.at(std::string(robot::ToString(spec.phase)) + std::to_string(spec.training_seed));
-      std::vector<int> frames;
-      if (figure && spec.condition == Condition::kFullBp &&
-          spec.solver.name == config.solver.name && !spec.solver.p_constraint) {
-        const int n = spec.phase == WashPhase::kRinse ? config.wash.controller.rinse_steps
-                                                      : config.wash.controller.scrub_steps;
-        for (int f = 0; f < 5; ++f) frames.push_back(f * (n - 1) / 4);
-      }
-      const WashEpisodeResult r = RunSimWashEpisode(model, spec, config.wash, frames);
-      records[i] = WashEpisodeJson(r);
-      // Traces: the figure episodes, and the first object's aborted ones (figure 22).
-      if (figure || (spec.object == objects.front() && r.metrics.at("aborts") > 0))
-        core::WriteFileAtomically(out + "/traces/" + FileKey(spec) + ".csv", WashTraceCsv(r));
-      if (!r.frames.empty())
-        robot::washing::WriteFramesPng(
-            r.frames, r.frame_steps,
-            out + (spec.phase == WashPhase::kRinse ? "/fig20_rinse_frames.png"
-                                                   : "/fig21_scrub_frames.png"));
-      core::WriteFileAtomically(file, records[i].dump(1));
-      const int d = ++done;
-      if (progress) {
-        const std::lock_guard<std::mutex> lock(io);
-        *progress << "[" << d << "/" << plan.size() << "] " << spec.Key() << ": "
-                  << (r.success ? "ok" : r.failure) << ", person "
-                  << Fixed(r.metrics.at("assistance_share"), 3) << ", p_pred "
-                  << Fixed(r.metrics.at("mean_p_pred"), 3) << ", aborts " << r.metrics.at("aborts")
-                  << ", " << Fixed(r.metrics.at("wall_seconds"), 1) << " s" << std::endl;
+      } catch (const std::exception&) {
+        // unreadable: run it again
       }
     }
-  };
-  std::vector<std::thread> workers;
-  const int n_threads = std::min<int>(config.threads, static_cast<int>(plan.size()));
-  for (int t = 0; t < n_threads; ++t) workers.emplace_back(work);
-  for (std::thread& t : workers) t.join();
+    const core::AutoregressiveModel& model =
+        models.at(std::string(robot::ToString(spec.phase)) + std::to_string(spec.training_seed));
+    std::vector<int> frames;
+    if (figure && spec.condition == Condition::kFullBp && spec.solver.name == config.solver.name &&
+        !spec.solver.p_constraint) {
+      const int n = spec.phase == WashPhase::kRinse ? config.wash.controller.rinse_steps
+                                                    : config.wash.controller.scrub_steps;
+      for (int f = 0; f < 5; ++f) frames.push_back(f * (n - 1) / 4);
+    }
+    const WashEpisodeResult r = RunSimWashEpisode(model, spec, config.wash, frames);
+    records[i] = WashEpisodeJson(r);
+    // Traces: the figure episodes, and the first object's aborted ones (figure 22).
+    if (figure || (spec.object == objects.front() && r.metrics.at("aborts") > 0))
+      core::WriteFileAtomically(out + "/traces/" + FileKey(spec) + ".csv", WashTraceCsv(r));
+    if (!r.frames.empty())
+      robot::washing::WriteFramesPng(
+          r.frames, r.frame_steps,
+          out + (spec.phase == WashPhase::kRinse ? "/fig20_rinse_frames.png"
+                                                 : "/fig21_scrub_frames.png"));
+    core::WriteFileAtomically(file, records[i].dump(1));
+    const int d = ++done;
+    if (progress) {
+      const std::lock_guard<std::mutex> lock(io);
+      *progress << "[" << d << "/" << plan.size() << "] " << spec.Key() << ": "
+                << (r.success ? "ok" : r.failure) << ", person "
+                << Fixed(r.metrics.at("assistance_share"), 3) << ", p_pred "
+                << Fixed(r.metrics.at("mean_p_pred"), 3) << ", aborts " << r.metrics.at("aborts")
+                << ", " << Fixed(r.metrics.at("wall_seconds"), 1) << " s" << std::endl;
+    }
+  });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   const Pooled pooled = PoolAll(records, objects);

@@ -15,6 +15,7 @@
 #include "experiments/config_section.h"
 #include "experiments/plot_script.h"
 #include "experiments/robot_prepare_report.h"
+#include "experiments/train_model.h"
 #include "robot/washing/assist_metrics.h"
 
 namespace assistopt::experiments {
@@ -143,15 +144,15 @@ Training TrainPhase(const PrepareConfig& c, WashPhase phase, const core::Dataset
     core::TrainerOptions o = c.training;
     o.seed = seed;
     const auto t0 = std::chrono::steady_clock::now();
-    core::TrainingResult r = core::Trainer(o).Train(prepared);
-    const double seconds = Seconds(t0);
-    r.model.metadata()["phase"] = robot::ToString(phase);
-    r.model.metadata()["training_seed"] = std::to_string(seed);
-    r.model.metadata()["epochs_run"] = std::to_string(r.history.size());
-    r.model.metadata()["best_epoch"] = std::to_string(r.best_epoch);
-    washing::StorePreprocessConfig(r.model, c.preprocessing);
+    // The preprocessing travels with the model: the controller re-applies it at run time
+    // (validated by PrepareConfig::IsValid when the config was loaded).
     const std::string file = dir + "/models/model_seed" + std::to_string(seed) + ".model";
-    core::SaveModel(r.model, file);
+    const core::TrainingResult r = TrainAndSaveModel(
+        prepared, o,
+        {{"phase", robot::ToString(phase)},
+         {washing::kPreprocessMetadataKey, washing::PreprocessConfigToJson(c.preprocessing)}},
+        file);
+    const double seconds = Seconds(t0);
     out.model_files.push_back(file);
     for (const core::EpochRecord& e : r.history) {
       out.curves_csv += std::string(robot::ToString(phase)) + "," + std::to_string(seed) + "," +

@@ -22,11 +22,13 @@
 #include "core/atomic_file.h"
 #include "core/intervals.h"
 #include "core/model.h"
+#include "core/parallel_for.h"
 #include "core/trainer.h"
 #include "experiments/config_section.h"
 #include "experiments/elapsed.h"
 #include "experiments/run_record.h"
 #include "experiments/sweep_report.h"
+#include "experiments/train_model.h"
 #include "toy2d/collect.h"
 
 namespace assistopt::experiments {
@@ -135,38 +137,11 @@ bool Overlap(const SeedRange& a, const SeedRange& b) {
   return a.first < b.end() && b.first < a.end();
 }
 
-// Runs fn(0..n-1) on `jobs` threads; rethrows the first error.
-void ParallelFor(int n, int jobs, const std::function<void(int)>& fn) {
-  std::atomic<int> next{0};
-  std::vector<std::exception_ptr> errors(std::max(1, jobs));
-  auto work = [&](int w) {
-    try {
-      for (int i = next++; i < n; i = next++) fn(i);
-    } catch (...) {
-      errors[w] = std::current_exception();
-      next = n;  // stop handing out work
-    }
-  };
-  std::vector<std::thread> pool;
-  const int workers = std::max(1, std::min(jobs, n));
-  for (int w = 1; w < workers; ++w) pool.emplace_back(work, w);
-  work(0);
-  for (auto& t : pool) t.join();
-  for (auto& e : errors) {
-    if (e) std::rethrow_exception(e);
-  }
-}
-
-// Every worker takes the next point; solvers that are not re-entrant (Ipopt) serialise
-// themselves inside their adapter.
+// Every worker takes the next point (core::ParallelFor); solvers that are not re-entrant
+// (Ipopt) serialise themselves inside their adapter.
 void RunScheduled(const std::vector<const SweepPoint*>& todo, int jobs,
                   const std::function<void(const SweepPoint&)>& fn) {
-  std::atomic<size_t> next{0};
-  const int workers = std::max(1, std::min<int>(jobs, static_cast<int>(todo.size())));
-  ParallelFor(workers, workers, [&](int w) {
-    (void)w;
-    for (size_t i = next++; i < todo.size(); i = next++) fn(*todo[i]);
-  });
+  core::ParallelFor(static_cast<int>(todo.size()), jobs, [&](int i, int) { fn(*todo[i]); });
 }
 
 }  // namespace
@@ -473,11 +448,10 @@ nlohmann::json TrainModel(const ModelJob& job, const std::string& out) {
   const core::Dataset data = toy2d::Collect(c.game, collection, &report);
   core::TrainerOptions options = c.TrainingFor(job.seed);
   options.progress_every = 0;
-  core::TrainingResult r = core::Trainer(options).Train(data);
-  r.model.metadata()["training_seed"] = std::to_string(job.seed);
-  r.model.metadata()["model_key"] = job.key;
-  r.model.metadata()["collection_first_seed"] = std::to_string(collection.first_seed);
-  core::SaveModel(r.model, out + "/" + job.path());
+  const core::TrainingResult r = TrainAndSaveModel(
+      data, options,
+      {{"model_key", job.key}, {"collection_first_seed", std::to_string(collection.first_seed)}},
+      out + "/" + job.path());
   nlohmann::json info = {{"model_key", job.key},
                          {"training_seed", job.seed},
                          {"file", job.path()},
@@ -662,8 +636,8 @@ ModelStage PrepareModels(const SweepConfig& config, const std::vector<ModelJob>&
   for (size_t i = 0; i < jobs.size(); ++i)
     if (shard.Owns(i)) own_jobs.push_back(jobs[i]);
   const auto t_models = Clock::now();
-  ParallelFor(static_cast<int>(own_jobs.size()), config.jobs,
-              [&](int i) { store->Get(own_jobs[i]); });
+  core::ParallelFor(static_cast<int>(own_jobs.size()), config.jobs,
+                    [&](int i, int) { store->Get(own_jobs[i]); });
   ModelStage stage{own_jobs.size(), SecondsSince(t_models)};
   std::fprintf(stderr, "sweep: %zu models (%d trained) in %.0f s\n", stage.own_jobs,
                store->trained(), stage.seconds);

@@ -9,31 +9,22 @@
 
 #include "core/atomic_file.h"
 #include "experiments/elapsed.h"
+#include "experiments/paper_reference.h"
 #include "experiments/plot_script.h"
+#include "experiments/report_format.h"
 
 namespace assistopt::experiments {
 
 namespace {
 
-// The paper's Table 1: reach, avoid, steps per condition (toy2d_reproduce.cc holds a copy).
-const std::map<std::string, std::array<double, 3>> kPaper = {{"no_bp", {0.88, 0.55, 54}},
-                                                             {"bp_u", {1.00, 0.62, 48}},
-                                                             {"bp_p", {0.76, 0.50, 147}},
-                                                             {"bp_up", {0.98, 0.90, 74}}};
-
 std::string Pct(const nlohmann::json& m, const std::string& key) {
-  char b[48];
   const auto& ci = m[key + "_ci95"];
-  std::snprintf(b, sizeof(b), "%.0f%% [%.0f, %.0f]", 100 * m[key].get<double>(),
-                100 * ci[0].get<double>(), 100 * ci[1].get<double>());
-  return b;
+  return PercentCiText(m[key].get<double>(), ci[0].get<double>(), ci[1].get<double>());
 }
 std::string Steps(const nlohmann::json& m) {
   if (!m["avg_steps"].is_number() || !std::isfinite(m["avg_steps"].get<double>())) return "–";
-  char b[48];
-  std::snprintf(b, sizeof(b), "%.1f [%.1f, %.1f]", m["avg_steps"].get<double>(),
-                m["avg_steps_ci95"][0].get<double>(), m["avg_steps_ci95"][1].get<double>());
-  return b;
+  return MeanCiText(m["avg_steps"].get<double>(), m["avg_steps_ci95"][0].get<double>(),
+                    m["avg_steps_ci95"][1].get<double>());
 }
 std::string Fmt(const char* f, double v) {
   char b[48];
@@ -232,7 +223,7 @@ nlohmann::json SweepJson(const SweepResult& result) {
   json["training_seeds"] = config.training_seeds;
   json["global_set"] = PairsJson(config.global_set);
   json["paper"] = nlohmann::json::object();
-  for (const auto& [c, v] : kPaper)
+  for (const auto& [c, v] : kPaperPathPlanning)
     json["paper"][c] = {{"reach_goal", v[0]}, {"avoid_obstacle", v[1]}, {"avg_steps", v[2]}};
   json["selection"] =
       "per method, the point with the highest reach-and-avoid on the validation seeds "

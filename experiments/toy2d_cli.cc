@@ -11,6 +11,7 @@
 #include "experiments/cli.h"
 #include "experiments/cli_paths.h"
 #include "experiments/toy2d_experiment.h"
+#include "experiments/train_model.h"
 
 namespace assistopt::experiments {
 namespace {
@@ -96,9 +97,8 @@ void AddToy2dCommands(CLI::App& app) {
     Toy2dExperimentConfig c = LoadWithArgs(*args);
     core::TrainerOptions options = c.TrainingFor(args->seed);
     if (options.progress_every == 0) options.progress_every = std::max(1, options.epochs / 20);
-    core::TrainingResult r = core::Trainer(options).Train(core::LoadDataset(args->data));
-    r.model.metadata()["training_seed"] = std::to_string(args->seed);
-    core::SaveModel(r.model, args->out);
+    const core::TrainingResult r =
+        TrainAndSaveModel(core::LoadDataset(args->data), options, {}, args->out);
     std::printf("trained %zu epochs (best %d, validation loss %.5f) -> %s\n", r.history.size(),
                 r.best_epoch, r.best_validation_loss, args->out.c_str());
   });

@@ -14,9 +14,13 @@
 #include "core/atomic_file.h"
 #include "core/dataset_io.h"
 #include "core/message.h"
+#include "experiments/elapsed.h"
+#include "experiments/paper_reference.h"
 #include "experiments/plot_script.h"
+#include "experiments/report_format.h"
 #include "experiments/run_record.h"
 #include "experiments/toy2d_experiment.h"
+#include "experiments/train_model.h"
 #include "toy2d/figure_data.h"
 #include "toy2d/oracle.h"
 
@@ -25,14 +29,6 @@ namespace assistopt::experiments {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double Since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-const std::map<std::string, std::array<double, 3>> kPaper = {{"no_bp", {0.88, 0.55, 54}},
-                                                             {"bp_u", {1.00, 0.62, 48}},
-                                                             {"bp_p", {0.76, 0.50, 147}},
-                                                             {"bp_up", {0.98, 0.90, 74}}};
 const std::map<std::string, std::string> kLabel = {
     {"no_bp", "No BP"}, {"bp_u", "BP u"}, {"bp_p", "BP p"}, {"bp_up", "BP u and p"}};
 const char* const kConditions[] = {"no_bp", "bp_u", "bp_p", "bp_up"};
@@ -78,12 +74,9 @@ DatasetModels CollectAndTrain(const Toy2dExperimentConfig& config, int k, const 
     core::TrainerOptions options = config.TrainingFor(s);
     if (options.progress_every == 0) options.progress_every = std::max(1, options.epochs / 20);
     const auto t_train = Clock::now();
-    core::TrainingResult r = core::Trainer(options).Train(data);
-    r.model.metadata()["training_seed"] = std::to_string(s);
-    r.model.metadata()["collection_first_seed"] = std::to_string(d.first_seed);
-    r.model.metadata()["epochs_run"] = std::to_string(r.history.size());
-    r.model.metadata()["best_epoch"] = std::to_string(r.best_epoch);
-    core::SaveModel(r.model, out + "/" + ModelFile(config, d.first_seed, s));
+    core::TrainingResult r =
+        TrainAndSaveModel(data, options, {{"collection_first_seed", std::to_string(d.first_seed)}},
+                          out + "/" + ModelFile(config, d.first_seed, s));
     std::vector<double> train_loss;
     for (const auto& h : r.history) train_loss.push_back(h.train.total);
     d.curves.push_back({d.first_seed, s, r.validation_episodes > 0, r.history});
@@ -97,7 +90,7 @@ DatasetModels CollectAndTrain(const Toy2dExperimentConfig& config, int k, const 
                           {"final_train_loss", train_loss.back()},
                           {"train_episodes", r.train_episodes},
                           {"validation_episodes", r.validation_episodes},
-                          {"seconds", Since(t_train)}});
+                          {"seconds", SecondsSince(t_train)}});
     d.models.push_back(std::move(r.model));
   }
   return d;
@@ -169,22 +162,11 @@ nlohmann::json SpreadJson(const Pooled& p) {
           {"per_dataset", p.rates}};
 }
 
-std::string Pct(double r) {
-  char b[16];
-  std::snprintf(b, sizeof(b), "%.0f%%", 100 * r);
-  return b;
-}
-std::string PctCi(double r, const core::Interval& i) {
-  char b[48];
-  std::snprintf(b, sizeof(b), "%.0f%% [%.0f, %.0f]", 100 * r, 100 * i.lower, 100 * i.upper);
-  return b;
-}
+std::string Pct(double r) { return PercentText(r); }
+std::string PctCi(double r, const core::Interval& i) { return PercentCiText(r, i.lower, i.upper); }
 std::string Steps(const toy2d::Metrics& m) {
   if (m.reached == 0) return "–";
-  char b[48];
-  std::snprintf(b, sizeof(b), "%.1f [%.1f, %.1f]", m.mean_steps, m.mean_steps_ci.lower,
-                m.mean_steps_ci.upper);
-  return b;
+  return MeanCiText(m.mean_steps, m.mean_steps_ci.lower, m.mean_steps_ci.upper);
 }
 std::string SpreadText(const core::Spread& s) {
   char b[96];
@@ -303,7 +285,7 @@ ReproduceResult Compute(const Toy2dExperimentConfig& config, const std::string& 
   EvaluatePaperConditions(config, &r);
   r.shifts = EvaluateShifts(config, r.units);
   r.solver_rows = EvaluateSolverTable(config, r.units[0]);
-  r.seconds = Since(t0);
+  r.seconds = SecondsSince(t0);
   return r;
 }
 
@@ -383,7 +365,7 @@ void WritePaperTable(const ReproduceResult& r, std::ostream& md) {
     md << "| " << label;
     for (const char* c : kConditions) {
       const toy2d::Metrics& m = r.pooled.at(c).all.metrics;
-      const auto& paper = kPaper.at(c);
+      const auto& paper = kPaperPathPlanning.at(c);
       if (which == 2) {
         char b[16];
         std::snprintf(b, sizeof(b), "%.0f", paper[2]);
@@ -585,7 +567,7 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
   core::WriteFileAtomically(out + "/figure_episodes.csv", toy2d::FigureEpisodesCsv(r.panels));
   const nlohmann::json json = ResultJson(r, config, std::move(record));
   core::WriteFileAtomically(out + "/path_planning.md",
-                            ResultMarkdown(r, config, json, seed, config_path, Since(t0)));
+                            ResultMarkdown(r, config, json, seed, config_path, SecondsSince(t0)));
   core::WriteFileAtomically(out + "/path_planning.json", json.dump(2) + "\n");
   DrawPlotScript("toy2d_figures.py", out);  // from figure_episodes.csv, learning_curve.csv
   return json;
@@ -594,10 +576,7 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
 std::string SummaryTable(const std::vector<std::pair<std::string, nlohmann::json>>& runs) {
   auto pct_ci = [](const nlohmann::json& m, const char* key) {
     const auto& ci = m.at(std::string(key) + "_ci95");
-    char b[48];
-    std::snprintf(b, sizeof(b), "%.0f%% [%.0f, %.0f]", 100 * m.at(key).get<double>(),
-                  100 * ci.at(0).get<double>(), 100 * ci.at(1).get<double>());
-    return std::string(b);
+    return PercentCiText(m.at(key).get<double>(), ci.at(0).get<double>(), ci.at(1).get<double>());
   };
   std::ostringstream md;
   md << "| run (config) | condition | reach goal | avoid obstacle | reach and avoid | datasets "

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "core/parallel_for.h"
 #include "toy2d/learned_control.h"
 
 namespace assistopt::toy2d {
@@ -63,28 +64,15 @@ EvaluationResult Evaluate(const std::vector<const core::AutoregressiveModel*>& m
   const int episodes = options.episodes;
   EvaluationResult result;
   result.episodes.resize(episodes);
-  const int workers = std::max(1, std::min(options.threads, episodes));
-  std::vector<std::exception_ptr> errors(workers);
-  auto work = [&](int w) {
-    try {
-      Game g(game);
-      for (int i = w; i < episodes; i += workers) {
-        // A fresh solver per episode, so no solver state (a sampler's RNG) crosses
-        // episodes: results do not depend on the number of workers.
-        LearnedControl source(models, game, options.controller, options.optimizer());
-        result.episodes[i] = RunEpisode(g, source, options.first_seed + i);
-      }
-    } catch (...) {
-      errors[w] = std::current_exception();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int w = 1; w < workers; ++w) pool.emplace_back(work, w);
-  work(0);
-  for (auto& t : pool) t.join();
-  for (auto& e : errors) {
-    if (e) std::rethrow_exception(e);
-  }
+  // One game per worker thread (its Box2D world is reused from episode to episode).
+  std::vector<std::unique_ptr<Game>> games(std::max(1, options.threads));
+  core::ParallelFor(episodes, options.threads, [&](int i, int w) {
+    if (!games[w]) games[w] = std::make_unique<Game>(game);
+    // A fresh solver per episode, so no solver state (a sampler's RNG) crosses episodes:
+    // results do not depend on the number of workers.
+    LearnedControl source(models, game, options.controller, options.optimizer());
+    result.episodes[i] = RunEpisode(*games[w], source, options.first_seed + i);
+  });
   result.metrics = ComputeMetrics(result.episodes);
   double n_p = 0, n_ms = 0, sum_p = 0, sum_ms = 0, high = 0;
   for (const auto& e : result.episodes) {
