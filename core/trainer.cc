@@ -215,6 +215,9 @@ LossTerms Accumulate(const LossTerms& a, const LossTerms& b, double wb) {
 
 }  // namespace
 
+// Long on purpose (~150 lines): one epoch loop whose batches, validation, patience,
+// snapshot selection and checkpoints share the loop's state; the passes themselves
+// (forward, backward, Adam) are separate functions.
 TrainingResult Trainer::Train(AutoregressiveModel model, const Dataset& data) const {
   if (data.episodes.empty()) throw std::invalid_argument("trainer: the dataset has no episodes");
   // A model learns transitions: an empty or one-row episode has none, and trained on

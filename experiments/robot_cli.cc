@@ -19,15 +19,10 @@
 namespace assistopt::experiments {
 namespace {
 
-void AddRobotCommands(CLI::App& app) {
-  CLI::App* robot =
-      app.add_subcommand("robot", "the PR2 washing task on the simulated PR2 (paper section 4)");
-  robot->require_subcommand(1);
+// `robot demo`: one rinse or scrub episode of the initial trajectory with the person.
+void AddDemoCommand(CLI::App* robot) {
   auto options = std::make_shared<DemoOptions>();
   auto out = std::make_shared<std::string>();
-  robot->add_subcommand("keys", "print every config key with its type, default and role (Markdown)")
-      ->callback([] { std::cout << RobotKeyReference(); });
-
   CLI::App* demo = robot->add_subcommand("demo",
                                          "run the initial trajectory of one phase with the "
                                          "simulated person; write episode, metrics, figures");
@@ -63,6 +58,10 @@ void AddRobotCommands(CLI::App& app) {
               << " sim steps/s, wall " << r.wall_seconds << " s\n"
               << "wrote " << dir << "\n";
   });
+}
+
+// `robot collect`: taught trials (paper 4.1).
+void AddCollectCommand(CLI::App* robot) {
   struct CollectArgs {
     std::string phase, objects = "training", out, person = "on";
     int trials = 10;
@@ -103,6 +102,10 @@ void AddRobotCommands(CLI::App& app) {
               << " already done, " << s.trials_dropped << " dropped) in " << s.wall_seconds
               << " s into " << c->out << "\n";
   });
+}
+
+// `robot prepare`, `robot ablation` and `robot reproduce` (both in a row): they share the loaders.
+void AddPrepareAndAblationCommands(CLI::App* robot) {
   struct PrepareArgs {
     std::string config, out;
     bool quick = false;
@@ -185,6 +188,10 @@ void AddRobotCommands(CLI::App& app) {
     std::cout << "prepared " << ra->out << " in " << data["wall_seconds"].get<double>() << " s\n";
     run_ablation(*ra, ra->out, ra->out + "/washing");
   });
+}
+
+// `robot wash`: one episode by back-propagation through a trained model.
+void AddWashCommand(CLI::App* robot) {
   struct WashArgs {
     std::string phase, object = "test_fork", condition = "full_bp", solver = "nsgd", model, out,
                        config;
@@ -246,6 +253,10 @@ void AddRobotCommands(CLI::App& app) {
               << r.metrics.at("mean_p_pred") << ", aborts " << r.metrics.at("aborts") << ", wall "
               << r.metrics.at("wall_seconds") << " s; wrote " << wa->out << "\n";
   });
+}
+
+// `robot dirt-eval`: the dirt detector graded against the simulator.
+void AddDirtEvalCommand(CLI::App* robot) {
   struct DirtArgs {
     std::string out;
     bool quick = false;
@@ -264,6 +275,19 @@ void AddRobotCommands(CLI::App& app) {
     if (da->quick) o.dirty_scenes_per_object = o.clean_scenes_per_object = 1;
     EvaluateDirtDetection(o, da->out, RunRecord(static_cast<long long>(o.first_seed), {}));
   });
+}
+
+void AddRobotCommands(CLI::App& app) {
+  CLI::App* robot =
+      app.add_subcommand("robot", "the PR2 washing task on the simulated PR2 (paper section 4)");
+  robot->require_subcommand(1);
+  robot->add_subcommand("keys", "print every config key with its type, default and role (Markdown)")
+      ->callback([] { std::cout << RobotKeyReference(); });
+  AddDemoCommand(robot);
+  AddCollectCommand(robot);
+  AddPrepareAndAblationCommands(robot);
+  AddWashCommand(robot);
+  AddDirtEvalCommand(robot);
 }
 
 const bool kRegistered = RegisterCommands("robot", &AddRobotCommands);

@@ -76,6 +76,9 @@ washing::MovingArm SpongeArm(const washing::RecoveryOptions& o, double sponge_fa
 
 }  // namespace
 
+// Long on purpose (~200 lines): the simulator, the controller, the step observer, the
+// recovery and the grading share one episode's locals (the sim, the attempt counter, the
+// ground-truth series); split when a second backend (ROS) needs the same wiring.
 WashEpisodeResult RunSimWashEpisode(const core::AutoregressiveModel& model,
                                     const WashEpisodeSpec& spec, const SimWashOptions& options,
                                     const std::vector<int>& frame_steps) {

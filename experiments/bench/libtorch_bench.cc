@@ -301,6 +301,8 @@ bool Near(double a, double b, double tol) {
   return std::abs(a - b) <= tol * std::max(1.0, std::max(std::abs(a), std::abs(b)));
 }
 
+// Long on purpose (~100 lines): three checks of the peer against assistopt (model step,
+// training loss, control cost and gradient) that share one model and its weights.
 bool SelfCheck(std::string* why) {
   auto fail = [&](const std::string& what) {
     *why = what;

@@ -500,6 +500,9 @@ bool RobustLabellerModel::IsValid(std::string* error) const {
   return true;
 }
 
+// Long on purpose (~115 lines): the calibration is one sequence over the same feature
+// matrices (fit per joint, fit the force channel, residual scales, thresholds); its
+// steps only make sense in this order.
 RobustLabellerModel CalibrateRobustLabeller(const std::vector<EffortTrace>& person_off,
                                             const Pr2Model& model, const RobustLabellerOptions& o) {
   std::string error;
