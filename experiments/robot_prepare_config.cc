@@ -63,6 +63,9 @@ void BindTrainer(V& v, core::TrainerOptions& t, std::vector<unsigned long long>&
   v("learning_rate", t.adam.learning_rate);
   v("adam_beta1", t.adam.beta1);
   v("adam_beta2", t.adam.beta2);
+  v("adam_epsilon", t.adam.epsilon);
+  v("precision", t.precision);
+  v("u_noise_std", t.u_noise_std);
   v("alpha_s", t.loss.alpha_s);
   v("alpha_u", t.loss.alpha_u);
   v("alpha_p", t.loss.alpha_p);

@@ -448,6 +448,7 @@ nlohmann::json TrainModel(const ModelJob& job, const std::string& out) {
   const core::Dataset data = toy2d::Collect(c.game, collection, &report);
   core::TrainerOptions options = c.TrainingFor(job.seed);
   options.progress_every = 0;
+  if (c.checkpoints) options.checkpoint_path = out + "/" + job.path() + ".checkpoint";
   const core::TrainingResult r = TrainAndSaveModel(
       data, options,
       {{"model_key", job.key}, {"collection_first_seed", std::to_string(collection.first_seed)}},

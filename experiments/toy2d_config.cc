@@ -88,6 +88,8 @@ void BindToy2d(V& v, Toy2dExperimentConfig& c) {
     s("gradient_clip_norm", t.gradient_clip_norm);
     s("precision", t.precision);
     s("progress_every", t.progress_every, FieldRole::kRunOnly);
+    s("checkpoints", c.checkpoints, FieldRole::kRunOnly);
+    s("checkpoint_every", t.checkpoint_every, FieldRole::kRunOnly);
     s("seeds", c.training_seeds);
     s("select_on", c.selection.on);
     s("select_every", c.selection.every);

@@ -59,6 +59,10 @@ struct Toy2dExperimentConfig {
   // over all of them and reported per dataset with the spread between datasets.
   int datasets = 1;
   core::TrainerOptions training;  // the model and Adam
+  // training.checkpoints: every trained model also writes its best-so-far weights to
+  // <model file>.checkpoint every training.checkpoint_every epochs (to inspect a long
+  // training while it runs; the weights trained are the same either way).
+  bool checkpoints = false;
   std::vector<long long> training_seeds = {1, 2, 3};
   SnapshotSelection selection;  // training.select_on, select_every, ...
   // Evaluation (paper: C_epoch^test = 200 steps, C_iter^test = 5).

@@ -74,9 +74,10 @@ DatasetModels CollectAndTrain(const Toy2dExperimentConfig& config, int k, const 
     core::TrainerOptions options = config.TrainingFor(s);
     if (options.progress_every == 0) options.progress_every = std::max(1, options.epochs / 20);
     const auto t_train = Clock::now();
-    core::TrainingResult r =
-        TrainAndSaveModel(data, options, {{"collection_first_seed", std::to_string(d.first_seed)}},
-                          out + "/" + ModelFile(config, d.first_seed, s));
+    const std::string file = out + "/" + ModelFile(config, d.first_seed, s);
+    if (config.checkpoints) options.checkpoint_path = file + ".checkpoint";
+    core::TrainingResult r = TrainAndSaveModel(
+        data, options, {{"collection_first_seed", std::to_string(d.first_seed)}}, file);
     std::vector<double> train_loss;
     for (const auto& h : r.history) train_loss.push_back(h.train.total);
     d.curves.push_back({d.first_seed, s, r.validation_episodes > 0, r.history});

@@ -73,7 +73,14 @@ TEST(Toy2dReproduce, SmokeRunWritesTheTableJsonAndFigures) {
 
 TEST(Toy2dReproduce, SameSeedGivesTheSameTable) {
   const nlohmann::json a = Reproduce(SmokeConfig(), TempDir("a"), 1, "smoke");
-  const nlohmann::json b = Reproduce(SmokeConfig(), TempDir("b"), 1, "smoke");
+  // The second run also writes training checkpoints: a run-only setting, the same table.
+  Toy2dExperimentConfig with_checkpoints = SmokeConfig();
+  with_checkpoints.checkpoints = true;
+  with_checkpoints.training.checkpoint_every = 2;
+  const std::string b_dir = TempDir("b");
+  const nlohmann::json b = Reproduce(with_checkpoints, b_dir, 1, "smoke");
+  EXPECT_TRUE(std::filesystem::exists(b_dir + "/models/model_seed1.model.checkpoint"));
+  EXPECT_EQ(ToJson(SmokeConfig(), true), ToJson(with_checkpoints, true));
   for (const char* c : {"no_bp", "bp_u", "bp_p", "bp_up"}) {
     for (const char* k : {"reach_goal", "avoid_obstacle", "avg_steps", "mean_p_pred"}) {
       EXPECT_EQ(a["conditions"][c][k], b["conditions"][c][k]) << c << " " << k;
