@@ -8,12 +8,14 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
 #include "core/atomic_file.h"
 #include "core/dataset_io.h"
 #include "core/message.h"
+#include "core/parallel_for.h"
 #include "experiments/elapsed.h"
 #include "experiments/paper_reference.h"
 #include "experiments/plot_script.h"
@@ -61,40 +63,85 @@ std::string ModelFile(const Toy2dExperimentConfig& c, long long first_seed,
                          : "models/data" + std::to_string(first_seed) + "_" + seed;
 }
 
-DatasetModels CollectAndTrain(const Toy2dExperimentConfig& config, int k, const std::string& out) {
-  DatasetModels d;
+// Dataset k's demonstrations (saved into out), its report in *d.
+core::Dataset CollectDataset(const Toy2dExperimentConfig& config, int k, const std::string& out,
+                             DatasetModels* d) {
   const toy2d::CollectionConfig collection = config.CollectionFor(k);
-  d.first_seed = collection.first_seed;
+  d->first_seed = collection.first_seed;
   std::fprintf(stderr,
                "toy2d: dataset %d/%d (games from seed %lld): collecting %d successful games ...\n",
-               k + 1, config.datasets, d.first_seed, collection.num_episodes);
-  const core::Dataset data = toy2d::Collect(config.game, collection, &d.report);
-  core::SaveDataset(data, out + "/" + DatasetDir(config, d.first_seed));
-  for (long long s : config.training_seeds) {
-    core::TrainerOptions options = config.TrainingFor(s);
-    if (options.progress_every == 0) options.progress_every = std::max(1, options.epochs / 20);
-    const auto t_train = Clock::now();
-    const std::string file = out + "/" + ModelFile(config, d.first_seed, s);
-    if (config.checkpoints) options.checkpoint_path = file + ".checkpoint";
-    core::TrainingResult r = TrainAndSaveModel(
-        data, options, {{"collection_first_seed", std::to_string(d.first_seed)}}, file);
-    std::vector<double> train_loss;
-    for (const auto& h : r.history) train_loss.push_back(h.train.total);
-    d.curves.push_back({d.first_seed, s, r.validation_episodes > 0, r.history});
-    d.training.push_back({{"collection_first_seed", d.first_seed},
-                          {"seed", s},
-                          {"epochs_run", r.history.size()},
-                          {"best_epoch", r.best_epoch},
-                          {"best_validation_loss", r.best_validation_loss},
-                          {"selected_on", config.selection.on},
-                          {"best_score", r.best_score},
-                          {"final_train_loss", train_loss.back()},
-                          {"train_episodes", r.train_episodes},
-                          {"validation_episodes", r.validation_episodes},
-                          {"seconds", SecondsSince(t_train)}});
-    d.models.push_back(std::move(r.model));
+               k + 1, config.datasets, d->first_seed, collection.num_episodes);
+  core::Dataset data = toy2d::Collect(config.game, collection, &d->report);
+  core::SaveDataset(data, out + "/" + DatasetDir(config, d->first_seed));
+  return data;
+}
+
+// One model of a dataset: trained, saved, with its record and learning curve.
+struct TrainedModel {
+  core::AutoregressiveModel model;
+  nlohmann::json training;
+  toy2d::LearningCurve curve;
+};
+
+TrainedModel TrainOne(const Toy2dExperimentConfig& config, const core::Dataset& data,
+                      long long first_seed, long long s, const std::string& out, bool progress) {
+  core::TrainerOptions options = config.TrainingFor(s);
+  // Progress lines from several trainings at once would interleave: one line per model then.
+  if (!progress) {
+    options.progress_every = 0;
+  } else if (options.progress_every == 0) {
+    options.progress_every = std::max(1, options.epochs / 20);
   }
-  return d;
+  const auto t_train = Clock::now();
+  const std::string file = out + "/" + ModelFile(config, first_seed, s);
+  if (config.checkpoints) options.checkpoint_path = file + ".checkpoint";
+  core::TrainingResult r = TrainAndSaveModel(
+      data, options, {{"collection_first_seed", std::to_string(first_seed)}}, file);
+  if (!progress) {
+    std::fprintf(stderr, "toy2d: model data %lld / seed %lld: %zu epochs (best %d) in %.1f s\n",
+                 first_seed, s, r.history.size(), r.best_epoch, SecondsSince(t_train));
+  }
+  std::vector<double> train_loss;
+  for (const auto& h : r.history) train_loss.push_back(h.train.total);
+  nlohmann::json training = {{"collection_first_seed", first_seed},
+                             {"seed", s},
+                             {"epochs_run", r.history.size()},
+                             {"best_epoch", r.best_epoch},
+                             {"best_validation_loss", r.best_validation_loss},
+                             {"selected_on", config.selection.on},
+                             {"best_score", r.best_score},
+                             {"final_train_loss", train_loss.back()},
+                             {"train_episodes", r.train_episodes},
+                             {"validation_episodes", r.validation_episodes},
+                             {"seconds", SecondsSince(t_train)}};
+  return {std::move(r.model),
+          std::move(training),
+          {first_seed, s, r.validation_episodes > 0, r.history}};
+}
+
+// Every dataset, then every (dataset, training seed) model, one per worker thread: each is
+// seeded on its own and lands at its index, so nothing depends on the number of threads.
+std::vector<DatasetModels> CollectAndTrainAll(const Toy2dExperimentConfig& config,
+                                              const std::string& out) {
+  const int datasets = config.datasets, seeds = static_cast<int>(config.training_seeds.size());
+  std::vector<DatasetModels> data(datasets);
+  std::vector<core::Dataset> demonstrations(datasets);
+  core::ParallelFor(datasets, config.threads, [&](int k, int) {
+    demonstrations[k] = CollectDataset(config, k, out, &data[k]);
+  });
+  std::vector<std::optional<TrainedModel>> models(static_cast<size_t>(datasets) * seeds);
+  core::ParallelFor(datasets * seeds, config.threads, [&](int j, int) {
+    const int k = j / seeds;
+    models[j] = TrainOne(config, demonstrations[k], data[k].first_seed,
+                         config.training_seeds[j % seeds], out, config.threads <= 1);
+  });
+  for (int j = 0; j < datasets * seeds; ++j) {
+    DatasetModels& d = data[j / seeds];
+    d.models.push_back(std::move(models[j]->model));
+    d.training.push_back(std::move(models[j]->training));
+    d.curves.push_back(std::move(models[j]->curve));
+  }
+  return data;
 }
 
 std::vector<Unit> MakeUnits(const Toy2dExperimentConfig& config,
@@ -280,8 +327,8 @@ ReproduceResult Compute(const Toy2dExperimentConfig& config, const std::string& 
                         Clock::time_point t0) {
   ReproduceResult r;
   r.teacher = MeasureTeacher(config);
-  // 2. Demonstrations and models, dataset by dataset.
-  for (int k = 0; k < config.datasets; ++k) r.data.push_back(CollectAndTrain(config, k, out));
+  // 2. Demonstrations and models.
+  r.data = CollectAndTrainAll(config, out);
   r.units = MakeUnits(config, r.data);
   EvaluatePaperConditions(config, &r);
   r.shifts = EvaluateShifts(config, r.units);
