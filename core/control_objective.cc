@@ -55,6 +55,8 @@ bool ControlObjectiveOptions::IsValid(std::string* error) const {
   if (max_delta < 0) return fail("max_delta must be >= 0, got " + std::to_string(max_delta));
   if (!(p_max > 0.0 && p_max < 1.0))
     return fail("p_max must be in (0, 1), got " + std::to_string(p_max));
+  if (float_pass && horizon != 1)
+    return fail("float_pass needs horizon 1, got " + std::to_string(horizon));
   return true;
 }
 
@@ -94,6 +96,19 @@ ControlObjective::ControlObjective(const AutoregressiveModel& model,
   forward_u_.setZero(options_.horizon * u_dim_);
   state_ = model.InitialState();
   a_fixed_.setZero(4 * h_);
+  if (options_.float_pass) {
+    w_u_f_ = w_u_.cast<float>();
+    w_s_f_ = w_s_.cast<float>();
+    w_p_f_ = w_p_.cast<float>();
+    u_f_ = model.weights().U().cast<float>();
+    b_f_ = model.weights().b().cast<float>();
+    v_f_ = model.weights().V().cast<float>();
+    d_f_ = model.weights().d().cast<float>();
+    for (auto* v : {&gates_f_, &da_f_}) v->setZero(4 * h_);
+    for (auto* v : {&cell_f_, &tanh_cell_f_, &hidden_f_, &dh_f_}) v->setZero(h_);
+    for (auto* v : {&y_f_, &dy_f_}) v->setZero(dim);
+    u_n_f_.setZero(u_dim_);
+  }
 }
 
 void ControlObjective::Reset(const LstmState& state, const Eigen::VectorXd& s, double p_prev,
@@ -111,10 +126,18 @@ void ControlObjective::Reset(const LstmState& state, const Eigen::VectorXd& s, d
   const Eigen::VectorXd& off = model_.normalizer().offset();
   const Eigen::VectorXd& sc = model_.normalizer().scale();
   const Eigen::VectorXd s_n = ((s - off.head(s_dim_)).array() / sc.head(s_dim_).array()).matrix();
-  a_fixed_ = model_.weights().b();
-  a_fixed_.noalias() += w_s_ * s_n;
-  a_fixed_ += w_p_ * p_prev;
-  a_fixed_.noalias() += model_.weights().U() * state.h;
+  if (options_.float_pass) {
+    a_fixed_f_ = b_f_;
+    a_fixed_f_.noalias() += w_s_f_ * s_n.cast<float>();
+    a_fixed_f_ += w_p_f_ * static_cast<float>(p_prev);
+    a_fixed_f_.noalias() += u_f_ * state.h.cast<float>();
+    c_prev_f_ = state.c.cast<float>();
+  } else {
+    a_fixed_ = model_.weights().b();
+    a_fixed_.noalias() += w_s_ * s_n;
+    a_fixed_ += w_p_ * p_prev;
+    a_fixed_.noalias() += model_.weights().U() * state.h;
+  }
 
   s_ref_n_ = ((refs.s - off.head(s_dim_)).array() / sc.head(s_dim_).array()).matrix();
   u_ref_n_ = ((refs.u - u_offset_).array() / u_scale_.array()).matrix();
@@ -152,6 +175,12 @@ void ControlObjective::Forward(const double* u) const {
   if (forward_valid_ && forward_u_ == u_map) return;
   forward_u_ = u_map;
   forward_valid_ = true;
+  if (options_.float_pass) {
+    for (int i = 0; i < u_dim_; ++i)
+      u_n_f_[i] = static_cast<float>((u[i] - u_offset_[i]) / u_scale_[i]);
+    ForwardFloat();
+    return;
+  }
   const auto U = model_.weights().U();
   const auto V = model_.weights().V();
   const auto d = model_.weights().d();
@@ -181,7 +210,47 @@ void ControlObjective::Forward(const double* u) const {
   }
 }
 
+// The double pass's arithmetic in float, horizon 1: a = a_fixed + W_u u, the gates, the cell,
+// the head. y_[0] gets the prediction in double for the loss.
+void ControlObjective::ForwardFloat() const {
+  Eigen::VectorXf& a = gates_f_;
+  a = a_fixed_f_;
+  a.noalias() += w_u_f_ * u_n_f_;
+  a.head(2 * h_).array() = (1.0f + (-a.head(2 * h_).array()).exp()).inverse();  // i, f
+  a.segment(2 * h_, h_).array() = FastTanh(a.segment(2 * h_, h_).array());      // g
+  a.tail(h_).array() = (1.0f + (-a.tail(h_).array()).exp()).inverse();          // o
+  cell_f_.array() = a.segment(h_, h_).array() * c_prev_f_.array() +
+                    a.head(h_).array() * a.segment(2 * h_, h_).array();
+  tanh_cell_f_.array() = FastTanh(cell_f_.array());
+  hidden_f_.array() = a.tail(h_).array() * tanh_cell_f_.array();
+  y_f_ = d_f_;
+  y_f_.noalias() += v_f_ * hidden_f_;
+  y_[0] = y_f_.cast<double>();
+}
+
+void ControlObjective::BackwardFloat(double* gradient) const {
+  const Eigen::VectorXf& a = gates_f_;
+  dy_f_ = dy_[0].cast<float>();
+  dh_f_.noalias() = v_f_.transpose() * dy_f_;
+  for (int j = 0; j < h_; ++j) {
+    const float ig = a[j], fg = a[h_ + j], gg = a[2 * h_ + j], og = a[3 * h_ + j];
+    const float tc = tanh_cell_f_[j];
+    const float dc = dh_f_[j] * og * (1.0f - tc * tc);
+    da_f_[j] = dc * gg * ig * (1.0f - ig);
+    da_f_[h_ + j] = dc * c_prev_f_[j] * fg * (1.0f - fg);
+    da_f_[2 * h_ + j] = dc * ig * (1.0f - gg * gg);
+    da_f_[3 * h_ + j] = dh_f_[j] * tc * og * (1.0f - og);
+  }
+  Eigen::Map<Eigen::VectorXd> g(gradient, u_dim_);
+  g = (w_u_f_.transpose() * da_f_).cast<double>();
+  g.array() /= u_scale_.array();
+}
+
 void ControlObjective::Backward(double* gradient) const {
+  if (options_.float_pass) {
+    BackwardFloat(gradient);
+    return;
+  }
   const int H = options_.horizon;
   const auto U = model_.weights().U();
   const auto V = model_.weights().V();

@@ -89,13 +89,15 @@ BENCHMARK(BM_TrainingStep)->Unit(benchmark::kMicrosecond);
 
 // One control step (Algorithm 2: 5 normalised-gradient iterations plus the
 // prediction at the chosen u) after a history of range(0) committed steps.
-void BM_ControlStep(benchmark::State& state) {
+// The control step with the objective's pass in double (the default) or float.
+void ControlStep(benchmark::State& state, bool float_pass) {
   const core::AutoregressiveModel model = MakeModel(39);
   const core::Layout& layout = model.layout();
   auto nsgd = solvers::MakeOptimizer("nsgd");
   core::ControllerOptions options;
   options.budget.max_iterations = 5;
   options.objective.horizon = static_cast<int>(state.range(1));
+  options.objective.float_pass = float_pass;
   core::Box box{Eigen::VectorXd::Constant(14, -2.0), Eigen::VectorXd::Constant(14, 2.0)};
   core::Controller controller(model, box, options, nsgd.get());
   controller.Reset(Eigen::VectorXd::Zero(14));
@@ -111,11 +113,18 @@ void BM_ControlStep(benchmark::State& state) {
   refs.s_mask.tail(10).setConstant(true);
   for (auto _ : state) benchmark::DoNotOptimize(controller.Decide(s, refs).p_pred);
 }
+void BM_ControlStep(benchmark::State& state) { ControlStep(state, false); }
+void BM_ControlStepFloat(benchmark::State& state) { ControlStep(state, true); }
 BENCHMARK(BM_ControlStep)
     ->ArgNames({"history", "H"})
     ->Args({1, 1})
     ->Args({50, 1})
     ->Args({150, 1})
+    ->Args({200, 1})
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ControlStepFloat)
+    ->ArgNames({"history", "H"})
+    ->Args({1, 1})
     ->Args({200, 1})
     ->Unit(benchmark::kMicrosecond);
 

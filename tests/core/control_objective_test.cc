@@ -74,6 +74,49 @@ TEST_P(ObjectiveHorizonTest, GradientMatchesFiniteDifferences) {
 
 INSTANTIATE_TEST_SUITE_P(Horizons, ObjectiveHorizonTest, ::testing::Values(1, 2, 5));
 
+// The float pass (issue 13's control step): the same objective in float arithmetic. Stated
+// tolerances: value within 1e-5 relative of the double pass, gradient within 1e-4 of the
+// double gradient's norm, and its own finite differences (step 1e-2: float's rounding makes
+// a smaller step meaningless) within 2e-3 relative.
+TEST(ControlObjective, TheFloatPassAgreesWithTheDoublePassAndItsOwnFiniteDifferences) {
+  Scene setup;
+  ControlObjectiveOptions options;
+  options.beta_s = 0.7;
+  options.beta_u = 1.5;
+  options.beta_p = 2.0;
+  ControlObjectiveOptions float_options = options;
+  float_options.float_pass = true;
+  ControlObjective exact(setup.model, options), fast(setup.model, float_options);
+  Rng rng(31);
+  for (int trial = 0; trial < 20; ++trial) {
+    exact.Reset(setup.state, setup.s, 0.3, setup.refs, setup.window);
+    fast.Reset(setup.state, setup.s, 0.3, setup.refs, setup.window);
+    Eigen::VectorXd u(exact.NumParameters());
+    for (int i = 0; i < u.size(); ++i) u[i] = 2.0 * rng.Normal();
+    Eigen::VectorXd g_exact(u.size()), g_fast(u.size());
+    double v_exact = 0, v_fast = 0;
+    ASSERT_TRUE(exact.Evaluate(u.data(), &v_exact, g_exact.data()));
+    ASSERT_TRUE(fast.Evaluate(u.data(), &v_fast, g_fast.data()));
+    EXPECT_LE(std::abs(v_fast - v_exact), 1e-5 * std::max(1.0, std::abs(v_exact))) << trial;
+    EXPECT_LE((g_fast - g_exact).norm(), 1e-4 * std::max(1.0, g_exact.norm())) << trial;
+    EXPECT_LE((fast.LastPrediction() - exact.LastPrediction()).lpNorm<Eigen::Infinity>(),
+              1e-4 * std::max(1.0, exact.LastPrediction().lpNorm<Eigen::Infinity>()));
+    auto value = [&](const Eigen::VectorXd& v) {
+      double c = 0;
+      fast.Evaluate(v.data(), &c, nullptr);
+      return c;
+    };
+    for (int i = 0; i < u.size(); ++i) {
+      const double fd = testing::CentralDifference(value, u, i, 1e-2);
+      EXPECT_LE(std::abs(fd - g_fast[i]), 2e-3 * std::max(1.0, g_fast.norm()))
+          << "trial " << trial << " u[" << i << "]";
+    }
+  }
+  ControlObjectiveOptions bad = float_options;
+  bad.horizon = 2;
+  EXPECT_THROW(ControlObjective(setup.model, bad), std::invalid_argument);
+}
+
 TEST(ControlObjective, ConstraintJacobianMatchesFiniteDifferences) {
   Scene setup;
   ControlObjectiveOptions options;
