@@ -111,6 +111,7 @@ void BindToy2d(V& v, Toy2dExperimentConfig& c) {
     s("p_max", c.p_max);
     s("diagnostic_clearance", c.diagnostic_clearance);
     s("ensemble", c.ensemble);
+    s("float_pass", c.float_pass);
     s("threads", c.threads, FieldRole::kRunOnly);
     s("figure_seed_index", c.figure_seed_index, FieldRole::kRunOnly);
   });

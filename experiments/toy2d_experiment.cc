@@ -168,6 +168,7 @@ std::vector<Condition> Toy2dExperimentConfig::PaperConditions() const {
   base.solver = solver;
   base.solver_options = solver_options;
   base.controller.objective.horizon = horizon;
+  base.controller.objective.float_pass = float_pass && horizon == 1;
   base.controller.objective.p_constraint = p_constraint;
   base.controller.objective.p_max = p_max;
   auto with = [&](const char* name, bool optimize, double b_u, double b_p) {
@@ -204,6 +205,7 @@ std::vector<Condition> Toy2dExperimentConfig::SolverConditions() const {
     c.controller.objective.beta_u = b_u;
     c.controller.objective.beta_p = b_p;
     c.controller.objective.horizon = h;
+    c.controller.objective.float_pass = float_pass && h == 1;  // the float pass is H = 1 only
     return c;
   };
   std::vector<Condition> rows;

@@ -81,6 +81,10 @@ struct Toy2dExperimentConfig {
   // The assistance-landscape diagnostic: steps whose clearance to the obstacle
   // is below this (arena units) count as "near".
   double diagnostic_clearance = 8.0;
+  // evaluation.float_pass: the control objective's forward and backward pass in float
+  // (core::ControlObjectiveOptions::float_pass; rows with a horizon above 1 stay double).
+  // Faster per control step, not bit-identical: the committed tables use double.
+  bool float_pass = false;
   // The solver table: BP u and p with each solver at the same budget, plus the
   // formulations the paper does not have.
   std::vector<std::string> table_solvers = {"nsgd",        "nlopt:lbfgs",  "nlopt:mma",
