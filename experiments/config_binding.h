@@ -70,6 +70,28 @@ E ParseEnum(const std::string& text) {
   throw std::invalid_argument("'" + text + "' is not one of " + EnumChoices<E>());
 }
 
+// The keys of core::TrainerOptions every config's training section shares (the toy2d and
+// the robot configs add their own: seeds, selection, checkpoints).
+template <typename V>
+void BindTrainerOptions(V& v, core::TrainerOptions& t) {
+  v("hidden", t.hidden);
+  v("epochs", t.epochs);
+  v("batch_size", t.batch_size);
+  v("learning_rate", t.adam.learning_rate);
+  v("adam_beta1", t.adam.beta1);
+  v("adam_beta2", t.adam.beta2);
+  v("adam_epsilon", t.adam.epsilon);
+  v("alpha_s", t.loss.alpha_s);
+  v("alpha_u", t.loss.alpha_u);
+  v("alpha_p", t.loss.alpha_p);
+  v("validation_fraction", t.validation_fraction);
+  v("patience", t.patience);
+  v("u_noise_std", t.u_noise_std);
+  v("gradient_clip_norm", t.gradient_clip_norm);
+  v("precision", t.precision);
+  v("progress_every", t.progress_every, FieldRole::kRunOnly);
+}
+
 // YAML -> struct. Every key is optional (the struct's value stays).
 class YamlReader {
  public:

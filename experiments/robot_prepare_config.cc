@@ -57,22 +57,7 @@ void BindSolver(V& v, SolverSpec& s) {
 
 template <typename V>
 void BindTrainer(V& v, core::TrainerOptions& t, std::vector<unsigned long long>& seeds) {
-  v("hidden", t.hidden);
-  v("epochs", t.epochs);
-  v("batch_size", t.batch_size);
-  v("learning_rate", t.adam.learning_rate);
-  v("adam_beta1", t.adam.beta1);
-  v("adam_beta2", t.adam.beta2);
-  v("adam_epsilon", t.adam.epsilon);
-  v("precision", t.precision);
-  v("u_noise_std", t.u_noise_std);
-  v("alpha_s", t.loss.alpha_s);
-  v("alpha_u", t.loss.alpha_u);
-  v("alpha_p", t.loss.alpha_p);
-  v("validation_fraction", t.validation_fraction);
-  v("patience", t.patience);
-  v("gradient_clip_norm", t.gradient_clip_norm);
-  v("progress_every", t.progress_every, FieldRole::kRunOnly);
+  BindTrainerOptions(v, t);
   v("seeds", seeds);
 }
 

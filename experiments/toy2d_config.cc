@@ -71,25 +71,9 @@ void BindToy2d(V& v, Toy2dExperimentConfig& c) {
     s.Child("human", [&](auto& h) { BindHuman(h, c.collection.human); });
   });
   v.Child("training", [&](auto& s) {
-    core::TrainerOptions& t = c.training;
-    s("hidden", t.hidden);
-    s("epochs", t.epochs);
-    s("batch_size", t.batch_size);
-    s("learning_rate", t.adam.learning_rate);
-    s("adam_beta1", t.adam.beta1);
-    s("adam_beta2", t.adam.beta2);
-    s("adam_epsilon", t.adam.epsilon);
-    s("alpha_s", t.loss.alpha_s);
-    s("alpha_u", t.loss.alpha_u);
-    s("alpha_p", t.loss.alpha_p);
-    s("validation_fraction", t.validation_fraction);
-    s("patience", t.patience);
-    s("u_noise_std", t.u_noise_std);
-    s("gradient_clip_norm", t.gradient_clip_norm);
-    s("precision", t.precision);
-    s("progress_every", t.progress_every, FieldRole::kRunOnly);
+    BindTrainerOptions(s, c.training);
     s("checkpoints", c.checkpoints, FieldRole::kRunOnly);
-    s("checkpoint_every", t.checkpoint_every, FieldRole::kRunOnly);
+    s("checkpoint_every", c.training.checkpoint_every, FieldRole::kRunOnly);
     s("seeds", c.training_seeds);
     s("select_on", c.selection.on);
     s("select_every", c.selection.every);
