@@ -11,6 +11,7 @@
 
 #include "core/atomic_file.h"
 #include "core/dataset_io.h"
+#include "core/elapsed.h"
 #include "core/model.h"
 #include "experiments/config_section.h"
 #include "experiments/plot_script.h"
@@ -24,10 +25,6 @@ namespace {
 namespace fs = std::filesystem;
 namespace washing = robot::washing;
 using robot::WashPhase;
-
-double Seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
 
 washing::EffortTrace TraceOf(const washing::TrialRecord& r) {
   washing::EffortTrace t;
@@ -152,7 +149,7 @@ Training TrainPhase(const PrepareConfig& c, WashPhase phase, const core::Dataset
         {{"phase", robot::ToString(phase)},
          {washing::kPreprocessMetadataKey, washing::PreprocessConfigToJson(c.preprocessing)}},
         file);
-    const double seconds = Seconds(t0);
+    const double seconds = core::SecondsSince(t0);
     out.model_files.push_back(file);
     for (const core::EpochRecord& e : r.history) {
       out.curves_csv += std::string(robot::ToString(phase)) + "," + std::to_string(seed) + "," +
@@ -366,7 +363,7 @@ nlohmann::json RunPrepare(const PrepareConfig& c, const std::string& out,
         return washing::LoadTrials(dir + "/other_person");
       }();
     }
-    const double collect_seconds = Seconds(tc);
+    const double collect_seconds = core::SecondsSince(tc);
     const Labelling l = LabelPhase(c, model, uncorrected, taught, other);
     core::WriteFileAtomically(dir + "/labeller.json",
                               washing::RobustLabellerToJson(l.model) + "\n");
@@ -412,7 +409,7 @@ nlohmann::json RunPrepare(const PrepareConfig& c, const std::string& out,
     data["dirt"] = {{"hit_rate", dirt["hit_rate"]},
                     {"invented_on_clean", dirt["invented_on_clean"]}};
   }
-  data["wall_seconds"] = Seconds(t0);
+  data["wall_seconds"] = core::SecondsSince(t0);
   core::WriteFileAtomically(out + "/labelling.json", labelling.dump(2) + "\n");
   core::WriteFileAtomically(out + "/data.json", data.dump(2) + "\n");
   core::WriteFileAtomically(out + "/labelling.md", LabellingMarkdown(labelling));

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/elapsed.h"
 #include "robot/sim/sim_pr2.h"
 #include "robot/washing/camera_dirt_source.h"
 #include "solvers/registry.h"
@@ -54,10 +55,6 @@ std::string WashEpisodeSpec::Key() const {
 }
 
 namespace {
-
-double Seconds(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 double Mean(const std::vector<double>& v) {
   if (v.empty()) return 0.0;
@@ -273,7 +270,7 @@ WashEpisodeResult RunSimWashEpisode(const core::AutoregressiveModel& model,
   x["detections_found"] = dirt_stats.found;
   x["decide_ms"] = Mean(decide_ms);
   x["success"] = result.success ? 1.0 : 0.0;
-  x["wall_seconds"] = Seconds(t0);
+  x["wall_seconds"] = core::SecondsSince(t0);
   for (auto& [name, value] : x)
     if (!std::isfinite(value)) value = 0.0;  // only an empty mean could be; none is expected
   return result;

@@ -20,12 +20,12 @@
 #include <thread>
 
 #include "core/atomic_file.h"
+#include "core/elapsed.h"
 #include "core/intervals.h"
 #include "core/model.h"
 #include "core/parallel_for.h"
 #include "core/trainer.h"
 #include "experiments/config_section.h"
-#include "experiments/elapsed.h"
 #include "experiments/run_record.h"
 #include "experiments/sweep_report.h"
 #include "experiments/train_model.h"
@@ -466,7 +466,7 @@ nlohmann::json TrainModel(const ModelJob& job, const std::string& out) {
                          {"best_epoch", r.best_epoch},
                          {"best_validation_loss", r.best_validation_loss},
                          {"best_score", r.best_score},
-                         {"seconds", SecondsSince(t0)}};
+                         {"seconds", core::SecondsSince(t0)}};
   core::WriteFileAtomically(out + "/" + job.path() + ".json", info.dump(2) + "\n");
   return info;
 }
@@ -639,7 +639,7 @@ ModelStage PrepareModels(const SweepConfig& config, const std::vector<ModelJob>&
   const auto t_models = Clock::now();
   core::ParallelFor(static_cast<int>(own_jobs.size()), config.jobs,
                     [&](int i, int) { store->Get(own_jobs[i]); });
-  ModelStage stage{own_jobs.size(), SecondsSince(t_models)};
+  ModelStage stage{own_jobs.size(), core::SecondsSince(t_models)};
   std::fprintf(stderr, "sweep: %zu models (%d trained) in %.0f s\n", stage.own_jobs,
                store->trained(), stage.seconds);
   return stage;
@@ -740,7 +740,7 @@ class PointEvaluator {
             {"metrics", std::move(e.metrics)},
             {"per_training_seed", std::move(e.per_seed)},
             {"per_dataset", std::move(e.per_dataset)},
-            {"seconds", SecondsSince(t_point)},
+            {"seconds", core::SecondsSince(t_point)},
             {"sweep_file", config_.file},
             {"base_file", config_.base_file},
             {"git", run_["git"]},
@@ -799,7 +799,7 @@ ValidationStage EvaluateValidation(const SweepConfig& config, const std::vector<
   stage.evaluated = todo.size();
   stage.skipped = stage.owned - todo.size();
   RunScheduled(todo, config.jobs, [&](const SweepPoint& p) { (*evaluate)(p, "validation"); });
-  stage.seconds = SecondsSince(t_validation);
+  stage.seconds = core::SecondsSince(t_validation);
   return stage;
 }
 
@@ -813,7 +813,7 @@ nlohmann::json ShardSummary(const ShardSpec& shard, const std::string& plan,
       "sweep: shard %s: %zu of %zu points evaluated (%zu already recorded), %d models trained, "
       "%.0f s\n",
       shard.Name().c_str(), validation.evaluated, validation.owned, validation.skipped, trained,
-      SecondsSince(t0));
+      core::SecondsSince(t0));
   return {{"shard", shard.Name()},
           {"plan", plan},
           {"points", validation.owned},
@@ -822,7 +822,7 @@ nlohmann::json ShardSummary(const ShardSpec& shard, const std::string& plan,
           {"models", models.own_jobs},
           {"models_trained", trained},
           {"records", records_path},
-          {"seconds", SecondsSince(t0)}};
+          {"seconds", core::SecondsSince(t0)}};
 }
 
 // --- 5. Selection on validation only, then the selected points on the test seeds.
@@ -845,7 +845,7 @@ TestStage EvaluateSelected(const SweepConfig& config, const std::vector<SweepPoi
   const auto t_test = Clock::now();
   RunScheduled(test_todo, config.jobs, [&](const SweepPoint& p) { (*evaluate)(p, "test"); });
   stage.evaluated = test_todo.size();
-  stage.seconds = SecondsSince(t_test);
+  stage.seconds = core::SecondsSince(t_test);
   return stage;
 }
 

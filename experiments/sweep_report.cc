@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "core/atomic_file.h"
-#include "experiments/elapsed.h"
+#include "core/elapsed.h"
 #include "experiments/paper_reference.h"
 #include "experiments/plot_script.h"
 #include "experiments/report_format.h"
@@ -99,7 +99,7 @@ void MarkdownIntro(const SweepResult& result, const nlohmann::json& json, std::o
      << result.validation_evaluated << " evaluated on validation (" << result.validation_skipped
      << " already recorded), " << result.test_evaluated << " on test, " << result.models_trained
      << " of " << result.models << " models trained, "
-     << static_cast<int>(SecondsSince(result.started)) << " s.\n\n"
+     << static_cast<int>(core::SecondsSince(result.started)) << " s.\n\n"
      << "Seeds: collection " << SeedRangeText(config.collection_seeds()) << ", validation "
      << SeedRangeText(config.validation) << ", test " << SeedRangeText(config.test)
      << " (disjoint; checked). Each point is pooled over "
@@ -238,7 +238,7 @@ nlohmann::json SweepJson(const SweepResult& result) {
                  {"model_seconds", result.model_seconds},
                  {"validation_seconds", result.validation_seconds},
                  {"test_seconds", result.test_seconds},
-                 {"seconds", SecondsSince(result.started)},
+                 {"seconds", core::SecondsSince(result.started)},
                  {"jobs", config.jobs}};
   return json;
 }
@@ -260,7 +260,7 @@ std::string SweepMarkdown(const SweepResult& result, const nlohmann::json& json)
 
 void WriteSweepReport(const SweepResult& result, const std::string& out, nlohmann::json* json) {
   const std::string md = SweepMarkdown(result, *json);
-  (*json)["seconds"] = SecondsSince(result.started);
+  (*json)["seconds"] = core::SecondsSince(result.started);
   core::WriteFileAtomically(out + "/tradeoff.md", md);
   core::WriteFileAtomically(out + "/tradeoff.json", json->dump(2) + "\n");
   DrawPlotScript("tradeoff.py", out);

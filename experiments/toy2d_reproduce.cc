@@ -14,9 +14,9 @@
 
 #include "core/atomic_file.h"
 #include "core/dataset_io.h"
+#include "core/elapsed.h"
 #include "core/message.h"
 #include "core/parallel_for.h"
-#include "experiments/elapsed.h"
 #include "experiments/paper_reference.h"
 #include "experiments/plot_script.h"
 #include "experiments/report_format.h"
@@ -99,7 +99,7 @@ TrainedModel TrainOne(const Toy2dExperimentConfig& config, const core::Dataset& 
       data, options, {{"collection_first_seed", std::to_string(first_seed)}}, file);
   if (!progress) {
     std::fprintf(stderr, "toy2d: model data %lld / seed %lld: %zu epochs (best %d) in %.1f s\n",
-                 first_seed, s, r.history.size(), r.best_epoch, SecondsSince(t_train));
+                 first_seed, s, r.history.size(), r.best_epoch, core::SecondsSince(t_train));
   }
   std::vector<double> train_loss;
   for (const auto& h : r.history) train_loss.push_back(h.train.total);
@@ -113,7 +113,7 @@ TrainedModel TrainOne(const Toy2dExperimentConfig& config, const core::Dataset& 
                              {"final_train_loss", train_loss.back()},
                              {"train_episodes", r.train_episodes},
                              {"validation_episodes", r.validation_episodes},
-                             {"seconds", SecondsSince(t_train)}};
+                             {"seconds", core::SecondsSince(t_train)}};
   return {std::move(r.model),
           std::move(training),
           {first_seed, s, r.validation_episodes > 0, r.history}};
@@ -333,7 +333,7 @@ ReproduceResult Compute(const Toy2dExperimentConfig& config, const std::string& 
   EvaluatePaperConditions(config, &r);
   r.shifts = EvaluateShifts(config, r.units);
   r.solver_rows = EvaluateSolverTable(config, r.units[0]);
-  r.seconds = SecondsSince(t0);
+  r.seconds = core::SecondsSince(t0);
   return r;
 }
 
@@ -614,8 +614,9 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
   core::WriteFileAtomically(out + "/learning_curve.csv", toy2d::LearningCurvesCsv(curves));
   core::WriteFileAtomically(out + "/figure_episodes.csv", toy2d::FigureEpisodesCsv(r.panels));
   const nlohmann::json json = ResultJson(r, config, std::move(record));
-  core::WriteFileAtomically(out + "/path_planning.md",
-                            ResultMarkdown(r, config, json, seed, config_path, SecondsSince(t0)));
+  core::WriteFileAtomically(
+      out + "/path_planning.md",
+      ResultMarkdown(r, config, json, seed, config_path, core::SecondsSince(t0)));
   core::WriteFileAtomically(out + "/path_planning.json", json.dump(2) + "\n");
   DrawPlotScript("toy2d_figures.py", out);  // from figure_episodes.csv, learning_curve.csv
   return json;

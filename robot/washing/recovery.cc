@@ -17,6 +17,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/elapsed.h"
+
 namespace assistopt::robot::washing {
 namespace {
 
@@ -32,10 +34,6 @@ std::string Num(double v) {
   std::ostringstream os;
   os << v;
   return os.str();
-}
-
-double Seconds(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 CollisionBox AxisBox(const std::string& name, const Eigen::Vector3d& lo,
@@ -377,7 +375,7 @@ PlanResult PlanJointPath(const Pr2Model& model, const MovingArm& moving, const A
   const ArmVector goal = model.UnwrapNear(moving.arm, goal_in, start);
   result.message = CheckEnds(model, moving, start, goal, world, o);
   if (!result.message.empty()) {
-    result.seconds = Seconds(t0);
+    result.seconds = core::SecondsSince(t0);
     return result;
   }
   QuietOmpl quiet;
@@ -403,7 +401,7 @@ PlanResult PlanJointPath(const Pr2Model& model, const MovingArm& moving, const A
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {
     result.message =
         std::string("no path within ") + Num(o.max_seconds) + " s (" + status.asString() + ")";
-    result.seconds = Seconds(t0);
+    result.seconds = core::SecondsSince(t0);
     return result;
   }
   og::PathGeometric path = ss.getSolutionPath();
@@ -419,13 +417,13 @@ PlanResult PlanJointPath(const Pr2Model& model, const MovingArm& moving, const A
   std::string what;
   if (DenseCheck(model, moving, result.waypoints, world, o.clearance, o.check_step, &what) >= 0) {
     result.message = "dense re-check failed: " + what;
-    result.seconds = Seconds(t0);
+    result.seconds = core::SecondsSince(t0);
     return result;
   }
   result.ok = true;
   result.message =
       std::to_string(result.waypoints.size()) + " waypoints, " + Num(result.length) + " rad";
-  result.seconds = Seconds(t0);
+  result.seconds = core::SecondsSince(t0);
   return result;
 }
 
@@ -688,7 +686,7 @@ RecoveryReport PlaceDishAndReturn(Pr2Driver& driver, const RecoveryOptions& o,
                    box.size / 2};
   const auto t_search = std::chrono::steady_clock::now();
   const PlacePose place = FindPlacePose(model, moving, s.arm_position(o.arm), world, o);
-  r.search_seconds = Seconds(t_search);
+  r.search_seconds = core::SecondsSince(t_search);
   if (!place.ok) {
     return Abort(r, "no collision-free place pose (" + place.Summary() + ")");
   }

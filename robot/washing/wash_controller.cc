@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/elapsed.h"
 #include "core/no_optimizer.h"
 
 namespace assistopt::robot::washing {
@@ -31,10 +32,6 @@ namespace {
 constexpr double kContinuousBound = 1e6;
 
 int Offset(Arm arm) { return 7 * static_cast<int>(arm); }
-
-double Seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
 
 core::Box JointLimitBox(const Pr2Model& model) {
   core::Box b{Eigen::VectorXd(kNumArmJoints), Eigen::VectorXd(kNumArmJoints)};
@@ -339,7 +336,7 @@ bool WashController::RunStep(Pr2Driver& driver, PhaseReferences& refs, int k, Ph
   rec.time = driver.Now();
   rec.s_obj_ref = refs.s_obj_ref();
   auto wait_for_tick = [&] {
-    rec.step_seconds = Seconds(t0);
+    rec.step_seconds = core::SecondsSince(t0);
     const double dt = phase_start_ + (k + 1) * options_.period - driver.Now();
     if (dt > 0) driver.Wait(dt);
   };
@@ -371,7 +368,7 @@ bool WashController::RunStep(Pr2Driver& driver, PhaseReferences& refs, int k, Ph
   if (!ok) {
     rec.refused = true;
     ++result->refusals;
-    rec.step_seconds = Seconds(t0);
+    rec.step_seconds = core::SecondsSince(t0);
     if (++consecutive_refusals_ >= options_.max_consecutive_refusals) {
       result->status = PhaseStatus::kStateRefused;
       return false;
@@ -401,7 +398,7 @@ bool WashController::RunStep(Pr2Driver& driver, PhaseReferences& refs, int k, Ph
     rec.aborted = true;
     result->status = PhaseStatus::kAborted;
     result->abort_step = k;
-    rec.step_seconds = Seconds(t0);
+    rec.step_seconds = core::SecondsSince(t0);
     return false;
   }
   // 7. Send, commit, faucet, wait.
