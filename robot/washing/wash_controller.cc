@@ -140,7 +140,7 @@ class WashController::BoundedOptimizer final : public core::Optimizer {
   explicit BoundedOptimizer(core::Optimizer* inner) : inner_(inner) {}
   void set_step_box(const core::Box& box) { step_ = box; }
   bool failed() const { return failed_; }
-  std::string Name() const override { return inner_ ? inner_->Name() : "none"; }
+  std::string Name() const override { return inner_->Name(); }
 
   core::Summary Minimize(const core::DifferentiableFunction& f, const core::Box& box,
                          const core::Budget& budget, Eigen::VectorXd* u) override {
@@ -380,7 +380,7 @@ bool WashController::RunStep(Pr2Driver& driver, PhaseReferences& refs, int k, Ph
   rec.summary = d.summary;
   rec.decide_seconds = d.seconds;
   rec.p_pred = d.p_pred;
-  if (inner_ && bounded_->failed()) {
+  if (bounded_->failed()) {  // never for No BP: its NoOptimizer is not wrapped
     rec.optimizer_failed = true;
     ++result->optimizer_failures;
   }
