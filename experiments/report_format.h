@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace assistopt::experiments {
@@ -18,6 +19,14 @@ inline std::string PercentCiText(double rate, double lower, double upper) {
   char b[48];
   std::snprintf(b, sizeof(b), "%.0f%% [%.0f, %.0f]", 100 * rate, 100 * lower, 100 * upper);
   return b;
+}
+
+// The same from a written metrics object: metrics[key] and metrics[key + "_ci95"] (the JSON
+// the reproduction and the sweep write); throws nlohmann::json::exception when one is missing.
+inline std::string PercentCiText(const nlohmann::json& metrics, const std::string& key) {
+  const nlohmann::json& ci = metrics.at(key + "_ci95");
+  return PercentCiText(metrics.at(key).get<double>(), ci.at(0).get<double>(),
+                       ci.at(1).get<double>());
 }
 
 inline std::string MeanCiText(double mean, double lower, double upper) {

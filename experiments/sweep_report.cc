@@ -17,10 +17,6 @@ namespace assistopt::experiments {
 
 namespace {
 
-std::string Pct(const nlohmann::json& m, const std::string& key) {
-  const auto& ci = m[key + "_ci95"];
-  return PercentCiText(m[key].get<double>(), ci[0].get<double>(), ci[1].get<double>());
-}
 std::string Steps(const nlohmann::json& m) {
   if (!m["avg_steps"].is_number() || !std::isfinite(m["avg_steps"].get<double>())) return "–";
   return MeanCiText(m["avg_steps"].get<double>(), m["avg_steps_ci95"][0].get<double>(),
@@ -139,9 +135,9 @@ void MarkdownHeadline(const nlohmann::json& methods, bool spread_column, std::os
     const auto& t = s["test"];
     md << "| " << mj["label"].get<std::string>() << " | " << SweepOverridesText(s["overrides"])
        << " | " << Fmt("%.0f%%", 100 * s["validation"]["reach_and_avoid"].get<double>()) << " | "
-       << Pct(t, "reach_goal") << " | " << Pct(t, "avoid_obstacle") << " | **"
-       << Pct(t, "reach_and_avoid") << "** |" << SpreadCell(spread_column, t) << " " << Steps(t)
-       << " | " << Fmt("%.4f", t["control_ms_per_step"].get<double>()) << " | "
+       << PercentCiText(t, "reach_goal") << " | " << PercentCiText(t, "avoid_obstacle") << " | **"
+       << PercentCiText(t, "reach_and_avoid") << "** |" << SpreadCell(spread_column, t) << " "
+       << Steps(t) << " | " << Fmt("%.4f", t["control_ms_per_step"].get<double>()) << " | "
        << Fmt("%.2f", t["grad_p_away"]["mean_cosine"].get<double>()) << " | "
        << Fmt("%.0f%%", 100 * t["grad_p_away"]["share_away"].get<double>()) << " |\n";
   }
@@ -169,9 +165,9 @@ void MarkdownValidation(const nlohmann::json& methods, bool spread_column, std::
       if (!v.is_object()) continue;
       const bool sel = mj.contains("selected") && mj["selected"]["id"] == p["id"];
       md << "| " << p["index"].get<int>() << (sel ? " *" : "") << " | "
-         << SweepOverridesText(p["overrides"]) << " | " << Pct(v, "reach_goal") << " | "
-         << Pct(v, "avoid_obstacle") << " | " << Pct(v, "reach_and_avoid") << " |"
-         << SpreadCell(spread_column, v) << " " << Steps(v) << " | "
+         << SweepOverridesText(p["overrides"]) << " | " << PercentCiText(v, "reach_goal") << " | "
+         << PercentCiText(v, "avoid_obstacle") << " | " << PercentCiText(v, "reach_and_avoid")
+         << " |" << SpreadCell(spread_column, v) << " " << Steps(v) << " | "
          << Fmt("%.3f", v["mean_p_pred"].get<double>()) << " | "
          << Fmt("%.4f", v["control_ms_per_step"].get<double>()) << " | "
          << Fmt("%.2f", v["grad_p_away"]["mean_cosine"].get<double>()) << " | "

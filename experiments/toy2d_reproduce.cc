@@ -623,10 +623,6 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
 }
 
 std::string SummaryTable(const std::vector<std::pair<std::string, nlohmann::json>>& runs) {
-  auto pct_ci = [](const nlohmann::json& m, const char* key) {
-    const auto& ci = m.at(std::string(key) + "_ci95");
-    return PercentCiText(m.at(key).get<double>(), ci.at(0).get<double>(), ci.at(1).get<double>());
-  };
   std::ostringstream md;
   md << "| run (config) | condition | reach goal | avoid obstacle | reach and avoid | datasets "
         "min–max | avg steps |\n"
@@ -651,8 +647,8 @@ std::string SummaryTable(const std::vector<std::pair<std::string, nlohmann::json
           std::snprintf(steps, sizeof(steps), "%.1f", m.at("avg_steps").get<double>());
         }
         md << "| " << folder << " (`" << config << "`) | " << kLabel.at(c) << " | "
-           << pct_ci(m, "reach_goal") << " | " << pct_ci(m, "avoid_obstacle") << " | "
-           << pct_ci(m, "reach_and_avoid") << " | " << range << " | " << steps << " |\n";
+           << PercentCiText(m, "reach_goal") << " | " << PercentCiText(m, "avoid_obstacle") << " | "
+           << PercentCiText(m, "reach_and_avoid") << " | " << range << " | " << steps << " |\n";
       }
     } catch (const nlohmann::json::exception& e) {
       throw std::runtime_error(
