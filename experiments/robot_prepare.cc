@@ -55,7 +55,7 @@ struct Labelling {
   std::vector<std::vector<int>> taught_labels;  // robust labels of every taught trial
 };
 
-Labelling LabelPhase(const PrepareConfig& c, const robot::Pr2Model& model,
+Labelling LabelPhase(const PrepareConfig& c, robot::WashPhase phase, const robot::Pr2Model& model,
                      const std::vector<washing::TrialRecord>& uncorrected,
                      const std::vector<washing::TrialRecord>& taught,
                      const std::vector<washing::TrialRecord>& other) {
@@ -63,7 +63,10 @@ Labelling LabelPhase(const PrepareConfig& c, const robot::Pr2Model& model,
   std::vector<washing::EffortTrace> calibration;
   for (const auto& r : uncorrected)
     if (washing::KeepForTraining(r)) calibration.push_back(TraceOf(r));
-  l.model = washing::CalibrateRobustLabeller(calibration, model, c.robust);
+  washing::RobustLabellerOptions options = c.robust;
+  if (phase == robot::WashPhase::kScrub && c.scrub_release_steps >= 0)
+    options.release_steps = c.scrub_release_steps;
+  l.model = washing::CalibrateRobustLabeller(calibration, model, options);
   auto grade = [&](const std::vector<washing::TrialRecord>& trials, washing::LabelScores* literal,
                    washing::LabelScores* robust, std::vector<std::vector<int>>* keep) {
     std::vector<std::vector<int>> lit, rob, truth;
@@ -290,6 +293,8 @@ bool PrepareConfig::IsValid(std::string* error) const {
     m << "labeller.literal: " << sub;
   else if (!robust.IsValid(&sub))
     m << "labeller.robust: " << sub;
+  else if (scrub_release_steps < -1 || scrub_release_steps > 10)
+    m << "labeller.robust.scrub_release_steps = " << scrub_release_steps << " is outside [-1, 10]";
   else if (!preprocessing.IsValid(&sub))
     m << "preprocessing: " << sub;
   else if (!training.IsValid(&sub))
@@ -364,7 +369,7 @@ nlohmann::json RunPrepare(const PrepareConfig& c, const std::string& out,
       }();
     }
     const double collect_seconds = core::SecondsSince(tc);
-    const Labelling l = LabelPhase(c, model, uncorrected, taught, other);
+    const Labelling l = LabelPhase(c, phase, model, uncorrected, taught, other);
     core::WriteFileAtomically(dir + "/labeller.json",
                               washing::RobustLabellerToJson(l.model) + "\n");
     std::cout << "label " << name << ": robust F1 " << l.robust.f1 << " (other person "

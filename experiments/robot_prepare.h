@@ -30,6 +30,13 @@ struct PrepareConfig {
   robot::sim::PersonOptions other_person;  // (set in DefaultOtherPerson())
   robot::washing::LiteralLabellerOptions literal;
   robot::washing::RobustLabellerOptions robust;
+  // The scrub labeller's release_steps (-1: robust.release_steps). Why a phase may differ:
+  // a rinse hold ends whenever the splash is over, so the step in which the person let go
+  // looks released and the run needs its one-step extension; a scrub hold ends when the
+  // robot lifts, and the lift's own tracking residual already keeps that step on, so the
+  // extension labels one step past every push (measured: 694 of the 730 false positive
+  // steps of the 90 taught scrubs, 2026-12-17).
+  int scrub_release_steps = -1;
   robot::washing::PreprocessConfig preprocessing;
   core::TrainerOptions training;
   std::vector<unsigned long long> training_seeds{1, 2, 3};

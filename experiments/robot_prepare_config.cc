@@ -138,6 +138,7 @@ void BindPrepare(V& v, PrepareConfig& c) {
       s("min_steps", r.min_steps);
       s("max_gap", r.max_gap);
       s("release_steps", r.release_steps);
+      s("scrub_release_steps", c.scrub_release_steps);
     });
   });
   v.Child("preprocessing", [&](auto& s) { BindPreprocess(s, c.preprocessing); });

@@ -26,6 +26,7 @@ labeller:                  # p from the torques (paper 4.1.3); graded in labelli
     min_steps: 2
     max_gap: 1
     release_steps: 1
+    scrub_release_steps: 0   # scrub holds end at the robot's lift: no extension (robot_prepare.h; chosen on paper.yaml's taught data)
 preprocessing:             # paper 4.2; stored in the model file
   smoothing_window: 3      # paper: 3-frame moving average of s_robot
   filter_by_p: true        # paper: s_robot (1 - p)

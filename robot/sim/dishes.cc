@@ -20,7 +20,13 @@ DishSpec Make(std::string name, std::string label, bool training, DishShape shap
   s.height = h_mm / 1000;
   const bool cutlery = shape == DishShape::kFork || shape == DishShape::kSpoon;
   s.density = cutlery ? 7800 : 2400;
-  s.walls = !cutlery && s.height > 0.02;
+  // The star dish has no walls: walls along its outline come in to 0.5 of its radius
+  // between the tips (37 mm on the paper's 150 mm dish), closer than the rigid sponge's
+  // half-diagonal (54 mm), so the sponge rested on the wall tops at every scrub point
+  // (10 of 10 scrubs "too hard", with or without the person). A real star dish's flared,
+  // rounded rim and a compliant sponge do not have that problem; a star-shaped tray of
+  // the table's height is the nearest rigid stand-in.
+  s.walls = !cutlery && s.height > 0.02 && shape != DishShape::kStar;
   if (cutlery) s.color = {0.75, 0.76, 0.78};
   return s;
 }

@@ -69,6 +69,8 @@ bool PersonOptions::IsValid(std::string* error) const {
         dirt_pull >= 0)) {
     return fail("force_gain, contact_gap > 0; too_hard_time, too_light_time, dirt_pull >= 0");
   }
+  if (!(lift_gap >= press_intent))
+    return fail("lift_gap = " + Num(lift_gap) + " m is below press_intent = " + Num(press_intent));
   if (!(drop_load > 0 && drop_load <= 1))
     return fail("drop_load = " + Num(drop_load) + " is outside (0, 1]");
   if (!(drop_time >= 0 && drop_slip_rate > 0 && drop_lift >= 0 && relieve >= 0))
@@ -235,7 +237,12 @@ void SimulatedPerson::Retarget(const PersonView& v) {
   left.normal = v.dish_rotation.col(2);
   left.lateral.setZero();
   if (hold_.reason == "too_hard" || hold_.reason == "too_light") {
-    // Feel the pressure and move the target along the normal until it is right.
+    // Feel the pressure and move the target along the normal until it is right. The
+    // target is re-anchored at the hand at every look, so the push along the normal is
+    // K * offset, an integral of the force error: anchored at the take pose (as at
+    // first), a too_light hold taken while the sponge was still 2 cm above the dish
+    // spent its whole offset on the robot's own descent and pressed with ~10 N.
+    left.pose.translation() = v.tool[l].translation();
     hold_.offset += o.force_gain * (v.sponge_force - o.force_target) * 0.1;
     hold_.offset = std::clamp(hold_.offset, -0.03, 0.04);
     if (hold_.reason == "too_light" && v.has_dirt) {
@@ -257,10 +264,16 @@ bool SimulatedPerson::Resolved(const PersonView& v) const {
     return !v.faucet_on || v.dry.share < 0.5 * hold_.start_dry_share ||
            v.dry.share < 0.5 * o.unrinsed_region;
   }
-  if (r == "too_hard") return v.sponge_force < 0.8 * o.force_high;
+  if (r == "too_hard") {
+    // Kept through the press, like too_light: letting go while the robot still commands
+    // its deep press only lets it press too hard again (the first version let go once the
+    // force was below 0.8 force_high, and the taught scrubs were as hard as the
+    // uncorrected ones). Over when the robot lifts, or the sponge is nearly off the dish.
+    return v.commanded_gap > o.lift_gap || v.sponge_force < o.force_low;
+  }
   if (r == "too_light") {
     // Kept until the robot lifts (the person presses through the press), unless too hard.
-    return v.sponge_force > o.force_high || v.commanded_gap > o.press_intent;
+    return v.sponge_force > o.force_high || v.commanded_gap > o.lift_gap;
   }
   if (r == "drop") return v.grasp_load < o.drop_load && v.slip_rate < 0.2 * o.drop_slip_rate;
   return true;

@@ -21,19 +21,25 @@
 //                      it; resolved when the region has shrunk to half or below
 //                      unrinsed_region / 2.
 //  scrub  "too_hard":  sponge force > force_high for too_hard_time -> lift the sponge
-//                      along the dish normal until the force is back at force_target.
+//                      along the dish normal until the force is back at force_target;
+//                      held through the press until the robot lifts (its commanded
+//                      face > lift_gap above the surface) or the force falls below
+//                      force_low.
 //         "too_light": the robot means to press (its commanded sponge face is within
 //                      press_intent of the surface or below it), the sponge is within
 //                      contact_gap of the surface and the force stays below force_low for
 //                      too_light_time -> press it down (to force_target) and pull it
 //                      towards the dirt; held through the press until the robot lifts
-//                      (its intent changes) or the force exceeds force_high.
+//                      (commanded face > lift_gap above the surface) or the force
+//                      exceeds force_high.
 //  both   "drop":      the grasp is loaded beyond drop_load of its friction limit for
 //                      drop_time, or the dish slips faster than drop_slip_rate -> lift and
 //                      hold the right hand (support the dish) and, while scrubbing,
 //                      relieve the sponge; resolved when the load is below drop_load and
 //                      the slip has stopped.
 // A hold lasts at least min_hold and at most timeout seconds; cooldown separates holds.
+// The sponge force the person feels is the simulator's windowed mean
+// (SimOptions::sponge_force_window), not the contact solver's per-step value.
 // Every hold is logged (ground truth p); the driver interface never exposes the log.
 #pragma once
 
@@ -81,11 +87,16 @@ struct PersonOptions {
   double force_low = 2.0;       // N
   double force_high = 15.0;     // N
   double force_target = 7.0;    // N, the pressure the person guides to
-  double force_gain = 0.004;    // m/(N*s): how fast the person's target moves per N of error
+  double force_gain = 0.012;    // m/(N*s): how fast the person's target moves per N of error
   double too_hard_time = 0.2;   // s above force_high
   double too_light_time = 0.3;  // s below force_low while the robot means to press
   double contact_gap = 0.03;    // m, sponge face within this of the surface: near contact
   double press_intent = 0.003;  // m, commanded face this close (or below): meant to press
+  // m, commanded face this far above the surface: the robot lifts, which ends a too_hard or
+  // too_light hold. Not press_intent: the person's press moves the soft-held dish down by
+  // 5-10 mm, which lifted the commanded gap of a shallow press over press_intent and ended
+  // the hold half a second in (measured on the taught scrubs), while a lift is 3 cm.
+  double lift_gap = 0.015;
   double dirt_pull = 20.0;      // N, largest sideways pull towards the dirt (too light)
   // Drop rule.
   double drop_load = 0.9;        // of the grasp's friction limit
@@ -122,8 +133,10 @@ struct PersonView {
   bool has_dirt = false;                                  // dirt left (cells above 0.3)
   Eigen::Vector2d dirt_center = Eigen::Vector2d::Zero();  // dish frame
   double sponge_force = 0;                                // N, normal force sponge-dish
-  double sponge_gap = 1;           // m, sponge face above the dish surface (1: not over it)
-  double commanded_gap = 1;        // m, same for the commanded left-arm target (the intent)
+  double sponge_gap = 1;  // m, sponge face above the dish surface (1: not over the dish's box)
+  // m, same for the commanded left-arm target over the dish where the commanded right arm
+  // holds it (the intent; 1: not over the box)
+  double commanded_gap = 1;
   double grasp_load = 0;           // friction-ellipse use of the grasp, max since the last view
   double grasp_slip_fraction = 0;  // slip / drop slip (accumulated)
   double slip_rate = 0;            // d(grasp_slip_fraction)/dt over the last 0.5 s, 1/s

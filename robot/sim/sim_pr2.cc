@@ -116,6 +116,10 @@ bool SimOptions::IsValid(std::string* error) const {
     if (error) *error = "box_latency = " + Num(box_latency) + " s is outside [0, 2]";
     return false;
   }
+  if (!(sponge_force_window > 0 && sponge_force_window <= 1)) {
+    if (error) *error = "sponge_force_window = " + Num(sponge_force_window) + " s is outside (0, 1]";
+    return false;
+  }
   if (!grasp.IsValid(error) || !water.IsValid(error)) return false;
   if (!surface.IsValid(&sub)) {
     if (error) *error = "surface: " + sub;
@@ -187,6 +191,10 @@ struct SimPr2::Impl {
   std::deque<std::pair<int, int>> recent;  // (hits, splashed) of the last casts
   // Sponge.
   double sponge_force = 0, max_sponge_force = 0, sponge_gap = 1;
+  // The last sponge_force_window of physics-step forces (ring) and their sum.
+  std::vector<double> force_window;
+  size_t force_next = 0;
+  double force_sum = 0, felt_force = 0;
   // State publishing.
   JointState published;
   double next_publish = 0;
@@ -387,11 +395,12 @@ struct SimPr2::Impl {
     }
     sponge_force = fsum;
     max_sponge_force = std::max(max_sponge_force, fsum);
+    Feel(fsum);
     const Eigen::Isometry3d dish_pose = BodyPose(dish_body);
     const Eigen::Vector3d n = dish_pose.linear().col(2);
     const Eigen::Isometry3d tool = SitePose(tool_site[1]);
-    sponge_gap = SpongeGap(tool);
-    if (fsum > o.surface.force_high) hard_time += dt();
+    sponge_gap = SpongeGap(tool, dish_pose, /*over_box=*/true);
+    if (felt_force > o.surface.force_high) hard_time += dt();
     if (fsum <= 1e-6) return;
     const Eigen::Vector3d p = psum / fsum;
     const double tilt = std::acos(std::clamp(-tool.linear().col(0).dot(n), -1.0, 1.0));
@@ -471,11 +480,34 @@ struct SimPr2::Impl {
   }
 
   // Sponge face above the dish surface (m) for the left tool at `tool`; 1 when not over it.
-  double SpongeGap(const Eigen::Isometry3d& tool) const {
-    const Eigen::Isometry3d dish_pose = BodyPose(dish_body);
+  // Height of the sponge face's centre above the dish's upper surface, 1.0 when the centre
+  // is not over the dish: over its outline, or with over_box over its box (the person's
+  // "near contact": a 6 cm sponge on a 2 cm fork rests on it with its centre beside the
+  // outline, which reset the too-light timer at every slide and hid light presses).
+  double SpongeGap(const Eigen::Isometry3d& tool, const Eigen::Isometry3d& dish_pose,
+                   bool over_box = false) const {
     const Eigen::Vector3d face = tool * Eigen::Vector3d(o.scene.sponge.face(), 0, 0);
     const Eigen::Vector3d local = dish_pose.inverse() * face;
-    return dish.Inside(local.x(), local.y()) ? local.z() - dish.surface_z() : 1.0;
+    const bool over = over_box ? std::abs(local.x()) <= dish.depth / 2 && std::abs(local.y()) <= dish.width / 2
+                               : dish.Inside(local.x(), local.y());
+    return over ? local.z() - dish.surface_z() : 1.0;
+  }
+
+  // Moving mean of the sponge force over sponge_force_window (summed incrementally,
+  // re-summed once per window so rounding cannot drift).
+  void Feel(double f) {
+    if (force_window.empty()) {
+      const long n = std::max(1L, std::lround(o.sponge_force_window / dt()));
+      force_window.assign(static_cast<size_t>(n), 0.0);
+    }
+    force_sum += f - force_window[force_next];
+    force_window[force_next] = f;
+    force_next = (force_next + 1) % force_window.size();
+    if (force_next == 0) {
+      force_sum = 0;
+      for (double w : force_window) force_sum += w;
+    }
+    felt_force = std::max(0.0, force_sum / static_cast<double>(force_window.size()));
   }
 
   // What the person sees (10 Hz); also advances the task timers of SimMetrics.
@@ -499,10 +531,17 @@ struct SimPr2::Impl {
     Eigen::Vector3d w;
     PointVelocity(hand_body[0], v.tool[0].translation(), &v.right_tool_velocity, &w);
     v.has_dirt = surface.DirtCentroid(&v.dirt_center);
-    v.sponge_force = sponge_force;
+    v.sponge_force = felt_force;
     v.sponge_gap = sponge_gap;
-    // The robot's intent: where its left-arm command is taking the sponge.
-    v.commanded_gap = SpongeGap(model.ForwardKinematics(Arm::kLeft, seg[1].to));
+    // The robot's intent: where its left-arm command is taking the sponge, over the dish
+    // where its right-arm command holds it. Against the actual dish (as at first), a
+    // person pushing the soft-held dish 1-2 cm down made a shallow press look like a
+    // lift: the press-time clock and the hold stopped just when the correction worked.
+    const Eigen::Isometry3d held_dish =
+        held ? Eigen::Isometry3d(model.ForwardKinematics(Arm::kRight, seg[0].to) * grasp)
+             : BodyPose(dish_body);
+    v.commanded_gap =
+        SpongeGap(model.ForwardKinematics(Arm::kLeft, seg[1].to), held_dish, /*over_box=*/true);
     v.grasp_load = grasp_load;
     grasp_load = 0;
     v.grasp_slip_fraction = std::max(slip / o.grasp.drop_slip, slip_rot / o.grasp.drop_rotation);
@@ -514,7 +553,7 @@ struct SimPr2::Impl {
     v.dropped = !held;
     if (phase == WashPhase::kScrub && v.commanded_gap < o.person.press_intent) {
       press_time += 0.1;
-      if (sponge_force < o.surface.force_low) light_time += 0.1;
+      if (felt_force < o.surface.force_low) light_time += 0.1;
     }
     person.Update(v);
   }
@@ -788,6 +827,7 @@ const SinkLayout& SimPr2::sink() const { return impl_->o.scene.sink; }
 const DishSpec& SimPr2::dish() const { return impl_->dish; }
 double SimPr2::dish_mass() const { return impl_->mass; }
 double SimPr2::SpongeForce() const { return impl_->sponge_force; }
+double SimPr2::FeltSpongeForce() const { return impl_->felt_force; }
 bool SimPr2::faucet_on() const { return impl_->faucet; }
 bool SimPr2::holding() const { return impl_->held; }
 void SimPr2::SetExternalForce(Arm arm, const Eigen::Vector3d& f) {

@@ -93,6 +93,13 @@ struct SimOptions {
   // 10 ms and interpolated.
   double box_latency = 0.1;
   double settle_time = 1.0;  // s of holding still after Reset
+  // s: the sponge force the person feels, and the scrub is judged by (hard_time,
+  // light_time), is the contact force averaged over this window, as a hand or a force
+  // gauge of ~10 Hz bandwidth reads it. The contact solver's stick-slip spikes while the
+  // sponge slides (2-10 ms above the band, 20+ N, measured in the taught scrubs) are
+  // neither felt nor a press on the dish; counted per physics step they made up most of
+  // a deep trial's "too hard" time. max_sponge_force stays the raw peak.
+  double sponge_force_window = 0.1;
   GraspOptions grasp;
   WaterOptions water;
   SurfaceOptions surface;
@@ -112,7 +119,7 @@ struct SimMetrics {
   double dish_rotation = 0;      // rad, grasp rotation slip since the start
   bool dropped = false;
   double max_sponge_force = 0;  // N
-  double hard_time = 0;         // s with the sponge force above the cleaning band
+  double hard_time = 0;         // s with the felt sponge force above the cleaning band
   double press_time = 0;        // s the robot meant to press (commanded face at the surface)
   double light_time = 0;        // s of press_time with the force below the band
   double max_grasp_load = 0;    // largest friction-ellipse use of the grasp, in [0, 1]
@@ -151,6 +158,8 @@ class SimPr2 final : public Pr2Driver {
   Eigen::Isometry3d ToolPose(Arm arm) const;  // from MuJoCo (the actual arm)
   Eigen::Isometry3d DishPose() const;
   double SpongeForce() const;  // N, latest normal force sponge-dish
+  // N, the same averaged over sponge_force_window (what the person feels).
+  double FeltSpongeForce() const;
   bool faucet_on() const;
   bool holding() const;
   // A fixed external force on a hand (world frame, N), added to the person's pushes.

@@ -103,6 +103,30 @@ TEST(RunPrepare, WritesEveryOutputAndModelsThatCarryTheirPreprocessing) {
   EXPECT_EQ(again["rinse"]["objects"], data["rinse"]["objects"]);
 }
 
+TEST(RunPrepare, TheScrubLabellerTakesItsOwnReleaseSteps) {
+  PrepareConfig c;
+  c.objects = "round_plate";
+  c.trials = 2;
+  c.heldout_trials = 1;
+  c.other_person_trials = 0;
+  c.sim.steps = 24;
+  c.training.epochs = 1;
+  c.training.hidden = 4;
+  c.training_seeds = {1};
+  c.evaluate_dirt = false;
+  c.robust.release_steps = 1;
+  c.scrub_release_steps = 0;
+  const std::string out = ::testing::TempDir() + "/robot_prepare_release_test";
+  fs::remove_all(out);
+  RunPrepare(c, out, {{"seed", 1}});
+  auto release = [&](const std::string& phase) {
+    std::ifstream in(out + "/" + phase + "/labeller.json");
+    return nlohmann::json::parse(in).at("release_steps").get<int>();
+  };
+  EXPECT_EQ(release("rinse"), 1);
+  EXPECT_EQ(release("scrub"), 0);
+}
+
 TEST(LoadPrepareConfig, UnknownKeysAndBadValuesAreErrorsNamingFileAndKey) {
   const std::string path = ::testing::TempDir() + "/prepare_bad.yaml";
   std::ofstream(path) << "trials: 10\nlabeller:\n  robust:\n    quantil: 0.9\n";
@@ -121,6 +145,13 @@ TEST(LoadPrepareConfig, UnknownKeysAndBadValuesAreErrorsNamingFileAndKey) {
         std::string(e.what()).find("preprocessing.live_p: 'sometimes' is not one of row, zero"),
         std::string::npos)
         << e.what();
+  }
+  std::ofstream(path) << "labeller:\n  robust:\n    scrub_release_steps: -2\n";
+  try {
+    LoadPrepareConfig(path);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("scrub_release_steps = -2"), std::string::npos) << e.what();
   }
   std::ofstream(path) << "trials: 1\n";
   try {

@@ -204,14 +204,14 @@ PersonView Scrub(double t, double force, double gap, double commanded) {
   return v;
 }
 
-TEST(PersonTooHard, FiresAfterTooHardTimeLiftsAndLetsGoAtTheRightPressure) {
+TEST(PersonTooHard, FiresAfterTooHardTimeLiftsHoldsThroughThePressAndLetsGoWhenTheRobotLifts) {
   const PersonOptions o;
   SimulatedPerson person{o};
   // A 0.1 s spike is not enough.
   Watch(&person, 0, 1, [](double t) { return Scrub(t, t > 0.45 && t < 0.55 ? 25 : 8, 0, -0.004); });
   EXPECT_TRUE(person.events().empty());
-  double force = 25;
-  auto make = [&](double t) { return Scrub(t, force, -0.003, -0.006); };
+  double force = 25, commanded = -0.006;
+  auto make = [&](double t) { return Scrub(t, force, -0.003, commanded); };
   const auto active = Watch(&person, 1, 2.5, make);
   ASSERT_FALSE(active.empty());
   EXPECT_NEAR(active.front(), 1.2, 0.11);  // too_hard_time
@@ -222,10 +222,41 @@ TEST(PersonTooHard, FiresAfterTooHardTimeLiftsAndLetsGoAtTheRightPressure) {
       person.Guide(Arm::kLeft, 2.5, v.tool[kL], Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
   EXPECT_GT(w.force.z(), 5.0);  // lifts along the dish normal
   EXPECT_LT(std::hypot(w.force.x(), w.force.y()), 1e-9);
+  // The right pressure while the robot still commands its deep press: held on (letting
+  // go would let it press too hard again), the lift easing as the force settles.
   force = 9;
-  Watch(&person, 2.5, 5, make);
+  Watch(&person, 2.5, 3.5, make);
+  EXPECT_TRUE(person.holding());
+  // A shallow command above the surface but below lift_gap is still the press.
+  commanded = 0.5 * o.lift_gap;
+  Watch(&person, 3.5, 3.8, make);
+  EXPECT_TRUE(person.holding());
+  // The robot lifts: let go.
+  commanded = 2 * o.lift_gap;
+  Watch(&person, 3.8, 5, make);
   EXPECT_FALSE(person.holding());
-  EXPECT_LT(person.events()[0].end, 3.0);
+  EXPECT_GT(person.events()[0].end, 3.8);
+  EXPECT_LT(person.events()[0].end, 4.3);
+}
+
+TEST(PersonTooHard, LetsGoWhenTheSpongeIsNearlyOffTheDish) {
+  const PersonOptions o;
+  SimulatedPerson person{o};
+  double force = 25;
+  auto make = [&](double t) { return Scrub(t, force, -0.003, -0.006); };
+  Watch(&person, 0, 1.5, make);
+  ASSERT_TRUE(person.holding());
+  force = 0.5 * o.force_low;  // lifted too far: over-corrected
+  Watch(&person, 1.5, 3, make);
+  EXPECT_FALSE(person.holding());
+}
+
+TEST(PersonOptions, RefusesALiftGapBelowThePressIntent) {
+  PersonOptions o;
+  o.lift_gap = 0.5 * o.press_intent;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("lift_gap"), std::string::npos) << error;
 }
 
 TEST(PersonTooLight, DoesNotFireWhileTheRobotHovers) {
@@ -265,6 +296,25 @@ TEST(PersonTooLight, FiresWhenMeantToPressButLightPressesDownAndLetsGo) {
   commanded = 0.03;
   Watch(&person, 2.5, 4, make);
   EXPECT_FALSE(person.holding());
+}
+
+TEST(PersonTooLight, PressesHarderTheLongerItStaysLightWhereverTheHandHasMoved) {
+  // The hold is taken with the sponge 2 cm above the dish (contact_gap) and the robot
+  // then lowers it by itself: the push along the normal must still grow with the force
+  // error (an integral of it) up to the hand's bound, not be spent on the descent.
+  const PersonOptions o;
+  SimulatedPerson person{o};
+  auto make = [&](double t) {
+    PersonView v = Scrub(t, 0.0, std::max(0.0, 0.02 - 0.02 * t), -0.004);
+    v.tool[kL].translation().z() -= std::min(0.02, 0.02 * t);  // the robot's own descent
+    return v;
+  };
+  Watch(&person, 0, 2.0, make);
+  ASSERT_TRUE(person.holding());
+  const PersonView v = make(2.0);
+  const Wrench w =
+      person.Guide(Arm::kLeft, 2.0, v.tool[kL], Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  EXPECT_LT(w.force.z(), -0.8 * o.max_force);
 }
 
 TEST(PersonDrop, FiresOnAnOverloadedOrSlippingGraspAndSupportsTheDish) {

@@ -94,6 +94,74 @@ TEST(SimPr2, CommandsAreClampedToTheJointLimits) {
       << s.arm_position(Arm::kLeft).transpose();
 }
 
+TEST(SimPr2, TheFeltSpongeForceIsTheMeanOverItsWindowOfTheRawContactForce) {
+  Pr2Model model({.torso_lift = 0.2});
+  SimOptions options = Quiet();
+  SimPr2 sim(model, options);
+  JointState s;
+  ASSERT_TRUE(sim.ReadJointState(&s));
+  const Eigen::Isometry3d dish = sim.DishPose();
+  const Eigen::Vector3d n = dish.linear().col(2);
+  const Eigen::Vector3d point = dish * Eigen::Vector3d(0.04, 0.0, sim.dish().surface_z());
+  Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
+  target.linear() =
+      dish.linear() * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  for (const double gap : {0.10, -0.006}) {
+    target.translation() = point + n * (SpongeGeometry{}.face() + gap);
+    IkResult r = SolveIk(model, Arm::kLeft, target, s.arm_position(Arm::kLeft));
+    ASSERT_TRUE(r.ok()) << r.message;
+    sim.CommandArm(Arm::kLeft, r.q, 1.5);
+    sim.Wait(1.5);
+    ASSERT_TRUE(sim.ReadJointState(&s));
+  }
+  const int window = static_cast<int>(std::lround(options.sponge_force_window / options.scene.timestep));
+  std::vector<double> raw;
+  for (int i = 0; i < 3 * window; ++i) {
+    sim.Step();
+    raw.push_back(sim.SpongeForce());
+  }
+  double mean = 0;
+  for (int i = 0; i < window; ++i) mean += raw[raw.size() - 1 - i];
+  mean /= window;
+  ASSERT_GT(mean, 1.0);  // pressing
+  EXPECT_NEAR(sim.FeltSpongeForce(), mean, 1e-9 * std::max(1.0, mean));
+  options.sponge_force_window = 0;
+  std::string error;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("sponge_force_window"), std::string::npos) << error;
+}
+
+TEST(SimPr2, APressStaysAPressWhenThePersonPushesTheHeldDishAway) {
+  // The robot's intent is its commanded sponge face over the dish where its commanded
+  // right hand holds it: pushing the soft-held dish down must not turn the press into a
+  // lift (the press-time clock, and the person's hold, would stop).
+  Pr2Model model({.torso_lift = 0.2});
+  SimOptions options = Quiet();
+  options.person.enabled = false;
+  SimPr2 sim(model, options);
+  sim.SetPhase(WashPhase::kScrub);
+  JointState s;
+  ASSERT_TRUE(sim.ReadJointState(&s));
+  const Eigen::Isometry3d dish = sim.DishPose();
+  const Eigen::Vector3d n = dish.linear().col(2);
+  const Eigen::Vector3d point = dish * Eigen::Vector3d(0.04, 0.0, sim.dish().surface_z());
+  Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
+  target.linear() =
+      dish.linear() * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  target.translation() = point + n * (SpongeGeometry{}.face() - 0.002);
+  IkResult r = SolveIk(model, Arm::kLeft, target, s.arm_position(Arm::kLeft));
+  ASSERT_TRUE(r.ok()) << r.message;
+  sim.CommandArm(Arm::kLeft, r.q, 1.5);
+  sim.Wait(2.0);
+  const double before = sim.Metrics().press_time;
+  EXPECT_GT(before, 0.2);  // meant to press
+  const double z0 = sim.DishPose().translation().z();
+  sim.SetExternalForce(Arm::kRight, Eigen::Vector3d(0, 0, -40));
+  sim.Wait(1.0);
+  EXPECT_LT(sim.DishPose().translation().z(), z0 - 0.005);  // the dish was pushed away
+  EXPECT_NEAR(sim.Metrics().press_time - before, 1.0, 0.15);
+}
+
 TEST(SimPr2, SpongePressChangesEffortsAsJacobianTransposePredicts) {
   Pr2Model model({.torso_lift = 0.2});
   SimPr2 sim(model, Quiet());

@@ -27,6 +27,7 @@ labeller:
     min_steps: 2
     max_gap: 1
     release_steps: 1
+    scrub_release_steps: 0   # scrub holds end at the robot's lift: no extension (robot_prepare.h; chosen on paper.yaml's taught data)
 preprocessing:
   smoothing_window: 3
   filter_by_p: true
