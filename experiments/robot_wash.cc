@@ -147,7 +147,7 @@ WashEpisodeResult RunSimWashEpisode(const core::AutoregressiveModel& model,
       t.box_position_error = std::sqrt(pos);
     }
     if (robot::JointState js; sim.ReadJointState(&js)) t.effort = js.effort;
-    t.sponge_force = sim.SpongeForce();
+    t.sponge_force = sim.FeltSpongeForce();  // as the task is judged (0.1 s mean)
     if (spec.phase == WashPhase::kScrub) {
       in_band.push_back(t.sponge_force >= band_low && t.sponge_force <= band_high ? 1.0 : 0.0);
       contact.push_back(t.sponge_force > 0 ? 1.0 : 0.0);

@@ -69,6 +69,8 @@ bool PersonOptions::IsValid(std::string* error) const {
         dirt_pull >= 0)) {
     return fail("force_gain, contact_gap > 0; too_hard_time, too_light_time, dirt_pull >= 0");
   }
+  if (!(rule_gap >= 0 && rule_gap <= 1))
+    return fail("rule_gap = " + Num(rule_gap) + " s is outside [0, 1]");
   if (!(lift_gap >= press_intent))
     return fail("lift_gap = " + Num(lift_gap) + " m is below press_intent = " + Num(press_intent));
   if (!(drop_load > 0 && drop_load <= 1))
@@ -158,15 +160,26 @@ bool SimulatedPerson::Trigger(const PersonView& v) {
       return true;
     }
   }
+  // The pressure rules judge the press, not each contact: their timers survive
+  // interruptions of up to rule_gap.
+  auto mostly = [t, &o](bool cond, double* since, double* last, double need) {
+    if (!cond) {
+      if (*since >= 0 && t - *last > o.rule_gap + 1e-9) *since = -1;
+      return false;
+    }
+    if (*since < 0) *since = t;
+    *last = t;
+    return t - *since >= need - 1e-9;
+  };
   if (v.phase == WashPhase::kScrub) {
-    if (sustained(v.sponge_force > o.force_high, &hard_since_, o.too_hard_time)) {
+    if (mostly(v.sponge_force > o.force_high, &hard_since_, &hard_last_, o.too_hard_time)) {
       Take(v, "too_hard");
       return true;
     }
     const bool means_to_press = v.commanded_gap < o.press_intent;
     const bool light =
         means_to_press && v.sponge_gap < o.contact_gap && v.sponge_force < o.force_low;
-    if (sustained(light, &light_since_, o.too_light_time)) {
+    if (mostly(light, &light_since_, &light_last_, o.too_light_time)) {
       Take(v, "too_light");
       return true;
     }

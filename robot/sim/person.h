@@ -97,6 +97,11 @@ struct PersonOptions {
   // 5-10 mm, which lifted the commanded gap of a shallow press over press_intent and ended
   // the hold half a second in (measured on the taught scrubs), while a lift is 3 cm.
   double lift_gap = 0.015;
+  // s: a too_hard / too_light condition interrupted for at most this long keeps its timer.
+  // A sponge sliding over a fork's tines, a spoon or a star's points touches and leaves the
+  // dish several times a second; with a strict timer the person never stepped in on such a
+  // press (0 holds in 4 fork and spoon scrubs by the 0.45 s person, all failing too light).
+  double rule_gap = 0.2;
   double dirt_pull = 20.0;      // N, largest sideways pull towards the dirt (too light)
   // Drop rule.
   double drop_load = 0.9;        // of the grasp's friction limit
@@ -205,6 +210,7 @@ class SimulatedPerson {
   Hold hold_;
   double last_release_end_ = -1e9;
   double hard_since_ = -1, light_since_ = -1, load_since_ = -1;
+  double hard_last_ = -1, light_last_ = -1;  // last view the condition held
 };
 
 }  // namespace assistopt::robot::sim

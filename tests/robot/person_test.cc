@@ -317,6 +317,31 @@ TEST(PersonTooLight, PressesHarderTheLongerItStaysLightWhereverTheHandHasMoved) 
   EXPECT_LT(w.force.z(), -0.8 * o.max_force);
 }
 
+TEST(PersonTooLight, JudgesThePressNotEachContactOfASpongeSlidingOverAThinDish) {
+  // Light for 0.3 s, then a 0.1 s touch in the band, again and again (a sponge sliding
+  // over a fork's tines): mostly light, so the person steps in.
+  PersonOptions o;
+  o.too_light_time = 0.45;
+  SimulatedPerson flicker{o};
+  const auto active = Watch(&flicker, 0, 3, [](double t) {
+    return Scrub(t, std::fmod(t + 1e-6, 0.4) < 0.3 ? 0.5 : 4.0, 0.002, -0.004);
+  });
+  EXPECT_FALSE(active.empty());
+  // Light for 0.1 s, in the band for 0.3 s: mostly pressing well, left alone.
+  SimulatedPerson good{o};
+  Watch(&good, 0, 3, [](double t) {
+    return Scrub(t, std::fmod(t + 1e-6, 0.4) < 0.1 ? 0.5 : 4.0, 0.002, -0.004);
+  });
+  EXPECT_TRUE(good.events().empty());
+  // With no tolerance the flickering press is never judged light.
+  o.rule_gap = 0;
+  SimulatedPerson strict{o};
+  Watch(&strict, 0, 3, [](double t) {
+    return Scrub(t, std::fmod(t + 1e-6, 0.4) < 0.3 ? 0.5 : 4.0, 0.002, -0.004);
+  });
+  EXPECT_TRUE(strict.events().empty());
+}
+
 TEST(PersonDrop, FiresOnAnOverloadedOrSlippingGraspAndSupportsTheDish) {
   const PersonOptions o;
   SimulatedPerson person{o};
