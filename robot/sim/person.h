@@ -102,7 +102,7 @@ struct PersonOptions {
   // dish several times a second; with a strict timer the person never stepped in on such a
   // press (0 holds in 4 fork and spoon scrubs by the 0.45 s person, all failing too light).
   double rule_gap = 0.2;
-  double dirt_pull = 20.0;      // N, largest sideways pull towards the dirt (too light)
+  double dirt_pull = 20.0;  // N, largest sideways pull towards the dirt (too light)
   // Drop rule.
   double drop_load = 0.9;        // of the grasp's friction limit
   double drop_time = 0.2;        // s above drop_load

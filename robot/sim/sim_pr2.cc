@@ -117,7 +117,8 @@ bool SimOptions::IsValid(std::string* error) const {
     return false;
   }
   if (!(sponge_force_window > 0 && sponge_force_window <= 1)) {
-    if (error) *error = "sponge_force_window = " + Num(sponge_force_window) + " s is outside (0, 1]";
+    if (error)
+      *error = "sponge_force_window = " + Num(sponge_force_window) + " s is outside (0, 1]";
     return false;
   }
   if (!grasp.IsValid(error) || !water.IsValid(error)) return false;
@@ -488,8 +489,9 @@ struct SimPr2::Impl {
                    bool over_box = false) const {
     const Eigen::Vector3d face = tool * Eigen::Vector3d(o.scene.sponge.face(), 0, 0);
     const Eigen::Vector3d local = dish_pose.inverse() * face;
-    const bool over = over_box ? std::abs(local.x()) <= dish.depth / 2 && std::abs(local.y()) <= dish.width / 2
-                               : dish.Inside(local.x(), local.y());
+    const bool over =
+        over_box ? std::abs(local.x()) <= dish.depth / 2 && std::abs(local.y()) <= dish.width / 2
+                 : dish.Inside(local.x(), local.y());
     return over ? local.z() - dish.surface_z() : 1.0;
   }
 

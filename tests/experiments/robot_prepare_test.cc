@@ -151,7 +151,8 @@ TEST(LoadPrepareConfig, UnknownKeysAndBadValuesAreErrorsNamingFileAndKey) {
     LoadPrepareConfig(path);
     FAIL();
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("scrub_release_steps = -2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("scrub_release_steps = -2"), std::string::npos)
+        << e.what();
   }
   std::ofstream(path) << "trials: 1\n";
   try {

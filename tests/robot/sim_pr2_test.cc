@@ -114,7 +114,8 @@ TEST(SimPr2, TheFeltSpongeForceIsTheMeanOverItsWindowOfTheRawContactForce) {
     sim.Wait(1.5);
     ASSERT_TRUE(sim.ReadJointState(&s));
   }
-  const int window = static_cast<int>(std::lround(options.sponge_force_window / options.scene.timestep));
+  const int window =
+      static_cast<int>(std::lround(options.sponge_force_window / options.scene.timestep));
   std::vector<double> raw;
   for (int i = 0; i < 3 * window; ++i) {
     sim.Step();

@@ -5,7 +5,7 @@
 # The same check at the paper config's size (10 trials per object, so the labeller is
 # calibrated on 90 person-off trials as there), on a second fresh range (seeds 40001+,
 # scenes +3000). Added after fresh_data.yaml (4 trials, 36 calibration trials) gave scrub
-# F1 0.897; nothing else differs, and nothing is tuned on either.
+# F1 0.897 (2026-12-17 (c)); nothing else differs, and nothing is tuned on either.
 phases: [rinse, scrub]
 objects: training
 trials: 10
