@@ -191,6 +191,8 @@ void BindAblation(V& v, AblationConfig& c) {
     s("sponge_face", c.wash.references.sponge_face);
     s("press", c.wash.references.press);
     s("redetect_every", c.wash.references.redetect_every);
+    s("approach_steps", c.wash.references.approach_steps);
+    s("approach_height", c.wash.references.approach_height);
   });
   v.Child("recovery", [&](auto& s) {
     s("place_height", c.wash.recovery.place_height);

@@ -27,6 +27,9 @@ bool ReferenceOptions::IsValid(std::string* error) const {
   if (!(sponge_face > 0 && std::isfinite(sponge_face))) return fail("sponge_face must be > 0");
   if (!(press >= -0.05 && press <= 0.05)) return fail("press must be in [-0.05, 0.05] m");
   if (redetect_every < 0) return fail("redetect_every must be >= 0");
+  if (approach_steps < 0 || approach_steps > 50) return fail("approach_steps must be in [0, 50]");
+  if (!(approach_height >= 0 && approach_height <= 0.5))
+    return fail("approach_height must be in [0, 0.5] m");
   if (faucet_move_steps < 1 || faucet_move_steps > 20)
     return fail("faucet_move_steps must be in [1, 20]");
   return ik.IsValid(error);
@@ -121,7 +124,15 @@ void PhaseReferences::Detect() {
   const Eigen::Vector3d n = box0_.linear().col(2);
   const Eigen::Matrix3d sponge_down =
       Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  SolveTarget(Pose(*d + n * (options_.sponge_face - options_.press), box0_.linear() * sponge_down));
+  const Eigen::Isometry3d press =
+      Pose(*d + n * (options_.sponge_face - options_.press), box0_.linear() * sponge_down);
+  if (!has_approach_ && options_.approach_steps > 0) {
+    // The approach first, warm-started at the start angles; the press then warm-starts there.
+    SolveTarget(Pose(press.translation() + n * options_.approach_height, press.linear()));
+    approach_ref_ = optimized_ref_;
+    has_approach_ = true;
+  }
+  SolveTarget(press);
 }
 
 const core::ControlReferences& PhaseReferences::Update(int k) {
@@ -134,7 +145,8 @@ const core::ControlReferences& PhaseReferences::Update(int k) {
   }
   // u_ref is indexed within u: 14 joints, right 0..6, left 7..13.
   const int opt = Offset(optimized_arm()), fix = Offset(fixed_arm());
-  refs_.u.segment<kArmDof>(opt) = optimized_ref_;
+  const bool approaching = has_approach_ && k < options_.approach_steps;
+  refs_.u.segment<kArmDof>(opt) = approaching ? approach_ref_ : optimized_ref_;
   refs_.u_mask.segment<kArmDof>(opt).setConstant(has_target_);
   refs_.u.segment<kArmDof>(fix) = FixedTarget(k + 1);
   refs_.u_mask.segment<kArmDof>(fix).setConstant(true);

@@ -53,6 +53,13 @@ struct ReferenceOptions {
   double sponge_face = 0.04;  // m: scrub, sponge face at left tool + x * this (ScrubOptions)
   double press = 0.0;         // m: scrub, target depth of the sponge face below the dirty point
   int redetect_every = 6;     // scrub: steps between dirt detections; 0 = only at step 0
+  // Scrub approach (ours, as RunScrub's approach_steps / approach_height): for the first
+  // approach_steps steps the sponge arm's u_ref is the first press pose lifted by
+  // approach_height along the box normal. Without it u_ref named the press pose from step 0,
+  // the arm swept 2.3 rad from rest straight through the dish and knocked it out of the hand
+  // at step 3-4 (peak sponge force 85 N; traced on polygonal_plate, scene 7001). 0 = none.
+  int approach_steps = 3;
+  double approach_height = 0.12;  // m
   int faucet_move_steps = 3;  // rinse: the faucet hand's moves (RinseOptions::faucet_move_steps)
   // IK of u_ref and of the fixed trajectory (as the initial trajectories': one branch).
   IkOptions ik{.max_restarts = 2, .warm_start_weight = 0.02};
@@ -93,6 +100,9 @@ class PhaseReferences {
   const Eigen::Isometry3d& tool_target() const { return tool_target_; }
   const ArmVector& optimized_ref() const { return optimized_ref_; }
   bool has_target() const { return has_target_; }
+  // Scrub: the approach pose's IK solution (u_ref of the sponge arm for k < approach_steps).
+  const ArmVector& approach_ref() const { return approach_ref_; }
+  bool has_approach() const { return has_approach_; }
   const std::optional<Eigen::Vector3d>& target_point() const { return target_point_; }
   const IkResult& last_ik() const { return last_ik_; }
   const std::array<double, 10>& s_obj_ref() const { return s_obj_ref_; }
@@ -116,6 +126,8 @@ class PhaseReferences {
   DirtSource dirt_;
   Eigen::Isometry3d tool_target_ = Eigen::Isometry3d::Identity();
   ArmVector optimized_ref_ = ArmVector::Zero();
+  ArmVector approach_ref_ = ArmVector::Zero();  // scrub: above the first press pose
+  bool has_approach_ = false;
   bool has_target_ = false;
   std::optional<Eigen::Vector3d> target_point_;
   IkResult last_ik_;

@@ -127,6 +127,32 @@ TEST(ScrubReferences, LeftHandUrefPutsTheSpongeFaceOnTheDirtyPoint) {
   EXPECT_FALSE(r.FaucetAt(2).has_value());
 }
 
+TEST(ScrubReferences, TheFirstStepsApproachFromAboveTheFirstPressPose) {
+  Start s;
+  const Eigen::Isometry3d box = BoxPose(s.box);
+  const Eigen::Vector3d dirt = box * Eigen::Vector3d(0.05, 0.02, -0.011 + 0.004);
+  ReferenceOptions o;
+  o.approach_steps = 3;
+  o.approach_height = 0.12;
+  PhaseReferences r = PhaseReferences::Scrub(s.model, s.state, s.box, dirt, 150, o);
+  ASSERT_TRUE(r.has_approach());
+  const Eigen::Vector3d n = box.linear().col(2);
+  const Eigen::Vector3d face_press =
+      s.model.ForwardKinematics(Arm::kLeft, r.optimized_ref()) * Eigen::Vector3d(0.04, 0, 0);
+  const Eigen::Vector3d face_above =
+      s.model.ForwardKinematics(Arm::kLeft, r.approach_ref()) * Eigen::Vector3d(0.04, 0, 0);
+  EXPECT_LT((face_above - (face_press + 0.12 * n)).norm(), 2e-3);
+  for (int k = 0; k < 5; ++k) {
+    const ArmVector u = r.Update(k).u.segment<7>(7);
+    EXPECT_EQ(u, k < 3 ? r.approach_ref() : r.optimized_ref()) << k;
+  }
+  // approach_steps = 0: the press pose from step 0, as before.
+  o.approach_steps = 0;
+  const PhaseReferences none = PhaseReferences::Scrub(s.model, s.state, s.box, dirt, 150, o);
+  EXPECT_FALSE(none.has_approach());
+  EXPECT_EQ(ArmVector(none.current().u.segment<7>(7)), none.optimized_ref());
+}
+
 TEST(ScrubReferences, TheDirtIsReDetectedEveryNStepsAndAMissKeepsThePoint) {
   Start s;
   const Eigen::Isometry3d box = BoxPose(s.box);

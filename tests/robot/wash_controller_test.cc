@@ -233,7 +233,8 @@ TEST(WashController, StartAtReferenceMakesTheFirstDecisionHeadForTheReference) {
     o.start_at_reference = at_reference;
     WashController c(TrainedModel(), o, {});
     PhaseReferences refs = ScrubRefs(3);
-    const ArmVector target = refs.optimized_ref();  // the sponge hand's IK target
+    // The sponge hand's step-0 reference (the approach pose above the first press pose).
+    const ArmVector target = refs.current().u.segment<7>(7);
     const ArmVector rest = TheStart().state.arm_position(Arm::kLeft);
     ASSERT_GT((target - rest).cwiseAbs().maxCoeff(), 0.1);
     const PhaseResult r = c.RunPhase(robot.driver, refs);
