@@ -30,6 +30,36 @@ JointVector MeanEffort(SimPr2& sim, double seconds) {
   return sum / n;
 }
 
+// Puts the sponge face `gap` above (negative: into) the dish's upper surface over a point
+// 4 cm beyond the dish centre (away from the gripper), facing down the dish normal of the
+// pose at construction: each Go solves the left arm's IK warm-started at the measured
+// angles, commands it over `duration` s and waits `wait` s.
+class SpongeMover {
+ public:
+  SpongeMover(const Pr2Model& model, SimPr2& sim)
+      : model_(model), sim_(sim), dish_(sim.DishPose()) {}
+  Eigen::Vector3d normal() const { return dish_.linear().col(2); }
+  ::testing::AssertionResult Go(double gap, double duration = 1.5, double wait = 1.5) {
+    JointState s;
+    if (!sim_.ReadJointState(&s)) return ::testing::AssertionFailure() << "no joint state";
+    Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
+    target.linear() =
+        dish_.linear() * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    const Eigen::Vector3d point = dish_ * Eigen::Vector3d(0.04, 0.0, sim_.dish().surface_z());
+    target.translation() = point + normal() * (SpongeGeometry{}.face() + gap);
+    const IkResult r = SolveIk(model_, Arm::kLeft, target, s.arm_position(Arm::kLeft));
+    if (!r.ok()) return ::testing::AssertionFailure() << r.message;
+    sim_.CommandArm(Arm::kLeft, r.q, duration);
+    sim_.Wait(wait);
+    return ::testing::AssertionSuccess();
+  }
+
+ private:
+  const Pr2Model& model_;
+  SimPr2& sim_;
+  Eigen::Isometry3d dish_;
+};
+
 TEST(SimPr2, ToolFramesMatchTheModel) {
   Pr2Model model({.torso_lift = 0.2});
   SimPr2 sim(model, Quiet());
@@ -98,22 +128,9 @@ TEST(SimPr2, TheFeltSpongeForceIsTheMeanOverItsWindowOfTheRawContactForce) {
   Pr2Model model({.torso_lift = 0.2});
   SimOptions options = Quiet();
   SimPr2 sim(model, options);
-  JointState s;
-  ASSERT_TRUE(sim.ReadJointState(&s));
-  const Eigen::Isometry3d dish = sim.DishPose();
-  const Eigen::Vector3d n = dish.linear().col(2);
-  const Eigen::Vector3d point = dish * Eigen::Vector3d(0.04, 0.0, sim.dish().surface_z());
-  Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
-  target.linear() =
-      dish.linear() * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  for (const double gap : {0.10, -0.006}) {
-    target.translation() = point + n * (SpongeGeometry{}.face() + gap);
-    IkResult r = SolveIk(model, Arm::kLeft, target, s.arm_position(Arm::kLeft));
-    ASSERT_TRUE(r.ok()) << r.message;
-    sim.CommandArm(Arm::kLeft, r.q, 1.5);
-    sim.Wait(1.5);
-    ASSERT_TRUE(sim.ReadJointState(&s));
-  }
+  SpongeMover sponge(model, sim);
+  ASSERT_TRUE(sponge.Go(0.10));
+  ASSERT_TRUE(sponge.Go(-0.006));
   const int window =
       static_cast<int>(std::lround(options.sponge_force_window / options.scene.timestep));
   std::vector<double> raw;
@@ -141,19 +158,7 @@ TEST(SimPr2, APressStaysAPressWhenThePersonPushesTheHeldDishAway) {
   options.person.enabled = false;
   SimPr2 sim(model, options);
   sim.SetPhase(WashPhase::kScrub);
-  JointState s;
-  ASSERT_TRUE(sim.ReadJointState(&s));
-  const Eigen::Isometry3d dish = sim.DishPose();
-  const Eigen::Vector3d n = dish.linear().col(2);
-  const Eigen::Vector3d point = dish * Eigen::Vector3d(0.04, 0.0, sim.dish().surface_z());
-  Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
-  target.linear() =
-      dish.linear() * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  target.translation() = point + n * (SpongeGeometry{}.face() - 0.002);
-  IkResult r = SolveIk(model, Arm::kLeft, target, s.arm_position(Arm::kLeft));
-  ASSERT_TRUE(r.ok()) << r.message;
-  sim.CommandArm(Arm::kLeft, r.q, 1.5);
-  sim.Wait(2.0);
+  ASSERT_TRUE(SpongeMover(model, sim).Go(-0.002, 1.5, 2.0));
   const double before = sim.Metrics().press_time;
   EXPECT_GT(before, 0.2);  // meant to press
   const double z0 = sim.DishPose().translation().z();
@@ -166,30 +171,16 @@ TEST(SimPr2, APressStaysAPressWhenThePersonPushesTheHeldDishAway) {
 TEST(SimPr2, SpongePressChangesEffortsAsJacobianTransposePredicts) {
   Pr2Model model({.torso_lift = 0.2});
   SimPr2 sim(model, Quiet());
+  SpongeMover sponge(model, sim);
+  const Eigen::Vector3d n = sponge.normal();
   JointState s;
-  ASSERT_TRUE(sim.ReadJointState(&s));
-  const Eigen::Isometry3d dish = sim.DishPose();
-  const Eigen::Vector3d n = dish.linear().col(2);
-  // Sponge face over a point 4 cm beyond the dish centre (away from the gripper).
-  const Eigen::Vector3d point = dish * Eigen::Vector3d(0.04, 0.0, sim.dish().surface_z());
-  Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
-  target.linear() =
-      dish.linear() * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  const double face = SpongeGeometry{}.face();
-  auto go = [&](double gap) {
-    target.translation() = point + n * (face + gap);
-    IkResult r = SolveIk(model, Arm::kLeft, target, s.arm_position(Arm::kLeft));
-    ASSERT_TRUE(r.ok()) << r.message;
-    sim.CommandArm(Arm::kLeft, r.q, 1.5);
-    sim.Wait(1.5);
-    ASSERT_TRUE(sim.ReadJointState(&s));
-  };
-  go(0.10);
-  go(0.01);  // 1 cm above: no contact
+  ASSERT_TRUE(sponge.Go(0.10));
+  ASSERT_TRUE(sponge.Go(0.01));  // 1 cm above: no contact
   ASSERT_LT(sim.SpongeForce(), 1e-6);
+  ASSERT_TRUE(sim.ReadJointState(&s));
   const JointVector free = MeanEffort(sim, 0.5);
   const ArmVector q_free = s.arm_position(Arm::kLeft);
-  go(-0.006);  // press 6 mm into the dish
+  ASSERT_TRUE(sponge.Go(-0.006));  // press 6 mm into the dish
   const JointVector pressed = MeanEffort(sim, 0.5);
   const double force = sim.SpongeForce();
   ASSERT_GT(force, 2.0);
