@@ -136,15 +136,18 @@ void SimulatedPerson::AddPush(const AssistEvent& e) {
 bool SimulatedPerson::Trigger(const PersonView& v) {
   const PersonOptions& o = options_;
   const double t = v.time;
-  auto sustained = [t](bool cond, double* since, double need) {
+  // Whether `cond` has held for `need` s, forgiving interruptions of up to `gap` s (0: it
+  // must hold at every view). `since`: when it began; `last`: the last view it held.
+  auto held = [t](bool cond, double* since, double* last, double need, double gap) {
     if (!cond) {
-      *since = -1;
+      if (*since >= 0 && t - *last > gap + 1e-9) *since = -1;
       return false;
     }
     if (*since < 0) *since = t;
+    *last = t;
     return t - *since >= need - 1e-9;
   };
-  const bool loaded = sustained(v.grasp_load > o.drop_load, &load_since_, o.drop_time);
+  const bool loaded = held(v.grasp_load > o.drop_load, &load_since_, &load_last_, o.drop_time, 0.0);
   if (loaded || v.slip_rate > o.drop_slip_rate) {
     Take(v, "drop");
     return true;
@@ -160,26 +163,18 @@ bool SimulatedPerson::Trigger(const PersonView& v) {
       return true;
     }
   }
-  // The pressure rules judge the press, not each contact: their timers survive
-  // interruptions of up to rule_gap.
-  auto mostly = [t, &o](bool cond, double* since, double* last, double need) {
-    if (!cond) {
-      if (*since >= 0 && t - *last > o.rule_gap + 1e-9) *since = -1;
-      return false;
-    }
-    if (*since < 0) *since = t;
-    *last = t;
-    return t - *since >= need - 1e-9;
-  };
   if (v.phase == WashPhase::kScrub) {
-    if (mostly(v.sponge_force > o.force_high, &hard_since_, &hard_last_, o.too_hard_time)) {
+    // The pressure rules judge the press, not each contact: interruptions of up to
+    // rule_gap do not reset their timers.
+    if (held(v.sponge_force > o.force_high, &hard_since_, &hard_last_, o.too_hard_time,
+             o.rule_gap)) {
       Take(v, "too_hard");
       return true;
     }
     const bool means_to_press = v.commanded_gap < o.press_intent;
     const bool light =
         means_to_press && v.sponge_gap < o.contact_gap && v.sponge_force < o.force_low;
-    if (mostly(light, &light_since_, &light_last_, o.too_light_time)) {
+    if (held(light, &light_since_, &light_last_, o.too_light_time, o.rule_gap)) {
       Take(v, "too_light");
       return true;
     }

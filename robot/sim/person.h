@@ -210,7 +210,7 @@ class SimulatedPerson {
   Hold hold_;
   double last_release_end_ = -1e9;
   double hard_since_ = -1, light_since_ = -1, load_since_ = -1;
-  double hard_last_ = -1, light_last_ = -1;  // last view the condition held
+  double hard_last_ = -1, light_last_ = -1, load_last_ = -1;  // last view each held
 };
 
 }  // namespace assistopt::robot::sim
