@@ -400,7 +400,7 @@ struct SimPr2::Impl {
     const Eigen::Isometry3d dish_pose = BodyPose(dish_body);
     const Eigen::Vector3d n = dish_pose.linear().col(2);
     const Eigen::Isometry3d tool = SitePose(tool_site[1]);
-    sponge_gap = SpongeGap(tool, dish_pose, /*over_box=*/true);
+    sponge_gap = SpongeGap(tool, dish_pose);
     if (felt_force > o.surface.force_high) hard_time += dt();
     if (fsum <= 1e-6) return;
     const Eigen::Vector3d p = psum / fsum;
@@ -480,18 +480,15 @@ struct SimPr2::Impl {
     return h >= 5 ? static_cast<double>(s) / h : 0.0;
   }
 
-  // Sponge face above the dish surface (m) for the left tool at `tool`; 1 when not over it.
   // Height of the sponge face's centre above the dish's upper surface, 1.0 when the centre
-  // is not over the dish: over its outline, or with over_box over its box (the person's
-  // "near contact": a 6 cm sponge on a 2 cm fork rests on it with its centre beside the
-  // outline, which reset the too-light timer at every slide and hid light presses).
-  double SpongeGap(const Eigen::Isometry3d& tool, const Eigen::Isometry3d& dish_pose,
-                   bool over_box = false) const {
+  // is not over the dish's box. The box, not the outline: a 6 cm sponge rests on a 2 cm fork
+  // with its centre beside the outline, which reset the person's too-light timer at every
+  // slide and hid light presses (the robot's intent is judged over the box as well).
+  double SpongeGap(const Eigen::Isometry3d& tool, const Eigen::Isometry3d& dish_pose) const {
     const Eigen::Vector3d face = tool * Eigen::Vector3d(o.scene.sponge.face(), 0, 0);
     const Eigen::Vector3d local = dish_pose.inverse() * face;
     const bool over =
-        over_box ? std::abs(local.x()) <= dish.depth / 2 && std::abs(local.y()) <= dish.width / 2
-                 : dish.Inside(local.x(), local.y());
+        std::abs(local.x()) <= dish.depth / 2 && std::abs(local.y()) <= dish.width / 2;
     return over ? local.z() - dish.surface_z() : 1.0;
   }
 
@@ -542,8 +539,7 @@ struct SimPr2::Impl {
     const Eigen::Isometry3d held_dish =
         held ? Eigen::Isometry3d(model.ForwardKinematics(Arm::kRight, seg[0].to) * grasp)
              : BodyPose(dish_body);
-    v.commanded_gap =
-        SpongeGap(model.ForwardKinematics(Arm::kLeft, seg[1].to), held_dish, /*over_box=*/true);
+    v.commanded_gap = SpongeGap(model.ForwardKinematics(Arm::kLeft, seg[1].to), held_dish);
     v.grasp_load = grasp_load;
     grasp_load = 0;
     v.grasp_slip_fraction = std::max(slip / o.grasp.drop_slip, slip_rot / o.grasp.drop_rotation);
