@@ -14,6 +14,12 @@ namespace assistopt::experiments {
 
 // The config spelling of each enum value (reading, writing and the key reference).
 template <>
+std::vector<std::pair<robot::washing::PFeedback, const char*>>
+EnumSpelling<robot::washing::PFeedback>::Table() {
+  return {{robot::washing::PFeedback::kPredicted, "predicted"},
+          {robot::washing::PFeedback::kZero, "zero"}};
+}
+template <>
 std::vector<std::pair<robot::washing::LiveP, const char*>>
 EnumSpelling<robot::washing::LiveP>::Table() {
   return {{robot::washing::LiveP::kRow, "row"}, {robot::washing::LiveP::kZero, "zero"}};
@@ -185,6 +191,8 @@ void BindAblation(V& v, AblationConfig& c) {
     s("velocity_scale", o.velocity_scale);
     s("max_retries", o.max_retries);
     s("start_at_reference", o.start_at_reference);
+    s("guided_approach", o.guided_approach);
+    s("p_feedback", o.p_feedback);
   });
   v.Child("references", [&](auto& s) {
     s("below_spout", c.wash.references.below_spout);

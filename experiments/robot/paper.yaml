@@ -65,6 +65,7 @@ washing:                   # `robot ablation` / `robot reproduce`: paper 4.3 on 
     rinse_steps: 80        # paper
     scrub_steps: 150       # paper
     max_retries: 2         # ours
+    guided_approach: true  # scrub: the sponge follows its approach u_ref for the approach steps (ours)
   references:
     redetect_every: 6      # scrub: dirt re-detected every 6 steps (3 s; ours)
   success:                 # fixed before the run

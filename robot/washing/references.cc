@@ -145,8 +145,7 @@ const core::ControlReferences& PhaseReferences::Update(int k) {
   }
   // u_ref is indexed within u: 14 joints, right 0..6, left 7..13.
   const int opt = Offset(optimized_arm()), fix = Offset(fixed_arm());
-  const bool approaching = has_approach_ && k < options_.approach_steps;
-  refs_.u.segment<kArmDof>(opt) = approaching ? approach_ref_ : optimized_ref_;
+  refs_.u.segment<kArmDof>(opt) = approaching(k) ? approach_ref_ : optimized_ref_;
   refs_.u_mask.segment<kArmDof>(opt).setConstant(has_target_);
   refs_.u.segment<kArmDof>(fix) = FixedTarget(k + 1);
   refs_.u_mask.segment<kArmDof>(fix).setConstant(true);

@@ -103,6 +103,8 @@ class PhaseReferences {
   // Scrub: the approach pose's IK solution (u_ref of the sponge arm for k < approach_steps).
   const ArmVector& approach_ref() const { return approach_ref_; }
   bool has_approach() const { return has_approach_; }
+  // Whether step k is one of the approach steps (u_ref of the sponge arm = approach_ref()).
+  bool approaching(int k) const { return has_approach_ && k < options_.approach_steps; }
   const std::optional<Eigen::Vector3d>& target_point() const { return target_point_; }
   const IkResult& last_ik() const { return last_ik_; }
   const std::array<double, 10>& s_obj_ref() const { return s_obj_ref_; }

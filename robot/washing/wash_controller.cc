@@ -241,6 +241,18 @@ core::Box WashController::StepBox(const Pr2Model& model, const JointVector& meas
   return b;
 }
 
+void WashController::PinArm(const Pr2Model& model, Arm arm, const ArmVector& target,
+                            core::Box* box) {
+  const int o = Offset(arm);
+  const ArmVector centre = 0.5 * (box->lower.segment<kArmDof>(o) + box->upper.segment<kArmDof>(o));
+  const ArmVector t = model.UnwrapNear(arm, target, centre);
+  for (int j = 0; j < kArmDof; ++j) {
+    const double lo = box->lower[o + j], hi = box->upper[o + j];
+    box->lower[o + j] = box->upper[o + j] =
+        std::isfinite(t[j]) ? std::clamp(t[j], lo, hi) : centre[j];
+  }
+}
+
 PhaseResult WashController::RunPhase(Pr2Driver& driver, PhaseReferences& refs) {
   PhaseResult result;
   result.phase = refs.phase();
@@ -319,7 +331,7 @@ void WashController::SendAndCommit(Pr2Driver& driver, const PhaseReferences& ref
   model_.Step(controller_->state(), x_, &scratch_, &x_next_);  // p_{t+1}, as Commit computes it
   controller_->Commit(s_, rec->u_sent);
   const double p_next = x_next_[layout.p_index()];
-  p_input_ = std::isfinite(p_next) ? p_next : 1.0;
+  p_input_ = options_.p_feedback == PFeedback::kZero ? 0.0 : std::isfinite(p_next) ? p_next : 1.0;
   if (const std::optional<bool> f = refs.FaucetAt(k); f && *f != faucet_on_) {
     if (driver.SetFaucet(*f)) {
       faucet_on_ = *f;
@@ -353,6 +365,8 @@ bool WashController::RunStep(Pr2Driver& driver, PhaseReferences& refs, int k, Ph
     rec.has_target = refs.has_target();
     step = StepBox(driver.model(), js.position, refs.fixed_arm(), refs.FixedTarget(k),
                    options_.period, options_.velocity_scale);
+    if (options_.guided_approach && refs.approaching(k))
+      PinArm(driver.model(), refs.optimized_arm(), refs.approach_ref(), &step);
     rec.lower = step.lower;
     rec.upper = step.upper;
     bounded_->set_step_box(step);

@@ -28,6 +28,8 @@
 //      faucet is switched when the fixed trajectory says so (rinse), and x_t = (s_t, u_sent,
 //      p_t) is committed (Algorithm 1 line 7; p_t = the model's prediction from step t - 1,
 //      p_1 = 0); then the loop waits for the next 0.5 s tick of the driver clock.
+//   With guided_approach, step 4's box of the sponge arm is a point during the scrub's
+//   approach steps: the arm follows its approach u_ref (see the option).
 //
 // What the paper leaves open, and what is chosen here:
 //  - No BP executes the model's own prediction of u_t (core::StartPoint::kPredicted, the
@@ -111,6 +113,12 @@ class LivePreprocessTransform final : public StateTransform {
   Eigen::VectorXd x_;
 };
 
+// The p_t committed with x_t (and given to the state transform's filter): the paper's
+// Algorithm 1 stores the model's own prediction from step t - 1 (kPredicted); kZero commits
+// p_ref = 0 ("the robot acts alone"), so the model's belief is not fed back into it. The
+// trained inputs were the labeller's 0/1; a fed-back 0.2-0.6 is an input it never saw.
+enum class PFeedback { kPredicted, kZero };
+
 using OptimizerFactory = std::function<std::unique_ptr<core::Optimizer>()>;
 // Places the dish, returns to the initial pose; true when the robot is ready to retry.
 using RecoveryFn = std::function<bool(Pr2Driver&)>;
@@ -132,6 +140,15 @@ struct WashControllerOptions {
   // elsewhere), as the initial trajectory's first command heads for its first target (the
   // scrub's first taught command is a long move towards the dish, never the rest pose).
   bool start_at_reference = false;
+  // The scrub's approach (PhaseReferences::approaching: the first approach_steps steps, the
+  // sponge carried from its rest pose to above the dirt) as a fixed motion: true, the sponge
+  // arm's box B_t is pinned to its approach u_ref clamped into the velocity window, in every
+  // condition, as the fixed arm follows its trajectory; false, the condition's controller
+  // decides those steps too. The transit is not washing; the model's own approach pose
+  // (No BP) was 0.17 rad low in shoulder lift on flat_bowl, its rim in the sponge's path, and
+  // 20 of 70 test scrubs dropped the dish at step 3 without it (issue 11).
+  bool guided_approach = true;
+  PFeedback p_feedback = PFeedback::kPredicted;  // paper (Algorithm 1 line 7)
   bool IsValid(std::string* error) const;
 };
 
@@ -212,6 +229,9 @@ class WashController {
   // The per-step box B_t (exposed for tests): see the header comment.
   static core::Box StepBox(const Pr2Model& model, const JointVector& measured, Arm fixed_arm,
                            const ArmVector& fixed_target, double period, double velocity_scale);
+  // Collapses `arm`'s part of `box` to `target` clamped into it (continuous joints unwrapped
+  // near the box centre): that arm follows `target` as fast as the box allows.
+  static void PinArm(const Pr2Model& model, Arm arm, const ArmVector& target, core::Box* box);
 
  private:
   class BoundedOptimizer;

@@ -252,6 +252,52 @@ TEST(WashController, StartAtReferenceMakesTheFirstDecisionHeadForTheReference) {
   }
 }
 
+TEST(WashController, GuidedApproachCarriesTheSpongeToItsApproachPoseInEveryCondition) {
+  // With guided_approach the sponge arm's box is a point on the approach steps: whatever the
+  // condition decides, the arm heads for the approach u_ref at its velocity limit and arrives
+  // (the fake driver reaches each command); after the approach the box opens again.
+  const Start& s = TheStart();
+  const ArmVector rest = s.state.arm_position(Arm::kLeft);
+  for (Condition condition : {Condition::kNoBp, Condition::kFullBp}) {
+    for (bool guided : {false, true}) {
+      SCOPED_TRACE(std::string(ToString(condition)) + (guided ? " guided" : " free"));
+      Robot robot;
+      WashControllerOptions o;
+      o.condition = condition;
+      o.guided_approach = guided;
+      WashController c(TrainedModel(), o,
+                       condition == Condition::kNoBp ? OptimizerFactory{} : Nsgd());
+      PhaseReferences refs = ScrubRefs(6);
+      const ArmVector approach = refs.approach_ref();
+      ASSERT_TRUE(refs.has_approach());
+      ASSERT_TRUE(refs.approaching(2));
+      ASSERT_FALSE(refs.approaching(3));
+      // Reachable within the three approach steps at the velocity limit.
+      const ArmVector reach = s.model.limits(Arm::kLeft).velocity * o.period;
+      ASSERT_LE(((approach - rest).cwiseAbs().array() / reach.array()).maxCoeff(), 3.0);
+      ASSERT_GT((approach - rest).cwiseAbs().maxCoeff(), 0.1);
+      const PhaseResult r = c.RunPhase(robot.driver, refs);
+      ASSERT_EQ(r.steps.size(), 6u);
+      for (int k = 0; k < 6; ++k) {
+        const StepRecord& st = r.steps[k];
+        const double width = (st.upper.tail<7>() - st.lower.tail<7>()).maxCoeff();
+        if (guided && k < 3) {
+          EXPECT_EQ(width, 0.0) << k;
+          EXPECT_LT((st.u_sent.tail<7>() - st.lower.tail<7>()).cwiseAbs().maxCoeff(), 1e-12) << k;
+        } else {
+          EXPECT_GT(width, 0.1) << k;
+        }
+      }
+      const double miss = (r.steps[2].u_sent.tail<7>() - approach).cwiseAbs().maxCoeff();
+      if (guided) {
+        EXPECT_LT(miss, 1e-9);
+      } else {
+        EXPECT_GT(miss, 1e-6);  // the condition's own decision is not the reference
+      }
+    }
+  }
+}
+
 TEST(WashController, AStaleStateIsRefusedAndNothingIsSent) {
   Robot robot(0.5);
   JointState stale = TheStart().state;
@@ -384,6 +430,31 @@ TEST(WashController, FeedsTheModelTheTransformedStateWithThePreviousPrediction) 
     }
     if (k > 0) {
       EXPECT_GT(s.x[38], 0.0);  // the model's prediction from step k - 1
+    }
+  }
+}
+
+TEST(WashController, WithZeroFeedbackTheModelIsGivenPZeroWhateverItPredicts) {
+  // p_feedback = kZero commits p_ref = 0 with every x_t (and gives it to the filter), while
+  // the prediction itself still reaches the abort rule and the record.
+  for (PFeedback feedback : {PFeedback::kPredicted, PFeedback::kZero}) {
+    Robot robot;
+    FilterTransform transform;
+    WashControllerOptions o;
+    o.p_feedback = feedback;
+    WashController c(TrainedModel(), o, Nsgd(), &transform);
+    PhaseReferences refs = RinseRefs(10);
+    const PhaseResult r = c.RunPhase(robot.driver, refs);
+    ASSERT_EQ(r.steps.size(), 10u);
+    for (int k = 1; k < 10; ++k) {
+      const StepRecord& s = r.steps[k];
+      EXPECT_GT(r.steps[k - 1].p_pred, 0.0) << k;
+      if (feedback == PFeedback::kZero) {
+        EXPECT_EQ(s.x[38], 0.0) << k;
+        for (int j = 0; j < 14; ++j) EXPECT_DOUBLE_EQ(s.x[j], TheStart().state.effort[j]) << k;
+      } else {
+        EXPECT_NEAR(s.x[38], r.steps[k - 1].p_pred, 1e-6) << k;  // at u sent, not decided
+      }
     }
   }
 }
