@@ -128,6 +128,10 @@ std::vector<double> PredictAssistance(const core::AutoregressiveModel& model,
   return p_pred;
 }
 
+// The level at which the held-out p_pred is scored as an alarm: the washing controller's
+// abort (paper: p_pred >= 0.8; `washing.controller.abort_threshold`).
+constexpr double kAbortLevel = 0.8;
+
 struct Training {
   std::vector<std::string> model_files;
   nlohmann::json seeds = nlohmann::json::array();
@@ -164,6 +168,7 @@ Training TrainPhase(const PrepareConfig& c, WashPhase phase, const core::Dataset
     std::vector<double> scores;
     std::vector<int> labels;
     washing::Anticipation anticipation;
+    washing::Alarms alarms;  // at the washing controller's abort level (paper 0.8)
     const int p_index = r.model.layout().p_index();
     for (const core::Episode& e : heldout) {
       const std::vector<double> p_pred = PredictAssistance(r.model, e, c.preprocessing);
@@ -176,6 +181,7 @@ Training TrainPhase(const PrepareConfig& c, WashPhase phase, const core::Dataset
       const washing::Anticipation a = washing::AnticipatedPushes(p_pred, p_label, 2);
       anticipation.pushes += a.pushes;
       anticipation.anticipated += a.anticipated;
+      alarms += washing::ThresholdAlarms(p_pred, p_label, 2, kAbortLevel);
     }
     const double auc = scores.empty() ? std::nan("") : washing::RocAuc(scores, labels);
     out.seeds.push_back({{"seed", seed},
@@ -190,11 +196,18 @@ Training TrainPhase(const PrepareConfig& c, WashPhase phase, const core::Dataset
                          {"heldout_auc", std::isnan(auc) ? nlohmann::json() : nlohmann::json(auc)},
                          {"heldout_pushes", anticipation.pushes},
                          {"heldout_pushes_anticipated_1s", anticipation.anticipated},
-                         {"heldout_anticipated_share", anticipation.share()}});
+                         {"heldout_anticipated_share", anticipation.share()},
+                         {"heldout_alarm_level", kAbortLevel},
+                         {"heldout_alarm_steps", alarms.steps},
+                         {"heldout_alarms", alarms.alarms},
+                         {"heldout_alarms_at_push", alarms.at_push},
+                         {"heldout_alarms_push_within_1s", alarms.push_within}});
     std::cout << "train " << robot::ToString(phase) << " seed " << seed << ": " << r.history.size()
               << " epochs, best validation loss " << r.best_validation_loss << ", held-out p AUC "
               << auc << ", pushes anticipated " << anticipation.anticipated << "/"
-              << anticipation.pushes << ", " << seconds << " s\n"
+              << anticipation.pushes << ", alarms (p_pred >= " << kAbortLevel << ") "
+              << alarms.alarms << "/" << alarms.steps << " steps, " << alarms.push_within
+              << " borne out within 1 s, " << seconds << " s\n"
               << std::flush;
   }
   return out;

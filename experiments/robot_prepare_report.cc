@@ -136,12 +136,15 @@ std::string DataMarkdown(const nlohmann::json& d) {
         if (k.rfind("pushes_", 0) == 0) reasons[k.substr(7)] += v.get<double>();
     for (const auto& [k, v] : reasons) o << k << " " << v << "; ";
     o << "\n\n| model seed | epochs | best validation loss | held-out p AUC | pushes anticipated "
-         "(p_pred >= 0.5 within 1 s) |\n|---|---|---|---|---|\n";
+         "(p_pred >= 0.5 within 1 s) | alarms: steps with p_pred >= 0.8 (the abort level) | "
+         "alarms labelled p = 1 at the step / within 1 s |\n|---|---|---|---|---|---|---|\n";
     for (const nlohmann::json& m : p["models"]) {
       o << "| " << m.value("seed", 0) << " | " << m.value("epochs_run", 0) << " | "
         << Num(m, "best_validation_loss", 4) << " | " << Num(m, "heldout_auc", 3) << " | "
         << m.value("heldout_pushes_anticipated_1s", 0) << " / " << m.value("heldout_pushes", 0)
-        << " |\n";
+        << " | " << m.value("heldout_alarms", 0) << " / " << m.value("heldout_alarm_steps", 0)
+        << " | " << m.value("heldout_alarms_at_push", 0) << " / "
+        << m.value("heldout_alarms_push_within_1s", 0) << " |\n";
     }
   }
   o << "\nWall time: " << Num(d, "wall_seconds", 0)

@@ -59,4 +59,38 @@ Anticipation AnticipatedPushes(const std::vector<double>& p_pred, const std::vec
   return a;
 }
 
+Alarms& Alarms::operator+=(const Alarms& o) {
+  steps += o.steps;
+  alarms += o.alarms;
+  at_push += o.at_push;
+  push_within += o.push_within;
+  return *this;
+}
+
+Alarms ThresholdAlarms(const std::vector<double>& p_pred, const std::vector<int>& label,
+                       int window_steps, double threshold) {
+  if (p_pred.size() != label.size())
+    throw std::invalid_argument("ThresholdAlarms: " + std::to_string(p_pred.size()) +
+                                " predictions for " + std::to_string(label.size()) + " labels");
+  if (window_steps < 0) throw std::invalid_argument("ThresholdAlarms: window_steps < 0");
+  for (int l : label)
+    if (l != 0 && l != 1)
+      throw std::invalid_argument("ThresholdAlarms: label " + std::to_string(l) + " is not 0/1");
+  Alarms a;
+  const int T = static_cast<int>(label.size());
+  for (int t = 1; t < T; ++t) {
+    ++a.steps;
+    if (!(p_pred[t] >= threshold)) continue;
+    ++a.alarms;
+    if (label[t] == 1) ++a.at_push;
+    for (int k = t; k <= std::min(T - 1, t + window_steps); ++k) {
+      if (label[k] == 1) {
+        ++a.push_within;
+        break;
+      }
+    }
+  }
+  return a;
+}
+
 }  // namespace assistopt::robot::washing

@@ -24,4 +24,25 @@ struct Anticipation {
 Anticipation AnticipatedPushes(const std::vector<double>& p_pred, const std::vector<int>& label,
                                int window_steps, double threshold = 0.5);
 
+// The steps where p_pred reaches `threshold` (the washing controller aborts there: paper
+// 0.8), and how many of them the labels bear out. A model that is sure of help the person
+// does not give aborts a wash that needed none.
+struct Alarms {
+  int steps = 0;        // scored steps (t >= 1: p_pred[0] is no prediction)
+  int alarms = 0;       // p_pred >= threshold
+  int at_push = 0;      // ... and label 1 at that step
+  int push_within = 0;  // ... and label 1 at that step or one of the next window_steps
+  double rate() const { return steps ? static_cast<double>(alarms) / steps : 0.0; }
+  double precision() const { return alarms ? static_cast<double>(at_push) / alarms : 0.0; }
+  double precision_within() const {
+    return alarms ? static_cast<double>(push_within) / alarms : 0.0;
+  }
+  Alarms& operator+=(const Alarms& o);
+};
+
+// Same conventions as AnticipatedPushes; throws std::invalid_argument on a size mismatch,
+// a negative window or a label that is not 0/1.
+Alarms ThresholdAlarms(const std::vector<double>& p_pred, const std::vector<int>& label,
+                       int window_steps, double threshold);
+
 }  // namespace assistopt::robot::washing

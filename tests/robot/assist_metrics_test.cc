@@ -35,5 +35,26 @@ TEST(AnticipatedPushes, CountsPushesWithAHighPredictionShortlyBefore) {
   EXPECT_EQ(AnticipatedPushes(pred, label, 1).anticipated, 0);
 }
 
+TEST(ThresholdAlarms, CountsTheStepsAtTheAbortLevelAndWhichOfThemAPushBearsOut) {
+  //                 0    1    2    3    4    5    6    7    8    9
+  const std::vector<int> label = {0, 0, 0, 1, 1, 0, 0, 0, 0, 1};
+  const std::vector<double> pred = {0.9, 0.85, 0, 0.8, 0.1, 0.95, 0, 0, 0.7, 0.99};
+  const Alarms a = ThresholdAlarms(pred, label, 2, 0.8);
+  EXPECT_EQ(a.steps, 9);        // step 0 is no prediction: its 0.9 does not count
+  EXPECT_EQ(a.alarms, 4);       // steps 1, 3, 5, 9 (0.8 counts: the abort is p_pred >= 0.8)
+  EXPECT_EQ(a.at_push, 2);      // 3 and 9
+  EXPECT_EQ(a.push_within, 3);  // and 1 (the push at 3 is two steps on); not 5
+  EXPECT_DOUBLE_EQ(a.precision(), 0.5);
+  EXPECT_DOUBLE_EQ(a.precision_within(), 0.75);
+  EXPECT_EQ(ThresholdAlarms(pred, label, 1, 0.8).push_within, 2);
+  Alarms sum = a;
+  sum += a;
+  EXPECT_EQ(sum.alarms, 8);
+  EXPECT_DOUBLE_EQ(sum.rate(), 8.0 / 18.0);
+  EXPECT_THROW(ThresholdAlarms({0.1}, {0, 1}, 1, 0.8), std::invalid_argument);
+  EXPECT_THROW(ThresholdAlarms({0.1, 0.2}, {0, 2}, 1, 0.8), std::invalid_argument);
+  EXPECT_THROW(ThresholdAlarms({0.1, 0.2}, {0, 1}, -1, 0.8), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace assistopt::robot::washing
