@@ -357,6 +357,11 @@ std::string CheckEnds(const Pr2Model& model, const MovingArm& moving, const ArmV
 
 }  // namespace
 
+ArmVector PlanningStart(const Pr2Model& model, Arm arm, const ArmVector& measured) {
+  if (!model.WithinLimits(arm, measured, kMeasuredLimitOvershoot)) return measured;
+  return model.ClampPosition(arm, measured);
+}
+
 PlanResult PlanJointPath(const Pr2Model& model, const MovingArm& moving, const ArmVector& start,
                          const ArmVector& goal_in, const WorkspaceGeometry& world,
                          const PlanOptions& o) {
@@ -637,8 +642,8 @@ bool PlanAndGo(Pr2Driver& driver, const MovingArm& moving, const ArmVector& goal
                RecoveryReport* r) {
   JointState s;
   if (!Read(driver, &s, r)) return false;
-  const PlanResult plan =
-      PlanJointPath(driver.model(), moving, s.arm_position(moving.arm), goal, world, o.plan);
+  const ArmVector start = PlanningStart(driver.model(), moving.arm, s.arm_position(moving.arm));
+  const PlanResult plan = PlanJointPath(driver.model(), moving, start, goal, world, o.plan);
   r->plan_seconds += plan.seconds;
   if (!plan.ok) {
     r->message = std::string(what) + " plan: " + plan.message;

@@ -170,6 +170,15 @@ PlanResult PlanJointPath(const Pr2Model& model, const MovingArm& moving, const A
                          const ArmVector& goal, const WorkspaceGeometry& world,
                          const PlanOptions& options = {});
 
+// A measured arm state as a plan's start. An arm held against a joint limit reads a little
+// past it (the servo under load: 1.1e-4 rad past r_wrist_flex's -2.18 after a scrub press),
+// and PlanJointPath refuses such a start (116 of the 170 failed sponge retracts of the
+// 2026-12-17 ablation). Within kMeasuredLimitOvershoot of the limits the start is clamped
+// into them (the first waypoint then moves the arm by that much); farther out it is
+// returned unchanged and the planner refuses it.
+constexpr double kMeasuredLimitOvershoot = 0.01;  // rad
+ArmVector PlanningStart(const Pr2Model& model, Arm arm, const ArmVector& measured);
+
 // First state along the piecewise-linear path (every `step` rad) that collides; -1 when
 // none. `message` gets the pair.
 int DenseCheck(const Pr2Model& model, const MovingArm& moving,

@@ -189,6 +189,34 @@ TEST(Recovery, AGoalInsideAWallFailsCleanlyWithAMessage) {
   EXPECT_LT(SegmentBoxDistance(target.translation(), target.translation(), wall), 1e-12);
 }
 
+TEST(Recovery, AMeasuredStartJustPastALimitIsPlannedFromTheLimitAndOneFarPastIsRefused) {
+  const Pr2Model model({.torso_lift = 0.2});
+  const JointLimits& lim = model.limits(Arm::kRight);
+  ArmVector start = sim::SimPr2::DefaultStart(model, Arm::kRight);
+  ArmVector goal = start;
+  goal[0] += 0.2;
+  constexpr int kWristFlex = 5;
+  ASSERT_TRUE(std::isfinite(lim.lower[kWristFlex]));
+  for (double past : {1.1e-4, 0.05}) {
+    SCOPED_TRACE(past);
+    start[kWristFlex] = lim.lower[kWristFlex] - past;
+    const PlanResult raw = PlanJointPath(model, {}, start, goal, Map(), {});
+    EXPECT_FALSE(raw.ok);
+    EXPECT_NE(raw.message.find("start is outside the joint limits"), std::string::npos);
+    const ArmVector from = PlanningStart(model, Arm::kRight, start);
+    const PlanResult plan = PlanJointPath(model, {}, from, goal, Map(), {});
+    if (past <= kMeasuredLimitOvershoot) {
+      EXPECT_EQ(from[kWristFlex], lim.lower[kWristFlex]);
+      for (int j = 0; j < 7; ++j)
+        if (j != kWristFlex) EXPECT_EQ(from[j], start[j]) << j;
+      EXPECT_TRUE(plan.ok) << plan.message;
+    } else {
+      EXPECT_EQ(from, start);
+      EXPECT_FALSE(plan.ok);
+    }
+  }
+}
+
 TEST(Recovery, TheSameSeedGivesTheSamePlan) {
   Detour d;
   PlanOptions o;
