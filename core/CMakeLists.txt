@@ -7,6 +7,7 @@ add_library(assistopt_core
   intervals.cc
   layout.cc
   inference_lstm.cc
+  training_kernels.cc
   lstm.cc
   model.cc
   model_io.cc

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/random.h"
+#include "core/training_kernels.h"
 
 namespace assistopt::core {
 
@@ -65,6 +66,12 @@ void ActivateGates(int h, Block&& a) {
   a.bottomRows(h) = (S(1) + (-a.bottomRows(h).array()).exp()).inverse().matrix();    // o
 }
 
+// True when the float passes may use the order-preserving kernels (training_kernels.h).
+template <typename Scalar>
+bool UseOrderKernels(const BasicLstmBatchWorkspace<Scalar>& ws) {
+  return std::is_same_v<Scalar, float> && ws.order_kernels && training_kernels::Available();
+}
+
 }  // namespace
 
 template <typename Scalar>
@@ -74,17 +81,34 @@ void LstmForward(const BasicLstmWeights<Scalar>& weights,
   const LstmShape& s = weights.shape();
   ws->Resize(s, steps, batch);
   const int h = s.hidden;
+  const bool kernels = UseOrderKernels(*ws);
+  const Eigen::Index tb = static_cast<Eigen::Index>(steps) * batch;
   // The input projection of every step at once: one large product.
-  ws->gates.noalias() = weights.W() * inputs;
+  bool done = false;
+  if constexpr (std::is_same_v<Scalar, float>) {
+    done = kernels && training_kernels::GemmAdd(4 * h, static_cast<int>(tb), s.input,
+                                                weights.W().data(), 4 * h, inputs.data(), 1,
+                                                inputs.rows(), ws->gates.data(), 4 * h, true);
+  }
+  if (!done) ws->gates.noalias() = weights.W() * inputs;
   ws->gates.colwise() += weights.b();
   const auto U = weights.U();
   for (int t = 0; t < steps; ++t) {
     const Eigen::Index col = static_cast<Eigen::Index>(t) * batch;
     auto a = ws->gates.middleCols(col, batch);
     // A few columns per step: matrix-vector products avoid GEMM's packing of U at
-    // every step (13% of a training step, measured with perf).
+    // every step (13% of a training step, measured with perf); the kernel does the
+    // batch's products in one pass over U.
     if (t > 0) {
-      for (int b = 0; b < batch; ++b) a.col(b).noalias() += U * ws->hidden.col(col - batch + b);
+      done = false;
+      if constexpr (std::is_same_v<Scalar, float>) {
+        done = kernels && training_kernels::GemvAdd(4 * h, h, U.data(), 4 * h,
+                                                    ws->hidden.col(col - batch).data(), h, batch,
+                                                    a.data(), 4 * h);
+      }
+      if (!done) {
+        for (int b = 0; b < batch; ++b) a.col(b).noalias() += U * ws->hidden.col(col - batch + b);
+      }
     }
     ActivateGates(h, a);
     auto c = ws->cell.middleCols(col, batch);
@@ -115,6 +139,7 @@ void LstmBackward(
   const int steps = ws->steps, batch = ws->batch;
   const Eigen::Index tb = static_cast<Eigen::Index>(steps) * batch;
   const Scalar one(1);
+  const bool kernels = UseOrderKernels(*ws);
 
   // Head: y = V h + d.
   weights.V(*d_weights).noalias() += d_output * ws->hidden.transpose();
@@ -144,13 +169,33 @@ void LstmBackward(
       const auto c_prev = ws->cell.middleCols(col - batch, batch).array();
       da.middleRows(h, h).array() = ws->d_c.array() * c_prev * f * (one - f);
       ws->d_c_next.array() = ws->d_c.array() * f;
-      for (int b = 0; b < batch; ++b) ws->d_h_next.col(b).noalias() = U.transpose() * da.col(b);
+      bool done = false;
+      if constexpr (std::is_same_v<Scalar, float>) {
+        done = kernels && training_kernels::GemvTransposed(4 * h, h, U.data(), 4 * h, da.data(),
+                                                           4 * h, batch, ws->d_h_next.data(), h);
+      }
+      if (!done) {
+        for (int b = 0; b < batch; ++b) ws->d_h_next.col(b).noalias() = U.transpose() * da.col(b);
+      }
     } else {
       da.middleRows(h, h).setZero();  // c_0 = 0: the forget gate has no effect at t = 0
     }
   }
-  weights.W(*d_weights).noalias() += ws->d_gates * inputs.transpose();
-  if (steps > 1) {
+  // The weight gradients over every step at once (GEMMs over T B columns).
+  bool done_w = false, done_u = steps <= 1;
+  if constexpr (std::is_same_v<Scalar, float>) {
+    if (kernels) {
+      done_w = training_kernels::GemmAdd(4 * h, s.input, static_cast<int>(tb), ws->d_gates.data(),
+                                         4 * h, inputs.data(), inputs.rows(), 1,
+                                         weights.W(*d_weights).data(), 4 * h, false);
+      done_u = done_u ||
+               training_kernels::GemmAdd(4 * h, h, static_cast<int>(tb - batch),
+                                         ws->d_gates.col(batch).data(), 4 * h, ws->hidden.data(), h,
+                                         1, weights.U(*d_weights).data(), 4 * h, false);
+    }
+  }
+  if (!done_w) weights.W(*d_weights).noalias() += ws->d_gates * inputs.transpose();
+  if (!done_u) {
     weights.U(*d_weights).noalias() +=
         ws->d_gates.rightCols(tb - batch) * ws->hidden.leftCols(tb - batch).transpose();
   }

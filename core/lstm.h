@@ -101,6 +101,9 @@ struct BasicLstmBatchWorkspace {
   Mat d_c_next;  // H x B
   Mat d_c;       // H x B
   Mat d_h;       // H x B
+  // In float, the products go through core/training_kernels.h where it runs (AVX-512: the
+  // same sums in the same order, so the same bits); false keeps Eigen's (for the tests).
+  bool order_kernels = true;
 
   void Resize(const LstmShape& shape, int steps, int batch);
 };

@@ -1,0 +1,334 @@
+#include "core/training_kernels.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+// The order copied below is that of Eigen 3.4 with AVX (8-float packets) and FMA, which is
+// what -march=native -mno-avx512f gives on the machines this project trains on. Any other
+// Eigen configuration sums differently: the kernels are then not used at all.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) &&    \
+    defined(EIGEN_VECTORIZE_AVX) && defined(EIGEN_VECTORIZE_FMA) &&        \
+    !defined(EIGEN_VECTORIZE_AVX512) && EIGEN_VERSION_AT_LEAST(3, 4, 0) && \
+    !EIGEN_VERSION_AT_LEAST(3, 4, 1)
+#include <immintrin.h>
+#define ASSISTOPT_ORDER_KERNELS 1
+#else
+#define ASSISTOPT_ORDER_KERNELS 0
+#endif
+
+namespace assistopt::core::training_kernels {
+namespace {
+
+using Index = Eigen::Index;
+
+#if ASSISTOPT_ORDER_KERNELS
+static_assert(Eigen::internal::packet_traits<float>::size == 8, "Eigen's AVX float packet");
+
+#define ASSISTOPT_AVX512 __attribute__((target("avx512f")))
+// Loops over accumulators unrolled early, so that GCC keeps them in registers (without it
+// they stayed in a stack array, stored at every FMA: 3x slower, measured).
+#define ASSISTOPT_UNROLL _Pragma("GCC unroll 16")
+
+constexpr int kTileCols = 12;  // 12 (24 when split) accumulators of the 32 registers
+
+ASSISTOPT_AVX512 inline __mmask16 RowMask(Index rows) {
+  return rows >= 16 ? static_cast<__mmask16>(0xFFFF) : static_cast<__mmask16>((1u << rows) - 1);
+}
+
+// C = C + acc (or 0 + acc: Eigen zeroes the destination of `=` and then adds).
+#define ASSISTOPT_ADD_TO_C(acc)                                                                  \
+  ASSISTOPT_UNROLL for (int j = 0; j < NC; ++j) {                                                \
+    const __m512 prev = assign ? _mm512_setzero_ps() : _mm512_maskz_loadu_ps(mask, c + j * ldc); \
+    _mm512_mask_storeu_ps(c + j * ldc, mask, _mm512_add_ps(acc[j], prev));                       \
+  }
+
+// Up to 16 rows x NC columns, depth [k0, k1), one FMA chain per element from zero.
+template <int NC>
+ASSISTOPT_AVX512 void ChainTile(const float* a, Index lda, const float* b, Index bk, Index bj,
+                                float* c, Index ldc, __mmask16 mask, Index k0, Index k1,
+                                bool assign) {
+  __m512 acc[NC];
+  ASSISTOPT_UNROLL for (int j = 0; j < NC; ++j) acc[j] = _mm512_setzero_ps();
+  for (Index k = k0; k < k1; ++k) {
+    const __m512 av = _mm512_maskz_loadu_ps(mask, a + k * lda);
+    const float* bk_row = b + k * bk;
+    ASSISTOPT_UNROLL for (int j = 0; j < NC; ++j) acc[j] =
+        _mm512_fmadd_ps(av, _mm512_set1_ps(bk_row[j * bj]), acc[j]);
+  }
+  ASSISTOPT_ADD_TO_C(acc);
+}
+
+// The same for the rows of Eigen's 1- and half-packet panels in its 4-column panels: even
+// and odd k in two chains over the largest multiple of 8, their sum, then one chain.
+template <int NC>
+ASSISTOPT_AVX512 void SplitTile(const float* a, Index lda, const float* b, Index bk, Index bj,
+                                float* c, Index ldc, __mmask16 mask, Index k0, Index k1,
+                                bool assign) {
+  __m512 even[NC], odd[NC];
+  ASSISTOPT_UNROLL for (int j = 0; j < NC; ++j) even[j] = odd[j] = _mm512_setzero_ps();
+  const Index peeled = k0 + ((k1 - k0) & ~Index(7));
+  for (Index k = k0; k < peeled; k += 2) {
+    const __m512 a0 = _mm512_maskz_loadu_ps(mask, a + k * lda);
+    const __m512 a1 = _mm512_maskz_loadu_ps(mask, a + (k + 1) * lda);
+    const float* b0 = b + k * bk;
+    const float* b1 = b0 + bk;
+    ASSISTOPT_UNROLL for (int j = 0; j < NC; ++j) {
+      even[j] = _mm512_fmadd_ps(a0, _mm512_set1_ps(b0[j * bj]), even[j]);
+      odd[j] = _mm512_fmadd_ps(a1, _mm512_set1_ps(b1[j * bj]), odd[j]);
+    }
+  }
+  ASSISTOPT_UNROLL for (int j = 0; j < NC; ++j) even[j] = _mm512_add_ps(even[j], odd[j]);
+  for (Index k = peeled; k < k1; ++k) {
+    const __m512 av = _mm512_maskz_loadu_ps(mask, a + k * lda);
+    const float* bk_row = b + k * bk;
+    ASSISTOPT_UNROLL for (int j = 0; j < NC; ++j) even[j] =
+        _mm512_fmadd_ps(av, _mm512_set1_ps(bk_row[j * bj]), even[j]);
+  }
+  ASSISTOPT_ADD_TO_C(even);
+}
+
+using TileFn = void (*)(const float*, Index, const float*, Index, Index, float*, Index, __mmask16,
+                        Index, Index, bool);
+
+template <int NC>
+struct Chain {
+  static constexpr TileFn fn = ChainTile<NC>;
+};
+template <int NC>
+struct Split {
+  static constexpr TileFn fn = SplitTile<NC>;
+};
+
+template <template <int> class Kind>
+const TileFn* Tiles() {
+  static constexpr TileFn table[kTileCols + 1] = {
+      nullptr,     Kind<1>::fn, Kind<2>::fn, Kind<3>::fn,  Kind<4>::fn,  Kind<5>::fn, Kind<6>::fn,
+      Kind<7>::fn, Kind<8>::fn, Kind<9>::fn, Kind<10>::fn, Kind<11>::fn, Kind<12>::fn};
+  return table;
+}
+
+// Rows [r0, r1) x columns [j0, j1) of C, depth [k0, k1), with the tiles of one kind.
+ASSISTOPT_AVX512 void RunTiles(const TileFn* tiles, const float* a, Index lda, const float* b,
+                               Index bk, Index bj, float* c, Index ldc, Index r0, Index r1,
+                               Index j0, Index j1, Index k0, Index k1, bool assign) {
+  for (Index r = r0; r < r1; r += 16) {
+    const __mmask16 mask = RowMask(r1 - r);
+    for (Index j = j0; j < j1; j += kTileCols) {
+      const int nc = static_cast<int>(std::min<Index>(kTileCols, j1 - j));
+      tiles[nc](a + r, lda, b + j * bj, bk, bj, c + r + j * ldc, ldc, mask, k0, k1, assign);
+    }
+  }
+}
+
+// Eigen's row-major GEMV reduction of 8 packets at once: lane l of the result is the sum of
+// v[p(l)] in predux's tree ((x0+x4)+(x2+x6)) + ((x1+x5)+(x3+x7)), p = 0, 2, 4, 6, 1, 3, 5, 7.
+ASSISTOPT_AVX512 inline __m256 Reduce8(const __m256* v) {
+  __m256 s[4];
+  for (int q = 0; q < 4; ++q) {
+    s[q] = _mm256_add_ps(_mm256_permute2f128_ps(v[2 * q], v[2 * q + 1], 0x20),
+                         _mm256_permute2f128_ps(v[2 * q], v[2 * q + 1], 0x31));
+  }
+  const __m256 q0 = _mm256_add_ps(_mm256_shuffle_ps(s[0], s[1], _MM_SHUFFLE(1, 0, 1, 0)),
+                                  _mm256_shuffle_ps(s[0], s[1], _MM_SHUFFLE(3, 2, 3, 2)));
+  const __m256 q1 = _mm256_add_ps(_mm256_shuffle_ps(s[2], s[3], _MM_SHUFFLE(1, 0, 1, 0)),
+                                  _mm256_shuffle_ps(s[2], s[3], _MM_SHUFFLE(3, 2, 3, 2)));
+  return _mm256_add_ps(_mm256_shuffle_ps(q0, q1, _MM_SHUFFLE(2, 0, 2, 0)),
+                       _mm256_shuffle_ps(q0, q1, _MM_SHUFFLE(3, 1, 3, 1)));
+}
+
+// 8 floats into both halves, and either half back (AVX-512F only, no DQ; the zero-masked
+// forms because GCC 12 warns inside the plain ones, PR 105593).
+ASSISTOPT_AVX512 inline __m512 Broadcast256(const float* p) {
+  const __m256d v = _mm256_loadu_pd(reinterpret_cast<const double*>(p));
+  return _mm512_castpd_ps(_mm512_maskz_broadcast_f64x4(0xFF, v));
+}
+template <int kHalf>
+ASSISTOPT_AVX512 inline __m256 Half256(__m512 v) {
+  return _mm256_castpd_ps(_mm512_maskz_extractf64x4_pd(0xF, _mm512_castps_pd(v), kHalf));
+}
+
+// Outputs i0 .. i0 + NQ - 1 of A^T x for a pair of right-hand sides, interleaved packet by
+// packet in `pair` (8 floats of the first, 8 of the second). Leaves the reduced full-packet
+// sums in sums[0][q] (first) and sums[1][q] (second).
+template <int NQ>
+ASSISTOPT_AVX512 void TransposedBlock(const float* a, Index lda, Index packets, const float* pair,
+                                      int i0, float sums[2][8]) {
+  __m512 acc[NQ];
+  ASSISTOPT_UNROLL for (int q = 0; q < NQ; ++q) acc[q] = _mm512_setzero_ps();
+  for (Index p = 0; p < packets; ++p) {
+    const __m512 xv = _mm512_loadu_ps(pair + 16 * p);
+    ASSISTOPT_UNROLL for (int q = 0; q < NQ; ++q) {
+      const __m512 av = Broadcast256(a + (i0 + q) * lda + 8 * p);
+      acc[q] = _mm512_fmadd_ps(av, xv, acc[q]);
+    }
+  }
+  __m256 v[8];
+  for (int q = 0; q < 4; ++q) {
+    v[2 * q] = q < NQ ? Half256<0>(acc[q]) : _mm256_setzero_ps();
+    v[2 * q + 1] = q < NQ ? Half256<1>(acc[q]) : _mm256_setzero_ps();
+  }
+  const __m256 r0 = Reduce8(v);  // outputs 0..3 of the first, then of the second
+  for (int q = 0; q < 4; ++q) {
+    v[2 * q] = q + 4 < NQ ? Half256<0>(acc[q + 4]) : _mm256_setzero_ps();
+    v[2 * q + 1] = q + 4 < NQ ? Half256<1>(acc[q + 4]) : _mm256_setzero_ps();
+  }
+  const __m256 r1 = Reduce8(v);
+  alignas(32) float lanes[2][8];
+  _mm256_store_ps(lanes[0], r0);
+  _mm256_store_ps(lanes[1], r1);
+  for (int q = 0; q < 4; ++q) {
+    sums[0][q] = lanes[0][q];
+    sums[1][q] = lanes[0][4 + q];
+    sums[0][q + 4] = lanes[1][q];
+    sums[1][q + 4] = lanes[1][4 + q];
+  }
+}
+
+using BlockFn = void (*)(const float*, Index, Index, const float*, int, float[2][8]);
+constexpr BlockFn kTransposedBlocks[9] = {nullptr,
+                                          TransposedBlock<1>,
+                                          TransposedBlock<2>,
+                                          TransposedBlock<3>,
+                                          TransposedBlock<4>,
+                                          TransposedBlock<5>,
+                                          TransposedBlock<6>,
+                                          TransposedBlock<7>,
+                                          TransposedBlock<8>};
+
+// a * b rounded on its own: GCC contracts `sum + a * b` into an FMA wherever it can, and
+// Eigen's compiled tail (below) does not, so the product is kept out of its sight.
+inline float Product(float a, float b) {
+  float p = a * b;
+  asm("" : "+x"(p));
+  return p;
+}
+
+// Eigen's end of one row of the row-major GEMV from its full-packet sum: the last elements
+// as a product and an add each (GCC vectorises Eigen's scalar tail across the rows of a
+// block, without FMA: measured), or for the odd last row a half packet (4 FMAs from zero)
+// and predux's tree.
+inline float FinishRow(float sum, const float* a_row, const float* x, Index from, Index to,
+                       bool lone_row) {
+  if (lone_row) {
+    float h[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    if (from + 4 <= to) {
+      for (int l = 0; l < 4; ++l) h[l] = std::fma(a_row[from + l], x[from + l], 0.0f);
+      from += 4;
+    }
+    sum += (h[0] + h[2]) + (h[1] + h[3]);
+  }
+  for (Index j = from; j < to; ++j) sum = sum + Product(a_row[j], x[j]);
+  return 0.0f + sum;  // Eigen zeroes the destination, then adds
+}
+#endif  // ASSISTOPT_ORDER_KERNELS
+
+}  // namespace
+
+bool Available() {
+#if ASSISTOPT_ORDER_KERNELS
+  static const bool available = __builtin_cpu_supports("avx512f");
+  return available;
+#else
+  return false;
+#endif
+}
+
+bool GemmAdd(int m, int n, int k, const float* a, Index lda, const float* b, Index b_k_stride,
+             Index b_j_stride, float* c, Index ldc, bool assign) {
+#if ASSISTOPT_ORDER_KERNELS
+  if (m <= 0 || n <= 0 || k <= 0) return false;
+  // The blocking Eigen's GEMM asks for these sizes (generic_product_impl::scaleAndAddTo).
+  Eigen::internal::gemm_blocking_space<Eigen::ColMajor, float, float, Eigen::Dynamic,
+                                       Eigen::Dynamic, Eigen::Dynamic, 1, false>
+      blocking(m, n, k, 1, true);
+  const Index kc = blocking.kc();
+  const Index mc = std::min<Index>(m, blocking.mc());
+  const Index nc = std::min<Index>(n, blocking.nc());
+  for (Index i2 = 0; i2 < m; i2 += mc)
+    if ((std::min<Index>(i2 + mc, m) - i2) % 4 != 0) return false;  // Eigen's scalar rows
+  const TileFn* chain = Tiles<Chain>();
+  const TileFn* split = Tiles<Split>();
+  for (Index i2 = 0; i2 < m; i2 += mc) {
+    const Index rows = std::min<Index>(i2 + mc, m) - i2;
+    // gebp's row panels: 3 then 2 packets of 8 (one chain), then 1 and half packets.
+    const Index p3 = rows / 24 * 24;
+    const Index p2 = p3 + (rows - p3) / 16 * 16;
+    for (Index k2 = 0; k2 < k; k2 += kc) {
+      const Index k_end = std::min<Index>(k2 + kc, k);
+      const bool first = assign && k2 == 0;
+      for (Index j2 = 0; j2 < n; j2 += nc) {
+        const Index j_end = std::min<Index>(j2 + nc, n);
+        const Index panels_end = j2 + (j_end - j2) / 4 * 4;
+        RunTiles(chain, a, lda, b, b_k_stride, b_j_stride, c, ldc, i2, i2 + p2, j2, j_end, k2,
+                 k_end, first);
+        if (p2 < rows) {
+          RunTiles(split, a, lda, b, b_k_stride, b_j_stride, c, ldc, i2 + p2, i2 + rows, j2,
+                   panels_end, k2, k_end, first);
+          RunTiles(chain, a, lda, b, b_k_stride, b_j_stride, c, ldc, i2 + p2, i2 + rows, panels_end,
+                   j_end, k2, k_end, first);
+        }
+      }
+    }
+  }
+  return true;
+#else
+  (void)m, (void)n, (void)k, (void)a, (void)lda, (void)b, (void)b_k_stride, (void)b_j_stride,
+      (void)c, (void)ldc, (void)assign;
+  return false;
+#endif
+}
+
+bool GemvAdd(int m, int k, const float* a, Index lda, const float* x, Index ldx, int n, float* c,
+             Index ldc) {
+#if ASSISTOPT_ORDER_KERNELS
+  if (m < 2 || k <= 0) return false;  // Eigen takes one row as a dot product
+  // Eigen's column blocks (general_matrix_vector_product<ColMajor>::run).
+  const Index block_cols = k < 128 ? k : (lda * Index(sizeof(float)) < 32000 ? 16 : 4);
+  for (Index j2 = 0; j2 < k; j2 += block_cols) {
+    RunTiles(Tiles<Chain>(), a, lda, x, 1, ldx, c, ldc, 0, m, 0, n, j2,
+             std::min<Index>(j2 + block_cols, k), false);
+  }
+  return true;
+#else
+  (void)m, (void)k, (void)a, (void)lda, (void)x, (void)ldx, (void)n, (void)c, (void)ldc;
+  return false;
+#endif
+}
+
+bool GemvTransposed(int k, int m, const float* a, Index lda, const float* x, Index ldx, int n,
+                    float* c, Index ldc) {
+#if ASSISTOPT_ORDER_KERNELS
+  if (m < 2 || k % 4 != 0) return false;  // one row: Eigen's dot product; k: its scalar tail
+  const Index packets = k / 8;
+  thread_local std::vector<float> pair;
+  pair.resize(static_cast<size_t>(16 * std::max<Index>(packets, 1)));
+  const int lone = m % 2 == 1 ? m - 1 : -1;  // Eigen's rows go by 8, 4, 2, then one
+  for (int r = 0; r < n; r += 2) {
+    const float* x0 = x + r * ldx;
+    const float* x1 = r + 1 < n ? x0 + ldx : x0;
+    for (Index p = 0; p < packets; ++p) {
+      std::copy(x0 + 8 * p, x0 + 8 * p + 8, pair.data() + 16 * p);
+      std::copy(x1 + 8 * p, x1 + 8 * p + 8, pair.data() + 16 * p + 8);
+    }
+    for (int i0 = 0; i0 < m; i0 += 8) {
+      const int nq = std::min(8, m - i0);
+      float sums[2][8];
+      kTransposedBlocks[nq](a, lda, packets, pair.data(), i0, sums);
+      for (int q = 0; q < nq; ++q) {
+        const int i = i0 + q;
+        const float* a_row = a + i * lda;
+        c[i + r * ldc] = FinishRow(sums[0][q], a_row, x0, 8 * packets, k, i == lone);
+        if (r + 1 < n)
+          c[i + (r + 1) * ldc] = FinishRow(sums[1][q], a_row, x1, 8 * packets, k, i == lone);
+      }
+    }
+  }
+  return true;
+#else
+  (void)k, (void)m, (void)a, (void)lda, (void)x, (void)ldx, (void)n, (void)c, (void)ldc;
+  return false;
+#endif
+}
+
+}  // namespace assistopt::core::training_kernels

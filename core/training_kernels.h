@@ -1,0 +1,51 @@
+// AVX-512 product kernels for the float training passes (issue 13) that add every sum in
+// the order Eigen 3.4 adds it in this build (AVX2 + FMA packets): the same FMAs from the
+// same zero, the same partial sums, the same reduction trees. A float sum depends on its
+// order, and the committed results were trained by Eigen's products, so a kernel that
+// summed in any other order would change the trained weights; these do not (tested bit
+// for bit against Eigen, and a training run gives the same bytes).
+//
+// What the order is, as read from Eigen 3.4's GeneralBlockPanelKernel.h and
+// GeneralMatrixVector.h:
+//  - GEMM: the depth is cut into Eigen's blocks of kc (its cache heuristic, asked here);
+//    each block's sum is added to C. Inside a block, rows in panels of 3 or 2 packets of 8
+//    sum in one chain; rows in 1- and half-packet panels sum even and odd k apart (over
+//    the first multiple of 8), then add the two, then the rest, for the columns in panels
+//    of 4 (the last columns one at a time sum in one chain).
+//  - Column-major GEMV: one chain per row over column blocks of all columns (16 or 4 from
+//    128 columns), each added to the result.
+//  - Row-major GEMV (A^T x): per row 8-lane chains over the packets, Eigen's reduction
+//    tree, then the last 4 elements by scalar FMAs; an odd last row takes them as a half
+//    packet with its own tree.
+// AVX-512 only changes how many of those independent chains run side by side.
+#pragma once
+
+#include <Eigen/Core>
+
+namespace assistopt::core::training_kernels {
+
+// True when the kernels reproduce this build's Eigen (compiled for AVX2 + FMA without
+// AVX-512) and the CPU has AVX-512F. Otherwise callers use Eigen's products.
+bool Available();
+
+// C = C + A B (assign: C = 0 + A B, Eigen's `=`), C m x n column-major (ldc), A m x k
+// column-major (lda), B(k, j) = b[k * b_k_stride + j * b_j_stride]; Eigen's GEMM order.
+// Returns false, touching nothing, where Eigen would use its scalar row kernel (a row
+// block that is not a multiple of 4 rows): the caller then runs Eigen's product.
+bool GemmAdd(int m, int n, int k, const float* a, Eigen::Index lda, const float* b,
+             Eigen::Index b_k_stride, Eigen::Index b_j_stride, float* c, Eigen::Index ldc,
+             bool assign);
+
+// c.col(j) += A x.col(j) for the n columns of x (x k x n, ldx; A m x k, lda; c ldc):
+// Eigen's column-major GEMV order, one product per column as Eigen computes it. False (and
+// nothing done) for m = 1, which Eigen computes as a dot product.
+bool GemvAdd(int m, int k, const float* a, Eigen::Index lda, const float* x, Eigen::Index ldx,
+             int n, float* c, Eigen::Index ldc);
+
+// c.col(j) = A^T x.col(j) (A k x m, lda; x k x n, ldx; c m x n, ldc): Eigen's row-major
+// GEMV order. False (and nothing done) for m = 1 (Eigen's dot product) or k not a multiple
+// of 4 (4 H in the LSTM always is).
+bool GemvTransposed(int k, int m, const float* a, Eigen::Index lda, const float* x,
+                    Eigen::Index ldx, int n, float* c, Eigen::Index ldc);
+
+}  // namespace assistopt::core::training_kernels

@@ -1,0 +1,125 @@
+#include "core/training_kernels.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "core/random.h"
+
+namespace assistopt::core {
+namespace {
+
+using Eigen::MatrixXf;
+
+// Values with all mantissa bits busy and both signs, so that any other summation order
+// shows in the last bit.
+MatrixXf Random(int rows, int cols, Rng& rng) {
+  MatrixXf m(rows, cols);
+  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = static_cast<float>(rng.Normal());
+  return m;
+}
+
+bool SameBits(const MatrixXf& a, const MatrixXf& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         std::memcmp(a.data(), b.data(), sizeof(float) * a.size()) == 0;
+}
+
+class TrainingKernelsTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!training_kernels::Available()) GTEST_SKIP() << "no AVX-512 or another Eigen build";
+  }
+};
+
+struct GemmCase {
+  int m, n, k;
+};
+
+// The LSTM's products (4H x input x TB, 4H x H x TB - B, ...) and shapes that reach every
+// branch: depth blocks of kc, 1- and half-packet rows, single columns after the 4-column
+// panels, row blocks of mc.
+const GemmCase kGemmCases[] = {{156, 39, 600}, {156, 39, 596}, {156, 600, 39}, {156, 7, 600},
+                               {28, 7, 300},   {28, 300, 7},   {64, 33, 1000}, {132, 33, 1},
+                               {4, 1, 9},      {12, 5, 17},    {20, 6, 8},     {600, 45, 700},
+                               {1000, 13, 50}, {156, 39, 4000}};
+
+TEST_F(TrainingKernelsTest, GemmAddIsBitIdenticalToEigensProduct) {
+  Rng rng(1);
+  for (const GemmCase& g : kGemmCases) {
+    SCOPED_TRACE(::testing::Message() << g.m << " x " << g.n << " x " << g.k);
+    const MatrixXf a = Random(g.m, g.k, rng);
+    const MatrixXf b = Random(g.k, g.n, rng);   // B as it is
+    const MatrixXf bt = Random(g.n, g.k, rng);  // B as the transpose of a stored matrix
+    const MatrixXf c0 = Random(g.m, g.n, rng);
+
+    MatrixXf eigen = c0, ours = c0;
+    eigen.noalias() += a * b;
+    ASSERT_TRUE(training_kernels::GemmAdd(g.m, g.n, g.k, a.data(), g.m, b.data(), 1, g.k,
+                                          ours.data(), g.m, false));
+    EXPECT_TRUE(SameBits(eigen, ours));
+
+    eigen = c0, ours = c0;
+    eigen.noalias() += a * bt.transpose();
+    ASSERT_TRUE(training_kernels::GemmAdd(g.m, g.n, g.k, a.data(), g.m, bt.data(), g.n, 1,
+                                          ours.data(), g.m, false));
+    EXPECT_TRUE(SameBits(eigen, ours));
+
+    eigen.noalias() = a * b;
+    ours = c0;
+    ASSERT_TRUE(training_kernels::GemmAdd(g.m, g.n, g.k, a.data(), g.m, b.data(), 1, g.k,
+                                          ours.data(), g.m, true));
+    EXPECT_TRUE(SameBits(eigen, ours));
+  }
+}
+
+TEST_F(TrainingKernelsTest, GemmAddDeclinesRowCountsEigenTreatsAsScalarRows) {
+  Rng rng(2);
+  const MatrixXf a = Random(39, 10, rng), b = Random(10, 5, rng);
+  MatrixXf c = MatrixXf::Zero(39, 5);
+  EXPECT_FALSE(
+      training_kernels::GemmAdd(39, 5, 10, a.data(), 39, b.data(), 1, 10, c.data(), 39, false));
+  EXPECT_TRUE(c.isZero(0.0f));
+}
+
+TEST_F(TrainingKernelsTest, GemvAddIsBitIdenticalToEigensPerColumnProducts) {
+  Rng rng(3);
+  const int shapes[][3] = {{156, 39, 4}, {156, 39, 1}, {28, 7, 3},    {132, 33, 5},
+                           {44, 11, 13}, {9, 3, 2},    {600, 150, 4}, {1024, 256, 2}};
+  for (const auto& s : shapes) {
+    const int m = s[0], k = s[1], n = s[2];
+    SCOPED_TRACE(::testing::Message() << m << " x " << k << ", " << n << " columns");
+    const MatrixXf a = Random(m, k, rng), x = Random(k, n, rng), c0 = Random(m, n, rng);
+    MatrixXf eigen = c0, ours = c0;
+    for (int j = 0; j < n; ++j) eigen.col(j).noalias() += a * x.col(j);
+    ASSERT_TRUE(training_kernels::GemvAdd(m, k, a.data(), m, x.data(), k, n, ours.data(), m));
+    EXPECT_TRUE(SameBits(eigen, ours));
+  }
+}
+
+TEST_F(TrainingKernelsTest, GemvTransposedIsBitIdenticalToEigensPerColumnProducts) {
+  Rng rng(4);
+  // k = 4 H; odd H gives Eigen's lone last row, H = 1 and 2 its shortest paths.
+  const int shapes[][3] = {{156, 39, 4}, {156, 39, 1}, {28, 7, 3},  {132, 33, 5}, {12, 3, 2},
+                           {8, 2, 4},    {64, 16, 7},  {44, 11, 4}, {36, 9, 1},   {1024, 256, 3}};
+  for (const auto& s : shapes) {
+    const int k = s[0], m = s[1], n = s[2];
+    SCOPED_TRACE(::testing::Message() << k << " x " << m << ", " << n << " columns");
+    const MatrixXf a = Random(k, m, rng), x = Random(k, n, rng);
+    MatrixXf eigen(m, n), ours = Random(m, n, rng);
+    for (int j = 0; j < n; ++j) eigen.col(j).noalias() = a.transpose() * x.col(j);
+    ASSERT_TRUE(
+        training_kernels::GemvTransposed(k, m, a.data(), k, x.data(), k, n, ours.data(), m));
+    EXPECT_TRUE(SameBits(eigen, ours));
+  }
+}
+
+TEST_F(TrainingKernelsTest, GemvsDeclineOneRowWhichEigenComputesAsADotProduct) {
+  const MatrixXf a = MatrixXf::Ones(4, 1), x = MatrixXf::Ones(4, 2);
+  MatrixXf c = MatrixXf::Zero(1, 2);
+  EXPECT_FALSE(training_kernels::GemvTransposed(4, 1, a.data(), 4, x.data(), 4, 2, c.data(), 1));
+  EXPECT_FALSE(training_kernels::GemvAdd(1, 4, a.data(), 1, x.data(), 4, 2, c.data(), 1));
+  EXPECT_TRUE(c.isZero(0.0f));
+}
+
+}  // namespace
+}  // namespace assistopt::core
