@@ -148,54 +148,6 @@ ASSISTOPT_AVX512 inline __m256 Half256(__m512 v) {
   return _mm256_castpd_ps(_mm512_maskz_extractf64x4_pd(0xF, _mm512_castps_pd(v), kHalf));
 }
 
-// Outputs i0 .. i0 + NQ - 1 of A^T x for a pair of right-hand sides, interleaved packet by
-// packet in `pair` (8 floats of the first, 8 of the second). Leaves the reduced full-packet
-// sums in sums[0][q] (first) and sums[1][q] (second).
-template <int NQ>
-ASSISTOPT_AVX512 void TransposedBlock(const float* a, Index lda, Index packets, const float* pair,
-                                      int i0, float sums[2][8]) {
-  __m512 acc[NQ];
-  ASSISTOPT_UNROLL for (int q = 0; q < NQ; ++q) acc[q] = _mm512_setzero_ps();
-  for (Index p = 0; p < packets; ++p) {
-    const __m512 xv = _mm512_loadu_ps(pair + 16 * p);
-    ASSISTOPT_UNROLL for (int q = 0; q < NQ; ++q) {
-      const __m512 av = Broadcast256(a + (i0 + q) * lda + 8 * p);
-      acc[q] = _mm512_fmadd_ps(av, xv, acc[q]);
-    }
-  }
-  __m256 v[8];
-  for (int q = 0; q < 4; ++q) {
-    v[2 * q] = q < NQ ? Half256<0>(acc[q]) : _mm256_setzero_ps();
-    v[2 * q + 1] = q < NQ ? Half256<1>(acc[q]) : _mm256_setzero_ps();
-  }
-  const __m256 r0 = Reduce8(v);  // outputs 0..3 of the first, then of the second
-  for (int q = 0; q < 4; ++q) {
-    v[2 * q] = q + 4 < NQ ? Half256<0>(acc[q + 4]) : _mm256_setzero_ps();
-    v[2 * q + 1] = q + 4 < NQ ? Half256<1>(acc[q + 4]) : _mm256_setzero_ps();
-  }
-  const __m256 r1 = Reduce8(v);
-  alignas(32) float lanes[2][8];
-  _mm256_store_ps(lanes[0], r0);
-  _mm256_store_ps(lanes[1], r1);
-  for (int q = 0; q < 4; ++q) {
-    sums[0][q] = lanes[0][q];
-    sums[1][q] = lanes[0][4 + q];
-    sums[0][q + 4] = lanes[1][q];
-    sums[1][q + 4] = lanes[1][4 + q];
-  }
-}
-
-using BlockFn = void (*)(const float*, Index, Index, const float*, int, float[2][8]);
-constexpr BlockFn kTransposedBlocks[9] = {nullptr,
-                                          TransposedBlock<1>,
-                                          TransposedBlock<2>,
-                                          TransposedBlock<3>,
-                                          TransposedBlock<4>,
-                                          TransposedBlock<5>,
-                                          TransposedBlock<6>,
-                                          TransposedBlock<7>,
-                                          TransposedBlock<8>};
-
 // a * b rounded on its own: GCC contracts `sum + a * b` into an FMA wherever it can, and
 // Eigen's compiled tail (below) does not, so the product is kept out of its sight.
 inline float Product(float a, float b) {
@@ -221,6 +173,85 @@ inline float FinishRow(float sum, const float* a_row, const float* x, Index from
   for (Index j = from; j < to; ++j) sum = sum + Product(a_row[j], x[j]);
   return 0.0f + sum;  // Eigen zeroes the destination, then adds
 }
+
+// The same for 8 lanes: a * b rounded, then the add (no FMA), as in Eigen's compiled tail.
+ASSISTOPT_AVX512 inline __m256 Product(__m256 a, __m256 b) {
+  __m256 p = _mm256_mul_ps(a, b);
+  asm("" : "+x"(p));
+  return p;
+}
+
+// Outputs i0 .. i0 + NQ - 1 of A^T x (column i of A is row i of A^T) for two right-hand sides
+// x0, x1 at once, interleaved packet by packet in `pair` (8 floats of x0, 8 of x1), into c0
+// and c1 (c1 null: x1 is a copy of x0 and its results are dropped).
+template <int NQ>
+ASSISTOPT_AVX512 void TransposedBlock(const float* a, Index lda, Index k, const float* pair,
+                                      const float* x0, const float* x1, int i0, int lone, float* c0,
+                                      float* c1) {
+  const Index packets = k / 8, tail = k - 8 * packets;  // tail 0 or 4
+  __m512 acc[NQ];
+  ASSISTOPT_UNROLL for (int q = 0; q < NQ; ++q) acc[q] = _mm512_setzero_ps();
+  for (Index p = 0; p < packets; ++p) {
+    const __m512 xv = _mm512_loadu_ps(pair + 16 * p);
+    ASSISTOPT_UNROLL for (int q = 0; q < NQ; ++q) {
+      const __m512 av = Broadcast256(a + (i0 + q) * lda + 8 * p);
+      acc[q] = _mm512_fmadd_ps(av, xv, acc[q]);
+    }
+  }
+  __m256 x_tail[4];  // x0's element broadcast to the lower 4 lanes, x1's to the upper
+  for (Index t = 0; t < tail; ++t) {
+    x_tail[t] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_set1_ps(x0[8 * packets + t])),
+                                     _mm_set1_ps(x1[8 * packets + t]), 1);
+  }
+  ASSISTOPT_UNROLL for (int h = 0; h < 2; ++h) {  // outputs i0 + 4 h .. i0 + 4 h + 3
+    if (4 * h >= NQ) break;
+    __m256 v[8];
+    ASSISTOPT_UNROLL for (int q = 0; q < 4; ++q) {
+      v[2 * q] = 4 * h + q < NQ ? Half256<0>(acc[4 * h + q]) : _mm256_setzero_ps();
+      v[2 * q + 1] = 4 * h + q < NQ ? Half256<1>(acc[4 * h + q]) : _mm256_setzero_ps();
+    }
+    const __m256 full = Reduce8(v);  // 4 outputs for x0, then the same 4 for x1
+    __m256 sum = full;
+    if (tail > 0) {
+      __m128 rows[4];
+      ASSISTOPT_UNROLL for (int q = 0; q < 4; ++q) {
+        rows[q] = 4 * h + q < NQ ? _mm_loadu_ps(a + (i0 + 4 * h + q) * lda + 8 * packets)
+                                 : _mm_setzero_ps();
+      }
+      _MM_TRANSPOSE4_PS(rows[0], rows[1], rows[2], rows[3]);  // rows[t]: element t of the 4
+      ASSISTOPT_UNROLL for (int t = 0; t < 4; ++t) {
+        const __m256 at = _mm256_insertf128_ps(_mm256_castps128_ps256(rows[t]), rows[t], 1);
+        sum = _mm256_add_ps(sum, Product(at, x_tail[t]));
+      }
+    }
+    sum = _mm256_add_ps(_mm256_setzero_ps(), sum);  // Eigen zeroes the destination, then adds
+    alignas(32) float lanes[8], full_lanes[8];
+    _mm256_store_ps(lanes, sum);
+    _mm256_store_ps(full_lanes, full);
+    for (int q = 0; q < 4 && 4 * h + q < NQ; ++q) {
+      const int i = i0 + 4 * h + q;
+      if (i == lone) {
+        c0[i] = FinishRow(full_lanes[q], a + i * lda, x0, 8 * packets, k, true);
+        if (c1) c1[i] = FinishRow(full_lanes[4 + q], a + i * lda, x1, 8 * packets, k, true);
+      } else {
+        c0[i] = lanes[q];
+        if (c1) c1[i] = lanes[4 + q];
+      }
+    }
+  }
+}
+
+using BlockFn = void (*)(const float*, Index, Index, const float*, const float*, const float*, int,
+                         int, float*, float*);
+constexpr BlockFn kTransposedBlocks[9] = {nullptr,
+                                          TransposedBlock<1>,
+                                          TransposedBlock<2>,
+                                          TransposedBlock<3>,
+                                          TransposedBlock<4>,
+                                          TransposedBlock<5>,
+                                          TransposedBlock<6>,
+                                          TransposedBlock<7>,
+                                          TransposedBlock<8>};
 #endif  // ASSISTOPT_ORDER_KERNELS
 
 }  // namespace
@@ -312,16 +343,8 @@ bool GemvTransposed(int k, int m, const float* a, Index lda, const float* x, Ind
       std::copy(x1 + 8 * p, x1 + 8 * p + 8, pair.data() + 16 * p + 8);
     }
     for (int i0 = 0; i0 < m; i0 += 8) {
-      const int nq = std::min(8, m - i0);
-      float sums[2][8];
-      kTransposedBlocks[nq](a, lda, packets, pair.data(), i0, sums);
-      for (int q = 0; q < nq; ++q) {
-        const int i = i0 + q;
-        const float* a_row = a + i * lda;
-        c[i + r * ldc] = FinishRow(sums[0][q], a_row, x0, 8 * packets, k, i == lone);
-        if (r + 1 < n)
-          c[i + (r + 1) * ldc] = FinishRow(sums[1][q], a_row, x1, 8 * packets, k, i == lone);
-      }
+      kTransposedBlocks[std::min(8, m - i0)](a, lda, k, pair.data(), x0, x1, i0, lone, c + r * ldc,
+                                             r + 1 < n ? c + (r + 1) * ldc : nullptr);
     }
   }
   return true;
