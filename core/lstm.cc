@@ -122,7 +122,13 @@ void LstmForward(const BasicLstmWeights<Scalar>& weights,
     ws->hidden.middleCols(col, batch).array() =
         a.bottomRows(h).array() * ws->tanh_cell.middleCols(col, batch).array();
   }
-  ws->output.noalias() = weights.V() * ws->hidden;
+  done = false;
+  if constexpr (std::is_same_v<Scalar, float>) {
+    done = kernels && training_kernels::GemmAdd(s.output, static_cast<int>(tb), h,
+                                                weights.V().data(), s.output, ws->hidden.data(), 1,
+                                                h, ws->output.data(), s.output, true);
+  }
+  if (!done) ws->output.noalias() = weights.V() * ws->hidden;
   ws->output.colwise() += weights.d();
 }
 
@@ -142,9 +148,21 @@ void LstmBackward(
   const bool kernels = UseOrderKernels(*ws);
 
   // Head: y = V h + d.
-  weights.V(*d_weights).noalias() += d_output * ws->hidden.transpose();
+  bool done_v = false, done_h = false;
+  if constexpr (std::is_same_v<Scalar, float>) {
+    if (kernels) {
+      done_v = training_kernels::GemmAdd(s.output, h, static_cast<int>(tb), d_output.data(),
+                                         s.output, ws->hidden.data(), h, 1,
+                                         weights.V(*d_weights).data(), s.output, false);
+      ws->v_transposed = weights.V().transpose();  // the kernel's A is column-major
+      done_h =
+          training_kernels::GemmAdd(h, static_cast<int>(tb), s.output, ws->v_transposed.data(), h,
+                                    d_output.data(), 1, s.output, ws->d_hidden.data(), h, true);
+    }
+  }
+  if (!done_v) weights.V(*d_weights).noalias() += d_output * ws->hidden.transpose();
   weights.d(*d_weights) += d_output.rowwise().sum();
-  ws->d_hidden.noalias() = weights.V().transpose() * d_output;
+  if (!done_h) ws->d_hidden.noalias() = weights.V().transpose() * d_output;
 
   ws->d_h_next.setZero();
   ws->d_c_next.setZero();

@@ -95,12 +95,13 @@ struct BasicLstmBatchWorkspace {
   Mat hidden;     // H x TB
   Mat output;     // O x TB (y_t)
   // Backward caches.
-  Mat d_hidden;  // H x TB
-  Mat d_gates;   // 4H x TB, w.r.t. the pre-activations
-  Mat d_h_next;  // H x B
-  Mat d_c_next;  // H x B
-  Mat d_c;       // H x B
-  Mat d_h;       // H x B
+  Mat d_hidden;      // H x TB
+  Mat d_gates;       // 4H x TB, w.r.t. the pre-activations
+  Mat d_h_next;      // H x B
+  Mat d_c_next;      // H x B
+  Mat d_c;           // H x B
+  Mat d_h;           // H x B
+  Mat v_transposed;  // V^T (H x O), for the kernel that computes V^T dY
   // In float, the products go through core/training_kernels.h where it runs (AVX-512: the
   // same sums in the same order, so the same bits); false keeps Eigen's (for the tests).
   bool order_kernels = true;

@@ -265,26 +265,79 @@ bool Available() {
 #endif
 }
 
+#if ASSISTOPT_ORDER_KERNELS
+namespace {
+
+using Blocking = Eigen::internal::gemm_blocking_space<Eigen::ColMajor, float, float, Eigen::Dynamic,
+                                                      Eigen::Dynamic, Eigen::Dynamic, 1, false>;
+
+// Whether Eigen computes an m x n x k product with its GEMM kernel (gebp): not a single row
+// or column (GEMV) and not below its coefficient-based threshold (20 = m + n + k).
+bool EigenRunsGebp(Index m, Index n, Index k) {
+  return m > 1 && n > 1 && m + n + k >= EIGEN_GEMM_TO_COEFFBASED_THRESHOLD;
+}
+
+// Whether column j of an n-column product falls in gebp's 4-column panels, with column
+// blocks of nc.
+bool InPanel(Index j, Index n, Index nc) {
+  const Index j2 = j / nc * nc;
+  return j - j2 < (std::min<Index>(j2 + nc, n) - j2) / 4 * 4;
+}
+
+// The last rows of a row block that gebp takes one at a time (its "swapped" kernel) are left
+// to Eigen as a product of those rows alone. Eigen sums them the same way there only when
+// that product's blocking cuts the depth and the columns alike; checked here.
+bool ScalarRowsAgree(Index scalar_rows, Index n, Index k, Index kc, Index nc) {
+  if (scalar_rows == 1 || !EigenRunsGebp(scalar_rows, n, k)) return false;
+  Blocking sub(scalar_rows, n, k, 1, true);
+  if (sub.kc() != kc) return false;
+  const Index sub_nc = std::min<Index>(n, sub.nc());
+  for (Index j = 0; j < n; ++j)
+    if (InPanel(j, n, nc) != InPanel(j, n, sub_nc)) return false;
+  return true;
+}
+
+// C(rows) = C + A(rows) B by Eigen itself, for those scalar rows.
+void EigenRows(Index rows, Index n, Index k, const float* a, Index lda, const float* b, Index bk,
+               Index bj, float* c, Index ldc, bool assign) {
+  using Stride = Eigen::OuterStride<>;
+  const Eigen::Map<const Eigen::MatrixXf, 0, Stride> a_rows(a, rows, k, Stride(lda));
+  Eigen::Map<Eigen::MatrixXf, 0, Stride> c_rows(c, rows, n, Stride(ldc));
+  if (assign) c_rows.setZero();
+  if (bk == 1) {
+    c_rows.noalias() += a_rows * Eigen::Map<const Eigen::MatrixXf, 0, Stride>(b, k, n, Stride(bj));
+  } else {  // B is the transpose of a stored matrix (bj == 1), as in dW = dA x^T
+    c_rows.noalias() +=
+        a_rows * Eigen::Map<const Eigen::MatrixXf, 0, Stride>(b, n, k, Stride(bk)).transpose();
+  }
+}
+
+}  // namespace
+#endif
+
 bool GemmAdd(int m, int n, int k, const float* a, Index lda, const float* b, Index b_k_stride,
              Index b_j_stride, float* c, Index ldc, bool assign) {
 #if ASSISTOPT_ORDER_KERNELS
-  if (m <= 0 || n <= 0 || k <= 0) return false;
+  if (k <= 0 || !EigenRunsGebp(m, n, k)) return false;
+  if (b_k_stride != 1 && b_j_stride != 1) return false;
   // The blocking Eigen's GEMM asks for these sizes (generic_product_impl::scaleAndAddTo).
-  Eigen::internal::gemm_blocking_space<Eigen::ColMajor, float, float, Eigen::Dynamic,
-                                       Eigen::Dynamic, Eigen::Dynamic, 1, false>
-      blocking(m, n, k, 1, true);
+  Blocking blocking(m, n, k, 1, true);
   const Index kc = blocking.kc();
   const Index mc = std::min<Index>(m, blocking.mc());
   const Index nc = std::min<Index>(n, blocking.nc());
-  for (Index i2 = 0; i2 < m; i2 += mc)
-    if ((std::min<Index>(i2 + mc, m) - i2) % 4 != 0) return false;  // Eigen's scalar rows
+  for (Index i2 = 0; i2 < m; i2 += mc) {
+    const Index scalar_rows = (std::min<Index>(i2 + mc, m) - i2) % 4;
+    if (scalar_rows > 0 && !ScalarRowsAgree(scalar_rows, n, k, kc, nc)) return false;
+  }
   const TileFn* chain = Tiles<Chain>();
   const TileFn* split = Tiles<Split>();
   for (Index i2 = 0; i2 < m; i2 += mc) {
     const Index rows = std::min<Index>(i2 + mc, m) - i2;
-    // gebp's row panels: 3 then 2 packets of 8 (one chain), then 1 and half packets.
+    // gebp's row panels: 3 then 2 packets of 8 (one chain), then 1 and half packets, then
+    // rows one at a time.
     const Index p3 = rows / 24 * 24;
     const Index p2 = p3 + (rows - p3) / 16 * 16;
+    const Index packet_rows = rows / 4 * 4;
     for (Index k2 = 0; k2 < k; k2 += kc) {
       const Index k_end = std::min<Index>(k2 + kc, k);
       const bool first = assign && k2 == 0;
@@ -293,13 +346,17 @@ bool GemmAdd(int m, int n, int k, const float* a, Index lda, const float* b, Ind
         const Index panels_end = j2 + (j_end - j2) / 4 * 4;
         RunTiles(chain, a, lda, b, b_k_stride, b_j_stride, c, ldc, i2, i2 + p2, j2, j_end, k2,
                  k_end, first);
-        if (p2 < rows) {
-          RunTiles(split, a, lda, b, b_k_stride, b_j_stride, c, ldc, i2 + p2, i2 + rows, j2,
+        if (p2 < packet_rows) {
+          RunTiles(split, a, lda, b, b_k_stride, b_j_stride, c, ldc, i2 + p2, i2 + packet_rows, j2,
                    panels_end, k2, k_end, first);
-          RunTiles(chain, a, lda, b, b_k_stride, b_j_stride, c, ldc, i2 + p2, i2 + rows, panels_end,
-                   j_end, k2, k_end, first);
+          RunTiles(chain, a, lda, b, b_k_stride, b_j_stride, c, ldc, i2 + p2, i2 + packet_rows,
+                   panels_end, j_end, k2, k_end, first);
         }
       }
+    }
+    if (packet_rows < rows) {
+      EigenRows(rows - packet_rows, n, k, a + i2 + packet_rows, lda, b, b_k_stride, b_j_stride,
+                c + i2 + packet_rows, ldc, assign);
     }
   }
   return true;

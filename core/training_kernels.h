@@ -30,8 +30,12 @@ bool Available();
 
 // C = C + A B (assign: C = 0 + A B, Eigen's `=`), C m x n column-major (ldc), A m x k
 // column-major (lda), B(k, j) = b[k * b_k_stride + j * b_j_stride]; Eigen's GEMM order.
-// Returns false, touching nothing, where Eigen would use its scalar row kernel (a row
-// block that is not a multiple of 4 rows): the caller then runs Eigen's product.
+// The last rows of a row block that is not a multiple of 4 (gebp's one-row kernel) are
+// computed by Eigen as a product of those rows alone, where that gives the same sums (the
+// same depth and column blocking; checked). Returns false, touching nothing, where it
+// would not, where Eigen would not use its GEMM kernel at all (one row or column: GEMV;
+// m + n + k < 20: coefficient by coefficient), or when neither stride of B is 1: the
+// caller then runs Eigen's product.
 bool GemmAdd(int m, int n, int k, const float* a, Eigen::Index lda, const float* b,
              Eigen::Index b_k_stride, Eigen::Index b_j_stride, float* c, Eigen::Index ldc,
              bool assign);

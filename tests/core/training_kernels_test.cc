@@ -4,6 +4,7 @@
 
 #include <cstring>
 
+#include "core/lstm.h"
 #include "core/random.h"
 
 namespace assistopt::core {
@@ -38,10 +39,11 @@ struct GemmCase {
 // The LSTM's products (4H x input x TB, 4H x H x TB - B, ...) and shapes that reach every
 // branch: depth blocks of kc, 1- and half-packet rows, single columns after the 4-column
 // panels, row blocks of mc.
-const GemmCase kGemmCases[] = {{156, 39, 600}, {156, 39, 596}, {156, 600, 39}, {156, 7, 600},
-                               {28, 7, 300},   {28, 300, 7},   {64, 33, 1000}, {132, 33, 1},
-                               {4, 1, 9},      {12, 5, 17},    {20, 6, 8},     {600, 45, 700},
-                               {1000, 13, 50}, {156, 39, 4000}};
+const GemmCase kGemmCases[] = {
+    {156, 39, 600}, {156, 39, 596},  {156, 600, 39}, {156, 7, 600}, {28, 7, 300}, {28, 300, 7},
+    {64, 33, 1000}, {132, 33, 2},    {4, 2, 14},     {12, 5, 17},   {20, 6, 8},   {600, 45, 700},
+    {1000, 13, 50}, {156, 39, 4000}, {39, 600, 39},  {39, 39, 600}, {7, 600, 39}, {39, 600, 7},
+    {7, 7, 600},    {39, 7, 600},    {3, 50, 20},    {46, 37, 301}, {38, 9, 11}};
 
 TEST_F(TrainingKernelsTest, GemmAddIsBitIdenticalToEigensProduct) {
   Rng rng(1);
@@ -72,13 +74,18 @@ TEST_F(TrainingKernelsTest, GemmAddIsBitIdenticalToEigensProduct) {
   }
 }
 
-TEST_F(TrainingKernelsTest, GemmAddDeclinesRowCountsEigenTreatsAsScalarRows) {
+// One column or row (Eigen's GEMV), a tiny product (coefficient by coefficient) and a last
+// single row (a one-row product would be a GEMV) are Eigen's.
+TEST_F(TrainingKernelsTest, GemmAddDeclinesWhatEigenDoesNotComputeWithItsGemmKernel) {
   Rng rng(2);
-  const MatrixXf a = Random(39, 10, rng), b = Random(10, 5, rng);
-  MatrixXf c = MatrixXf::Zero(39, 5);
-  EXPECT_FALSE(
-      training_kernels::GemmAdd(39, 5, 10, a.data(), 39, b.data(), 1, 10, c.data(), 39, false));
-  EXPECT_TRUE(c.isZero(0.0f));
+  const int shapes[][3] = {{156, 1, 40}, {1, 40, 40}, {4, 4, 11}, {45, 37, 301}};
+  for (const auto& s : shapes) {
+    const MatrixXf a = Random(s[0], s[2], rng), b = Random(s[2], s[1], rng);
+    MatrixXf c = MatrixXf::Zero(s[0], s[1]);
+    EXPECT_FALSE(training_kernels::GemmAdd(s[0], s[1], s[2], a.data(), s[0], b.data(), 1, s[2],
+                                           c.data(), s[0], false));
+    EXPECT_TRUE(c.isZero(0.0f));
+  }
 }
 
 TEST_F(TrainingKernelsTest, GemvAddIsBitIdenticalToEigensPerColumnProducts) {
@@ -119,6 +126,36 @@ TEST_F(TrainingKernelsTest, GemvsDeclineOneRowWhichEigenComputesAsADotProduct) {
   EXPECT_FALSE(training_kernels::GemvTransposed(4, 1, a.data(), 4, x.data(), 4, 2, c.data(), 1));
   EXPECT_FALSE(training_kernels::GemvAdd(1, 4, a.data(), 1, x.data(), 4, 2, c.data(), 1));
   EXPECT_TRUE(c.isZero(0.0f));
+}
+
+// The whole float forward and backward with the kernels and with Eigen alone: the same bits
+// in every activation and gradient (toy and washing dims, odd and even hidden sizes, one
+// step, one sequence).
+TEST_F(TrainingKernelsTest, FloatLstmPassesAreBitIdenticalWithAndWithoutTheKernels) {
+  struct Shape {
+    int input, hidden, steps, batch;
+  };
+  const Shape shapes[] = {{39, 39, 150, 4}, {7, 39, 60, 3}, {7, 7, 40, 4},
+                          {39, 16, 20, 2},  {12, 33, 1, 5}, {39, 39, 30, 1}};
+  Rng rng(5);
+  for (const Shape& sh : shapes) {
+    SCOPED_TRACE(::testing::Message() << sh.input << " in, " << sh.hidden << " hidden, " << sh.steps
+                                      << " x " << sh.batch);
+    BasicLstmWeights<float> w(LstmShape{sh.input, sh.hidden, sh.input});
+    w.InitializeUniform(rng);
+    const int tb = sh.steps * sh.batch;
+    const MatrixXf x = Random(sh.input, tb, rng), dy = Random(sh.input, tb, rng);
+    BasicLstmBatchWorkspace<float> eigen_ws, kernel_ws;
+    eigen_ws.order_kernels = false;
+    Eigen::VectorXf eigen_grad = Eigen::VectorXf::Zero(w.flat().size()), kernel_grad = eigen_grad;
+    LstmForward(w, x, sh.steps, sh.batch, &eigen_ws);
+    LstmForward(w, x, sh.steps, sh.batch, &kernel_ws);
+    LstmBackward(w, x, dy, &eigen_ws, &eigen_grad, nullptr);
+    LstmBackward(w, x, dy, &kernel_ws, &kernel_grad, nullptr);
+    EXPECT_TRUE(SameBits(eigen_ws.output, kernel_ws.output));
+    EXPECT_TRUE(SameBits(eigen_ws.d_gates, kernel_ws.d_gates));
+    EXPECT_TRUE(SameBits(eigen_grad, kernel_grad));
+  }
 }
 
 }  // namespace
