@@ -370,7 +370,9 @@ bool GemmAdd(int m, int n, int k, const float* a, Index lda, const float* b, Ind
 bool GemvAdd(int m, int k, const float* a, Index lda, const float* x, Index ldx, int n, float* c,
              Index ldc) {
 #if ASSISTOPT_ORDER_KERNELS
-  if (m < 2 || k <= 0) return false;  // Eigen takes one row as a dot product
+  // One row: Eigen's dot product. Rows past the last multiple of 4 are Eigen's scalar loop,
+  // which GCC compiled differently from one chain of FMAs (measured); not copied.
+  if (m < 2 || m % 4 != 0 || k <= 0) return false;
   // Eigen's column blocks (general_matrix_vector_product<ColMajor>::run).
   const Index block_cols = k < 128 ? k : (lda * Index(sizeof(float)) < 32000 ? 16 : 4);
   for (Index j2 = 0; j2 < k; j2 += block_cols) {

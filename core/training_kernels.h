@@ -42,13 +42,14 @@ bool GemmAdd(int m, int n, int k, const float* a, Eigen::Index lda, const float*
 
 // c.col(j) += A x.col(j) for the n columns of x (x k x n, ldx; A m x k, lda; c ldc):
 // Eigen's column-major GEMV order, one product per column as Eigen computes it. False (and
-// nothing done) for m = 1, which Eigen computes as a dot product.
+// nothing done) for m not a multiple of 4 (Eigen's scalar rows; 4 H always is).
 bool GemvAdd(int m, int k, const float* a, Eigen::Index lda, const float* x, Eigen::Index ldx,
              int n, float* c, Eigen::Index ldc);
 
 // c.col(j) = A^T x.col(j) (A k x m, lda; x k x n, ldx; c m x n, ldc): Eigen's row-major
 // GEMV order. False (and nothing done) for m = 1 (Eigen's dot product) or k not a multiple
-// of 4 (4 H in the LSTM always is).
+// of 4 (4 H in the LSTM always is: for other tails GCC compiled Eigen's scalar loop into a
+// mix of FMAs and separate products that depends on the row; not copied).
 bool GemvTransposed(int k, int m, const float* a, Eigen::Index lda, const float* x,
                     Eigen::Index ldx, int n, float* c, Eigen::Index ldc);
 

@@ -91,7 +91,7 @@ TEST_F(TrainingKernelsTest, GemmAddDeclinesWhatEigenDoesNotComputeWithItsGemmKer
 TEST_F(TrainingKernelsTest, GemvAddIsBitIdenticalToEigensPerColumnProducts) {
   Rng rng(3);
   const int shapes[][3] = {{156, 39, 4}, {156, 39, 1}, {28, 7, 3},    {132, 33, 5},
-                           {44, 11, 13}, {9, 3, 2},    {600, 150, 4}, {1024, 256, 2}};
+                           {44, 11, 13}, {12, 3, 2},   {600, 150, 4}, {1024, 256, 2}};
   for (const auto& s : shapes) {
     const int m = s[0], k = s[1], n = s[2];
     SCOPED_TRACE(::testing::Message() << m << " x " << k << ", " << n << " columns");
@@ -120,12 +120,17 @@ TEST_F(TrainingKernelsTest, GemvTransposedIsBitIdenticalToEigensPerColumnProduct
   }
 }
 
-TEST_F(TrainingKernelsTest, GemvsDeclineOneRowWhichEigenComputesAsADotProduct) {
+TEST_F(TrainingKernelsTest, GemvsDeclineRowsEigenDoesNotComputeInPackets) {
   const MatrixXf a = MatrixXf::Ones(4, 1), x = MatrixXf::Ones(4, 2);
   MatrixXf c = MatrixXf::Zero(1, 2);
   EXPECT_FALSE(training_kernels::GemvTransposed(4, 1, a.data(), 4, x.data(), 4, 2, c.data(), 1));
   EXPECT_FALSE(training_kernels::GemvAdd(1, 4, a.data(), 1, x.data(), 4, 2, c.data(), 1));
   EXPECT_TRUE(c.isZero(0.0f));
+  // Nor rows past a multiple of 4 (Eigen's scalar rows: the head's V h in the control pass).
+  const MatrixXf v = MatrixXf::Ones(39, 39), h = MatrixXf::Ones(39, 1);
+  MatrixXf y = MatrixXf::Zero(39, 1);
+  EXPECT_FALSE(training_kernels::GemvAdd(39, 39, v.data(), 39, h.data(), 39, 1, y.data(), 39));
+  EXPECT_TRUE(y.isZero(0.0f));
 }
 
 // The whole float forward and backward with the kernels and with Eigen alone: the same bits
