@@ -181,77 +181,91 @@ ASSISTOPT_AVX512 inline __m256 Product(__m256 a, __m256 b) {
   return p;
 }
 
-// Outputs i0 .. i0 + NQ - 1 of A^T x (column i of A is row i of A^T) for two right-hand sides
-// x0, x1 at once, interleaved packet by packet in `pair` (8 floats of x0, 8 of x1), into c0
-// and c1 (c1 null: x1 is a copy of x0 and its results are dropped).
-template <int NQ>
-ASSISTOPT_AVX512 void TransposedBlock(const float* a, Index lda, Index k, const float* pair,
-                                      const float* x0, const float* x1, int i0, int lone, float* c0,
-                                      float* c1) {
+// Outputs i0 .. i0 + NQ - 1 of A^T x (column i of A is row i of A^T) for NP pairs of
+// right-hand sides x0[p], x1[p] at once (the A packets loaded once for all), each pair
+// interleaved packet by packet in pair[p] (8 floats of x0, 8 of x1), into c0[p] and c1[p]
+// (c1 null: x1 is a copy of x0 and its results are dropped).
+template <int NQ, int NP>
+ASSISTOPT_AVX512 void TransposedBlock(const float* a, Index lda, Index k, const float* const* pair,
+                                      const float* const* x0, const float* const* x1, int i0,
+                                      int lone, float* const* c0, float* const* c1) {
   const Index packets = k / 8, tail = k - 8 * packets;  // tail 0 or 4
-  __m512 acc[NQ];
-  ASSISTOPT_UNROLL for (int q = 0; q < NQ; ++q) acc[q] = _mm512_setzero_ps();
+  __m512 acc[NP][NQ];
+  ASSISTOPT_UNROLL for (int pp = 0; pp < NP; ++pp) {
+    ASSISTOPT_UNROLL for (int q = 0; q < NQ; ++q) acc[pp][q] = _mm512_setzero_ps();
+  }
   for (Index p = 0; p < packets; ++p) {
-    const __m512 xv = _mm512_loadu_ps(pair + 16 * p);
+    __m512 xv[NP];
+    ASSISTOPT_UNROLL for (int pp = 0; pp < NP; ++pp) xv[pp] = _mm512_loadu_ps(pair[pp] + 16 * p);
     ASSISTOPT_UNROLL for (int q = 0; q < NQ; ++q) {
       const __m512 av = Broadcast256(a + (i0 + q) * lda + 8 * p);
-      acc[q] = _mm512_fmadd_ps(av, xv, acc[q]);
+      ASSISTOPT_UNROLL for (int pp = 0; pp < NP; ++pp) {
+        acc[pp][q] = _mm512_fmadd_ps(av, xv[pp], acc[pp][q]);
+      }
     }
   }
-  __m256 x_tail[4];  // x0's element broadcast to the lower 4 lanes, x1's to the upper
-  for (Index t = 0; t < tail; ++t) {
-    x_tail[t] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_set1_ps(x0[8 * packets + t])),
-                                     _mm_set1_ps(x1[8 * packets + t]), 1);
-  }
-  ASSISTOPT_UNROLL for (int h = 0; h < 2; ++h) {  // outputs i0 + 4 h .. i0 + 4 h + 3
-    if (4 * h >= NQ) break;
-    __m256 v[8];
+  __m128 tail_rows[2][4];  // per 4 outputs, element t of the tail of each (transposed)
+  ASSISTOPT_UNROLL for (int h = 0; h < 2; ++h) {
+    if (tail == 0 || 4 * h >= NQ) break;
     ASSISTOPT_UNROLL for (int q = 0; q < 4; ++q) {
-      v[2 * q] = 4 * h + q < NQ ? Half256<0>(acc[4 * h + q]) : _mm256_setzero_ps();
-      v[2 * q + 1] = 4 * h + q < NQ ? Half256<1>(acc[4 * h + q]) : _mm256_setzero_ps();
+      tail_rows[h][q] = 4 * h + q < NQ ? _mm_loadu_ps(a + (i0 + 4 * h + q) * lda + 8 * packets)
+                                       : _mm_setzero_ps();
     }
-    const __m256 full = Reduce8(v);  // 4 outputs for x0, then the same 4 for x1
-    __m256 sum = full;
-    if (tail > 0) {
-      __m128 rows[4];
+    _MM_TRANSPOSE4_PS(tail_rows[h][0], tail_rows[h][1], tail_rows[h][2], tail_rows[h][3]);
+  }
+  for (int pp = 0; pp < NP; ++pp) {
+    __m256 x_tail[4];  // x0's element broadcast to the lower 4 lanes, x1's to the upper
+    for (Index t = 0; t < tail; ++t) {
+      x_tail[t] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_set1_ps(x0[pp][8 * packets + t])),
+                                       _mm_set1_ps(x1[pp][8 * packets + t]), 1);
+    }
+    ASSISTOPT_UNROLL for (int h = 0; h < 2; ++h) {  // outputs i0 + 4 h .. i0 + 4 h + 3
+      if (4 * h >= NQ) break;
+      __m256 v[8];
       ASSISTOPT_UNROLL for (int q = 0; q < 4; ++q) {
-        rows[q] = 4 * h + q < NQ ? _mm_loadu_ps(a + (i0 + 4 * h + q) * lda + 8 * packets)
-                                 : _mm_setzero_ps();
+        v[2 * q] = 4 * h + q < NQ ? Half256<0>(acc[pp][4 * h + q]) : _mm256_setzero_ps();
+        v[2 * q + 1] = 4 * h + q < NQ ? Half256<1>(acc[pp][4 * h + q]) : _mm256_setzero_ps();
       }
-      _MM_TRANSPOSE4_PS(rows[0], rows[1], rows[2], rows[3]);  // rows[t]: element t of the 4
-      ASSISTOPT_UNROLL for (int t = 0; t < 4; ++t) {
-        const __m256 at = _mm256_insertf128_ps(_mm256_castps128_ps256(rows[t]), rows[t], 1);
-        sum = _mm256_add_ps(sum, Product(at, x_tail[t]));
+      const __m256 full = Reduce8(v);  // 4 outputs for x0, then the same 4 for x1
+      __m256 sum = full;
+      if (tail > 0) {
+        ASSISTOPT_UNROLL for (int t = 0; t < 4; ++t) {
+          const __m256 at =
+              _mm256_insertf128_ps(_mm256_castps128_ps256(tail_rows[h][t]), tail_rows[h][t], 1);
+          sum = _mm256_add_ps(sum, Product(at, x_tail[t]));
+        }
       }
-    }
-    sum = _mm256_add_ps(_mm256_setzero_ps(), sum);  // Eigen zeroes the destination, then adds
-    alignas(32) float lanes[8], full_lanes[8];
-    _mm256_store_ps(lanes, sum);
-    _mm256_store_ps(full_lanes, full);
-    for (int q = 0; q < 4 && 4 * h + q < NQ; ++q) {
-      const int i = i0 + 4 * h + q;
-      if (i == lone) {
-        c0[i] = FinishRow(full_lanes[q], a + i * lda, x0, 8 * packets, k, true);
-        if (c1) c1[i] = FinishRow(full_lanes[4 + q], a + i * lda, x1, 8 * packets, k, true);
-      } else {
-        c0[i] = lanes[q];
-        if (c1) c1[i] = lanes[4 + q];
+      sum = _mm256_add_ps(_mm256_setzero_ps(), sum);  // Eigen zeroes the destination, then adds
+      alignas(32) float lanes[8], full_lanes[8];
+      _mm256_store_ps(lanes, sum);
+      _mm256_store_ps(full_lanes, full);
+      for (int q = 0; q < 4 && 4 * h + q < NQ; ++q) {
+        const int i = i0 + 4 * h + q;
+        if (i == lone) {
+          c0[pp][i] = FinishRow(full_lanes[q], a + i * lda, x0[pp], 8 * packets, k, true);
+          if (c1[pp])
+            c1[pp][i] = FinishRow(full_lanes[4 + q], a + i * lda, x1[pp], 8 * packets, k, true);
+        } else {
+          c0[pp][i] = lanes[q];
+          if (c1[pp]) c1[pp][i] = lanes[4 + q];
+        }
       }
     }
   }
 }
 
-using BlockFn = void (*)(const float*, Index, Index, const float*, const float*, const float*, int,
-                         int, float*, float*);
+using BlockFn = void (*)(const float*, Index, Index, const float* const*, const float* const*,
+                         const float* const*, int, int, float* const*, float* const*);
+template <int NP>
 constexpr BlockFn kTransposedBlocks[9] = {nullptr,
-                                          TransposedBlock<1>,
-                                          TransposedBlock<2>,
-                                          TransposedBlock<3>,
-                                          TransposedBlock<4>,
-                                          TransposedBlock<5>,
-                                          TransposedBlock<6>,
-                                          TransposedBlock<7>,
-                                          TransposedBlock<8>};
+                                          TransposedBlock<1, NP>,
+                                          TransposedBlock<2, NP>,
+                                          TransposedBlock<3, NP>,
+                                          TransposedBlock<4, NP>,
+                                          TransposedBlock<5, NP>,
+                                          TransposedBlock<6, NP>,
+                                          TransposedBlock<7, NP>,
+                                          TransposedBlock<8, NP>};
 #endif  // ASSISTOPT_ORDER_KERNELS
 
 }  // namespace
@@ -391,19 +405,31 @@ bool GemvTransposed(int k, int m, const float* a, Index lda, const float* x, Ind
 #if ASSISTOPT_ORDER_KERNELS
   if (m < 2 || k % 4 != 0) return false;  // one row: Eigen's dot product; k: its scalar tail
   const Index packets = k / 8;
-  thread_local std::vector<float> pair;
-  pair.resize(static_cast<size_t>(16 * std::max<Index>(packets, 1)));
+  thread_local std::vector<float> pairs;  // two interleaved pairs of right-hand sides
+  pairs.resize(static_cast<size_t>(32 * std::max<Index>(packets, 1)));
   const int lone = m % 2 == 1 ? m - 1 : -1;  // Eigen's rows go by 8, 4, 2, then one
-  for (int r = 0; r < n; r += 2) {
-    const float* x0 = x + r * ldx;
-    const float* x1 = r + 1 < n ? x0 + ldx : x0;
-    for (Index p = 0; p < packets; ++p) {
-      std::copy(x0 + 8 * p, x0 + 8 * p + 8, pair.data() + 16 * p);
-      std::copy(x1 + 8 * p, x1 + 8 * p + 8, pair.data() + 16 * p + 8);
+  for (int r = 0; r < n; r += 4) {           // up to 4 right-hand sides as 2 pairs
+    const int np = r + 2 < n ? 2 : 1;
+    const float* pair[2];
+    const float *x0[2], *x1[2];
+    float *c0[2], *c1[2];
+    for (int pp = 0; pp < np; ++pp) {
+      const int r0 = r + 2 * pp;
+      x0[pp] = x + r0 * ldx;
+      x1[pp] = r0 + 1 < n ? x0[pp] + ldx : x0[pp];
+      c0[pp] = c + r0 * ldc;
+      c1[pp] = r0 + 1 < n ? c0[pp] + ldc : nullptr;
+      float* buffer = pairs.data() + 16 * packets * pp;
+      for (Index p = 0; p < packets; ++p) {
+        std::copy(x0[pp] + 8 * p, x0[pp] + 8 * p + 8, buffer + 16 * p);
+        std::copy(x1[pp] + 8 * p, x1[pp] + 8 * p + 8, buffer + 16 * p + 8);
+      }
+      pair[pp] = buffer;
     }
     for (int i0 = 0; i0 < m; i0 += 8) {
-      kTransposedBlocks[std::min(8, m - i0)](a, lda, k, pair.data(), x0, x1, i0, lone, c + r * ldc,
-                                             r + 1 < n ? c + (r + 1) * ldc : nullptr);
+      const int nq = std::min(8, m - i0);
+      (np == 2 ? kTransposedBlocks<2> : kTransposedBlocks<1>)[nq](a, lda, k, pair, x0, x1, i0, lone,
+                                                                  c0, c1);
     }
   }
   return true;
