@@ -396,7 +396,7 @@ nlohmann::json RunPrepare(const PrepareConfig& c, const std::string& out,
         ++discarded;
         continue;
       }
-      core::Episode e = washing::ToEpisode(taught[i], AsDouble(l.taught_labels[i]));
+      core::Episode e = washing::ToEpisode(taught[i], AsDouble(l.taught_labels[i]), c.episode_u);
       all.episodes.push_back(e);
       (HeldOut(taught[i], c) ? heldout : train.episodes).push_back(std::move(e));
     }

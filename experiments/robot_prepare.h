@@ -37,6 +37,7 @@ struct PrepareConfig {
   // extension labels one step past every push (measured: 694 of the 730 false positive
   // steps of the 90 taught scrubs, 2026-12-17).
   int scrub_release_steps = -1;
+  robot::washing::EpisodeU episode_u = robot::washing::EpisodeU::kCommand;  // ToEpisode's u
   robot::washing::PreprocessConfig preprocessing;
   core::TrainerOptions training;
   std::vector<unsigned long long> training_seeds{1, 2, 3};

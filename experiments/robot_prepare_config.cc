@@ -20,6 +20,12 @@ EnumSpelling<robot::washing::PFeedback>::Table() {
           {robot::washing::PFeedback::kZero, "zero"}};
 }
 template <>
+std::vector<std::pair<robot::washing::EpisodeU, const char*>>
+EnumSpelling<robot::washing::EpisodeU>::Table() {
+  return {{robot::washing::EpisodeU::kCommand, "command"},
+          {robot::washing::EpisodeU::kMeasured, "measured"}};
+}
+template <>
 std::vector<std::pair<robot::washing::LiveP, const char*>>
 EnumSpelling<robot::washing::LiveP>::Table() {
   return {{robot::washing::LiveP::kRow, "row"}, {robot::washing::LiveP::kZero, "zero"}};
@@ -106,6 +112,7 @@ void BindPrepare(V& v, PrepareConfig& c) {
   v("first_seed", c.first_seed);
   v("heldout_trials", c.heldout_trials);
   v("other_person_trials", c.other_person_trials);
+  v("episode_u", c.episode_u);
   v.Child("sim", [&](auto& s) {
     s("torso_lift", c.sim.torso_lift);
     s("steps", c.sim.steps);

@@ -236,7 +236,7 @@ TrialRecord LoadTrial(const std::string& dir) {
   return r;
 }
 
-core::Episode ToEpisode(const TrialRecord& r, const std::vector<double>& p) {
+core::Episode ToEpisode(const TrialRecord& r, const std::vector<double>& p, EpisodeU u) {
   r.Validate();
   const int T = r.length();
   if (static_cast<int>(p.size()) != T)
@@ -261,7 +261,8 @@ core::Episode ToEpisode(const TrialRecord& r, const std::vector<double>& p) {
       row.segment(layout.s_robot().begin, kArmJoints) = r.effort.row(t - 1);
       row.segment(layout.s_obj().begin, kBoxNumbers) = r.box.row(t - 1);
     }
-    row.segment(layout.u().begin, kArmJoints) = r.command.row(t);
+    row.segment(layout.u().begin, kArmJoints) =
+        u == EpisodeU::kMeasured ? r.position.row(t) : r.command.row(t);
     row[layout.p_index()] = p[t];
   }
   e.task = ToString(r.phase);

@@ -68,7 +68,17 @@ bool TrialDone(const std::string& directory);
 // state one step newer than the controller can ever observe when it chooses u_t; the
 // controller then ran off the data from its first step (issue 11's diagnostic). Throws
 // std::invalid_argument when the trial has no start state (recorded since that fix).
-core::Episode ToEpisode(const TrialRecord& trial, const std::vector<double>& p);
+//
+// Which angles are u_t. kCommand (the default, what every committed result uses): command t,
+// the robot's own target; it is the same in a taught trial and its uncorrected twin (the
+// initial trajectory does not re-plan from where the person moved the arm), so the person's
+// correction reaches the model only through s. kMeasured: the angles measured after command
+// t ran (trial row t), the paper's "actual joint angle", which carry the correction (0.06-0.1
+// rad on the taught trials checked). The washing controller still commits the angles it
+// sent; for kMeasured they differ from the training u by the tracking error and the push.
+enum class EpisodeU { kCommand, kMeasured };
+core::Episode ToEpisode(const TrialRecord& trial, const std::vector<double>& p,
+                        EpisodeU u = EpisodeU::kCommand);
 
 // Runs one trial on a robot: a simulator, or a real PR2 with its operator.
 using TrialRunner = std::function<TrialRecord(WashPhase phase, const std::string& object, int trial,

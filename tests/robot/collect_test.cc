@@ -229,6 +229,20 @@ TEST(ToEpisode, PairsTheStateObservedBeforeEachCommandWithThatCommand) {
   EXPECT_THROW(ToEpisode(old, {0, 1, 1, 0}), std::invalid_argument);
 }
 
+TEST(ToEpisode, WithMeasuredUTheAnglesAfterEachCommandAreU) {
+  const TrialRecord r = Synthetic("cup", 1, 3, 4);
+  ASSERT_NE(r.position(2, 5), r.command(2, 5));  // the synthetic trial tracks imperfectly
+  const core::Layout l = core::Layout::Washing();
+  const core::Episode c = ToEpisode(r, {0, 1, 1, 0});
+  const core::Episode m = ToEpisode(r, {0, 1, 1, 0}, EpisodeU::kMeasured);
+  for (int t = 0; t < 4; ++t) {
+    for (int j = 0; j < 14; ++j) EXPECT_EQ(m.x(t, l.u().begin + j), r.position(t, j)) << t;
+    // s and p are paired as with the command.
+    EXPECT_EQ(m.x.row(t).head(l.s_dim()), c.x.row(t).head(l.s_dim())) << t;
+    EXPECT_EQ(m.x(t, l.p_index()), c.x(t, l.p_index())) << t;
+  }
+}
+
 TEST(KeepForTraining, DiscardsDroppedTrials) {
   TrialRecord r = Synthetic("cup", 0, 1);
   EXPECT_TRUE(KeepForTraining(r));
