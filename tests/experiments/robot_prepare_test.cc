@@ -182,15 +182,23 @@ TEST(LoadPrepareConfig, TheShippedPaperConfigLoadsAndRoundTripsThroughJson) {
   EXPECT_EQ(j["labeller"]["robust"]["settle_steps"], 2);
 }
 
+// A temporary file of the running test's own: ctest runs the tests of this binary as
+// separate processes side by side, and two tests rewriting one shared file read each
+// other's config (a perturbed ridge of 7.5e-5 appeared in an unperturbed re-read).
+std::string OwnTempFile(const std::string& what) {
+  return ::testing::TempDir() + "/" +
+         ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + what;
+}
+
 // The field tables (issue 12 item 2): every key written is read back and listed.
 nlohmann::json RereadPrepare(const nlohmann::json& j) {
-  const std::string path = ::testing::TempDir() + "/prepare_reread.yaml";
+  const std::string path = OwnTempFile("prepare_reread.yaml");
   std::ofstream(path) << j.dump();  // JSON is YAML
   return PrepareConfigJson(LoadPrepareConfig(path));
 }
 
 nlohmann::json RereadAblation(const nlohmann::json& j) {
-  const std::string path = ::testing::TempDir() + "/ablation_reread.yaml";
+  const std::string path = OwnTempFile("ablation_reread.yaml");
   std::ofstream(path) << nlohmann::json{{"washing", j}}.dump();
   return AblationConfigJson(LoadAblationConfig(path));
 }
