@@ -226,30 +226,24 @@ core::Box WashController::StepBox(const Pr2Model& model, const JointVector& meas
   for (Arm arm : {Arm::kRight, Arm::kLeft}) {
     const JointLimits& lim = model.limits(arm);
     const ArmVector c = model.ClampPosition(arm, measured.segment<kArmDof>(Offset(arm)));
-    const ArmVector target = model.UnwrapNear(arm, fixed_target, c);
     for (int j = 0; j < kArmDof; ++j) {
       const double w = lim.velocity[j] * period * velocity_scale;
-      double lo = std::max(lim.lower[j], c[j] - w), hi = std::min(lim.upper[j], c[j] + w);
-      if (arm == fixed_arm) {
-        const double t = std::isfinite(target[j]) ? std::clamp(target[j], lo, hi) : c[j];
-        lo = hi = t;
-      }
-      b.lower[Offset(arm) + j] = lo;
-      b.upper[Offset(arm) + j] = hi;
+      b.lower[Offset(arm) + j] = std::max(lim.lower[j], c[j] - w);
+      b.upper[Offset(arm) + j] = std::min(lim.upper[j], c[j] + w);
     }
   }
+  PinArm(model, fixed_arm, fixed_target, measured, &b);
   return b;
 }
 
 void WashController::PinArm(const Pr2Model& model, Arm arm, const ArmVector& target,
-                            core::Box* box) {
+                            const JointVector& measured, core::Box* box) {
   const int o = Offset(arm);
-  const ArmVector centre = 0.5 * (box->lower.segment<kArmDof>(o) + box->upper.segment<kArmDof>(o));
-  const ArmVector t = model.UnwrapNear(arm, target, centre);
+  const ArmVector c = model.ClampPosition(arm, measured.segment<kArmDof>(o));
+  const ArmVector t = model.UnwrapNear(arm, target, c);
   for (int j = 0; j < kArmDof; ++j) {
-    const double lo = box->lower[o + j], hi = box->upper[o + j];
     box->lower[o + j] = box->upper[o + j] =
-        std::isfinite(t[j]) ? std::clamp(t[j], lo, hi) : centre[j];
+        std::isfinite(t[j]) ? std::clamp(t[j], box->lower[o + j], box->upper[o + j]) : c[j];
   }
 }
 
@@ -366,7 +360,7 @@ bool WashController::RunStep(Pr2Driver& driver, PhaseReferences& refs, int k, Ph
     step = StepBox(driver.model(), js.position, refs.fixed_arm(), refs.FixedTarget(k),
                    options_.period, options_.velocity_scale);
     if (options_.guided_approach && refs.approaching(k))
-      PinArm(driver.model(), refs.optimized_arm(), refs.approach_ref(), &step);
+      PinArm(driver.model(), refs.optimized_arm(), refs.approach_ref(), js.position, &step);
     rec.lower = step.lower;
     rec.upper = step.upper;
     bounded_->set_step_box(step);

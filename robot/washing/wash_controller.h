@@ -230,8 +230,11 @@ class WashController {
   static core::Box StepBox(const Pr2Model& model, const JointVector& measured, Arm fixed_arm,
                            const ArmVector& fixed_target, double period, double velocity_scale);
   // Collapses `arm`'s part of `box` to `target` clamped into it (continuous joints unwrapped
-  // near the box centre): that arm follows `target` as fast as the box allows.
-  static void PinArm(const Pr2Model& model, Arm arm, const ArmVector& target, core::Box* box);
+  // near the measured angles clamped into the limits, which also stand in for a non-finite
+  // target): that arm follows `target` as fast as the box allows. StepBox pins the fixed arm
+  // with it; the guided approach pins the sponge arm.
+  static void PinArm(const Pr2Model& model, Arm arm, const ArmVector& target,
+                     const JointVector& measured, core::Box* box);
 
  private:
   class BoundedOptimizer;
