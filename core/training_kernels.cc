@@ -43,6 +43,18 @@ ASSISTOPT_AVX512 inline __mmask16 RowMask(Index rows) {
     _mm512_mask_storeu_ps(c + j * ldc, mask, _mm512_add_ps(acc[j], prev));                       \
   }
 
+// acc[j] += A(rows, k) B(k, j) for k in [k0, k1), one FMA chain per element, in k order.
+template <int NC>
+ASSISTOPT_AVX512 inline void ChainFma(const float* a, Index lda, const float* b, Index bk, Index bj,
+                                      __mmask16 mask, Index k0, Index k1, __m512* acc) {
+  for (Index k = k0; k < k1; ++k) {
+    const __m512 av = _mm512_maskz_loadu_ps(mask, a + k * lda);
+    const float* bk_row = b + k * bk;
+    ASSISTOPT_UNROLL for (int j = 0; j < NC; ++j) acc[j] =
+        _mm512_fmadd_ps(av, _mm512_set1_ps(bk_row[j * bj]), acc[j]);
+  }
+}
+
 // Up to 16 rows x NC columns, depth [k0, k1), one FMA chain per element from zero.
 template <int NC>
 ASSISTOPT_AVX512 void ChainTile(const float* a, Index lda, const float* b, Index bk, Index bj,
@@ -50,12 +62,7 @@ ASSISTOPT_AVX512 void ChainTile(const float* a, Index lda, const float* b, Index
                                 bool assign) {
   __m512 acc[NC];
   ASSISTOPT_UNROLL for (int j = 0; j < NC; ++j) acc[j] = _mm512_setzero_ps();
-  for (Index k = k0; k < k1; ++k) {
-    const __m512 av = _mm512_maskz_loadu_ps(mask, a + k * lda);
-    const float* bk_row = b + k * bk;
-    ASSISTOPT_UNROLL for (int j = 0; j < NC; ++j) acc[j] =
-        _mm512_fmadd_ps(av, _mm512_set1_ps(bk_row[j * bj]), acc[j]);
-  }
+  ChainFma<NC>(a, lda, b, bk, bj, mask, k0, k1, acc);
   ASSISTOPT_ADD_TO_C(acc);
 }
 
@@ -79,12 +86,7 @@ ASSISTOPT_AVX512 void SplitTile(const float* a, Index lda, const float* b, Index
     }
   }
   ASSISTOPT_UNROLL for (int j = 0; j < NC; ++j) even[j] = _mm512_add_ps(even[j], odd[j]);
-  for (Index k = peeled; k < k1; ++k) {
-    const __m512 av = _mm512_maskz_loadu_ps(mask, a + k * lda);
-    const float* bk_row = b + k * bk;
-    ASSISTOPT_UNROLL for (int j = 0; j < NC; ++j) even[j] =
-        _mm512_fmadd_ps(av, _mm512_set1_ps(bk_row[j * bj]), even[j]);
-  }
+  ChainFma<NC>(a, lda, b, bk, bj, mask, peeled, k1, even);
   ASSISTOPT_ADD_TO_C(even);
 }
 
