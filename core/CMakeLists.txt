@@ -6,6 +6,8 @@ add_library(assistopt_core
   episode.cc
   intervals.cc
   layout.cc
+  float_control_pass.cc
+  float_kernels.cc
   inference_lstm.cc
   training_kernels.cc
   lstm.cc

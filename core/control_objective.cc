@@ -96,19 +96,8 @@ ControlObjective::ControlObjective(const AutoregressiveModel& model,
   forward_u_.setZero(options_.horizon * u_dim_);
   state_ = model.InitialState();
   a_fixed_.setZero(4 * h_);
-  if (options_.float_pass) {
-    w_u_f_ = w_u_.cast<float>();
-    w_s_f_ = w_s_.cast<float>();
-    w_p_f_ = w_p_.cast<float>();
-    u_f_ = model.weights().U().cast<float>();
-    b_f_ = model.weights().b().cast<float>();
-    v_f_ = model.weights().V().cast<float>();
-    d_f_ = model.weights().d().cast<float>();
-    for (auto* v : {&gates_f_, &da_f_}) v->setZero(4 * h_);
-    for (auto* v : {&cell_f_, &tanh_cell_f_, &hidden_f_, &dh_f_}) v->setZero(h_);
-    for (auto* v : {&y_f_, &dy_f_}) v->setZero(dim);
-    u_n_f_.setZero(u_dim_);
-  }
+  if (options_.float_pass)
+    float_pass_ = std::make_unique<FloatControlPass>(model.weights(), layout);
 }
 
 void ControlObjective::Reset(const LstmState& state, const Eigen::VectorXd& s, double p_prev,
@@ -126,12 +115,8 @@ void ControlObjective::Reset(const LstmState& state, const Eigen::VectorXd& s, d
   const Eigen::VectorXd& off = model_.normalizer().offset();
   const Eigen::VectorXd& sc = model_.normalizer().scale();
   const Eigen::VectorXd s_n = ((s - off.head(s_dim_)).array() / sc.head(s_dim_).array()).matrix();
-  if (options_.float_pass) {
-    a_fixed_f_ = b_f_;
-    a_fixed_f_.noalias() += w_s_f_ * s_n.cast<float>();
-    a_fixed_f_ += w_p_f_ * static_cast<float>(p_prev);
-    a_fixed_f_.noalias() += u_f_ * state.h.cast<float>();
-    c_prev_f_ = state.c.cast<float>();
+  if (float_pass_) {
+    float_pass_->Reset(s_n, p_prev, state);
   } else {
     a_fixed_ = model_.weights().b();
     a_fixed_.noalias() += w_s_ * s_n;
@@ -175,10 +160,9 @@ void ControlObjective::Forward(const double* u) const {
   if (forward_valid_ && forward_u_ == u_map) return;
   forward_u_ = u_map;
   forward_valid_ = true;
-  if (options_.float_pass) {
-    for (int i = 0; i < u_dim_; ++i)
-      u_n_f_[i] = static_cast<float>((u[i] - u_offset_[i]) / u_scale_[i]);
-    ForwardFloat();
+  if (float_pass_) {
+    for (int i = 0; i < u_dim_; ++i) u_n_[i] = (u[i] - u_offset_[i]) / u_scale_[i];
+    float_pass_->Forward(u_n_.data(), &y_[0]);
     return;
   }
   const auto U = model_.weights().U();
@@ -210,45 +194,10 @@ void ControlObjective::Forward(const double* u) const {
   }
 }
 
-// The double pass's arithmetic in float, horizon 1: a = a_fixed + W_u u, the gates, the cell,
-// the head. y_[0] gets the prediction in double for the loss.
-void ControlObjective::ForwardFloat() const {
-  Eigen::VectorXf& a = gates_f_;
-  a = a_fixed_f_;
-  a.noalias() += w_u_f_ * u_n_f_;
-  a.head(2 * h_).array() = (1.0f + (-a.head(2 * h_).array()).exp()).inverse();  // i, f
-  a.segment(2 * h_, h_).array() = FastTanh(a.segment(2 * h_, h_).array());      // g
-  a.tail(h_).array() = (1.0f + (-a.tail(h_).array()).exp()).inverse();          // o
-  cell_f_.array() = a.segment(h_, h_).array() * c_prev_f_.array() +
-                    a.head(h_).array() * a.segment(2 * h_, h_).array();
-  tanh_cell_f_.array() = FastTanh(cell_f_.array());
-  hidden_f_.array() = a.tail(h_).array() * tanh_cell_f_.array();
-  y_f_ = d_f_;
-  y_f_.noalias() += v_f_ * hidden_f_;
-  y_[0] = y_f_.cast<double>();
-}
-
-void ControlObjective::BackwardFloat(double* gradient) const {
-  const Eigen::VectorXf& a = gates_f_;
-  dy_f_ = dy_[0].cast<float>();
-  dh_f_.noalias() = v_f_.transpose() * dy_f_;
-  for (int j = 0; j < h_; ++j) {
-    const float ig = a[j], fg = a[h_ + j], gg = a[2 * h_ + j], og = a[3 * h_ + j];
-    const float tc = tanh_cell_f_[j];
-    const float dc = dh_f_[j] * og * (1.0f - tc * tc);
-    da_f_[j] = dc * gg * ig * (1.0f - ig);
-    da_f_[h_ + j] = dc * c_prev_f_[j] * fg * (1.0f - fg);
-    da_f_[2 * h_ + j] = dc * ig * (1.0f - gg * gg);
-    da_f_[3 * h_ + j] = dh_f_[j] * tc * og * (1.0f - og);
-  }
-  Eigen::Map<Eigen::VectorXd> g(gradient, u_dim_);
-  g = (w_u_f_.transpose() * da_f_).cast<double>();
-  g.array() /= u_scale_.array();
-}
-
 void ControlObjective::Backward(double* gradient) const {
-  if (options_.float_pass) {
-    BackwardFloat(gradient);
+  if (float_pass_) {
+    float_pass_->Backward(dy_[0], gradient);
+    for (int i = 0; i < u_dim_; ++i) gradient[i] /= u_scale_[i];
     return;
   }
   const int H = options_.horizon;

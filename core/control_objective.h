@@ -25,8 +25,10 @@
 
 #include <Eigen/Core>
 #include <deque>
+#include <memory>
 #include <string>
 
+#include "core/float_control_pass.h"
 #include "core/lstm.h"
 #include "core/model.h"
 #include "core/optimizer.h"
@@ -55,10 +57,10 @@ struct ControlObjectiveOptions {
   bool p_constraint = false;  // expose p_pred - p_max <= 0 as constraints
   double p_max = 0.5;         // bound of the hard assistance constraint
   // Arithmetic of the per-evaluation forward and backward pass (issue 13's control step).
-  // kFloat (horizon 1 only): the model's input, recurrent and head weights are kept in float
-  // and the pass runs in float; the loss and the gradient are returned in double. It agrees
-  // with kDouble to ~1e-6 relative (tested against finite differences and the double path)
-  // but not bit for bit, so the toy tables use kDouble (the default).
+  // true (horizon 1 only): the pass runs in float through the float kernels
+  // (core/float_control_pass.h); the loss and the gradient are returned in double. It agrees
+  // with the double pass to ~1e-6 relative (tested against finite differences and the double
+  // path) but not bit for bit, so the toy tables use the double pass (the default).
   bool float_pass = false;
 
   bool IsValid(std::string* error) const;
@@ -99,9 +101,6 @@ class ControlObjective final : public DifferentiableFunction {
   // Backward of the loss whose gradient w.r.t. the outputs y_k is given by
   // dy_ (set by the caller); writes d/du (physical) into `gradient`.
   void Backward(double* gradient) const;
-  // The same two passes in float (options_.float_pass, horizon 1).
-  void ForwardFloat() const;
-  void BackwardFloat(double* gradient) const;
 
   const AutoregressiveModel& model_;
   ControlObjectiveOptions options_;
@@ -122,11 +121,9 @@ class ControlObjective final : public DifferentiableFunction {
   double past_s_ = 0.0, past_u_ = 0.0, past_p_ = 0.0;  // window sums of the previous predictions
   int n_past_ = 0;
 
-  // The float pass: weights cast once, a_fixed and c_{t-1} cast at Reset, its caches.
-  Eigen::MatrixXf w_u_f_, v_f_, w_s_f_, u_f_;
-  Eigen::VectorXf d_f_, b_f_, w_p_f_, a_fixed_f_, c_prev_f_;
-  mutable Eigen::VectorXf u_n_f_, gates_f_, cell_f_, tanh_cell_f_, hidden_f_, y_f_, dy_f_, da_f_,
-      dh_f_;
+  // The float pass (options_.float_pass, horizon 1), null otherwise; its caches change in
+  // the const Evaluate, as the double pass's mutable ones below.
+  std::unique_ptr<FloatControlPass> float_pass_;
 
   // Per horizon step caches.
   mutable std::vector<Eigen::VectorXd> gates_, cell_, tanh_cell_, hidden_, y_, dy_;

@@ -9,12 +9,12 @@
 // the i, f, o rows being pre-scaled by 1/2; tanh(z) = 1 - 2 / (exp(2z) + 1) with 2z clamped
 // to [-40, 40] (tanh is +-1 in float long before) and the reciprocal by rcp + one Newton step.
 //
-// Kernels, chosen at construction: AVX-512 (hand-written, compiled for that target only and
-// used when the CPU has it: the project otherwise builds with -mno-avx512f, because GCC 12
-// warns inside Eigen's AVX-512 code), AVX2 + FMA (hand-written; the build's -march=native),
-// or Eigen's float products (any other CPU). The product keeps one accumulator register per
-// 8 or 16 rows of an 80-row block while the columns stream by. No allocation after
-// construction; state in float.
+// Kernels (core/float_kernels.h, shared with the control objective's float pass), chosen at
+// construction: AVX-512 (hand-written, compiled for that target only and used when the CPU
+// has it: the project otherwise builds with -mno-avx512f, because GCC 12 warns inside Eigen's
+// AVX-512 code), AVX2 + FMA (hand-written; the build's -march=native), or Eigen's float
+// products (any other CPU). The product keeps one accumulator register per 8 or 16 rows of an
+// 80-row block while the columns stream by. No allocation after construction; state in float.
 //
 // For inference only (rollouts, predictions, the model step of a controller that needs no
 // gradient): the double path (lstm.h) is what the trainer and the control objective's
@@ -27,6 +27,7 @@
 #include <memory>
 #include <vector>
 
+#include "core/float_kernels.h"
 #include "core/lstm.h"
 
 namespace assistopt::core {
@@ -35,9 +36,6 @@ struct FloatLstmState {
   Eigen::VectorXf h;
   Eigen::VectorXf c;
 };
-
-enum class InferenceKernel { kAuto, kEigen, kAvx2, kAvx512 };
-const char* ToString(InferenceKernel kernel);  // "auto", "eigen", "avx2", "avx512"
 
 class InferenceLstm {
  public:
@@ -65,20 +63,10 @@ class InferenceLstm {
  private:
   LstmShape shape_;
   InferenceKernel kernel_ = InferenceKernel::kEigen;
-  // A column-major float block on 64-byte boundaries (the project pins Eigen's alignment
-  // to 16 bytes for its ABI; a 64-byte load across two cache lines costs twice).
-  struct Block {
-    int rows = 0, cols = 0;
-    std::unique_ptr<float[], void (*)(float*)> data{nullptr, [](float*) {}};
-    // Column-major, or (panels) in blocks of 80 rows stored column after column (the
-    // kernels' layout); rows a multiple of 16.
-    void Assign(const Eigen::MatrixXf& m, bool panels);
-    Eigen::Map<const Eigen::MatrixXf> map() const { return {data.get(), rows, cols}; }
-  };
   int rows_ = 0;          // 4H rounded up to a multiple of 16
-  Block wu_;              // rows_ x (I + H): [W U], the sigmoid rows halved
+  FloatPanel wu_;         // rows_ x (I + H): [W U], the sigmoid rows halved
   Eigen::VectorXf bias_;  // rows_, likewise
-  Block head_;            // O (rounded up to 16) x H
+  FloatPanel head_;       // O (rounded up to 16) x H
   Eigen::VectorXf head_bias_;
   // Scratch (mutable: Step is logically const; one InferenceLstm per thread).
   mutable Eigen::VectorXf xh_, a_, c_, h_, y_;

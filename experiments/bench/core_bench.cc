@@ -128,5 +128,32 @@ BENCHMARK(BM_ControlStepFloat)
     ->Args({200, 1})
     ->Unit(benchmark::kMicrosecond);
 
+// One value + gradient of the control objective (what each nsgd iteration pays), the double
+// (arg 0) or the float (arg 1) pass, with the control step's references: the solver's and the
+// controller's share of BM_ControlStep is the rest.
+void BM_ObjectiveEvaluate(benchmark::State& state) {
+  const core::AutoregressiveModel model = MakeModel(39);
+  const core::Layout& layout = model.layout();
+  core::ControlObjectiveOptions options;
+  options.float_pass = state.range(0) == 1;
+  core::ControlObjective objective(model, options);
+  core::Rng rng(4);
+  Eigen::VectorXd s(layout.s_dim());
+  for (int i = 0; i < s.size(); ++i) s[i] = rng.Normal();
+  core::ControlReferences refs = core::ControlReferences::None(layout);
+  refs.u.setConstant(0.5);
+  refs.u_mask.setConstant(true);
+  refs.s_mask.tail(10).setConstant(true);
+  objective.Reset(model.InitialState(), s, 0.0, refs);
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(14), g(14);
+  double cost = 0.0;
+  for (auto _ : state) {
+    u[0] += 1e-3;  // a new point each time (the objective caches the last one)
+    objective.Evaluate(u.data(), &cost, g.data());
+    benchmark::DoNotOptimize(g.data());
+  }
+}
+BENCHMARK(BM_ObjectiveEvaluate)->ArgName("float")->Arg(0)->Arg(1);
+
 }  // namespace
 }  // namespace assistopt
