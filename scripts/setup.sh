@@ -20,6 +20,8 @@ packages=(
   build-essential g++ cmake ninja-build git pkg-config gfortran ca-certificates
   # core, solvers
   libeigen3-dev libnlopt-cxx-dev coinor-libipopt-dev libceres-dev
+  # LAPACK (Bunch-Kaufman) behind the dense linear solver Ipopt is given (solvers/internal/dense_ma27.h)
+  liblapack-dev
   # planning (OMPL's CMake config hard-codes three Boost libraries it does not depend on)
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   # toy game, figures, robot simulator (+ its headless head camera: OSMesa, GL), vision

@@ -5,14 +5,19 @@ find_package(NLopt 2.7 CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt>=3.11)
 find_package(Ceres 2.1 REQUIRED)
+# LAPACK's Bunch-Kaufman factorization behind the dense linear solver Ipopt is given
+# (internal/dense_ma27.h).
+find_package(LAPACK REQUIRED)
 
 add_library(assistopt_solvers
   registry.cc
+  internal/dense_ma27.cc
   internal/guarded_problem.cc
   internal/option_table.cc
   nsgd/nsgd.cc
   nlopt/nlopt_solver.cc
   ipopt/ipopt_solver.cc
+  ipopt/ipopt_timers.cc
   ceres/ceres_solver.cc
   cem/cem.cc
 )
@@ -24,9 +29,9 @@ target_include_directories(assistopt_solvers PUBLIC
   $<INSTALL_INTERFACE:include/assistopt>)
 target_link_libraries(assistopt_solvers
   PUBLIC assistopt::core
-  PRIVATE NLopt::nlopt PkgConfig::IPOPT Ceres::ceres)
+  PRIVATE NLopt::nlopt PkgConfig::IPOPT Ceres::ceres LAPACK::LAPACK)
 # In a static build the backends are exported as $<LINK_ONLY:...> dependencies, so
-# the package config must find NLopt, Ceres and ipopt.pc too (see README.md).
+# the package config must find NLopt, Ceres, LAPACK and ipopt.pc too (see README.md).
 set_property(GLOBAL APPEND PROPERTY ASSISTOPT_EXPORT_TARGETS assistopt_solvers)
 
 # Public headers only: the registry and the per-solver options. internal/ and

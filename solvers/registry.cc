@@ -63,7 +63,9 @@ const OptionTable<IpoptOptions>& IpoptTable() {
            .Add("print_level", &IpoptOptions::print_level, "Ipopt print_level, 0..12 (0 = quiet)")
            .Add("mumps_mem_percent", &IpoptOptions::mumps_mem_percent,
                 "Ipopt mumps_mem_percent (MUMPS workspace beyond its estimate, %; Ipopt's default "
-                "1000)");
+                "1000)")
+           .Add("linear_solver", &IpoptOptions::linear_solver,
+                "dense (LAPACK Bunch-Kaufman behind MA27's interface, reentrant) or mumps");
   return *table;
 }
 

@@ -95,11 +95,13 @@ const bool kRegistered = [] {
     }
   }
   // Ipopt's settings against its per-solve cost (issue 13), 10 evaluations: the adapter's
-  // default (mumps_mem_percent 5), Ipopt's own MUMPS workspace (1000 %), and the monotone
-  // barrier update (fewer linear solves per iteration; other iterates).
+  // default (the dense linear solver), MUMPS with the adapter's workspace (5 %) and with
+  // Ipopt's own (1000 %), and the monotone barrier update (fewer linear solves per
+  // iteration; other iterates).
   const std::vector<std::pair<std::string, SolverOptions>> ipopt_settings = {
       {"default", {}},
-      {"mumps_mem_percent:1000", {{"mumps_mem_percent", "1000"}}},
+      {"mumps", {{"linear_solver", "mumps"}}},
+      {"mumps_mem_percent:1000", {{"linear_solver", "mumps"}, {"mumps_mem_percent", "1000"}}},
       {"monotone", {{"mu_strategy", "monotone"}}}};
   for (const auto& [label, options] : ipopt_settings) {
     benchmark::RegisterBenchmark(("BM_IpoptSettings/" + label).c_str(), [options = options](

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "solvers/internal/dense_ma27.h"
 #include "solvers/internal/guarded_problem.h"
 
 namespace assistopt::solvers {
@@ -28,6 +29,8 @@ bool IpoptOptions::IsValid(std::string* error) const {
   if (print_level < 0 || print_level > 12) return fail("print_level must be in [0, 12]");
   if (mumps_mem_percent < 0 || mumps_mem_percent > 100000)
     return fail("mumps_mem_percent must be in [0, 100000]");
+  if (linear_solver != "dense" && linear_solver != "mumps")
+    return fail("linear_solver must be 'dense' or 'mumps'");
   return true;
 }
 
@@ -216,9 +219,10 @@ core::Termination Map(Ipopt::ApplicationReturnStatus status, std::string* messag
 }
 
 // Ipopt's linear solver MUMPS keeps global Fortran state: two solves at once crash
-// ("PB allocation in DMUMPS_LOAD_INIT"). The adapter serialises every call into Ipopt
-// through this one process-wide lock, so callers may use Ipopt from any number of
-// threads (each with its own IpoptSolver) without knowing the quirk.
+// ("PB allocation in DMUMPS_LOAD_INIT"). The adapter serialises every MUMPS solve, and every
+// application's creation and destruction, through this one process-wide lock, so callers may
+// use Ipopt from any number of threads (each with its own IpoptSolver) without knowing the
+// quirk. Solves with the dense solver (reentrant) run without it.
 std::mutex& IpoptLock() {
   static std::mutex lock;
   return lock;
@@ -243,7 +247,13 @@ class IpoptSolver final : public core::Optimizer {
     o->SetNumericValue("constr_viol_tol", options_.constraint_tolerance);
     o->SetNumericValue("acceptable_tol", options_.acceptable_tolerance);
     o->SetStringValue("mu_strategy", options_.mu_strategy);
-    o->SetIntegerValue("mumps_mem_percent", options_.mumps_mem_percent);
+    if (options_.linear_solver == "dense") {
+      internal::RegisterDenseMa27();
+      o->SetStringValue("linear_solver", "ma27");  // the dense routines, through the loader
+    } else {
+      o->SetStringValue("linear_solver", "mumps");
+      o->SetIntegerValue("mumps_mem_percent", options_.mumps_mem_percent);
+    }
     o->SetNumericValue("nlp_lower_bound_inf", -0.5 * kInfinity);
     o->SetNumericValue("nlp_upper_bound_inf", 0.5 * kInfinity);
   }
@@ -273,7 +283,8 @@ class IpoptSolver final : public core::Optimizer {
     Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
     std::string message;
     try {
-      const std::lock_guard<std::mutex> hold(IpoptLock());
+      std::unique_lock<std::mutex> hold(IpoptLock(), std::defer_lock);
+      if (options_.linear_solver == "mumps") hold.lock();
       status = app_->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(nlp)));
     } catch (const std::exception& e) {
       message = std::string("Ipopt threw: ") + e.what();

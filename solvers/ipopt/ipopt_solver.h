@@ -4,6 +4,8 @@
 // p_pred(u) - p_max <= 0 instead of the BCE penalty (a formulation the paper
 // does not have). Quiet (no banner, print_level 0).
 //
+// Linear solver: see IpoptOptions::linear_solver.
+//
 // Warm start: with warm_start = true, a solve whose dimensions match the
 // previous solve's starts from that solve's multipliers (bound and constraint),
 // which is what consecutive control steps want. The solver object then holds
@@ -32,6 +34,12 @@ struct IpoptOptions {
   // the workspace is short MUMPS says so and Ipopt raises the percentage and factorizes
   // again, so the iterates are the same (checked: identical results and f_drop).
   int mumps_mem_percent = 5;
+  // Ipopt's linear solver: "dense" (the default: LAPACK's Bunch-Kaufman factorization behind
+  // MA27's interface, solvers/internal/dense_ma27.h; for KKT systems up to 2000 rows, which a
+  // control step's are by far; reentrant, so solves on different threads run at once) or
+  // "mumps" (Debian's; sparse, any size, its global state serialises every solve in the
+  // process behind one lock).
+  std::string linear_solver = "dense";
 
   bool IsValid(std::string* error) const;
 };

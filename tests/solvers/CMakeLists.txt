@@ -10,6 +10,7 @@ assistopt_add_test(assistopt_solvers_test LABEL solvers
     cem_test.cc
     nlopt_test.cc
     ipopt_test.cc
+    dense_ma27_test.cc
     ceres_test.cc
     problems_test.cc
   LIBS assistopt::solvers)

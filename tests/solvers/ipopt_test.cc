@@ -58,19 +58,23 @@ TEST(IpoptSolver, WarmStartReusesThePreviousMultipliers) {
   EXPECT_LT(w.iterations, c.iterations) << "warm " << w.iterations << " vs cold " << c.iterations;
 }
 
-TEST(IpoptSolver, TwoThreadsSolvingAtOnceGetTheSingleThreadedAnswers) {
-  // MUMPS inside Ipopt is not re-entrant; the adapter serialises itself, so solves from
-  // several threads neither crash nor disturb each other.
+// With MUMPS (not re-entrant: the adapter serialises its solves) and with the dense solver
+// (re-entrant: no lock), solves from several threads neither crash nor disturb each other.
+class IpoptThreadsTest : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(IpoptThreadsTest, TwoThreadsSolvingAtOnceGetTheSingleThreadedAnswers) {
+  IpoptOptions options;
+  options.linear_solver = GetParam();
   const testing::Problem p = testing::AssistanceConstraintProblem();
   const core::Budget budget{.max_iterations = 100};
   Eigen::VectorXd reference = p.start;
-  MakeIpopt()->Minimize(*p.function, p.box, budget, &reference);
+  MakeIpopt(options)->Minimize(*p.function, p.box, budget, &reference);
   std::vector<Eigen::VectorXd> results(2 * 8, p.start);
   std::vector<std::thread> threads;
   for (int t = 0; t < 2; ++t) {
     threads.emplace_back([&, t] {
       for (int k = 0; k < 8; ++k) {
-        const std::unique_ptr<core::Optimizer> solver = MakeIpopt();
+        const std::unique_ptr<core::Optimizer> solver = MakeIpopt(options);
         solver->Minimize(*p.function, p.box, budget, &results[8 * t + k]);
       }
     });
@@ -78,6 +82,8 @@ TEST(IpoptSolver, TwoThreadsSolvingAtOnceGetTheSingleThreadedAnswers) {
   for (std::thread& t : threads) t.join();
   for (const Eigen::VectorXd& u : results) EXPECT_EQ(u, reference);
 }
+
+INSTANTIATE_TEST_SUITE_P(LinearSolvers, IpoptThreadsTest, ::testing::Values("dense", "mumps"));
 
 TEST(IpoptSolver, IsQuiet) {
   const testing::Problem p = testing::RosenbrockProblem(2);
@@ -97,6 +103,10 @@ TEST(IpoptSolver, RejectsInvalidOptions) {
   o = IpoptOptions{};
   o.lbfgs_memory = 0;
   EXPECT_FALSE(o.IsValid(&error));
+  o = IpoptOptions{};
+  o.linear_solver = "ma57";
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("linear_solver"), std::string::npos) << error;
 }
 
 }  // namespace
