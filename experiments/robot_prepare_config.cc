@@ -20,6 +20,12 @@ EnumSpelling<robot::washing::PFeedback>::Table() {
           {robot::washing::PFeedback::kZero, "zero"}};
 }
 template <>
+std::vector<std::pair<robot::washing::CommitU, const char*>>
+EnumSpelling<robot::washing::CommitU>::Table() {
+  return {{robot::washing::CommitU::kSent, "sent"},
+          {robot::washing::CommitU::kMeasured, "measured"}};
+}
+template <>
 std::vector<std::pair<robot::washing::EpisodeU, const char*>>
 EnumSpelling<robot::washing::EpisodeU>::Table() {
   return {{robot::washing::EpisodeU::kCommand, "command"},
@@ -200,6 +206,7 @@ void BindAblation(V& v, AblationConfig& c) {
     s("start_at_reference", o.start_at_reference);
     s("guided_approach", o.guided_approach);
     s("p_feedback", o.p_feedback);
+    s("commit_u", o.commit_u);
   });
   v.Child("references", [&](auto& s) {
     s("below_spout", c.wash.references.below_spout);

@@ -266,6 +266,7 @@ PhaseResult WashController::RunPhase(Pr2Driver& driver, PhaseReferences& refs) {
   }
   transform_->Reset();
   p_input_ = 0.0;
+  pending_ = false;
   faucet_on_ = false;
   consecutive_refusals_ = 0;
   phase_start_ = driver.Now();
@@ -289,6 +290,10 @@ bool WashController::ReadState(Pr2Driver& driver, JointState* js, StepRecord* re
   if (!raw_s_.allFinite() || !js->position.allFinite()) {
     rec->error = "non-finite joint state or object box";
     return false;
+  }
+  if (pending_) {  // commit_u measured: x_{t-1} with the angles the command reached
+    pending_ = false;
+    Commit(pending_s_, measured_);
   }
   s_ = transform_->Apply(raw_s_, p_input_);
   if (s_.size() != model_.layout().s_dim() || !s_.allFinite()) {
@@ -322,10 +327,12 @@ void WashController::SendAndCommit(Pr2Driver& driver, const PhaseReferences& ref
   x_.segment(layout.u().begin, layout.u_dim()) = rec->u_sent;
   x_[layout.p_index()] = p_input_;
   rec->x = x_;
-  model_.Step(controller_->state(), x_, &scratch_, &x_next_);  // p_{t+1}, as Commit computes it
-  controller_->Commit(s_, rec->u_sent);
-  const double p_next = x_next_[layout.p_index()];
-  p_input_ = options_.p_feedback == PFeedback::kZero ? 0.0 : std::isfinite(p_next) ? p_next : 1.0;
+  if (options_.commit_u == CommitU::kMeasured) {
+    pending_ = true;
+    pending_s_ = s_;
+  } else {
+    Commit(s_, rec->u_sent);
+  }
   if (const std::optional<bool> f = refs.FaucetAt(k); f && *f != faucet_on_) {
     if (driver.SetFaucet(*f)) {
       faucet_on_ = *f;
@@ -333,6 +340,17 @@ void WashController::SendAndCommit(Pr2Driver& driver, const PhaseReferences& ref
       ++result->faucet_failures;
     }
   }
+}
+
+void WashController::Commit(const Eigen::VectorXd& s, const JointVector& u) {
+  const core::Layout& layout = model_.layout();
+  x_.head(layout.s_dim()) = s;
+  x_.segment(layout.u().begin, layout.u_dim()) = u;
+  x_[layout.p_index()] = p_input_;
+  model_.Step(controller_->state(), x_, &scratch_, &x_next_);  // p_{t+1}, as Commit computes it
+  controller_->Commit(s, u);
+  const double p_next = x_next_[layout.p_index()];
+  p_input_ = options_.p_feedback == PFeedback::kZero ? 0.0 : std::isfinite(p_next) ? p_next : 1.0;
 }
 
 bool WashController::RunStep(Pr2Driver& driver, PhaseReferences& refs, int k, PhaseResult* result) {

@@ -119,6 +119,15 @@ class LivePreprocessTransform final : public StateTransform {
 // trained inputs were the labeller's 0/1; a fed-back 0.2-0.6 is an input it never saw.
 enum class PFeedback { kPredicted, kZero };
 
+// The u committed with x_t: kSent, the command sent at step t (what the models trained with
+// `episode_u: command` saw: the dataset's u is the command); kMeasured, the angles measured
+// at the start of step t + 1, where the command took the arm (and the person, if they
+// pushed), which is what `episode_u: measured` trains on (u_t = the angles read after
+// command t, with s_{t+1}). kMeasured defers the commit of x_t to the next step's read:
+// its s_t and p_t are kept, and x_t is committed once those angles are known, before s_{t+1}
+// is preprocessed (the filter uses the p_t it yields). A phase's last x is not committed.
+enum class CommitU { kSent, kMeasured };
+
 using OptimizerFactory = std::function<std::unique_ptr<core::Optimizer>()>;
 // Places the dish, returns to the initial pose; true when the robot is ready to retry.
 using RecoveryFn = std::function<bool(Pr2Driver&)>;
@@ -149,6 +158,7 @@ struct WashControllerOptions {
   // 20 of 70 test scrubs dropped the dish at step 3 without it (issue 11).
   bool guided_approach = true;
   PFeedback p_feedback = PFeedback::kPredicted;  // paper (Algorithm 1 line 7)
+  CommitU commit_u = CommitU::kSent;             // match the model's episode_u (see CommitU)
   bool IsValid(std::string* error) const;
 };
 
@@ -158,7 +168,9 @@ const char* ToString(PhaseStatus status);  // "completed", "aborted", "state_ref
 struct StepRecord {
   int step = 0;
   double time = 0.0;  // s, driver clock at the start of the step
-  Eigen::VectorXd x;  // x_t = (s_t model input, u sent, p_t); empty when refused
+  Eigen::VectorXd x;  // x_t = (s_t model input, u sent, p_t); empty when refused (with
+                      // commit_u measured, the x committed is this one with u the angles
+                      // read at the next step)
   JointVector u_decided = JointVector::Zero();  // the controller's u_t (before projection)
   JointVector u_sent = JointVector::Zero();     // after projection into B_t and the driver
   JointVector u_ref = JointVector::Zero();
@@ -243,7 +255,10 @@ class WashController {
   // Reads and preprocesses s_t into s_; false (rec->error set) when refused or non-finite.
   bool ReadState(Pr2Driver& driver, JointState* js, StepRecord* rec);
   JointVector measured_ = JointVector::Zero();  // angles read at this step
-  // Commands both arms with u, commits x_t, switches the faucet when due.
+  // Commits x_t (and sets p_input_ to the model's p_{t+1}) with the control u.
+  void Commit(const Eigen::VectorXd& s, const JointVector& u);
+  // Commands both arms with u, commits x_t (or, with commit_u measured, keeps it for the
+  // next read), switches the faucet when due.
   void SendAndCommit(Pr2Driver& driver, const PhaseReferences& refs, int k, const JointVector& u,
                      StepRecord* rec, PhaseResult* result);
 
@@ -259,6 +274,9 @@ class WashController {
   Eigen::VectorXd raw_s_, s_, x_, x_next_;
   core::LstmState scratch_;
   double p_input_ = 0.0;
+  // commit_u measured: x_t waiting for the angles of the next read.
+  bool pending_ = false;
+  Eigen::VectorXd pending_s_;
   bool faucet_on_ = false;
   int consecutive_refusals_ = 0;
   double phase_start_ = 0.0;

@@ -459,6 +459,38 @@ TEST(WashController, WithZeroFeedbackTheModelIsGivenPZeroWhateverItPredicts) {
   }
 }
 
+TEST(WashController, WithMeasuredCommitsTheModelIsGivenTheAnglesTheArmReached) {
+  // commit_u = kMeasured commits x_t with the angles read at step t + 1 (here the arm never
+  // moves: a held arm, a person holding it still), kSent with the command sent at t. Replaying
+  // the model on the records with either u gives the p_t each mode fed back.
+  for (CommitU commit : {CommitU::kSent, CommitU::kMeasured}) {
+    Robot robot;
+    robot.driver.set_track_commands(false);
+    robot.driver.set_live_state(true);
+    WashControllerOptions o;
+    o.commit_u = commit;
+    WashController c(TrainedModel(), o, Nsgd());
+    PhaseReferences refs = RinseRefs(8);
+    const PhaseResult r = c.RunPhase(robot.driver, refs);
+    ASSERT_EQ(r.steps.size(), 8u);
+    const core::AutoregressiveModel& model = TrainedModel();
+    core::LstmState state = model.InitialState(), next;
+    double worst_sent_gap = 0;
+    for (int k = 0; k + 1 < 8; ++k) {
+      const StepRecord& s = r.steps[k];
+      ASSERT_EQ(s.x.size(), 39) << k;
+      Eigen::VectorXd x = s.x, y;
+      if (commit == CommitU::kMeasured) x.segment(24, 14) = TheStart().state.position;
+      worst_sent_gap = std::max(worst_sent_gap, (s.u_sent - TheStart().state.position).norm());
+      model.Step(state, x, &next, &y);
+      state = next;
+      EXPECT_NEAR(r.steps[k + 1].x[38], y[38], 1e-9)
+          << (commit == CommitU::kSent ? "sent " : "measured ") << k;
+    }
+    EXPECT_GT(worst_sent_gap, 1e-3);  // the commands did differ from the angles reached
+  }
+}
+
 TEST(WashController, MakesReferencesFromTheDriversStateWithThePapersStepCounts) {
   Robot robot;
   WashController c(TrainedModel(), {}, Nsgd());
