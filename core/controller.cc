@@ -96,6 +96,8 @@ Controller::Controller(const std::vector<const AutoregressiveModel*>& models, Bo
   for (const AutoregressiveModel* m : Checked(models))
     members_.emplace_back(*m, options_.objective);
   if (!box_.IsValid(layout().u_dim(), &why)) throw std::invalid_argument("controller: " + why);
+  const int H = options_.objective.horizon;
+  plan_box_ = Box{box_.lower.replicate(H, 1), box_.upper.replicate(H, 1)};
   if (optimizer_ == nullptr) {
     throw std::invalid_argument(
         "controller: an optimizer is required (No BP is core::NoOptimizer, solver 'none')");
@@ -134,14 +136,13 @@ ControlDecision Controller::Decide(const Eigen::VectorXd& s, const ControlRefere
   box_.Project(d.u);
   for (Member& m : members_) m.objective.Reset(m.state, s, m.p_input, refs, m.window);
   // Horizon > 1: every future control starts from the same point.
-  Eigen::VectorXd plan = d.u.replicate(H, 1);
-  Box plan_box{box_.lower.replicate(H, 1), box_.upper.replicate(H, 1)};
+  plan_ = d.u.replicate(H, 1);
   const MeanObjective mean(members_);
-  d.summary = optimizer_->Minimize(mean, plan_box, options_.budget, &plan);
+  d.summary = optimizer_->Minimize(mean, plan_box_, options_.budget, &plan_);
   // The solver contract says the plan is inside the box; enforce it anyway,
   // since what is commanded must respect the bounds whatever a solver does.
-  plan_box.Project(plan);
-  d.u = plan.head(u_dim);
+  plan_box_.Project(plan_);
+  d.u = plan_.head(u_dim);
   // The prediction at the chosen control (the horizon-1 objective is already
   // set up for this state), averaged over the members.
   const bool reuse = H == 1;

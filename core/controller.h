@@ -119,6 +119,8 @@ class Controller {
 
   std::vector<Member> members_;
   Box box_;
+  Box plan_box_;          // box_ for every horizon step (the solver's box)
+  Eigen::VectorXd plan_;  // the solver's point, reused between decisions
   ControllerOptions options_;
   Optimizer* optimizer_;
   Eigen::VectorXd u_prev_;  // last executed control

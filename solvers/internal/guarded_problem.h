@@ -36,7 +36,8 @@ struct GuardOptions {
 class GuardedProblem {
  public:
   // Validates the inputs (throws std::invalid_argument: null u, wrong sizes,
-  // invalid box or budget), projects *u0 into the box and evaluates it.
+  // invalid box or budget), projects *u0 into the box and evaluates it. `f` and `box` are
+  // referenced, not copied: they must outlive the guard.
   GuardedProblem(std::string solver, const core::DifferentiableFunction& f, const core::Box& box,
                  const core::Budget& budget, const Eigen::VectorXd* u0, GuardOptions options);
 
@@ -93,7 +94,9 @@ class GuardedProblem {
 
   std::string solver_;
   const core::DifferentiableFunction& f_;
-  core::Box box_;
+  const core::Box& box_;  // the caller's (Minimize's argument outlives the guard); not copied:
+                          // a control step's solve is a few microseconds
+
   core::Budget budget_;
   GuardOptions options_;
   int n_ = 0;
