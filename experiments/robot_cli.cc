@@ -10,6 +10,7 @@
 #include "experiments/robot_ablation.h"
 #include "experiments/robot_collect.h"
 #include "experiments/robot_demo.h"
+#include "experiments/robot_p_floor.h"
 #include "experiments/robot_prepare.h"
 #include "experiments/robot_wash.h"
 #include "experiments/run_record.h"
@@ -277,6 +278,36 @@ void AddDirtEvalCommand(CLI::App* robot) {
   });
 }
 
+// `robot p-floor`: whether any control could have kept the model under the abort level.
+void AddPFloorCommand(CLI::App* robot) {
+  struct PFloorArgs {
+    PFloorOptions options;
+    std::string out;
+  };
+  auto pa = std::make_shared<PFloorArgs>();
+  CLI::App* c = robot->add_subcommand(
+      "p-floor",
+      "replay traced washing episodes through their models and minimise p_pred over u at "
+      "every step (the step's reach and the whole joint range): could a control have avoided "
+      "the abort?");
+  c->add_option("--prepared", pa->options.prepared, "the prepare folder the models came from")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  c->add_option("--traces", pa->options.traces, "a folder of trace CSVs (robot ablation's traces/)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  c->add_option("--condition", pa->options.condition, "traces of this condition (\"\" = all)")
+      ->capture_default_str();
+  c->add_option("--threshold", pa->options.threshold, "the abort level")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  c->add_option("--max-traces", pa->options.max_traces, "at most this many traces (0 = all)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  c->add_option("--out", pa->out, "output prefix (PREFIX.md, PREFIX.json)")->required();
+  c->callback([pa] { PFloor(pa->options, pa->out); });
+}
+
 void AddRobotCommands(CLI::App& app) {
   CLI::App* robot =
       app.add_subcommand("robot", "the PR2 washing task on the simulated PR2 (paper section 4)");
@@ -288,6 +319,7 @@ void AddRobotCommands(CLI::App& app) {
   AddPrepareAndAblationCommands(robot);
   AddWashCommand(robot);
   AddDirtEvalCommand(robot);
+  AddPFloorCommand(robot);
 }
 
 const bool kRegistered = RegisterCommands("robot", &AddRobotCommands);

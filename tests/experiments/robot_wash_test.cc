@@ -11,7 +11,9 @@
 
 #include "core/atomic_file.h"
 #include "core/model.h"
+#include "core/random.h"
 #include "experiments/robot_ablation.h"
+#include "experiments/robot_p_floor.h"
 #include "robot/washing/preprocess.h"
 
 namespace assistopt::experiments {
@@ -265,6 +267,81 @@ TEST(RunAblation, WritesEveryOutputAndResumes) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("model_seed7.model"), std::string::npos) << e.what();
   }
+}
+
+// `robot p-floor` on traces the washing loop wrote: the replay gives the traced p_pred, the
+// floors are nested (each box contains the one before) and below p at the decided control;
+// a model whose p ignores u has no avoidable alarm; bad input names the file and column.
+TEST(PFloor, ReplaysTracesAndFindsTheLowestPInNestedBoxes) {
+  const std::string dir = ::testing::TempDir() + "/p_floor_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir + "/traces");
+  const core::Layout layout = core::Layout::Washing();
+  core::Rng rng(3);
+  core::LstmWeights w(core::LstmShape{layout.dim(), 8, layout.dim()});
+  w.InitializeUniform(rng);
+  core::AutoregressiveModel random(layout, core::Normalizer(layout.dim()), w);
+  robot::washing::StorePreprocessConfig(random, robot::washing::PreprocessConfig{});
+  SimWashOptions o = Short(6);
+  o.controller.abort_threshold = 1.0;  // every step sends: the replay is exact
+  for (const auto& [name, model] : std::vector<std::pair<std::string, core::AutoregressiveModel>>{
+           {"random", random}, {"constant", ConstantModel(0.9)}}) {
+    const std::string prepared = dir + "/" + name;
+    fs::create_directories(prepared + "/rinse/models");
+    core::SaveModel(model, prepared + "/rinse/models/model_seed1.model");
+    const std::string traces = prepared + "/traces";
+    fs::create_directories(traces);
+    const WashEpisodeResult r =
+        RunSimWashEpisode(model, Spec(WashPhase::kRinse, Condition::kNoBp), o);
+    core::WriteFileAtomically(traces + "/rinse_test_fork_s5001_t1_no_bp_nsgd.csv", WashTraceCsv(r));
+    PFloorOptions po;
+    po.prepared = prepared;
+    po.traces = traces;
+    po.threshold = name == "random" ? 0.0 : 0.8;  // random: every step counts as an alarm
+    po.iterations = 30;
+    const nlohmann::json summary = PFloor(po, dir + "/" + name + "_floor");
+    const nlohmann::json& rinse = summary.at("rinse");
+    EXPECT_EQ(rinse.at("steps").get<int>(), 6) << name;
+    EXPECT_EQ(rinse.at("alarms").get<int>(), 6) << name;
+    EXPECT_LT(rinse.at("worst_replay_error").get<double>(), 1e-4) << name;
+    std::ifstream in(dir + "/" + name + "_floor.json");
+    const nlohmann::json all = nlohmann::json::parse(in);
+    for (const nlohmann::json& step : all.at("steps")) {
+      double previous = step.at("p_replayed").get<double>() + 1e-12;
+      for (const nlohmann::json& f : step.at("floors")) {
+        EXPECT_LE(f.get<double>(), previous) << name << " step " << step.at("step");
+        previous = f.get<double>();
+      }
+      if (name == "constant") EXPECT_NEAR(previous, 0.9, 1e-9);  // p ignores u
+    }
+    if (name == "random") {
+      // A model whose p depends on u: the joint range reaches below the decided control's p.
+      const double at_decided = all.at("steps")[0].at("p_replayed").get<double>();
+      EXPECT_LT(all.at("steps")[0].at("floors").back().get<double>(), at_decided - 1e-3);
+    } else {
+      for (const nlohmann::json& b : rinse.at("boxes"))
+        EXPECT_EQ(b.at("alarms_avoidable").get<int>(), 0) << b.at("box");
+    }
+  }
+  // Bad input: a trace without x columns; a folder without traces of the condition.
+  const std::string bad = dir + "/bad";
+  fs::create_directories(bad + "/traces");
+  fs::create_directories(bad + "/rinse/models");
+  core::SaveModel(ConstantModel(0.5), bad + "/rinse/models/model_seed1.model");
+  core::WriteFileAtomically(bad + "/traces/rinse_a_s1_t1_no_bp_nsgd.csv",
+                            "attempt,step,p_pred,aborted,refused\n0,0,0.5,0,0\n");
+  PFloorOptions po;
+  po.prepared = bad;
+  po.traces = bad + "/traces";
+  try {
+    PFloor(po, dir + "/bad_floor");
+    ADD_FAILURE() << "a trace without x columns was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("rinse_a_s1_t1_no_bp_nsgd.csv"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("u_decided0"), std::string::npos) << e.what();
+  }
+  po.condition = "full_bp";
+  EXPECT_THROW(PFloor(po, dir + "/bad_floor"), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,0 +1,292 @@
+#include "experiments/robot_p_floor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "core/atomic_file.h"
+#include "core/control_objective.h"
+#include "core/model.h"
+#include "robot/pr2_model.h"
+#include "solvers/registry.h"
+
+namespace assistopt::experiments {
+namespace {
+
+constexpr int kJoints = 14, kDim = 39;
+
+struct TraceRow {
+  int attempt = 0, step = 0;
+  double p_pred = 0.0;
+  bool refused = false, aborted = false;
+  Eigen::VectorXd u_decided, x;
+};
+
+double ParseCell(const std::string& cell) {
+  if (cell.empty()) return std::numeric_limits<double>::quiet_NaN();
+  try {
+    return std::stod(cell);
+  } catch (const std::exception&) {
+    return std::numeric_limits<double>::quiet_NaN();  // "nan", "inf" spelled otherwise
+  }
+}
+
+std::vector<TraceRow> ReadTrace(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot be read");
+  std::string line;
+  if (!std::getline(in, line)) throw std::runtime_error(path + ": empty");
+  std::map<std::string, int> col;
+  {
+    std::stringstream ss(line);
+    std::string name;
+    for (int i = 0; std::getline(ss, name, ','); ++i) col[name] = i;
+  }
+  auto need = [&](const std::string& name) {
+    const auto it = col.find(name);
+    if (it == col.end()) throw std::runtime_error(path + ": no column '" + name + "'");
+    return it->second;
+  };
+  const int attempt = need("attempt"), step = need("step"), p = need("p_pred");
+  const int refused = need("refused"), aborted = need("aborted");
+  std::vector<int> u_cols, x_cols;
+  for (int j = 0; j < kJoints; ++j) u_cols.push_back(need("u_decided" + std::to_string(j)));
+  for (int i = 0; i < kDim; ++i) x_cols.push_back(need("x" + std::to_string(i)));
+  std::vector<TraceRow> rows;
+  for (int n = 2; std::getline(in, line); ++n) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    if (static_cast<int>(cells.size()) < static_cast<int>(col.size()))
+      cells.resize(col.size());  // trailing empty cells
+    TraceRow r;
+    r.attempt = static_cast<int>(ParseCell(cells[attempt]));
+    r.step = static_cast<int>(ParseCell(cells[step]));
+    r.p_pred = ParseCell(cells[p]);
+    r.refused = ParseCell(cells[refused]) != 0.0;
+    r.aborted = ParseCell(cells[aborted]) != 0.0;
+    r.u_decided.resize(kJoints);
+    r.x.resize(kDim);
+    for (int j = 0; j < kJoints; ++j) r.u_decided[j] = ParseCell(cells[u_cols[j]]);
+    for (int i = 0; i < kDim; ++i) r.x[i] = ParseCell(cells[x_cols[i]]);
+    if (!std::isfinite(ParseCell(cells[attempt])) || !std::isfinite(ParseCell(cells[step])))
+      throw std::runtime_error(path + ":" + std::to_string(n) +
+                               ": attempt or step is not a number");
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+// The lowest p_{t+1} the model predicts over u in `box`, searched from each start.
+double Floor(const core::ControlObjective& objective, core::Optimizer* solver, const core::Box& box,
+             const std::vector<Eigen::VectorXd>& starts, int iterations) {
+  double best = 1.0;
+  for (Eigen::VectorXd u : starts) {
+    box.Project(u);
+    double cost = 0.0;
+    if (objective.Evaluate(u.data(), &cost, nullptr))
+      best = std::min(best, objective.LastAssistance()[0]);
+    solver->Minimize(objective, box, {.max_iterations = iterations}, &u);
+    if (objective.Evaluate(u.data(), &cost, nullptr))
+      best = std::min(best, objective.LastAssistance()[0]);
+  }
+  return best;
+}
+
+// The boxes the floor is searched in, smallest first: around the decided control (the
+// start of nsgd's 5 steps of 0.01 rad: its whole path lies within 0.05 of it) and 0.2 rad,
+// each inside the step's reach; the step's reach; the joint range.
+const std::vector<std::string> kBoxNames = {"decided +- 0.05 rad", "decided +- 0.2 rad",
+                                            "the step's reach", "the joint range"};
+
+struct Tally {
+  int traces = 0, steps = 0, alarms = 0;
+  double worst_replay = 0.0, sum_p_alarm = 0.0;
+  std::vector<int> avoidable = std::vector<int>(kBoxNames.size(), 0);
+  std::vector<double> sum_floor = std::vector<double>(kBoxNames.size(), 0.0);
+};
+
+std::string Fixed(double v, int digits) {
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  os.precision(digits);
+  os << v;
+  return os.str();
+}
+
+}  // namespace
+
+nlohmann::json PFloor(const PFloorOptions& o, const std::string& out) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(o.traces))
+    throw std::invalid_argument("p-floor: --traces " + o.traces + " is not a folder");
+  const std::regex name(R"(^(rinse|scrub)_.*_t([0-9]+)_([a-z_]+)_[^_]+\.csv$)");
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(o.traces)) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  const robot::Pr2Model pr2({.torso_lift = o.torso_lift});
+  const core::Layout layout = core::Layout::Washing();
+  std::map<std::string, core::AutoregressiveModel> models;
+  auto solver = solvers::MakeOptimizer("nlopt:lbfgs");
+  core::ControlObjectiveOptions objective_options;
+  objective_options.beta_s = objective_options.beta_u = 0.0;  // p alone: BCE to 0 is monotone
+  objective_options.beta_p = 1.0;                             // in p_pred
+  objective_options.delta_window = false;
+  std::map<std::string, Tally> tally;
+  nlohmann::json steps = nlohmann::json::array();
+  int used = 0;
+  for (const fs::path& file : files) {
+    std::smatch m;
+    const std::string base = file.filename().string();
+    if (!std::regex_match(base, m, name)) continue;
+    const std::string phase = m[1], seed = m[2], condition = m[3];
+    if (!o.condition.empty() && condition != o.condition) continue;
+    if (o.max_traces > 0 && used >= o.max_traces) break;
+    ++used;
+    const std::string model_path =
+        o.prepared + "/" + phase + "/models/model_seed" + seed + ".model";
+    if (!models.count(model_path)) models.emplace(model_path, core::LoadModel(model_path, layout));
+    const core::AutoregressiveModel& model = models.at(model_path);
+    core::ControlObjective f(model, objective_options);
+    Tally& t = tally[phase];
+    ++t.traces;
+    const std::vector<TraceRow> rows = ReadTrace(file.string());
+    core::LstmState state = model.InitialState(), next;
+    Eigen::VectorXd y, prev_sent;
+    int current_attempt = -1;
+    for (const TraceRow& r : rows) {
+      if (r.attempt != current_attempt) {
+        current_attempt = r.attempt;
+        state = model.InitialState();
+        prev_sent.resize(0);
+      }
+      if (r.refused || !r.x.allFinite()) continue;  // nothing committed
+      const Eigen::VectorXd s = r.x.head(layout.s_dim());
+      const Eigen::VectorXd sent = r.x.segment(layout.u().begin, layout.u_dim());
+      const double p_in = r.x[layout.p_index()];
+      f.Reset(state, s, p_in, core::ControlReferences::None(layout));
+      double cost = 0.0;
+      double replayed = std::numeric_limits<double>::quiet_NaN();
+      if (r.u_decided.allFinite() && f.Evaluate(r.u_decided.data(), &cost, nullptr))
+        replayed = f.LastAssistance()[0];
+      if (std::isfinite(replayed) && std::isfinite(r.p_pred))
+        t.worst_replay = std::max(t.worst_replay, std::abs(replayed - r.p_pred));
+      const Eigen::VectorXd centre = prev_sent.size() ? prev_sent : sent;
+      core::Box reach{Eigen::VectorXd(kJoints), Eigen::VectorXd(kJoints)};
+      core::Box range = reach;
+      for (robot::Arm arm : {robot::Arm::kRight, robot::Arm::kLeft}) {
+        const robot::JointLimits& lim = pr2.limits(arm);
+        const int off = 7 * static_cast<int>(arm);
+        for (int j = 0; j < 7; ++j) {
+          const double c = centre[off + j], w = lim.velocity[j] * o.period;
+          const double lo = std::isfinite(lim.lower[j]) ? lim.lower[j] : c - M_PI;
+          const double hi = std::isfinite(lim.upper[j]) ? lim.upper[j] : c + M_PI;
+          reach.lower[off + j] = std::max(lo, c - w);
+          reach.upper[off + j] = std::min(hi, c + w);
+          range.lower[off + j] = lo;
+          range.upper[off + j] = hi;
+        }
+      }
+      const bool alarm = std::isfinite(r.p_pred) && r.p_pred >= o.threshold;
+      const Eigen::VectorXd decided = r.u_decided.allFinite() ? r.u_decided : sent;
+      std::vector<core::Box> boxes;
+      for (double radius : {0.05, 0.2}) {
+        core::Box b = reach;
+        b.lower = b.lower.cwiseMax((decided.array() - radius).matrix());
+        b.upper = b.upper.cwiseMin((decided.array() + radius).matrix());
+        b.lower = b.lower.cwiseMin(b.upper);  // a decided control outside the reach: a point
+        boxes.push_back(b);
+      }
+      boxes.push_back(reach);
+      boxes.push_back(range);
+      std::vector<Eigen::VectorXd> starts = {decided, sent};
+      nlohmann::json floors = nlohmann::json::array();
+      double previous = 1.0;
+      ++t.steps;
+      if (alarm) {
+        ++t.alarms;
+        t.sum_p_alarm += r.p_pred;
+      }
+      for (size_t b = 0; b < boxes.size(); ++b) {
+        starts.push_back(0.5 * (boxes[b].lower + boxes[b].upper));
+        // Each box contains the previous one: its floor is at most the previous floor.
+        const double fl =
+            std::min(previous, Floor(f, solver.get(), boxes[b], starts, o.iterations));
+        previous = fl;
+        floors.push_back(fl);
+        if (alarm) {
+          t.sum_floor[b] += fl;
+          if (fl < o.threshold) ++t.avoidable[b];
+        }
+      }
+      steps.push_back({{"trace", base},
+                       {"attempt", r.attempt},
+                       {"step", r.step},
+                       {"p_pred", r.p_pred},
+                       {"p_replayed", replayed},
+                       {"floors", floors}});
+      model.Step(state, r.x, &next, &y);
+      state = next;
+      prev_sent = sent;
+    }
+  }
+  if (used == 0)
+    throw std::invalid_argument("p-floor: no trace of condition '" + o.condition + "' in " +
+                                o.traces);
+  std::ostringstream md;
+  md << "# Could a control have kept p_pred under " << o.threshold << "?\n\n"
+     << "`assistopt robot p-floor --prepared " << o.prepared << " --traces " << o.traces
+     << " --condition " << o.condition << "`: " << used
+     << " traced episodes replayed through their models; at every step the model's p_{t+1} "
+        "minimised over u by L-BFGS (NLopt, "
+     << o.iterations
+     << " iterations per start; starts: the decided control, the sent one, each box's centre) "
+        "in four nested boxes: within 0.05 rad of the decided control (nsgd's 5 steps of 0.01 "
+        "rad stay inside it) and within 0.2 rad, both inside the step's reach; the step's reach "
+        "(every joint of both arms within its velocity limit x "
+     << o.period
+     << " s of the control sent the step before, inside the joint limits: a superset of the "
+        "controller's B_t); the whole joint range. Alarm: the traced p_pred >= "
+     << o.threshold << " (where the paper's rule aborts).\n\n"
+     << "| phase | traces | steps | replay vs traced p_pred (max abs) | alarm steps | mean p_pred "
+        "there |";
+  for (const std::string& b : kBoxNames) md << " alarms avoidable in " << b << " (mean floor) |";
+  md << "\n|---|---|---|---|---|---|";
+  for (size_t b = 0; b < kBoxNames.size(); ++b) md << "---|";
+  md << "\n";
+  nlohmann::json summary = nlohmann::json::object();
+  for (const auto& [phase, t] : tally) {
+    const double a = std::max(1, t.alarms);
+    md << "| " << phase << " | " << t.traces << " | " << t.steps << " | "
+       << Fixed(t.worst_replay, 6) << " | " << t.alarms << " | " << Fixed(t.sum_p_alarm / a, 3)
+       << " |";
+    nlohmann::json boxes = nlohmann::json::array();
+    for (size_t b = 0; b < kBoxNames.size(); ++b) {
+      md << " " << t.avoidable[b] << " / " << t.alarms << " (" << Fixed(t.sum_floor[b] / a, 3)
+         << ") |";
+      boxes.push_back({{"box", kBoxNames[b]},
+                       {"alarms_avoidable", t.avoidable[b]},
+                       {"mean_floor_at_alarms", t.sum_floor[b] / a}});
+    }
+    md << "\n";
+    summary[phase] = {{"traces", t.traces}, {"steps", t.steps},
+                      {"alarms", t.alarms}, {"worst_replay_error", t.worst_replay},
+                      {"boxes", boxes},     {"mean_p_pred_at_alarms", t.sum_p_alarm / a}};
+  }
+  core::WriteFileAtomically(out + ".md", md.str());
+  core::WriteFileAtomically(out + ".json",
+                            nlohmann::json{{"summary", summary}, {"steps", steps}}.dump(1));
+  std::cout << md.str();
+  return summary;
+}
+
+}  // namespace assistopt::experiments
