@@ -30,6 +30,13 @@ bool WashSuccess::IsValid(std::string* error) const {
 std::string SolverSpec::Label() const {
   std::ostringstream os;
   os << name;
+  // Options in the label, so one run can hold a solver at several settings (distinct keys).
+  if (!options.empty()) {
+    os << "[";
+    for (auto it = options.begin(); it != options.end(); ++it)
+      os << (it == options.begin() ? "" : ",") << it->first << "=" << it->second;
+    os << "]";
+  }
   if (p_constraint) os << "+p<=" << p_max;
   return os.str();
 }

@@ -45,7 +45,7 @@ struct SolverSpec {
   std::map<std::string, std::string> options;
   bool p_constraint = false;
   double p_max = 0.5;
-  std::string Label() const;  // "nsgd", "ipopt+p<=0.5"
+  std::string Label() const;  // "nsgd", "ipopt+p<=0.5", "nsgd[epsilon=0.04]"
 };
 
 // The recovery of the washing episodes: the dish released 10 cm above the basin floor (at

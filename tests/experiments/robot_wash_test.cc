@@ -142,6 +142,9 @@ TEST(PlanAblation, CrossesObjectsSeedsConditionsAndSolversWithTrainingSeedsInTur
   EXPECT_EQ(plan[5].Key(), "rinse/test_fork/s5001/t1/full_bp/nlopt:lbfgs");
   EXPECT_EQ(plan[6].solver.Label(), "ipopt+p<=0.5");
   EXPECT_TRUE(plan[6].solver.p_constraint);
+  // A solver at two settings in one run: the options are in the label, so the keys differ.
+  SolverSpec wide{.name = "nsgd", .options = {{"epsilon", "0.04"}, {"iterations", "5"}}};
+  EXPECT_EQ(wide.Label(), "nsgd[epsilon=0.04,iterations=5]");
 }
 
 nlohmann::json Record(const std::string& object, const std::string& condition, bool success,
