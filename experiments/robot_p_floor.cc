@@ -7,6 +7,7 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <memory>
 #include <regex>
 #include <sstream>
 #include <stdexcept>
@@ -86,21 +87,35 @@ std::vector<TraceRow> ReadTrace(const std::string& path) {
   return rows;
 }
 
-// The lowest p_{t+1} the model predicts over u in `box`, searched from each start.
+// The lowest p_{t+1} the model predicts over u in `box`, searched from each start; its u in
+// *argmin.
 double Floor(const core::ControlObjective& objective, core::Optimizer* solver, const core::Box& box,
-             const std::vector<Eigen::VectorXd>& starts, int iterations) {
-  double best = 1.0;
+             const std::vector<Eigen::VectorXd>& starts, int iterations, Eigen::VectorXd* argmin) {
+  double best = 2.0;
+  auto keep = [&](const Eigen::VectorXd& u) {
+    double cost = 0.0;
+    if (!objective.Evaluate(u.data(), &cost, nullptr)) return;
+    const double p = objective.LastAssistance()[0];
+    if (p < best) {
+      best = p;
+      *argmin = u;
+    }
+  };
   for (Eigen::VectorXd u : starts) {
     box.Project(u);
-    double cost = 0.0;
-    if (objective.Evaluate(u.data(), &cost, nullptr))
-      best = std::min(best, objective.LastAssistance()[0]);
+    keep(u);
     solver->Minimize(objective, box, {.max_iterations = iterations}, &u);
-    if (objective.Evaluate(u.data(), &cost, nullptr))
-      best = std::min(best, objective.LastAssistance()[0]);
+    keep(u);
   }
   return best;
 }
+
+// Another training seed's model on the same trace: its own LSTM state (the same inputs).
+struct Peer {
+  const core::AutoregressiveModel* model;
+  core::LstmState state;
+  std::unique_ptr<core::ControlObjective> objective;
+};
 
 // The boxes the floor is searched in, smallest first: around the decided control (the
 // start of nsgd's 5 steps of 0.01 rad: its whole path lies within 0.05 of it) and 0.2 rad,
@@ -113,6 +128,11 @@ struct Tally {
   double worst_replay = 0.0, sum_p_alarm = 0.0;
   std::vector<int> avoidable = std::vector<int>(kBoxNames.size(), 0);
   std::vector<double> sum_floor = std::vector<double>(kBoxNames.size(), 0.0);
+  // The other training seeds' models at each box's minimiser (where there are any).
+  int peered_alarms = 0;
+  double sum_peer_decided = 0.0;  // their mean p at the decided control
+  std::vector<double> sum_peer = std::vector<double>(kBoxNames.size(), 0.0);
+  std::vector<int> peers_agree = std::vector<int>(kBoxNames.size(), 0);
 };
 
 std::string Fixed(double v, int digits) {
@@ -154,9 +174,22 @@ nlohmann::json PFloor(const PFloorOptions& o, const std::string& out) {
     ++used;
     const std::string model_path =
         o.prepared + "/" + phase + "/models/model_seed" + seed + ".model";
-    if (!models.count(model_path)) models.emplace(model_path, core::LoadModel(model_path, layout));
-    const core::AutoregressiveModel& model = models.at(model_path);
+    auto load = [&](const std::string& path) -> const core::AutoregressiveModel& {
+      if (!models.count(path)) models.emplace(path, core::LoadModel(path, layout));
+      return models.at(path);
+    };
+    const core::AutoregressiveModel& model = load(model_path);
     core::ControlObjective f(model, objective_options);
+    std::vector<Peer> peers;
+    for (const auto& e : fs::directory_iterator(o.prepared + "/" + phase + "/models")) {
+      const std::string p = e.path().string();
+      if (e.path().extension() != ".model" || fs::equivalent(e.path(), model_path)) continue;
+      const core::AutoregressiveModel& peer = load(p);
+      peers.push_back({&peer, peer.InitialState(),
+                       std::make_unique<core::ControlObjective>(peer, objective_options)});
+    }
+    std::sort(peers.begin(), peers.end(),
+              [](const Peer& a, const Peer& b) { return a.model < b.model; });
     Tally& t = tally[phase];
     ++t.traces;
     const std::vector<TraceRow> rows = ReadTrace(file.string());
@@ -167,6 +200,7 @@ nlohmann::json PFloor(const PFloorOptions& o, const std::string& out) {
       if (r.attempt != current_attempt) {
         current_attempt = r.attempt;
         state = model.InitialState();
+        for (Peer& peer : peers) peer.state = peer.model->InitialState();
         prev_sent.resize(0);
       }
       if (r.refused || !r.x.allFinite()) continue;  // nothing committed
@@ -216,16 +250,45 @@ nlohmann::json PFloor(const PFloorOptions& o, const std::string& out) {
         ++t.alarms;
         t.sum_p_alarm += r.p_pred;
       }
+      for (Peer& peer : peers)
+        peer.objective->Reset(peer.state, s, p_in, core::ControlReferences::None(layout));
+      auto peer_mean_at = [&](const Eigen::VectorXd& u) {
+        double mean = 0.0;
+        for (Peer& peer : peers) {
+          double c = 0.0;
+          peer.objective->Evaluate(u.data(), &c, nullptr);
+          mean += peer.objective->LastAssistance()[0] / static_cast<double>(peers.size());
+        }
+        return mean;
+      };
+      if (alarm && !peers.empty()) {
+        ++t.peered_alarms;
+        t.sum_peer_decided += peer_mean_at(decided);
+      }
+      nlohmann::json peer_p = nlohmann::json::array();
+      Eigen::VectorXd best_u = decided;
       for (size_t b = 0; b < boxes.size(); ++b) {
         starts.push_back(0.5 * (boxes[b].lower + boxes[b].upper));
         // Each box contains the previous one: its floor is at most the previous floor.
-        const double fl =
-            std::min(previous, Floor(f, solver.get(), boxes[b], starts, o.iterations));
+        Eigen::VectorXd u_b;
+        const double fl_b = Floor(f, solver.get(), boxes[b], starts, o.iterations, &u_b);
+        if (fl_b < previous) best_u = u_b;
+        const double fl = std::min(previous, fl_b);
         previous = fl;
         floors.push_back(fl);
+        // What the other seeds' models predict at that control.
+        double peer_mean = std::numeric_limits<double>::quiet_NaN();
+        if (!peers.empty()) {
+          peer_mean = peer_mean_at(best_u);
+          peer_p.push_back(peer_mean);
+        }
         if (alarm) {
           t.sum_floor[b] += fl;
           if (fl < o.threshold) ++t.avoidable[b];
+          if (!peers.empty()) {
+            t.sum_peer[b] += peer_mean;
+            if (fl < o.threshold && peer_mean < o.threshold) ++t.peers_agree[b];
+          }
         }
       }
       steps.push_back({{"trace", base},
@@ -233,9 +296,14 @@ nlohmann::json PFloor(const PFloorOptions& o, const std::string& out) {
                        {"step", r.step},
                        {"p_pred", r.p_pred},
                        {"p_replayed", replayed},
-                       {"floors", floors}});
+                       {"floors", floors},
+                       {"peers_at_floor", peer_p}});
       model.Step(state, r.x, &next, &y);
       state = next;
+      for (Peer& peer : peers) {
+        peer.model->Step(peer.state, r.x, &next, &y);
+        peer.state = next;
+      }
       prev_sent = sent;
     }
   }
@@ -263,7 +331,7 @@ nlohmann::json PFloor(const PFloorOptions& o, const std::string& out) {
   md << "\n|---|---|---|---|---|---|";
   for (size_t b = 0; b < kBoxNames.size(); ++b) md << "---|";
   md << "\n";
-  nlohmann::json summary = nlohmann::json::object();
+  nlohmann::json summary = nlohmann::json::object(), peers_json = nlohmann::json::object();
   for (const auto& [phase, t] : tally) {
     const double a = std::max(1, t.alarms);
     md << "| " << phase << " | " << t.traces << " | " << t.steps << " | "
@@ -278,9 +346,38 @@ nlohmann::json PFloor(const PFloorOptions& o, const std::string& out) {
                        {"mean_floor_at_alarms", t.sum_floor[b] / a}});
     }
     md << "\n";
+    nlohmann::json peer_boxes = nlohmann::json::array();
+    for (size_t b = 0; b < kBoxNames.size(); ++b) {
+      const double pa = std::max(1, t.peered_alarms);
+      peer_boxes.push_back({{"box", kBoxNames[b]},
+                            {"mean_peer_p_at_minimiser", t.sum_peer[b] / pa},
+                            {"alarms_avoidable_and_peers_agree", t.peers_agree[b]}});
+    }
+    peers_json[phase] = {
+        {"alarms", t.peered_alarms},
+        {"mean_peer_p_at_decided", t.sum_peer_decided / std::max(1, t.peered_alarms)},
+        {"boxes", peer_boxes}};
     summary[phase] = {{"traces", t.traces}, {"steps", t.steps},
                       {"alarms", t.alarms}, {"worst_replay_error", t.worst_replay},
                       {"boxes", boxes},     {"mean_p_pred_at_alarms", t.sum_p_alarm / a}};
+  }
+  md << "\nThe other training seeds' models (their own replayed states) at each box's minimiser: "
+        "their mean p there, and the alarms the minimiser avoids for the episode's model and for "
+        "their mean alike (a control that lowers one model's p but not the others' exploits "
+        "that model, not the task).\n\n| phase | alarms | peers' p at the decided control |";
+  for (const std::string& b : kBoxNames) md << " " << b << ": peers' p (agree) |";
+  md << "\n|---|---|---|";
+  for (size_t b = 0; b < kBoxNames.size(); ++b) md << "---|";
+  md << "\n";
+  for (const auto& [phase, t] : tally) {
+    const double pa = std::max(1, t.peered_alarms);
+    md << "| " << phase << " | " << t.peered_alarms << " | " << Fixed(t.sum_peer_decided / pa, 3)
+       << " |";
+    for (size_t b = 0; b < kBoxNames.size(); ++b)
+      md << " " << Fixed(t.sum_peer[b] / pa, 3) << " (" << t.peers_agree[b] << " / "
+         << t.peered_alarms << ") |";
+    md << "\n";
+    summary[phase]["peers"] = peers_json[phase];
   }
   core::WriteFileAtomically(out + ".md", md.str());
   core::WriteFileAtomically(out + ".json",

@@ -9,7 +9,10 @@
 // over u (L-BFGS through NLopt, 100 iterations, from the decided u and from the box's centre)
 // in two boxes: the step's reach (each joint within velocity limit x period of the control
 // sent at the step before, inside the joint limits: both arms free, a superset of the
-// controller's B_t, which pins the fixed arm), and the whole joint range.
+// controller's B_t, which pins the fixed arm), and the whole joint range. The other training
+// seeds' models of the phase (each replaying its own state on the same inputs) are asked
+// what they predict at each minimiser: a control that lowers one model's p but not theirs
+// exploits that model.
 //
 // Replays are exact only where the run committed the control it sent
 // (washing.controller.commit_u: sent, the default) and every step sent one: use traces of

@@ -292,6 +292,13 @@ TEST(PFloor, ReplaysTracesAndFindsTheLowestPInNestedBoxes) {
     const std::string prepared = dir + "/" + name;
     fs::create_directories(prepared + "/rinse/models");
     core::SaveModel(model, prepared + "/rinse/models/model_seed1.model");
+    if (name == "random") {  // a second seed's model: the peers' check
+      core::LstmWeights w2(core::LstmShape{layout.dim(), 8, layout.dim()});
+      w2.InitializeUniform(rng);
+      core::AutoregressiveModel peer(layout, core::Normalizer(layout.dim()), w2);
+      robot::washing::StorePreprocessConfig(peer, robot::washing::PreprocessConfig{});
+      core::SaveModel(peer, prepared + "/rinse/models/model_seed2.model");
+    }
     const std::string traces = prepared + "/traces";
     fs::create_directories(traces);
     const WashEpisodeResult r =
@@ -316,6 +323,15 @@ TEST(PFloor, ReplaysTracesAndFindsTheLowestPInNestedBoxes) {
         previous = f.get<double>();
       }
       if (name == "constant") EXPECT_NEAR(previous, 0.9, 1e-9);  // p ignores u
+    }
+    const nlohmann::json& peers = rinse.at("peers");
+    EXPECT_EQ(peers.at("alarms").get<int>(), name == "random" ? 6 : 0) << name;
+    for (const nlohmann::json& step : all.at("steps")) {
+      ASSERT_EQ(step.at("peers_at_floor").size(), name == "random" ? 4u : 0u);
+      for (const nlohmann::json& q : step.at("peers_at_floor")) {
+        EXPECT_GE(q.get<double>(), 0.0);
+        EXPECT_LE(q.get<double>(), 1.0);
+      }
     }
     if (name == "random") {
       // A model whose p depends on u: the joint range reaches below the decided control's p.
