@@ -1,9 +1,6 @@
 #include "core/float_control_pass.h"
 
 namespace assistopt::core {
-namespace {
-int RoundUp16(int n) { return (n + 15) / 16 * 16; }
-}  // namespace
 
 FloatControlPass::FloatControlPass(const LstmWeights& weights, const Layout& layout,
                                    InferenceKernel kernel)
@@ -12,37 +9,25 @@ FloatControlPass::FloatControlPass(const LstmWeights& weights, const Layout& lay
       s_dim_(layout.s_dim()),
       u_dim_(layout.u_dim()),
       out_(weights.shape().output) {
-  const int rows = RoundUp16(4 * h_);
+  const int rows = PaddedRows(4 * h_);
   const auto W = weights.W();
   const Range u = layout.u();
-  Eigen::MatrixXf fixed = Eigen::MatrixXf::Zero(rows, s_dim_ + 1 + h_);
-  fixed.topLeftCorner(4 * h_, s_dim_) = W.leftCols(s_dim_).cast<float>();
-  fixed.block(0, s_dim_, 4 * h_, 1) = W.col(layout.p_index()).cast<float>();
-  fixed.block(0, s_dim_ + 1, 4 * h_, h_) = weights.U().cast<float>();
-  Eigen::MatrixXf w_u = Eigen::MatrixXf::Zero(rows, u_dim_);
-  w_u.topRows(4 * h_) = W.middleCols(u.begin, u_dim_).cast<float>();
+  Eigen::MatrixXf fixed(4 * h_, s_dim_ + 1 + h_);
+  fixed << W.leftCols(s_dim_).cast<float>(), W.col(layout.p_index()).cast<float>(),
+      weights.U().cast<float>();
+  Eigen::MatrixXf w_u = W.middleCols(u.begin, u_dim_).cast<float>();
   bias_ = Eigen::VectorXf::Zero(rows);
   bias_.head(4 * h_) = weights.b().cast<float>();
-  // sigma(z) = (1 + tanh(z / 2)) / 2: the i, f and o rows are halved (the g rows are tanh).
-  for (int r = 0; r < 4 * h_; ++r) {
-    if (r >= 2 * h_ && r < 3 * h_) continue;
-    fixed.row(r) *= 0.5f;
-    w_u.row(r) *= 0.5f;
-    bias_[r] *= 0.5f;
-  }
+  HalveSigmoidGateRows(h_, fixed);
+  HalveSigmoidGateRows(h_, w_u);
+  HalveSigmoidGateRows(h_, bias_);
   fixed_.Assign(fixed, kernel_);
   w_u_.Assign(w_u, kernel_);
-  Eigen::MatrixXf head = Eigen::MatrixXf::Zero(RoundUp16(out_), h_);
-  head.topRows(out_) = weights.V().cast<float>();
-  head_.Assign(head, kernel_);
-  head_bias_ = Eigen::VectorXf::Zero(RoundUp16(out_));
+  head_.Assign(weights.V().cast<float>(), kernel_);
+  head_bias_ = Eigen::VectorXf::Zero(PaddedRows(out_));
   head_bias_.head(out_) = weights.d().cast<float>();
-  Eigen::MatrixXf head_t = Eigen::MatrixXf::Zero(RoundUp16(h_), out_);
-  head_t.topRows(h_) = weights.V().transpose().cast<float>();
-  head_t_.Assign(head_t, kernel_);
-  Eigen::MatrixXf w_u_t = Eigen::MatrixXf::Zero(RoundUp16(u_dim_), 4 * h_);
-  w_u_t.topRows(u_dim_) = W.middleCols(u.begin, u_dim_).transpose().cast<float>();
-  w_u_t_.Assign(w_u_t, kernel_);
+  head_t_.Assign(weights.V().transpose().cast<float>(), kernel_);
+  w_u_t_.Assign(W.middleCols(u.begin, u_dim_).transpose().cast<float>(), kernel_);
 
   fixed_in_.setZero(s_dim_ + 1 + h_);
   a_fixed_ = bias_;
@@ -50,11 +35,11 @@ FloatControlPass::FloatControlPass(const LstmWeights& weights, const Layout& lay
   u_n_.setZero(u_dim_);
   gates_.setZero(rows);
   for (auto* v : {&cell_, &tanh_cell_, &hidden_}) v->setZero(h_);
-  y_.setZero(RoundUp16(out_));
+  y_.setZero(PaddedRows(out_));
   dy_.setZero(out_);
-  dh_.setZero(RoundUp16(h_));
+  dh_.setZero(PaddedRows(h_));
   da_.setZero(4 * h_);
-  du_.setZero(RoundUp16(u_dim_));
+  du_.setZero(PaddedRows(u_dim_));
 }
 
 void FloatControlPass::Reset(const Eigen::VectorXd& s_n, double p_prev, const LstmState& state) {

@@ -266,9 +266,11 @@ InferenceKernel ResolveKernel(InferenceKernel kernel, const char* who) {
   return kernel;
 }
 
-void FloatPanel::Assign(const Eigen::MatrixXf& m, InferenceKernel kernel) {
-  rows_ = static_cast<int>(m.rows());
-  cols_ = static_cast<int>(m.cols());
+void FloatPanel::Assign(const Eigen::MatrixXf& unpadded, InferenceKernel kernel) {
+  rows_ = PaddedRows(static_cast<int>(unpadded.rows()));
+  cols_ = static_cast<int>(unpadded.cols());
+  Eigen::MatrixXf m = Eigen::MatrixXf::Zero(rows_, cols_);
+  m.topRows(unpadded.rows()) = unpadded;
   const size_t bytes =
       std::max<size_t>(64, (static_cast<size_t>(rows_) * cols_ * sizeof(float) + 63) / 64 * 64);
   float* p = static_cast<float*>(std::aligned_alloc(64, bytes));

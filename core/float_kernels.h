@@ -28,9 +28,22 @@ bool CpuHas(InferenceKernel kernel);
 // std::invalid_argument naming `who` and the kernel.
 InferenceKernel ResolveKernel(InferenceKernel kernel, const char* who);
 
+// n rounded up to a multiple of 16: the rows of a FloatPanel holding n rows, and so the size
+// of the output buffer a Product with it writes.
+inline int PaddedRows(int n) { return (n + 15) / 16 * 16; }
+
+// sigma(z) = (1 + tanh(z / 2)) / 2: halves the i, f and o rows of `gates` (rows ordered as
+// the LSTM's i, f, g, o, `hidden` each; a matrix or the bias), so that one tanh pass over
+// every gate gives tanh for g and 2 sigma - 1 for the others.
+template <class Gates>
+void HalveSigmoidGateRows(int hidden, Gates& gates) {
+  gates.topRows(2 * hidden) *= 0.5f;
+  gates.middleRows(3 * hidden, hidden) *= 0.5f;
+}
+
 class FloatPanel {
  public:
-  // `m`'s rows must be a multiple of 16 for the vector kernels.
+  // Stores `m` with its rows zero-padded to PaddedRows(m.rows()) (the vector kernels' blocks).
   void Assign(const Eigen::MatrixXf& m, InferenceKernel kernel);
   int rows() const { return rows_; }
   int cols() const { return cols_; }

@@ -16,24 +16,16 @@ InferenceLstm::InferenceLstm(const LstmWeights& weights, InferenceKernel kernel)
     : shape_(weights.shape()) {
   kernel_ = ResolveKernel(kernel, "InferenceLstm");
   const int h = shape_.hidden, in = shape_.input;
-  rows_ = (4 * h + 15) / 16 * 16;
-  Eigen::MatrixXf wu = Eigen::MatrixXf::Zero(rows_, in + h);
+  rows_ = PaddedRows(4 * h);
+  Eigen::MatrixXf wu(4 * h, in + h);
+  wu << weights.W().cast<float>(), weights.U().cast<float>();
   bias_ = Eigen::VectorXf::Zero(rows_);
-  wu.topLeftCorner(4 * h, in) = weights.W().cast<float>();
-  wu.block(0, in, 4 * h, h) = weights.U().cast<float>();
   bias_.head(4 * h) = weights.b().cast<float>();
-  // sigma(z) = (1 + tanh(z / 2)) / 2: the i, f and o rows are halved so one tanh pass
-  // serves every gate (the g rows, 2h..3h, are tanh already).
-  for (int r = 0; r < 4 * h; ++r) {
-    if (r >= 2 * h && r < 3 * h) continue;
-    wu.row(r) *= 0.5f;
-    bias_[r] *= 0.5f;
-  }
+  HalveSigmoidGateRows(h, wu);
+  HalveSigmoidGateRows(h, bias_);
   wu_.Assign(wu, kernel_);
-  const int out_rows = (shape_.output + 15) / 16 * 16;
-  Eigen::MatrixXf head = Eigen::MatrixXf::Zero(out_rows, h);
-  head.topRows(shape_.output) = weights.V().cast<float>();
-  head_.Assign(head, kernel_);
+  const int out_rows = PaddedRows(shape_.output);
+  head_.Assign(weights.V().cast<float>(), kernel_);
   head_bias_ = Eigen::VectorXf::Zero(out_rows);
   head_bias_.head(shape_.output) = weights.d().cast<float>();
   xh_.resize(in + h);
