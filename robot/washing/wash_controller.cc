@@ -322,17 +322,14 @@ void WashController::SendAndCommit(Pr2Driver& driver, const PhaseReferences& ref
     rec->velocity_clamped = rec->velocity_clamped || rep.velocity_clamped;
   }
   if (rec->position_clamped || rec->velocity_clamped) ++result->driver_clamps;
-  const core::Layout& layout = model_.layout();
-  x_.head(layout.s_dim()) = s_;
-  x_.segment(layout.u().begin, layout.u_dim()) = rec->u_sent;
-  x_[layout.p_index()] = p_input_;
-  rec->x = x_;
   if (options_.commit_u == CommitU::kMeasured) {
     pending_ = true;
     pending_s_ = s_;
+    AssembleX(s_, rec->u_sent);
   } else {
     Commit(s_, rec->u_sent);
   }
+  rec->x = x_;
   if (const std::optional<bool> f = refs.FaucetAt(k); f && *f != faucet_on_) {
     if (driver.SetFaucet(*f)) {
       faucet_on_ = *f;
@@ -342,11 +339,16 @@ void WashController::SendAndCommit(Pr2Driver& driver, const PhaseReferences& ref
   }
 }
 
-void WashController::Commit(const Eigen::VectorXd& s, const JointVector& u) {
+void WashController::AssembleX(const Eigen::VectorXd& s, const JointVector& u) {
   const core::Layout& layout = model_.layout();
   x_.head(layout.s_dim()) = s;
   x_.segment(layout.u().begin, layout.u_dim()) = u;
   x_[layout.p_index()] = p_input_;
+}
+
+void WashController::Commit(const Eigen::VectorXd& s, const JointVector& u) {
+  const core::Layout& layout = model_.layout();
+  AssembleX(s, u);
   model_.Step(controller_->state(), x_, &scratch_, &x_next_);  // p_{t+1}, as Commit computes it
   controller_->Commit(s, u);
   const double p_next = x_next_[layout.p_index()];

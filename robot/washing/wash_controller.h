@@ -255,7 +255,9 @@ class WashController {
   // Reads and preprocesses s_t into s_; false (rec->error set) when refused or non-finite.
   bool ReadState(Pr2Driver& driver, JointState* js, StepRecord* rec);
   JointVector measured_ = JointVector::Zero();  // angles read at this step
-  // Commits x_t (and sets p_input_ to the model's p_{t+1}) with the control u.
+  // x_ = (s, u, p_input_).
+  void AssembleX(const Eigen::VectorXd& s, const JointVector& u);
+  // Commits x_t = AssembleX(s, u) (and sets p_input_ to the model's p_{t+1}).
   void Commit(const Eigen::VectorXd& s, const JointVector& u);
   // Commands both arms with u, commits x_t (or, with commit_u measured, keeps it for the
   // next read), switches the faucet when due.
