@@ -17,6 +17,7 @@
 #include "core/control_objective.h"
 #include "core/model.h"
 #include "robot/pr2_model.h"
+#include "robot/washing/wash_controller.h"
 #include "solvers/registry.h"
 
 namespace assistopt::experiments {
@@ -155,7 +156,11 @@ nlohmann::json PFloor(const PFloorOptions& o, const std::string& out) {
   std::sort(files.begin(), files.end());
   const robot::Pr2Model pr2({.torso_lift = o.torso_lift});
   const core::Layout layout = core::Layout::Washing();
-  std::map<std::string, core::AutoregressiveModel> models;
+  std::map<std::string, core::AutoregressiveModel> models;  // loaded once, by path
+  auto load = [&](const std::string& path) -> const core::AutoregressiveModel& {
+    if (!models.count(path)) models.emplace(path, core::LoadModel(path, layout));
+    return models.at(path);
+  };
   auto solver = solvers::MakeOptimizer("nlopt:lbfgs");
   core::ControlObjectiveOptions objective_options;
   objective_options.beta_s = objective_options.beta_u = 0.0;  // p alone: BCE to 0 is monotone
@@ -174,10 +179,6 @@ nlohmann::json PFloor(const PFloorOptions& o, const std::string& out) {
     ++used;
     const std::string model_path =
         o.prepared + "/" + phase + "/models/model_seed" + seed + ".model";
-    auto load = [&](const std::string& path) -> const core::AutoregressiveModel& {
-      if (!models.count(path)) models.emplace(path, core::LoadModel(path, layout));
-      return models.at(path);
-    };
     const core::AutoregressiveModel& model = load(model_path);
     core::ControlObjective f(model, objective_options);
     std::vector<Peer> peers;
@@ -215,19 +216,15 @@ nlohmann::json PFloor(const PFloorOptions& o, const std::string& out) {
       if (std::isfinite(replayed) && std::isfinite(r.p_pred))
         t.worst_replay = std::max(t.worst_replay, std::abs(replayed - r.p_pred));
       const Eigen::VectorXd centre = prev_sent.size() ? prev_sent : sent;
-      core::Box reach{Eigen::VectorXd(kJoints), Eigen::VectorXd(kJoints)};
-      core::Box range = reach;
+      const core::Box reach = robot::washing::WashController::ReachBox(pr2, centre, o.period, 1.0);
+      core::Box range = reach;  // the joint limits; a continuous joint within pi of the centre
       for (robot::Arm arm : {robot::Arm::kRight, robot::Arm::kLeft}) {
         const robot::JointLimits& lim = pr2.limits(arm);
         const int off = 7 * static_cast<int>(arm);
         for (int j = 0; j < 7; ++j) {
-          const double c = centre[off + j], w = lim.velocity[j] * o.period;
-          const double lo = std::isfinite(lim.lower[j]) ? lim.lower[j] : c - M_PI;
-          const double hi = std::isfinite(lim.upper[j]) ? lim.upper[j] : c + M_PI;
-          reach.lower[off + j] = std::max(lo, c - w);
-          reach.upper[off + j] = std::min(hi, c + w);
-          range.lower[off + j] = lo;
-          range.upper[off + j] = hi;
+          const double c = centre[off + j];
+          range.lower[off + j] = std::isfinite(lim.lower[j]) ? lim.lower[j] : c - M_PI;
+          range.upper[off + j] = std::isfinite(lim.upper[j]) ? lim.upper[j] : c + M_PI;
         }
       }
       const bool alarm = std::isfinite(r.p_pred) && r.p_pred >= o.threshold;

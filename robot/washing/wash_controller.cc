@@ -219,9 +219,8 @@ WashController::WashController(const core::AutoregressiveModel& model,
 
 WashController::~WashController() = default;
 
-core::Box WashController::StepBox(const Pr2Model& model, const JointVector& measured, Arm fixed_arm,
-                                  const ArmVector& fixed_target, double period,
-                                  double velocity_scale) {
+core::Box WashController::ReachBox(const Pr2Model& model, const JointVector& measured,
+                                   double period, double velocity_scale) {
   core::Box b{Eigen::VectorXd(kNumArmJoints), Eigen::VectorXd(kNumArmJoints)};
   for (Arm arm : {Arm::kRight, Arm::kLeft}) {
     const JointLimits& lim = model.limits(arm);
@@ -232,6 +231,13 @@ core::Box WashController::StepBox(const Pr2Model& model, const JointVector& meas
       b.upper[Offset(arm) + j] = std::min(lim.upper[j], c[j] + w);
     }
   }
+  return b;
+}
+
+core::Box WashController::StepBox(const Pr2Model& model, const JointVector& measured, Arm fixed_arm,
+                                  const ArmVector& fixed_target, double period,
+                                  double velocity_scale) {
+  core::Box b = ReachBox(model, measured, period, velocity_scale);
   PinArm(model, fixed_arm, fixed_target, measured, &b);
   return b;
 }

@@ -238,6 +238,10 @@ class WashController {
   // the next tick): a simulator samples its ground truth here, a logger writes the step.
   using StepObserver = std::function<void(const StepRecord&)>;
   void set_step_observer(StepObserver observer) { observer_ = std::move(observer); }
+  // Both arms within velocity limit x velocity_scale x period of the measured angles (clamped
+  // into the joint limits), inside the limits: B_t before the fixed arm is pinned.
+  static core::Box ReachBox(const Pr2Model& model, const JointVector& measured, double period,
+                            double velocity_scale);
   // The per-step box B_t (exposed for tests): see the header comment.
   static core::Box StepBox(const Pr2Model& model, const JointVector& measured, Arm fixed_arm,
                            const ArmVector& fixed_target, double period, double velocity_scale);
