@@ -14,6 +14,7 @@
 #include "core/atomic_file.h"
 #include "core/parallel_for.h"
 #include "experiments/plot_script.h"
+#include "experiments/robot_prepare.h"
 #include "robot/washing/figures.h"
 #include "solvers/registry.h"
 
@@ -352,11 +353,46 @@ std::vector<AblationCell> PoolAblation(const std::vector<nlohmann::json>& episod
   return cells;
 }
 
+namespace {
+
+// The models learned one scene's dynamics (how far a press moves the dish, how the efforts
+// respond): washing them in another grasp or torso height would grade the scene change,
+// not the controller. The prepared data's report records its scene.
+void CheckTaughtInTheSameScene(const AblationConfig& config, const std::string& prepared) {
+  const std::string file = prepared + "/data.json";
+  if (!fs::exists(file)) return;  // models copied without their report: nothing to compare
+  nlohmann::json sim;
+  try {
+    sim = nlohmann::json::parse(core::ReadFile(file)).at("config").at("sim");
+  } catch (const std::exception& e) {
+    throw std::runtime_error("robot ablation: " + file + ": no readable config.sim (" + e.what() +
+                             ")");
+  }
+  // Runs from before the grasp keys existed used the defaults.
+  nlohmann::json taught = GraspConfigJson(robot::sim::GraspOptions{});
+  if (sim.contains("grasp")) taught.update(sim["grasp"]);
+  const nlohmann::json washing = GraspConfigJson(config.wash.sim.sim.grasp);
+  auto mismatch = [&](const std::string& key, const std::string& was, const std::string& is) {
+    throw std::invalid_argument("robot ablation: the models in " + prepared +
+                                " were taught with sim." + key + " = " + was + " but washing.sim." +
+                                key + " = " + is + ": wash in the scene the models were taught in");
+  };
+  for (const auto& [key, value] : washing.items())
+    if (taught.value(key, nlohmann::json()) != value)
+      mismatch("grasp." + key, taught.value(key, nlohmann::json()).dump(), value.dump());
+  const double torso = sim.value("torso_lift", config.wash.sim.torso_lift);
+  if (std::abs(torso - config.wash.sim.torso_lift) > 1e-9)
+    mismatch("torso_lift", std::to_string(torso), std::to_string(config.wash.sim.torso_lift));
+}
+
+}  // namespace
+
 nlohmann::json RunAblation(const AblationConfig& config, const std::string& prepared,
                            const std::string& out, const nlohmann::json& run_record,
                            std::ostream* progress) {
   std::string error;
   if (!config.IsValid(&error)) throw std::invalid_argument("robot ablation: " + error);
+  CheckTaughtInTheSameScene(config, prepared);
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<WashEpisodeSpec> plan = PlanAblation(config);
   fs::create_directories(out + "/episodes");

@@ -52,6 +52,9 @@ robot::sim::PersonOptions DefaultOtherPerson();
 // Strict YAML (unknown keys are errors naming file and key); missing keys keep defaults.
 PrepareConfig LoadPrepareConfig(const std::string& path);
 nlohmann::json PrepareConfigJson(const PrepareConfig& config);
+// The `sim.grasp` section as the config writes it (what `robot ablation` compares between
+// the prepared data's scene and its own).
+nlohmann::json GraspConfigJson(const robot::sim::GraspOptions& grasp);
 // Every key the YAML may set, with its type, default and role (docs/config_keys.md).
 std::vector<ConfigKey> PrepareConfigKeys();
 // docs/config/robot_keys.md: the prepare and ablation keys as a Markdown page

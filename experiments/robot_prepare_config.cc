@@ -43,6 +43,12 @@ EnumSpelling<robot::washing::ChangeNorm>::Table() {
           {robot::washing::ChangeNorm::kMaxScaled, "max_scaled"}};
 }
 template <>
+std::vector<std::pair<robot::sim::GraspIntegration, const char*>>
+EnumSpelling<robot::sim::GraspIntegration>::Table() {
+  return {{robot::sim::GraspIntegration::kExplicit, "explicit"},
+          {robot::sim::GraspIntegration::kImplicit, "implicit"}};
+}
+template <>
 std::vector<std::pair<robot::WashPhase, const char*>> EnumSpelling<robot::WashPhase>::Table() {
   std::vector<std::pair<robot::WashPhase, const char*>> t;
   for (robot::WashPhase p : {robot::WashPhase::kRinse, robot::WashPhase::kScrub})
@@ -90,6 +96,15 @@ void BindPreprocess(V& v, robot::washing::PreprocessConfig& p) {
   v("keep_original", p.keep_original);
 }
 
+// The grasp model (robot/sim/sim_pr2.h GraspOptions). The washing section has its own
+// copy: an ablation must wash in the scene its models were taught in.
+template <typename V>
+void BindGrasp(V& v, robot::sim::GraspOptions& g) {
+  v("integration", g.integration);
+  v("min_stiffness", g.min_stiffness);
+  v("min_rot_stiffness", g.min_rot_stiffness);
+}
+
 template <typename V>
 void BindPerson(V& v, robot::sim::PersonOptions& p) {
   // The hold (how hard and how stiffly the person guides; push_force is only the
@@ -123,6 +138,7 @@ void BindPrepare(V& v, PrepareConfig& c) {
     s("torso_lift", c.sim.torso_lift);
     s("steps", c.sim.steps);
     s("scene_seed_offset", c.sim.scene_seed_offset);
+    s.Child("grasp", [&](auto& g) { BindGrasp(g, c.sim.sim.grasp); });
   });
   v.Child("labeller", [&](auto& l) {
     l.Child("literal", [&](auto& s) {
@@ -233,10 +249,19 @@ void BindAblation(V& v, AblationConfig& c) {
   v.Child("sim", [&](auto& s) {
     s("torso_lift", c.wash.sim.torso_lift);
     s("scene_seed_offset", c.wash.sim.scene_seed_offset);
+    s.Child("grasp", [&](auto& g) { BindGrasp(g, c.wash.sim.sim.grasp); });
   });
 }
 
 }  // namespace
+
+nlohmann::json GraspConfigJson(const robot::sim::GraspOptions& grasp) {
+  robot::sim::GraspOptions g = grasp;  // the binder takes references
+  nlohmann::json j = nlohmann::json::object();
+  JsonWriter w(&j);
+  BindGrasp(w, g);
+  return j;
+}
 
 PrepareConfig LoadPrepareConfig(const std::string& path) {
   YAML::Node root;

@@ -44,6 +44,15 @@ bool GraspOptions::IsValid(std::string* error) const {
   if (!(damping_ratio >= 0)) return fail("damping_ratio = " + Num(damping_ratio) + " must be >= 0");
   if (!(max_force > 0 && max_torque > 0)) return fail("max_force and max_torque must be > 0");
   if (!(drop_slip > 0 && drop_rotation > 0)) return fail("drop_slip and drop_rotation must be > 0");
+  if (!(min_stiffness >= 0 && std::isfinite(min_stiffness) && min_rot_stiffness >= 0 &&
+        std::isfinite(min_rot_stiffness))) {
+    return fail("min_stiffness = " + Num(min_stiffness) +
+                " and min_rot_stiffness = " + Num(min_rot_stiffness) + " must be finite and >= 0");
+  }
+  if (integration == GraspIntegration::kExplicit && (min_stiffness > 0 || min_rot_stiffness > 0)) {
+    // Floors made the explicit coupling unstable on the cutlery (robot/README.md, pitfalls).
+    return fail("min_stiffness / min_rot_stiffness need integration: implicit");
+  }
   return true;
 }
 
@@ -180,6 +189,7 @@ struct SimPr2::Impl {
   bool held = false;
   Eigen::Isometry3d grasp = Eigen::Isometry3d::Identity(), grasp0 = Eigen::Isometry3d::Identity();
   double slip = 0, slip_rot = 0;
+  std::vector<mjtNum> jac_hand, jac_dish, jac_rel, minv_jac;  // implicit grasp scratch
   double grasp_load = 0, max_grasp_load = 0;  // friction-ellipse use (since the last view; all)
   std::deque<std::pair<double, double>> slip_history;  // (time, slip fraction), last 0.5 s
   // Task timers (SimMetrics): sponge above the band; meant to press but below it.
@@ -279,6 +289,58 @@ struct SimPr2::Impl {
     for (int r = 0; r < 6; ++r) d->qvel[dish_vadr + r] = 0;
   }
 
+  // Backward Euler on the grasp spring K and damper C between the dish and the hand, both
+  // free to move: with A = J M^-1 J^T the inverse inertia of their relative motion at the
+  // dish point (J = J_hand - J_dish, 6 x nv; the arm chain included), the wrench W on the
+  // dish (-W on the hand) that the spring has at the end of the step solves
+  //   W = K (e + h v') + C v',   v' = v_rel - h A W,
+  // i.e. (I + h (K h + C) A) W = K e + (K h + C) v_rel. It stays bounded by what stops the
+  // relative motion in one step, at any stiffness, so the floors can hold a 30 g spoon as
+  // firmly as a plate. Damping: the ratio z of the spring on the dish alone (2 z sqrt(K M)).
+  void ImplicitGraspWrench(const Eigen::Matrix3d& axes, const Eigen::Vector3d& principal,
+                           const Eigen::Vector3d& point, const Eigen::Vector3d& dp,
+                           const Eigen::Vector3d& dr, const Eigen::Vector3d& v_rel,
+                           const Eigen::Vector3d& w_rel, Eigen::Vector3d* f, Eigen::Vector3d* t) {
+    const double h = dt(), w = o.grasp.frequency, wr = o.grasp.rot_frequency,
+                 z = o.grasp.damping_ratio;
+    const double k = std::max(mass * w * w, o.grasp.min_stiffness);
+    Eigen::Matrix<double, 6, 6> stiffness = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 6> damping = Eigen::Matrix<double, 6, 6>::Zero();
+    stiffness.topLeftCorner<3, 3>().diagonal().setConstant(k);
+    damping.topLeftCorner<3, 3>().diagonal().setConstant(2 * z * std::sqrt(k * mass));
+    // Rotation on the principal axes (columns of `axes`, world): K_i = max(I_i wr^2, floor).
+    Eigen::Vector3d kr, cr;
+    for (int r = 0; r < 3; ++r) {
+      const double inertia = std::max(principal[r], 1e-12);
+      kr[r] = std::max(inertia * wr * wr, o.grasp.min_rot_stiffness);
+      cr[r] = 2 * z * std::sqrt(kr[r] * inertia);
+    }
+    stiffness.bottomRightCorner<3, 3>() = axes * kr.asDiagonal() * axes.transpose();
+    damping.bottomRightCorner<3, 3>() = axes * cr.asDiagonal() * axes.transpose();
+    // J (rows: linear x y z, angular x y z), row-major as MuJoCo writes it.
+    const int nv = m->nv;
+    jac_hand.resize(6 * nv);
+    jac_dish.resize(6 * nv);
+    jac_rel.resize(6 * nv);
+    minv_jac.resize(6 * nv);
+    mjtNum pt[3] = {point[0], point[1], point[2]};
+    mj_jac(m, d, jac_hand.data(), jac_hand.data() + 3 * nv, pt, hand_body[0]);
+    mj_jac(m, d, jac_dish.data(), jac_dish.data() + 3 * nv, pt, dish_body);
+    for (int i = 0; i < 6 * nv; ++i) jac_rel[i] = jac_hand[i] - jac_dish[i];
+    mj_solveM(m, d, minv_jac.data(), jac_rel.data(), 6);  // rows of (M^-1 J^T)^T
+    using RowMajor = Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>;
+    const Eigen::Map<const RowMajor> jr(jac_rel.data(), 6, nv), mj(minv_jac.data(), 6, nv);
+    const Eigen::Matrix<double, 6, 6> a = jr * mj.transpose();
+    Eigen::Matrix<double, 6, 1> e, v;
+    e << dp, dr;
+    v << v_rel, w_rel;
+    const Eigen::Matrix<double, 6, 6> kc = stiffness * h + damping;
+    const Eigen::Matrix<double, 6, 6> lhs = Eigen::Matrix<double, 6, 6>::Identity() + h * kc * a;
+    const Eigen::Matrix<double, 6, 1> wrench = lhs.partialPivLu().solve(stiffness * e + kc * v);
+    *f = wrench.head<3>();
+    *t = wrench.tail<3>();
+  }
+
   void ApplyGrasp() {
     if (!held) return;
     const Eigen::Isometry3d tool = SitePose(tool_site[0]);
@@ -300,8 +362,13 @@ struct SimPr2::Impl {
     const Eigen::Matrix3d inertia = xi * principal.asDiagonal() * xi.transpose();
     const Eigen::Vector3d dp = target.translation() - pose.translation();
     const Eigen::Vector3d dr = RotVec(target.linear() * pose.linear().transpose());
-    Eigen::Vector3d f = mass * w * w * dp + 2 * z * mass * w * (vt - vd);
-    Eigen::Vector3d t = inertia * (wr * wr * dr + 2 * z * wr * (wt - wd));
+    Eigen::Vector3d f, t;
+    if (o.grasp.integration == GraspIntegration::kExplicit) {
+      f = mass * w * w * dp + 2 * z * mass * w * (vt - vd);
+      t = inertia * (wr * wr * dr + 2 * z * wr * (wt - wd));
+    } else {
+      ImplicitGraspWrench(xi, principal, pose.translation(), dp, dr, vt - vd, wt - wd, &f, &t);
+    }
     // Friction limit at the fingers (the tool point).
     const Eigen::Vector3d fingers = tool.translation();
     const Eigen::Vector3d tf = t + (pose.translation() - fingers).cross(f);
@@ -611,9 +678,20 @@ struct SimPr2::Impl {
   void StepOnce() {
     const auto t0 = std::chrono::steady_clock::now();
     mju_zero(d->qfrc_applied, m->nv);
-    Control();
-    ApplyGrasp();
-    mj_step(m, d);
+    if (o.grasp.integration == GraspIntegration::kImplicit) {
+      // A stiff grasp needs the state of this step, not the one before the last
+      // integration (which mj_step's kinematics still hold): a one-step-old deflection
+      // made the stiff spring unstable on the cutlery. mj_step1 computes positions,
+      // velocities and the factored inertia; the forces go in before mj_step2 integrates.
+      mj_step1(m, d);
+      Control();
+      ApplyGrasp();
+      mj_step2(m, d);
+    } else {
+      Control();  // kExplicit: as every committed result was simulated
+      ApplyGrasp();
+      mj_step(m, d);
+    }
     ++steps;
     Sponge();
     Water();

@@ -29,12 +29,27 @@
 
 namespace assistopt::robot::sim {
 
+// How the grasp spring's force is computed each physics step.
+//  explicit: from the current deflection and velocities (keep frequency * timestep below
+//            ~0.15; a light dish is held as softly as its mass makes k = m w^2);
+//  implicit: backward Euler on the dish's motion relative to the held pose (the force that
+//            brings the dish to where the spring would have it after the step, given the
+//            hand's motion), stable at any stiffness, so the stiffness floors below can hold
+//            a 30 g spoon as firmly as a plate: the fingers' pads, not the dish's mass,
+//            decide how much a press makes the dish yield.
+enum class GraspIntegration { kExplicit, kImplicit };
+
 struct GraspOptions {
   double grip_depth = 0.015;    // m: fingers reach this far over the dish edge
   double frequency = 40.0;      // rad/s: natural frequency of the grasp spring (translation);
                                 // explicit, so keep frequency * timestep below ~0.15
   double rot_frequency = 60.0;  // rad/s: rotation
   double damping_ratio = 0.7;
+  GraspIntegration integration = GraspIntegration::kExplicit;
+  // Floors on the spring (implicit only): translation N/m, rotation N m/rad about every
+  // axis. 0 = the mass-scaled spring alone (k = m w^2, K = I wr^2).
+  double min_stiffness = 0.0;
+  double min_rot_stiffness = 0.0;
   double max_force = 40.0;     // N: mu * grip force at the fingers (mu 0.5, ~80 N grip)
   double max_torque = 4.0;     // N*m at the fingers (friction moment of the finger pads)
   double drop_slip = 0.04;     // m of accumulated slip before the dish falls

@@ -14,6 +14,7 @@
 #include "core/random.h"
 #include "experiments/robot_ablation.h"
 #include "experiments/robot_p_floor.h"
+#include "experiments/robot_prepare.h"
 #include "robot/washing/preprocess.h"
 
 namespace assistopt::experiments {
@@ -269,6 +270,57 @@ TEST(RunAblation, WritesEveryOutputAndResumes) {
     ADD_FAILURE() << "ran without a model";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("model_seed7.model"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RunAblation, RefusesToWashInAnotherGraspThanTheModelsWereTaughtIn) {
+  const std::string dir = ::testing::TempDir() + "/robot_ablation_scene_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir + "/prepared/scrub/models");
+  core::SaveModel(ConstantModel(0.2), dir + "/prepared/scrub/models/model_seed1.model");
+  AblationConfig c = DefaultAblationConfig();
+  MakeQuickAblation(&c);
+  c.phases = {robot::WashPhase::kScrub};
+  c.objects = "test_fork";
+  c.conditions = {robot::washing::Condition::kNoBp};
+  c.wash.controller.scrub_steps = 2;
+  // The data report of a run from before the grasp keys: the explicit default grasp.
+  core::WriteFileAtomically(dir + "/prepared/data.json",
+                            R"({"config": {"sim": {"torso_lift": 0.2}}})");
+  c.wash.sim.sim.grasp.integration = robot::sim::GraspIntegration::kImplicit;
+  try {
+    RunAblation(c, dir + "/prepared", dir + "/out", {}, nullptr);
+    ADD_FAILURE() << "washed with another grasp";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("grasp.integration"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("explicit"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir + "/out/washing.md"));
+  // Taught with the same grasp: it runs.
+  core::WriteFileAtomically(
+      dir + "/prepared/data.json",
+      R"({"config": {"sim": {"torso_lift": 0.2, "grasp": {"integration": "implicit"}}}})");
+  EXPECT_EQ(RunAblation(c, dir + "/prepared", dir + "/out", {}, nullptr)["episodes"], 1);
+  // A stiffness that differs is named too.
+  c.wash.sim.sim.grasp.min_stiffness = 3000;
+  try {
+    RunAblation(c, dir + "/prepared", dir + "/out3", {}, nullptr);
+    ADD_FAILURE() << "washed with another stiffness";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("grasp.min_stiffness"), std::string::npos) << e.what();
+  }
+}
+
+TEST(LoadAblationConfig, ThePadGraspChecksWashInTheGraspTheirDataIsTaughtIn) {
+  const std::string dir = std::string(ASSISTOPT_SOURCE_DIR) + "/experiments/robot/checks/";
+  for (const char* washing : {"pad_grasp.yaml", "pad_grasp_no_abort.yaml"}) {
+    const AblationConfig a = LoadAblationConfig(dir + washing);
+    for (const char* data : {"pad_grasp.yaml", "pad_grasp_fresh.yaml"}) {
+      const PrepareConfig p = LoadPrepareConfig(dir + data);
+      EXPECT_EQ(p.sim.sim.grasp.integration, robot::sim::GraspIntegration::kImplicit) << data;
+      EXPECT_EQ(GraspConfigJson(p.sim.sim.grasp), GraspConfigJson(a.wash.sim.sim.grasp))
+          << washing << " vs " << data;
+    }
   }
 }
 

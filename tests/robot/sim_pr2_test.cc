@@ -168,6 +168,89 @@ TEST(SimPr2, APressStaysAPressWhenThePersonPushesTheHeldDishAway) {
   EXPECT_NEAR(sim.Metrics().press_time - before, 1.0, 0.15);
 }
 
+// The sponge's felt force with its face `depth` into the held dish (IK target), after
+// an approach from 10 cm above; the dish's yield is how far the press moved it.
+struct Press {
+  double force = 0, yield = 0, load = 0;
+  bool held = false;
+};
+Press PressInto(const SimOptions& options, double depth) {
+  Pr2Model model({.torso_lift = 0.2});
+  SimPr2 sim(model, options);
+  SpongeMover sponge(model, sim);
+  EXPECT_TRUE(sponge.Go(0.10));
+  const Eigen::Vector3d before = sim.DishPose().translation();
+  EXPECT_TRUE(sponge.Go(-depth));
+  return {sim.FeltSpongeForce(), (sim.DishPose().translation() - before).norm(),
+          sim.Metrics().max_grasp_load, sim.holding()};
+}
+
+SimOptions PadGrasp(const std::string& object) {
+  SimOptions o = Quiet(object);
+  o.grasp.integration = GraspIntegration::kImplicit;
+  o.grasp.min_stiffness = 3000;
+  o.grasp.min_rot_stiffness = 20;
+  return o;
+}
+
+TEST(SimPr2, AnImplicitPadGraspHoldsCutleryAgainstThePressAsFirmlyAsAPlate) {
+  // The explicit spring is mass-scaled (k = m w^2), so a 30 g fork or spoon gives way under
+  // the sponge: ~1 N at a 6 mm press where a plate gives ~4 N. The implicit grasp with the
+  // pads' stiffness floors holds them like a plate, stably (the floors made the explicit
+  // coupling blow up: robot/README.md).
+  const double plate = PressInto(Quiet("round_plate"), 0.006).force;
+  ASSERT_GT(plate, 3.0);
+  for (const char* object : {"fork", "spoon"}) {
+    SCOPED_TRACE(object);
+    const Press soft = PressInto(Quiet(object), 0.006);
+    const Press pads = PressInto(PadGrasp(object), 0.006);
+    EXPECT_LT(soft.force, 0.4 * plate);
+    EXPECT_GT(pads.force, 0.8 * plate);
+    EXPECT_TRUE(pads.held);
+    EXPECT_LT(pads.load, 0.6);  // inside the friction limit: held, not slipping
+    EXPECT_LT(pads.yield, soft.yield - 0.002);
+  }
+  // A plate is held at least as firmly as by the explicit spring.
+  const Press plate_pads = PressInto(PadGrasp("round_plate"), 0.006);
+  EXPECT_TRUE(plate_pads.held);
+  EXPECT_GT(plate_pads.force, plate);
+}
+
+TEST(SimPr2, AnImplicitPadGraspStillSlipsWhenShakenHard) {
+  // Stiff is not glued: the friction limit still governs (same shake as above).
+  Pr2Model model({.torso_lift = 0.2});
+  SimPr2 sim(model, PadGrasp("round_plate"));
+  JointState s;
+  ASSERT_TRUE(sim.ReadJointState(&s));
+  const ArmVector q0 = s.arm_position(Arm::kRight);
+  for (int k = 0; k < 30; ++k) {
+    ArmVector q = q0;
+    q[5] += (k % 2 ? 0.5 : -0.5);
+    q[6] += (k % 2 ? 0.5 : -0.5);
+    q[4] += (k % 2 ? 0.5 : -0.5);
+    sim.CommandArm(Arm::kRight, q, 0.1);
+    sim.Wait(0.1);
+  }
+  const SimMetrics m = sim.Metrics();
+  EXPECT_TRUE(!sim.holding() || m.dish_displacement > 0.01 || m.dish_rotation > 0.1)
+      << m.dish_displacement << " m, " << m.dish_rotation << " rad";
+  EXPECT_GT(m.max_grasp_load, 0.99);
+}
+
+TEST(SimPr2, StiffnessFloorsOnTheExplicitGraspAreRefusedByName) {
+  SimOptions o = Quiet();
+  o.grasp.min_stiffness = 3000;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("min_stiffness"), std::string::npos) << error;
+  EXPECT_NE(error.find("implicit"), std::string::npos) << error;
+  o.grasp.integration = GraspIntegration::kImplicit;
+  EXPECT_TRUE(o.IsValid(&error)) << error;
+  o.grasp.min_rot_stiffness = -1;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("min_rot_stiffness"), std::string::npos) << error;
+}
+
 TEST(SimPr2, SpongePressChangesEffortsAsJacobianTransposePredicts) {
   Pr2Model model({.torso_lift = 0.2});
   SimPr2 sim(model, Quiet());
