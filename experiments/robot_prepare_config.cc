@@ -123,6 +123,7 @@ void BindPerson(V& v, robot::sim::PersonOptions& p) {
   v("force_target", p.force_target);
   v("too_hard_time", p.too_hard_time);
   v("too_light_time", p.too_light_time);
+  v("press_settle", p.press_settle);
 }
 
 template <typename V>
@@ -139,6 +140,7 @@ void BindPrepare(V& v, PrepareConfig& c) {
     s("steps", c.sim.steps);
     s("scene_seed_offset", c.sim.scene_seed_offset);
     s.Child("grasp", [&](auto& g) { BindGrasp(g, c.sim.sim.grasp); });
+    s.Child("person", [&](auto& g) { BindPerson(g, c.sim.sim.person); });  // the teacher
   });
   v.Child("labeller", [&](auto& l) {
     l.Child("literal", [&](auto& s) {
@@ -250,6 +252,7 @@ void BindAblation(V& v, AblationConfig& c) {
     s("torso_lift", c.wash.sim.torso_lift);
     s("scene_seed_offset", c.wash.sim.scene_seed_offset);
     s.Child("grasp", [&](auto& g) { BindGrasp(g, c.wash.sim.sim.grasp); });
+    s.Child("person", [&](auto& g) { BindPerson(g, c.wash.sim.sim.person); });  // the watcher
   });
 }
 

@@ -69,6 +69,8 @@ bool PersonOptions::IsValid(std::string* error) const {
         dirt_pull >= 0)) {
     return fail("force_gain, contact_gap > 0; too_hard_time, too_light_time, dirt_pull >= 0");
   }
+  if (!(press_settle >= 0 && press_settle <= 5))
+    return fail("press_settle = " + Num(press_settle) + " s is outside [0, 5]");
   if (!(rule_gap >= 0 && rule_gap <= 1))
     return fail("rule_gap = " + Num(rule_gap) + " s is outside [0, 1]");
   if (!(lift_gap >= press_intent))
@@ -172,8 +174,9 @@ bool SimulatedPerson::Trigger(const PersonView& v) {
       return true;
     }
     const bool means_to_press = v.commanded_gap < o.press_intent;
-    const bool light =
-        means_to_press && v.sponge_gap < o.contact_gap && v.sponge_force < o.force_low;
+    const bool settled =
+        held(means_to_press, &intent_since_, &intent_last_, o.press_settle, o.rule_gap);
+    const bool light = settled && v.sponge_gap < o.contact_gap && v.sponge_force < o.force_low;
     if (held(light, &light_since_, &light_last_, o.too_light_time, o.rule_gap)) {
       Take(v, "too_light");
       return true;
@@ -312,7 +315,7 @@ void SimulatedPerson::Update(const PersonView& v) {
     return;
   }
   if (v.dropped || t < last_release_end_ + options_.cooldown) {
-    hard_since_ = light_since_ = load_since_ = -1;
+    hard_since_ = light_since_ = load_since_ = intent_since_ = -1;
     return;
   }
   Trigger(v);

@@ -92,6 +92,11 @@ struct PersonOptions {
   double too_light_time = 0.3;  // s below force_low while the robot means to press
   double contact_gap = 0.03;    // m, sponge face within this of the surface: near contact
   double press_intent = 0.003;  // m, commanded face this close (or below): meant to press
+  // s the robot has meant to press before the person judges the press light: it lets the
+  // arm finish its move down. 0 = at once (every committed result): then too_light fired
+  // 0.33 s after the press command, before the sponge touched (0.00 N; the soft arm takes
+  // longer than 0.3 s to come down 3 cm), at the first press of 75 of 90 taught scrubs.
+  double press_settle = 0.0;
   // m, commanded face this far above the surface: the robot lifts, which ends a too_hard or
   // too_light hold. Not press_intent: the person's press moves the soft-held dish down by
   // 5-10 mm, which lifted the commanded gap of a shallow press over press_intent and ended
@@ -209,8 +214,8 @@ class SimulatedPerson {
   std::vector<AssistEvent> scripted_;
   Hold hold_;
   double last_release_end_ = -1e9;
-  double hard_since_ = -1, light_since_ = -1, load_since_ = -1;
-  double hard_last_ = -1, light_last_ = -1, load_last_ = -1;  // last view each held
+  double hard_since_ = -1, light_since_ = -1, load_since_ = -1, intent_since_ = -1;
+  double hard_last_ = -1, light_last_ = -1, load_last_ = -1, intent_last_ = -1;  // last views
 };
 
 }  // namespace assistopt::robot::sim

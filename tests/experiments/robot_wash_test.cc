@@ -311,6 +311,23 @@ TEST(RunAblation, RefusesToWashInAnotherGraspThanTheModelsWereTaughtIn) {
   }
 }
 
+TEST(LoadAblationConfig, ThePressSettleChecksWatchWithTheirTeachersRules) {
+  const std::string dir = std::string(ASSISTOPT_SOURCE_DIR) + "/experiments/robot/checks/";
+  for (const char* washing : {"press_settle.yaml", "press_settle_no_abort.yaml"}) {
+    const AblationConfig a = LoadAblationConfig(dir + washing);
+    EXPECT_EQ(a.wash.sim.sim.person.press_settle, 0.5) << washing;
+    for (const char* data : {"press_settle.yaml", "press_settle_fresh.yaml"}) {
+      const PrepareConfig p = LoadPrepareConfig(dir + data);
+      EXPECT_EQ(p.sim.sim.person.press_settle, a.wash.sim.sim.person.press_settle) << data;
+      EXPECT_EQ(p.other_person.press_settle, p.sim.sim.person.press_settle) << data;
+    }
+  }
+  // The paper config keeps the immediate judgement of every committed result.
+  EXPECT_EQ(LoadPrepareConfig(std::string(ASSISTOPT_SOURCE_DIR) + "/experiments/robot/paper.yaml")
+                .sim.sim.person.press_settle,
+            0.0);
+}
+
 TEST(LoadAblationConfig, ThePadGraspChecksWashInTheGraspTheirDataIsTaughtIn) {
   const std::string dir = std::string(ASSISTOPT_SOURCE_DIR) + "/experiments/robot/checks/";
   for (const char* washing : {"pad_grasp.yaml", "pad_grasp_no_abort.yaml"}) {

@@ -269,6 +269,36 @@ TEST(PersonTooLight, DoesNotFireWhileTheRobotHovers) {
   EXPECT_TRUE(person.events().empty());
 }
 
+TEST(PersonTooLight, WithASettleTimeWaitsForTheArmToComeDownBeforeJudgingThePress) {
+  // The press is commanded at t = 0 and the soft arm brings the sponge from the 3 cm hover
+  // down to the dish over 0.6 s (no force on the way): the immediate rule fired at
+  // too_light_time, in the air; with press_settle the person judges the press that came.
+  auto descent = [](double force_after) {
+    return [force_after](double t) {
+      const double gap = std::max(0.0, 0.03 * (1 - t / 0.6));
+      return Scrub(t, t < 0.6 ? 0.0 : force_after, gap, -0.006);
+    };
+  };
+  PersonOptions immediate;
+  SimulatedPerson fires{immediate};
+  const auto early = Watch(&fires, 0, 1.5, descent(6.0));
+  ASSERT_FALSE(early.empty());
+  EXPECT_LT(early.front(), 0.6);  // before the sponge touched
+  PersonOptions o;
+  o.press_settle = 0.6;
+  SimulatedPerson waits{o};
+  EXPECT_TRUE(Watch(&waits, 0, 2, descent(6.0)).empty());  // a good press: no help
+  SimulatedPerson judges{o};
+  const auto late = Watch(&judges, 0, 2, descent(0.5));  // a light one: helped
+  ASSERT_FALSE(late.empty());
+  EXPECT_NEAR(late.front(), o.press_settle + o.too_light_time, 0.11);
+  EXPECT_EQ(Reasons(judges), std::vector<std::string>{"too_light"});
+  o.press_settle = -0.1;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("press_settle"), std::string::npos) << error;
+}
+
 TEST(PersonTooLight, FiresWhenMeantToPressButLightPressesDownAndLetsGo) {
   const PersonOptions o;
   SimulatedPerson person{o};
