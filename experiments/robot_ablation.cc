@@ -368,21 +368,23 @@ void CheckTaughtInTheSameScene(const AblationConfig& config, const std::string& 
     throw std::runtime_error("robot ablation: " + file + ": no readable config.sim (" + e.what() +
                              ")");
   }
-  // Runs from before the grasp keys existed used the defaults.
-  nlohmann::json taught = GraspConfigJson(robot::sim::GraspOptions{});
-  if (sim.contains("grasp")) taught.update(sim["grasp"]);
-  const nlohmann::json washing = GraspConfigJson(config.wash.sim.sim.grasp);
-  auto mismatch = [&](const std::string& key, const std::string& was, const std::string& is) {
-    throw std::invalid_argument("robot ablation: the models in " + prepared +
-                                " were taught with sim." + key + " = " + was + " but washing.sim." +
-                                key + " = " + is + ": wash in the scene the models were taught in");
-  };
-  for (const auto& [key, value] : washing.items())
-    if (taught.value(key, nlohmann::json()) != value)
-      mismatch("grasp." + key, taught.value(key, nlohmann::json()).dump(), value.dump());
-  const double torso = sim.value("torso_lift", config.wash.sim.torso_lift);
-  if (std::abs(torso - config.wash.sim.torso_lift) > 1e-9)
-    mismatch("torso_lift", std::to_string(torso), std::to_string(config.wash.sim.torso_lift));
+  // Runs from before the scene keys existed used the defaults.
+  nlohmann::json taught = SceneConfigJson(robot::sim::SimOptions{}, config.wash.sim.torso_lift);
+  taught.merge_patch(sim);
+  const nlohmann::json washing =
+      SceneConfigJson(config.wash.sim.sim, config.wash.sim.torso_lift).flatten();
+  const nlohmann::json taught_flat = taught.flatten();
+  for (const auto& [key, value] : washing.items()) {
+    const nlohmann::json was = taught_flat.value(key, nlohmann::json());
+    if (was != value) {
+      std::string name = key.substr(1);  // "/grasp/integration" -> "grasp.integration"
+      std::replace(name.begin(), name.end(), '/', '.');
+      throw std::invalid_argument("robot ablation: the models in " + prepared +
+                                  " were taught with sim." + name + " = " + was.dump() +
+                                  " but washing.sim." + name + " = " + value.dump() +
+                                  ": wash in the scene the models were taught in");
+    }
+  }
 }
 
 }  // namespace

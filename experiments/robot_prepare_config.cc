@@ -49,6 +49,12 @@ EnumSpelling<robot::sim::GraspIntegration>::Table() {
           {robot::sim::GraspIntegration::kImplicit, "implicit"}};
 }
 template <>
+std::vector<std::pair<robot::sim::SpongeOver, const char*>>
+EnumSpelling<robot::sim::SpongeOver>::Table() {
+  return {{robot::sim::SpongeOver::kCenter, "center"},
+          {robot::sim::SpongeOver::kFootprint, "footprint"}};
+}
+template <>
 std::vector<std::pair<robot::WashPhase, const char*>> EnumSpelling<robot::WashPhase>::Table() {
   std::vector<std::pair<robot::WashPhase, const char*>> t;
   for (robot::WashPhase p : {robot::WashPhase::kRinse, robot::WashPhase::kScrub})
@@ -140,6 +146,7 @@ void BindPrepare(V& v, PrepareConfig& c) {
     s("steps", c.sim.steps);
     s("scene_seed_offset", c.sim.scene_seed_offset);
     s.Child("grasp", [&](auto& g) { BindGrasp(g, c.sim.sim.grasp); });
+    s("sponge_over", c.sim.sim.sponge_over);
     s.Child("person", [&](auto& g) { BindPerson(g, c.sim.sim.person); });  // the teacher
   });
   v.Child("labeller", [&](auto& l) {
@@ -252,6 +259,7 @@ void BindAblation(V& v, AblationConfig& c) {
     s("torso_lift", c.wash.sim.torso_lift);
     s("scene_seed_offset", c.wash.sim.scene_seed_offset);
     s.Child("grasp", [&](auto& g) { BindGrasp(g, c.wash.sim.sim.grasp); });
+    s("sponge_over", c.wash.sim.sim.sponge_over);
     s.Child("person", [&](auto& g) { BindPerson(g, c.wash.sim.sim.person); });  // the watcher
   });
 }
@@ -263,6 +271,16 @@ nlohmann::json GraspConfigJson(const robot::sim::GraspOptions& grasp) {
   nlohmann::json j = nlohmann::json::object();
   JsonWriter w(&j);
   BindGrasp(w, g);
+  return j;
+}
+
+nlohmann::json SceneConfigJson(const robot::sim::SimOptions& sim, double torso_lift) {
+  robot::sim::SimOptions s = sim;
+  nlohmann::json j = nlohmann::json::object();
+  JsonWriter w(&j);
+  w("torso_lift", torso_lift);
+  w.Child("grasp", [&](auto& g) { BindGrasp(g, s.grasp); });
+  w("sponge_over", s.sponge_over);
   return j;
 }
 

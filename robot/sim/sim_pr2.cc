@@ -554,8 +554,11 @@ struct SimPr2::Impl {
   double SpongeGap(const Eigen::Isometry3d& tool, const Eigen::Isometry3d& dish_pose) const {
     const Eigen::Vector3d face = tool * Eigen::Vector3d(o.scene.sponge.face(), 0, 0);
     const Eigen::Vector3d local = dish_pose.inverse() * face;
-    const bool over =
-        std::abs(local.x()) <= dish.depth / 2 && std::abs(local.y()) <= dish.width / 2;
+    const double grow = o.sponge_over == SpongeOver::kFootprint
+                            ? std::min(o.scene.sponge.half_length, o.scene.sponge.half_width)
+                            : 0.0;
+    const bool over = std::abs(local.x()) <= dish.depth / 2 + grow &&
+                      std::abs(local.y()) <= dish.width / 2 + grow;
     return over ? local.z() - dish.surface_z() : 1.0;
   }
 

@@ -309,6 +309,16 @@ TEST(RunAblation, RefusesToWashInAnotherGraspThanTheModelsWereTaughtIn) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("grasp.min_stiffness"), std::string::npos) << e.what();
   }
+  // And so is the sponge's footprint rule.
+  c.wash.sim.sim.grasp.min_stiffness = 0;
+  c.wash.sim.sim.sponge_over = robot::sim::SpongeOver::kFootprint;
+  try {
+    RunAblation(c, dir + "/prepared", dir + "/out4", {}, nullptr);
+    ADD_FAILURE() << "washed with another footprint rule";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("sim.sponge_over = \"center\""), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(LoadAblationConfig, ThePressSettleChecksWatchWithTheirTeachersRules) {
@@ -320,6 +330,8 @@ TEST(LoadAblationConfig, ThePressSettleChecksWatchWithTheirTeachersRules) {
       const PrepareConfig p = LoadPrepareConfig(dir + data);
       EXPECT_EQ(p.sim.sim.person.press_settle, a.wash.sim.sim.person.press_settle) << data;
       EXPECT_EQ(p.other_person.press_settle, p.sim.sim.person.press_settle) << data;
+      EXPECT_EQ(p.sim.sim.sponge_over, robot::sim::SpongeOver::kFootprint) << data;
+      EXPECT_EQ(a.wash.sim.sim.sponge_over, p.sim.sim.sponge_over) << washing;
     }
   }
   // The paper config keeps the immediate judgement of every committed result.

@@ -36,8 +36,8 @@ JointVector MeanEffort(SimPr2& sim, double seconds) {
 // angles, commands it over `duration` s and waits `wait` s.
 class SpongeMover {
  public:
-  SpongeMover(const Pr2Model& model, SimPr2& sim)
-      : model_(model), sim_(sim), dish_(sim.DishPose()) {}
+  SpongeMover(const Pr2Model& model, SimPr2& sim, double sideways = 0.0)
+      : model_(model), sim_(sim), dish_(sim.DishPose()), sideways_(sideways) {}
   Eigen::Vector3d normal() const { return dish_.linear().col(2); }
   ::testing::AssertionResult Go(double gap, double duration = 1.5, double wait = 1.5) {
     JointState s;
@@ -45,7 +45,7 @@ class SpongeMover {
     Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
     target.linear() =
         dish_.linear() * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
-    const Eigen::Vector3d point = dish_ * Eigen::Vector3d(0.04, 0.0, sim_.dish().surface_z());
+    const Eigen::Vector3d point = dish_ * Eigen::Vector3d(0.04, sideways_, sim_.dish().surface_z());
     target.translation() = point + normal() * (SpongeGeometry{}.face() + gap);
     const IkResult r = SolveIk(model_, Arm::kLeft, target, s.arm_position(Arm::kLeft));
     if (!r.ok()) return ::testing::AssertionFailure() << r.message;
@@ -58,6 +58,7 @@ class SpongeMover {
   const Pr2Model& model_;
   SimPr2& sim_;
   Eigen::Isometry3d dish_;
+  double sideways_;  // m along the dish's width axis
 };
 
 TEST(SimPr2, ToolFramesMatchTheModel) {
@@ -235,6 +236,27 @@ TEST(SimPr2, AnImplicitPadGraspStillSlipsWhenShakenHard) {
   EXPECT_TRUE(!sim.holding() || m.dish_displacement > 0.01 || m.dish_rotation > 0.1)
       << m.dish_displacement << " m, " << m.dish_rotation << " rad";
   EXPECT_GT(m.max_grasp_load, 0.99);
+}
+
+TEST(SimPr2, WithTheFootprintRuleASpongeBesideTheForkCentreStillPressesIt) {
+  // The sponge face's centre 2.5 cm to the side of the fork's 2.5 cm wide box: the 9 x 6 cm
+  // sponge still covers the fork. The centre rule calls that "off the dish" (no press time,
+  // so no too-light judgement); the footprint rule counts the press.
+  Pr2Model model({.torso_lift = 0.2});
+  double press[2];
+  for (int mode = 0; mode < 2; ++mode) {
+    SimOptions o = Quiet("fork");
+    o.sponge_over = mode == 0 ? SpongeOver::kCenter : SpongeOver::kFootprint;
+    SimPr2 sim(model, o);
+    sim.SetPhase(WashPhase::kScrub);
+    const double side = sim.dish().width / 2 + 0.0125;
+    SpongeMover sponge(model, sim, side);
+    ASSERT_TRUE(sponge.Go(0.10));
+    ASSERT_TRUE(sponge.Go(-0.004, 1.0, 2.0));
+    press[mode] = sim.Metrics().press_time;
+  }
+  EXPECT_LT(press[0], 0.05);
+  EXPECT_GT(press[1], 1.0);
 }
 
 TEST(SimPr2, StiffnessFloorsOnTheExplicitGraspAreRefusedByName) {

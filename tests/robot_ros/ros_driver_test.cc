@@ -336,7 +336,12 @@ TEST(RosDriver, ALostControllerIsASafeStopReportedToTheCaller) {
   ASSERT_TRUE(d);
   JointState s;
   std::string error;
-  ASSERT_TRUE(d->ReadJointState(&s, &error)) << error;
+  // Kill the node right after a fresh state: on a loaded machine (two CI jobs at once) the
+  // node once published late, the state was 0.54 s old the moment it was killed, and the
+  // driver's age check (also a safe refusal) answered before the backend's stop.
+  ASSERT_TRUE(
+      WaitFor([&] { return d->ReadJointState(&s, &error) && d->Now() - s.stamp < 0.05; }, 3.0))
+      << error;
   const ArmVector hold = s.arm_position(Arm::kRight);
   ASSERT_TRUE(d->CommandArm(Arm::kRight, hold, 0.5).accepted);
   sim.Kill();

@@ -1,7 +1,10 @@
 # Experiment (issues 10, 11): the paper config with a person who lets the arm come down
 # before judging a press (person.press_settle 0.5 s). With 0 (the default) too_light fired
 # 0.33 s after the press command, before the sponge touched, at the first press of 75 of 90
-# taught scrubs, and the models' alarm there drives the scrub aborts. Same trials and scenes
+# taught scrubs, and the models' alarm there drives the scrub aborts; and the sponge counts as
+# over the dish while its face covers it (sim.sponge_over: footprint; the centre rule made
+# "means to press" flicker on the cutlery, so the settled judgement never came on the fork).
+# Same trials and scenes
 # as paper.yaml: `assistopt robot prepare --config experiments/robot/checks/press_settle.yaml
 # --out results/robot/press_settle`, then `assistopt robot ablation --config (this)
 # --prepared results/robot/press_settle --out results/robot/press_settle/abort`.
@@ -17,6 +20,7 @@ sim:
   scene_seed_offset: 1000  # scene (dirt, dish) seed = trajectory seed + this
   person:                  # the teacher
     press_settle: 0.5      # s: judges a press once the arm has had one command period to come down (ours)
+  sponge_over: footprint   # the sponge is over the dish while its face covers it (cutlery)
 labeller:                  # p from the torques (paper 4.1.3); graded in labelling.md
   literal:
     norm: l2               # the paper's |tau_t - tau_t-1| > threshold
@@ -83,3 +87,4 @@ washing:                   # `robot ablation` / `robot reproduce`: paper 4.3 on 
   sim:
     person:                # the watcher: the teacher's rules
       press_settle: 0.5
+    sponge_over: footprint

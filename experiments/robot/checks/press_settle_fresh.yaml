@@ -1,6 +1,7 @@
 # Experiment (issues 10, 11): fresh_data_full.yaml (new seeds 40001+, scenes +3000, a third
-# person) with the settled press judgement of press_settle.yaml: `assistopt robot prepare
-# --config (this) --out results/robot/press_settle_fresh`; wash with press_settle*.yaml.
+# person) with the settled press judgement and the footprint rule of press_settle.yaml:
+# `assistopt robot prepare --config (this) --out results/robot/press_settle_fresh`; wash with
+# press_settle*.yaml --prepared that folder.
 phases: [rinse, scrub]
 objects: training
 trials: 10
@@ -13,6 +14,7 @@ sim:
   scene_seed_offset: 3000
   person:
     press_settle: 0.5
+  sponge_over: footprint
 labeller:
   literal:
     norm: l2
