@@ -64,7 +64,7 @@ void AddDemoCommand(CLI::App* robot) {
 // `robot collect`: taught trials (paper 4.1).
 void AddCollectCommand(CLI::App* robot) {
   struct CollectArgs {
-    std::string phase, objects = "training", out, person = "on";
+    std::string phase, objects = "training", out, person = "on", config;
     int trials = 10;
     int steps = 0;
     unsigned long long first_seed = 1;
@@ -83,8 +83,14 @@ void AddCollectCommand(CLI::App* robot) {
   collect->add_option("--first-seed", c->first_seed, "trial k uses seed first_seed + k")
       ->check(SeedValue());
   collect->add_option("--person", c->person, "on (taught) or off (uncorrected; calibration)");
-  collect->add_option("--steps", c->steps, "2 Hz steps (0: the paper's 80 rinse / 150 scrub)");
-  collect->callback([c] {
+  CLI::Option* steps = collect->add_option("--steps", c->steps,
+                                           "2 Hz steps (0: the paper's 80 rinse / 150 scrub)");
+  collect
+      ->add_option("--config", c->config,
+                   "a `robot prepare` YAML whose `sim` section sets the scene (torso, steps, "
+                   "scene seed offset, grasp, sponge rule, the person); --steps overrides")
+      ->check(CLI::ExistingFile);
+  collect->callback([c, steps] {
     if (c->person != "on" && c->person != "off")
       throw std::invalid_argument("robot collect: --person '" + c->person + "' is not on or off");
     robot::washing::CollectOptions o;
@@ -96,7 +102,8 @@ void AddCollectCommand(CLI::App* robot) {
     std::string error;
     if (!o.IsValid(&error)) throw std::invalid_argument("robot collect: " + error);
     SimCollectOptions so;
-    so.steps = c->steps;
+    if (!c->config.empty()) so = LoadPrepareConfig(c->config).sim;
+    if (c->config.empty() || steps->count() > 0) so.steps = c->steps;
     const robot::washing::CollectSummary s =
         robot::washing::Collect(MakeSimTrialRunner(so), o, c->out, &std::cout);
     std::cout << "collected " << s.trials_run << " trials (" << s.trials_resumed

@@ -33,6 +33,10 @@ if(TARGET assistopt AND ASSISTOPT_WITH_ROBOT)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robot_reproduce_smoke.sh $<TARGET_FILE:assistopt>
                    ${PROJECT_SOURCE_DIR}/experiments/robot/paper.yaml ${CMAKE_CURRENT_BINARY_DIR}/robot_reproduce_smoke)
   set_tests_properties(robot.ReproduceQuickWritesEveryOutput PROPERTIES LABELS robot TIMEOUT 300)
+  add_test(NAME robot.CollectTakesTheSceneFromItsConfig
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robot_collect_config_smoke.sh $<TARGET_FILE:assistopt>
+                   ${PROJECT_SOURCE_DIR}/experiments/robot/checks ${CMAKE_CURRENT_BINARY_DIR}/robot_collect_config_smoke)
+  set_tests_properties(robot.CollectTakesTheSceneFromItsConfig PROPERTIES LABELS robot TIMEOUT 120)
 endif()
 if(TARGET assistopt AND ASSISTOPT_WITH_TOY2D)
   # The quick sweep as a 4-shard SLURM job array + merge on a single-node cluster the test
