@@ -83,8 +83,8 @@ void AddCollectCommand(CLI::App* robot) {
   collect->add_option("--first-seed", c->first_seed, "trial k uses seed first_seed + k")
       ->check(SeedValue());
   collect->add_option("--person", c->person, "on (taught) or off (uncorrected; calibration)");
-  CLI::Option* steps = collect->add_option("--steps", c->steps,
-                                           "2 Hz steps (0: the paper's 80 rinse / 150 scrub)");
+  CLI::Option* steps =
+      collect->add_option("--steps", c->steps, "2 Hz steps (0: the paper's 80 rinse / 150 scrub)");
   collect
       ->add_option("--config", c->config,
                    "a `robot prepare` YAML whose `sim` section sets the scene (torso, steps, "

@@ -336,16 +336,16 @@ TEST(RosDriver, ALostControllerIsASafeStopReportedToTheCaller) {
   ASSERT_TRUE(d);
   JointState s;
   std::string error;
-  // Kill the node right after a fresh state: on a loaded machine (two CI jobs at once) the
-  // node once published late, the state was 0.54 s old the moment it was killed, and the
-  // driver's age check (also a safe refusal) answered before the backend's stop.
-  ASSERT_TRUE(
-      WaitFor([&] { return d->ReadJointState(&s, &error) && d->Now() - s.stamp < 0.05; }, 3.0))
-      << error;
+  ASSERT_TRUE(d->ReadJointState(&s, &error)) << error;
   const ArmVector hold = s.arm_position(Arm::kRight);
   ASSERT_TRUE(d->CommandArm(Arm::kRight, hold, 0.5).accepted);
+  const double t_before_kill = Seconds();
   sim.Kill();
   const double t_kill = Seconds();
+  // Kill() waits for the node to exit; on a loaded machine that took longer than the state
+  // timeout (twice in CI: the first command after it found the state 0.54-0.57 s old), and
+  // then the driver's age check, also a safe reported stop, answers first.
+  const bool slow_kill = t_kill - t_before_kill > 0.5 * d->config().state_timeout;
   // The command topic loses its subscriber when the socket closes, well before the
   // state goes stale: the backend's safe stop refuses, not the driver's age check.
   CommandReport r;
@@ -356,10 +356,17 @@ TEST(RosDriver, ALostControllerIsASafeStopReportedToTheCaller) {
       },
       3.0));
   const double took = Seconds() - t_kill;
-  std::cout << "controller lost: refused after " << took << " s: " << r.error << "\n";
-  EXPECT_NE(r.error.find("safe stop: no subscriber on /r_arm_controller/command"),
-            std::string::npos)
-      << r.error;
+  std::cout << "controller lost: kill took " << t_kill - t_before_kill << " s, refused after "
+            << took << " s: " << r.error << "\n";
+  if (slow_kill) {
+    EXPECT_TRUE(r.error.find("no subscriber on /r_arm_controller/command") != std::string::npos ||
+                r.error.find("s old (timeout") != std::string::npos)
+        << r.error;
+  } else {
+    EXPECT_NE(r.error.find("safe stop: no subscriber on /r_arm_controller/command"),
+              std::string::npos)
+        << r.error;
+  }
   EXPECT_LT(took, d->config().state_timeout);
   EXPECT_TRUE(d->stopped());
   EXPECT_EQ(d->counts().commands_refused, 1);
