@@ -169,6 +169,22 @@ TEST(SimPr2, APressStaysAPressWhenThePersonPushesTheHeldDishAway) {
   EXPECT_NEAR(sim.Metrics().press_time - before, 1.0, 0.15);
 }
 
+// Shakes the held dish hard: wrist flex and roll and forearm roll reversing every 0.1 s, 3 s.
+::testing::AssertionResult ShakeHard(SimPr2& sim) {
+  JointState s;
+  if (!sim.ReadJointState(&s)) return ::testing::AssertionFailure() << "no joint state";
+  const ArmVector q0 = s.arm_position(Arm::kRight);
+  for (int k = 0; k < 30; ++k) {
+    ArmVector q = q0;
+    q[5] += (k % 2 ? 0.5 : -0.5);
+    q[6] += (k % 2 ? 0.5 : -0.5);
+    q[4] += (k % 2 ? 0.5 : -0.5);
+    sim.CommandArm(Arm::kRight, q, 0.1);
+    sim.Wait(0.1);
+  }
+  return ::testing::AssertionSuccess();
+}
+
 // The sponge's felt force with its face `depth` into the held dish (IK target), after
 // an approach from 10 cm above; the dish's yield is how far the press moved it.
 struct Press {
@@ -221,17 +237,7 @@ TEST(SimPr2, AnImplicitPadGraspStillSlipsWhenShakenHard) {
   // Stiff is not glued: the friction limit still governs (same shake as above).
   Pr2Model model({.torso_lift = 0.2});
   SimPr2 sim(model, PadGrasp("round_plate"));
-  JointState s;
-  ASSERT_TRUE(sim.ReadJointState(&s));
-  const ArmVector q0 = s.arm_position(Arm::kRight);
-  for (int k = 0; k < 30; ++k) {
-    ArmVector q = q0;
-    q[5] += (k % 2 ? 0.5 : -0.5);
-    q[6] += (k % 2 ? 0.5 : -0.5);
-    q[4] += (k % 2 ? 0.5 : -0.5);
-    sim.CommandArm(Arm::kRight, q, 0.1);
-    sim.Wait(0.1);
-  }
+  ASSERT_TRUE(ShakeHard(sim));
   const SimMetrics m = sim.Metrics();
   EXPECT_TRUE(!sim.holding() || m.dish_displacement > 0.01 || m.dish_rotation > 0.1)
       << m.dish_displacement << " m, " << m.dish_rotation << " rad";
@@ -323,17 +329,7 @@ TEST(SimPr2, DishHandledGentlyStaysButShakenHardSlips) {
   }
   {
     SimPr2 sim(model, Quiet());
-    JointState s;
-    ASSERT_TRUE(sim.ReadJointState(&s));
-    const ArmVector q0 = s.arm_position(Arm::kRight);
-    for (int k = 0; k < 30; ++k) {  // hard shake: wrist flex and roll, reversing every 0.1 s
-      ArmVector q = q0;
-      q[5] += (k % 2 ? 0.5 : -0.5);
-      q[6] += (k % 2 ? 0.5 : -0.5);
-      q[4] += (k % 2 ? 0.5 : -0.5);
-      sim.CommandArm(Arm::kRight, q, 0.1);
-      sim.Wait(0.1);
-    }
+    ASSERT_TRUE(ShakeHard(sim));
     const SimMetrics m = sim.Metrics();
     EXPECT_TRUE(!sim.holding() || m.dish_displacement > 0.01 || m.dish_rotation > 0.1)
         << m.dish_displacement << " m, " << m.dish_rotation << " rad";
