@@ -52,11 +52,9 @@ robot::sim::PersonOptions DefaultOtherPerson();
 // Strict YAML (unknown keys are errors naming file and key); missing keys keep defaults.
 PrepareConfig LoadPrepareConfig(const std::string& path);
 nlohmann::json PrepareConfigJson(const PrepareConfig& config);
-// The `sim.grasp` section as the config writes it (what `robot ablation` compares between
-// the prepared data's scene and its own).
-nlohmann::json GraspConfigJson(const robot::sim::GraspOptions& grasp);
 // The scene keys of a `sim` section that the models' dynamics depend on (torso_lift, grasp,
-// sponge_over), as the config writes them.
+// sponge_over), as the config writes them: what `robot ablation` compares between the
+// prepared data's scene and its own.
 nlohmann::json SceneConfigJson(const robot::sim::SimOptions& sim, double torso_lift);
 // Every key the YAML may set, with its type, default and role (docs/config_keys.md).
 std::vector<ConfigKey> PrepareConfigKeys();

@@ -266,14 +266,6 @@ void BindAblation(V& v, AblationConfig& c) {
 
 }  // namespace
 
-nlohmann::json GraspConfigJson(const robot::sim::GraspOptions& grasp) {
-  robot::sim::GraspOptions g = grasp;  // the binder takes references
-  nlohmann::json j = nlohmann::json::object();
-  JsonWriter w(&j);
-  BindGrasp(w, g);
-  return j;
-}
-
 nlohmann::json SceneConfigJson(const robot::sim::SimOptions& sim, double torso_lift) {
   robot::sim::SimOptions s = sim;
   nlohmann::json j = nlohmann::json::object();

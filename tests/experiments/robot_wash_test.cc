@@ -347,7 +347,8 @@ TEST(LoadAblationConfig, ThePadGraspChecksWashInTheGraspTheirDataIsTaughtIn) {
     for (const char* data : {"pad_grasp.yaml", "pad_grasp_fresh.yaml"}) {
       const PrepareConfig p = LoadPrepareConfig(dir + data);
       EXPECT_EQ(p.sim.sim.grasp.integration, robot::sim::GraspIntegration::kImplicit) << data;
-      EXPECT_EQ(GraspConfigJson(p.sim.sim.grasp), GraspConfigJson(a.wash.sim.sim.grasp))
+      EXPECT_EQ(SceneConfigJson(p.sim.sim, p.sim.torso_lift),
+                SceneConfigJson(a.wash.sim.sim, a.wash.sim.torso_lift))
           << washing << " vs " << data;
     }
   }
