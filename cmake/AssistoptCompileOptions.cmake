@@ -25,3 +25,14 @@ function(assistopt_target_defaults target)
   target_compile_definitions(${target} PUBLIC EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MAX_STATIC_ALIGN_BYTES=16
                                               EIGEN_MALLOC_ALREADY_ALIGNED=0)
 endfunction()
+
+# The robot side's results are simulations, which amplify a last-bit difference into another
+# trajectory within seconds. With GCC's default -ffp-contract=fast, whether a * b + c becomes
+# one FMA depends on inlining, so an edit elsewhere in a file (a new branch, a new function)
+# moved every committed washing result by rounding (2026-12-18: the implicit grasp's code in
+# ApplyGrasp changed the unchanged explicit path's efforts in the 15th digit). Without
+# contraction a result depends on the arithmetic written, not on the optimiser's choices.
+# Core and the toy game keep contraction: their committed results were made with it.
+function(assistopt_reproducible_fp target)
+  target_compile_options(${target} PRIVATE -ffp-contract=off)
+endfunction()

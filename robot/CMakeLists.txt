@@ -15,6 +15,7 @@ add_library(assistopt_robot
 add_library(assistopt::robot ALIAS assistopt_robot)
 set_target_properties(assistopt_robot PROPERTIES EXPORT_NAME robot OUTPUT_NAME assistopt_robot)
 assistopt_target_defaults(assistopt_robot)
+assistopt_reproducible_fp(assistopt_robot)
 target_include_directories(assistopt_robot PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:include/assistopt>)

@@ -27,6 +27,7 @@ add_library(assistopt_robot_sim
 add_library(assistopt::robot_sim ALIAS assistopt_robot_sim)
 set_target_properties(assistopt_robot_sim PROPERTIES EXPORT_NAME robot_sim OUTPUT_NAME assistopt_robot_sim)
 assistopt_target_defaults(assistopt_robot_sim)
+assistopt_reproducible_fp(assistopt_robot_sim)
 target_link_libraries(assistopt_robot_sim
   PUBLIC assistopt::robot
   PRIVATE Ceres::ceres ${ASSISTOPT_MUJOCO_LIB} ${ASSISTOPT_OSMESA_LIB} ${ASSISTOPT_GL_LIB})

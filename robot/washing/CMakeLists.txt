@@ -23,6 +23,7 @@ add_library(assistopt_washing
 add_library(assistopt::washing ALIAS assistopt_washing)
 set_target_properties(assistopt_washing PROPERTIES EXPORT_NAME washing OUTPUT_NAME assistopt_washing)
 assistopt_target_defaults(assistopt_washing)
+assistopt_reproducible_fp(assistopt_washing)
 target_link_libraries(assistopt_washing
   PUBLIC assistopt::robot
   PRIVATE Ceres::ceres ${ASSISTOPT_OPENCV_IMGPROC_LIB} ${ASSISTOPT_OPENCV_CORE_LIB} PkgConfig::CAIRO
