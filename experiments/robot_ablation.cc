@@ -368,8 +368,11 @@ void CheckTaughtInTheSameScene(const AblationConfig& config, const std::string& 
     throw std::runtime_error("robot ablation: " + file + ": no readable config.sim (" + e.what() +
                              ")");
   }
-  // Runs from before the scene keys existed used the defaults.
-  nlohmann::json taught = SceneConfigJson(robot::sim::SimOptions{}, config.wash.sim.torso_lift);
+  // Runs from before the scene keys existed used the defaults of then: the sponge over the
+  // dish by its centre (the default until 2026-12-18), the explicit grasp.
+  robot::sim::SimOptions legacy;
+  legacy.sponge_over = robot::sim::SpongeOver::kCenter;
+  nlohmann::json taught = SceneConfigJson(legacy, config.wash.sim.torso_lift);
   taught.merge_patch(sim);
   const nlohmann::json washing =
       SceneConfigJson(config.wash.sim.sim, config.wash.sim.torso_lift).flatten();

@@ -13,6 +13,9 @@ sim:
   torso_lift: 0.2          # m
   steps: 0                 # 0: 80 rinse / 150 scrub steps at 2 Hz (paper)
   scene_seed_offset: 1000  # scene (dirt, dish) seed = trajectory seed + this
+  person:                  # the teacher (the defaults since 2026-12-18; docs/method.md)
+    press_settle: 0.5      # s: judges a press once the arm has had one command period to come down (ours)
+  sponge_over: footprint   # the sponge is over the dish while its face covers it (cutlery; ours)
 labeller:                  # p from the torques (paper 4.1.3); graded in labelling.md
   literal:
     norm: l2               # the paper's |tau_t - tau_t-1| > threshold
@@ -76,3 +79,7 @@ washing:                   # `robot ablation` / `robot reproduce`: paper 4.3 on 
     place_height: 0.1      # m above the floor at release (ours; at 4 cm the bowls and the
                            # fork have no collision-free place pose in the basin)
     max_ik_solves: 6000    # place-pose search budget (ours)
+  sim:                     # the scene the models were taught in (checked against data.json)
+    person:                # the watcher: the teacher's rules
+      press_settle: 0.5
+    sponge_over: footprint

@@ -93,10 +93,11 @@ struct PersonOptions {
   double contact_gap = 0.03;    // m, sponge face within this of the surface: near contact
   double press_intent = 0.003;  // m, commanded face this close (or below): meant to press
   // s the robot has meant to press before the person judges the press light: it lets the
-  // arm finish its move down. 0 = at once (every committed result): then too_light fired
-  // 0.33 s after the press command, before the sponge touched (0.00 N; the soft arm takes
-  // longer than 0.3 s to come down 3 cm), at the first press of 75 of 90 taught scrubs.
-  double press_settle = 0.0;
+  // arm finish its move down (one 2 Hz command period). 0 = at once (the default before
+  // 2026-12-18): then too_light fired 0.33 s after the press command, before the sponge
+  // touched (0.00 N; the soft arm takes 0.35-0.9 s to come down 3 cm), at the first press
+  // of 75 of 90 taught scrubs.
+  double press_settle = 0.5;
   // m, commanded face this far above the surface: the robot lifts, which ends a too_hard or
   // too_light hold. Not press_intent: the person's press moves the soft-held dish down by
   // 5-10 mm, which lifted the commanded gap of a shallow press over press_intent and ended

@@ -81,12 +81,14 @@ unsigned long long StreamSeed(unsigned long long seed, SimStream stream);
 
 // When the sponge counts as over the dish (its gap to the surface is measured; otherwise the
 // gap reads 1 m: the person's rules and the press timers treat it as off the dish).
-//  center:    the sponge face's centre is inside the dish's box (every committed result);
+//  center:    the sponge face's centre is inside the dish's box (the default before
+//             2026-12-18);
 //             on the 2-3 cm wide cutlery a 1.5 cm slide takes the centre off the box while
 //             the 9 x 6 cm sponge still presses the fork, so "means to press" flickered
 //             every step and a settled press judgement never came (measured: 0 pushes in 10
 //             fork scrubs, every one too light);
-//  footprint: the centre is within the box grown by the sponge face's smaller half extent.
+//  footprint: the centre is within the box grown by the sponge face's smaller half extent
+//             (the default).
 enum class SpongeOver { kCenter, kFootprint };
 
 struct SimOptions {
@@ -126,7 +128,7 @@ struct SimOptions {
   // a deep trial's "too hard" time. max_sponge_force stays the raw peak.
   double sponge_force_window = 0.1;
   GraspOptions grasp;
-  SpongeOver sponge_over = SpongeOver::kCenter;
+  SpongeOver sponge_over = SpongeOver::kFootprint;
   WaterOptions water;
   SurfaceOptions surface;
   PersonOptions person;

@@ -299,7 +299,8 @@ TEST(RunAblation, RefusesToWashInAnotherGraspThanTheModelsWereTaughtIn) {
   // Taught with the same grasp: it runs.
   core::WriteFileAtomically(
       dir + "/prepared/data.json",
-      R"({"config": {"sim": {"torso_lift": 0.2, "grasp": {"integration": "implicit"}}}})");
+      R"({"config": {"sim": {"torso_lift": 0.2, "grasp": {"integration": "implicit"},)"
+      R"( "sponge_over": "footprint"}}})");
   EXPECT_EQ(RunAblation(c, dir + "/prepared", dir + "/out", {}, nullptr)["episodes"], 1);
   // A stiffness that differs is named too.
   c.wash.sim.sim.grasp.min_stiffness = 3000;
@@ -311,22 +312,40 @@ TEST(RunAblation, RefusesToWashInAnotherGraspThanTheModelsWereTaughtIn) {
   }
   // And so is the sponge's footprint rule.
   c.wash.sim.sim.grasp.min_stiffness = 0;
-  c.wash.sim.sim.sponge_over = robot::sim::SpongeOver::kFootprint;
+  c.wash.sim.sim.sponge_over = robot::sim::SpongeOver::kCenter;
   try {
     RunAblation(c, dir + "/prepared", dir + "/out4", {}, nullptr);
     ADD_FAILURE() << "washed with another footprint rule";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("sim.sponge_over = \"footprint\""), std::string::npos)
+        << e.what();
+  }
+  // A report from before the sponge key was taught with the centre rule (the default of
+  // then), whatever the default is now.
+  core::WriteFileAtomically(
+      dir + "/prepared/data.json",
+      R"({"config": {"sim": {"torso_lift": 0.2, "grasp": {"integration": "implicit"}}}})");
+  c.wash.sim.sim.sponge_over = robot::sim::SpongeOver::kFootprint;
+  try {
+    RunAblation(c, dir + "/prepared", dir + "/out5", {}, nullptr);
+    ADD_FAILURE() << "washed a pre-footprint report with the footprint rule";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("sim.sponge_over = \"center\""), std::string::npos)
         << e.what();
   }
 }
 
-TEST(LoadAblationConfig, ThePressSettleChecksWatchWithTheirTeachersRules) {
-  const std::string dir = std::string(ASSISTOPT_SOURCE_DIR) + "/experiments/robot/checks/";
-  for (const char* washing : {"press_settle.yaml", "press_settle_no_abort.yaml"}) {
+TEST(LoadAblationConfig, ThePaperAndPressSettleConfigsWatchWithTheirTeachersRules) {
+  // The settled press judgement and the sponge footprint are the defaults since 2026-12-18;
+  // the paper config and the checks that introduced them spell them out, for the teacher,
+  // the labeller check's person and the watcher alike.
+  const std::string dir = std::string(ASSISTOPT_SOURCE_DIR) + "/experiments/robot/";
+  for (const char* washing :
+       {"paper.yaml", "checks/press_settle.yaml", "checks/press_settle_no_abort.yaml"}) {
     const AblationConfig a = LoadAblationConfig(dir + washing);
     EXPECT_EQ(a.wash.sim.sim.person.press_settle, 0.5) << washing;
-    for (const char* data : {"press_settle.yaml", "press_settle_fresh.yaml"}) {
+    for (const char* data : {"paper.yaml", "checks/fresh_data_full.yaml",
+                             "checks/press_settle.yaml", "checks/press_settle_fresh.yaml"}) {
       const PrepareConfig p = LoadPrepareConfig(dir + data);
       EXPECT_EQ(p.sim.sim.person.press_settle, a.wash.sim.sim.person.press_settle) << data;
       EXPECT_EQ(p.other_person.press_settle, p.sim.sim.person.press_settle) << data;
@@ -334,10 +353,6 @@ TEST(LoadAblationConfig, ThePressSettleChecksWatchWithTheirTeachersRules) {
       EXPECT_EQ(a.wash.sim.sim.sponge_over, p.sim.sim.sponge_over) << washing;
     }
   }
-  // The paper config keeps the immediate judgement of every committed result.
-  EXPECT_EQ(LoadPrepareConfig(std::string(ASSISTOPT_SOURCE_DIR) + "/experiments/robot/paper.yaml")
-                .sim.sim.person.press_settle,
-            0.0);
 }
 
 TEST(LoadAblationConfig, ThePadGraspChecksWashInTheGraspTheirDataIsTaughtIn) {

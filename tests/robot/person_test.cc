@@ -280,6 +280,7 @@ TEST(PersonTooLight, WithASettleTimeWaitsForTheArmToComeDownBeforeJudgingThePres
     };
   };
   PersonOptions immediate;
+  immediate.press_settle = 0;  // the rule before 2026-12-18
   SimulatedPerson fires{immediate};
   const auto early = Watch(&fires, 0, 1.5, descent(6.0));
   ASSERT_FALSE(early.empty());
@@ -300,7 +301,7 @@ TEST(PersonTooLight, WithASettleTimeWaitsForTheArmToComeDownBeforeJudgingThePres
 }
 
 TEST(PersonTooLight, FiresWhenMeantToPressButLightPressesDownAndLetsGo) {
-  const PersonOptions o;
+  const PersonOptions o;  // the settled judgement (default): too light after settle + 0.3 s
   SimulatedPerson person{o};
   double force = 0.5, commanded = -0.004;
   auto make = [&](double t) {
@@ -311,7 +312,7 @@ TEST(PersonTooLight, FiresWhenMeantToPressButLightPressesDownAndLetsGo) {
   };
   const auto active = Watch(&person, 0, 2, make);
   ASSERT_FALSE(active.empty());
-  EXPECT_NEAR(active.front(), o.too_light_time, 0.11);
+  EXPECT_NEAR(active.front(), o.press_settle + o.too_light_time, 0.11);
   EXPECT_EQ(Reasons(person), std::vector<std::string>{"too_light"});
   const PersonView v = make(2);
   const Wrench w =
