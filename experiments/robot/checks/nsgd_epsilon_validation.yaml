@@ -1,3 +1,6 @@
+# Made before 2026-12-18's regeneration: results/robot/nsgd_epsilon_validation/ (4d30605) ran the scene defaults of then
+# (sim.person.press_settle 0, sim.sponge_over center, FP contraction; each run records its
+# commit). Run at a later commit, this config gets the current scene.
 # Validation (issue 11): nsgd's step length epsilon, which the paper does not state (ours:
 # 0.01 rad). `robot p-floor` found that 5 steps of 0.01 rad reach under the abort level at
 # 17-21% of the alarm steps, steps of 0.04 (0.2 rad in all) at 66-67%. Chosen here, on the

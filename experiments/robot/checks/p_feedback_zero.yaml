@@ -1,3 +1,6 @@
+# Made before 2026-12-18's regeneration: results/robot/p_feedback_zero/ (7686a5d) ran the scene defaults of then
+# (sim.person.press_settle 0, sim.sponge_over center, FP contraction; each run records its
+# commit). Run at a later commit, this config gets the current scene.
 # Diagnostic (issue 11): is the abort the model's own prediction fed back? No BP and full BP
 # (nsgd) with the paper's abort, both phases, the committed p_t = p_ref = 0 instead of the
 # prediction: `assistopt robot ablation --config experiments/robot/checks/p_feedback_zero.yaml

@@ -1,3 +1,6 @@
+# Made before 2026-12-18's regeneration: results/robot/pad_grasp/ (ac968a4, 07cbf72) ran the scene defaults of then
+# (sim.person.press_settle 0, sim.sponge_over center, FP contraction; each run records its
+# commit). Run at a later commit, this config gets the current scene.
 # Experiment (issues 10, 11): the paper config with the fingers' pad grasp instead of the
 # mass-scaled explicit spring (a 30 g fork gave ~1 N under a 6 mm press where a plate gives
 # ~4 N; robot/README.md). Same trials and scenes as paper.yaml, so the grasp is the only

@@ -1,3 +1,5 @@
+# Written before 2026-12-18's new scene defaults (sim.person.press_settle 0.5, sim.sponge_over
+# footprint) and never run; run now, it gets them with the pad grasp.
 # Experiment (issues 10, 11): fresh_data_full.yaml (new seeds 40001+, scenes +3000, a third
 # person) with the pad grasp of pad_grasp.yaml: `assistopt robot prepare --config (this)
 # --out results/robot/pad_grasp_fresh`; wash with pad_grasp*.yaml --prepared that folder.

@@ -1,3 +1,5 @@
+# Made before 2026-12-18's regeneration: results/robot/press_settle_fresh/ (098386d, 05d653b) was run with FP contraction (each run records
+# its commit). Its two scene keys are the defaults now (paper.yaml).
 # Experiment (issues 10, 11): fresh_data_full.yaml (new seeds 40001+, scenes +3000, a third
 # person) with the settled press judgement and the footprint rule of press_settle.yaml:
 # `assistopt robot prepare --config (this) --out results/robot/press_settle_fresh`; wash with

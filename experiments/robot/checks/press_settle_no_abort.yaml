@@ -1,3 +1,5 @@
+# Made before 2026-12-18's regeneration: results/robot/press_settle/no_abort/ (098386d) was run with FP contraction (each run records
+# its commit). Its two scene keys are the defaults now (paper.yaml).
 # Experiment (issues 10, 11): the paper config with a person who lets the arm come down
 # before judging a press (person.press_settle 0.5 s). With 0 (the default) too_light fired
 # 0.33 s after the press command, before the sponge touched, at the first press of 75 of 90

@@ -1,3 +1,6 @@
+# Made before 2026-12-18's regeneration: results/robot/scrub_validation/ (268eb6e) ran the scene defaults of then
+# (sim.person.press_settle 0, sim.sponge_over center, FP contraction; each run records its
+# commit). Run at a later commit, this config gets the current scene.
 # Validation (issue 11): does the scrub fail only on the test dishes? `assistopt robot
 # ablation --config experiments/robot/checks/scrub_validation.yaml --prepared results/robot
 # --out results/robot/scrub_validation`. The paper config's models, scrub only, No BP and

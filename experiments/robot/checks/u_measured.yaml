@@ -1,3 +1,6 @@
+# Made before 2026-12-18's regeneration: results/robot/u_measured/ (7686a5d) ran the scene defaults of then
+# (sim.person.press_settle 0, sim.sponge_over center, FP contraction; each run records its
+# commit). Run at a later commit, this config gets the current scene.
 # Experiment (issue 10/11): u = the measured joint angles after each command (the paper's
 # "actual joint angle", which carry the person's correction) instead of the command (the
 # default: the same in a taught trial and its uncorrected twin). `assistopt robot prepare

@@ -1,3 +1,6 @@
+# Made before 2026-12-18's regeneration: results/robot/u_measured/commit_abort/ ran the scene defaults of then
+# (sim.person.press_settle 0, sim.sponge_over center, FP contraction; each run records its
+# commit). Run at a later commit, this config gets the current scene.
 # Experiment (issue 11): the models trained on measured u (u_measured.yaml's prepare), run
 # as they were trained: the controller commits x_t with the angles read at step t + 1
 # (washing.controller.commit_u: measured) instead of the command it sent. No BP and full BP,

@@ -1,3 +1,6 @@
+# Made before 2026-12-18's regeneration: results/robot/u_measured/commit_no_abort/ ran the scene defaults of then
+# (sim.person.press_settle 0, sim.sponge_over center, FP contraction; each run records its
+# commit). Run at a later commit, this config gets the current scene.
 # Experiment (issue 11): u_measured_commit.yaml without the abort (abort_threshold 1: p_pred
 # < 1 always). `--out results/robot/u_measured/commit_no_abort` (and u_measured_fresh/...).
 # (The rest of this file is u_measured.yaml.)

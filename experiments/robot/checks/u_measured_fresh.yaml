@@ -1,3 +1,6 @@
+# Made before 2026-12-18's regeneration: results/robot/u_measured_fresh/ (7bf940a) ran the scene defaults of then
+# (sim.person.press_settle 0, sim.sponge_over center, FP contraction; each run records its
+# commit). Run at a later commit, this config gets the current scene.
 # Experiment (issue 11): u_measured.yaml's measured u on the second dataset: fresh_data_full.yaml
 # (its trials: copy results/robot/fresh_data_full/{rinse,scrub}/{taught,uncorrected,other_person}
 # to skip the collection) with episode_u: measured. `assistopt robot prepare --config
