@@ -166,6 +166,14 @@ nlohmann::json CellJson(const AblationCell& c) {
       {"successes", c.successes}, {"success_ci", {c.success_ci.lower, c.success_ci.upper}}};
   for (const auto& [k, v] : c.mean) j["mean"][k] = v;
   for (const auto& [k, v] : c.ci) j["ci"][k] = {v.lower, v.upper};
+  if (c.graded) {
+    auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+    j["p_pred_vs_person"] = {
+        {"auc", number(c.auc.auc)},   {"auc_ci", {number(c.auc.lower), number(c.auc.upper)}},
+        {"steps", c.auc.steps},       {"person_steps", c.auc.positives},
+        {"flagged_steps", c.flagged}, {"flagged_with_person", c.flagged_with_person},
+        {"recall", c.recall()},       {"precision", c.precision()}};
+  }
   return j;
 }
 
@@ -275,6 +283,24 @@ std::string Markdown(const AblationConfig& config, const std::vector<nlohmann::j
       }
       md << " | " << MeanCi(c, "aborts", 2) << " | " << MeanCi(c, "dropped", 2) << " |\n";
     }
+    bool graded = false;
+    for (const AblationCell& c : pooled) graded |= c.phase == ph && c.graded;
+    if (graded) {
+      md << "\nHow well p_pred foretold the person (every step of every episode; AUC with a 95% "
+            "interval from 500 bootstrap draws of whole episodes; flagged: p_pred >= 0.5):\n\n"
+            "| condition | solver | AUC | person's steps flagged | flags with the person | "
+            "steps |\n|---|---|---|---|---|---|\n";
+      for (const AblationCell& c : pooled) {
+        if (c.phase != ph || !c.graded) continue;
+        md << "| " << c.condition << " | " << c.solver << " | "
+           << (std::isfinite(c.auc.auc) ? Fixed(c.auc.auc, 2) + " [" + Fixed(c.auc.lower, 2) +
+                                              ", " + Fixed(c.auc.upper, 2) + "]"
+                                        : std::string("-"))
+           << " | " << Fixed(100 * c.recall(), 0) << "% (" << c.flagged_with_person << "/"
+           << c.auc.positives << ") | " << Fixed(100 * c.precision(), 0) << "% ("
+           << c.flagged_with_person << "/" << c.flagged << ") | " << c.auc.steps << " |\n";
+      }
+    }
     md << "\nPer object (success, person's share of steps):\n\n| object |";
     std::vector<std::string> columns;
     for (const AblationCell& c : pooled)
@@ -317,6 +343,46 @@ std::string Markdown(const AblationConfig& config, const std::vector<nlohmann::j
 
 }  // namespace
 
+namespace {
+
+// AblationCell's p_pred grade, for the cells every episode of which recorded its steps.
+void GradePredictions(const std::vector<nlohmann::json>& episodes,
+                      std::vector<AblationCell>* cells) {
+  for (AblationCell& c : *cells) {
+    std::vector<std::vector<double>> scores;
+    std::vector<std::vector<int>> labels;
+    bool complete = true;
+    for (const nlohmann::json& e : episodes) {
+      if (e["phase"] != c.phase || e["condition"] != c.condition || e["solver"] != c.solver)
+        continue;
+      if (!e.contains("p_steps")) {
+        complete = false;
+        break;
+      }
+      scores.push_back(e["p_steps"]["p_pred"].get<std::vector<double>>());
+      labels.push_back(e["p_steps"]["person"].get<std::vector<int>>());
+      if (scores.back().size() != labels.back().size())
+        throw std::runtime_error("robot ablation: episode " + e.value("key", std::string("?")) +
+                                 ": p_steps has " + std::to_string(scores.back().size()) +
+                                 " predictions for " + std::to_string(labels.back().size()) +
+                                 " person steps");
+      for (size_t t = 0; t < scores.back().size(); ++t) {
+        const bool flag = scores.back()[t] >= 0.5;
+        c.flagged += flag;
+        c.flagged_with_person += flag && labels.back()[t] == 1;
+      }
+    }
+    if (!complete || scores.empty()) {
+      c.flagged = c.flagged_with_person = 0;
+      continue;
+    }
+    c.auc = robot::washing::EpisodeBootstrapAuc(scores, labels, 500, 1);
+    c.graded = true;
+  }
+}
+
+}  // namespace
+
 std::vector<AblationCell> PoolAblation(const std::vector<nlohmann::json>& episodes,
                                        const std::string& object) {
   std::vector<AblationCell> cells;
@@ -337,6 +403,7 @@ std::vector<AblationCell> PoolAblation(const std::vector<nlohmann::json>& episod
     for (const std::string& m : TableMetrics())
       if (e["metrics"].contains(m)) values[key][m].push_back(e["metrics"][m].get<double>());
   }
+  if (object.empty()) GradePredictions(episodes, &cells);
   for (AblationCell& c : cells) {
     c.success_ci = core::WilsonInterval(c.successes, c.episodes);
     for (const auto& [m, v] : values[c.phase + "|" + c.condition + "|" + c.solver]) {

@@ -12,6 +12,7 @@
 #include "core/intervals.h"
 #include "experiments/config_keys.h"
 #include "experiments/robot_wash.h"
+#include "robot/washing/assist_metrics.h"
 
 namespace assistopt::experiments {
 
@@ -59,9 +60,24 @@ struct AblationCell {
   // metric -> mean and Student t 95% interval over the episodes.
   std::map<std::string, double> mean;
   std::map<std::string, core::Interval> ci;
+  // How the model's p_pred foretold the person's help, over the steps of every episode
+  // (the records' "p_steps"; present only when every episode of the cell has them, and only
+  // in the pool of all objects): per-step AUC with an episode-bootstrap 95% interval, the
+  // person's steps the model flagged (p_pred >= 0.5) and the flags the person bore out.
+  // Under back-propagation a falling AUC means the optimiser found controls where the model
+  // is wrong, not states that need no help.
+  bool graded = false;
+  robot::washing::PooledAuc auc;
+  long long flagged = 0, flagged_with_person = 0;
+  double recall() const {
+    return auc.positives ? static_cast<double>(flagged_with_person) / auc.positives : 0.0;
+  }
+  double precision() const {
+    return flagged ? static_cast<double>(flagged_with_person) / flagged : 0.0;
+  }
 };
 // Pools episode records (WashEpisodeJson) by (phase, condition, solver); `object` empty:
-// all objects, else only that object's episodes.
+// all objects (and the p_pred grade), else only that object's episodes.
 std::vector<AblationCell> PoolAblation(const std::vector<nlohmann::json>& episodes,
                                        const std::string& object = "");
 

@@ -283,6 +283,21 @@ WashEpisodeResult RunSimWashEpisode(const core::AutoregressiveModel& model,
   return result;
 }
 
+namespace {
+
+// Every step's p_pred and whether the person helped in it: the ablation grades the model's
+// prediction against the person over all steps of a cell (AblationCell::auc).
+nlohmann::json PStepsJson(const WashEpisodeResult& r) {
+  nlohmann::json pred = nlohmann::json::array(), person = nlohmann::json::array();
+  for (const WashStepTrace& t : r.trace) {
+    pred.push_back(t.p_pred);
+    person.push_back(t.p_true > 0.5 ? 1 : 0);
+  }
+  return {{"p_pred", pred}, {"person", person}};
+}
+
+}  // namespace
+
 nlohmann::json WashEpisodeJson(const WashEpisodeResult& r) {
   nlohmann::json solver_options = nlohmann::json::object();
   for (const auto& [k, v] : r.spec.solver.options) solver_options[k] = v;
@@ -299,7 +314,8 @@ nlohmann::json WashEpisodeJson(const WashEpisodeResult& r) {
           {"status", r.status},
           {"failure", r.failure},
           {"recovery", r.recovery_messages},
-          {"metrics", r.metrics}};
+          {"metrics", r.metrics},
+          {"p_steps", PStepsJson(r)}};
 }
 
 std::string WashTraceCsv(const WashEpisodeResult& r) {

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/random.h"
+
 namespace assistopt::robot::washing {
 
 double RocAuc(const std::vector<double>& score, const std::vector<int>& label) {
@@ -36,6 +38,60 @@ double RocAuc(const std::vector<double>& score, const std::vector<int>& label) {
   if (positives == 0 || negatives == 0) return std::nan("");
   return (rank_sum - 0.5 * positives * (positives + 1)) /
          (static_cast<double>(positives) * negatives);
+}
+
+PooledAuc EpisodeBootstrapAuc(const std::vector<std::vector<double>>& scores,
+                              const std::vector<std::vector<int>>& labels, int resamples,
+                              uint64_t seed) {
+  if (scores.size() != labels.size())
+    throw std::invalid_argument("EpisodeBootstrapAuc: " + std::to_string(scores.size()) +
+                                " episodes of scores for " + std::to_string(labels.size()) +
+                                " of labels");
+  if (resamples < 1) throw std::invalid_argument("EpisodeBootstrapAuc: resamples < 1");
+  std::vector<size_t> episodes;
+  for (size_t e = 0; e < scores.size(); ++e) {
+    if (scores[e].size() != labels[e].size())
+      throw std::invalid_argument("EpisodeBootstrapAuc: episode " + std::to_string(e) + " has " +
+                                  std::to_string(scores[e].size()) + " scores for " +
+                                  std::to_string(labels[e].size()) + " labels");
+    if (!scores[e].empty()) episodes.push_back(e);
+  }
+  auto pooled = [&](const std::vector<size_t>& pick) {
+    std::vector<double> s;
+    std::vector<int> l;
+    for (size_t e : pick) {
+      s.insert(s.end(), scores[e].begin(), scores[e].end());
+      l.insert(l.end(), labels[e].begin(), labels[e].end());
+    }
+    return RocAuc(s, l);
+  };
+  PooledAuc r;
+  for (size_t e : episodes) {
+    r.steps += static_cast<long long>(labels[e].size());
+    r.positives += std::count(labels[e].begin(), labels[e].end(), 1);
+  }
+  r.auc = pooled(episodes);
+  r.lower = r.upper = std::nan("");
+  if (episodes.empty() || !std::isfinite(r.auc)) return r;
+  core::Rng rng(seed);
+  std::vector<double> draws;
+  std::vector<size_t> pick(episodes.size());
+  for (int b = 0; b < resamples; ++b) {
+    for (size_t& e : pick) e = episodes[rng.Below(episodes.size())];
+    const double a = pooled(pick);
+    if (std::isfinite(a)) draws.push_back(a);  // a draw without one class has no AUC
+  }
+  if (draws.empty()) return r;
+  std::sort(draws.begin(), draws.end());
+  auto quantile = [&](double q) {
+    const double pos = q * static_cast<double>(draws.size() - 1);
+    const size_t i = static_cast<size_t>(pos);
+    const double f = pos - static_cast<double>(i);
+    return i + 1 < draws.size() ? (1 - f) * draws[i] + f * draws[i + 1] : draws[i];
+  };
+  r.lower = quantile(0.025);
+  r.upper = quantile(0.975);
+  return r;
 }
 
 Anticipation AnticipatedPushes(const std::vector<double>& p_pred, const std::vector<int>& label,

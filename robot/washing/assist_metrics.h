@@ -3,6 +3,7 @@
 // that the model saw coming.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 namespace assistopt::robot::washing {
@@ -12,6 +13,18 @@ namespace assistopt::robot::washing {
 // Returns NaN when either class is empty. Throws std::invalid_argument on a size
 // mismatch or a label that is not 0/1.
 double RocAuc(const std::vector<double>& score, const std::vector<int>& label);
+
+// The per-step AUC of steps pooled over episodes, with a 95% interval from a bootstrap over
+// the episodes (the steps of one episode are not independent: an episode is resampled whole),
+// percentile method, `resamples` draws from `seed`. Episodes with no step are ignored. auc
+// and the bounds are NaN when either class is empty (in the data or in every draw).
+struct PooledAuc {
+  double auc = 0, lower = 0, upper = 0;
+  long long steps = 0, positives = 0;
+};
+PooledAuc EpisodeBootstrapAuc(const std::vector<std::vector<double>>& scores,
+                              const std::vector<std::vector<int>>& labels, int resamples = 500,
+                              uint64_t seed = 1);
 
 struct Anticipation {
   int pushes = 0;       // maximal runs of label = 1

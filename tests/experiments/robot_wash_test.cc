@@ -98,6 +98,17 @@ TEST(RunSimWashEpisode, RecordsEveryStepWithFiniteMetricsAndAConsistentVerdict) 
     // The CSV has a header and one row per step.
     const std::string csv = WashTraceCsv(r);
     EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 8);
+    // The record keeps every step's p_pred and the person's help beside it (the ablation's
+    // grade of the prediction), matching the trace and its share.
+    const nlohmann::json j = WashEpisodeJson(r);
+    ASSERT_EQ(j["p_steps"]["p_pred"].size(), 7u);
+    ASSERT_EQ(j["p_steps"]["person"].size(), 7u);
+    double helped = 0;
+    for (size_t t = 0; t < 7; ++t) {
+      EXPECT_EQ(j["p_steps"]["p_pred"][t].get<double>(), r.trace[t].p_pred);
+      helped += j["p_steps"]["person"][t].get<int>();
+    }
+    EXPECT_NEAR(helped / 7, r.metrics.at("assistance_share"), 1e-12);
   }
 }
 
@@ -179,6 +190,51 @@ TEST(PoolAblation, PoolsByPhaseConditionAndSolverWithIntervals) {
   ASSERT_EQ(only_a.size(), 2u);
   EXPECT_EQ(only_a[0].episodes, 2);
   EXPECT_NEAR(only_a[1].mean.at("assistance_share"), 0.1, 1e-12);
+}
+
+TEST(PoolAblation, GradesThePredictionAgainstThePersonOnlyWhereEveryEpisodeRecordedItsSteps) {
+  auto with_steps = [](const std::string& condition, std::vector<double> p_pred,
+                       std::vector<int> person) {
+    nlohmann::json r = Record("a", condition, true, 0.5);
+    r["p_steps"] = {{"p_pred", p_pred}, {"person", person}};
+    return r;
+  };
+  // no_bp: the flags fall on the person's steps (AUC 1); full_bp: the optimiser found
+  // controls where the model says "no help" while the person helps (AUC 0).
+  std::vector<nlohmann::json> records{
+      with_steps("no_bp", {0.1, 0.9, 0.6}, {0, 1, 1}), with_steps("no_bp", {0.2, 0.7}, {0, 1}),
+      with_steps("full_bp", {0.8, 0.1}, {0, 1}), with_steps("full_bp", {0.6, 0.3}, {0, 1})};
+  std::vector<AblationCell> cells = PoolAblation(records);
+  ASSERT_EQ(cells.size(), 2u);
+  ASSERT_TRUE(cells[0].graded);
+  EXPECT_DOUBLE_EQ(cells[0].auc.auc, 1.0);
+  EXPECT_EQ(cells[0].auc.steps, 5);
+  EXPECT_EQ(cells[0].auc.positives, 3);
+  EXPECT_EQ(cells[0].flagged, 3);
+  EXPECT_DOUBLE_EQ(cells[0].recall(), 1.0);
+  EXPECT_DOUBLE_EQ(cells[0].precision(), 1.0);
+  ASSERT_TRUE(cells[1].graded);
+  EXPECT_DOUBLE_EQ(cells[1].auc.auc, 0.0);
+  EXPECT_DOUBLE_EQ(cells[1].recall(), 0.0);
+  EXPECT_EQ(cells[1].flagged, 2);
+  // Per object: not graded (the bootstrap is for the pooled table).
+  EXPECT_FALSE(PoolAblation(records, "a")[0].graded);
+  // An episode without steps (an older record): that cell is not graded, the other is.
+  records.push_back(Record("b", "full_bp", true, 0.5));
+  cells = PoolAblation(records);
+  EXPECT_TRUE(cells[0].graded);
+  EXPECT_FALSE(cells[1].graded);
+  EXPECT_EQ(cells[1].flagged, 0);
+  // Mismatched lengths name the episode.
+  records.back()["p_steps"] = {{"p_pred", {0.1, 0.2}}, {"person", {0}}};
+  records.back()["key"] = "rinse/b/s1/t1/full_bp/nsgd";
+  try {
+    PoolAblation(records);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("rinse/b/s1/t1/full_bp/nsgd"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(LoadAblationConfig, TheNoAbortDiagnosticDiffersFromThePaperOnlyWhereItSays) {

@@ -24,6 +24,34 @@ TEST(RocAuc, IsNanWithOneClassAndThrowsOnBadInput) {
   EXPECT_THROW(RocAuc({0.1, 0.2}, {0, 2}), std::invalid_argument);
 }
 
+TEST(EpisodeBootstrapAuc, PoolsTheStepsAndBracketsTheAucByResamplingWholeEpisodes) {
+  // Pooled: positives 0.9, 0.6, 0.4; negatives 0.1, 0.5, 0.2, 0.3: 4 + 4 + 3 of 12 pairs.
+  const std::vector<std::vector<double>> scores = {{0.1, 0.9, 0.5}, {0.2, 0.6}, {0.3, 0.4}, {}};
+  const std::vector<std::vector<int>> labels = {{0, 1, 0}, {0, 1}, {0, 1}, {}};
+  const PooledAuc a = EpisodeBootstrapAuc(scores, labels, 400, 7);
+  EXPECT_DOUBLE_EQ(a.auc, 11.0 / 12.0);
+  EXPECT_EQ(a.steps, 7);
+  EXPECT_EQ(a.positives, 3);
+  // Each episode alone ranks perfectly (AUC 1), the pooled figure is lower: the draws
+  // spread between the worst mix and 1.
+  EXPECT_LE(a.lower, a.auc);
+  EXPECT_LT(a.lower, 0.9);
+  EXPECT_DOUBLE_EQ(a.upper, 1.0);
+  // The same seed, the same interval.
+  const PooledAuc b = EpisodeBootstrapAuc(scores, labels, 400, 7);
+  EXPECT_EQ(a.lower, b.lower);
+  // Perfectly separated in every episode and pooled: a degenerate interval at 1.
+  const PooledAuc c = EpisodeBootstrapAuc({{0.1, 0.9}, {0.2, 0.8}}, {{0, 1}, {0, 1}}, 100, 1);
+  EXPECT_DOUBLE_EQ(c.auc, 1.0);
+  EXPECT_DOUBLE_EQ(c.lower, 1.0);
+  // One class only: no AUC, no interval.
+  const PooledAuc d = EpisodeBootstrapAuc({{0.1, 0.2}}, {{0, 0}}, 100, 1);
+  EXPECT_TRUE(std::isnan(d.auc) && std::isnan(d.lower) && std::isnan(d.upper));
+  EXPECT_THROW(EpisodeBootstrapAuc({{0.1}}, {{0, 1}}, 10, 1), std::invalid_argument);
+  EXPECT_THROW(EpisodeBootstrapAuc({{0.1}}, {}, 10, 1), std::invalid_argument);
+  EXPECT_THROW(EpisodeBootstrapAuc({{0.1}}, {{1}}, 0, 1), std::invalid_argument);
+}
+
 TEST(AnticipatedPushes, CountsPushesWithAHighPredictionShortlyBefore) {
   //                 0    1    2    3    4    5    6    7    8    9
   const std::vector<int> label = {0, 0, 0, 1, 1, 0, 0, 0, 0, 1};
