@@ -261,6 +261,35 @@ TEST(LoadAblationConfig, TheNoAbortDiagnosticDiffersFromThePaperOnlyWhereItSays)
   EXPECT_EQ(a, b);
 }
 
+TEST(LoadAblationConfig, ThePOnlyChecksOptimisePAloneAndDifferFromThePaperOnlyThere) {
+  const std::string dir = std::string(ASSISTOPT_SOURCE_DIR) + "/experiments/robot/";
+  const AblationConfig paper = LoadAblationConfig(dir + "paper.yaml");
+  const AblationConfig c = LoadAblationConfig(dir + "checks/p_only.yaml");
+  const AblationConfig no_abort = LoadAblationConfig(dir + "checks/p_only_no_abort.yaml");
+  // Its full_bp row optimises the "need no help" term and nothing else (zero betas are
+  // accepted and reach the objective).
+  const core::ControllerOptions full =
+      robot::washing::ApplyCondition(Condition::kFullBp, c.wash.controller.controller);
+  EXPECT_EQ(full.objective.beta_s, 0.0);
+  EXPECT_EQ(full.objective.beta_u, 0.0);
+  EXPECT_EQ(full.objective.beta_p, 1.0);
+  ASSERT_EQ(c.conditions.size(), 2u);
+  EXPECT_EQ(c.conditions[0], Condition::kNoBp);
+  EXPECT_EQ(c.conditions[1], Condition::kFullBp);
+  EXPECT_EQ(no_abort.wash.controller.abort_threshold, 1.0);
+  // Everything else is the paper's, and the two checks differ only in the abort.
+  nlohmann::json a = AblationConfigJson(c), b = AblationConfigJson(paper),
+                 d = AblationConfigJson(no_abort);
+  for (nlohmann::json* j : {&a, &b, &d}) {
+    j->erase("conditions");
+    j->erase("more_solvers");
+    for (const char* beta : {"beta_s", "beta_u", "beta_p"}) (*j)["controller"].erase(beta);
+  }
+  EXPECT_EQ(a, b);
+  d["controller"]["abort_threshold"] = a["controller"]["abort_threshold"];
+  EXPECT_EQ(a, d);
+}
+
 TEST(LoadAblationConfig, TheShippedConfigLoadsAndBadKeysNameFileAndKey) {
   const AblationConfig c =
       LoadAblationConfig(std::string(ASSISTOPT_SOURCE_DIR) + "/experiments/robot/paper.yaml");
