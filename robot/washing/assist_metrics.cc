@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/intervals.h"
 #include "core/random.h"
 
 namespace assistopt::robot::washing {
@@ -72,7 +73,7 @@ PooledAuc EpisodeBootstrapAuc(const std::vector<std::vector<double>>& scores,
   }
   r.auc = pooled(episodes);
   r.lower = r.upper = std::nan("");
-  if (episodes.empty() || !std::isfinite(r.auc)) return r;
+  if (!std::isfinite(r.auc)) return r;  // no episode, or one class only
   core::Rng rng(seed);
   std::vector<double> draws;
   std::vector<size_t> pick(episodes.size());
@@ -82,15 +83,8 @@ PooledAuc EpisodeBootstrapAuc(const std::vector<std::vector<double>>& scores,
     if (std::isfinite(a)) draws.push_back(a);  // a draw without one class has no AUC
   }
   if (draws.empty()) return r;
-  std::sort(draws.begin(), draws.end());
-  auto quantile = [&](double q) {
-    const double pos = q * static_cast<double>(draws.size() - 1);
-    const size_t i = static_cast<size_t>(pos);
-    const double f = pos - static_cast<double>(i);
-    return i + 1 < draws.size() ? (1 - f) * draws[i] + f * draws[i + 1] : draws[i];
-  };
-  r.lower = quantile(0.025);
-  r.upper = quantile(0.975);
+  r.lower = core::SampleQuantile(draws, 0.025);
+  r.upper = core::SampleQuantile(std::move(draws), 0.975);
   return r;
 }
 

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/intervals.h"
+
 namespace assistopt::robot::washing {
 namespace {
 
@@ -42,14 +44,9 @@ double Median(std::vector<double> v) {
   return m;
 }
 
-// Linear interpolation between order statistics at q * (n - 1).
+// core::SampleQuantile, with the labeller's convention for no steps: 0.
 double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const double pos = q * (v.size() - 1);
-  const size_t lo = static_cast<size_t>(std::floor(pos));
-  const size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
+  return v.empty() ? 0.0 : core::SampleQuantile(std::move(v), q);
 }
 
 // rad per step below which a joint counts as held (no Coulomb friction sign).

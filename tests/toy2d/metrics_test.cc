@@ -34,6 +34,18 @@ TEST(Quantiles, MatchTables) {
   EXPECT_THROW(StudentTQuantile(1.0, 3), std::invalid_argument);
 }
 
+TEST(SampleQuantile, InterpolatesBetweenOrderStatisticsAndRefusesNoSample) {
+  // Sorted: 1, 2, 4, 8; q * (n - 1) = 1.5 lies halfway between 2 and 4.
+  EXPECT_DOUBLE_EQ(core::SampleQuantile({8, 1, 4, 2}, 0.5), 3.0);
+  EXPECT_DOUBLE_EQ(core::SampleQuantile({8, 1, 4, 2}, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(core::SampleQuantile({8, 1, 4, 2}, 1.0), 8.0);
+  EXPECT_DOUBLE_EQ(core::SampleQuantile({8, 1, 4, 2}, 0.25), 1.75);  // pos 0.75
+  EXPECT_DOUBLE_EQ(core::SampleQuantile({5}, 0.975), 5.0);
+  EXPECT_THROW(core::SampleQuantile({}, 0.5), std::invalid_argument);
+  EXPECT_THROW(core::SampleQuantile({1, 2}, 1.5), std::invalid_argument);
+  EXPECT_THROW(core::SampleQuantile({1, 2}, std::nan("")), std::invalid_argument);
+}
+
 TEST(MeanTInterval, MatchesAHandComputedExample) {
   // mean 3, sd sqrt(2.5), se 0.7071, t_{0.975,4} = 2.776445 -> 3 -+ 1.963243
   const Interval ci = MeanTInterval({1, 2, 3, 4, 5});
