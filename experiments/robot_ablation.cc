@@ -345,40 +345,39 @@ std::string Markdown(const AblationConfig& config, const std::vector<nlohmann::j
 
 namespace {
 
-// AblationCell's p_pred grade, for the cells every episode of which recorded its steps.
-void GradePredictions(const std::vector<nlohmann::json>& episodes,
-                      std::vector<AblationCell>* cells) {
-  for (AblationCell& c : *cells) {
-    std::vector<std::vector<double>> scores;
-    std::vector<std::vector<int>> labels;
-    bool complete = true;
-    for (const nlohmann::json& e : episodes) {
-      if (e["phase"] != c.phase || e["condition"] != c.condition || e["solver"] != c.solver)
-        continue;
-      if (!e.contains("p_steps")) {
-        complete = false;
-        break;
-      }
-      scores.push_back(e["p_steps"]["p_pred"].get<std::vector<double>>());
-      labels.push_back(e["p_steps"]["person"].get<std::vector<int>>());
-      if (scores.back().size() != labels.back().size())
-        throw std::runtime_error("robot ablation: episode " + e.value("key", std::string("?")) +
-                                 ": p_steps has " + std::to_string(scores.back().size()) +
-                                 " predictions for " + std::to_string(labels.back().size()) +
-                                 " person steps");
-      for (size_t t = 0; t < scores.back().size(); ++t) {
-        const bool flag = scores.back()[t] >= 0.5;
-        c.flagged += flag;
-        c.flagged_with_person += flag && labels.back()[t] == 1;
-      }
-    }
-    if (!complete || scores.empty()) {
-      c.flagged = c.flagged_with_person = 0;
-      continue;
-    }
-    c.auc = robot::washing::EpisodeBootstrapAuc(scores, labels, 500, 1);
-    c.graded = true;
+// Every step's p_pred and the person's help, per episode of one cell; `complete` until an
+// episode without them (an older record) turns up.
+struct CellSteps {
+  std::vector<std::vector<double>> scores;
+  std::vector<std::vector<int>> labels;
+  bool complete = true;
+};
+
+void AddSteps(const nlohmann::json& e, CellSteps* steps) {
+  if (!e.contains("p_steps")) {
+    steps->complete = false;
+    return;
   }
+  steps->scores.push_back(e["p_steps"]["p_pred"].get<std::vector<double>>());
+  steps->labels.push_back(e["p_steps"]["person"].get<std::vector<int>>());
+  if (steps->scores.back().size() != steps->labels.back().size())
+    throw std::runtime_error("robot ablation: episode " + e.value("key", std::string("?")) +
+                             ": p_steps has " + std::to_string(steps->scores.back().size()) +
+                             " predictions for " + std::to_string(steps->labels.back().size()) +
+                             " person steps");
+}
+
+// AblationCell's p_pred grade from the steps of every one of its episodes.
+void GradePredictions(const CellSteps& steps, AblationCell* c) {
+  if (!steps.complete || steps.scores.empty()) return;
+  for (size_t e = 0; e < steps.scores.size(); ++e)
+    for (size_t t = 0; t < steps.scores[e].size(); ++t) {
+      const bool flag = steps.scores[e][t] >= 0.5;
+      c->flagged += flag;
+      c->flagged_with_person += flag && steps.labels[e][t] == 1;
+    }
+  c->auc = robot::washing::EpisodeBootstrapAuc(steps.scores, steps.labels, 500, 1);
+  c->graded = true;
 }
 
 }  // namespace
@@ -387,6 +386,7 @@ std::vector<AblationCell> PoolAblation(const std::vector<nlohmann::json>& episod
                                        const std::string& object) {
   std::vector<AblationCell> cells;
   std::map<std::string, std::map<std::string, std::vector<double>>> values;
+  std::map<std::string, CellSteps> steps;  // the p_pred grade: pooled over all objects only
   for (const nlohmann::json& e : episodes) {
     if (!object.empty() && e["object"] != object) continue;
     const std::string phase = e["phase"], condition = e["condition"], solver = e["solver"];
@@ -402,11 +402,13 @@ std::vector<AblationCell> PoolAblation(const std::vector<nlohmann::json>& episod
     const std::string key = phase + "|" + condition + "|" + solver;
     for (const std::string& m : TableMetrics())
       if (e["metrics"].contains(m)) values[key][m].push_back(e["metrics"][m].get<double>());
+    if (object.empty()) AddSteps(e, &steps[key]);
   }
-  if (object.empty()) GradePredictions(episodes, &cells);
   for (AblationCell& c : cells) {
+    const std::string key = c.phase + "|" + c.condition + "|" + c.solver;
     c.success_ci = core::WilsonInterval(c.successes, c.episodes);
-    for (const auto& [m, v] : values[c.phase + "|" + c.condition + "|" + c.solver]) {
+    if (object.empty()) GradePredictions(steps[key], &c);
+    for (const auto& [m, v] : values[key]) {
       double sum = 0;
       for (double x : v) sum += x;
       c.mean[m] = sum / static_cast<double>(v.size());
