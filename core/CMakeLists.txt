@@ -16,6 +16,7 @@ add_library(assistopt_core
   no_optimizer.cc
   normalizer.cc
   parallel_for.cc
+  sample_quantile.cc
   optimizer.cc
   trainer.cc
   training_loss.cc
@@ -23,6 +24,9 @@ add_library(assistopt_core
 add_library(assistopt::core ALIAS assistopt_core)
 set_target_properties(assistopt_core PROPERTIES EXPORT_NAME core OUTPUT_NAME assistopt_core)
 assistopt_target_defaults(assistopt_core)
+# SampleQuantile's arithmetic as written (sample_quantile.cc); the rest of core keeps
+# contraction, with which its committed results were made (cmake/AssistoptCompileOptions.cmake).
+set_source_files_properties(sample_quantile.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(assistopt_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:include/assistopt>)

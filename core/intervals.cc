@@ -67,20 +67,6 @@ void CheckProbability(double probability, const char* what) {
 
 }  // namespace
 
-double SampleQuantile(std::vector<double> values, double q) {
-  if (values.empty()) throw std::invalid_argument("core::SampleQuantile: empty sample");
-  if (!(q >= 0.0 && q <= 1.0)) {
-    std::ostringstream os;
-    os << "core::SampleQuantile: q = " << q << " outside [0, 1]";
-    throw std::invalid_argument(os.str());
-  }
-  std::sort(values.begin(), values.end());
-  const double pos = q * (values.size() - 1);
-  const size_t lo = static_cast<size_t>(std::floor(pos));
-  const size_t hi = std::min(lo + 1, values.size() - 1);
-  return values[lo] + (pos - lo) * (values[hi] - values[lo]);
-}
-
 double NormalQuantile(double probability) {
   CheckProbability(probability, "NormalQuantile");
   // Bisection on erfc: slow but exact to double precision, and rarely called.

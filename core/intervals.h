@@ -32,7 +32,7 @@ Spread SpreadOf(const std::vector<double>& per_group, double confidence = 0.95);
 
 // The q-quantile of a sample (q in [0, 1]): linear interpolation between its order
 // statistics at q * (n - 1). Throws std::invalid_argument on an empty sample or q outside
-// [0, 1].
+// [0, 1]. Compiled without FP contraction (sample_quantile.cc).
 double SampleQuantile(std::vector<double> values, double q);
 
 // Quantile of Student's t with `dof` degrees of freedom (dof >= 1), e.g.
