@@ -24,6 +24,12 @@ namespace fs = std::filesystem;
 using robot::WashPhase;
 using robot::washing::Condition;
 
+namespace {
+// A bound on a row's horizon: an evaluation rolls the model H steps, and the controller's
+// per-step time grows with H (H = 10 is ~10x the paper's H = 1).
+constexpr int kMaxHorizon = 50;
+}  // namespace
+
 bool AblationConfig::IsValid(std::string* error) const {
   auto fail = [&](const std::string& m) {
     if (error) *error = m;
@@ -49,6 +55,15 @@ bool AblationConfig::IsValid(std::string* error) const {
   for (const SolverSpec* s : specs) {
     if (!(s->p_max > 0 && s->p_max < 1))
       return fail("solver " + s->name + ": p_max must be in (0, 1)");
+    if (s->horizon < 0 || s->horizon > kMaxHorizon)
+      return fail("solver " + s->Label() + ": horizon = " + std::to_string(s->horizon) +
+                  " is outside [0, " + std::to_string(kMaxHorizon) + "] (0: the controller's)");
+    if (s->horizon > 0) {  // the row's controller as it will run
+      robot::washing::WashControllerOptions row = wash.controller;
+      row.controller.objective.horizon = s->horizon;
+      std::string why;
+      if (!row.IsValid(&why)) return fail("solver " + s->Label() + ": " + why);
+    }
     try {
       solvers::MakeOptimizer(s->name, s->options);
     } catch (const std::invalid_argument& e) {

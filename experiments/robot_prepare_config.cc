@@ -83,6 +83,7 @@ void BindSolver(V& v, SolverSpec& s) {
   v("options", s.options);
   v("p_constraint", s.p_constraint);
   v("p_max", s.p_max);
+  v("horizon", s.horizon);
 }
 
 template <typename V>

@@ -38,6 +38,7 @@ std::string SolverSpec::Label() const {
     os << "]";
   }
   if (p_constraint) os << "+p<=" << p_max;
+  if (horizon > 0) os << "+H=" << horizon;
   return os.str();
 }
 
@@ -52,6 +53,17 @@ bool SimWashOptions::IsValid(std::string* error) const {
          prefixed("references", references.IsValid(error)) &&
          prefixed("recovery", recovery.IsValid(error)) && prefixed("dirt", dirt.IsValid(error)) &&
          prefixed("success", success.IsValid(error));
+}
+
+washing::WashControllerOptions EpisodeControllerOptions(const washing::WashControllerOptions& base,
+                                                        const WashEpisodeSpec& spec) {
+  washing::WashControllerOptions co = base;
+  co.condition = spec.condition;
+  co.controller.objective.p_constraint = spec.solver.p_constraint;
+  co.controller.objective.p_max = spec.solver.p_max;
+  if (spec.solver.horizon > 0 && spec.condition != washing::Condition::kNoBp)
+    co.controller.objective.horizon = spec.solver.horizon;
+  return co;
 }
 
 std::string WashEpisodeSpec::Key() const {
@@ -104,10 +116,7 @@ WashEpisodeResult RunSimWashEpisode(const core::AutoregressiveModel& model,
   sim.SetPhase(spec.phase);
 
   // The robot side.
-  washing::WashControllerOptions co = options.controller;
-  co.condition = spec.condition;
-  co.controller.objective.p_constraint = spec.solver.p_constraint;
-  co.controller.objective.p_max = spec.solver.p_max;
+  const washing::WashControllerOptions co = EpisodeControllerOptions(options.controller, spec);
   washing::OptimizerFactory make_optimizer;
   if (spec.condition != washing::Condition::kNoBp) {
     const SolverSpec solver = spec.solver;

@@ -45,7 +45,12 @@ struct SolverSpec {
   std::map<std::string, std::string> options;
   bool p_constraint = false;
   double p_max = 0.5;
-  std::string Label() const;  // "nsgd", "ipopt+p<=0.5", "nsgd[epsilon=0.04]"
+  // > 0: this row's receding horizon H (the controller's objective rolls the model H steps
+  // and optimises u_t..u_t+H-1, core/control_objective.h), so one run can hold H = 1 and
+  // H = 10 side by side; 0: washing.controller.horizon. Not applied to No BP, which
+  // executes the model's prediction whatever the horizon.
+  int horizon = 0;
+  std::string Label() const;  // "nsgd", "ipopt+p<=0.5", "nsgd[epsilon=0.04]", "nsgd+H=10"
 };
 
 // The recovery of the washing episodes: the dish released 10 cm above the basin floor (at
@@ -80,6 +85,11 @@ struct WashEpisodeSpec {
   // "rinse/test_fork/s101/t1/full_bp/nsgd": unique per episode of an ablation.
   std::string Key() const;
 };
+
+// The controller options of one episode: `base` (washing.controller) with the episode's
+// condition and its solver row's hard p constraint and horizon.
+robot::washing::WashControllerOptions EpisodeControllerOptions(
+    const robot::washing::WashControllerOptions& base, const WashEpisodeSpec& spec);
 
 // One executed 2 Hz step (refused and aborted steps included), for the figures.
 struct WashStepTrace {

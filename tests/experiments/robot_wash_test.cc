@@ -320,6 +320,34 @@ TEST(LoadAblationConfig, TheShippedConfigLoadsAndBadKeysNameFileAndKey) {
   fails_with("washing:\n  more_solvers: [{name: adam}]\n", "solver adam");
   fails_with("washing:\n  solver: {name: nsgd, options: {epsilonn: 1}}\n", "epsilonn");
   fails_with("washing:\n  objects: test_fork,plate9\n", "plate9");
+  fails_with("washing:\n  more_solvers: [{name: nsgd, horizon: -1}]\n", "horizon = -1");
+  fails_with("washing:\n  more_solvers: [{name: nsgd, horizon: 51}]\n", "horizon = 51");
+}
+
+TEST(LoadAblationConfig, ASolverRowsHorizonReachesItsControllerOnly) {
+  const std::string path = ::testing::TempDir() + "/ablation_horizon.yaml";
+  core::WriteFileAtomically(path,
+                            "washing:\n  conditions: [no_bp, full_bp]\n"
+                            "  more_solvers: [{name: nsgd, horizon: 10}]\n"
+                            "  controller: {horizon: 2}\n");
+  const AblationConfig c = LoadAblationConfig(path);
+  ASSERT_EQ(c.more_solvers.size(), 1u);
+  EXPECT_EQ(c.more_solvers[0].horizon, 10);
+  EXPECT_EQ(c.solver.horizon, 0);
+  // The row's label carries the horizon, so H = 1 and H = 10 rows of one run get distinct keys.
+  EXPECT_EQ(c.more_solvers[0].Label(), "nsgd+H=10");
+  const std::vector<WashEpisodeSpec> plan = PlanAblation(c);
+  std::set<std::string> keys;
+  for (const WashEpisodeSpec& s : plan) {
+    keys.insert(s.Key());
+    const int h = EpisodeControllerOptions(c.wash.controller, s).controller.objective.horizon;
+    // A row's horizon wins; 0 keeps washing.controller's.
+    EXPECT_EQ(h, s.solver.horizon > 0 ? 10 : 2) << s.Key();
+  }
+  EXPECT_EQ(keys.size(), plan.size());
+  // No BP is never given a row's horizon: it executes the model's prediction.
+  WashEpisodeSpec no_bp{.condition = Condition::kNoBp, .solver = c.more_solvers[0]};
+  EXPECT_EQ(EpisodeControllerOptions(c.wash.controller, no_bp).controller.objective.horizon, 2);
 }
 
 TEST(RunAblation, WritesEveryOutputAndResumes) {
