@@ -23,6 +23,7 @@ set(CMAKE_INSTALL_RPATH "$ORIGIN/../lib")
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(AssistoptCompileOptions)
 include(AssistoptSanitizers)
+include(AssistoptAllocator)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.2 REQUIRED)

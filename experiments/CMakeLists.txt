@@ -38,6 +38,7 @@ target_link_libraries(assistopt_experiments PUBLIC ${libs} nlohmann_json::nlohma
 add_executable(assistopt ${cli_sources})
 assistopt_target_defaults(assistopt)
 target_link_libraries(assistopt PRIVATE assistopt_experiments CLI11::CLI11)
+assistopt_link_fast_allocator(assistopt)
 install(TARGETS assistopt RUNTIME DESTINATION bin)
 
 if(ASSISTOPT_BUILD_BENCHMARKS AND bench_sources)
@@ -45,6 +46,7 @@ if(ASSISTOPT_BUILD_BENCHMARKS AND bench_sources)
   add_executable(assistopt_bench ${bench_sources})
   assistopt_target_defaults(assistopt_bench)
   target_link_libraries(assistopt_bench PRIVATE assistopt_experiments benchmark::benchmark benchmark::benchmark_main)
+  assistopt_link_fast_allocator(assistopt_bench)
 
   # The LibTorch peer (issue 13): the same model and work in LibTorch under the same
   # benchmark names, run beside assistopt_bench by scripts/bench_peer.sh. Optional: built

@@ -22,6 +22,8 @@ packages=(
   libeigen3-dev libnlopt-cxx-dev coinor-libipopt-dev libceres-dev
   # LAPACK (Bunch-Kaufman) behind the dense linear solver Ipopt is given (solvers/internal/dense_ma27.h)
   liblapack-dev
+  # the executables' malloc: Ipopt's per-solve objects (cmake/AssistoptAllocator.cmake)
+  libtcmalloc-minimal4
   # planning (OMPL's CMake config hard-codes three Boost libraries it does not depend on)
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   # toy game, figures, robot simulator (+ its headless head camera: OSMesa, GL), vision

@@ -22,6 +22,12 @@ foreach(case Toy2dFigures Tradeoff DemoEfforts LearningCurves WashingFigures Red
   add_test(NAME plots.${case} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plots/check_plots.sh ${PROJECT_SOURCE_DIR} ${case})
   set_tests_properties(plots.${case} PROPERTIES LABELS plots SKIP_RETURN_CODE 77 TIMEOUT 120)
 endforeach()
+# The executables allocate through tcmalloc where the build found it (issue 13: Ipopt's
+# per-solve objects); skipped (77) where it did not.
+add_test(NAME allocator.ExecutablesBindMallocToTcmalloc
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/allocator/check_allocator.sh $<TARGET_FILE:assistopt>
+          "$<$<AND:$<BOOL:${ASSISTOPT_TCMALLOC}>,$<NOT:$<BOOL:${ASSISTOPT_SANITIZE}>>>:${ASSISTOPT_TCMALLOC_LIBRARY}>")
+set_tests_properties(allocator.ExecutablesBindMallocToTcmalloc PROPERTIES LABELS tooling SKIP_RETURN_CODE 77)
 # The installed package config works for a consumer (find_package(assistopt)).
 add_test(NAME install.ConsumerBuildsAgainstTheInstalledPackage
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
