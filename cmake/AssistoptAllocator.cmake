@@ -2,7 +2,8 @@
 # observer objects at every solve: with glibc's malloc a quarter of a 14-control Ipopt solve
 # is malloc/free (perf: malloc, _int_malloc, _int_free, malloc_consolidate). gperftools'
 # tcmalloc (Debian libtcmalloc-minimal4) takes them from per-thread caches: BM_IpoptSettings
-# 1.68 -> 1.26 ms, and every other benchmark and every result unchanged (README, "Speed").
+# 1.66 -> 1.23 ms, the other benchmarks within 2% but Ceres (-9%) and IK (-6%), and the
+# results unchanged (checked on the toy and robot tables; README, "Speed").
 #
 # Only executables get it (assistopt, assistopt_bench): a program that links the libraries
 # keeps the allocator it chose. Linked by file name, so the runtime package is enough; it
