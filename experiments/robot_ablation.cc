@@ -58,12 +58,13 @@ bool AblationConfig::IsValid(std::string* error) const {
     if (s->horizon < 0 || s->horizon > kMaxHorizon)
       return fail("solver " + s->Label() + ": horizon = " + std::to_string(s->horizon) +
                   " is outside [0, " + std::to_string(kMaxHorizon) + "] (0: the controller's)");
-    if (s->horizon > 0) {  // the row's controller as it will run
-      robot::washing::WashControllerOptions row = wash.controller;
-      row.controller.objective.horizon = s->horizon;
-      std::string why;
-      if (!row.IsValid(&why)) return fail("solver " + s->Label() + ": " + why);
-    }
+    if (!(s->anchor_radius >= 0 && std::isfinite(s->anchor_radius)))
+      return fail("solver " + s->name + ": anchor_radius must be >= 0 (rad; 0: the controller's)");
+    // The row's controller as a full BP episode of it will run.
+    const robot::washing::WashControllerOptions row = EpisodeControllerOptions(
+        wash.controller, WashEpisodeSpec{.condition = Condition::kFullBp, .solver = *s});
+    std::string why;
+    if (!row.IsValid(&why)) return fail("solver " + s->Label() + ": " + why);
     try {
       solvers::MakeOptimizer(s->name, s->options);
     } catch (const std::invalid_argument& e) {

@@ -84,6 +84,7 @@ void BindSolver(V& v, SolverSpec& s) {
   v("p_constraint", s.p_constraint);
   v("p_max", s.p_max);
   v("horizon", s.horizon);
+  v("anchor_radius", s.anchor_radius);
 }
 
 template <typename V>
@@ -233,6 +234,7 @@ void BindAblation(V& v, AblationConfig& c) {
     s("guided_approach", o.guided_approach);
     s("p_feedback", o.p_feedback);
     s("commit_u", o.commit_u);
+    s("anchor_radius", o.anchor_radius);
   });
   v.Child("references", [&](auto& s) {
     s("below_spout", c.wash.references.below_spout);

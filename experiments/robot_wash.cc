@@ -39,6 +39,7 @@ std::string SolverSpec::Label() const {
   }
   if (p_constraint) os << "+p<=" << p_max;
   if (horizon > 0) os << "+H=" << horizon;
+  if (anchor_radius > 0) os << "+anchor=" << anchor_radius;
   return os.str();
 }
 
@@ -61,8 +62,10 @@ washing::WashControllerOptions EpisodeControllerOptions(const washing::WashContr
   co.condition = spec.condition;
   co.controller.objective.p_constraint = spec.solver.p_constraint;
   co.controller.objective.p_max = spec.solver.p_max;
-  if (spec.solver.horizon > 0 && spec.condition != washing::Condition::kNoBp)
-    co.controller.objective.horizon = spec.solver.horizon;
+  if (spec.condition != washing::Condition::kNoBp) {
+    if (spec.solver.horizon > 0) co.controller.objective.horizon = spec.solver.horizon;
+    if (spec.solver.anchor_radius > 0) co.anchor_radius = spec.solver.anchor_radius;
+  }
   return co;
 }
 

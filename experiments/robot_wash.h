@@ -50,7 +50,11 @@ struct SolverSpec {
   // H = 10 side by side; 0: washing.controller.horizon. Not applied to No BP, which
   // executes the model's prediction whatever the horizon.
   int horizon = 0;
-  std::string Label() const;  // "nsgd", "ipopt+p<=0.5", "nsgd[epsilon=0.04]", "nsgd+H=10"
+  // > 0: this row's imitation anchor radius (rad; WashControllerOptions::anchor_radius);
+  // 0: washing.controller.anchor_radius. Not applied to No BP either.
+  double anchor_radius = 0.0;
+  // "nsgd", "ipopt+p<=0.5", "nsgd[epsilon=0.04]", "nsgd+H=10", "nsgd+anchor=0.05"
+  std::string Label() const;
 };
 
 // The recovery of the washing episodes: the dish released 10 cm above the basin floor (at

@@ -128,6 +128,10 @@ bool WashControllerOptions::IsValid(std::string* error) const {
     return fail("velocity_scale must be in (0, 1]");
   if (max_consecutive_refusals < 1) return fail("max_consecutive_refusals must be >= 1");
   if (max_retries < 0) return fail("max_retries must be >= 0");
+  if (!(anchor_radius >= 0.0 && std::isfinite(anchor_radius)))
+    return fail("anchor_radius must be >= 0 (rad; 0: off)");
+  if (anchor_radius > 0.0 && commit_u != CommitU::kSent)
+    return fail("anchor_radius needs commit_u sent");
   core::ControllerOptions c = ApplyCondition(condition, controller);
   c.abort_threshold = abort_threshold;
   return c.IsValid(error);
@@ -215,6 +219,24 @@ WashController::WashController(const core::AutoregressiveModel& model,
   x_.setZero(layout.dim());
   x_next_.setZero(layout.dim());
   scratch_ = model.InitialState();
+  shadow_ = shadow_next_ = model.InitialState();
+  x_shadow_.setZero(layout.dim());
+  x_shadow_next_.setZero(layout.dim());
+}
+
+bool WashController::anchored() const {
+  return options_.anchor_radius > 0.0 && TermsOf(options_.condition).optimize;
+}
+
+void WashController::ApplyAnchor(Arm optimized_arm, core::Box* box) const {
+  const int o = Offset(optimized_arm);
+  for (int j = o; j < o + kArmDof; ++j) {
+    const double lo = box->lower[j], hi = box->upper[j];
+    box->lower[j] = std::max(lo, anchor_[j] - options_.anchor_radius);
+    box->upper[j] = std::min(hi, anchor_[j] + options_.anchor_radius);
+    if (!(box->lower[j] <= box->upper[j]))  // NaN (a_t is projected into B_t): B_t's lower end
+      box->lower[j] = box->upper[j] = lo;
+  }
 }
 
 WashController::~WashController() = default;
@@ -267,9 +289,13 @@ PhaseResult WashController::RunPhase(Pr2Driver& driver, PhaseReferences& refs) {
         if (r0.u_mask[j] && std::isfinite(r0.u[j])) u0[j] = r0.u[j];
     }
     controller_->Reset(u0);
+    anchor_ = u0;
   } else {
     controller_->Reset(0.5 * (controller_->box().lower + controller_->box().upper));
+    anchor_ =
+        controller_->box().lower + 0.5 * (controller_->box().upper - controller_->box().lower);
   }
+  shadow_ = model_.InitialState();
   transform_->Reset();
   p_input_ = 0.0;
   pending_ = false;
@@ -354,6 +380,14 @@ void WashController::AssembleX(const Eigen::VectorXd& s, const JointVector& u) {
 
 void WashController::Commit(const Eigen::VectorXd& s, const JointVector& u) {
   const core::Layout& layout = model_.layout();
+  if (anchored()) {  // the shadow: the same s and p, its own u; its prediction is a_{t+1}
+    x_shadow_.head(layout.s_dim()) = s;
+    x_shadow_.segment(layout.u().begin, layout.u_dim()) = anchor_;
+    x_shadow_[layout.p_index()] = p_input_;
+    model_.Step(shadow_, x_shadow_, &shadow_next_, &x_shadow_next_);
+    std::swap(shadow_, shadow_next_);
+    anchor_ = x_shadow_next_.segment(layout.u().begin, layout.u_dim());
+  }
   AssembleX(s, u);
   model_.Step(controller_->state(), x_, &scratch_, &x_next_);  // p_{t+1}, as Commit computes it
   controller_->Commit(s, u);
@@ -387,6 +421,15 @@ bool WashController::RunStep(Pr2Driver& driver, PhaseReferences& refs, int k, Ph
                    options_.period, options_.velocity_scale);
     if (options_.guided_approach && refs.approaching(k))
       PinArm(driver.model(), refs.optimized_arm(), refs.approach_ref(), js.position, &step);
+    if (anchored()) {
+      // a_t as No BP would send it: projected into B_t (so the shadow, committed with it, runs
+      // exactly No BP's history when the arm follows it), then B_t shrunk around it.
+      Eigen::VectorXd a = anchor_;
+      step.Project(a);
+      anchor_ = a;
+      rec.anchor = anchor_;
+      ApplyAnchor(refs.optimized_arm(), &step);
+    }
     rec.lower = step.lower;
     rec.upper = step.upper;
     bounded_->set_step_box(step);

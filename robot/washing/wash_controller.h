@@ -159,6 +159,17 @@ struct WashControllerOptions {
   bool guided_approach = true;
   PFeedback p_feedback = PFeedback::kPredicted;  // paper (Algorithm 1 line 7)
   CommitU commit_u = CommitU::kSent;             // match the model's episode_u (see CommitU)
+  // The imitation anchor (not in the paper; issue 11): > 0 (rad) bounds the optimised arm's
+  // u_t to within this of a_t, the u the model predicts for step t when it has been fed its own
+  // predicted controls at every step (with the real s and p): a shadow LSTM state committed
+  // with x'_t = (s_t, a_t, p_t), i.e. the No BP motion the model would run from the same states.
+  // BP's per-step change is kept, not undone, at the next step (the model follows the u it is
+  // committed), so without a bound its small steps add up to motions the data never showed; the
+  // anchor caps that sum. a_t is projected into B_t first, as No BP's command is, and the shadow
+  // is committed with that: when the arm follows a_t the shadow's history is No BP's. 0: off
+  // (the paper). Optimising conditions only (No BP executes the prediction), and only with
+  // commit_u sent (the shadow is committed with the real x_t's s and p).
+  double anchor_radius = 0.0;
   bool IsValid(std::string* error) const;
 };
 
@@ -177,8 +188,9 @@ struct StepRecord {
   bool has_target = false;  // the optimised arm's u_ref is set (scrub: a dirty point was seen)
   JointVector lower = JointVector::Zero(), upper = JointVector::Zero();  // B_t
   std::array<double, 10> s_obj_ref{};
-  double p_pred = 0.0;        // predicted p_{t+1} at u_t
-  core::Summary summary;      // the solver's report (empty solver name for No BP)
+  JointVector anchor = JointVector::Zero();  // a_t in B_t (anchor_radius > 0; else zero)
+  double p_pred = 0.0;                       // predicted p_{t+1} at u_t
+  core::Summary summary;                     // the solver's report (empty solver name for No BP)
   bool refused = false;       // state read refused or non-finite (nothing sent), or the driver
                               // refused an arm's command (that arm holds; see commands_accepted)
   int commands_accepted = 0;  // arm commands the driver took (0..2)
@@ -279,6 +291,14 @@ class WashController {
   core::ControlReferences refs_;
   Eigen::VectorXd raw_s_, s_, x_, x_next_;
   core::LstmState scratch_;
+  // The imitation anchor (anchor_radius > 0): the shadow's state, its next one, its input and
+  // prediction, and a_t.
+  core::LstmState shadow_, shadow_next_;
+  Eigen::VectorXd x_shadow_, x_shadow_next_;
+  JointVector anchor_ = JointVector::Zero();
+  bool anchored() const;
+  // Intersects the optimised arm's part of `box` with a_t +- anchor_radius.
+  void ApplyAnchor(Arm optimized_arm, core::Box* box) const;
   double p_input_ = 0.0;
   // commit_u measured: x_t waiting for the angles of the next read.
   bool pending_ = false;

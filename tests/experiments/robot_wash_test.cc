@@ -322,6 +322,11 @@ TEST(LoadAblationConfig, TheShippedConfigLoadsAndBadKeysNameFileAndKey) {
   fails_with("washing:\n  objects: test_fork,plate9\n", "plate9");
   fails_with("washing:\n  more_solvers: [{name: nsgd, horizon: -1}]\n", "horizon = -1");
   fails_with("washing:\n  more_solvers: [{name: nsgd, horizon: 51}]\n", "horizon = 51");
+  fails_with("washing:\n  more_solvers: [{name: nsgd, anchor_radius: -1}]\n", "anchor_radius");
+  fails_with(
+      "washing:\n  more_solvers: [{name: nsgd, anchor_radius: 0.1}]\n"
+      "  controller: {commit_u: measured}\n",
+      "commit_u");
 }
 
 TEST(LoadAblationConfig, ASolverRowsHorizonReachesItsControllerOnly) {
@@ -348,6 +353,13 @@ TEST(LoadAblationConfig, ASolverRowsHorizonReachesItsControllerOnly) {
   // No BP is never given a row's horizon: it executes the model's prediction.
   WashEpisodeSpec no_bp{.condition = Condition::kNoBp, .solver = c.more_solvers[0]};
   EXPECT_EQ(EpisodeControllerOptions(c.wash.controller, no_bp).controller.objective.horizon, 2);
+  // The anchor radius likewise.
+  SolverSpec anchored{.name = "nsgd", .anchor_radius = 0.05};
+  EXPECT_EQ(anchored.Label(), "nsgd+anchor=0.05");
+  WashEpisodeSpec full{.condition = Condition::kFullBp, .solver = anchored};
+  EXPECT_EQ(EpisodeControllerOptions(c.wash.controller, full).anchor_radius, 0.05);
+  no_bp.solver = anchored;
+  EXPECT_EQ(EpisodeControllerOptions(c.wash.controller, no_bp).anchor_radius, 0.0);
 }
 
 TEST(RunAblation, WritesEveryOutputAndResumes) {

@@ -639,6 +639,86 @@ TEST(Conditions, NoBpExecutesTheModelsPredictionWithoutASolver) {
   EXPECT_THROW(ParseCondition("bp"), std::invalid_argument);
 }
 
+// The imitation anchor: a_t is the model's own rollout (fed its predicted u with the real s
+// and p), the optimised arm stays within the radius of it, and a vanishing radius makes full BP
+// run No BP's motion while without it full BP moves away.
+TEST(WashController, TheAnchorHoldsTheOptimisedArmNearTheModelsOwnRollout) {
+  auto run = [](Condition condition, double radius) {
+    Robot robot;
+    WashControllerOptions o;
+    o.condition = condition;
+    o.anchor_radius = radius;
+    WashController c(TrainedModel(), o, Nsgd());
+    PhaseReferences refs = RinseRefs(30);
+    PhaseResult r = c.RunPhase(robot.driver, refs);
+    EXPECT_EQ(r.status, PhaseStatus::kCompleted);
+    return r;
+  };
+  const PhaseResult no_bp = run(Condition::kNoBp, 0.0);
+  const PhaseResult free_bp = run(Condition::kFullBp, 0.0);
+  const PhaseResult tiny = run(Condition::kFullBp, 1e-9);
+  const double radius = 0.004;
+  const PhaseResult held = run(Condition::kFullBp, radius);
+  ASSERT_EQ(no_bp.steps.size(), 30u);
+  ASSERT_EQ(tiny.steps.size(), 30u);
+  ASSERT_EQ(held.steps.size(), 30u);
+  double free_gap = 0, tiny_gap = 0, held_gap = 0;
+  for (int k = 0; k < 30; ++k) {
+    free_gap = std::max(free_gap, (free_bp.steps[k].u_sent - no_bp.steps[k].u_sent).norm());
+    tiny_gap = std::max(tiny_gap, (tiny.steps[k].u_sent - no_bp.steps[k].u_sent).norm());
+    held_gap = std::max(held_gap, (held.steps[k].u_sent - no_bp.steps[k].u_sent).norm());
+    EXPECT_EQ(no_bp.steps[k].anchor, JointVector::Zero());  // No BP: no anchor
+  }
+  EXPECT_GT(free_gap, 1e-3);  // full BP leaves the No BP motion ...
+  EXPECT_LT(tiny_gap, 1e-6);  // ... and with a vanishing radius it cannot
+  EXPECT_GT(held_gap, 1e-4);
+  // a_t is the shadow rollout: a_0 = the start angles, a_{t+1} = the model's u after
+  // (s_t, a_t, p_t) with the committed x_t's s and p, projected into B_{t+1} (where the model's
+  // u lies outside it, a_{t+1} is the box's end on that side); the right (optimised) arm's box is
+  // within `radius` of a_t and the sent command inside that box.
+  const core::AutoregressiveModel& m = TrainedModel();
+  core::LstmState state = m.InitialState(), next;
+  Eigen::VectorXd predicted = TheStart().state.position, x_next;
+  int outside = 0;
+  for (int k = 0; k < 30; ++k) {
+    const StepRecord& s = held.steps[k];
+    for (int j = 0; j < 14; ++j) {
+      const double a = s.anchor[j], p = predicted[j];
+      EXPECT_GE(a, s.lower[j] - 1e-12) << k << " " << j;
+      EXPECT_LE(a, s.upper[j] + 1e-12) << k << " " << j;
+      if (std::abs(a - p) > 1e-12) {  // projected: a is the box's end facing p
+        ++outside;
+        EXPECT_NEAR(a, p > a ? s.upper[j] : s.lower[j], 1e-12) << k << " " << j;
+      }
+    }
+    for (int j = 0; j < 7; ++j) {
+      EXPECT_GE(s.lower[j], s.anchor[j] - radius - 1e-12) << k;
+      EXPECT_LE(s.upper[j], s.anchor[j] + radius + 1e-12) << k;
+      EXPECT_GE(s.u_sent[j], s.lower[j] - 1e-12) << k;
+      EXPECT_LE(s.u_sent[j], s.upper[j] + 1e-12) << k;
+    }
+    EXPECT_EQ(s.lower.tail<7>(), s.upper.tail<7>());  // the faucet arm stays pinned
+    Eigen::VectorXd shadow_x = s.x;
+    shadow_x.segment(24, 14) = s.anchor;
+    m.Step(state, shadow_x, &next, &x_next);
+    state = next;
+    predicted = x_next.segment(24, 14);
+  }
+  EXPECT_GT(outside, 0);  // this model's rollout leaves the limits: the projection is exercised
+  // Bad radii are refused by name.
+  std::string error;
+  WashControllerOptions bad;
+  bad.anchor_radius = -0.1;
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_NE(error.find("anchor_radius"), std::string::npos) << error;
+  bad.anchor_radius = kNaN;
+  EXPECT_FALSE(bad.IsValid(&error));
+  bad.anchor_radius = 0.05;
+  bad.commit_u = CommitU::kMeasured;
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_NE(error.find("commit_u"), std::string::npos) << error;
+}
+
 TEST(WashController, TheSameSeedGivesTheSameEpisode) {
   auto run = [] {
     Robot robot;
