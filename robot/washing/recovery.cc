@@ -301,6 +301,13 @@ bool PlanOptions::IsValid(std::string* error) const {
   if (!(max_seconds > 0 && max_seconds <= 600)) {
     return Fail(error, "max_seconds = " + Num(max_seconds) + " is outside (0, 600]");
   }
+  if (max_iterations < 0 || max_iterations > 100000000) {
+    return Fail(error,
+                "max_iterations = " + std::to_string(max_iterations) + " is outside [0, 1e8]");
+  }
+  if (!(timeout_seconds > 0 && timeout_seconds <= 3600)) {
+    return Fail(error, "timeout_seconds = " + Num(timeout_seconds) + " is outside (0, 3600]");
+  }
   if (!(clearance >= 0)) return Fail(error, "clearance = " + Num(clearance) + " must be >= 0");
   if (!(check_step > 0 && check_step <= 0.1)) {
     return Fail(error, "check_step = " + Num(check_step) + " rad is outside (0, 0.1]");
@@ -402,10 +409,22 @@ PlanResult PlanJointPath(const Pr2Model& model, const MovingArm& moving, const A
   ob::ScopedState<> s(space), g(space);
   for (int j = 0; j < kArmDof; ++j) s[j] = start[j], g[j] = goal[j];
   ss.setStartAndGoalStates(s, g);
-  const ob::PlannerStatus status = ss.solve(o.max_seconds);
+  // RRTConnect evaluates its termination condition once per loop, in the same order for the
+  // same seed and inputs: counting the evaluations is a budget independent of the load.
+  const bool by_count = o.planner == PlannerKind::kRrtConnect && o.max_iterations > 0;
+  long evaluations = 0;
+  const auto t_plan = std::chrono::steady_clock::now();
+  const ob::PlannerStatus status = by_count ? ss.solve(ob::PlannerTerminationCondition([&] {
+    return ++evaluations > o.max_iterations || core::SecondsSince(t_plan) > o.timeout_seconds;
+  }))
+                                            : ss.solve(o.max_seconds);
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {
-    result.message =
-        std::string("no path within ") + Num(o.max_seconds) + " s (" + status.asString() + ")";
+    const std::string budget = !by_count ? Num(o.max_seconds) + " s"
+                               : evaluations > o.max_iterations
+                                   ? std::to_string(o.max_iterations) + " iterations"
+                                   : Num(o.timeout_seconds) + " s (the safety timeout, before " +
+                                         std::to_string(o.max_iterations) + " iterations)";
+    result.message = "no path within " + budget + " (" + status.asString() + ")";
     result.seconds = core::SecondsSince(t0);
     return result;
   }

@@ -15,17 +15,18 @@
 // 2. Joint-space planning with OMPL (PlanJointPath): RealVectorStateSpace over the 7
 //    joints with the arm's position limits; the continuous joints (forearm_roll,
 //    wrist_roll) bounded to start +- continuous_window. StateValidityChecker = the
-//    collision model; OMPL checks motions every check_step rad; RRTConnect (or PRM*)
-//    for at most max_seconds; PathSimplifier::simplifyMax; then every segment of the
-//    returned path is re-checked every check_step (0.01 rad) by this code.
-//    Seeding: ompl::RNG::setSeed(seed) is called before the planner's RNGs exist, so a
-//    seed gives the same plan. OMPL's caveat: the seed is process-global and seeds the
-//    generator of every later RNG instance; once an RNG has been made, OMPL logs
-//    "Random number generation already started" (silenced here), but the seed generator
-//    is reset all the same, so the same seed still gives the same sequence as long as the
-//    same objects are created in the same order. PlanJointPath serialises itself (a
-//    process-wide lock), so threads may call it; each plan is seeded anew. A
-//    plan that ends on the time limit (not on a solution) is not reproducible.
+//    collision model; OMPL checks motions every check_step rad; RRTConnect for at most
+//    max_iterations (or PRM* for max_seconds); PathSimplifier::simplifyMax; then every segment of
+//    the returned path is re-checked every check_step (0.01 rad) by this code. Seeding:
+//    ompl::RNG::setSeed(seed) is called before the planner's RNGs exist, so a seed gives the same
+//    plan. OMPL's caveat: the seed is process-global and seeds the generator of every later RNG
+//    instance; once an RNG has been made, OMPL logs "Random number generation already started"
+//    (silenced here), but the seed generator is reset all the same, so the same seed still gives
+//    the same sequence as long as the same objects are created in the same order. PlanJointPath
+//    serialises itself (a process-wide lock), so threads may call it; each plan is seeded anew.
+//    RRTConnect's budget is an iteration count, so a plan does not depend on the machine's load; a
+//    plan that ends on a time limit (PRM*, max_iterations = 0, or the safety timeout) is not
+//    reproducible.
 // 3. PlaceDishAndReturn: a place pose low over the basin floor (the dish box's lowest
 //    corner place_height = 4 cm above the floor, inside the walls), found by IK over a
 //    grid of dish positions (4 cm), yaws (current +- 6 x 15 deg) and upper-arm-roll warm
@@ -144,7 +145,15 @@ enum class PlannerKind { kRrtConnect, kPrmStar };
 
 struct PlanOptions {
   PlannerKind planner = PlannerKind::kRrtConnect;
-  double max_seconds = 2.0;         // s, planning time limit (PRM* uses all of it)
+  // RRTConnect's budget: evaluations of its termination condition (about one per tree
+  // extension; a plan here takes 300-13000, ~11000 a second on this VM with both cores busy).
+  // A count, not a time: a plan that ran out of a time limit depended on the machine's load
+  // (two of 360 validation episodes found "no path within 2 s" while CI shared the cores, and
+  // placed and returned without it). 0: the time limit below instead (max_seconds).
+  long max_iterations = 50000;
+  double max_seconds = 2.0;         // s, PRM*'s planning time (it uses all of it), and
+                                    // RRTConnect's limit when max_iterations = 0
+  double timeout_seconds = 60.0;    // s, wall-time safety of an iteration-bounded plan
   double clearance = 0.01;          // m, collision margin of every pair
   double check_step = 0.01;         // rad, motion and dense re-check resolution
   double continuous_window = M_PI;  // rad, continuous joints bounded to start +- this

@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cstdio>
 #include <regex>
+#include <thread>
 
 #include "robot/sim/scene.h"
 #include "robot/sim/sim_pr2.h"
@@ -233,6 +235,40 @@ TEST(Recovery, TheSameSeedGivesTheSamePlan) {
   ASSERT_TRUE(c.ok) << c.message;
   std::printf("[ seeds ] seed 7: %zu waypoints %.6f rad; seed 8: %zu waypoints %.6f rad\n",
               a.waypoints.size(), a.length, c.waypoints.size(), c.length);
+}
+
+// RRTConnect's budget is a count of iterations, so a plan does not depend on how busy the
+// machine is: the same plan while both cores spin, and a budget too small for the detour ends
+// with "no path within N iterations" (not a time).
+TEST(Recovery, APlansBudgetIsIterationsSoLoadDoesNotChangeIt) {
+  Detour d;
+  PlanOptions o;
+  o.seed = 7;
+  const PlanResult quiet = PlanJointPath(d.model, {}, d.start, d.goal, d.world, o);
+  ASSERT_TRUE(quiet.ok) << quiet.message;
+  std::atomic<bool> stop{false};
+  std::vector<std::thread> spinners;
+  for (int i = 0; i < 2; ++i)
+    spinners.emplace_back([&] {
+      volatile double x = 0;
+      while (!stop.load()) x = x + 1.0;
+    });
+  const PlanResult busy = PlanJointPath(d.model, {}, d.start, d.goal, d.world, o);
+  stop = true;
+  for (std::thread& t : spinners) t.join();
+  ASSERT_TRUE(busy.ok) << busy.message;
+  ASSERT_EQ(busy.waypoints.size(), quiet.waypoints.size());
+  for (size_t i = 0; i < busy.waypoints.size(); ++i)
+    EXPECT_EQ(busy.waypoints[i], quiet.waypoints[i]);
+  o.max_iterations = 1;
+  const PlanResult short_budget = PlanJointPath(d.model, {}, d.start, d.goal, d.world, o);
+  EXPECT_FALSE(short_budget.ok);
+  EXPECT_NE(short_budget.message.find("no path within 1 iterations"), std::string::npos)
+      << short_budget.message;
+  o.max_iterations = -1;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("max_iterations = -1"), std::string::npos) << error;
 }
 
 TEST(Recovery, BadOptionsThrowNamingTheValue) {
