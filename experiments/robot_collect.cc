@@ -20,6 +20,10 @@ bool SimCollectOptions::IsValid(std::string* error) const {
     if (error) *error = "steps = " + std::to_string(steps) + " is outside [0, 100000]";
     return false;
   }
+  robot::washing::RinseOptions ro;  // the exploration's bounds are the trajectories'
+  ro.explore_std = explore_std;
+  ro.explore_correlation = explore_correlation;
+  if (!ro.IsValid(error)) return false;
   return sim.IsValid(error);
 }
 
@@ -51,6 +55,8 @@ robot::washing::TrialRunner MakeSimTrialRunner(const SimCollectOptions& options)
       ro.seed = seed;
       ro.object = object;
       ro.frames = 0;
+      ro.explore_std = options.explore_std;
+      ro.explore_correlation = options.explore_correlation;
       if (options.steps > 0) ro.steps = options.steps;
       rec = washing::RunRinse(robot, {robot.sink().spout, robot.sink().handle}, ro, hooks);
     } else {
@@ -58,6 +64,8 @@ robot::washing::TrialRunner MakeSimTrialRunner(const SimCollectOptions& options)
       sc.seed = seed;
       sc.object = object;
       sc.frames = 0;
+      sc.explore_std = options.explore_std;
+      sc.explore_correlation = options.explore_correlation;
       if (options.steps > 0) sc.steps = options.steps;
       sc.sponge_face = sim::SpongeGeometry{}.face();
       rec = washing::RunScrub(robot, sc, hooks);

@@ -18,6 +18,9 @@ struct SimCollectOptions {
   int steps = 0;               // 0: the paper's 80 (rinse) / 150 (scrub)
   robot::sim::SimOptions sim;  // person, noise, grasp, ... (object and seed set per trial)
   unsigned long long scene_seed_offset = 1000;  // scene seed = trajectory seed + offset
+  // Exploration noise on the optimised arm's commands (RinseOptions::explore_std; 0: off).
+  double explore_std = 0.0;
+  double explore_correlation = 0.8;
   bool IsValid(std::string* error) const;
 };
 

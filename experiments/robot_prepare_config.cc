@@ -147,6 +147,8 @@ void BindPrepare(V& v, PrepareConfig& c) {
     s("torso_lift", c.sim.torso_lift);
     s("steps", c.sim.steps);
     s("scene_seed_offset", c.sim.scene_seed_offset);
+    s("explore_std", c.sim.explore_std);  // collection only: noise on the commands
+    s("explore_correlation", c.sim.explore_correlation);
     s.Child("grasp", [&](auto& g) { BindGrasp(g, c.sim.sim.grasp); });
     s("sponge_over", c.sim.sim.sponge_over);
     s.Child("person", [&](auto& g) { BindPerson(g, c.sim.sim.person); });  // the teacher

@@ -1,6 +1,7 @@
 #include "robot/washing/trajectories.h"
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "core/random.h"
@@ -68,7 +69,22 @@ class Recorder {
     // allows; one far off is not followed (the last target holds).
     if (r.ok() || (r.position_error <= kNearPosition && r.orientation_error <= kNearOrientation))
       last_[a] = r.q;
-    CommandJoints(arm, last_[a], period);
+    ArmVector q = last_[a];
+    if (explore_ && arm == explore_arm_) {
+      for (int j = 0; j < kArmDof; ++j)
+        offset_[j] = explore_rho_ * offset_[j] + explore_scale_ * explore_->Normal(0.0, 1.0);
+      q += offset_;
+    }
+    CommandJoints(arm, q, period);
+  }
+  // Exploration noise on `arm`'s commands (RinseOptions::explore_std); std 0: none.
+  void Explore(Arm arm, double std, double rho, unsigned long long seed) {
+    if (!(std > 0)) return;
+    explore_.emplace(seed * 7919 + 17);
+    explore_arm_ = arm;
+    explore_rho_ = rho;
+    explore_scale_ = std * std::sqrt(1.0 - rho * rho);
+    offset_.setZero();
   }
   void CommandJoints(Arm arm, const ArmVector& q, double period) {
     const CommandReport rep = driver_.CommandArm(arm, q, period);
@@ -116,6 +132,10 @@ class Recorder {
 
  private:
   Pr2Driver& driver_;
+  std::optional<core::Rng> explore_;  // exploration noise (Explore), its own stream
+  Arm explore_arm_ = Arm::kRight;
+  double explore_rho_ = 0.0, explore_scale_ = 0.0;
+  ArmVector offset_ = ArmVector::Zero();
   double ik_warm_start_weight_;
   const WashingHooks& hooks_;
   core::Layout layout_;
@@ -197,6 +217,10 @@ bool RinseOptions::IsValid(std::string* error) const {
     return fail("sway_fraction_min = " + Num(sway_fraction_min) + " must be in [0, sway_fraction]");
   if (faucet_move_steps < 1)
     return fail("faucet_move_steps = " + std::to_string(faucet_move_steps) + " must be >= 1");
+  if (!(explore_std >= 0 && explore_std <= 0.5))
+    return fail("explore_std = " + Num(explore_std) + " rad is outside [0, 0.5]");
+  if (!(explore_correlation >= 0 && explore_correlation < 1))
+    return fail("explore_correlation = " + Num(explore_correlation) + " is outside [0, 1)");
   return true;
 }
 
@@ -220,6 +244,10 @@ bool ScrubOptions::IsValid(std::string* error) const {
   if (!(region > 0 && region <= 1)) return fail("region = " + Num(region) + " is outside (0, 1]");
   if (!(hover >= 0 && slide_radius >= 0 && sponge_face > 0))
     return fail("hover, slide_radius >= 0, sponge_face > 0");
+  if (!(explore_std >= 0 && explore_std <= 0.5))
+    return fail("explore_std = " + Num(explore_std) + " rad is outside [0, 0.5]");
+  if (!(explore_correlation >= 0 && explore_correlation < 1))
+    return fail("explore_correlation = " + Num(explore_correlation) + " is outside [0, 1)");
   return true;
 }
 
@@ -229,6 +257,7 @@ EpisodeRecord RunRinse(Pr2Driver& driver, const SinkGeometry& sink, const RinseO
   if (!o.IsValid(&error)) throw std::invalid_argument("RinseOptions: " + error);
   core::Rng rng(o.seed);
   Recorder rec(driver, hooks, o.steps, o.frames, "rinse", o.object, o.seed, o.ik_warm_start_weight);
+  rec.Explore(Arm::kRight, o.explore_std, o.explore_correlation, o.seed);
   const Pr2Model& model = driver.model();
   if (hooks.on_phase) hooks.on_phase(WashPhase::kRinse);
 
@@ -303,6 +332,7 @@ EpisodeRecord RunScrub(Pr2Driver& driver, const ScrubOptions& o, const WashingHo
   if (!o.IsValid(&error)) throw std::invalid_argument("ScrubOptions: " + error);
   core::Rng rng(o.seed);
   Recorder rec(driver, hooks, o.steps, o.frames, "scrub", o.object, o.seed, o.ik_warm_start_weight);
+  rec.Explore(Arm::kLeft, o.explore_std, o.explore_correlation, o.seed);
   if (hooks.on_phase) hooks.on_phase(WashPhase::kScrub);
   const ArmVector right_hold = rec.last(Arm::kRight);
   const ObjectBox b0 = rec.box();

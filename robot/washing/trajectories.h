@@ -61,6 +61,13 @@ struct RinseOptions {
   // IkOptions::warm_start_weight of every target's IK: consecutive targets stay on one
   // branch of the redundant arm (no roll jumps in the taught data).
   double ik_warm_start_weight = 0.02;
+  // Exploration noise on the optimised arm's commanded joints (not in the paper; issue 11, the
+  // toy game's fix, toy2d/control.h): an AR(1) offset e_t = rho e_{t-1} + std sqrt(1 - rho^2)
+  // N(0, 1) per joint added to each command after its IK (the IK's warm start stays the
+  // noiseless solution), from its own random stream (seed * 7919 + 17), so the data show controls
+  // away from the geometric ones and what the person does about them. 0: off (the default).
+  double explore_std = 0.0;          // rad
+  double explore_correlation = 0.8;  // rho in [0, 1)
   bool IsValid(std::string* error) const;
 };
 
@@ -85,6 +92,8 @@ struct ScrubOptions {
   std::string object;
   int frames = 4;
   double ik_warm_start_weight = 0.02;  // as RinseOptions
+  double explore_std = 0.0;            // rad, as RinseOptions (the sponge arm)
+  double explore_correlation = 0.8;
   bool IsValid(std::string* error) const;
 };
 

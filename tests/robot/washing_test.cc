@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "core/dataset_io.h"
@@ -146,6 +147,48 @@ TEST(RunScrub, HoldsTheRightHandStill) {
       EXPECT_LT((c.target - first).norm(), 1e-12);
     }
   }
+}
+
+// Exploration noise moves the optimised arm's commands off the geometric ones by an AR(1)
+// offset of about the std, leaves the other arm alone, is the same for the same seed, and is
+// off by default.
+TEST(RunScrub, ExplorationNoiseOffsetsTheSpongeArmsCommandsOnly) {
+  auto commands = [](double std, unsigned long long seed) {
+    FakeRobot robot;
+    ScrubOptions o;
+    o.steps = 40;
+    o.seed = seed;
+    o.explore_std = std;
+    RunScrub(robot.driver, o);
+    return robot.driver.commands();
+  };
+  const auto plain = commands(0.0, 3), noisy = commands(0.05, 3), again = commands(0.05, 3);
+  ASSERT_EQ(plain.size(), noisy.size());
+  ASSERT_EQ(noisy.size(), again.size());
+  double sum_sq = 0;
+  int n = 0;
+  for (size_t i = 0; i < plain.size(); ++i) {
+    EXPECT_EQ(noisy[i].target, again[i].target) << i;  // deterministic by seed
+    const ArmVector d = noisy[i].target - plain[i].target;
+    if (plain[i].arm == Arm::kRight) {
+      EXPECT_LT(d.norm(), 1e-12) << i;  // the dish hand holds still as before
+    } else {
+      sum_sq += d.squaredNorm();
+      n += 7;
+    }
+  }
+  const double rms = std::sqrt(sum_sq / n);
+  EXPECT_GT(rms, 0.02);  // about the std (joint limits and velocity clamps cut some)
+  EXPECT_LT(rms, 0.1);
+  ScrubOptions bad;
+  bad.explore_std = -0.1;
+  std::string error;
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_NE(error.find("explore_std = -0.1"), std::string::npos) << error;
+  bad.explore_std = 0.05;
+  bad.explore_correlation = 1.0;
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_NE(error.find("explore_correlation"), std::string::npos) << error;
 }
 
 TEST(RinseOptions, BadValuesAreErrorsNamingThem) {
