@@ -20,10 +20,7 @@ bool SimCollectOptions::IsValid(std::string* error) const {
     if (error) *error = "steps = " + std::to_string(steps) + " is outside [0, 100000]";
     return false;
   }
-  robot::washing::RinseOptions ro;  // the exploration's bounds are the trajectories'
-  ro.explore_std = explore_std;
-  ro.explore_correlation = explore_correlation;
-  if (!ro.IsValid(error)) return false;
+  if (!robot::washing::ExplorationIsValid(explore_std, explore_correlation, error)) return false;
   return sim.IsValid(error);
 }
 

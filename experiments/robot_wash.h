@@ -91,7 +91,7 @@ struct WashEpisodeSpec {
 };
 
 // The controller options of one episode: `base` (washing.controller) with the episode's
-// condition and its solver row's hard p constraint and horizon.
+// condition and its solver row's hard p constraint, horizon and anchor radius.
 robot::washing::WashControllerOptions EpisodeControllerOptions(
     const robot::washing::WashControllerOptions& base, const WashEpisodeSpec& spec);
 

@@ -194,6 +194,18 @@ Eigen::Isometry3d BoxPose(const ObjectBox& box) {
   return Pose(box.position, box.orientation.normalized().toRotationMatrix());
 }
 
+bool ExplorationIsValid(double std, double correlation, std::string* error) {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (!(std >= 0 && std <= 0.5))
+    return fail("explore_std = " + Num(std) + " rad is outside [0, 0.5]");
+  if (!(correlation >= 0 && correlation < 1))
+    return fail("explore_correlation = " + Num(correlation) + " is outside [0, 1)");
+  return true;
+}
+
 bool RinseOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& m) {
     if (error) *error = m;
@@ -217,11 +229,7 @@ bool RinseOptions::IsValid(std::string* error) const {
     return fail("sway_fraction_min = " + Num(sway_fraction_min) + " must be in [0, sway_fraction]");
   if (faucet_move_steps < 1)
     return fail("faucet_move_steps = " + std::to_string(faucet_move_steps) + " must be >= 1");
-  if (!(explore_std >= 0 && explore_std <= 0.5))
-    return fail("explore_std = " + Num(explore_std) + " rad is outside [0, 0.5]");
-  if (!(explore_correlation >= 0 && explore_correlation < 1))
-    return fail("explore_correlation = " + Num(explore_correlation) + " is outside [0, 1)");
-  return true;
+  return ExplorationIsValid(explore_std, explore_correlation, error);
 }
 
 bool ScrubOptions::IsValid(std::string* error) const {
@@ -244,11 +252,7 @@ bool ScrubOptions::IsValid(std::string* error) const {
   if (!(region > 0 && region <= 1)) return fail("region = " + Num(region) + " is outside (0, 1]");
   if (!(hover >= 0 && slide_radius >= 0 && sponge_face > 0))
     return fail("hover, slide_radius >= 0, sponge_face > 0");
-  if (!(explore_std >= 0 && explore_std <= 0.5))
-    return fail("explore_std = " + Num(explore_std) + " rad is outside [0, 0.5]");
-  if (!(explore_correlation >= 0 && explore_correlation < 1))
-    return fail("explore_correlation = " + Num(explore_correlation) + " is outside [0, 1)");
-  return true;
+  return ExplorationIsValid(explore_std, explore_correlation, error);
 }
 
 EpisodeRecord RunRinse(Pr2Driver& driver, const SinkGeometry& sink, const RinseOptions& o,

@@ -71,6 +71,10 @@ struct RinseOptions {
   bool IsValid(std::string* error) const;
 };
 
+// The bounds of RinseOptions / ScrubOptions::explore_std (0-0.5 rad) and explore_correlation
+// ([0, 1)); false with a message naming the value otherwise.
+bool ExplorationIsValid(double std, double correlation, std::string* error);
+
 struct ScrubOptions {
   int steps = 150;                // paper: 150 steps for scrubbing
   double period = 0.5;            // s

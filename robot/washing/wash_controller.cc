@@ -281,20 +281,19 @@ PhaseResult WashController::RunPhase(Pr2Driver& driver, PhaseReferences& refs) {
   result.steps.reserve(refs.steps());
   JointState start;
   // Algorithm 1 line 1: u_0 = the angles right after grasp and lift, p_0 = 0.
+  JointVector u0;
   if (driver.ReadJointState(&start, nullptr) && start.position.allFinite()) {
-    JointVector u0 = start.position;
+    u0 = start.position;
     if (options_.start_at_reference) {
       const core::ControlReferences& r0 = refs.Update(0);
       for (int j = 0; j < kNumArmJoints; ++j)
         if (r0.u_mask[j] && std::isfinite(r0.u[j])) u0[j] = r0.u[j];
     }
-    controller_->Reset(u0);
-    anchor_ = u0;
   } else {
-    controller_->Reset(0.5 * (controller_->box().lower + controller_->box().upper));
-    anchor_ =
-        controller_->box().lower + 0.5 * (controller_->box().upper - controller_->box().lower);
+    u0 = 0.5 * (controller_->box().lower + controller_->box().upper);
   }
+  controller_->Reset(u0);
+  anchor_ = u0;  // a_0: the shadow starts where the controller does
   shadow_ = model_.InitialState();
   transform_->Reset();
   p_input_ = 0.0;
