@@ -132,6 +132,7 @@ void BindPerson(V& v, robot::sim::PersonOptions& p) {
   v("too_hard_time", p.too_hard_time);
   v("too_light_time", p.too_light_time);
   v("press_settle", p.press_settle);
+  v("wary", p.wary);
 }
 
 template <typename V>

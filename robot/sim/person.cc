@@ -171,14 +171,22 @@ bool SimulatedPerson::Trigger(const PersonView& v) {
     if (held(v.sponge_force > o.force_high, &hard_since_, &hard_last_, o.too_hard_time,
              o.rule_gap)) {
       Take(v, "too_hard");
+      wary_of_ = "too_hard";
       return true;
     }
     const bool means_to_press = v.commanded_gap < o.press_intent;
+    if (o.wary && !wary_of_.empty() && means_to_press && v.sponge_gap < o.contact_gap) {
+      Take(v, wary_of_);  // brace against the last mistake at once,
+      bracing_ = true;
+      hold_.offset = wary_offset_;  // as hard as the last correction ended
+      return true;
+    }
     const bool settled =
         held(means_to_press, &intent_since_, &intent_last_, o.press_settle, o.rule_gap);
     const bool light = settled && v.sponge_gap < o.contact_gap && v.sponge_force < o.force_low;
     if (held(light, &light_since_, &light_last_, o.too_light_time, o.rule_gap)) {
       Take(v, "too_light");
+      wary_of_ = "too_light";
       return true;
     }
   }
@@ -187,6 +195,7 @@ bool SimulatedPerson::Trigger(const PersonView& v) {
 
 void SimulatedPerson::Take(const PersonView& v, const std::string& reason) {
   hold_ = Hold();
+  bracing_ = false;
   hold_.active = true;
   hold_.reason = reason;
   hold_.begin = v.time;
@@ -280,7 +289,8 @@ bool SimulatedPerson::Resolved(const PersonView& v) const {
     // its deep press only lets it press too hard again (the first version let go once the
     // force was below 0.8 force_high, and the taught scrubs were as hard as the
     // uncorrected ones). Over when the robot lifts, or the sponge is nearly off the dish.
-    return v.commanded_gap > o.lift_gap || v.sponge_force < o.force_low;
+    // A brace (wary) is kept until the lift: its force is low because it works.
+    return v.commanded_gap > o.lift_gap || (!bracing_ && v.sponge_force < o.force_low);
   }
   if (r == "too_light") {
     // Kept until the robot lifts (the person presses through the press), unless too hard.
@@ -292,6 +302,7 @@ bool SimulatedPerson::Resolved(const PersonView& v) const {
 
 void SimulatedPerson::Let(double t) {
   hold_.released = t;
+  if (hold_.reason == "too_hard" || hold_.reason == "too_light") wary_offset_ = hold_.offset;
   for (int a = 0; a < 2; ++a) {
     if (hold_.event[a] >= 0) events_[hold_.event[a]].end = t + options_.release;
   }

@@ -37,6 +37,13 @@
 //                      hold the right hand (support the dish) and, while scrubbing,
 //                      relieve the sponge; resolved when the load is below drop_load and
 //                      the slip has stopped.
+//  scrub, wary (PersonOptions::wary, off by default): once "too_hard" or "too_light" has
+//                      fired in a scrub, the person keeps a hand on the sponge arm: at each
+//                      later press it takes that rule's hold as soon as the robot means to
+//                      press and the sponge is within contact_gap of the dish (no force
+//                      condition, no wait), pushing as hard as its last pressure hold
+//                      ended, and keeps it until the robot lifts (a force back inside the
+//                      band does not end a brace against too_hard).
 // A hold lasts at least min_hold and at most timeout seconds; cooldown separates holds.
 // The sponge force the person feels is the simulator's windowed mean
 // (SimOptions::sponge_force_window), not the contact solver's per-step value.
@@ -109,6 +116,16 @@ struct PersonOptions {
   // press (0 holds in 4 fork and spoon scrubs by the 0.45 s person, all failing too light).
   double rule_gap = 0.2;
   double dirt_pull = 20.0;  // N, largest sideways pull towards the dirt (too light)
+  // Not in the paper (which leaves the teacher's habits open); false: the reactive person of
+  // every result before 2026-12-23. A scrub's press depth is drawn once per trial, so a
+  // trial that pressed wrongly once does so at most of its 25 points, and a person who only
+  // reacts loses too_hard_time + onset (0.4 s) at each of them: more than the 0.5 s above
+  // the band a whole scrub may spend (robot/sim/outcome.h), and a too-light press on a fork
+  // is light for the press_settle + too_light_time (0.8 s) of each 2 s press. Measured on
+  // the paper config's 90 training scrubs: taught trials failed 24 / 90 vs 28 / 90
+  // uncorrected (black bowl 5 / 10 both), p_true 9.2%; wary: 3 / 90, p_true 28.3%
+  // (results/robot/wary_data).
+  bool wary = false;
   // Drop rule.
   double drop_load = 0.9;        // of the grasp's friction limit
   double drop_time = 0.2;        // s above drop_load
@@ -215,6 +232,11 @@ class SimulatedPerson {
   std::vector<AssistEvent> scripted_;
   Hold hold_;
   double last_release_end_ = -1e9;
+  // The pressure rule that last fired in this scrub ("" before any): what a wary person
+  // braces against at the next press (PersonOptions::wary).
+  std::string wary_of_;
+  bool bracing_ = false;    // the current hold was taken by the wary person at a press
+  double wary_offset_ = 0;  // m: the pressure offset the last pressure hold ended with
   double hard_since_ = -1, light_since_ = -1, load_since_ = -1, intent_since_ = -1;
   double hard_last_ = -1, light_last_ = -1, load_last_ = -1, intent_last_ = -1;  // last views
 };

@@ -494,6 +494,23 @@ TEST(LoadAblationConfig, ThePadGraspChecksWashInTheGraspTheirDataIsTaughtIn) {
   }
 }
 
+TEST(LoadAblationConfig, TheWaryChecksTeachLabelAndWatchWithTheWaryPersonAndThePaperDoesNot) {
+  const std::string dir = std::string(ASSISTOPT_SOURCE_DIR) + "/experiments/robot/";
+  EXPECT_FALSE(LoadPrepareConfig(dir + "paper.yaml").sim.sim.person.wary);
+  EXPECT_FALSE(LoadAblationConfig(dir + "paper.yaml").wash.sim.sim.person.wary);
+  const AblationConfig a = LoadAblationConfig(dir + "checks/wary_data.yaml");
+  EXPECT_TRUE(a.wash.sim.sim.person.wary);
+  EXPECT_EQ(a.phases, std::vector<WashPhase>{WashPhase::kScrub});
+  for (const char* data : {"checks/wary_data.yaml", "checks/wary_data_fresh.yaml"}) {
+    const PrepareConfig p = LoadPrepareConfig(dir + data);
+    EXPECT_TRUE(p.sim.sim.person.wary) << data;
+    EXPECT_TRUE(p.other_person.wary) << data;
+    EXPECT_EQ(SceneConfigJson(p.sim.sim, p.sim.torso_lift),
+              SceneConfigJson(a.wash.sim.sim, a.wash.sim.torso_lift))
+        << data;
+  }
+}
+
 // `robot p-floor` on traces the washing loop wrote: the replay gives the traced p_pred, the
 // floors are nested (each box contains the one before) and below p at the decided control;
 // a model whose p ignores u has no avoidable alarm; bad input names the file and column.

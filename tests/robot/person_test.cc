@@ -251,6 +251,94 @@ TEST(PersonTooHard, LetsGoWhenTheSpongeIsNearlyOffTheDish) {
   EXPECT_FALSE(person.holding());
 }
 
+// Two presses of one scrub: the robot comes down (commanded 6 mm below the surface) at t0,
+// the sponge reaches the dish 0.3 s later with `force`, and the robot lifts (commanded 3 cm
+// above) at t0 + 2.
+std::function<PersonView(double)> Press(double t0, double force) {
+  return [t0, force](double t) {
+    const bool pressing = t >= t0 && t < t0 + 2;
+    const double gap = pressing ? std::max(-0.002, 0.03 * (1 - (t - t0) / 0.3)) : 0.03;
+    return Scrub(t, pressing && t >= t0 + 0.3 ? force : 0.0, gap, pressing ? -0.006 : 0.03);
+  };
+}
+
+TEST(PersonWary, AfterATooHardPressBracesAtEachLaterPressAtOnceAndHoldsItToTheLift) {
+  for (const bool wary : {false, true}) {
+    PersonOptions o;
+    o.wary = wary;
+    SimulatedPerson person{o};
+    Watch(&person, 0, 3, Press(0, 25));  // too hard: the reactive rule
+    ASSERT_EQ(Reasons(person), std::vector<std::string>{"too_hard"}) << wary;
+    const double first = person.events()[0].begin;
+    EXPECT_NEAR(first, 0.3 + o.too_hard_time, 0.11);
+    ASSERT_FALSE(person.holding());
+    // The next press is light (1.5 N, as a brace that works makes it): the reactive person
+    // has nothing too hard to answer, the wary one takes hold as soon as the sponge nears the
+    // dish (contact_gap), before any force, and keeps the hold while the force is low (the
+    // reactive too_hard hold lets go there), then lets go at the lift.
+    const auto active = Watch(&person, 3, 6, Press(3.5, 1.5));
+    if (!wary) {
+      EXPECT_EQ(person.events()[0].reason, "too_hard");
+      for (size_t i = 1; i < person.events().size(); ++i)
+        EXPECT_NE(person.events()[i].reason, "too_hard");
+      continue;
+    }
+    ASSERT_EQ(Reasons(person), (std::vector<std::string>{"too_hard", "too_hard"}));
+    const double brace = person.events()[1].begin;
+    EXPECT_GT(brace, 3.5 - 1e-9);
+    EXPECT_LT(brace, 3.5 + 0.3);  // while the sponge is still coming down
+    {
+      // It braces as hard as its last correction ended (there a lift), before any force.
+      SimulatedPerson again{o};
+      Watch(&again, 0, 3, Press(0, 25));
+      Watch(&again, 3, brace + 0.05, Press(3.5, 1.5));
+      ASSERT_TRUE(again.holding());
+      const PersonView at = Press(3.5, 1.5)(brace);
+      EXPECT_GT(again
+                    .Guide(Arm::kLeft, brace + o.onset, at.tool[kL], Eigen::Vector3d::Zero(),
+                           Eigen::Vector3d::Zero())
+                    .force.z(),
+                5.0);
+    }
+    EXPECT_GT(active.back(), 5.4);  // held through the press, force 0 or 1.5 N
+    EXPECT_GT(person.events()[1].end, 5.5);
+    EXPECT_LT(person.events()[1].end, 5.5 + 2 * o.release + 0.11);  // let go at the lift
+    // The brace lifts (towards the force target) like the too_hard hold.
+    const PersonView v = Press(3.5, 25)(4.5);
+    SimulatedPerson lifted{o};
+    Watch(&lifted, 0, 3, Press(0, 25));
+    Watch(&lifted, 3, 4.5, Press(3.5, 25));
+    ASSERT_TRUE(lifted.holding());
+    EXPECT_GT(
+        lifted.Guide(Arm::kLeft, 4.5, v.tool[kL], Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero())
+            .force.z(),
+        1.0);
+    // No brace while the robot hovers or before any mistake.
+    SimulatedPerson fresh{o};
+    EXPECT_TRUE(Watch(&fresh, 0, 3, Press(0, 9)).empty());
+  }
+}
+
+TEST(PersonWary, AfterATooLightPressPressesDownAtEachLaterPress) {
+  PersonOptions o;
+  o.wary = true;
+  SimulatedPerson person{o};
+  Watch(&person, 0, 3, Press(0, 0.5));  // too light
+  ASSERT_EQ(Reasons(person), std::vector<std::string>{"too_light"});
+  EXPECT_NEAR(person.events()[0].begin, o.press_settle + o.too_light_time, 0.11);
+  Watch(&person, 3, 4.0, Press(3.5, 0.5));
+  ASSERT_EQ(Reasons(person), (std::vector<std::string>{"too_light", "too_light"}));
+  EXPECT_LT(person.events()[1].begin, 3.5 + 0.3);  // no settle, no too_light_time
+  const PersonView v = Press(3.5, 0.5)(4.0);
+  EXPECT_LT(
+      person.Guide(Arm::kLeft, 4.0, v.tool[kL], Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero())
+          .force.z(),
+      -1.0);  // onto the dish
+  // A too-light brace that becomes too hard is let go, as the reactive hold is.
+  Watch(&person, 4.0, 5.3, Press(3.5, 25));
+  EXPECT_FALSE(person.holding() && person.hold_reason() == "too_light");
+}
+
 TEST(PersonOptions, RefusesALiftGapBelowThePressIntent) {
   PersonOptions o;
   o.lift_gap = 0.5 * o.press_intent;
