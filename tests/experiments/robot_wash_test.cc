@@ -509,6 +509,26 @@ TEST(LoadAblationConfig, TheWaryChecksTeachLabelAndWatchWithTheWaryPersonAndTheP
               SceneConfigJson(a.wash.sim.sim, a.wash.sim.torso_lift))
         << data;
   }
+  // The live_p diagnostics are the wary data with the run-time filter fed 0, nothing else.
+  for (const auto& [data, live_zero] : std::vector<std::pair<std::string, std::string>>{
+           {"checks/wary_data.yaml", "checks/wary_live_zero.yaml"},
+           {"checks/wary_data_fresh.yaml", "checks/wary_live_zero_fresh.yaml"}}) {
+    const PrepareConfig row = LoadPrepareConfig(dir + data);
+    const PrepareConfig zero = LoadPrepareConfig(dir + live_zero);
+    EXPECT_EQ(row.preprocessing.live_p, robot::washing::LiveP::kRow) << data;
+    EXPECT_EQ(zero.preprocessing.live_p, robot::washing::LiveP::kZero) << live_zero;
+    nlohmann::json x = PrepareConfigJson(row), y = PrepareConfigJson(zero);
+    for (nlohmann::json* j : {&x, &y}) (*j)["preprocessing"].erase("live_p");
+    EXPECT_EQ(x, y) << live_zero;
+  }
+  // The no-abort diagnostic is wary_data.yaml's ablation with the abort off, nothing else.
+  const AblationConfig n = LoadAblationConfig(dir + "checks/wary_no_abort.yaml");
+  EXPECT_EQ(n.wash.controller.abort_threshold, 1.0);
+  EXPECT_TRUE(n.wash.sim.sim.person.wary);
+  EXPECT_EQ(a.wash.controller.abort_threshold, 0.8);
+  nlohmann::json x = AblationConfigJson(n), y = AblationConfigJson(a);
+  for (nlohmann::json* j : {&x, &y}) (*j)["controller"].erase("abort_threshold");
+  EXPECT_EQ(x, y);
 }
 
 // `robot p-floor` on traces the washing loop wrote: the replay gives the traced p_pred, the
