@@ -159,7 +159,11 @@ std::string CameraAndLights(const Pr2Model& model, const SceneOptions& o) {
   os << "<camera name=\"head_camera\" mode=\"fixed\" pos=\"" << V(optical.translation())
      << "\" xyaxes=\"" << V(x) << " " << V(y) << "\" fovy=\"" << o.camera.fovy * 180.0 / M_PI
      << "\"/>\n";
-  os << "<geom name=\"floor\" type=\"plane\" size=\"3 3 0.1\" rgba=\".42 .4 .37 1\"/>\n";
+  // The room's floor stops a dish that falls out of the basin (as the sink's geoms do; nothing
+  // else collides with it): without it such a dish fell for the rest of the episode, and one
+  // flat bowl's mean box error read 6765 m (results/robot/wary_live_zero).
+  os << "<geom name=\"floor\" type=\"plane\" size=\"3 3 0.1\" contype=\"4\" conaffinity=\"1\" "
+        "rgba=\".42 .4 .37 1\"/>\n";
   os << "<light name=\"sink_light\" pos=\"" << k.basin_center.x() - 0.1 << " " << k.basin_center.y()
      << " 2.2\" dir=\"0.05 0 -1\" directional=\"false\" castshadow=\"true\" "
      << "diffuse=\".55 .55 .55\" specular=\".2 .2 .2\" attenuation=\"1 0 0\" cutoff=\"60\"/>\n";

@@ -336,6 +336,30 @@ TEST(SimPr2, DishHandledGentlyStaysButShakenHardSlips) {
   }
 }
 
+TEST(SimPr2, ADishDroppedBesideTheBasinLandsOnTheFloor) {
+  // The room's floor collides with the dish (it used to be drawn only: a dish that left the
+  // basin fell for the rest of the episode, 6765 m of box error in one ablation episode).
+  Pr2Model model({.torso_lift = 0.2});
+  SimPr2 sim(model, Quiet());
+  JointState s;
+  ASSERT_TRUE(sim.ReadJointState(&s));
+  Eigen::Isometry3d target = sim.ToolPose(Arm::kRight);
+  const SinkLayout sink;
+  target.translation().y() = sink.basin_center.y() - sink.basin_half.y() - 0.2;  // beside it
+  const IkResult r = SolveIk(model, Arm::kRight, target, s.arm_position(Arm::kRight));
+  ASSERT_TRUE(r.ok()) << r.message;
+  sim.CommandArm(Arm::kRight, r.q, 3.0);
+  sim.Wait(3.5);
+  ASSERT_TRUE(sim.holding());
+  ASSERT_TRUE(sim.SetGripper(Arm::kRight, true));
+  sim.Wait(2.0);
+  EXPECT_FALSE(sim.holding());
+  const Eigen::Vector3d dish = sim.DishPose().translation();
+  EXPECT_LT(dish.y(), sink.basin_center.y() - sink.basin_half.y());  // it fell outside
+  EXPECT_GT(dish.z(), -0.01);                                        // onto the floor
+  EXPECT_LT(dish.z(), 0.1);
+}
+
 TEST(SimPr2, PersonPushChangesEffortsBeyondThresholdAndQuietSegmentsStayBelow) {
   Pr2Model model({.torso_lift = 0.2});
   SimOptions o = Quiet();
