@@ -177,7 +177,7 @@ bool SimulatedPerson::Trigger(const PersonView& v) {
     const bool means_to_press = v.commanded_gap < o.press_intent;
     if (o.wary && !wary_of_.empty() && means_to_press && v.sponge_gap < o.contact_gap) {
       Take(v, wary_of_);  // brace against the last mistake at once,
-      bracing_ = true;
+      hold_.bracing = true;
       hold_.offset = wary_offset_;  // as hard as the last correction ended
       return true;
     }
@@ -195,7 +195,6 @@ bool SimulatedPerson::Trigger(const PersonView& v) {
 
 void SimulatedPerson::Take(const PersonView& v, const std::string& reason) {
   hold_ = Hold();
-  bracing_ = false;
   hold_.active = true;
   hold_.reason = reason;
   hold_.begin = v.time;
@@ -290,7 +289,7 @@ bool SimulatedPerson::Resolved(const PersonView& v) const {
     // force was below 0.8 force_high, and the taught scrubs were as hard as the
     // uncorrected ones). Over when the robot lifts, or the sponge is nearly off the dish.
     // A brace (wary) is kept until the lift: its force is low because it works.
-    return v.commanded_gap > o.lift_gap || (!bracing_ && v.sponge_force < o.force_low);
+    return v.commanded_gap > o.lift_gap || (!hold_.bracing && v.sponge_force < o.force_low);
   }
   if (r == "too_light") {
     // Kept until the robot lifts (the person presses through the press), unless too hard.

@@ -216,6 +216,7 @@ class SimulatedPerson {
     double begin = 0, released = -1;  // released: start of the release ramp
     double offset = 0;                // m along the normal (sponge rules)
     double start_dry_share = 0;
+    bool bracing = false;  // taken by the wary person at a press (PersonOptions::wary)
     std::array<Target, 2> target;
     int event[2] = {-1, -1};  // events_ index per arm
   };
@@ -235,7 +236,6 @@ class SimulatedPerson {
   // The pressure rule that last fired in this scrub ("" before any): what a wary person
   // braces against at the next press (PersonOptions::wary).
   std::string wary_of_;
-  bool bracing_ = false;    // the current hold was taken by the wary person at a press
   double wary_offset_ = 0;  // m: the pressure offset the last pressure hold ended with
   double hard_since_ = -1, light_since_ = -1, load_since_ = -1, intent_since_ = -1;
   double hard_last_ = -1, light_last_ = -1, load_last_ = -1, intent_last_ = -1;  // last views

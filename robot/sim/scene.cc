@@ -150,6 +150,10 @@ std::string Visual(const CameraOptions& c) {
 
 // The head camera (MuJoCo camera axes: x right, y up, looking along -z, so its xyaxes
 // are the optical frame's x and -y), a floor and a lamp above the basin.
+// The collision class of the static scene (the sink, the faucet, the floor): it collides with
+// the dishes (contype 1, conaffinity 6) and nothing else.
+constexpr const char* kStaticCollider = "contype=\"4\" conaffinity=\"1\"";
+
 std::string CameraAndLights(const Pr2Model& model, const SceneOptions& o) {
   const Eigen::Isometry3d optical = HeadCameraPose(model, o.camera);
   const Eigen::Vector3d x = optical.linear().col(0), y = -optical.linear().col(1);
@@ -162,8 +166,8 @@ std::string CameraAndLights(const Pr2Model& model, const SceneOptions& o) {
   // The room's floor stops a dish that falls out of the basin (as the sink's geoms do; nothing
   // else collides with it): without it such a dish fell for the rest of the episode, and one
   // flat bowl's mean box error read 6765 m (results/robot/wary_live_zero).
-  os << "<geom name=\"floor\" type=\"plane\" size=\"3 3 0.1\" contype=\"4\" conaffinity=\"1\" "
-        "rgba=\".42 .4 .37 1\"/>\n";
+  os << "<geom name=\"floor\" type=\"plane\" size=\"3 3 0.1\" " << kStaticCollider
+     << " rgba=\".42 .4 .37 1\"/>\n";
   os << "<light name=\"sink_light\" pos=\"" << k.basin_center.x() - 0.1 << " " << k.basin_center.y()
      << " 2.2\" dir=\"0.05 0 -1\" directional=\"false\" castshadow=\"true\" "
      << "diffuse=\".55 .55 .55\" specular=\".2 .2 .2\" attenuation=\"1 0 0\" cutoff=\"60\"/>\n";
@@ -239,7 +243,7 @@ std::string BuildSceneXml(const Pr2Model& model, const SceneOptions& o) {
   }
   // Sink: floor and four walls; faucet post, spout arm, handle (static, collide with the dish).
   const SinkLayout& k = o.sink;
-  const std::string sink = "contype=\"4\" conaffinity=\"1\" group=\"2\" rgba=\".55 .57 .6 1\"";
+  const std::string sink = std::string(kStaticCollider) + " group=\"2\" rgba=\".55 .57 .6 1\"";
   const double wall = 0.02, h = (k.rim_z - k.floor_z) / 2, zc = (k.rim_z + k.floor_z) / 2;
   const Eigen::Vector2d c = k.basin_center, hh = k.basin_half;
   x << "<geom name=\"basin_floor\" type=\"box\" pos=\"" << c.x() << " " << c.y() << " "
