@@ -95,14 +95,14 @@ const bool kRegistered = [] {
     }
   }
   // Ipopt's settings against its per-solve cost (issue 13), 10 evaluations: the adapter's
-  // default (the dense linear solver), MUMPS with the adapter's workspace (5 %) and with
-  // Ipopt's own (1000 %), and the monotone barrier update (fewer linear solves per
-  // iteration; other iterates).
+  // default (the dense linear solver, the monotone barrier update), MUMPS with the adapter's
+  // workspace (5 %) and with Ipopt's own (1000 %), and the adaptive barrier update (the
+  // adapter's default until 2026-12-23: more linear solves per iteration, other iterates).
   const std::vector<std::pair<std::string, SolverOptions>> ipopt_settings = {
       {"default", {}},
       {"mumps", {{"linear_solver", "mumps"}}},
       {"mumps_mem_percent:1000", {{"linear_solver", "mumps"}, {"mumps_mem_percent", "1000"}}},
-      {"monotone", {{"mu_strategy", "monotone"}}}};
+      {"adaptive", {{"mu_strategy", "adaptive"}}}};
   for (const auto& [label, options] : ipopt_settings) {
     benchmark::RegisterBenchmark(("BM_IpoptSettings/" + label).c_str(), [options = options](
                                                                             benchmark::State& st) {

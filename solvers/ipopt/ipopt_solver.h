@@ -20,14 +20,19 @@
 namespace assistopt::solvers {
 
 struct IpoptOptions {
-  double tolerance = 1e-8;               // Ipopt `tol`: scaled NLP error
-  double constraint_tolerance = 1e-8;    // Ipopt `constr_viol_tol` (absolute)
-  double acceptable_tolerance = 1e-6;    // Ipopt `acceptable_tol`
-  int lbfgs_memory = 6;                  // `limited_memory_max_history`
-  std::string mu_strategy = "adaptive";  // `mu_strategy`: "monotone" or "adaptive"
-  bool warm_start = false;               // reuse the previous solve's multipliers
-  double warm_start_mu = 1e-4;           // `mu_init` on a warm start
-  int print_level = 0;                   // Ipopt's `print_level`, 0..12
+  double tolerance = 1e-8;             // Ipopt `tol`: scaled NLP error
+  double constraint_tolerance = 1e-8;  // Ipopt `constr_viol_tol` (absolute)
+  double acceptable_tolerance = 1e-6;  // Ipopt `acceptable_tol`
+  int lbfgs_memory = 6;                // `limited_memory_max_history`
+  // `mu_strategy`: "monotone" (Ipopt's own default, and this adapter's since 2026-12-23) or
+  // "adaptive". Adaptive chooses each barrier parameter by a quality-function search, extra
+  // linear solves and vector work in every iteration: 1.2 ms against 0.85 ms for a 10-evaluation
+  // control step with 14 controls (BM_IpoptSettings, issue 13), with the same tables in the toy
+  // game's solver rows (reach, avoid) and within their intervals in the washing ablation.
+  std::string mu_strategy = "monotone";
+  bool warm_start = false;      // reuse the previous solve's multipliers
+  double warm_start_mu = 1e-4;  // `mu_init` on a warm start
+  int print_level = 0;          // Ipopt's `print_level`, 0..12
   // Ipopt `mumps_mem_percent`: MUMPS' workspace beyond its own estimate, in percent.
   // Ipopt's default, 1000, allocates (and frees) ten times the estimate at every
   // factorization: a quarter of a 10-iteration solve of a 14-variable problem here. When

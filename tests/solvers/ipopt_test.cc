@@ -41,6 +41,41 @@ TEST(IpoptSolver, HonoursTheControlObjectivesPConstraint) {
   EXPECT_LE(s.max_constraint_violation, 1e-6);
 }
 
+// The default barrier update is monotone (Ipopt's own default; faster per solve than the
+// adaptive one, solvers/README.md), and both updates still solve the constrained problem.
+class IpoptBarrierTest : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(IpoptBarrierTest, ReachesTheConstrainedOptimum) {
+  const testing::Problem p = testing::AssistanceConstraintProblem();
+  IpoptOptions options;
+  options.mu_strategy = GetParam();
+  Eigen::VectorXd u = p.start;
+  const core::Budget budget{.max_iterations = 100};
+  const core::Summary s = MakeIpopt(options)->Minimize(*p.function, p.box, budget, &u);
+  EXPECT_EQ(s.termination, core::Termination::kConverged) << s.message;
+  EXPECT_LE(s.max_constraint_violation, 1e-6);
+  EXPECT_LT((u - p.optimum).norm(), 1e-5);
+}
+
+INSTANTIATE_TEST_SUITE_P(MuStrategies, IpoptBarrierTest, ::testing::Values("monotone", "adaptive"));
+
+TEST(IpoptSolver, TheDefaultBarrierUpdateIsMonotone) {
+  // The same iterates as an explicit monotone solve, other ones than an adaptive solve.
+  const testing::Problem p = testing::AssistanceConstraintProblem();
+  const core::Budget budget{.max_iterations = 100};
+  IpoptOptions monotone, adaptive;
+  monotone.mu_strategy = "monotone";
+  adaptive.mu_strategy = "adaptive";
+  Eigen::VectorXd u_default = p.start, u_monotone = p.start, u_adaptive = p.start;
+  const core::Summary d = MakeIpopt()->Minimize(*p.function, p.box, budget, &u_default);
+  const core::Summary m = MakeIpopt(monotone)->Minimize(*p.function, p.box, budget, &u_monotone);
+  const core::Summary a = MakeIpopt(adaptive)->Minimize(*p.function, p.box, budget, &u_adaptive);
+  EXPECT_EQ(u_default, u_monotone);
+  EXPECT_EQ(d.iterations, m.iterations);
+  EXPECT_TRUE(u_default != u_adaptive || d.iterations != a.iterations)
+      << "the two barrier updates took the same path, so this test cannot tell them apart";
+}
+
 TEST(IpoptSolver, WarmStartReusesThePreviousMultipliers) {
   const testing::Problem p = testing::AssistanceConstraintProblem();
   IpoptOptions options;
