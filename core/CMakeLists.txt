@@ -8,6 +8,7 @@ add_library(assistopt_core
   layout.cc
   float_control_pass.cc
   float_kernels.cc
+  training_fast_math.cc
   inference_lstm.cc
   training_kernels.cc
   lstm.cc

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/random.h"
+#include "core/training_fast_math.h"
 #include "core/training_kernels.h"
 
 namespace assistopt::core {
@@ -110,6 +111,14 @@ void LstmForward(const BasicLstmWeights<Scalar>& weights,
         for (int b = 0; b < batch; ++b) a.col(b).noalias() += U * ws->hidden.col(col - batch + b);
       }
     }
+    if constexpr (std::is_same_v<Scalar, float>) {
+      if (ws->fast_math) {
+        training_fast_math::CellForward(
+            h, batch, a.data(), t > 0 ? ws->cell.col(col - batch).data() : nullptr,
+            ws->cell.col(col).data(), ws->tanh_cell.col(col).data(), ws->hidden.col(col).data());
+        continue;
+      }
+    }
     ActivateGates(h, a);
     auto c = ws->cell.middleCols(col, batch);
     if (t > 0) {
@@ -177,16 +186,30 @@ void LstmBackward(
     const auto tc = ws->tanh_cell.middleCols(col, batch).array();
     auto da = ws->d_gates.middleCols(col, batch);
 
-    ws->d_h.array() = ws->d_hidden.middleCols(col, batch).array() + ws->d_h_next.array();
-    const auto dh = ws->d_h.array();
-    ws->d_c.array() = dh * o * (one - tc.square()) + ws->d_c_next.array();
-    da.bottomRows(h).array() = dh * tc * o * (one - o);
-    da.topRows(h).array() = ws->d_c.array() * g * i * (one - i);
-    da.middleRows(2 * h, h).array() = ws->d_c.array() * i * (one - g.square());
+    bool fused = false;
+    if constexpr (std::is_same_v<Scalar, float>) {
+      if (ws->fast_math) {
+        training_fast_math::CellBackward(
+            h, batch, a.data(), t > 0 ? ws->cell.col(col - batch).data() : nullptr,
+            ws->tanh_cell.col(col).data(), ws->d_hidden.col(col).data(), ws->d_h_next.data(),
+            ws->d_h.data(), ws->d_c_next.data(), da.data());
+        fused = true;
+      }
+    }
+    if (!fused) {
+      ws->d_h.array() = ws->d_hidden.middleCols(col, batch).array() + ws->d_h_next.array();
+      const auto dh = ws->d_h.array();
+      ws->d_c.array() = dh * o * (one - tc.square()) + ws->d_c_next.array();
+      da.bottomRows(h).array() = dh * tc * o * (one - o);
+      da.topRows(h).array() = ws->d_c.array() * g * i * (one - i);
+      da.middleRows(2 * h, h).array() = ws->d_c.array() * i * (one - g.square());
+    }
     if (t > 0) {
-      const auto c_prev = ws->cell.middleCols(col - batch, batch).array();
-      da.middleRows(h, h).array() = ws->d_c.array() * c_prev * f * (one - f);
-      ws->d_c_next.array() = ws->d_c.array() * f;
+      if (!fused) {
+        const auto c_prev = ws->cell.middleCols(col - batch, batch).array();
+        da.middleRows(h, h).array() = ws->d_c.array() * c_prev * f * (one - f);
+        ws->d_c_next.array() = ws->d_c.array() * f;
+      }
       bool done = false;
       if constexpr (std::is_same_v<Scalar, float>) {
         done = kernels && training_kernels::GemvTransposed(4 * h, h, U.data(), 4 * h, da.data(),
@@ -195,7 +218,7 @@ void LstmBackward(
       if (!done) {
         for (int b = 0; b < batch; ++b) ws->d_h_next.col(b).noalias() = U.transpose() * da.col(b);
       }
-    } else {
+    } else if (!fused) {
       da.middleRows(h, h).setZero();  // c_0 = 0: the forget gate has no effect at t = 0
     }
   }

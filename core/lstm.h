@@ -105,6 +105,10 @@ struct BasicLstmBatchWorkspace {
   // In float, the products go through core/training_kernels.h where it runs (AVX-512: the
   // same sums in the same order, so the same bits); false keeps Eigen's (for the tests).
   bool order_kernels = true;
+  // In float, the element-wise part of each step fused and through the vector tanh
+  // (core/training_fast_math.h): faster, other bits than Eigen's activations, so opt-in
+  // (Precision::kFloatFast).
+  bool fast_math = false;
 
   void Resize(const LstmShape& shape, int steps, int batch);
 };

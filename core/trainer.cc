@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "core/random.h"
+#include "core/training_fast_math.h"
 
 namespace assistopt::core {
 
@@ -69,6 +70,7 @@ class TypedEngine final : public BatchTrainer::Engine {
   TypedEngine(AutoregressiveModel* model, const TrainerOptions& options)
       : model_(model), options_(options), weights_(model->weights().shape()) {
     LoadWeights();
+    ws_.fast_math = options.precision == Precision::kFloatFast;
     const Eigen::Index n = weights_.flat().size();
     gradient_ = Vec::Zero(n);
     m_ = Vec::Zero(n);
@@ -89,10 +91,20 @@ class TypedEngine final : public BatchTrainer::Engine {
     const AdamOptions& a = options_.adam;
     ++adam_steps_;
     const S b1 = static_cast<S>(a.beta1), b2 = static_cast<S>(a.beta2);
-    m_ = b1 * m_ + (S(1) - b1) * gradient_;
-    v_ = b2 * v_ + (S(1) - b2) * gradient_.cwiseAbs2();
     const S c1 = static_cast<S>(1.0 - std::pow(a.beta1, static_cast<double>(adam_steps_)));
     const S c2 = static_cast<S>(1.0 - std::pow(a.beta2, static_cast<double>(adam_steps_)));
+    if constexpr (std::is_same_v<S, float>) {
+      if (ws_.fast_math) {
+        training_fast_math::AdamUpdate(static_cast<int>(gradient_.size()),
+                                       static_cast<S>(a.learning_rate), b1, b2, c1, c2,
+                                       static_cast<S>(a.epsilon), gradient_.data(), m_.data(),
+                                       v_.data(), weights_.flat().data());
+        model_->mutable_weights().flat() = weights_.flat().template cast<double>();
+        return terms;
+      }
+    }
+    m_ = b1 * m_ + (S(1) - b1) * gradient_;
+    v_ = b2 * v_ + (S(1) - b2) * gradient_.cwiseAbs2();
     weights_.flat().array() -= static_cast<S>(a.learning_rate) * (m_.array() / c1) /
                                ((v_.array() / c2).sqrt() + static_cast<S>(a.epsilon));
     model_->mutable_weights().flat() = weights_.flat().template cast<double>();
@@ -175,7 +187,7 @@ class TypedEngine final : public BatchTrainer::Engine {
 }  // namespace
 
 BatchTrainer::BatchTrainer(AutoregressiveModel* model, const TrainerOptions& options) {
-  if (options.precision == Precision::kFloat) {
+  if (options.precision == Precision::kFloat || options.precision == Precision::kFloatFast) {
     engine_ = std::make_unique<TypedEngine<float>>(model, options);
   } else {
     engine_ = std::make_unique<TypedEngine<double>>(model, options);

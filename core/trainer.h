@@ -26,7 +26,10 @@ struct AdamOptions {
 
 // Arithmetic of the training passes. Float halves the cost of the large
 // products (PyTorch trains in float too); double is for derivative checks.
-enum class Precision { kFloat, kDouble };
+// kFloatFast is float with the element-wise part of each step fused and through the
+// inference path's vector tanh (core/training_fast_math.h): faster, but other bits than
+// kFloat, whose bits the committed models were trained with, so it is opt-in.
+enum class Precision { kFloat, kDouble, kFloatFast };
 
 struct TrainerOptions {
   int hidden = 39;     // LSTM hidden size (paper: 39)

@@ -39,7 +39,9 @@ struct EnumSpelling {
 
 template <>
 inline std::vector<std::pair<core::Precision, const char*>> EnumSpelling<core::Precision>::Table() {
-  return {{core::Precision::kFloat, "float"}, {core::Precision::kDouble, "double"}};
+  return {{core::Precision::kFloat, "float"},
+          {core::Precision::kDouble, "double"},
+          {core::Precision::kFloatFast, "float_fast"}};
 }
 template <>
 inline std::vector<std::pair<core::StartPoint, const char*>>

@@ -71,8 +71,9 @@ BENCHMARK(BM_ModelStepFloat)
     ->Args({39, 1})
     ->Args({39, 2});
 
-// Forward + backward + Adam on a batch of 4 episodes of T = 150 steps, 39 dims.
-void BM_TrainingStep(benchmark::State& state) {
+// Forward + backward + Adam on a batch of 4 episodes of T = 150 steps, 39 dims, in the
+// default float pass (the committed models' bits) or Precision::kFloatFast.
+void TrainingStep(benchmark::State& state, core::Precision precision) {
   core::AutoregressiveModel model = MakeModel(39);
   core::Rng rng(3);
   std::vector<core::StepMatrix> episodes(4, core::StepMatrix(150, 39));
@@ -82,10 +83,17 @@ void BM_TrainingStep(benchmark::State& state) {
   }
   std::vector<const core::StepMatrix*> batch = {&episodes[0], &episodes[1], &episodes[2],
                                                 &episodes[3]};
-  core::BatchTrainer trainer(&model, core::TrainerOptions{});
+  core::TrainerOptions options;
+  options.precision = precision;
+  core::BatchTrainer trainer(&model, options);
   for (auto _ : state) benchmark::DoNotOptimize(trainer.Step(batch, nullptr).total);
 }
+void BM_TrainingStep(benchmark::State& state) { TrainingStep(state, core::Precision::kFloat); }
+void BM_TrainingStepFast(benchmark::State& state) {
+  TrainingStep(state, core::Precision::kFloatFast);
+}
 BENCHMARK(BM_TrainingStep)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TrainingStepFast)->Unit(benchmark::kMicrosecond);
 
 // One control step (Algorithm 2: 5 normalised-gradient iterations plus the
 // prediction at the chosen u) after a history of range(0) committed steps.

@@ -160,6 +160,55 @@ TEST(Trainer, LearnsASyntheticSystemWithAKnownAssistanceRule) {
   EXPECT_GT(static_cast<double>(correct) / total, 0.95);
 }
 
+// The fused, vector-tanh float pass (kFloatFast) against double on the washing model's own
+// shape (39 inputs, hidden 39: every AVX-512 tail of the gate and cell blocks), a batch of
+// sequences of different lengths (the padded steps of the shorter ones included), t = 0 too.
+TEST(BatchTrainer, FastFloatGradientAgreesWithDouble) {
+  const Layout layout = Layout::Washing();
+  AutoregressiveModel model = testing::RandomModel(layout, 39, 21);
+  Rng rng(22);
+  std::vector<StepMatrix> episodes;
+  for (int len : {30, 17, 24, 1}) {
+    StepMatrix x(len, layout.dim());
+    for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = rng.Normal();
+    for (int t = 0; t < len; ++t) x(t, layout.p_index()) = t % 4 == 1;
+    episodes.push_back(x);
+  }
+  const std::vector<const StepMatrix*> batch = {&episodes[0], &episodes[1], &episodes[2],
+                                                &episodes[3]};
+  TrainerOptions d_options, f_options, fast_options;
+  d_options.precision = Precision::kDouble;
+  f_options.precision = Precision::kFloat;
+  fast_options.precision = Precision::kFloatFast;
+  Eigen::VectorXd gd, gf, gfast;
+  const LossTerms ld = BatchTrainer(&model, d_options).Gradient(batch, &gd);
+  const LossTerms lf = BatchTrainer(&model, f_options).Gradient(batch, &gf);
+  const LossTerms lfast = BatchTrainer(&model, fast_options).Gradient(batch, &gfast);
+  EXPECT_NEAR(ld.total, lfast.total, 1e-5 * std::abs(ld.total));
+  // As close to double as the default float pass is, within a factor of 3.
+  EXPECT_LE((gd - gfast).norm(), 1e-5 * gd.norm());
+  EXPECT_LE((gd - gfast).norm(), 3 * (gd - gf).norm() + 1e-7 * gd.norm());
+  // Other arithmetic than the default float pass (else this test exercised nothing new).
+  EXPECT_NE(gf, gfast);
+  EXPECT_NE(lf.total, lfast.total);
+}
+
+TEST(BatchTrainer, FastFloatTrainsLikeFloat) {
+  // The same training run in both float passes: the losses fall alike and end close.
+  const Dataset data = testing::SyntheticDataset(12, 10, 2);
+  TrainerOptions options;
+  options.hidden = 8;
+  options.epochs = 40;
+  options.seed = 5;
+  const TrainingResult plain = Trainer(options).Train(data);
+  options.precision = Precision::kFloatFast;
+  const TrainingResult fast = Trainer(options).Train(data);
+  ASSERT_EQ(plain.history.size(), fast.history.size());
+  const double first = plain.history.front().train.total, last = plain.history.back().train.total;
+  EXPECT_LT(last, 0.8 * first);
+  EXPECT_NEAR(fast.history.back().train.total, last, 1e-3 * last);
+}
+
 TEST(BatchTrainer, FloatGradientAgreesWithDoubleToFloatPrecision) {
   const Layout layout = testing::MakeLayout(2, 1, 2);
   AutoregressiveModel model = testing::RandomModel(layout, 6, 13);
