@@ -139,6 +139,7 @@ const std::vector<std::string>& TableMetrics() {
                                               "in_band_share",
                                               "peak_force_n",
                                               "dropped",
+                                              "sim_diverged",
                                               "aborts",
                                               "recoveries",
                                               "failed_recoveries",
@@ -151,7 +152,7 @@ const std::vector<std::string>& TableMetrics() {
 
 bool SharesMetric(const std::string& m) {
   for (const char* share : {"assistance_share", "mean_p_pred", "coverage", "splash", "dirt_removed",
-                            "in_band_share", "dropped"})
+                            "in_band_share", "dropped", "sim_diverged"})
     if (m == share) return true;
   return false;
 }
@@ -167,6 +168,13 @@ std::string MeanCi(const AblationCell& c, const std::string& metric, int digits)
   const core::Interval ci = c.ci.at(metric);
   return Fixed(c.mean.at(metric), digits) + " [" + Fixed(ci.lower, digits) + ", " +
          Fixed(ci.upper, digits) + "]";
+}
+
+// Episodes whose physics blew up, "k/n" ("-" for records from before the check).
+std::string Diverged(const AblationCell& c) {
+  if (!c.mean.count("sim_diverged")) return "-";
+  return std::to_string(static_cast<int>(std::lround(c.mean.at("sim_diverged") * c.episodes))) +
+         "/" + std::to_string(c.episodes);
 }
 
 std::string Percent(int k, int n, const core::Interval& ci) {
@@ -283,7 +291,8 @@ std::string Markdown(const AblationConfig& config, const std::vector<nlohmann::j
           "rad | |s_obj - s_obj^ref| | ";
     md << (phase == WashPhase::kRinse ? "coverage | splash | dish displacement m"
                                       : "dirt removed | force in band | peak force N");
-    md << " | aborts | drops |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    md << " | aborts | drops | sim diverged "
+          "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const AblationCell& c : pooled) {
       if (c.phase != ph) continue;
       md << "| " << c.condition << " | " << c.solver << " | "
@@ -297,7 +306,8 @@ std::string Markdown(const AblationConfig& config, const std::vector<nlohmann::j
         md << MeanCi(c, "dirt_removed", 2) << " | " << MeanCi(c, "in_band_share", 2) << " | "
            << MeanCi(c, "peak_force_n", 1);
       }
-      md << " | " << MeanCi(c, "aborts", 2) << " | " << MeanCi(c, "dropped", 2) << " |\n";
+      md << " | " << MeanCi(c, "aborts", 2) << " | " << MeanCi(c, "dropped", 2) << " | "
+         << Diverged(c) << " |\n";
     }
     bool graded = false;
     for (const AblationCell& c : pooled) graded |= c.phase == ph && c.graded;
@@ -416,8 +426,14 @@ std::vector<AblationCell> PoolAblation(const std::vector<nlohmann::json>& episod
     ++it->episodes;
     if (e["success"].get<bool>()) ++it->successes;
     const std::string key = phase + "|" + condition + "|" + solver;
-    for (const std::string& m : TableMetrics())
+    // After a physics blow-up the dish's box is wherever the integrator threw it (1272 m in
+    // one L-BFGS rinse): such an episode counts in every rate (it fails) and in sim_diverged,
+    // but not in the box-error means.
+    const bool diverged = e["metrics"].value("sim_diverged", 0.0) > 0.5;
+    for (const std::string& m : TableMetrics()) {
+      if (diverged && (m == "s_obj_error" || m == "box_position_error_m")) continue;
       if (e["metrics"].contains(m)) values[key][m].push_back(e["metrics"][m].get<double>());
+    }
     if (object.empty()) AddSteps(e, &steps[key]);
   }
   for (AblationCell& c : cells) {

@@ -234,6 +234,7 @@ WashEpisodeResult RunSimWashEpisode(const core::AutoregressiveModel& model,
   result.status = washing::ToString(run.status);
   if (run.status != washing::PhaseStatus::kCompleted) add_failure(result.status);
   if (dropped && !judged.near_drop) add_failure("dropped");
+  if (m.diverged) add_failure("sim_diverged");
   const double dirt_removed = 1.0 - m.dirt_left;
   if (spec.phase == WashPhase::kScrub && dirt_removed < options.success.min_dirt_removed)
     add_failure("dirty");
@@ -278,6 +279,8 @@ WashEpisodeResult RunSimWashEpisode(const core::AutoregressiveModel& model,
   x["contact_share"] = Mean(contact);
   x["peak_force_n"] = m.max_sponge_force;
   x["dropped"] = dropped ? 1.0 : 0.0;
+  x["sim_diverged"] = m.diverged ? 1.0 : 0.0;
+  x["max_dish_speed"] = m.max_dish_speed;
   x["aborts"] = run.aborts;
   x["recoveries"] = run.recoveries;
   x["failed_recoveries"] = run.failed_recoveries;

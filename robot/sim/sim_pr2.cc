@@ -212,6 +212,9 @@ struct SimPr2::Impl {
   double next_person = 0;
   long long steps = 0;
   double wall = 0;
+  // Divergence (SimMetrics::diverged).
+  bool diverged = false;
+  double max_dish_speed = 0;
 
   Impl(const Pr2Model& mdl, const SimOptions& opts)
       : model(mdl),
@@ -678,6 +681,17 @@ struct SimPr2::Impl {
     return pose;
   }
 
+  // Issue 11: one L-BFGS rinse threw a dish 1272 m in 14 control steps (~2300 m/s), and its
+  // box error then dominated the ablation's mean; the ablation leaves such episodes out of
+  // the box-error means and counts them.
+  void WatchDivergence() {
+    const double speed = Eigen::Map<const Eigen::Vector3d>(d->qvel + dish_vadr).norm();
+    if (std::isfinite(speed)) max_dish_speed = std::max(max_dish_speed, speed);
+    const int warnings = d->warning[mjWARN_BADQACC].number + d->warning[mjWARN_BADQVEL].number +
+                         d->warning[mjWARN_BADQPOS].number;
+    diverged = diverged || PhysicsDiverged(speed, warnings);
+  }
+
   void StepOnce() {
     const auto t0 = std::chrono::steady_clock::now();
     mju_zero(d->qfrc_applied, m->nv);
@@ -701,6 +715,7 @@ struct SimPr2::Impl {
     Person();
     Publish();
     RecordDishPose();
+    WatchDivergence();
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 };
@@ -934,6 +949,8 @@ SimMetrics SimPr2::Metrics() const {
   r.press_time = s.press_time;
   r.max_grasp_load = s.max_grasp_load;
   r.slip_fraction = std::max(s.slip / s.o.grasp.drop_slip, s.slip_rot / s.o.grasp.drop_rotation);
+  r.diverged = s.diverged;
+  r.max_dish_speed = s.max_dish_speed;
   r.steps = s.steps;
   r.sim_time = s.d->time;
   r.wall_time = s.wall;

@@ -138,6 +138,15 @@ struct SimOptions {
   bool IsValid(std::string* error) const;
 };
 
+// m/s. A dish dropped from the hand over the floor lands at ~4 m/s (1 m); the arms' joint
+// velocity limits move the hand at ~1-2 m/s.
+inline constexpr double kDivergedDishSpeed = 20.0;
+// One physics step's verdict: the dish's linear speed (m/s; NaN or inf when the state blew
+// up) and how many instability warnings MuJoCo has raised (bad qacc, qvel, qpos).
+inline bool PhysicsDiverged(double dish_speed, int instability_warnings) {
+  return !(dish_speed <= kDivergedDishSpeed) || instability_warnings > 0;
+}
+
 struct SimMetrics {
   double splash = 0;  // share of dish-hitting water rays thrown out of the basin
   long long rays_hit = 0, rays_splashed = 0;
@@ -152,9 +161,15 @@ struct SimMetrics {
   double light_time = 0;        // s of press_time with the force below the band
   double max_grasp_load = 0;    // largest friction-ellipse use of the grasp, in [0, 1]
   double slip_fraction = 0;     // accumulated slip / drop slip (1: dropped)
-  long long steps = 0;          // physics steps so far
-  double sim_time = 0;          // s
-  double wall_time = 0;         // s spent in mj_step and the scene updates
+  // The physics blew up (sticky, across Reset): a MuJoCo instability warning (bad qacc,
+  // qvel or qpos: MuJoCo then resets the state itself) or the dish faster than
+  // kDivergedDishSpeed, which neither the arms nor a fall can make it. What the simulator
+  // reports afterwards grades its integrator, not the controller.
+  bool diverged = false;
+  double max_dish_speed = 0;  // m/s, the dish's largest linear speed (finite samples)
+  long long steps = 0;        // physics steps so far
+  double sim_time = 0;        // s
+  double wall_time = 0;       // s spent in mj_step and the scene updates
 };
 
 class SimPr2 final : public Pr2Driver {

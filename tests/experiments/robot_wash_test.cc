@@ -192,6 +192,27 @@ TEST(PoolAblation, PoolsByPhaseConditionAndSolverWithIntervals) {
   EXPECT_NEAR(only_a[1].mean.at("assistance_share"), 0.1, 1e-12);
 }
 
+TEST(PoolAblation, AnEpisodeWhosePhysicsDivergedCountsInTheRatesButNotInTheBoxErrors) {
+  std::vector<nlohmann::json> records;
+  for (const double speed : {1.5, 2300.0, 0.8}) {
+    nlohmann::json r = Record("a", "full_bp", false, 0.1);
+    const bool diverged = speed > 20;
+    r["metrics"]["sim_diverged"] = diverged ? 1.0 : 0.0;
+    r["metrics"]["s_obj_error"] = diverged ? 84640.0 : 0.5;
+    r["metrics"]["box_position_error_m"] = diverged ? 1272.0 : 0.01;
+    r["metrics"]["u_error"] = diverged ? 3.0 : 1.0;
+    records.push_back(r);
+  }
+  const std::vector<AblationCell> cells = PoolAblation(records);
+  ASSERT_EQ(cells.size(), 1u);
+  EXPECT_EQ(cells[0].episodes, 3);
+  EXPECT_NEAR(cells[0].mean.at("sim_diverged"), 1.0 / 3, 1e-12);
+  EXPECT_NEAR(cells[0].mean.at("s_obj_error"), 0.5, 1e-12);
+  EXPECT_NEAR(cells[0].mean.at("box_position_error_m"), 0.01, 1e-12);
+  EXPECT_NEAR(cells[0].mean.at("u_error"), 5.0 / 3, 1e-12);  // the commands still count
+  EXPECT_NEAR(cells[0].mean.at("assistance_share"), 0.1, 1e-12);
+}
+
 TEST(PoolAblation, GradesThePredictionAgainstThePersonOnlyWhereEveryEpisodeRecordedItsSteps) {
   auto with_steps = [](const std::string& condition, std::vector<double> p_pred,
                        std::vector<int> person) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "robot/ik.h"
 
 namespace assistopt::robot::sim {
@@ -358,6 +360,29 @@ TEST(SimPr2, ADishDroppedBesideTheBasinLandsOnTheFloor) {
   EXPECT_LT(dish.y(), sink.basin_center.y() - sink.basin_half.y());  // it fell outside
   EXPECT_GT(dish.z(), -0.01);                                        // onto the floor
   EXPECT_LT(dish.z(), 0.1);
+  // A fall is physics, not a blow-up.
+  const SimMetrics m = sim.Metrics();
+  EXPECT_FALSE(m.diverged) << "max dish speed " << m.max_dish_speed;
+  EXPECT_GT(m.max_dish_speed, 1.0);  // it did fall
+  EXPECT_LT(m.max_dish_speed, kDivergedDishSpeed);
+}
+
+TEST(SimPr2, DivergenceIsASpeedNoArmOrFallGivesOrAMujocoInstabilityWarning) {
+  // The arms' torque limits keep every option setting tried (grasp springs 1e5 rad/s, gains
+  // x 20 at a 10 ms step) from blowing the scene up, so the verdict is tested on its own;
+  // the episodes above (a normal hold, a drop to the floor) check it stays quiet.
+  EXPECT_FALSE(PhysicsDiverged(0.0, 0));
+  EXPECT_FALSE(PhysicsDiverged(4.4, 0));  // a 1 m fall
+  EXPECT_FALSE(PhysicsDiverged(kDivergedDishSpeed, 0));
+  EXPECT_TRUE(PhysicsDiverged(kDivergedDishSpeed + 0.1, 0));
+  EXPECT_TRUE(PhysicsDiverged(2300.0, 0));  // the L-BFGS rinse of issue 11
+  EXPECT_TRUE(PhysicsDiverged(std::numeric_limits<double>::quiet_NaN(), 0));
+  EXPECT_TRUE(PhysicsDiverged(std::numeric_limits<double>::infinity(), 0));
+  EXPECT_TRUE(PhysicsDiverged(0.0, 1));
+  Pr2Model model({.torso_lift = 0.2});
+  SimPr2 sim(model, Quiet());
+  sim.Wait(0.5);
+  EXPECT_FALSE(sim.Metrics().diverged) << sim.Metrics().max_dish_speed;
 }
 
 TEST(SimPr2, PersonPushChangesEffortsBeyondThresholdAndQuietSegmentsStayBelow) {
