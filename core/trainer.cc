@@ -116,8 +116,7 @@ class TypedEngine final : public BatchTrainer::Engine {
     const int steps = Assemble(batch, nullptr);
     if (steps == 0) return {};
     LstmForward(weights_, inputs_, steps, static_cast<int>(batch.size()), &ws_);
-    outputs_ = ws_.output.template cast<double>();
-    return TrainingLoss(model_->layout(), options_.loss, outputs_, targets_, mask_, nullptr);
+    return TrainingLoss<S>(model_->layout(), options_.loss, ws_.output, targets_, mask_, nullptr);
   }
 
   LossTerms Gradient(const std::vector<const StepMatrix*>& batch,
@@ -137,10 +136,8 @@ class TypedEngine final : public BatchTrainer::Engine {
 
   LossTerms ForwardBackward(int steps, int batch, Vec* gradient) {
     LstmForward(weights_, inputs_, steps, batch, &ws_);
-    outputs_ = ws_.output.template cast<double>();
-    const LossTerms terms =
-        TrainingLoss(model_->layout(), options_.loss, outputs_, targets_, mask_, &d_outputs_);
-    d_outputs_s_ = d_outputs_.template cast<S>();
+    const LossTerms terms = TrainingLoss<S>(model_->layout(), options_.loss, ws_.output, targets_,
+                                            mask_, &d_outputs_s_);
     LstmBackward(weights_, inputs_, d_outputs_s_, &ws_, gradient, nullptr);
     return terms;
   }
@@ -178,7 +175,7 @@ class TypedEngine final : public BatchTrainer::Engine {
   BasicLstmWeights<S> weights_;
   BasicLstmBatchWorkspace<S> ws_;
   Mat inputs_, d_outputs_s_;
-  Eigen::MatrixXd targets_, outputs_, d_outputs_;
+  Eigen::MatrixXd targets_;
   Eigen::VectorXd mask_;
   Vec gradient_, m_, v_;
   long long adam_steps_ = 0;

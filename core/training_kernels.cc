@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 // The order copied below is that of Eigen 3.4 with AVX (8-float packets) and FMA, which is
@@ -422,9 +423,11 @@ bool GemvTransposed(int k, int m, const float* a, Index lda, const float* x, Ind
       c0[pp] = c + r0 * ldc;
       c1[pp] = r0 + 1 < n ? c0[pp] + ldc : nullptr;
       float* buffer = pairs.data() + 16 * packets * pp;
+      // Fixed-size copies GCC inlines (std::copy called memmove for each 8 floats: 1.3% of a
+      // training step under perf).
       for (Index p = 0; p < packets; ++p) {
-        std::copy(x0[pp] + 8 * p, x0[pp] + 8 * p + 8, buffer + 16 * p);
-        std::copy(x1[pp] + 8 * p, x1[pp] + 8 * p + 8, buffer + 16 * p + 8);
+        std::memcpy(buffer + 16 * p, x0[pp] + 8 * p, 8 * sizeof(float));
+        std::memcpy(buffer + 16 * p + 8, x1[pp] + 8 * p, 8 * sizeof(float));
       }
       pair[pp] = buffer;
     }

@@ -16,9 +16,12 @@ bool LossWeights::IsValid(std::string* error) const {
   return true;
 }
 
-LossTerms TrainingLoss(const Layout& layout, const LossWeights& w, const Eigen::MatrixXd& y,
-                       const Eigen::MatrixXd& target, const Eigen::VectorXd& mask,
-                       Eigen::MatrixXd* dy) {
+template <typename Scalar>
+LossTerms TrainingLoss(
+    const Layout& layout, const LossWeights& w,
+    const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& y, const Eigen::MatrixXd& target,
+    const Eigen::VectorXd& mask,
+    std::type_identity_t<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>>* dy) {
   const Range s = layout.s(), u = layout.u();
   const int p = layout.p_index();
   const double n = mask.sum();
@@ -30,21 +33,21 @@ LossTerms TrainingLoss(const Layout& layout, const LossWeights& w, const Eigen::
     if (mask[col] == 0.0) continue;
     double ss = 0.0;
     for (int k = s.begin; k < s.end(); ++k) {
-      const double e = y(k, col) - target(k, col);
+      const double e = static_cast<double>(y(k, col)) - target(k, col);
       ss += e * e;
-      if (dy) (*dy)(k, col) = w.alpha_s * 2.0 * e / ns;
+      if (dy) (*dy)(k, col) = static_cast<Scalar>(w.alpha_s * 2.0 * e / ns);
     }
     double su = 0.0;
     for (int k = u.begin; k < u.end(); ++k) {
-      const double e = y(k, col) - target(k, col);
+      const double e = static_cast<double>(y(k, col)) - target(k, col);
       su += e * e;
-      if (dy) (*dy)(k, col) = w.alpha_u * 2.0 * e / nu;
+      if (dy) (*dy)(k, col) = static_cast<Scalar>(w.alpha_u * 2.0 * e / nu);
     }
-    const double z = y(p, col), label = target(p, col);
+    const double z = static_cast<double>(y(p, col)), label = target(p, col);
     terms.s += ss;
     terms.u += su;
     terms.p += Softplus(z) - label * z;
-    if (dy) (*dy)(p, col) = w.alpha_p * (Sigmoid(z) - label) / n;
+    if (dy) (*dy)(p, col) = static_cast<Scalar>(w.alpha_p * (Sigmoid(z) - label) / n);
   }
   terms.s = s.size > 0 ? terms.s / ns : 0.0;
   terms.u /= nu;
@@ -52,5 +55,12 @@ LossTerms TrainingLoss(const Layout& layout, const LossWeights& w, const Eigen::
   terms.total = w.alpha_s * terms.s + w.alpha_u * terms.u + w.alpha_p * terms.p;
   return terms;
 }
+
+template LossTerms TrainingLoss<double>(const Layout&, const LossWeights&, const Eigen::MatrixXd&,
+                                        const Eigen::MatrixXd&, const Eigen::VectorXd&,
+                                        Eigen::MatrixXd*);
+template LossTerms TrainingLoss<float>(const Layout&, const LossWeights&, const Eigen::MatrixXf&,
+                                       const Eigen::MatrixXd&, const Eigen::VectorXd&,
+                                       Eigen::MatrixXf*);
 
 }  // namespace assistopt::core

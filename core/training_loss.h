@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <type_traits>
 
 #include "core/layout.h"
 
@@ -30,9 +31,15 @@ struct LossTerms {
 // `outputs` and `targets` are dim x N (outputs: normalised s, u and the p logit;
 // targets: normalised s, u and the 0/1 label p); `mask` has N entries, 1 for a
 // valid column and 0 for padding. Writes dL/d outputs into *d_outputs when non-null.
-LossTerms TrainingLoss(const Layout& layout, const LossWeights& weights,
-                       const Eigen::MatrixXd& outputs, const Eigen::MatrixXd& targets,
-                       const Eigen::VectorXd& mask, Eigen::MatrixXd* d_outputs);
+// The arithmetic is double either way: float outputs are read as doubles and the
+// gradient rounded to float once, as a float pass's outputs cast to double and the double
+// gradient cast back would be (the same bits, without the two copies).
+template <typename Scalar>
+LossTerms TrainingLoss(
+    const Layout& layout, const LossWeights& weights,
+    const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& outputs,
+    const Eigen::MatrixXd& targets, const Eigen::VectorXd& mask,
+    std::type_identity_t<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>>* d_outputs);
 
 // log(1 + exp(z)) without overflow.
 inline double Softplus(double z) {

@@ -43,6 +43,36 @@ TEST(TrainingLoss, GradientMatchesFiniteDifferences) {
   EXPECT_EQ(dy.col(3).cwiseAbs().sum(), 0.0);
 }
 
+TEST(TrainingLoss, FloatOutputsGiveTheBitsOfTheirDoubleCastAndTheRoundedDoubleGradient) {
+  // What the float training pass relied on before it passed its outputs directly: cast the
+  // outputs to double, take the double loss, cast its gradient to float. Same bits.
+  const Layout layout = testing::MakeLayout(3, 2, 2);
+  Rng rng(4);
+  const int n = 23;
+  Eigen::MatrixXf yf(layout.dim(), n);
+  Eigen::MatrixXd target(layout.dim(), n);
+  Eigen::VectorXd mask(n);
+  for (int c = 0; c < n; ++c) {
+    for (int k = 0; k < layout.dim(); ++k) {
+      yf(k, c) = static_cast<float>(3 * rng.Normal());
+      target(k, c) = rng.Normal();
+    }
+    target(layout.p_index(), c) = rng.Uniform() < 0.3 ? 1.0 : 0.0;
+    mask[c] = c % 5 == 4 ? 0.0 : 1.0;
+  }
+  const LossWeights w{0.7, 1.3, 2.1};
+  Eigen::MatrixXf dyf;
+  Eigen::MatrixXd dyd;
+  const LossTerms tf = TrainingLoss<float>(layout, w, yf, target, mask, &dyf);
+  const LossTerms td = TrainingLoss<double>(layout, w, yf.cast<double>(), target, mask, &dyd);
+  EXPECT_EQ(tf.s, td.s);
+  EXPECT_EQ(tf.u, td.u);
+  EXPECT_EQ(tf.p, td.p);
+  EXPECT_EQ(tf.total, td.total);
+  const Eigen::MatrixXf rounded = dyd.cast<float>();
+  EXPECT_EQ(dyf, rounded);
+}
+
 TEST(TrainingLoss, TermsAreThePapersMseAndBce) {
   const Layout layout = testing::MakeLayout(1, 0, 1);
   Eigen::MatrixXd y(3, 2), t(3, 2);
