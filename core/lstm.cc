@@ -67,6 +67,35 @@ void ActivateGates(int h, Block&& a) {
   a.bottomRows(h) = (S(1) + (-a.bottomRows(h).array()).exp()).inverse().matrix();    // o
 }
 
+// The element-wise part of the backward at step t (columns t B .. t B + B - 1): d_h, d_c, the
+// gradient w.r.t. the four pre-activations and d_c_next (for the step before; untouched at
+// t = 0, where the forget rows are 0).
+template <typename Scalar>
+void CellBackwardEigen(int h, int t, int batch, BasicLstmBatchWorkspace<Scalar>* ws) {
+  const Scalar one(1);
+  const Eigen::Index col = static_cast<Eigen::Index>(t) * batch;
+  const auto a = ws->gates.middleCols(col, batch);
+  const auto i = a.topRows(h).array();
+  const auto f = a.middleRows(h, h).array();
+  const auto g = a.middleRows(2 * h, h).array();
+  const auto o = a.bottomRows(h).array();
+  const auto tc = ws->tanh_cell.middleCols(col, batch).array();
+  auto da = ws->d_gates.middleCols(col, batch);
+  ws->d_h.array() = ws->d_hidden.middleCols(col, batch).array() + ws->d_h_next.array();
+  const auto dh = ws->d_h.array();
+  ws->d_c.array() = dh * o * (one - tc.square()) + ws->d_c_next.array();
+  da.bottomRows(h).array() = dh * tc * o * (one - o);
+  da.topRows(h).array() = ws->d_c.array() * g * i * (one - i);
+  da.middleRows(2 * h, h).array() = ws->d_c.array() * i * (one - g.square());
+  if (t > 0) {
+    const auto c_prev = ws->cell.middleCols(col - batch, batch).array();
+    da.middleRows(h, h).array() = ws->d_c.array() * c_prev * f * (one - f);
+    ws->d_c_next.array() = ws->d_c.array() * f;
+  } else {
+    da.middleRows(h, h).setZero();  // c_0 = 0: the forget gate has no effect at t = 0
+  }
+}
+
 // True when the float passes may use the order-preserving kernels (training_kernels.h).
 template <typename Scalar>
 bool UseOrderKernels(const BasicLstmBatchWorkspace<Scalar>& ws) {
@@ -153,7 +182,6 @@ void LstmBackward(
   const int h = s.hidden;
   const int steps = ws->steps, batch = ws->batch;
   const Eigen::Index tb = static_cast<Eigen::Index>(steps) * batch;
-  const Scalar one(1);
   const bool kernels = UseOrderKernels(*ws);
 
   // Head: y = V h + d.
@@ -178,38 +206,19 @@ void LstmBackward(
   const auto U = weights.U();
   for (int t = steps - 1; t >= 0; --t) {
     const Eigen::Index col = static_cast<Eigen::Index>(t) * batch;
-    const auto a = ws->gates.middleCols(col, batch);
-    const auto i = a.topRows(h).array();
-    const auto f = a.middleRows(h, h).array();
-    const auto g = a.middleRows(2 * h, h).array();
-    const auto o = a.bottomRows(h).array();
-    const auto tc = ws->tanh_cell.middleCols(col, batch).array();
     auto da = ws->d_gates.middleCols(col, batch);
-
     bool fused = false;
     if constexpr (std::is_same_v<Scalar, float>) {
       if (ws->fast_math) {
         training_fast_math::CellBackward(
-            h, batch, a.data(), t > 0 ? ws->cell.col(col - batch).data() : nullptr,
+            h, batch, ws->gates.col(col).data(), t > 0 ? ws->cell.col(col - batch).data() : nullptr,
             ws->tanh_cell.col(col).data(), ws->d_hidden.col(col).data(), ws->d_h_next.data(),
             ws->d_h.data(), ws->d_c_next.data(), da.data());
         fused = true;
       }
     }
-    if (!fused) {
-      ws->d_h.array() = ws->d_hidden.middleCols(col, batch).array() + ws->d_h_next.array();
-      const auto dh = ws->d_h.array();
-      ws->d_c.array() = dh * o * (one - tc.square()) + ws->d_c_next.array();
-      da.bottomRows(h).array() = dh * tc * o * (one - o);
-      da.topRows(h).array() = ws->d_c.array() * g * i * (one - i);
-      da.middleRows(2 * h, h).array() = ws->d_c.array() * i * (one - g.square());
-    }
+    if (!fused) CellBackwardEigen(h, t, batch, ws);
     if (t > 0) {
-      if (!fused) {
-        const auto c_prev = ws->cell.middleCols(col - batch, batch).array();
-        da.middleRows(h, h).array() = ws->d_c.array() * c_prev * f * (one - f);
-        ws->d_c_next.array() = ws->d_c.array() * f;
-      }
       bool done = false;
       if constexpr (std::is_same_v<Scalar, float>) {
         done = kernels && training_kernels::GemvTransposed(4 * h, h, U.data(), 4 * h, da.data(),
@@ -218,8 +227,6 @@ void LstmBackward(
       if (!done) {
         for (int b = 0; b < batch; ++b) ws->d_h_next.col(b).noalias() = U.transpose() * da.col(b);
       }
-    } else if (!fused) {
-      da.middleRows(h, h).setZero();  // c_0 = 0: the forget gate has no effect at t = 0
     }
   }
   // The weight gradients over every step at once (GEMMs over T B columns).

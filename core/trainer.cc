@@ -93,20 +93,22 @@ class TypedEngine final : public BatchTrainer::Engine {
     const S b1 = static_cast<S>(a.beta1), b2 = static_cast<S>(a.beta2);
     const S c1 = static_cast<S>(1.0 - std::pow(a.beta1, static_cast<double>(adam_steps_)));
     const S c2 = static_cast<S>(1.0 - std::pow(a.beta2, static_cast<double>(adam_steps_)));
+    bool fused = false;
     if constexpr (std::is_same_v<S, float>) {
       if (ws_.fast_math) {
         training_fast_math::AdamUpdate(static_cast<int>(gradient_.size()),
                                        static_cast<S>(a.learning_rate), b1, b2, c1, c2,
                                        static_cast<S>(a.epsilon), gradient_.data(), m_.data(),
                                        v_.data(), weights_.flat().data());
-        model_->mutable_weights().flat() = weights_.flat().template cast<double>();
-        return terms;
+        fused = true;
       }
     }
-    m_ = b1 * m_ + (S(1) - b1) * gradient_;
-    v_ = b2 * v_ + (S(1) - b2) * gradient_.cwiseAbs2();
-    weights_.flat().array() -= static_cast<S>(a.learning_rate) * (m_.array() / c1) /
-                               ((v_.array() / c2).sqrt() + static_cast<S>(a.epsilon));
+    if (!fused) {
+      m_ = b1 * m_ + (S(1) - b1) * gradient_;
+      v_ = b2 * v_ + (S(1) - b2) * gradient_.cwiseAbs2();
+      weights_.flat().array() -= static_cast<S>(a.learning_rate) * (m_.array() / c1) /
+                                 ((v_.array() / c2).sqrt() + static_cast<S>(a.epsilon));
+    }
     model_->mutable_weights().flat() = weights_.flat().template cast<double>();
     return terms;
   }

@@ -145,42 +145,27 @@ void CellBackward(int hidden, int batch, const float* gates, const float* c_prev
     return;
   }
 #endif
+  // The portable loop (GCC leaves it scalar; the AVX-512 kernel above is the fast one).
   for (int b = 0; b < batch; ++b) {
-    // Distinct buffers (the workspace's), so the loops below vectorise.
-    const float* __restrict i = gates + b * rows;
-    const float* __restrict f = i + h;
-    const float* __restrict g = i + 2 * h;
-    const float* __restrict o = i + 3 * h;
-    const float* __restrict tc = tanh_c + b * h;
-    const float* __restrict dhid = d_hidden + b * h;
-    const float* __restrict dhn = d_h_next + b * h;
-    float* __restrict dh = d_h + b * h;
-    float* __restrict dcn = d_c_next + b * h;
-    float* __restrict da_i = d_gates + b * rows;
-    float* __restrict da_f = da_i + h;
-    float* __restrict da_g = da_i + 2 * h;
-    float* __restrict da_o = da_i + 3 * h;
-    if (c_prev) {
-      const float* __restrict cp = c_prev + b * h;
-      for (int k = 0; k < h; ++k) {
-        const float dhk = dhid[k] + dhn[k];
-        dh[k] = dhk;
-        const float dc = dhk * o[k] * (1.0f - tc[k] * tc[k]) + dcn[k];
-        da_o[k] = dhk * tc[k] * o[k] * (1.0f - o[k]);
-        da_i[k] = dc * g[k] * i[k] * (1.0f - i[k]);
-        da_g[k] = dc * i[k] * (1.0f - g[k] * g[k]);
-        da_f[k] = dc * cp[k] * f[k] * (1.0f - f[k]);
-        dcn[k] = dc * f[k];
-      }
-    } else {
-      for (int k = 0; k < h; ++k) {
-        const float dhk = dhid[k] + dhn[k];
-        dh[k] = dhk;
-        const float dc = dhk * o[k] * (1.0f - tc[k] * tc[k]) + dcn[k];
-        da_o[k] = dhk * tc[k] * o[k] * (1.0f - o[k]);
-        da_i[k] = dc * g[k] * i[k] * (1.0f - i[k]);
-        da_g[k] = dc * i[k] * (1.0f - g[k] * g[k]);
-        da_f[k] = 0.0f;  // c_0 = 0: the forget gate has no effect at t = 0
+    const float* i = gates + b * rows;
+    const float* f = i + h;
+    const float* g = i + 2 * h;
+    const float* o = i + 3 * h;
+    const float* tc = tanh_c + b * h;
+    const float* cp = c_prev ? c_prev + b * h : nullptr;
+    float* da = d_gates + b * rows;
+    for (int k = 0; k < h; ++k) {
+      const float dh = d_hidden[b * h + k] + d_h_next[b * h + k];
+      d_h[b * h + k] = dh;
+      const float dc = dh * o[k] * (1.0f - tc[k] * tc[k]) + d_c_next[b * h + k];
+      da[3 * h + k] = dh * tc[k] * o[k] * (1.0f - o[k]);
+      da[k] = dc * g[k] * i[k] * (1.0f - i[k]);
+      da[2 * h + k] = dc * i[k] * (1.0f - g[k] * g[k]);
+      if (cp) {
+        da[h + k] = dc * cp[k] * f[k] * (1.0f - f[k]);
+        d_c_next[b * h + k] = dc * f[k];
+      } else {
+        da[h + k] = 0.0f;  // c_0 = 0: the forget gate has no effect at t = 0
       }
     }
   }

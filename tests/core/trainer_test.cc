@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <initializer_list>
 #include <limits>
 
 #include "core/training_loss.h"
@@ -190,6 +191,20 @@ TEST(Trainer, LearnsASyntheticSystemWithAKnownAssistanceRule) {
   EXPECT_GT(static_cast<double>(correct) / total, 0.95);
 }
 
+// Episodes of the given lengths with normal entries and p = 1 where t % p_period ==
+// p_phase, drawn from `rng` in that order.
+std::vector<StepMatrix> RandomEpisodes(const Layout& layout, std::initializer_list<int> lengths,
+                                       int p_period, int p_phase, Rng& rng) {
+  std::vector<StepMatrix> episodes;
+  for (int len : lengths) {
+    StepMatrix x(len, layout.dim());
+    for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = rng.Normal();
+    for (int t = 0; t < len; ++t) x(t, layout.p_index()) = t % p_period == p_phase;
+    episodes.push_back(x);
+  }
+  return episodes;
+}
+
 // The fused, vector-tanh float pass (kFloatFast) against double on the washing model's own
 // shape (39 inputs, hidden 39: every AVX-512 tail of the gate and cell blocks), a batch of
 // sequences of different lengths (the padded steps of the shorter ones included), t = 0 too.
@@ -197,13 +212,7 @@ TEST(BatchTrainer, FastFloatGradientAgreesWithDouble) {
   const Layout layout = Layout::Washing();
   AutoregressiveModel model = testing::RandomModel(layout, 39, 21);
   Rng rng(22);
-  std::vector<StepMatrix> episodes;
-  for (int len : {30, 17, 24, 1}) {
-    StepMatrix x(len, layout.dim());
-    for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = rng.Normal();
-    for (int t = 0; t < len; ++t) x(t, layout.p_index()) = t % 4 == 1;
-    episodes.push_back(x);
-  }
+  const std::vector<StepMatrix> episodes = RandomEpisodes(layout, {30, 17, 24, 1}, 4, 1, rng);
   const std::vector<const StepMatrix*> batch = {&episodes[0], &episodes[1], &episodes[2],
                                                 &episodes[3]};
   TrainerOptions d_options, f_options, fast_options;
@@ -245,13 +254,7 @@ TEST(BatchTrainer, FloatGradientAgreesWithDoubleToFloatPrecision) {
   const Dataset data = testing::SyntheticDataset(3, 9, 4);
   Dataset shaped{layout, {}};
   Rng rng(14);
-  std::vector<StepMatrix> episodes;
-  for (int len : {9, 5, 7}) {
-    StepMatrix x(len, layout.dim());
-    for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = rng.Normal();
-    for (int t = 0; t < len; ++t) x(t, layout.p_index()) = t % 3 == 0;
-    episodes.push_back(x);
-  }
+  const std::vector<StepMatrix> episodes = RandomEpisodes(layout, {9, 5, 7}, 3, 0, rng);
   std::vector<const StepMatrix*> batch = {&episodes[0], &episodes[1], &episodes[2]};
   TrainerOptions d_options, f_options;
   d_options.precision = Precision::kDouble;

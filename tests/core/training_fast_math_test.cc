@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "core/float_kernels.h"
@@ -25,14 +26,24 @@ float MaxAbsDifference(const std::vector<float>& a, const std::vector<float>& b)
 
 double Sigmoid(double z) { return 1.0 / (1.0 + std::exp(-z)); }
 
+// A step's gate pre-activations (4H x B, spread like trained ones) and previous cell (H x B).
+struct CellInputs {
+  std::vector<float> pre, c_prev;
+};
+CellInputs RandomCellInputs(int h, int batch, uint64_t seed) {
+  Rng rng(seed);
+  CellInputs in;
+  in.pre = RandomValues(4 * h * batch, rng, 3.0);
+  in.c_prev = RandomValues(h * batch, rng);
+  return in;
+}
+
 // Hidden 39 (the washing model: every masked tail), 7 and 16 (whole registers), batch 4.
 class FastMathTest : public ::testing::TestWithParam<int> {};
 
 TEST_P(FastMathTest, CellForwardIsTheLstmCellInDouble) {
   const int h = GetParam(), batch = 4, rows = 4 * h;
-  Rng rng(3);
-  const std::vector<float> pre = RandomValues(rows * batch, rng, 3.0);
-  const std::vector<float> c_prev = RandomValues(h * batch, rng);
+  const auto [pre, c_prev] = RandomCellInputs(h, batch, 3);
   std::vector<float> gates = pre, c(h * batch), tc(h * batch), hid(h * batch);
   CellForward(h, batch, gates.data(), c_prev.data(), c.data(), tc.data(), hid.data());
   for (int b = 0; b < batch; ++b) {
@@ -49,10 +60,8 @@ TEST_P(FastMathTest, CellForwardIsTheLstmCellInDouble) {
 }
 
 TEST_P(FastMathTest, EveryKernelGivesTheSameCellWithinFloatRounding) {
-  const int h = GetParam(), batch = 4, rows = 4 * h;
-  Rng rng(4);
-  const std::vector<float> pre = RandomValues(rows * batch, rng, 3.0);
-  const std::vector<float> c_prev = RandomValues(h * batch, rng);
+  const int h = GetParam(), batch = 4;
+  const auto [pre, c_prev] = RandomCellInputs(h, batch, 4);
   std::vector<float> ref_g = pre, ref_c(h * batch), ref_tc(h * batch), ref_h(h * batch);
   CellForward(h, batch, ref_g.data(), c_prev.data(), ref_c.data(), ref_tc.data(), ref_h.data(),
               InferenceKernel::kEigen);
