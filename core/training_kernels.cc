@@ -1,6 +1,7 @@
 #include "core/training_kernels.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -56,19 +57,9 @@ ASSISTOPT_AVX512 inline void ChainFma(const float* a, Index lda, const float* b,
   }
 }
 
-// Up to 16 rows x NC columns, depth [k0, k1), one FMA chain per element from zero.
-template <int NC>
-ASSISTOPT_AVX512 void ChainTile(const float* a, Index lda, const float* b, Index bk, Index bj,
-                                float* c, Index ldc, __mmask16 mask, Index k0, Index k1,
-                                bool assign) {
-  __m512 acc[NC];
-  ASSISTOPT_UNROLL for (int j = 0; j < NC; ++j) acc[j] = _mm512_setzero_ps();
-  ChainFma<NC>(a, lda, b, bk, bj, mask, k0, k1, acc);
-  ASSISTOPT_ADD_TO_C(acc);
-}
-
-// The same for the rows of Eigen's 1- and half-packet panels in its 4-column panels: even
-// and odd k in two chains over the largest multiple of 8, their sum, then one chain.
+// Up to 16 rows x NC columns for the rows of Eigen's 1- and half-packet panels in its 4-column
+// panels, depth [k0, k1), from zero: even and odd k in two chains over the largest multiple of 8,
+// their sum, then one chain.
 template <int NC>
 ASSISTOPT_AVX512 void SplitTile(const float* a, Index lda, const float* b, Index bk, Index bj,
                                 float* c, Index ldc, __mmask16 mask, Index k0, Index k1,
@@ -95,10 +86,6 @@ using TileFn = void (*)(const float*, Index, const float*, Index, Index, float*,
                         Index, Index, bool);
 
 template <int NC>
-struct Chain {
-  static constexpr TileFn fn = ChainTile<NC>;
-};
-template <int NC>
 struct Split {
   static constexpr TileFn fn = SplitTile<NC>;
 };
@@ -120,6 +107,98 @@ ASSISTOPT_AVX512 void RunTiles(const TileFn* tiles, const float* a, Index lda, c
     for (Index j = j0; j < j1; j += kTileCols) {
       const int nc = static_cast<int>(std::min<Index>(kTileCols, j1 - j));
       tiles[nc](a + r, lda, b + j * bj, bk, bj, c + r + j * ldc, ldc, mask, k0, k1, assign);
+    }
+  }
+}
+
+// The chain tiles over several 16-row vectors at once: R vectors (the last one masked) x NC
+// columns, each element still one FMA chain from zero in k order, so the sums are those of
+// ChainTile bit for bit; only how many chains run side by side changes. One vector of 16 rows
+// with 12 columns loads 13 operands per 12 FMAs (its A and 12 broadcasts of B) and ran at 80%
+// of the FMA peak on the machine this was measured on (AMD EPYC, two 512-bit FMAs per
+// cycle); two vectors share the broadcasts (99%). The matrix-vector products (4 columns)
+// had 4 chains per tile, too few to hide the FMA latency; 6 vectors give 24.
+constexpr int kMaxChainRows = 6;
+constexpr int kMaxChainAccumulators = 24;  // of the 32 registers: the A vectors, a broadcast
+
+constexpr int ChainRows(int nc) {
+  return std::max(1, std::min(kMaxChainRows, kMaxChainAccumulators / nc));
+}
+
+template <int R, int NC>
+ASSISTOPT_AVX512 void ChainRowsTile(const float* a, Index lda, const float* b, Index bk, Index bj,
+                                    float* c, Index ldc, __mmask16 last_mask, Index k0, Index k1,
+                                    bool assign) {
+  __m512 acc[R][NC];
+  ASSISTOPT_UNROLL for (int r = 0; r < R; ++r) {
+    ASSISTOPT_UNROLL for (int j = 0; j < NC; ++j) acc[r][j] = _mm512_setzero_ps();
+  }
+  for (Index k = k0; k < k1; ++k) {
+    __m512 av[R];
+    ASSISTOPT_UNROLL for (int r = 0; r + 1 < R; ++r) {
+      av[r] = _mm512_loadu_ps(a + k * lda + 16 * r);
+      // In a register: GCC otherwise folds the load into each column's FMA (NC loads of the
+      // same vector), and FMAs with a 512-bit memory operand ran at half the rate (measured:
+      // the 156 x 39 x 4 product 0.43 -> 0.21 us).
+      asm("" : "+v"(av[r]));
+    }
+    av[R - 1] = _mm512_maskz_loadu_ps(last_mask, a + k * lda + 16 * (R - 1));
+    const float* bk_row = b + k * bk;
+    ASSISTOPT_UNROLL for (int j = 0; j < NC; ++j) {
+      const __m512 bv = _mm512_set1_ps(bk_row[j * bj]);
+      ASSISTOPT_UNROLL for (int r = 0; r < R; ++r) acc[r][j] =
+          _mm512_fmadd_ps(av[r], bv, acc[r][j]);
+    }
+  }
+  ASSISTOPT_UNROLL for (int r = 0; r < R; ++r) {
+    const __mmask16 mask = r + 1 < R ? static_cast<__mmask16>(0xFFFF) : last_mask;
+    float* c_rows = c + 16 * r;
+    ASSISTOPT_UNROLL for (int j = 0; j < NC; ++j) {
+      const __m512 prev =
+          assign ? _mm512_setzero_ps() : _mm512_maskz_loadu_ps(mask, c_rows + j * ldc);
+      _mm512_mask_storeu_ps(c_rows + j * ldc, mask, _mm512_add_ps(acc[r][j], prev));
+    }
+  }
+}
+
+template <int R, int NC>
+constexpr TileFn ChainRowsFn() {
+  if constexpr (R <= ChainRows(NC)) {
+    return ChainRowsTile<R, NC>;
+  } else {
+    return nullptr;
+  }
+}
+
+template <int R, int... NC>
+constexpr std::array<TileFn, kTileCols + 1> ChainRowsTable(std::integer_sequence<int, NC...>) {
+  return {nullptr, ChainRowsFn<R, NC + 1>()...};
+}
+
+// [R][NC]: R vectors of rows, NC columns (null where R exceeds ChainRows(NC)).
+template <int... R>
+constexpr std::array<std::array<TileFn, kTileCols + 1>, kMaxChainRows + 1> ChainRowsTables(
+    std::integer_sequence<int, R...>) {
+  return {std::array<TileFn, kTileCols + 1>{},
+          ChainRowsTable<R + 1>(std::make_integer_sequence<int, kTileCols>())...};
+}
+
+constexpr auto kChainRowsTiles = ChainRowsTables(std::make_integer_sequence<int, kMaxChainRows>());
+
+// Rows [r0, r1) x columns [j0, j1) of C, depth [k0, k1), in chain tiles of up to
+// ChainRows(columns) vectors of rows.
+ASSISTOPT_AVX512 void RunChainTiles(const float* a, Index lda, const float* b, Index bk, Index bj,
+                                    float* c, Index ldc, Index r0, Index r1, Index j0, Index j1,
+                                    Index k0, Index k1, bool assign) {
+  for (Index j = j0; j < j1; j += kTileCols) {
+    const int nc = static_cast<int>(std::min<Index>(kTileCols, j1 - j));
+    const Index step = 16 * ChainRows(nc);
+    for (Index r = r0; r < r1; r += step) {
+      const Index rows = std::min(step, r1 - r);
+      const int vectors = static_cast<int>((rows + 15) / 16);
+      const __mmask16 last_mask = RowMask(rows - 16 * (vectors - 1));
+      kChainRowsTiles[vectors][nc](a + r, lda, b + j * bj, bk, bj, c + r + j * ldc, ldc, last_mask,
+                                   k0, k1, assign);
     }
   }
 }
@@ -346,7 +425,6 @@ bool GemmAdd(int m, int n, int k, const float* a, Index lda, const float* b, Ind
     const Index scalar_rows = (std::min<Index>(i2 + mc, m) - i2) % 4;
     if (scalar_rows > 0 && !ScalarRowsAgree(scalar_rows, n, k, kc, nc)) return false;
   }
-  const TileFn* chain = Tiles<Chain>();
   const TileFn* split = Tiles<Split>();
   for (Index i2 = 0; i2 < m; i2 += mc) {
     const Index rows = std::min<Index>(i2 + mc, m) - i2;
@@ -361,13 +439,13 @@ bool GemmAdd(int m, int n, int k, const float* a, Index lda, const float* b, Ind
       for (Index j2 = 0; j2 < n; j2 += nc) {
         const Index j_end = std::min<Index>(j2 + nc, n);
         const Index panels_end = j2 + (j_end - j2) / 4 * 4;
-        RunTiles(chain, a, lda, b, b_k_stride, b_j_stride, c, ldc, i2, i2 + p2, j2, j_end, k2,
-                 k_end, first);
+        RunChainTiles(a, lda, b, b_k_stride, b_j_stride, c, ldc, i2, i2 + p2, j2, j_end, k2, k_end,
+                      first);
         if (p2 < packet_rows) {
           RunTiles(split, a, lda, b, b_k_stride, b_j_stride, c, ldc, i2 + p2, i2 + packet_rows, j2,
                    panels_end, k2, k_end, first);
-          RunTiles(chain, a, lda, b, b_k_stride, b_j_stride, c, ldc, i2 + p2, i2 + packet_rows,
-                   panels_end, j_end, k2, k_end, first);
+          RunChainTiles(a, lda, b, b_k_stride, b_j_stride, c, ldc, i2 + p2, i2 + packet_rows,
+                        panels_end, j_end, k2, k_end, first);
         }
       }
     }
@@ -393,8 +471,8 @@ bool GemvAdd(int m, int k, const float* a, Index lda, const float* x, Index ldx,
   // Eigen's column blocks (general_matrix_vector_product<ColMajor>::run).
   const Index block_cols = k < 128 ? k : (lda * Index(sizeof(float)) < 32000 ? 16 : 4);
   for (Index j2 = 0; j2 < k; j2 += block_cols) {
-    RunTiles(Tiles<Chain>(), a, lda, x, 1, ldx, c, ldc, 0, m, 0, n, j2,
-             std::min<Index>(j2 + block_cols, k), false);
+    RunChainTiles(a, lda, x, 1, ldx, c, ldc, 0, m, 0, n, j2, std::min<Index>(j2 + block_cols, k),
+                  false);
   }
   return true;
 #else
