@@ -203,31 +203,11 @@ ASSISTOPT_AVX512 void RunChainTiles(const float* a, Index lda, const float* b, I
   }
 }
 
-// Eigen's row-major GEMV reduction of 8 packets at once: lane l of the result is the sum of
-// v[p(l)] in predux's tree ((x0+x4)+(x2+x6)) + ((x1+x5)+(x3+x7)), p = 0, 2, 4, 6, 1, 3, 5, 7.
-ASSISTOPT_AVX512 inline __m256 Reduce8(const __m256* v) {
-  __m256 s[4];
-  for (int q = 0; q < 4; ++q) {
-    s[q] = _mm256_add_ps(_mm256_permute2f128_ps(v[2 * q], v[2 * q + 1], 0x20),
-                         _mm256_permute2f128_ps(v[2 * q], v[2 * q + 1], 0x31));
-  }
-  const __m256 q0 = _mm256_add_ps(_mm256_shuffle_ps(s[0], s[1], _MM_SHUFFLE(1, 0, 1, 0)),
-                                  _mm256_shuffle_ps(s[0], s[1], _MM_SHUFFLE(3, 2, 3, 2)));
-  const __m256 q1 = _mm256_add_ps(_mm256_shuffle_ps(s[2], s[3], _MM_SHUFFLE(1, 0, 1, 0)),
-                                  _mm256_shuffle_ps(s[2], s[3], _MM_SHUFFLE(3, 2, 3, 2)));
-  return _mm256_add_ps(_mm256_shuffle_ps(q0, q1, _MM_SHUFFLE(2, 0, 2, 0)),
-                       _mm256_shuffle_ps(q0, q1, _MM_SHUFFLE(3, 1, 3, 1)));
-}
-
-// 8 floats into both halves, and either half back (AVX-512F only, no DQ; the zero-masked
-// forms because GCC 12 warns inside the plain ones, PR 105593).
+// 8 floats into both halves (AVX-512F only, no DQ; the zero-masked forms because GCC 12 warns
+// inside the plain ones, PR 105593).
 ASSISTOPT_AVX512 inline __m512 Broadcast256(const float* p) {
   const __m256d v = _mm256_loadu_pd(reinterpret_cast<const double*>(p));
   return _mm512_castpd_ps(_mm512_maskz_broadcast_f64x4(0xFF, v));
-}
-template <int kHalf>
-ASSISTOPT_AVX512 inline __m256 Half256(__m512 v) {
-  return _mm256_castpd_ps(_mm512_maskz_extractf64x4_pd(0xF, _mm512_castps_pd(v), kHalf));
 }
 
 // a * b rounded on its own: GCC contracts `sum + a * b` into an FMA wherever it can, and
@@ -263,6 +243,27 @@ ASSISTOPT_AVX512 inline __m256 Product(__m256 a, __m256 b) {
   return p;
 }
 
+ASSISTOPT_AVX512 inline __m512 Product(__m512 a, __m512 b) {
+  __m512 p = _mm512_mul_ps(a, b);
+  asm("" : "+v"(p));
+  return p;
+}
+
+// Eigen's row-major GEMV reduces each output's 8 lanes x0..x7 in predux's tree
+// ((x0 + x4) + (x2 + x6)) + ((x1 + x5) + (x3 + x7)). An accumulator holds one output for two
+// right-hand sides (x0's lanes in the lower 256 bits, x1's in the upper), and the tree runs for
+// 8 of them at once in three steps. The first, for two accumulators x and y: [s_x | s_y], s =
+// the sums of the 128-bit lanes 0 + 1 (x0's) and 2 + 3 (x1's).
+ASSISTOPT_AVX512 inline __m512 LaneSums(__m512 x, __m512 y) {
+  return _mm512_add_ps(_mm512_maskz_shuffle_f32x4(0xFFFF, x, y, _MM_SHUFFLE(2, 0, 2, 0)),
+                       _mm512_maskz_shuffle_f32x4(0xFFFF, x, y, _MM_SHUFFLE(3, 1, 3, 1)));
+}
+// Its second step, within each 128-bit lane.
+ASSISTOPT_AVX512 inline __m512 PairSums(__m512 x, __m512 y) {
+  return _mm512_add_ps(_mm512_shuffle_ps(x, y, _MM_SHUFFLE(1, 0, 1, 0)),
+                       _mm512_shuffle_ps(x, y, _MM_SHUFFLE(3, 2, 3, 2)));
+}
+
 // Outputs i0 .. i0 + NQ - 1 of A^T x (column i of A is row i of A^T) for NP pairs of
 // right-hand sides x0[p], x1[p] at once (the A packets loaded once for all), each pair
 // interleaved packet by packet in pair[p] (8 floats of x0, 8 of x1), into c0[p] and c1[p]
@@ -288,49 +289,57 @@ ASSISTOPT_AVX512 void TransposedBlock(const float* a, Index lda, Index k, const 
   }
   __m128 tail_rows[2][4];  // per 4 outputs, element t of the tail of each (transposed)
   ASSISTOPT_UNROLL for (int h = 0; h < 2; ++h) {
-    if (tail == 0 || 4 * h >= NQ) break;
     ASSISTOPT_UNROLL for (int q = 0; q < 4; ++q) {
-      tail_rows[h][q] = 4 * h + q < NQ ? _mm_loadu_ps(a + (i0 + 4 * h + q) * lda + 8 * packets)
-                                       : _mm_setzero_ps();
+      tail_rows[h][q] = tail > 0 && 4 * h + q < NQ
+                            ? _mm_loadu_ps(a + (i0 + 4 * h + q) * lda + 8 * packets)
+                            : _mm_setzero_ps();
     }
     _MM_TRANSPOSE4_PS(tail_rows[h][0], tail_rows[h][1], tail_rows[h][2], tail_rows[h][3]);
   }
+  __m512 tail_a[4];  // element t of the tails in the result's lane order (below)
+  ASSISTOPT_UNROLL for (int t = 0; t < 4; ++t) {
+    const __m256 lo =
+        _mm256_insertf128_ps(_mm256_castps128_ps256(tail_rows[0][t]), tail_rows[0][t], 1);
+    const __m256 hi =
+        _mm256_insertf128_ps(_mm256_castps128_ps256(tail_rows[1][t]), tail_rows[1][t], 1);
+    tail_a[t] = _mm512_castpd_ps(_mm512_maskz_insertf64x4(
+        0xFF, _mm512_castpd256_pd512(_mm256_castps_pd(lo)), _mm256_castps_pd(hi), 1));
+  }
   for (int pp = 0; pp < NP; ++pp) {
-    __m256 x_tail[4];  // x0's element broadcast to the lower 4 lanes, x1's to the upper
-    for (Index t = 0; t < tail; ++t) {
-      x_tail[t] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_set1_ps(x0[pp][8 * packets + t])),
-                                       _mm_set1_ps(x1[pp][8 * packets + t]), 1);
+    // Reduce8's tree for all 8 outputs of both right-hand sides in 512-bit registers: the same
+    // additions of the same lanes, two 256-bit halves at a time. Result lanes: outputs 0-3 of
+    // x0, 0-3 of x1, 4-7 of x0, 4-7 of x1.
+    const __m512 zero = _mm512_setzero_ps();
+    __m512 q[8];
+    ASSISTOPT_UNROLL for (int j = 0; j < 8; ++j) q[j] = j < NQ ? acc[pp][j] : zero;
+    const __m512 low = PairSums(LaneSums(q[0], q[2]), LaneSums(q[1], q[3]));   // [q0 | q1]
+    const __m512 high = PairSums(LaneSums(q[4], q[6]), LaneSums(q[5], q[7]));  // of 4-7
+    const __m512 p0 = _mm512_maskz_shuffle_f32x4(0xFFFF, low, high, _MM_SHUFFLE(1, 0, 1, 0));
+    const __m512 p1 = _mm512_maskz_shuffle_f32x4(0xFFFF, low, high, _MM_SHUFFLE(3, 2, 3, 2));
+    const __m512 full = _mm512_add_ps(_mm512_shuffle_ps(p0, p1, _MM_SHUFFLE(2, 0, 2, 0)),
+                                      _mm512_shuffle_ps(p0, p1, _MM_SHUFFLE(3, 1, 3, 1)));
+    __m512 sum = full;
+    if (tail > 0) {
+      ASSISTOPT_UNROLL for (int t = 0; t < 4; ++t) {
+        // x0's element in lanes 0-3 and 8-11, x1's in 4-7 and 12-15
+        const __m512 xt = _mm512_mask_blend_ps(0xF0F0, _mm512_set1_ps(x0[pp][8 * packets + t]),
+                                               _mm512_set1_ps(x1[pp][8 * packets + t]));
+        sum = _mm512_add_ps(sum, Product(tail_a[t], xt));
+      }
     }
-    ASSISTOPT_UNROLL for (int h = 0; h < 2; ++h) {  // outputs i0 + 4 h .. i0 + 4 h + 3
-      if (4 * h >= NQ) break;
-      __m256 v[8];
-      ASSISTOPT_UNROLL for (int q = 0; q < 4; ++q) {
-        v[2 * q] = 4 * h + q < NQ ? Half256<0>(acc[pp][4 * h + q]) : _mm256_setzero_ps();
-        v[2 * q + 1] = 4 * h + q < NQ ? Half256<1>(acc[pp][4 * h + q]) : _mm256_setzero_ps();
-      }
-      const __m256 full = Reduce8(v);  // 4 outputs for x0, then the same 4 for x1
-      __m256 sum = full;
-      if (tail > 0) {
-        ASSISTOPT_UNROLL for (int t = 0; t < 4; ++t) {
-          const __m256 at =
-              _mm256_insertf128_ps(_mm256_castps128_ps256(tail_rows[h][t]), tail_rows[h][t], 1);
-          sum = _mm256_add_ps(sum, Product(at, x_tail[t]));
-        }
-      }
-      sum = _mm256_add_ps(_mm256_setzero_ps(), sum);  // Eigen zeroes the destination, then adds
-      alignas(32) float lanes[8], full_lanes[8];
-      _mm256_store_ps(lanes, sum);
-      _mm256_store_ps(full_lanes, full);
-      for (int q = 0; q < 4 && 4 * h + q < NQ; ++q) {
-        const int i = i0 + 4 * h + q;
-        if (i == lone) {
-          c0[pp][i] = FinishRow(full_lanes[q], a + i * lda, x0[pp], 8 * packets, k, true);
-          if (c1[pp])
-            c1[pp][i] = FinishRow(full_lanes[4 + q], a + i * lda, x1[pp], 8 * packets, k, true);
-        } else {
-          c0[pp][i] = lanes[q];
-          if (c1[pp]) c1[pp][i] = lanes[4 + q];
-        }
+    sum = _mm512_add_ps(zero, sum);  // Eigen zeroes the destination, then adds
+    alignas(64) float lanes[16], full_lanes[16];
+    _mm512_store_ps(lanes, sum);
+    _mm512_store_ps(full_lanes, full);
+    ASSISTOPT_UNROLL for (int j = 0; j < NQ; ++j) {
+      const int i = i0 + j, lane = j / 4 * 8 + j % 4;
+      if (i == lone) {
+        c0[pp][i] = FinishRow(full_lanes[lane], a + i * lda, x0[pp], 8 * packets, k, true);
+        if (c1[pp])
+          c1[pp][i] = FinishRow(full_lanes[lane + 4], a + i * lda, x1[pp], 8 * packets, k, true);
+      } else {
+        c0[pp][i] = lanes[lane];
+        if (c1[pp]) c1[pp][i] = lanes[lane + 4];
       }
     }
   }
