@@ -148,7 +148,11 @@ void LstmForward(const BasicLstmWeights<Scalar>& weights,
         continue;
       }
     }
-    ActivateGates(h, a);
+    bool activated = false;
+    if constexpr (std::is_same_v<Scalar, float>) {
+      activated = kernels && training_kernels::ActivateGates(h, batch, a.data());
+    }
+    if (!activated) ActivateGates(h, a);
     auto c = ws->cell.middleCols(col, batch);
     if (t > 0) {
       c.array() = a.middleRows(h, h).array() * ws->cell.middleCols(col - batch, batch).array() +
@@ -216,6 +220,14 @@ void LstmBackward(
             ws->d_h.data(), ws->d_c_next.data(), da.data());
         fused = true;
       }
+    }
+    if constexpr (std::is_same_v<Scalar, float>) {
+      fused = fused || (kernels && training_kernels::CellBackward(
+                                       h, batch, ws->gates.col(col).data(),
+                                       t > 0 ? ws->cell.col(col - batch).data() : nullptr,
+                                       ws->tanh_cell.col(col).data(), ws->d_hidden.col(col).data(),
+                                       ws->d_h_next.data(), ws->d_h.data(), ws->d_c.data(),
+                                       ws->d_c_next.data(), da.data()));
     }
     if (!fused) CellBackwardEigen(h, t, batch, ws);
     if (t > 0) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <vector>
 
@@ -527,6 +528,174 @@ bool GemvTransposed(int k, int m, const float* a, Index lda, const float* x, Ind
   return true;
 #else
   (void)k, (void)m, (void)a, (void)lda, (void)x, (void)ldx, (void)n, (void)c, (void)ldc;
+  return false;
+#endif
+}
+
+#if ASSISTOPT_ORDER_KERNELS
+// GCC 12 reports -Wmaybe-uninitialized inside its own avx512fintrin.h (the unmasked intrinsics'
+// _mm512_undefined_ps(), PR 105593): a false positive, silenced for these functions only.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+namespace {
+
+// Eigen's pmin / pmax for Packet8f in this build swap their operands (to propagate NaN as
+// std::min / std::max do); the same here, so NaN comes out of the same side.
+ASSISTOPT_AVX512 inline __m512 EigenMin(__m512 a, __m512 b) { return _mm512_min_ps(b, a); }
+ASSISTOPT_AVX512 inline __m512 EigenMax(__m512 a, __m512 b) { return _mm512_max_ps(b, a); }
+
+// Eigen 3.4's pldexp_generic: a * 2^e as four exact power-of-two factors, e clamped to +-278.
+ASSISTOPT_AVX512 inline __m512 EigenLdexp(__m512 a, __m512 exponent) {
+  const __m512 max_exponent = _mm512_set1_ps(278.0f);
+  const __m512 min_exponent = _mm512_sub_ps(_mm512_setzero_ps(), max_exponent);  // pnegate
+  const __m512i bias = _mm512_set1_epi32(127);
+  const __m512i e = _mm512_cvttps_epi32(EigenMin(EigenMax(exponent, min_exponent), max_exponent));
+  __m512i b = _mm512_srai_epi32(e, 2);
+  __m512 c = _mm512_castsi512_ps(_mm512_slli_epi32(_mm512_add_epi32(b, bias), 23));
+  __m512 out = _mm512_mul_ps(_mm512_mul_ps(_mm512_mul_ps(a, c), c), c);
+  b = _mm512_sub_epi32(_mm512_sub_epi32(_mm512_sub_epi32(e, b), b), b);
+  c = _mm512_castsi512_ps(_mm512_slli_epi32(_mm512_add_epi32(b, bias), 23));
+  return _mm512_mul_ps(out, c);
+}
+
+// Eigen 3.4's pexp_float (GenericPacketMathFunctions.h) on 16 lanes: the same operations in the
+// same order as its Packet8f version (pmadd is an FMA in this build, pfloor a round down).
+ASSISTOPT_AVX512 inline __m512 EigenExp(__m512 x_in) {
+  const __m512 x = EigenMax(EigenMin(x_in, _mm512_set1_ps(88.723f)), _mm512_set1_ps(-88.723f));
+  const __m512 m = _mm512_roundscale_ps(
+      _mm512_fmadd_ps(x, _mm512_set1_ps(1.44269504088896341f), _mm512_set1_ps(0.5f)),
+      _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+  __m512 r = _mm512_fmadd_ps(m, _mm512_set1_ps(-0.693359375f), x);
+  r = _mm512_fmadd_ps(m, _mm512_set1_ps(2.12194440e-4f), r);
+  const __m512 r2 = _mm512_mul_ps(r, r);
+  const __m512 r3 = _mm512_mul_ps(r2, r);
+  __m512 y = _mm512_fmadd_ps(_mm512_set1_ps(1.9875691500E-4f), r, _mm512_set1_ps(1.3981999507E-3f));
+  __m512 y1 =
+      _mm512_fmadd_ps(_mm512_set1_ps(4.1665795894E-2f), r, _mm512_set1_ps(1.6666665459E-1f));
+  const __m512 y2 = _mm512_add_ps(r, _mm512_set1_ps(1.0f));
+  y = _mm512_fmadd_ps(y, r, _mm512_set1_ps(8.3334519073E-3f));
+  y1 = _mm512_fmadd_ps(y1, r, _mm512_set1_ps(5.0000001201E-1f));
+  y = _mm512_fmadd_ps(y, r3, y1);
+  y = _mm512_fmadd_ps(y, r2, y2);
+  return EigenMax(EigenLdexp(y, m), x_in);
+}
+
+// ActivateGates' two expressions (lstm.cc), packet and scalar: (1 + exp(-z))^-1 and
+// FastTanh's 1 - 2 / (exp(2 z) + 1). pnegate is 0 - z in this build.
+struct SigmoidOp {
+  ASSISTOPT_AVX512 static __m512 Packet(__m512 z) {
+    const __m512 one = _mm512_set1_ps(1.0f);
+    return _mm512_div_ps(one, _mm512_add_ps(one, EigenExp(_mm512_sub_ps(_mm512_setzero_ps(), z))));
+  }
+  static float Scalar(float z) { return 1.0f / (1.0f + std::exp(-z)); }
+};
+struct TanhOp {
+  ASSISTOPT_AVX512 static __m512 Packet(__m512 z) {
+    const __m512 one = _mm512_set1_ps(1.0f), two = _mm512_set1_ps(2.0f);
+    return _mm512_sub_ps(one,
+                         _mm512_div_ps(two, _mm512_add_ps(EigenExp(_mm512_mul_ps(two, z)), one)));
+  }
+  static float Scalar(float z) { return 1.0f - 2.0f / (std::exp(2.0f * z) + 1.0f); }
+};
+
+// One assignment `rows [r0, r0 + n) of the step's columns = Op(...)` as Eigen's slice-vectorised
+// traversal runs it with 8-float packets: per column, the elements before the first 32-byte
+// boundary (first_aligned) and after the last full packet by the scalar expression, the rest by
+// the packet one; the start moves by (8 - stride % 8) % 8 from one column to the next. The
+// packet elements are computed 16 at a time here; each element is on its own, so only which
+// path it takes matters.
+template <typename Op>
+ASSISTOPT_AVX512 void ActivateRows(float* first, Index n, Index stride, int columns) {
+  const auto address = reinterpret_cast<std::uintptr_t>(first);
+  Index start = std::min<Index>(static_cast<Index>((8 - (address / sizeof(float)) % 8) % 8), n);
+  const Index step = (8 - stride % 8) % 8;
+  for (int col = 0; col < columns; ++col) {
+    float* p = first + col * stride;
+    const Index end = start + ((n - start) & ~Index(7));
+    for (Index i = start; i < end; i += 16) {
+      const __mmask16 mask = RowMask(end - i);
+      _mm512_mask_storeu_ps(p + i, mask, Op::Packet(_mm512_maskz_loadu_ps(mask, p + i)));
+    }
+    for (Index i = 0; i < start; ++i) p[i] = Op::Scalar(p[i]);
+    for (Index i = end; i < n; ++i) p[i] = Op::Scalar(p[i]);
+    start = std::min<Index>((start + step) % 8, n);
+  }
+}
+
+// CellBackwardEigen's expressions (lstm.cc) for 16 rows of one column, with the contractions GCC
+// made in them in this build (read from its code): 1 - x^2 as one fnmadd, d_c's last product and
+// sum as one FMA, every other product rounded on its own, left to right.
+ASSISTOPT_AVX512 inline void CellBackwardRows(Index h, Index k, __mmask16 mask, const float* a,
+                                              const float* c_prev, const float* tanh_c,
+                                              const float* d_hidden, const float* d_h_next,
+                                              float* d_h, float* d_c, float* d_c_next, float* da) {
+  const __m512 one = _mm512_set1_ps(1.0f);
+  const __m512 i = _mm512_maskz_loadu_ps(mask, a + k);
+  const __m512 f = _mm512_maskz_loadu_ps(mask, a + h + k);
+  const __m512 g = _mm512_maskz_loadu_ps(mask, a + 2 * h + k);
+  const __m512 o = _mm512_maskz_loadu_ps(mask, a + 3 * h + k);
+  const __m512 tc = _mm512_maskz_loadu_ps(mask, tanh_c + k);
+  const __m512 dh = _mm512_add_ps(_mm512_maskz_loadu_ps(mask, d_hidden + k),
+                                  _mm512_maskz_loadu_ps(mask, d_h_next + k));
+  _mm512_mask_storeu_ps(d_h + k, mask, dh);
+  const __m512 dc = _mm512_fmadd_ps(_mm512_mul_ps(dh, o), _mm512_fnmadd_ps(tc, tc, one),
+                                    _mm512_maskz_loadu_ps(mask, d_c_next + k));
+  _mm512_mask_storeu_ps(d_c + k, mask, dc);
+  const __m512 d_o = _mm512_mul_ps(_mm512_mul_ps(_mm512_mul_ps(dh, tc), o), _mm512_sub_ps(one, o));
+  const __m512 d_i = _mm512_mul_ps(_mm512_mul_ps(_mm512_mul_ps(dc, g), i), _mm512_sub_ps(one, i));
+  const __m512 d_g = _mm512_mul_ps(_mm512_mul_ps(dc, i), _mm512_fnmadd_ps(g, g, one));
+  _mm512_mask_storeu_ps(da + 3 * h + k, mask, d_o);
+  _mm512_mask_storeu_ps(da + k, mask, d_i);
+  _mm512_mask_storeu_ps(da + 2 * h + k, mask, d_g);
+  if (c_prev) {
+    const __m512 d_f =
+        _mm512_mul_ps(_mm512_mul_ps(_mm512_mul_ps(dc, _mm512_maskz_loadu_ps(mask, c_prev + k)), f),
+                      _mm512_sub_ps(one, f));
+    _mm512_mask_storeu_ps(da + h + k, mask, d_f);
+    _mm512_mask_storeu_ps(d_c_next + k, mask, _mm512_mul_ps(dc, f));
+  } else {
+    _mm512_mask_storeu_ps(da + h + k, mask, _mm512_setzero_ps());
+  }
+}
+
+}  // namespace
+#pragma GCC diagnostic pop
+#endif
+
+bool CellBackward(int h, int batch, const float* gates, const float* c_prev, const float* tanh_c,
+                  const float* d_hidden, const float* d_h_next, float* d_h, float* d_c,
+                  float* d_c_next, float* d_gates) {
+#if ASSISTOPT_ORDER_KERNELS
+  if (h <= 0 || batch <= 0) return false;
+  const Index hh = h, stride = 4 * hh;
+  for (int b = 0; b < batch; ++b) {
+    const Index col = b * hh;
+    for (Index k = 0; k < hh; k += 16) {
+      CellBackwardRows(hh, k, RowMask(hh - k), gates + b * stride, c_prev ? c_prev + col : nullptr,
+                       tanh_c + col, d_hidden + col, d_h_next + col, d_h + col, d_c + col,
+                       d_c_next + col, d_gates + b * stride);
+    }
+  }
+  return true;
+#else
+  (void)h, (void)batch, (void)gates, (void)c_prev, (void)tanh_c, (void)d_hidden, (void)d_h_next,
+      (void)d_h, (void)d_c, (void)d_c_next, (void)d_gates;
+  return false;
+#endif
+}
+
+bool ActivateGates(int h, int batch, float* gates) {
+#if ASSISTOPT_ORDER_KERNELS
+  // Eigen falls back to its coefficient loop for a pointer not aligned on a float; never here.
+  if (h <= 0 || batch <= 0 || reinterpret_cast<std::uintptr_t>(gates) % sizeof(float) != 0)
+    return false;
+  const Index stride = 4 * static_cast<Index>(h);
+  ActivateRows<SigmoidOp>(gates, 2 * h, stride, batch);      // i, f
+  ActivateRows<TanhOp>(gates + 2 * h, h, stride, batch);     // g
+  ActivateRows<SigmoidOp>(gates + 3 * h, h, stride, batch);  // o
+  return true;
+#else
+  (void)h, (void)batch, (void)gates;
   return false;
 #endif
 }

@@ -3,7 +3,9 @@
 // same zero, the same partial sums, the same reduction trees. A float sum depends on its
 // order, and the committed results were trained by Eigen's products, so a kernel that
 // summed in any other order would change the trained weights; these do not (tested bit
-// for bit against Eigen, and a training run gives the same bytes).
+// for bit against Eigen, and a training run gives the same bytes). The same holds for the two
+// element-wise steps at the end (ActivateGates, CellBackward): Eigen's own operations on the
+// same values, 16 lanes at a time.
 //
 // What the order is, as read from Eigen 3.4's GeneralBlockPanelKernel.h and
 // GeneralMatrixVector.h:
@@ -52,5 +54,23 @@ bool GemvAdd(int m, int k, const float* a, Eigen::Index lda, const float* x, Eig
 // mix of FMAs and separate products that depends on the row; not copied).
 bool GemvTransposed(int k, int m, const float* a, Eigen::Index lda, const float* x,
                     Eigen::Index ldx, int n, float* c, Eigen::Index ldc);
+
+// The gate activations of one step's B columns in place (gates 4H x B, leading dimension 4H):
+// sigma on rows [0, 2H) and [3H, 4H), tanh as 1 - 2 / (exp(2 z) + 1) on [2H, 3H), with the bits
+// of LstmForward's Eigen expressions in this build: Eigen's packet exp where its slice traversal
+// uses 8-float packets, libm's expf on the elements before each column's first 32-byte boundary
+// and after its last full packet (the split follows the addresses, as Eigen's does). False (and
+// nothing done) where the kernels are not this build's.
+bool ActivateGates(int h, int batch, float* gates);
+
+// The element-wise backward of one step's B columns (LstmBackward's CellBackwardEigen) with its
+// bits in this build: d_h = d_hidden + d_h_next, d_c = d_h o (1 - tanh_c^2) + d_c_next, the
+// gradient w.r.t. the four pre-activations (the forget rows 0 when c_prev is null), and
+// d_c_next = d_c f (untouched when c_prev is null). Gates and d_gates: 4H x B (leading dimension
+// 4H); the rest H x B, contiguous. False (and nothing done) where the kernels are not this
+// build's.
+bool CellBackward(int h, int batch, const float* gates, const float* c_prev, const float* tanh_c,
+                  const float* d_hidden, const float* d_h_next, float* d_h, float* d_c,
+                  float* d_c_next, float* d_gates);
 
 }  // namespace assistopt::core::training_kernels

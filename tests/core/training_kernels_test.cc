@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <iterator>
 
 #include "core/lstm.h"
 #include "core/random.h"
@@ -160,6 +162,41 @@ TEST_F(TrainingKernelsTest, FloatLstmPassesAreBitIdenticalWithAndWithoutTheKerne
     EXPECT_TRUE(SameBits(eigen_ws.output, kernel_ws.output));
     EXPECT_TRUE(SameBits(eigen_ws.d_gates, kernel_ws.d_gates));
     EXPECT_TRUE(SameBits(eigen_grad, kernel_grad));
+  }
+}
+
+// LstmForward's gate activations (lstm.cc's ActivateGates, the same expressions compiled with
+// the same flags) against the kernel, on buffers at every offset from a 64-byte boundary: Eigen
+// takes each column's elements before its first 32-byte boundary and after its last full
+// packet through libm's expf and the rest through its packet exp, so the split follows the
+// address; and on values that reach the exp's clamps, denormals, infinities and NaN.
+TEST_F(TrainingKernelsTest, ActivateGatesIsBitIdenticalToEigensExpressionsAtEveryAlignment) {
+  Rng rng(13);
+  const float specials[] = {0.0f,    -0.0f,  88.0f,   -88.0f, 88.8f,  -88.8f,   100.0f,
+                            -100.0f, 1e-40f, -1e-40f, 1e30f,  -1e30f, INFINITY, -INFINITY,
+                            NAN,     -NAN,   44.4f,   -44.4f, 0.5f,   -0.5f};
+  for (const int h : {39, 7, 16, 33, 1}) {
+    for (const int batch : {1, 3, 4}) {
+      const int n = 4 * h * batch;
+      for (int offset = 0; offset < 16; ++offset) {
+        SCOPED_TRACE(::testing::Message()
+                     << "hidden " << h << ", batch " << batch << ", offset " << offset);
+        alignas(64) static float eigen_buffer[4 * 39 * 4 + 16], kernel_buffer[4 * 39 * 4 + 16];
+        float* e = eigen_buffer + offset;
+        float* k = kernel_buffer + offset;
+        for (int i = 0; i < n; ++i) {
+          e[i] = i % 7 == 3 ? specials[(i / 7) % std::size(specials)]
+                            : static_cast<float>(6.0 * rng.Normal());
+        }
+        std::memcpy(k, e, sizeof(float) * n);
+        Eigen::Map<MatrixXf> a(e, 4 * h, batch);
+        a.topRows(2 * h) = (1.0f + (-a.topRows(2 * h).array()).exp()).inverse().matrix();
+        a.middleRows(2 * h, h) = FastTanh(a.middleRows(2 * h, h).array()).matrix();
+        a.bottomRows(h) = (1.0f + (-a.bottomRows(h).array()).exp()).inverse().matrix();
+        ASSERT_TRUE(training_kernels::ActivateGates(h, batch, k));
+        EXPECT_EQ(std::memcmp(e, k, sizeof(float) * n), 0);
+      }
+    }
   }
 }
 
