@@ -153,6 +153,14 @@ void LstmForward(const BasicLstmWeights<Scalar>& weights,
       activated = kernels && training_kernels::ActivateGates(h, batch, a.data());
     }
     if (!activated) ActivateGates(h, a);
+    if constexpr (std::is_same_v<Scalar, float>) {
+      if (activated && training_kernels::CellForward(
+                           h, batch, a.data(), t > 0 ? ws->cell.col(col - batch).data() : nullptr,
+                           ws->cell.col(col).data(), ws->tanh_cell.col(col).data(),
+                           ws->hidden.col(col).data())) {
+        continue;
+      }
+    }
     auto c = ws->cell.middleCols(col, batch);
     if (t > 0) {
       c.array() = a.middleRows(h, h).array() * ws->cell.middleCols(col - batch, batch).array() +

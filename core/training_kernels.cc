@@ -658,6 +658,55 @@ ASSISTOPT_AVX512 inline void CellBackwardRows(Index h, Index k, __mmask16 mask, 
   }
 }
 
+// The same for an assignment whose destination and source are both contiguous (Eigen's linear
+// traversal): one split over the whole range instead of one per column.
+template <typename Op>
+ASSISTOPT_AVX512 void ActivateLinear(float* p, Index n) {
+  const auto address = reinterpret_cast<std::uintptr_t>(p);
+  const Index start =
+      std::min<Index>(static_cast<Index>((8 - (address / sizeof(float)) % 8) % 8), n);
+  const Index end = start + (n - start) / 8 * 8;
+  for (Index i = start; i < end; i += 16) {
+    const __mmask16 mask = RowMask(end - i);
+    _mm512_mask_storeu_ps(p + i, mask, Op::Packet(_mm512_maskz_loadu_ps(mask, p + i)));
+  }
+  for (Index i = 0; i < start; ++i) p[i] = Op::Scalar(p[i]);
+  for (Index i = end; i < n; ++i) p[i] = Op::Scalar(p[i]);
+}
+
+// CellForward's body (below).
+ASSISTOPT_AVX512 void CellForwardColumns(int h, int batch, const float* gates, const float* c_prev,
+                                         float* c, float* tanh_c, float* hidden) {
+  const Index hh = h, stride = 4 * hh;
+  for (int b = 0; b < batch; ++b) {
+    const float* a = gates + b * stride;
+    for (Index k = 0; k < hh; k += 16) {
+      const __mmask16 mask = RowMask(hh - k);
+      const __m512 i = _mm512_maskz_loadu_ps(mask, a + k);
+      const __m512 g = _mm512_maskz_loadu_ps(mask, a + 2 * hh + k);
+      // f c_prev + i g as GCC contracted it (checked on every element): f c_prev rounded, i g
+      // fused into the sum
+      const __m512 cell =
+          c_prev ? _mm512_fmadd_ps(i, g,
+                                   Product(_mm512_maskz_loadu_ps(mask, a + hh + k),
+                                           _mm512_maskz_loadu_ps(mask, c_prev + b * hh + k)))
+                 : _mm512_mul_ps(i, g);
+      _mm512_mask_storeu_ps(c + b * hh + k, mask, cell);
+      _mm512_mask_storeu_ps(tanh_c + b * hh + k, mask, cell);
+    }
+  }
+  ActivateLinear<TanhOp>(tanh_c, hh * batch);  // Eigen's split follows tanh_c's address
+  for (int b = 0; b < batch; ++b) {
+    const float* o = gates + b * stride + 3 * hh;
+    for (Index k = 0; k < hh; k += 16) {
+      const __mmask16 mask = RowMask(hh - k);
+      _mm512_mask_storeu_ps(hidden + b * hh + k, mask,
+                            _mm512_mul_ps(_mm512_maskz_loadu_ps(mask, o + k),
+                                          _mm512_maskz_loadu_ps(mask, tanh_c + b * hh + k)));
+    }
+  }
+}
+
 }  // namespace
 #pragma GCC diagnostic pop
 #endif
@@ -680,6 +729,19 @@ bool CellBackward(int h, int batch, const float* gates, const float* c_prev, con
 #else
   (void)h, (void)batch, (void)gates, (void)c_prev, (void)tanh_c, (void)d_hidden, (void)d_h_next,
       (void)d_h, (void)d_c, (void)d_c_next, (void)d_gates;
+  return false;
+#endif
+}
+
+bool CellForward(int h, int batch, const float* gates, const float* c_prev, float* c, float* tanh_c,
+                 float* hidden) {
+#if ASSISTOPT_ORDER_KERNELS
+  if (h <= 0 || batch <= 0 || reinterpret_cast<std::uintptr_t>(tanh_c) % sizeof(float) != 0)
+    return false;
+  CellForwardColumns(h, batch, gates, c_prev, c, tanh_c, hidden);
+  return true;
+#else
+  (void)h, (void)batch, (void)gates, (void)c_prev, (void)c, (void)tanh_c, (void)hidden;
   return false;
 #endif
 }

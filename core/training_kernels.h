@@ -63,6 +63,14 @@ bool GemvTransposed(int k, int m, const float* a, Eigen::Index lda, const float*
 // nothing done) where the kernels are not this build's.
 bool ActivateGates(int h, int batch, float* gates);
 
+// The cell of one step's B columns from the activated gates (4H x B, leading dimension 4H), with
+// LstmForward's bits in this build: c = f c_prev + i g (i g at t = 0: c_prev null), tanh_c =
+// 1 - 2 / (exp(2 c) + 1) split between Eigen's packet exp and libm's expf as ActivateGates,
+// hidden = o tanh_c; c, tanh_c and hidden H x B, contiguous. False (and nothing done) where the
+// kernels are not this build's.
+bool CellForward(int h, int batch, const float* gates, const float* c_prev, float* c, float* tanh_c,
+                 float* hidden);
+
 // The element-wise backward of one step's B columns (LstmBackward's CellBackwardEigen) with its
 // bits in this build: d_h = d_hidden + d_h_next, d_c = d_h o (1 - tanh_c^2) + d_c_next, the
 // gradient w.r.t. the four pre-activations (the forget rows 0 when c_prev is null), and

@@ -200,5 +200,48 @@ TEST_F(TrainingKernelsTest, ActivateGatesIsBitIdenticalToEigensExpressionsAtEver
   }
 }
 
+// LstmForward's cell (c = f c_prev + i g, tanh_c, h = o tanh_c: lstm.cc's expressions) against
+// the kernel, with the cell buffers at every offset from a 64-byte boundary: tanh_c takes
+// Eigen's linear traversal, so its exp split follows that buffer's address.
+TEST_F(TrainingKernelsTest, CellForwardIsBitIdenticalToEigensExpressionsAtEveryAlignment) {
+  Rng rng(17);
+  for (const int h : {39, 7, 16, 33}) {
+    for (const int batch : {1, 3, 4}) {
+      for (const bool first_step : {false, true}) {
+        for (int offset = 0; offset < 16; ++offset) {
+          SCOPED_TRACE(::testing::Message() << "hidden " << h << ", batch " << batch << ", offset "
+                                            << offset << (first_step ? ", t = 0" : ""));
+          const int n = h * batch;
+          MatrixXf gates(4 * h, batch);
+          for (Eigen::Index i = 0; i < gates.size(); ++i)
+            gates.data()[i] = static_cast<float>(rng.Uniform(0.0, 1.0));
+          const MatrixXf c_prev = Random(h, batch, rng);
+          alignas(64) static float buffers[6][176];  // rows of 176 floats: each 64-byte aligned
+          float* ec = buffers[0] + offset;
+          float* etc = buffers[1] + offset;
+          float* eh = buffers[2] + offset;
+          float* kc = buffers[3] + offset;
+          float* ktc = buffers[4] + offset;
+          float* kh = buffers[5] + offset;
+          Eigen::Map<MatrixXf> c(ec, h, batch), tc(etc, h, batch), hid(eh, h, batch);
+          if (first_step) {
+            c.array() = gates.topRows(h).array() * gates.middleRows(2 * h, h).array();
+          } else {
+            c.array() = gates.middleRows(h, h).array() * c_prev.array() +
+                        gates.topRows(h).array() * gates.middleRows(2 * h, h).array();
+          }
+          tc.array() = FastTanh(c.array());
+          hid.array() = gates.bottomRows(h).array() * tc.array();
+          ASSERT_TRUE(training_kernels::CellForward(
+              h, batch, gates.data(), first_step ? nullptr : c_prev.data(), kc, ktc, kh));
+          EXPECT_EQ(std::memcmp(ec, kc, sizeof(float) * n), 0);
+          EXPECT_EQ(std::memcmp(etc, ktc, sizeof(float) * n), 0);
+          EXPECT_EQ(std::memcmp(eh, kh, sizeof(float) * n), 0);
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace assistopt::core
