@@ -5,7 +5,9 @@
 // summed in any other order would change the trained weights; these do not (tested bit
 // for bit against Eigen, and a training run gives the same bytes). The same holds for the two
 // element-wise steps at the end (ActivateGates, CellBackward): Eigen's own operations on the
-// same values, 16 lanes at a time.
+// same values, 16 lanes at a time. Which of Eigen's products GCC fused into FMAs there was read
+// from GCC 12's code; a compiler that contracts them otherwise makes Eigen's results differ from
+// these (and from the committed models), and core_training_kernels_test says so.
 //
 // What the order is, as read from Eigen 3.4's GeneralBlockPanelKernel.h and
 // GeneralMatrixVector.h:
