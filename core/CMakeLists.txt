@@ -1,5 +1,6 @@
 add_library(assistopt_core
   atomic_file.cc
+  control_kernels.cc
   control_objective.cc
   controller.cc
   dataset_io.cc

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/control_kernels.h"
 #include "core/training_loss.h"
 
 namespace assistopt::core {
@@ -181,6 +182,13 @@ void ControlObjective::Forward(const double* u) const {
     }
     a.noalias() += w_u_ * u_n_;
     const Eigen::VectorXd& c_prev = k == 0 ? state_.c : cell_[k - 1];
+    if (options_.exact_kernels &&
+        control_kernels::CellStep(h_, a.data(), c_prev.data(), cell_[k].data(),
+                                  tanh_cell_[k].data(), hidden_[k].data())) {
+      y_[k] = d;
+      y_[k].noalias() += V * hidden_[k];
+      continue;
+    }
     // Vectorised nonlinearities: the transcendental functions dominate a step.
     a.head(2 * h_).array() = (1.0 + (-a.head(2 * h_).array()).exp()).inverse();  // i, f
     a.segment(2 * h_, h_).array() = FastTanh(a.segment(2 * h_, h_).array());     // g

@@ -62,6 +62,9 @@ struct ControlObjectiveOptions {
   // with the double pass to ~1e-6 relative (tested against finite differences and the double
   // path) but not bit for bit, so the toy tables use the double pass (the default).
   bool float_pass = false;
+  // The double pass's cell step through core/control_kernels.h where the CPU has AVX-512: the
+  // same bits as Eigen's code (tested), faster. Off only to compare the two.
+  bool exact_kernels = true;
 
   bool IsValid(std::string* error) const;
 };
