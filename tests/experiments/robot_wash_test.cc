@@ -501,6 +501,57 @@ TEST(LoadAblationConfig, ThePaperAndPressSettleConfigsWatchWithTheirTeachersRule
   }
 }
 
+// The keys (flattened JSON pointers) whose values differ between two configs' records.
+std::set<std::string> DifferingKeys(const nlohmann::json& a, const nlohmann::json& b) {
+  const nlohmann::json fa = a.flatten(), fb = b.flatten();
+  std::set<std::string> keys;
+  for (const auto& [key, value] : fa.items())
+    if (!fb.contains(key) || fb.at(key) != value) keys.insert(key);
+  for (const auto& [key, value] : fb.items())
+    if (!fa.contains(key)) keys.insert(key);
+  return keys;
+}
+
+// The exploration checks (issue 11) say what they vary and that nothing else differs: hold them
+// to it, so that an edit to one of them cannot silently change another setting.
+TEST(LoadPrepareConfig, TheExplorationChecksDifferFromTheirBaseOnlyInTheNoise) {
+  const std::string dir = std::string(ASSISTOPT_SOURCE_DIR) + "/experiments/robot/checks/";
+  const std::pair<const char*, const char*> pairs[] = {
+      {"explore_data.yaml", "explore_data_002.yaml"},
+      {"explore_data.yaml", "explore_data_010.yaml"},
+      {"fresh_data_full.yaml", "explore_data_002_fresh.yaml"}};
+  for (const auto& [base, check] : pairs) {
+    const PrepareConfig b = LoadPrepareConfig(dir + base), c = LoadPrepareConfig(dir + check);
+    EXPECT_EQ(DifferingKeys(PrepareConfigJson(b), PrepareConfigJson(c)),
+              std::set<std::string>{"/sim/explore_std"})
+        << base << " vs " << check;
+  }
+  EXPECT_EQ(LoadPrepareConfig(dir + "explore_data_002.yaml").sim.explore_std, 0.02);
+  EXPECT_EQ(LoadPrepareConfig(dir + "explore_data_002_fresh.yaml").sim.explore_std, 0.02);
+}
+
+TEST(LoadAblationConfig, TheExplorationWashChecksDifferOnlyInWhatTheyVary) {
+  const std::string dir = std::string(ASSISTOPT_SOURCE_DIR) + "/experiments/robot/checks/";
+  auto keys = [&](const char* base, const char* check) {
+    return DifferingKeys(AblationConfigJson(LoadAblationConfig(dir + base)),
+                         AblationConfigJson(LoadAblationConfig(dir + check)));
+  };
+  const std::set<std::string> beta_and_conditions =
+      keys("explore_validation.yaml", "explore_beta_validation_10.yaml");
+  EXPECT_TRUE(beta_and_conditions.count("/controller/beta_p"));
+  for (const std::string& key : beta_and_conditions)
+    EXPECT_TRUE(key == "/controller/beta_p" || key.rfind("/conditions", 0) == 0) << key;
+  for (const char* value : {"explore_beta_validation_3.yaml", "explore_beta_validation_30.yaml"})
+    EXPECT_EQ(keys("explore_beta_validation_10.yaml", value),
+              std::set<std::string>{"/controller/beta_p"})
+        << value;
+  for (const std::string& key : keys("explore_data_002.yaml", "explore_beta10.yaml"))
+    EXPECT_TRUE(key == "/controller/beta_p" || key.rfind("/conditions", 0) == 0) << key;
+  EXPECT_EQ(keys("explore_data_002.yaml", "explore_no_abort.yaml"),
+            std::set<std::string>{"/controller/abort_threshold"});
+  EXPECT_EQ(keys("explore_data_002.yaml", "explore_data_002_fresh.yaml"), std::set<std::string>{});
+}
+
 TEST(LoadAblationConfig, ThePadGraspChecksWashInTheGraspTheirDataIsTaughtIn) {
   const std::string dir = std::string(ASSISTOPT_SOURCE_DIR) + "/experiments/robot/checks/";
   for (const char* washing : {"pad_grasp.yaml", "pad_grasp_no_abort.yaml"}) {
