@@ -1,30 +1,19 @@
 #include "core/control_kernels.h"
 
-#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 
-// The same build condition as core/training_kernels.cc: what is copied is Eigen 3.4.0's AVX
-// code with FMA, which -march=native -mno-avx512f gives on the machines this project runs on.
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) &&    \
-    defined(EIGEN_VECTORIZE_AVX) && defined(EIGEN_VECTORIZE_FMA) &&        \
-    !defined(EIGEN_VECTORIZE_AVX512) && EIGEN_VERSION_AT_LEAST(3, 4, 0) && \
-    !EIGEN_VERSION_AT_LEAST(3, 4, 1)
-#include <immintrin.h>
-#define ASSISTOPT_CONTROL_KERNELS 1
-#else
-#define ASSISTOPT_CONTROL_KERNELS 0
-#endif
+// Eigen's AVX code with FMA as core/internal/eigen_exact_kernels.h names it (4-double packets).
+#include "core/internal/eigen_exact_kernels.h"
 
 namespace assistopt::core::control_kernels {
 
-#if ASSISTOPT_CONTROL_KERNELS
+#if ASSISTOPT_EIGEN_EXACT_KERNELS
 namespace {
 
 using Index = std::ptrdiff_t;
 
-#define ASSISTOPT_AVX512 __attribute__((target("avx512f")))
 // GCC 12 reports -Wmaybe-uninitialized inside its own avx512fintrin.h (the unmasked intrinsics'
 // _mm512_undefined_pd(), PR 105593): a false positive, silenced for these functions only.
 #pragma GCC diagnostic push
@@ -144,18 +133,11 @@ ASSISTOPT_AVX512 void CellStepAvx512(Index h, double* a, const double* c_prev, d
 }  // namespace
 #endif
 
-bool Available() {
-#if ASSISTOPT_CONTROL_KERNELS
-  static const bool available = __builtin_cpu_supports("avx512f");
-  return available;
-#else
-  return false;
-#endif
-}
+bool Available() { return internal::EigenExactKernelsAvailable(); }
 
 bool CellStep(int h, double* gates, const double* c_prev, double* cell, double* tanh_cell,
               double* hidden) {
-#if ASSISTOPT_CONTROL_KERNELS
+#if ASSISTOPT_EIGEN_EXACT_KERNELS
   if (!Available() || h <= 0) return false;
   CellStepAvx512(h, gates, c_prev, cell, tanh_cell, hidden);
   return true;

@@ -182,21 +182,18 @@ void ControlObjective::Forward(const double* u) const {
     }
     a.noalias() += w_u_ * u_n_;
     const Eigen::VectorXd& c_prev = k == 0 ? state_.c : cell_[k - 1];
-    if (options_.exact_kernels &&
-        control_kernels::CellStep(h_, a.data(), c_prev.data(), cell_[k].data(),
-                                  tanh_cell_[k].data(), hidden_[k].data())) {
-      y_[k] = d;
-      y_[k].noalias() += V * hidden_[k];
-      continue;
+    if (!(options_.exact_kernels &&
+          control_kernels::CellStep(h_, a.data(), c_prev.data(), cell_[k].data(),
+                                    tanh_cell_[k].data(), hidden_[k].data()))) {
+      // Vectorised nonlinearities: the transcendental functions dominate a step.
+      a.head(2 * h_).array() = (1.0 + (-a.head(2 * h_).array()).exp()).inverse();  // i, f
+      a.segment(2 * h_, h_).array() = FastTanh(a.segment(2 * h_, h_).array());     // g
+      a.tail(h_).array() = (1.0 + (-a.tail(h_).array()).exp()).inverse();          // o
+      cell_[k].array() = a.segment(h_, h_).array() * c_prev.array() +
+                         a.head(h_).array() * a.segment(2 * h_, h_).array();
+      tanh_cell_[k].array() = FastTanh(cell_[k].array());
+      hidden_[k].array() = a.tail(h_).array() * tanh_cell_[k].array();
     }
-    // Vectorised nonlinearities: the transcendental functions dominate a step.
-    a.head(2 * h_).array() = (1.0 + (-a.head(2 * h_).array()).exp()).inverse();  // i, f
-    a.segment(2 * h_, h_).array() = FastTanh(a.segment(2 * h_, h_).array());     // g
-    a.tail(h_).array() = (1.0 + (-a.tail(h_).array()).exp()).inverse();          // o
-    cell_[k].array() = a.segment(h_, h_).array() * c_prev.array() +
-                       a.head(h_).array() * a.segment(2 * h_, h_).array();
-    tanh_cell_[k].array() = FastTanh(cell_[k].array());
-    hidden_[k].array() = a.tail(h_).array() * tanh_cell_[k].array();
     y_[k] = d;
     y_[k].noalias() += V * hidden_[k];
   }

@@ -7,28 +7,18 @@
 #include <cstring>
 #include <vector>
 
-// The order copied below is that of Eigen 3.4 with AVX (8-float packets) and FMA, which is
-// what -march=native -mno-avx512f gives on the machines this project trains on. Any other
-// Eigen configuration sums differently: the kernels are then not used at all.
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) &&    \
-    defined(EIGEN_VECTORIZE_AVX) && defined(EIGEN_VECTORIZE_FMA) &&        \
-    !defined(EIGEN_VECTORIZE_AVX512) && EIGEN_VERSION_AT_LEAST(3, 4, 0) && \
-    !EIGEN_VERSION_AT_LEAST(3, 4, 1)
-#include <immintrin.h>
-#define ASSISTOPT_ORDER_KERNELS 1
-#else
-#define ASSISTOPT_ORDER_KERNELS 0
-#endif
+// The order copied below is that of the Eigen build core/internal/eigen_exact_kernels.h names
+// (8-float packets with FMA); in any other build the kernels are not used at all.
+#include "core/internal/eigen_exact_kernels.h"
 
 namespace assistopt::core::training_kernels {
 namespace {
 
 using Index = Eigen::Index;
 
-#if ASSISTOPT_ORDER_KERNELS
+#if ASSISTOPT_EIGEN_EXACT_KERNELS
 static_assert(Eigen::internal::packet_traits<float>::size == 8, "Eigen's AVX float packet");
 
-#define ASSISTOPT_AVX512 __attribute__((target("avx512f")))
 // Loops over accumulators unrolled early, so that GCC keeps them in registers (without it
 // they stayed in a stack array, stored at every FMA: 3x slower, measured).
 #define ASSISTOPT_UNROLL _Pragma("GCC unroll 16")
@@ -358,20 +348,13 @@ constexpr BlockFn kTransposedBlocks[9] = {nullptr,
                                           TransposedBlock<6, NP>,
                                           TransposedBlock<7, NP>,
                                           TransposedBlock<8, NP>};
-#endif  // ASSISTOPT_ORDER_KERNELS
+#endif  // ASSISTOPT_EIGEN_EXACT_KERNELS
 
 }  // namespace
 
-bool Available() {
-#if ASSISTOPT_ORDER_KERNELS
-  static const bool available = __builtin_cpu_supports("avx512f");
-  return available;
-#else
-  return false;
-#endif
-}
+bool Available() { return internal::EigenExactKernelsAvailable(); }
 
-#if ASSISTOPT_ORDER_KERNELS
+#if ASSISTOPT_EIGEN_EXACT_KERNELS
 namespace {
 
 using Blocking = Eigen::internal::gemm_blocking_space<Eigen::ColMajor, float, float, Eigen::Dynamic,
@@ -423,7 +406,7 @@ void EigenRows(Index rows, Index n, Index k, const float* a, Index lda, const fl
 
 bool GemmAdd(int m, int n, int k, const float* a, Index lda, const float* b, Index b_k_stride,
              Index b_j_stride, float* c, Index ldc, bool assign) {
-#if ASSISTOPT_ORDER_KERNELS
+#if ASSISTOPT_EIGEN_EXACT_KERNELS
   if (k <= 0 || !EigenRunsGebp(m, n, k)) return false;
   if (b_k_stride != 1 && b_j_stride != 1) return false;
   // The blocking Eigen's GEMM asks for these sizes (generic_product_impl::scaleAndAddTo).
@@ -474,7 +457,7 @@ bool GemmAdd(int m, int n, int k, const float* a, Index lda, const float* b, Ind
 
 bool GemvAdd(int m, int k, const float* a, Index lda, const float* x, Index ldx, int n, float* c,
              Index ldc) {
-#if ASSISTOPT_ORDER_KERNELS
+#if ASSISTOPT_EIGEN_EXACT_KERNELS
   // One row: Eigen's dot product. Rows past the last multiple of 4 are Eigen's scalar loop,
   // which GCC compiled differently from one chain of FMAs (measured); not copied.
   if (m < 2 || m % 4 != 0 || k <= 0) return false;
@@ -493,7 +476,7 @@ bool GemvAdd(int m, int k, const float* a, Index lda, const float* x, Index ldx,
 
 bool GemvTransposed(int k, int m, const float* a, Index lda, const float* x, Index ldx, int n,
                     float* c, Index ldc) {
-#if ASSISTOPT_ORDER_KERNELS
+#if ASSISTOPT_EIGEN_EXACT_KERNELS
   if (m < 2 || k % 4 != 0) return false;  // one row: Eigen's dot product; k: its scalar tail
   const Index packets = k / 8;
   thread_local std::vector<float> pairs;  // two interleaved pairs of right-hand sides
@@ -532,7 +515,7 @@ bool GemvTransposed(int k, int m, const float* a, Index lda, const float* x, Ind
 #endif
 }
 
-#if ASSISTOPT_ORDER_KERNELS
+#if ASSISTOPT_EIGEN_EXACT_KERNELS
 // GCC 12 reports -Wmaybe-uninitialized inside its own avx512fintrin.h (the unmasked intrinsics'
 // _mm512_undefined_ps(), PR 105593): a false positive, silenced for these functions only.
 #pragma GCC diagnostic push
@@ -658,22 +641,6 @@ ASSISTOPT_AVX512 inline void CellBackwardRows(Index h, Index k, __mmask16 mask, 
   }
 }
 
-// The same for an assignment whose destination and source are both contiguous (Eigen's linear
-// traversal): one split over the whole range instead of one per column.
-template <typename Op>
-ASSISTOPT_AVX512 void ActivateLinear(float* p, Index n) {
-  const auto address = reinterpret_cast<std::uintptr_t>(p);
-  const Index start =
-      std::min<Index>(static_cast<Index>((8 - (address / sizeof(float)) % 8) % 8), n);
-  const Index end = start + (n - start) / 8 * 8;
-  for (Index i = start; i < end; i += 16) {
-    const __mmask16 mask = RowMask(end - i);
-    _mm512_mask_storeu_ps(p + i, mask, Op::Packet(_mm512_maskz_loadu_ps(mask, p + i)));
-  }
-  for (Index i = 0; i < start; ++i) p[i] = Op::Scalar(p[i]);
-  for (Index i = end; i < n; ++i) p[i] = Op::Scalar(p[i]);
-}
-
 // CellForward's body (below).
 ASSISTOPT_AVX512 void CellForwardColumns(int h, int batch, const float* gates, const float* c_prev,
                                          float* c, float* tanh_c, float* hidden) {
@@ -695,7 +662,9 @@ ASSISTOPT_AVX512 void CellForwardColumns(int h, int batch, const float* gates, c
       _mm512_mask_storeu_ps(tanh_c + b * hh + k, mask, cell);
     }
   }
-  ActivateLinear<TanhOp>(tanh_c, hh * batch);  // Eigen's split follows tanh_c's address
+  // tanh_c's destination and source are contiguous: Eigen's linear traversal, one split over the
+  // whole H x B block (the slice traversal's split for one column of that length).
+  ActivateRows<TanhOp>(tanh_c, hh * batch, hh * batch, 1);
   for (int b = 0; b < batch; ++b) {
     const float* o = gates + b * stride + 3 * hh;
     for (Index k = 0; k < hh; k += 16) {
@@ -714,7 +683,7 @@ ASSISTOPT_AVX512 void CellForwardColumns(int h, int batch, const float* gates, c
 bool CellBackward(int h, int batch, const float* gates, const float* c_prev, const float* tanh_c,
                   const float* d_hidden, const float* d_h_next, float* d_h, float* d_c,
                   float* d_c_next, float* d_gates) {
-#if ASSISTOPT_ORDER_KERNELS
+#if ASSISTOPT_EIGEN_EXACT_KERNELS
   if (h <= 0 || batch <= 0) return false;
   const Index hh = h, stride = 4 * hh;
   for (int b = 0; b < batch; ++b) {
@@ -735,7 +704,7 @@ bool CellBackward(int h, int batch, const float* gates, const float* c_prev, con
 
 bool CellForward(int h, int batch, const float* gates, const float* c_prev, float* c, float* tanh_c,
                  float* hidden) {
-#if ASSISTOPT_ORDER_KERNELS
+#if ASSISTOPT_EIGEN_EXACT_KERNELS
   if (h <= 0 || batch <= 0 || reinterpret_cast<std::uintptr_t>(tanh_c) % sizeof(float) != 0)
     return false;
   CellForwardColumns(h, batch, gates, c_prev, c, tanh_c, hidden);
@@ -747,7 +716,7 @@ bool CellForward(int h, int batch, const float* gates, const float* c_prev, floa
 }
 
 bool ActivateGates(int h, int batch, float* gates) {
-#if ASSISTOPT_ORDER_KERNELS
+#if ASSISTOPT_EIGEN_EXACT_KERNELS
   // Eigen falls back to its coefficient loop for a pointer not aligned on a float; never here.
   if (h <= 0 || batch <= 0 || reinterpret_cast<std::uintptr_t>(gates) % sizeof(float) != 0)
     return false;
