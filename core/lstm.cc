@@ -105,9 +105,9 @@ bool UseOrderKernels(const BasicLstmBatchWorkspace<Scalar>& ws) {
 }  // namespace
 
 template <typename Scalar>
-void LstmForward(const BasicLstmWeights<Scalar>& weights,
-                 const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& inputs, int steps,
-                 int batch, BasicLstmBatchWorkspace<Scalar>* ws) {
+void LstmForwardBegin(const BasicLstmWeights<Scalar>& weights,
+                      const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& inputs,
+                      int steps, int batch, BasicLstmBatchWorkspace<Scalar>* ws) {
   const LstmShape& s = weights.shape();
   ws->Resize(s, steps, batch);
   const int h = s.hidden;
@@ -122,84 +122,101 @@ void LstmForward(const BasicLstmWeights<Scalar>& weights,
   }
   if (!done) ws->gates.noalias() = weights.W() * inputs;
   ws->gates.colwise() += weights.b();
+}
+
+template <typename Scalar>
+void LstmForwardStep(const BasicLstmWeights<Scalar>& weights, int t,
+                     BasicLstmBatchWorkspace<Scalar>* ws) {
+  const int h = weights.shape().hidden;
+  const int batch = ws->batch;
+  const bool kernels = UseOrderKernels(*ws);
   const auto U = weights.U();
-  for (int t = 0; t < steps; ++t) {
-    const Eigen::Index col = static_cast<Eigen::Index>(t) * batch;
-    auto a = ws->gates.middleCols(col, batch);
-    // A few columns per step: matrix-vector products avoid GEMM's packing of U at
-    // every step (13% of a training step, measured with perf); the kernel does the
-    // batch's products in one pass over U.
-    if (t > 0) {
-      done = false;
-      if constexpr (std::is_same_v<Scalar, float>) {
-        done = kernels && training_kernels::GemvAdd(4 * h, h, U.data(), 4 * h,
-                                                    ws->hidden.col(col - batch).data(), h, batch,
-                                                    a.data(), 4 * h);
-      }
-      if (!done) {
-        for (int b = 0; b < batch; ++b) a.col(b).noalias() += U * ws->hidden.col(col - batch + b);
-      }
-    }
+  const Eigen::Index col = static_cast<Eigen::Index>(t) * batch;
+  auto a = ws->gates.middleCols(col, batch);
+  // A few columns per step: matrix-vector products avoid GEMM's packing of U at
+  // every step (13% of a training step, measured with perf); the kernel does the
+  // batch's products in one pass over U.
+  if (t > 0) {
+    bool done = false;
     if constexpr (std::is_same_v<Scalar, float>) {
-      if (ws->fast_math) {
-        training_fast_math::CellForward(
-            h, batch, a.data(), t > 0 ? ws->cell.col(col - batch).data() : nullptr,
-            ws->cell.col(col).data(), ws->tanh_cell.col(col).data(), ws->hidden.col(col).data());
-        continue;
-      }
+      done = kernels && training_kernels::GemvAdd(4 * h, h, U.data(), 4 * h,
+                                                  ws->hidden.col(col - batch).data(), h, batch,
+                                                  a.data(), 4 * h);
     }
-    bool activated = false;
-    if constexpr (std::is_same_v<Scalar, float>) {
-      activated = kernels && training_kernels::ActivateGates(h, batch, a.data());
+    if (!done) {
+      for (int b = 0; b < batch; ++b) a.col(b).noalias() += U * ws->hidden.col(col - batch + b);
     }
-    if (!activated) ActivateGates(h, a);
-    if constexpr (std::is_same_v<Scalar, float>) {
-      if (activated && training_kernels::CellForward(
-                           h, batch, a.data(), t > 0 ? ws->cell.col(col - batch).data() : nullptr,
-                           ws->cell.col(col).data(), ws->tanh_cell.col(col).data(),
-                           ws->hidden.col(col).data())) {
-        continue;
-      }
-    }
-    auto c = ws->cell.middleCols(col, batch);
-    if (t > 0) {
-      c.array() = a.middleRows(h, h).array() * ws->cell.middleCols(col - batch, batch).array() +
-                  a.topRows(h).array() * a.middleRows(2 * h, h).array();
-    } else {
-      c.array() = a.topRows(h).array() * a.middleRows(2 * h, h).array();
-    }
-    ws->tanh_cell.middleCols(col, batch).array() = FastTanh(c.array());
-    ws->hidden.middleCols(col, batch).array() =
-        a.bottomRows(h).array() * ws->tanh_cell.middleCols(col, batch).array();
   }
-  done = false;
   if constexpr (std::is_same_v<Scalar, float>) {
-    done = kernels && training_kernels::GemmAdd(s.output, static_cast<int>(tb), h,
-                                                weights.V().data(), s.output, ws->hidden.data(), 1,
-                                                h, ws->output.data(), s.output, true);
+    if (ws->fast_math) {
+      training_fast_math::CellForward(
+          h, batch, a.data(), t > 0 ? ws->cell.col(col - batch).data() : nullptr,
+          ws->cell.col(col).data(), ws->tanh_cell.col(col).data(), ws->hidden.col(col).data());
+      return;
+    }
+  }
+  bool activated = false;
+  if constexpr (std::is_same_v<Scalar, float>) {
+    activated = kernels && training_kernels::ActivateGates(h, batch, a.data());
+  }
+  if (!activated) ActivateGates(h, a);
+  if constexpr (std::is_same_v<Scalar, float>) {
+    if (activated &&
+        training_kernels::CellForward(
+            h, batch, a.data(), t > 0 ? ws->cell.col(col - batch).data() : nullptr,
+            ws->cell.col(col).data(), ws->tanh_cell.col(col).data(), ws->hidden.col(col).data())) {
+      return;
+    }
+  }
+  auto c = ws->cell.middleCols(col, batch);
+  if (t > 0) {
+    c.array() = a.middleRows(h, h).array() * ws->cell.middleCols(col - batch, batch).array() +
+                a.topRows(h).array() * a.middleRows(2 * h, h).array();
+  } else {
+    c.array() = a.topRows(h).array() * a.middleRows(2 * h, h).array();
+  }
+  ws->tanh_cell.middleCols(col, batch).array() = FastTanh(c.array());
+  ws->hidden.middleCols(col, batch).array() =
+      a.bottomRows(h).array() * ws->tanh_cell.middleCols(col, batch).array();
+}
+
+template <typename Scalar>
+void LstmForwardEnd(const BasicLstmWeights<Scalar>& weights, BasicLstmBatchWorkspace<Scalar>* ws) {
+  const LstmShape& s = weights.shape();
+  const int h = s.hidden;
+  const Eigen::Index tb = static_cast<Eigen::Index>(ws->steps) * ws->batch;
+  bool done = false;
+  if constexpr (std::is_same_v<Scalar, float>) {
+    done =
+        UseOrderKernels(*ws) &&
+        training_kernels::GemmAdd(s.output, static_cast<int>(tb), h, weights.V().data(), s.output,
+                                  ws->hidden.data(), 1, h, ws->output.data(), s.output, true);
   }
   if (!done) ws->output.noalias() = weights.V() * ws->hidden;
   ws->output.colwise() += weights.d();
 }
 
 template <typename Scalar>
-void LstmBackward(
-    const BasicLstmWeights<Scalar>& weights,
-    const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& inputs,
-    const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& d_output,
-    BasicLstmBatchWorkspace<Scalar>* ws,
-    std::type_identity_t<Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>* d_weights,
-    std::type_identity_t<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>>* d_inputs) {
+void LstmForward(const BasicLstmWeights<Scalar>& weights,
+                 const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& inputs, int steps,
+                 int batch, BasicLstmBatchWorkspace<Scalar>* ws) {
+  LstmForwardBegin(weights, inputs, steps, batch, ws);
+  for (int t = 0; t < steps; ++t) LstmForwardStep(weights, t, ws);
+  LstmForwardEnd(weights, ws);
+}
+
+template <typename Scalar>
+void LstmBackwardBegin(const BasicLstmWeights<Scalar>& weights,
+                       const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& d_output,
+                       BasicLstmBatchWorkspace<Scalar>* ws,
+                       std::type_identity_t<Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>* d_weights) {
   const LstmShape& s = weights.shape();
   const int h = s.hidden;
-  const int steps = ws->steps, batch = ws->batch;
-  const Eigen::Index tb = static_cast<Eigen::Index>(steps) * batch;
-  const bool kernels = UseOrderKernels(*ws);
-
+  const Eigen::Index tb = static_cast<Eigen::Index>(ws->steps) * ws->batch;
   // Head: y = V h + d.
   bool done_v = false, done_h = false;
   if constexpr (std::is_same_v<Scalar, float>) {
-    if (kernels) {
+    if (UseOrderKernels(*ws)) {
       done_v = training_kernels::GemmAdd(s.output, h, static_cast<int>(tb), d_output.data(),
                                          s.output, ws->hidden.data(), h, 1,
                                          weights.V(*d_weights).data(), s.output, false);
@@ -212,47 +229,65 @@ void LstmBackward(
   if (!done_v) weights.V(*d_weights).noalias() += d_output * ws->hidden.transpose();
   weights.d(*d_weights) += d_output.rowwise().sum();
   if (!done_h) ws->d_hidden.noalias() = weights.V().transpose() * d_output;
-
   ws->d_h_next.setZero();
   ws->d_c_next.setZero();
+}
+
+template <typename Scalar>
+void LstmBackwardStep(const BasicLstmWeights<Scalar>& weights, int t,
+                      BasicLstmBatchWorkspace<Scalar>* ws) {
+  const int h = weights.shape().hidden;
+  const int batch = ws->batch;
+  const bool kernels = UseOrderKernels(*ws);
   const auto U = weights.U();
-  for (int t = steps - 1; t >= 0; --t) {
-    const Eigen::Index col = static_cast<Eigen::Index>(t) * batch;
-    auto da = ws->d_gates.middleCols(col, batch);
-    bool fused = false;
-    if constexpr (std::is_same_v<Scalar, float>) {
-      if (ws->fast_math) {
-        training_fast_math::CellBackward(
-            h, batch, ws->gates.col(col).data(), t > 0 ? ws->cell.col(col - batch).data() : nullptr,
-            ws->tanh_cell.col(col).data(), ws->d_hidden.col(col).data(), ws->d_h_next.data(),
-            ws->d_h.data(), ws->d_c_next.data(), da.data());
-        fused = true;
-      }
-    }
-    if constexpr (std::is_same_v<Scalar, float>) {
-      fused = fused || (kernels && training_kernels::CellBackward(
-                                       h, batch, ws->gates.col(col).data(),
-                                       t > 0 ? ws->cell.col(col - batch).data() : nullptr,
-                                       ws->tanh_cell.col(col).data(), ws->d_hidden.col(col).data(),
-                                       ws->d_h_next.data(), ws->d_h.data(), ws->d_c.data(),
-                                       ws->d_c_next.data(), da.data()));
-    }
-    if (!fused) CellBackwardEigen(h, t, batch, ws);
-    if (t > 0) {
-      bool done = false;
-      if constexpr (std::is_same_v<Scalar, float>) {
-        done = kernels && training_kernels::GemvTransposed(4 * h, h, U.data(), 4 * h, da.data(),
-                                                           4 * h, batch, ws->d_h_next.data(), h);
-      }
-      if (!done) {
-        for (int b = 0; b < batch; ++b) ws->d_h_next.col(b).noalias() = U.transpose() * da.col(b);
-      }
+  const Eigen::Index col = static_cast<Eigen::Index>(t) * batch;
+  auto da = ws->d_gates.middleCols(col, batch);
+  bool fused = false;
+  if constexpr (std::is_same_v<Scalar, float>) {
+    if (ws->fast_math) {
+      training_fast_math::CellBackward(
+          h, batch, ws->gates.col(col).data(), t > 0 ? ws->cell.col(col - batch).data() : nullptr,
+          ws->tanh_cell.col(col).data(), ws->d_hidden.col(col).data(), ws->d_h_next.data(),
+          ws->d_h.data(), ws->d_c_next.data(), da.data());
+      fused = true;
     }
   }
+  if constexpr (std::is_same_v<Scalar, float>) {
+    fused = fused || (kernels && training_kernels::CellBackward(
+                                     h, batch, ws->gates.col(col).data(),
+                                     t > 0 ? ws->cell.col(col - batch).data() : nullptr,
+                                     ws->tanh_cell.col(col).data(), ws->d_hidden.col(col).data(),
+                                     ws->d_h_next.data(), ws->d_h.data(), ws->d_c.data(),
+                                     ws->d_c_next.data(), da.data()));
+  }
+  if (!fused) CellBackwardEigen(h, t, batch, ws);
+  if (t > 0) {
+    bool done = false;
+    if constexpr (std::is_same_v<Scalar, float>) {
+      done = kernels && training_kernels::GemvTransposed(4 * h, h, U.data(), 4 * h, da.data(),
+                                                         4 * h, batch, ws->d_h_next.data(), h);
+    }
+    if (!done) {
+      for (int b = 0; b < batch; ++b) ws->d_h_next.col(b).noalias() = U.transpose() * da.col(b);
+    }
+  }
+}
+
+template <typename Scalar>
+void LstmBackwardEnd(
+    const BasicLstmWeights<Scalar>& weights,
+    const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& inputs,
+    BasicLstmBatchWorkspace<Scalar>* ws,
+    std::type_identity_t<Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>* d_weights,
+    std::type_identity_t<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>>* d_inputs) {
+  const LstmShape& s = weights.shape();
+  const int h = s.hidden;
+  const int steps = ws->steps, batch = ws->batch;
+  const Eigen::Index tb = static_cast<Eigen::Index>(steps) * batch;
   // The weight gradients over every step at once (GEMMs over T B columns).
   bool done_w = false, done_u = steps <= 1;
   if constexpr (std::is_same_v<Scalar, float>) {
-    if (kernels) {
+    if (UseOrderKernels(*ws)) {
       done_w = training_kernels::GemmAdd(4 * h, s.input, static_cast<int>(tb), ws->d_gates.data(),
                                          4 * h, inputs.data(), inputs.rows(), 1,
                                          weights.W(*d_weights).data(), 4 * h, false);
@@ -269,6 +304,19 @@ void LstmBackward(
   }
   weights.b(*d_weights) += ws->d_gates.rowwise().sum();
   if (d_inputs) d_inputs->noalias() = weights.W().transpose() * ws->d_gates;
+}
+
+template <typename Scalar>
+void LstmBackward(
+    const BasicLstmWeights<Scalar>& weights,
+    const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& inputs,
+    const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& d_output,
+    BasicLstmBatchWorkspace<Scalar>* ws,
+    std::type_identity_t<Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>* d_weights,
+    std::type_identity_t<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>>* d_inputs) {
+  LstmBackwardBegin(weights, d_output, ws, d_weights);
+  for (int t = ws->steps - 1; t >= 0; --t) LstmBackwardStep(weights, t, ws);
+  LstmBackwardEnd(weights, inputs, ws, d_weights, d_inputs);
 }
 
 void LstmStep(const LstmWeights& weights, const Eigen::VectorXd& x, const LstmState& in,
@@ -306,5 +354,32 @@ template void LstmBackward<double>(const BasicLstmWeights<double>&, const Eigen:
 template void LstmBackward<float>(const BasicLstmWeights<float>&, const Eigen::MatrixXf&,
                                   const Eigen::MatrixXf&, BasicLstmBatchWorkspace<float>*,
                                   Eigen::VectorXf*, Eigen::MatrixXf*);
+
+template void LstmForwardBegin<double>(const BasicLstmWeights<double>&, const Eigen::MatrixXd&, int,
+                                       int, BasicLstmBatchWorkspace<double>*);
+template void LstmForwardStep<double>(const BasicLstmWeights<double>&, int,
+                                      BasicLstmBatchWorkspace<double>*);
+template void LstmForwardEnd<double>(const BasicLstmWeights<double>&,
+                                     BasicLstmBatchWorkspace<double>*);
+template void LstmBackwardBegin<double>(const BasicLstmWeights<double>&, const Eigen::MatrixXd&,
+                                        BasicLstmBatchWorkspace<double>*, Eigen::VectorXd*);
+template void LstmBackwardStep<double>(const BasicLstmWeights<double>&, int,
+                                       BasicLstmBatchWorkspace<double>*);
+template void LstmBackwardEnd<double>(const BasicLstmWeights<double>&, const Eigen::MatrixXd&,
+                                      BasicLstmBatchWorkspace<double>*, Eigen::VectorXd*,
+                                      Eigen::MatrixXd*);
+template void LstmForwardBegin<float>(const BasicLstmWeights<float>&, const Eigen::MatrixXf&, int,
+                                      int, BasicLstmBatchWorkspace<float>*);
+template void LstmForwardStep<float>(const BasicLstmWeights<float>&, int,
+                                     BasicLstmBatchWorkspace<float>*);
+template void LstmForwardEnd<float>(const BasicLstmWeights<float>&,
+                                    BasicLstmBatchWorkspace<float>*);
+template void LstmBackwardBegin<float>(const BasicLstmWeights<float>&, const Eigen::MatrixXf&,
+                                       BasicLstmBatchWorkspace<float>*, Eigen::VectorXf*);
+template void LstmBackwardStep<float>(const BasicLstmWeights<float>&, int,
+                                      BasicLstmBatchWorkspace<float>*);
+template void LstmBackwardEnd<float>(const BasicLstmWeights<float>&, const Eigen::MatrixXf&,
+                                     BasicLstmBatchWorkspace<float>*, Eigen::VectorXf*,
+                                     Eigen::MatrixXf*);
 
 }  // namespace assistopt::core

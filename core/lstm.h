@@ -135,6 +135,36 @@ void LstmBackward(
     std::type_identity_t<Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>* d_weights,
     std::type_identity_t<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>>* d_inputs);
 
+// The two passes above cut at their time steps: LstmForward is Begin (the input products of
+// every step), Step for t = 0 .. T-1, End (the head); LstmBackward is Begin (the head's
+// gradients), Step for t = T-1 .. 0, End (the weight gradients). Each phase does exactly what
+// the whole pass does at that point (the same bits), so independent models can be stepped in
+// lockstep, time step by time step (BatchTrainer::StepLockstep, core/trainer.h).
+template <typename Scalar>
+void LstmForwardBegin(const BasicLstmWeights<Scalar>& weights,
+                      const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& inputs,
+                      int steps, int batch, BasicLstmBatchWorkspace<Scalar>* ws);
+template <typename Scalar>
+void LstmForwardStep(const BasicLstmWeights<Scalar>& weights, int t,
+                     BasicLstmBatchWorkspace<Scalar>* ws);
+template <typename Scalar>
+void LstmForwardEnd(const BasicLstmWeights<Scalar>& weights, BasicLstmBatchWorkspace<Scalar>* ws);
+template <typename Scalar>
+void LstmBackwardBegin(const BasicLstmWeights<Scalar>& weights,
+                       const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& d_output,
+                       BasicLstmBatchWorkspace<Scalar>* ws,
+                       std::type_identity_t<Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>* d_weights);
+template <typename Scalar>
+void LstmBackwardStep(const BasicLstmWeights<Scalar>& weights, int t,
+                      BasicLstmBatchWorkspace<Scalar>* ws);
+template <typename Scalar>
+void LstmBackwardEnd(
+    const BasicLstmWeights<Scalar>& weights,
+    const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& inputs,
+    BasicLstmBatchWorkspace<Scalar>* ws,
+    std::type_identity_t<Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>* d_weights,
+    std::type_identity_t<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>>* d_inputs);
+
 // One step from a stored state: state_out = cell(state_in, x), y = head(h_out).
 // Allocation-free when the outputs already have the right sizes.
 void LstmStep(const LstmWeights& weights, const Eigen::VectorXd& x, const LstmState& state_in,

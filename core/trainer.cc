@@ -1,5 +1,6 @@
 #include "core/trainer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -78,10 +79,29 @@ class TypedEngine final : public BatchTrainer::Engine {
   }
 
   LossTerms Step(const std::vector<const StepMatrix*>& batch, Rng* noise_rng) override {
-    const int steps = Assemble(batch, noise_rng);
-    if (steps == 0) return {};
+    if (!Begin(batch, noise_rng)) return {};
+    LstmForward(weights_, inputs_, steps_, batch_, &ws_);
+    const LossTerms terms = Loss();
+    LstmBackward(weights_, inputs_, d_outputs_s_, &ws_, &gradient_, nullptr);
+    Update();
+    return terms;
+  }
+
+  // Step cut into its phases, for StepLockstep: Begin (the batch assembled, the gradient
+  // zeroed; false for a batch without a transition), the passes' phases on ws_, Loss (after
+  // the forward: the loss and its gradient w.r.t. the outputs), Update (clipping and Adam).
+  bool Begin(const std::vector<const StepMatrix*>& batch, Rng* noise_rng) {
+    steps_ = Assemble(batch, noise_rng);
+    batch_ = static_cast<int>(batch.size());
+    if (steps_ == 0) return false;
     gradient_.setZero();
-    const LossTerms terms = ForwardBackward(steps, static_cast<int>(batch.size()), &gradient_);
+    return true;
+  }
+  LossTerms Loss() {
+    return TrainingLoss<S>(model_->layout(), options_.loss, ws_.output, targets_, mask_,
+                           &d_outputs_s_);
+  }
+  void Update() {
     if (options_.gradient_clip_norm > 0.0) {
       const double norm = static_cast<double>(gradient_.norm());
       if (norm > options_.gradient_clip_norm)
@@ -110,6 +130,43 @@ class TypedEngine final : public BatchTrainer::Engine {
                                  ((v_.array() / c2).sqrt() + static_cast<S>(a.epsilon));
     }
     model_->mutable_weights().flat() = weights_.flat().template cast<double>();
+  }
+
+  // The engines' steps in lockstep: each phase of every engine before the next phase, and
+  // the recurrent phases time step by time step across the engines.
+  static std::vector<LossTerms> StepLockstep(
+      const std::vector<TypedEngine*>& engines,
+      const std::vector<std::vector<const StepMatrix*>>& batches, const std::vector<Rng*>& rngs) {
+    const size_t n = engines.size();
+    std::vector<LossTerms> terms(n);
+    std::vector<size_t> live;  // the engines whose batch has a transition
+    int steps = 0;
+    for (size_t k = 0; k < n; ++k) {
+      if (!engines[k]->Begin(batches[k], rngs[k])) continue;
+      live.push_back(k);
+      steps = std::max(steps, engines[k]->steps_);
+    }
+    for (size_t k : live) {
+      TypedEngine* e = engines[k];
+      LstmForwardBegin(e->weights_, e->inputs_, e->steps_, e->batch_, &e->ws_);
+    }
+    for (int t = 0; t < steps; ++t)
+      for (size_t k : live)
+        if (t < engines[k]->steps_) LstmForwardStep(engines[k]->weights_, t, &engines[k]->ws_);
+    for (size_t k : live) {
+      TypedEngine* e = engines[k];
+      LstmForwardEnd(e->weights_, &e->ws_);
+      terms[k] = e->Loss();
+      LstmBackwardBegin(e->weights_, e->d_outputs_s_, &e->ws_, &e->gradient_);
+    }
+    for (int t = steps - 1; t >= 0; --t)
+      for (size_t k : live)
+        if (t < engines[k]->steps_) LstmBackwardStep(engines[k]->weights_, t, &engines[k]->ws_);
+    for (size_t k : live) {
+      TypedEngine* e = engines[k];
+      LstmBackwardEnd(e->weights_, e->inputs_, &e->ws_, &e->gradient_, nullptr);
+      e->Update();
+    }
     return terms;
   }
 
@@ -181,6 +238,7 @@ class TypedEngine final : public BatchTrainer::Engine {
   Eigen::VectorXd mask_;
   Vec gradient_, m_, v_;
   long long adam_steps_ = 0;
+  int steps_ = 0, batch_ = 0;  // of the batch Begin assembled
 };
 
 }  // namespace
@@ -194,6 +252,40 @@ BatchTrainer::BatchTrainer(AutoregressiveModel* model, const TrainerOptions& opt
 }
 
 BatchTrainer::~BatchTrainer() = default;
+
+namespace {
+
+template <typename S>
+std::vector<LossTerms> StepLockstepAs(const std::vector<BatchTrainer::Engine*>& engines,
+                                      const std::vector<std::vector<const StepMatrix*>>& batches,
+                                      const std::vector<Rng*>& noise_rngs) {
+  std::vector<TypedEngine<S>*> typed;
+  for (BatchTrainer::Engine* e : engines) {
+    auto* t = dynamic_cast<TypedEngine<S>*>(e);
+    if (!t) throw std::invalid_argument("StepLockstep: the trainers differ in precision");
+    typed.push_back(t);
+  }
+  return TypedEngine<S>::StepLockstep(typed, batches, noise_rngs);
+}
+
+}  // namespace
+
+std::vector<LossTerms> BatchTrainer::StepLockstep(
+    const std::vector<BatchTrainer*>& trainers,
+    const std::vector<std::vector<const StepMatrix*>>& batches,
+    const std::vector<Rng*>& noise_rngs) {
+  if (batches.size() != trainers.size() || noise_rngs.size() != trainers.size()) {
+    throw std::invalid_argument("StepLockstep: " + std::to_string(trainers.size()) + " trainers, " +
+                                std::to_string(batches.size()) + " batches and " +
+                                std::to_string(noise_rngs.size()) + " noise streams");
+  }
+  if (trainers.empty()) return {};
+  std::vector<Engine*> engines;
+  for (BatchTrainer* t : trainers) engines.push_back(t->engine_.get());
+  if (dynamic_cast<TypedEngine<float>*>(engines[0]))
+    return StepLockstepAs<float>(engines, batches, noise_rngs);
+  return StepLockstepAs<double>(engines, batches, noise_rngs);
+}
 
 LossTerms BatchTrainer::Step(const std::vector<const StepMatrix*>& batch, Rng* noise_rng) {
   return engine_->Step(batch, noise_rng);

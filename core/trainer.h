@@ -97,6 +97,17 @@ class BatchTrainer {
   // Gradient of the loss w.r.t. the flat weights (for tests).
   LossTerms Gradient(const std::vector<const StepMatrix*>& batch, Eigen::VectorXd* gradient);
 
+  // One Step of each trainer (trainer k on batches[k], noise from noise_rngs[k], which may be
+  // null), run in lockstep: each phase of every trainer before the next phase, the recurrent
+  // passes one time step of every trainer at a time. Each trainer ends exactly as its own Step
+  // would leave it (the same bits). This is the batched trainer of issue 13: independent models
+  // share no operand, so the lockstep can only overlap one model's work with another's. All
+  // trainers must share one precision (std::invalid_argument otherwise).
+  static std::vector<LossTerms> StepLockstep(
+      const std::vector<BatchTrainer*>& trainers,
+      const std::vector<std::vector<const StepMatrix*>>& batches,
+      const std::vector<Rng*>& noise_rngs);
+
   struct Engine;  // the passes in one precision (trainer.cc)
 
  private:

@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <memory>
 
 #include "core/controller.h"
 #include "core/inference_lstm.h"
@@ -94,6 +95,50 @@ void BM_TrainingStepFast(benchmark::State& state) {
 }
 BENCHMARK(BM_TrainingStep)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TrainingStepFast)->Unit(benchmark::kMicrosecond);
+
+// The batched trainer of issue 13: K independent models (one per training seed) stepped one after
+// the other (lockstep 0) or in lockstep, time step by time step (BatchTrainer::StepLockstep; the
+// same bits per model). Time per iteration covers all K models' steps. range: dim (39 washing,
+// 7 toy), T (150 washing; 60 about the toy's longest episode in a batch), K, lockstep.
+void BM_TrainingStepModels(benchmark::State& state) {
+  const int dim = static_cast<int>(state.range(0)), steps = static_cast<int>(state.range(1));
+  const int k_models = static_cast<int>(state.range(2));
+  const bool lockstep = state.range(3) != 0;
+  core::Rng rng(3);
+  std::vector<core::StepMatrix> episodes(4, core::StepMatrix(steps, dim));
+  for (auto& e : episodes) {
+    for (Eigen::Index i = 0; i < e.size(); ++i) e.data()[i] = rng.Normal();
+    for (int t = 0; t < steps; ++t) e(t, dim - 1) = rng.Uniform() < 0.2;
+  }
+  const std::vector<const core::StepMatrix*> batch = {&episodes[0], &episodes[1], &episodes[2],
+                                                      &episodes[3]};
+  std::vector<core::AutoregressiveModel> models;
+  for (int k = 0; k < k_models; ++k) {
+    const core::Layout layout = LayoutForDim(dim);
+    models.emplace_back(layout, core::Normalizer(layout.dim()), 39, 1 + k);
+  }
+  std::vector<std::unique_ptr<core::BatchTrainer>> owned;
+  std::vector<core::BatchTrainer*> trainers;
+  for (auto& m : models) {
+    owned.push_back(std::make_unique<core::BatchTrainer>(&m, core::TrainerOptions{}));
+    trainers.push_back(owned.back().get());
+  }
+  const std::vector<std::vector<const core::StepMatrix*>> batches(k_models, batch);
+  const std::vector<core::Rng*> rngs(k_models, nullptr);
+  for (auto _ : state) {
+    if (lockstep) {
+      benchmark::DoNotOptimize(core::BatchTrainer::StepLockstep(trainers, batches, rngs));
+    } else {
+      for (core::BatchTrainer* t : trainers)
+        benchmark::DoNotOptimize(t->Step(batch, nullptr).total);
+    }
+  }
+}
+BENCHMARK(BM_TrainingStepModels)
+    ->ArgNames({"dim", "T", "K", "lockstep"})
+    ->ArgsProduct({{39}, {150}, {1, 2, 4}, {0, 1}})
+    ->ArgsProduct({{7}, {60}, {1, 2, 4}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond);
 
 // One control step (Algorithm 2: 5 normalised-gradient iterations plus the
 // prediction at the chosen u) after a history of range(0) committed steps.

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <initializer_list>
 #include <limits>
+#include <memory>
 
 #include "core/training_loss.h"
 #include "tests/core/test_util.h"
@@ -246,6 +247,66 @@ TEST(BatchTrainer, FastFloatTrainsLikeFloat) {
   const double first = plain.history.front().train.total, last = plain.history.back().train.total;
   EXPECT_LT(last, 0.8 * first);
   EXPECT_NEAR(fast.history.back().train.total, last, 1e-3 * last);
+}
+
+// The batched trainer (issue 13): models stepped in lockstep end bit for bit as each model's
+// own steps leave it, in every precision, over batches of different lengths (one without a
+// transition, which leaves its model untouched) and with input noise drawn from each model's
+// own stream.
+TEST(BatchTrainer, StepsInLockstepGiveEachModelItsOwnStepsBits) {
+  const Layout layout = Layout::Washing();
+  Rng rng(31);
+  const std::vector<StepMatrix> episodes = RandomEpisodes(layout, {30, 17, 24, 9, 1}, 4, 1, rng);
+  const std::vector<std::vector<const StepMatrix*>> batches = {
+      {&episodes[0], &episodes[1]}, {&episodes[2], &episodes[3], &episodes[0]}, {&episodes[4]}};
+  for (Precision precision : {Precision::kFloat, Precision::kDouble, Precision::kFloatFast}) {
+    TrainerOptions options;
+    options.precision = precision;
+    options.u_noise_std = 0.1;
+    std::vector<AutoregressiveModel> alone, together;
+    for (int k = 0; k < 3; ++k) alone.push_back(testing::RandomModel(layout, 39, 40 + k));
+    together = alone;
+    std::vector<std::unique_ptr<BatchTrainer>> alone_t, together_t;
+    std::vector<BatchTrainer*> together_ptrs;
+    for (int k = 0; k < 3; ++k) {
+      alone_t.push_back(std::make_unique<BatchTrainer>(&alone[k], options));
+      together_t.push_back(std::make_unique<BatchTrainer>(&together[k], options));
+      together_ptrs.push_back(together_t.back().get());
+    }
+    std::vector<Rng> alone_rng = {Rng(1), Rng(2), Rng(3)}, together_rng = alone_rng;
+    const std::vector<Rng*> rngs = {&together_rng[0], &together_rng[1], &together_rng[2]};
+    for (int step = 0; step < 3; ++step) {
+      std::vector<LossTerms> expected;
+      for (int k = 0; k < 3; ++k) expected.push_back(alone_t[k]->Step(batches[k], &alone_rng[k]));
+      const std::vector<LossTerms> got = BatchTrainer::StepLockstep(together_ptrs, batches, rngs);
+      ASSERT_EQ(got.size(), 3u);
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_EQ(got[k].total, expected[k].total) << "model " << k << " step " << step;
+        EXPECT_EQ(together[k].weights().flat(), alone[k].weights().flat())
+            << "model " << k << " step " << step;
+      }
+    }
+    EXPECT_EQ(together[2].weights().flat(), testing::RandomModel(layout, 39, 42).weights().flat());
+    EXPECT_NE(together[0].weights().flat(), testing::RandomModel(layout, 39, 40).weights().flat());
+  }
+}
+
+TEST(BatchTrainer, StepsInLockstepRefuseMixedPrecisionsAndMismatchedLists) {
+  const Layout layout = testing::MakeLayout(2, 1, 2);
+  AutoregressiveModel a = testing::RandomModel(layout, 5, 1),
+                      b = testing::RandomModel(layout, 5, 2);
+  TrainerOptions f_options, d_options;
+  d_options.precision = Precision::kDouble;
+  BatchTrainer ta(&a, f_options), tb(&b, d_options);
+  const std::vector<std::vector<const StepMatrix*>> two(2);
+  EXPECT_THROW(BatchTrainer::StepLockstep({&ta, &tb}, two, {nullptr, nullptr}),
+               std::invalid_argument);
+  try {
+    BatchTrainer::StepLockstep({&ta, &ta}, two, {nullptr});
+    FAIL() << "a missing noise stream was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("1 noise streams"), std::string::npos) << e.what();
+  }
 }
 
 TEST(BatchTrainer, FloatGradientAgreesWithDoubleToFloatPrecision) {
