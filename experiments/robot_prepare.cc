@@ -104,7 +104,14 @@ nlohmann::json ScoresJson(const washing::LabelScores& s) {
           {"pushes", s.pushes},
           {"pushes_detected", s.pushes_detected},
           {"push_detection_rate", s.push_detection_rate},
-          {"false_alarm_runs", s.false_alarm_runs}};
+          {"false_alarm_runs", s.false_alarm_runs},
+          {"fn_first", s.fn_first},
+          {"fn_last", s.fn_last},
+          {"fn_inner", s.fn_inner},
+          {"fn_single", s.fn_single},
+          {"fp_after", s.fp_after},
+          {"fp_before", s.fp_before},
+          {"fp_apart", s.fp_apart}};
 }
 
 // ------------------------------------------------------------------ training

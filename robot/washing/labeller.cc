@@ -864,6 +864,17 @@ LabelScores GradeLabels(const std::vector<std::vector<int>>& predicted,
       s.fn += !p[t] && y[t];
       s.tn += !p[t] && !y[t];
     }
+    for (int t = 0; t < n; ++t) {
+      const bool before = t > 0 && y[t - 1], after = t + 1 < n && y[t + 1];
+      if (p[t] && !y[t]) {
+        (before ? s.fp_after : after ? s.fp_before : s.fp_apart) += 1;
+      } else if (!p[t] && y[t]) {
+        (!before && !after ? s.fn_single
+         : !before         ? s.fn_first
+         : !after          ? s.fn_last
+                           : s.fn_inner) += 1;
+      }
+    }
     s.steps += n;
     // Runs of `a`; counts those overlapping a 1 of `b`.
     auto runs = [n](const std::vector<int>& a, const std::vector<int>& b, int* total, int* hit) {

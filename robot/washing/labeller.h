@@ -238,6 +238,13 @@ struct LabelScores {
   int pushes = 0, pushes_detected = 0;
   double push_detection_rate = 1;  // 1 when there are no pushes
   int predicted_runs = 0, false_alarm_runs = 0;
+  // Where the errors are. A missed step (fn) is its push's first step, its last, one in
+  // between, or a whole one-step push; a false step (fp) lies right after a push (the step
+  // after its last), right before one, or apart from any. At 2 Hz a push's first and last
+  // steps can carry almost no force at their sample (the hold's onset and release ramps), so
+  // this says whether a labeller misses pushes or only their edges.
+  long long fn_first = 0, fn_last = 0, fn_inner = 0, fn_single = 0;
+  long long fp_after = 0, fp_before = 0, fp_apart = 0;
 };
 
 // Throws std::invalid_argument naming the episode when sizes differ or a value is not 0/1.

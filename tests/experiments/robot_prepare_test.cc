@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "core/atomic_file.h"
 #include "core/dataset_io.h"
@@ -98,6 +99,19 @@ TEST(RunPrepare, WritesEveryOutputAndModelsThatCarryTheirPreprocessing) {
   EXPECT_THROW(robot::washing::RequireMatchingPreprocess(m, other), std::runtime_error);
   EXPECT_EQ(data["rinse"]["episodes_trained"], 1);
   EXPECT_EQ(data["rinse"]["episodes_heldout"], 1);
+  // The labelling report says where the errors are, and its counts add up.
+  std::ifstream lj(out + "/labelling.json");
+  const nlohmann::json robust = nlohmann::json::parse(lj).at("rinse").at("robust");
+  EXPECT_EQ(robust.at("fn_first").get<long long>() + robust.at("fn_last").get<long long>() +
+                robust.at("fn_inner").get<long long>() + robust.at("fn_single").get<long long>(),
+            robust.at("fn").get<long long>());
+  EXPECT_EQ(robust.at("fp_after").get<long long>() + robust.at("fp_before").get<long long>() +
+                robust.at("fp_apart").get<long long>(),
+            robust.at("fp").get<long long>());
+  std::ifstream lm(out + "/labelling.md");
+  const std::string md((std::istreambuf_iterator<char>(lm)), std::istreambuf_iterator<char>());
+  EXPECT_NE(md.find("Where the robust labeller's errors are"), std::string::npos);
+  EXPECT_NE(md.find("| rinse | other |"), std::string::npos);
   // Resumable: a second run collects nothing new and gives the same labels.
   const nlohmann::json again = RunPrepare(c, out, {{"seed", 1}});
   EXPECT_EQ(again["rinse"]["objects"], data["rinse"]["objects"]);

@@ -360,6 +360,14 @@ TEST(GradeLabelsTest, ExactNumbers) {
   EXPECT_EQ(a.pushes_detected, 2);
   EXPECT_EQ(a.predicted_runs, 3);
   EXPECT_EQ(a.false_alarm_runs, 1);
+  // Where the errors are: step 3 is the first push's last, step 7 the second's first; step 9
+  // follows a push, step 5 is apart from both.
+  EXPECT_EQ(a.fn_last, 1);
+  EXPECT_EQ(a.fn_first, 1);
+  EXPECT_EQ(a.fn_inner + a.fn_single, 0);
+  EXPECT_EQ(a.fp_after, 1);
+  EXPECT_EQ(a.fp_apart, 1);
+  EXPECT_EQ(a.fp_before, 0);
   // Pooled with an episode whose push is missed.
   const LabelScores b = GradeLabels({pred, {0, 0, 0, 0}}, {truth, {0, 1, 1, 0}});
   EXPECT_EQ(b.steps, 14);
@@ -369,6 +377,20 @@ TEST(GradeLabelsTest, ExactNumbers) {
   EXPECT_DOUBLE_EQ(b.f1, 0.5);
   EXPECT_EQ(b.pushes, 3);
   EXPECT_DOUBLE_EQ(b.push_detection_rate, 2.0 / 3.0);
+  EXPECT_EQ(b.fn_first, 2);
+  EXPECT_EQ(b.fn_last, 2);
+  // A missed middle step, a missed one-step push, a false step between a push's end and the
+  // next push (after, not before) and one right before a push.
+  const LabelScores d = GradeLabels(std::vector<int>{1, 0, 1, 1, 0, 0, 1, 1},
+                                    std::vector<int>{1, 1, 1, 0, 1, 0, 0, 1});
+  EXPECT_EQ(d.fn_inner, 1);
+  EXPECT_EQ(d.fn_single, 1);
+  EXPECT_EQ(d.fn_first + d.fn_last, 0);
+  EXPECT_EQ(d.fp_after, 1);
+  EXPECT_EQ(d.fp_before, 1);
+  EXPECT_EQ(d.fp_apart, 0);
+  EXPECT_EQ(d.fn_first + d.fn_last + d.fn_inner + d.fn_single, d.fn);
+  EXPECT_EQ(d.fp_after + d.fp_before + d.fp_apart, d.fp);
   // Nothing to find and nothing claimed.
   const LabelScores c = GradeLabels(std::vector<int>{0, 0}, std::vector<int>{0, 0});
   EXPECT_DOUBLE_EQ(c.precision, 1.0);
