@@ -65,26 +65,29 @@ std::string LabellingMarkdown(const nlohmann::json& l) {
         << " | " << s.value("pushes_detected", 0) << " / " << s.value("pushes", 0) << " |\n";
     }
   }
-  o << "\nWhere the robust labeller's errors are. Missed steps (ground truth 1, labelled 0) by "
+  o << "\nWhere the labellers' errors are. Missed steps (ground truth 1, labelled 0) by "
        "their place in the push: its first step, its last, one in between, or a whole one-step "
        "push; false steps (labelled 1, ground truth 0): right after a push, right before one, or "
        "apart. The ground truth marks a step when the person held the arm at any time in its "
        "half second, so a hold that began just before the sample, or the end of its release, "
        "shows almost no force there: misses at the edges are the 2 Hz sampling, misses inside "
        "a push are the labeller's.\n\n"
-    << "| phase | person | missed: first | last | inner | one-step push | at an edge | false: "
-       "after | before | apart |\n"
-    << "|---|---|---|---|---|---|---|---|---|---|\n";
+    << "| phase | labeller | person | missed: first | last | inner | one-step push | at an edge "
+       "| false: after | before | apart |\n"
+    << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const char* phase : {"rinse", "scrub"}) {
     if (!l.contains(phase)) continue;
-    for (const auto& [key, person] :
-         {std::pair{"robust", "default"}, std::pair{"robust_other_person", "other"}}) {
+    for (const auto& [key, who, person] :
+         {std::tuple{"robust", "robust", "default"},
+          std::tuple{"robust_other_person", "robust", "other"},
+          std::tuple{"literal", "literal", "default"},
+          std::tuple{"literal_other_person", "literal", "other"}}) {
       const nlohmann::json& s = l[phase][key];
       if (!s.contains("fn_first")) continue;  // written before the breakdown existed
       const long long first = s.value("fn_first", 0LL), last = s.value("fn_last", 0LL);
       const long long fn = s.value("fn", 0LL);
-      o << "| " << phase << " | " << person << " | " << first << " | " << last << " | "
-        << s.value("fn_inner", 0LL) << " | " << s.value("fn_single", 0LL) << " | "
+      o << "| " << phase << " | " << who << " | " << person << " | " << first << " | " << last
+        << " | " << s.value("fn_inner", 0LL) << " | " << s.value("fn_single", 0LL) << " | "
         << (fn > 0 ? Fixed(100.0 * static_cast<double>(first + last) / static_cast<double>(fn), 0) +
                          "%"
                    : std::string("-"))

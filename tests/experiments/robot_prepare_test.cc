@@ -110,8 +110,9 @@ TEST(RunPrepare, WritesEveryOutputAndModelsThatCarryTheirPreprocessing) {
             robust.at("fp").get<long long>());
   std::ifstream lm(out + "/labelling.md");
   const std::string md((std::istreambuf_iterator<char>(lm)), std::istreambuf_iterator<char>());
-  EXPECT_NE(md.find("Where the robust labeller's errors are"), std::string::npos);
-  EXPECT_NE(md.find("| rinse | other |"), std::string::npos);
+  EXPECT_NE(md.find("Where the labellers' errors are"), std::string::npos);
+  EXPECT_NE(md.find("| rinse | robust | other |"), std::string::npos);
+  EXPECT_NE(md.find("| rinse | literal | default |"), std::string::npos);
   // Resumable: a second run collects nothing new and gives the same labels.
   const nlohmann::json again = RunPrepare(c, out, {{"seed", 1}});
   EXPECT_EQ(again["rinse"]["objects"], data["rinse"]["objects"]);
