@@ -16,7 +16,8 @@ if(ASSISTOPT_WITH_TOY2D)
 endif()
 if(ASSISTOPT_WITH_ROBOT)
   list(APPEND experiment_sources robot_demo.cc robot_collect.cc robot_prepare.cc robot_prepare_config.cc
-       robot_prepare_report.cc robot_dirt_eval.cc robot_p_floor.cc robot_wash.cc robot_ablation.cc)
+       robot_prepare_report.cc robot_dirt_eval.cc robot_p_floor.cc robot_wash.cc robot_ablation.cc
+       robot_summary.cc)
   list(APPEND cli_sources robot_cli.cc)
   list(APPEND bench_sources bench/robot_bench.cc)
   list(APPEND module_libs assistopt::robot assistopt::robot_sim assistopt::washing)

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
+#include "core/message.h"
 #include "experiments/cli.h"
 #include "experiments/cli_paths.h"
 #include "experiments/robot_ablation.h"
@@ -12,6 +13,7 @@
 #include "experiments/robot_demo.h"
 #include "experiments/robot_p_floor.h"
 #include "experiments/robot_prepare.h"
+#include "experiments/robot_summary.h"
 #include "experiments/robot_wash.h"
 #include "experiments/run_record.h"
 #include "robot/sim/dishes.h"
@@ -315,6 +317,34 @@ void AddPFloorCommand(CLI::App* robot) {
   c->callback([pa] { PFloor(pa->options, pa->out); });
 }
 
+// `robot summary`: several ablations' washing.json side by side against their No BP rows.
+void AddSummaryCommand(CLI::App* robot) {
+  auto folders = std::make_shared<std::vector<std::string>>();
+  auto out = std::make_shared<std::string>();
+  CLI::App* c = robot->add_subcommand(
+      "summary",
+      "several washing ablations side by side (washing.json of each): every row against its "
+      "run's No BP row on the goal of needing the person half as often");
+  c->add_option("--results", *folders, "ablation folders (each with washing.json), in row order")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  c->add_option("--out", *out, "Markdown file to write (also printed)")->check(OutputFile());
+  c->callback([folders, out] {
+    std::vector<std::pair<std::string, nlohmann::json>> runs;
+    for (const std::string& f : *folders) {
+      const std::string path = f + "/washing.json";
+      try {
+        runs.emplace_back(f, nlohmann::json::parse(core::ReadFile(path)));
+      } catch (const nlohmann::json::exception& e) {
+        throw std::runtime_error(path + ": not valid JSON: " + core::ClipForMessage(e.what(), 200));
+      }
+    }
+    const std::string table = AblationSummaryTable(runs);
+    if (!out->empty()) core::WriteFileAtomically(*out, table);
+    std::cout << table;
+  });
+}
+
 void AddRobotCommands(CLI::App& app) {
   CLI::App* robot =
       app.add_subcommand("robot", "the PR2 washing task on the simulated PR2 (paper section 4)");
@@ -327,6 +357,7 @@ void AddRobotCommands(CLI::App& app) {
   AddWashCommand(robot);
   AddDirtEvalCommand(robot);
   AddPFloorCommand(robot);
+  AddSummaryCommand(robot);
 }
 
 const bool kRegistered = RegisterCommands("robot", &AddRobotCommands);

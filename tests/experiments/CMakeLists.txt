@@ -22,6 +22,8 @@ if(TARGET assistopt_experiments AND ASSISTOPT_WITH_ROBOT)
   assistopt_add_test(experiments_robot_wash_test LABEL robot SOURCES robot_wash_test.cc
                      LIBS assistopt_experiments TIMEOUT 300)
   target_compile_definitions(experiments_robot_wash_test PRIVATE ASSISTOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  assistopt_add_test(experiments_robot_summary_test LABEL robot SOURCES robot_summary_test.cc
+                     LIBS assistopt_experiments)
 endif()
 if(TARGET assistopt_experiments)
   find_package(CLI11 2.0 CONFIG REQUIRED)

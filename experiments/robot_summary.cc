@@ -1,0 +1,145 @@
+#include "experiments/robot_summary.h"
+
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+namespace assistopt::experiments {
+namespace {
+
+std::string Fixed(double v, int decimals) {
+  char buf[48];
+  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
+  return buf;
+}
+
+// One pooled row of a washing.json, as the table reads it.
+struct Row {
+  std::string phase, condition, solver;
+  int episodes = 0, successes = 0;
+  double share = 0, share_lo = 0, share_hi = 0;
+  double dropped = 0, aborts = 0;
+};
+
+const nlohmann::json& Field(const nlohmann::json& j, const char* key, const std::string& where) {
+  if (!j.is_object() || !j.contains(key))
+    throw std::runtime_error(where + ": no field '" + key + "'");
+  return j.at(key);
+}
+
+double Number(const nlohmann::json& j, const char* key, const std::string& where) {
+  const nlohmann::json& v = Field(j, key, where);
+  if (!v.is_number()) throw std::runtime_error(where + ": field '" + key + "' is not a number");
+  return v.get<double>();
+}
+
+std::string Text(const nlohmann::json& j, const char* key, const std::string& where) {
+  const nlohmann::json& v = Field(j, key, where);
+  if (!v.is_string()) throw std::runtime_error(where + ": field '" + key + "' is not a string");
+  return v.get<std::string>();
+}
+
+std::vector<Row> ReadRows(const std::string& label, const nlohmann::json& run) {
+  const nlohmann::json& pooled = Field(run, "pooled", label);
+  if (!pooled.is_array()) throw std::runtime_error(label + ": field 'pooled' is not a list");
+  std::vector<Row> rows;
+  for (size_t i = 0; i < pooled.size(); ++i) {
+    const nlohmann::json& p = pooled[i];
+    const std::string where = label + ": pooled[" + std::to_string(i) + "]";
+    Row r;
+    r.phase = Text(p, "phase", where);
+    r.condition = Text(p, "condition", where);
+    r.solver = Text(p, "solver", where);
+    r.episodes = static_cast<int>(Number(p, "episodes", where));
+    r.successes = static_cast<int>(Number(p, "successes", where));
+    r.share = Number(Field(p, "mean", where), "assistance_share", where + ".mean");
+    const nlohmann::json& ci = Field(Field(p, "ci", where), "assistance_share", where + ".ci");
+    if (!ci.is_array() || ci.size() != 2 || !ci[0].is_number() || !ci[1].is_number())
+      throw std::runtime_error(where + ".ci: field 'assistance_share' is not [low, high]");
+    r.share_lo = ci[0].get<double>();
+    r.share_hi = ci[1].get<double>();
+    r.dropped = Number(Field(p, "mean", where), "dropped", where + ".mean");
+    r.aborts = Number(Field(p, "mean", where), "aborts", where + ".mean");
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+std::string Share(const Row& r) {
+  return Fixed(r.share, 3) + " [" + Fixed(r.share_lo, 3) + ", " + Fixed(r.share_hi, 3) + "]";
+}
+
+std::string Percent(double v) { return Fixed(100.0 * v, 0) + "%"; }
+
+}  // namespace
+
+std::string AblationSummaryTable(const std::vector<std::pair<std::string, nlohmann::json>>& runs) {
+  std::vector<std::pair<std::string, std::vector<Row>>> all;
+  for (const auto& [label, run] : runs) all.emplace_back(label, ReadRows(label, run));
+  std::ostringstream o;
+  o << "# Washing ablations side by side\n\n"
+    << "Each row against its own run's No BP row (the same episodes' scenes, models and person). "
+       "Goal (issue 11): the person needed at least 50% less often than No BP with disjoint 95% "
+       "intervals. Success, drops (share of episodes) and aborts (per episode) say what a lower "
+       "share cost: a dropped dish ends its episode, so the person has less to correct.\n\n"
+    << "| run | git | started (UTC) | episodes |\n|---|---|---|---|\n";
+  for (const auto& [label, run] : runs) {
+    const nlohmann::json record = run.value("run", nlohmann::json::object());
+    o << "| " << label << " | " << record.value("git", std::string("?")).substr(0, 7) << " | "
+      << record.value("started_utc", std::string("?")) << " | " << run.value("episodes", 0)
+      << " |\n";
+  }
+  for (const char* phase : {"rinse", "scrub"}) {
+    std::ostringstream t;
+    int compared = 0, met = 0, met_without_drops = 0, disjoint_less = 0;
+    double best = -1e300;  // the largest reduction among rows dropping under 5% of the dishes
+    std::string best_row;
+    for (const auto& [label, rows] : all) {
+      const Row* base = nullptr;
+      for (const Row& r : rows)
+        if (r.phase == phase && r.condition == "no_bp") base = &r;
+      for (const Row& r : rows) {
+        if (r.phase != phase) continue;
+        std::string change = "-", verdict = "-";
+        if (base && &r != base) {
+          ++compared;
+          const bool disjoint = r.share_hi < base->share_lo || base->share_hi < r.share_lo;
+          const double reduction = base->share > 0 ? 1.0 - r.share / base->share : 0.0;
+          change = (reduction >= 0 ? "-" : "+") + Percent(std::abs(reduction));
+          const bool goal = disjoint && reduction >= 0.5;
+          met += goal;
+          met_without_drops += goal && r.dropped < 0.05;
+          disjoint_less += disjoint && reduction > 0;
+          if (r.dropped < 0.05 && reduction > best) {
+            best = reduction;
+            best_row = label + " " + r.condition + " / " + r.solver + " (" + change + ", " +
+                       (disjoint ? "disjoint" : "overlapping") + ")";
+          }
+          verdict = goal       ? "**met**"
+                    : disjoint ? (reduction > 0 ? "less, < 50%" : "more")
+                               : "overlap";
+        } else if (!base) {
+          verdict = "no No BP row";
+        }
+        t << "| " << label << " | " << r.condition << " | " << r.solver << " | " << r.episodes
+          << " | " << Percent(r.episodes ? static_cast<double>(r.successes) / r.episodes : 0.0)
+          << " | " << Share(r) << " | " << change << " | " << verdict << " | " << Percent(r.dropped)
+          << " | " << Fixed(r.aborts, 2) << " |\n";
+      }
+    }
+    if (t.str().empty()) continue;
+    o << "\n## " << phase << "\n\n"
+      << "| run | condition | solver | episodes | success | person's share [95%] | vs No BP | goal "
+         "| drops | aborts |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|\n"
+      << t.str() << "\nRows against a No BP row: " << compared << "; meeting the goal: " << met
+      << " (" << met_without_drops << " of them dropping under 5% of the dishes); less often "
+      << "with disjoint intervals: " << disjoint_less << ".";
+    if (!best_row.empty())
+      o << " The largest reduction among rows dropping under 5% of the dishes: " << best_row << ".";
+    o << "\n";
+  }
+  return o.str();
+}
+
+}  // namespace assistopt::experiments
