@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <memory>
 #include <numeric>
 #include <stdexcept>
 
@@ -255,17 +257,27 @@ BatchTrainer::~BatchTrainer() = default;
 
 namespace {
 
+// The engines of precision S among `engines`, stepped in lockstep; their losses go to the same
+// places of *terms.
 template <typename S>
-std::vector<LossTerms> StepLockstepAs(const std::vector<BatchTrainer::Engine*>& engines,
-                                      const std::vector<std::vector<const StepMatrix*>>& batches,
-                                      const std::vector<Rng*>& noise_rngs) {
+void StepLockstepAs(const std::vector<BatchTrainer::Engine*>& engines,
+                    const std::vector<std::vector<const StepMatrix*>>& batches,
+                    const std::vector<Rng*>& noise_rngs, std::vector<LossTerms>* terms) {
   std::vector<TypedEngine<S>*> typed;
-  for (BatchTrainer::Engine* e : engines) {
-    auto* t = dynamic_cast<TypedEngine<S>*>(e);
-    if (!t) throw std::invalid_argument("StepLockstep: the trainers differ in precision");
+  std::vector<std::vector<const StepMatrix*>> typed_batches;
+  std::vector<Rng*> typed_rngs;
+  std::vector<size_t> where;
+  for (size_t k = 0; k < engines.size(); ++k) {
+    auto* t = dynamic_cast<TypedEngine<S>*>(engines[k]);
+    if (!t) continue;
     typed.push_back(t);
+    typed_batches.push_back(batches[k]);
+    typed_rngs.push_back(noise_rngs[k]);
+    where.push_back(k);
   }
-  return TypedEngine<S>::StepLockstep(typed, batches, noise_rngs);
+  if (typed.empty()) return;
+  const std::vector<LossTerms> got = TypedEngine<S>::StepLockstep(typed, typed_batches, typed_rngs);
+  for (size_t i = 0; i < where.size(); ++i) (*terms)[where[i]] = got[i];
 }
 
 }  // namespace
@@ -279,12 +291,13 @@ std::vector<LossTerms> BatchTrainer::StepLockstep(
                                 std::to_string(batches.size()) + " batches and " +
                                 std::to_string(noise_rngs.size()) + " noise streams");
   }
-  if (trainers.empty()) return {};
   std::vector<Engine*> engines;
   for (BatchTrainer* t : trainers) engines.push_back(t->engine_.get());
-  if (dynamic_cast<TypedEngine<float>*>(engines[0]))
-    return StepLockstepAs<float>(engines, batches, noise_rngs);
-  return StepLockstepAs<double>(engines, batches, noise_rngs);
+  // Each precision's trainers in their own lockstep (their passes are different code).
+  std::vector<LossTerms> terms(trainers.size());
+  StepLockstepAs<float>(engines, batches, noise_rngs, &terms);
+  StepLockstepAs<double>(engines, batches, noise_rngs, &terms);
+  return terms;
 }
 
 LossTerms BatchTrainer::Step(const std::vector<const StepMatrix*>& batch, Rng* noise_rng) {
@@ -318,130 +331,161 @@ LossTerms Accumulate(const LossTerms& a, const LossTerms& b, double wb) {
 
 }  // namespace
 
-// Long on purpose (~150 lines): one epoch loop whose batches, validation, patience,
-// snapshot selection and checkpoints share the loop's state; the passes themselves
-// (forward, backward, Adam) are separate functions.
-TrainingResult Trainer::Train(AutoregressiveModel model, const Dataset& data) const {
-  if (data.episodes.empty()) throw std::invalid_argument("trainer: the dataset has no episodes");
-  // A model learns transitions: an empty or one-row episode has none, and trained on
-  // silently it gave a "validation loss 0.00000" (issue 15 D9).
-  for (size_t i = 0; i < data.episodes.size(); ++i)
-    if (data.episodes[i].x.rows() < 2)
-      throw std::invalid_argument("trainer: episode " + std::to_string(i) + " has " +
-                                  std::to_string(data.episodes[i].x.rows()) +
-                                  " rows; at least 2 (one transition) are needed");
-  if (data.layout != model.layout()) {
-    throw std::invalid_argument("trainer: dataset layout " + data.layout.Describe() +
-                                " differs from the model's " + model.layout().Describe());
-  }
-  data.Validate();
-  const auto start = std::chrono::steady_clock::now();
-  Rng rng(options_.seed ^ 0x9e3779b97f4a7c15ULL);
-
-  // Normalise once; split by episode.
-  std::vector<StepMatrix> normalized;
-  normalized.reserve(data.episodes.size());
-  for (const auto& e : data.episodes) normalized.push_back(model.normalizer().Normalize(e.x));
-  std::vector<int> order(normalized.size());
-  std::iota(order.begin(), order.end(), 0);
-  Shuffle(order, rng);
-  int n_val = 0;
-  if (options_.validation_fraction > 0.0 && order.size() >= 2) {
-    n_val = std::max(1, static_cast<int>(std::lround(options_.validation_fraction * order.size())));
-    n_val = std::min<int>(n_val, static_cast<int>(order.size()) - 1);
-  }
-  std::vector<int> val_idx(order.end() - n_val, order.end());
-  std::vector<int> train_idx(order.begin(), order.end() - n_val);
-
-  TrainingResult result{model, {}, 0, 0.0, 0.0, {}, false, static_cast<int>(train_idx.size()),
-                        n_val};
-  const bool by_score = static_cast<bool>(options_.snapshot_score);
-  // With a score: the lowest-loss weights, kept aside as the fallback when no snapshot gets scored.
-  int loss_best_epoch = 0;
-  Eigen::VectorXd loss_best_weights;
-  double best_score = -std::numeric_limits<double>::infinity();
-  // Scores the current weights; keeps them when they beat every earlier snapshot.
-  auto score_snapshot = [&](int epoch) {
-    if (!by_score) return;
-    const double v = options_.snapshot_score(model);
-    result.scores.emplace_back(epoch, v);
-    if (std::isfinite(v) && v > best_score) {
-      best_score = v;
-      result.best_epoch = epoch;
-      result.model.mutable_weights().flat() = model.weights().flat();
+// One model's training, a batch at a time: what Trainer::Train runs in a loop, and what
+// TrainInLockstep runs for several models side by side (their steps in lockstep).
+class TrainingRun {
+ public:
+  TrainingRun(const TrainerOptions& options, AutoregressiveModel model, const Dataset& data)
+      : options_(options), model_(std::move(model)), result_{model_, {},    0, 0.0, 0.0,
+                                                             {},     false, 0, 0} {
+    if (data.episodes.empty()) throw std::invalid_argument("trainer: the dataset has no episodes");
+    // A model learns transitions: an empty or one-row episode has none, and trained on
+    // silently it gave a "validation loss 0.00000" (issue 15 D9).
+    for (size_t i = 0; i < data.episodes.size(); ++i)
+      if (data.episodes[i].x.rows() < 2)
+        throw std::invalid_argument("trainer: episode " + std::to_string(i) + " has " +
+                                    std::to_string(data.episodes[i].x.rows()) +
+                                    " rows; at least 2 (one transition) are needed");
+    if (data.layout != model_.layout()) {
+      throw std::invalid_argument("trainer: dataset layout " + data.layout.Describe() +
+                                  " differs from the model's " + model_.layout().Describe());
     }
-  };
-  BatchTrainer step(&model, options_);
-  double best = std::numeric_limits<double>::infinity();
-  int since_best = 0;
-  std::vector<const StepMatrix*> batch;
-  auto evaluate = [&](const std::vector<int>& idx) {
+    data.Validate();
+    start_ = std::chrono::steady_clock::now();
+    // Normalise once; split by episode.
+    normalized_.reserve(data.episodes.size());
+    for (const auto& e : data.episodes) normalized_.push_back(model_.normalizer().Normalize(e.x));
+    std::vector<int> order(normalized_.size());
+    std::iota(order.begin(), order.end(), 0);
+    Shuffle(order, rng_);
+    int n_val = 0;
+    if (options_.validation_fraction > 0.0 && order.size() >= 2) {
+      n_val = std::max(1, static_cast<int>(std::lround(options_.validation_fraction *
+                                                       static_cast<double>(order.size()))));
+      n_val = std::min<int>(n_val, static_cast<int>(order.size()) - 1);
+    }
+    val_idx_.assign(order.end() - n_val, order.end());
+    train_idx_.assign(order.begin(), order.end() - n_val);
+    result_.train_episodes = static_cast<int>(train_idx_.size());
+    result_.validation_episodes = n_val;
+    step_ = std::make_unique<BatchTrainer>(&model_, options_);
+    done_ = options_.epochs < 1;
+  }
+  TrainingRun(const TrainingRun&) = delete;
+  TrainingRun& operator=(const TrainingRun&) = delete;
+
+  bool Done() const { return done_; }
+  BatchTrainer* trainer() { return step_.get(); }
+  Rng* noise() { return &rng_; }
+
+  // The next batch of the current epoch; the first of an epoch shuffles the episodes first.
+  const std::vector<const StepMatrix*>& NextBatch() {
+    if (next_ == 0) Shuffle(train_idx_, rng_);
+    batch_.clear();
+    for (size_t k = next_; k < std::min(train_idx_.size(), next_ + options_.batch_size); ++k)
+      batch_.push_back(&normalized_[train_idx_[k]]);
+    next_ += options_.batch_size;
+    return batch_;
+  }
+
+  // The loss of the batch NextBatch gave, once it was stepped; after an epoch's last batch,
+  // the epoch's end (validation, the best weights, patience, snapshots, checkpoints).
+  void Stepped(const LossTerms& terms) {
+    train_sum_ = Accumulate(train_sum_, terms, 1.0);
+    ++batches_;
+    if (next_ < train_idx_.size()) return;
+    EndEpoch();
+    next_ = 0;
+    train_sum_ = {};
+    batches_ = 0;
+    if (++epoch_ > options_.epochs) done_ = true;
+  }
+
+  TrainingResult Finish() {
+    // No snapshot scored (the loss went non-finite first): the lowest-loss weights.
+    if (by_score_ && result_.best_epoch == 0 && loss_best_epoch_ > 0) {
+      result_.best_epoch = loss_best_epoch_;
+      result_.model.mutable_weights().flat() = loss_best_weights_;
+    }
+    if (result_.best_epoch == 0) result_.model.mutable_weights().flat() = model_.weights().flat();
+    result_.best_validation_loss = best_;
+    result_.best_score = by_score_ ? best_score_ : 0.0;
+    if (!options_.checkpoint_path.empty()) SaveModel(result_.model, options_.checkpoint_path);
+    return std::move(result_);
+  }
+
+ private:
+  LossTerms Evaluate(const std::vector<int>& idx) {
     LossTerms sum;
     double total_steps = 0;
+    std::vector<const StepMatrix*> batch;
     for (size_t i = 0; i < idx.size(); i += options_.batch_size) {
       batch.clear();
       double steps = 0;
       for (size_t k = i; k < std::min(idx.size(), i + options_.batch_size); ++k) {
-        batch.push_back(&normalized[idx[k]]);
-        steps += std::max<Eigen::Index>(0, normalized[idx[k]].rows() - 1);
+        batch.push_back(&normalized_[idx[k]]);
+        steps += static_cast<double>(std::max<Eigen::Index>(0, normalized_[idx[k]].rows() - 1));
       }
-      sum = Accumulate(sum, step.Evaluate(batch), steps);
+      sum = Accumulate(sum, step_->Evaluate(batch), steps);
       total_steps += steps;
     }
     return total_steps > 0 ? Accumulate(LossTerms{}, sum, 1.0 / total_steps) : sum;
-  };
+  }
 
-  for (int epoch = 1; epoch <= options_.epochs; ++epoch) {
-    Shuffle(train_idx, rng);
-    LossTerms train_sum;
-    int batches = 0;
-    for (size_t i = 0; i < train_idx.size(); i += options_.batch_size) {
-      batch.clear();
-      for (size_t k = i; k < std::min(train_idx.size(), i + options_.batch_size); ++k) {
-        batch.push_back(&normalized[train_idx[k]]);
-      }
-      train_sum = Accumulate(train_sum, step.Step(batch, &rng), 1.0);
-      ++batches;
+  // Scores the current weights; keeps them when they beat every earlier snapshot.
+  void ScoreSnapshot(int epoch) {
+    if (!by_score_) return;
+    const double v = options_.snapshot_score(model_);
+    result_.scores.emplace_back(epoch, v);
+    if (std::isfinite(v) && v > best_score_) {
+      best_score_ = v;
+      result_.best_epoch = epoch;
+      result_.model.mutable_weights().flat() = model_.weights().flat();
     }
+  }
+
+  void EndEpoch() {
+    const int epoch = epoch_;
     EpochRecord record;
     record.epoch = epoch;
-    record.train = Accumulate(LossTerms{}, train_sum, batches ? 1.0 / batches : 0.0);
-    record.validation = n_val > 0 ? evaluate(val_idx) : LossTerms{};
+    record.train = Accumulate(LossTerms{}, train_sum_, batches_ ? 1.0 / batches_ : 0.0);
+    record.validation = val_idx_.empty() ? LossTerms{} : Evaluate(val_idx_);
     record.seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    result.history.push_back(record);
-    const double score = n_val > 0 ? record.validation.total : record.train.total;
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    result_.history.push_back(record);
+    const double score = val_idx_.empty() ? record.train.total : record.validation.total;
     if (!std::isfinite(score)) {
       // Nothing finite to keep is an error, not an all-NaN model that loads and runs
       // (issue 15 D2: learning_rate .inf "kept the best weights" that never existed).
-      if (result.best_epoch == 0) {
+      if (result_.best_epoch == 0) {
         throw std::runtime_error(
             "trainer: the loss is " + std::to_string(score) + " at epoch " + std::to_string(epoch) +
             " and no epoch gave a finite one: no model to keep (learning_rate " +
             std::to_string(options_.adam.learning_rate) + " too large?)");
       }
       std::fprintf(stderr, "trainer: loss became %f at epoch %d; keeping the weights of epoch %d\n",
-                   score, epoch, result.best_epoch);
-      break;
+                   score, epoch, result_.best_epoch);
+      done_ = true;
+      return;
     }
-    if (score < best) {
-      best = score;
-      since_best = 0;
-      if (by_score) {
-        loss_best_epoch = epoch;
-        loss_best_weights = model.weights().flat();
+    if (score < best_) {
+      best_ = score;
+      since_best_ = 0;
+      if (by_score_) {
+        loss_best_epoch_ = epoch;
+        loss_best_weights_ = model_.weights().flat();
       } else {
-        result.best_epoch = epoch;
-        result.model.mutable_weights().flat() = model.weights().flat();
+        result_.best_epoch = epoch;
+        result_.model.mutable_weights().flat() = model_.weights().flat();
       }
     } else {
-      ++since_best;
+      ++since_best_;
     }
-    const bool stopping = options_.patience > 0 && since_best >= options_.patience;
+    const bool stopping = options_.patience > 0 && since_best_ >= options_.patience;
     if (epoch % options_.score_every == 0 || epoch == options_.epochs || stopping)
-      score_snapshot(epoch);
+      ScoreSnapshot(epoch);
     if (!options_.checkpoint_path.empty() && epoch % options_.checkpoint_every == 0) {
-      SaveModel(result.model, options_.checkpoint_path);
+      SaveModel(result_.model, options_.checkpoint_path);
     }
     if (options_.progress_every > 0 &&
         (epoch % options_.progress_every == 0 || epoch == options_.epochs)) {
@@ -449,26 +493,92 @@ TrainingResult Trainer::Train(AutoregressiveModel model, const Dataset& data) co
           stderr,
           "\rtrain: epoch %d/%d  loss %.5f (s %.4f u %.4f p %.4f)  val %.5f  best@%d  %.1fs   ",
           epoch, options_.epochs, record.train.total, record.train.s, record.train.u,
-          record.train.p, record.validation.total, result.best_epoch, record.seconds);
+          record.train.p, record.validation.total, result_.best_epoch, record.seconds);
       if (epoch == options_.epochs) std::fprintf(stderr, "\n");
     }
     if (stopping) {
-      result.stopped_early = true;
+      result_.stopped_early = true;
       if (options_.progress_every > 0)
         std::fprintf(stderr, "\ntrain: early stop at epoch %d\n", epoch);
-      break;
+      done_ = true;
     }
   }
-  // No snapshot scored (the loss went non-finite first): the lowest-loss weights.
-  if (by_score && result.best_epoch == 0 && loss_best_epoch > 0) {
-    result.best_epoch = loss_best_epoch;
-    result.model.mutable_weights().flat() = loss_best_weights;
+
+  const TrainerOptions options_;  // a copy: the run may outlive the options it was given
+  AutoregressiveModel model_;     // the weights being trained (step_ points at them)
+  Rng rng_{options_.seed ^ 0x9e3779b97f4a7c15ULL};  // split, shuffles and input noise
+  std::chrono::steady_clock::time_point start_;
+  std::vector<StepMatrix> normalized_;
+  std::vector<int> val_idx_, train_idx_;
+  TrainingResult result_;
+  std::unique_ptr<BatchTrainer> step_;
+  std::vector<const StepMatrix*> batch_;
+  const bool by_score_ = static_cast<bool>(options_.snapshot_score);
+  // With a score: the lowest-loss weights, kept aside as the fallback when no snapshot gets
+  // scored.
+  int loss_best_epoch_ = 0;
+  Eigen::VectorXd loss_best_weights_;
+  double best_score_ = -std::numeric_limits<double>::infinity();
+  double best_ = std::numeric_limits<double>::infinity();
+  int since_best_ = 0;
+  int epoch_ = 1;    // the epoch being run
+  size_t next_ = 0;  // the next batch's first index into train_idx_
+  LossTerms train_sum_;
+  int batches_ = 0;
+  bool done_ = false;
+};
+
+TrainingResult Trainer::Train(AutoregressiveModel model, const Dataset& data) const {
+  TrainingRun run(options_, std::move(model), data);
+  while (!run.Done()) {
+    const std::vector<const StepMatrix*>& batch = run.NextBatch();
+    run.Stepped(run.trainer()->Step(batch, run.noise()));
   }
-  if (result.best_epoch == 0) result.model.mutable_weights().flat() = model.weights().flat();
-  result.best_validation_loss = best;
-  result.best_score = by_score ? best_score : 0.0;
-  if (!options_.checkpoint_path.empty()) SaveModel(result.model, options_.checkpoint_path);
-  return result;
+  return run.Finish();
+}
+
+std::vector<TrainingResult> TrainInLockstep(const std::vector<TrainerOptions>& options,
+                                            const std::vector<const Dataset*>& data) {
+  if (options.size() != data.size()) {
+    throw std::invalid_argument("TrainInLockstep: " + std::to_string(options.size()) +
+                                " option sets and " + std::to_string(data.size()) + " datasets");
+  }
+  std::vector<Trainer> trainers;  // validates every option set first
+  for (const TrainerOptions& o : options) trainers.emplace_back(o);
+  std::vector<std::unique_ptr<TrainingRun>> runs;
+  for (size_t k = 0; k < data.size(); ++k) {
+    if (!data[k])
+      throw std::invalid_argument("TrainInLockstep: dataset " + std::to_string(k) + " is null");
+    const Dataset& d = *data[k];
+    if (d.episodes.empty()) throw std::invalid_argument("trainer: the dataset has no episodes");
+    d.Validate();
+    AutoregressiveModel model(d.layout, Normalizer::Fit(d), trainers[k].options().hidden,
+                              trainers[k].options().seed);
+    runs.push_back(std::make_unique<TrainingRun>(trainers[k].options(), std::move(model), d));
+  }
+  std::vector<BatchTrainer*> stepping;
+  std::vector<std::vector<const StepMatrix*>> batches;
+  std::vector<Rng*> noise;
+  std::vector<TrainingRun*> live;
+  while (true) {
+    stepping.clear();
+    batches.clear();
+    noise.clear();
+    live.clear();
+    for (auto& r : runs) {
+      if (r->Done()) continue;
+      live.push_back(r.get());
+      batches.push_back(r->NextBatch());
+      stepping.push_back(r->trainer());
+      noise.push_back(r->noise());
+    }
+    if (live.empty()) break;
+    const std::vector<LossTerms> terms = BatchTrainer::StepLockstep(stepping, batches, noise);
+    for (size_t k = 0; k < live.size(); ++k) live[k]->Stepped(terms[k]);
+  }
+  std::vector<TrainingResult> results;
+  for (auto& r : runs) results.push_back(r->Finish());
+  return results;
 }
 
 }  // namespace assistopt::core

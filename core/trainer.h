@@ -101,8 +101,8 @@ class BatchTrainer {
   // null), run in lockstep: each phase of every trainer before the next phase, the recurrent
   // passes one time step of every trainer at a time. Each trainer ends exactly as its own Step
   // would leave it (the same bits). This is the batched trainer of issue 13: independent models
-  // share no operand, so the lockstep can only overlap one model's work with another's. All
-  // trainers must share one precision (std::invalid_argument otherwise).
+  // share no operand, so the lockstep can only overlap one model's work with another's.
+  // Trainers of different precisions are stepped in one lockstep per precision.
   static std::vector<LossTerms> StepLockstep(
       const std::vector<BatchTrainer*>& trainers,
       const std::vector<std::vector<const StepMatrix*>>& batches,
@@ -131,5 +131,13 @@ class Trainer {
  private:
   TrainerOptions options_;
 };
+
+// Trains model k as Trainer(options[k]).Train(*data[k]) does, bit for bit, all on this thread
+// with the models' steps in lockstep (BatchTrainer::StepLockstep): the batched trainer of
+// issue 13, measured against one model per core in experiments/bench (BM_TrainToyModels). Each
+// model stops at its own epoch. Throws std::invalid_argument as Train does, naming the list
+// sizes when they differ.
+std::vector<TrainingResult> TrainInLockstep(const std::vector<TrainerOptions>& options,
+                                            const std::vector<const Dataset*>& data);
 
 }  // namespace assistopt::core

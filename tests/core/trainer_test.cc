@@ -291,16 +291,80 @@ TEST(BatchTrainer, StepsInLockstepGiveEachModelItsOwnStepsBits) {
   }
 }
 
-TEST(BatchTrainer, StepsInLockstepRefuseMixedPrecisionsAndMismatchedLists) {
+// The lockstep training loop: each model as its own Train gives it, bit for bit, with models
+// that stop at different epochs (patience), one kept by a snapshot score, one with input noise.
+TEST(TrainInLockstep, GivesEachModelItsOwnTrainingsBits) {
+  const Dataset a = testing::SyntheticDataset(12, 10, 2), b = testing::SyntheticDataset(9, 14, 5);
+  std::vector<TrainerOptions> options(3);
+  for (TrainerOptions& o : options) {
+    o.hidden = 6;
+    o.epochs = 30;
+  }
+  options[0].seed = 3;
+  options[0].patience = 4;
+  options[1].seed = 4;
+  options[1].u_noise_std = 0.2;
+  options[1].snapshot_score = [](const AutoregressiveModel& m) {
+    return -m.weights().flat().squaredNorm();
+  };
+  options[1].score_every = 3;
+  options[2].seed = 5;
+  options[2].precision = Precision::kDouble;
+  const std::vector<const Dataset*> data = {&a, &b, &a};
+  const std::vector<TrainingResult> together = TrainInLockstep(options, data);
+  ASSERT_EQ(together.size(), 3u);
+  for (size_t k = 0; k < 3; ++k) {
+    const TrainingResult alone = Trainer(options[k]).Train(*data[k]);
+    EXPECT_EQ(together[k].model.weights().flat(), alone.model.weights().flat()) << k;
+    ASSERT_EQ(together[k].history.size(), alone.history.size()) << k;
+    for (size_t e = 0; e < alone.history.size(); ++e) {
+      EXPECT_EQ(together[k].history[e].train.total, alone.history[e].train.total) << k << " " << e;
+      EXPECT_EQ(together[k].history[e].validation.total, alone.history[e].validation.total)
+          << k << " " << e;
+    }
+    EXPECT_EQ(together[k].best_epoch, alone.best_epoch) << k;
+    EXPECT_EQ(together[k].best_validation_loss, alone.best_validation_loss) << k;
+    EXPECT_EQ(together[k].scores, alone.scores) << k;
+    EXPECT_EQ(together[k].stopped_early, alone.stopped_early) << k;
+  }
+  EXPECT_FALSE(together[1].scores.empty());
+}
+
+TEST(TrainInLockstep, RefusesMismatchedListsAndBadOptionsNamingThem) {
+  const Dataset a = testing::SyntheticDataset(4, 6, 1);
+  std::vector<TrainerOptions> options(2);
+  try {
+    TrainInLockstep(options, {&a});
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("2 option sets and 1 datasets"), std::string::npos)
+        << e.what();
+  }
+  options[1].batch_size = 0;
+  EXPECT_THROW(TrainInLockstep(options, {&a, &a}), std::invalid_argument);
+  options[1].batch_size = 4;
+  EXPECT_THROW(TrainInLockstep(options, {&a, nullptr}), std::invalid_argument);
+  EXPECT_TRUE(TrainInLockstep({}, {}).empty());
+}
+
+TEST(BatchTrainer, StepsInLockstepMixPrecisionsAndRefuseMismatchedLists) {
   const Layout layout = testing::MakeLayout(2, 1, 2);
   AutoregressiveModel a = testing::RandomModel(layout, 5, 1),
                       b = testing::RandomModel(layout, 5, 2);
+  AutoregressiveModel a_alone = a, b_alone = b;
   TrainerOptions f_options, d_options;
   d_options.precision = Precision::kDouble;
   BatchTrainer ta(&a, f_options), tb(&b, d_options);
+  Rng rng(3);
+  const std::vector<StepMatrix> episodes = RandomEpisodes(layout, {7, 5}, 3, 1, rng);
+  const std::vector<const StepMatrix*> batch = {&episodes[0], &episodes[1]};
+  const std::vector<LossTerms> got =
+      BatchTrainer::StepLockstep({&ta, &tb}, {batch, batch}, {nullptr, nullptr});
+  EXPECT_EQ(got[0].total, BatchTrainer(&a_alone, f_options).Step(batch, nullptr).total);
+  EXPECT_EQ(got[1].total, BatchTrainer(&b_alone, d_options).Step(batch, nullptr).total);
+  EXPECT_EQ(a.weights().flat(), a_alone.weights().flat());
+  EXPECT_EQ(b.weights().flat(), b_alone.weights().flat());
   const std::vector<std::vector<const StepMatrix*>> two(2);
-  EXPECT_THROW(BatchTrainer::StepLockstep({&ta, &tb}, two, {nullptr, nullptr}),
-               std::invalid_argument);
   try {
     BatchTrainer::StepLockstep({&ta, &ta}, two, {nullptr});
     FAIL() << "a missing noise stream was accepted";
