@@ -53,8 +53,9 @@ void BM_TrainToyModels(benchmark::State& state) {
     });
     for (long long e : epochs_of) epochs += e;
   }
-  state.counters["models_per_min"] = benchmark::Counter(
-      60.0 * kModels * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  // Models per second of wall time (x 60: per minute).
+  state.counters["models_per_s"] = benchmark::Counter(
+      kModels * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["epochs"] =
       static_cast<double>(epochs) / static_cast<double>(std::max<int64_t>(1, state.iterations()));
 }
