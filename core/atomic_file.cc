@@ -89,7 +89,9 @@ void WriteFileAtomically(const std::string& path, std::string_view contents) {
   }
 }
 
-std::string ReadFile(const std::string& path) {
+namespace {
+
+std::string ReadWhole(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot open '" + path + "'");
   std::ostringstream os;
@@ -97,6 +99,10 @@ std::string ReadFile(const std::string& path) {
   if (in.bad()) throw std::runtime_error("cannot read '" + path + "'");
   return os.str();
 }
+
+}  // namespace
+
+std::string ReadFile(const std::string& path) { return ReadRegularFile(path, kMaxReadFileBytes); }
 
 std::string ReadRegularFile(const std::string& path, unsigned long long max_bytes) {
   std::error_code ec;
@@ -110,7 +116,7 @@ std::string ReadRegularFile(const std::string& path, unsigned long long max_byte
   if (size > max_bytes)
     throw std::runtime_error("'" + path + "' has " + std::to_string(size) + " bytes, more than " +
                              std::to_string(max_bytes));
-  return ReadFile(path);
+  return ReadWhole(path);
 }
 
 }  // namespace assistopt::core

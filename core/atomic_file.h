@@ -15,7 +15,11 @@ namespace assistopt::core {
 // host whose process no longer exists (a shared folder's other hosts keep theirs).
 void WriteFileAtomically(const std::string& path, std::string_view contents);
 
-// Reads a whole file; throws std::runtime_error naming the path.
+// Reads a whole regular file of at most kMaxReadFileBytes; throws std::runtime_error naming the
+// path. A directory, a device or a FIFO is refused before anything is read (hostile input: a
+// dataset episode linked to /dev/zero was read until memory ran out, a FIFO blocked for ever,
+// and a folder read as an empty file made a sweep's base config silently "none").
+inline constexpr unsigned long long kMaxReadFileBytes = 1ull << 31;  // 2 GiB
 std::string ReadFile(const std::string& path);
 // Reads a regular file of at most max_bytes; a directory, a device (/dev/zero), a FIFO or a
 // larger file is refused with the path and the reason, before anything is read.

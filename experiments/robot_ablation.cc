@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <iostream>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -461,7 +462,11 @@ namespace {
 // not the controller. The prepared data's report records its scene.
 void CheckTaughtInTheSameScene(const AblationConfig& config, const std::string& prepared) {
   const std::string file = prepared + "/data.json";
-  if (!fs::exists(file)) return;  // models copied without their report: nothing to compare
+  if (!fs::exists(file)) {  // models copied without their report: nothing to compare
+    std::cerr << "robot ablation: warning: no " << file
+              << ": the scene the models were taught in is not checked against this one\n";
+    return;
+  }
   nlohmann::json sim;
   try {
     sim = nlohmann::json::parse(core::ReadFile(file)).at("config").at("sim");
@@ -512,8 +517,9 @@ nlohmann::json RunAblation(const AblationConfig& config, const std::string& prep
       if (!fs::exists(file))
         throw std::runtime_error("robot ablation: no model " + file +
                                  " (run `assistopt robot prepare` into " + prepared + " first)");
-      models.emplace(std::string(robot::ToString(phase)) + std::to_string(seed),
-                     core::LoadModel(file, core::Layout::Washing()));
+      core::AutoregressiveModel model = core::LoadModel(file, core::Layout::Washing());
+      RequireModelOfPhase(model, phase, file);
+      models.emplace(std::string(robot::ToString(phase)) + std::to_string(seed), std::move(model));
     }
   // The figure episodes: the first object and seed of each phase, every condition.
   const std::vector<std::string> objects = ResolveObjects(config.objects);

@@ -224,13 +224,29 @@ void AddWashCommand(CLI::App* robot) {
                    "no_bp, bp_without_p, bp_without_u, bp_without_s, full_bp");
   wash->add_option("--solver", wa->solver, "registered solver (assistopt solvers list)");
   wash->add_option("--seed", wa->seed, "scene seed")->check(SeedValue());
-  wash->add_option("--steps", wa->steps, "2 Hz steps (0: the paper's 80 rinse / 150 scrub)");
+  wash->add_option("--steps", wa->steps, "2 Hz steps (0: the paper's 80 rinse / 150 scrub)")
+      ->check(CLI::Range(0, 100000));
   wash->add_flag("!--no-person", wa->person, "nobody watches (no ground truth of help)");
   wash->add_option("--config", wa->config, "YAML config whose washing: section sets the options");
+  // NaN passes CLI::Range (every comparison with it is false): finite and inside, or refused.
   wash->add_option("--abort-threshold", wa->abort_threshold,
-                   "abort when p_pred >= this (default: the config's, paper 0.8)");
-  wash->add_option("--max-retries", wa->max_retries,
-                   "retries after aborts (default: the config's)");
+                   "abort when p_pred >= this, in (0, 1] (default: the config's, paper 0.8)")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            double v = 0;
+            try {
+              size_t used = 0;
+              v = std::stod(text, &used);
+              if (used != text.size()) return "abort threshold '" + text + "' is not a number";
+            } catch (const std::exception&) {
+              return "abort threshold '" + text + "' is not a number";
+            }
+            if (!(v > 0.0 && v <= 1.0)) return "abort threshold " + text + " is outside (0, 1]";
+            return "";
+          },
+          "(0, 1]"));
+  wash->add_option("--max-retries", wa->max_retries, "retries after aborts (default: the config's)")
+      ->check(CLI::Range(0, 100));
   wash->add_option("--out", wa->out, "output folder")->required()->check(OutputFolder());
   wash->callback([wa] {
     WashEpisodeSpec spec;
@@ -240,12 +256,16 @@ void AddWashCommand(CLI::App* robot) {
     spec.seed = wa->seed;
     spec.condition = robot::washing::ParseCondition(wa->condition);
     spec.solver.name = wa->solver;
+    // The whole file must be a robot config (its washing: section is what is used): another
+    // command's config (toy2d's game:, collection:, ...) is an error, not the defaults.
+    if (!wa->config.empty()) LoadPrepareConfig(wa->config);
     SimWashOptions o = wa->config.empty() ? SimWashOptions{} : LoadAblationConfig(wa->config).wash;
     o.person = wa->person;
     if (wa->abort_threshold >= 0) o.controller.abort_threshold = wa->abort_threshold;
     if (wa->max_retries >= 0) o.controller.max_retries = wa->max_retries;
     if (wa->steps > 0) o.controller.rinse_steps = o.controller.scrub_steps = wa->steps;
     const core::AutoregressiveModel model = core::LoadModel(wa->model, core::Layout::Washing());
+    RequireModelOfPhase(model, spec.phase, wa->model);
     const int n = spec.phase == robot::WashPhase::kRinse ? o.controller.rinse_steps
                                                          : o.controller.scrub_steps;
     std::vector<int> frames;

@@ -359,4 +359,12 @@ std::string WashTraceCsv(const WashEpisodeResult& r) {
   return os.str();
 }
 
+void RequireModelOfPhase(const core::AutoregressiveModel& model, robot::WashPhase phase,
+                         const std::string& file) {
+  const auto it = model.metadata().find("phase");
+  if (it == model.metadata().end() || it->second == robot::ToString(phase)) return;
+  throw std::runtime_error(file + ": the model was trained for the " + it->second +
+                           " phase (metadata 'phase'), not for " + robot::ToString(phase));
+}
+
 }  // namespace assistopt::experiments

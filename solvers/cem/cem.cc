@@ -17,10 +17,13 @@ bool CemOptions::IsValid(std::string* error) const {
     if (error) *error = why;
     return false;
   };
-  if (population < 1) return fail("population must be >= 1");
+  // Upper bounds: far beyond any use, below what would only exhaust memory (a population of
+  // 2e9 samples asked for ~30 GB) or make every sample the same bound of the box.
+  if (population < 1 || population > 1000000) return fail("population must lie in [1, 1e6]");
   if (elites < 1 || elites > population) return fail("elites must be in [1, population]");
   if (iterations < 0) return fail("iterations must be >= 0 (0 = Budget::max_iterations)");
-  if (!(initial_std > 0.0) || !std::isfinite(initial_std)) return fail("initial_std must be > 0");
+  if (!(initial_std > 0.0 && initial_std <= 1e6))
+    return fail("initial_std must lie in (0, 1e6] (times the box's width where it is finite)");
   if (!(min_std >= 0.0) || !std::isfinite(min_std)) return fail("min_std must be >= 0");
   if (!(smoothing >= 0.0 && smoothing < 1.0)) return fail("smoothing must be in [0, 1)");
   return true;
@@ -96,6 +99,7 @@ class CrossEntropy final : public core::Optimizer {
         break;
       }
       int evaluated = 0;
+      const int evaluations_before = guard.evaluations();
       for (int j = 0; j < pop; ++j) {
         auto x = samples.col(j);
         if (j == 0 && options_.include_mean) {
@@ -112,6 +116,15 @@ class CrossEntropy final : public core::Optimizer {
         evaluated = j + 1;
       }
       if (guard.StopRequested()) break;  // the guard names the reason
+      // Every sample was the point just evaluated (the guard's cache answered them all): the
+      // distribution has collapsed onto one point, typically a corner of the box, and no later
+      // generation can sample anything else. Without this stop a huge initial_std ran forever,
+      // since cached answers do not count against the evaluation budget.
+      if (guard.evaluations() == evaluations_before) {
+        termination = core::Termination::kConverged;
+        message = "every sample of iteration " + std::to_string(k + 1) + " was the same point";
+        break;
+      }
       std::iota(order.begin(), order.end(), 0);
       std::stable_sort(order.begin(), order.begin() + evaluated,
                        [&](int a, int b) { return costs[a] < costs[b]; });

@@ -19,7 +19,7 @@ bool CeresOptions::IsValid(std::string* error) const {
     if (error) *error = why;
     return false;
   };
-  if (lbfgs_rank < 1) return fail("lbfgs_rank must be >= 1");
+  if (lbfgs_rank < 1 || lbfgs_rank > 1000) return fail("lbfgs_rank must lie in [1, 1000]");
   if (!(function_tolerance >= 0.0) || !(gradient_tolerance >= 0.0) ||
       !(parameter_tolerance >= 0.0)) {
     return fail("tolerances must be >= 0");

@@ -1,6 +1,7 @@
 #include "core/atomic_file.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -25,6 +26,30 @@ TEST(AtomicFile, ReplacesContentsCreatesFoldersAndLeavesNoTemporaryFile) {
     ++files;
   }
   EXPECT_EQ(files, 1);
+}
+
+// Hostile input: a folder read as "" (a sweep's base config became "none"), /dev/zero read
+// until memory ran out, a FIFO that blocked for ever. Each is refused, naming the path.
+TEST(ReadFile, RefusesWhatIsNotARegularFileNamingIt) {
+  const fs::path dir = fs::temp_directory_path() / "assistopt_read_file_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string fifo = (dir / "fifo").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  fs::create_symlink("/dev/zero", dir / "zero.csv");
+  for (const std::string path : {dir.string(), fifo, (dir / "zero.csv").string()}) {
+    try {
+      ReadFile(path);
+      ADD_FAILURE() << path << " was read";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("'" + path + "' is not a regular file"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_THROW(ReadFile((dir / "missing").string()), std::runtime_error);
+  WriteFileAtomically((dir / "ok.txt").string(), "fine");
+  EXPECT_EQ(ReadFile((dir / "ok.txt").string()), "fine");
 }
 
 TEST(AtomicFile, TemporariesOfAKilledWriterAreRemovedByTheNextWrite) {  // issue 15 D14

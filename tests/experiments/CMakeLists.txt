@@ -39,6 +39,19 @@ if(TARGET assistopt AND ASSISTOPT_WITH_ROBOT)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/robot_collect_config_smoke.sh $<TARGET_FILE:assistopt>
                    ${PROJECT_SOURCE_DIR}/experiments/robot/checks ${CMAKE_CURRENT_BINARY_DIR}/robot_collect_config_smoke)
   set_tests_properties(robot.CollectTakesTheSceneFromItsConfig PROPERTIES LABELS robot TIMEOUT 120)
+  # Hostile input (2026-12-24): robot wash ran on with its defaults for a NaN abort threshold and
+  # for another command's config. Both are refused before any model is loaded.
+  add_test(NAME robot.WashRefusesANanAbortThreshold
+           COMMAND $<TARGET_FILE:assistopt> robot wash --phase rinse --model missing.model
+                   --abort-threshold nan --out ${CMAKE_CURRENT_BINARY_DIR}/wash_nan)
+  set_tests_properties(robot.WashRefusesANanAbortThreshold PROPERTIES LABELS robot
+                       PASS_REGULAR_EXPRESSION "abort threshold nan is outside \\(0, 1\\]")
+  add_test(NAME robot.WashRefusesAnotherCommandsConfig
+           COMMAND $<TARGET_FILE:assistopt> robot wash --phase rinse --model missing.model
+                   --config ${PROJECT_SOURCE_DIR}/experiments/toy2d/paper.yaml
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/wash_toy_config)
+  set_tests_properties(robot.WashRefusesAnotherCommandsConfig PROPERTIES LABELS robot
+                       PASS_REGULAR_EXPRESSION "paper.yaml: .*game")
 endif()
 if(TARGET assistopt AND ASSISTOPT_WITH_TOY2D)
   # The quick sweep as a 4-shard SLURM job array + merge on a single-node cluster the test

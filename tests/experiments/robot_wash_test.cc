@@ -51,6 +51,23 @@ WashEpisodeSpec Spec(WashPhase phase, Condition condition) {
   return s;
 }
 
+// Hostile input: a scrub model rinsed without a word. The phase in the model's metadata
+// (written by robot prepare) must be the episode's; a model without it is taken as it is.
+TEST(RequireModelOfPhase, RefusesAModelTrainedForTheOtherPhaseNamingTheFile) {
+  core::AutoregressiveModel m = ConstantModel(0.1);
+  EXPECT_NO_THROW(RequireModelOfPhase(m, WashPhase::kRinse, "m.model"));
+  m.metadata()["phase"] = "scrub";
+  EXPECT_NO_THROW(RequireModelOfPhase(m, WashPhase::kScrub, "m.model"));
+  try {
+    RequireModelOfPhase(m, WashPhase::kRinse, "dir/m.model");
+    FAIL() << "a scrub model was taken for a rinse";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("dir/m.model: the model was trained for the scrub phase"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(RunSimWashEpisode, SameSeedGivesTheSameEpisode) {
   const core::AutoregressiveModel model = ConstantModel(0.2);
   const WashEpisodeSpec spec = Spec(WashPhase::kRinse, Condition::kFullBp);

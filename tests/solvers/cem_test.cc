@@ -59,6 +59,23 @@ TEST(CrossEntropy, ConvergesWhenTheSpreadCollapses) {
   EXPECT_LT((u - Eigen::VectorXd::Constant(2, 0.3)).norm(), 1e-2);
 }
 
+// Found by hostile input: when every sample projects onto the point just evaluated (here a box
+// of one point and no minimum spread; there a spread of 1e308), the guard's cache answers them
+// all, the evaluation budget never runs out, and with no iteration limit the search never
+// ended. It stops once a generation evaluates nothing new.
+TEST(CrossEntropy, StopsWhenEverySampleIsThePointJustEvaluated) {
+  const testing::Quadratic f(Eigen::VectorXd::Ones(2), Eigen::VectorXd::Constant(2, 0.3));
+  CemOptions options;
+  options.min_std = 0.0;
+  Eigen::VectorXd u = Eigen::VectorXd::Constant(2, 0.5);
+  const core::Summary s =
+      MakeCem(options)->Minimize(f, testing::MakeBox(2, 0.5, 0.5), {.max_iterations = 1 << 30}, &u);
+  EXPECT_EQ(s.termination, core::Termination::kConverged) << s.message;
+  EXPECT_NE(s.message.find("was the same point"), std::string::npos) << s.message;
+  EXPECT_EQ(s.iterations, 0);
+  EXPECT_EQ(u, Eigen::VectorXd::Constant(2, 0.5));
+}
+
 TEST(CrossEntropy, RejectsInvalidOptions) {
   std::string error;
   CemOptions o;
@@ -71,6 +88,14 @@ TEST(CrossEntropy, RejectsInvalidOptions) {
   o.smoothing = 1.0;
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_THROW(MakeCem(o), std::invalid_argument);
+  o = CemOptions{};
+  o.initial_std = 1e308;
+  EXPECT_FALSE(o.IsValid(&error));
+  o = CemOptions{};
+  o.population = 2000000000;
+  o.elites = 1;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("population"), std::string::npos) << error;
   EXPECT_TRUE(CemOptions{}.IsValid(&error));
 }
 
