@@ -5,10 +5,14 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
+
+#include "core/atomic_file.h"
 
 namespace assistopt::experiments {
 
@@ -24,6 +28,10 @@ inline void RejectDuplicateKeys(const YAML::Node& node, const std::string& file,
   if (node.IsMap()) {
     std::set<std::string> seen;
     for (const auto& kv : node) {
+      if (!kv.first.IsScalar())  // `? [a, b] : 1` was a bare "yaml-cpp: bad conversion"
+        throw std::runtime_error(file + ":" + std::to_string(kv.first.Mark().line + 1) + ": " +
+                                 (prefix.empty() ? "(top level)" : prefix) +
+                                 ": a key must be a plain name, not a list or a map");
       const std::string key = kv.first.as<std::string>();
       if (!seen.insert(key).second)
         throw std::runtime_error(file + ":" + std::to_string(kv.first.Mark().line + 1) + ": " +
@@ -34,6 +42,29 @@ inline void RejectDuplicateKeys(const YAML::Node& node, const std::string& file,
     for (size_t i = 0; i < node.size(); ++i)
       RejectDuplicateKeys(node[i], file, prefix + "[" + std::to_string(i) + "]", true);
   }
+}
+
+// Reads a config file as one YAML document. What is not a readable regular file (a folder, a
+// FIFO: they failed as "basic_filebuf::underflow" or blocked), is not valid YAML, or holds more
+// than one document (a second `---` document was silently ignored) is an error naming the file.
+// `what` names the file's role in the messages ("config", "sweep").
+inline YAML::Node LoadYamlFile(const std::string& path, const std::string& what) {
+  std::string text;
+  try {
+    text = core::ReadRegularFile(path, 64ull << 20);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(path + ": cannot open the " + what + " file (" + e.what() + ")");
+  }
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(text);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path + ": not valid YAML: " + e.what());
+  }
+  if (documents.size() > 1)
+    throw std::runtime_error(path + ": " + std::to_string(documents.size()) +
+                             " YAML documents (---); a " + what + " file is one");
+  return documents.empty() ? YAML::Node() : documents.front();
 }
 
 class Section {
@@ -56,6 +87,17 @@ class Section {
   void Get(const std::string& key, T* out) {
     seen_.insert(key);
     if (!node_ || !node_[key]) return;
+    const YAML::Node value = node_[key];
+    // A map read whole (solver options): a repeated key inside is as wrong as anywhere else.
+    RejectDuplicateKeys(value, file_, Key(key), true);
+    if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+      // yaml-cpp reads 010 as octal 8: a leading zero is an error, not a silent 8.
+      const std::string text = value.IsScalar() ? value.Scalar() : std::string();
+      const size_t digit = text.find_first_not_of("+-");
+      if (digit != std::string::npos && text.size() > digit + 1 && text[digit] == '0' &&
+          std::isdigit(static_cast<unsigned char>(text[digit + 1])))
+        Fail(Key(key), "'" + text + "' has a leading 0 (YAML would read it as octal)");
+    }
     try {
       *out = node_[key].as<T>();
     } catch (const YAML::Exception& e) {

@@ -283,12 +283,7 @@ nlohmann::json SceneConfigJson(const robot::sim::SimOptions& sim, double torso_l
 }
 
 PrepareConfig LoadPrepareConfig(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(path + ": " + e.what());
-  }
+  const YAML::Node root = LoadYamlFile(path, "config");
   PrepareConfig c;
   c.other_person = DefaultOtherPerson();
   YamlReader r(Section(root, path, ""));
@@ -309,12 +304,7 @@ nlohmann::json PrepareConfigJson(const PrepareConfig& config) {
 }
 
 AblationConfig LoadAblationConfig(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(path + ": " + e.what());
-  }
+  const YAML::Node root = LoadYamlFile(path, "config");
   AblationConfig c = DefaultAblationConfig();
   YamlReader r(Section(root ? root["washing"] : YAML::Node(), path, "washing"));
   BindAblation(r, c);

@@ -196,14 +196,7 @@ bool SweepConfig::IsValid(std::string* error) const {
 }
 
 SweepConfig LoadSweepConfig(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw std::runtime_error(path + ": cannot open the sweep file");
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(path + ": not valid YAML: " + e.what());
-  }
+  const YAML::Node root = LoadYamlFile(path, "sweep");
   RejectDuplicateKeys(root, path, "", /*recursive=*/true);
   CheckKeys(root, path, "", {"base", "seeds", "training_seeds", "jobs", "methods"});
   SweepConfig c;

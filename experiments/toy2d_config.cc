@@ -126,14 +126,7 @@ Toy2dExperimentConfig FromYaml(const YAML::Node& root, const std::string& path) 
 }  // namespace
 
 Toy2dExperimentConfig LoadToy2dConfig(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw std::runtime_error(path + ": cannot open the config file");
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(path + ": not valid YAML: " + e.what());
-  }
+  const YAML::Node root = LoadYamlFile(path, "config");
   return FromYaml(root, path);
 }
 

@@ -118,6 +118,28 @@ TEST(Toy2dConfig, ADuplicateKeyIsAnErrorWithItsLine) {
   EXPECT_NE(e.find("bad.yaml:3: training: duplicate key"), std::string::npos) << e;
 }
 
+// Hostile input (2026-12-24): each of these ran on with rc 0 or failed naming no file.
+TEST(Toy2dConfig, SecondDocumentsOctalNumbersListKeysAndFoldersAreErrorsNamingTheFile) {
+  std::string e = ConfigError("game:\n  dt: 0.1\n---\ngame:\n  dt: 0\n");
+  EXPECT_NE(e.find("bad.yaml: 2 YAML documents"), std::string::npos) << e;
+  e = ConfigError("game:\n  max_steps: 010\n");
+  EXPECT_NE(e.find("bad.yaml: game.max_steps: '010' has a leading 0"), std::string::npos) << e;
+  e = ConfigError("? [a, b]\n: 1\n");
+  EXPECT_NE(e.find("bad.yaml:1: (top level): a key must be a plain name"), std::string::npos) << e;
+  e = ConfigError("evaluation:\n  solver_options: {epsilon: 4.0, epsilon: 5.0}\n");
+  EXPECT_NE(e.find("evaluation.solver_options.epsilon: duplicate key"), std::string::npos) << e;
+  EXPECT_TRUE(ConfigError("game:\n  max_steps: 10\n  dt: 0.05\n").empty());  // still fine
+  const std::string folder = TempDir("config_folder");
+  try {
+    LoadToy2dConfig(folder);
+    FAIL() << "a folder was read as a config";
+  } catch (const std::runtime_error& x) {
+    EXPECT_NE(std::string(x.what()).find(folder + ": cannot open the config file"),
+              std::string::npos)
+        << x.what();
+  }
+}
+
 TEST(Toy2dConfig, SolverAndBetasAreCheckedBeforeAnyWork) {  // issue 15 D5
   std::string e = ConfigError("evaluation:\n  solver: adam\n");
   EXPECT_NE(e.find("evaluation.solver"), std::string::npos) << e;
