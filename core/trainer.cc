@@ -33,7 +33,8 @@ bool TrainerOptions::IsValid(std::string* error) const {
   if (!(adam.beta1 >= 0.0 && adam.beta1 < 1.0 && adam.beta2 >= 0.0 && adam.beta2 < 1.0)) {
     return fail("adam betas must be in [0, 1)");
   }
-  if (!(adam.epsilon > 0.0)) return fail("adam.epsilon must be > 0");
+  // An infinite epsilon (or 1e308) divided every step to nothing: the untrained model was kept.
+  if (!(adam.epsilon > 0.0 && adam.epsilon <= 1.0)) return fail("adam.epsilon must lie in (0, 1]");
   if (!(validation_fraction >= 0.0 && validation_fraction < 1.0)) {
     return fail("validation_fraction must be in [0, 1), got " +
                 std::to_string(validation_fraction));

@@ -8,8 +8,10 @@ namespace assistopt::core {
 
 bool LossWeights::IsValid(std::string* error) const {
   for (double a : {alpha_s, alpha_u, alpha_p}) {
-    if (!(a >= 0.0) || !std::isfinite(a)) {
-      if (error) *error = "loss weights alpha_s, alpha_u, alpha_p must be finite and >= 0";
+    // 1e6 bounds them far beyond any use, below where the loss overflows (1e308 passed and
+    // then failed as "learning_rate too large?", blaming another key).
+    if (!(a >= 0.0 && a <= 1e6)) {
+      if (error) *error = "loss weights alpha_s, alpha_u, alpha_p must lie in [0, 1e6]";
       return false;
     }
   }

@@ -319,6 +319,8 @@ bool PrepareConfig::IsValid(std::string* error) const {
     m << "preprocessing: " << sub;
   else if (!training.IsValid(&sub))
     m << "training: " << sub;
+  else if (training.epochs < 1)  // 0 wrote the random initial weights as the trained model
+    m << "training.epochs must be >= 1 (0 trains nothing)";
   else if (!dirt.IsValid(&sub))
     m << "dirt: " << sub;
   else {

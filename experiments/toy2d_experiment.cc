@@ -41,6 +41,8 @@ bool Toy2dExperimentConfig::IsValid(std::string* error) const {
   if (!collection.IsValid(&why)) return fail(DottedKeys(why));
   if (!training.IsValid(&why)) return fail(DottedKeys(why));
   if (training_seeds.empty()) return fail("training.seeds must not be empty");
+  // 0 epochs wrote the random initial weights as "the trained model" (hostile input).
+  if (training.epochs < 1) return fail("training.epochs must be >= 1 (0 trains nothing)");
   // Upper bounds (issue 15 D6): each far beyond a sensible run, below what only exhausts time.
   if (episodes <= 0 || episodes > 1000000) return fail("evaluation.episodes must lie in [1, 1e6]");
   if (table_episodes < 0 || table_episodes > 1000000)

@@ -128,12 +128,15 @@ TEST(Trainer, ATrainingThatNeverGaveAFiniteLossIsAnErrorNotANanModel) {  // issu
   options.hidden = 4;
   options.epochs = 3;
   options.validation_fraction = 0.0;
-  options.loss.alpha_s = 1e308;  // finite weights whose loss overflows in the first epoch
+  // Finite weights whose loss overflowed in the first epoch reached the "no model to keep"
+  // error (issue 15 D2); since the weights are bounded (1e6, hostile input 2026-12-24) they
+  // are refused before any work, and that error stays as the last line of defence.
+  options.loss.alpha_s = 1e308;
   try {
     Trainer(options).Train(data);
-    FAIL() << "a diverged training returned a model";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("no model to keep"), std::string::npos) << e.what();
+    FAIL() << "a diverging loss weight was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("alpha"), std::string::npos) << e.what();
   }
   options.loss.alpha_s = 1.0;
   options.adam.learning_rate = std::numeric_limits<double>::infinity();
@@ -455,6 +458,15 @@ TEST(Trainer, RejectsInvalidOptionsAndEmptyData) {
   TrainerOptions options;
   options.batch_size = 0;
   EXPECT_THROW(Trainer{options}, std::invalid_argument);
+  // Hostile input: an infinite epsilon froze the weights; alpha 1e308 failed blaming the rate.
+  options = TrainerOptions{};
+  options.adam.epsilon = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(Trainer{options}, std::invalid_argument);
+  options = TrainerOptions{};
+  options.loss.alpha_p = 1e308;
+  std::string why;
+  EXPECT_FALSE(options.IsValid(&why));
+  EXPECT_NE(why.find("alpha"), std::string::npos) << why;
   EXPECT_THROW(Trainer(TrainerOptions{}).Train(Dataset{testing::MakeLayout(1, 0, 1), {}}),
                std::invalid_argument);
 }

@@ -128,6 +128,8 @@ TEST(Toy2dConfig, SecondDocumentsOctalNumbersListKeysAndFoldersAreErrorsNamingTh
   EXPECT_NE(e.find("bad.yaml:1: (top level): a key must be a plain name"), std::string::npos) << e;
   e = ConfigError("evaluation:\n  solver_options: {epsilon: 4.0, epsilon: 5.0}\n");
   EXPECT_NE(e.find("evaluation.solver_options.epsilon: duplicate key"), std::string::npos) << e;
+  e = ConfigError("training:\n  epochs: 0\n");
+  EXPECT_NE(e.find("training.epochs must be >= 1"), std::string::npos) << e;
   EXPECT_TRUE(ConfigError("game:\n  max_steps: 10\n  dt: 0.05\n").empty());  // still fine
   const std::string folder = TempDir("config_folder");
   try {
