@@ -98,8 +98,25 @@ void TrialRecord::Validate() const {
     throw std::invalid_argument("trial " + object + ": start_effort must be 14 finite efforts");
   if (start_box.size() != 0 && (start_box.size() != kBoxNumbers || !start_box.allFinite()))
     throw std::invalid_argument("trial " + object + ": start_box must be 10 finite numbers");
-  for (double t : time)
-    if (!std::isfinite(t)) throw std::invalid_argument("trial " + object + ": non-finite time");
+  for (size_t k = 0; k < time.size(); ++k) {
+    if (!std::isfinite(time[k]))
+      throw std::invalid_argument("trial " + object + ": non-finite time");
+    if (k > 0 && !(time[k] > time[k - 1]))
+      throw std::invalid_argument("trial " + object + ": time[" + std::to_string(k) +
+                                  "] = " + std::to_string(time[k]) + " does not increase");
+  }
+  // Far beyond anything a PR2 reports (efforts of tens of N m, angles of a few rad, a box in
+  // metres), below what overflows later ("invalid scale inf" in the normaliser, naming no file).
+  constexpr double kMaxMagnitude = 1e6;
+  for (const auto& [m, name] : {std::pair{&effort, "effort"}, std::pair{&box, "box"},
+                                std::pair{&position, "position"}, std::pair{&command, "command"}})
+    if (m->size() > 0 && m->cwiseAbs().maxCoeff() > kMaxMagnitude)
+      throw std::invalid_argument("trial " + object + ": " + name + " has a value beyond 1e6");
+  for (const auto& [v, name] :
+       {std::pair{&start_position, "start_position"}, std::pair{&start_effort, "start_effort"},
+        std::pair{&start_box, "start_box"}})
+    if (v->size() > 0 && v->allFinite() && v->cwiseAbs().maxCoeff() > kMaxMagnitude)
+      throw std::invalid_argument("trial " + object + ": " + name + " has a value beyond 1e6");
   if (object.empty() || object.find_first_of("/\\ ") != std::string::npos)
     throw std::invalid_argument("trial object name '" + object + "' is empty or not a plain name");
   if (trial < 0 || trial > 999)
@@ -153,15 +170,25 @@ TrialRecord LoadTrial(const std::string& dir) {
   const std::string json_path = dir + "/trial.json", csv_path = dir + "/trial.csv";
   TrialRecord r;
   nlohmann::json j;
+  long long steps = 0;
   try {
     j = nlohmann::json::parse(ReadSmallFile(json_path));
     if (j.at("format").get<std::string>() != "assistopt-washing-trial")
       throw std::runtime_error("format is not assistopt-washing-trial");
     if (j.at("version").get<int>() != 1) throw std::runtime_error("version is not 1");
+    // Whole numbers must be whole: 1.5 was read as 1 (hostile input).
+    auto whole = [&j](const char* key) {
+      const nlohmann::json& v = j.at(key);
+      if (!v.is_number_integer())
+        throw std::runtime_error(std::string("field '") + key + "' is not a whole number");
+      return v;
+    };
     r.phase = ParseWashPhase(j.at("phase").get<std::string>());
     r.object = j.at("object").get<std::string>();
-    r.trial = j.at("trial").get<int>();
+    r.trial = whole("trial").get<int>();
+    if (!whole("seed").is_number_unsigned()) throw std::runtime_error("field 'seed' is negative");
     r.seed = j.at("seed").get<unsigned long long>();
+    steps = whole("steps").get<long long>();
     r.person = j.at("person").get<bool>();
     r.outcome = j.at("outcome").get<std::string>();
     r.metrics = j.at("metrics").get<std::map<std::string, double>>();
@@ -212,9 +239,9 @@ TrialRecord LoadTrial(const std::string& dir) {
     rows.push_back(std::move(row));
   }
   const int T = static_cast<int>(rows.size());
-  if (j.at("steps").get<int>() != T)
+  if (steps != T)
     throw std::runtime_error(csv_path + ": " + std::to_string(T) + " rows, trial.json says " +
-                             std::to_string(j.at("steps").get<int>()));
+                             std::to_string(steps));
   r.time.resize(T);
   r.effort.resize(T, kArmJoints);
   r.box.resize(T, kBoxNumbers);
@@ -233,6 +260,16 @@ TrialRecord LoadTrial(const std::string& dir) {
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error(dir + ": " + e.what());
   }
+  // A folder named as a trial holds that trial: `trial: 7` in <object>_t000 moved it between
+  // the trained and the held-out trials (hostile input).
+  const std::string name = std::filesystem::path(dir).lexically_normal().filename().string();
+  const size_t t_at = name.rfind("_t");
+  if (t_at != std::string::npos && name.size() == t_at + 5 &&
+      name.find_first_not_of("0123456789", t_at + 2) == std::string::npos &&
+      name != TrialFolder(r.object, r.trial))
+    throw std::runtime_error(json_path + ": object '" + r.object + "', trial " +
+                             std::to_string(r.trial) + " in a folder named " + name +
+                             " (expected " + TrialFolder(r.object, r.trial) + ")");
   return r;
 }
 

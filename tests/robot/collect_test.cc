@@ -4,6 +4,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "core/atomic_file.h"
 #include "core/layout.h"
@@ -134,6 +139,66 @@ TEST(TrialRecord, AMismatchedStepCountIsRejectedNamingTheFile) {
     EXPECT_NE(std::string(e.what()).find("1 rows, trial.json says 5"), std::string::npos)
         << e.what();
   }
+}
+
+// Hostile input (2026-12-24): each of these loaded, or failed naming no file.
+TEST(TrialRecord, BadFieldsTimesMagnitudesAndFolderNamesAreErrorsNamingTheFile) {
+  auto error_of = [](const std::string& dir) -> std::string {
+    try {
+      LoadTrial(dir);
+    } catch (const std::runtime_error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  auto edit_json = [](const std::string& dir, const std::function<void(nlohmann::json&)>& f) {
+    std::ifstream in(dir + "/trial.json");
+    nlohmann::json j = nlohmann::json::parse(in);
+    in.close();
+    f(j);
+    std::ofstream(dir + "/trial.json") << j.dump();
+  };
+  const std::string root = TempDir("hostile");
+  const std::string dir = root + "/" + TrialFolder("cup", 0);
+  auto fresh = [&](TrialRecord r) {
+    fs::remove_all(dir);
+    SaveTrial(r, dir);
+  };
+  fresh(Synthetic("cup", 0, 1));
+  EXPECT_EQ(error_of(dir), "");
+  edit_json(dir, [](nlohmann::json& j) { j.erase("steps"); });
+  EXPECT_NE(error_of(dir).find(dir + "/trial.json: "), std::string::npos) << error_of(dir);
+  fresh(Synthetic("cup", 0, 1));
+  edit_json(dir, [](nlohmann::json& j) { j["seed"] = 1.5; });
+  EXPECT_NE(error_of(dir).find("field 'seed' is not a whole number"), std::string::npos);
+  fresh(Synthetic("cup", 0, 1));
+  edit_json(dir, [](nlohmann::json& j) { j["trial"] = 7; });
+  EXPECT_NE(error_of(dir).find("trial 7 in a folder named cup_t000"), std::string::npos)
+      << error_of(dir);
+  // The CSV edited as a hostile writer would (SaveTrial itself refuses such a record).
+  auto edit_cell = [&](int row, int column, const std::string& value) {
+    std::ifstream in(dir + "/trial.csv");
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    in.close();
+    std::vector<std::string> cells;
+    std::stringstream ls(lines[row + 1]);
+    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+    cells[column] = value;
+    std::string joined;
+    for (size_t k = 0; k < cells.size(); ++k) joined += (k ? "," : "") + cells[k];
+    lines[row + 1] = joined;
+    std::ofstream out(dir + "/trial.csv");
+    for (const std::string& line : lines) out << line << "\n";
+  };
+  fresh(Synthetic("cup", 0, 1));
+  edit_cell(3, 0, "0");  // time
+  EXPECT_NE(error_of(dir).find(dir + ": trial cup: time[3] = 0.000000 does not increase"),
+            std::string::npos)
+      << error_of(dir);
+  fresh(Synthetic("cup", 0, 1));
+  edit_cell(2, 5, "1e308");  // effort_4
+  EXPECT_NE(error_of(dir).find("effort has a value beyond 1e6"), std::string::npos);
 }
 
 TEST(Collect, ResumesWithoutRedoingFinishedTrials) {
