@@ -48,9 +48,9 @@ bool ControlObjectiveOptions::IsValid(std::string* error) const {
     if (error) *error = "control objective options: " + why;
     return false;
   };
+  // 1e6: far beyond any weighting used, below where the cost overflows (1e308 passed).
   for (double b : {beta_s, beta_u, beta_p}) {
-    if (!(b >= 0.0) || !std::isfinite(b))
-      return fail("beta_s, beta_u, beta_p must be finite and >= 0");
+    if (!(b >= 0.0 && b <= 1e6)) return fail("beta_s, beta_u, beta_p must lie in [0, 1e6]");
   }
   if (horizon < 1) return fail("horizon must be >= 1, got " + std::to_string(horizon));
   if (max_delta < 0) return fail("max_delta must be >= 0, got " + std::to_string(max_delta));

@@ -55,8 +55,10 @@ bool Toy2dExperimentConfig::IsValid(std::string* error) const {
   if (figure_seed_index < 0 || figure_seed_index >= episodes) {
     return fail("evaluation.figure_seed_index must lie in [0, evaluation.episodes)");
   }
-  if (!(beta_u >= 0 && beta_p >= 0 && std::isfinite(beta_u) && std::isfinite(beta_p)))
-    return fail("evaluation.beta_u and beta_p must be finite and >= 0 (beta_u " +
+  // 1e6 bounds the betas far beyond any use (the sweeps go to 100), below where the cost
+  // overflows (1e308 ran on with rc 0 and other numbers: hostile input).
+  if (!(beta_u >= 0 && beta_p >= 0 && beta_u <= 1e6 && beta_p <= 1e6))
+    return fail("evaluation.beta_u and beta_p must lie in [0, 1e6] (beta_u " +
                 std::to_string(beta_u) + ", beta_p " + std::to_string(beta_p) + ")");
   // The solver and its options through the registry, before any work (issue 15 D5: an
   // unknown solver or a bad option was found after collection and training).
@@ -69,7 +71,8 @@ bool Toy2dExperimentConfig::IsValid(std::string* error) const {
   if (table_horizon < 1) return fail("solver_table.horizon must be >= 1");
   if (horizon < 1) return fail("evaluation.horizon must be >= 1");
   if (!(p_max > 0 && p_max < 1)) return fail("evaluation.p_max must be in (0, 1)");
-  if (!(diagnostic_clearance > 0)) return fail("evaluation.diagnostic_clearance must be > 0");
+  if (!(diagnostic_clearance > 0 && std::isfinite(diagnostic_clearance)))
+    return fail("evaluation.diagnostic_clearance must be finite and > 0");
   if (!(table_p_max > 0 && table_p_max < 1)) return fail("solver_table.p_max must be in (0, 1)");
   if (datasets < 1 || datasets > 100)
     return fail("collection.datasets must be in [1, 100], got " + std::to_string(datasets));

@@ -13,7 +13,8 @@ bool NsgdOptions::IsValid(std::string* error) const {
     if (error) *error = why;
     return false;
   };
-  if (!(epsilon > 0.0) || !std::isfinite(epsilon)) return fail("epsilon must be finite and > 0");
+  // 1e6: far beyond any step a box allows, below where the step overflows (1e308 gave "nan").
+  if (!(epsilon > 0.0 && epsilon <= 1e6)) return fail("epsilon must lie in (0, 1e6]");
   if (iterations < 0) return fail("iterations must be >= 0 (0 = Budget::max_iterations)");
   if (!(gradient_tolerance >= 0.0)) return fail("gradient_tolerance must be >= 0");
   return true;

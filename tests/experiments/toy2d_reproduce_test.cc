@@ -149,7 +149,11 @@ TEST(Toy2dConfig, SolverAndBetasAreCheckedBeforeAnyWork) {  // issue 15 D5
   e = ConfigError("evaluation:\n  solver: nsgd\n  solver_options: {epsilonn: 1}\n");
   EXPECT_NE(e.find("epsilonn"), std::string::npos) << e;
   e = ConfigError("evaluation:\n  beta_p: .inf\n");
-  EXPECT_NE(e.find("must be finite"), std::string::npos) << e;
+  EXPECT_NE(e.find("must lie in [0, 1e6]"), std::string::npos) << e;
+  e = ConfigError("evaluation:\n  beta_u: 1e308\n");  // hostile input: finite but absurd
+  EXPECT_NE(e.find("must lie in [0, 1e6]"), std::string::npos) << e;
+  e = ConfigError("evaluation:\n  diagnostic_clearance: .inf\n");
+  EXPECT_NE(e.find("diagnostic_clearance must be finite"), std::string::npos) << e;
 }
 
 TEST(Toy2dConfig, ValuesPastTheirDocumentedRangeAreRefusedWithTheirDottedKey) {  // issue 15 D5, D6

@@ -73,7 +73,8 @@ TEST(Registry, BadValuesAreRejected) {
 }
 
 TEST(Registry, ValuesFailingIsValidAreRejected) {
-  EXPECT_NE(ErrorOf("nsgd", {{"epsilon", "-0.1"}}).find("epsilon must be"), std::string::npos);
+  EXPECT_NE(ErrorOf("nsgd", {{"epsilon", "-0.1"}}).find("epsilon must lie"), std::string::npos);
+  EXPECT_NE(ErrorOf("nsgd", {{"epsilon", "1e308"}}).find("epsilon must lie"), std::string::npos);
   EXPECT_NE(ErrorOf("cem", {{"elites", "100"}}).find("elites must be"), std::string::npos);
   EXPECT_NE(ErrorOf("ipopt", {{"mu_strategy", "fast"}}).find("mu_strategy"), std::string::npos);
   EXPECT_NE(ErrorOf("ceres:lbfgs", {{"boundary_margin", "1"}}).find("boundary_margin"),
