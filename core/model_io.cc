@@ -153,6 +153,8 @@ AutoregressiveModel LoadModel(const std::string& path) {
   } catch (const nlohmann::json::exception& e) {
     r.Fail("header is not valid JSON: " + ClipForMessage(e.what(), 200));
   }
+  // An array or a number parses too, and then failed as "cannot use value() with array".
+  if (!header.is_object()) r.Fail("header is not a JSON object");
   const Layout layout = internal::LayoutFromJson(header.value("layout", nlohmann::json()),
                                                  "model file '" + path + "'");
   int hidden = 0;

@@ -138,6 +138,18 @@ TEST_F(CorruptModelFile, TheResealedOriginalLoads) {  // the helper itself is ri
   EXPECT_EQ(LoadError(Write("resealed.model", ModelParts::Of(bytes_).Seal())), "");
 }
 
+// Hostile input (2026-12-24): valid JSON that is not an object failed as a bare
+// "cannot use value() with array".
+TEST_F(CorruptModelFile, AHeaderThatIsNotAJsonObjectIsNamed) {
+  for (const std::string header : {"[1,2,3]", "42", "\"lstm\""}) {
+    ModelParts p = ModelParts::Of(bytes_);
+    p.header = header;
+    const std::string error = LoadError(Write("array.model", p.Seal()));
+    EXPECT_NE(error.find("array.model': header is not a JSON object"), std::string::npos)
+        << header << ": " << error;
+  }
+}
+
 TEST_F(CorruptModelFile, NonFiniteWeightsAreRejectedAndNeverWritten) {  // issue 15 D2
   ModelParts p = ModelParts::Of(bytes_);
   const double nan = std::numeric_limits<double>::quiet_NaN();
