@@ -412,12 +412,25 @@ std::vector<nlohmann::json> ReadRecords(const std::string& path) {
   std::vector<nlohmann::json> records;
   std::ifstream in(path);
   std::string line;
+  int line_no = 0;
   while (std::getline(in, line)) {
+    ++line_no;
     if (line.empty()) continue;
+    // A line cut short by an interrupted run is skipped and its point runs again; said, not
+    // silent, since appended garbage looks the same (hostile input).
+    auto skip = [&](const std::string& why) {
+      std::fprintf(stderr, "sweep: %s:%d: %s: skipped (its point runs again)\n", path.c_str(),
+                   line_no, why.c_str());
+    };
     try {
-      records.push_back(nlohmann::json::parse(line));
+      nlohmann::json r = nlohmann::json::parse(line);
+      if (!r.is_object() || !r.contains("id") || !r["id"].is_string()) {
+        skip("not a record (no string id)");
+        continue;
+      }
+      records.push_back(std::move(r));
     } catch (const nlohmann::json::exception&) {
-      // A line cut short by an interrupted run: that point runs again.
+      skip("not valid JSON (a line cut short by an interrupted run?)");
     }
   }
   return records;

@@ -169,6 +169,24 @@ TEST(Sweep, RunsSelectsReportsAndSkipsFinishedPointsOnRerun) {
       1);
 }
 
+// Hostile input (2026-12-24): garbage appended to records.jsonl was skipped without a word.
+// A torn or foreign line is still skipped (an interrupted run leaves one), and said so.
+TEST(ReadRecords, SkipsLinesThatAreNotRecordsAndSaysWhich) {
+  const std::string dir = TempDir("records_garbage");
+  const std::string path = dir + "/records.jsonl";
+  core::WriteFileAtomically(path,
+                            "{\"id\": \"a\", \"split\": \"test\"}\n\xff\xfe garbage\n"
+                            "[1, 2]\n{\"id\": 3}\n{\"id\": \"b\"}\n{\"id\": \"to");
+  ::testing::internal::CaptureStderr();
+  const std::vector<nlohmann::json> records = ReadRecords(path);
+  const std::string said = ::testing::internal::GetCapturedStderr();
+  ASSERT_EQ(records.size(), 2u);
+  EXPECT_EQ(records[1]["id"], "b");
+  for (const std::string& line :
+       {":2: not valid JSON", ":3: not a record", ":4: not a record", ":6: not valid JSON"})
+    EXPECT_NE(said.find(path + line), std::string::npos) << said;
+}
+
 TEST(Sweep, DatasetsAreAnAxisOfIndependentModelsPooledWithTheirSpread) {
   const std::string dir = TempDir("datasets");
   Write(dir, "base.yaml", kTinyBase);
