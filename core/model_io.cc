@@ -92,6 +92,10 @@ class Reader {
 
 }  // namespace
 
+namespace {
+constexpr double kMaxModelWeight = 1e6;
+}  // namespace
+
 void SaveModel(const AutoregressiveModel& model, const std::string& path) {
   const auto& flat = model.weights().flat();
   for (Eigen::Index i = 0; i < flat.size(); ++i)
@@ -155,6 +159,10 @@ AutoregressiveModel LoadModel(const std::string& path) {
   }
   // An array or a number parses too, and then failed as "cannot use value() with array".
   if (!header.is_object()) r.Fail("header is not a JSON object");
+  for (const auto& [key, value] : header.items())
+    if (key != "layout" && key != "hidden" && key != "cell" && key != "normalizer" &&
+        key != "metadata")
+      r.Fail("field '" + ClipForMessage(key) + "' is not a model header field");
   const Layout layout = internal::LayoutFromJson(header.value("layout", nlohmann::json()),
                                                  "model file '" + path + "'");
   int hidden = 0;
@@ -201,6 +209,16 @@ AutoregressiveModel LoadModel(const std::string& path) {
     if (!std::isfinite(weights.flat()[i]))
       r.Fail("weight " + std::to_string(i) + " is not finite (" +
              std::to_string(weights.flat()[i]) + ")");
+  // Finite but absurd values under a valid checksum loaded and ran (hostile input): no trained
+  // model comes near these bounds (its weights are O(1), its scales the data's spread).
+  for (Eigen::Index i = 0; i < weights.flat().size(); ++i)
+    if (std::abs(weights.flat()[i]) > kMaxModelWeight)
+      r.Fail("weight " + std::to_string(i) + " is beyond 1e6 in size");
+  for (size_t i = 0; i < scale.size(); ++i)
+    if (std::isfinite(scale[i]) && std::isfinite(offset[i]) &&
+        (!(scale[i] >= 1e-12 && scale[i] <= 1e12) || std::abs(offset[i]) > 1e12))
+      r.Fail("field 'normalizer': dimension " + std::to_string(i) +
+             " has a scale outside [1e-12, 1e12] or an offset beyond 1e12");
   Normalizer normalizer;
   try {
     normalizer = Normalizer(Eigen::Map<Eigen::VectorXd>(offset.data(), offset.size()),

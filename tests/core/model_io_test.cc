@@ -4,6 +4,7 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
 #include "core/model.h"
@@ -148,6 +149,24 @@ TEST_F(CorruptModelFile, AHeaderThatIsNotAJsonObjectIsNamed) {
     EXPECT_NE(error.find("array.model': header is not a JSON object"), std::string::npos)
         << header << ": " << error;
   }
+}
+
+TEST_F(CorruptModelFile, AbsurdWeightsScalesAndUnknownHeaderKeysAreRejected) {  // hostile input
+  ModelParts p = ModelParts::Of(bytes_);
+  const double huge = 1e300;
+  std::memcpy(p.weight_bytes.data() + 2 * sizeof(double), &huge, sizeof(double));
+  EXPECT_NE(LoadError(Write("huge.model", p.Seal())).find("weight 2 is beyond 1e6"),
+            std::string::npos);
+  p = ModelParts::Of(bytes_);
+  p.header = Replaced(p.header, "{\"cell\"", "{\"extra\":1,\"cell\"");
+  EXPECT_NE(LoadError(Write("extra.model", p.Seal())).find("field 'extra' is not a model header"),
+            std::string::npos);
+  p = ModelParts::Of(bytes_);
+  nlohmann::json header = nlohmann::json::parse(p.header);
+  header["normalizer"]["scale"][0] = 1e-308;
+  p.header = header.dump();
+  EXPECT_NE(LoadError(Write("scale.model", p.Seal())).find("has a scale outside [1e-12, 1e12]"),
+            std::string::npos);
 }
 
 TEST_F(CorruptModelFile, NonFiniteWeightsAreRejectedAndNeverWritten) {  // issue 15 D2
