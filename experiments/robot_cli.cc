@@ -177,7 +177,8 @@ void AddPrepareAndAblationCommands(CLI::App* robot) {
       ->required()
       ->check(OutputFolder());
   ablation->add_flag("--quick", aa->quick, "2 objects, 1 seed, No BP and full BP, short phases");
-  ablation->add_option("--threads", aa->threads, "episodes run in parallel (0: the config's)");
+  ablation->add_option("--threads", aa->threads, "episodes run in parallel (0: the config's)")
+      ->check(CLI::Range(0, 256));  // -1 meant "the config's" without a word
   ablation->callback([aa, run_ablation] {
     if (aa->prepared.empty()) throw std::invalid_argument("robot ablation: --prepared is empty");
     run_ablation(*aa, aa->prepared, aa->out);
@@ -191,7 +192,8 @@ void AddPrepareAndAblationCommands(CLI::App* robot) {
       ->required();
   reproduce->add_option("--out", ra->out, "output folder")->required()->check(OutputFolder());
   reproduce->add_flag("--quick", ra->quick, "a few trials, short training, a small ablation");
-  reproduce->add_option("--threads", ra->threads, "ablation episodes in parallel (0: config)");
+  reproduce->add_option("--threads", ra->threads, "ablation episodes in parallel (0: config)")
+      ->check(CLI::Range(0, 256));  // -1 meant "the config's" without a word
   reproduce->callback([ra, run_prepare, run_ablation] {
     LoadAblationConfig(ra->config);  // a bad washing: section fails before the long prepare
     const nlohmann::json data = run_prepare("robot reproduce", ra->config, ra->quick, ra->out);

@@ -37,6 +37,11 @@ washing::EffortTrace TraceOf(const washing::TrialRecord& r) {
 }
 
 std::vector<int> TruthOf(const washing::TrialRecord& r) {
+  // Graded trials need their ground truth: a trial.csv without p_true (a valid header for a
+  // real robot's trials) failed later as "GradeLabels: ... 0 truth", naming no trial.
+  if (r.p_true.empty() && r.length() > 0)
+    throw std::runtime_error("trial " + washing::TrialFolder(r.object, r.trial) +
+                             " has no p_true column: the labels cannot be graded");
   std::vector<int> p;
   for (double v : r.p_true) p.push_back(v >= 0.5 ? 1 : 0);
   return p;

@@ -52,7 +52,8 @@ void AddSweepCommands(CLI::App& app) {
       ->check(OutputFolder());
   sweep->add_flag("--quick", args->quick,
                   "tiny data and training, few episodes, 2 values per axis (smoke run)");
-  sweep->add_option("--jobs", args->jobs, "points run at once (default: the file's jobs)");
+  sweep->add_option("--jobs", args->jobs, "points run at once (default: the file's jobs)")
+      ->check(CLI::Range(0, 256));  // -1 meant the default without a word
   sweep->add_option("--seed", args->seed, "recorded with the run")
       ->capture_default_str()
       ->check(SeedValue());
@@ -73,7 +74,8 @@ void AddSweepCommands(CLI::App& app) {
       ->capture_default_str()
       ->check(OutputFolder());
   merge->add_flag("--quick", args->quick, "the shards ran with --quick");
-  merge->add_option("--jobs", args->jobs, "evaluations run at once");
+  merge->add_option("--jobs", args->jobs, "evaluations run at once")
+      ->check(CLI::Range(0, 256));  // -1 meant the default without a word
   merge->add_option("dirs", args->merge_dirs,
                     "more folders with shard records and models (no shared folder)");
   merge->callback([args] {
