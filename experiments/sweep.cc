@@ -22,6 +22,7 @@
 #include "core/atomic_file.h"
 #include "core/elapsed.h"
 #include "core/intervals.h"
+#include "core/message.h"
 #include "core/model.h"
 #include "core/parallel_for.h"
 #include "core/trainer.h"
@@ -499,7 +500,12 @@ class ModelStore {
     {
       const FileLock lock(file + ".lock");
       if (std::filesystem::exists(file) && std::filesystem::exists(file + ".json")) {
-        info = nlohmann::json::parse(core::ReadFile(file + ".json"));
+        try {
+          info = nlohmann::json::parse(core::ReadFile(file + ".json"));
+        } catch (const nlohmann::json::exception& e) {  // a bare JSON message named no file
+          throw std::runtime_error(file +
+                                   ".json: not valid JSON: " + core::ClipForMessage(e.what(), 200));
+        }
       } else {
         std::fprintf(stderr, "sweep: training model %s seed %lld ...\n", job.key.c_str(), job.seed);
         info = TrainModel(job, out_);
@@ -507,6 +513,17 @@ class ModelStore {
       }
     }
     core::AutoregressiveModel m = core::LoadModel(file, core::Layout::Toy2d());
+    // A cached file is the model of its name: another valid model put in its place was used
+    // without a word (hostile input). Models carry their key and seed since they were cached.
+    const auto& meta = m.metadata();
+    const auto key_it = meta.find("model_key"), seed_it = meta.find("training_seed");
+    if ((key_it != meta.end() && key_it->second != job.key) ||
+        (seed_it != meta.end() && seed_it->second != std::to_string(job.seed)))
+      throw std::runtime_error(file + ": the cached model was trained for key '" +
+                               (key_it != meta.end() ? key_it->second : std::string("?")) +
+                               "' seed " +
+                               (seed_it != meta.end() ? seed_it->second : std::string("?")) +
+                               ", not for '" + job.key + "' seed " + std::to_string(job.seed));
     std::lock_guard<std::mutex> lock(mutex_);
     if (trained_now) ++trained_;
     info_.emplace(key, std::move(info));

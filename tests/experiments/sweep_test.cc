@@ -167,6 +167,23 @@ TEST(Sweep, RunsSelectsReportsAndSkipsFinishedPointsOnRerun) {
   EXPECT_EQ(
       third["run"]["validation_evaluated"].get<int>() + third["run"]["test_evaluated"].get<int>(),
       1);
+  // Hostile input: two cached models swapped were used without a word. Each model file is the
+  // model its name says (its metadata: key and training seed), or the run stops naming it.
+  std::vector<std::string> cached;
+  for (const auto& e : std::filesystem::directory_iterator(o.out + "/models"))
+    if (e.path().extension() == ".model") cached.push_back(e.path().string());
+  ASSERT_EQ(cached.size(), 2u);
+  const std::string a = core::ReadFile(cached[0]), b = core::ReadFile(cached[1]);
+  core::WriteFileAtomically(cached[0], b);
+  core::WriteFileAtomically(cached[1], a);
+  try {
+    RunSweep(c, o);
+    FAIL() << "swapped models were used";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(": the cached model was trained for key"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 // Hostile input (2026-12-24): garbage appended to records.jsonl was skipped without a word.
