@@ -490,11 +490,14 @@ class TrainingRun {
     }
     if (options_.progress_every > 0 &&
         (epoch % options_.progress_every == 0 || epoch == options_.epochs)) {
+      // Without validation episodes (one episode) there is no validation loss to print, not 0.
+      char val[32] = "none";
+      if (!val_idx_.empty()) std::snprintf(val, sizeof(val), "%.5f", record.validation.total);
       std::fprintf(
           stderr,
-          "\rtrain: epoch %d/%d  loss %.5f (s %.4f u %.4f p %.4f)  val %.5f  best@%d  %.1fs   ",
+          "\rtrain: epoch %d/%d  loss %.5f (s %.4f u %.4f p %.4f)  val %s  best@%d  %.1fs   ",
           epoch, options_.epochs, record.train.total, record.train.s, record.train.u,
-          record.train.p, record.validation.total, result_.best_epoch, record.seconds);
+          record.train.p, val, result_.best_epoch, record.seconds);
       if (epoch == options_.epochs) std::fprintf(stderr, "\n");
     }
     if (stopping) {
