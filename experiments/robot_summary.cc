@@ -1,5 +1,6 @@
 #include "experiments/robot_summary.h"
 
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
@@ -60,8 +61,27 @@ std::vector<Row> ReadRows(const std::string& label, const nlohmann::json& run) {
     r.share_hi = ci[1].get<double>();
     r.dropped = Number(Field(p, "mean", where), "dropped", where + ".mean");
     r.aborts = Number(Field(p, "mean", where), "aborts", where + ".mean");
+    // A damaged washing.json showed as "-7%" success or an overflowed count (hostile input):
+    // every figure the table prints must be one an ablation can write.
+    auto fail = [&](const std::string& why) { throw std::runtime_error(where + ": " + why); };
+    if (r.phase != "rinse" && r.phase != "scrub")
+      fail("phase '" + r.phase + "' is not rinse or scrub");
+    const double episodes = Number(p, "episodes", where), successes = Number(p, "successes", where);
+    if (!(episodes >= 1 && episodes <= 1e9 && episodes == std::floor(episodes)))
+      fail("episodes is not a whole number in [1, 1e9]");
+    if (!(successes >= 0 && successes <= episodes && successes == std::floor(successes)))
+      fail("successes is not a whole number in [0, episodes]");
+    if (!(std::isfinite(r.share_lo) && std::isfinite(r.share_hi) && r.share >= 0 && r.share <= 1 &&
+          r.share_lo <= r.share && r.share <= r.share_hi))
+      fail("the person's share is not in [0, 1] inside its interval");
+    if (!(r.dropped >= 0 && r.dropped <= 1 && r.aborts >= 0 && std::isfinite(r.aborts)))
+      fail("mean.dropped must lie in [0, 1] and mean.aborts be finite and >= 0");
+    for (const Row& other : rows)
+      if (other.phase == r.phase && other.condition == r.condition && other.solver == r.solver)
+        fail("a second row for " + r.phase + " " + r.condition + " / " + r.solver);
     rows.push_back(r);
   }
+  if (rows.empty()) throw std::runtime_error(label + ": field 'pooled' has no rows");
   return rows;
 }
 

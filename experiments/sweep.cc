@@ -514,11 +514,12 @@ class ModelStore {
     }
     core::AutoregressiveModel m = core::LoadModel(file, core::Layout::Toy2d());
     // A cached file is the model of its name: another valid model put in its place was used
-    // without a word (hostile input). Models carry their key and seed since they were cached.
+    // without a word (hostile input), also one from another command, without a key. Every model
+    // a sweep trains carries its key and seed.
     const auto& meta = m.metadata();
     const auto key_it = meta.find("model_key"), seed_it = meta.find("training_seed");
-    if ((key_it != meta.end() && key_it->second != job.key) ||
-        (seed_it != meta.end() && seed_it->second != std::to_string(job.seed)))
+    if (key_it == meta.end() || key_it->second != job.key || seed_it == meta.end() ||
+        seed_it->second != std::to_string(job.seed))
       throw std::runtime_error(file + ": the cached model was trained for key '" +
                                (key_it != meta.end() ? key_it->second : std::string("?")) +
                                "' seed " +

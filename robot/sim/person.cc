@@ -42,8 +42,11 @@ bool PersonOptions::IsValid(std::string* error) const {
     return fail("max_force = " + Num(max_force) + " N is outside [0, 60] (one human hand)");
   if (!(max_moment >= 0 && max_moment <= 10))
     return fail("max_moment = " + Num(max_moment) + " N*m is outside [0, 10]");
-  if (!(stiffness >= 0 && damping >= 0 && rot_stiffness >= 0 && rot_damping >= 0))
-    return fail("stiffness, damping, rot_stiffness and rot_damping must be >= 0");
+  // 1e6 bounds them far above a person's hand (1500 N/m), below where the hold's force
+  // overflows (inf and 1e308 ran to completion: hostile input).
+  if (!(stiffness >= 0 && damping >= 0 && rot_stiffness >= 0 && rot_damping >= 0 &&
+        stiffness <= 1e6 && damping <= 1e6 && rot_stiffness <= 1e6 && rot_damping <= 1e6))
+    return fail("stiffness, damping, rot_stiffness and rot_damping must lie in [0, 1e6]");
   if (!(onset > 0 && release > 0)) return fail("onset and release must be > 0");
   if (!(min_hold >= onset && timeout >= min_hold))
     return fail("need onset <= min_hold = " + Num(min_hold) + " <= timeout = " + Num(timeout));

@@ -341,8 +341,8 @@ bool LiteralLabellerOptions::IsValid(std::string* error) const {
     if (error) *error = m;
     return false;
   };
-  if (!(threshold > 0) || !std::isfinite(threshold))
-    return fail("threshold = " + Num(threshold) + " must be > 0");
+  if (!(threshold > 0 && threshold <= 1e6))  // N m; 1e308 labelled nothing (hostile input)
+    return fail("threshold = " + Num(threshold) + " must lie in (0, 1e6]");
   if (scale.size() != 0 && scale.size() != kNumArmJoints)
     return fail("scale has " + std::to_string(scale.size()) + " entries, expected 0 or 14");
   for (int j = 0; j < scale.size(); ++j)
@@ -448,7 +448,8 @@ bool RobustLabellerOptions::IsValid(std::string* error) const {
   if (!(off_ratio > 0 && off_ratio <= 1))
     return fail("off_ratio = " + Num(off_ratio) + " is outside (0, 1]");
   if (min_steps < 1) return fail("min_steps = " + std::to_string(min_steps) + " must be >= 1");
-  if (max_gap < 0) return fail("max_gap = " + std::to_string(max_gap) + " must be >= 0");
+  if (max_gap < 0 || max_gap > 1000)  // steps; 2^31 - 1 joined every run of a trace
+    return fail("max_gap = " + std::to_string(max_gap) + " must lie in [0, 1000]");
   if (release_steps < 0)
     return fail("release_steps = " + std::to_string(release_steps) + " must be >= 0");
   return true;

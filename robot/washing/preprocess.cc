@@ -41,8 +41,8 @@ bool PreprocessConfig::IsValid(std::string* error) const {
     return fail("smoothing_window = " + std::to_string(smoothing_window) + " is outside [1, 50]");
   if (augment_copies < 0 || augment_copies > 100)
     return fail("augment_copies = " + std::to_string(augment_copies) + " is outside [0, 100]");
-  if (!(augment_u_std >= 0) || !std::isfinite(augment_u_std))
-    return fail("augment_u_std = " + Num(augment_u_std) + " must be >= 0");
+  if (!(augment_u_std >= 0 && augment_u_std <= 10))  // rad; 1e308 drowned u (hostile input)
+    return fail("augment_u_std = " + Num(augment_u_std) + " must lie in [0, 10]");
   if (!keep_original && augment_copies == 0)
     return fail("keep_original = false with augment_copies = 0 leaves no data");
   return true;

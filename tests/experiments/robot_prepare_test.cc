@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <utility>
+#include <vector>
 
 #include "core/atomic_file.h"
 #include "core/dataset_io.h"
@@ -140,6 +142,24 @@ TEST(RunPrepare, TheScrubLabellerTakesItsOwnReleaseSteps) {
   };
   EXPECT_EQ(release("rinse"), 1);
   EXPECT_EQ(release("scrub"), 0);
+}
+
+// Hostile input (2026-12-24): each of these ran a whole prepare to rc 0.
+TEST(LoadPrepareConfig, AbsurdFiniteValuesAreRefused) {
+  const std::string path = ::testing::TempDir() + "/prepare_absurd.yaml";
+  for (const auto& [yaml, why] : std::vector<std::pair<std::string, std::string>>{
+           {"sim:\n  person:\n    stiffness: 1e308\n", "must lie in [0, 1e6]"},
+           {"labeller:\n  literal:\n    threshold: 1e308\n", "must lie in (0, 1e6]"},
+           {"labeller:\n  robust:\n    max_gap: 2147483647\n", "must lie in [0, 1000]"},
+           {"preprocessing:\n  augment_u_std: 1e308\n", "must lie in [0, 10]"}}) {
+    std::ofstream(path) << yaml;
+    try {
+      LoadPrepareConfig(path);
+      ADD_FAILURE() << "accepted: " << yaml;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << yaml << e.what();
+    }
+  }
 }
 
 TEST(LoadPrepareConfig, UnknownKeysAndBadValuesAreErrorsNamingFileAndKey) {

@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace assistopt::experiments {
 namespace {
@@ -77,6 +80,28 @@ TEST(AblationSummaryTable, AMissingFieldIsAnErrorNamingTheRunAndTheField) {
   broken["pooled"][0]["mean"]["assistance_share"] = "lots";
   EXPECT_THROW(AblationSummaryTable({{"x", broken}}), std::runtime_error);
   EXPECT_THROW(AblationSummaryTable({{"x", nlohmann::json::array()}}), std::runtime_error);
+  // Figures no ablation writes (hostile input: -5 successes showed as "-7%").
+  for (const auto& [edit, why] :
+       std::vector<std::pair<std::function<void(nlohmann::json&)>, std::string>>{
+           {[](nlohmann::json& r) { r["successes"] = -5; }, "successes is not a whole number"},
+           {[](nlohmann::json& r) { r["episodes"] = 1e308; }, "episodes is not a whole number"},
+           {[](nlohmann::json& r) { r["phase"] = "bogus"; }, "phase 'bogus'"},
+           {[](nlohmann::json& r) { r["mean"]["assistance_share"] = 1.5; },
+            "the person's share is not in [0, 1]"},
+           {[](nlohmann::json& r) { r["mean"]["dropped"] = -1; }, "mean.dropped"}}) {
+    nlohmann::json run = AblationRun({Row("rinse", "no_bp", 0.2, 0.1, 0.3)});
+    edit(run["pooled"][0]);
+    try {
+      AblationSummaryTable({{"x", run}});
+      ADD_FAILURE() << "accepted: " << why;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("x: pooled[0]: " + why), std::string::npos) << e.what();
+    }
+  }
+  nlohmann::json twice =
+      AblationRun({Row("rinse", "no_bp", 0.2, 0.1, 0.3), Row("rinse", "no_bp", 0.2, 0.1, 0.3)});
+  EXPECT_THROW(AblationSummaryTable({{"x", twice}}), std::runtime_error);
+  EXPECT_THROW(AblationSummaryTable({{"x", AblationRun({})}}), std::runtime_error);
 }
 
 }  // namespace
