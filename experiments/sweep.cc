@@ -425,8 +425,8 @@ std::vector<nlohmann::json> ReadRecords(const std::string& path) {
     };
     try {
       nlohmann::json r = nlohmann::json::parse(line);
-      if (!r.is_object() || !r.contains("id") || !r["id"].is_string()) {
-        skip("not a record (no string id)");
+      if (const std::string why = RecordProblem(r); !why.empty()) {
+        skip(why);
         continue;
       }
       records.push_back(std::move(r));

@@ -106,6 +106,12 @@ FileLock::~FileLock() {
   if (fd_ >= 0) ::close(fd_);  // closing releases the flock
 }
 
+std::string RecordProblem(const nlohmann::json& record) {
+  if (!record.is_object()) return "not a record (not a JSON object)";
+  if (!record.contains("id") || !record["id"].is_string()) return "not a record (no string id)";
+  return "";
+}
+
 std::vector<nlohmann::json> MergeShardRecords(const std::string& out,
                                               const std::vector<std::string>& dirs,
                                               const std::string& plan, int* duplicates) {
@@ -121,11 +127,21 @@ std::vector<nlohmann::json> MergeShardRecords(const std::string& out,
     std::string line;
     for (int number = 1; std::getline(in, line); ++number) {
       if (line.empty()) continue;
+      // Cut short by a killed shard, or not a record: skipped and said; it runs again.
+      auto skip = [&](const std::string& why) {
+        std::fprintf(stderr, "sweep merge: %s:%d: %s: skipped (its point runs again)\n",
+                     file.c_str(), number, why.c_str());
+      };
       nlohmann::json r;
       try {
         r = nlohmann::json::parse(line);
       } catch (const nlohmann::json::exception&) {
-        continue;  // cut short by a killed shard: that evaluation runs again
+        skip("not valid JSON (a line cut short by a killed shard?)");
+        continue;
+      }
+      if (const std::string why = RecordProblem(r); !why.empty()) {
+        skip(why);
+        continue;
       }
       if (shard && r.value("plan", "") != plan) {
         throw std::runtime_error(file + ":" + std::to_string(number) + ": a record of plan '" +

@@ -66,6 +66,11 @@ class FileLock {
   int fd_ = -1;
 };
 
+// Why a parsed records line is not a record ("" when it is): a JSON object with a string id.
+// Such a line is skipped, like a line cut short by a killed process, and reported with its
+// file and line (hostile input: appended garbage was dropped without a word).
+std::string RecordProblem(const nlohmann::json& record);
+
 // The records of `dirs` merged for `plan`: first out/records.jsonl (records of earlier
 // single-process runs; kept as they are), then every dir's shard files in name order,
 // in line order; a (point id, split) already seen is dropped. A shard record whose plan

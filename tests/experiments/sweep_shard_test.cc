@@ -125,7 +125,11 @@ TEST(MergeShardRecords, DropsRepeatsSkipsTornLinesAndRefusesAnotherPlan) {
       "{\"id\": \"b\", \"split\": \"validation\", \"plan\": \"P\"}\n"
       "{\"id\": \"c\", \"split\": \"validation\", \"plan\": \"P\"}\n{\"id\": \"d\", \"spl");
   int repeats = -1;
+  ::testing::internal::CaptureStderr();
   const auto merged = MergeShardRecords(dir, {}, "P", &repeats);
+  const std::string said = ::testing::internal::GetCapturedStderr();
+  // The torn line is skipped and said (hostile input: merge dropped such lines without a word).
+  EXPECT_NE(said.find("records.shard-1-of-2.jsonl:3: not valid JSON"), std::string::npos) << said;
   ASSERT_EQ(merged.size(), 3u);
   EXPECT_EQ(merged[0]["id"], "a");
   EXPECT_EQ(merged[0].contains("plan"), false);  // the single-process record comes first

@@ -191,16 +191,19 @@ TEST(Sweep, RunsSelectsReportsAndSkipsFinishedPointsOnRerun) {
 TEST(ReadRecords, SkipsLinesThatAreNotRecordsAndSaysWhich) {
   const std::string dir = TempDir("records_garbage");
   const std::string path = dir + "/records.jsonl";
-  core::WriteFileAtomically(path,
-                            "{\"id\": \"a\", \"split\": \"test\"}\n\xff\xfe garbage\n"
-                            "[1, 2]\n{\"id\": 3}\n{\"id\": \"b\"}\n{\"id\": \"to");
+  core::WriteFileAtomically(
+      path,
+      "{\"id\": \"a\", \"split\": \"test\", \"metrics\": {}}\n"
+      "\xff\xfe garbage\n[1, 2]\n{\"id\": 3}\n{\"id\": \"b\", \"metrics\": {}}\n"
+      "{\"id\": \"c\"}\n{\"id\": \"to");
   ::testing::internal::CaptureStderr();
   const std::vector<nlohmann::json> records = ReadRecords(path);
   const std::string said = ::testing::internal::GetCapturedStderr();
-  ASSERT_EQ(records.size(), 2u);
+  ASSERT_EQ(records.size(), 3u);
   EXPECT_EQ(records[1]["id"], "b");
+  EXPECT_EQ(records[2]["id"], "c");
   for (const std::string& line :
-       {":2: not valid JSON", ":3: not a record", ":4: not a record", ":6: not valid JSON"})
+       {":2: not valid JSON", ":3: not a record", ":4: not a record", ":7: not valid JSON"})
     EXPECT_NE(said.find(path + line), std::string::npos) << said;
 }
 
