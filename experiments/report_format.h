@@ -9,6 +9,15 @@
 
 namespace assistopt::experiments {
 
+// A number with `decimals` digits after the point ("%.*f", any size: no fixed buffer).
+inline std::string FixedText(double v, int decimals) {
+  const int n = std::snprintf(nullptr, 0, "%.*f", decimals, v);
+  std::string b(static_cast<size_t>(n > 0 ? n : 0) + 1, '\0');
+  std::snprintf(b.data(), b.size(), "%.*f", decimals, v);
+  b.pop_back();
+  return b;
+}
+
 inline std::string PercentText(double rate) {
   char b[16];
   std::snprintf(b, sizeof(b), "%.0f%%", 100 * rate);

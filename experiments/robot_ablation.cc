@@ -6,7 +6,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <iomanip>
 #include <iostream>
 #include <mutex>
 #include <sstream>
@@ -15,6 +14,7 @@
 #include "core/atomic_file.h"
 #include "core/parallel_for.h"
 #include "experiments/plot_script.h"
+#include "experiments/report_format.h"
 #include "experiments/robot_prepare.h"
 #include "robot/washing/figures.h"
 #include "solvers/registry.h"
@@ -158,17 +158,11 @@ bool SharesMetric(const std::string& m) {
   return false;
 }
 
-std::string Fixed(double v, int digits) {
-  std::ostringstream os;
-  os << std::fixed << std::setprecision(digits) << v;
-  return os.str();
-}
-
 std::string MeanCi(const AblationCell& c, const std::string& metric, int digits) {
   if (!c.mean.count(metric)) return "-";
   const core::Interval ci = c.ci.at(metric);
-  return Fixed(c.mean.at(metric), digits) + " [" + Fixed(ci.lower, digits) + ", " +
-         Fixed(ci.upper, digits) + "]";
+  return FixedText(c.mean.at(metric), digits) + " [" + FixedText(ci.lower, digits) + ", " +
+         FixedText(ci.upper, digits) + "]";
 }
 
 // Episodes whose physics blew up, "k/n" ("-" for records from before the check).
@@ -180,8 +174,8 @@ std::string Diverged(const AblationCell& c) {
 
 std::string Percent(int k, int n, const core::Interval& ci) {
   if (n == 0) return "-";
-  return Fixed(100.0 * k / n, 0) + "% [" + Fixed(100 * ci.lower, 0) + ", " +
-         Fixed(100 * ci.upper, 0) + "] (" + std::to_string(k) + "/" + std::to_string(n) + ")";
+  return FixedText(100.0 * k / n, 0) + "% [" + FixedText(100 * ci.lower, 0) + ", " +
+         FixedText(100 * ci.upper, 0) + "] (" + std::to_string(k) + "/" + std::to_string(n) + ")";
 }
 
 nlohmann::json CellJson(const AblationCell& c) {
@@ -270,8 +264,8 @@ std::string Markdown(const AblationConfig& config, const std::vector<nlohmann::j
      << config.first_seed << "-" << config.first_seed + config.seeds - 1
      << ", never used for the data), models of " << config.training_seeds.size()
      << " training seeds (episode k: seed k mod " << config.training_seeds.size()
-     << "); the episodes took " << Fixed(EpisodeSeconds(episodes), 0)
-     << " s of worker time (this run: " << Fixed(wall_seconds, 0)
+     << "); the episodes took " << FixedText(EpisodeSeconds(episodes), 0)
+     << " s of worker time (this run: " << FixedText(wall_seconds, 0)
      << " s wall, resumed episodes not re-run). The simulated person watches every episode and "
         "pushes when its rules fire "
         "(as in the teaching): its share of steps is the ground truth of \"needs help\". "
@@ -320,11 +314,12 @@ std::string Markdown(const AblationConfig& config, const std::vector<nlohmann::j
       for (const AblationCell& c : pooled) {
         if (c.phase != ph || !c.graded) continue;
         md << "| " << c.condition << " | " << c.solver << " | "
-           << (std::isfinite(c.auc.auc) ? Fixed(c.auc.auc, 2) + " [" + Fixed(c.auc.lower, 2) +
-                                              ", " + Fixed(c.auc.upper, 2) + "]"
-                                        : std::string("-"))
-           << " | " << Fixed(100 * c.recall(), 0) << "% (" << c.flagged_with_person << "/"
-           << c.auc.positives << ") | " << Fixed(100 * c.precision(), 0) << "% ("
+           << (std::isfinite(c.auc.auc)
+                   ? FixedText(c.auc.auc, 2) + " [" + FixedText(c.auc.lower, 2) + ", " +
+                         FixedText(c.auc.upper, 2) + "]"
+                   : std::string("-"))
+           << " | " << FixedText(100 * c.recall(), 0) << "% (" << c.flagged_with_person << "/"
+           << c.auc.positives << ") | " << FixedText(100 * c.precision(), 0) << "% ("
            << c.flagged_with_person << "/" << c.flagged << ") | " << c.auc.steps << " |\n";
       }
     }
@@ -341,7 +336,7 @@ std::string Markdown(const AblationConfig& config, const std::vector<nlohmann::j
       for (const AblationCell& c : pooled_cells.per_object.at(o)) {
         if (c.phase != ph) continue;
         md << " " << c.successes << "/" << c.episodes << ", "
-           << Fixed(c.mean.count("assistance_share") ? c.mean.at("assistance_share") : 0, 3)
+           << FixedText(c.mean.count("assistance_share") ? c.mean.at("assistance_share") : 0, 3)
            << " |";
       }
       md << "\n";
@@ -350,9 +345,9 @@ std::string Markdown(const AblationConfig& config, const std::vector<nlohmann::j
       if (g["phase"] != ph || !g.contains("reduction")) continue;
       const double reduction = g["reduction"].get<double>();
       md << "\nGoals (" << config.solver.Label() << "): full BP needs the person "
-         << Fixed(100 * std::abs(reduction), 0) << (reduction >= 0 ? "% less" : "% MORE")
-         << " often than No BP (" << Fixed(g["full_bp_assistance"].get<double>(), 3) << " vs "
-         << Fixed(g["no_bp_assistance"].get<double>(), 3) << "; intervals "
+         << FixedText(100 * std::abs(reduction), 0) << (reduction >= 0 ? "% less" : "% MORE")
+         << " often than No BP (" << FixedText(g["full_bp_assistance"].get<double>(), 3) << " vs "
+         << FixedText(g["no_bp_assistance"].get<double>(), 3) << "; intervals "
          << (g["intervals_overlap"].get<bool>() ? "overlap" : "do not overlap")
          << "): " << (g["half_as_often"].get<bool>() ? "met" : "NOT met")
          << ". Full BP succeeds on " << g["dishes_succeeded"].get<int>() << " of "
@@ -572,9 +567,10 @@ nlohmann::json RunAblation(const AblationConfig& config, const std::string& prep
       const std::lock_guard<std::mutex> lock(io);
       *progress << "[" << d << "/" << plan.size() << "] " << spec.Key() << ": "
                 << (r.success ? "ok" : r.failure) << ", person "
-                << Fixed(r.metrics.at("assistance_share"), 3) << ", p_pred "
-                << Fixed(r.metrics.at("mean_p_pred"), 3) << ", aborts " << r.metrics.at("aborts")
-                << ", " << Fixed(r.metrics.at("wall_seconds"), 1) << " s" << std::endl;
+                << FixedText(r.metrics.at("assistance_share"), 3) << ", p_pred "
+                << FixedText(r.metrics.at("mean_p_pred"), 3) << ", aborts "
+                << r.metrics.at("aborts") << ", " << FixedText(r.metrics.at("wall_seconds"), 1)
+                << " s" << std::endl;
     }
   });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -16,6 +16,7 @@
 #include "core/atomic_file.h"
 #include "core/control_objective.h"
 #include "core/model.h"
+#include "experiments/report_format.h"
 #include "robot/pr2_model.h"
 #include "robot/washing/wash_controller.h"
 #include "solvers/registry.h"
@@ -135,14 +136,6 @@ struct Tally {
   std::vector<double> sum_peer = std::vector<double>(kBoxNames.size(), 0.0);
   std::vector<int> peers_agree = std::vector<int>(kBoxNames.size(), 0);
 };
-
-std::string Fixed(double v, int digits) {
-  std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os.precision(digits);
-  os << v;
-  return os.str();
-}
 
 }  // namespace
 
@@ -332,11 +325,11 @@ nlohmann::json PFloor(const PFloorOptions& o, const std::string& out) {
   for (const auto& [phase, t] : tally) {
     const double a = std::max(1, t.alarms);
     md << "| " << phase << " | " << t.traces << " | " << t.steps << " | "
-       << Fixed(t.worst_replay, 6) << " | " << t.alarms << " | " << Fixed(t.sum_p_alarm / a, 3)
-       << " |";
+       << FixedText(t.worst_replay, 6) << " | " << t.alarms << " | "
+       << FixedText(t.sum_p_alarm / a, 3) << " |";
     nlohmann::json boxes = nlohmann::json::array();
     for (size_t b = 0; b < kBoxNames.size(); ++b) {
-      md << " " << t.avoidable[b] << " / " << t.alarms << " (" << Fixed(t.sum_floor[b] / a, 3)
+      md << " " << t.avoidable[b] << " / " << t.alarms << " (" << FixedText(t.sum_floor[b] / a, 3)
          << ") |";
       boxes.push_back({{"box", kBoxNames[b]},
                        {"alarms_avoidable", t.avoidable[b]},
@@ -368,10 +361,10 @@ nlohmann::json PFloor(const PFloorOptions& o, const std::string& out) {
   md << "\n";
   for (const auto& [phase, t] : tally) {
     const double pa = std::max(1, t.peered_alarms);
-    md << "| " << phase << " | " << t.peered_alarms << " | " << Fixed(t.sum_peer_decided / pa, 3)
-       << " |";
+    md << "| " << phase << " | " << t.peered_alarms << " | "
+       << FixedText(t.sum_peer_decided / pa, 3) << " |";
     for (size_t b = 0; b < kBoxNames.size(); ++b)
-      md << " " << Fixed(t.sum_peer[b] / pa, 3) << " (" << t.peers_agree[b] << " / "
+      md << " " << FixedText(t.sum_peer[b] / pa, 3) << " (" << t.peers_agree[b] << " / "
          << t.peered_alarms << ") |";
     md << "\n";
     summary[phase]["peers"] = peers_json[phase];

@@ -5,23 +5,19 @@
 #include <sstream>
 #include <tuple>
 
+#include "experiments/report_format.h"
+
 namespace assistopt::experiments {
 namespace {
 
-std::string Fixed(double v, int decimals) {
-  char buf[48];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
-  return buf;
-}
-
 std::string Num(const nlohmann::json& j, const char* key, int decimals) {
   if (!j.contains(key) || j[key].is_null()) return "–";
-  return Fixed(j[key].get<double>(), decimals);
+  return FixedText(j[key].get<double>(), decimals);
 }
 
 std::string Pct(const nlohmann::json& j, const char* key) {
   if (!j.contains(key) || j[key].is_null()) return "–";
-  return Fixed(100.0 * j[key].get<double>(), 0) + "%";
+  return FixedText(100.0 * j[key].get<double>(), 0) + "%";
 }
 
 std::string RunLine(const nlohmann::json& run) {
@@ -88,7 +84,8 @@ std::string LabellingMarkdown(const nlohmann::json& l) {
       const long long fn = s.value("fn", 0LL);
       o << "| " << phase << " | " << who << " | " << person << " | " << first << " | " << last
         << " | " << s.value("fn_inner", 0LL) << " | " << s.value("fn_single", 0LL) << " | "
-        << (fn > 0 ? Fixed(100.0 * static_cast<double>(first + last) / static_cast<double>(fn), 0) +
+        << (fn > 0 ? FixedText(100.0 * static_cast<double>(first + last) / static_cast<double>(fn),
+                               0) +
                          "%"
                    : std::string("-"))
         << " | " << s.value("fp_after", 0LL) << " | " << s.value("fp_before", 0LL) << " | "
@@ -136,7 +133,7 @@ std::string DataMarkdown(const nlohmann::json& d) {
       } else {
         const double du = 1 - u.value("mean_dirt_left", 1.0),
                      dt = 1 - t.value("mean_dirt_left", 1.0);
-        o << Fixed(du, 2) << " / " << Fixed(dt, 2);
+        o << FixedText(du, 2) << " / " << FixedText(dt, 2);
       }
       o << " | " << t.value("failed", 0) << " / " << t.value("trials", 0) << " | "
         << Pct(t, "p_true_share") << " | " << Pct(t, "p_labelled_share") << " | "
@@ -151,10 +148,10 @@ std::string DataMarkdown(const nlohmann::json& d) {
       steps += t.value("steps", 0.0);
     }
     if (off_n > 0 && on_n > 0 && steps > 0) {
-      o << "\nAll objects: uncorrected failed " << Fixed(100 * off_fail / off_n, 0)
-        << "%, taught failed " << Fixed(100 * on_fail / on_n, 0) << "%, p_true "
-        << Fixed(100 * p_true / steps, 1) << "% of taught steps, p labelled "
-        << Fixed(100 * p_lab / steps, 1) << "%; " << p.value("episodes_trained", 0)
+      o << "\nAll objects: uncorrected failed " << FixedText(100 * off_fail / off_n, 0)
+        << "%, taught failed " << FixedText(100 * on_fail / on_n, 0) << "%, p_true "
+        << FixedText(100 * p_true / steps, 1) << "% of taught steps, p labelled "
+        << FixedText(100 * p_lab / steps, 1) << "%; " << p.value("episodes_trained", 0)
         << " episodes trained on, " << p.value("episodes_heldout", 0) << " held out, "
         << p.value("trials_discarded", 0)
         << " discarded (dropped, or the trajectory did not run).\n";

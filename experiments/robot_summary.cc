@@ -5,14 +5,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "experiments/report_format.h"
+
 namespace assistopt::experiments {
 namespace {
-
-std::string Fixed(double v, int decimals) {
-  char buf[48];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
-  return buf;
-}
 
 // One pooled row of a washing.json, as the table reads it.
 struct Row {
@@ -47,23 +43,14 @@ std::vector<Row> ReadRows(const std::string& label, const nlohmann::json& run) {
   for (size_t i = 0; i < pooled.size(); ++i) {
     const nlohmann::json& p = pooled[i];
     const std::string where = label + ": pooled[" + std::to_string(i) + "]";
+    // A damaged washing.json showed as "-7%" success or an overflowed count (hostile input):
+    // every figure the table prints must be one an ablation can write. The counts are checked
+    // as read, before they become ints (casting 1e308 to int is undefined).
+    auto fail = [&](const std::string& why) { throw std::runtime_error(where + ": " + why); };
     Row r;
     r.phase = Text(p, "phase", where);
     r.condition = Text(p, "condition", where);
     r.solver = Text(p, "solver", where);
-    r.episodes = static_cast<int>(Number(p, "episodes", where));
-    r.successes = static_cast<int>(Number(p, "successes", where));
-    r.share = Number(Field(p, "mean", where), "assistance_share", where + ".mean");
-    const nlohmann::json& ci = Field(Field(p, "ci", where), "assistance_share", where + ".ci");
-    if (!ci.is_array() || ci.size() != 2 || !ci[0].is_number() || !ci[1].is_number())
-      throw std::runtime_error(where + ".ci: field 'assistance_share' is not [low, high]");
-    r.share_lo = ci[0].get<double>();
-    r.share_hi = ci[1].get<double>();
-    r.dropped = Number(Field(p, "mean", where), "dropped", where + ".mean");
-    r.aborts = Number(Field(p, "mean", where), "aborts", where + ".mean");
-    // A damaged washing.json showed as "-7%" success or an overflowed count (hostile input):
-    // every figure the table prints must be one an ablation can write.
-    auto fail = [&](const std::string& why) { throw std::runtime_error(where + ": " + why); };
     if (r.phase != "rinse" && r.phase != "scrub")
       fail("phase '" + r.phase + "' is not rinse or scrub");
     const double episodes = Number(p, "episodes", where), successes = Number(p, "successes", where);
@@ -71,6 +58,17 @@ std::vector<Row> ReadRows(const std::string& label, const nlohmann::json& run) {
       fail("episodes is not a whole number in [1, 1e9]");
     if (!(successes >= 0 && successes <= episodes && successes == std::floor(successes)))
       fail("successes is not a whole number in [0, episodes]");
+    r.episodes = static_cast<int>(episodes);
+    r.successes = static_cast<int>(successes);
+    const nlohmann::json& mean = Field(p, "mean", where);
+    r.share = Number(mean, "assistance_share", where + ".mean");
+    r.dropped = Number(mean, "dropped", where + ".mean");
+    r.aborts = Number(mean, "aborts", where + ".mean");
+    const nlohmann::json& ci = Field(Field(p, "ci", where), "assistance_share", where + ".ci");
+    if (!ci.is_array() || ci.size() != 2 || !ci[0].is_number() || !ci[1].is_number())
+      throw std::runtime_error(where + ".ci: field 'assistance_share' is not [low, high]");
+    r.share_lo = ci[0].get<double>();
+    r.share_hi = ci[1].get<double>();
     if (!(std::isfinite(r.share_lo) && std::isfinite(r.share_hi) && r.share >= 0 && r.share <= 1 &&
           r.share_lo <= r.share && r.share <= r.share_hi))
       fail("the person's share is not in [0, 1] inside its interval");
@@ -86,10 +84,9 @@ std::vector<Row> ReadRows(const std::string& label, const nlohmann::json& run) {
 }
 
 std::string Share(const Row& r) {
-  return Fixed(r.share, 3) + " [" + Fixed(r.share_lo, 3) + ", " + Fixed(r.share_hi, 3) + "]";
+  return FixedText(r.share, 3) + " [" + FixedText(r.share_lo, 3) + ", " + FixedText(r.share_hi, 3) +
+         "]";
 }
-
-std::string Percent(double v) { return Fixed(100.0 * v, 0) + "%"; }
 
 }  // namespace
 
@@ -125,7 +122,7 @@ std::string AblationSummaryTable(const std::vector<std::pair<std::string, nlohma
           ++compared;
           const bool disjoint = r.share_hi < base->share_lo || base->share_hi < r.share_lo;
           const double reduction = base->share > 0 ? 1.0 - r.share / base->share : 0.0;
-          change = (reduction >= 0 ? "-" : "+") + Percent(std::abs(reduction));
+          change = (reduction >= 0 ? "-" : "+") + PercentText(std::abs(reduction));
           const bool goal = disjoint && reduction >= 0.5;
           met += goal;
           met_without_drops += goal && r.dropped < 0.05;
@@ -142,9 +139,9 @@ std::string AblationSummaryTable(const std::vector<std::pair<std::string, nlohma
           verdict = "no No BP row";
         }
         t << "| " << label << " | " << r.condition << " | " << r.solver << " | " << r.episodes
-          << " | " << Percent(r.episodes ? static_cast<double>(r.successes) / r.episodes : 0.0)
-          << " | " << Share(r) << " | " << change << " | " << verdict << " | " << Percent(r.dropped)
-          << " | " << Fixed(r.aborts, 2) << " |\n";
+          << " | " << PercentText(static_cast<double>(r.successes) / r.episodes) << " | "
+          << Share(r) << " | " << change << " | " << verdict << " | " << PercentText(r.dropped)
+          << " | " << FixedText(r.aborts, 2) << " |\n";
       }
     }
     if (t.str().empty()) continue;
