@@ -5,7 +5,6 @@
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
-#include "core/message.h"
 #include "experiments/cli.h"
 #include "experiments/cli_paths.h"
 #include "experiments/robot_ablation.h"
@@ -352,15 +351,7 @@ void AddSummaryCommand(CLI::App* robot) {
       ->check(CLI::ExistingDirectory);
   c->add_option("--out", *out, "Markdown file to write (also printed)")->check(OutputFile());
   c->callback([folders, out] {
-    std::vector<std::pair<std::string, nlohmann::json>> runs;
-    for (const std::string& f : *folders) {
-      const std::string path = f + "/washing.json";
-      try {
-        runs.emplace_back(f, nlohmann::json::parse(core::ReadFile(path)));
-      } catch (const nlohmann::json::exception& e) {
-        throw std::runtime_error(path + ": not valid JSON: " + core::ClipForMessage(e.what(), 200));
-      }
-    }
+    const auto runs = ReadResultsOfFolders(*folders, "washing.json");
     const std::string table = AblationSummaryTable(runs);
     if (!out->empty()) core::WriteFileAtomically(*out, table);
     std::cout << table;

@@ -6,6 +6,10 @@
 #include <cstdio>
 #include <ctime>
 #include <fstream>
+#include <stdexcept>
+
+#include "core/atomic_file.h"
+#include "core/message.h"
 
 namespace assistopt::experiments {
 
@@ -57,6 +61,20 @@ nlohmann::json RunRecord(long long seed, const nlohmann::json& config) {
           {"compiler", __VERSION__},
           {"started_utc", when},
           {"config", config}};
+}
+
+std::vector<std::pair<std::string, nlohmann::json>> ReadResultsOfFolders(
+    const std::vector<std::string>& folders, const std::string& name) {
+  std::vector<std::pair<std::string, nlohmann::json>> runs;
+  for (const std::string& f : folders) {
+    const std::string path = f + "/" + name;
+    try {
+      runs.emplace_back(f, nlohmann::json::parse(core::ReadFile(path)));
+    } catch (const nlohmann::json::exception& e) {
+      throw std::runtime_error(path + ": not valid JSON: " + core::ClipForMessage(e.what(), 200));
+    }
+  }
+  return runs;
 }
 
 }  // namespace assistopt::experiments

@@ -3,6 +3,8 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace assistopt::experiments {
 
@@ -11,5 +13,11 @@ nlohmann::json RunRecord(long long seed, const nlohmann::json& config);
 
 // The checkout's HEAD SHA (with "-dirty" when tracked files changed), or "unknown".
 std::string GitDescribe();
+
+// The results file `name` (e.g. "washing.json") of each folder, parsed, as (folder, JSON) in
+// the folders' order: what the summary commands set side by side. Throws std::runtime_error
+// naming the file when it cannot be read or is not valid JSON.
+std::vector<std::pair<std::string, nlohmann::json>> ReadResultsOfFolders(
+    const std::vector<std::string>& folders, const std::string& name);
 
 }  // namespace assistopt::experiments

@@ -6,10 +6,10 @@
 
 #include "core/atomic_file.h"
 #include "core/dataset_io.h"
-#include "core/message.h"
 #include "core/model.h"
 #include "experiments/cli.h"
 #include "experiments/cli_paths.h"
+#include "experiments/run_record.h"
 #include "experiments/toy2d_experiment.h"
 #include "experiments/train_model.h"
 
@@ -113,15 +113,7 @@ void AddToy2dCommands(CLI::App& app) {
   summary->add_option("--out", *summary_out, "Markdown file to write (also printed)")
       ->check(OutputFile());
   summary->callback([folders, summary_out] {
-    std::vector<std::pair<std::string, nlohmann::json>> runs;
-    for (const std::string& f : *folders) {
-      const std::string path = f + "/path_planning.json";
-      try {
-        runs.emplace_back(f, nlohmann::json::parse(core::ReadFile(path)));
-      } catch (const nlohmann::json::exception& e) {
-        throw std::runtime_error(path + ": not valid JSON: " + core::ClipForMessage(e.what(), 200));
-      }
-    }
+    const auto runs = ReadResultsOfFolders(*folders, "path_planning.json");
     const std::string table = SummaryTable(runs);
     if (!summary_out->empty()) core::WriteFileAtomically(*summary_out, table);
     std::cout << table;
