@@ -317,11 +317,20 @@ Trainer::Trainer(TrainerOptions options) : options_(std::move(options)) {
   if (!options_.IsValid(&why)) throw std::invalid_argument(why);
 }
 
-TrainingResult Trainer::Train(const Dataset& data) const {
+namespace {
+
+// The untrained model Train(data) starts from: the normaliser fitted on the data (which must
+// be valid for that), the weights drawn from the options' seed.
+AutoregressiveModel InitialModel(const Dataset& data, const TrainerOptions& options) {
   if (data.episodes.empty()) throw std::invalid_argument("trainer: the dataset has no episodes");
   data.Validate();
-  AutoregressiveModel model(data.layout, Normalizer::Fit(data), options_.hidden, options_.seed);
-  return Train(std::move(model), data);
+  return AutoregressiveModel(data.layout, Normalizer::Fit(data), options.hidden, options.seed);
+}
+
+}  // namespace
+
+TrainingResult Trainer::Train(const Dataset& data) const {
+  return Train(InitialModel(data, options_), data);
 }
 
 namespace {
@@ -553,12 +562,8 @@ std::vector<TrainingResult> TrainInLockstep(const std::vector<TrainerOptions>& o
   for (size_t k = 0; k < data.size(); ++k) {
     if (!data[k])
       throw std::invalid_argument("TrainInLockstep: dataset " + std::to_string(k) + " is null");
-    const Dataset& d = *data[k];
-    if (d.episodes.empty()) throw std::invalid_argument("trainer: the dataset has no episodes");
-    d.Validate();
-    AutoregressiveModel model(d.layout, Normalizer::Fit(d), trainers[k].options().hidden,
-                              trainers[k].options().seed);
-    runs.push_back(std::make_unique<TrainingRun>(trainers[k].options(), std::move(model), d));
+    runs.push_back(std::make_unique<TrainingRun>(
+        trainers[k].options(), InitialModel(*data[k], trainers[k].options()), *data[k]));
   }
   std::vector<BatchTrainer*> stepping;
   std::vector<std::vector<const StepMatrix*>> batches;
