@@ -411,29 +411,7 @@ std::vector<std::pair<std::string, std::string>> SelectOnValidation(
 
 std::vector<nlohmann::json> ReadRecords(const std::string& path) {
   std::vector<nlohmann::json> records;
-  std::ifstream in(path);
-  std::string line;
-  int line_no = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty()) continue;
-    // A line cut short by an interrupted run is skipped and its point runs again; said, not
-    // silent, since appended garbage looks the same (hostile input).
-    auto skip = [&](const std::string& why) {
-      std::fprintf(stderr, "sweep: %s:%d: %s: skipped (its point runs again)\n", path.c_str(),
-                   line_no, why.c_str());
-    };
-    try {
-      nlohmann::json r = nlohmann::json::parse(line);
-      if (const std::string why = RecordProblem(r); !why.empty()) {
-        skip(why);
-        continue;
-      }
-      records.push_back(std::move(r));
-    } catch (const nlohmann::json::exception&) {
-      skip("not valid JSON (a line cut short by an interrupted run?)");
-    }
-  }
+  for (auto& [number, r] : ReadRecordLines(path, "sweep")) records.push_back(std::move(r));
   return records;
 }
 

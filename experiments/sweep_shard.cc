@@ -106,10 +106,33 @@ FileLock::~FileLock() {
   if (fd_ >= 0) ::close(fd_);  // closing releases the flock
 }
 
-std::string RecordProblem(const nlohmann::json& record) {
-  if (!record.is_object()) return "not a record (not a JSON object)";
-  if (!record.contains("id") || !record["id"].is_string()) return "not a record (no string id)";
-  return "";
+std::vector<std::pair<int, nlohmann::json>> ReadRecordLines(const std::string& path,
+                                                            const std::string& who) {
+  std::vector<std::pair<int, nlohmann::json>> records;
+  std::ifstream in(path);
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (line.empty()) continue;
+    auto skip = [&](const char* why) {
+      std::fprintf(stderr, "%s: %s:%d: %s: skipped (its point runs again)\n", who.c_str(),
+                   path.c_str(), number, why);
+    };
+    nlohmann::json r;
+    try {
+      r = nlohmann::json::parse(line);
+    } catch (const nlohmann::json::exception&) {
+      skip("not valid JSON (a line cut short by an interrupted run?)");
+      continue;
+    }
+    if (!r.is_object()) {
+      skip("not a record (not a JSON object)");
+    } else if (!r.contains("id") || !r["id"].is_string()) {
+      skip("not a record (no string id)");
+    } else {
+      records.emplace_back(number, std::move(r));
+    }
+  }
+  return records;
 }
 
 std::vector<nlohmann::json> MergeShardRecords(const std::string& out,
@@ -119,30 +142,11 @@ std::vector<nlohmann::json> MergeShardRecords(const std::string& out,
   std::set<std::string> seen;
   int dropped = 0;
   auto read = [&](const std::string& file, bool shard) {
-    std::ifstream in(file);
-    if (!in) {
+    if (!std::ifstream(file)) {
       if (shard) throw std::runtime_error(file + ": cannot read");
       return;
     }
-    std::string line;
-    for (int number = 1; std::getline(in, line); ++number) {
-      if (line.empty()) continue;
-      // Cut short by a killed shard, or not a record: skipped and said; it runs again.
-      auto skip = [&](const std::string& why) {
-        std::fprintf(stderr, "sweep merge: %s:%d: %s: skipped (its point runs again)\n",
-                     file.c_str(), number, why.c_str());
-      };
-      nlohmann::json r;
-      try {
-        r = nlohmann::json::parse(line);
-      } catch (const nlohmann::json::exception&) {
-        skip("not valid JSON (a line cut short by a killed shard?)");
-        continue;
-      }
-      if (const std::string why = RecordProblem(r); !why.empty()) {
-        skip(why);
-        continue;
-      }
+    for (auto& [number, r] : ReadRecordLines(file, "sweep merge")) {
       if (shard && r.value("plan", "") != plan) {
         throw std::runtime_error(file + ":" + std::to_string(number) + ": a record of plan '" +
                                  r.value("plan", "(none)") + "', this sweep's plan is '" + plan +

@@ -22,6 +22,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace assistopt::experiments {
@@ -66,10 +67,12 @@ class FileLock {
   int fd_ = -1;
 };
 
-// Why a parsed records line is not a record ("" when it is): a JSON object with a string id.
-// Such a line is skipped, like a line cut short by a killed process, and reported with its
-// file and line (hostile input: appended garbage was dropped without a word).
-std::string RecordProblem(const nlohmann::json& record);
+// The records of a records file with their line numbers (1-based), in order. A line that is
+// not a record (a JSON object with a string id) is skipped, like a line cut short by a killed
+// process, and reported on stderr as "<who>: <file>:<line>: <why>" (hostile input: appended
+// garbage was dropped without a word). A file that cannot be opened gives no records.
+std::vector<std::pair<int, nlohmann::json>> ReadRecordLines(const std::string& path,
+                                                            const std::string& who);
 
 // The records of `dirs` merged for `plan`: first out/records.jsonl (records of earlier
 // single-process runs; kept as they are), then every dir's shard files in name order,
