@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 
 namespace assistopt::experiments {
@@ -30,12 +31,25 @@ inline std::string PercentCiText(double rate, double lower, double upper) {
   return b;
 }
 
+// A rate read back from a written result: `value` (named `name` in the message) when it is a
+// number in [0, 1]; else throws std::invalid_argument (a corrupt or hand-edited result file:
+// 1e308 printed as "inf%", -5 as "-500%").
+inline double RateValue(const nlohmann::json& value, const std::string& name) {
+  if (!value.is_number() || !(value.get<double>() >= 0 && value.get<double>() <= 1)) {
+    std::string text = value.dump();
+    if (text.size() > 40) text = text.substr(0, 40) + "...";
+    throw std::invalid_argument(name + " = " + text + " is not a rate in [0, 1]");
+  }
+  return value.get<double>();
+}
+
 // The same from a written metrics object: metrics[key] and metrics[key + "_ci95"] (the JSON
-// the reproduction and the sweep write); throws nlohmann::json::exception when one is missing.
+// the reproduction and the sweep write); throws nlohmann::json::exception when one is missing
+// and std::invalid_argument (RateValue) when one is not a rate.
 inline std::string PercentCiText(const nlohmann::json& metrics, const std::string& key) {
   const nlohmann::json& ci = metrics.at(key + "_ci95");
-  return PercentCiText(metrics.at(key).get<double>(), ci.at(0).get<double>(),
-                       ci.at(1).get<double>());
+  return PercentCiText(RateValue(metrics.at(key), key), RateValue(ci.at(0), key + "_ci95[0]"),
+                       RateValue(ci.at(1), key + "_ci95[1]"));
 }
 
 inline std::string MeanCiText(double mean, double lower, double upper) {

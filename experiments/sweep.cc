@@ -13,6 +13,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -409,9 +410,116 @@ std::vector<std::pair<std::string, std::string>> SelectOnValidation(
   return selected;
 }
 
-std::vector<nlohmann::json> ReadRecords(const std::string& path) {
+namespace {
+
+// "metrics.reach_goal = 1e+308" for messages (the JSON as written, clipped).
+std::string FieldText(const std::string& name, const nlohmann::json& value) {
+  return name + " = " + core::ClipForMessage(value.dump(), 40);
+}
+
+std::string RangeText(double lo, double hi) {
+  char b[64];
+  std::snprintf(b, sizeof(b), "[%g, %g]", lo, hi);
+  return b;
+}
+
+bool InRange(const nlohmann::json& v, double lo, double hi) {
+  return v.is_number() && v.get<double>() >= lo && v.get<double>() <= hi;
+}
+
+// Empty when j[key] is a number in [lo, hi]; else why not, naming `path`.key.
+std::string NumberProblem(const nlohmann::json& j, const std::string& path, const char* key,
+                          double lo, double hi) {
+  const std::string name = path + "." + key;
+  if (!j.contains(key)) return name + " is missing";
+  if (!InRange(j[key], lo, hi))
+    return FieldText(name, j[key]) + " is not a number in " + RangeText(lo, hi);
+  return "";
+}
+
+// Empty when j[key] is a [lower, upper] pair of numbers in [lo, hi] with lower <= upper.
+std::string PairProblem(const nlohmann::json& j, const std::string& path, const char* key,
+                        double lo, double hi) {
+  const std::string name = path + "." + key;
+  if (!j.contains(key)) return name + " is missing";
+  const nlohmann::json& v = j[key];
+  if (!v.is_array() || v.size() != 2 || !InRange(v[0], lo, hi) || !InRange(v[1], lo, hi) ||
+      v[0].get<double>() > v[1].get<double>())
+    return FieldText(name, v) + " is not a [lower, upper] pair in " + RangeText(lo, hi);
+  return "";
+}
+
+}  // namespace
+
+std::string SweepRecordProblem(const nlohmann::json& r) {
+  if (!r.is_object()) return "not a JSON object";
+  if (!r.contains("split") || (r["split"] != "validation" && r["split"] != "test"))
+    return "split is not \"validation\" or \"test\"";
+  if (!r.contains("method") || !r["method"].is_string()) return "method is not a string";
+  if (!r.contains("point_index") || !r["point_index"].is_number_integer() ||
+      r["point_index"].get<long long>() < 0 || r["point_index"].get<long long>() > 1000000000)
+    return "point_index is not a whole number in [0, 1e9]";
+  if (!r.contains("metrics") || !r["metrics"].is_object()) return "metrics is not an object";
+  const nlohmann::json& m = r["metrics"];
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const char* rate : {"reach_goal", "avoid_obstacle", "reach_and_avoid"}) {
+    if (std::string why = NumberProblem(m, "metrics", rate, 0, 1); !why.empty()) return why;
+    const std::string ci = std::string(rate) + "_ci95";
+    if (std::string why = PairProblem(m, "metrics", ci.c_str(), 0, 1); !why.empty()) return why;
+  }
+  if (std::string why = NumberProblem(m, "metrics", "mean_p_pred", 0, 1); !why.empty()) return why;
+  if (std::string why = NumberProblem(m, "metrics", "control_ms_per_step", 0, 1e300); !why.empty())
+    return why;
+  if (!m.contains("avg_steps")) return "metrics.avg_steps is missing";
+  if (!m["avg_steps"].is_null()) {
+    if (std::string why = NumberProblem(m, "metrics", "avg_steps", 0, 1e300); !why.empty())
+      return why;
+    if (std::string why = PairProblem(m, "metrics", "avg_steps_ci95", -inf, inf); !why.empty())
+      return why;
+  }
+  if (!m.contains("grad_p_away") || !m["grad_p_away"].is_object())
+    return "metrics.grad_p_away is not an object";
+  const nlohmann::json& g = m["grad_p_away"];
+  if (std::string why = NumberProblem(g, "metrics.grad_p_away", "share_away", 0, 1); !why.empty())
+    return why;
+  if (std::string why = NumberProblem(g, "metrics.grad_p_away", "mean_cosine", -1, 1); !why.empty())
+    return why;
+  if (m.contains("between_datasets")) {
+    const nlohmann::json& b = m["between_datasets"];
+    if (!b.is_object()) return "metrics.between_datasets is not an object";
+    for (const char* k : {"reach_and_avoid_min", "reach_and_avoid_max"})
+      if (std::string why = NumberProblem(b, "metrics.between_datasets", k, 0, 1); !why.empty())
+        return why;
+  }
+  return "";
+}
+
+RecordCheck PlanRecordCheck(const std::vector<SweepPoint>& points, const std::string& plan) {
+  auto index = std::make_shared<std::map<std::string, const SweepPoint*>>();
+  for (const SweepPoint& p : points) (*index)[p.id] = &p;
+  return [index, plan](const nlohmann::json& r) -> std::string {
+    if (std::string why = SweepRecordProblem(r); !why.empty()) return why;
+    const auto it = index->find(r["id"].get<std::string>());
+    if (it == index->end()) {
+      // A record of an earlier grid is history (kept, and ignored by the selection); one
+      // that claims this plan cannot name a point the plan does not have.
+      if (r.value("plan", "") == plan) return "names no point of this sweep's plan";
+      return "";
+    }
+    const SweepPoint& p = *it->second;
+    if (r["method"] != p.method)
+      return "method '" + core::ClipForMessage(r["method"].get<std::string>(), 40) +
+             "', the plan's point with this id is method '" + p.method + "'";
+    if (r["point_index"].get<long long>() != p.index)
+      return "point_index " + std::to_string(r["point_index"].get<long long>()) +
+             ", the plan's point with this id is #" + std::to_string(p.index);
+    return "";
+  };
+}
+
+std::vector<nlohmann::json> ReadRecords(const std::string& path, const RecordCheck& check) {
   std::vector<nlohmann::json> records;
-  for (auto& [number, r] : ReadRecordLines(path, "sweep")) records.push_back(std::move(r));
+  for (auto& [number, r] : ReadRecordLines(path, "sweep", check)) records.push_back(std::move(r));
   return records;
 }
 
@@ -552,7 +660,8 @@ nlohmann::json MergeSweep(const SweepConfig& config, const SweepOptions& options
   const std::vector<SweepPoint> points = ExpandGrid(config);
   const std::string plan = SweepPlanHash(config, points);
   int duplicates = 0;
-  const std::vector<nlohmann::json> merged = MergeShardRecords(out, shard_dirs, plan, &duplicates);
+  const std::vector<nlohmann::json> merged =
+      MergeShardRecords(out, shard_dirs, plan, &duplicates, PlanRecordCheck(points, plan));
   // Models trained in other folders (shards without a shared folder): copied in, atomically.
   for (const std::string& d : shard_dirs) {
     std::error_code ec;
@@ -586,10 +695,10 @@ struct RecordsFile {
   std::set<std::string> done;           // "id/split" recorded by any process in the folder
 };
 
-RecordsFile OpenRecords(const std::string& out, const ShardSpec& shard) {
+RecordsFile OpenRecords(const std::string& out, const ShardSpec& shard, const RecordCheck& check) {
   RecordsFile file;
   file.path = shard.whole() ? out + "/records.jsonl" : ShardRecordsPath(out, shard);
-  file.records = ReadRecords(file.path);
+  file.records = ReadRecords(file.path, check);
   if (std::filesystem::exists(file.path) && std::filesystem::file_size(file.path) > 0) {
     const std::string text = core::ReadFile(file.path);
     if (text.back() != '\n') std::ofstream(file.path, std::ios::app) << "\n";  // after a torn line
@@ -603,7 +712,7 @@ RecordsFile OpenRecords(const std::string& out, const ShardSpec& shard) {
     files.push_back(out + "/records.jsonl");
     for (const std::string& f : files) {
       if (f == file.path) continue;
-      for (const auto& r : ReadRecords(f))
+      for (const auto& r : ReadRecords(f, check))
         file.done.insert(r.value("id", "") + "/" + r.value("split", ""));
     }
   }
@@ -860,7 +969,7 @@ nlohmann::json RunPlan(const SweepConfig& config, const std::vector<SweepPoint>&
   std::filesystem::create_directories(out + "/models");
   const ShardSpec& shard = options.shard;
   const std::string plan = SweepPlanHash(config, points);
-  RecordsFile records = OpenRecords(out, shard);
+  RecordsFile records = OpenRecords(out, shard, PlanRecordCheck(points, plan));
   std::fprintf(stderr, "sweep: %zu points in %zu methods, %zu records already in %s\n",
                points.size(), config.methods.size(), records.records.size(), records.path.c_str());
 

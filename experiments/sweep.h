@@ -139,7 +139,24 @@ nlohmann::json RunSweep(const SweepConfig& config, const SweepOptions& options);
 nlohmann::json MergeSweep(const SweepConfig& config, const SweepOptions& options,
                           const std::vector<std::string>& shard_dirs);
 
-// The records in out/records.jsonl (empty when there is none).
-std::vector<nlohmann::json> ReadRecords(const std::string& path);
+// Why a sweep record cannot be used (empty when it can): what the selection and the tables
+// read must be there with a value that can be true. split is "validation" or "test", method a
+// string, point_index a whole number >= 0, metrics an object with the rates reach_goal,
+// avoid_obstacle, reach_and_avoid (each with its _ci95 pair), mean_p_pred and
+// grad_p_away.share_away in [0, 1], grad_p_away.mean_cosine in [-1, 1], control_ms_per_step
+// finite and >= 0, avg_steps null (no episode reached) or >= 0 with its _ci95 pair, and,
+// when present, between_datasets' reach_and_avoid_min / _max in [0, 1]. Hostile input: a
+// record without metrics failed later with a bare JSON type error naming no file, and a rate
+// of 1e308 printed as "inf%".
+std::string SweepRecordProblem(const nlohmann::json& record);
+
+// SweepRecordProblem, and: a record that names a point of `points` carries that point's
+// method and index (a forged method was merged and left the tables without a selection), and
+// a record of `plan` names one of its points (a forged id was merged as if it were one).
+RecordCheck PlanRecordCheck(const std::vector<SweepPoint>& points, const std::string& plan);
+
+// The records in out/records.jsonl (empty when there is none); those `check` refuses are
+// skipped and said (ReadRecordLines).
+std::vector<nlohmann::json> ReadRecords(const std::string& path, const RecordCheck& check = {});
 
 }  // namespace assistopt::experiments

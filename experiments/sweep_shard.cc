@@ -106,17 +106,29 @@ FileLock::~FileLock() {
   if (fd_ >= 0) ::close(fd_);  // closing releases the flock
 }
 
+namespace {
+
+void SayRecordSkipped(const std::string& who, const std::string& path, int line,
+                      const std::string& why) {
+  std::fprintf(stderr, "%s: %s:%d: %s: skipped (its point runs again)\n", who.c_str(), path.c_str(),
+               line, why.c_str());
+}
+
+std::string RecordProblemText(const nlohmann::json& record, const std::string& why) {
+  return "record '" + record["id"].get<std::string>() + "': " + why;
+}
+
+}  // namespace
+
 std::vector<std::pair<int, nlohmann::json>> ReadRecordLines(const std::string& path,
-                                                            const std::string& who) {
+                                                            const std::string& who,
+                                                            const RecordCheck& check) {
   std::vector<std::pair<int, nlohmann::json>> records;
   std::ifstream in(path);
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
     if (line.empty()) continue;
-    auto skip = [&](const char* why) {
-      std::fprintf(stderr, "%s: %s:%d: %s: skipped (its point runs again)\n", who.c_str(),
-                   path.c_str(), number, why);
-    };
+    auto skip = [&](const std::string& why) { SayRecordSkipped(who, path, number, why); };
     nlohmann::json r;
     try {
       r = nlohmann::json::parse(line);
@@ -128,6 +140,8 @@ std::vector<std::pair<int, nlohmann::json>> ReadRecordLines(const std::string& p
       skip("not a record (not a JSON object)");
     } else if (!r.contains("id") || !r["id"].is_string()) {
       skip("not a record (no string id)");
+    } else if (const std::string why = check ? check(r) : std::string(); !why.empty()) {
+      skip(RecordProblemText(r, why));
     } else {
       records.emplace_back(number, std::move(r));
     }
@@ -137,7 +151,8 @@ std::vector<std::pair<int, nlohmann::json>> ReadRecordLines(const std::string& p
 
 std::vector<nlohmann::json> MergeShardRecords(const std::string& out,
                                               const std::vector<std::string>& dirs,
-                                              const std::string& plan, int* duplicates) {
+                                              const std::string& plan, int* duplicates,
+                                              const RecordCheck& check) {
   std::vector<nlohmann::json> merged;
   std::set<std::string> seen;
   int dropped = 0;
@@ -151,6 +166,11 @@ std::vector<nlohmann::json> MergeShardRecords(const std::string& out,
         throw std::runtime_error(file + ":" + std::to_string(number) + ": a record of plan '" +
                                  r.value("plan", "(none)") + "', this sweep's plan is '" + plan +
                                  "' (another config or version of the sweep): not merged");
+      }
+      // After the plan test: a shard of another plan is refused whatever its records hold.
+      if (const std::string why = check ? check(r) : std::string(); !why.empty()) {
+        SayRecordSkipped("sweep merge", file, number, RecordProblemText(r, why));
+        continue;
       }
       const std::string key = r.value("id", "") + "/" + r.value("split", "");
       if (!seen.insert(key).second) {

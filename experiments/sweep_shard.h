@@ -20,6 +20,7 @@
 // Every shard record carries the plan hash; merge refuses records of another plan.
 #pragma once
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -67,22 +68,30 @@ class FileLock {
   int fd_ = -1;
 };
 
+// What a caller requires of a record beyond the line's shape: empty when `record` is
+// usable, else why not (e.g. the sweep's SweepRecordProblem: a metric that is not a rate).
+using RecordCheck = std::function<std::string(const nlohmann::json& record)>;
+
 // The records of a records file with their line numbers (1-based), in order. A line that is
-// not a record (a JSON object with a string id) is skipped, like a line cut short by a killed
-// process, and reported on stderr as "<who>: <file>:<line>: <why>" (hostile input: appended
-// garbage was dropped without a word). A file that cannot be opened gives no records.
+// not a record (a JSON object with a string id), or that `check` (when set) finds a problem
+// with, is skipped, like a line cut short by a killed process, and reported on stderr as
+// "<who>: <file>:<line>: <why>" (hostile input: appended garbage was dropped without a word,
+// and a record without metrics failed later with a bare JSON type error naming no file). A
+// file that cannot be opened gives no records.
 std::vector<std::pair<int, nlohmann::json>> ReadRecordLines(const std::string& path,
-                                                            const std::string& who);
+                                                            const std::string& who,
+                                                            const RecordCheck& check = {});
 
 // The records of `dirs` merged for `plan`: first out/records.jsonl (records of earlier
 // single-process runs; kept as they are), then every dir's shard files in name order,
 // in line order; a (point id, split) already seen is dropped. A shard record whose plan
 // is not `plan` (or that has none) throws std::runtime_error naming the file and line.
-// Cut-short lines (a shard killed mid-write) are skipped. `duplicates`, when set, counts
-// the dropped repeats.
+// Cut-short lines (a shard killed mid-write) and records `check` refuses are skipped and
+// said (ReadRecordLines). `duplicates`, when set, counts the dropped repeats.
 std::vector<nlohmann::json> MergeShardRecords(const std::string& out,
                                               const std::vector<std::string>& dirs,
-                                              const std::string& plan, int* duplicates = nullptr);
+                                              const std::string& plan, int* duplicates = nullptr,
+                                              const RecordCheck& check = {});
 
 // The script `--emit-slurm FILE` writes: run with bash, it submits the shards as one
 // sbatch job array (array index = shard) and the merge as a job that starts after every

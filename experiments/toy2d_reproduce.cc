@@ -633,26 +633,39 @@ std::string SummaryTable(const std::vector<std::pair<std::string, nlohmann::json
       const std::string config = j.value("config_file", std::string("?"));
       for (const char* c : kConditions) {
         const nlohmann::json& m = j.at("conditions").at(c);
+        const std::string name = std::string("conditions.") + c + ".";
         std::string range = "–";
         if (j.contains("between_datasets") && j["between_datasets"].contains(c) &&
             j["between_datasets"][c].value("datasets", 0) > 1) {
           const auto& b = j["between_datasets"][c];
+          const std::string at = std::string("between_datasets.") + c + ".";
           char r[40];
-          std::snprintf(r, sizeof(r), "%.0f–%.0f%%", 100 * b.at("min").get<double>(),
-                        100 * b.at("max").get<double>());
+          std::snprintf(r, sizeof(r), "%.0f–%.0f%%", 100 * RateValue(b.at("min"), at + "min"),
+                        100 * RateValue(b.at("max"), at + "max"));
           range = r;
         }
         char steps[32] = "–";
-        if (m.at("avg_steps").is_number() && std::isfinite(m.at("avg_steps").get<double>())) {
-          std::snprintf(steps, sizeof(steps), "%.1f", m.at("avg_steps").get<double>());
+        if (const nlohmann::json& v = m.at("avg_steps"); !v.is_null()) {
+          // null: no episode reached the goal. A game has at most max_steps (<= 1e6) steps.
+          if (!v.is_number() || !(v.get<double>() >= 0 && v.get<double>() <= 1e6))
+            throw std::invalid_argument(name + "avg_steps = " + core::ClipForMessage(v.dump(), 40) +
+                                        " is not a step count in [0, 1e6]");
+          std::snprintf(steps, sizeof(steps), "%.1f", v.get<double>());
         }
-        md << "| " << folder << " (`" << config << "`) | " << kLabel.at(c) << " | "
-           << PercentCiText(m, "reach_goal") << " | " << PercentCiText(m, "avoid_obstacle") << " | "
-           << PercentCiText(m, "reach_and_avoid") << " | " << range << " | " << steps << " |\n";
+        try {
+          md << "| " << folder << " (`" << config << "`) | " << kLabel.at(c) << " | "
+             << PercentCiText(m, "reach_goal") << " | " << PercentCiText(m, "avoid_obstacle")
+             << " | " << PercentCiText(m, "reach_and_avoid") << " | " << range << " | " << steps
+             << " |\n";
+        } catch (const std::invalid_argument& e) {
+          throw std::invalid_argument(name + e.what());
+        }
       }
     } catch (const nlohmann::json::exception& e) {
       throw std::runtime_error(
           where + ": not a path-planning result: " + core::ClipForMessage(e.what(), 200));
+    } catch (const std::invalid_argument& e) {  // a rate outside [0, 1] (RateValue)
+      throw std::runtime_error(where + ": not a path-planning result: " + e.what());
     }
   }
   md << "\nPaper (Table 1): No BP 88% / 55% / 54 steps, BP u 100% / 62% / 48, BP p 76% / 50% / "

@@ -137,6 +137,18 @@ TEST(MergeShardRecords, DropsRepeatsSkipsTornLinesAndRefusesAnotherPlan) {
   EXPECT_EQ(repeats, 2);
   EXPECT_NE(ErrorOf([&] { MergeShardRecords(dir, {dir + "/nowhere"}, "P"); }).find("nowhere"),
             std::string::npos);
+  // A record the caller's check refuses is skipped and said with its file and line.
+  const RecordCheck no_b = [](const nlohmann::json& r) {
+    return r["id"] == "b" ? std::string("not wanted") : std::string();
+  };
+  ::testing::internal::CaptureStderr();
+  const auto checked = MergeShardRecords(dir, {}, "P", nullptr, no_b);
+  const std::string said_checked = ::testing::internal::GetCapturedStderr();
+  ASSERT_EQ(checked.size(), 2u);
+  EXPECT_EQ(checked[1]["id"], "c");
+  EXPECT_NE(said_checked.find("records.shard-0-of-2.jsonl:2: record 'b': not wanted"),
+            std::string::npos)
+      << said_checked;
   // A shard record of another plan names the file and its line.
   core::WriteFileAtomically(dir + "/records.shard-1-of-3.jsonl",
                             "{\"id\": \"e\", \"split\": \"validation\", \"plan\": \"Q\"}\n");

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 
 #include "core/atomic_file.h"
 #include "experiments/plot_script.h"
@@ -205,6 +206,90 @@ TEST(ReadRecords, SkipsLinesThatAreNotRecordsAndSaysWhich) {
   for (const std::string& line :
        {":2: not valid JSON", ":3: not a record", ":4: not a record", ":7: not valid JSON"})
     EXPECT_NE(said.find(path + line), std::string::npos) << said;
+}
+
+// A record as the sweep writes it (the fields the selection and the tables read).
+nlohmann::json FullRecord(const std::string& id, const std::string& method, int index) {
+  nlohmann::json r = Record(id, "validation", 0.5, index);
+  r["method"] = method;
+  auto& m = r["metrics"];
+  for (const char* k : {"reach_goal_ci95", "avoid_obstacle_ci95", "reach_and_avoid_ci95"})
+    m[k] = {0.4, 0.6};
+  m["avg_steps_ci95"] = {44.0, 46.0};
+  m["mean_p_pred"] = 0.1;
+  m["control_ms_per_step"] = 0.05;
+  m["grad_p_away"] = {{"mean_cosine", -0.2}, {"share_away", 0.3}};
+  m["between_datasets"] = {{"reach_and_avoid_min", 0.4}, {"reach_and_avoid_max", 0.6}};
+  return r;
+}
+
+// Hostile input (2026-12-24): a record without metrics, or with a string metric, failed in
+// the report with a bare JSON type error naming no file; a rate of 1e308 printed "inf%".
+TEST(SweepRecordProblem, NamesTheFieldOfARecordTheTablesCannotUse) {
+  const nlohmann::json good = FullRecord("a", "bp_up", 0);
+  EXPECT_EQ(SweepRecordProblem(good), "");
+  nlohmann::json none_reached = good;
+  none_reached["metrics"]["avg_steps"] = nullptr;  // no episode reached the goal
+  none_reached["metrics"]["avg_steps_ci95"] = {nullptr, nullptr};
+  EXPECT_EQ(SweepRecordProblem(none_reached), "");
+  const std::vector<std::pair<std::function<void(nlohmann::json&)>, std::string>> cases = {
+      {[](nlohmann::json& r) { r.erase("metrics"); }, "metrics is not an object"},
+      {[](nlohmann::json& r) { r["metrics"]["reach_goal"] = "high"; },
+       "metrics.reach_goal = \"high\" is not a number in [0, 1]"},
+      {[](nlohmann::json& r) { r["metrics"]["reach_and_avoid"] = 1e308; },
+       "metrics.reach_and_avoid = 1e+308 is not a number in [0, 1]"},
+      {[](nlohmann::json& r) { r["metrics"]["avoid_obstacle"] = -3; }, "metrics.avoid_obstacle"},
+      {[](nlohmann::json& r) {
+         r["metrics"]["reach_goal_ci95"] = {0.9, 0.1};
+       },
+       "metrics.reach_goal_ci95 = [0.9,0.1] is not a [lower, upper] pair"},
+      {[](nlohmann::json& r) { r["metrics"].erase("avoid_obstacle_ci95"); },
+       "metrics.avoid_obstacle_ci95 is missing"},
+      {[](nlohmann::json& r) { r["metrics"]["avg_steps"] = -1; }, "metrics.avg_steps"},
+      {[](nlohmann::json& r) { r["metrics"]["grad_p_away"]["mean_cosine"] = 2; },
+       "metrics.grad_p_away.mean_cosine"},
+      {[](nlohmann::json& r) { r["metrics"]["between_datasets"]["reach_and_avoid_max"] = 7; },
+       "metrics.between_datasets.reach_and_avoid_max"},
+      {[](nlohmann::json& r) { r["split"] = "train"; }, "split"},
+      {[](nlohmann::json& r) { r["point_index"] = 1.5; }, "point_index"},
+      {[](nlohmann::json& r) { r["method"] = 3; }, "method is not a string"},
+  };
+  for (const auto& [mutate, expected] : cases) {
+    nlohmann::json r = good;
+    mutate(r);
+    const std::string why = SweepRecordProblem(r);
+    EXPECT_NE(why.find(expected), std::string::npos) << "got: " << why;
+  }
+}
+
+// Hostile input (2026-12-24): a record whose method is not its point's was merged, and left
+// the tables without a selected point; a forged id of this plan was merged as a point.
+TEST(PlanRecordCheck, RefusesARecordThatDoesNotMatchItsPointAndSaysWhere) {
+  const std::string dir = TempDir("plan_check");
+  const std::vector<SweepPoint> points = ExpandGrid(TinySweep(dir));
+  const RecordCheck check = PlanRecordCheck(points, "P");
+  const SweepPoint& p = points[1];
+  EXPECT_EQ(check(FullRecord(p.id, p.method, p.index)), "");
+  EXPECT_NE(check(FullRecord(p.id, "no_bp", p.index)).find("method 'no_bp'"), std::string::npos);
+  EXPECT_NE(check(FullRecord(p.id, p.method, p.index + 1)).find("point_index"), std::string::npos);
+  nlohmann::json forged = FullRecord("0123456789abcdef", p.method, 0);
+  EXPECT_EQ(check(forged), "");  // a record of an earlier grid: history, kept
+  forged["plan"] = "P";
+  EXPECT_NE(check(forged).find("names no point"), std::string::npos);
+  // Through the reader: the line is skipped and said, with the file, the line and the field.
+  nlohmann::json string_metric = FullRecord(p.id, p.method, p.index);
+  string_metric["metrics"]["reach_goal"] = "x";
+  const std::string path = Write(dir, "records.jsonl",
+                                 FullRecord(p.id, p.method, p.index).dump() + "\n" +
+                                     string_metric.dump() + "\n" + forged.dump() + "\n");
+  ::testing::internal::CaptureStderr();
+  const std::vector<nlohmann::json> kept = ReadRecords(path, check);
+  const std::string said = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(kept.size(), 1u);
+  EXPECT_NE(said.find(path + ":2: record '" + p.id + "': metrics.reach_goal"), std::string::npos)
+      << said;
+  EXPECT_NE(said.find(path + ":3: record '0123456789abcdef': names no point"), std::string::npos)
+      << said;
 }
 
 TEST(Sweep, DatasetsAreAnAxisOfIndependentModelsPooledWithTheirSpread) {

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <set>
 
 #include "core/atomic_file.h"
@@ -472,6 +473,37 @@ TEST(Toy2dSummary, PutsRunsSideBySideWithTheirConfigsAndDatasetRanges) {
               std::string::npos)
         << e.what();
   }
+  // Hostile input (2026-12-24): a rate of 1e308 printed "inf%" with rc 0. Values that cannot
+  // be true are refused with the file and the field.
+  const std::vector<std::pair<std::function<void(nlohmann::json&)>, std::string>> cases = {
+      {[](nlohmann::json& j) { j["conditions"]["bp_u"]["reach_and_avoid"] = 1e308; },
+       "conditions.bp_u.reach_and_avoid = 1e+308 is not a rate in [0, 1]"},
+      {[](nlohmann::json& j) {
+         j["conditions"]["no_bp"]["avoid_obstacle_ci95"] = {-0.5, 0.5};
+       },
+       "conditions.no_bp.avoid_obstacle_ci95[0] = -0.5 is not a rate"},
+      {[](nlohmann::json& j) { j["conditions"]["bp_p"]["avg_steps"] = -2; },
+       "conditions.bp_p.avg_steps = -2 is not a step count"},
+      {[](nlohmann::json& j) { j["between_datasets"]["bp_up"]["max"] = 98.7; },
+       "between_datasets.bp_up.max = 98.7 is not a rate"},
+  };
+  for (const auto& [mutate, expected] : cases) {
+    nlohmann::json bad = variant;
+    mutate(bad);
+    try {
+      SummaryTable({{"bad", bad}});
+      ADD_FAILURE() << "accepted: " << expected;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("bad/path_planning.json: not a path-planning result: " +
+                                           expected),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  nlohmann::json unreached = variant;  // no episode reached the goal: a dash, not an error
+  unreached["conditions"]["bp_p"]["avg_steps"] = nullptr;
+  EXPECT_NE(SummaryTable({{"u", unreached}}).find("| u (`new_data.yaml`) | BP p |"),
+            std::string::npos);
 }
 
 TEST(Toy2dDatasets, ShiftedGamesAreReallyHarder) {
