@@ -19,6 +19,7 @@ add_library(assistopt_core
   normalizer.cc
   parallel_for.cc
   sample_quantile.cc
+  strict_json.cc
   optimizer.cc
   trainer.cc
   training_loss.cc

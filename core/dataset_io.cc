@@ -15,6 +15,7 @@
 #include "core/atomic_file.h"
 #include "core/internal/layout_json.h"
 #include "core/message.h"
+#include "core/strict_json.h"
 
 namespace assistopt::core {
 
@@ -205,9 +206,9 @@ Dataset LoadDataset(const std::string& directory) {
   const std::string path = directory + "/manifest.json";
   nlohmann::json manifest;
   try {
-    manifest = nlohmann::json::parse(ReadFile(path));
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(path + ": not valid JSON: " + e.what());
+    manifest = ParseStrictJson(ReadFile(path));  // a repeated key or a NUL byte is refused too
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(path + ": " + e.what());
   }
   auto field = [&](const char* key) -> const nlohmann::json& {
     if (!manifest.is_object() || !manifest.contains(key))

@@ -20,6 +20,7 @@
 #include "core/internal/layout_json.h"
 #include "core/message.h"
 #include "core/model.h"
+#include "core/strict_json.h"
 
 namespace assistopt::core {
 
@@ -153,9 +154,9 @@ AutoregressiveModel LoadModel(const std::string& path) {
 
   nlohmann::json header;
   try {
-    header = nlohmann::json::parse(header_text);
-  } catch (const nlohmann::json::exception& e) {
-    r.Fail("header is not valid JSON: " + ClipForMessage(e.what(), 200));
+    header = ParseStrictJson(header_text);  // a repeated key or a NUL byte is refused too
+  } catch (const std::invalid_argument& e) {
+    r.Fail(std::string("header: ") + e.what());
   }
   // An array or a number parses too, and then failed as "cannot use value() with array".
   if (!header.is_object()) r.Fail("header is not a JSON object");

@@ -13,6 +13,8 @@
 
 #include "core/atomic_file.h"
 #include "core/layout.h"
+#include "core/message.h"
+#include "core/strict_json.h"
 
 namespace assistopt::robot::washing {
 
@@ -68,7 +70,18 @@ double ParseCell(const std::string& cell, const std::string& where) {
 
 }  // namespace
 
+bool IsTrialOutcome(const std::string& outcome) {
+  return std::find(std::begin(kTrialOutcomes), std::end(kTrialOutcomes), outcome) !=
+         std::end(kTrialOutcomes);
+}
+
 void TrialRecord::Validate() const {
+  if (!IsTrialOutcome(outcome)) {
+    std::string known;
+    for (const char* o : kTrialOutcomes) known += (known.empty() ? "" : ", ") + std::string(o);
+    throw std::invalid_argument("trial " + object + " #" + std::to_string(trial) + ": outcome '" +
+                                core::ClipForMessage(outcome, 40) + "' is not one of " + known);
+  }
   const int T = length();
   auto check = [&](const Eigen::MatrixXd& m, int cols, const char* name) {
     if (m.rows() != T || m.cols() != cols) {
@@ -172,7 +185,7 @@ TrialRecord LoadTrial(const std::string& dir) {
   nlohmann::json j;
   long long steps = 0;
   try {
-    j = nlohmann::json::parse(ReadSmallFile(json_path));
+    j = core::ParseStrictJson(ReadSmallFile(json_path));  // no repeated key, no NUL byte
     if (j.at("format").get<std::string>() != "assistopt-washing-trial")
       throw std::runtime_error("format is not assistopt-washing-trial");
     if (j.at("version").get<int>() != 1) throw std::runtime_error("version is not 1");

@@ -42,14 +42,21 @@ struct TrialRecord {
   Eigen::VectorXd start_effort;           // 14 efforts before the first command (or empty)
   Eigen::VectorXd start_box;              // 10 box numbers before the first command (or empty)
   std::vector<double> p_true;             // T ground-truth assistance (simulator only; else empty)
-  std::string outcome;                    // "ok", "failed", "dropped", ... (the runner's judgement)
+  std::string outcome;                    // one of kTrialOutcomes (the runner's judgement)
   std::map<std::string, double> metrics;  // task metrics (splash, coverage, dirt_left, ...)
 
   int length() const { return static_cast<int>(time.size()); }
-  // Throws std::invalid_argument naming the field when sizes disagree or a value is
-  // not finite (p_true outside [0, 1] included).
+  // Throws std::invalid_argument naming the field when sizes disagree, a value is not finite
+  // (p_true outside [0, 1] included) or the outcome is not one of kTrialOutcomes.
   void Validate() const;
 };
+
+// Every outcome a trial may record (see KeepForTraining for which are trained on). A closed
+// list: an outcome outside it (a typo, a hand-edited trial.json: "bogus" loaded, hostile input
+// 2026-12-24) would be neither trained on nor counted as any failure, without a word.
+inline constexpr const char* kTrialOutcomes[] = {
+    "ok", "failed", "dropped", "faucet_failed", "commands_refused", "sim_diverged"};
+bool IsTrialOutcome(const std::string& outcome);
 
 // Folder name of a trial: "<object>_t<trial, 3 digits>".
 std::string TrialFolder(const std::string& object, int trial);

@@ -141,6 +141,11 @@ TEST_F(BadDataset, AWrongManifestVersionAndBrokenJsonAreNamed) {
   EXPECT_NE(LoadError(dir_).find("field 'version' is 3"), std::string::npos);
   WriteFileAtomically(dir_ + "/manifest.json", "{not json");
   EXPECT_NE(LoadError(dir_).find("manifest.json: not valid JSON"), std::string::npos);
+  // Hostile input (2026-12-24): a repeated key kept its last value without a word.
+  WriteFileAtomically(dir_ + "/manifest.json",
+                      "{\"format\": \"assistopt-dataset\", \"version\": 1, \"version\": 1}");
+  EXPECT_NE(LoadError(dir_).find("manifest.json: key 'version' appears twice"), std::string::npos)
+      << LoadError(dir_);
 }
 
 // The saved manifest with one substitution (issue 15 D9, D10).

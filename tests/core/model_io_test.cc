@@ -151,6 +151,22 @@ TEST_F(CorruptModelFile, AHeaderThatIsNotAJsonObjectIsNamed) {
   }
 }
 
+// Hostile input (2026-12-24): a header with a repeated key (the last one won) or a NUL byte
+// loaded without a word.
+TEST_F(CorruptModelFile, AHeaderWithARepeatedKeyOrANulByteIsRefused) {
+  ModelParts p = ModelParts::Of(bytes_);
+  p.header = Replaced(p.header, "{\"cell\"", "{\"hidden\":4,\"cell\"");
+  EXPECT_NE(LoadError(Write("twice.model", p.Seal()))
+                .find("twice.model': header: key 'hidden' appears twice in (top level)"),
+            std::string::npos)
+      << LoadError(Write("twice.model", p.Seal()));
+  p = ModelParts::Of(bytes_);
+  p.header += std::string(1, '\0');
+  EXPECT_NE(LoadError(Write("nul.model", p.Seal())).find("header: a NUL byte at offset"),
+            std::string::npos)
+      << LoadError(Write("nul.model", p.Seal()));
+}
+
 TEST_F(CorruptModelFile, AbsurdWeightsScalesAndUnknownHeaderKeysAreRejected) {  // hostile input
   ModelParts p = ModelParts::Of(bytes_);
   const double huge = 1e300;

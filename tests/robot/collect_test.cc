@@ -199,6 +199,28 @@ TEST(TrialRecord, BadFieldsTimesMagnitudesAndFolderNamesAreErrorsNamingTheFile) 
   fresh(Synthetic("cup", 0, 1));
   edit_cell(2, 5, "1e308");  // effort_4
   EXPECT_NE(error_of(dir).find("effort has a value beyond 1e6"), std::string::npos);
+  // Hostile input (2026-12-24): an unknown outcome loaded, and the trial was then neither
+  // trained on nor counted as any failure; a repeated key kept its last value silently.
+  fresh(Synthetic("cup", 0, 1));
+  edit_json(dir, [](nlohmann::json& j) { j["outcome"] = "bogus"; });
+  EXPECT_NE(error_of(dir).find(dir + ": trial cup #0: outcome 'bogus' is not one of ok, failed, "
+                                     "dropped, faucet_failed, commands_refused, sim_diverged"),
+            std::string::npos)
+      << error_of(dir);
+  fresh(Synthetic("cup", 0, 1));
+  {
+    std::ifstream in(dir + "/trial.json");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    in.close();
+    text.insert(text.find('{') + 1, "\"trial\": 0, ");
+    std::ofstream(dir + "/trial.json") << text;
+  }
+  EXPECT_NE(error_of(dir).find(dir + "/trial.json: key 'trial' appears twice in (top level)"),
+            std::string::npos)
+      << error_of(dir);
+  TrialRecord unknown = Synthetic("cup", 0, 1);
+  unknown.outcome = "completed";  // a driver's word, not a trial outcome: refused on save
+  EXPECT_THROW(SaveTrial(unknown, root + "/other"), std::invalid_argument);
 }
 
 TEST(Collect, ResumesWithoutRedoingFinishedTrials) {
