@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "core/control_kernels.h"
+#include "core/message.h"
 #include "core/training_loss.h"
 
 namespace assistopt::core {
@@ -39,7 +40,7 @@ bool ControlReferences::IsValid(const Layout& layout, std::string* error) const 
     if (u_mask[i] && !std::isfinite(u[i]))
       return fail("u_ref[" + std::to_string(i) + "] is not finite");
   }
-  if (!(p >= 0.0 && p <= 1.0)) return fail("p_ref must be in [0, 1], got " + std::to_string(p));
+  if (!(p >= 0.0 && p <= 1.0)) return fail("p_ref must be in [0, 1], got " + core::NumberText(p));
   return true;
 }
 
@@ -55,7 +56,7 @@ bool ControlObjectiveOptions::IsValid(std::string* error) const {
   if (horizon < 1) return fail("horizon must be >= 1, got " + std::to_string(horizon));
   if (max_delta < 0) return fail("max_delta must be >= 0, got " + std::to_string(max_delta));
   if (!(p_max > 0.0 && p_max < 1.0))
-    return fail("p_max must be in (0, 1), got " + std::to_string(p_max));
+    return fail("p_max must be in (0, 1), got " + core::NumberText(p_max));
   if (float_pass && horizon != 1)
     return fail("float_pass needs horizon 1, got " + std::to_string(horizon));
   return true;

@@ -3,6 +3,8 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "core/message.h"
+
 namespace assistopt::core {
 
 bool ControllerOptions::IsValid(std::string* error) const {
@@ -11,7 +13,7 @@ bool ControllerOptions::IsValid(std::string* error) const {
   if (!(abort_threshold > 0.0 && abort_threshold <= 1.0)) {
     if (error)
       *error = "controller options: abort_threshold must be in (0, 1], got " +
-               std::to_string(abort_threshold);
+               core::NumberText(abort_threshold);
     return false;
   }
   return true;
@@ -178,7 +180,7 @@ void Controller::Commit(const Eigen::VectorXd& s, const Eigen::VectorXd& u_execu
   }
   if (p_observed && !(*p_observed >= 0.0 && *p_observed <= 1.0)) {
     throw std::invalid_argument("controller: observed p must be in [0, 1], got " +
-                                std::to_string(*p_observed));
+                                core::NumberText(*p_observed));
   }
   Eigen::VectorXd x(lay.dim());
   x.head(lay.s_dim()) = s;

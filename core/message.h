@@ -3,10 +3,20 @@
 // ClipForMessage.
 #pragma once
 
+#include <charconv>
 #include <string>
 #include <string_view>
 
 namespace assistopt::core {
+
+// A double for a message, in the shortest text that reads back to the same value ("0.1",
+// "1e+308", "-0.5", "inf", "nan"). std::to_string printed 1e308 as 309 digits and 1e-7 as
+// "0.000000" (hostile input, 2026-12-24), which hid the value the message was about.
+inline std::string NumberText(double v) {
+  char b[32];
+  const auto r = std::to_chars(b, b + sizeof(b), v);
+  return std::string(b, r.ptr);
+}
 
 // `text` when it has at most `max` characters, else its first `max` and "... (N characters)".
 inline std::string ClipForMessage(std::string_view text, size_t max = 80) {

@@ -173,9 +173,12 @@ AutoregressiveModel LoadModel(const std::string& path) {
     // Strict header (issue 15 D11): an integer hidden size in range, the one cell we have.
     const nlohmann::json& h = header.at("hidden");
     if (!h.is_number_integer()) r.Fail("field 'hidden' must be an integer, not " + h.dump());
-    const long long hidden_ll = h.get<long long>();
+    // 2^63 and above parse as unsigned and wrapped negative in get<long long>() (hostile
+    // input: "field 'hidden' = -9223372036854775808"); the message quotes the text as written.
+    const bool too_big = h.is_number_unsigned() && h.get<unsigned long long>() > kMaxHidden;
+    const long long hidden_ll = too_big ? kMaxHidden + 1 : h.get<long long>();
     if (hidden_ll < 1 || hidden_ll > kMaxHidden)
-      r.Fail("field 'hidden' = " + std::to_string(hidden_ll) + " is outside [1, " +
+      r.Fail("field 'hidden' = " + ClipForMessage(h.dump(), 40) + " is outside [1, " +
              std::to_string(kMaxHidden) + "]");
     hidden = static_cast<int>(hidden_ll);
     if (!header.contains("cell") || header.at("cell") != "lstm")
@@ -209,7 +212,7 @@ AutoregressiveModel LoadModel(const std::string& path) {
   for (Eigen::Index i = 0; i < weights.flat().size(); ++i)
     if (!std::isfinite(weights.flat()[i]))
       r.Fail("weight " + std::to_string(i) + " is not finite (" +
-             std::to_string(weights.flat()[i]) + ")");
+             core::NumberText(weights.flat()[i]) + ")");
   // Finite but absurd values under a valid checksum loaded and ran (hostile input): no trained
   // model comes near these bounds (its weights are O(1), its scales the data's spread).
   for (Eigen::Index i = 0; i < weights.flat().size(); ++i)

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/message.h"
+
 namespace assistopt::core {
 
 Normalizer::Normalizer(int dim)
@@ -15,7 +17,7 @@ Normalizer::Normalizer(Eigen::VectorXd offset, Eigen::VectorXd scale)
   for (Eigen::Index i = 0; i < scale_.size(); ++i) {
     if (!(scale_[i] > 0.0) || !std::isfinite(scale_[i]) || !std::isfinite(offset_[i])) {
       throw std::invalid_argument("normalizer: dimension " + std::to_string(i) +
-                                  " has invalid scale " + std::to_string(scale_[i]));
+                                  " has invalid scale " + core::NumberText(scale_[i]));
     }
   }
 }

@@ -9,6 +9,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "core/message.h"
 #include "core/random.h"
 #include "core/training_fast_math.h"
 
@@ -37,7 +38,7 @@ bool TrainerOptions::IsValid(std::string* error) const {
   if (!(adam.epsilon > 0.0 && adam.epsilon <= 1.0)) return fail("adam.epsilon must lie in (0, 1]");
   if (!(validation_fraction >= 0.0 && validation_fraction < 1.0)) {
     return fail("validation_fraction must be in [0, 1), got " +
-                std::to_string(validation_fraction));
+                core::NumberText(validation_fraction));
   }
   if (patience < 0 || patience > 1000000) return fail("patience must lie in [0, 1e6]");
   if (!(u_noise_std >= 0.0 && u_noise_std <= 100.0))
@@ -469,9 +470,10 @@ class TrainingRun {
       // (issue 15 D2: learning_rate .inf "kept the best weights" that never existed).
       if (result_.best_epoch == 0) {
         throw std::runtime_error(
-            "trainer: the loss is " + std::to_string(score) + " at epoch " + std::to_string(epoch) +
+            "trainer: the loss is " + core::NumberText(score) + " at epoch " +
+            std::to_string(epoch) +
             " and no epoch gave a finite one: no model to keep (learning_rate " +
-            std::to_string(options_.adam.learning_rate) + " too large?)");
+            core::NumberText(options_.adam.learning_rate) + " too large?)");
       }
       std::fprintf(stderr, "trainer: loss became %f at epoch %d; keeping the weights of epoch %d\n",
                    score, epoch, result_.best_epoch);

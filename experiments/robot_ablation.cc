@@ -7,15 +7,19 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <mutex>
 #include <sstream>
 #include <thread>
 
 #include "core/atomic_file.h"
+#include "core/message.h"
 #include "core/parallel_for.h"
+#include "core/strict_json.h"
 #include "experiments/plot_script.h"
 #include "experiments/report_format.h"
 #include "experiments/robot_prepare.h"
+#include "experiments/sweep_shard.h"
 #include "robot/washing/figures.h"
 #include "solvers/registry.h"
 
@@ -156,6 +160,12 @@ bool SharesMetric(const std::string& m) {
                             "in_band_share", "dropped", "sim_diverged"})
     if (m == share) return true;
   return false;
+}
+
+// A metric that cannot exceed 1: the shares pooled with clipped intervals, and the others
+// that are a share or a probability.
+bool AtMostOne(const std::string& m) {
+  return SharesMetric(m) || m == "max_p_pred" || m == "contact_share" || m == "success";
 }
 
 std::string MeanCi(const AblationCell& c, const std::string& metric, int digits) {
@@ -450,6 +460,58 @@ std::vector<AblationCell> PoolAblation(const std::vector<nlohmann::json>& episod
   return cells;
 }
 
+std::string EpisodeFingerprint(const AblationConfig& config, const SolverSpec& solver,
+                               const std::string& model_hash) {
+  nlohmann::json j = AblationConfigJson(config);
+  for (const char* plan_key : {"phases", "objects", "seeds", "first_seed", "training_seeds",
+                               "conditions", "threads", "solver", "more_solvers"})
+    j.erase(plan_key);
+  j["episode_solver"] = SolverSpecJson(solver);
+  j["model"] = model_hash;
+  return Fnv1a64Hex(j.dump());
+}
+
+std::string SavedEpisodeProblem(const nlohmann::json& r, const WashEpisodeSpec& spec) {
+  if (!r.is_object()) return "not a JSON object";
+  const std::pair<const char*, nlohmann::json> expected[] = {
+      {"key", spec.Key()},
+      {"phase", robot::ToString(spec.phase)},
+      {"object", spec.object},
+      {"seed", spec.seed},
+      {"training_seed", spec.training_seed},
+      {"condition", robot::washing::ToString(spec.condition)},
+      {"solver", spec.solver.Label()}};
+  for (const auto& [field, value] : expected)
+    if (!r.contains(field) || r[field] != value)
+      return std::string(field) + " is " +
+             (r.contains(field) ? core::ClipForMessage(r[field].dump(), 40) : "missing") +
+             ", this episode's is " + value.dump();
+  if (!r.contains("success") || !r["success"].is_boolean()) return "success is not true or false";
+  if (!r.contains("metrics") || !r["metrics"].is_object()) return "metrics is not an object";
+  for (const auto& [name, v] : r["metrics"].items()) {
+    const double hi = AtMostOne(name) ? 1.0 : std::numeric_limits<double>::max();
+    if (!v.is_number() || !(v.get<double>() >= 0 && v.get<double>() <= hi))
+      return "metrics." + core::ClipForMessage(name, 40) + " = " +
+             core::ClipForMessage(v.dump(), 40) + " is not a number in [0, " +
+             (hi == 1.0 ? "1" : "max") + "]";
+  }
+  for (const char* needed : {"assistance_share", "mean_p_pred", "aborts", "steps"})
+    if (!r["metrics"].contains(needed)) return std::string("metrics.") + needed + " is missing";
+  if (!r.contains("p_steps") || !r["p_steps"].is_object()) return "p_steps is not an object";
+  const nlohmann::json& ps = r["p_steps"];
+  if (!ps.contains("p_pred") || !ps["p_pred"].is_array() || !ps.contains("person") ||
+      !ps["person"].is_array() || ps["p_pred"].size() != ps["person"].size())
+    return "p_steps does not hold two equally long lists p_pred and person";
+  for (const nlohmann::json& p : ps["p_pred"])
+    if (!p.is_number() || !(p.get<double>() >= 0 && p.get<double>() <= 1))
+      return "p_steps.p_pred holds " + core::ClipForMessage(p.dump(), 40) +
+             ", not a number in [0, 1]";
+  for (const nlohmann::json& p : ps["person"])
+    if (p != 0 && p != 1)
+      return "p_steps.person holds " + core::ClipForMessage(p.dump(), 40) + ", not 0 or 1";
+  return "";
+}
+
 namespace {
 
 // The models learned one scene's dynamics (how far a press moves the dish, how the efforts
@@ -505,6 +567,7 @@ nlohmann::json RunAblation(const AblationConfig& config, const std::string& prep
   fs::create_directories(out + "/traces");
   // Models: one per (phase, training seed), loaded once, shared read-only by the workers.
   std::map<std::string, core::AutoregressiveModel> models;
+  std::map<std::string, std::string> model_hashes;  // of each model file's bytes
   for (WashPhase phase : config.phases)
     for (unsigned long long seed : config.training_seeds) {
       const std::string file = prepared + "/" + robot::ToString(phase) + "/models/model_seed" +
@@ -514,7 +577,9 @@ nlohmann::json RunAblation(const AblationConfig& config, const std::string& prep
                                  " (run `assistopt robot prepare` into " + prepared + " first)");
       core::AutoregressiveModel model = core::LoadModel(file, core::Layout::Washing());
       RequireModelOfPhase(model, phase, file);
-      models.emplace(std::string(robot::ToString(phase)) + std::to_string(seed), std::move(model));
+      const std::string id = std::string(robot::ToString(phase)) + std::to_string(seed);
+      models.emplace(id, std::move(model));
+      model_hashes.emplace(id, Fnv1a64Hex(core::ReadFile(file)));
     }
   // The figure episodes: the first object and seed of each phase, every condition.
   const std::vector<std::string> objects = ResolveObjects(config.objects);
@@ -530,20 +595,38 @@ nlohmann::json RunAblation(const AblationConfig& config, const std::string& prep
     const WashEpisodeSpec& spec = plan[i];
     const std::string file = out + "/episodes/" + FileKey(spec) + ".json";
     const bool figure = is_figure(spec);
+    const std::string model_id =
+        std::string(robot::ToString(spec.phase)) + std::to_string(spec.training_seed);
+    const std::string fingerprint =
+        EpisodeFingerprint(config, spec.solver, model_hashes.at(model_id));
     if (fs::exists(file) && (!figure || fs::exists(out + "/traces/" + FileKey(spec) + ".csv"))) {
+      nlohmann::json saved;
+      std::string problem;
       try {
-        records[i] = nlohmann::json::parse(core::ReadFile(file));
-        if (records[i].value("key", "") == spec.Key()) {
-          ++resumed;
-          ++done;
-          return;
-        }
-      } catch (const std::exception&) {
-        // unreadable: run it again
+        saved = core::ParseStrictJson(core::ReadFile(file));
+        problem = SavedEpisodeProblem(saved, spec);
+      } catch (const std::exception& e) {
+        problem = e.what();  // unreadable (a torn write cannot happen: files are atomic)
       }
+      if (problem.empty()) {
+        // The same episode under other settings or models is another experiment: its folder
+        // is not this run's to resume (as `robot collect` refuses another collection's).
+        if (saved.value("fingerprint", std::string()) != fingerprint)
+          throw std::runtime_error(
+              "robot ablation: " + file + " was run with other settings or models (fingerprint " +
+              saved.value("fingerprint", std::string("none: recorded before fingerprints")) +
+              ", this run's " + fingerprint +
+              "; the washing config, its solver options or the --prepared models differ): use "
+              "a new --out");
+        records[i] = std::move(saved);
+        ++resumed;
+        ++done;
+        return;
+      }
+      const std::lock_guard<std::mutex> lock(io);
+      std::cerr << "robot ablation: " << file << ": " << problem << ": run again\n";
     }
-    const core::AutoregressiveModel& model =
-        models.at(std::string(robot::ToString(spec.phase)) + std::to_string(spec.training_seed));
+    const core::AutoregressiveModel& model = models.at(model_id);
     std::vector<int> frames;
     if (figure && spec.condition == Condition::kFullBp && spec.solver.name == config.solver.name &&
         !spec.solver.p_constraint) {
@@ -553,6 +636,7 @@ nlohmann::json RunAblation(const AblationConfig& config, const std::string& prep
     }
     const WashEpisodeResult r = RunSimWashEpisode(model, spec, config.wash, frames);
     records[i] = WashEpisodeJson(r);
+    records[i]["fingerprint"] = fingerprint;
     // Traces: the figure episodes, and the first object's aborted ones (figure 22).
     if (figure || (spec.object == objects.front() && r.metrics.at("aborts") > 0))
       core::WriteFileAtomically(out + "/traces/" + FileKey(spec) + ".csv", WashTraceCsv(r));

@@ -52,6 +52,27 @@ std::vector<ConfigKey> AblationConfigKeys();
 // Every episode of the plan, in a fixed order (phase, object, seed, condition, solver).
 std::vector<WashEpisodeSpec> PlanAblation(const AblationConfig& config);
 
+// One solver row with every setting it has (what BindSolver reads and writes).
+nlohmann::json SolverSpecJson(const SolverSpec& solver);
+
+// What decides an episode's numbers beyond its key (phase, object, seed, training seed,
+// condition, solver label), as 16 hex digits: every washing setting but the plan's (phases,
+// objects, seeds, first_seed, training_seeds, conditions, threads) and the other solver rows,
+// the episode's own solver with all its settings, and `model_hash`, the hash of the model
+// file's bytes. A resumed episode must carry the fingerprint of the run resuming it: before
+// (hostile input, 2026-12-24) a record was reused whenever its key matched, so a run with
+// other steps, thresholds or `--prepared` models reported the old numbers under the new
+// config. Adding an object, a seed, a condition or a solver row keeps the other episodes.
+std::string EpisodeFingerprint(const AblationConfig& config, const SolverSpec& solver,
+                               const std::string& model_hash);
+
+// Why a saved episode record cannot stand for `spec` (empty when it can): its key, phase,
+// object, seed, training seed, condition and solver must be the spec's; success a boolean;
+// every metric a finite number >= 0, the shares (SharesMetric, max_p_pred, contact_share,
+// success) at most 1; p_steps two equally long lists, p_pred in [0, 1] and person 0/1. The
+// fingerprint is checked by the caller (a different one is an error, not a re-run).
+std::string SavedEpisodeProblem(const nlohmann::json& record, const WashEpisodeSpec& spec);
+
 // One row of the table: the episodes of one (phase, condition, solver), pooled.
 struct AblationCell {
   std::string phase, condition, solver;

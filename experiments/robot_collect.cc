@@ -3,6 +3,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/message.h"
 #include "robot/sim/dishes.h"
 #include "robot/sim/outcome.h"
 #include "robot/washing/trajectories.h"
@@ -13,7 +14,7 @@ using robot::WashPhase;
 
 bool SimCollectOptions::IsValid(std::string* error) const {
   if (!(torso_lift >= 0 && torso_lift <= 0.33)) {
-    if (error) *error = "torso_lift = " + std::to_string(torso_lift) + " m is outside [0, 0.33]";
+    if (error) *error = "torso_lift = " + core::NumberText(torso_lift) + " m is outside [0, 0.33]";
     return false;
   }
   if (steps < 0 || steps > 100000) {

@@ -8,6 +8,7 @@
 
 #include "core/atomic_file.h"
 #include "core/dataset_io.h"
+#include "core/message.h"
 #include "experiments/plot_script.h"
 #include "robot/sim/outcome.h"
 #include "robot/washing/figures.h"
@@ -37,7 +38,7 @@ bool DemoOptions::IsValid(std::string* error) const {
     return false;
   }
   if (!(torso_lift >= 0 && torso_lift <= 0.33)) {
-    if (error) *error = "torso_lift = " + std::to_string(torso_lift) + " m is outside [0, 0.33]";
+    if (error) *error = "torso_lift = " + core::NumberText(torso_lift) + " m is outside [0, 0.33]";
     return false;
   }
   return true;

@@ -343,6 +343,14 @@ std::string RobotKeyReference() {
          KeyReferenceMarkdown(AblationConfigKeys());
 }
 
+nlohmann::json SolverSpecJson(const SolverSpec& solver) {
+  SolverSpec s = solver;
+  nlohmann::json j = nlohmann::json::object();
+  JsonWriter w(&j);
+  BindSolver(w, s);
+  return j;
+}
+
 nlohmann::json AblationConfigJson(const AblationConfig& config) {
   AblationConfig c = config;
   nlohmann::json j = nlohmann::json::object();

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "core/elapsed.h"
+#include "core/message.h"
 #include "robot/sim/sim_pr2.h"
 #include "robot/washing/camera_dirt_source.h"
 #include "solvers/registry.h"
@@ -21,7 +22,7 @@ namespace washing = robot::washing;
 bool WashSuccess::IsValid(std::string* error) const {
   if (!(min_dirt_removed >= 0 && min_dirt_removed <= 1)) {
     if (error)
-      *error = "min_dirt_removed = " + std::to_string(min_dirt_removed) + " is outside [0, 1]";
+      *error = "min_dirt_removed = " + core::NumberText(min_dirt_removed) + " is outside [0, 1]";
     return false;
   }
   return outcome.IsValid(error);

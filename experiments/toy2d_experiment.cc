@@ -6,6 +6,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "core/message.h"
 #include "solvers/registry.h"
 
 namespace assistopt::experiments {
@@ -59,7 +60,7 @@ bool Toy2dExperimentConfig::IsValid(std::string* error) const {
   // overflows (1e308 ran on with rc 0 and other numbers: hostile input).
   if (!(beta_u >= 0 && beta_p >= 0 && beta_u <= 1e6 && beta_p <= 1e6))
     return fail("evaluation.beta_u and beta_p must lie in [0, 1e6] (beta_u " +
-                std::to_string(beta_u) + ", beta_p " + std::to_string(beta_p) + ")");
+                core::NumberText(beta_u) + ", beta_p " + core::NumberText(beta_p) + ")");
   // The solver and its options through the registry, before any work (issue 15 D5: an
   // unknown solver or a bad option was found after collection and training).
   try {

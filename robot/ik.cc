@@ -7,6 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/message.h"
 #include "core/random.h"
 
 namespace assistopt::robot {
@@ -64,18 +65,19 @@ bool IkOptions::IsValid(std::string* error) const {
     return false;
   };
   if (!(position_weight > 0))
-    return fail("position_weight = " + std::to_string(position_weight) + " must be > 0");
+    return fail("position_weight = " + core::NumberText(position_weight) + " must be > 0");
   if (!(orientation_weight >= 0))
-    return fail("orientation_weight = " + std::to_string(orientation_weight) + " must be >= 0");
+    return fail("orientation_weight = " + core::NumberText(orientation_weight) + " must be >= 0");
   if (!(position_tolerance > 0))
-    return fail("position_tolerance = " + std::to_string(position_tolerance) + " must be > 0");
+    return fail("position_tolerance = " + core::NumberText(position_tolerance) + " must be > 0");
   if (!(orientation_tolerance > 0))
-    return fail("orientation_tolerance = " + std::to_string(orientation_tolerance) +
+    return fail("orientation_tolerance = " + core::NumberText(orientation_tolerance) +
                 " must be > 0");
   if (max_iterations < 1)
     return fail("max_iterations = " + std::to_string(max_iterations) + " must be >= 1");
   if (!(warm_start_weight >= 0 && warm_start_weight <= 10))
-    return fail("warm_start_weight = " + std::to_string(warm_start_weight) + " is outside [0, 10]");
+    return fail("warm_start_weight = " + core::NumberText(warm_start_weight) +
+                " is outside [0, 10]");
   if (max_restarts < 0)
     return fail("max_restarts = " + std::to_string(max_restarts) + " must be >= 0");
   return true;
@@ -174,8 +176,8 @@ IkResult SolveIk(const Pr2Model& model, Arm arm, const Eigen::Isometry3d& target
   if (best.status != IkStatus::kSuccess) {
     best.message = std::string(ArmName(arm)) + " arm: target unreachable after " +
                    std::to_string(best.starts) + " starts (best position error " +
-                   std::to_string(best.position_error) + " m, orientation error " +
-                   std::to_string(best.orientation_error) + " rad)";
+                   core::NumberText(best.position_error) + " m, orientation error " +
+                   core::NumberText(best.orientation_error) + " rad)";
   } else {
     best.message = "converged";
   }

@@ -3,10 +3,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/message.h"
+
 namespace assistopt::robot {
 namespace {
-
-std::string Num(double v) { return std::to_string(v); }
 
 // Index of the first non-finite entry, or -1.
 template <class V>
@@ -35,16 +35,17 @@ bool DriverOptions::IsValid(std::string* error) const {
   };
   auto positive = [](double v) { return v > 0 && std::isfinite(v); };
   if (!positive(state_timeout))
-    return fail("state_timeout = " + Num(state_timeout) + " s must be > 0");
+    return fail("state_timeout = " + core::NumberText(state_timeout) + " s must be > 0");
   if (!positive(min_duration))
-    return fail("min_duration = " + Num(min_duration) + " s must be > 0");
+    return fail("min_duration = " + core::NumberText(min_duration) + " s must be > 0");
   if (!(max_duration >= min_duration) || !std::isfinite(max_duration))
-    return fail("max_duration = " + Num(max_duration) + " s must be >= min_duration");
-  if (!positive(box_timeout)) return fail("box_timeout = " + Num(box_timeout) + " s must be > 0");
+    return fail("max_duration = " + core::NumberText(max_duration) + " s must be >= min_duration");
+  if (!positive(box_timeout))
+    return fail("box_timeout = " + core::NumberText(box_timeout) + " s must be > 0");
   if (!positive(image_timeout))
-    return fail("image_timeout = " + Num(image_timeout) + " s must be > 0");
+    return fail("image_timeout = " + core::NumberText(image_timeout) + " s must be > 0");
   if (!(limit_margin >= 0) || !std::isfinite(limit_margin))
-    return fail("limit_margin = " + Num(limit_margin) + " rad must be >= 0");
+    return fail("limit_margin = " + core::NumberText(limit_margin) + " rad must be >= 0");
   return true;
 }
 
@@ -56,7 +57,9 @@ bool CheckStamp(const std::string& what, double stamp, double now, double timeou
   }
   const double age = now - stamp;
   if (!(age <= timeout)) {
-    if (error) *error = what + " is " + Num(age) + " s old (timeout " + Num(timeout) + " s)";
+    if (error)
+      *error = what + " is " + core::NumberText(age) + " s old (timeout " +
+               core::NumberText(timeout) + " s)";
     return false;
   }
   return true;
@@ -118,33 +121,34 @@ bool Pr2Driver::CheckCommand(Arm arm, const ArmVector& target, double duration,
     return false;
   };
   if (const int j = FirstNonFinite(target); j >= 0)
-    return fail("target of " + JointName(arm, j) + " is " + Num(target[j]));
+    return fail("target of " + JointName(arm, j) + " is " + core::NumberText(target[j]));
   if (!std::isfinite(duration) || duration < options_.min_duration ||
       duration > options_.max_duration) {
-    return fail("duration " + Num(duration) + " s is outside [min_duration " +
-                Num(options_.min_duration) + ", max_duration " + Num(options_.max_duration) +
-                "] s");
+    return fail("duration " + core::NumberText(duration) + " s is outside [min_duration " +
+                core::NumberText(options_.min_duration) + ", max_duration " +
+                core::NumberText(options_.max_duration) + "] s");
   }
   std::string why;
   if (!CheckStamp("joint state", state.stamp, Now(), options_.state_timeout, &why))
     return fail("cannot limit the step: " + why);
   const ArmVector current = state.arm_position(arm);
   if (const int j = FirstNonFinite(current); j >= 0)
-    return fail("measured " + JointName(arm, j) + " is " + Num(current[j]));
+    return fail("measured " + JointName(arm, j) + " is " + core::NumberText(current[j]));
   const JointLimits& lim = model_.limits(arm);
   for (int j = 0; j < kArmDof; ++j) {
     if (lim.continuous[j]) {
       // Unwrapping works in the accumulated angle's precision; past this it is gone.
       if (std::abs(current[j]) > kMaxAccumulatedAngle)
-        return fail("measured " + JointName(arm, j) + " = " + Num(current[j]) +
-                    " rad is beyond the accumulated-angle bound " + Num(kMaxAccumulatedAngle));
+        return fail("measured " + JointName(arm, j) + " = " + core::NumberText(current[j]) +
+                    " rad is beyond the accumulated-angle bound " +
+                    core::NumberText(kMaxAccumulatedAngle));
       continue;
     }
     if (current[j] < lim.lower[j] - options_.limit_margin ||
         current[j] > lim.upper[j] + options_.limit_margin) {
-      return fail("measured " + JointName(arm, j) + " = " + Num(current[j]) +
-                  " rad is more than limit_margin outside [" + Num(lim.lower[j]) + ", " +
-                  Num(lim.upper[j]) + "]");
+      return fail("measured " + JointName(arm, j) + " = " + core::NumberText(current[j]) +
+                  " rad is more than limit_margin outside [" + core::NumberText(lim.lower[j]) +
+                  ", " + core::NumberText(lim.upper[j]) + "]");
     }
   }
   return true;
@@ -192,7 +196,7 @@ bool Pr2Driver::GetObjectBox(ObjectBox* box, std::string* error) {
     ok = false;
   }
   if (ok && std::abs(b.orientation.norm() - 1.0) > 1e-3) {
-    why = "object box quaternion has norm " + Num(b.orientation.norm()) + ", not 1";
+    why = "object box quaternion has norm " + core::NumberText(b.orientation.norm()) + ", not 1";
     ok = false;
   }
   if (ok && !(b.size.array() >= 0).all()) {

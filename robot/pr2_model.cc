@@ -4,6 +4,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/message.h"
+
 namespace assistopt::robot {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -62,11 +64,11 @@ std::string JointName(Arm arm, int joint) {
 
 bool Pr2ModelOptions::IsValid(std::string* error) const {
   if (!(torso_lift >= 0.0 && torso_lift <= 0.33)) {
-    if (error) *error = "torso_lift = " + std::to_string(torso_lift) + " m is outside [0, 0.33]";
+    if (error) *error = "torso_lift = " + core::NumberText(torso_lift) + " m is outside [0, 0.33]";
     return false;
   }
   if (!(gravity >= 0.0 && gravity < 100.0)) {
-    if (error) *error = "gravity = " + std::to_string(gravity) + " is outside [0, 100)";
+    if (error) *error = "gravity = " + core::NumberText(gravity) + " is outside [0, 100)";
     return false;
   }
   return true;

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/message.h"
+
 namespace assistopt::robot::ros1 {
 
 std::array<std::string, kNumArmJoints> RosConfig::DefaultJointNames() {
@@ -30,7 +32,7 @@ bool RosConfig::IsValid(std::string* error) const {
                                                      {"faucet_timeout", faucet_timeout}};
   for (const auto& [name, v] : positive)
     if (!(v > 0) || !std::isfinite(v))
-      return fail(std::string(name) + " = " + std::to_string(v) + " s must be > 0");
+      return fail(std::string(name) + " = " + core::NumberText(v) + " s must be > 0");
   if (node_name.empty()) return fail("node_name is empty");
   if (command_interface != "topic" && command_interface != "action")
     return fail("command_interface = '" + command_interface + "' must be 'topic' or 'action'");

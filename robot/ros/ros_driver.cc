@@ -19,6 +19,8 @@
 #ifdef ASSISTOPT_ROS_ACTION
 #include <actionlib/client/simple_action_client.h>
 #include <control_msgs/FollowJointTrajectoryAction.h>
+
+#include "core/message.h"
 #endif
 
 namespace assistopt::robot::ros1 {
@@ -202,7 +204,7 @@ std::unique_ptr<RosPr2Driver> RosPr2Driver::Connect(const Pr2Model& model, const
     if (s.state.stamp < 0) {
       if (error) {
         *error = "no usable " + t.joint_states + " within " +
-                 std::to_string(config.first_state_timeout) + " s";
+                 core::NumberText(config.first_state_timeout) + " s";
         if (!s.stats.last_state_error.empty()) *error += " (" + s.stats.last_state_error + ")";
       }
       return nullptr;
@@ -214,7 +216,7 @@ std::unique_ptr<RosPr2Driver> RosPr2Driver::Connect(const Pr2Model& model, const
     if (!s.ArmConnected(a)) {
       if (error)
         *error = std::string(s.use_action ? "no action server at " : "no subscriber on ") +
-                 s.ArmName(a) + " within " + std::to_string(config.subscriber_timeout) + " s";
+                 s.ArmName(a) + " within " + core::NumberText(config.subscriber_timeout) + " s";
       return nullptr;
     }
   }
@@ -230,8 +232,8 @@ JointState RosPr2Driver::LatestJointState() {
   // Seeing a stale state (ReadJointState, CommandArm) latches the stop at once.
   const double age = Now() - s.state.stamp;
   if (!s.stopped && s.state.stamp >= 0 && age > s.config.state_timeout)
-    s.Stop(s.config.topics.joint_states + " is stale (" + std::to_string(age) + " s old, timeout " +
-           std::to_string(s.config.state_timeout) + " s)");
+    s.Stop(s.config.topics.joint_states + " is stale (" + core::NumberText(age) +
+           " s old, timeout " + core::NumberText(s.config.state_timeout) + " s)");
   return s.state;
 }
 
@@ -244,8 +246,8 @@ bool RosPr2Driver::SendArmCommand(Arm arm, const ArmVector& target, double durat
     const double age = Now() - s.state.stamp;
     if (!s.stopped && s.state.stamp < 0) s.Stop("no joint state received");
     if (!s.stopped && age > s.config.state_timeout)
-      s.Stop(s.config.topics.joint_states + " is stale (" + std::to_string(age) +
-             " s old, timeout " + std::to_string(s.config.state_timeout) + " s)");
+      s.Stop(s.config.topics.joint_states + " is stale (" + core::NumberText(age) +
+             " s old, timeout " + core::NumberText(s.config.state_timeout) + " s)");
     if (!s.stopped && !s.ArmConnected(a))
       s.Stop(std::string(s.use_action ? "no action server at " : "no subscriber on ") +
              s.ArmName(a));
@@ -366,7 +368,7 @@ bool RosPr2Driver::WriteFaucet(bool on, std::string* error) {
                      [&] { return s.faucet_replies > before; });
   if (s.faucet_replies == before) {
     *error = "no reply on " + t.faucet_state + " within " +
-             std::to_string(s.config.faucet_timeout) + " s";
+             core::NumberText(s.config.faucet_timeout) + " s";
     return false;
   }
   if (s.faucet_state != on) {

@@ -20,6 +20,8 @@
 #ifdef ASSISTOPT_ROS_ACTION
 #include <actionlib/server/simple_action_server.h>
 #include <control_msgs/FollowJointTrajectoryAction.h>
+
+#include "core/message.h"
 #endif
 
 namespace assistopt::robot::ros1 {
@@ -52,7 +54,7 @@ bool ServerOptions::IsValid(std::string* error) const {
   };
   if (!config.IsValid(error)) return false;
   if (!(state_rate > 0 && state_rate <= 1000))
-    return fail("state_rate = " + std::to_string(state_rate) + " Hz must be in (0, 1000]");
+    return fail("state_rate = " + core::NumberText(state_rate) + " Hz must be in (0, 1000]");
   if (!(box_rate > 0)) return fail("box_rate must be > 0");
   if (!(image_rate > 0)) return fail("image_rate must be > 0");
   if (!(backend_step > 0)) return fail("backend_step must be > 0");
@@ -231,7 +233,7 @@ struct Pr2RosServer::Impl {
         result.error_code = -5;  // GOAL_TOLERANCE_VIOLATED
         Eigen::Index j;
         const double e = err.cwiseAbs().maxCoeff(&j);
-        result.error_string = options.config.joint_names[7 * a + j] + " is " + std::to_string(e) +
+        result.error_string = options.config.joint_names[7 * a + j] + " is " + core::NumberText(e) +
                               " rad from the goal";
         action[a]->setAborted(result, result.error_string);
         o.active = false;

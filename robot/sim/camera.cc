@@ -9,14 +9,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/message.h"
+
 namespace assistopt::robot::sim {
 namespace {
-
-std::string Num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
 
 // Colours of the overlay (RGB in [0, 1]): dried food and a water film.
 const Eigen::Vector3d kDirtRgb(0.45, 0.28, 0.1);
@@ -57,7 +53,8 @@ Eigen::Isometry3d HeadCameraPose(const Pr2Model& model, const CameraOptions& opt
   const Eigen::Vector3d eye = model.TorsoOrigin() + options.eye_in_torso;
   if ((options.target - eye).norm() < 1e-6) {
     throw std::invalid_argument("camera.target coincides with the camera position (" +
-                                Num(eye.x()) + ", " + Num(eye.y()) + ", " + Num(eye.z()) + ")");
+                                core::NumberText(eye.x()) + ", " + core::NumberText(eye.y()) +
+                                ", " + core::NumberText(eye.z()) + ")");
   }
   return LookAt(eye, options.target);
 }

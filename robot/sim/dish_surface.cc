@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/message.h"
+
 namespace assistopt::robot::sim {
 
 bool SurfaceOptions::IsValid(std::string* error) const {
@@ -14,13 +16,14 @@ bool SurfaceOptions::IsValid(std::string* error) const {
   };
   if (grid < 8 || grid > 512)
     return fail("grid = " + std::to_string(grid) + " is outside [8, 512]");
-  if (!(wet_radius > 0)) return fail("wet_radius = " + std::to_string(wet_radius) + " must be > 0");
+  if (!(wet_radius > 0))
+    return fail("wet_radius = " + core::NumberText(wet_radius) + " must be > 0");
   if (dirt_patches < 0)
     return fail("dirt_patches = " + std::to_string(dirt_patches) + " must be >= 0");
   if (!(dirt_radius_min > 0 && dirt_radius_max >= dirt_radius_min))
     return fail("dirt radii must satisfy 0 < min <= max");
   if (!(force_low >= 0 && force_high > force_low)) {
-    return fail("force band [" + std::to_string(force_low) + ", " + std::to_string(force_high) +
+    return fail("force band [" + core::NumberText(force_low) + ", " + core::NumberText(force_high) +
                 "] N is empty");
   }
   if (!(clean_rate > 0 && slide_speed > 0 && sponge_radius > 0))

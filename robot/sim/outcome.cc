@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "core/message.h"
+
 namespace assistopt::robot::sim {
 
 bool OutcomeOptions::IsValid(std::string* error) const {
@@ -10,14 +12,14 @@ bool OutcomeOptions::IsValid(std::string* error) const {
     return false;
   };
   if (!(max_splash >= 0 && max_splash <= 1))
-    return fail("max_splash = " + std::to_string(max_splash) + " is outside [0, 1]");
+    return fail("max_splash = " + core::NumberText(max_splash) + " is outside [0, 1]");
   if (!(min_coverage >= 0 && min_coverage <= 1))
-    return fail("min_coverage = " + std::to_string(min_coverage) + " is outside [0, 1]");
+    return fail("min_coverage = " + core::NumberText(min_coverage) + " is outside [0, 1]");
   if (!(max_hard_time >= 0)) return fail("max_hard_time must be >= 0");
   if (!(max_light_share >= 0 && max_light_share <= 1))
-    return fail("max_light_share = " + std::to_string(max_light_share) + " is outside [0, 1]");
+    return fail("max_light_share = " + core::NumberText(max_light_share) + " is outside [0, 1]");
   if (!(near_drop_slip > 0 && near_drop_slip <= 1))
-    return fail("near_drop_slip = " + std::to_string(near_drop_slip) + " is outside (0, 1]");
+    return fail("near_drop_slip = " + core::NumberText(near_drop_slip) + " is outside (0, 1]");
   return true;
 }
 

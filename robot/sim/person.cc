@@ -4,12 +4,11 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/message.h"
 #include "robot/sim/dish_surface.h"
 
 namespace assistopt::robot::sim {
 namespace {
-
-std::string Num(double v) { return std::to_string(v); }
 
 Eigen::Vector3d RotVec(const Eigen::Matrix3d& r) {
   const Eigen::AngleAxisd aa(r);
@@ -39,9 +38,10 @@ bool PersonOptions::IsValid(std::string* error) const {
     return false;
   };
   if (!(max_force >= 0 && max_force <= 60))
-    return fail("max_force = " + Num(max_force) + " N is outside [0, 60] (one human hand)");
+    return fail("max_force = " + core::NumberText(max_force) +
+                " N is outside [0, 60] (one human hand)");
   if (!(max_moment >= 0 && max_moment <= 10))
-    return fail("max_moment = " + Num(max_moment) + " N*m is outside [0, 10]");
+    return fail("max_moment = " + core::NumberText(max_moment) + " N*m is outside [0, 10]");
   // 1e6 bounds them far above a person's hand (1500 N/m), below where the hold's force
   // overflows (inf and 1e308 ran to completion: hostile input).
   if (!(stiffness >= 0 && damping >= 0 && rot_stiffness >= 0 && rot_damping >= 0 &&
@@ -49,37 +49,42 @@ bool PersonOptions::IsValid(std::string* error) const {
     return fail("stiffness, damping, rot_stiffness and rot_damping must lie in [0, 1e6]");
   if (!(onset > 0 && release > 0)) return fail("onset and release must be > 0");
   if (!(min_hold >= onset && timeout >= min_hold))
-    return fail("need onset <= min_hold = " + Num(min_hold) + " <= timeout = " + Num(timeout));
-  if (!(cooldown >= 0)) return fail("cooldown = " + Num(cooldown) + " must be >= 0");
+    return fail("need onset <= min_hold = " + core::NumberText(min_hold) +
+                " <= timeout = " + core::NumberText(timeout));
+  if (!(cooldown >= 0)) return fail("cooldown = " + core::NumberText(cooldown) + " must be >= 0");
   if (!(push_force >= 0 && push_force <= 200))
-    return fail("push_force = " + Num(push_force) + " N is outside [0, 200]");
-  if (!(ramp > 0)) return fail("ramp = " + Num(ramp) + " must be > 0");
+    return fail("push_force = " + core::NumberText(push_force) + " N is outside [0, 200]");
+  if (!(ramp > 0)) return fail("ramp = " + core::NumberText(ramp) + " must be > 0");
   if (!(splash_threshold > 0 && splash_threshold <= 1))
-    return fail("splash_threshold = " + Num(splash_threshold) + " is outside (0, 1]");
+    return fail("splash_threshold = " + core::NumberText(splash_threshold) + " is outside (0, 1]");
   if (!(splash_resolved >= 0 && splash_resolved <= splash_threshold))
-    return fail("splash_resolved = " + Num(splash_resolved) + " is outside [0, splash_threshold]");
+    return fail("splash_resolved = " + core::NumberText(splash_resolved) +
+                " is outside [0, splash_threshold]");
   if (!(unrinsed_region > 0 && unrinsed_region < 1))
-    return fail("unrinsed_region = " + Num(unrinsed_region) + " is outside (0, 1)");
+    return fail("unrinsed_region = " + core::NumberText(unrinsed_region) + " is outside (0, 1)");
   if (!(unrinsed_after >= 0 && unrinsed_full_time > 0 && unrinsed_shift >= 0 &&
         unrinsed_tilt >= 0 && unrinsed_tilt < 1)) {
     return fail("unrinsed_after, unrinsed_shift >= 0, unrinsed_full_time > 0, tilt in [0, 1)");
   }
   if (!(force_high > force_low && force_low >= 0))
-    return fail("force band [" + Num(force_low) + ", " + Num(force_high) + "] is empty");
+    return fail("force band [" + core::NumberText(force_low) + ", " + core::NumberText(force_high) +
+                "] is empty");
   if (!(force_target > force_low && force_target < force_high))
-    return fail("force_target = " + Num(force_target) + " N is outside the force band");
+    return fail("force_target = " + core::NumberText(force_target) +
+                " N is outside the force band");
   if (!(force_gain > 0 && too_hard_time >= 0 && too_light_time >= 0 && contact_gap > 0 &&
         dirt_pull >= 0)) {
     return fail("force_gain, contact_gap > 0; too_hard_time, too_light_time, dirt_pull >= 0");
   }
   if (!(press_settle >= 0 && press_settle <= 5))
-    return fail("press_settle = " + Num(press_settle) + " s is outside [0, 5]");
+    return fail("press_settle = " + core::NumberText(press_settle) + " s is outside [0, 5]");
   if (!(rule_gap >= 0 && rule_gap <= 1))
-    return fail("rule_gap = " + Num(rule_gap) + " s is outside [0, 1]");
+    return fail("rule_gap = " + core::NumberText(rule_gap) + " s is outside [0, 1]");
   if (!(lift_gap >= press_intent))
-    return fail("lift_gap = " + Num(lift_gap) + " m is below press_intent = " + Num(press_intent));
+    return fail("lift_gap = " + core::NumberText(lift_gap) +
+                " m is below press_intent = " + core::NumberText(press_intent));
   if (!(drop_load > 0 && drop_load <= 1))
-    return fail("drop_load = " + Num(drop_load) + " is outside (0, 1]");
+    return fail("drop_load = " + core::NumberText(drop_load) + " is outside (0, 1]");
   if (!(drop_time >= 0 && drop_slip_rate > 0 && drop_lift >= 0 && relieve >= 0))
     return fail("drop_time, drop_lift, relieve >= 0 and drop_slip_rate > 0");
   return true;

@@ -11,6 +11,7 @@
 #include <deque>
 #include <stdexcept>
 
+#include "core/message.h"
 #include "core/random.h"
 #include "robot/ik.h"
 #include "robot/sim/camera.h"
@@ -29,8 +30,6 @@ Eigen::Matrix3d ExpRot(const Eigen::Vector3d& w) {
   return Eigen::AngleAxisd(a, w / a).toRotationMatrix();
 }
 
-std::string Num(double v) { return std::to_string(v); }
-
 }  // namespace
 
 bool GraspOptions::IsValid(std::string* error) const {
@@ -39,15 +38,16 @@ bool GraspOptions::IsValid(std::string* error) const {
     return false;
   };
   if (!(grip_depth > 0 && grip_depth < 0.05))
-    return fail("grip_depth = " + Num(grip_depth) + " m is outside (0, 0.05)");
+    return fail("grip_depth = " + core::NumberText(grip_depth) + " m is outside (0, 0.05)");
   if (!(frequency > 0 && rot_frequency > 0)) return fail("frequency must be > 0");
-  if (!(damping_ratio >= 0)) return fail("damping_ratio = " + Num(damping_ratio) + " must be >= 0");
+  if (!(damping_ratio >= 0))
+    return fail("damping_ratio = " + core::NumberText(damping_ratio) + " must be >= 0");
   if (!(max_force > 0 && max_torque > 0)) return fail("max_force and max_torque must be > 0");
   if (!(drop_slip > 0 && drop_rotation > 0)) return fail("drop_slip and drop_rotation must be > 0");
   if (!(min_stiffness >= 0 && std::isfinite(min_stiffness) && min_rot_stiffness >= 0 &&
         std::isfinite(min_rot_stiffness))) {
-    return fail("min_stiffness = " + Num(min_stiffness) +
-                " and min_rot_stiffness = " + Num(min_rot_stiffness) + " must be finite and >= 0");
+    return fail("min_stiffness = " + core::NumberText(min_stiffness) + " and min_rot_stiffness = " +
+                core::NumberText(min_rot_stiffness) + " must be finite and >= 0");
   }
   if (integration == GraspIntegration::kExplicit && (min_stiffness > 0 || min_rot_stiffness > 0)) {
     // Floors made the explicit coupling unstable on the cutlery (robot/README.md, pitfalls).
@@ -106,11 +106,12 @@ bool SimOptions::IsValid(std::string* error) const {
     return false;
   }
   if (!(effort_noise >= 0)) {
-    if (error) *error = "effort_noise = " + Num(effort_noise) + " must be >= 0";
+    if (error) *error = "effort_noise = " + core::NumberText(effort_noise) + " must be >= 0";
     return false;
   }
   if (!(state_period >= scene.timestep && state_period <= 0.1)) {
-    if (error) *error = "state_period = " + Num(state_period) + " s must be in [timestep, 0.1]";
+    if (error)
+      *error = "state_period = " + core::NumberText(state_period) + " s must be in [timestep, 0.1]";
     return false;
   }
   if (!(box_noise_position >= 0 && box_noise_angle >= 0 && settle_time >= 0)) {
@@ -118,16 +119,18 @@ bool SimOptions::IsValid(std::string* error) const {
     return false;
   }
   if (!(box_noise_size >= 0 && box_noise_size < 0.1)) {
-    if (error) *error = "box_noise_size = " + Num(box_noise_size) + " m is outside [0, 0.1)";
+    if (error)
+      *error = "box_noise_size = " + core::NumberText(box_noise_size) + " m is outside [0, 0.1)";
     return false;
   }
   if (!(box_latency >= 0 && box_latency <= 2)) {
-    if (error) *error = "box_latency = " + Num(box_latency) + " s is outside [0, 2]";
+    if (error) *error = "box_latency = " + core::NumberText(box_latency) + " s is outside [0, 2]";
     return false;
   }
   if (!(sponge_force_window > 0 && sponge_force_window <= 1)) {
     if (error)
-      *error = "sponge_force_window = " + Num(sponge_force_window) + " s is outside (0, 1]";
+      *error =
+          "sponge_force_window = " + core::NumberText(sponge_force_window) + " s is outside (0, 1]";
     return false;
   }
   if (!grasp.IsValid(error) || !water.IsValid(error)) return false;
@@ -875,8 +878,8 @@ bool SimPr2::WriteFaucet(bool on, std::string* error) {
   const Eigen::Vector3d tool = s.SitePose(s.tool_site[1]).translation();
   const double reach = (tool - s.o.scene.sink.handle).norm();
   if (reach > s.o.scene.sink.handle_reach) {
-    *error = "left hand is " + Num(reach) + " m from the faucet handle (reach " +
-             Num(s.o.scene.sink.handle_reach) + " m)";
+    *error = "left hand is " + core::NumberText(reach) + " m from the faucet handle (reach " +
+             core::NumberText(s.o.scene.sink.handle_reach) + " m)";
     return false;
   }
   if (on && !s.faucet) s.faucet_on_since = s.d->time;

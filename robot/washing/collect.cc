@@ -116,7 +116,7 @@ void TrialRecord::Validate() const {
       throw std::invalid_argument("trial " + object + ": non-finite time");
     if (k > 0 && !(time[k] > time[k - 1]))
       throw std::invalid_argument("trial " + object + ": time[" + std::to_string(k) +
-                                  "] = " + std::to_string(time[k]) + " does not increase");
+                                  "] = " + core::NumberText(time[k]) + " does not increase");
   }
   // Far beyond anything a PR2 reports (efforts of tens of N m, angles of a few rad, a box in
   // metres), below what overflows later ("invalid scale inf" in the normaliser, naming no file).

@@ -11,15 +11,10 @@
 #include <stdexcept>
 
 #include "core/atomic_file.h"
+#include "core/message.h"
 
 namespace assistopt::robot::washing {
 namespace {
-
-std::string Num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 // The crop of the input image the detector works on, and its resampling.
 struct Region {
@@ -46,28 +41,31 @@ void ValidateInputs(const RgbImage& image, const ObjectBox& box,
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("DirtDetectorOptions: " + error);
   if (image.width <= 0 || image.height <= 0) {
-    throw std::invalid_argument("DetectDirt: image size " + Num(image.width) + " x " +
-                                Num(image.height) + " must be positive");
+    throw std::invalid_argument("DetectDirt: image size " + core::NumberText(image.width) + " x " +
+                                core::NumberText(image.height) + " must be positive");
   }
   const size_t expected = static_cast<size_t>(image.width) * image.height * 3;
   if (image.rgb.size() != expected) {
-    throw std::invalid_argument("DetectDirt: image rgb.size() = " + Num(image.rgb.size()) +
-                                " != width * height * 3 = " + Num(expected));
+    throw std::invalid_argument(
+        "DetectDirt: image rgb.size() = " + core::NumberText(image.rgb.size()) +
+        " != width * height * 3 = " + core::NumberText(expected));
   }
   if (!image.camera.IsValid(&error)) throw std::invalid_argument("DetectDirt: " + error);
   const CameraIntrinsics& k = image.camera.intrinsics;
   if (k.width != image.width || k.height != image.height) {
-    throw std::invalid_argument("DetectDirt: camera size " + Num(k.width) + " x " + Num(k.height) +
-                                " != image size " + Num(image.width) + " x " + Num(image.height));
+    throw std::invalid_argument("DetectDirt: camera size " + core::NumberText(k.width) + " x " +
+                                core::NumberText(k.height) + " != image size " +
+                                core::NumberText(image.width) + " x " +
+                                core::NumberText(image.height));
   }
   if (!box.position.allFinite() || !box.orientation.coeffs().allFinite() ||
       box.orientation.norm() < 1e-6) {
     throw std::invalid_argument("DetectDirt: box pose is not finite (or the quaternion is 0)");
   }
   if (!box.size.allFinite() || !(box.size.minCoeff() > 0)) {
-    throw std::invalid_argument("DetectDirt: box size (" + Num(box.size.x()) + ", " +
-                                Num(box.size.y()) + ", " + Num(box.size.z()) +
-                                ") must be finite and > 0");
+    throw std::invalid_argument("DetectDirt: box size (" + core::NumberText(box.size.x()) + ", " +
+                                core::NumberText(box.size.y()) + ", " +
+                                core::NumberText(box.size.z()) + ") must be finite and > 0");
   }
 }
 
@@ -96,8 +94,8 @@ bool MakeRegion(const RgbImage& image, const ObjectBox& box, const DirtDetectorO
   if (!(depth <= kMaxDepth)) {
     // A dish that fell out of the scene (the simulator's dropped dish keeps falling): a far
     // box would ask for a work image of its metres at work_px_per_m from a few pixels.
-    *reason = "the box is " + std::to_string(depth) + " m from the camera (more than " +
-              std::to_string(kMaxDepth) + " m: not on the table)";
+    *reason = "the box is " + core::NumberText(depth) + " m from the camera (more than " +
+              core::NumberText(kMaxDepth) + " m: not on the table)";
     return false;
   }
   const double input_px_per_m = 0.5 * (k.fx + k.fy) / depth;
@@ -343,7 +341,7 @@ void FillDebug(const RgbImage& image, const Region& r, const cv::Mat& dish, cons
 
 bool DirtDetectorOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& name, double v, const std::string& rule) {
-    if (error) *error = name + " = " + Num(v) + " " + rule;
+    if (error) *error = name + " = " + core::NumberText(v) + " " + rule;
     return false;
   };
   auto finite = [](double v) { return std::isfinite(v); };
@@ -426,8 +424,8 @@ DirtDetection DetectDirt(const RgbImage& image, const ObjectBox& box,
   }
   out.cluster_points = c.count[c.best];
   if (out.cluster_points < options.min_cluster_points) {
-    out.reason = "largest cluster has " + Num(out.cluster_points) + " edge points < " +
-                 Num(options.min_cluster_points) + " (min_cluster_points)";
+    out.reason = "largest cluster has " + core::NumberText(out.cluster_points) + " edge points < " +
+                 core::NumberText(options.min_cluster_points) + " (min_cluster_points)";
     return out;
   }
   out.pixel =
@@ -483,8 +481,9 @@ void WriteDirtFigure(const RgbImage& image, const DirtDetection& detection, cons
   const size_t n = static_cast<size_t>(w) * h;
   if (w <= 0 || h <= 0 || image.rgb.size() != 3 * n || debug.width != w || debug.height != h ||
       debug.edges.size() != n || debug.labels.size() != n || debug.dish_mask.size() != n) {
-    throw std::invalid_argument("WriteDirtFigure: debug images do not match the " + Num(w) + " x " +
-                                Num(h) + " image for '" + path + "'");
+    throw std::invalid_argument("WriteDirtFigure: debug images do not match the " +
+                                core::NumberText(w) + " x " + core::NumberText(h) + " image for '" +
+                                path + "'");
   }
   std::vector<uint8_t> edges(3 * n, 0), clusters(3 * n, 0);
   for (size_t i = 0; i < n; ++i) {

@@ -5,21 +5,15 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
 #include "core/intervals.h"
+#include "core/message.h"
 
 namespace assistopt::robot::washing {
 namespace {
 
 using nlohmann::json;
-
-std::string Num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
 
 void CheckMatrix(const Eigen::MatrixXd& m, const std::string& name, int rows) {
   if (m.rows() != rows)
@@ -306,7 +300,7 @@ void ValidateTrace(const EffortTrace& trace, const std::string& what) {
       throw std::invalid_argument(what + ".time[" + std::to_string(t) + "] is not finite");
     if (t > 0 && !(trace.time[t] > trace.time[t - 1]))
       throw std::invalid_argument(what + ".time[" + std::to_string(t) +
-                                  "] = " + Num(trace.time[t]) + " does not increase");
+                                  "] = " + core::NumberText(trace.time[t]) + " does not increase");
   }
 }
 
@@ -342,12 +336,13 @@ bool LiteralLabellerOptions::IsValid(std::string* error) const {
     return false;
   };
   if (!(threshold > 0 && threshold <= 1e6))  // N m; 1e308 labelled nothing (hostile input)
-    return fail("threshold = " + Num(threshold) + " must lie in (0, 1e6]");
+    return fail("threshold = " + core::NumberText(threshold) + " must lie in (0, 1e6]");
   if (scale.size() != 0 && scale.size() != kNumArmJoints)
     return fail("scale has " + std::to_string(scale.size()) + " entries, expected 0 or 14");
   for (int j = 0; j < scale.size(); ++j)
     if (!(scale[j] > 0) || !std::isfinite(scale[j]))
-      return fail("scale[" + std::to_string(j) + "] = " + Num(scale[j]) + " must be > 0");
+      return fail("scale[" + std::to_string(j) + "] = " + core::NumberText(scale[j]) +
+                  " must be > 0");
   return true;
 }
 
@@ -390,7 +385,7 @@ int FeatureCount(const ResidualFeatureOptions& o) {
 
 bool ForceChannelOptions::IsValid(std::string* error) const {
   if (!(damping > 0) || !std::isfinite(damping)) {
-    if (error) *error = "damping = " + Num(damping) + " must be > 0";
+    if (error) *error = "damping = " + core::NumberText(damping) + " must be > 0";
     return false;
   }
   return true;
@@ -414,7 +409,7 @@ bool ChannelsValid(bool joint_channel, const ForceChannelOptions& force, double 
   if (!joint_channel && !force.enabled)
     return fail("joint_channel and force.enabled are both off: nothing to score");
   if (!(settle_error >= 0) || !std::isfinite(settle_error))
-    return fail("settle_error = " + Num(settle_error) + " must be >= 0 (0: off)");
+    return fail("settle_error = " + core::NumberText(settle_error) + " must be >= 0 (0: off)");
   if (settle_steps < 0 || settle_steps > 10)
     return fail("settle_steps = " + std::to_string(settle_steps) + " is outside [0, 10]");
   return true;
@@ -433,20 +428,20 @@ bool RobustLabellerOptions::IsValid(std::string* error) const {
       {"min_sigma", min_sigma}, {"margin", margin}, {"min_on_threshold", min_on_threshold}};
   for (const auto& [name, v] : positive)
     if (!(v > 0) || !std::isfinite(v))
-      return fail(std::string(name) + " = " + Num(v) + " must be > 0");
+      return fail(std::string(name) + " = " + core::NumberText(v) + " must be > 0");
   if (!(ridge >= 0) || !std::isfinite(ridge))
-    return fail("ridge = " + Num(ridge) + " must be >= 0");
+    return fail("ridge = " + core::NumberText(ridge) + " must be >= 0");
   if (!(sigma_quantile > 0 && sigma_quantile < 1))
-    return fail("sigma_quantile = " + Num(sigma_quantile) + " is outside (0, 1)");
+    return fail("sigma_quantile = " + core::NumberText(sigma_quantile) + " is outside (0, 1)");
   if (!(target_false_positive_rate >= 0 && target_false_positive_rate < 1))
-    return fail("target_false_positive_rate = " + Num(target_false_positive_rate) +
+    return fail("target_false_positive_rate = " + core::NumberText(target_false_positive_rate) +
                 " is outside [0, 1)");
   if (!(quantile > 0 && quantile <= 1))
-    return fail("quantile = " + Num(quantile) + " is outside (0, 1]");
+    return fail("quantile = " + core::NumberText(quantile) + " is outside (0, 1]");
   if (!(off_quantile > 0 && off_quantile <= 1))
-    return fail("off_quantile = " + Num(off_quantile) + " is outside (0, 1]");
+    return fail("off_quantile = " + core::NumberText(off_quantile) + " is outside (0, 1]");
   if (!(off_ratio > 0 && off_ratio <= 1))
-    return fail("off_ratio = " + Num(off_ratio) + " is outside (0, 1]");
+    return fail("off_ratio = " + core::NumberText(off_ratio) + " is outside (0, 1]");
   if (min_steps < 1) return fail("min_steps = " + std::to_string(min_steps) + " must be >= 1");
   if (max_gap < 0 || max_gap > 1000)  // steps; 2^31 - 1 joined every run of a trace
     return fail("max_gap = " + std::to_string(max_gap) + " must lie in [0, 1000]");
@@ -471,7 +466,8 @@ bool RobustLabellerModel::IsValid(std::string* error) const {
     return fail("sigma has " + std::to_string(sigma.size()) + " entries, expected 14");
   for (int j = 0; j < sigma.size(); ++j)
     if (!(sigma[j] > 0) || !std::isfinite(sigma[j]))
-      return fail("sigma[" + std::to_string(j) + "] = " + Num(sigma[j]) + " must be > 0");
+      return fail("sigma[" + std::to_string(j) + "] = " + core::NumberText(sigma[j]) +
+                  " must be > 0");
   if (!ChannelsValid(joint_channel, force, settle_error, settle_steps, &sub)) return fail(sub);
   if (force.enabled) {
     const int nff = ForceFeatureCount(features, force);
@@ -483,15 +479,16 @@ bool RobustLabellerModel::IsValid(std::string* error) const {
       return fail("force_sigma has " + std::to_string(force_sigma.size()) + " entries, expected 3");
     for (int c = 0; c < 3; ++c)
       if (!(force_sigma[c] > 0) || !std::isfinite(force_sigma[c]))
-        return fail("force_sigma[" + std::to_string(c) + "] = " + Num(force_sigma[c]) +
+        return fail("force_sigma[" + std::to_string(c) + "] = " + core::NumberText(force_sigma[c]) +
                     " must be > 0");
   } else if (force_weights.size() != 0 || force_sigma.size() != 0) {
     return fail("force_weights / force_sigma are set but the force channel is off");
   }
   if (!(on_threshold > 0) || !std::isfinite(on_threshold))
-    return fail("on_threshold = " + Num(on_threshold) + " must be > 0");
+    return fail("on_threshold = " + core::NumberText(on_threshold) + " must be > 0");
   if (!(off_threshold > 0 && off_threshold <= on_threshold))
-    return fail("off_threshold = " + Num(off_threshold) + " must be in (0, on_threshold]");
+    return fail("off_threshold = " + core::NumberText(off_threshold) +
+                " must be in (0, on_threshold]");
   if (min_steps < 1 || max_gap < 0 || release_steps < 0)
     return fail("min_steps >= 1, max_gap >= 0 and release_steps >= 0 required");
   if (!std::isfinite(torso_lift)) return fail("torso_lift is not finite");
@@ -658,9 +655,9 @@ RobustLabels LabelRobust(const EffortTrace& trace, const RobustLabellerModel& la
   ValidateTrace(trace);
   if (labeller.features.gravity &&
       std::abs(model.options().torso_lift - labeller.torso_lift) > 1e-9)
-    throw std::invalid_argument(
-        "LabelRobust: the labeller was calibrated at torso_lift = " + Num(labeller.torso_lift) +
-        " m, the model has " + Num(model.options().torso_lift) + " m");
+    throw std::invalid_argument("LabelRobust: the labeller was calibrated at torso_lift = " +
+                                core::NumberText(labeller.torso_lift) + " m, the model has " +
+                                core::NumberText(model.options().torso_lift) + " m");
   const Signals s = ComputeSignals(trace, model, labeller.features.gravity, labeller.force,
                                    labeller.settle_error, labeller.settle_steps);
   RobustLabels out;

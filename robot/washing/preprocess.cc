@@ -3,20 +3,15 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 #include <type_traits>
+
+#include "core/message.h"
 
 namespace assistopt::robot::washing {
 namespace {
 
 using nlohmann::json;
-
-std::string Num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
 
 void CheckWidth(const core::StepMatrix& x, const core::Layout& layout, const char* what) {
   if (x.cols() != layout.dim())
@@ -42,7 +37,7 @@ bool PreprocessConfig::IsValid(std::string* error) const {
   if (augment_copies < 0 || augment_copies > 100)
     return fail("augment_copies = " + std::to_string(augment_copies) + " is outside [0, 100]");
   if (!(augment_u_std >= 0 && augment_u_std <= 10))  // rad; 1e308 drowned u (hostile input)
-    return fail("augment_u_std = " + Num(augment_u_std) + " must lie in [0, 10]");
+    return fail("augment_u_std = " + core::NumberText(augment_u_std) + " must lie in [0, 10]");
   if (!keep_original && augment_copies == 0)
     return fail("keep_original = false with augment_copies = 0 leaves no data");
   return true;

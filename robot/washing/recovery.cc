@@ -18,6 +18,7 @@
 #include <stdexcept>
 
 #include "core/elapsed.h"
+#include "core/message.h"
 
 namespace assistopt::robot::washing {
 namespace {
@@ -28,12 +29,6 @@ namespace og = ompl::geometric;
 bool Fail(std::string* error, const std::string& message) {
   if (error) *error = message;
   return false;
-}
-
-std::string Num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
 }
 
 CollisionBox AxisBox(const std::string& name, const Eigen::Vector3d& lo,
@@ -77,12 +72,14 @@ double LowestPoint(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half) {
 bool BasinDimensions::IsValid(std::string* error) const {
   if (!center.allFinite()) return Fail(error, "basin center must be finite");
   if (!(half.x() > 0 && half.y() > 0)) {
-    return Fail(error, "basin half = (" + Num(half.x()) + ", " + Num(half.y()) + ") must be > 0");
+    return Fail(error, "basin half = (" + core::NumberText(half.x()) + ", " +
+                           core::NumberText(half.y()) + ") must be > 0");
   }
   if (!(rim_z > floor_z)) {
-    return Fail(error, "rim_z = " + Num(rim_z) + " must be above floor_z = " + Num(floor_z));
+    return Fail(error, "rim_z = " + core::NumberText(rim_z) +
+                           " must be above floor_z = " + core::NumberText(floor_z));
   }
-  if (!(wall > 0)) return Fail(error, "wall = " + Num(wall) + " must be > 0");
+  if (!(wall > 0)) return Fail(error, "wall = " + core::NumberText(wall) + " must be > 0");
   if (!(counter_width >= 0 && counter_front >= 0 && counter_thickness > 0)) {
     return Fail(error, "counter_width/front must be >= 0 and counter_thickness > 0");
   }
@@ -299,23 +296,26 @@ int DenseCheck(const Pr2Model& model, const MovingArm& moving,
 
 bool PlanOptions::IsValid(std::string* error) const {
   if (!(max_seconds > 0 && max_seconds <= 600)) {
-    return Fail(error, "max_seconds = " + Num(max_seconds) + " is outside (0, 600]");
+    return Fail(error, "max_seconds = " + core::NumberText(max_seconds) + " is outside (0, 600]");
   }
   if (max_iterations < 0 || max_iterations > 100000000) {
     return Fail(error,
                 "max_iterations = " + std::to_string(max_iterations) + " is outside [0, 1e8]");
   }
   if (!(timeout_seconds > 0 && timeout_seconds <= 3600)) {
-    return Fail(error, "timeout_seconds = " + Num(timeout_seconds) + " is outside (0, 3600]");
+    return Fail(error,
+                "timeout_seconds = " + core::NumberText(timeout_seconds) + " is outside (0, 3600]");
   }
-  if (!(clearance >= 0)) return Fail(error, "clearance = " + Num(clearance) + " must be >= 0");
+  if (!(clearance >= 0))
+    return Fail(error, "clearance = " + core::NumberText(clearance) + " must be >= 0");
   if (!(check_step > 0 && check_step <= 0.1)) {
-    return Fail(error, "check_step = " + Num(check_step) + " rad is outside (0, 0.1]");
+    return Fail(error, "check_step = " + core::NumberText(check_step) + " rad is outside (0, 0.1]");
   }
   if (!(continuous_window > 0 && continuous_window <= 2 * M_PI)) {
-    return Fail(error, "continuous_window = " + Num(continuous_window) + " is outside (0, 2 pi]");
+    return Fail(error, "continuous_window = " + core::NumberText(continuous_window) +
+                           " is outside (0, 2 pi]");
   }
-  if (!(range >= 0)) return Fail(error, "range = " + Num(range) + " must be >= 0");
+  if (!(range >= 0)) return Fail(error, "range = " + core::NumberText(range) + " must be >= 0");
   if (seed == 0) return Fail(error, "seed = 0 is ignored by ompl::RNG::setSeed; use >= 1");
   return true;
 }
@@ -419,10 +419,11 @@ PlanResult PlanJointPath(const Pr2Model& model, const MovingArm& moving, const A
   }))
                                             : ss.solve(o.max_seconds);
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {
-    const std::string budget = !by_count ? Num(o.max_seconds) + " s"
+    const std::string budget = !by_count ? core::NumberText(o.max_seconds) + " s"
                                : evaluations > o.max_iterations
                                    ? std::to_string(o.max_iterations) + " iterations"
-                                   : Num(o.timeout_seconds) + " s (the safety timeout, before " +
+                                   : core::NumberText(o.timeout_seconds) +
+                                         " s (the safety timeout, before " +
                                          std::to_string(o.max_iterations) + " iterations)";
     result.message = "no path within " + budget + " (" + status.asString() + ")";
     result.seconds = core::SecondsSince(t0);
@@ -445,8 +446,8 @@ PlanResult PlanJointPath(const Pr2Model& model, const MovingArm& moving, const A
     return result;
   }
   result.ok = true;
-  result.message =
-      std::to_string(result.waypoints.size()) + " waypoints, " + Num(result.length) + " rad";
+  result.message = std::to_string(result.waypoints.size()) + " waypoints, " +
+                   core::NumberText(result.length) + " rad";
   result.seconds = core::SecondsSince(t0);
   return result;
 }
@@ -455,8 +456,8 @@ std::vector<double> TimeParameterise(const Pr2Model& model, Arm arm,
                                      const std::vector<ArmVector>& waypoints,
                                      double speed_fraction) {
   if (!(speed_fraction > 0 && speed_fraction <= 1)) {
-    throw std::invalid_argument("TimeParameterise: speed_fraction = " + Num(speed_fraction) +
-                                " is outside (0, 1]");
+    throw std::invalid_argument("TimeParameterise: speed_fraction = " +
+                                core::NumberText(speed_fraction) + " is outside (0, 1]");
   }
   const ArmVector vmax = model.limits(arm).velocity * speed_fraction;
   std::vector<double> times;
@@ -473,23 +474,28 @@ std::vector<double> TimeParameterise(const Pr2Model& model, Arm arm,
 
 bool RecoveryOptions::IsValid(std::string* error) const {
   if (!(place_height > 0 && place_height <= 0.1)) {
-    return Fail(error, "place_height = " + Num(place_height) + " m is outside (0, 0.1]");
+    return Fail(error,
+                "place_height = " + core::NumberText(place_height) + " m is outside (0, 0.1]");
   }
-  if (!(wall_margin >= 0)) return Fail(error, "wall_margin = " + Num(wall_margin) + " < 0");
-  if (!(grid_step > 0)) return Fail(error, "grid_step = " + Num(grid_step) + " must be > 0");
+  if (!(wall_margin >= 0))
+    return Fail(error, "wall_margin = " + core::NumberText(wall_margin) + " < 0");
+  if (!(grid_step > 0))
+    return Fail(error, "grid_step = " + core::NumberText(grid_step) + " must be > 0");
   if (!(yaw_step > 0) || yaw_steps < 0) return Fail(error, "yaw_step must be > 0, yaw_steps >= 0");
   if (!(max_tilt >= 0 && max_tilt <= 0.6)) {
-    return Fail(error, "max_tilt = " + Num(max_tilt) + " rad is outside [0, 0.6]");
+    return Fail(error, "max_tilt = " + core::NumberText(max_tilt) + " rad is outside [0, 0.6]");
   }
-  if (!(tilt_step > 0)) return Fail(error, "tilt_step = " + Num(tilt_step) + " must be > 0");
+  if (!(tilt_step > 0))
+    return Fail(error, "tilt_step = " + core::NumberText(tilt_step) + " must be > 0");
   if (max_ik_solves < 1) return Fail(error, "max_ik_solves must be >= 1");
   if (!(lift >= 0 && lift <= 0.3))
-    return Fail(error, "lift = " + Num(lift) + " is outside [0, 0.3]");
+    return Fail(error, "lift = " + core::NumberText(lift) + " is outside [0, 0.3]");
   if (!(speed_fraction > 0 && speed_fraction <= 1)) {
-    return Fail(error, "speed_fraction = " + Num(speed_fraction) + " is outside (0, 1]");
+    return Fail(error,
+                "speed_fraction = " + core::NumberText(speed_fraction) + " is outside (0, 1]");
   }
-  if (!(period > 0)) return Fail(error, "period = " + Num(period) + " must be > 0");
-  if (!(settle >= 0)) return Fail(error, "settle = " + Num(settle) + " must be >= 0");
+  if (!(period > 0)) return Fail(error, "period = " + core::NumberText(period) + " must be > 0");
+  if (!(settle >= 0)) return Fail(error, "settle = " + core::NumberText(settle) + " must be >= 0");
   if (!(goal_tolerance > 0)) return Fail(error, "goal_tolerance must be > 0");
   std::string sub;
   if (!plan.IsValid(&sub)) return Fail(error, "plan: " + sub);
@@ -683,7 +689,9 @@ RecoveryReport& Arrived(Pr2Driver& driver, Arm arm, const ArmVector& goal, const
   r->final_error = MaxAbs(driver.model().UnwrapNear(arm, s.arm_position(arm), goal) - goal);
   r->seconds = driver.Now() - t_start;
   r->ok = r->final_error <= o.goal_tolerance;
-  r->message = r->ok ? done : std::string(moved) + " with error " + Num(r->final_error) + " rad";
+  r->message =
+      r->ok ? done
+            : std::string(moved) + " with error " + core::NumberText(r->final_error) + " rad";
   return *r;
 }
 

@@ -4,12 +4,11 @@
 #include <optional>
 #include <stdexcept>
 
+#include "core/message.h"
 #include "core/random.h"
 
 namespace assistopt::robot::washing {
 namespace {
-
-std::string Num(double v) { return std::to_string(v); }
 
 Eigen::Isometry3d Pose(const Eigen::Vector3d& p, const Eigen::Matrix3d& r) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
@@ -200,9 +199,9 @@ bool ExplorationIsValid(double std, double correlation, std::string* error) {
     return false;
   };
   if (!(std >= 0 && std <= 0.5))
-    return fail("explore_std = " + Num(std) + " rad is outside [0, 0.5]");
+    return fail("explore_std = " + core::NumberText(std) + " rad is outside [0, 0.5]");
   if (!(correlation >= 0 && correlation < 1))
-    return fail("explore_correlation = " + Num(correlation) + " is outside [0, 1)");
+    return fail("explore_correlation = " + core::NumberText(correlation) + " is outside [0, 1)");
   return true;
 }
 
@@ -213,7 +212,7 @@ bool RinseOptions::IsValid(std::string* error) const {
   };
   if (steps < 12)
     return fail("steps = " + std::to_string(steps) + " must be >= 12 (faucet on and off)");
-  if (!(period > 0)) return fail("period = " + Num(period) + " s must be > 0");
+  if (!(period > 0)) return fail("period = " + core::NumberText(period) + " s must be > 0");
   if (!(roll_min >= 0 && roll_max >= roll_min && roll_max < 1.5))
     return fail("roll range must satisfy 0 <= min <= max < 1.5");
   if (!(pitch_min >= 0 && pitch_max >= pitch_min && pitch_max < 1.5))
@@ -226,7 +225,8 @@ bool RinseOptions::IsValid(std::string* error) const {
   }
   if (approach_steps < 1) return fail("approach_steps must be >= 1");
   if (!(sway_fraction_min >= 0 && sway_fraction_min <= sway_fraction))
-    return fail("sway_fraction_min = " + Num(sway_fraction_min) + " must be in [0, sway_fraction]");
+    return fail("sway_fraction_min = " + core::NumberText(sway_fraction_min) +
+                " must be in [0, sway_fraction]");
   if (faucet_move_steps < 1)
     return fail("faucet_move_steps = " + std::to_string(faucet_move_steps) + " must be >= 1");
   return ExplorationIsValid(explore_std, explore_correlation, error);
@@ -240,16 +240,17 @@ bool ScrubOptions::IsValid(std::string* error) const {
   if (steps < 2) return fail("steps = " + std::to_string(steps) + " must be >= 2");
   if (approach_steps < 0 || approach_height < 0)
     return fail("approach_steps and approach_height must be >= 0");
-  if (!(period > 0)) return fail("period = " + Num(period) + " s must be > 0");
+  if (!(period > 0)) return fail("period = " + core::NumberText(period) + " s must be > 0");
   if (steps_per_point < 3)
     return fail("steps_per_point = " + std::to_string(steps_per_point) + " must be >= 3");
   if (!(press_min >= -0.02 && press_max >= press_min && press_max <= 0.05)) {
-    return fail("press range [" + Num(press_min) + ", " + Num(press_max) +
+    return fail("press range [" + core::NumberText(press_min) + ", " + core::NumberText(press_max) +
                 "] m is outside [-0.02, 0.05]");
   }
   if (!(press_spread >= 0 && press_spread <= 0.02))
-    return fail("press_spread = " + Num(press_spread) + " m is outside [0, 0.02]");
-  if (!(region > 0 && region <= 1)) return fail("region = " + Num(region) + " is outside (0, 1]");
+    return fail("press_spread = " + core::NumberText(press_spread) + " m is outside [0, 0.02]");
+  if (!(region > 0 && region <= 1))
+    return fail("region = " + core::NumberText(region) + " is outside (0, 1]");
   if (!(hover >= 0 && slide_radius >= 0 && sponge_face > 0))
     return fail("hover, slide_radius >= 0, sponge_face > 0");
   return ExplorationIsValid(explore_std, explore_correlation, error);
@@ -321,10 +322,10 @@ EpisodeRecord RunRinse(Pr2Driver& driver, const SinkGeometry& sink, const RinseO
   EpisodeRecord out = std::move(rec.record());
   // A rinse whose water never ran, or was left running, did not happen as planned.
   out.episode.outcome = !water_ran || faucet_on ? "faucet_failed" : Outcome(out);
-  out.episode.extra["period"] = Num(o.period);
-  out.episode.extra["roll_amplitude"] = Num(ar);
-  out.episode.extra["pitch_amplitude"] = Num(ap);
-  out.episode.extra["sway_fraction"] = Num(sway_fraction);
+  out.episode.extra["period"] = core::NumberText(o.period);
+  out.episode.extra["roll_amplitude"] = core::NumberText(ar);
+  out.episode.extra["pitch_amplitude"] = core::NumberText(ap);
+  out.episode.extra["sway_fraction"] = core::NumberText(sway_fraction);
   out.episode.extra["ik_failures"] = std::to_string(out.ik_failures);
   out.episode.extra["faucet_failures"] = std::to_string(out.faucet_failures);
   out.episode.extra["refused_commands"] = std::to_string(out.refused_commands);
@@ -382,10 +383,10 @@ EpisodeRecord RunScrub(Pr2Driver& driver, const ScrubOptions& o, const WashingHo
   if (hooks.on_phase) hooks.on_phase(WashPhase::kIdle);
   EpisodeRecord out = std::move(rec.record());
   out.episode.outcome = Outcome(out);
-  out.episode.extra["period"] = Num(o.period);
+  out.episode.extra["period"] = core::NumberText(o.period);
   out.episode.extra["ik_failures"] = std::to_string(out.ik_failures);
   out.episode.extra["refused_commands"] = std::to_string(out.refused_commands);
-  out.episode.extra["press_center"] = Num(press_center);
+  out.episode.extra["press_center"] = core::NumberText(press_center);
   return out;
 }
 

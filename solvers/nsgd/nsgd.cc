@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/message.h"
 #include "solvers/internal/guarded_problem.h"
 
 namespace assistopt::solvers {
@@ -54,7 +55,7 @@ class NormalizedSgd final : public core::Optimizer {
       const double norm = g.norm();
       if (norm <= options_.gradient_tolerance || norm == 0.0) {
         termination = core::Termination::kConverged;
-        message = "gradient norm " + std::to_string(norm) + " <= tolerance";
+        message = "gradient norm " + core::NumberText(norm) + " <= tolerance";
         break;
       }
       previous = x;

@@ -204,7 +204,12 @@ TEST_F(CorruptModelFile, AClaimedHiddenSizeIsCheckedBeforeAllocating) {  // issu
                                                         {"536870912", "is outside [1, 4096]"},
                                                         {"16.7", "must be an integer"},
                                                         {"\"4\"", "must be an integer"},
-                                                        {"0", "is outside"}}) {
+                                                        {"0", "is outside"},
+                                                        // 2^63 was shown wrapped negative
+                                                        {"9223372036854775808",
+                                                         "'hidden' = 9223372036854775808 is "
+                                                         "outside"},
+                                                        {"-5", "'hidden' = -5 is outside"}}) {
     ModelParts p = good;
     p.header = Replaced(p.header, "\"hidden\":4", "\"hidden\":" + hidden);
     const auto t0 = std::chrono::steady_clock::now();

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <set>
 
 #include "core/atomic_file.h"
@@ -426,6 +427,41 @@ TEST(RunAblation, WritesEveryOutputAndResumes) {
       RunAblation(c, dir + "/prepared", dir + "/out", {{"seed", 1}}, nullptr);
   EXPECT_EQ(again["resumed"], 4);
   EXPECT_EQ(again["pooled"], j["pooled"]);
+  // Hostile input (2026-12-24): an episode was resumed whenever its key matched, so other
+  // settings or models reported the old numbers under the new config. Now refused, naming
+  // the file; a new solver row resumes the others.
+  const auto refused = [&](const AblationConfig& other, const std::string& prepared) {
+    try {
+      RunAblation(other, prepared, dir + "/out", {}, nullptr);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  AblationConfig longer = c;
+  longer.wash.controller.scrub_steps = 6;
+  EXPECT_NE(refused(longer, dir + "/prepared").find("was run with other settings or models"),
+            std::string::npos);
+  AblationConfig stricter = c;
+  stricter.wash.success.min_dirt_removed = 0.1;
+  EXPECT_NE(refused(stricter, dir + "/prepared").find("use a new --out"), std::string::npos);
+  fs::copy(dir + "/prepared", dir + "/other_models", fs::copy_options::recursive);
+  core::SaveModel(ConstantModel(0.3), dir + "/other_models/scrub/models/model_seed1.model");
+  EXPECT_NE(refused(c, dir + "/other_models").find("scrub_test_fork"), std::string::npos)
+      << refused(c, dir + "/other_models");
+  AblationConfig more = c;
+  more.more_solvers.push_back(SolverSpec{.name = "nsgd", .options = {{"epsilon", "0.02"}}});
+  EXPECT_EQ(RunAblation(more, dir + "/prepared", dir + "/out", {}, nullptr)["resumed"], 4);
+  // A saved episode whose numbers cannot be true is run again, not pooled.
+  const std::string saved = dir + "/out/episodes/scrub_test_fork_s5001_t1_full_bp_nsgd.json";
+  nlohmann::json record = nlohmann::json::parse(core::ReadFile(saved));
+  record["metrics"]["assistance_share"] = 1e308;
+  core::WriteFileAtomically(saved, record.dump());
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(RunAblation(c, dir + "/prepared", dir + "/out", {}, nullptr)["resumed"], 3);
+  EXPECT_NE(::testing::internal::GetCapturedStderr().find(
+                "metrics.assistance_share = 1e+308 is not a number in [0, 1]: run again"),
+            std::string::npos);
   // A missing model is named before anything runs.
   c.training_seeds = {7};
   try {
@@ -434,6 +470,73 @@ TEST(RunAblation, WritesEveryOutputAndResumes) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("model_seed7.model"), std::string::npos) << e.what();
   }
+}
+
+TEST(SavedEpisodeProblem, ARecordMustBeItsEpisodesWithNumbersThatCanBeTrue) {
+  WashEpisodeSpec spec;
+  spec.phase = WashPhase::kScrub;
+  spec.object = "fork";
+  spec.seed = 5001;
+  spec.training_seed = 1;
+  spec.condition = Condition::kFullBp;
+  const nlohmann::json good = {{"key", spec.Key()},
+                               {"phase", "scrub"},
+                               {"object", "fork"},
+                               {"seed", 5001},
+                               {"training_seed", 1},
+                               {"condition", "full_bp"},
+                               {"solver", "nsgd"},
+                               {"success", false},
+                               {"metrics",
+                                {{"assistance_share", 0.1},
+                                 {"mean_p_pred", 0.2},
+                                 {"aborts", 1},
+                                 {"steps", 150},
+                                 {"peak_force_n", 12.5}}},
+                               {"p_steps", {{"p_pred", {0.1, 0.9}}, {"person", {0, 1}}}}};
+  EXPECT_EQ(SavedEpisodeProblem(good, spec), "");
+  const std::vector<std::pair<std::function<void(nlohmann::json&)>, std::string>> cases = {
+      {[](nlohmann::json& r) { r["metrics"]["assistance_share"] = -5; },
+       "metrics.assistance_share = -5 is not a number in [0, 1]"},
+      {[](nlohmann::json& r) { r["metrics"]["assistance_share"] = "str"; },
+       "metrics.assistance_share = \"str\""},
+      {[](nlohmann::json& r) { r["metrics"]["steps"] = -3; }, "metrics.steps = -3"},
+      {[](nlohmann::json& r) { r.erase("metrics"); }, "metrics is not an object"},
+      {[](nlohmann::json& r) { r["metrics"].erase("aborts"); }, "metrics.aborts is missing"},
+      {[](nlohmann::json& r) { r["success"] = "yes"; }, "success is not true or false"},
+      {[](nlohmann::json& r) { r["condition"] = "bogus"; }, "condition is \"bogus\""},
+      {[](nlohmann::json& r) { r["object"] = "cup"; }, "object is \"cup\""},
+      {[](nlohmann::json& r) { r["phase"] = "rinse"; }, "phase is \"rinse\""},
+      {[](nlohmann::json& r) { r.erase("p_steps"); }, "p_steps is not an object"},
+      {[](nlohmann::json& r) {
+         r["p_steps"]["p_pred"] = {"x", 0.1};
+       },
+       "p_steps.p_pred holds"},
+      {[](nlohmann::json& r) { r["p_steps"]["person"] = {0}; }, "two equally long lists"},
+  };
+  for (const auto& [mutate, expected] : cases) {
+    nlohmann::json r = good;
+    mutate(r);
+    EXPECT_NE(SavedEpisodeProblem(r, spec).find(expected), std::string::npos)
+        << SavedEpisodeProblem(r, spec);
+  }
+  // The fingerprint: the plan's keys and the other solver rows do not enter it; the episode's
+  // own solver settings, a washing setting and the model do.
+  const AblationConfig c = DefaultAblationConfig();
+  const std::string base = EpisodeFingerprint(c, spec.solver, "m1");
+  AblationConfig plan = c;
+  plan.objects = "fork";
+  plan.seeds = 3;
+  plan.threads = 1;
+  plan.more_solvers.clear();
+  EXPECT_EQ(EpisodeFingerprint(plan, spec.solver, "m1"), base);
+  AblationConfig steps = c;
+  steps.wash.controller.scrub_steps += 1;
+  EXPECT_NE(EpisodeFingerprint(steps, spec.solver, "m1"), base);
+  EXPECT_NE(EpisodeFingerprint(c, spec.solver, "m2"), base);
+  SolverSpec anchored;
+  anchored.anchor_radius = 0.05;
+  EXPECT_NE(EpisodeFingerprint(c, anchored, "m1"), base);
 }
 
 TEST(RunAblation, RefusesToWashInAnotherGraspThanTheModelsWereTaughtIn) {

@@ -193,7 +193,7 @@ TEST(TrialRecord, BadFieldsTimesMagnitudesAndFolderNamesAreErrorsNamingTheFile) 
   };
   fresh(Synthetic("cup", 0, 1));
   edit_cell(3, 0, "0");  // time
-  EXPECT_NE(error_of(dir).find(dir + ": trial cup: time[3] = 0.000000 does not increase"),
+  EXPECT_NE(error_of(dir).find(dir + ": trial cup: time[3] = 0 does not increase"),
             std::string::npos)
       << error_of(dir);
   fresh(Synthetic("cup", 0, 1));
