@@ -53,8 +53,11 @@ bool ControlObjectiveOptions::IsValid(std::string* error) const {
   for (double b : {beta_s, beta_u, beta_p}) {
     if (!(b >= 0.0 && b <= 1e6)) return fail("beta_s, beta_u, beta_p must lie in [0, 1e6]");
   }
-  if (horizon < 1) return fail("horizon must be >= 1, got " + std::to_string(horizon));
-  if (max_delta < 0) return fail("max_delta must be >= 0, got " + std::to_string(max_delta));
+  // A horizon allocates H controls and H model states per decision: 2^31 ended in bad_alloc.
+  if (horizon < 1 || horizon > 1000)
+    return fail("horizon must be in [1, 1000], got " + std::to_string(horizon));
+  if (max_delta < 0 || max_delta > 1000000)
+    return fail("max_delta must be in [0, 1e6], got " + std::to_string(max_delta));
   if (!(p_max > 0.0 && p_max < 1.0))
     return fail("p_max must be in (0, 1), got " + core::NumberText(p_max));
   if (float_pass && horizon != 1)

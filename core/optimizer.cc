@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/message.h"
+
 namespace assistopt::core {
 
 bool Box::IsValid(int n, std::string* error) const {
@@ -47,6 +49,16 @@ bool Box::Contains(const Eigen::Ref<const Eigen::VectorXd>& u, double tolerance)
 }
 
 bool Budget::IsValid(std::string* error) const {
+  // A negative limit read as "no limit" (hostile input: --max-evaluations -1 ran unbounded).
+  if (max_iterations < 0 || max_evaluations < 0 || !(max_seconds >= 0.0 && max_seconds <= 1e9)) {
+    if (error)
+      *error =
+          "budget: max_iterations and max_evaluations must be >= 0 and max_seconds in "
+          "[0, 1e9] (0: that limit is off), got " +
+          std::to_string(max_iterations) + ", " + std::to_string(max_evaluations) + ", " +
+          NumberText(max_seconds);
+    return false;
+  }
   if (max_iterations <= 0 && max_evaluations <= 0 && max_seconds <= 0.0) {
     if (error) *error = "budget has no limit: set max_iterations, max_evaluations or max_seconds";
     return false;

@@ -76,6 +76,24 @@ bool AblationConfig::IsValid(std::string* error) const {
       return fail("solver " + s->name + ": " + e.what());
     }
   }
+  // A row listed twice ran one episode twice (two workers at once, one file) and counted it
+  // twice, narrowing its interval (hostile input, 2026-12-24).
+  for (size_t i = 0; i < conditions.size(); ++i)
+    if (std::find(conditions.begin(), conditions.begin() + i, conditions[i]) !=
+        conditions.begin() + i)
+      return fail(std::string("conditions: ") + robot::washing::ToString(conditions[i]) +
+                  " is listed twice");
+  for (size_t i = 0; i < more_solvers.size(); ++i) {
+    const std::string label = more_solvers[i].Label();
+    if (label == solver.Label() &&
+        std::find(conditions.begin(), conditions.end(), Condition::kFullBp) != conditions.end())
+      return fail("more_solvers[" + std::to_string(i) + "] (" + label +
+                  ") is the conditions' solver: its full BP row is already run");
+    for (size_t k = 0; k < i; ++k)
+      if (more_solvers[k].Label() == label)
+        return fail("more_solvers[" + std::to_string(i) + "] (" + label +
+                    ") repeats more_solvers[" + std::to_string(k) + "]");
+  }
   return wash.IsValid(error);
 }
 

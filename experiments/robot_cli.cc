@@ -204,8 +204,8 @@ void AddPrepareAndAblationCommands(CLI::App* robot) {
 // `robot wash`: one episode by back-propagation through a trained model.
 void AddWashCommand(CLI::App* robot) {
   struct WashArgs {
-    std::string phase, object = "test_fork", condition = "full_bp", solver = "nsgd", model, out,
-                       config;
+    // solver empty: the config's washing.solver with its options (nsgd without a config).
+    std::string phase, object = "test_fork", condition = "full_bp", solver, model, out, config;
     unsigned long long seed = 5001;
     int steps = 0;
     bool person = true;
@@ -223,7 +223,9 @@ void AddWashCommand(CLI::App* robot) {
   wash->add_option("--object", wa->object, "object from the paper's table");
   wash->add_option("--condition", wa->condition,
                    "no_bp, bp_without_p, bp_without_u, bp_without_s, full_bp");
-  wash->add_option("--solver", wa->solver, "registered solver (assistopt solvers list)");
+  wash->add_option("--solver", wa->solver,
+                   "registered solver (assistopt solvers list), with its default options; "
+                   "default: the config's washing.solver, or nsgd");
   wash->add_option("--seed", wa->seed, "scene seed")->check(SeedValue());
   wash->add_option("--steps", wa->steps, "2 Hz steps (0: the paper's 80 rinse / 150 scrub)")
       ->check(CLI::Range(0, 100000));
@@ -256,11 +258,16 @@ void AddWashCommand(CLI::App* robot) {
     spec.object = wa->object;
     spec.seed = wa->seed;
     spec.condition = robot::washing::ParseCondition(wa->condition);
-    spec.solver.name = wa->solver;
     // The whole file must be a robot config (its washing: section is what is used): another
     // command's config (toy2d's game:, collection:, ...) is an error, not the defaults.
     if (!wa->config.empty()) LoadPrepareConfig(wa->config);
-    SimWashOptions o = wa->config.empty() ? SimWashOptions{} : LoadAblationConfig(wa->config).wash;
+    const AblationConfig config =
+        wa->config.empty() ? AblationConfig{} : LoadAblationConfig(wa->config);
+    SimWashOptions o = config.wash;
+    // The config's solver row was validated and then replaced by nsgd without a word
+    // (hostile input, 2026-12-24); --solver now replaces it only when given.
+    spec.solver = config.solver;
+    if (!wa->solver.empty()) spec.solver = SolverSpec{.name = wa->solver};
     o.person = wa->person;
     if (wa->abort_threshold >= 0) o.controller.abort_threshold = wa->abort_threshold;
     if (wa->max_retries >= 0) o.controller.max_retries = wa->max_retries;
@@ -271,8 +278,9 @@ void AddWashCommand(CLI::App* robot) {
                                                          : o.controller.scrub_steps;
     std::vector<int> frames;
     for (int f = 0; f < 5; ++f) frames.push_back(f * (n - 1) / 4);
-    const WashEpisodeResult r = RunSimWashEpisode(model, spec, o, frames);
+    // Before the episode: an --out that cannot be made fails now, not after the simulation.
     std::filesystem::create_directories(wa->out);
+    const WashEpisodeResult r = RunSimWashEpisode(model, spec, o, frames);
     nlohmann::json j = WashEpisodeJson(r);
     j["run"] = RunRecord(static_cast<long long>(wa->seed), {{"model", wa->model}});
     core::WriteFileAtomically(wa->out + "/episode.json", j.dump(1));

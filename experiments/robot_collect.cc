@@ -1,5 +1,6 @@
 #include "experiments/robot_collect.h"
 
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 
@@ -131,6 +132,9 @@ std::vector<std::string> ResolveObjects(const std::string& spec) {
   std::string name;
   while (std::getline(in, name, ',')) {
     robot::sim::FindDish(name);  // throws naming the unknown name and the known ones
+    // Twice the same dish counted its trials twice ("1 already done" on an empty folder).
+    if (std::find(out.begin(), out.end(), name) != out.end())
+      throw std::invalid_argument("objects: '" + name + "' is listed twice");
     out.push_back(name);
   }
   if (out.empty()) throw std::invalid_argument("objects: '" + spec + "' names no object");

@@ -34,7 +34,7 @@ std::string TrialOutcome(robot::WashPhase phase, const robot::sim::SimMetrics& m
 robot::washing::TrialRunner MakeSimTrialRunner(const SimCollectOptions& options);
 
 // "training" / "test" / "all" or a comma-separated list of names (checked against the
-// paper's object table; throws std::invalid_argument naming an unknown one).
+// paper's object table; throws std::invalid_argument naming an unknown one or one listed twice).
 std::vector<std::string> ResolveObjects(const std::string& spec);
 
 }  // namespace assistopt::experiments

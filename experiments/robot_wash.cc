@@ -363,7 +363,13 @@ std::string WashTraceCsv(const WashEpisodeResult& r) {
 void RequireModelOfPhase(const core::AutoregressiveModel& model, robot::WashPhase phase,
                          const std::string& file) {
   const auto it = model.metadata().find("phase");
-  if (it == model.metadata().end() || it->second == robot::ToString(phase)) return;
+  // A model without a phase washed either phase without a word (hostile input, 2026-12-24);
+  // every model robot prepare writes records its phase.
+  if (it == model.metadata().end())
+    throw std::runtime_error(file + ": the model records no phase (metadata 'phase', written by " +
+                             "`assistopt robot prepare`): it cannot be checked to be a " +
+                             robot::ToString(phase) + " model");
+  if (it->second == robot::ToString(phase)) return;
   throw std::runtime_error(file + ": the model was trained for the " + it->second +
                            " phase (metadata 'phase'), not for " + robot::ToString(phase));
 }

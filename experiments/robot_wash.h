@@ -141,8 +141,8 @@ WashEpisodeResult RunSimWashEpisode(const core::AutoregressiveModel& model,
 nlohmann::json WashEpisodeJson(const WashEpisodeResult& result);  // spec, metrics, status
 
 // A model file trained for the other phase (its metadata's "phase", written by `robot
-// prepare`) is an error naming the file; a model without that metadata is taken as it is.
-// Hostile input: a scrub model rinsed silently.
+// prepare`), or one that records no phase, is an error naming the file. Hostile input: a scrub
+// model rinsed silently, and one with its phase removed washed either phase.
 void RequireModelOfPhase(const core::AutoregressiveModel& model, robot::WashPhase phase,
                          const std::string& file);
 // The trace as CSV rows "attempt,step,time,p_pred,p_true,u_error,s_obj_error,..." (header

@@ -15,7 +15,9 @@ bool OutcomeOptions::IsValid(std::string* error) const {
     return fail("max_splash = " + core::NumberText(max_splash) + " is outside [0, 1]");
   if (!(min_coverage >= 0 && min_coverage <= 1))
     return fail("min_coverage = " + core::NumberText(min_coverage) + " is outside [0, 1]");
-  if (!(max_hard_time >= 0)) return fail("max_hard_time must be >= 0");
+  // .inf and 1e308 switched the criterion off without a word (hostile input, 2026-12-24).
+  if (!(max_hard_time >= 0 && max_hard_time <= 600))
+    return fail("max_hard_time = " + core::NumberText(max_hard_time) + " s is outside [0, 600]");
   if (!(max_light_share >= 0 && max_light_share <= 1))
     return fail("max_light_share = " + core::NumberText(max_light_share) + " is outside [0, 1]");
   if (!(near_drop_slip > 0 && near_drop_slip <= 1))

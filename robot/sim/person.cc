@@ -37,9 +37,37 @@ bool PersonOptions::IsValid(std::string* error) const {
     if (error) *error = m;
     return false;
   };
-  if (!(max_force >= 0 && max_force <= 60))
+  // > 0: a person who cannot push still took hold and counted as assisting (0.46 of the steps
+  // with max_force 0 or stiffness 0: hostile input, 2026-12-24); `enabled: false` is no person.
+  if (!(max_force > 0 && max_force <= 60))
     return fail("max_force = " + core::NumberText(max_force) +
-                " N is outside [0, 60] (one human hand)");
+                " N is outside (0, 60] (one human hand)");
+  // Durations and lengths a person's habits can have: .inf and 1e308 ran, and made a person who
+  // never lets go (release), never steps in again (cooldown) or never judges (too_hard_time).
+  const std::pair<const char*, double> seconds[] = {{"onset", onset},
+                                                    {"release", release},
+                                                    {"min_hold", min_hold},
+                                                    {"timeout", timeout},
+                                                    {"cooldown", cooldown},
+                                                    {"ramp", ramp},
+                                                    {"unrinsed_after", unrinsed_after},
+                                                    {"unrinsed_full_time", unrinsed_full_time},
+                                                    {"too_hard_time", too_hard_time},
+                                                    {"too_light_time", too_light_time},
+                                                    {"drop_time", drop_time}};
+  for (const auto& [name, v] : seconds)
+    if (!(v >= 0 && v <= 600))
+      return fail(std::string(name) + " = " + core::NumberText(v) + " s is outside [0, 600]");
+  const std::pair<const char*, double> metres[] = {
+      {"unrinsed_shift", unrinsed_shift}, {"contact_gap", contact_gap},
+      {"press_intent", press_intent},     {"lift_gap", lift_gap},
+      {"drop_lift", drop_lift},           {"relieve", relieve},
+      {"force_gain", force_gain}};
+  for (const auto& [name, v] : metres)
+    if (!(std::abs(v) <= 1))
+      return fail(std::string(name) + " = " + core::NumberText(v) + " is outside [-1, 1] (m)");
+  if (!(dirt_pull <= 60))
+    return fail("dirt_pull = " + core::NumberText(dirt_pull) + " N is above 60 (one human hand)");
   if (!(max_moment >= 0 && max_moment <= 10))
     return fail("max_moment = " + core::NumberText(max_moment) + " N*m is outside [0, 10]");
   // 1e6 bounds them far above a person's hand (1500 N/m), below where the hold's force
@@ -47,6 +75,8 @@ bool PersonOptions::IsValid(std::string* error) const {
   if (!(stiffness >= 0 && damping >= 0 && rot_stiffness >= 0 && rot_damping >= 0 &&
         stiffness <= 1e6 && damping <= 1e6 && rot_stiffness <= 1e6 && rot_damping <= 1e6))
     return fail("stiffness, damping, rot_stiffness and rot_damping must lie in [0, 1e6]");
+  if (!(stiffness > 0))
+    return fail("stiffness = 0 N/m: the person's hold would pull with no force");
   if (!(onset > 0 && release > 0)) return fail("onset and release must be > 0");
   if (!(min_hold >= onset && timeout >= min_hold))
     return fail("need onset <= min_hold = " + core::NumberText(min_hold) +

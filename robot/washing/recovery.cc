@@ -487,7 +487,8 @@ bool RecoveryOptions::IsValid(std::string* error) const {
   }
   if (!(tilt_step > 0))
     return Fail(error, "tilt_step = " + core::NumberText(tilt_step) + " must be > 0");
-  if (max_ik_solves < 1) return Fail(error, "max_ik_solves must be >= 1");
+  if (max_ik_solves < 1 || max_ik_solves > 1000000)
+    return Fail(error, "max_ik_solves = " + std::to_string(max_ik_solves) + " is outside [1, 1e6]");
   if (!(lift >= 0 && lift <= 0.3))
     return Fail(error, "lift = " + core::NumberText(lift) + " is outside [0, 0.3]");
   if (!(speed_fraction > 0 && speed_fraction <= 1)) {

@@ -23,10 +23,12 @@ bool ReferenceOptions::IsValid(std::string* error) const {
     if (error) *error = "ReferenceOptions: " + m;
     return false;
   };
-  if (!(below_spout > 0 && std::isfinite(below_spout))) return fail("below_spout must be > 0");
-  if (!(sponge_face > 0 && std::isfinite(sponge_face))) return fail("sponge_face must be > 0");
+  // Lengths on the scale of the sink (1e308 m was accepted: hostile input, 2026-12-24).
+  if (!(below_spout > 0 && below_spout <= 1)) return fail("below_spout must be in (0, 1] m");
+  if (!(sponge_face > 0 && sponge_face <= 0.5)) return fail("sponge_face must be in (0, 0.5] m");
   if (!(press >= -0.05 && press <= 0.05)) return fail("press must be in [-0.05, 0.05] m");
-  if (redetect_every < 0) return fail("redetect_every must be >= 0");
+  if (redetect_every < 0 || redetect_every > 100000)
+    return fail("redetect_every must be in [0, 100000] steps");
   if (approach_steps < 0 || approach_steps > 50) return fail("approach_steps must be in [0, 50]");
   if (!(approach_height >= 0 && approach_height <= 0.5))
     return fail("approach_height must be in [0, 0.5] m");

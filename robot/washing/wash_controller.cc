@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "core/elapsed.h"
+#include "core/message.h"
 #include "core/no_optimizer.h"
 
 namespace assistopt::robot::washing {
@@ -122,14 +123,27 @@ bool WashControllerOptions::IsValid(std::string* error) const {
   };
   if (!(abort_threshold > 0.0 && abort_threshold <= 1.0))
     return fail("abort_threshold must be in (0, 1]");
-  if (!(period > 0.0 && std::isfinite(period))) return fail("period must be > 0");
-  if (rinse_steps < 1 || scrub_steps < 1) return fail("rinse_steps and scrub_steps must be >= 1");
+  if (!(period > 0.0 && period <= 10.0)) return fail("period must be in (0, 10] s");
+  // The same caps as the CLI's --steps and --max-retries: 2^31 steps allocated until bad_alloc,
+  // 1e6 ran for hours without a word (hostile input, 2026-12-24).
+  if (rinse_steps < 1 || scrub_steps < 1 || rinse_steps > 100000 || scrub_steps > 100000)
+    return fail("rinse_steps and scrub_steps must be in [1, 100000], got " +
+                std::to_string(rinse_steps) + " and " + std::to_string(scrub_steps));
+  if (controller.budget.max_iterations < 1 || controller.budget.max_iterations > 10000)
+    return fail("iterations = " + std::to_string(controller.budget.max_iterations) +
+                " is outside [1, 10000] (the paper's C_iter = 5)");
+  if (controller.objective.horizon > 50)
+    return fail("horizon = " + std::to_string(controller.objective.horizon) +
+                " is above 50 (a solver row's cap)");
   if (!(velocity_scale > 0.0 && velocity_scale <= 1.0))
     return fail("velocity_scale must be in (0, 1]");
-  if (max_consecutive_refusals < 1) return fail("max_consecutive_refusals must be >= 1");
-  if (max_retries < 0) return fail("max_retries must be >= 0");
-  if (!(anchor_radius >= 0.0 && std::isfinite(anchor_radius)))
-    return fail("anchor_radius must be >= 0 (rad; 0: off)");
+  if (max_consecutive_refusals < 1 || max_consecutive_refusals > 100000)
+    return fail("max_consecutive_refusals must be in [1, 100000]");
+  if (max_retries < 0 || max_retries > 100)
+    return fail("max_retries = " + std::to_string(max_retries) + " is outside [0, 100]");
+  if (!(anchor_radius >= 0.0 && anchor_radius <= 10.0))
+    return fail("anchor_radius = " + core::NumberText(anchor_radius) +
+                " is outside [0, 10] (rad; 0: off)");
   if (anchor_radius > 0.0 && commit_u != CommitU::kSent)
     return fail("anchor_radius needs commit_u sent");
   core::ControllerOptions c = ApplyCondition(condition, controller);

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <set>
 
 #include "core/atomic_file.h"
@@ -37,6 +38,13 @@ core::AutoregressiveModel ConstantModel(double p) {
   return m;
 }
 
+// The same, saved as robot prepare saves a model of `phase` (its phase in the metadata).
+void SavePhaseModel(double p, const std::string& phase, const std::string& file) {
+  core::AutoregressiveModel m = ConstantModel(p);
+  m.metadata()["phase"] = phase;
+  core::SaveModel(m, file);
+}
+
 SimWashOptions Short(int steps) {
   SimWashOptions o;
   o.controller.rinse_steps = o.controller.scrub_steps = steps;
@@ -53,10 +61,16 @@ WashEpisodeSpec Spec(WashPhase phase, Condition condition) {
 }
 
 // Hostile input: a scrub model rinsed without a word. The phase in the model's metadata
-// (written by robot prepare) must be the episode's; a model without it is taken as it is.
+// (written by robot prepare) must be the episode's; a model without it is refused too.
 TEST(RequireModelOfPhase, RefusesAModelTrainedForTheOtherPhaseNamingTheFile) {
   core::AutoregressiveModel m = ConstantModel(0.1);
-  EXPECT_NO_THROW(RequireModelOfPhase(m, WashPhase::kRinse, "m.model"));
+  try {
+    RequireModelOfPhase(m, WashPhase::kRinse, "m.model");
+    ADD_FAILURE() << "a model without a phase was taken";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("m.model: the model records no phase"), std::string::npos)
+        << e.what();
+  }
   m.metadata()["phase"] = "scrub";
   EXPECT_NO_THROW(RequireModelOfPhase(m, WashPhase::kScrub, "m.model"));
   try {
@@ -406,7 +420,7 @@ TEST(RunAblation, WritesEveryOutputAndResumes) {
   fs::remove_all(dir);
   for (const char* phase : {"rinse", "scrub"}) {
     fs::create_directories(dir + "/prepared/" + phase + "/models");
-    core::SaveModel(ConstantModel(0.2), dir + "/prepared/" + phase + "/models/model_seed1.model");
+    SavePhaseModel(0.2, phase, dir + "/prepared/" + phase + "/models/model_seed1.model");
   }
   AblationConfig c = DefaultAblationConfig();
   MakeQuickAblation(&c);
@@ -446,7 +460,7 @@ TEST(RunAblation, WritesEveryOutputAndResumes) {
   stricter.wash.success.min_dirt_removed = 0.1;
   EXPECT_NE(refused(stricter, dir + "/prepared").find("use a new --out"), std::string::npos);
   fs::copy(dir + "/prepared", dir + "/other_models", fs::copy_options::recursive);
-  core::SaveModel(ConstantModel(0.3), dir + "/other_models/scrub/models/model_seed1.model");
+  SavePhaseModel(0.3, "scrub", dir + "/other_models/scrub/models/model_seed1.model");
   EXPECT_NE(refused(c, dir + "/other_models").find("scrub_test_fork"), std::string::npos)
       << refused(c, dir + "/other_models");
   AblationConfig more = c;
@@ -469,6 +483,46 @@ TEST(RunAblation, WritesEveryOutputAndResumes) {
     ADD_FAILURE() << "ran without a model";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("model_seed7.model"), std::string::npos) << e.what();
+  }
+}
+
+// Hostile input (2026-12-24): a row listed twice counted one episode twice; lengths of 1e308 m,
+// an unbounded IK budget and a success criterion switched off by .inf were accepted.
+TEST(AblationConfig, RepeatedRowsAndAbsurdLengthsAreRefusedByName) {
+  std::string error;
+  AblationConfig c = DefaultAblationConfig();
+  ASSERT_TRUE(c.IsValid(&error)) << error;
+  c.conditions.push_back(Condition::kFullBp);
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("conditions: full_bp is listed twice"), std::string::npos) << error;
+  c = DefaultAblationConfig();
+  c.more_solvers.push_back(SolverSpec{});  // nsgd, the conditions' own solver
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("is the conditions' solver"), std::string::npos) << error;
+  c = DefaultAblationConfig();
+  c.more_solvers.push_back(c.more_solvers.front());
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("repeats more_solvers[0]"), std::string::npos) << error;
+  c = DefaultAblationConfig();
+  c.objects = "round_plate,round_plate";
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("'round_plate' is listed twice"), std::string::npos) << error;
+  const std::vector<std::pair<std::function<void(AblationConfig&)>, std::string>> cases = {
+      {[](AblationConfig& a) { a.wash.references.below_spout = 1e308; }, "below_spout"},
+      {[](AblationConfig& a) { a.wash.references.sponge_face = 2147483647; }, "sponge_face"},
+      {[](AblationConfig& a) { a.wash.references.redetect_every = 2147483647; }, "redetect_every"},
+      {[](AblationConfig& a) { a.wash.recovery.max_ik_solves = 2147483647; }, "max_ik_solves"},
+      {[](AblationConfig& a) {
+         a.wash.success.outcome.max_hard_time = std::numeric_limits<double>::infinity();
+       },
+       "max_hard_time = inf s"},
+      {[](AblationConfig& a) { a.wash.controller.max_retries = 2147483647; }, "max_retries"},
+  };
+  for (const auto& [mutate, expected] : cases) {
+    AblationConfig bad = DefaultAblationConfig();
+    mutate(bad);
+    EXPECT_FALSE(bad.IsValid(&error)) << expected;
+    EXPECT_NE(error.find(expected), std::string::npos) << error;
   }
 }
 
@@ -543,7 +597,7 @@ TEST(RunAblation, RefusesToWashInAnotherGraspThanTheModelsWereTaughtIn) {
   const std::string dir = ::testing::TempDir() + "/robot_ablation_scene_test";
   fs::remove_all(dir);
   fs::create_directories(dir + "/prepared/scrub/models");
-  core::SaveModel(ConstantModel(0.2), dir + "/prepared/scrub/models/model_seed1.model");
+  SavePhaseModel(0.2, "scrub", dir + "/prepared/scrub/models/model_seed1.model");
   AblationConfig c = DefaultAblationConfig();
   MakeQuickAblation(&c);
   c.phases = {robot::WashPhase::kScrub};

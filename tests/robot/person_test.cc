@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <functional>
+#include <limits>
+#include <vector>
 
 #include "robot/sim/dish_surface.h"
 #include "robot/sim/dishes.h"
@@ -547,6 +549,27 @@ TEST(PersonOptions, BadValuesAreErrorsNamingTheField) {
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_NE(error.find("force_target"), std::string::npos) << error;
   EXPECT_THROW(SimulatedPerson{o}, std::invalid_argument);
+  // Hostile input (2026-12-24): these ran, and made a person who never lets go, never steps in
+  // again, never judges, or "assists" without any force.
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::vector<std::pair<std::function<void(PersonOptions&)>, std::string>> cases = {
+      {[&](PersonOptions& p) { p.release = inf; }, "release = inf s is outside [0, 600]"},
+      {[](PersonOptions& p) { p.cooldown = 1e308; }, "cooldown = 1e+308 s is outside"},
+      {[](PersonOptions& p) { p.unrinsed_after = 2147483647; }, "unrinsed_after = 2147483647 s"},
+      {[&](PersonOptions& p) { p.too_hard_time = inf; }, "too_hard_time"},
+      {[](PersonOptions& p) { p.too_light_time = -1; }, "too_light_time"},
+      {[](PersonOptions& p) { p.max_force = 0; }, "max_force = 0 N is outside (0, 60]"},
+      {[](PersonOptions& p) { p.stiffness = 0; }, "stiffness = 0 N/m"},
+      {[](PersonOptions& p) { p.contact_gap = 1e308; }, "contact_gap = 1e+308"},
+      {[](PersonOptions& p) { p.dirt_pull = 1e9; }, "dirt_pull"},
+  };
+  for (const auto& [mutate, expected] : cases) {
+    PersonOptions bad;
+    mutate(bad);
+    EXPECT_FALSE(bad.IsValid(&error)) << expected;
+    EXPECT_NE(error.find(expected), std::string::npos) << error;
+  }
+  EXPECT_TRUE(PersonOptions().IsValid(&error)) << error;
 }
 
 TEST(JudgeOutcome, NamesEachFailureOfEachPhase) {

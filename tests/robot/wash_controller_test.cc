@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 
 #include "core/random.h"
@@ -717,6 +718,38 @@ TEST(WashController, TheAnchorHoldsTheOptimisedArmNearTheModelsOwnRollout) {
   bad.commit_u = CommitU::kMeasured;
   EXPECT_FALSE(bad.IsValid(&error));
   EXPECT_NE(error.find("commit_u"), std::string::npos) << error;
+}
+
+// Hostile input (2026-12-24): a config could ask for 2^31 steps, a horizon of 2^31 (bad_alloc
+// naming nothing), 2^31 iterations or retries, and 1e308 rad of anchor.
+TEST(WashControllerOptions, CountsAndRadiiAreBoundedAndNamed) {
+  const std::vector<std::pair<std::function<void(WashControllerOptions&)>, std::string>> cases = {
+      {[](WashControllerOptions& o) { o.scrub_steps = 2147483647; },
+       "rinse_steps and scrub_steps must be in [1, 100000]"},
+      {[](WashControllerOptions& o) { o.rinse_steps = 0; }, "must be in [1, 100000]"},
+      {[](WashControllerOptions& o) { o.controller.objective.horizon = 2147483647; },
+       "horizon = 2147483647 is above 50"},
+      {[](WashControllerOptions& o) { o.controller.budget.max_iterations = 2147483647; },
+       "iterations = 2147483647 is outside [1, 10000]"},
+      {[](WashControllerOptions& o) { o.controller.budget.max_iterations = 0; },
+       "iterations = 0 is outside"},
+      {[](WashControllerOptions& o) { o.max_retries = 2147483647; }, "max_retries = 2147483647"},
+      {[](WashControllerOptions& o) { o.anchor_radius = 1e308; }, "anchor_radius = 1e+308"},
+      {[](WashControllerOptions& o) { o.controller.objective.max_delta = 2147483647; },
+       "max_delta must be in [0, 1e6]"},
+  };
+  std::string error;
+  for (const auto& [mutate, expected] : cases) {
+    WashControllerOptions o;
+    mutate(o);
+    EXPECT_FALSE(o.IsValid(&error)) << expected;
+    EXPECT_NE(error.find(expected), std::string::npos) << error;
+  }
+  EXPECT_TRUE(WashControllerOptions().IsValid(&error)) << error;
+  core::Budget negative;
+  negative.max_evaluations = -1;  // read as "no limit" before
+  EXPECT_FALSE(negative.IsValid(&error));
+  EXPECT_NE(error.find("must be >= 0"), std::string::npos) << error;
 }
 
 TEST(WashController, TheSameSeedGivesTheSameEpisode) {
