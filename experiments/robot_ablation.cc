@@ -595,6 +595,12 @@ nlohmann::json RunAblation(const AblationConfig& config, const std::string& prep
                                  " (run `assistopt robot prepare` into " + prepared + " first)");
       core::AutoregressiveModel model = core::LoadModel(file, core::Layout::Washing());
       RequireModelOfPhase(model, phase, file);
+      // A model copied over another seed's file would be washed as that seed (hostile input).
+      if (const auto it = model.metadata().find("training_seed");
+          it != model.metadata().end() && it->second != std::to_string(seed))
+        throw std::runtime_error("robot ablation: " + file + " holds the model of training seed " +
+                                 core::ClipForMessage(it->second, 20) + " (metadata), not " +
+                                 std::to_string(seed));
       const std::string id = std::string(robot::ToString(phase)) + std::to_string(seed);
       models.emplace(id, std::move(model));
       model_hashes.emplace(id, Fnv1a64Hex(core::ReadFile(file)));

@@ -153,6 +153,9 @@ void AddPrepareAndAblationCommands(CLI::App* robot) {
   auto aa = std::make_shared<AblationArgs>();
   auto run_ablation = [](const AblationArgs& a, const std::string& prepared,
                          const std::string& out) {
+    // The whole file must be a valid robot config, as for wash, collect and reproduce: a
+    // broken prepare section (sim.person.stiffness: bogus) passed here alone (hostile input).
+    LoadPrepareConfig(a.config);
     AblationConfig c = LoadAblationConfig(a.config);
     if (a.quick) MakeQuickAblation(&c);
     if (a.threads > 0) c.threads = a.threads;

@@ -70,7 +70,9 @@ void AddSolversCommands(CLI::App& app) {
       "check", "build a solver from a name and options and run it on two test problems");
   check->add_option("name", *name, "registry name, e.g. nlopt:slsqp")->required();
   check->add_option("-o,--option", *pairs, "key=value, repeatable");
-  check->add_option("--max-evaluations", *evaluations, "evaluation budget per problem");
+  // Bounded: 2^31 with nsgd (no stopping test of its own) ran for hours (hostile input).
+  check->add_option("--max-evaluations", *evaluations, "evaluation budget per problem")
+      ->check(CLI::Range(1, 1000000));
   check->callback([=] { Check(*name, *pairs, *evaluations); });
 }
 

@@ -79,8 +79,8 @@ bool PersonOptions::IsValid(std::string* error) const {
     return fail("stiffness = 0 N/m: the person's hold would pull with no force");
   if (!(onset > 0 && release > 0)) return fail("onset and release must be > 0");
   if (!(min_hold >= onset && timeout >= min_hold))
-    return fail("need onset <= min_hold = " + core::NumberText(min_hold) +
-                " <= timeout = " + core::NumberText(timeout));
+    return fail("need onset = " + core::NumberText(onset) + " <= min_hold = " +
+                core::NumberText(min_hold) + " <= timeout = " + core::NumberText(timeout));
   if (!(cooldown >= 0)) return fail("cooldown = " + core::NumberText(cooldown) + " must be >= 0");
   if (!(push_force >= 0 && push_force <= 200))
     return fail("push_force = " + core::NumberText(push_force) + " N is outside [0, 200]");

@@ -476,6 +476,20 @@ TEST(RunAblation, WritesEveryOutputAndResumes) {
   EXPECT_NE(::testing::internal::GetCapturedStderr().find(
                 "metrics.assistance_share = 1e+308 is not a number in [0, 1]: run again"),
             std::string::npos);
+  // A model copied over another seed's file is named (its metadata's training seed).
+  core::AutoregressiveModel seed2 = ConstantModel(0.2);
+  seed2.metadata()["phase"] = "rinse";
+  seed2.metadata()["training_seed"] = "2";
+  fs::copy(dir + "/prepared", dir + "/swapped", fs::copy_options::recursive);
+  core::SaveModel(seed2, dir + "/swapped/rinse/models/model_seed1.model");
+  try {
+    RunAblation(c, dir + "/swapped", dir + "/out_swapped", {}, nullptr);
+    ADD_FAILURE() << "a seed-2 model was washed as seed 1";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("holds the model of training seed 2 (metadata), not 1"),
+              std::string::npos)
+        << e.what();
+  }
   // A missing model is named before anything runs.
   c.training_seeds = {7};
   try {
