@@ -174,7 +174,8 @@ void AddPrepareAndAblationCommands(CLI::App* robot) {
       "more solvers on the test dishes with the prepared models; resumable");
   ablation->add_option("--config", aa->config, "YAML config (its washing: section)")->required();
   ablation->add_option("--prepared", aa->prepared, "folder `robot prepare` wrote (its models)")
-      ->required();
+      ->required()
+      ->check(CLI::ExistingDirectory);  // a file was read as a folder without data.json
   ablation->add_option("--out", aa->out, "output folder (washing.{md,json}, episodes/, traces/)")
       ->required()
       ->check(OutputFolder());

@@ -369,9 +369,16 @@ void RequireModelOfPhase(const core::AutoregressiveModel& model, robot::WashPhas
     throw std::runtime_error(file + ": the model records no phase (metadata 'phase', written by " +
                              "`assistopt robot prepare`): it cannot be checked to be a " +
                              robot::ToString(phase) + " model");
-  if (it->second == robot::ToString(phase)) return;
-  throw std::runtime_error(file + ": the model was trained for the " + it->second +
-                           " phase (metadata 'phase'), not for " + robot::ToString(phase));
+  if (it->second != robot::ToString(phase))
+    throw std::runtime_error(file + ": the model was trained for the " + it->second +
+                             " phase (metadata 'phase'), not for " + robot::ToString(phase));
+  // Its preprocessing is re-applied at run time: a broken one is named with the file here,
+  // not later as "model metadata ..." among several models (hostile input, 2026-12-24).
+  try {
+    washing::StoredPreprocessConfig(model);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(file + ": " + e.what());
+  }
 }
 
 }  // namespace assistopt::experiments

@@ -141,8 +141,10 @@ WashEpisodeResult RunSimWashEpisode(const core::AutoregressiveModel& model,
 nlohmann::json WashEpisodeJson(const WashEpisodeResult& result);  // spec, metrics, status
 
 // A model file trained for the other phase (its metadata's "phase", written by `robot
-// prepare`), or one that records no phase, is an error naming the file. Hostile input: a scrub
-// model rinsed silently, and one with its phase removed washed either phase.
+// prepare`), or one that records no phase, is an error naming the file; so is a model whose
+// recorded preprocessing cannot be read. Hostile input: a scrub model rinsed silently, one with
+// its phase removed washed either phase, and a broken preprocessing was reported without the
+// file among the ablation's models.
 void RequireModelOfPhase(const core::AutoregressiveModel& model, robot::WashPhase phase,
                          const std::string& file);
 // The trace as CSV rows "attempt,step,time,p_pred,p_true,u_error,s_obj_error,..." (header
