@@ -106,6 +106,7 @@ nlohmann::json ScoresJson(const washing::LabelScores& s) {
           {"precision", s.precision},
           {"recall", s.recall},
           {"f1", s.f1},
+          {"f1_ci95", {s.f1_lower, s.f1_upper}},
           {"pushes", s.pushes},
           {"pushes_detected", s.pushes_detected},
           {"push_detection_rate", s.push_detection_rate},

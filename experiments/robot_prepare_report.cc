@@ -35,6 +35,16 @@ std::string FormatG(double v, int digits) {
   return buf;
 }
 
+// " [0.871, 0.932]": the F1's episode-bootstrap interval, when the run recorded one.
+std::string F1Interval(const nlohmann::json& scores) {
+  if (!scores.contains("f1_ci95") || !scores["f1_ci95"].is_array() ||
+      scores["f1_ci95"].size() != 2 || !scores["f1_ci95"][0].is_number() ||
+      !scores["f1_ci95"][1].is_number())
+    return "";
+  return " [" + FixedText(scores["f1_ci95"][0].get<double>(), 3) + ", " +
+         FixedText(scores["f1_ci95"][1].get<double>(), 3) + "]";
+}
+
 std::string LabellingMarkdown(const nlohmann::json& l) {
   std::ostringstream o;
   o << "# Labelling p from the torques, graded against the simulator's ground truth\n\n"
@@ -44,7 +54,8 @@ std::string LabellingMarkdown(const nlohmann::json& l) {
        "labeller (calibrated on the uncorrected, person-off trials of the same phase). "
        "\"Other person\": trials of a person configured differently (the config's "
        "other_person: the rules' thresholds and reaction times, and the hold where it is set) "
-       "in other scenes, labelled with the same calibration.\n\n"
+       "in other scenes, labelled with the same calibration. F1's 95% interval: a bootstrap "
+       "over the trials (each resampled whole), 1000 draws.\n\n"
     << "| phase | labeller | person | steps | precision | recall | F1 | pushes detected |\n"
     << "|---|---|---|---|---|---|---|---|\n";
   for (const char* phase : {"rinse", "scrub"}) {
@@ -58,7 +69,8 @@ std::string LabellingMarkdown(const nlohmann::json& l) {
       const nlohmann::json& s = p[key];
       o << "| " << phase << " | " << who << " | " << person << " | " << s.value("steps", 0) << " | "
         << Num(s, "precision", 3) << " | " << Num(s, "recall", 3) << " | " << Num(s, "f1", 3)
-        << " | " << s.value("pushes_detected", 0) << " / " << s.value("pushes", 0) << " |\n";
+        << F1Interval(s) << " | " << s.value("pushes_detected", 0) << " / " << s.value("pushes", 0)
+        << " |\n";
     }
   }
   o << "\nWhere the labellers' errors are. Missed steps (ground truth 1, labelled 0) by "

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -9,6 +10,7 @@
 
 #include "core/intervals.h"
 #include "core/message.h"
+#include "core/random.h"
 
 namespace assistopt::robot::washing {
 namespace {
@@ -845,9 +847,11 @@ LabelScores GradeLabels(const std::vector<std::vector<int>>& predicted,
     throw std::invalid_argument("GradeLabels: " + std::to_string(predicted.size()) +
                                 " predicted episodes, " + std::to_string(truth.size()) + " truth");
   LabelScores s;
+  std::vector<std::array<long long, 3>> per_episode;  // tp, fp, fn of each episode
   for (size_t e = 0; e < truth.size(); ++e) {
     const std::vector<int>& p = predicted[e];
     const std::vector<int>& y = truth[e];
+    const long long tp_before = s.tp, fp_before = s.fp, fn_before = s.fn;
     const std::string where = "GradeLabels: episode " + std::to_string(e);
     if (p.size() != y.size())
       throw std::invalid_argument(where + ": " + std::to_string(p.size()) + " predicted steps, " +
@@ -890,14 +894,36 @@ LabelScores GradeLabels(const std::vector<std::vector<int>>& predicted,
     runs(y, p, &s.pushes, &s.pushes_detected);
     runs(p, y, &s.predicted_runs, &predicted_hits);
     s.false_alarm_runs += (s.predicted_runs - runs_before) - predicted_hits;
+    per_episode.push_back({s.tp - tp_before, s.fp - fp_before, s.fn - fn_before});
   }
   const auto ratio = [](long long num, long long den) {
     return den == 0 ? 1.0 : static_cast<double>(num) / den;
   };
   s.precision = ratio(s.tp, s.tp + s.fp);
   s.recall = ratio(s.tp, s.tp + s.fn);
-  s.f1 = s.precision + s.recall > 0 ? 2 * s.precision * s.recall / (s.precision + s.recall) : 0;
+  const auto f1_of = [&ratio](long long tp, long long fp, long long fn) {
+    const double precision = ratio(tp, tp + fp), recall = ratio(tp, tp + fn);
+    return precision + recall > 0 ? 2 * precision * recall / (precision + recall) : 0.0;
+  };
+  s.f1 = f1_of(s.tp, s.fp, s.fn);
   s.push_detection_rate = ratio(s.pushes_detected, s.pushes);
+  s.f1_lower = s.f1_upper = s.f1;
+  if (per_episode.size() > 1) {
+    core::Rng rng(20261224);
+    std::vector<double> draws(1000);
+    for (double& d : draws) {
+      long long tp = 0, fp = 0, fn = 0;
+      for (size_t k = 0; k < per_episode.size(); ++k) {
+        const auto& c = per_episode[rng.Below(per_episode.size())];
+        tp += c[0];
+        fp += c[1];
+        fn += c[2];
+      }
+      d = f1_of(tp, fp, fn);
+    }
+    s.f1_lower = core::SampleQuantile(draws, 0.025);
+    s.f1_upper = core::SampleQuantile(std::move(draws), 0.975);
+  }
   return s;
 }
 

@@ -245,6 +245,11 @@ struct LabelScores {
   // this says whether a labeller misses pushes or only their edges.
   long long fn_first = 0, fn_last = 0, fn_inner = 0, fn_single = 0;
   long long fp_after = 0, fp_before = 0, fp_apart = 0;
+  // 95% interval of f1 from a bootstrap over the episodes (each resampled whole: the steps of
+  // one episode are not independent), percentile method, 1000 draws from a fixed seed; equal
+  // to f1 with one episode. With 18 trials of the other person the point value alone cannot
+  // say whether a labeller reaches a goal such as F1 >= 0.9.
+  double f1_lower = 0, f1_upper = 0;
 };
 
 // Throws std::invalid_argument naming the episode when sizes differ or a value is not 0/1.

@@ -398,6 +398,33 @@ TEST(GradeLabelsTest, ExactNumbers) {
   EXPECT_DOUBLE_EQ(c.push_detection_rate, 1.0);
 }
 
+// The F1's interval resamples whole episodes: one episode, or episodes that all score the
+// same, leave no spread; episodes that differ give one around the pooled F1, and the same
+// input gives the same interval.
+TEST(GradeLabelsTest, F1IntervalIsAnEpisodeBootstrap) {
+  const std::vector<int> pred = {0, 1, 1, 0, 0, 1, 0, 0, 1, 1};
+  const std::vector<int> truth = {0, 1, 1, 1, 0, 0, 0, 1, 1, 0};
+  const LabelScores one = GradeLabels(pred, truth);
+  EXPECT_DOUBLE_EQ(one.f1_lower, one.f1);
+  EXPECT_DOUBLE_EQ(one.f1_upper, one.f1);
+  const LabelScores same = GradeLabels({pred, pred, pred}, {truth, truth, truth});
+  EXPECT_DOUBLE_EQ(same.f1_lower, 0.6);
+  EXPECT_DOUBLE_EQ(same.f1_upper, 0.6);
+  std::vector<std::vector<int>> p, y;
+  for (int e = 0; e < 12; ++e) {
+    p.push_back(e % 3 ? truth : std::vector<int>(truth.size(), 0));  // every third one missed
+    y.push_back(truth);
+  }
+  const LabelScores mixed = GradeLabels(p, y);
+  EXPECT_LT(mixed.f1_lower, mixed.f1);
+  EXPECT_GT(mixed.f1_upper, mixed.f1);
+  EXPECT_LE(mixed.f1_upper, 1.0);
+  EXPECT_GE(mixed.f1_lower, 0.0);
+  const LabelScores again = GradeLabels(p, y);
+  EXPECT_EQ(again.f1_lower, mixed.f1_lower);
+  EXPECT_EQ(again.f1_upper, mixed.f1_upper);
+}
+
 template <typename F>
 std::string ErrorOf(F f) {
   try {
