@@ -235,23 +235,9 @@ void AddWashCommand(CLI::App* robot) {
       ->check(CLI::Range(0, 100000));
   wash->add_flag("!--no-person", wa->person, "nobody watches (no ground truth of help)");
   wash->add_option("--config", wa->config, "YAML config whose washing: section sets the options");
-  // NaN passes CLI::Range (every comparison with it is false): finite and inside, or refused.
   wash->add_option("--abort-threshold", wa->abort_threshold,
                    "abort when p_pred >= this, in (0, 1] (default: the config's, paper 0.8)")
-      ->check(CLI::Validator(
-          [](std::string& text) -> std::string {
-            double v = 0;
-            try {
-              size_t used = 0;
-              v = std::stod(text, &used);
-              if (used != text.size()) return "abort threshold '" + text + "' is not a number";
-            } catch (const std::exception&) {
-              return "abort threshold '" + text + "' is not a number";
-            }
-            if (!(v > 0.0 && v <= 1.0)) return "abort threshold " + text + " is outside (0, 1]";
-            return "";
-          },
-          "(0, 1]"));
+      ->check(NumberIn(0.0, 1.0, /*lower_open=*/true));
   wash->add_option("--max-retries", wa->max_retries, "retries after aborts (default: the config's)")
       ->check(CLI::Range(0, 100));
   wash->add_option("--out", wa->out, "output folder")->required()->check(OutputFolder());
@@ -342,11 +328,13 @@ void AddPFloorCommand(CLI::App* robot) {
       ->capture_default_str();
   c->add_option("--threshold", pa->options.threshold, "the abort level")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(NumberIn(0.0, 1.0));
   c->add_option("--max-traces", pa->options.max_traces, "at most this many traces (0 = all)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  c->add_option("--out", pa->out, "output prefix (PREFIX.md, PREFIX.json)")->required();
+  c->add_option("--out", pa->out, "output prefix (PREFIX.md, PREFIX.json)")
+      ->required()
+      ->check(OutputPrefix());
   c->callback([pa] { PFloor(pa->options, pa->out); });
 }
 

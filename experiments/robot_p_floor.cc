@@ -15,6 +15,7 @@
 
 #include "core/atomic_file.h"
 #include "core/control_objective.h"
+#include "core/message.h"
 #include "core/model.h"
 #include "experiments/report_format.h"
 #include "robot/pr2_model.h"
@@ -33,25 +34,57 @@ struct TraceRow {
   Eigen::VectorXd u_decided, x;
 };
 
-double ParseCell(const std::string& cell) {
-  if (cell.empty()) return std::numeric_limits<double>::quiet_NaN();
-  try {
-    return std::stod(cell);
-  } catch (const std::exception&) {
-    return std::numeric_limits<double>::quiet_NaN();  // "nan", "inf" spelled otherwise
-  }
+// A trace cell as robot ablation writes it: a number, or nan / inf where the controller had
+// none. Anything else names the file, the line and the column (hostile input, 2026-12-24:
+// "abc" became NaN and its rows were dropped without a word, and a 1e308 attempt went
+// through static_cast<int>).
+double ParseCell(const std::string& cell, const std::string& where) {
+  const char* begin = cell.c_str();
+  char* end = nullptr;
+  const double v = cell.empty() ? 0.0 : std::strtod(begin, &end);
+  if (cell.empty() || end != begin + cell.size() || cell.find_first_of("xX") != std::string::npos)
+    throw std::runtime_error(where + ": '" + core::ClipForMessage(cell, 40) + "' is not a number");
+  return v;
+}
+
+// A count cell (attempt, step): a whole number in [0, 1e6].
+int WholeCell(const std::string& cell, const std::string& where) {
+  const double v = ParseCell(cell, where);
+  if (!(v >= 0 && v <= 1e6 && v == std::floor(v)))
+    throw std::runtime_error(where + ": " + core::NumberText(v) +
+                             " is not a whole number in [0, 1e6]");
+  return static_cast<int>(v);
+}
+
+// A flag cell (refused, aborted): 0 or 1.
+bool FlagCell(const std::string& cell, const std::string& where) {
+  const double v = ParseCell(cell, where);
+  if (v != 0 && v != 1)
+    throw std::runtime_error(where + ": " + core::NumberText(v) + " is not 0 or 1");
+  return v == 1;
 }
 
 std::vector<TraceRow> ReadTrace(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot be read");
+  // ReadFile refuses FIFOs, devices and folders (a FIFO trace blocked for ever).
+  std::string text = core::ReadFile(path);
+  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);  // a UTF-8 byte order mark
+  std::istringstream in(text);
   std::string line;
-  if (!std::getline(in, line)) throw std::runtime_error(path + ": empty");
+  auto next_line = [&]() {
+    if (!std::getline(in, line)) return false;
+    if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF line ends
+    return true;
+  };
+  if (!next_line()) throw std::runtime_error(path + ": empty");
   std::map<std::string, int> col;
+  std::vector<std::string> names;
   {
     std::stringstream ss(line);
     std::string name;
-    for (int i = 0; std::getline(ss, name, ','); ++i) col[name] = i;
+    for (int i = 0; std::getline(ss, name, ','); ++i) {
+      col[name] = i;
+      names.push_back(name);
+    }
   }
   auto need = [&](const std::string& name) {
     const auto it = col.find(name);
@@ -64,26 +97,30 @@ std::vector<TraceRow> ReadTrace(const std::string& path) {
   for (int j = 0; j < kJoints; ++j) u_cols.push_back(need("u_decided" + std::to_string(j)));
   for (int i = 0; i < kDim; ++i) x_cols.push_back(need("x" + std::to_string(i)));
   std::vector<TraceRow> rows;
-  for (int n = 2; std::getline(in, line); ++n) {
+  for (int n = 2; next_line(); ++n) {
+    if (line.empty()) continue;
     std::vector<std::string> cells;
     std::stringstream ss(line);
     std::string cell;
     while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    if (static_cast<int>(cells.size()) < static_cast<int>(col.size()))
-      cells.resize(col.size());  // trailing empty cells
+    if (cells.size() != names.size())
+      throw std::runtime_error(path + ":" + std::to_string(n) + ": " +
+                               std::to_string(cells.size()) + " cells, the header has " +
+                               std::to_string(names.size()));
+    auto at = [&](int c) { return path + ":" + std::to_string(n) + ": " + names[c]; };
     TraceRow r;
-    r.attempt = static_cast<int>(ParseCell(cells[attempt]));
-    r.step = static_cast<int>(ParseCell(cells[step]));
-    r.p_pred = ParseCell(cells[p]);
-    r.refused = ParseCell(cells[refused]) != 0.0;
-    r.aborted = ParseCell(cells[aborted]) != 0.0;
+    r.attempt = WholeCell(cells[attempt], at(attempt));
+    r.step = WholeCell(cells[step], at(step));
+    r.p_pred = ParseCell(cells[p], at(p));
+    if (!(r.p_pred >= 0 && r.p_pred <= 1) && !std::isnan(r.p_pred))
+      throw std::runtime_error(at(p) + ": " + core::NumberText(r.p_pred) +
+                               " is not a prediction in [0, 1] (or nan)");
+    r.refused = FlagCell(cells[refused], at(refused));
+    r.aborted = FlagCell(cells[aborted], at(aborted));
     r.u_decided.resize(kJoints);
     r.x.resize(kDim);
-    for (int j = 0; j < kJoints; ++j) r.u_decided[j] = ParseCell(cells[u_cols[j]]);
-    for (int i = 0; i < kDim; ++i) r.x[i] = ParseCell(cells[x_cols[i]]);
-    if (!std::isfinite(ParseCell(cells[attempt])) || !std::isfinite(ParseCell(cells[step])))
-      throw std::runtime_error(path + ":" + std::to_string(n) +
-                               ": attempt or step is not a number");
+    for (int j = 0; j < kJoints; ++j) r.u_decided[j] = ParseCell(cells[u_cols[j]], at(u_cols[j]));
+    for (int i = 0; i < kDim; ++i) r.x[i] = ParseCell(cells[x_cols[i]], at(x_cols[i]));
     rows.push_back(std::move(r));
   }
   return rows;
@@ -143,6 +180,12 @@ nlohmann::json PFloor(const PFloorOptions& o, const std::string& out) {
   namespace fs = std::filesystem;
   if (!fs::is_directory(o.traces))
     throw std::invalid_argument("p-floor: --traces " + o.traces + " is not a folder");
+  // PREFIX.json in the prepared folder overwrote its data.json (hostile input, 2026-12-24).
+  const fs::path out_folder = fs::weakly_canonical(fs::absolute(out)).parent_path();
+  for (const std::string& input : {o.prepared, o.traces})
+    if (out_folder == fs::weakly_canonical(fs::absolute(input)))
+      throw std::invalid_argument("p-floor: --out " + out + " would write into the input folder " +
+                                  input + ": choose a prefix elsewhere");
   const std::regex name(R"(^(rinse|scrub)_.*_t([0-9]+)_([a-z_]+)_[^_]+\.csv$)");
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(o.traces)) files.push_back(e.path());

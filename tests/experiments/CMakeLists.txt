@@ -45,7 +45,19 @@ if(TARGET assistopt AND ASSISTOPT_WITH_ROBOT)
            COMMAND $<TARGET_FILE:assistopt> robot wash --phase rinse --model missing.model
                    --abort-threshold nan --out ${CMAKE_CURRENT_BINARY_DIR}/wash_nan)
   set_tests_properties(robot.WashRefusesANanAbortThreshold PROPERTIES LABELS robot
-                       PASS_REGULAR_EXPRESSION "abort threshold nan is outside \\(0, 1\\]")
+                       PASS_REGULAR_EXPRESSION "abort-threshold: nan is outside \\(0, 1\\]")
+  # Hostile input (2026-12-24): robot p-floor took --threshold nan and --out '' (./.json).
+  add_test(NAME robot.PFloorRefusesANanThreshold
+           COMMAND $<TARGET_FILE:assistopt> robot p-floor --prepared ${CMAKE_CURRENT_BINARY_DIR}
+                   --traces ${CMAKE_CURRENT_BINARY_DIR} --threshold nan
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/p_floor_nan)
+  set_tests_properties(robot.PFloorRefusesANanThreshold PROPERTIES LABELS robot
+                       PASS_REGULAR_EXPRESSION "threshold: nan is outside \\[0, 1\\]")
+  add_test(NAME robot.PFloorRefusesAnEmptyOutputPrefix
+           COMMAND $<TARGET_FILE:assistopt> robot p-floor --prepared ${CMAKE_CURRENT_BINARY_DIR}
+                   --traces ${CMAKE_CURRENT_BINARY_DIR} --out "")
+  set_tests_properties(robot.PFloorRefusesAnEmptyOutputPrefix PROPERTIES LABELS robot
+                       PASS_REGULAR_EXPRESSION "empty output prefix")
   add_test(NAME robot.WashRefusesAnotherCommandsConfig
            COMMAND $<TARGET_FILE:assistopt> robot wash --phase rinse --model missing.model
                    --config ${PROJECT_SOURCE_DIR}/experiments/toy2d/paper.yaml

@@ -880,6 +880,38 @@ TEST(PFloor, ReplaysTracesAndFindsTheLowestPInNestedBoxes) {
   }
   po.condition = "full_bp";
   EXPECT_THROW(PFloor(po, dir + "/bad_floor"), std::invalid_argument);
+  // Hostile input (2026-12-24): a cell that is not a number became NaN and its row was dropped
+  // without a word; an attempt of 1e308 went through static_cast<int>. Both name the cell now.
+  const std::string good_trace = dir + "/random/traces/rinse_test_fork_s5001_t1_no_bp_nsgd.csv";
+  std::string text = core::ReadFile(good_trace);
+  const size_t row2 = text.find('\n') + 1;
+  for (const auto& [cell, expected] :
+       std::vector<std::pair<std::string, std::string>>{{"abc", "attempt: 'abc' is not a number"},
+                                                        {"1e308", "attempt: 1e+308 is not a whole"},
+                                                        {"0.5", "attempt: 0.5 is not a whole"}}) {
+    std::string bad_text = text;
+    bad_text.replace(row2, bad_text.find(',', row2) - row2, cell);  // the first cell: attempt
+    fs::create_directories(dir + "/corrupt/traces");
+    core::WriteFileAtomically(dir + "/corrupt/traces/rinse_test_fork_s5001_t1_no_bp_nsgd.csv",
+                              bad_text);
+    PFloorOptions co;
+    co.prepared = dir + "/random";
+    co.traces = dir + "/corrupt/traces";
+    try {
+      PFloor(co, dir + "/corrupt_floor");
+      ADD_FAILURE() << "accepted a trace with attempt " << cell;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(
+          std::string(e.what()).find("rinse_test_fork_s5001_t1_no_bp_nsgd.csv:2: " + expected),
+          std::string::npos)
+          << e.what();
+    }
+  }
+  // An output prefix inside an input folder would overwrite it (data.json of the prepared one).
+  PFloorOptions into = po;
+  into.prepared = dir + "/random";
+  into.traces = dir + "/random/traces";
+  EXPECT_THROW(PFloor(into, dir + "/random/data"), std::invalid_argument);
 }
 
 }  // namespace
