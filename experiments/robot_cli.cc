@@ -351,6 +351,11 @@ void AddSummaryCommand(CLI::App* robot) {
       ->check(CLI::ExistingDirectory);
   c->add_option("--out", *out, "Markdown file to write (also printed)")->check(OutputFile());
   c->callback([folders, out] {
+    if (!out->empty()) {
+      std::vector<std::string> inputs;
+      for (const std::string& f : *folders) inputs.push_back(f + "/washing.json");
+      RefuseOutputAmongInputs(*out, inputs, "robot summary");
+    }
     const auto runs = ReadResultsOfFolders(*folders, "washing.json");
     const std::string table = AblationSummaryTable(runs);
     if (!out->empty()) core::WriteFileAtomically(*out, table);

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/message.h"
 #include "experiments/report_format.h"
 
 namespace assistopt::experiments {
@@ -34,6 +35,13 @@ std::string Text(const nlohmann::json& j, const char* key, const std::string& wh
   const nlohmann::json& v = Field(j, key, where);
   if (!v.is_string()) throw std::runtime_error(where + ": field '" + key + "' is not a string");
   return v.get<std::string>();
+}
+
+// A string as a table cell: '|' and line breaks would split the row.
+std::string Cell(std::string text) {
+  for (char& c : text)
+    if (c == '|' || c == '\n' || c == '\r') c = ' ';
+  return text;
 }
 
 std::vector<Row> ReadRows(const std::string& label, const nlohmann::json& run) {
@@ -101,10 +109,19 @@ std::string AblationSummaryTable(const std::vector<std::pair<std::string, nlohma
        "share cost: a dropped dish ends its episode, so the person has less to correct.\n\n"
     << "| run | git | started (UTC) | episodes |\n|---|---|---|---|\n";
   for (const auto& [label, run] : runs) {
-    const nlohmann::json record = run.value("run", nlohmann::json::object());
-    o << "| " << label << " | " << record.value("git", std::string("?")).substr(0, 7) << " | "
-      << record.value("started_utc", std::string("?")) << " | " << run.value("episodes", 0)
-      << " |\n";
+    // Each read checked: a number for git, a string for run, 1e308 episodes failed as bare
+    // JSON type errors or printed -2147483648 (hostile input, 2026-12-24).
+    const nlohmann::json record = run.contains("run") ? run["run"] : nlohmann::json::object();
+    if (!record.is_object()) throw std::runtime_error(label + ": field 'run' is not an object");
+    auto text = [&](const char* key) {
+      return record.contains(key) ? Cell(Text(record, key, label + ".run")) : std::string("?");
+    };
+    const double episodes = Number(run, "episodes", label);
+    if (!(episodes >= 0 && episodes <= 1e9 && episodes == std::floor(episodes)))
+      throw std::runtime_error(label + ": field 'episodes' = " + core::NumberText(episodes) +
+                               " is not a count");
+    o << "| " << Cell(label) << " | " << text("git").substr(0, 7) << " | " << text("started_utc")
+      << " | " << static_cast<long long>(episodes) << " |\n";
   }
   for (const char* phase : {"rinse", "scrub"}) {
     std::ostringstream t;

@@ -2,14 +2,18 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
+#include <set>
 #include <stdexcept>
 
 #include "core/atomic_file.h"
 #include "core/message.h"
+#include "core/strict_json.h"
 
 namespace assistopt::experiments {
 
@@ -66,15 +70,30 @@ nlohmann::json RunRecord(long long seed, const nlohmann::json& config) {
 std::vector<std::pair<std::string, nlohmann::json>> ReadResultsOfFolders(
     const std::vector<std::string>& folders, const std::string& name) {
   std::vector<std::pair<std::string, nlohmann::json>> runs;
+  std::set<std::filesystem::path> seen;
   for (const std::string& f : folders) {
     const std::string path = f + "/" + name;
+    if (!seen.insert(std::filesystem::weakly_canonical(std::filesystem::absolute(f))).second)
+      throw std::runtime_error(f + ": given twice (its rows would be counted twice)");
     try {
-      runs.emplace_back(f, nlohmann::json::parse(core::ReadFile(path)));
-    } catch (const nlohmann::json::exception& e) {
-      throw std::runtime_error(path + ": not valid JSON: " + core::ClipForMessage(e.what(), 200));
+      runs.emplace_back(f, core::ParseStrictJson(core::ReadFile(path)));
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(path + ": " + e.what());
     }
   }
   return runs;
+}
+
+void RefuseOutputAmongInputs(const std::string& out, const std::vector<std::string>& inputs,
+                             const std::string& what) {
+  namespace fs = std::filesystem;
+  const fs::path o = fs::weakly_canonical(fs::absolute(out));
+  for (const std::string& input : inputs) {
+    const fs::path i = fs::weakly_canonical(fs::absolute(input));
+    const auto [end, rest] = std::mismatch(i.begin(), i.end(), o.begin(), o.end());
+    if (o == i || (end == i.end() && fs::is_directory(i)))
+      throw std::invalid_argument(what + ": --out " + out + " would overwrite the input " + input);
+  }
 }
 
 }  // namespace assistopt::experiments

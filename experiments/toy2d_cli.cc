@@ -94,6 +94,7 @@ void AddToy2dCommands(CLI::App& app) {
       ->capture_default_str()
       ->check(SeedValue());
   train->callback([args] {
+    RefuseOutputAmongInputs(args->out, {args->data, args->config}, "toy2d train");
     Toy2dExperimentConfig c = LoadWithArgs(*args);
     core::TrainerOptions options = c.TrainingFor(args->seed);
     if (options.progress_every == 0) options.progress_every = std::max(1, options.epochs / 20);
@@ -113,6 +114,11 @@ void AddToy2dCommands(CLI::App& app) {
   summary->add_option("--out", *summary_out, "Markdown file to write (also printed)")
       ->check(OutputFile());
   summary->callback([folders, summary_out] {
+    if (!summary_out->empty()) {
+      std::vector<std::string> inputs;
+      for (const std::string& f : *folders) inputs.push_back(f + "/path_planning.json");
+      RefuseOutputAmongInputs(*summary_out, inputs, "toy2d summary");
+    }
     const auto runs = ReadResultsOfFolders(*folders, "path_planning.json");
     const std::string table = SummaryTable(runs);
     if (!summary_out->empty()) core::WriteFileAtomically(*summary_out, table);

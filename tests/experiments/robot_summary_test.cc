@@ -3,10 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "core/atomic_file.h"
+#include "experiments/run_record.h"
 
 namespace assistopt::experiments {
 namespace {
@@ -80,6 +84,23 @@ TEST(AblationSummaryTable, AMissingFieldIsAnErrorNamingTheRunAndTheField) {
   broken["pooled"][0]["mean"]["assistance_share"] = "lots";
   EXPECT_THROW(AblationSummaryTable({{"x", broken}}), std::runtime_error);
   EXPECT_THROW(AblationSummaryTable({{"x", nlohmann::json::array()}}), std::runtime_error);
+  // The run's own fields (hostile input, 2026-12-24: bare JSON type errors naming no file, and
+  // 1e308 episodes shown as -2147483648).
+  for (const auto& [edit, why] :
+       std::vector<std::pair<std::function<void(nlohmann::json&)>, std::string>>{
+           {[](nlohmann::json& r) { r["run"]["git"] = 7; }, "x.run: field 'git' is not a string"},
+           {[](nlohmann::json& r) { r["run"] = "yes"; }, "x: field 'run' is not an object"},
+           {[](nlohmann::json& r) { r["episodes"] = 1e308; }, "'episodes' = 1e+308 is not a count"},
+           {[](nlohmann::json& r) { r["episodes"] = "many"; }, "'episodes' is not a number"}}) {
+    nlohmann::json run = AblationRun({Row("rinse", "no_bp", 0.2, 0.1, 0.3)});
+    edit(run);
+    try {
+      AblationSummaryTable({{"x", run}});
+      ADD_FAILURE() << "accepted: " << why;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  }
   // Figures no ablation writes (hostile input: -5 successes showed as "-7%").
   for (const auto& [edit, why] :
        std::vector<std::pair<std::function<void(nlohmann::json&)>, std::string>>{
@@ -102,6 +123,34 @@ TEST(AblationSummaryTable, AMissingFieldIsAnErrorNamingTheRunAndTheField) {
       AblationRun({Row("rinse", "no_bp", 0.2, 0.1, 0.3), Row("rinse", "no_bp", 0.2, 0.1, 0.3)});
   EXPECT_THROW(AblationSummaryTable({{"x", twice}}), std::runtime_error);
   EXPECT_THROW(AblationSummaryTable({{"x", AblationRun({})}}), std::runtime_error);
+}
+
+// Hostile input (2026-12-24): `--out` naming one of the summarised files replaced it with
+// Markdown; a folder given twice counted its rows twice; a repeated key kept the last value.
+TEST(ReadResultsOfFolders, RefusesAFolderTwiceARepeatedKeyAndAnOutputAmongTheInputs) {
+  const std::string dir = ::testing::TempDir() + "/results_of_folders";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir + "/a");
+  core::WriteFileAtomically(dir + "/a/washing.json", "{\"pooled\": []}");
+  EXPECT_EQ(ReadResultsOfFolders({dir + "/a"}, "washing.json").size(), 1u);
+  EXPECT_THROW(ReadResultsOfFolders({dir + "/a", dir + "/a/."}, "washing.json"),
+               std::runtime_error);
+  core::WriteFileAtomically(dir + "/a/washing.json", "{\"pooled\": [], \"pooled\": []}");
+  try {
+    ReadResultsOfFolders({dir + "/a"}, "washing.json");
+    ADD_FAILURE() << "a repeated key was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("key 'pooled' appears twice"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(RefuseOutputAmongInputs(dir + "/a/../a/washing.json", {dir + "/a/washing.json"},
+                                       "robot summary"),
+               std::invalid_argument);
+  EXPECT_THROW(RefuseOutputAmongInputs(dir + "/a/model.model", {dir + "/a"}, "toy2d train"),
+               std::invalid_argument);  // inside an input folder
+  EXPECT_NO_THROW(
+      RefuseOutputAmongInputs(dir + "/summary.md", {dir + "/a/washing.json"}, "robot summary"));
+  EXPECT_NO_THROW(RefuseOutputAmongInputs(dir + "/ab/x.model", {dir + "/a"}, "toy2d train"));
 }
 
 }  // namespace
