@@ -48,8 +48,15 @@ inline double RateValue(const nlohmann::json& value, const std::string& name) {
 // and std::invalid_argument (RateValue) when one is not a rate.
 inline std::string PercentCiText(const nlohmann::json& metrics, const std::string& key) {
   const nlohmann::json& ci = metrics.at(key + "_ci95");
-  return PercentCiText(RateValue(metrics.at(key), key), RateValue(ci.at(0), key + "_ci95[0]"),
-                       RateValue(ci.at(1), key + "_ci95[1]"));
+  const double rate = RateValue(metrics.at(key), key);
+  const double lower = RateValue(ci.at(0), key + "_ci95[0]");
+  const double upper = RateValue(ci.at(1), key + "_ci95[1]");
+  // A Wilson interval holds its rate ("100% [90, 10]" was printed: hostile input); 1e-9 for
+  // its rounding (an upper bound of 0.9999999999999999 for a rate of 1).
+  if (!(lower <= rate + 1e-9 && rate <= upper + 1e-9))
+    throw std::invalid_argument(key + "_ci95 = [" + ci.at(0).dump() + ", " + ci.at(1).dump() +
+                                "] does not hold " + key + " = " + metrics.at(key).dump());
+  return PercentCiText(rate, lower, upper);
 }
 
 inline std::string MeanCiText(double mean, double lower, double upper) {

@@ -639,9 +639,11 @@ std::string SummaryTable(const std::vector<std::pair<std::string, nlohmann::json
             j["between_datasets"][c].value("datasets", 0) > 1) {
           const auto& b = j["between_datasets"][c];
           const std::string at = std::string("between_datasets.") + c + ".";
+          const double lo = RateValue(b.at("min"), at + "min");
+          const double hi = RateValue(b.at("max"), at + "max");
+          if (lo > hi) throw std::invalid_argument(at + "min is above " + at + "max");
           char r[40];
-          std::snprintf(r, sizeof(r), "%.0f–%.0f%%", 100 * RateValue(b.at("min"), at + "min"),
-                        100 * RateValue(b.at("max"), at + "max"));
+          std::snprintf(r, sizeof(r), "%.0f–%.0f%%", 100 * lo, 100 * hi);
           range = r;
         }
         char steps[32] = "–";
@@ -653,6 +655,11 @@ std::string SummaryTable(const std::vector<std::pair<std::string, nlohmann::json
           std::snprintf(steps, sizeof(steps), "%.1f", v.get<double>());
         }
         try {
+          // Reaching and avoiding cannot be more common than reaching, or than avoiding.
+          const double both = RateValue(m.at("reach_and_avoid"), "reach_and_avoid");
+          if (both > RateValue(m.at("reach_goal"), "reach_goal") + 1e-12 ||
+              both > RateValue(m.at("avoid_obstacle"), "avoid_obstacle") + 1e-12)
+            throw std::invalid_argument("reach_and_avoid is above reach_goal or avoid_obstacle");
           md << "| " << folder << " (`" << config << "`) | " << kLabel.at(c) << " | "
              << PercentCiText(m, "reach_goal") << " | " << PercentCiText(m, "avoid_obstacle")
              << " | " << PercentCiText(m, "reach_and_avoid") << " | " << range << " | " << steps
