@@ -9,6 +9,7 @@ import csv
 import json
 import math
 import os
+import stat
 import sys
 import tempfile
 
@@ -29,7 +30,7 @@ class InputError(Exception):
 def read_csv(path, columns):
     """The rows of a CSV file as dicts; every name in `columns` must be in the header."""
     try:
-        with open(path, newline="") as f:
+        with open(regular_file(path), newline="") as f:
             reader = csv.DictReader(f)
             header = reader.fieldnames or []
             missing = [c for c in columns if c not in header]
@@ -66,14 +67,40 @@ def number(path, row, column, empty_ok=False):
     return value
 
 
-def read_json(path):
+def regular_file(path):
+    """`path` when it is a regular file; a FIFO blocked the reader for ever (hostile input)."""
     try:
-        with open(path) as f:
-            return json.load(f)
+        mode = os.stat(path).st_mode
     except OSError as e:
         raise InputError(f"{path}: cannot read ({e.strerror})") from None
+    if not stat.S_ISREG(mode):
+        raise InputError(f"{path}: not a regular file")
+    return path
+
+
+def _unique_keys(pairs):
+    """A JSON object that names a key twice is an error (json keeps the last without a word)."""
+    out = {}
+    for key, value in pairs:
+        if key in out:
+            raise InputError(f"key '{key[:40]}' appears twice in one object")
+        out[key] = value
+    return out
+
+
+def read_json(path):
+    try:
+        with open(regular_file(path)) as f:
+            return json.load(f, object_pairs_hook=_unique_keys)
+    except OSError as e:
+        raise InputError(f"{path}: cannot read ({e.strerror})") from None
+    except InputError as e:
+        raise InputError(f"{path}: {e}") from None
     except (json.JSONDecodeError, UnicodeDecodeError) as e:
         raise InputError(f"{path}: not valid JSON ({e})") from None
+    except (RecursionError, ValueError) as e:  # nested too deep; an integer of 5000 digits
+        raise InputError(f"{path}: not a result file this script reads ({type(e).__name__})") \
+            from None
 
 
 def field(path, obj, *keys, kind=(int, float)):
@@ -94,6 +121,15 @@ def field(path, obj, *keys, kind=(int, float)):
                          f"{' or '.join(k.__name__ for k in kinds)}")
     if isinstance(value, float) and not math.isfinite(value):
         raise InputError(f"{path}: field {name} = {value!r} is not finite")
+    return value
+
+
+def rate(path, obj, *keys):
+    """field(...) that must be a share in [0, 1] (a rate of 1e308 drew "avoid inf%")."""
+    value = field(path, obj, *keys)
+    if not 0 <= value <= 1:
+        raise InputError(f"{path}: field {'.'.join(str(k) for k in keys)} = {value!r} is not a "
+                         "rate in [0, 1]")
     return value
 
 
@@ -137,4 +173,10 @@ def run(main, doc):
         main(directory)
     except InputError as e:
         print(f"{prog}: error: {e}", file=sys.stderr)
+        sys.exit(1)
+    except (ArithmeticError, ValueError, RecursionError, MemoryError) as e:
+        # Values the checks let through but no figure can be drawn from (an arena of 1e308,
+        # an image too large): one line naming the folder, not matplotlib's traceback.
+        print(f"{prog}: error: {directory}: cannot draw these inputs ({type(e).__name__}: "
+              f"{str(e)[:200]})", file=sys.stderr)
         sys.exit(1)

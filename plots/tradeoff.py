@@ -29,12 +29,12 @@ def metrics(path, m, *keys):
     """reach, avoid, reach-and-avoid and their intervals of one evaluation."""
     out = {}
     for name in ("reach_goal", "avoid_obstacle", "reach_and_avoid"):
-        out[name] = figure_io.field(path, m, *keys, name)
+        out[name] = figure_io.rate(path, m, *keys, name)
         ci = figure_io.field(path, m, *keys, name + "_ci95", kind=list)
         if len(ci) != 2:
             raise InputError(f"{path}: field {'.'.join(map(str, keys))}.{name}_ci95 has "
                              f"{len(ci)} values, not 2")
-        out[name + "_ci95"] = [figure_io.field(path, m, *keys, name + "_ci95", k)
+        out[name + "_ci95"] = [figure_io.rate(path, m, *keys, name + "_ci95", k)
                                for k in (0, 1)]
     return out
 

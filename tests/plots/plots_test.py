@@ -93,11 +93,14 @@ def toy2d_folder(d):
 
 def metrics(reach, avoid):
     # At reach 1 the Wilson bound is written as 0.9999999999999998 (below the rate itself).
-    top = reach + 0.05 if reach < 1 else 0.9999999999999998
-    return {"reach_goal": reach, "reach_goal_ci95": [reach - 0.05, top],
-            "avoid_obstacle": avoid, "avoid_obstacle_ci95": [avoid - 0.05, avoid + 0.05],
-            "reach_and_avoid": avoid * reach,
-            "reach_and_avoid_ci95": [avoid * reach - 0.05, avoid * reach + 0.05]}
+    # A Wilson interval stays inside [0, 1] (tradeoff.py refuses a bound outside it).
+    top = min(reach + 0.05, 1.0) if reach < 1 else 0.9999999999999998
+    both = avoid * reach
+    return {"reach_goal": reach, "reach_goal_ci95": [max(reach - 0.05, 0.0), top],
+            "avoid_obstacle": avoid,
+            "avoid_obstacle_ci95": [max(avoid - 0.05, 0.0), min(avoid + 0.05, 1.0)],
+            "reach_and_avoid": both,
+            "reach_and_avoid_ci95": [max(both - 0.05, 0.0), min(both + 0.05, 1.0)]}
 
 
 def sweep_folder(d):
@@ -288,6 +291,25 @@ def case_bad_input(source, tmp):
     del j["paper"]["bp_up"]
     write_json(os.path.join(d, "tradeoff.json"), j)
     expect_error(source, "tradeoff.py", d, os.path.join(d, "tradeoff.json"), "paper.bp_up")
+    # Hostile input (2026-12-24): a rate of 1e308 drew "avoid inf%"; a repeated key kept its
+    # last value; JSON nested 100000 deep or a FIFO in place of the file ended in a traceback
+    # or blocked for ever.
+    d = folder("huge_rate", sweep_folder)
+    j = json.load(open(os.path.join(d, "tradeoff.json")))
+    j["methods"][0]["points"][0]["validation"]["avoid_obstacle"] = 1e308
+    write_json(os.path.join(d, "tradeoff.json"), j)
+    expect_error(source, "tradeoff.py", d, "avoid_obstacle = 1e+308 is not a rate in [0, 1]")
+    d = folder("repeated_key", sweep_folder)
+    text = open(os.path.join(d, "tradeoff.json")).read()
+    open(os.path.join(d, "tradeoff.json"), "w").write('{"paper": {}, ' + text.lstrip()[1:])
+    expect_error(source, "tradeoff.py", d, "key 'paper' appears twice")
+    d = folder("deep", sweep_folder)
+    open(os.path.join(d, "tradeoff.json"), "w").write("[" * 100000 + "]" * 100000)
+    expect_error(source, "tradeoff.py", d, os.path.join(d, "tradeoff.json"))
+    d = folder("fifo", sweep_folder)
+    os.remove(os.path.join(d, "tradeoff.json"))
+    os.mkfifo(os.path.join(d, "tradeoff.json"))
+    expect_error(source, "tradeoff.py", d, "not a regular file")
     d = folder("bad_game", toy2d_folder)
     write_json(os.path.join(d, "path_planning.json"),
                {"config": {"game": dict(GAME, agent_radius="big")}})
