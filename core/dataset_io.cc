@@ -256,6 +256,9 @@ Dataset LoadDataset(const std::string& directory) {
       e.outcome = item.value("outcome", "");
       if (item.contains("extra")) e.extra = item["extra"].get<std::map<std::string, std::string>>();
       e.x = LoadEpisodeCsv(directory + "/" + file, dataset.layout);
+      // A header without rows failed later as "trainer: episode 0 has 0 rows", naming no file.
+      if (e.x.rows() == 0)
+        throw std::runtime_error(directory + "/" + file + ": no rows (an episode has a step)");
     } catch (const nlohmann::json::exception& ex) {
       throw std::runtime_error(where + ": " + ClipForMessage(ex.what(), 200));
     }

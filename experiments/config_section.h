@@ -55,6 +55,11 @@ inline YAML::Node LoadYamlFile(const std::string& path, const std::string& what)
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(path + ": cannot open the " + what + " file (" + e.what() + ")");
   }
+  // yaml-cpp stops at a NUL and reported the bytes after it as an unknown key "\training"
+  // (hostile input, 2026-12-24): a config is text.
+  if (const size_t nul = text.find('\0'); nul != std::string::npos)
+    throw std::runtime_error(path + ": a NUL byte at offset " + std::to_string(nul) + " (a " +
+                             what + " file is text)");
   std::vector<YAML::Node> documents;
   try {
     documents = YAML::LoadAll(text);

@@ -99,7 +99,7 @@ void AddToy2dCommands(CLI::App& app) {
     core::TrainerOptions options = c.TrainingFor(args->seed);
     if (options.progress_every == 0) options.progress_every = std::max(1, options.epochs / 20);
     const core::TrainingResult r =
-        TrainAndSaveModel(core::LoadDataset(args->data), options, {}, args->out);
+        TrainAndSaveModel(LoadToy2dDataset(args->data), options, {}, args->out);
     std::printf("trained %zu epochs (best %d, validation loss %.5f) -> %s\n", r.history.size(),
                 r.best_epoch, r.best_validation_loss, args->out.c_str());
   });

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/controller.h"
+#include "core/episode.h"
 #include "core/model.h"
 #include "core/trainer.h"
 #include "experiments/config_keys.h"
@@ -176,6 +177,11 @@ nlohmann::json MetricsJson(const ConditionResult& r);
 // over datasets), steps, and the config each came from. `runs` are path_planning.json
 // contents with the folder they were read from.
 std::string SummaryTable(const std::vector<std::pair<std::string, nlohmann::json>>& runs);
+
+// core::LoadDataset, and the layout must be the toy game's: another one (the PR2 washing data,
+// swapped columns) trained a model `toy2d evaluate` then refused (hostile input, 2026-12-24).
+// Throws std::runtime_error naming the manifest.
+core::Dataset LoadToy2dDataset(const std::string& directory);
 
 // The whole reproduction; writes into `out` and returns the path_planning.json content.
 nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string& out,

@@ -622,6 +622,14 @@ nlohmann::json Reproduce(const Toy2dExperimentConfig& config, const std::string&
   return json;
 }
 
+core::Dataset LoadToy2dDataset(const std::string& directory) {
+  core::Dataset data = core::LoadDataset(directory);
+  if (!(data.layout == core::Layout::Toy2d()))
+    throw std::runtime_error(directory + "/manifest.json: the layout is not the toy game's (" +
+                             core::ClipForMessage(data.layout.Describe(), 120) + ")");
+  return data;
+}
+
 std::string SummaryTable(const std::vector<std::pair<std::string, nlohmann::json>>& runs) {
   std::ostringstream md;
   md << "| run (config) | condition | reach goal | avoid obstacle | reach and avoid | datasets "

@@ -110,6 +110,13 @@ TEST_F(BadDataset, AByteOrderMarkIsNotPartOfTheFirstColumnName) {  // issue 15 D
   EXPECT_EQ(LoadError(dir_), "");
 }
 
+// Hostile input (2026-12-24): a header without rows failed later in the trainer, naming no file.
+TEST_F(BadDataset, AnEpisodeWithoutRowsIsNamed) {
+  WriteCsv("x,y,ux,uy,p\n");
+  EXPECT_NE(LoadError(dir_).find("episode_0001.csv: no rows"), std::string::npos)
+      << LoadError(dir_);
+}
+
 TEST_F(BadDataset, AMissingColumnIsNamed) {
   WriteCsv("x,y,ux,p\n1,2,3,0\n");
   const std::string error = LoadError(dir_);

@@ -123,6 +123,8 @@ TEST(Toy2dConfig, ADuplicateKeyIsAnErrorWithItsLine) {
 TEST(Toy2dConfig, SecondDocumentsOctalNumbersListKeysAndFoldersAreErrorsNamingTheFile) {
   std::string e = ConfigError("game:\n  dt: 0.1\n---\ngame:\n  dt: 0\n");
   EXPECT_NE(e.find("bad.yaml: 2 YAML documents"), std::string::npos) << e;
+  e = ConfigError(std::string("game:\n  dt: 0.1\n\0training:\n", 27));  // a NUL byte
+  EXPECT_NE(e.find("bad.yaml: a NUL byte at offset 16"), std::string::npos) << e;
   e = ConfigError("game:\n  max_steps: 010\n");
   EXPECT_NE(e.find("bad.yaml: game.max_steps: '010' has a leading 0"), std::string::npos) << e;
   e = ConfigError("? [a, b]\n: 1\n");
@@ -504,6 +506,27 @@ TEST(Toy2dSummary, PutsRunsSideBySideWithTheirConfigsAndDatasetRanges) {
   unreached["conditions"]["bp_p"]["avg_steps"] = nullptr;
   EXPECT_NE(SummaryTable({{"u", unreached}}).find("| u (`new_data.yaml`) | BP p |"),
             std::string::npos);
+}
+
+// Hostile input (2026-12-24): `toy2d train` trained on the PR2 washing data (another layout).
+TEST(LoadToy2dDataset, RefusesADatasetOfAnotherLayoutNamingTheManifest) {
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / "assistopt_toy2d_layout").string();
+  std::filesystem::remove_all(dir);
+  core::Dataset washing;
+  washing.layout = core::Layout::Washing();
+  core::Episode e;
+  e.x = core::StepMatrix::Zero(2, core::Layout::Washing().dim());
+  washing.episodes.push_back(e);
+  core::SaveDataset(washing, dir);
+  try {
+    LoadToy2dDataset(dir);
+    ADD_FAILURE() << "a washing dataset was taken for the toy game's";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(dir + "/manifest.json: the layout is not the toy game's"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Toy2dDatasets, ShiftedGamesAreReallyHarder) {
