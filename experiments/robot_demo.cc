@@ -90,6 +90,13 @@ DemoResult RunDemo(const DemoOptions& o) {
 }
 
 void WriteDemo(const DemoResult& r, const std::string& dir, const std::string& run_record_json) {
+  // A prepared phase folder (<prepared>/scrub: its taught dataset, models and labeller) is not a
+  // demo's: `--out` there cut a 90-episode dataset to one (hostile input, 2026-12-24).
+  for (const char* prepared : {"labeller.json", "models"})
+    if (std::filesystem::exists(dir + "/" + prepared))
+      throw std::invalid_argument("robot demo: " + dir + " holds " + prepared +
+                                  " (a prepared phase folder): its dataset is not a demo's to "
+                                  "replace; choose another --out");
   std::filesystem::create_directories(dir);
   core::Dataset ds;
   ds.layout = core::Layout::Washing();

@@ -40,6 +40,8 @@ DemoResult RunDemo(const DemoOptions& options);
 // Writes DIR/dataset/ (core dataset format: manifest.json + episode CSV),
 // DIR/metrics.json (metrics, options, `run_record_json` under "run"),
 // DIR/assistance.csv (the person's pushes: ground truth), DIR/frames.png, DIR/efforts.png.
+// Throws std::invalid_argument, writing nothing, when DIR is a prepared phase folder (it holds
+// labeller.json or models/).
 void WriteDemo(const DemoResult& result, const std::string& directory,
                const std::string& run_record_json = "{}");
 

@@ -31,6 +31,10 @@ TEST(RunDemo, WritesALoadableEpisodeMetricsAndFigures) {
   }
   // plots/demo_efforts.py draws it from dataset/ and metrics.json (python3-matplotlib).
   if (PlotScriptsCanRun()) EXPECT_TRUE(std::filesystem::exists(dir + "/efforts.png"));
+  // A prepared phase folder is refused, and its dataset kept (hostile input, 2026-12-24).
+  std::filesystem::create_directories(dir + "/models");
+  EXPECT_THROW(WriteDemo(r, dir, "{}"), std::invalid_argument);
+  EXPECT_EQ(core::LoadDataset(dir + "/dataset").episodes.size(), 1u);
   o.object = "teapot";
   try {
     RunDemo(o);
