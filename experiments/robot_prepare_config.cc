@@ -270,6 +270,15 @@ void BindAblation(V& v, AblationConfig& c) {
   });
 }
 
+// `value` as JSON through its binder (which takes a reference, hence the copy).
+template <class T>
+nlohmann::json WrittenJson(T value, void (*bind)(JsonWriter&, T&)) {
+  nlohmann::json j = nlohmann::json::object();
+  JsonWriter w(&j);
+  bind(w, value);
+  return j;
+}
+
 }  // namespace
 
 nlohmann::json SceneConfigJson(const robot::sim::SimOptions& sim, double torso_lift) {
@@ -296,11 +305,7 @@ PrepareConfig LoadPrepareConfig(const std::string& path) {
 }
 
 nlohmann::json PrepareConfigJson(const PrepareConfig& config) {
-  PrepareConfig c = config;  // the binder takes references
-  nlohmann::json j = nlohmann::json::object();
-  JsonWriter w(&j);
-  BindPrepare(w, c);
-  return j;
+  return WrittenJson(config, BindPrepare<JsonWriter>);
 }
 
 AblationConfig LoadAblationConfig(const std::string& path) {
@@ -344,19 +349,11 @@ std::string RobotKeyReference() {
 }
 
 nlohmann::json SolverSpecJson(const SolverSpec& solver) {
-  SolverSpec s = solver;
-  nlohmann::json j = nlohmann::json::object();
-  JsonWriter w(&j);
-  BindSolver(w, s);
-  return j;
+  return WrittenJson(solver, BindSolver<JsonWriter>);
 }
 
 nlohmann::json AblationConfigJson(const AblationConfig& config) {
-  AblationConfig c = config;
-  nlohmann::json j = nlohmann::json::object();
-  JsonWriter w(&j);
-  BindAblation(w, c);
-  return j;
+  return WrittenJson(config, BindAblation<JsonWriter>);
 }
 
 }  // namespace assistopt::experiments
