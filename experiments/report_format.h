@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/message.h"
+
 namespace assistopt::experiments {
 
 // A number with `decimals` digits after the point ("%.*f", any size: no fixed buffer).
@@ -36,9 +38,8 @@ inline std::string PercentCiText(double rate, double lower, double upper) {
 // 1e308 printed as "inf%", -5 as "-500%").
 inline double RateValue(const nlohmann::json& value, const std::string& name) {
   if (!value.is_number() || !(value.get<double>() >= 0 && value.get<double>() <= 1)) {
-    std::string text = value.dump();
-    if (text.size() > 40) text = text.substr(0, 40) + "...";
-    throw std::invalid_argument(name + " = " + text + " is not a rate in [0, 1]");
+    throw std::invalid_argument(name + " = " + core::ClipForMessage(value.dump(), 40) +
+                                " is not a rate in [0, 1]");
   }
   return value.get<double>();
 }
@@ -54,8 +55,9 @@ inline std::string PercentCiText(const nlohmann::json& metrics, const std::strin
   // A Wilson interval holds its rate ("100% [90, 10]" was printed: hostile input); 1e-9 for
   // its rounding (an upper bound of 0.9999999999999999 for a rate of 1).
   if (!(lower <= rate + 1e-9 && rate <= upper + 1e-9))
-    throw std::invalid_argument(key + "_ci95 = [" + ci.at(0).dump() + ", " + ci.at(1).dump() +
-                                "] does not hold " + key + " = " + metrics.at(key).dump());
+    throw std::invalid_argument(key + "_ci95 = " + core::ClipForMessage(ci.dump(), 60) +
+                                " does not hold " + key + " = " +
+                                core::ClipForMessage(metrics.at(key).dump(), 40));
   return PercentCiText(rate, lower, upper);
 }
 
