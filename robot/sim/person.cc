@@ -81,7 +81,6 @@ bool PersonOptions::IsValid(std::string* error) const {
   if (!(min_hold >= onset && timeout >= min_hold))
     return fail("need onset = " + core::NumberText(onset) + " <= min_hold = " +
                 core::NumberText(min_hold) + " <= timeout = " + core::NumberText(timeout));
-  if (!(cooldown >= 0)) return fail("cooldown = " + core::NumberText(cooldown) + " must be >= 0");
   if (!(push_force >= 0 && push_force <= 200))
     return fail("push_force = " + core::NumberText(push_force) + " N is outside [0, 200]");
   if (!(ramp > 0)) return fail("ramp = " + core::NumberText(ramp) + " must be > 0");
