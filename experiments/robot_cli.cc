@@ -89,7 +89,8 @@ void AddCollectCommand(CLI::App* robot) {
   collect
       ->add_option("--config", c->config,
                    "a `robot prepare` YAML whose `sim` section sets the scene (torso, steps, "
-                   "scene seed offset, grasp, sponge rule, the person); --steps overrides")
+                   "scene seed offset, grasp, sponge rule, the person, effort samples per "
+                   "step); --steps overrides")
       ->check(CLI::ExistingFile);
   collect->callback([c, steps] {
     if (c->person != "on" && c->person != "off")
@@ -100,11 +101,12 @@ void AddCollectCommand(CLI::App* robot) {
     o.trials = c->trials;
     o.first_seed = c->first_seed;
     o.person = c->person == "on";
-    std::string error;
-    if (!o.IsValid(&error)) throw std::invalid_argument("robot collect: " + error);
     SimCollectOptions so;
     if (!c->config.empty()) so = LoadPrepareConfig(c->config).sim;
     if (c->config.empty() || steps->count() > 0) so.steps = c->steps;
+    o.effort_samples = so.effort_samples;
+    std::string error;
+    if (!o.IsValid(&error)) throw std::invalid_argument("robot collect: " + error);
     const robot::washing::CollectSummary s =
         robot::washing::Collect(MakeSimTrialRunner(so), o, c->out, &std::cout);
     std::cout << "collected " << s.trials_run << " trials (" << s.trials_resumed

@@ -23,6 +23,12 @@ bool SimCollectOptions::IsValid(std::string* error) const {
     return false;
   }
   if (!robot::washing::ExplorationIsValid(explore_std, explore_correlation, error)) return false;
+  if (effort_samples < 1 || effort_samples > robot::washing::kMaxEffortSamples) {
+    if (error)
+      *error = "effort_samples = " + std::to_string(effort_samples) + " is outside [1, " +
+               std::to_string(robot::washing::kMaxEffortSamples) + "]";
+    return false;
+  }
   return sim.IsValid(error);
 }
 
@@ -56,6 +62,7 @@ robot::washing::TrialRunner MakeSimTrialRunner(const SimCollectOptions& options)
       ro.frames = 0;
       ro.explore_std = options.explore_std;
       ro.explore_correlation = options.explore_correlation;
+      ro.effort_samples = options.effort_samples;
       if (options.steps > 0) ro.steps = options.steps;
       rec = washing::RunRinse(robot, {robot.sink().spout, robot.sink().handle}, ro, hooks);
     } else {
@@ -65,6 +72,7 @@ robot::washing::TrialRunner MakeSimTrialRunner(const SimCollectOptions& options)
       sc.frames = 0;
       sc.explore_std = options.explore_std;
       sc.explore_correlation = options.explore_correlation;
+      sc.effort_samples = options.effort_samples;
       if (options.steps > 0) sc.steps = options.steps;
       sc.sponge_face = sim::SpongeGeometry{}.face();
       rec = washing::RunScrub(robot, sc, hooks);
@@ -87,6 +95,7 @@ robot::washing::TrialRunner MakeSimTrialRunner(const SimCollectOptions& options)
     r.position = x.middleCols(layout.u().begin, 14);
     r.command.resize(T, 14);
     for (int t = 0; t < T; ++t) r.command.row(t) = rec.commands[t].transpose();
+    r.sampled_effort = rec.sampled_effort;
     r.p_true.resize(T);
     for (int t = 0; t < T; ++t) r.p_true[t] = x(t, layout.p_index());
     const sim::SimMetrics m = robot.Metrics();

@@ -21,6 +21,9 @@ struct SimCollectOptions {
   // Exploration noise on the optimised arm's commands (RinseOptions::explore_std; 0: off).
   double explore_std = 0.0;
   double explore_correlation = 0.8;
+  // Efforts kept per step from the 100 Hz joint-state stream (RinseOptions::effort_samples;
+  // 1: only the step's own, the paper's 2 Hz). The sampled labeller needs K > 1.
+  int effort_samples = 1;
   bool IsValid(std::string* error) const;
 };
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "core/atomic_file.h"
@@ -33,6 +34,7 @@ washing::EffortTrace TraceOf(const washing::TrialRecord& r) {
   t.position = r.position;
   t.command = r.command;
   t.start_position = r.start_position;
+  t.sampled_effort = r.sampled_effort;
   return t;
 }
 
@@ -57,6 +59,8 @@ bool HeldOut(const washing::TrialRecord& r, const PrepareConfig& c) {
 struct Labelling {
   washing::RobustLabellerModel model;
   washing::LabelScores literal, robust, literal_other, robust_other;
+  // With a sampled rule: the same labeller on the step samples only (the 2 Hz rule).
+  std::optional<washing::LabelScores> step_rate, step_rate_other;
   std::vector<std::vector<int>> taught_labels;  // robust labels of every taught trial
 };
 
@@ -71,8 +75,13 @@ Labelling LabelPhase(const PrepareConfig& c, robot::WashPhase phase, const robot
   washing::RobustLabellerOptions options = c.robust;
   if (phase == robot::WashPhase::kScrub && c.scrub_release_steps >= 0)
     options.release_steps = c.scrub_release_steps;
+  if (phase == robot::WashPhase::kScrub && c.scrub_trim_after >= 0)
+    options.sample_rule.trim_after = c.scrub_trim_after;
+  if (phase == robot::WashPhase::kScrub && c.scrub_pad_before >= 0)
+    options.sample_rule.pad_before = c.scrub_pad_before;
   l.model = washing::CalibrateRobustLabeller(calibration, model, options);
-  auto grade = [&](const std::vector<washing::TrialRecord>& trials, washing::LabelScores* literal,
+  auto grade = [&](const washing::RobustLabellerModel& labeller,
+                   const std::vector<washing::TrialRecord>& trials, washing::LabelScores* literal,
                    washing::LabelScores* robust, std::vector<std::vector<int>>* keep) {
     std::vector<std::vector<int>> lit, rob, truth;
     for (const auto& r : trials) {
@@ -81,7 +90,7 @@ Labelling LabelPhase(const PrepareConfig& c, robot::WashPhase phase, const robot
       }
       const washing::EffortTrace t = TraceOf(r);
       lit.push_back(washing::LabelLiteral(t, c.literal));
-      rob.push_back(washing::LabelRobust(t, l.model, model).p);
+      rob.push_back(washing::LabelRobust(t, labeller, model).p);
       truth.push_back(TruthOf(r));
     }
     *literal = washing::GradeLabels(lit, truth);
@@ -93,8 +102,19 @@ Labelling LabelPhase(const PrepareConfig& c, robot::WashPhase phase, const robot
         if (washing::KeepForTraining(trials[i])) (*keep)[i] = rob[k++];
     }
   };
-  grade(taught, &l.literal, &l.robust, &l.taught_labels);
-  if (!other.empty()) grade(other, &l.literal_other, &l.robust_other, nullptr);
+  grade(l.model, taught, &l.literal, &l.robust, &l.taught_labels);
+  if (!other.empty()) grade(l.model, other, &l.literal_other, &l.robust_other, nullptr);
+  if (options.sample_rule.samples > 1) {
+    // What the samples add, on the very trials: the 2 Hz rule of the config (its
+    // release_steps / scrub_release_steps), calibrated on the same person-off trials.
+    washing::RobustLabellerOptions step_rate = options;
+    step_rate.sample_rule = {};
+    const washing::RobustLabellerModel at_2hz =
+        washing::CalibrateRobustLabeller(calibration, model, step_rate);
+    washing::LabelScores unused;
+    grade(at_2hz, taught, &unused, &l.step_rate.emplace(), nullptr);
+    if (!other.empty()) grade(at_2hz, other, &unused, &l.step_rate_other.emplace(), nullptr);
+  }
   return l;
 }
 
@@ -321,6 +341,13 @@ bool PrepareConfig::IsValid(std::string* error) const {
     m << "labeller.robust: " << sub;
   else if (scrub_release_steps < -1 || scrub_release_steps > 10)
     m << "labeller.robust.scrub_release_steps = " << scrub_release_steps << " is outside [-1, 10]";
+  else if (scrub_trim_after < -1 || scrub_trim_after > 1000)
+    m << "labeller.robust.scrub_trim_after = " << scrub_trim_after << " is outside [-1, 1000]";
+  else if (scrub_pad_before < -1 || scrub_pad_before > 1000)
+    m << "labeller.robust.scrub_pad_before = " << scrub_pad_before << " is outside [-1, 1000]";
+  else if (robust.sample_rule.samples > 1 && robust.sample_rule.samples != sim.effort_samples)
+    m << "labeller.robust.sample_rule.samples = " << robust.sample_rule.samples
+      << " needs as many efforts per step, but sim.effort_samples = " << sim.effort_samples;
   else if (!preprocessing.IsValid(&sub))
     m << "preprocessing: " << sub;
   else if (!training.IsValid(&sub))
@@ -374,6 +401,7 @@ nlohmann::json RunPrepare(const PrepareConfig& c, const std::string& out,
       o.trials = trials;
       o.first_seed = c.first_seed;
       o.person = person;
+      o.effort_samples = sim.effort_samples;
       washing::Collect(MakeSimTrialRunner(sim), o, dir + "/" + sub, &std::cout);
       return washing::LoadTrials(dir + "/" + sub);
     };
@@ -392,6 +420,7 @@ nlohmann::json RunPrepare(const PrepareConfig& c, const std::string& out,
         o.trials = c.other_person_trials;
         o.first_seed = c.first_seed + 500;
         o.person = true;
+        o.effort_samples = so.effort_samples;
         washing::Collect(MakeSimTrialRunner(so), o, dir + "/other_person", &std::cout);
         return washing::LoadTrials(dir + "/other_person");
       }();
@@ -428,6 +457,15 @@ nlohmann::json RunPrepare(const PrepareConfig& c, const std::string& out,
                        {"calibration_trials", l.model.calibration_traces},
                        {"on_threshold_sigma", l.model.on_threshold},
                        {"off_threshold_sigma", l.model.off_threshold}};
+    if (l.step_rate) labelling[name]["robust_2hz"] = ScoresJson(*l.step_rate);
+    if (l.step_rate_other)
+      labelling[name]["robust_2hz_other_person"] = ScoresJson(*l.step_rate_other);
+    if (l.model.sample_rule.samples > 1) {  // absent: the 2 Hz rule (every earlier result)
+      const washing::SampleRule& r = l.model.sample_rule;
+      labelling[name]["sample_rule"] = {{"samples", r.samples},     {"min_run", r.min_run},
+                                        {"max_gap", r.max_gap},     {"pad_before", r.pad_before},
+                                        {"pad_after", r.pad_after}, {"trim_after", r.trim_after}};
+    }
     data[name] = {{"objects", ObjectRows(phase, uncorrected, taught, l.taught_labels)},
                   {"trials_taught", taught.size()},
                   {"trials_discarded", discarded},

@@ -37,6 +37,13 @@ struct PrepareConfig {
   // extension labels one step past every push (measured: 694 of the 730 false positive
   // steps of the 90 taught scrubs, 2026-12-17).
   int scrub_release_steps = -1;
+  // The same for the sampled rule: the scrub's sample_rule.pad_before and trim_after (-1: the
+  // shared ones). A scrub hold both shows later (the onset ramp pulls against the sponge's
+  // contact, which the closed-chain channel partly cancels) and ends in the arm springing
+  // back from its deflection when the robot lifts, which outlasts the hand; a rinse hold
+  // does neither (chosen on paper.yaml's data: checks/sampled_labeller.yaml).
+  int scrub_pad_before = -1;
+  int scrub_trim_after = -1;
   robot::washing::EpisodeU episode_u = robot::washing::EpisodeU::kCommand;  // ToEpisode's u
   robot::washing::PreprocessConfig preprocessing;
   core::TrainerOptions training;

@@ -150,6 +150,7 @@ void BindPrepare(V& v, PrepareConfig& c) {
     s("scene_seed_offset", c.sim.scene_seed_offset);
     s("explore_std", c.sim.explore_std);  // collection only: noise on the commands
     s("explore_correlation", c.sim.explore_correlation);
+    s("effort_samples", c.sim.effort_samples);  // efforts per step kept from the stream
     s.Child("grasp", [&](auto& g) { BindGrasp(g, c.sim.sim.grasp); });
     s("sponge_over", c.sim.sim.sponge_over);
     s.Child("person", [&](auto& g) { BindPerson(g, c.sim.sim.person); });  // the teacher
@@ -188,6 +189,16 @@ void BindPrepare(V& v, PrepareConfig& c) {
       s("max_gap", r.max_gap);
       s("release_steps", r.release_steps);
       s("scrub_release_steps", c.scrub_release_steps);
+      s("scrub_pad_before", c.scrub_pad_before);
+      s("scrub_trim_after", c.scrub_trim_after);
+      s.Child("sample_rule", [&](auto& q) {  // samples inside the step (labeller.h)
+        q("samples", r.sample_rule.samples);
+        q("min_run", r.sample_rule.min_run);
+        q("max_gap", r.sample_rule.max_gap);
+        q("pad_before", r.sample_rule.pad_before);
+        q("pad_after", r.sample_rule.pad_after);
+        q("trim_after", r.sample_rule.trim_after);
+      });
     });
   });
   v.Child("preprocessing", [&](auto& s) { BindPreprocess(s, c.preprocessing); });

@@ -20,6 +20,20 @@ std::string Pct(const nlohmann::json& j, const char* key) {
   return FixedText(100.0 * j[key].get<double>(), 0) + "%";
 }
 
+// ", 10 effort samples per step (runs >= 4 samples, gaps <= 2 closed, padded 1 before and 1
+// after)" for the sampled rule, empty for the 2 Hz one.
+std::string SampleRuleText(const nlohmann::json& phase) {
+  if (!phase.contains("sample_rule")) return "";
+  const nlohmann::json& r = phase["sample_rule"];
+  std::ostringstream o;
+  o << ", " << r.value("samples", 1)
+    << " effort samples per step (runs >= " << r.value("min_run", 0)
+    << " samples, gaps <= " << r.value("max_gap", 0) << " closed, trimmed by "
+    << r.value("trim_after", 0) << " at the end, padded " << r.value("pad_before", 0)
+    << " before and " << r.value("pad_after", 0) << " after)";
+  return o.str();
+}
+
 std::string RunLine(const nlohmann::json& run) {
   std::ostringstream o;
   o << "git " << run.value("git", std::string("?")) << ", seed " << run.value("seed", 0)
@@ -45,6 +59,15 @@ std::string F1Interval(const nlohmann::json& scores) {
          FixedText(scores["f1_ci95"][1].get<double>(), 3) + "]";
 }
 
+// The rows of the labelling tables: labelling.json key, labeller, person.
+constexpr std::tuple<const char*, const char*, const char*> kLabellerRows[] = {
+    {"robust", "robust", "default"},
+    {"robust_other_person", "robust", "other"},
+    {"robust_2hz", "robust (2 Hz rule)", "default"},
+    {"robust_2hz_other_person", "robust (2 Hz rule)", "other"},
+    {"literal", "literal", "default"},
+    {"literal_other_person", "literal", "other"}};
+
 std::string LabellingMarkdown(const nlohmann::json& l) {
   std::ostringstream o;
   o << "# Labelling p from the torques, graded against the simulator's ground truth\n\n"
@@ -54,18 +77,17 @@ std::string LabellingMarkdown(const nlohmann::json& l) {
        "labeller (calibrated on the uncorrected, person-off trials of the same phase). "
        "\"Other person\": trials of a person configured differently (the config's "
        "other_person: the rules' thresholds and reaction times, and the hold where it is set) "
-       "in other scenes, labelled with the same calibration. F1's 95% interval: a bootstrap "
-       "over the trials (each resampled whole), 1000 draws.\n\n"
+       "in other scenes, labelled with the same calibration. With effort samples inside the "
+       "step (the robust labeller's sample rule), \"robust (2 Hz rule)\" is the same labeller "
+       "calibrated and run on the step samples only, on the same trials. F1's 95% interval: "
+       "a bootstrap over the trials (each resampled whole), 1000 draws.\n\n"
     << "| phase | labeller | person | steps | precision | recall | F1 | pushes detected |\n"
     << "|---|---|---|---|---|---|---|---|\n";
   for (const char* phase : {"rinse", "scrub"}) {
     if (!l.contains(phase)) continue;
     const nlohmann::json& p = l[phase];
-    for (const auto& [key, who, person] :
-         {std::tuple{"robust", "robust", "default"},
-          std::tuple{"robust_other_person", "robust", "other"},
-          std::tuple{"literal", "literal", "default"},
-          std::tuple{"literal_other_person", "literal", "other"}}) {
+    for (const auto& [key, who, person] : kLabellerRows) {
+      if (!l[phase].contains(key)) continue;  // the 2 Hz rows: only beside a sampled rule
       const nlohmann::json& s = p[key];
       o << "| " << phase << " | " << who << " | " << person << " | " << s.value("steps", 0) << " | "
         << Num(s, "precision", 3) << " | " << Num(s, "recall", 3) << " | " << Num(s, "f1", 3)
@@ -85,11 +107,8 @@ std::string LabellingMarkdown(const nlohmann::json& l) {
     << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const char* phase : {"rinse", "scrub"}) {
     if (!l.contains(phase)) continue;
-    for (const auto& [key, who, person] :
-         {std::tuple{"robust", "robust", "default"},
-          std::tuple{"robust_other_person", "robust", "other"},
-          std::tuple{"literal", "literal", "default"},
-          std::tuple{"literal_other_person", "literal", "other"}}) {
+    for (const auto& [key, who, person] : kLabellerRows) {
+      if (!l[phase].contains(key)) continue;  // the 2 Hz rows: only beside a sampled rule
       const nlohmann::json& s = l[phase][key];
       if (!s.contains("fn_first")) continue;  // written before the breakdown existed
       const long long first = s.value("fn_first", 0LL), last = s.value("fn_last", 0LL);
@@ -109,7 +128,8 @@ std::string LabellingMarkdown(const nlohmann::json& l) {
     if (l.contains(phase))
       o << phase << " on " << Num(l[phase], "on_threshold_sigma", 2) << " / off "
         << Num(l[phase], "off_threshold_sigma", 2) << " from "
-        << l[phase].value("calibration_trials", 0) << " person-off trials; ";
+        << l[phase].value("calibration_trials", 0) << " person-off trials"
+        << SampleRuleText(l[phase]) << "; ";
   o << "\n\nRun: " << RunLine(l.value("run", nlohmann::json::object())) << "\n";
   return o.str();
 }

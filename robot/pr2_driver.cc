@@ -1,5 +1,6 @@
 #include "robot/pr2_driver.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -71,21 +72,57 @@ Pr2Driver::Pr2Driver(const Pr2Model& model, const DriverOptions& options)
   if (!options.IsValid(&error)) throw std::invalid_argument("DriverOptions: " + error);
 }
 
+namespace {
+// "position of r_elbow_flex_joint" when a value of `s` is not finite, else empty.
+std::string NonFiniteField(const JointState& s) {
+  const char* field = nullptr;
+  int j = -1;
+  if ((j = FirstNonFinite(s.position)) >= 0)
+    field = "position";
+  else if ((j = FirstNonFinite(s.velocity)) >= 0)
+    field = "velocity";
+  else if ((j = FirstNonFinite(s.effort)) >= 0)
+    field = "effort";
+  return field ? std::string(field) + " of " + StateJointName(j) : std::string();
+}
+}  // namespace
+
+std::vector<JointState> Pr2Driver::JointStatesSince(double since) {
+  const JointState s = LatestJointState();
+  if (s.stamp >= 0 && s.stamp > since) return {s};
+  return {};
+}
+
+bool Pr2Driver::ReadJointStatesSince(double since, std::vector<JointState>* states,
+                                     std::string* error) {
+  states->clear();
+  const double now = Now();
+  for (const JointState& s : JointStatesSince(since)) {
+    const std::string bad = std::isnan(s.stamp) ? std::string("stamp") : NonFiniteField(s);
+    if (bad.empty() && (s.stamp < 0 || !(s.stamp > since) || s.stamp > now + 1e-9))
+      continue;  // never received, or outside (since, now]
+    if (!bad.empty()) {
+      ++counts_.reads_refused;
+      if (error)
+        *error = "joint state at " + core::NumberText(s.stamp) + " s: " + bad + " is not finite";
+      states->clear();
+      return false;
+    }
+    states->push_back(s);
+  }
+  std::stable_sort(states->begin(), states->end(),
+                   [](const JointState& a, const JointState& b) { return a.stamp < b.stamp; });
+  return true;
+}
+
 bool Pr2Driver::ReadJointState(JointState* state, std::string* error) {
   const JointState s = LatestJointState();
   std::string why;
   bool ok = CheckStamp("joint state", s.stamp, Now(), options_.state_timeout, &why);
   if (ok) {
-    const char* field = nullptr;
-    int j = -1;
-    if ((j = FirstNonFinite(s.position)) >= 0)
-      field = "position";
-    else if ((j = FirstNonFinite(s.velocity)) >= 0)
-      field = "velocity";
-    else if ((j = FirstNonFinite(s.effort)) >= 0)
-      field = "effort";
-    if (field) {
-      why = std::string("joint state ") + field + " of " + StateJointName(j) + " is not finite";
+    const std::string bad = NonFiniteField(s);
+    if (!bad.empty()) {
+      why = "joint state " + bad + " is not finite";
       ok = false;
     }
   }

@@ -48,6 +48,9 @@ namespace assistopt::robot {
 
 using JointVector = Eigen::Matrix<double, kNumArmJoints, 1>;  // right 0..6, left 7..13
 
+// How many /joint_states a backend with a history keeps (4 s at 100 Hz).
+inline constexpr int kJointStateHistory = 400;
+
 // The 14 arm joints of /joint_states, picked out by name.
 struct JointState {
   JointVector position = JointVector::Zero();  // rad
@@ -133,6 +136,15 @@ class Pr2Driver {
   // Latest joint state; false (and a message) when none arrived, it is older than
   // state_timeout on the driver clock, or a value is not finite.
   bool ReadJointState(JointState* state, std::string* error = nullptr);
+  // Every joint state received after `since` (driver clock, exclusive) and not after
+  // Now(), oldest first: the ~100 Hz /joint_states stream between two 2 Hz steps, as far
+  // back as the backend keeps it (SimPr2 and RosPr2Driver: kJointStateHistory states, the
+  // last 4 s; a backend without a history gives the latest state when it is newer). The
+  // labeller reads it to date a push inside a step (robot/washing/labeller.h). False, with
+  // the state's stamp and field, when one of them is not finite (none is dropped silently);
+  // a window with no state is not an error (empty).
+  bool ReadJointStatesSince(double since, std::vector<JointState>* states,
+                            std::string* error = nullptr);
   // Joint-position command for one arm, reached over `duration` seconds (a 2 Hz stream
   // sends one every 0.5 s; a new one replaces the rest of the old one). Checked and
   // clamped as in the contract above; a refusal sends nothing and never throws.
@@ -154,6 +166,8 @@ class Pr2Driver {
   // Backend hooks, called only by the public wrappers above. `error` is never null;
   // a false return must say why there.
   virtual JointState LatestJointState() = 0;
+  // The states of ReadJointStatesSince, unchecked; the default has no history.
+  virtual std::vector<JointState> JointStatesSince(double since);
   // Gets a target that passed every check; returns false when the backend could not
   // or would not send it.
   virtual bool SendArmCommand(Arm arm, const ArmVector& target, double duration,

@@ -10,6 +10,7 @@
 #include <trajectory_msgs/JointTrajectory.h>
 
 #include <condition_variable>
+#include <deque>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -56,6 +57,7 @@ struct RosPr2Driver::Impl {
   std::condition_variable changed;
   JointStatePicker picker;
   JointState state;
+  std::deque<JointState> history;  // the last kJointStateHistory states taken
   RosDriverStats stats;
   ObjectBox box;  // stamp: receipt of the pose
   bool have_size = false;
@@ -74,6 +76,8 @@ struct RosPr2Driver::Impl {
     if (picker.Pick(m->name, m->position, m->velocity, m->effort, &s, &error)) {
       s.stamp = now;
       state = s;
+      history.push_back(s);
+      if (history.size() > static_cast<size_t>(kJointStateHistory)) history.pop_front();
       ++stats.states_received;
     } else {
       ++stats.states_rejected;
@@ -235,6 +239,15 @@ JointState RosPr2Driver::LatestJointState() {
     s.Stop(s.config.topics.joint_states + " is stale (" + core::NumberText(age) +
            " s old, timeout " + core::NumberText(s.config.state_timeout) + " s)");
   return s.state;
+}
+
+std::vector<JointState> RosPr2Driver::JointStatesSince(double since) {
+  Impl& s = *impl_;
+  std::lock_guard<std::mutex> lock(s.mutex);
+  std::vector<JointState> out;
+  for (const JointState& j : s.history)
+    if (j.stamp > since) out.push_back(j);
+  return out;
 }
 
 bool RosPr2Driver::SendArmCommand(Arm arm, const ArmVector& target, double duration,

@@ -78,6 +78,8 @@ class RosPr2Driver final : public Pr2Driver {
 
  protected:
   JointState LatestJointState() override;
+  // The last kJointStateHistory /joint_states taken (stamped at receipt).
+  std::vector<JointState> JointStatesSince(double since) override;
   bool SendArmCommand(Arm arm, const ArmVector& target, double duration,
                       std::string* error) override;
   void OnCommandRefused(Arm arm, const std::string& reason) override;

@@ -211,6 +211,7 @@ struct SimPr2::Impl {
   double force_sum = 0, felt_force = 0;
   // State publishing.
   JointState published;
+  std::deque<JointState> history;  // the last kJointStateHistory published states
   double next_publish = 0;
   double next_person = 0;
   long long steps = 0;
@@ -644,6 +645,8 @@ struct SimPr2::Impl {
       }
     }
     published.stamp = d->time;
+    history.push_back(published);
+    if (history.size() > static_cast<size_t>(kJointStateHistory)) history.pop_front();
   }
 
   void RecordDishPose() {
@@ -902,6 +905,13 @@ void SimPr2::Wait(double seconds) {
 void SimPr2::Step() { impl_->StepOnce(); }
 
 JointState SimPr2::LatestJointState() { return impl_->published; }
+
+std::vector<JointState> SimPr2::JointStatesSince(double since) {
+  std::vector<JointState> out;
+  for (const JointState& s : impl_->history)
+    if (s.stamp > since) out.push_back(s);
+  return out;
+}
 
 bool SimPr2::SendArmCommand(Arm arm, const ArmVector& target, double duration, std::string*) {
   Impl& s = *impl_;

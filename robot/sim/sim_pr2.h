@@ -216,6 +216,8 @@ class SimPr2 final : public Pr2Driver {
 
  protected:
   JointState LatestJointState() override;
+  // The published states of the last kJointStateHistory periods.
+  std::vector<JointState> JointStatesSince(double since) override;
   bool SendArmCommand(Arm arm, const ArmVector& target, double duration,
                       std::string* error) override;
   // The dish's box as recognised from the head camera: the pose at Now() - box_latency

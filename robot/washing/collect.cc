@@ -68,7 +68,55 @@ double ParseCell(const std::string& cell, const std::string& where) {
   return v;
 }
 
+// The header of effort_samples.csv for K samples per step: e<i>_<j>, i = 1..K, j = 0..13.
+std::vector<std::string> SampleHeader(int samples) {
+  std::vector<std::string> h;
+  for (int i = 1; i <= samples; ++i)
+    for (int j = 0; j < kArmJoints; ++j)
+      h.push_back("e" + std::to_string(i) + "_" + std::to_string(j));
+  return h;
+}
+
+// A comma-separated table: its header's cells in *header, one row of finite numbers per
+// non-empty line, each as long as the header; errors name the file, line and cell.
+std::vector<std::vector<double>> ReadTable(const std::string& path,
+                                           std::vector<std::string>* header) {
+  const std::string text = ReadSmallFile(path);
+  std::istringstream in(text);
+  std::string line;
+  if (!std::getline(in, line)) throw std::runtime_error(path + ": empty file");
+  header->clear();
+  {
+    std::stringstream ls(line);
+    std::string c;
+    while (std::getline(ls, c, ',')) header->push_back(c);
+  }
+  std::vector<std::vector<double>> rows;
+  int line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty()) continue;
+    std::vector<double> row;
+    std::stringstream ls(line);
+    std::string c;
+    while (std::getline(ls, c, ',')) {
+      row.push_back(ParseCell(
+          c, path + ":" + std::to_string(line_no) + ":" + std::to_string(row.size() + 1)));
+    }
+    if (row.size() != header->size())
+      throw std::runtime_error(path + ":" + std::to_string(line_no) + ": " +
+                               std::to_string(row.size()) + " cells, header has " +
+                               std::to_string(header->size()));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
 }  // namespace
+
+int TrialRecord::effort_samples() const {
+  return sampled_effort.size() == 0 ? 1 : static_cast<int>(sampled_effort.cols() / kArmJoints);
+}
 
 bool IsTrialOutcome(const std::string& outcome) {
   return std::find(std::begin(kTrialOutcomes), std::end(kTrialOutcomes), outcome) !=
@@ -97,6 +145,21 @@ void TrialRecord::Validate() const {
   check(box, kBoxNumbers, "box");
   check(position, kArmJoints, "position");
   check(command, kArmJoints, "command");
+  if (sampled_effort.size() != 0) {
+    const Eigen::Index k = sampled_effort.cols() / kArmJoints;
+    if (sampled_effort.cols() % kArmJoints != 0 || k < 2 || k > 50)
+      throw std::invalid_argument("trial " + object + ": sampled_effort has " +
+                                  std::to_string(sampled_effort.cols()) +
+                                  " columns, expected 14 K with K in [2, 50]");
+    check(sampled_effort, static_cast<int>(sampled_effort.cols()), "sampled_effort");
+    // Sample K is the step's own state (RecordSamples): a file from another trial differs.
+    for (int t = 0; t < T; ++t)
+      for (int j = 0; j < kArmJoints; ++j)
+        if (sampled_effort(t, (k - 1) * kArmJoints + j) != effort(t, j))
+          throw std::invalid_argument(
+              "trial " + object + ": sampled_effort's last sample of step " + std::to_string(t) +
+              " is not the step's effort (joint " + std::to_string(j) + ")");
+  }
   if (!p_true.empty() && static_cast<int>(p_true.size()) != T)
     throw std::invalid_argument("trial " + object + ": p_true has " +
                                 std::to_string(p_true.size()) + " values, expected " +
@@ -121,8 +184,9 @@ void TrialRecord::Validate() const {
   // Far beyond anything a PR2 reports (efforts of tens of N m, angles of a few rad, a box in
   // metres), below what overflows later ("invalid scale inf" in the normaliser, naming no file).
   constexpr double kMaxMagnitude = 1e6;
-  for (const auto& [m, name] : {std::pair{&effort, "effort"}, std::pair{&box, "box"},
-                                std::pair{&position, "position"}, std::pair{&command, "command"}})
+  for (const auto& [m, name] :
+       {std::pair{&effort, "effort"}, std::pair{&box, "box"}, std::pair{&position, "position"},
+        std::pair{&command, "command"}, std::pair{&sampled_effort, "sampled_effort"}})
     if (m->size() > 0 && m->cwiseAbs().maxCoeff() > kMaxMagnitude)
       throw std::invalid_argument("trial " + object + ": " + name + " has a value beyond 1e6");
   for (const auto& [v, name] :
@@ -158,6 +222,18 @@ void SaveTrial(const TrialRecord& r, const std::string& dir) {
     csv += "\n";
   }
   core::WriteFileAtomically(dir + "/trial.csv", csv);
+  if (r.effort_samples() > 1) {
+    std::string samples;
+    const auto h = SampleHeader(r.effort_samples());
+    for (size_t j = 0; j < h.size(); ++j) samples.append(j ? "," : "").append(h[j]);
+    samples += "\n";
+    for (int t = 0; t < r.length(); ++t) {
+      for (Eigen::Index j = 0; j < r.sampled_effort.cols(); ++j)
+        samples.append(j ? "," : "").append(Format(r.sampled_effort(t, j)));
+      samples += "\n";
+    }
+    core::WriteFileAtomically(dir + "/effort_samples.csv", samples);
+  }
   nlohmann::json j = {{"format", "assistopt-washing-trial"},
                       {"version", 1},
                       {"phase", ToString(r.phase)},
@@ -171,6 +247,7 @@ void SaveTrial(const TrialRecord& r, const std::string& dir) {
                       {"start_position", AsVector(r.start_position)},
                       {"start_effort", AsVector(r.start_effort)},
                       {"start_box", AsVector(r.start_box)}};
+  if (r.effort_samples() > 1) j["effort_samples"] = r.effort_samples();
   core::WriteFileAtomically(dir + "/trial.json", j.dump(2) + "\n");
 }
 
@@ -184,6 +261,7 @@ TrialRecord LoadTrial(const std::string& dir) {
   TrialRecord r;
   nlohmann::json j;
   long long steps = 0;
+  int samples = 1;  // effort samples per step (trial.json "effort_samples", absent: 1)
   try {
     j = core::ParseStrictJson(ReadSmallFile(json_path));  // no repeated key, no NUL byte
     if (j.at("format").get<std::string>() != "assistopt-washing-trial")
@@ -213,44 +291,25 @@ TrialRecord LoadTrial(const std::string& dir) {
     r.start_position = vector("start_position");
     r.start_effort = vector("start_effort");  // absent in trials recorded before the fix
     r.start_box = vector("start_box");
+    if (j.contains("effort_samples")) {
+      const long long k = whole("effort_samples").get<long long>();
+      if (k < 2 || k > 50)
+        throw std::runtime_error("field 'effort_samples' = " + std::to_string(k) +
+                                 " is outside [2, 50]");
+      samples = static_cast<int>(k);
+    }
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(json_path + ": " + e.what());
   } catch (const std::exception& e) {  // nlohmann's parse, type and out-of-range errors
     throw std::runtime_error(json_path + ": " + e.what());
   }
-  const std::string text = ReadSmallFile(csv_path);
-  std::istringstream in(text);
-  std::string line;
-  if (!std::getline(in, line)) throw std::runtime_error(csv_path + ": empty file");
   std::vector<std::string> cols;
-  {
-    std::stringstream ls(line);
-    std::string c;
-    while (std::getline(ls, c, ',')) cols.push_back(c);
-  }
+  const std::vector<std::vector<double>> rows = ReadTable(csv_path, &cols);
   const bool truth = cols == Header(true);
   if (!truth && cols != Header(false))
     throw std::runtime_error(csv_path +
                              ": header is not the trial header (time, effort_0.., box_0.., "
                              "position_0.., command_0.. [, p_true])");
-  std::vector<std::vector<double>> rows;
-  int line_no = 1;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty()) continue;
-    std::vector<double> row;
-    std::stringstream ls(line);
-    std::string c;
-    while (std::getline(ls, c, ',')) {
-      row.push_back(ParseCell(
-          c, csv_path + ":" + std::to_string(line_no) + ":" + std::to_string(row.size() + 1)));
-    }
-    if (row.size() != cols.size())
-      throw std::runtime_error(csv_path + ":" + std::to_string(line_no) + ": " +
-                               std::to_string(row.size()) + " cells, header has " +
-                               std::to_string(cols.size()));
-    rows.push_back(std::move(row));
-  }
   const int T = static_cast<int>(rows.size());
   if (steps != T)
     throw std::runtime_error(csv_path + ": " + std::to_string(T) + " rows, trial.json says " +
@@ -267,6 +326,22 @@ TrialRecord LoadTrial(const std::string& dir) {
     for (Eigen::MatrixXd* m : {&r.effort, &r.box, &r.position, &r.command})
       for (Eigen::Index k = 0; k < m->cols(); ++k) (*m)(t, k) = rows[t][c++];
     if (truth) r.p_true[t] = rows[t][c];
+  }
+  if (samples > 1) {
+    const std::string samples_path = dir + "/effort_samples.csv";
+    std::vector<std::string> header;
+    const std::vector<std::vector<double>> sampled = ReadTable(samples_path, &header);
+    if (header != SampleHeader(samples))
+      throw std::runtime_error(samples_path + ": header is not e1_0 .. e" +
+                               std::to_string(samples) + "_13 (trial.json: effort_samples " +
+                               std::to_string(samples) + ")");
+    if (static_cast<int>(sampled.size()) != T)
+      throw std::runtime_error(samples_path + ": " + std::to_string(sampled.size()) +
+                               " rows, trial.csv has " + std::to_string(T));
+    r.sampled_effort.resize(T, kArmJoints * samples);
+    for (int t = 0; t < T; ++t)
+      for (Eigen::Index c = 0; c < r.sampled_effort.cols(); ++c)
+        r.sampled_effort(t, c) = sampled[t][c];
   }
   try {
     r.Validate();
@@ -334,6 +409,8 @@ bool CollectOptions::IsValid(std::string* error) const {
     m = "trials = " + std::to_string(trials) + " is outside [1, 999]";
   else if (first_seed > (1ull << 53))
     m = "first_seed = " + std::to_string(first_seed) + " is above 2^53";
+  else if (effort_samples < 1 || effort_samples > 50)
+    m = "effort_samples = " + std::to_string(effort_samples) + " is outside [1, 50]";
   for (const std::string& o : objects)
     if (m.empty() && (o.empty() || o.find_first_of("/\\ ,") != std::string::npos))
       m = "object name '" + o + "' is empty or not a plain name";
@@ -363,10 +440,11 @@ CollectSummary Collect(const TrialRunner& runner, const CollectOptions& o, const
       if (TrialDone(trial_dir)) {
         const TrialRecord done = LoadTrial(trial_dir);  // a corrupt one is an error, not redone
         if (done.phase != o.phase || done.person != o.person || done.object != object ||
-            done.seed != TrialSeed(o.first_seed, k)) {
+            done.seed != TrialSeed(o.first_seed, k) || done.effort_samples() != o.effort_samples) {
           throw std::runtime_error(trial_dir + ": holds a trial of another collection (phase " +
                                    ToString(done.phase) + ", seed " + std::to_string(done.seed) +
-                                   "); use a new folder");
+                                   ", " + std::to_string(done.effort_samples()) +
+                                   " effort samples per step); use a new folder");
         }
         ++s.trials_resumed;
         if (done.outcome == "dropped") ++s.trials_dropped;

@@ -8,8 +8,11 @@
 // On disk, one folder per trial, written so an interrupted collection resumes:
 //   DIR/<object>_t<trial>/trial.csv    time, 14 efforts, 10 box numbers, 14 angles,
 //                                      14 commanded targets [, p_true] per 2 Hz step
+//   DIR/<object>_t<trial>/effort_samples.csv   only when K = effort_samples > 1: per step the
+//                                      14 efforts at each of K instants of its period
 //   DIR/<object>_t<trial>/trial.json   phase, object, trial, seed, person, outcome,
-//                                      metrics; written last: its presence = trial done
+//                                      metrics [, effort_samples]; written last: its
+//                                      presence = trial done
 #pragma once
 
 #include <Eigen/Core>
@@ -31,21 +34,25 @@ struct TrialRecord {
   WashPhase phase = WashPhase::kRinse;
   std::string object;
   int trial = 0;
-  unsigned long long seed = 0;            // the trial's trajectory seed (see TrialSeed)
-  bool person = true;                     // whether the person was there to correct
-  std::vector<double> time;               // s, driver clock of each step
-  Eigen::MatrixXd effort;                 // T x 14, N m (measured /joint_states effort)
-  Eigen::MatrixXd box;                    // T x 10, object box (ObjectBox::ToArray order)
-  Eigen::MatrixXd position;               // T x 14, rad (measured angles = u)
-  Eigen::MatrixXd command;                // T x 14, rad (target sent at this step)
-  Eigen::VectorXd start_position;         // 14 measured angles before the first command (or empty)
-  Eigen::VectorXd start_effort;           // 14 efforts before the first command (or empty)
-  Eigen::VectorXd start_box;              // 10 box numbers before the first command (or empty)
+  unsigned long long seed = 0;     // the trial's trajectory seed (see TrialSeed)
+  bool person = true;              // whether the person was there to correct
+  std::vector<double> time;        // s, driver clock of each step
+  Eigen::MatrixXd effort;          // T x 14, N m (measured /joint_states effort)
+  Eigen::MatrixXd box;             // T x 10, object box (ObjectBox::ToArray order)
+  Eigen::MatrixXd position;        // T x 14, rad (measured angles = u)
+  Eigen::MatrixXd command;         // T x 14, rad (target sent at this step)
+  Eigen::VectorXd start_position;  // 14 measured angles before the first command (or empty)
+  Eigen::VectorXd start_effort;    // 14 efforts before the first command (or empty)
+  Eigen::VectorXd start_box;       // 10 box numbers before the first command (or empty)
+  // T x 14 K: K efforts per step from the joint-state stream (EpisodeRecord::sampled_effort,
+  // the last equal to `effort`); empty: one per step (RinseOptions::effort_samples = 1).
+  Eigen::MatrixXd sampled_effort;
   std::vector<double> p_true;             // T ground-truth assistance (simulator only; else empty)
   std::string outcome;                    // one of kTrialOutcomes (the runner's judgement)
   std::map<std::string, double> metrics;  // task metrics (splash, coverage, dirt_left, ...)
 
   int length() const { return static_cast<int>(time.size()); }
+  int effort_samples() const;  // K of sampled_effort, 1 when it is empty
   // Throws std::invalid_argument naming the field when sizes disagree, a value is not finite
   // (p_true outside [0, 1] included) or the outcome is not one of kTrialOutcomes.
   void Validate() const;
@@ -97,6 +104,9 @@ struct CollectOptions {
   int trials = 10;                    // per object (paper C_obj^train = 10)
   unsigned long long first_seed = 1;  // trial k uses TrialSeed(first_seed, k)
   bool person = true;
+  // Efforts per step the runner keeps (TrialRecord::effort_samples): a folder resumed with
+  // another count holds another collection.
+  int effort_samples = 1;
   bool IsValid(std::string* error) const;
 };
 

@@ -286,9 +286,31 @@ Eigen::VectorXd RidgeFit(const Eigen::MatrixXd& a, const Eigen::VectorXd& y, dou
 
 }  // namespace
 
+int EffortTrace::samples() const {
+  return sampled_effort.size() == 0 ? 1 : static_cast<int>(sampled_effort.cols() / kNumArmJoints);
+}
+
+Eigen::MatrixXd EffortTrace::EffortAt(int i) const {
+  if (i < 1 || i > samples())
+    throw std::invalid_argument("EffortTrace::EffortAt(" + std::to_string(i) + "): the trace has " +
+                                std::to_string(samples()) + " samples per step");
+  if (i == samples()) return effort;
+  return sampled_effort.middleCols((i - 1) * kNumArmJoints, kNumArmJoints);
+}
+
 void ValidateTrace(const EffortTrace& trace, const std::string& what) {
   const int n = static_cast<int>(trace.time.size());
   CheckMatrix(trace.effort, what + ".effort", n);
+  if (trace.sampled_effort.size() != 0) {
+    const Eigen::Index cols = trace.sampled_effort.cols();
+    if (trace.sampled_effort.rows() != n || cols % kNumArmJoints != 0 || cols / kNumArmJoints < 2 ||
+        cols / kNumArmJoints > 50)
+      throw std::invalid_argument(
+          what + ".sampled_effort is " + std::to_string(trace.sampled_effort.rows()) + " x " +
+          std::to_string(cols) + ", expected " + std::to_string(n) + " x 14 K with K in [2, 50]");
+    if (!trace.sampled_effort.allFinite())
+      throw std::invalid_argument(what + ".sampled_effort has a non-finite value");
+  }
   CheckMatrix(trace.position, what + ".position", n);
   CheckMatrix(trace.command, what + ".command", n);
   if (trace.start_position.size() != 0 && trace.start_position.size() != kNumArmJoints)
@@ -418,6 +440,26 @@ bool ChannelsValid(bool joint_channel, const ForceChannelOptions& force, double 
 }
 }  // namespace
 
+bool SampleRule::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (samples < 1 || samples > 50)
+    return fail("sample_rule.samples = " + std::to_string(samples) + " is outside [1, 50]");
+  const std::pair<const char*, int> counts[] = {{"min_run", min_run},
+                                                {"max_gap", max_gap},
+                                                {"pad_before", pad_before},
+                                                {"pad_after", pad_after},
+                                                {"trim_after", trim_after}};
+  for (const auto& [name, v] : counts)
+    if (v < 0 || v > 1000)
+      return fail("sample_rule." + std::string(name) + " = " + std::to_string(v) +
+                  " is outside [0, 1000]");
+  if (min_run < 1) return fail("sample_rule.min_run must be >= 1");
+  return true;
+}
+
 bool RobustLabellerOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& m) {
     if (error) *error = m;
@@ -449,7 +491,7 @@ bool RobustLabellerOptions::IsValid(std::string* error) const {
     return fail("max_gap = " + std::to_string(max_gap) + " must lie in [0, 1000]");
   if (release_steps < 0)
     return fail("release_steps = " + std::to_string(release_steps) + " must be >= 0");
-  return true;
+  return sample_rule.IsValid(error);
 }
 
 bool RobustLabellerModel::IsValid(std::string* error) const {
@@ -494,26 +536,139 @@ bool RobustLabellerModel::IsValid(std::string* error) const {
   if (min_steps < 1 || max_gap < 0 || release_steps < 0)
     return fail("min_steps >= 1, max_gap >= 0 and release_steps >= 0 required");
   if (!std::isfinite(torso_lift)) return fail("torso_lift is not finite");
+  if (!sample_rule.IsValid(&sub)) return fail(sub);
+  const size_t extra = static_cast<size_t>(sample_rule.samples - 1);
+  if (sample_weights.size() != extra || sample_sigma.size() != extra ||
+      sample_force_weights.size() != (force.enabled ? extra : 0) ||
+      sample_force_sigma.size() != (force.enabled ? extra : 0))
+    return fail("the per-sample weights and sigmas are not one per sample 1.." +
+                std::to_string(sample_rule.samples - 1));
+  for (size_t i = 0; i < extra; ++i) {
+    const std::string at = "sample " + std::to_string(i + 1) + ": ";
+    if (sample_weights[i].rows() != weights.rows() || sample_weights[i].cols() != weights.cols() ||
+        !sample_weights[i].allFinite())
+      return fail(at + "weights are not 14 x " + std::to_string(weights.cols()) + " finite");
+    if (sample_sigma[i].size() != kNumArmJoints || !(sample_sigma[i].array() > 0).all() ||
+        !sample_sigma[i].allFinite())
+      return fail(at + "sigma is not 14 finite values > 0");
+    if (force.enabled &&
+        (sample_force_weights[i].rows() != force_weights.rows() ||
+         sample_force_weights[i].cols() != force_weights.cols() ||
+         !sample_force_weights[i].allFinite() || sample_force_sigma[i].size() != 3 ||
+         !(sample_force_sigma[i].array() > 0).all() || !sample_force_sigma[i].allFinite()))
+      return fail(at + "the force weights or sigma are malformed");
+  }
   return true;
 }
 
-// Long on purpose (~115 lines): the calibration is one sequence over the same feature
-// matrices (fit per joint, fit the force channel, residual scales, thresholds); its
-// steps only make sense in this order.
+namespace {
+
+// One sample's fit: the per-joint and force-channel weights and sigmas, and the score of
+// every calibration step.
+struct SampleFit {
+  Eigen::MatrixXd weights, force_weights;
+  Eigen::VectorXd sigma, force_sigma;
+  std::vector<Eigen::VectorXd> scores;  // one per trace, 0 on settling steps
+};
+
+// The header's model fitted on `traces` (their `effort` is the sample being fitted), with
+// their settling flags and the number of unsettled rows.
+SampleFit FitSample(const std::vector<EffortTrace>& traces, const Pr2Model& model,
+                    const RobustLabellerOptions& o, const std::vector<std::vector<int>>& settling,
+                    long long fit_rows) {
+  std::vector<Signals> signals;
+  for (const EffortTrace& t : traces)
+    signals.push_back(
+        ComputeSignals(t, model, o.features.gravity, o.force, o.settle_error, o.settle_steps));
+  const int nf = FeatureCount(o.features);
+  SampleFit fit;
+  fit.weights.resize(kNumArmJoints, nf);
+  for (int j = 0; j < kNumArmJoints; ++j) {
+    Eigen::MatrixXd a(fit_rows, nf);
+    Eigen::VectorXd y(fit_rows);
+    long long r = 0;
+    for (size_t i = 0; i < traces.size(); ++i) {
+      const Eigen::MatrixXd f = Unsettled(JointFeatures(signals[i], o.features, j), settling[i]);
+      a.middleRows(r, f.rows()) = f;
+      y.segment(r, f.rows()) = Unsettled(traces[i].effort.col(j), settling[i]);
+      r += f.rows();
+    }
+    fit.weights.row(j) = RidgeFit(a, y, o.ridge).transpose();
+  }
+  if (o.force.enabled) {
+    const int nff = ForceFeatureCount(o.features, o.force);
+    Eigen::MatrixXd a(fit_rows, nff), y(fit_rows, 3);
+    long long r = 0;
+    for (size_t i = 0; i < traces.size(); ++i) {
+      const Eigen::MatrixXd f =
+          Unsettled(ForceFeatures(traces[i], signals[i], o.features, o.force), settling[i]);
+      a.middleRows(r, f.rows()) = f;
+      y.middleRows(r, f.rows()) = Unsettled(signals[i].force_sum, settling[i]);
+      r += f.rows();
+    }
+    fit.force_weights.resize(3, nff);
+    for (int c = 0; c < 3; ++c)
+      fit.force_weights.row(c) = RidgeFit(a, y.col(c), o.ridge).transpose();
+  }
+  // Noise per joint (and force axis) from the pooled residuals, then the scores.
+  std::vector<Eigen::MatrixXd> residuals, force_residuals;
+  for (size_t i = 0; i < traces.size(); ++i) {
+    residuals.push_back(
+        Residuals(traces[i], signals[i], o.features, fit.weights, o.subtract_trace_median));
+    if (o.force.enabled)
+      force_residuals.push_back(ForceResiduals(traces[i], signals[i], o.features, o.force,
+                                               fit.force_weights, o.subtract_trace_median));
+  }
+  fit.sigma = NoiseScale(residuals, settling, o.sigma_quantile, o.min_sigma);
+  if (o.force.enabled)
+    fit.force_sigma = NoiseScale(force_residuals, settling, o.sigma_quantile, o.min_sigma);
+  for (size_t i = 0; i < traces.size(); ++i)
+    fit.scores.push_back(CombinedScores(residuals[i], fit.sigma,
+                                        o.force.enabled ? force_residuals[i] : Eigen::MatrixXd(),
+                                        fit.force_sigma, o.joint_channel, settling[i]));
+  return fit;
+}
+
+// The trace with sample i's efforts as its `effort` (the trace itself for its last sample).
+EffortTrace AtSample(const EffortTrace& trace, int i) {
+  if (i == trace.samples()) return trace;
+  EffortTrace at = trace;
+  at.effort = trace.EffortAt(i);
+  return at;
+}
+
+// The label rule the model's sample_rule selects, on T x K scores.
+std::vector<int> ApplyLabelRule(const Eigen::MatrixXd& score, double on, double off, int min_steps,
+                                int max_gap, int release_steps, const SampleRule& rule) {
+  if (rule.samples == 1)
+    return HysteresisLabels(score.col(0), on, off, min_steps, max_gap, release_steps);
+  return SampledLabels(score, on, off, rule);
+}
+
+}  // namespace
+
+// The calibration is one sequence: per sample, fit the joints and the force channel and
+// their noise scales (FitSample); then the thresholds on the scores of every sample.
 RobustLabellerModel CalibrateRobustLabeller(const std::vector<EffortTrace>& person_off,
                                             const Pr2Model& model, const RobustLabellerOptions& o) {
   std::string error;
   if (!o.IsValid(&error)) throw std::invalid_argument("RobustLabellerOptions: " + error);
   if (person_off.empty())
     throw std::invalid_argument("CalibrateRobustLabeller: no person-off traces");
-  std::vector<Signals> signals;
+  const int samples = o.sample_rule.samples;
   std::vector<std::vector<int>> settling;
   long long rows = 0, fit_rows = 0;
   for (size_t i = 0; i < person_off.size(); ++i) {
-    ValidateTrace(person_off[i], "person_off[" + std::to_string(i) + "]");
-    signals.push_back(ComputeSignals(person_off[i], model, o.features.gravity, o.force,
-                                     o.settle_error, o.settle_steps));
-    settling.push_back(signals.back().settling);
+    const std::string what = "person_off[" + std::to_string(i) + "]";
+    ValidateTrace(person_off[i], what);
+    if (samples > 1 && person_off[i].samples() != samples)
+      throw std::invalid_argument("CalibrateRobustLabeller: " + what + " carries " +
+                                  std::to_string(person_off[i].samples()) +
+                                  " effort samples per step, sample_rule.samples is " +
+                                  std::to_string(samples));
+    settling.push_back(ComputeSignals(person_off[i], model, false, ForceChannelOptions{},
+                                      o.settle_error, o.settle_steps)
+                           .settling);
     rows += person_off[i].steps();
     for (int v : settling.back()) fit_rows += v == 0;
   }
@@ -532,53 +687,33 @@ RobustLabellerModel CalibrateRobustLabeller(const std::vector<EffortTrace>& pers
   m.force = o.force;
   m.settle_error = o.settle_error;
   m.settle_steps = o.settle_steps;
-  m.weights.resize(kNumArmJoints, nf);
-  for (int j = 0; j < kNumArmJoints; ++j) {
-    Eigen::MatrixXd a(fit_rows, nf);
-    Eigen::VectorXd y(fit_rows);
-    long long r = 0;
-    for (size_t i = 0; i < person_off.size(); ++i) {
-      const Eigen::MatrixXd f = Unsettled(JointFeatures(signals[i], o.features, j), settling[i]);
-      a.middleRows(r, f.rows()) = f;
-      y.segment(r, f.rows()) = Unsettled(person_off[i].effort.col(j), settling[i]);
-      r += f.rows();
+  m.sample_rule = o.sample_rule;
+  std::vector<Eigen::MatrixXd> scores(person_off.size());
+  for (size_t n = 0; n < person_off.size(); ++n) scores[n].resize(person_off[n].steps(), samples);
+  for (int i = 1; i <= samples; ++i) {
+    std::vector<EffortTrace> at;
+    for (const EffortTrace& t : person_off) at.push_back(samples == 1 ? t : AtSample(t, i));
+    SampleFit fit = FitSample(at, model, o, settling, fit_rows);
+    if (i == samples) {
+      m.weights = std::move(fit.weights);
+      m.sigma = std::move(fit.sigma);
+      m.force_weights = std::move(fit.force_weights);
+      m.force_sigma = std::move(fit.force_sigma);
+    } else {
+      m.sample_weights.push_back(std::move(fit.weights));
+      m.sample_sigma.push_back(std::move(fit.sigma));
+      if (o.force.enabled) {
+        m.sample_force_weights.push_back(std::move(fit.force_weights));
+        m.sample_force_sigma.push_back(std::move(fit.force_sigma));
+      }
     }
-    m.weights.row(j) = RidgeFit(a, y, o.ridge).transpose();
+    for (size_t n = 0; n < person_off.size(); ++n) scores[n].col(i - 1) = fit.scores[n];
   }
-  if (o.force.enabled) {
-    Eigen::MatrixXd a(fit_rows, nff), y(fit_rows, 3);
-    long long r = 0;
-    for (size_t i = 0; i < person_off.size(); ++i) {
-      const Eigen::MatrixXd f =
-          Unsettled(ForceFeatures(person_off[i], signals[i], o.features, o.force), settling[i]);
-      a.middleRows(r, f.rows()) = f;
-      y.middleRows(r, f.rows()) = Unsettled(signals[i].force_sum, settling[i]);
-      r += f.rows();
-    }
-    m.force_weights.resize(3, nff);
-    for (int c = 0; c < 3; ++c) m.force_weights.row(c) = RidgeFit(a, y.col(c), o.ridge).transpose();
-  }
-  // Noise per joint (and force axis) from the pooled residuals, then the score distribution.
-  std::vector<Eigen::MatrixXd> residuals, force_residuals;
-  for (size_t i = 0; i < person_off.size(); ++i) {
-    residuals.push_back(
-        Residuals(person_off[i], signals[i], o.features, m.weights, o.subtract_trace_median));
-    if (o.force.enabled)
-      force_residuals.push_back(ForceResiduals(person_off[i], signals[i], o.features, o.force,
-                                               m.force_weights, o.subtract_trace_median));
-  }
-  m.sigma = NoiseScale(residuals, settling, o.sigma_quantile, o.min_sigma);
-  if (o.force.enabled)
-    m.force_sigma = NoiseScale(force_residuals, settling, o.sigma_quantile, o.min_sigma);
-  std::vector<Eigen::VectorXd> scores;
   std::vector<double> z;
-  for (size_t i = 0; i < person_off.size(); ++i) {
-    scores.push_back(CombinedScores(residuals[i], m.sigma,
-                                    o.force.enabled ? force_residuals[i] : Eigen::MatrixXd(),
-                                    m.force_sigma, m.joint_channel, settling[i]));
-    for (int t = 0; t < scores.back().size(); ++t)
-      if (!settling[i][t]) z.push_back(scores.back()[t]);
-  }
+  for (size_t n = 0; n < person_off.size(); ++n)
+    for (int t = 0; t < scores[n].rows(); ++t)
+      if (!settling[n][t])
+        for (int i = 0; i < samples; ++i) z.push_back(scores[n](t, i));
   m.calibration_traces = static_cast<int>(person_off.size());
   m.calibration_steps = rows;
   m.calibration_quantile = o.quantile;
@@ -597,8 +732,8 @@ RobustLabellerModel CalibrateRobustLabeller(const std::vector<EffortTrace>& pers
       set_thresholds(on);
       long long fp = 0;
       for (const auto& score : scores)
-        for (int v : HysteresisLabels(score, m.on_threshold, m.off_threshold, o.min_steps,
-                                      o.max_gap, o.release_steps))
+        for (int v : ApplyLabelRule(score, m.on_threshold, m.off_threshold, o.min_steps, o.max_gap,
+                                    o.release_steps, o.sample_rule))
           fp += v;
       return static_cast<double>(fp) / rows;
     };
@@ -650,29 +785,79 @@ std::vector<int> HysteresisLabels(const Eigen::VectorXd& score, double on, doubl
   return p;
 }
 
+std::vector<int> SampledLabels(const Eigen::MatrixXd& sample_score, double on, double off,
+                               const SampleRule& rule) {
+  const int n = static_cast<int>(sample_score.rows()), k = static_cast<int>(sample_score.cols());
+  // Row-major: sample i of step t is entry t K + i, in time order.
+  Eigen::VectorXd flat(static_cast<Eigen::Index>(n) * k);
+  for (int t = 0; t < n; ++t)
+    for (int i = 0; i < k; ++i) flat[t * k + i] = sample_score(t, i);
+  // Runs of the hysteresis (gaps closed, short ones dropped), each trimmed, then padded.
+  const std::vector<int> runs = HysteresisLabels(flat, on, off, rule.min_run, rule.max_gap, 0);
+  const int total = static_cast<int>(runs.size());
+  std::vector<int> on_samples(total, 0);
+  for (int s = 0; s < total; ++s) {
+    if (!runs[s]) continue;
+    int e = s;
+    while (e < total && runs[e]) ++e;
+    const int end = std::max(s + 1, e - rule.trim_after);  // [s, end) is kept
+    std::fill(on_samples.begin() + std::max(0, s - rule.pad_before),
+              on_samples.begin() + std::min(total, end + rule.pad_after), 1);
+    s = e;
+  }
+  std::vector<int> p(n, 0);
+  for (int t = 0; t < n; ++t)
+    for (int i = 0; i < k; ++i) p[t] = p[t] || on_samples[t * k + i];
+  return p;
+}
+
 RobustLabels LabelRobust(const EffortTrace& trace, const RobustLabellerModel& labeller,
                          const Pr2Model& model) {
   std::string error;
   if (!labeller.IsValid(&error)) throw std::invalid_argument("RobustLabellerModel: " + error);
   ValidateTrace(trace);
+  const int samples = labeller.sample_rule.samples;
+  if (samples > 1 && trace.samples() != samples)
+    throw std::invalid_argument(
+        "LabelRobust: the trace carries " + std::to_string(trace.samples()) +
+        " effort samples per step, the labeller was calibrated on " + std::to_string(samples));
   if (labeller.features.gravity &&
       std::abs(model.options().torso_lift - labeller.torso_lift) > 1e-9)
     throw std::invalid_argument("LabelRobust: the labeller was calibrated at torso_lift = " +
                                 core::NumberText(labeller.torso_lift) + " m, the model has " +
                                 core::NumberText(model.options().torso_lift) + " m");
-  const Signals s = ComputeSignals(trace, model, labeller.features.gravity, labeller.force,
-                                   labeller.settle_error, labeller.settle_steps);
   RobustLabels out;
-  out.residual =
-      Residuals(trace, s, labeller.features, labeller.weights, labeller.subtract_trace_median);
-  if (labeller.force.enabled)
-    out.force_residual = ForceResiduals(trace, s, labeller.features, labeller.force,
-                                        labeller.force_weights, labeller.subtract_trace_median);
-  out.settling = s.settling;
-  out.score = CombinedScores(out.residual, labeller.sigma, out.force_residual, labeller.force_sigma,
-                             labeller.joint_channel, s.settling);
-  out.p = HysteresisLabels(out.score, labeller.on_threshold, labeller.off_threshold,
-                           labeller.min_steps, labeller.max_gap, labeller.release_steps);
+  out.sample_score.resize(trace.steps(), samples);
+  for (int i = 1; i <= samples; ++i) {
+    const bool own = i == samples;  // the step's own sample: the model's main weights
+    const EffortTrace at = samples == 1 ? trace : AtSample(trace, i);
+    const Signals s = ComputeSignals(at, model, labeller.features.gravity, labeller.force,
+                                     labeller.settle_error, labeller.settle_steps);
+    const Eigen::MatrixXd& weights = own ? labeller.weights : labeller.sample_weights[i - 1];
+    const Eigen::VectorXd& sigma = own ? labeller.sigma : labeller.sample_sigma[i - 1];
+    Eigen::MatrixXd residual =
+        Residuals(at, s, labeller.features, weights, labeller.subtract_trace_median);
+    Eigen::MatrixXd force_residual;
+    Eigen::VectorXd force_sigma;
+    if (labeller.force.enabled) {
+      force_residual =
+          ForceResiduals(at, s, labeller.features, labeller.force,
+                         own ? labeller.force_weights : labeller.sample_force_weights[i - 1],
+                         labeller.subtract_trace_median);
+      force_sigma = own ? labeller.force_sigma : labeller.sample_force_sigma[i - 1];
+    }
+    out.sample_score.col(i - 1) = CombinedScores(residual, sigma, force_residual, force_sigma,
+                                                 labeller.joint_channel, s.settling);
+    if (own) {
+      out.residual = std::move(residual);
+      out.force_residual = std::move(force_residual);
+      out.settling = s.settling;
+    }
+  }
+  out.score = out.sample_score.rowwise().maxCoeff();
+  out.p = ApplyLabelRule(out.sample_score, labeller.on_threshold, labeller.off_threshold,
+                         labeller.min_steps, labeller.max_gap, labeller.release_steps,
+                         labeller.sample_rule);
   return out;
 }
 
@@ -715,6 +900,64 @@ Eigen::VectorXd GetVector(const json& v, const std::string& field, int size) {
     out[i] = v[i].get<double>();
   }
   return out;
+}
+
+json MatrixJson(const Eigen::MatrixXd& m) {
+  json rows = json::array();
+  for (int r = 0; r < m.rows(); ++r) {
+    json row = json::array();
+    for (int c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
+    rows.push_back(row);
+  }
+  return rows;
+}
+json VectorJson(const Eigen::VectorXd& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+Eigen::MatrixXd GetMatrix(const json& v, const std::string& field, int rows, int cols) {
+  if (!v.is_array() || static_cast<int>(v.size()) != rows)
+    JsonFail(field, "must be an array of " + std::to_string(rows) + " rows");
+  Eigen::MatrixXd out(rows, cols);
+  for (int r = 0; r < rows; ++r)
+    out.row(r) = GetVector(v[r], field + "[" + std::to_string(r) + "]", cols).transpose();
+  return out;
+}
+
+// The optional "samples" object of a labeller with samples inside the step (absent: K = 1).
+void ReadSamples(const json& j, RobustLabellerModel* m) {
+  CheckKeys(j, "samples",
+            {"samples", "min_run", "max_gap", "pad_before", "pad_after", "trim_after", "weights",
+             "sigma", "force_weights", "force_sigma"});
+  SampleRule& rule = m->sample_rule;
+  rule.samples = static_cast<int>(GetInt(j, "samples", "samples."));
+  rule.min_run = static_cast<int>(GetInt(j, "min_run", "samples."));
+  rule.max_gap = static_cast<int>(GetInt(j, "max_gap", "samples."));
+  rule.pad_before = static_cast<int>(GetInt(j, "pad_before", "samples."));
+  rule.pad_after = static_cast<int>(GetInt(j, "pad_after", "samples."));
+  rule.trim_after = static_cast<int>(GetInt(j, "trim_after", "samples."));
+  std::string error;
+  if (!rule.IsValid(&error)) JsonFail("samples", error);
+  if (rule.samples < 2) JsonFail("samples.samples", "must be >= 2 (1 is written without it)");
+  const int extra = rule.samples - 1, fextra = m->force.enabled ? extra : 0;
+  for (const auto& [key, count] :
+       {std::pair{"weights", extra}, std::pair{"sigma", extra}, std::pair{"force_weights", fextra},
+        std::pair{"force_sigma", fextra}})
+    if (!j[key].is_array() || static_cast<int>(j[key].size()) != count)
+      JsonFail(std::string("samples.") + key,
+               "must be an array of " + std::to_string(count) + " entries");
+  for (int i = 0; i < extra; ++i) {
+    const std::string at = "[" + std::to_string(i) + "]";
+    m->sample_weights.push_back(GetMatrix(j["weights"][i], "samples.weights" + at, kNumArmJoints,
+                                          static_cast<int>(m->weights.cols())));
+    m->sample_sigma.push_back(GetVector(j["sigma"][i], "samples.sigma" + at, kNumArmJoints));
+    if (m->force.enabled) {
+      m->sample_force_weights.push_back(GetMatrix(j["force_weights"][i],
+                                                  "samples.force_weights" + at, 3,
+                                                  static_cast<int>(m->force_weights.cols())));
+      m->sample_force_sigma.push_back(
+          GetVector(j["force_sigma"][i], "samples.force_sigma" + at, 3));
+    }
+  }
 }
 
 constexpr const char* kFormat = "assistopt.washing.robust_labeller";
@@ -762,6 +1005,28 @@ std::string RobustLabellerToJson(const RobustLabellerModel& m) {
   j["min_steps"] = m.min_steps;
   j["max_gap"] = m.max_gap;
   j["release_steps"] = m.release_steps;
+  if (m.sample_rule.samples > 1) {
+    json weights = json::array(), sigma = json::array(), fweights = json::array(),
+         fsigma = json::array();
+    for (size_t i = 0; i < m.sample_weights.size(); ++i) {
+      weights.push_back(MatrixJson(m.sample_weights[i]));
+      sigma.push_back(VectorJson(m.sample_sigma[i]));
+      if (m.force.enabled) {
+        fweights.push_back(MatrixJson(m.sample_force_weights[i]));
+        fsigma.push_back(VectorJson(m.sample_force_sigma[i]));
+      }
+    }
+    j["samples"] = {{"samples", m.sample_rule.samples},
+                    {"min_run", m.sample_rule.min_run},
+                    {"max_gap", m.sample_rule.max_gap},
+                    {"pad_before", m.sample_rule.pad_before},
+                    {"pad_after", m.sample_rule.pad_after},
+                    {"trim_after", m.sample_rule.trim_after},
+                    {"weights", weights},
+                    {"sigma", sigma},
+                    {"force_weights", fweights},
+                    {"force_sigma", fsigma}};
+  }
   j["calibration"] = {{"traces", m.calibration_traces},
                       {"steps", m.calibration_steps},
                       {"quantile", m.calibration_quantile},
@@ -775,6 +1040,11 @@ RobustLabellerModel RobustLabellerFromJson(const std::string& text) {
     j = json::parse(text);
   } catch (const json::exception& e) {
     throw std::runtime_error(std::string("robust labeller JSON: parse error: ") + e.what());
+  }
+  json samples;  // optional: only a labeller with samples inside the step has it
+  if (j.is_object() && j.contains("samples")) {
+    samples = j["samples"];
+    j.erase("samples");
   }
   CheckKeys(j, "",
             {"format", "version", "features", "torso_lift", "subtract_trace_median", "weights",
@@ -836,6 +1106,7 @@ RobustLabellerModel RobustLabellerFromJson(const std::string& text) {
   m.calibration_steps = GetInt(c, "steps", "calibration.");
   m.calibration_quantile = GetNumber(c, "quantile", "calibration.");
   m.calibration_score_quantile = GetNumber(c, "score_quantile", "calibration.");
+  if (!samples.is_null()) ReadSamples(samples, &m);
   if (!m.IsValid(&error)) throw std::runtime_error("robust labeller JSON: " + error);
   return m;
 }

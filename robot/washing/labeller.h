@@ -63,6 +63,24 @@
 //   two in a way that is not linear in the commands. A person's push deflects the stiff
 //   arms by at most 0.08 rad (scrub) / 0.16 rad (rinse) in the collected data, so 0.2 rad
 //   cannot be reached by a push alone.
+//   Samples inside the step (ours; samples = K > 1): a 2 Hz sample cannot see a hold that
+//   began just before it (its onset ramp carries no force yet) nor date a release, yet
+//   the ground truth marks every step the person touched in its half second. A robot
+//   hears /joint_states at ~100 Hz, so a trace may carry K efforts per step
+//   (EffortTrace::sampled_effort; sample K is the step's own). Sample i of step t is
+//   scored like the step (the same features f_t,j, so what command t explains) with weights,
+//   sigma and force weights of its own (command t's tracking transient runs along the
+//   period: sample 1 sees the fresh command's kick, sample K the settled arm). Labels at
+//   the samples' rate, on the T K scores in time order: hysteresis (on / off as above),
+//   gaps of <= max_gap samples closed, runs shorter than min_run samples dropped, each
+//   run's last trim_after samples cut (never its first; a transient of the robot that
+//   outlasts the hand), then widened by pad_before samples before and pad_after after
+//   (the hold's raised-cosine onset and release carry too little force to score at
+//   their ends); step t is 1 when one of its samples is (SampleRule). The settling rule
+//   clears all of a step's samples. Onsets late in a period are then seen in the next
+//   period's first samples, dated back into their own step by the padding; the labels are
+//   made after the trial, so the next period is known (at run time p is the model's, not
+//   the labeller's).
 //   Calibration thresholds: on_threshold = max(min_on_threshold, margin * B), B = the smallest
 //   threshold whose full label rule (1-4) labels at most target_false_positive_rate (0.2 %) of
 //   the calibration steps (bisection), or B = Q_quantile(z) over every calibration step when
@@ -90,7 +108,13 @@ struct EffortTrace {
   // rad, 14: the angles before the first command (the arm held still there); empty: the
   // arm is taken to have held c_0 (then the first step's commanded motion is unknown).
   Eigen::VectorXd start_position;
+  // N m, T x 14 K (K in [2, 50]) or empty: the efforts at K evenly spaced instants of each
+  // step's period (collect.h TrialRecord::sampled_effort), joints 0..13 of sample 1, then 2...
+  Eigen::MatrixXd sampled_effort;
   int steps() const { return static_cast<int>(effort.rows()); }
+  int samples() const;  // K, 1 when sampled_effort is empty
+  // T x 14: the efforts of sample i in [1, samples()] (sample samples() is `effort`).
+  Eigen::MatrixXd EffortAt(int i) const;
 };
 
 // Throws std::invalid_argument naming the field ("EffortTrace.command has 13 columns ...",
@@ -148,6 +172,21 @@ struct ForceChannelOptions {
 // Features of the force channel, per step.
 int ForceFeatureCount(const ResidualFeatureOptions& features, const ForceChannelOptions& force);
 
+// The label rule at the rate of the samples inside a step (header). The defaults are for
+// K = 10 (20 Hz, 0.05 s apart): a hold lasts >= 1 s (PersonOptions::min_hold), so a run
+// under 0.2 s is a contact spike.
+struct SampleRule {
+  int samples = 1;     // K; 1: off
+  int min_run = 4;     // samples
+  int max_gap = 2;     // samples
+  int pad_before = 1;  // samples
+  int pad_after = 1;   // samples
+  // samples cut from the end of each run before the padding (a run keeps at least one):
+  // the arm springs back when a person lets go, and that transient outlasts the hand.
+  int trim_after = 0;
+  bool IsValid(std::string* error) const;
+};
+
 struct RobustLabellerOptions {
   ResidualFeatureOptions features;
   bool joint_channel = true;  // the per-joint residual score
@@ -172,6 +211,9 @@ struct RobustLabellerOptions {
   int min_steps = 2;              // a 1 s push shows in >= 2 samples at 2 Hz
   int max_gap = 1;
   int release_steps = 1;
+  // The header's samples inside the step: 1 = the 2 Hz rule above (min_steps, max_gap,
+  // release_steps); K > 1 = the sampled rule, every trace must carry K samples per step.
+  SampleRule sample_rule;
   bool IsValid(std::string* error) const;
 };
 
@@ -190,6 +232,11 @@ struct RobustLabellerModel {
   int settle_steps = 2;
   double on_threshold = 0, off_threshold = 0;
   int min_steps = 2, max_gap = 1, release_steps = 1;
+  // sample_rule.samples = K > 1: samples 1..K-1 of each step have their own weights and
+  // sigmas here (K - 1 entries each; sample K's are weights / sigma / force_* above).
+  SampleRule sample_rule;
+  std::vector<Eigen::MatrixXd> sample_weights, sample_force_weights;
+  std::vector<Eigen::VectorXd> sample_sigma, sample_force_sigma;
   // Provenance: calibration size and its score quantile.
   int calibration_traces = 0;
   long long calibration_steps = 0;
@@ -206,7 +253,8 @@ RobustLabellerModel CalibrateRobustLabeller(const std::vector<EffortTrace>& pers
 
 struct RobustLabels {
   std::vector<int> p;              // 0/1 per step
-  Eigen::VectorXd score;           // z_t (0 on settling steps)
+  Eigen::VectorXd score;           // z_t (0 on settling steps); K > 1: max over its samples
+  Eigen::MatrixXd sample_score;    // T x K, each sample's score (K = 1: the column z_t)
   Eigen::MatrixXd residual;        // T x 14, r_t,j in N m (after the median)
   Eigen::MatrixXd force_residual;  // T x 3, N (empty when the force channel is off)
   std::vector<int> settling;       // 1 where the settling rule left the step unscored
@@ -221,6 +269,9 @@ RobustLabels LabelRobust(const EffortTrace& trace, const RobustLabellerModel& la
 std::vector<int> HysteresisLabels(const Eigen::VectorXd& score, double on_threshold,
                                   double off_threshold, int min_steps, int max_gap,
                                   int release_steps);
+// The sampled rule of the header on T x K sample scores; T step labels (exposed for tests).
+std::vector<int> SampledLabels(const Eigen::MatrixXd& sample_score, double on_threshold,
+                               double off_threshold, const SampleRule& rule);
 
 // JSON text; parsing is strict (unknown keys, wrong types, wrong sizes) and throws
 // std::runtime_error naming the field, e.g. "robust labeller JSON: field 'sigma': ...".

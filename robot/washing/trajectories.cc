@@ -23,7 +23,7 @@ constexpr double kNearPosition = 0.02, kNearOrientation = 0.15;
 
 class Recorder {
  public:
-  Recorder(Pr2Driver& driver, const WashingHooks& hooks, int steps, int frames,
+  Recorder(Pr2Driver& driver, const WashingHooks& hooks, int steps, int frames, int effort_samples,
            const std::string& task, const std::string& object, unsigned long long seed,
            double ik_warm_start_weight)
       : driver_(driver),
@@ -31,7 +31,8 @@ class Recorder {
         hooks_(hooks),
         layout_(core::Layout::Washing()),
         frames_(frames),
-        steps_(steps) {
+        steps_(steps),
+        effort_samples_(effort_samples) {
     std::string error;
     if (!driver_.ReadJointState(&state_, &error)) throw std::runtime_error("washing: " + error);
     if (!driver_.GetObjectBox(&box_, &error)) throw std::runtime_error("washing: " + error);
@@ -42,6 +43,8 @@ class Recorder {
     record_.start_effort = state_.effort;
     record_.start_box = box_.ToArray();
     record_.episode.x.resize(steps, layout_.dim());
+    if (effort_samples_ > 1) record_.sampled_effort.resize(steps, 14 * effort_samples_);
+    held_ = state_;
     record_.episode.task = task;
     record_.episode.object = object;
     record_.episode.seed = static_cast<long long>(seed);
@@ -116,6 +119,7 @@ class Recorder {
         hooks_.assistance ? std::clamp(hooks_.assistance(t_prev_, now), 0.0, 1.0) : 0.0;
     record_.times.push_back(now);
     record_.commands.push_back(sent_);
+    if (effort_samples_ > 1) RecordSamples(k, now);
     t_prev_ = now;
     const int every = std::max(1, steps_ / std::max(1, frames_ - 1));
     if (frames_ > 0 && (k % every == 0 || k == steps_ - 1)) {
@@ -130,6 +134,26 @@ class Recorder {
   EpisodeRecord& record() { return record_; }
 
  private:
+  // The efforts at t_prev + i (now - t_prev) / K, i = 1..K, of the /joint_states stream
+  // in (t_prev, now]: each the latest state stamped at or before its instant (a zero-order
+  // hold, as a subscriber sees it; the last state before the window when none is newer).
+  // Sample K is the step's own state.
+  void RecordSamples(int k, double now) {
+    std::vector<JointState> window;
+    std::string error;
+    if (!driver_.ReadJointStatesSince(t_prev_, &window, &error))
+      throw std::runtime_error("washing: step " + std::to_string(k) + ": " + error);
+    window.push_back(state_);
+    size_t next = 0;
+    for (int i = 1; i <= effort_samples_; ++i) {
+      const double at =
+          i == effort_samples_ ? now : t_prev_ + i * (now - t_prev_) / effort_samples_;
+      while (next < window.size() && window[next].stamp <= at + 1e-6) held_ = window[next++];
+      record_.sampled_effort.row(k).segment(14 * (i - 1), 14) = held_.effort.transpose();
+    }
+    held_ = state_;
+  }
+
   Pr2Driver& driver_;
   std::optional<core::Rng> explore_;  // exploration noise (Explore), its own stream
   Arm explore_arm_ = Arm::kRight;
@@ -138,8 +162,9 @@ class Recorder {
   double ik_warm_start_weight_;
   const WashingHooks& hooks_;
   core::Layout layout_;
-  int frames_, steps_;
+  int frames_, steps_, effort_samples_;
   JointState state_;
+  JointState held_;  // the latest stream state before the sample being recorded
   ObjectBox box_;
   ArmVector last_[2];
   JointVector sent_;  // latest target sent to each arm (what the labeller may explain)
@@ -229,6 +254,9 @@ bool RinseOptions::IsValid(std::string* error) const {
                 " must be in [0, sway_fraction]");
   if (faucet_move_steps < 1)
     return fail("faucet_move_steps = " + std::to_string(faucet_move_steps) + " must be >= 1");
+  if (effort_samples < 1 || effort_samples > kMaxEffortSamples)
+    return fail("effort_samples = " + std::to_string(effort_samples) + " is outside [1, " +
+                std::to_string(kMaxEffortSamples) + "]");
   return ExplorationIsValid(explore_std, explore_correlation, error);
 }
 
@@ -253,6 +281,9 @@ bool ScrubOptions::IsValid(std::string* error) const {
     return fail("region = " + core::NumberText(region) + " is outside (0, 1]");
   if (!(hover >= 0 && slide_radius >= 0 && sponge_face > 0))
     return fail("hover, slide_radius >= 0, sponge_face > 0");
+  if (effort_samples < 1 || effort_samples > kMaxEffortSamples)
+    return fail("effort_samples = " + std::to_string(effort_samples) + " is outside [1, " +
+                std::to_string(kMaxEffortSamples) + "]");
   return ExplorationIsValid(explore_std, explore_correlation, error);
 }
 
@@ -261,7 +292,8 @@ EpisodeRecord RunRinse(Pr2Driver& driver, const SinkGeometry& sink, const RinseO
   std::string error;
   if (!o.IsValid(&error)) throw std::invalid_argument("RinseOptions: " + error);
   core::Rng rng(o.seed);
-  Recorder rec(driver, hooks, o.steps, o.frames, "rinse", o.object, o.seed, o.ik_warm_start_weight);
+  Recorder rec(driver, hooks, o.steps, o.frames, o.effort_samples, "rinse", o.object, o.seed,
+               o.ik_warm_start_weight);
   rec.Explore(Arm::kRight, o.explore_std, o.explore_correlation, o.seed);
   const Pr2Model& model = driver.model();
   if (hooks.on_phase) hooks.on_phase(WashPhase::kRinse);
@@ -336,7 +368,8 @@ EpisodeRecord RunScrub(Pr2Driver& driver, const ScrubOptions& o, const WashingHo
   std::string error;
   if (!o.IsValid(&error)) throw std::invalid_argument("ScrubOptions: " + error);
   core::Rng rng(o.seed);
-  Recorder rec(driver, hooks, o.steps, o.frames, "scrub", o.object, o.seed, o.ik_warm_start_weight);
+  Recorder rec(driver, hooks, o.steps, o.frames, o.effort_samples, "scrub", o.object, o.seed,
+               o.ik_warm_start_weight);
   rec.Explore(Arm::kLeft, o.explore_std, o.explore_correlation, o.seed);
   if (hooks.on_phase) hooks.on_phase(WashPhase::kScrub);
   const ArmVector right_hold = rec.last(Arm::kRight);

@@ -41,6 +41,10 @@ struct WashingHooks {
   std::function<double(double t0, double t1)> assistance;  // ground-truth p over (t0, t1]
 };
 
+// Most efforts a step may keep (RinseOptions::effort_samples): 50 is every state of a 0.5 s
+// period at the PR2's 100 Hz.
+inline constexpr int kMaxEffortSamples = 50;
+
 struct RinseOptions {
   int steps = 80;                            // paper: 80 steps for rinsing
   double period = 0.5;                       // s (2 Hz)
@@ -58,6 +62,9 @@ struct RinseOptions {
   unsigned long long seed = 1;
   std::string object;  // recorded in the episode
   int frames = 4;      // camera frames kept (evenly spaced)
+  // Efforts kept per step from the joint-state stream (EpisodeRecord::sampled_effort): 1 =
+  // only the step's own (the paper's 2 Hz); K in 2..50: K evenly spaced samples of its period.
+  int effort_samples = 1;
   // IkOptions::warm_start_weight of every target's IK: consecutive targets stay on one
   // branch of the redundant arm (no roll jumps in the taught data).
   double ik_warm_start_weight = 0.02;
@@ -95,6 +102,7 @@ struct ScrubOptions {
   unsigned long long seed = 1;
   std::string object;
   int frames = 4;
+  int effort_samples = 1;              // as RinseOptions
   double ik_warm_start_weight = 0.02;  // as RinseOptions
   double explore_std = 0.0;            // rad, as RinseOptions (the sponge arm)
   double explore_correlation = 0.8;
@@ -110,6 +118,9 @@ struct EpisodeRecord {
   JointVector start_effort = JointVector::Zero();    // measured efforts before the first command
   std::array<double, 10> start_box{};                // object box before the first command
   std::vector<JointVector> commands;  // latest joint targets sent (after clamping) at each row
+  // T x 14 K when effort_samples = K > 1 (else empty): row t holds the efforts at the K
+  // instants t_{t-1} + i (t_t - t_{t-1}) / K, i = 1..K, joints 0..13 for each i in turn.
+  Eigen::MatrixXd sampled_effort;
   int ik_failures = 0;
   int clamped_commands = 0;
   int faucet_failures = 0;   // SetFaucet calls that did not toggle the faucet

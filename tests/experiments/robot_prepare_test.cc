@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "core/dataset_io.h"
 #include "core/model.h"
 #include "experiments/robot_ablation.h"
+#include "robot/washing/labeller.h"
 #include "robot/washing/preprocess.h"
 #include "tests/experiments/config_table_check.h"
 
@@ -142,6 +144,60 @@ TEST(RunPrepare, TheScrubLabellerTakesItsOwnReleaseSteps) {
   };
   EXPECT_EQ(release("rinse"), 1);
   EXPECT_EQ(release("scrub"), 0);
+}
+
+TEST(RunPrepare, TheSampledLabellerKeepsItsSamplesAndIsGradedBesideThe2HzRule) {
+  PrepareConfig c;
+  c.objects = "round_plate";
+  c.trials = 2;
+  c.heldout_trials = 1;
+  c.other_person_trials = 1;
+  c.sim.steps = 24;
+  c.sim.effort_samples = 5;
+  c.training.epochs = 1;
+  c.training.hidden = 4;
+  c.training_seeds = {1};
+  c.evaluate_dirt = false;
+  c.robust.sample_rule = {
+      .samples = 5, .min_run = 2, .max_gap = 1, .pad_before = 1, .pad_after = 1, .trim_after = 0};
+  c.scrub_pad_before = 2;
+  c.scrub_trim_after = 3;
+  // The labeller needs the samples the collection keeps.
+  PrepareConfig short_of_samples = c;
+  short_of_samples.sim.effort_samples = 1;
+  std::string error;
+  EXPECT_FALSE(short_of_samples.IsValid(&error));
+  EXPECT_NE(error.find("sample_rule.samples = 5 needs as many efforts per step"), std::string::npos)
+      << error;
+  const std::string out = ::testing::TempDir() + "/robot_prepare_sampled_test";
+  fs::remove_all(out);
+  RunPrepare(c, out, {{"seed", 1}});
+  EXPECT_TRUE(fs::exists(out + "/scrub/taught/round_plate_t000/effort_samples.csv"));
+  EXPECT_TRUE(fs::exists(out + "/rinse/other_person/round_plate_t000/effort_samples.csv"));
+  auto labeller = [&](const std::string& phase) {
+    return robot::washing::RobustLabellerFromJson(
+        core::ReadFile(out + "/" + phase + "/labeller.json"));
+  };
+  EXPECT_EQ(labeller("rinse").sample_rule.samples, 5);
+  EXPECT_EQ(labeller("rinse").sample_rule.pad_before, 1);
+  EXPECT_EQ(labeller("rinse").sample_rule.trim_after, 0);
+  EXPECT_EQ(labeller("scrub").sample_rule.pad_before, 2);  // the scrub's own
+  EXPECT_EQ(labeller("scrub").sample_rule.trim_after, 3);
+  const nlohmann::json l = nlohmann::json::parse(core::ReadFile(out + "/labelling.json"));
+  for (const char* phase : {"rinse", "scrub"}) {
+    EXPECT_TRUE(l[phase].contains("robust_2hz")) << phase;
+    EXPECT_TRUE(l[phase].contains("robust_2hz_other_person")) << phase;
+    EXPECT_EQ(l[phase]["sample_rule"]["samples"], 5) << phase;
+    EXPECT_EQ(l[phase]["robust_2hz"]["steps"], l[phase]["robust"]["steps"]) << phase;
+  }
+  const std::string md = core::ReadFile(out + "/labelling.md");
+  EXPECT_NE(md.find("| scrub | robust (2 Hz rule) | default |"), std::string::npos) << md;
+  EXPECT_NE(md.find("5 effort samples per step"), std::string::npos) << md;
+  // A folder collected with 5 samples per step is not resumed as a 2 Hz collection.
+  PrepareConfig plain = c;
+  plain.sim.effort_samples = 1;
+  plain.robust.sample_rule = {};
+  EXPECT_THROW(RunPrepare(plain, out, {{"seed", 1}}), std::runtime_error);
 }
 
 // Hostile input (2026-12-24): each of these ran a whole prepare to rc 0.
@@ -289,6 +345,38 @@ TEST(LoadPrepareConfig, TheFreshDataChecksLoadAndDifferFromThePaperRange) {
     EXPECT_EQ(c.robust.settle_error, paper.robust.settle_error) << name;
     EXPECT_EQ(c.robust.features.command_lags, paper.robust.features.command_lags) << name;
   }
+}
+
+// The sampled labeller's checks differ from the configs they copy only where they say.
+TEST(LoadPrepareConfig, TheSampledLabellerChecksAreTheirDatasetsWithSamples) {
+  const std::string checks = ASSISTOPT_SOURCE_DIR "/experiments/robot/checks/";
+  const PrepareConfig paper =
+      LoadPrepareConfig(ASSISTOPT_SOURCE_DIR "/experiments/robot/paper.yaml");
+  const PrepareConfig fresh = LoadPrepareConfig(checks + "fresh_data_full.yaml");
+  const PrepareConfig sampled = LoadPrepareConfig(checks + "sampled_labeller.yaml");
+  const PrepareConfig sampled_fresh = LoadPrepareConfig(checks + "sampled_labeller_fresh.yaml");
+  for (const auto& [c, base, name] :
+       {std::tuple{&sampled, &paper, "sampled_labeller"},
+        std::tuple{&sampled_fresh, &fresh, "sampled_labeller_fresh"}}) {
+    // The same trials (seeds, scenes, people) and the same 2 Hz rule beside the samples.
+    EXPECT_EQ(c->first_seed, base->first_seed) << name;
+    EXPECT_EQ(c->trials, base->trials) << name;
+    EXPECT_EQ(c->sim.scene_seed_offset, base->sim.scene_seed_offset) << name;
+    EXPECT_EQ(c->other_person.max_force, base->other_person.max_force) << name;
+    EXPECT_EQ(c->other_person.too_hard_time, base->other_person.too_hard_time) << name;
+    EXPECT_EQ(c->robust.release_steps, base->robust.release_steps) << name;
+    EXPECT_EQ(c->scrub_release_steps, base->scrub_release_steps) << name;
+    EXPECT_GT(c->other_person_trials, base->other_person_trials) << name;
+    EXPECT_EQ(c->sim.effort_samples, 10) << name;
+    EXPECT_EQ(c->robust.sample_rule.samples, 10) << name;
+  }
+  // One rule, chosen on the paper data, used unchanged on the fresh one.
+  const robot::washing::SampleRule& a = sampled.robust.sample_rule;
+  const robot::washing::SampleRule& b = sampled_fresh.robust.sample_rule;
+  EXPECT_EQ(std::tie(a.min_run, a.max_gap, a.pad_before, a.pad_after, a.trim_after),
+            std::tie(b.min_run, b.max_gap, b.pad_before, b.pad_after, b.trim_after));
+  EXPECT_EQ(sampled.scrub_pad_before, sampled_fresh.scrub_pad_before);
+  EXPECT_EQ(sampled.scrub_trim_after, sampled_fresh.scrub_trim_after);
 }
 
 }  // namespace

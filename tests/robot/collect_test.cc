@@ -77,6 +77,92 @@ TEST(TrialRecord, RoundTripsBitForBit) {
   EXPECT_EQ(back.start_box, r.start_box);
 }
 
+// K efforts per step whose last is the step's own (as the recorder keeps them).
+void AddSamples(TrialRecord* r, int samples) {
+  core::Rng rng(99);
+  r->sampled_effort.resize(r->length(), kArmJoints * samples);
+  for (int t = 0; t < r->length(); ++t) {
+    for (int c = 0; c < kArmJoints * (samples - 1); ++c) r->sampled_effort(t, c) = rng.Normal(0, 5);
+    r->sampled_effort.row(t).tail(kArmJoints) = r->effort.row(t);
+  }
+}
+
+TEST(TrialRecord, EffortSamplesRoundTripInTheirOwnFile) {
+  const std::string dir = TempDir("samples");
+  TrialRecord r = Synthetic("cup", 2, 7);
+  AddSamples(&r, 4);
+  r.sampled_effort(1, 3) = 1.0 / 7.0;
+  SaveTrial(r, dir);
+  ASSERT_TRUE(fs::is_regular_file(dir + "/effort_samples.csv"));
+  const TrialRecord back = LoadTrial(dir);
+  EXPECT_EQ(back.effort_samples(), 4);
+  EXPECT_EQ(back.sampled_effort, r.sampled_effort);
+  // A trial without samples writes no such file and reads back with one per step.
+  const std::string plain = TempDir("no_samples");
+  SaveTrial(Synthetic("cup", 2, 7), plain);
+  EXPECT_FALSE(fs::exists(plain + "/effort_samples.csv"));
+  EXPECT_EQ(LoadTrial(plain).effort_samples(), 1);
+}
+
+TEST(TrialRecord, BadEffortSamplesAreErrorsNamingTheFile) {
+  TrialRecord r = Synthetic("cup", 0, 3);
+  AddSamples(&r, 3);
+  auto error_of = [](const std::function<void()>& f) {
+    try {
+      f();
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  // The last sample must be the step's own effort: samples of another trial are refused.
+  TrialRecord other = r;
+  other.sampled_effort(2, 2 * kArmJoints + 5) += 0.5;
+  EXPECT_NE(error_of([&] { other.Validate(); }).find("not the step's effort"), std::string::npos);
+  TrialRecord ragged = r;
+  ragged.sampled_effort.conservativeResize(Eigen::NoChange, 20);
+  EXPECT_NE(error_of([&] { ragged.Validate(); }).find("sampled_effort has 20 columns"),
+            std::string::npos);
+
+  const std::string dir = TempDir("bad_samples");
+  SaveTrial(r, dir);
+  const std::string path = dir + "/effort_samples.csv";
+  std::string text;
+  {
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    text = s.str();
+  }
+  fs::remove(path);  // trial.json says 3 samples: the file must be there
+  EXPECT_NE(error_of([&] { LoadTrial(dir); }).find("effort_samples.csv: not a regular file"),
+            std::string::npos);
+  std::ofstream(path) << text.substr(0, text.rfind('\n', text.size() - 2) + 1);  // a row short
+  EXPECT_NE(error_of([&] { LoadTrial(dir); }).find("effort_samples.csv: 5 rows, trial.csv has 6"),
+            std::string::npos);
+  std::string renamed = text;
+  renamed.replace(0, 4, "x1_0");
+  std::ofstream(path) << renamed;
+  EXPECT_NE(error_of([&] { LoadTrial(dir); }).find("header is not e1_0 .. e3_13"),
+            std::string::npos);
+  // trial.json's count out of range.
+  std::ofstream(path) << text;
+  std::string json;
+  {
+    std::ifstream in(dir + "/trial.json");
+    std::stringstream s;
+    s << in.rdbuf();
+    json = s.str();
+  }
+  const size_t at = json.find("\"effort_samples\": 3");
+  ASSERT_NE(at, std::string::npos) << json;
+  std::string big = json;
+  big.replace(at, 19, "\"effort_samples\": 99");
+  std::ofstream(dir + "/trial.json") << big;
+  EXPECT_NE(error_of([&] { LoadTrial(dir); }).find("'effort_samples' = 99 is outside [2, 50]"),
+            std::string::npos);
+}
+
 TEST(TrialRecord, ACorruptCellIsAnErrorNamingFileLineAndColumn) {
   const std::string dir = TempDir("corrupt");
   SaveTrial(Synthetic("cup", 0, 1), dir);
@@ -260,6 +346,16 @@ TEST(Collect, RefusesAFolderHoldingAnotherCollection) {
   Collect(runner, o, dir);
   o.person = false;
   EXPECT_THROW(Collect(runner, o, dir), std::runtime_error);
+  // Trials of one effort sample per step are another collection than those of ten.
+  o.person = true;
+  o.effort_samples = 10;
+  try {
+    Collect(runner, o, dir);
+    FAIL() << "resumed trials with another effort sample count";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("1 effort samples per step"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Collect, SameObjectIndexGetsTheSameTrajectorySeedOnEveryObject) {

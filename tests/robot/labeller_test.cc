@@ -345,6 +345,43 @@ TEST(HysteresisTest, OnOffGapMinimumAndRelease) {
             (std::vector<int>{0, 1, 1, 1, 1, 0, 0, 0, 0, 1, 1, 1}));
 }
 
+TEST(SampledRuleTest, RunsGapsAndPaddingAtTheSampleRateThenSteps) {
+  // 5 steps x 4 samples; sample s of step t is entry (t, s), in time order 4 t + s.
+  auto scores = [](std::initializer_list<int> on) {
+    Eigen::MatrixXd z = Eigen::MatrixXd::Zero(5, 4);
+    for (int k : on) z(k / 4, k % 4) = 6;
+    return z;
+  };
+  SampleRule rule{.samples = 4, .min_run = 2, .max_gap = 0, .pad_before = 0, .pad_after = 0};
+  const Eigen::MatrixXd run =
+      scores({5, 6, 7, 8, 9, 10});  // step 1's last three, step 2's first three
+  EXPECT_EQ(SampledLabels(run, 5, 2.5, rule), (std::vector<int>{0, 1, 1, 0, 0}));
+  rule.pad_before = 2;  // samples 3 and 4: sample 3 is step 0's
+  EXPECT_EQ(SampledLabels(run, 5, 2.5, rule), (std::vector<int>{1, 1, 1, 0, 0}));
+  rule.pad_before = 0;
+  rule.pad_after = 2;  // samples 11 and 12: 12 is step 3's
+  EXPECT_EQ(SampledLabels(run, 5, 2.5, rule), (std::vector<int>{0, 1, 1, 1, 0}));
+  rule.pad_after = 0;
+  // A lone sample is a spike under min_run 2, a run of its own under 1.
+  EXPECT_EQ(SampledLabels(scores({17}), 5, 2.5, rule), (std::vector<int>{0, 0, 0, 0, 0}));
+  rule.min_run = 1;
+  EXPECT_EQ(SampledLabels(scores({17}), 5, 2.5, rule), (std::vector<int>{0, 0, 0, 0, 1}));
+  // Two runs of 2 with a gap of 2: each too short for min_run 3 unless the gap is closed.
+  rule.min_run = 3;
+  const Eigen::MatrixXd two = scores({5, 6, 9, 10});
+  EXPECT_EQ(SampledLabels(two, 5, 2.5, rule), (std::vector<int>{0, 0, 0, 0, 0}));
+  rule.max_gap = 2;
+  EXPECT_EQ(SampledLabels(two, 5, 2.5, rule), (std::vector<int>{0, 1, 1, 0, 0}));
+  // Trimming cuts a run's end before the padding and keeps at least its first sample.
+  rule = {
+      .samples = 4, .min_run = 1, .max_gap = 0, .pad_before = 0, .pad_after = 0, .trim_after = 3};
+  EXPECT_EQ(SampledLabels(run, 5, 2.5, rule), (std::vector<int>{0, 1, 0, 0, 0}));  // 5..7 stay
+  rule.trim_after = 100;
+  EXPECT_EQ(SampledLabels(run, 5, 2.5, rule), (std::vector<int>{0, 1, 0, 0, 0}));  // 5 stays
+  rule.pad_after = 4;  // 5 + 4 samples: up to 9, step 2
+  EXPECT_EQ(SampledLabels(run, 5, 2.5, rule), (std::vector<int>{0, 1, 1, 0, 0}));
+}
+
 TEST(GradeLabelsTest, ExactNumbers) {
   const std::vector<int> pred = {0, 1, 1, 0, 0, 1, 0, 0, 1, 1};
   const std::vector<int> truth = {0, 1, 1, 1, 0, 0, 0, 1, 1, 0};
@@ -701,6 +738,127 @@ TEST_F(LabellerTest, ForceChannelJsonRoundTrip) {
   std::string old = text;
   old.replace(old.find("\"version\": 2"), 12, "\"version\": 1");
   EXPECT_NE(ErrorOf([&] { RobustLabellerFromJson(old); }).find("re-run the calibration"),
+            std::string::npos);
+}
+
+// K efforts per step from MakeTrace's trace: sample i (1..K) adds a kick of the fresh command
+// that fades along the period, 1.5 (K - i) / (K - 1) A1 dc_t (so sample K is the step's own
+// effort), its own noise, and the person's torque where a push covers the sample (pushes
+// given as [begin, end) in sample time, entry t K + i - 1).
+EffortTrace MakeSampledTrace(const Synth& s, const Pr2Model& model, int samples,
+                             const std::vector<std::pair<int, int>>& pushes = {},
+                             const Eigen::VectorXd& torque = RightPush()) {
+  static const ArmDynamics dyn;
+  EffortTrace tr = MakeTrace(s, model);
+  core::Rng rng(s.seed + 1000);
+  tr.sampled_effort.resize(tr.steps(), 14 * samples);
+  for (int t = 0; t < tr.steps(); ++t) {
+    const Eigen::VectorXd dc =
+        t > 0 ? (tr.command.row(t) - tr.command.row(t - 1)).transpose().eval() : s.start_jump;
+    for (int i = 1; i <= samples; ++i) {
+      Eigen::VectorXd tau = tr.effort.row(t).transpose();
+      if (i < samples) {
+        tau += 1.5 * (samples - i) / (samples - 1.0) * (dyn.a1 * dc);
+        for (int j = 0; j < 14; ++j) tau[j] += rng.Normal(0, 0.1);
+      }
+      const int at = t * samples + i - 1;
+      for (const auto& [b, e] : pushes)
+        if (at >= b && at < e) tau += torque;
+      tr.sampled_effort.row(t).segment(14 * (i - 1), 14) = tau.transpose();
+    }
+    tr.effort.row(t) = tr.sampled_effort.row(t).tail(14);
+  }
+  return tr;
+}
+
+std::vector<EffortTrace> SampledPersonOff(const Pr2Model& model, uint64_t first_seed, int count,
+                                          int samples) {
+  std::vector<EffortTrace> out;
+  for (int i = 0; i < count; ++i) {
+    Synth s;
+    s.seed = first_seed + i;
+    s.moves = {FaucetMove(5 + i % 7), FaucetMove(90 - i % 5)};
+    out.push_back(MakeSampledTrace(s, model, samples));
+  }
+  return out;
+}
+
+TEST_F(LabellerTest, SampledLabellerDatesPushesInsideTheStep) {
+  constexpr int kSamples = 5;
+  RobustLabellerOptions o;
+  o.sample_rule = {
+      .samples = kSamples, .min_run = 2, .max_gap = 1, .pad_before = 0, .pad_after = 0};
+  const std::vector<EffortTrace> off = SampledPersonOff(model_, 100, 10, kSamples);
+  const RobustLabellerModel lab = CalibrateRobustLabeller(off, model_, o);
+  ASSERT_EQ(lab.sample_weights.size(), kSamples - 1u);
+  Synth quiet;
+  quiet.seed = 300;
+  quiet.moves = {FaucetMove(20), FaucetMove(70)};
+  EXPECT_EQ(Sum(LabelRobust(MakeSampledTrace(quiet, model_, kSamples), lab, model_).p), 0);
+  // Each sample has its own weights: with the step's weights for every sample the fresh
+  // command's kick in the early samples reads as a person.
+  RobustLabellerModel shared = lab;
+  for (Eigen::MatrixXd& w : shared.sample_weights) w = lab.weights;
+  EXPECT_GT(Sum(LabelRobust(MakeSampledTrace(quiet, model_, kSamples), shared, model_).p), 0);
+
+  // A hold over samples 1-4 of step 40 (let go before its step sample) and one from sample
+  // 2 of step 70 to sample 2 of step 72.
+  const EffortTrace pushed = MakeSampledTrace(quiet, model_, kSamples, {{200, 204}, {351, 362}});
+  std::vector<int> truth(quiet.steps, 0);
+  for (int t : {40, 70, 71, 72}) truth[t] = 1;
+  const RobustLabels r = LabelRobust(pushed, lab, model_);
+  EXPECT_EQ(r.p, truth);
+  EXPECT_EQ(r.sample_score.rows(), quiet.steps);
+  EXPECT_EQ(r.sample_score.cols(), kSamples);
+  EXPECT_GT(r.sample_score(40, 0), lab.on_threshold);
+  EXPECT_LT(r.sample_score(40, kSamples - 1), lab.off_threshold);
+  // The 2 Hz rule, calibrated on the same traces, sees only the step samples: the first
+  // hold never reaches one.
+  const RobustLabellerModel step_rate = CalibrateRobustLabeller(off, model_, {});
+  EXPECT_EQ(LabelRobust(pushed, step_rate, model_).p[40], 0);
+}
+
+TEST_F(LabellerTest, SampledLabellerChecksTheSampleCountAndRoundTripsAsJson) {
+  RobustLabellerOptions o;
+  o.force.enabled = true;
+  o.sample_rule.samples = 3;
+  const std::vector<EffortTrace> off = SampledPersonOff(model_, 100, 6, 3);
+  const RobustLabellerModel lab = CalibrateRobustLabeller(off, model_, o);
+  // Calibration and labelling need traces of as many samples per step.
+  std::vector<EffortTrace> mixed = off;
+  mixed[4] = MakeTrace(Synth{}, model_);
+  EXPECT_NE(ErrorOf([&] {
+              CalibrateRobustLabeller(mixed, model_, o);
+            }).find("person_off[4] carries 1 effort samples per step, sample_rule.samples is 3"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] {
+              LabelRobust(MakeTrace(Synth{}, model_), lab, model_);
+            }).find("the trace carries 1 effort samples per step"),
+            std::string::npos);
+  EffortTrace ragged = off[0];
+  ragged.sampled_effort.conservativeResize(Eigen::NoChange, 30);
+  EXPECT_NE(ErrorOf([&] { ValidateTrace(ragged); }).find("EffortTrace.sampled_effort is 120 x 30"),
+            std::string::npos);
+  o.sample_rule.min_run = 0;
+  EXPECT_NE(ErrorOf([&] { CalibrateRobustLabeller(off, model_, o); }).find("sample_rule.min_run"),
+            std::string::npos);
+
+  const std::string text = RobustLabellerToJson(lab);
+  const RobustLabellerModel back = RobustLabellerFromJson(text);
+  EXPECT_EQ(back.sample_rule.samples, 3);
+  EXPECT_EQ(back.sample_weights, lab.sample_weights);
+  EXPECT_EQ(back.sample_sigma, lab.sample_sigma);
+  EXPECT_EQ(back.sample_force_weights, lab.sample_force_weights);
+  EXPECT_EQ(back.sample_force_sigma, lab.sample_force_sigma);
+  const EffortTrace fresh = SampledPersonOff(model_, 400, 1, 3)[0];
+  EXPECT_EQ(LabelRobust(fresh, back, model_).p, LabelRobust(fresh, lab, model_).p);
+  // A sigma list one short is named.
+  std::string bad = text;
+  const size_t at = bad.find("\"sigma\": [", bad.find("\"samples\": {"));
+  ASSERT_NE(at, std::string::npos);
+  const size_t first = bad.find('[', bad.find('[', at) + 1);
+  bad.erase(first + 1, bad.find(',', first) - first);
+  EXPECT_NE(ErrorOf([&] { RobustLabellerFromJson(bad); }).find("samples.sigma[0]"),
             std::string::npos);
 }
 

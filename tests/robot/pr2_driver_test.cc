@@ -218,6 +218,27 @@ TEST(ReadJointState, RefusesNonFiniteValuesNamingTheJoint) {
   EXPECT_TRUE(Contains(error, "effort of l_upper_arm_roll_joint")) << error;
 }
 
+TEST(ReadJointStatesSince, WithoutAHistoryGivesTheLatestStateWhenNewerAndRefusesANonFiniteOne) {
+  Pr2Model m;
+  FakeDriver d(m);
+  std::vector<JointState> states;
+  std::string error;
+  EXPECT_TRUE(d.ReadJointStatesSince(-10, &states, &error));
+  EXPECT_TRUE(states.empty());  // nothing received yet (its stamp -1 is after -10, yet not a state)
+  d.SetJointState(FreshState());  // stamped 0
+  ASSERT_TRUE(d.ReadJointStatesSince(-0.5, &states, &error)) << error;
+  ASSERT_EQ(states.size(), 1u);
+  EXPECT_TRUE(d.ReadJointStatesSince(0.0, &states, &error));
+  EXPECT_TRUE(states.empty());  // not after `since`
+  JointState bad = FreshState();
+  bad.effort[2] = kNan;
+  d.SetJointState(bad);
+  EXPECT_FALSE(d.ReadJointStatesSince(-0.5, &states, &error));
+  EXPECT_TRUE(Contains(error, "effort of r_upper_arm_roll_joint is not finite")) << error;
+  EXPECT_TRUE(states.empty());
+  EXPECT_EQ(d.counts().reads_refused, 1);
+}
+
 ObjectBox GoodBox(double stamp) {
   ObjectBox b;
   b.position << 0.6, -0.1, 0.9;

@@ -63,6 +63,32 @@ class SpongeMover {
   double sideways_;  // m along the dish's width axis
 };
 
+TEST(SimPr2, KeepsTheJointStateStreamBetweenTwoReads) {
+  const Pr2Model model;
+  SimPr2 sim(model, Quiet());
+  const double t0 = sim.Now();
+  sim.Wait(0.5);
+  std::vector<JointState> states;
+  std::string error;
+  ASSERT_TRUE(sim.ReadJointStatesSince(t0, &states, &error)) << error;
+  // 100 Hz for half a second, in order, the last one the state ReadJointState reads.
+  ASSERT_GE(states.size(), 49u);
+  ASSERT_LE(states.size(), 51u);
+  for (size_t i = 1; i < states.size(); ++i) {
+    EXPECT_GT(states[i].stamp, states[i - 1].stamp);
+    EXPECT_NEAR(states[i].stamp - states[i - 1].stamp, 0.01, 1e-6);
+  }
+  EXPECT_GT(states.front().stamp, t0);
+  JointState latest;
+  ASSERT_TRUE(sim.ReadJointState(&latest));
+  EXPECT_EQ(states.back().stamp, latest.stamp);
+  EXPECT_EQ(states.back().effort, latest.effort);
+  // The history holds the last kJointStateHistory states, no more.
+  sim.Wait(5.0);
+  ASSERT_TRUE(sim.ReadJointStatesSince(t0, &states, &error));
+  EXPECT_EQ(states.size(), static_cast<size_t>(kJointStateHistory));
+}
+
 TEST(SimPr2, ToolFramesMatchTheModel) {
   Pr2Model model({.torso_lift = 0.2});
   SimPr2 sim(model, Quiet());

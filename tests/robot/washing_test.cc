@@ -248,6 +248,26 @@ TEST(SimWashing, CoverageGrowsWhileRinsing) {
   EXPECT_FALSE(run.robot->faucet_on());
 }
 
+// K efforts per step from the stream: the last is the step's own, the others the states of
+// the period at its evenly spaced instants (zero-order hold), so they differ from it.
+TEST(SimWashing, KeepsEffortSamplesInsideEachStep) {
+  SimRun run(2, /*person=*/false);
+  ScrubOptions o;
+  o.steps = 8;
+  o.frames = 0;
+  o.effort_samples = 5;
+  o.sponge_face = sim::SpongeGeometry{}.face();
+  const EpisodeRecord r = RunScrub(*run.robot, o, run.hooks);
+  const core::Layout layout = core::Layout::Washing();
+  ASSERT_EQ(r.sampled_effort.rows(), 8);
+  ASSERT_EQ(r.sampled_effort.cols(), 14 * 5);
+  EXPECT_EQ(r.sampled_effort.rightCols(14), r.episode.x.middleCols(layout.s_robot().begin, 14));
+  EXPECT_GT((r.sampled_effort.leftCols(14) - r.sampled_effort.rightCols(14)).cwiseAbs().maxCoeff(),
+            0.01);
+  o.effort_samples = 0;
+  EXPECT_THROW(RunScrub(*run.robot, o, run.hooks), std::invalid_argument);
+}
+
 TEST(SimWashing, DirtShrinksWhileScrubbing) {
   SimRun run(2);
   ScrubOptions o;
