@@ -353,30 +353,39 @@ TEST(LoadPrepareConfig, TheSampledLabellerChecksAreTheirDatasetsWithSamples) {
   const PrepareConfig paper =
       LoadPrepareConfig(ASSISTOPT_SOURCE_DIR "/experiments/robot/paper.yaml");
   const PrepareConfig fresh = LoadPrepareConfig(checks + "fresh_data_full.yaml");
+  const PrepareConfig wary = LoadPrepareConfig(checks + "wary_data.yaml");
   const PrepareConfig sampled = LoadPrepareConfig(checks + "sampled_labeller.yaml");
   const PrepareConfig sampled_fresh = LoadPrepareConfig(checks + "sampled_labeller_fresh.yaml");
-  for (const auto& [c, base, name] :
-       {std::tuple{&sampled, &paper, "sampled_labeller"},
-        std::tuple{&sampled_fresh, &fresh, "sampled_labeller_fresh"}}) {
+  const PrepareConfig sampled_wary = LoadPrepareConfig(checks + "sampled_labeller_wary.yaml");
+  for (const auto& [c, base, name] : {std::tuple{&sampled, &paper, "sampled_labeller"},
+                                      std::tuple{&sampled_fresh, &fresh, "sampled_labeller_fresh"},
+                                      std::tuple{&sampled_wary, &wary, "sampled_labeller_wary"}}) {
     // The same trials (seeds, scenes, people) and the same 2 Hz rule beside the samples.
+    EXPECT_EQ(c->phases, base->phases) << name;
     EXPECT_EQ(c->first_seed, base->first_seed) << name;
     EXPECT_EQ(c->trials, base->trials) << name;
     EXPECT_EQ(c->sim.scene_seed_offset, base->sim.scene_seed_offset) << name;
+    EXPECT_EQ(c->sim.sim.person.wary, base->sim.sim.person.wary) << name;
     EXPECT_EQ(c->other_person.max_force, base->other_person.max_force) << name;
     EXPECT_EQ(c->other_person.too_hard_time, base->other_person.too_hard_time) << name;
     EXPECT_EQ(c->robust.release_steps, base->robust.release_steps) << name;
     EXPECT_EQ(c->scrub_release_steps, base->scrub_release_steps) << name;
-    EXPECT_GT(c->other_person_trials, base->other_person_trials) << name;
+    EXPECT_GE(c->other_person_trials, base->other_person_trials) << name;
     EXPECT_EQ(c->sim.effort_samples, 10) << name;
     EXPECT_EQ(c->robust.sample_rule.samples, 10) << name;
   }
-  // One rule, chosen on the paper data, used unchanged on the fresh one.
+  EXPECT_GT(sampled.other_person_trials, paper.other_person_trials);
+  EXPECT_GT(sampled_fresh.other_person_trials, fresh.other_person_trials);
+  EXPECT_EQ(sampled_wary.other_person_trials, wary.other_person_trials);
+  // One rule, chosen on the paper data, used unchanged on the others.
   const robot::washing::SampleRule& a = sampled.robust.sample_rule;
-  const robot::washing::SampleRule& b = sampled_fresh.robust.sample_rule;
-  EXPECT_EQ(std::tie(a.min_run, a.max_gap, a.pad_before, a.pad_after, a.trim_after),
-            std::tie(b.min_run, b.max_gap, b.pad_before, b.pad_after, b.trim_after));
-  EXPECT_EQ(sampled.scrub_pad_before, sampled_fresh.scrub_pad_before);
-  EXPECT_EQ(sampled.scrub_trim_after, sampled_fresh.scrub_trim_after);
+  for (const PrepareConfig* c : {&sampled_fresh, &sampled_wary}) {
+    const robot::washing::SampleRule& b = c->robust.sample_rule;
+    EXPECT_EQ(std::tie(a.min_run, a.max_gap, a.pad_before, a.pad_after, a.trim_after),
+              std::tie(b.min_run, b.max_gap, b.pad_before, b.pad_after, b.trim_after));
+    EXPECT_EQ(sampled.scrub_pad_before, c->scrub_pad_before);
+    EXPECT_EQ(sampled.scrub_trim_after, c->scrub_trim_after);
+  }
 }
 
 }  // namespace
