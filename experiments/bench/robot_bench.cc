@@ -6,6 +6,7 @@
 #include "robot/ik.h"
 #include "robot/pr2_model.h"
 #include "robot/sim/sim_pr2.h"
+#include "robot/washing/labeller.h"
 
 namespace assistopt {
 namespace {
@@ -80,6 +81,67 @@ void BM_RobotSimStep(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_RobotSimStep)->Arg(0)->Arg(1);
+
+// A 150-step scrub-length trace with K efforts per step (random-walk commands, noisy efforts:
+// the labeller's cost does not depend on what the numbers mean).
+robot::washing::EffortTrace BenchTrace(int samples, uint64_t seed) {
+  core::Rng rng(seed);
+  robot::washing::EffortTrace t;
+  const int n = 150;
+  t.command.resize(n, 14);
+  t.position.resize(n, 14);
+  t.effort.resize(n, 14);
+  if (samples > 1) t.sampled_effort.resize(n, 14 * samples);
+  Eigen::RowVectorXd c = Eigen::RowVectorXd::Constant(14, 0.1);
+  for (int k = 0; k < n; ++k) {
+    t.time.push_back(0.5 * (k + 1));
+    for (int j = 0; j < 14; ++j) c[j] += rng.Normal(0, 0.02);
+    t.command.row(k) = c;
+    for (int j = 0; j < 14; ++j) t.position(k, j) = c[j] + rng.Normal(0, 0.002);
+    // Efforts of samples 1..K; the last is the step's own.
+    for (int i = 0; i < 14 * samples; ++i) {
+      const double v = rng.Normal(0, 3);
+      if (samples > 1) t.sampled_effort(k, i) = v;
+      if (i >= 14 * (samples - 1)) t.effort(k, i - 14 * (samples - 1)) = v;
+    }
+  }
+  t.start_position = t.position.row(0).transpose();
+  return t;
+}
+
+robot::washing::RobustLabellerOptions BenchLabellerOptions(int samples) {
+  robot::washing::RobustLabellerOptions o;  // the paper config's channels
+  o.force.enabled = true;
+  o.settle_error = 0.2;
+  o.sample_rule.samples = samples;
+  return o;
+}
+
+// Calibrating the robust labeller on 90 person-off scrubs (the paper config's count), with
+// range(0) efforts per step (1: the 2 Hz rule; 10: the sampled rule).
+void BM_RobotCalibrateLabeller(benchmark::State& state) {
+  const int samples = static_cast<int>(state.range(0));
+  robot::Pr2Model model({.torso_lift = 0.2});
+  std::vector<robot::washing::EffortTrace> traces;
+  for (int i = 0; i < 90; ++i) traces.push_back(BenchTrace(samples, 100 + i));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        robot::washing::CalibrateRobustLabeller(traces, model, BenchLabellerOptions(samples)));
+}
+BENCHMARK(BM_RobotCalibrateLabeller)->Arg(1)->Arg(10)->Unit(benchmark::kMillisecond);
+
+// Labelling one 150-step scrub with a calibrated labeller.
+void BM_RobotLabelRobust(benchmark::State& state) {
+  const int samples = static_cast<int>(state.range(0));
+  robot::Pr2Model model({.torso_lift = 0.2});
+  std::vector<robot::washing::EffortTrace> traces;
+  for (int i = 0; i < 20; ++i) traces.push_back(BenchTrace(samples, 100 + i));
+  const robot::washing::RobustLabellerModel lab =
+      robot::washing::CalibrateRobustLabeller(traces, model, BenchLabellerOptions(samples));
+  const robot::washing::EffortTrace trace = BenchTrace(samples, 7);
+  for (auto _ : state) benchmark::DoNotOptimize(robot::washing::LabelRobust(trace, lab, model));
+}
+BENCHMARK(BM_RobotLabelRobust)->Arg(1)->Arg(10)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace assistopt

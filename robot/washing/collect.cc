@@ -346,7 +346,10 @@ TrialRecord LoadTrial(const std::string& dir) {
   try {
     r.Validate();
   } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(dir + ": " + e.what());
+    // A problem of the samples is one of their file (they were read apart from trial.csv).
+    const std::string what = e.what();
+    const bool samples_file = what.find("sampled_effort") != std::string::npos;
+    throw std::runtime_error((samples_file ? dir + "/effort_samples.csv" : dir) + ": " + what);
   }
   // A folder named as a trial holds that trial: `trial: 7` in <object>_t000 moved it between
   // the trained and the held-out trials (hostile input).

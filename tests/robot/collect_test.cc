@@ -207,6 +207,28 @@ TEST(TrialRecord, TwoThousandMutatedTrialsLoadOrFailCleanly) {  // issue 15: eve
   EXPECT_GT(refused, 1000);  // most mutants are broken, and they are caught
 }
 
+TEST(TrialRecord, AThousandMutatedEffortSampleFilesLoadOrFailCleanly) {
+  const std::string dir = TempDir("sample_mutants");
+  TrialRecord r = Synthetic("cup", 0, 1, 4);
+  AddSamples(&r, 3);
+  SaveTrial(r, dir);
+  const std::string samples = core::ReadFile(dir + "/effort_samples.csv");
+  std::mt19937_64 rng(16);
+  int refused = 0;
+  for (int i = 0; i < 1000; ++i) {
+    core::WriteFileAtomically(dir + "/effort_samples.csv", testing::Mutate(samples, &rng));
+    try {
+      const TrialRecord back = LoadTrial(dir);
+      EXPECT_EQ(back.sampled_effort.rows(), 4);  // what loads is whole
+      EXPECT_EQ(back.sampled_effort.cols(), 3 * kArmJoints);
+    } catch (const std::exception& e) {
+      ++refused;
+      EXPECT_NE(std::string(e.what()).find("effort_samples.csv"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_GT(refused, 500);
+}
+
 TEST(TrialRecord, AMismatchedStepCountIsRejectedNamingTheFile) {
   const std::string dir = TempDir("steps");
   SaveTrial(Synthetic("cup", 0, 1, 5), dir);

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "core/random.h"
+#include "tests/robot/mutation_util.h"
 
 namespace assistopt::robot::washing {
 namespace {
@@ -860,6 +861,29 @@ TEST_F(LabellerTest, SampledLabellerChecksTheSampleCountAndRoundTripsAsJson) {
   bad.erase(first + 1, bad.find(',', first) - first);
   EXPECT_NE(ErrorOf([&] { RobustLabellerFromJson(bad); }).find("samples.sigma[0]"),
             std::string::npos);
+}
+
+// The labeller file is read back by every prepare report and by users: a damaged one is an
+// error naming a field, never a crash or a labeller that labels with garbage.
+TEST_F(LabellerTest, AThousandMutatedSampledLabellerFilesLoadOrFailCleanly) {
+  RobustLabellerOptions o;
+  o.force.enabled = true;
+  o.sample_rule.samples = 3;
+  const std::string text =
+      RobustLabellerToJson(CalibrateRobustLabeller(SampledPersonOff(model_, 100, 6, 3), model_, o));
+  std::mt19937_64 rng(17);
+  int refused = 0;
+  for (int i = 0; i < 1000; ++i) {
+    try {
+      const RobustLabellerModel m = RobustLabellerFromJson(testing::Mutate(text, &rng));
+      std::string error;
+      EXPECT_TRUE(m.IsValid(&error)) << error;  // what loads is a usable labeller
+    } catch (const std::runtime_error& e) {
+      ++refused;
+      EXPECT_LT(std::string(e.what()).size(), 2000u);
+    }
+  }
+  EXPECT_GT(refused, 300);
 }
 
 }  // namespace

@@ -106,9 +106,21 @@ TEST(RosDriver, FollowsACommandedTrajectory) {
   target = Model().ClampPosition(Arm::kRight, target);
   const CommandReport r = d->CommandArm(Arm::kRight, target, 1.0);
   EXPECT_FALSE(r.position_clamped || r.velocity_clamped);
+  const double before = d->Now();
   d->Wait(0.5);
   JointState mid;
   ASSERT_TRUE(d->ReadJointState(&mid, &error)) << error;
+  // The stream between the two reads, as the sampled labeller's recorder takes it: every
+  // /joint_states of the half second (the node publishes at its state_rate, 100 Hz), in order.
+  std::vector<JointState> stream;
+  ASSERT_TRUE(d->ReadJointStatesSince(before, &stream, &error)) << error;
+  EXPECT_GE(stream.size(), 25u);
+  for (size_t i = 1; i < stream.size(); ++i) EXPECT_GT(stream[i].stamp, stream[i - 1].stamp);
+  ASSERT_FALSE(stream.empty());
+  EXPECT_GT(stream.front().stamp, before);
+  EXPECT_LE(stream.back().stamp, mid.stamp + 1e-9);
+  // Moving along the command: the shoulder pan moves within the window.
+  EXPECT_GT(std::abs(stream.back().position[0] - stream.front().position[0]), 0.01);
   // Half-way along the cubic: about half of the way there.
   for (int j : {0, 1, 3}) {
     const double frac = (mid.position[j] - q0[j]) / (target[j] - q0[j]);
