@@ -54,6 +54,7 @@ robot::washing::TrialRunner MakeSimTrialRunner(const SimCollectOptions& options)
     washing::WashingHooks hooks;
     hooks.on_phase = [&](WashPhase p) { robot.SetPhase(p); };
     hooks.assistance = [&](double a, double b) { return robot.AssistedBetween(a, b) ? 1.0 : 0.0; };
+    hooks.assistance_wrench = [&](double a, double b) { return robot.PersonWrenchBetween(a, b); };
     washing::EpisodeRecord rec;
     if (phase == WashPhase::kRinse) {
       washing::RinseOptions ro;
@@ -96,6 +97,7 @@ robot::washing::TrialRunner MakeSimTrialRunner(const SimCollectOptions& options)
     r.command.resize(T, 14);
     for (int t = 0; t < T; ++t) r.command.row(t) = rec.commands[t].transpose();
     r.sampled_effort = rec.sampled_effort;
+    r.p_wrench = rec.person_wrench;
     r.p_true.resize(T);
     for (int t = 0; t < T; ++t) r.p_true[t] = x(t, layout.p_index());
     const sim::SimMetrics m = robot.Metrics();

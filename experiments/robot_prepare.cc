@@ -13,6 +13,7 @@
 #include "core/atomic_file.h"
 #include "core/dataset_io.h"
 #include "core/elapsed.h"
+#include "core/intervals.h"
 #include "core/model.h"
 #include "experiments/config_section.h"
 #include "experiments/plot_script.h"
@@ -56,12 +57,58 @@ bool HeldOut(const washing::TrialRecord& r, const PrepareConfig& c) {
 }
 
 // ------------------------------------------------------------------ labelling
+// A ground-truth step the person's hand barely loaded: its largest force below this and its
+// largest moment below kQuietMoment over the whole step (grading only: no torque labeller can
+// be asked to see it).
+constexpr double kQuietForce = 2.0;   // N
+constexpr double kQuietMoment = 0.2;  // N m
+
+// How much of the truth the hand barely touched (trials with the person's wrench only).
+struct QuietTruth {
+  long long truth_steps = 0, quiet_steps = 0;  // p_true = 1, and of those quiet
+  long long missed = 0, missed_quiet = 0;      // the robust labeller's misses, and quiet ones
+  washing::LabelScores loaded;                 // graded with the quiet truth steps left out
+  // Median of the hand's largest force (N) over the truth steps the labeller missed / found.
+  double missed_force_median = 0, found_force_median = 0;
+};
+
+// Empty when a graded trial has no recorded wrench (trials before 2026-12-24).
+std::optional<QuietTruth> GradeQuietTruth(const std::vector<const washing::TrialRecord*>& trials,
+                                          const std::vector<std::vector<int>>& robust) {
+  QuietTruth q;
+  std::vector<std::vector<int>> predicted, truth;
+  std::vector<double> missed_force, found_force;
+  for (size_t i = 0; i < trials.size(); ++i) {
+    const washing::TrialRecord& r = *trials[i];
+    if (r.p_wrench.rows() != r.length()) return std::nullopt;
+    predicted.emplace_back();
+    truth.emplace_back();
+    for (int t = 0; t < r.length(); ++t) {
+      const bool y = r.p_true[t] >= 0.5, p = robust[i][t] != 0;
+      const bool quiet = y && r.p_wrench(t, 0) < kQuietForce && r.p_wrench(t, 1) < kQuietMoment;
+      q.truth_steps += y;
+      q.quiet_steps += quiet;
+      q.missed += y && !p;
+      q.missed_quiet += quiet && !p;
+      if (y) (p ? found_force : missed_force).push_back(r.p_wrench(t, 0));
+      if (quiet) continue;
+      predicted.back().push_back(p);
+      truth.back().push_back(y);
+    }
+  }
+  q.loaded = washing::GradeLabels(predicted, truth);
+  if (!missed_force.empty()) q.missed_force_median = core::SampleQuantile(missed_force, 0.5);
+  if (!found_force.empty()) q.found_force_median = core::SampleQuantile(found_force, 0.5);
+  return q;
+}
+
 struct Labelling {
   washing::RobustLabellerModel model;
   washing::LabelScores literal, robust, literal_other, robust_other;
   // With a sampled rule: the same labeller on the step samples only (the 2 Hz rule).
   std::optional<washing::LabelScores> step_rate, step_rate_other;
-  std::vector<std::vector<int>> taught_labels;  // robust labels of every taught trial
+  std::optional<QuietTruth> quiet, quiet_other;  // of the robust labels (GradeQuietTruth)
+  std::vector<std::vector<int>> taught_labels;   // robust labels of every taught trial
 };
 
 Labelling LabelPhase(const PrepareConfig& c, robot::WashPhase phase, const robot::Pr2Model& model,
@@ -82,8 +129,10 @@ Labelling LabelPhase(const PrepareConfig& c, robot::WashPhase phase, const robot
   l.model = washing::CalibrateRobustLabeller(calibration, model, options);
   auto grade = [&](const washing::RobustLabellerModel& labeller,
                    const std::vector<washing::TrialRecord>& trials, washing::LabelScores* literal,
-                   washing::LabelScores* robust, std::vector<std::vector<int>>* keep) {
+                   washing::LabelScores* robust, std::vector<std::vector<int>>* keep,
+                   std::optional<QuietTruth>* quiet = nullptr) {
     std::vector<std::vector<int>> lit, rob, truth;
+    std::vector<const washing::TrialRecord*> graded;
     for (const auto& r : trials) {
       if (!washing::KeepForTraining(r)) {  // did not run as planned: not labelled, not graded
         continue;
@@ -92,9 +141,11 @@ Labelling LabelPhase(const PrepareConfig& c, robot::WashPhase phase, const robot
       lit.push_back(washing::LabelLiteral(t, c.literal));
       rob.push_back(washing::LabelRobust(t, labeller, model).p);
       truth.push_back(TruthOf(r));
+      graded.push_back(&r);
     }
     *literal = washing::GradeLabels(lit, truth);
     *robust = washing::GradeLabels(rob, truth);
+    if (quiet) *quiet = GradeQuietTruth(graded, rob);
     if (keep) {
       keep->clear();
       for (const auto& r : trials) keep->emplace_back(r.length(), 0);
@@ -102,8 +153,9 @@ Labelling LabelPhase(const PrepareConfig& c, robot::WashPhase phase, const robot
         if (washing::KeepForTraining(trials[i])) (*keep)[i] = rob[k++];
     }
   };
-  grade(l.model, taught, &l.literal, &l.robust, &l.taught_labels);
-  if (!other.empty()) grade(l.model, other, &l.literal_other, &l.robust_other, nullptr);
+  grade(l.model, taught, &l.literal, &l.robust, &l.taught_labels, &l.quiet);
+  if (!other.empty())
+    grade(l.model, other, &l.literal_other, &l.robust_other, nullptr, &l.quiet_other);
   if (options.sample_rule.samples > 1) {
     // What the samples add, on the very trials: the 2 Hz rule of the config (its
     // release_steps / scrub_release_steps), calibrated on the same person-off trials.
@@ -458,6 +510,18 @@ nlohmann::json RunPrepare(const PrepareConfig& c, const std::string& out,
                        {"on_threshold_sigma", l.model.on_threshold},
                        {"off_threshold_sigma", l.model.off_threshold}};
     if (l.step_rate) labelling[name]["robust_2hz"] = ScoresJson(*l.step_rate);
+    for (const auto& [quiet, key] : {std::pair{&l.quiet, "quiet_truth"},
+                                     std::pair{&l.quiet_other, "quiet_truth_other_person"}})
+      if (*quiet)
+        labelling[name][key] = {{"force_below_n", kQuietForce},
+                                {"moment_below_nm", kQuietMoment},
+                                {"truth_steps", (*quiet)->truth_steps},
+                                {"quiet_steps", (*quiet)->quiet_steps},
+                                {"robust_missed", (*quiet)->missed},
+                                {"robust_missed_quiet", (*quiet)->missed_quiet},
+                                {"missed_force_median_n", (*quiet)->missed_force_median},
+                                {"found_force_median_n", (*quiet)->found_force_median},
+                                {"robust_without_quiet", ScoresJson((*quiet)->loaded)}};
     if (l.step_rate_other)
       labelling[name]["robust_2hz_other_person"] = ScoresJson(*l.step_rate_other);
     if (l.model.sample_rule.samples > 1) {  // absent: the 2 Hz rule (every earlier result)

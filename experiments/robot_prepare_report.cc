@@ -68,6 +68,44 @@ constexpr std::tuple<const char*, const char*, const char*> kLabellerRows[] = {
     {"literal", "literal", "default"},
     {"literal_other_person", "literal", "other"}};
 
+// The table of truth steps the hand barely loaded, when the trials recorded its wrench.
+std::string QuietTruthTable(const nlohmann::json& l) {
+  std::ostringstream o;
+  bool any = false;
+  for (const char* phase : {"rinse", "scrub"})
+    for (const char* key : {"quiet_truth", "quiet_truth_other_person"}) {
+      if (!l.contains(phase) || !l[phase].contains(key)) continue;
+      const nlohmann::json& q = l[phase][key];
+      if (!any) {
+        o << "\nTruth steps the person's hand barely loaded: its largest force stayed under "
+          << Num(q, "force_below_n", 1) << " N and its largest moment under "
+          << Num(q, "moment_below_nm", 1)
+          << " N m over the whole step (the simulator's log of the person's wrench, grading "
+             "only): no torque labeller can see those. Beside it, the robust labeller's F1 "
+             "with them left out of the grading, and the median of the hand's largest force "
+             "over the truth steps it missed and over those it found.\n\n"
+          << "| phase | person | truth steps | quiet | robust misses | quiet | robust F1 "
+             "without the quiet steps | hand force, missed / found (median, N) |\n"
+             "|---|---|---|---|---|---|---|---|\n";
+        any = true;
+      }
+      const long long truth = q.value("truth_steps", 0LL), quiet = q.value("quiet_steps", 0LL);
+      const long long missed = q.value("robust_missed", 0LL),
+                      missed_quiet = q.value("robust_missed_quiet", 0LL);
+      auto share = [](long long part, long long all) {
+        return all > 0 ? " (" + FixedText(100.0 * part / all, 0) + "%)" : std::string();
+      };
+      const nlohmann::json loaded = q.value("robust_without_quiet", nlohmann::json::object());
+      o << "| " << phase << " | "
+        << (std::string(key).find("other") != std::string::npos ? "other" : "default") << " | "
+        << truth << " | " << quiet << share(quiet, truth) << " | " << missed << " | "
+        << missed_quiet << share(missed_quiet, missed) << " | " << Num(loaded, "f1", 3)
+        << F1Interval(loaded) << " | " << Num(q, "missed_force_median_n", 1) << " / "
+        << Num(q, "found_force_median_n", 1) << " |\n";
+    }
+  return o.str();
+}
+
 std::string LabellingMarkdown(const nlohmann::json& l) {
   std::ostringstream o;
   o << "# Labelling p from the torques, graded against the simulator's ground truth\n\n"
@@ -123,6 +161,7 @@ std::string LabellingMarkdown(const nlohmann::json& l) {
         << s.value("fp_apart", 0LL) << " |\n";
     }
   }
+  o << QuietTruthTable(l);
   o << "\nThresholds (robust, in noise sigmas): ";
   for (const char* phase : {"rinse", "scrub"})
     if (l.contains(phase))

@@ -3,6 +3,7 @@
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -155,6 +156,9 @@ struct SimPr2::Impl {
   core::Rng scene_rng;  // scene stream (grasp pose, water rays)
   DishSurface surface;
   SimulatedPerson person;
+  // (time, |F|, |M|) of the person's hold, the larger hand's, at each physics step with one;
+  // the last 4 s (PersonWrenchBetween).
+  std::deque<std::array<double, 3>> person_wrench;
   WashPhase phase = WashPhase::kIdle;
   // Perception streams, apart from the scene's `rng` so that taking images or boxes never
   // changes the physics: seed * 0x9E3779B97F4A7C15 (2^64 / golden ratio) + 3 (image
@@ -445,6 +449,7 @@ struct SimPr2::Impl {
       Eigen::Vector3d v, w;
       PointVelocity(hand_body[a], tool.translation(), &v, &w);
       Wrench push = person.Guide(arm, t, tool, v, w);
+      LogPersonWrench(t, push);
       push.force += external[a];
       if (push.force.squaredNorm() > 0 || push.moment.squaredNorm() > 0) {
         mjtNum ff[3] = {push.force.x(), push.force.y(), push.force.z()};
@@ -453,6 +458,18 @@ struct SimPr2::Impl {
         mj_applyFT(m, d, ff, tt, pt, hand_body[a], d->qfrc_applied);
       }
     }
+  }
+
+  void LogPersonWrench(double t, const Wrench& w) {
+    const double f = w.force.norm(), m_ = w.moment.norm();
+    if (f == 0 && m_ == 0) return;
+    if (!person_wrench.empty() && person_wrench.back()[0] == t) {  // the other hand, same step
+      person_wrench.back()[1] = std::max(person_wrench.back()[1], f);
+      person_wrench.back()[2] = std::max(person_wrench.back()[2], m_);
+    } else {
+      person_wrench.push_back({t, f, m_});
+    }
+    while (!person_wrench.empty() && person_wrench.front()[0] < t - 4.0) person_wrench.pop_front();
   }
 
   void Sponge() {
@@ -929,6 +946,12 @@ void SimPr2::AddPush(const AssistEvent& e) {
 }
 const std::vector<AssistEvent>& SimPr2::assistance() const { return impl_->person.events(); }
 bool SimPr2::AssistedBetween(double t0, double t1) const { return impl_->person.Active(t0, t1); }
+Eigen::Vector2d SimPr2::PersonWrenchBetween(double t0, double t1) const {
+  Eigen::Vector2d out = Eigen::Vector2d::Zero();
+  for (const auto& [t, f, m] : impl_->person_wrench)
+    if (t > t0 && t <= t1) out = out.cwiseMax(Eigen::Vector2d(f, m));
+  return out;
+}
 const DishSurface& SimPr2::surface() const { return impl_->surface; }
 const SinkLayout& SimPr2::sink() const { return impl_->o.scene.sink; }
 const DishSpec& SimPr2::dish() const { return impl_->dish; }

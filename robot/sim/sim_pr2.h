@@ -193,6 +193,10 @@ class SimPr2 final : public Pr2Driver {
   void AddPush(const AssistEvent& event);
   const std::vector<AssistEvent>& assistance() const;
   bool AssistedBetween(double t0, double t1) const;
+  // Ground truth for grading only: the largest |force| (N) and |moment| (N m) of the
+  // person's hold on either hand at any physics step in (t0, t1] (the last 4 s are kept;
+  // (0, 0) without a hold).
+  Eigen::Vector2d PersonWrenchBetween(double t0, double t1) const;
   const DishSurface& surface() const;
   const SinkLayout& sink() const;
   const DishSpec& dish() const;

@@ -35,13 +35,18 @@ std::string Format(double v) {
   return buf;
 }
 
-std::vector<std::string> Header(bool with_truth) {
+// with_wrench: the person's wrench columns after p_true (trials since 2026-12-24).
+std::vector<std::string> Header(bool with_truth, bool with_wrench = false) {
   std::vector<std::string> h{"time"};
   for (int j = 0; j < kArmJoints; ++j) h.push_back("effort_" + std::to_string(j));
   for (int j = 0; j < kBoxNumbers; ++j) h.push_back("box_" + std::to_string(j));
   for (int j = 0; j < kArmJoints; ++j) h.push_back("position_" + std::to_string(j));
   for (int j = 0; j < kArmJoints; ++j) h.push_back("command_" + std::to_string(j));
   if (with_truth) h.push_back("p_true");
+  if (with_truth && with_wrench) {
+    h.push_back("p_force");
+    h.push_back("p_moment");
+  }
   return h;
 }
 
@@ -160,6 +165,13 @@ void TrialRecord::Validate() const {
               "trial " + object + ": sampled_effort's last sample of step " + std::to_string(t) +
               " is not the step's effort (joint " + std::to_string(j) + ")");
   }
+  if (p_wrench.size() != 0) {
+    if (p_true.empty())
+      throw std::invalid_argument("trial " + object + ": p_wrench without p_true");
+    check(p_wrench, 2, "p_wrench");
+    if ((p_wrench.array() < 0).any())
+      throw std::invalid_argument("trial " + object + ": p_wrench has a negative magnitude");
+  }
   if (!p_true.empty() && static_cast<int>(p_true.size()) != T)
     throw std::invalid_argument("trial " + object + ": p_true has " +
                                 std::to_string(p_true.size()) + " values, expected " +
@@ -186,7 +198,8 @@ void TrialRecord::Validate() const {
   constexpr double kMaxMagnitude = 1e6;
   for (const auto& [m, name] :
        {std::pair{&effort, "effort"}, std::pair{&box, "box"}, std::pair{&position, "position"},
-        std::pair{&command, "command"}, std::pair{&sampled_effort, "sampled_effort"}})
+        std::pair{&command, "command"}, std::pair{&sampled_effort, "sampled_effort"},
+        std::pair{&p_wrench, "p_wrench"}})
     if (m->size() > 0 && m->cwiseAbs().maxCoeff() > kMaxMagnitude)
       throw std::invalid_argument("trial " + object + ": " + name + " has a value beyond 1e6");
   for (const auto& [v, name] :
@@ -209,9 +222,9 @@ std::string TrialFolder(const std::string& object, int trial) {
 void SaveTrial(const TrialRecord& r, const std::string& dir) {
   r.Validate();
   fs::create_directories(dir);
-  const bool truth = !r.p_true.empty();
+  const bool truth = !r.p_true.empty(), wrench = r.p_wrench.size() > 0;
   std::string csv;
-  const auto header = Header(truth);
+  const auto header = Header(truth, wrench);
   for (size_t j = 0; j < header.size(); ++j) csv.append(j ? "," : "").append(header[j]);
   csv += "\n";
   for (int t = 0; t < r.length(); ++t) {
@@ -219,6 +232,8 @@ void SaveTrial(const TrialRecord& r, const std::string& dir) {
     for (const Eigen::MatrixXd* m : {&r.effort, &r.box, &r.position, &r.command})
       for (Eigen::Index j = 0; j < m->cols(); ++j) csv.append(",").append(Format((*m)(t, j)));
     if (truth) csv.append(",").append(Format(r.p_true[t]));
+    if (wrench)
+      csv.append(",").append(Format(r.p_wrench(t, 0))).append(",").append(Format(r.p_wrench(t, 1)));
     csv += "\n";
   }
   core::WriteFileAtomically(dir + "/trial.csv", csv);
@@ -305,11 +320,12 @@ TrialRecord LoadTrial(const std::string& dir) {
   }
   std::vector<std::string> cols;
   const std::vector<std::vector<double>> rows = ReadTable(csv_path, &cols);
-  const bool truth = cols == Header(true);
+  const bool wrench = cols == Header(true, true);
+  const bool truth = wrench || cols == Header(true);
   if (!truth && cols != Header(false))
     throw std::runtime_error(csv_path +
                              ": header is not the trial header (time, effort_0.., box_0.., "
-                             "position_0.., command_0.. [, p_true])");
+                             "position_0.., command_0.. [, p_true [, p_force, p_moment]])");
   const int T = static_cast<int>(rows.size());
   if (steps != T)
     throw std::runtime_error(csv_path + ": " + std::to_string(T) + " rows, trial.json says " +
@@ -320,12 +336,14 @@ TrialRecord LoadTrial(const std::string& dir) {
   r.position.resize(T, kArmJoints);
   r.command.resize(T, kArmJoints);
   if (truth) r.p_true.resize(T);
+  if (wrench) r.p_wrench.resize(T, 2);
   for (int t = 0; t < T; ++t) {
     int c = 0;
     r.time[t] = rows[t][c++];
     for (Eigen::MatrixXd* m : {&r.effort, &r.box, &r.position, &r.command})
       for (Eigen::Index k = 0; k < m->cols(); ++k) (*m)(t, k) = rows[t][c++];
-    if (truth) r.p_true[t] = rows[t][c];
+    if (truth) r.p_true[t] = rows[t][c++];
+    if (wrench) r.p_wrench.row(t) << rows[t][c], rows[t][c + 1];
   }
   if (samples > 1) {
     const std::string samples_path = dir + "/effort_samples.csv";

@@ -7,7 +7,8 @@
 //
 // On disk, one folder per trial, written so an interrupted collection resumes:
 //   DIR/<object>_t<trial>/trial.csv    time, 14 efforts, 10 box numbers, 14 angles,
-//                                      14 commanded targets [, p_true] per 2 Hz step
+//                                      14 commanded targets [, p_true [, p_force,
+//                                      p_moment]] per 2 Hz step
 //   DIR/<object>_t<trial>/effort_samples.csv   only when K = effort_samples > 1: per step the
 //                                      14 efforts at each of K instants of its period
 //   DIR/<object>_t<trial>/trial.json   phase, object, trial, seed, person, outcome,
@@ -47,7 +48,10 @@ struct TrialRecord {
   // T x 14 K: K efforts per step from the joint-state stream (EpisodeRecord::sampled_effort,
   // the last equal to `effort`); empty: one per step (RinseOptions::effort_samples = 1).
   Eigen::MatrixXd sampled_effort;
-  std::vector<double> p_true;             // T ground-truth assistance (simulator only; else empty)
+  std::vector<double> p_true;  // T ground-truth assistance (simulator only; else empty)
+  // T x 2 ground truth beside p_true (simulator only; empty in trials recorded before
+  // 2026-12-24): the person's largest |force| (N) and |moment| (N m) on the robot in the step.
+  Eigen::MatrixXd p_wrench;
   std::string outcome;                    // one of kTrialOutcomes (the runner's judgement)
   std::map<std::string, double> metrics;  // task metrics (splash, coverage, dirt_left, ...)
 

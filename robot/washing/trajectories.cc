@@ -44,6 +44,7 @@ class Recorder {
     record_.start_box = box_.ToArray();
     record_.episode.x.resize(steps, layout_.dim());
     if (effort_samples_ > 1) record_.sampled_effort.resize(steps, 14 * effort_samples_);
+    if (hooks_.assistance_wrench) record_.person_wrench.resize(steps, 2);
     held_ = state_;
     record_.episode.task = task;
     record_.episode.object = object;
@@ -120,6 +121,8 @@ class Recorder {
     record_.times.push_back(now);
     record_.commands.push_back(sent_);
     if (effort_samples_ > 1) RecordSamples(k, now);
+    if (hooks_.assistance_wrench)
+      record_.person_wrench.row(k) = hooks_.assistance_wrench(t_prev_, now).transpose();
     t_prev_ = now;
     const int every = std::max(1, steps_ / std::max(1, frames_ - 1));
     if (frames_ > 0 && (k % every == 0 || k == steps_ - 1)) {

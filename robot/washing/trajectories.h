@@ -39,6 +39,9 @@ struct SinkGeometry {
 struct WashingHooks {
   std::function<void(WashPhase phase)> on_phase;
   std::function<double(double t0, double t1)> assistance;  // ground-truth p over (t0, t1]
+  // Ground truth for grading only: the largest |force| (N) and |moment| (N m) of the
+  // person's hand on the robot over (t0, t1].
+  std::function<Eigen::Vector2d(double t0, double t1)> assistance_wrench;
 };
 
 // Most efforts a step may keep (RinseOptions::effort_samples): 50 is every state of a 0.5 s
@@ -121,6 +124,9 @@ struct EpisodeRecord {
   // T x 14 K when effort_samples = K > 1 (else empty): row t holds the efforts at the K
   // instants t_{t-1} + i (t_t - t_{t-1}) / K, i = 1..K, joints 0..13 for each i in turn.
   Eigen::MatrixXd sampled_effort;
+  // T x 2 from WashingHooks::assistance_wrench (empty without that hook): per row the person's
+  // largest |force| (N) and |moment| (N m) over its period.
+  Eigen::MatrixXd person_wrench;
   int ik_failures = 0;
   int clamped_commands = 0;
   int faucet_failures = 0;   // SetFaucet calls that did not toggle the faucet

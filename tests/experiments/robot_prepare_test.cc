@@ -189,10 +189,16 @@ TEST(RunPrepare, TheSampledLabellerKeepsItsSamplesAndIsGradedBesideThe2HzRule) {
     EXPECT_TRUE(l[phase].contains("robust_2hz_other_person")) << phase;
     EXPECT_EQ(l[phase]["sample_rule"]["samples"], 5) << phase;
     EXPECT_EQ(l[phase]["robust_2hz"]["steps"], l[phase]["robust"]["steps"]) << phase;
+    // The trials carry the person's wrench, so the report says how much truth was quiet.
+    const nlohmann::json& q = l[phase]["quiet_truth"];
+    EXPECT_LE(q["quiet_steps"].get<long long>(), q["truth_steps"].get<long long>()) << phase;
+    EXPECT_LE(q["robust_missed_quiet"].get<long long>(), q["robust_missed"].get<long long>());
+    EXPECT_EQ(q["robust_missed"], l[phase]["robust"]["fn"]) << phase;
   }
   const std::string md = core::ReadFile(out + "/labelling.md");
   EXPECT_NE(md.find("| scrub | robust (2 Hz rule) | default |"), std::string::npos) << md;
   EXPECT_NE(md.find("5 effort samples per step"), std::string::npos) << md;
+  EXPECT_NE(md.find("Truth steps the person's hand barely loaded"), std::string::npos) << md;
   // A folder collected with 5 samples per step is not resumed as a 2 Hz collection.
   PrepareConfig plain = c;
   plain.sim.effort_samples = 1;

@@ -104,6 +104,25 @@ TEST(TrialRecord, EffortSamplesRoundTripInTheirOwnFile) {
   EXPECT_EQ(LoadTrial(plain).effort_samples(), 1);
 }
 
+TEST(TrialRecord, ThePersonsWrenchRoundTripsBesideTheTruth) {
+  const std::string dir = TempDir("wrench");
+  TrialRecord r = Synthetic("cup", 1, 5);
+  r.p_wrench.resize(r.length(), 2);
+  for (int t = 0; t < r.length(); ++t) r.p_wrench.row(t) << 10.0 * r.p_true[t] + t, 0.5 * t;
+  SaveTrial(r, dir);
+  EXPECT_EQ(LoadTrial(dir).p_wrench, r.p_wrench);
+  // Older trials (p_true, no wrench) still load, with none.
+  const std::string older = TempDir("no_wrench");
+  SaveTrial(Synthetic("cup", 1, 5), older);
+  EXPECT_EQ(LoadTrial(older).p_wrench.size(), 0);
+  TrialRecord negative = r;
+  negative.p_wrench(2, 1) = -1;
+  EXPECT_THROW(negative.Validate(), std::invalid_argument);
+  TrialRecord without_truth = r;
+  without_truth.p_true.clear();
+  EXPECT_THROW(without_truth.Validate(), std::invalid_argument);
+}
+
 TEST(TrialRecord, BadEffortSamplesAreErrorsNamingTheFile) {
   TrialRecord r = Synthetic("cup", 0, 3);
   AddSamples(&r, 3);

@@ -411,6 +411,29 @@ TEST(SimPr2, DivergenceIsASpeedNoArmOrFallGivesOrAMujocoInstabilityWarning) {
   EXPECT_FALSE(sim.Metrics().diverged) << sim.Metrics().max_dish_speed;
 }
 
+// The grading-only log of the person's wrench: the scripted push's 30 N inside its window
+// (ramped in over 0.15 s), nothing before or after it.
+TEST(SimPr2, LogsThePersonsWrenchForGrading) {
+  Pr2Model model({.torso_lift = 0.2});
+  SimOptions o = Quiet();
+  o.person.enabled = true;  // holds come only from the scripted push: nothing to correct
+  SimPr2 sim(model, o);
+  const double t0 = sim.Now();
+  AssistEvent push;
+  push.begin = t0 + 1.0;
+  push.end = t0 + 2.0;
+  push.arm = Arm::kLeft;
+  push.reason = "test";
+  push.direction = Eigen::Vector3d(1, 0, 0);
+  sim.AddPush(push);
+  sim.Wait(3.0);
+  EXPECT_EQ(sim.PersonWrenchBetween(t0, t0 + 0.99), Eigen::Vector2d::Zero());
+  EXPECT_NEAR(sim.PersonWrenchBetween(t0 + 1.2, t0 + 1.8)[0], o.person.push_force, 1e-9);
+  EXPECT_LT(sim.PersonWrenchBetween(t0 + 1.0, t0 + 1.05)[0], o.person.push_force / 2);
+  EXPECT_EQ(sim.PersonWrenchBetween(t0 + 2.01, t0 + 3.0), Eigen::Vector2d::Zero());
+  EXPECT_EQ(sim.PersonWrenchBetween(t0 + 1.2, t0 + 1.8)[1], 0.0);  // a push has no moment
+}
+
 TEST(SimPr2, PersonPushChangesEffortsBeyondThresholdAndQuietSegmentsStayBelow) {
   Pr2Model model({.torso_lift = 0.2});
   SimOptions o = Quiet();
