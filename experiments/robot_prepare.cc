@@ -107,8 +107,9 @@ struct Labelling {
   washing::LabelScores literal, robust, literal_other, robust_other;
   // With a sampled rule: the same labeller on the step samples only (the 2 Hz rule).
   std::optional<washing::LabelScores> step_rate, step_rate_other;
-  std::optional<QuietTruth> quiet, quiet_other;  // of the robust labels (GradeQuietTruth)
-  std::vector<std::vector<int>> taught_labels;   // robust labels of every taught trial
+  std::optional<QuietTruth> quiet, quiet_other;          // of the robust labels (GradeQuietTruth)
+  std::optional<QuietTruth> quiet_2hz, quiet_2hz_other;  // of the 2 Hz rule's, beside a sampled
+  std::vector<std::vector<int>> taught_labels;           // robust labels of every taught trial
 };
 
 Labelling LabelPhase(const PrepareConfig& c, robot::WashPhase phase, const robot::Pr2Model& model,
@@ -164,8 +165,9 @@ Labelling LabelPhase(const PrepareConfig& c, robot::WashPhase phase, const robot
     const washing::RobustLabellerModel at_2hz =
         washing::CalibrateRobustLabeller(calibration, model, step_rate);
     washing::LabelScores unused;
-    grade(at_2hz, taught, &unused, &l.step_rate.emplace(), nullptr);
-    if (!other.empty()) grade(at_2hz, other, &unused, &l.step_rate_other.emplace(), nullptr);
+    grade(at_2hz, taught, &unused, &l.step_rate.emplace(), nullptr, &l.quiet_2hz);
+    if (!other.empty())
+      grade(at_2hz, other, &unused, &l.step_rate_other.emplace(), nullptr, &l.quiet_2hz_other);
   }
   return l;
 }
@@ -510,8 +512,10 @@ nlohmann::json RunPrepare(const PrepareConfig& c, const std::string& out,
                        {"on_threshold_sigma", l.model.on_threshold},
                        {"off_threshold_sigma", l.model.off_threshold}};
     if (l.step_rate) labelling[name]["robust_2hz"] = ScoresJson(*l.step_rate);
-    for (const auto& [quiet, key] : {std::pair{&l.quiet, "quiet_truth"},
-                                     std::pair{&l.quiet_other, "quiet_truth_other_person"}})
+    for (const auto& [quiet, key] :
+         {std::pair{&l.quiet, "quiet_truth"}, std::pair{&l.quiet_other, "quiet_truth_other_person"},
+          std::pair{&l.quiet_2hz, "quiet_truth_2hz"},
+          std::pair{&l.quiet_2hz_other, "quiet_truth_2hz_other_person"}})
       if (*quiet)
         labelling[name][key] = {{"force_below_n", kQuietForce},
                                 {"moment_below_nm", kQuietMoment},

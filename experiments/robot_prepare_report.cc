@@ -73,7 +73,11 @@ std::string QuietTruthTable(const nlohmann::json& l) {
   std::ostringstream o;
   bool any = false;
   for (const char* phase : {"rinse", "scrub"})
-    for (const char* key : {"quiet_truth", "quiet_truth_other_person"}) {
+    for (const auto& [key, who, person] :
+         {std::tuple{"quiet_truth", "robust", "default"},
+          std::tuple{"quiet_truth_other_person", "robust", "other"},
+          std::tuple{"quiet_truth_2hz", "robust (2 Hz rule)", "default"},
+          std::tuple{"quiet_truth_2hz_other_person", "robust (2 Hz rule)", "other"}}) {
       if (!l.contains(phase) || !l[phase].contains(key)) continue;
       const nlohmann::json& q = l[phase][key];
       if (!any) {
@@ -81,12 +85,12 @@ std::string QuietTruthTable(const nlohmann::json& l) {
           << Num(q, "force_below_n", 1) << " N and its largest moment under "
           << Num(q, "moment_below_nm", 1)
           << " N m over the whole step (the simulator's log of the person's wrench, grading "
-             "only): no torque labeller can see those. Beside it, the robust labeller's F1 "
-             "with them left out of the grading, and the median of the hand's largest force "
-             "over the truth steps it missed and over those it found.\n\n"
-          << "| phase | person | truth steps | quiet | robust misses | quiet | robust F1 "
-             "without the quiet steps | hand force, missed / found (median, N) |\n"
-             "|---|---|---|---|---|---|---|---|\n";
+             "only): no torque labeller can see those. Beside it, the labeller's F1 with them "
+             "left out of the grading, and the median of the hand's largest force over the "
+             "truth steps it missed and over those it found.\n\n"
+          << "| phase | labeller | person | truth steps | quiet | misses | quiet | F1 without "
+             "the quiet steps | hand force, missed / found (median, N) |\n"
+             "|---|---|---|---|---|---|---|---|---|\n";
         any = true;
       }
       const long long truth = q.value("truth_steps", 0LL), quiet = q.value("quiet_steps", 0LL);
@@ -96,12 +100,11 @@ std::string QuietTruthTable(const nlohmann::json& l) {
         return all > 0 ? " (" + FixedText(100.0 * part / all, 0) + "%)" : std::string();
       };
       const nlohmann::json loaded = q.value("robust_without_quiet", nlohmann::json::object());
-      o << "| " << phase << " | "
-        << (std::string(key).find("other") != std::string::npos ? "other" : "default") << " | "
-        << truth << " | " << quiet << share(quiet, truth) << " | " << missed << " | "
-        << missed_quiet << share(missed_quiet, missed) << " | " << Num(loaded, "f1", 3)
-        << F1Interval(loaded) << " | " << Num(q, "missed_force_median_n", 1) << " / "
-        << Num(q, "found_force_median_n", 1) << " |\n";
+      o << "| " << phase << " | " << who << " | " << person << " | " << truth << " | " << quiet
+        << share(quiet, truth) << " | " << missed << " | " << missed_quiet
+        << share(missed_quiet, missed) << " | " << Num(loaded, "f1", 3) << F1Interval(loaded)
+        << " | " << Num(q, "missed_force_median_n", 1) << " / " << Num(q, "found_force_median_n", 1)
+        << " |\n";
     }
   return o.str();
 }

@@ -194,6 +194,8 @@ TEST(RunPrepare, TheSampledLabellerKeepsItsSamplesAndIsGradedBesideThe2HzRule) {
     EXPECT_LE(q["quiet_steps"].get<long long>(), q["truth_steps"].get<long long>()) << phase;
     EXPECT_LE(q["robust_missed_quiet"].get<long long>(), q["robust_missed"].get<long long>());
     EXPECT_EQ(q["robust_missed"], l[phase]["robust"]["fn"]) << phase;
+    EXPECT_EQ(l[phase]["quiet_truth_2hz"]["robust_missed"], l[phase]["robust_2hz"]["fn"]) << phase;
+    EXPECT_EQ(l[phase]["quiet_truth_2hz"]["truth_steps"], q["truth_steps"]) << phase;
   }
   const std::string md = core::ReadFile(out + "/labelling.md");
   EXPECT_NE(md.find("| scrub | robust (2 Hz rule) | default |"), std::string::npos) << md;
