@@ -23,10 +23,10 @@ bool SimCollectOptions::IsValid(std::string* error) const {
     return false;
   }
   if (!robot::washing::ExplorationIsValid(explore_std, explore_correlation, error)) return false;
-  if (effort_samples < 1 || effort_samples > robot::washing::kMaxEffortSamples) {
+  if (effort_samples < 1 || effort_samples > robot::kMaxEffortSamples) {
     if (error)
       *error = "effort_samples = " + std::to_string(effort_samples) + " is outside [1, " +
-               std::to_string(robot::washing::kMaxEffortSamples) + "]";
+               std::to_string(robot::kMaxEffortSamples) + "]";
     return false;
   }
   return sim.IsValid(error);

@@ -50,6 +50,9 @@ using JointVector = Eigen::Matrix<double, kNumArmJoints, 1>;  // right 0..6, lef
 
 // How many /joint_states a backend with a history keeps (4 s at 100 Hz).
 inline constexpr int kJointStateHistory = 400;
+// Most efforts a 2 Hz step may keep from that stream (RinseOptions::effort_samples, the
+// trials' effort_samples.csv, the labeller's SampleRule): every state of a 0.5 s period.
+inline constexpr int kMaxEffortSamples = 50;
 
 // The 14 arm joints of /joint_states, picked out by name.
 struct JointState {

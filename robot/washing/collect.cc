@@ -15,6 +15,7 @@
 #include "core/layout.h"
 #include "core/message.h"
 #include "core/strict_json.h"
+#include "robot/pr2_driver.h"
 
 namespace assistopt::robot::washing {
 
@@ -152,10 +153,10 @@ void TrialRecord::Validate() const {
   check(command, kArmJoints, "command");
   if (sampled_effort.size() != 0) {
     const Eigen::Index k = sampled_effort.cols() / kArmJoints;
-    if (sampled_effort.cols() % kArmJoints != 0 || k < 2 || k > 50)
-      throw std::invalid_argument("trial " + object + ": sampled_effort has " +
-                                  std::to_string(sampled_effort.cols()) +
-                                  " columns, expected 14 K with K in [2, 50]");
+    if (sampled_effort.cols() % kArmJoints != 0 || k < 2 || k > kMaxEffortSamples)
+      throw std::invalid_argument(
+          "trial " + object + ": sampled_effort has " + std::to_string(sampled_effort.cols()) +
+          " columns, expected 14 K with K in [2, " + std::to_string(kMaxEffortSamples) + "]");
     check(sampled_effort, static_cast<int>(sampled_effort.cols()), "sampled_effort");
     // Sample K is the step's own state (RecordSamples): a file from another trial differs.
     for (int t = 0; t < T; ++t)
@@ -308,9 +309,9 @@ TrialRecord LoadTrial(const std::string& dir) {
     r.start_box = vector("start_box");
     if (j.contains("effort_samples")) {
       const long long k = whole("effort_samples").get<long long>();
-      if (k < 2 || k > 50)
+      if (k < 2 || k > kMaxEffortSamples)
         throw std::runtime_error("field 'effort_samples' = " + std::to_string(k) +
-                                 " is outside [2, 50]");
+                                 " is outside [2, " + std::to_string(kMaxEffortSamples) + "]");
       samples = static_cast<int>(k);
     }
   } catch (const std::runtime_error& e) {
@@ -430,8 +431,9 @@ bool CollectOptions::IsValid(std::string* error) const {
     m = "trials = " + std::to_string(trials) + " is outside [1, 999]";
   else if (first_seed > (1ull << 53))
     m = "first_seed = " + std::to_string(first_seed) + " is above 2^53";
-  else if (effort_samples < 1 || effort_samples > 50)
-    m = "effort_samples = " + std::to_string(effort_samples) + " is outside [1, 50]";
+  else if (effort_samples < 1 || effort_samples > kMaxEffortSamples)
+    m = "effort_samples = " + std::to_string(effort_samples) + " is outside [1, " +
+        std::to_string(kMaxEffortSamples) + "]";
   for (const std::string& o : objects)
     if (m.empty() && (o.empty() || o.find_first_of("/\\ ,") != std::string::npos))
       m = "object name '" + o + "' is empty or not a plain name";

@@ -304,10 +304,11 @@ void ValidateTrace(const EffortTrace& trace, const std::string& what) {
   if (trace.sampled_effort.size() != 0) {
     const Eigen::Index cols = trace.sampled_effort.cols();
     if (trace.sampled_effort.rows() != n || cols % kNumArmJoints != 0 || cols / kNumArmJoints < 2 ||
-        cols / kNumArmJoints > 50)
+        cols / kNumArmJoints > kMaxEffortSamples)
       throw std::invalid_argument(
           what + ".sampled_effort is " + std::to_string(trace.sampled_effort.rows()) + " x " +
-          std::to_string(cols) + ", expected " + std::to_string(n) + " x 14 K with K in [2, 50]");
+          std::to_string(cols) + ", expected " + std::to_string(n) + " x 14 K with K in [2, " +
+          std::to_string(kMaxEffortSamples) + "]");
     if (!trace.sampled_effort.allFinite())
       throw std::invalid_argument(what + ".sampled_effort has a non-finite value");
   }
@@ -445,8 +446,9 @@ bool SampleRule::IsValid(std::string* error) const {
     if (error) *error = m;
     return false;
   };
-  if (samples < 1 || samples > 50)
-    return fail("sample_rule.samples = " + std::to_string(samples) + " is outside [1, 50]");
+  if (samples < 1 || samples > kMaxEffortSamples)
+    return fail("sample_rule.samples = " + std::to_string(samples) + " is outside [1, " +
+                std::to_string(kMaxEffortSamples) + "]");
   const std::pair<const char*, int> counts[] = {{"min_run", min_run},
                                                 {"max_gap", max_gap},
                                                 {"pad_before", pad_before},

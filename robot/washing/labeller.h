@@ -95,6 +95,7 @@
 
 #include "core/episode.h"
 #include "core/layout.h"
+#include "robot/pr2_driver.h"
 #include "robot/pr2_model.h"
 
 namespace assistopt::robot::washing {
@@ -108,8 +109,9 @@ struct EffortTrace {
   // rad, 14: the angles before the first command (the arm held still there); empty: the
   // arm is taken to have held c_0 (then the first step's commanded motion is unknown).
   Eigen::VectorXd start_position;
-  // N m, T x 14 K (K in [2, 50]) or empty: the efforts at K evenly spaced instants of each
-  // step's period (collect.h TrialRecord::sampled_effort), joints 0..13 of sample 1, then 2...
+  // N m, T x 14 K (K in [2, kMaxEffortSamples]) or empty: the efforts at K evenly spaced instants
+  // of each step's period (collect.h TrialRecord::sampled_effort), joints 0..13 of sample 1,
+  // then 2...
   Eigen::MatrixXd sampled_effort;
   int steps() const { return static_cast<int>(effort.rows()); }
   int samples() const;  // K, 1 when sampled_effort is empty

@@ -44,10 +44,6 @@ struct WashingHooks {
   std::function<Eigen::Vector2d(double t0, double t1)> assistance_wrench;
 };
 
-// Most efforts a step may keep (RinseOptions::effort_samples): 50 is every state of a 0.5 s
-// period at the PR2's 100 Hz.
-inline constexpr int kMaxEffortSamples = 50;
-
 struct RinseOptions {
   int steps = 80;                            // paper: 80 steps for rinsing
   double period = 0.5;                       // s (2 Hz)
@@ -66,7 +62,8 @@ struct RinseOptions {
   std::string object;  // recorded in the episode
   int frames = 4;      // camera frames kept (evenly spaced)
   // Efforts kept per step from the joint-state stream (EpisodeRecord::sampled_effort): 1 =
-  // only the step's own (the paper's 2 Hz); K in 2..50: K evenly spaced samples of its period.
+  // only the step's own (the paper's 2 Hz); K in 2..kMaxEffortSamples: K evenly spaced samples
+  // of its period.
   int effort_samples = 1;
   // IkOptions::warm_start_weight of every target's IK: consecutive targets stay on one
   // branch of the redundant arm (no roll jumps in the taught data).
