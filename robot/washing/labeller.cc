@@ -631,9 +631,10 @@ SampleFit FitSample(const std::vector<EffortTrace>& traces, const Pr2Model& mode
   return fit;
 }
 
-// The trace with sample i's efforts as its `effort` (the trace itself for its last sample).
-EffortTrace AtSample(const EffortTrace& trace, int i) {
-  if (i == trace.samples()) return trace;
+// The trace with sample i of a `samples`-sample rule as its `effort`: the trace itself for
+// the 2 Hz rule (whatever samples the trace carries) and for its last sample.
+EffortTrace AtSample(const EffortTrace& trace, int i, int samples) {
+  if (samples == 1 || i == trace.samples()) return trace;
   EffortTrace at = trace;
   at.effort = trace.EffortAt(i);
   return at;
@@ -694,7 +695,7 @@ RobustLabellerModel CalibrateRobustLabeller(const std::vector<EffortTrace>& pers
   for (size_t n = 0; n < person_off.size(); ++n) scores[n].resize(person_off[n].steps(), samples);
   for (int i = 1; i <= samples; ++i) {
     std::vector<EffortTrace> at;
-    for (const EffortTrace& t : person_off) at.push_back(samples == 1 ? t : AtSample(t, i));
+    for (const EffortTrace& t : person_off) at.push_back(AtSample(t, i, samples));
     SampleFit fit = FitSample(at, model, o, settling, fit_rows);
     if (i == samples) {
       m.weights = std::move(fit.weights);
@@ -832,7 +833,7 @@ RobustLabels LabelRobust(const EffortTrace& trace, const RobustLabellerModel& la
   out.sample_score.resize(trace.steps(), samples);
   for (int i = 1; i <= samples; ++i) {
     const bool own = i == samples;  // the step's own sample: the model's main weights
-    const EffortTrace at = samples == 1 ? trace : AtSample(trace, i);
+    const EffortTrace at = AtSample(trace, i, samples);
     const Signals s = ComputeSignals(at, model, labeller.features.gravity, labeller.force,
                                      labeller.settle_error, labeller.settle_steps);
     const Eigen::MatrixXd& weights = own ? labeller.weights : labeller.sample_weights[i - 1];
@@ -979,27 +980,14 @@ std::string RobustLabellerToJson(const RobustLabellerModel& m) {
                    {"tracking_error", m.features.tracking_error}};
   j["torso_lift"] = m.torso_lift;
   j["subtract_trace_median"] = m.subtract_trace_median;
-  json w = json::array();
-  for (int r = 0; r < m.weights.rows(); ++r) {
-    json row = json::array();
-    for (int c = 0; c < m.weights.cols(); ++c) row.push_back(m.weights(r, c));
-    w.push_back(row);
-  }
-  j["weights"] = w;
-  j["sigma"] = std::vector<double>(m.sigma.data(), m.sigma.data() + m.sigma.size());
+  j["weights"] = MatrixJson(m.weights);
+  j["sigma"] = VectorJson(m.sigma);
   j["joint_channel"] = m.joint_channel;
-  json fw = json::array();
-  for (int r = 0; r < m.force_weights.rows(); ++r) {
-    json row = json::array();
-    for (int c = 0; c < m.force_weights.cols(); ++c) row.push_back(m.force_weights(r, c));
-    fw.push_back(row);
-  }
   j["force"] = {{"enabled", m.force.enabled},
                 {"command_positions", m.force.command_positions},
                 {"damping", m.force.damping},
-                {"weights", fw},
-                {"sigma", std::vector<double>(m.force_sigma.data(),
-                                              m.force_sigma.data() + m.force_sigma.size())}};
+                {"weights", MatrixJson(m.force_weights)},
+                {"sigma", VectorJson(m.force_sigma)}};
   j["settle_error"] = m.settle_error;
   j["settle_steps"] = m.settle_steps;
   j["on_threshold"] = m.on_threshold;
@@ -1070,13 +1058,7 @@ RobustLabellerModel RobustLabellerFromJson(const std::string& text) {
   if (!m.features.IsValid(&error)) JsonFail("features", error);
   m.torso_lift = GetNumber(j, "torso_lift", "");
   m.subtract_trace_median = GetBool(j, "subtract_trace_median", "");
-  const json& w = j["weights"];
-  if (!w.is_array() || w.size() != kNumArmJoints)
-    JsonFail("weights", "must be an array of 14 rows");
-  const int nf = FeatureCount(m.features);
-  m.weights.resize(kNumArmJoints, nf);
-  for (int r = 0; r < kNumArmJoints; ++r)
-    m.weights.row(r) = GetVector(w[r], "weights[" + std::to_string(r) + "]", nf).transpose();
+  m.weights = GetMatrix(j["weights"], "weights", kNumArmJoints, FeatureCount(m.features));
   m.sigma = GetVector(j["sigma"], "sigma", kNumArmJoints);
   m.joint_channel = GetBool(j, "joint_channel", "");
   const json& fc = j["force"];
@@ -1085,15 +1067,9 @@ RobustLabellerModel RobustLabellerFromJson(const std::string& text) {
   m.force.command_positions = GetBool(fc, "command_positions", "force.");
   m.force.damping = GetNumber(fc, "damping", "force.");
   if (!m.force.IsValid(&error)) JsonFail("force", error);
-  const json& fw = fc["weights"];
   const int frows = m.force.enabled ? 3 : 0;
-  if (!fw.is_array() || static_cast<int>(fw.size()) != frows)
-    JsonFail("force.weights", "must be an array of " + std::to_string(frows) + " rows");
-  const int nff = ForceFeatureCount(m.features, m.force);
-  m.force_weights.resize(frows, frows ? nff : 0);
-  for (int r = 0; r < frows; ++r)
-    m.force_weights.row(r) =
-        GetVector(fw[r], "force.weights[" + std::to_string(r) + "]", nff).transpose();
+  m.force_weights = GetMatrix(fc["weights"], "force.weights", frows,
+                              frows ? ForceFeatureCount(m.features, m.force) : 0);
   m.force_sigma = GetVector(fc["sigma"], "force.sigma", frows);
   m.settle_error = GetNumber(j, "settle_error", "");
   m.settle_steps = static_cast<int>(GetInt(j, "settle_steps", ""));

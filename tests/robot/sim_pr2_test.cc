@@ -419,13 +419,7 @@ TEST(SimPr2, LogsThePersonsWrenchForGrading) {
   o.person.enabled = true;  // holds come only from the scripted push: nothing to correct
   SimPr2 sim(model, o);
   const double t0 = sim.Now();
-  AssistEvent push;
-  push.begin = t0 + 1.0;
-  push.end = t0 + 2.0;
-  push.arm = Arm::kLeft;
-  push.reason = "test";
-  push.direction = Eigen::Vector3d(1, 0, 0);
-  sim.AddPush(push);
+  sim.AddPush({t0 + 1.0, t0 + 2.0, Arm::kLeft, "test", Eigen::Vector3d(1, 0, 0)});
   sim.Wait(3.0);
   EXPECT_EQ(sim.PersonWrenchBetween(t0, t0 + 0.99), Eigen::Vector2d::Zero());
   EXPECT_NEAR(sim.PersonWrenchBetween(t0 + 1.2, t0 + 1.8)[0], o.person.push_force, 1e-9);
@@ -440,13 +434,7 @@ TEST(SimPr2, PersonPushChangesEffortsBeyondThresholdAndQuietSegmentsStayBelow) {
   o.effort_noise = 0.1;  // realistic noise
   SimPr2 sim(model, o);
   const double t0 = sim.Now();
-  AssistEvent push;
-  push.begin = t0 + 2.0;
-  push.end = t0 + 3.0;
-  push.arm = Arm::kRight;
-  push.reason = "test";
-  push.direction = Eigen::Vector3d(0, 0, 1);
-  sim.AddPush(push);
+  sim.AddPush({t0 + 2.0, t0 + 3.0, Arm::kRight, "test", Eigen::Vector3d(0, 0, 1)});
   JointState prev, s;
   ASSERT_TRUE(sim.ReadJointState(&prev));
   const double threshold = 3.0;  // N*m, norm of the 2 Hz change of the 14 efforts
