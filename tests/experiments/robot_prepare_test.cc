@@ -122,17 +122,24 @@ TEST(RunPrepare, WritesEveryOutputAndModelsThatCarryTheirPreprocessing) {
   EXPECT_EQ(again["rinse"]["objects"], data["rinse"]["objects"]);
 }
 
-TEST(RunPrepare, TheScrubLabellerTakesItsOwnReleaseSteps) {
+// Both phases on one dish, two short trials, one tiny model, no dirt report: what the
+// labelling tests below need, in seconds (the calibration needs >= 2 x 17 features of steps).
+PrepareConfig TinyPrepare(int other_person_trials) {
   PrepareConfig c;
   c.objects = "round_plate";
   c.trials = 2;
   c.heldout_trials = 1;
-  c.other_person_trials = 0;
+  c.other_person_trials = other_person_trials;
   c.sim.steps = 24;
   c.training.epochs = 1;
   c.training.hidden = 4;
   c.training_seeds = {1};
   c.evaluate_dirt = false;
+  return c;
+}
+
+TEST(RunPrepare, TheScrubLabellerTakesItsOwnReleaseSteps) {
+  PrepareConfig c = TinyPrepare(0);
   c.robust.release_steps = 1;
   c.scrub_release_steps = 0;
   const std::string out = ::testing::TempDir() + "/robot_prepare_release_test";
@@ -147,17 +154,8 @@ TEST(RunPrepare, TheScrubLabellerTakesItsOwnReleaseSteps) {
 }
 
 TEST(RunPrepare, TheSampledLabellerKeepsItsSamplesAndIsGradedBesideThe2HzRule) {
-  PrepareConfig c;
-  c.objects = "round_plate";
-  c.trials = 2;
-  c.heldout_trials = 1;
-  c.other_person_trials = 1;
-  c.sim.steps = 24;
+  PrepareConfig c = TinyPrepare(1);
   c.sim.effort_samples = 5;
-  c.training.epochs = 1;
-  c.training.hidden = 4;
-  c.training_seeds = {1};
-  c.evaluate_dirt = false;
   c.robust.sample_rule = {
       .samples = 5, .min_run = 2, .max_gap = 1, .pad_before = 1, .pad_after = 1, .trim_after = 0};
   c.scrub_pad_before = 2;
